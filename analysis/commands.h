@@ -1,0 +1,15 @@
+// One function per subcommand registers it with the application; the chosen one leaves its work
+// in `runner`, which main() runs inside the error channel.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace wip::cli {
+
+using Runner = std::function<int()>;
+
+void RegisterSimulate(CLI::App& app, Runner* runner);
+
+}  // namespace wip::cli

@@ -1,0 +1,134 @@
+#include "common.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "wip/error.h"
+#include "wip/robot_file.h"
+
+#ifndef WIP_VERSION
+#define WIP_VERSION "0.0.0"
+#endif
+
+namespace wip::cli {
+
+const char* Version() { return WIP_VERSION; }
+
+void AddModelOptions(CLI::App* app, ModelOptions* o) {
+  app->add_option("--zeta", o->zeta, "zeta = m/M, pendulum mass over wheel-rim mass, > 0")
+      ->capture_default_str();
+  app->add_option("--rho", o->rho, "rho = r/l, wheel radius over pendulum length, > 0")
+      ->capture_default_str();
+  app->add_option("--model", o->model,
+                  "paper (model P, the paper's system) | physical (model A, mu = 2Mrgh) | "
+                  "physical-l (model B, mu = 2Mlgh)")
+      ->capture_default_str();
+  app->add_option("--surface", o->surface, "flat | incline | soft | curve")->capture_default_str();
+  app->add_option("--eps", o->eps, "incline angle in radians, |eps| < pi/2")->capture_default_str();
+  app->add_option("--nu", o->nu, "rolling-resistance torque in units of M g r, >= 0 (soft)")
+      ->capture_default_str();
+  app->add_option("--curve", o->curve, "bumps:AMP,WAVENUMBER, z(beta) = AMP sin(WAVENUMBER beta)");
+  app->add_option("--k1", o->k1, "proportional gain of h = k1 alpha + k2 alpha' + k3 A");
+  app->add_option("--k2", o->k2, "derivative gain");
+  app->add_option("--k3", o->k3, "integral gain");
+  app->add_option("--h0", o->h0, "constant torque added to h")->capture_default_str();
+  app->add_option("--params", o->params_file, "physical robot (TOML, SI); overrides zeta, rho");
+  app->add_option("--torque-limit", o->torque_limit, "saturation |h| <= LIMIT (dimensionless)");
+  app->add_option("--wheel-speed-limit", o->wheel_speed_limit,
+                  "|beta'| limit (dimensionless); a run ends with a motor_limit event");
+  app->add_flag("--json", o->json, "print one JSON document instead of the summary");
+  app->add_option("--out", o->out, "write the table as CSV");
+}
+
+Resolved Resolve(const ModelOptions& o, GainDefaults d) {
+  double zeta = o.zeta, rho = o.rho;
+  const Preset preset = ParsePreset(o.model);
+  Controller controller;
+  if (!o.params_file.empty()) {
+    const PhysicalRobot robot = LoadRobot(o.params_file);
+    const Params p = robot.ToParams();
+    zeta = p.zeta();
+    rho = p.rho();
+    controller.torque_limit = robot.DimensionlessTorqueLimit(TorqueScaleOf(preset));
+    controller.wheel_speed_limit = robot.DimensionlessWheelSpeedLimit();
+  }
+  const Params params(zeta, rho);
+  Surface surface = Flat{};
+  if (o.surface == "flat") {
+    surface = Flat{};
+  } else if (o.surface == "incline") {
+    surface = Incline{o.eps};
+  } else if (o.surface == "soft") {
+    surface = Soft{o.nu};
+  } else if (o.surface == "curve") {
+    if (o.curve.empty()) {
+      throw invalid_argument("curve", "--surface curve needs --curve bumps:AMP,WAVENUMBER");
+    }
+    surface = ParseCurve(o.curve);
+  } else {
+    throw invalid_argument("surface", "surface = '" + o.surface +
+                                          "' is unknown: allowed flat, incline, soft, curve");
+  }
+  const bool soft = o.surface == "soft";
+  const GainDefaults g = soft ? kPidGains : d;
+  controller.gains.k1 = o.k1.value_or(g.k1);
+  controller.gains.k2 = o.k2.value_or(g.k2);
+  controller.gains.k3 = o.k3.value_or(g.k3);
+  controller.gains.h0 = o.h0;
+  if (o.torque_limit) controller.torque_limit = o.torque_limit;
+  if (o.wheel_speed_limit) controller.wheel_speed_limit = o.wheel_speed_limit;
+  controller.Validate();
+  return {Model(params, preset, std::move(surface)), controller};
+}
+
+json ModelJson(const Model& m, const Controller& c) {
+  const Coefficients& k = m.coefficients();
+  json j = {
+      {"preset", ToString(m.preset())},
+      {"zeta", m.zeta()},
+      {"rho", m.rho()},
+      {"surface", SurfaceName(m.surface())},
+      {"eps", m.eps()},
+      {"nu", m.nu()},
+      {"sigma", k.sigma},
+      {"gamma", k.gamma},
+      {"c_a", k.c_a},
+      {"c_b", k.c_b},
+      {"p", k.p},
+      {"q", k.q},
+      {"gains", {{"k1", c.gains.k1}, {"k2", c.gains.k2}, {"k3", c.gains.k3}, {"h0", c.gains.h0}}},
+      {"convention",
+       m.preset() == Preset::kPaper
+           ? "paper: theta = alpha - eps (the paper's own sign of eps and z)"
+           : "physical: theta = alpha + eps; eps > 0 and z > 0 mean the path rises as beta grows"},
+  };
+  if (const Curve* curve = m.curve()) j["curve"] = curve->description;
+  j["torque_limit"] = c.torque_limit ? json(*c.torque_limit) : json(nullptr);
+  j["wheel_speed_limit"] = c.wheel_speed_limit ? json(*c.wheel_speed_limit) : json(nullptr);
+  return j;
+}
+
+json Envelope(const Model& m, const Controller& c) {
+  return {{"wip_version", Version()}, {"model", ModelJson(m, c)}};
+}
+
+std::string OptionName(const std::string& field) {
+  std::string name = field.substr(0, field.find(' '));
+  for (char& ch : name) {
+    if (ch == '_') ch = '-';
+  }
+  return "--" + name;
+}
+
+void PrintError(const std::string& message) {
+  std::string line = message;
+  for (char& ch : line) {
+    if (ch == '\n') ch = ' ';
+  }
+  std::fprintf(stderr, "wip: error: %s\n", line.c_str());
+}
+
+bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) != 0; }
+
+}  // namespace wip::cli

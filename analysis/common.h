@@ -1,0 +1,67 @@
+// Wiring shared by every subcommand: the model options of CLI.md, their resolution into a
+// wip::Model and wip::Controller, the JSON model echo, and the error channel (exit status 2).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "wip/control.h"
+#include "wip/model.h"
+#include "wip/params.h"
+
+namespace wip::cli {
+
+using nlohmann::json;
+
+// Default gains differ by subcommand (CLI.md): the phase-plane case 1.5, 0.05, 0 or the PID case
+// 1.5, 0.2, 0.05.
+struct GainDefaults {
+  double k1, k2, k3;
+};
+inline constexpr GainDefaults kPhasePlaneGains{1.5, 0.05, 0.0};
+inline constexpr GainDefaults kPidGains{1.5, 0.2, 0.05};
+
+struct ModelOptions {
+  double zeta = 10.0;
+  double rho = 0.2;
+  std::string model = "paper";
+  std::string surface = "flat";
+  double eps = 0.0;
+  double nu = 0.1;
+  std::string curve;
+  std::optional<double> k1, k2, k3;
+  double h0 = 0.0;
+  std::string params_file;
+  std::optional<double> torque_limit;
+  std::optional<double> wheel_speed_limit;
+  bool json = false;
+  std::string out;
+};
+
+void AddModelOptions(CLI::App* app, ModelOptions* options);
+
+struct Resolved {
+  Model model;
+  Controller controller;
+};
+// Builds the model and controller; the library validates (wip::invalid_argument).
+Resolved Resolve(const ModelOptions& options, GainDefaults defaults);
+
+json ModelJson(const Model& model, const Controller& controller);
+json Envelope(const Model& model, const Controller& controller);  // model echo + wip_version
+
+// The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.
+std::string OptionName(const std::string& field);
+
+// Prints `message` as one line on stderr, prefixed "wip: error: ".
+void PrintError(const std::string& message);
+
+// Whether stderr is a terminal (progress bars are shown only then).
+bool StderrIsTerminal();
+
+const char* Version();
+
+}  // namespace wip::cli

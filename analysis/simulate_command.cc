@@ -1,0 +1,171 @@
+// `wip simulate`: one trajectory, its events and its cost (CLI.md).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "wip/dynamics.h"
+#include "wip/error.h"
+#include "wip/io.h"
+#include "wip/simulate.h"
+
+namespace wip::cli {
+namespace {
+
+struct SimulateArgs {
+  ModelOptions model;
+  State initial{0.5, 0.0, 0.0, 0.0, 0.0};
+  double tau = 20.0;
+  double dt_out = 0.0;
+  std::string method = "dopri5";
+  std::string equations = "full";
+  double rtol = 1e-10, atol = 1e-12;
+  double step = 1e-3;
+  double fall_angle = M_PI / 2;
+  double caught_radius = 1e-3;
+  bool stop_when_caught = false;
+  std::string threshold;
+};
+
+json StateJson(const State& s) {
+  return {{"alpha", s.alpha}, {"alpha_dot", s.alpha_dot}, {"beta", s.beta},
+          {"beta_dot", s.beta_dot}, {"A", s.A}};
+}
+
+Threshold ParseThreshold(const std::string& spec) {
+  // NAME:VALUE[:DIR], NAME in alpha, alpha_dot, beta, beta_dot, A; DIR in up, down, both.
+  const auto c1 = spec.find(':');
+  if (c1 == std::string::npos) {
+    throw invalid_argument("threshold", "threshold = '" + spec + "' is malformed: allowed "
+                                        "NAME:VALUE[:up|down], NAME in alpha, alpha_dot, beta, "
+                                        "beta_dot, A");
+  }
+  const std::string name = spec.substr(0, c1);
+  std::string rest = spec.substr(c1 + 1), dir = "both";
+  if (const auto c2 = rest.find(':'); c2 != std::string::npos) {
+    dir = rest.substr(c2 + 1);
+    rest = rest.substr(0, c2);
+  }
+  Threshold t;
+  if (name == "alpha") t.index = kAlpha;
+  else if (name == "alpha_dot") t.index = kAlphaDot;
+  else if (name == "beta") t.index = kBeta;
+  else if (name == "beta_dot") t.index = kBetaDot;
+  else if (name == "A") t.index = kIntegral;
+  else throw invalid_argument("threshold", "threshold variable '" + name + "' is unknown: "
+                              "allowed alpha, alpha_dot, beta, beta_dot, A");
+  try {
+    size_t used = 0;
+    t.value = std::stod(rest, &used);
+    if (used != rest.size()) throw std::invalid_argument(rest);
+  } catch (const std::logic_error&) {
+    throw invalid_argument("threshold", "threshold value '" + rest + "' is not a number");
+  }
+  if (dir == "up") t.direction = 1;
+  else if (dir == "down") t.direction = -1;
+  else if (dir == "both") t.direction = 0;
+  else throw invalid_argument("threshold", "threshold direction '" + dir +
+                              "' is unknown: allowed up, down, both");
+  t.stop = true;
+  return t;
+}
+
+int Run(const SimulateArgs& a) {
+  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  SimulateOptions o;
+  o.method = ParseMethod(a.method);
+  if (a.equations == "full") o.equations = Equations::kFull;
+  else if (a.equations == "reduced") o.equations = Equations::kReduced;
+  else throw invalid_argument("equations", "equations = '" + a.equations +
+                              "' is unknown: allowed full, reduced");
+  o.tau_end = a.tau;
+  o.rtol = a.rtol;
+  o.atol = a.atol;
+  o.step = a.step;
+  o.dt_out = a.dt_out > 0 ? a.dt_out : (a.model.out.empty() ? 0.0 : 0.01);
+  o.fall_angle = a.fall_angle;
+  o.caught_radius = a.caught_radius;
+  o.stop_when_caught = a.stop_when_caught;
+  if (!a.threshold.empty()) o.threshold = ParseThreshold(a.threshold);
+  const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
+
+  if (!a.model.out.empty()) {
+    CsvTable table({"tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode"},
+                   {fmt::format("wip {} simulate: model {}, surface {}, method {}, rtol {:g}, "
+                                "atol {:g}", Version(), ToString(r.model.preset()),
+                                SurfaceName(r.model.surface()), a.method, a.rtol, a.atol)});
+    for (const Sample& p : s.trajectory) {
+      table.AddRow({p.tau, p.state.alpha, p.state.alpha_dot, p.state.beta, p.state.beta_dot,
+                    p.state.A, 1.0});
+    }
+    table.Write(a.model.out);
+  }
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    json final = StateJson(s.final);
+    final["tau"] = s.tau_final;
+    final["mode"] = 1;
+    j["final"] = final;
+    j["events"] = json::array();
+    for (const Event& e : s.events) {
+      j["events"].push_back({{"tau", e.tau}, {"kind", ToString(e.kind)},
+                             {"mode_after", e.mode_after}, {"state", StateJson(e.state)}});
+    }
+    j["steps"] = s.steps;
+    j["rejected"] = s.rejected;
+    j["rhs_evaluations"] = s.rhs_evaluations;
+    j["termination"] = ToString(s.termination);
+    j["method"] = a.method;
+    j["equations"] = a.equations;
+    std::printf("%s\n", j.dump(1).c_str());
+  } else {
+    std::printf("wip simulate: model %s on %s ground, k1 = %g, k2 = %g, k3 = %g, h0 = %g\n",
+                std::string(ToString(r.model.preset())).c_str(),
+                std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
+                r.controller.gains.k2, r.controller.gains.k3, r.controller.gains.h0);
+    std::printf("  %s\n", s.BriefReport().c_str());
+    std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
+                "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
+                s.final.beta, s.final.beta_dot, s.final.A);
+    for (const Event& e : s.events) {
+      std::printf("  event %-11s at tau = %.10g  alpha = %.8g  alpha' = %.8g\n",
+                  std::string(ToString(e.kind)).c_str(), e.tau, e.state.alpha, e.state.alpha_dot);
+    }
+    if (!a.model.out.empty()) std::printf("  trajectory: %s\n", a.model.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSimulate(CLI::App& app, Runner* runner) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand("simulate", "integrate one trajectory of the controlled WIP");
+  AddModelOptions(sub, &args->model);
+  sub->add_option("--alpha0", args->initial.alpha, "initial tilt alpha")->capture_default_str();
+  sub->add_option("--alpha-dot0", args->initial.alpha_dot, "initial alpha'")->capture_default_str();
+  sub->add_option("--beta0", args->initial.beta, "initial wheel angle beta");
+  sub->add_option("--beta-dot0", args->initial.beta_dot, "initial beta'");
+  sub->add_option("--A0", args->initial.A, "initial integral state A");
+  sub->add_option("--tau", args->tau, "end time in tau = sqrt(g/l) t")->capture_default_str();
+  sub->add_option("--dt-out", args->dt_out, "trajectory spacing (default 0.01 with --out)");
+  sub->add_option("--method", args->method, "dopri5 | rk4 | rk78")->capture_default_str();
+  sub->add_option("--equations", args->equations, "full (2-DOF) | reduced (straight paths)")
+      ->capture_default_str();
+  sub->add_option("--rtol", args->rtol, "relative tolerance")->capture_default_str();
+  sub->add_option("--atol", args->atol, "absolute tolerance")->capture_default_str();
+  sub->add_option("--step", args->step, "fixed step (rk4), initial step (adaptive)")
+      ->capture_default_str();
+  sub->add_option("--fall-angle", args->fall_angle, "the run ends when |alpha| reaches it")
+      ->capture_default_str();
+  sub->add_option("--caught-radius", args->caught_radius, "radius of the catch ball")
+      ->capture_default_str();
+  sub->add_flag("--stop-when-caught", args->stop_when_caught, "end the run when caught");
+  sub->add_option("--threshold", args->threshold, "NAME:VALUE[:up|down]: stop when crossed");
+  sub->callback([runner, args] { *runner = [args] { return Run(*args); }; });
+}
+
+}  // namespace wip::cli

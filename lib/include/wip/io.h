@@ -1,0 +1,35 @@
+// Output that never leaves a half-written file: write to a temporary beside the target, then
+// rename (atomic on POSIX file systems). Also a minimal CSV table used by every writer.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wip {
+
+// Writes `content` to `path` through `path.tmp.<pid>` and a rename. Throws std::runtime_error
+// when the directory cannot be written.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// A CSV table: header row, one column per quantity, numbers printed with 17 significant digits
+// (round-trip exact), so the same inputs give byte-identical files.
+class CsvTable {
+ public:
+  explicit CsvTable(std::vector<std::string> columns, std::vector<std::string> provenance = {});
+  void AddRow(const std::vector<double>& values);
+  // A row whose cells are already formatted (labels, enums).
+  void AddTextRow(const std::vector<std::string>& cells);
+  size_t rows() const { return rows_.size(); }
+  const std::vector<std::string>& columns() const { return columns_; }
+  std::string ToString() const;
+  void Write(const std::string& path) const { WriteFileAtomically(path, ToString()); }
+
+ private:
+  std::vector<std::string> columns_;
+  std::vector<std::string> provenance_;  // written as leading "# ..." comment lines
+  std::vector<std::string> rows_;
+};
+
+std::string FormatNumber(double value);  // "%.17g"; nan, inf, -inf spelled out
+
+}  // namespace wip

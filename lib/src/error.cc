@@ -1,0 +1,42 @@
+#include "wip/error.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace wip {
+namespace {
+std::string Bound(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{:g}", v);
+}
+}  // namespace
+
+void RequireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) {
+    throw invalid_argument(field, fmt::format("{} = {} is not a finite number", field, value));
+  }
+}
+
+void RequireInRange(const std::string& field, double value, double lo, double hi, bool lo_closed,
+                    bool hi_closed) {
+  RequireFinite(field, value);
+  const bool ok_lo = lo_closed ? value >= lo : value > lo;
+  const bool ok_hi = hi_closed ? value <= hi : value < hi;
+  if (!ok_lo || !ok_hi) {
+    throw invalid_argument(field, fmt::format("{} = {:g} is out of range: allowed {}{}, {}{}", field,
+                                              value, lo_closed ? "[" : "(", Bound(lo), Bound(hi),
+                                              hi_closed ? "]" : ")"));
+  }
+}
+
+void RequirePositive(const std::string& field, double value) {
+  RequireInRange(field, value, 0.0, std::numeric_limits<double>::infinity(), false, false);
+}
+
+void RequireNonNegative(const std::string& field, double value) {
+  RequireInRange(field, value, 0.0, std::numeric_limits<double>::infinity(), true, false);
+}
+
+}  // namespace wip

@@ -1,0 +1,137 @@
+#include "wip/model.h"
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "wip/error.h"
+
+namespace wip {
+
+std::string_view ToString(Preset preset) {
+  switch (preset) {
+    case Preset::kPaper: return "paper";
+    case Preset::kPhysical: return "physical";
+    case Preset::kPhysicalL: return "physical-l";
+  }
+  return "?";
+}
+
+Preset ParsePreset(std::string_view name) {
+  if (name == "paper") return Preset::kPaper;
+  if (name == "physical") return Preset::kPhysical;
+  if (name == "physical-l") return Preset::kPhysicalL;
+  throw invalid_argument("model", fmt::format("model = '{}' is unknown: allowed paper, physical, "
+                                              "physical-l", name));
+}
+
+TorqueScale TorqueScaleOf(Preset preset) {
+  return preset == Preset::kPhysicalL ? TorqueScale::kPendulumLength : TorqueScale::kWheelRadius;
+}
+
+// ERRATA.md section 2.3 and SOFT.md section 1: (sigma, gamma, c_a, c_b) per preset.
+Coefficients CoefficientsOf(Preset preset, const Params& params) {
+  const double zeta = params.zeta(), rho = params.rho();
+  Coefficients k{};
+  switch (preset) {
+    case Preset::kPaper:  // eqForPendulumOnWheelFullWithStab: -2 rho h / zeta, +2 h / rho
+      k = {+1.0, 1.0, 2.0 * rho / zeta, 2.0 / rho, 0, 0};
+      break;
+    case Preset::kPhysical:  // Q_alpha = -mu, Q_beta = +mu, mu = 2 M r g h
+      k = {-1.0, 1.0 + zeta, 2.0 * rho / zeta, 2.0, 0, 0};
+      break;
+    case Preset::kPhysicalL:  // mu = 2 M l g h
+      k = {-1.0, 1.0 + zeta, 2.0 / zeta, 2.0 / rho, 0, 0};
+      break;
+  }
+  k.p = k.c_b / 2.0;
+  k.q = (zeta + 2.0) * k.c_a / 2.0;
+  return k;
+}
+
+Curve BumpsCurve(double amplitude, double wavenumber) {
+  RequireInRange("curve amplitude", amplitude, -M_PI / 2, M_PI / 2, false, false);
+  RequireFinite("curve wavenumber", wavenumber);
+  Curve c;
+  c.z = [=](double b) { return amplitude * std::sin(wavenumber * b); };
+  c.z_prime = [=](double b) { return amplitude * wavenumber * std::cos(wavenumber * b); };
+  c.z_second = [=](double b) {
+    return -amplitude * wavenumber * wavenumber * std::sin(wavenumber * b);
+  };
+  c.description = fmt::format("bumps:{:g},{:g}", amplitude, wavenumber);
+  return c;
+}
+
+Curve ParseCurve(std::string_view spec) {
+  const std::string s(spec);
+  const std::string prefix = "bumps:";
+  if (s.rfind(prefix, 0) == 0) {
+    const std::string rest = s.substr(prefix.size());
+    const auto comma = rest.find(',');
+    if (comma != std::string::npos) {
+      const std::string a = rest.substr(0, comma), w = rest.substr(comma + 1);
+      double amp = 0.0, wave = 0.0;
+      bool parsed = false;
+      try {
+        size_t used1 = 0, used2 = 0;
+        amp = std::stod(a, &used1);
+        wave = std::stod(w, &used2);
+        parsed = used1 == a.size() && used2 == w.size();
+      } catch (const std::logic_error&) {  // std::stod: not a number or out of range
+        parsed = false;
+      }
+      if (parsed) return BumpsCurve(amp, wave);
+    }
+  }
+  throw invalid_argument("curve", fmt::format("curve = '{}' is malformed: allowed bumps:AMP,"
+                                              "WAVENUMBER with |AMP| < pi/2", s));
+}
+
+std::string_view SurfaceName(const Surface& surface) {
+  switch (surface.index()) {
+    case 0: return "flat";
+    case 1: return "incline";
+    case 2: return "soft";
+    default: return "curve";
+  }
+}
+
+Model::Model(Params params, Preset preset, Surface surface)
+    : params_(params), preset_(preset), surface_(std::move(surface)) {
+  if (const auto* inc = std::get_if<Incline>(&surface_)) {
+    RequireInRange("eps", inc->eps, -M_PI / 2, M_PI / 2, false, false);
+  }
+  if (const auto* soft = std::get_if<Soft>(&surface_)) RequireNonNegative("nu", soft->nu);
+  if (const auto* curve = std::get_if<Curve>(&surface_)) {
+    if (!curve->z || !curve->z_prime || !curve->z_second) {
+      throw invalid_argument("curve", "curve needs z, z_prime and z_second");
+    }
+  }
+  Cache();
+}
+
+Model::Model(const Model& other)
+    : params_(other.params_), preset_(other.preset_), surface_(other.surface_) {
+  Cache();
+}
+
+Model& Model::operator=(const Model& other) {
+  params_ = other.params_;
+  preset_ = other.preset_;
+  surface_ = other.surface_;
+  Cache();
+  return *this;
+}
+
+void Model::Cache() {
+  coefficients_ = CoefficientsOf(preset_, params_);
+  eps_ = 0.0;
+  nu_ = 0.0;
+  curve_ = nullptr;
+  if (const auto* inc = std::get_if<Incline>(&surface_)) eps_ = inc->eps;
+  if (const auto* soft = std::get_if<Soft>(&surface_)) nu_ = soft->nu;
+  if (const auto* curve = std::get_if<Curve>(&surface_)) curve_ = curve;
+}
+
+}  // namespace wip

@@ -1,0 +1,428 @@
+// The only file that includes Boost.Odeint (STYLE.md practice 8).
+#include "wip/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include <boost/math/tools/roots.hpp>
+// Odeint's Fehlberg stepper copies its uninitialised scratch arrays on construction (harmless: they
+// are written before they are read); GCC 12 flags that at -O3 from inside the system header.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/numeric/odeint.hpp>
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/error.h"
+
+namespace wip {
+namespace odeint = boost::numeric::odeint;
+
+std::string_view ToString(Method method) {
+  switch (method) {
+    case Method::kDopri5: return "dopri5";
+    case Method::kRk4: return "rk4";
+    case Method::kRk78: return "rk78";
+  }
+  return "?";
+}
+
+Method ParseMethod(std::string_view name) {
+  if (name == "dopri5") return Method::kDopri5;
+  if (name == "rk4") return Method::kRk4;
+  if (name == "rk78") return Method::kRk78;
+  throw invalid_argument("method", fmt::format("method = '{}' is unknown: allowed dopri5, rk4, rk78",
+                                               name));
+}
+
+std::string_view ToString(EventKind kind) {
+  switch (kind) {
+    case EventKind::kFall: return "fall";
+    case EventKind::kCaught: return "caught";
+    case EventKind::kMotorLimit: return "motor_limit";
+    case EventKind::kThreshold: return "threshold";
+    case EventKind::kStick: return "stick";
+    case EventKind::kSlip: return "slip";
+    case EventKind::kCross: return "cross";
+  }
+  return "?";
+}
+
+std::string_view ToString(Termination termination) {
+  switch (termination) {
+    case Termination::kReachedEnd: return "reached_end";
+    case Termination::kFell: return "fell";
+    case Termination::kCaught: return "caught";
+    case Termination::kMotorLimit: return "motor_limit";
+    case Termination::kThreshold: return "threshold";
+    case Termination::kStepSizeUnderflow: return "step_size_underflow";
+    case Termination::kMaxSteps: return "max_steps";
+    case Termination::kNonFinite: return "non_finite";
+  }
+  return "?";
+}
+
+void State::Validate() const {
+  RequireFinite("alpha0", alpha);
+  RequireFinite("alpha_dot0", alpha_dot);
+  RequireFinite("beta0", beta);
+  RequireFinite("beta_dot0", beta_dot);
+  RequireFinite("A0", A);
+}
+
+void SimulateOptions::Validate() const {
+  RequirePositive("tau", tau_end);
+  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
+  RequirePositive("atol", atol);
+  RequirePositive("step", step);
+  RequireNonNegative("dt_out", dt_out);
+  RequirePositive("fall_angle", fall_angle);
+  RequirePositive("caught_radius", caught_radius);
+  if (target_alpha) RequireFinite("target_alpha", *target_alpha);
+  if (threshold) {
+    if (threshold->index < 0 || threshold->index >= kFullDim) {
+      throw invalid_argument("threshold", "threshold variable index must be in [0, 4]");
+    }
+    RequireFinite("threshold", threshold->value);
+  }
+  if (max_steps <= 0) throw invalid_argument("max_steps", "max_steps must be > 0");
+}
+
+std::string SimulateSummary::BriefReport() const {
+  return fmt::format("{} at tau = {:.6g}: {} steps, {} rejected, {} rhs evaluations, {} events",
+                     ToString(termination), tau_final, steps, rejected, rhs_evaluations,
+                     events.size());
+}
+
+double NearestEquilibrium(const Model& model, const Gains& gains, double guess) {
+  if (gains.k3 != 0.0) return 0.0;  // A' = alpha forces alpha* = 0 under PID
+  double x = guess;
+  for (int i = 0; i < 60; ++i) {
+    const double g = StationaryFunction(model, gains, x);
+    const double d = 1e-6;
+    const double dg = (StationaryFunction(model, gains, x + d) -
+                       StationaryFunction(model, gains, x - d)) / (2 * d);
+    if (!(std::fabs(dg) > 0)) break;
+    const double step = g / dg;
+    x -= step;
+    if (std::fabs(step) < 1e-15) return x;
+    if (!std::isfinite(x) || std::fabs(x) > M_PI) break;
+  }
+  return std::isfinite(x) && std::fabs(x) <= M_PI ? x : 0.0;
+}
+
+namespace {
+
+using Vec = std::array<double, kFullDim>;
+
+State ToState(const Vec& y) { return {y[kAlpha], y[kAlphaDot], y[kBeta], y[kBetaDot], y[kIntegral]}; }
+Vec ToVec(const State& s) { return {s.alpha, s.alpha_dot, s.beta, s.beta_dot, s.A}; }
+
+// The right-hand side as Odeint sees it, counting its calls.
+struct System {
+  const Model* model;
+  const Controller* controller;
+  Equations equations;
+  long* evaluations;
+  void operator()(const Vec& y, Vec& dydt, double /*tau*/) const {
+    ++*evaluations;
+    if (equations == Equations::kFull) {
+      FullRhs(*model, *controller, y.data(), dydt.data());
+    } else {
+      const double alpha_ddot =
+          ReducedAlphaDdot(*model, *controller, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+      dydt[kAlpha] = y[kAlphaDot];
+      dydt[kAlphaDot] = alpha_ddot;
+      dydt[kBeta] = y[kBetaDot];
+      dydt[kBetaDot] =
+          ReducedWheelAcceleration(*model, *controller, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+      dydt[kIntegral] = y[kAlpha];
+    }
+  }
+};
+
+// One event function g(y) with a direction filter (+1 rising through 0, -1 falling, 0 either).
+struct EventFunction {
+  EventKind kind;
+  int direction;
+  bool terminal;
+  std::function<double(const Vec&)> g;
+  bool active = true;
+};
+
+bool Crossed(const EventFunction& e, double g0, double g1) {
+  if (e.direction > 0) return g0 < 0.0 && g1 >= 0.0;
+  if (e.direction < 0) return g0 > 0.0 && g1 <= 0.0;
+  return (g0 < 0.0 && g1 >= 0.0) || (g0 > 0.0 && g1 <= 0.0);
+}
+
+// Drives any Odeint stepper through [0, tau_end] with event location on an interpolant.
+class Driver {
+ public:
+  Driver(const Model& m, const Controller& c, const SimulateOptions& o, SimulateSummary* s)
+      : model_(m), controller_(c), options_(o), summary_(s),
+        system_{&m, &c, o.equations, &s->rhs_evaluations} {
+    BuildEvents();
+  }
+
+  // interpolate(t, x): the state at t inside the last accepted step.
+  // Returns true when the run must stop at an event inside [t0, t1].
+  template <typename Interpolate>
+  bool AfterStep(double t0, const Vec& x0, double t1, const Vec& x1, Interpolate&& interpolate) {
+    ++summary_->steps;
+    // Earliest event in the step.
+    int first = -1;
+    double t_event = t1;
+    for (size_t i = 0; i < events_.size(); ++i) {
+      EventFunction& e = events_[i];
+      if (!e.active) continue;
+      const double g0 = e.g(x0), g1 = e.g(x1);
+      if (!Crossed(e, g0, g1)) continue;
+      double root = t1;
+      if (g1 != 0.0) {
+        auto fn = [&](double t) {
+          if (t <= t0) return g0;
+          if (t >= t1) return g1;
+          Vec x;
+          interpolate(t, x);
+          return e.g(x);
+        };
+        boost::math::tools::eps_tolerance<double> tol(48);
+        std::uintmax_t iterations = 100;
+        const auto bracket =
+            boost::math::tools::toms748_solve(fn, t0, t1, g0, g1, tol, iterations);
+        root = 0.5 * (bracket.first + bracket.second);
+      }
+      if (root < t_event || first < 0) {
+        t_event = root;
+        first = static_cast<int>(i);
+      }
+    }
+    Vec x_event = x1;
+    if (first >= 0 && t_event < t1) interpolate(t_event, x_event);
+    const double t_limit = first >= 0 ? t_event : t1;
+    // Trajectory samples up to the event (or the step end).
+    if (options_.dt_out > 0.0) {
+      while (next_out_ <= t_limit + 1e-12 * std::max(1.0, t_limit)) {
+        Vec x;
+        const double t = std::min(next_out_, t1);
+        if (t >= t1) x = x1; else interpolate(t, x);
+        summary_->trajectory.push_back({t, ToState(x)});
+        next_out_ = (++out_index_) * options_.dt_out;
+      }
+    }
+    if (first < 0) return false;
+    EventFunction& e = events_[first];
+    summary_->events.push_back({t_event, e.kind, +1, ToState(x_event)});
+    if (e.kind == EventKind::kCaught) e.active = false;  // the first entry is what counts
+    if (e.terminal) {
+      Finish(t_event, x_event, TerminationOf(e.kind));
+      return true;
+    }
+    // A non-terminal event: look for further events later in the same step, the one that just
+    // fired excluded (its g is at round-off level at the event state).
+    const bool was_active = e.active;
+    e.active = false;
+    const bool stop = AfterStepTail(t_event, x_event, t1, x1, interpolate);
+    events_[first].active = was_active;
+    return stop;
+  }
+
+  void Finish(double t, const Vec& x, Termination why) {
+    summary_->final = ToState(x);
+    summary_->tau_final = t;
+    summary_->termination = why;
+    if (options_.dt_out > 0.0 &&
+        (summary_->trajectory.empty() || summary_->trajectory.back().tau < t)) {
+      summary_->trajectory.push_back({t, ToState(x)});
+    }
+  }
+
+  const System& system() const { return system_; }
+
+ private:
+  template <typename Interpolate>
+  bool AfterStepTail(double t0, const Vec& x0, double t1, const Vec& x1, Interpolate&& interp) {
+    --summary_->steps;  // the same step, not a new one
+    return AfterStep(t0, x0, t1, x1, interp);
+  }
+
+  static Termination TerminationOf(EventKind kind) {
+    switch (kind) {
+      case EventKind::kFall: return Termination::kFell;
+      case EventKind::kCaught: return Termination::kCaught;
+      case EventKind::kMotorLimit: return Termination::kMotorLimit;
+      default: return Termination::kThreshold;
+    }
+  }
+
+  void BuildEvents() {
+    if (options_.detect_fall) {
+      const double a = options_.fall_angle;
+      events_.push_back({EventKind::kFall, +1, true, [a](const Vec& y) { return y[kAlpha] - a; }});
+      events_.push_back({EventKind::kFall, -1, true, [a](const Vec& y) { return y[kAlpha] + a; }});
+    }
+    const double target = options_.target_alpha
+                              ? *options_.target_alpha
+                              : NearestEquilibrium(model_, controller_.gains);
+    const double r2 = options_.caught_radius * options_.caught_radius;
+    events_.push_back({EventKind::kCaught, -1, options_.stop_when_caught, [=](const Vec& y) {
+                         const double da = y[kAlpha] - target;
+                         return da * da + y[kAlphaDot] * y[kAlphaDot] - r2;
+                       }});
+    if (controller_.wheel_speed_limit) {
+      const double lim = *controller_.wheel_speed_limit;
+      events_.push_back({EventKind::kMotorLimit, 0, true,
+                         [lim](const Vec& y) { return std::fabs(y[kBetaDot]) - lim; }});
+    }
+    if (options_.threshold) {
+      const Threshold th = *options_.threshold;
+      events_.push_back({EventKind::kThreshold, th.direction, th.stop,
+                         [th](const Vec& y) { return y[th.index] - th.value; }});
+    }
+  }
+
+  const Model& model_;
+  const Controller& controller_;
+  const SimulateOptions& options_;
+  SimulateSummary* summary_;
+  System system_;
+  std::vector<EventFunction> events_;
+  double next_out_ = 0.0;
+  long out_index_ = 0;
+};
+
+bool AllFinite(const Vec& x) {
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+
+// Shared loop of the adaptive methods. `try_step(t, x, t_new, x_new, dt)` returns true on success.
+template <typename TryStep, typename Interpolate>
+void AdaptiveLoop(Driver& driver, const SimulateOptions& o, SimulateSummary* s, Vec x,
+                  TryStep&& try_step, Interpolate&& make_interpolate) {
+  double t = 0.0, dt = std::min(o.step, o.tau_end);
+  const double t_end = o.tau_end;
+  const double dt_min = 1e-14 * std::max(1.0, t_end);
+  while (true) {
+    if (t >= t_end * (1 - 1e-15)) return driver.Finish(t, x, Termination::kReachedEnd);
+    if (s->steps >= o.max_steps) return driver.Finish(t, x, Termination::kMaxSteps);
+    double dt_try = std::min(dt, t_end - t);
+    const bool clipped = dt_try < dt;
+    Vec x_new;
+    double t_new = t;
+    if (!try_step(t, x, t_new, x_new, dt_try)) {
+      ++s->rejected;
+      dt = dt_try;
+      if (dt < dt_min) return driver.Finish(t, x, Termination::kStepSizeUnderflow);
+      continue;
+    }
+    if (!AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
+    if (!clipped) dt = dt_try;  // keep the controller's proposal unless we shortened the step
+    if (t_new >= t_end * (1 - 1e-15)) t_new = t_end;
+    if (driver.AfterStep(t, x, t_new, x_new, make_interpolate(t, x, t_new, x_new))) return;
+    t = t_new;
+    x = x_new;
+  }
+}
+
+void RunDopri5(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+  using Stepper = odeint::runge_kutta_dopri5<Vec>;
+  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
+                                                     odeint::default_operations>;
+  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
+  const System& sys = driver.system();
+  Vec dxdt, dxdt_new, dxdt_old;
+  sys(x0, dxdt, 0.0);
+  Vec x_old;
+  auto try_step = [&](double t, const Vec& x, double& t_new, Vec& x_new, double& dt) {
+    double tt = t;
+    const auto result = controlled.try_step(sys, x, dxdt, tt, x_new, dxdt_new, dt);
+    if (result != odeint::success) return false;
+    t_new = tt;
+    return true;
+  };
+  auto make_interpolate = [&](double t0, const Vec& xa, double t1, const Vec& xb) {
+    x_old = xa;
+    dxdt_old = dxdt;
+    dxdt = dxdt_new;  // first-same-as-last: the new start derivative
+    return [&, t0, t1, xb](double t, Vec& out) {
+      controlled.stepper().calc_state(t, out, x_old, dxdt_old, t0, xb, dxdt, t1);
+    };
+  };
+  AdaptiveLoop(driver, o, s, x0, try_step, make_interpolate);
+}
+
+void RunRk78(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+  using Stepper = odeint::runge_kutta_fehlberg78<Vec>;
+  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
+                                                     odeint::default_operations>;
+  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
+  Stepper plain;
+  const System& sys = driver.system();
+  auto try_step = [&](double t, const Vec& x, double& t_new, Vec& x_new, double& dt) {
+    double tt = t;
+    const auto result = controlled.try_step(sys, x, tt, x_new, dt);
+    if (result != odeint::success) return false;
+    t_new = tt;
+    return true;
+  };
+  // Between steps the state is recomputed by one Fehlberg step of the needed length from the
+  // step's start: as accurate as the step itself.
+  auto make_interpolate = [&](double t0, const Vec& xa, double, const Vec&) {
+    return [&, t0, xa](double t, Vec& out) { plain.do_step(sys, xa, t0, out, t - t0); };
+  };
+  AdaptiveLoop(driver, o, s, x0, try_step, make_interpolate);
+}
+
+void RunRk4(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+  odeint::runge_kutta4<Vec> stepper;
+  const System& sys = driver.system();
+  Vec x = x0;
+  const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
+  double t = 0.0;
+  for (long i = 0; i < n; ++i) {
+    if (s->steps >= o.max_steps) return driver.Finish(t, x, Termination::kMaxSteps);
+    const double t_new = (i + 1 == n) ? o.tau_end : (i + 1) * o.step;
+    Vec x_new;
+    stepper.do_step(sys, x, t, x_new, t_new - t);
+    if (!AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
+    const Vec xa = x;
+    const double ta = t;
+    auto interpolate = [&](double tt, Vec& out) { stepper.do_step(sys, xa, ta, out, tt - ta); };
+    if (driver.AfterStep(t, x, t_new, x_new, interpolate)) return;
+    t = t_new;
+    x = x_new;
+  }
+  driver.Finish(t, x, Termination::kReachedEnd);
+}
+
+}  // namespace
+
+SimulateSummary Simulate(const Model& model, const Controller& controller, const State& initial,
+                         const SimulateOptions& options) {
+  controller.Validate();
+  initial.Validate();
+  options.Validate();
+  if (model.is_soft()) {
+    throw invalid_argument("surface", "the soft surface is a differential inclusion: simulate it "
+                                      "with SimulateSoft (soft.h)");
+  }
+  if (options.equations == Equations::kReduced && !model.is_straight()) {
+    throw invalid_argument("equations", "the reduced equation needs a straight path (flat or "
+                                        "incline); use the full model on a curve");
+  }
+  SimulateSummary summary;
+  Driver driver(model, controller, options, &summary);
+  const Vec x0 = ToVec(initial);
+  switch (options.method) {
+    case Method::kDopri5: RunDopri5(driver, options, &summary, x0); break;
+    case Method::kRk78: RunRk78(driver, options, &summary, x0); break;
+    case Method::kRk4: RunRk4(driver, options, &summary, x0); break;
+  }
+  summary.message = summary.BriefReport();
+  return summary;
+}
+
+}  // namespace wip
