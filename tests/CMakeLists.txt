@@ -1,1 +1,31 @@
+include(GoogleTest)
 
+add_library(wip_test_utilities INTERFACE)
+target_include_directories(wip_test_utilities INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wip_test_utilities INTERFACE wip::wip GTest::gtest_main GTest::gmock
+                      Ceres::ceres fmt::fmt Boost::boost)
+
+# One test program per header (STYLE.md practice 13).
+set(WIP_TESTS
+  params_test
+  model_test
+  dynamics_test
+  invariants_test
+  simulate_test
+  io_test
+)
+foreach(t IN LISTS WIP_TESTS)
+  add_executable(${t} ${t}.cc)
+  target_link_libraries(${t} PRIVATE wip_test_utilities)
+  target_compile_definitions(${t} PRIVATE WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+if(TARGET wip_cli)
+  add_executable(cli_test cli_test.cc)
+  target_link_libraries(cli_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
+                             WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(cli_test wip_cli)
+  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

@@ -376,8 +376,12 @@ void RunRk78(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const
   AdaptiveLoop(driver, o, s, x0, try_step, make_interpolate);
 }
 
-void RunRk4(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
-  odeint::runge_kutta4<Vec> stepper;
+// Fixed steps of size options.step with any explicit Odeint stepper (RK4 is the paper's method;
+// Dormand-Prince and Fehlberg with fixed steps serve the convergence-order tests). Events and
+// output points are located on a re-step of the needed length from the step's start.
+template <typename Stepper>
+void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+  Stepper stepper;
   const System& sys = driver.system();
   Vec x = x0;
   const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
@@ -390,7 +394,10 @@ void RunRk4(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const 
     if (!AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
     const Vec xa = x;
     const double ta = t;
-    auto interpolate = [&](double tt, Vec& out) { stepper.do_step(sys, xa, ta, out, tt - ta); };
+    auto interpolate = [&](double tt, Vec& out) {
+      Stepper fresh;  // a re-step must not disturb the FSAL state of the main stepper
+      fresh.do_step(sys, xa, ta, out, tt - ta);
+    };
     if (driver.AfterStep(t, x, t_new, x_new, interpolate)) return;
     t = t_new;
     x = x_new;
@@ -416,10 +423,16 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   SimulateSummary summary;
   Driver driver(model, controller, options, &summary);
   const Vec x0 = ToVec(initial);
-  switch (options.method) {
-    case Method::kDopri5: RunDopri5(driver, options, &summary, x0); break;
-    case Method::kRk78: RunRk78(driver, options, &summary, x0); break;
-    case Method::kRk4: RunRk4(driver, options, &summary, x0); break;
+  if (options.method == Method::kRk4) {
+    RunFixed<odeint::runge_kutta4<Vec>>(driver, options, &summary, x0);
+  } else if (options.fixed_step && options.method == Method::kDopri5) {
+    RunFixed<odeint::runge_kutta_dopri5<Vec>>(driver, options, &summary, x0);
+  } else if (options.fixed_step) {
+    RunFixed<odeint::runge_kutta_fehlberg78<Vec>>(driver, options, &summary, x0);
+  } else if (options.method == Method::kDopri5) {
+    RunDopri5(driver, options, &summary, x0);
+  } else {
+    RunRk78(driver, options, &summary, x0);
   }
   summary.message = summary.BriefReport();
   return summary;

@@ -68,6 +68,7 @@ struct SimulateOptions {
   double rtol = 1e-10;         // (0, 1); tighten for conservation tests
   double atol = 1e-12;         // (0, inf)
   double step = 1e-3;          // fixed step of RK4, initial step of the adaptive methods, (0, inf)
+  bool fixed_step = false;     // dopri5 / rk78 with fixed steps of `step`, no error control
   double dt_out = 0.0;         // trajectory spacing; 0 records no trajectory
   double fall_angle = M_PI / 2;  // the pendulum falls when |alpha| reaches it, (0, inf)
   bool detect_fall = true;

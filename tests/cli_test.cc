@@ -1,0 +1,144 @@
+// The command line's contract (CLI.md): JSON fields, CSV output, and the error channel.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+#include "test_utilities/run_cli.h"
+
+namespace wip {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCli;
+namespace fs = std::filesystem;
+
+fs::path TempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("wip_cli_files_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(CliSimulate, AcceptanceRunMatchesTheReferenceTrajectory) {
+  const auto r = RunCli("simulate --k1 1.5 --k2 0.05 --alpha0 0.5 --tau 20 --rtol 1e-12 "
+                        "--atol 1e-14 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& f = j.at("final");
+  const auto& ref = reference::kSimPaperFlat;
+  EXPECT_NEAR(f.at("alpha").get<double>(), ref.alpha, 1e-7);
+  EXPECT_NEAR(f.at("alpha_dot").get<double>(), ref.alpha_dot, 1e-7);
+  EXPECT_NEAR(f.at("beta").get<double>(), ref.beta, 1e-7);
+  EXPECT_NEAR(f.at("beta_dot").get<double>(), ref.beta_dot, 1e-7);
+  EXPECT_EQ(f.at("mode").get<int>(), 1);
+  EXPECT_GT(j.at("rhs_evaluations").get<long>(), 0);
+  EXPECT_EQ(j.at("termination"), "reached_end");
+  EXPECT_EQ(j.at("model").at("preset"), "paper");
+  EXPECT_TRUE(j.contains("wip_version"));
+  for (const char* key : {"events", "steps", "rejected"}) EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(CliSimulate, OutWritesTheTrajectoryCsv) {
+  const fs::path csv = TempPath("traj.csv");
+  const auto r = RunCli("simulate --tau 1 --dt-out 0.25 --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = testing::ReadFile(csv);
+  EXPECT_THAT(text, HasSubstr("tau,alpha,alpha_dot,beta,beta_dot,A,mode\n"));
+  EXPECT_EQ(Lines(text), 1 + 1 + 5);  // provenance, header, tau = 0, 0.25, ..., 1
+  fs::remove(csv);
+}
+
+struct BadInput {
+  std::string args;
+  std::vector<std::string> message_parts;
+};
+std::string CaseName(const ::testing::TestParamInfo<BadInput>& info) {
+  std::string name;
+  for (char c : info.param.args) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name + "_" + std::to_string(info.index);
+}
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndLeavesNoFile) {
+  const fs::path csv = TempPath("never.csv");
+  fs::remove(csv);
+  const auto r = RunCli("simulate " + GetParam().args + " --out " + csv.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("wip: error: "));
+  for (const auto& part : GetParam().message_parts) EXPECT_THAT(r.err, HasSubstr(part));
+  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ErrorPaths, CliBadInput,
+    ::testing::Values(
+        BadInput{"--zeta -1", {"--zeta", "-1", "(0, inf)"}},
+        BadInput{"--rho 0", {"--rho", "(0, inf)"}},
+        BadInput{"--zeta nan", {"--zeta", "not a finite number"}},
+        BadInput{"--model paperr", {"--model", "paperr", "paper, physical, physical-l"}},
+        BadInput{"--surface ice", {"--surface", "ice", "flat, incline, soft, curve"}},
+        BadInput{"--surface incline --eps 1.6", {"--eps", "1.6", "(-1.5708, 1.5708)"}},
+        BadInput{"--surface curve --curve bumps:1", {"--curve", "bumps:AMP,WAVENUMBER"}},
+        BadInput{"--surface curve", {"--curve"}},
+        BadInput{"--tau 0", {"--tau", "(0, inf)"}},
+        BadInput{"--rtol 5", {"--rtol", "(0, 1)"}},
+        BadInput{"--k1 inf", {"--k1", "not a finite number"}},
+        BadInput{"--method euler", {"--method", "euler", "dopri5, rk4, rk78"}},
+        BadInput{"--alpha0 abc", {"--alpha0"}},
+        BadInput{"--no-such-option 1", {"no-such-option"}},
+        BadInput{"--threshold gamma:1", {"--threshold", "gamma"}},
+        BadInput{"--params /nonexistent.toml", {"--params", "/nonexistent.toml"}}),
+    CaseName);
+
+TEST(CliParams, MalformedRobotFileNamesTheKeyAndLine) {
+  const fs::path toml = TempPath("robot.toml");
+  {
+    std::ofstream f(toml);
+    f << "[robot]\npendulum_mass = 2.0\nwheel_mass = 0.2\nwheel_radius = -0.05\n"
+         "pendulum_length = 0.25\n";
+  }
+  auto r = RunCli("simulate --params " + toml.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--wheel-radius"));
+  EXPECT_THAT(r.err, HasSubstr(":4:"));
+  {
+    std::ofstream f(toml);
+    f << "[robot]\npendulum_mass = 2.0\nwheel_mass = 0.2\nwheel_radius = 0.05\n"
+         "pendulum_length = 0.25\nwheel_colour = 3\n";
+  }
+  r = RunCli("simulate --params " + toml.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("wheel_colour"));
+  EXPECT_THAT(r.err, HasSubstr(":6:"));
+  {
+    std::ofstream f(toml);
+    f << "[robot]\npendulum_mass = 2.0\nwheel_mass = 0.2\nwheel_radius = 0.05\n"
+         "pendulum_length = 0.25\n";
+  }
+  r = RunCli("simulate --params " + toml.string() + " --json --tau 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["model"]["zeta"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(j["model"]["rho"].get<double>(), 0.2);
+  fs::remove(toml);
+}
+
+TEST(CliHelp, HelpAndVersionExitZero) {
+  EXPECT_EQ(RunCli("--help").status, 0);
+  const auto v = RunCli("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_THAT(v.out, HasSubstr("0."));
+}
+
+}  // namespace
+}  // namespace wip

@@ -1,0 +1,105 @@
+#include "wip/model.h"
+
+#include <cmath>
+
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+
+namespace wip {
+namespace {
+
+const Params kPaperParams(reference::kZeta, reference::kRho);
+
+// ERRATA.md section 2.3: (sigma, gamma, p, q) = P (+1, 1, 1/rho, rho(1+2/zeta)),
+// A (-1, 1+zeta, 1, rho(1+2/zeta)), B (-1, 1+zeta, 1/rho, 1+2/zeta).
+TEST(Coefficients, PaperPresetIsModelP) {
+  const Coefficients k = CoefficientsOf(Preset::kPaper, kPaperParams);
+  EXPECT_EQ(k.sigma, 1.0);
+  EXPECT_EQ(k.gamma, 1.0);
+  EXPECT_DOUBLE_EQ(k.p, 1.0 / 0.2);
+  EXPECT_DOUBLE_EQ(k.q, 0.2 * (1 + 2.0 / 10));
+  EXPECT_DOUBLE_EQ(k.c_a, 2 * 0.2 / 10);  // -2 rho h / zeta in the alpha equation
+  EXPECT_DOUBLE_EQ(k.c_b, 2 / 0.2);       // +2 h / rho in the beta equation
+}
+
+TEST(Coefficients, PhysicalPresetIsModelA) {
+  const Coefficients k = CoefficientsOf(Preset::kPhysical, kPaperParams);
+  EXPECT_EQ(k.sigma, -1.0);
+  EXPECT_DOUBLE_EQ(k.gamma, 11.0);
+  EXPECT_DOUBLE_EQ(k.p, 1.0);
+  EXPECT_DOUBLE_EQ(k.q, 0.2 * 1.2);
+}
+
+TEST(Coefficients, PhysicalLPresetIsModelB) {
+  const Coefficients k = CoefficientsOf(Preset::kPhysicalL, kPaperParams);
+  EXPECT_EQ(k.sigma, -1.0);
+  EXPECT_DOUBLE_EQ(k.gamma, 11.0);
+  EXPECT_DOUBLE_EQ(k.p, 5.0);
+  EXPECT_DOUBLE_EQ(k.q, 1.2);
+}
+
+TEST(Coefficients, PidSumsMatchReference) {
+  // golden_smooth.json PID_linearised.*.s = p + q
+  auto s = [](Preset p) {
+    const Coefficients k = CoefficientsOf(p, kPaperParams);
+    return k.p + k.q;
+  };
+  EXPECT_NEAR(s(Preset::kPaper), reference::kPaperS, 1e-14);
+  EXPECT_NEAR(s(Preset::kPhysical), reference::kPhysicalS, 1e-14);
+  EXPECT_NEAR(s(Preset::kPhysicalL), reference::kPhysicalLS, 1e-14);
+}
+
+TEST(Coefficients, PhysicalTorquesAreAnActionReactionPair) {
+  // Q_alpha = -zeta c_a h, Q_beta = rho c_b h: equal and opposite for A and B (ERRATA row 19),
+  // not for the paper's system.
+  for (Preset p : {Preset::kPhysical, Preset::kPhysicalL}) {
+    const Coefficients k = CoefficientsOf(p, kPaperParams);
+    EXPECT_NEAR(10.0 * k.c_a, 0.2 * k.c_b, 1e-15) << ToString(p);
+  }
+  const Coefficients k = CoefficientsOf(Preset::kPaper, kPaperParams);
+  EXPECT_GT(std::fabs(10.0 * k.c_a - 0.2 * k.c_b), 1.0);
+}
+
+TEST(Preset, NamesRoundTrip) {
+  for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+    EXPECT_EQ(ParsePreset(ToString(p)), p);
+  }
+  EXPECT_INVALID_ARGUMENT(ParsePreset("Paper"), "model", "'Paper' is unknown", "paper, physical");
+}
+
+TEST(Model, InclineAngleIsValidated) {
+  EXPECT_INVALID_ARGUMENT(Model(kPaperParams, Preset::kPaper, Incline{2.0}), "eps", "eps = 2",
+                          "(-1.5708, 1.5708)");
+  EXPECT_INVALID_ARGUMENT(Model(kPaperParams, Preset::kPaper, Soft{-0.1}), "nu", "nu = -0.1",
+                          "[0, inf)");
+}
+
+TEST(Model, CachesSlopeAndResistance) {
+  const Model incline(kPaperParams, Preset::kPaper, Incline{0.2});
+  EXPECT_EQ(incline.eps(), 0.2);
+  EXPECT_TRUE(incline.is_straight());
+  const Model soft(kPaperParams, Preset::kPaper, Soft{0.1});
+  EXPECT_EQ(soft.nu(), 0.1);
+  EXPECT_EQ(soft.eps(), 0.0);
+  const Model copy = soft;  // copies keep their own cache
+  EXPECT_EQ(copy.nu(), 0.1);
+}
+
+TEST(Curve, BumpsSpecParsesAndDifferentiates) {
+  const Curve c = ParseCurve("bumps:0.1,0.5");
+  EXPECT_NEAR(c.z(1.0), 0.1 * std::sin(0.5), 1e-15);
+  const double h = 1e-5;
+  EXPECT_NEAR(c.z_prime(1.0), (c.z(1.0 + h) - c.z(1.0 - h)) / (2 * h), 1e-10);
+  EXPECT_NEAR(c.z_second(1.0), (c.z_prime(1.0 + h) - c.z_prime(1.0 - h)) / (2 * h), 1e-10);
+  EXPECT_EQ(c.description, "bumps:0.1,0.5");
+}
+
+TEST(Curve, MalformedSpecNamesTheOption) {
+  EXPECT_INVALID_ARGUMENT(ParseCurve("bumps:0.1"), "curve", "bumps:AMP,WAVENUMBER");
+  EXPECT_INVALID_ARGUMENT(ParseCurve("sine:1,2"), "curve", "'sine:1,2' is malformed");
+  EXPECT_INVALID_ARGUMENT(ParseCurve("bumps:x,2"), "curve", "malformed");
+  EXPECT_INVALID_ARGUMENT(ParseCurve("bumps:3,2"), "curve amplitude", "out of range");
+}
+
+}  // namespace
+}  // namespace wip
