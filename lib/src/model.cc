@@ -130,6 +130,8 @@ void Model::Cache() {
   nu_ = 0.0;
   curve_ = nullptr;
   if (const auto* inc = std::get_if<Incline>(&surface_)) eps_ = inc->eps;
+  sin_eps_ = std::sin(eps_);
+  inv_rho_ = 1.0 / params_.rho();
   if (const auto* soft = std::get_if<Soft>(&surface_)) nu_ = soft->nu;
   if (const auto* curve = std::get_if<Curve>(&surface_)) curve_ = curve;
 }

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 
 #include <boost/math/tools/roots.hpp>
@@ -126,7 +125,7 @@ struct System {
   const Controller* controller;
   Equations equations;
   long* evaluations;
-  void operator()(const Vec& y, Vec& dydt, double /*tau*/) const {
+  WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& dydt, double /*tau*/) const {
     ++*evaluations;
     if (equations == Equations::kFull) {
       FullRhs(*model, *controller, y.data(), dydt.data());
@@ -144,12 +143,34 @@ struct System {
 };
 
 // One event function g(y) with a direction filter (+1 rising through 0, -1 falling, 0 either).
+// The functions are few and fixed, so they are data evaluated by a switch (inlined in the step
+// loop), not type-erased callables.
+enum class EventShape {
+  kOffset,     // y[index] - value
+  kAbsOffset,  // |y[index]| - value
+  kBall,       // (alpha - value)^2 + alpha'^2 - radius^2
+};
+
 struct EventFunction {
   EventKind kind;
   int direction;
   bool terminal;
-  std::function<double(const Vec&)> g;
+  EventShape shape;
+  int index;
+  double value;
+  double radius2 = 0.0;
   bool active = true;
+  double g(const Vec& y) const {
+    switch (shape) {
+      case EventShape::kOffset: return y[index] - value;
+      case EventShape::kAbsOffset: return std::fabs(y[index]) - value;
+      case EventShape::kBall: {
+        const double da = y[kAlpha] - value;
+        return da * da + y[kAlphaDot] * y[kAlphaDot] - radius2;
+      }
+    }
+    return 0.0;
+  }
 };
 
 bool Crossed(const EventFunction& e, double g0, double g1) {
@@ -261,26 +282,22 @@ class Driver {
   void BuildEvents() {
     if (options_.detect_fall) {
       const double a = options_.fall_angle;
-      events_.push_back({EventKind::kFall, +1, true, [a](const Vec& y) { return y[kAlpha] - a; }});
-      events_.push_back({EventKind::kFall, -1, true, [a](const Vec& y) { return y[kAlpha] + a; }});
+      events_.push_back({EventKind::kFall, +1, true, EventShape::kOffset, kAlpha, a});
+      events_.push_back({EventKind::kFall, -1, true, EventShape::kOffset, kAlpha, -a});
     }
     const double target = options_.target_alpha
                               ? *options_.target_alpha
                               : NearestEquilibrium(model_, controller_.gains);
-    const double r2 = options_.caught_radius * options_.caught_radius;
-    events_.push_back({EventKind::kCaught, -1, options_.stop_when_caught, [=](const Vec& y) {
-                         const double da = y[kAlpha] - target;
-                         return da * da + y[kAlphaDot] * y[kAlphaDot] - r2;
-                       }});
+    events_.push_back({EventKind::kCaught, -1, options_.stop_when_caught, EventShape::kBall,
+                       kAlpha, target, options_.caught_radius * options_.caught_radius});
     if (controller_.wheel_speed_limit) {
-      const double lim = *controller_.wheel_speed_limit;
-      events_.push_back({EventKind::kMotorLimit, 0, true,
-                         [lim](const Vec& y) { return std::fabs(y[kBetaDot]) - lim; }});
+      events_.push_back({EventKind::kMotorLimit, 0, true, EventShape::kAbsOffset, kBetaDot,
+                         *controller_.wheel_speed_limit});
     }
     if (options_.threshold) {
       const Threshold th = *options_.threshold;
-      events_.push_back({EventKind::kThreshold, th.direction, th.stop,
-                         [th](const Vec& y) { return y[th.index] - th.value; }});
+      events_.push_back({EventKind::kThreshold, th.direction, th.stop, EventShape::kOffset,
+                         th.index, th.value});
     }
   }
 

@@ -63,11 +63,13 @@ class Model {
   const Params& params() const { return params_; }
   double zeta() const { return params_.zeta(); }
   double rho() const { return params_.rho(); }
+  double inv_rho() const { return inv_rho_; }
   Preset preset() const { return preset_; }
   const Surface& surface() const { return surface_; }
   const Coefficients& coefficients() const { return coefficients_; }
   // The constant slope angle of a straight path: eps on an incline, 0 on flat and soft ground.
   double eps() const { return eps_; }
+  double sin_eps() const { return sin_eps_; }
   // Rolling-resistance size nu on soft ground, 0 elsewhere.
   double nu() const { return nu_; }
   bool is_straight() const { return curve_ == nullptr; }
@@ -86,6 +88,8 @@ class Model {
   Surface surface_;
   Coefficients coefficients_;
   double eps_ = 0.0;
+  double sin_eps_ = 0.0;
+  double inv_rho_ = 1.0;
   double nu_ = 0.0;
   const Curve* curve_ = nullptr;
 };
