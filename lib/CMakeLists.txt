@@ -7,6 +7,8 @@ add_library(wip
   src/simulate.cc
   src/io.cc
   src/robot_file.cc
+  src/classify.cc
+  src/equilibria.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

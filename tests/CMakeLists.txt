@@ -3,7 +3,7 @@ include(GoogleTest)
 add_library(wip_test_utilities INTERFACE)
 target_include_directories(wip_test_utilities INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wip_test_utilities INTERFACE wip::wip GTest::gtest_main GTest::gmock
-                      Ceres::ceres fmt::fmt Boost::boost)
+                      Ceres::ceres fmt::fmt Boost::boost nlohmann_json::nlohmann_json)
 
 # One test program per header (STYLE.md practice 13).
 set(WIP_TESTS
@@ -13,6 +13,7 @@ set(WIP_TESTS
   invariants_test
   simulate_test
   io_test
+  equilibria_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

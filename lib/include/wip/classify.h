@@ -1,0 +1,27 @@
+// Types of equilibria of the phase flow and their names (STYLE.md practice 15: enums print
+// themselves, so CSV and LaTeX writers never hand-code labels).
+#pragma once
+
+#include <complex>
+#include <string_view>
+#include <vector>
+
+namespace wip {
+
+enum class EquilibriumType {
+  kSaddle,
+  kStableFocus,
+  kStableNode,
+  kUnstableFocus,
+  kUnstableNode,
+  kCenter,
+  kNonHyperbolic,
+};
+std::string_view ToString(EquilibriumType type);
+
+// Classification from eigenvalues; `scale` sets what counts as a zero real part
+// (|re| <= 1e-12 scale).
+EquilibriumType ClassifyByEigenvalues(const std::vector<std::complex<double>>& eigenvalues,
+                                      double scale = 1.0);
+
+}  // namespace wip

@@ -1,0 +1,394 @@
+// The only file that includes Ceres' solver (STYLE.md practice 8); Jets give exact Jacobians.
+#include "wip/equilibria.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <boost/math/tools/roots.hpp>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/error.h"
+#include "wip/invariants.h"
+
+namespace wip {
+namespace {
+
+// G, G' and G'' in closed form (ERRATA.md 2.4), templated so that the fold solver can carry eps
+// or k1 as a Jet. th = alpha - sigma eps.
+template <typename T>
+struct Stationary {
+  T g, dg, ddg;
+};
+
+template <typename T>
+Stationary<T> StationaryTerms(const Coefficients& k, double zeta, const T& eps, const T& k1,
+                              double h0, double phi, const T& alpha) {
+  using std::cos;
+  using std::sin;
+  const T th = alpha - k.sigma * eps;
+  const T s = sin(th), c = cos(th), se = sin(eps);
+  const T h = h0 + k1 * alpha;
+  Stationary<T> r;
+  r.g = (zeta + 2.0) * sin(alpha) + k.gamma * se * c - 2.0 * (k.p * c + k.q) * h - phi * c;
+  r.dg = (zeta + 2.0) * cos(alpha) - k.gamma * se * s + 2.0 * k.p * s * h -
+         2.0 * k1 * (k.p * c + k.q) + phi * s;
+  r.ddg = -(zeta + 2.0) * sin(alpha) - k.gamma * se * c + 2.0 * k.p * c * h +
+          4.0 * k.p * k1 * s + phi * c;
+  return r;
+}
+
+struct Scalar {
+  const Model& m;
+  const Gains& g;
+  double phi;
+  long* evaluations;
+  Stationary<double> operator()(double alpha) const {
+    ++*evaluations;
+    return StationaryTerms<double>(m.coefficients(), m.zeta(), m.eps(), g.k1, g.h0, phi, alpha);
+  }
+};
+
+// Bounds on |G'| and |G''| over alpha in [-M, M].
+double BoundG1(const Model& m, const Gains& g, double phi, double big) {
+  const Coefficients& k = m.coefficients();
+  return (m.zeta() + 2) + std::fabs(k.gamma * m.sin_eps()) +
+         2 * std::fabs(k.p) * (std::fabs(g.h0) + std::fabs(g.k1) * big) +
+         2 * std::fabs(g.k1) * (std::fabs(k.p) + std::fabs(k.q)) + std::fabs(phi);
+}
+double BoundG2(const Model& m, const Gains& g, double phi, double big) {
+  const Coefficients& k = m.coefficients();
+  return (m.zeta() + 2) + std::fabs(k.gamma * m.sin_eps()) +
+         2 * std::fabs(k.p) * (std::fabs(g.h0) + std::fabs(g.k1) * big) +
+         4 * std::fabs(k.p * g.k1) + std::fabs(phi);
+}
+
+// Bracketed root of G on [a, b] (sign change), polished by Newton.
+double PolishRoot(const Scalar& G, double a, double b, double ga, double gb) {
+  if (ga == 0.0) return a;
+  if (gb == 0.0) return b;
+  boost::math::tools::eps_tolerance<double> tol(52);
+  std::uintmax_t iterations = 200;
+  auto f = [&](double x) { return G(x).g; };
+  const auto br = boost::math::tools::toms748_solve(f, a, b, ga, gb, tol, iterations);
+  double x = 0.5 * (br.first + br.second);
+  for (int i = 0; i < 2; ++i) {
+    const auto t = G(x);
+    if (t.dg == 0.0) break;
+    const double next = x - t.g / t.dg;
+    if (next < a || next > b) break;
+    x = next;
+  }
+  return x;
+}
+
+// A local extremum of G in [a, b] (a zero of G'), or the endpoint of smaller |G|.
+double ExtremumOf(const Scalar& G, double a, double b, const Stationary<double>& ta,
+                  const Stationary<double>& tb) {
+  if ((ta.dg < 0) != (tb.dg < 0)) {
+    boost::math::tools::eps_tolerance<double> tol(52);
+    std::uintmax_t iterations = 200;
+    auto f = [&](double x) { return G(x).dg; };
+    const auto br = boost::math::tools::toms748_solve(f, a, b, ta.dg, tb.dg, tol, iterations);
+    return 0.5 * (br.first + br.second);
+  }
+  return std::fabs(ta.g) < std::fabs(tb.g) ? a : b;
+}
+
+std::vector<std::complex<double>> Eigenvalues(const std::vector<std::vector<double>>& j) {
+  const int n = static_cast<int>(j.size());
+  Eigen::MatrixXd m(n, n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) m(r, c) = j[r][c];
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(m, false);
+  std::vector<std::complex<double>> out;
+  for (int i = 0; i < n; ++i) out.push_back(solver.eigenvalues()[i]);
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
+    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
+  });
+  return out;
+}
+
+}  // namespace
+
+void EquilibriaOptions::Validate() const {
+  RequireFinite("range", lo);
+  RequireFinite("range", hi);
+  if (!(lo < hi)) {
+    throw invalid_argument("range", fmt::format("range = [{:g}, {:g}] is empty: allowed LO < HI",
+                                                lo, hi));
+  }
+  if (initial_grid < 1) throw invalid_argument("initial_grid", "initial_grid must be >= 1");
+  RequirePositive("min_cell", min_cell);
+  RequirePositive("tangent_tolerance", tangent_tolerance);
+  RequireFinite("phi", phi);
+}
+
+double K1Threshold(const Model& model) {
+  const Coefficients& k = model.coefficients();
+  return (model.zeta() + 2.0) / (2.0 * (k.p + k.q));
+}
+
+std::vector<std::vector<double>> ReducedJacobian(const Model& model, const Controller& controller,
+                                                 double alpha, double alpha_dot, double A,
+                                                 double phi) {
+  using Jet = ceres::Jet<double, kReducedDim>;
+  const Jet y[kReducedDim] = {Jet(alpha, 0), Jet(alpha_dot, 1), Jet(A, 2)};
+  Jet f[kReducedDim];
+  ReducedRhs<Jet>(model, controller, y, f, phi);
+  const int n = controller.is_pid() ? 3 : 2;
+  std::vector<std::vector<double>> j(n, std::vector<double>(n));
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) j[r][c] = f[r].v[c];
+  }
+  return j;
+}
+
+EquilibriaSummary FindEquilibria(const Model& model, const Controller& controller,
+                                 const EquilibriaOptions& options) {
+  options.Validate();
+  controller.Validate();
+  if (!model.is_straight()) {
+    throw invalid_argument("surface", "equilibria of the reduced flow need a straight path (flat, "
+                                      "incline or soft); on a curve see the uneven-ground analysis");
+  }
+  EquilibriaSummary summary;
+  const Gains& gains = controller.gains;
+  const double phi = options.phi;
+  struct Root {
+    double alpha;
+    bool tangent;
+  };
+  std::vector<Root> roots;
+  const Coefficients& k = model.coefficients();
+
+  if (controller.is_pid()) {
+    // alpha* = 0 (A' = alpha); the integral state balances the slope: G(0) = 0 with h0 + k3 A.
+    const double c0 = std::cos(k.sigma * model.eps());
+    const double f0 = k.p * c0 + k.q;
+    const double a_star =
+        ((k.gamma * model.sin_eps() * c0 - phi * c0) / (2.0 * f0) - gains.h0) / gains.k3;
+    Equilibrium e;
+    e.alpha = 0.0;
+    e.A = a_star;
+    e.eigenvalues = Eigenvalues(ReducedJacobian(model, controller, 0.0, 0.0, a_star, phi));
+    e.type = ClassifyByEigenvalues(e.eigenvalues, 1.0);
+    Gains effective = gains;
+    effective.h0 += gains.k3 * a_star;
+    effective.k3 = 0.0;
+    e.energy = ConservationLaw(model, effective, 0.0, 0.0, phi);
+    e.beta_ddot = ReducedWheelAcceleration(model, controller, 0.0, 0.0, a_star, phi);
+    e.stationary_slope =
+        StationaryTerms<double>(k, model.zeta(), model.eps(), gains.k1, effective.h0, phi, 0.0).dg;
+    summary.equilibria.push_back(e);
+    summary.message = "PID: the only equilibrium is alpha = 0 with the balancing integral state";
+    return summary;
+  }
+
+  Scalar G{model, gains, phi, &summary.function_evaluations};
+  struct Cell {
+    double a, b;
+    Stationary<double> ta, tb;
+  };
+  std::vector<Cell> stack;
+  const double w0 = (options.hi - options.lo) / options.initial_grid;
+  std::vector<Stationary<double>> grid(options.initial_grid + 1);
+  for (int i = 0; i <= options.initial_grid; ++i) {
+    const double x = i == options.initial_grid ? options.hi : options.lo + i * w0;
+    grid[i] = G(x);
+  }
+  for (int i = options.initial_grid - 1; i >= 0; --i) {
+    const double a = options.lo + i * w0;
+    const double b = i + 1 == options.initial_grid ? options.hi : options.lo + (i + 1) * w0;
+    stack.push_back({a, b, grid[i], grid[i + 1]});
+  }
+  if (grid[0].g == 0.0) roots.push_back({options.lo, false});
+  while (!stack.empty()) {
+    const Cell c = stack.back();
+    stack.pop_back();
+    ++summary.cells;
+    const double w = c.b - c.a;
+    const double big = std::max(std::fabs(c.a), std::fabs(c.b));
+    if (c.tb.g == 0.0) roots.push_back({c.b, std::fabs(c.tb.dg) < 1e-9});
+    const bool sign_change = (c.ta.g < 0 && c.tb.g > 0) || (c.ta.g > 0 && c.tb.g < 0);
+    if (!sign_change && std::fabs(c.ta.g) + std::fabs(c.tb.g) > BoundG1(model, gains, phi, big) * w) {
+      continue;  // proved root-free
+    }
+    if (std::fabs(c.ta.dg) + std::fabs(c.tb.dg) > BoundG2(model, gains, phi, big) * w &&
+        (c.ta.dg < 0) == (c.tb.dg < 0)) {
+      // G is strictly monotone on the cell: at most one root, present iff the sign changes.
+      if (sign_change) roots.push_back({PolishRoot(G, c.a, c.b, c.ta.g, c.tb.g), false});
+      continue;
+    }
+    if (w < options.min_cell) {
+      if (sign_change) {
+        roots.push_back({PolishRoot(G, c.a, c.b, c.ta.g, c.tb.g), false});
+      } else {
+        const double x = ExtremumOf(G, c.a, c.b, c.ta, c.tb);
+        if (std::fabs(G(x).g) <= options.tangent_tolerance) roots.push_back({x, true});
+      }
+      continue;
+    }
+    const double mid = 0.5 * (c.a + c.b);
+    const Stationary<double> tm = G(mid);
+    stack.push_back({mid, c.b, tm, c.tb});
+    stack.push_back({c.a, mid, c.ta, tm});
+  }
+
+  // Merge the copies of a root found in adjacent cells; keep the best-resolved one.
+  std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.alpha < y.alpha; });
+  std::vector<Root> merged;
+  for (const Root& r : roots) {
+    if (!merged.empty() && std::fabs(r.alpha - merged.back().alpha) < 1e-7) {
+      Root& last = merged.back();
+      if (std::fabs(G(r.alpha).g) < std::fabs(G(last.alpha).g)) last.alpha = r.alpha;
+      last.tangent = last.tangent || r.tangent;
+      continue;
+    }
+    merged.push_back(r);
+  }
+
+  const bool conservative = gains.k2 == 0.0;
+  for (const Root& r : merged) {
+    Equilibrium e;
+    e.alpha = r.alpha;
+    const auto t = G(r.alpha);
+    e.stationary_slope = t.dg;
+    e.tangent = r.tangent || std::fabs(t.dg) < 1e-8;
+    e.eigenvalues = Eigenvalues(ReducedJacobian(model, controller, r.alpha, 0.0, 0.0, phi));
+    if (e.tangent) {
+      e.type = EquilibriumType::kNonHyperbolic;
+    } else if (conservative) {
+      // k2 = 0: the flow conserves E, and a strict local minimum of E (G' < 0, V'' > 0) is a
+      // center; decided by the conservation law, never by floating-point eigenvalues.
+      e.type = t.dg < 0 ? EquilibriumType::kCenter : EquilibriumType::kSaddle;
+    } else {
+      e.type = ClassifyByEigenvalues(e.eigenvalues, 1.0);
+    }
+    e.energy = ConservationLaw(model, gains, r.alpha, 0.0, phi);
+    e.beta_ddot = ReducedWheelAcceleration(model, controller, r.alpha, 0.0, 0.0, phi);
+    summary.equilibria.push_back(e);
+  }
+  summary.message = fmt::format("{} equilibria in [{:.6g}, {:.6g}], {} cells, {} evaluations",
+                                summary.equilibria.size(), options.lo, options.hi, summary.cells,
+                                summary.function_evaluations);
+  return summary;
+}
+
+namespace {
+
+struct FoldResidual {
+  Coefficients k;
+  double zeta, h0, phi;
+  FoldParameter which;
+  double fixed;  // eps when solving in k1, k1 when solving in eps
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    const T alpha = x[0], p = x[1];
+    const T eps = which == FoldParameter::kK1 ? T(fixed) : p;
+    const T k1 = which == FoldParameter::kK1 ? p : T(fixed);
+    const Stationary<T> s = StationaryTerms<T>(k, zeta, eps, k1, h0, phi, alpha);
+    residual[0] = s.g;
+    residual[1] = s.dg;
+    return true;
+  }
+};
+
+}  // namespace
+
+Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
+               double parameter_guess, double alpha_guess) {
+  RequireFinite("parameter_guess", parameter_guess);
+  RequireFinite("alpha_guess", alpha_guess);
+  double x[2] = {alpha_guess, parameter_guess};
+  ceres::Problem problem;
+  auto* cost = new ceres::AutoDiffCostFunction<FoldResidual, 2, 2>(
+      new FoldResidual{model.coefficients(), model.zeta(), gains.h0, 0.0, parameter,
+                       parameter == FoldParameter::kK1 ? model.eps() : gains.k1});
+  problem.AddResidualBlock(cost, nullptr, x);
+  if (parameter == FoldParameter::kEps) {
+    problem.SetParameterLowerBound(x, 1, -M_PI / 2);
+    problem.SetParameterUpperBound(x, 1, M_PI / 2);
+  }
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.function_tolerance = 1e-20;
+  o.gradient_tolerance = 1e-20;
+  o.parameter_tolerance = 1e-16;
+  o.max_num_iterations = 200;
+  o.logging_type = ceres::SILENT;
+  ceres::Solver::Summary s;
+  ceres::Solve(o, &problem, &s);
+  Fold f;
+  f.alpha = x[0];
+  f.parameter = x[1];
+  f.iterations = static_cast<int>(s.iterations.size());
+  double r[2];
+  FoldResidual{model.coefficients(), model.zeta(), gains.h0, 0.0, parameter,
+               parameter == FoldParameter::kK1 ? model.eps() : gains.k1}(x, r);
+  f.converged = s.IsSolutionUsable() && std::hypot(r[0], r[1]) < 1e-10;
+  f.message = s.BriefReport();
+  return f;
+}
+
+std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParameter parameter,
+                            double lo, double hi, int scan_points) {
+  RequireFinite("lo", lo);
+  RequireFinite("hi", hi);
+  if (scan_points < 2) throw invalid_argument("scan_points", "scan_points must be >= 2");
+  auto configure = [&](double value, Model* m, Gains* g) {
+    if (parameter == FoldParameter::kK1) {
+      g->k1 = value;
+    } else {
+      *m = model.WithSurface(Incline{value});
+    }
+  };
+  auto roots_at = [&](double value) {
+    Model m = model;
+    Gains g = gains;
+    g.k2 = 0.0;
+    g.k3 = 0.0;
+    configure(value, &m, &g);
+    Controller c;
+    c.gains = g;
+    EquilibriaOptions o;
+    o.lo = -M_PI + 1e-9;
+    o.hi = M_PI - 1e-9;
+    std::vector<double> alphas;
+    for (const auto& e : FindEquilibria(m, c, o).equilibria) alphas.push_back(e.alpha);
+    return alphas;
+  };
+  std::vector<Fold> folds;
+  std::vector<double> prev = roots_at(lo);
+  for (int i = 1; i < scan_points; ++i) {
+    const double v0 = lo + (hi - lo) * (i - 1) / (scan_points - 1);
+    const double v1 = lo + (hi - lo) * i / (scan_points - 1);
+    std::vector<double> cur = roots_at(v1);
+    if (cur.size() != prev.size()) {
+      const std::vector<double>& more = cur.size() > prev.size() ? cur : prev;
+      // The two roots born (or about to die) at the fold are the closest adjacent pair.
+      double guess = more.empty() ? 0.0 : more.front();
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t j = 1; j < more.size(); ++j) {
+        if (more[j] - more[j - 1] < best) {
+          best = more[j] - more[j - 1];
+          guess = 0.5 * (more[j] + more[j - 1]);
+        }
+      }
+      Fold f = SolveFold(model, gains, parameter, 0.5 * (v0 + v1), guess);
+      const double span = std::fabs(v1 - v0);
+      if (f.converged && f.parameter >= std::min(v0, v1) - span &&
+          f.parameter <= std::max(v0, v1) + span && std::fabs(f.alpha) < M_PI) {
+        folds.push_back(f);
+      }
+    }
+    prev = std::move(cur);
+  }
+  return folds;
+}
+
+}  // namespace wip

@@ -1,0 +1,193 @@
+#include "wip/equilibria.h"
+
+#include <cmath>
+
+#include "test_utilities/golden.h"
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+
+namespace wip {
+namespace {
+
+using testing::GoldenSmooth;
+using testing::kRootTol;
+using testing::PresetOfReference;
+
+const Params kParams(reference::kZeta, reference::kRho);
+
+Controller Pd(double k1, double k2, double h0 = 0.0) {
+  Controller c;
+  c.gains = {k1, k2, 0.0, h0};
+  return c;
+}
+
+EquilibriumType TypeOfReference(const std::string& s) {
+  if (s == "saddle") return EquilibriumType::kSaddle;
+  if (s == "center") return EquilibriumType::kCenter;
+  if (s == "stable focus") return EquilibriumType::kStableFocus;
+  if (s == "stable node") return EquilibriumType::kStableNode;
+  if (s == "unstable focus") return EquilibriumType::kUnstableFocus;
+  if (s == "unstable node") return EquilibriumType::kUnstableNode;
+  return EquilibriumType::kNonHyperbolic;
+}
+
+// Every case of golden_smooth.json horizontal_PD and inclined_PD: count, roots, types for k2 = 0
+// and k2 = 0.05, eigenvalues, energy levels and wheel accelerations.
+void CheckCases(const nlohmann::json& cases, double eps) {
+  for (const auto& c : cases) {
+    const Preset preset = PresetOfReference(c["model"]);
+    const double k1 = c["k1"];
+    const Model m(kParams, preset, Incline{eps});
+    for (double k2 : {0.0, 0.05}) {
+      const std::string key = k2 == 0.0 ? "k2=0" : "k2=0.05";
+      const EquilibriaSummary s = FindEquilibria(m, Pd(k1, k2));
+      SCOPED_TRACE(::testing::Message() << c["model"] << " k1 " << k1 << " eps " << eps << " "
+                                        << key);
+      ASSERT_EQ(static_cast<int>(s.equilibria.size()), c["n_equilibria"].get<int>());
+      EXPECT_TRUE(s.certified);
+      for (size_t i = 0; i < s.equilibria.size(); ++i) {
+        const auto& ref = c["equilibria"][i];
+        const Equilibrium& e = s.equilibria[i];
+        EXPECT_NEAR(e.alpha, ref["alpha"].get<double>(), kRootTol);
+        EXPECT_NEAR(e.energy, ref["V"].get<double>(), 1e-10);
+        EXPECT_NEAR(e.beta_ddot, ref["betaddot"].get<double>(), 1e-9);
+        EXPECT_NEAR(e.stationary_slope, ref["dG"].get<double>(), 1e-9);
+        EXPECT_EQ(e.type, TypeOfReference(ref[key]["classification"]));
+        const auto& ev = ref[key]["eigenvalues"];
+        ASSERT_EQ(e.eigenvalues.size(), ev.size());
+        for (size_t j = 0; j < ev.size(); ++j) {
+          // Reference order differs between cases; match each reference eigenvalue to the
+          // nearest computed one.
+          const std::complex<double> want(ev[j][0].get<double>(), ev[j][1].get<double>());
+          double best = 1e300;
+          for (const auto& got : e.eigenvalues) best = std::min(best, std::abs(got - want));
+          EXPECT_LT(best, 1e-9) << want;
+        }
+        EXPECT_FALSE(e.tangent);
+      }
+    }
+  }
+}
+
+TEST(FindEquilibria, FlatGroundMatchesReferenceForAllPresets) {
+  for (const char* m : {"P", "A", "B"}) CheckCases(GoldenSmooth()["horizontal_PD"][m]["cases"], 0.0);
+}
+
+TEST(FindEquilibria, InclineMatchesReferenceForAllPresets) {
+  for (const char* m : {"P", "A", "B"}) {
+    const auto& block = GoldenSmooth()["inclined_PD"][m];
+    CheckCases(block["cases"], block["eps"].get<double>());
+  }
+}
+
+TEST(FindEquilibria, UncontrolledUprightIsASaddleWithEigenvaluesPlusMinusSqrt6) {
+  const Model m(kParams, Preset::kPaper);
+  const EquilibriaSummary s = FindEquilibria(m, Pd(0.0, 0.0), {-1.0, 1.0});
+  ASSERT_EQ(s.equilibria.size(), 1u);
+  EXPECT_EQ(s.equilibria[0].type, EquilibriumType::kSaddle);
+  EXPECT_NEAR(s.equilibria[0].eigenvalues[0].real(), reference::kUncontrolledSaddleEigenvalue, 1e-12);
+  EXPECT_NEAR(s.equilibria[0].eigenvalues[1].real(), -reference::kUncontrolledSaddleEigenvalue, 1e-12);
+}
+
+TEST(K1Threshold, MatchesTheClosedFormForAllPresets) {
+  for (const char* name : {"P", "A", "B"}) {
+    const Model m(kParams, PresetOfReference(name));
+    EXPECT_NEAR(K1Threshold(m), GoldenSmooth()["horizontal_PD"][name]["k1_threshold"].get<double>(),
+                1e-14);
+  }
+}
+
+TEST(K1Threshold, EquilibriumCountChangesFromOneToThreeExactlyThere) {
+  for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+    const Model m(kParams, p);
+    const double k = K1Threshold(m);
+    EXPECT_EQ(FindEquilibria(m, Pd(k * (1 - 1e-6), 0.0)).equilibria.size(), 1u) << ToString(p);
+    EXPECT_EQ(FindEquilibria(m, Pd(k * (1 + 1e-6), 0.0)).equilibria.size(), 3u) << ToString(p);
+  }
+}
+
+TEST(K1Threshold, CountsOnTheReferenceGrid) {
+  // golden_smooth.json horizontal_PD.<model>.equilibrium_counts_vs_k1
+  for (const char* name : {"P", "A", "B"}) {
+    const Model m(kParams, PresetOfReference(name));
+    for (const auto& row : GoldenSmooth()["horizontal_PD"][name]["equilibrium_counts_vs_k1"]) {
+      EXPECT_EQ(static_cast<int>(FindEquilibria(m, Pd(row[0], 0.0)).equilibria.size()),
+                row[1].get<int>())
+          << name << " k1 = " << row[0];
+    }
+  }
+}
+
+TEST(Fold, InclineSaddleNodeInK1MatchesReference) {
+  for (const char* name : {"P", "B"}) {
+    const auto& ref = GoldenSmooth()["inclined_PD"][name]["k1_saddle_node"];
+    const Model m(kParams, PresetOfReference(name), Incline{0.2});
+    const std::vector<Fold> folds = FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.5, 3.0);
+    ASSERT_EQ(folds.size(), 1u) << name;
+    EXPECT_NEAR(folds[0].parameter, ref["k1"].get<double>(), 1e-10) << name;
+    EXPECT_NEAR(folds[0].alpha, ref["alpha"].get<double>(), 1e-8) << name;
+  }
+}
+
+TEST(Fold, EquilibriumCountChangesExactlyAtTheInclineFold) {
+  const double k_fold = GoldenSmooth()["inclined_PD"]["P"]["k1_saddle_node"]["k1"];
+  const Model m(kParams, Preset::kPaper, Incline{0.2});
+  EXPECT_EQ(FindEquilibria(m, Pd(k_fold - 1e-7, 0.0)).equilibria.size(), 1u);
+  EXPECT_EQ(FindEquilibria(m, Pd(k_fold + 1e-7, 0.0)).equilibria.size(), 3u);
+}
+
+TEST(Fold, TangentRootAtTheFoldIsFoundAndFlagged) {
+  const Model m(kParams, Preset::kPaper, Incline{0.2});
+  const Fold f = SolveFold(m, Pd(1.2, 0.0).gains, FoldParameter::kK1, 1.2, 0.4);
+  ASSERT_TRUE(f.converged) << f.message;
+  const EquilibriaSummary s = FindEquilibria(m, Pd(f.parameter, 0.0));
+  ASSERT_EQ(s.equilibria.size(), 2u);
+  const Equilibrium& t = s.equilibria[1];
+  EXPECT_TRUE(t.tangent);
+  EXPECT_EQ(t.type, EquilibriumType::kNonHyperbolic);
+  EXPECT_NEAR(t.alpha, f.alpha, 1e-6);
+}
+
+TEST(Fold, LargestInclineForThreeEquilibriaInPhysicalL) {
+  // golden_smooth.json eps_table_k1_1p5.B.eps_max and alpha_at_saddle_node
+  const auto& ref = GoldenSmooth()["eps_table_k1_1p5"]["B"];
+  const Model m(kParams, Preset::kPhysicalL);
+  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 0.5);
+  ASSERT_EQ(folds.size(), 1u);
+  EXPECT_NEAR(folds[0].parameter, ref["eps_max"].get<double>(), 1e-10);
+  EXPECT_NEAR(folds[0].alpha, ref["alpha_at_saddle_node"].get<double>(), 1e-7);
+}
+
+TEST(Fold, PaperPresetHasNoSaddleNodeInEpsUpToHalfPi) {
+  // ERRATA row 36: the saddle-center-saddle triple persists; counts change only where the right
+  // saddle leaves (-pi, pi), which is not a fold.
+  const Model m(kParams, Preset::kPaper);
+  EXPECT_TRUE(FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 1.5).empty());
+}
+
+TEST(FindEquilibria, PidEquilibriumIsUprightWithTheCharacteristicRoots) {
+  // golden_smooth.json PID_linearised.P.roots at (k1, k2, k3) = (1.5, 0.2, 0.05)
+  const Model m(kParams, Preset::kPaper);
+  Controller c = Pd(1.5, 0.2);
+  c.gains.k3 = 0.05;
+  const EquilibriaSummary s = FindEquilibria(m, c);
+  ASSERT_EQ(s.equilibria.size(), 1u);
+  EXPECT_EQ(s.equilibria[0].alpha, 0.0);
+  EXPECT_NEAR(s.equilibria[0].A, 0.0, 1e-15);
+  const auto& roots = GoldenSmooth()["PID_linearised"]["P"]["roots"];
+  for (const auto& r : roots) {
+    const std::complex<double> want(r[0].get<double>(), r[1].get<double>());
+    double best = 1e300;
+    for (const auto& got : s.equilibria[0].eigenvalues) best = std::min(best, std::abs(got - want));
+    EXPECT_LT(best, 1e-10);
+  }
+  EXPECT_EQ(s.equilibria[0].type, EquilibriumType::kStableFocus);
+}
+
+TEST(FindEquilibria, BadIntervalNamesTheRange) {
+  const Model m(kParams, Preset::kPaper);
+  EXPECT_INVALID_ARGUMENT(FindEquilibria(m, Pd(1.5, 0), {1.0, -1.0}), "range", "LO < HI");
+}
+
+}  // namespace
+}  // namespace wip
