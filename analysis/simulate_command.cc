@@ -89,7 +89,7 @@ int Run(const SimulateArgs& a) {
   o.fall_angle = a.fall_angle;
   o.caught_radius = a.caught_radius;
   o.stop_when_caught = a.stop_when_caught;
-  if (!a.threshold.empty()) o.threshold = ParseThreshold(a.threshold);
+  if (!a.threshold.empty()) o.thresholds.push_back(ParseThreshold(a.threshold));
   const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
 
   if (!a.model.out.empty()) {

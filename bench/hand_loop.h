@@ -9,8 +9,9 @@
 
 namespace wip::bench {
 
+template <int N>
 struct HandLoopResult {
-  std::array<double, 5> y;
+  std::array<double, N> y;
   long steps = 0;
   long evaluations = 0;
 };
@@ -39,9 +40,15 @@ inline void HandReducedRhs(double zeta, double rho, double k1, double k2, const 
   f[1] = ((zeta + 2.0) * s - zeta * y[1] * y[1] * s * c - 2.0 * fa * h) / (2.0 + zeta * s * s);
 }
 
-template <int N, typename Rhs>
-HandLoopResult HandDopri5(Rhs rhs, std::array<double, N> y, double t_end, double rtol,
-                          double atol, double dt = 1e-3) {
+struct NeverStop {
+  template <typename Y>
+  bool operator()(const Y&) const { return false; }
+};
+
+// Returns when t_end is reached or stop(y) holds at an accepted step end.
+template <int N, typename Rhs, typename Stop = NeverStop>
+HandLoopResult<N> HandDopri5(Rhs rhs, std::array<double, N> y, double t_end, double rtol,
+                          double atol, double dt = 1e-3, Stop stop = Stop()) {
   constexpr double c2 = 1. / 5, c3 = 3. / 10, c4 = 4. / 5, c5 = 8. / 9;
   constexpr double a21 = 1. / 5, a31 = 3. / 40, a32 = 9. / 40, a41 = 44. / 45, a42 = -56. / 15,
                    a43 = 32. / 9, a51 = 19372. / 6561, a52 = -25360. / 2187,
@@ -53,7 +60,7 @@ HandLoopResult HandDopri5(Rhs rhs, std::array<double, N> y, double t_end, double
                    e4 = 125. / 192 - 393. / 640, e5 = -2187. / 6784 + 92097. / 339200,
                    e6 = 11. / 84 - 187. / 2100, e7 = -1. / 40;
   (void)c2, (void)c3, (void)c4, (void)c5;
-  HandLoopResult r;
+  HandLoopResult<N> r;
   std::array<double, N> k1, k2, k3, k4, k5, k6, k7, tmp, ynew;
   rhs(y.data(), k1.data());
   ++r.evaluations;
@@ -96,6 +103,7 @@ HandLoopResult HandDopri5(Rhs rhs, std::array<double, N> y, double t_end, double
     } else {
       dt = h;
     }
+    if (stop(y)) break;
   }
   r.y = y;
   return r;

@@ -35,11 +35,8 @@ BENCHMARK(BM_LibraryFullRhs);
 
 void BM_HandFullRhs(benchmark::State& state) {
   std::array<double, 5> y{0.3, -0.2, 1.0, 0.5, 0.1}, f{};
-  double zeta = 10.0, rho = 0.2, k1 = 1.5, k2 = 0.05;
-  benchmark::DoNotOptimize(zeta);
-  benchmark::DoNotOptimize(rho);
-  benchmark::DoNotOptimize(k1);
-  benchmark::DoNotOptimize(k2);
+  volatile double v_zeta = 10.0, v_rho = 0.2, v_k1 = 1.5, v_k2 = 0.05;
+  const double zeta = v_zeta, rho = v_rho, k1 = v_k1, k2 = v_k2;
   for (auto _ : state) {
     benchmark::DoNotOptimize(y);
     wip::bench::HandRhs(zeta, rho, k1, k2, y.data(), f.data());
@@ -73,9 +70,8 @@ struct RuntimeParams {
   double zeta = 10.0, rho = 0.2, k1 = 1.5, k2 = 0.05;
 };
 RuntimeParams Runtime() {
-  RuntimeParams p;
-  benchmark::DoNotOptimize(p);
-  return p;
+  volatile double zeta = 10.0, rho = 0.2, k1 = 1.5, k2 = 0.05;
+  return {zeta, rho, k1, k2};
 }
 
 void BM_HandLoopTrajectory(benchmark::State& state) {

@@ -9,6 +9,9 @@ add_library(wip
   src/robot_file.cc
   src/classify.cc
   src/equilibria.cc
+  src/separatrix.cc
+  src/parallel.cc
+  src/basin.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

@@ -183,7 +183,7 @@ TEST(Events, ThresholdAndMotorLimit) {
   const Model m(kParams, Preset::kPaper);
   SimulateOptions o;
   o.tau_end = 20.0;
-  o.threshold = Threshold{kAlpha, 0.25, -1, true};
+  o.thresholds.push_back(Threshold{kAlpha, 0.25, -1, true});
   const SimulateSummary s = Simulate(m, Pd(1.5, 0.05), Tilt(0.5), o);
   ASSERT_EQ(s.termination, Termination::kThreshold);
   EXPECT_NEAR(s.final.alpha, 0.25, 1e-12);

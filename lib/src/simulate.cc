@@ -80,11 +80,11 @@ void SimulateOptions::Validate() const {
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("caught_radius", caught_radius);
   if (target_alpha) RequireFinite("target_alpha", *target_alpha);
-  if (threshold) {
-    if (threshold->index < 0 || threshold->index >= kFullDim) {
+  for (const Threshold& t : thresholds) {
+    if (t.index < 0 || t.index >= kFullDim) {
       throw invalid_argument("threshold", "threshold variable index must be in [0, 4]");
     }
-    RequireFinite("threshold", threshold->value);
+    RequireFinite("threshold", t.value);
   }
   if (max_steps <= 0) throw invalid_argument("max_steps", "max_steps must be > 0");
 }
@@ -294,8 +294,7 @@ class Driver {
       events_.push_back({EventKind::kMotorLimit, 0, true, EventShape::kAbsOffset, kBetaDot,
                          *controller_.wheel_speed_limit});
     }
-    if (options_.threshold) {
-      const Threshold th = *options_.threshold;
+    for (const Threshold& th : options_.thresholds) {
       events_.push_back({EventKind::kThreshold, th.direction, th.stop, EventShape::kOffset,
                          th.index, th.value});
     }
@@ -423,6 +422,100 @@ void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, cons
 }
 
 }  // namespace
+
+std::string_view ToString(Fate fate) {
+  switch (fate) {
+    case Fate::kCaught: return "caught";
+    case Fate::kFell: return "fell";
+    case Fate::kUndecided: return "undecided";
+  }
+  return "?";
+}
+
+void FateOptions::Validate() const {
+  RequirePositive("tau", tau_end);
+  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
+  RequirePositive("atol", atol);
+  RequirePositive("fall_angle", fall_angle);
+  RequirePositive("caught_radius", caught_radius);
+  RequireFinite("target_alpha", target_alpha);
+}
+
+namespace {
+
+// The reduced PD flow (alpha, alpha') or PID flow (alpha, alpha', A) with its own small state.
+template <int N>
+struct ReducedSystem {
+  const Model* model;
+  const Controller* controller;
+  long* evaluations;
+  WIP_ALWAYS_INLINE void operator()(const std::array<double, N>& y, std::array<double, N>& dydt,
+                                    double) const {
+    ++*evaluations;
+    const double A = N == 3 ? y[N - 1] : 0.0;
+    dydt[0] = y[1];
+    dydt[1] = ReducedAlphaDdot(*model, *controller, y[0], y[1], A);
+    if constexpr (N == 3) dydt[2] = y[0];
+  }
+};
+
+template <int N>
+FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, double alpha_dot0,
+                           const FateOptions& o) {
+  using V = std::array<double, N>;
+  using Stepper = odeint::runge_kutta_dopri5<V>;
+  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
+                                                     odeint::default_operations>;
+  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
+  FateResult r;
+  ReducedSystem<N> sys{&m, &c, &r.rhs_evaluations};
+  V x{}, dxdt{}, x_new{}, dxdt_new{};
+  x[0] = alpha0;
+  x[1] = alpha_dot0;
+  sys(x, dxdt, 0.0);
+  const double r2 = o.caught_radius * o.caught_radius;
+  double t = 0.0, dt = 1e-2;
+  while (t < o.tau_end) {
+    double h = std::min(dt, o.tau_end - t);
+    const bool clipped = h < dt;
+    double tt = t;
+    if (controlled.try_step(sys, x, dxdt, tt, x_new, dxdt_new, h) != odeint::success) {
+      dt = h;
+      if (dt < 1e-14) break;
+      continue;
+    }
+    if (!clipped) dt = h;
+    t = tt;
+    x = x_new;
+    dxdt = dxdt_new;
+    ++r.steps;
+    if (!(std::fabs(x[0]) < o.fall_angle)) {  // NaN counts as fallen
+      r.fate = Fate::kFell;
+      r.tau = t;
+      return r;
+    }
+    const double da = x[0] - o.target_alpha;
+    if (da * da + x[1] * x[1] < r2) {
+      r.fate = Fate::kCaught;
+      r.tau = t;
+      return r;
+    }
+  }
+  r.tau = t;
+  return r;
+}
+
+}  // namespace
+
+FateResult ClassifyInitialState(const Model& model, const Controller& controller, double alpha0,
+                                double alpha_dot0, const FateOptions& options) {
+  options.Validate();
+  if (!model.is_straight()) {
+    throw invalid_argument("surface", "basin classification needs a straight path");
+  }
+  return controller.is_pid() ? ClassifyReduced<3>(model, controller, alpha0, alpha_dot0, options)
+                             : ClassifyReduced<2>(model, controller, alpha0, alpha_dot0, options);
+}
 
 SimulateSummary Simulate(const Model& model, const Controller& controller, const State& initial,
                          const SimulateOptions& options) {

@@ -76,7 +76,7 @@ struct SimulateOptions {
   double caught_radius = 1e-3;
   std::optional<double> target_alpha;  // default: the equilibrium nearest alpha = 0 (Newton)
   bool stop_when_caught = false;
-  std::optional<Threshold> threshold;
+  std::vector<Threshold> thresholds;  // user thresholds, each with its own stop flag
   long max_steps = 50'000'000;
   void Validate() const;
 };
@@ -110,6 +110,32 @@ struct SimulateSummary {
 // Bad input throws wip::invalid_argument; numerical outcomes are statuses in the summary.
 SimulateSummary Simulate(const Model& model, const Controller& controller, const State& initial,
                          const SimulateOptions& options);
+
+// The fate of one initial state of the reduced flow on a straight path, for basin grids: the
+// cheapest integration that decides caught / fell / undecided. Checks are made at accepted step
+// ends (the classification, not the event time, is wanted), the same checks as in Simulate.
+enum class Fate { kCaught, kFell, kUndecided };
+std::string_view ToString(Fate fate);
+
+struct FateOptions {
+  double tau_end = 200.0;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  double fall_angle = M_PI / 2;
+  double caught_radius = 1e-3;
+  double target_alpha = 0.0;  // the equilibrium that catches
+  void Validate() const;
+};
+
+struct FateResult {
+  Fate fate = Fate::kUndecided;
+  double tau = 0.0;  // when it was decided (tau_end if undecided)
+  long steps = 0;
+  long rhs_evaluations = 0;
+};
+
+FateResult ClassifyInitialState(const Model& model, const Controller& controller, double alpha0,
+                                double alpha_dot0, const FateOptions& options);
 
 // The equilibrium of the PD/PID flow nearest alpha = 0 on a straight path (Newton on G), used as
 // the catch target; falls back to 0 when Newton fails.

@@ -1,0 +1,71 @@
+// The basin workload of `wip basin --grid 200x200 --alpha -1.5:1.5 --alpha-dot -1.5:1.5 --tau 200`
+// at rtol 1e-8 (zeta = 10, rho = 0.2, k1 = 1.5, k2 = 0.05, flat ground): the library on 1 and 2
+// threads against a minimal hand-written Dormand-Prince loop for the same equations.
+// The grid side is the benchmark argument (200 for the workload).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "hand_loop.h"
+#include "wip/basin.h"
+
+namespace {
+
+wip::BasinOptions Options(int n, int threads) {
+  wip::BasinOptions o;
+  o.alpha_points = o.alpha_dot_points = n;
+  o.fate.tau_end = 200.0;
+  o.fate.rtol = 1e-8;
+  o.fate.atol = 1e-10;
+  o.threads = threads;
+  return o;
+}
+
+void BM_LibraryBasin(benchmark::State& state) {
+  const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
+  wip::Controller c;
+  c.gains = {1.5, 0.05, 0.0, 0.0};
+  const auto o = Options(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  long caught = 0;
+  for (auto _ : state) {
+    const auto s = wip::Basin(m, c, o);
+    caught = s.caught;
+  }
+  state.counters["caught"] = static_cast<double>(caught);
+}
+BENCHMARK(BM_LibraryBasin)->Args({50, 1})->Args({50, 2})->Args({200, 1})->Args({200, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_HandLoopBasin(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  // Run-time parameters, as in any real program (read through volatile so the compiler cannot fold
+  // them into constants).
+  volatile double v_zeta = 10.0, v_rho = 0.2, v_k1 = 1.5, v_k2 = 0.05;
+  const double zeta = v_zeta, rho = v_rho, k1 = v_k1, k2 = v_k2;
+  long caught = 0;
+  for (auto _ : state) {
+    caught = 0;
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) {
+        const double a0 = -1.5 + 3.0 * (col + 0.5) / n, ad0 = -1.5 + 3.0 * (row + 0.5) / n;
+        bool is_caught = false;
+        auto stop = [&](const std::array<double, 2>& y) {
+          if (!(std::fabs(y[0]) < M_PI / 2)) return true;
+          if (y[0] * y[0] + y[1] * y[1] < 1e-6) return is_caught = true;
+          return false;
+        };
+        wip::bench::HandDopri5<2>(
+            [&](const double* y, double* f) { wip::bench::HandReducedRhs(zeta, rho, k1, k2, y, f); },
+            {a0, ad0}, 200.0, 1e-8, 1e-10, 1e-2, stop);
+        caught += is_caught;
+      }
+    }
+  }
+  state.counters["caught"] = static_cast<double>(caught);
+}
+BENCHMARK(BM_HandLoopBasin)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,62 @@
+#include "wip/parallel.h"
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "wip/error.h"
+
+namespace wip {
+
+int HardwareThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& body,
+                 const ProgressCallback& progress) {
+  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  const int t = threads == 0 ? HardwareThreads() : threads;
+  std::atomic<size_t> next{0}, done{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      const size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= n) return;
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next.store(n);
+      }
+      done.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < t && static_cast<size_t>(k) < n; ++k) pool.emplace_back(worker);
+  if (progress) {
+    // The calling thread reports progress and works too.
+    std::thread self(worker);
+    while (done.load() < n) {
+      {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error) break;
+      }
+      progress(done.load(), n);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    self.join();
+  } else {
+    worker();
+  }
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  if (progress) progress(n, n);
+}
+
+}  // namespace wip
