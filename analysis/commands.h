@@ -11,5 +11,6 @@ namespace wip::cli {
 using Runner = std::function<int()>;
 
 void RegisterSimulate(CLI::App& app, Runner* runner);
+void RegisterPhaseCommands(CLI::App& app, Runner* runner);
 
 }  // namespace wip::cli

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "wip/error.h"
+#include "wip/io.h"
 #include "wip/robot_file.h"
 
 #ifndef WIP_VERSION
@@ -130,5 +131,78 @@ void PrintError(const std::string& message) {
 }
 
 bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) != 0; }
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(StderrIsTerminal()) {}
+
+ProgressBar::~ProgressBar() {
+  if (drawn_) std::fprintf(stderr, "\n");
+}
+
+void ProgressBar::operator()(size_t done, size_t total) {
+  if (!enabled_ || total == 0) return;
+  const int width = 30;
+  const double f = static_cast<double>(done) / static_cast<double>(total);
+  const int filled = static_cast<int>(f * width + 0.5);
+  std::fprintf(stderr, "\r%s [%s%s] %3d%% %zu/%zu", label_.c_str(), std::string(filled, '#').c_str(),
+               std::string(width - filled, ' ').c_str(), static_cast<int>(100 * f + 0.5), done,
+               total);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+namespace {
+double ParseNumber(const std::string& field, const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::logic_error&) {
+  }
+  throw invalid_argument(field, field + " value '" + text + "' is not a number");
+}
+}  // namespace
+
+std::pair<double, double> ParseRange(const std::string& field, const std::string& text) {
+  const auto colon = text.find(':', text[0] == '-' ? 1 : 0);
+  if (colon == std::string::npos) {
+    throw invalid_argument(field, field + " = '" + text + "' is malformed: allowed LO:HI");
+  }
+  const double lo = ParseNumber(field, text.substr(0, colon));
+  const double hi = ParseNumber(field, text.substr(colon + 1));
+  RequireFinite(field, lo);
+  RequireFinite(field, hi);
+  if (!(lo < hi)) throw invalid_argument(field, field + " = '" + text + "' is empty: allowed LO < HI");
+  return {lo, hi};
+}
+
+std::pair<int, int> ParseGrid(const std::string& field, const std::string& text) {
+  const auto x = text.find('x');
+  int n = 0, m = 0;
+  bool ok = x != std::string::npos;
+  if (ok) {
+    try {
+      size_t u1 = 0, u2 = 0;
+      const std::string a = text.substr(0, x), b = text.substr(x + 1);
+      n = std::stoi(a, &u1);
+      m = std::stoi(b, &u2);
+      ok = u1 == a.size() && u2 == b.size() && n >= 1 && m >= 1 && n <= 100000 && m <= 100000;
+    } catch (const std::logic_error&) {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    throw invalid_argument(field, field + " = '" + text + "' is malformed: allowed NxM with "
+                           "1 <= N, M <= 100000");
+  }
+  return {n, m};
+}
+
+void PrintJson(const json& j) { std::printf("%s\n", j.dump(2).c_str()); }
+
+json ComplexListJson(const std::vector<std::complex<double>>& values) {
+  json a = json::array();
+  for (const auto& v : values) a.push_back({{"re", v.real()}, {"im", v.imag()}});
+  return a;
+}
 
 }  // namespace wip::cli

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <optional>
+#include <complex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -63,5 +66,28 @@ void PrintError(const std::string& message);
 bool StderrIsTerminal();
 
 const char* Version();
+
+// A progress bar on stderr, shown only when stderr is a terminal ("label [#####     ] 45%").
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label);
+  ~ProgressBar();
+  void operator()(size_t done, size_t total);
+  bool enabled() const { return enabled_; }
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+};
+
+// Parses "LO:HI" (and "NAME:LO:HI:N" pieces) for range options; throws invalid_argument(field).
+std::pair<double, double> ParseRange(const std::string& field, const std::string& text);
+// Parses "NxM"; throws invalid_argument(field).
+std::pair<int, int> ParseGrid(const std::string& field, const std::string& text);
+
+// Prints a JSON document (2-space indent) on stdout.
+void PrintJson(const json& j);
+json ComplexListJson(const std::vector<std::complex<double>>& values);
 
 }  // namespace wip::cli

@@ -12,6 +12,7 @@ add_library(wip
   src/separatrix.cc
   src/parallel.cc
   src/basin.cc
+  src/sweep.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

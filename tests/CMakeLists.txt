@@ -14,6 +14,9 @@ set(WIP_TESTS
   simulate_test
   io_test
   equilibria_test
+  separatrix_test
+  basin_test
+  sweep_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

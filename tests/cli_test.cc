@@ -133,6 +133,69 @@ TEST(CliParams, MalformedRobotFileNamesTheKeyAndLine) {
   fs::remove(toml);
 }
 
+TEST(CliEquilibria, JsonListsEquilibriaThresholdAndFolds) {
+  const auto r = RunCli("equilibria --surface incline --eps 0.2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["equilibria"].size(), 3u);
+  // golden_smooth.json inclined_PD.P.cases[1]: center 0.055084273729660946 (stable focus, k2 > 0)
+  EXPECT_NEAR(j["equilibria"][1]["alpha"].get<double>(), 0.055084273729660946, 1e-10);
+  EXPECT_EQ(j["equilibria"][1]["type"], "stable_focus");
+  for (const char* key : {"alpha", "type", "eigenvalues", "energy", "beta_ddot", "tangent"}) {
+    EXPECT_TRUE(j["equilibria"][0].contains(key)) << key;
+  }
+  EXPECT_NEAR(j["k1_threshold"].get<double>(), reference::kPaperK1Threshold, 1e-12);
+  ASSERT_GE(j["folds"].size(), 1u);
+  EXPECT_NEAR(j["folds"][0]["value"].get<double>(), 1.1826397142731022, 1e-9);
+}
+
+TEST(CliSeparatrix, JsonDescribesTheBoundingCurveAndWritesIt) {
+  const fs::path csv = TempPath("curve.csv");
+  const auto r = RunCli("separatrix --json --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kind"], "heteroclinic");
+  // golden_smooth.json horizontal_PD.P.cases[1].separatrix.area_quadrature
+  EXPECT_NEAR(j["area"].get<double>(), 1.5021671215357557, 1e-8);
+  for (const char* key : {"saddles", "level", "alpha_dot_max", "alpha_range", "agreement", "loops"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_THAT(testing::ReadFile(csv), HasSubstr("alpha,alpha_dot\n"));
+  fs::remove(csv);
+}
+
+TEST(CliBasin, JsonReportsTheCaughtFraction) {
+  const auto r = RunCli("basin --grid 12x10 --tau 100 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["trajectories"].get<int>(), 120);
+  for (const char* key : {"caught_fraction", "caught_area", "separatrix_area", "rhs_evaluations"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_GT(j["caught_fraction"].get<double>(), 0.0);
+}
+
+TEST(CliSweep, JsonRowsAndExactFold) {
+  const auto r = RunCli("sweep --param eps --from 0 --to 0.3 --steps 7 --model physical-l "
+                        "--quantity area --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["rows"].size(), 7u);
+  ASSERT_EQ(j["folds"].size(), 1u);
+  // golden_smooth.json eps_table_k1_1p5.B.eps_max
+  EXPECT_NEAR(j["folds"][0]["value"].get<double>(), 0.2121835154410232, 1e-9);
+}
+
+TEST(CliPhaseCommands, BadInputExitsWithStatus2) {
+  for (const std::string args : {"basin --grid 0x5", "basin --alpha 1:0", "basin --grid 5", 
+                                 "sweep --param k9", "sweep --steps 1", "sweep --quantity size",
+                                 "equilibria --range 1 -1", "basin --threads -1"}) {
+    const auto r = RunCli(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+  }
+}
+
 TEST(CliHelp, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   const auto v = RunCli("--version");

@@ -281,19 +281,51 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
 
 namespace {
 
+// Coefficients of the preset as functions of (zeta, rho), templated so that zeta or rho can be
+// the fold's free parameter (ERRATA.md 2.3, the same table as CoefficientsOf).
+template <typename T>
+struct CoefficientsT {
+  double sigma;
+  T gamma, p, q;
+};
+
+template <typename T>
+CoefficientsT<T> CoefficientsFor(Preset preset, const T& zeta, const T& rho) {
+  CoefficientsT<T> k;
+  switch (preset) {
+    case Preset::kPaper:
+      k = {+1.0, T(1.0), 1.0 / rho, (zeta + 2.0) * rho / zeta};
+      break;
+    case Preset::kPhysical:
+      k = {-1.0, 1.0 + zeta, T(1.0), (zeta + 2.0) * rho / zeta};
+      break;
+    case Preset::kPhysicalL:
+      k = {-1.0, 1.0 + zeta, 1.0 / rho, (zeta + 2.0) / zeta};
+      break;
+  }
+  return k;
+}
+
 struct FoldResidual {
-  Coefficients k;
-  double zeta, h0, phi;
+  Preset preset;
+  double zeta, rho, eps, k1, h0;
   FoldParameter which;
-  double fixed;  // eps when solving in k1, k1 when solving in eps
   template <typename T>
   bool operator()(const T* x, T* residual) const {
+    using std::cos;
+    using std::sin;
     const T alpha = x[0], p = x[1];
-    const T eps = which == FoldParameter::kK1 ? T(fixed) : p;
-    const T k1 = which == FoldParameter::kK1 ? p : T(fixed);
-    const Stationary<T> s = StationaryTerms<T>(k, zeta, eps, k1, h0, phi, alpha);
-    residual[0] = s.g;
-    residual[1] = s.dg;
+    const T z = which == FoldParameter::kZeta ? p : T(zeta);
+    const T r = which == FoldParameter::kRho ? p : T(rho);
+    const T e = which == FoldParameter::kEps ? p : T(eps);
+    const T k = which == FoldParameter::kK1 ? p : T(k1);
+    const T h = (which == FoldParameter::kH0 ? p : T(h0)) + k * alpha;
+    const CoefficientsT<T> c = CoefficientsFor<T>(preset, z, r);
+    const T th = alpha - c.sigma * e;
+    const T s = sin(th), co = cos(th), se = sin(e);
+    residual[0] = (z + 2.0) * sin(alpha) + c.gamma * se * co - 2.0 * (c.p * co + c.q) * h;
+    residual[1] = (z + 2.0) * cos(alpha) - c.gamma * se * s + 2.0 * c.p * s * h -
+                  2.0 * k * (c.p * co + c.q);
     return true;
   }
 };
@@ -305,14 +337,18 @@ Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
   RequireFinite("parameter_guess", parameter_guess);
   RequireFinite("alpha_guess", alpha_guess);
   double x[2] = {alpha_guess, parameter_guess};
+  const FoldResidual residual{model.preset(), model.zeta(), model.rho(), model.eps(),
+                              gains.k1,       gains.h0,     parameter};
   ceres::Problem problem;
-  auto* cost = new ceres::AutoDiffCostFunction<FoldResidual, 2, 2>(
-      new FoldResidual{model.coefficients(), model.zeta(), gains.h0, 0.0, parameter,
-                       parameter == FoldParameter::kK1 ? model.eps() : gains.k1});
-  problem.AddResidualBlock(cost, nullptr, x);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FoldResidual, 2, 2>(
+                               new FoldResidual(residual)),
+                           nullptr, x);
   if (parameter == FoldParameter::kEps) {
     problem.SetParameterLowerBound(x, 1, -M_PI / 2);
     problem.SetParameterUpperBound(x, 1, M_PI / 2);
+  }
+  if (parameter == FoldParameter::kZeta || parameter == FoldParameter::kRho) {
+    problem.SetParameterLowerBound(x, 1, 1e-12);
   }
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
@@ -328,8 +364,7 @@ Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
   f.parameter = x[1];
   f.iterations = static_cast<int>(s.iterations.size());
   double r[2];
-  FoldResidual{model.coefficients(), model.zeta(), gains.h0, 0.0, parameter,
-               parameter == FoldParameter::kK1 ? model.eps() : gains.k1}(x, r);
+  residual(x, r);
   f.converged = s.IsSolutionUsable() && std::hypot(r[0], r[1]) < 1e-10;
   f.message = s.BriefReport();
   return f;
@@ -341,10 +376,12 @@ std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParamete
   RequireFinite("hi", hi);
   if (scan_points < 2) throw invalid_argument("scan_points", "scan_points must be >= 2");
   auto configure = [&](double value, Model* m, Gains* g) {
-    if (parameter == FoldParameter::kK1) {
-      g->k1 = value;
-    } else {
-      *m = model.WithSurface(Incline{value});
+    switch (parameter) {
+      case FoldParameter::kK1: g->k1 = value; break;
+      case FoldParameter::kH0: g->h0 = value; break;
+      case FoldParameter::kEps: *m = model.WithSurface(Incline{value}); break;
+      case FoldParameter::kZeta: *m = model.WithParams(Params(value, model.rho())); break;
+      case FoldParameter::kRho: *m = model.WithParams(Params(model.zeta(), value)); break;
     }
   };
   auto roots_at = [&](double value) {

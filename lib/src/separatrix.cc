@@ -205,21 +205,28 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   so.caught_radius = 1e-300;
   so.thresholds.push_back({kAlphaDot, 0.0, dir > 0 ? -1 : +1, true});
   if (heteroclinic) so.thresholds.push_back({kAlpha, bound.turning_point, dir > 0 ? +1 : -1, true});
-  const SimulateSummary traced = Simulate(model, conservative, start, so);
+  // Trace once to find when the manifold reaches alpha' = 0, then again on a grid that ends
+  // exactly there, so that Simpson's rule covers the whole half loop.
+  SimulateSummary traced = Simulate(model, conservative, start, so);
+  const double tau_turn = traced.tau_final;
+  const int intervals = 2 * std::max(50, static_cast<int>(std::ceil(tau_turn / o.sample_spacing / 2)));
+  so.dt_out = tau_turn / intervals;
+  so.tau_end = tau_turn;
+  so.thresholds.clear();
+  traced = Simulate(model, conservative, start, so);
   // Green's theorem: the enclosed area is 2 |int alpha' dalpha| = 2 int alpha'^2 dtau over the
-  // half loop (the k2 = 0 flow is reversible). Simpson on the uniform samples, trapezoid on the
-  // last partial interval.
+  // half loop (the k2 = 0 flow is reversible).
   const auto& tr = traced.trajectory;
   double integral = 0.0;
-  size_t uniform = tr.size() >= 2 ? tr.size() - 1 : 0;  // the last sample is the event
-  if (uniform % 2 == 0 && uniform > 0) --uniform;  // Simpson needs an even number of intervals
   auto f = [&](size_t i) { return tr[i].state.alpha_dot * tr[i].state.alpha_dot; };
-  for (size_t i = 0; i + 2 <= uniform; i += 2) {
+  const size_t n = std::min(tr.size() - 1, static_cast<size_t>(intervals)) & ~size_t{1};
+  for (size_t i = 0; i + 2 <= n; i += 2) {
     const double h = tr[i + 1].tau - tr[i].tau;
     integral += h / 3.0 * (f(i) + 4 * f(i + 1) + f(i + 2));
   }
-  size_t i = uniform - uniform % 2;
-  for (; i + 1 < tr.size(); ++i) integral += 0.5 * (tr[i + 1].tau - tr[i].tau) * (f(i) + f(i + 1));
+  for (size_t i = n; i + 1 < tr.size(); ++i) {
+    integral += 0.5 * (tr[i + 1].tau - tr[i].tau) * (f(i) + f(i + 1));
+  }
   s.area_trajectory = 2.0 * integral;
   for (const Sample& p : tr) {
     const double e = ConservationLaw(model, gains, p.state.alpha, p.state.alpha_dot);

@@ -64,16 +64,16 @@ double K1Threshold(const Model& model);
 
 // A fold (saddle-node) of the stationary equation: G = G' = 0 in (alpha, parameter).
 struct Fold {
-  double parameter = 0.0;  // the value of k1 or eps at the fold
+  double parameter = 0.0;  // the value of the free parameter at the fold
   double alpha = 0.0;
   bool converged = false;
   int iterations = 0;
   std::string message;
 };
-enum class FoldParameter { kK1, kEps };
+enum class FoldParameter { kK1, kEps, kH0, kZeta, kRho };
 
-// Solves G(alpha; p) = 0, dG/dalpha = 0 with Ceres from the initial guess; the model's eps (or
-// the controller's k1) is the other coordinate's fixed value.
+// Solves G(alpha; p) = 0, dG/dalpha = 0 with Ceres (Jet autodiff) from the initial guess, p one
+// of k1, eps, h0, zeta, rho; the others keep the model's and the gains' values.
 Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
                double parameter_guess, double alpha_guess);
 

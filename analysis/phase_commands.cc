@@ -1,0 +1,380 @@
+// `wip equilibria`, `wip separatrix`, `wip basin`, `wip sweep`: the phase-plane analyses of the
+// paper's sections 3-5 (CLI.md). Wiring and output only.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "wip/basin.h"
+#include "wip/equilibria.h"
+#include "wip/error.h"
+#include "wip/io.h"
+#include "wip/separatrix.h"
+#include "wip/sweep.h"
+
+namespace wip::cli {
+namespace {
+
+std::string Provenance(const Resolved& r, const std::string& command) {
+  const auto& g = r.controller.gains;
+  return fmt::format("wip {} {}: model {}, surface {}, zeta {:g}, rho {:g}, eps {:g}, k1 {:g}, "
+                     "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
+                     SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
+                     g.k1, g.k2, g.k3, g.h0);
+}
+
+json EquilibriumJson(const Equilibrium& e, bool pid) {
+  json j = {{"alpha", e.alpha},
+            {"type", ToString(e.type)},
+            {"eigenvalues", ComplexListJson(e.eigenvalues)},
+            {"energy", e.energy},
+            {"beta_ddot", e.beta_ddot},
+            {"stationary_slope", e.stationary_slope},
+            {"tangent", e.tangent}};
+  if (pid) j["A"] = e.A;
+  return j;
+}
+
+json FoldJson(const Fold& f, std::string_view parameter) {
+  return {{"parameter", parameter}, {"value", f.parameter}, {"alpha", f.alpha}};
+}
+
+// ---- equilibria ---------------------------------------------------------------------------
+struct EquilibriaArgs {
+  ModelOptions model;
+  std::vector<double> range;
+};
+
+int RunEquilibria(const EquilibriaArgs& a) {
+  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  EquilibriaOptions o;
+  if (!a.range.empty()) {
+    o.lo = a.range[0];
+    o.hi = a.range[1];
+  }
+  if (r.model.is_soft()) {
+    throw invalid_argument("surface", "soft-ground branch equilibria are computed by "
+                                      "`wip equilibria --surface soft --branch`, not yet available");
+  }
+  const EquilibriaSummary s = FindEquilibria(r.model, r.controller, o);
+  const double k1_star = K1Threshold(r.model);
+  std::vector<json> folds;
+  Gains pd = r.controller.gains;
+  pd.k3 = 0.0;
+  if (r.model.eps() != 0.0) {
+    for (const Fold& f : FindFolds(r.model, pd, FoldParameter::kK1, 0.0, 4 * k1_star + 1, 100)) {
+      folds.push_back(FoldJson(f, "k1"));
+    }
+  }
+  for (const Fold& f : FindFolds(r.model.WithSurface(Flat{}), pd, FoldParameter::kEps, 0.0,
+                                 M_PI / 2 - 1e-6, 100)) {
+    folds.push_back(FoldJson(f, "eps"));
+  }
+  if (!a.model.out.empty()) {
+    CsvTable t({"alpha", "type", "re1", "im1", "re2", "im2", "energy", "beta_ddot", "tangent"},
+               {Provenance(r, "equilibria")});
+    for (const Equilibrium& e : s.equilibria) {
+      std::vector<std::string> cells = {FormatNumber(e.alpha), std::string(ToString(e.type))};
+      for (int i = 0; i < 2; ++i) {
+        const auto v = i < static_cast<int>(e.eigenvalues.size()) ? e.eigenvalues[i]
+                                                                  : std::complex<double>(NAN, NAN);
+        cells.push_back(FormatNumber(v.real()));
+        cells.push_back(FormatNumber(v.imag()));
+      }
+      cells.push_back(FormatNumber(e.energy));
+      cells.push_back(FormatNumber(e.beta_ddot));
+      cells.push_back(e.tangent ? "1" : "0");
+      t.AddTextRow(cells);
+    }
+    t.Write(a.model.out);
+  }
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    j["equilibria"] = json::array();
+    for (const Equilibrium& e : s.equilibria) {
+      j["equilibria"].push_back(EquilibriumJson(e, r.controller.is_pid()));
+    }
+    j["k1_threshold"] = k1_star;
+    j["folds"] = folds;
+    j["certified"] = s.certified;
+    j["range"] = {o.lo, o.hi};
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip equilibria: model %s, %s ground, eps %g, k1 %g, k2 %g\n",
+              std::string(ToString(r.model.preset())).c_str(),
+              std::string(SurfaceName(r.model.surface())).c_str(), r.model.eps(),
+              r.controller.gains.k1, r.controller.gains.k2);
+  std::printf("  %s\n  flat-ground threshold k1* = %.10g\n", s.message.c_str(), k1_star);
+  for (const Equilibrium& e : s.equilibria) {
+    std::printf("  alpha = %+.12f  %-15s energy %.10g  beta'' %+.6g%s\n", e.alpha,
+                std::string(ToString(e.type)).c_str(), e.energy, e.beta_ddot,
+                e.tangent ? "  (tangent)" : "");
+  }
+  for (const json& f : folds) {
+    std::printf("  fold in %s at %.10f (alpha = %.10f)\n",
+                f["parameter"].get<std::string>().c_str(), f["value"].get<double>(),
+                f["alpha"].get<double>());
+  }
+  return 0;
+}
+
+// ---- separatrix ---------------------------------------------------------------------------
+struct SeparatrixArgs {
+  ModelOptions model;
+  double rtol = 1e-12, atol = 1e-14;
+};
+
+int RunSeparatrix(const SeparatrixArgs& a) {
+  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  SeparatrixOptions o;
+  o.rtol = a.rtol;
+  o.atol = a.atol;
+  const SeparatrixSummary s = TraceSeparatrix(r.model, r.controller.gains, o);
+  if (!a.model.out.empty()) {
+    CsvTable t({"alpha", "alpha_dot"}, {Provenance(r, "separatrix") + " (k2 = 0 flow)"});
+    for (const auto& p : s.curve) t.AddRow({p[0], p[1]});
+    t.Write(a.model.out);
+  }
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    j["kind"] = ToString(s.kind);
+    j["saddles"] = s.saddles;
+    j["center"] = s.center;
+    j["level"] = s.level;
+    j["area"] = s.area;
+    j["area_trajectory"] = s.area_trajectory;
+    j["alpha_dot_max"] = s.alpha_dot_max;
+    j["alpha_range"] = s.alpha_range;
+    j["agreement"] = s.agreement;
+    j["level_drift"] = s.level_drift;
+    j["loops"] = json::array();
+    for (const SeparatrixLoop& l : s.loops) {
+      j["loops"].push_back({{"saddle", l.saddle},
+                            {"level", l.level},
+                            {"closes", l.closes},
+                            {"turning_point", l.turning_point},
+                            {"area", l.area},
+                            {"alpha_dot_max", l.alpha_dot_max},
+                            {"closes_in_range", l.closes_in_range},
+                            {"bounds_region", l.bounds_region}});
+    }
+    j["note"] = "separatrices of the conservative flow (k2 = 0); k2 is ignored";
+    j["message"] = s.message;
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip separatrix: model %s, %s ground, eps %g, k1 %g (k2 = 0 flow)\n",
+              std::string(ToString(r.model.preset())).c_str(),
+              std::string(SurfaceName(r.model.surface())).c_str(), r.model.eps(),
+              r.controller.gains.k1);
+  if (!s.found()) {
+    std::printf("  %s\n", s.message.c_str());
+    return 0;
+  }
+  std::printf("  %s\n  level %.12g, area %.12g (trajectory %.12g), max |alpha'| %.12g\n",
+              std::string(ToString(s.kind)).c_str(), s.level, s.area, s.area_trajectory,
+              s.alpha_dot_max);
+  std::printf("  alpha range [%.12f, %.12f], agreement %.2e\n", s.alpha_range[0], s.alpha_range[1],
+              s.agreement);
+  for (const SeparatrixLoop& l : s.loops) {
+    std::printf("  loop of saddle %+.10f: level %.10g, %s, area %.10g%s\n", l.saddle, l.level,
+                l.closes ? fmt::format("turning point {:+.10f}", l.turning_point).c_str()
+                         : "does not close",
+                l.area, l.bounds_region ? "  <- bounds the stability region" : "");
+  }
+  return 0;
+}
+
+// ---- basin --------------------------------------------------------------------------------
+struct BasinArgs {
+  ModelOptions model;
+  std::string grid = "100x100", alpha = "-1.5:1.5", alpha_dot = "-1.5:1.5";
+  double tau = 200.0, rtol = 1e-8, atol = 1e-10, caught_radius = 1e-3, fall_angle = M_PI / 2;
+  int threads = 0;
+};
+
+int RunBasin(const BasinArgs& a) {
+  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  BasinOptions o;
+  std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid);
+  std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
+  std::tie(o.alpha_dot_lo, o.alpha_dot_hi) = ParseRange("alpha_dot", a.alpha_dot);
+  o.fate.tau_end = a.tau;
+  o.fate.rtol = a.rtol;
+  o.fate.atol = a.atol;
+  o.fate.caught_radius = a.caught_radius;
+  o.fate.fall_angle = a.fall_angle;
+  o.threads = a.threads;
+  BasinSummary s;
+  {
+    ProgressBar bar("basin");
+    s = Basin(r.model, r.controller, o, bar.enabled() ? ProgressCallback(std::ref(bar))
+                                                      : ProgressCallback());
+  }
+  if (!a.model.out.empty()) {
+    CsvTable t({"alpha", "alpha_dot", "fate"},
+               {Provenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",
+                                                     a.grid, a.tau, a.rtol, a.atol)});
+    for (size_t row = 0; row < s.alpha_dots.size(); ++row) {
+      for (size_t col = 0; col < s.alphas.size(); ++col) {
+        t.AddTextRow({FormatNumber(s.alphas[col]), FormatNumber(s.alpha_dots[row]),
+                      std::string(ToString(s.at(static_cast<int>(row), static_cast<int>(col))))});
+      }
+    }
+    t.Write(a.model.out);
+  }
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    j["trajectories"] = s.fates.size();
+    j["caught"] = s.caught;
+    j["fell"] = s.fell;
+    j["undecided"] = s.undecided;
+    j["caught_fraction"] = s.caught_fraction;
+    j["caught_area"] = s.caught_area;
+    j["separatrix_area"] = s.separatrix_area;
+    j["target_alpha"] = s.target_alpha;
+    j["rhs_evaluations"] = s.rhs_evaluations;
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip basin: %s\n  caught fraction %.6f, caught area %.6f, separatrix area %.6f, "
+              "%ld rhs evaluations\n", s.message.c_str(), s.caught_fraction, s.caught_area,
+              s.separatrix_area, s.rhs_evaluations);
+  return 0;
+}
+
+// ---- sweep --------------------------------------------------------------------------------
+struct SweepArgs {
+  ModelOptions model;
+  std::string param = "k1", quantity = "equilibria";
+  double from = 0.5, to = 3.0;
+  int steps = 51, threads = 0;
+};
+
+int RunSweep(const SweepArgs& a) {
+  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  SweepOptions o;
+  o.parameter = ParseSweepParameter(a.param);
+  o.quantity = ParseSweepQuantity(a.quantity);
+  o.from = a.from;
+  o.to = a.to;
+  o.steps = a.steps;
+  o.threads = a.threads;
+  SweepSummary s;
+  {
+    ProgressBar bar("sweep");
+    s = Sweep(r.model, r.controller, o, bar.enabled() ? ProgressCallback(std::ref(bar))
+                                                      : ProgressCallback());
+  }
+  json rows = json::array();
+  const std::string p(ToString(o.parameter));
+  std::vector<std::string> columns;
+  if (o.quantity == SweepQuantity::kEquilibria) columns = {p, "alpha", "type", "energy", "beta_ddot"};
+  if (o.quantity == SweepQuantity::kArea) columns = {p, "kind", "area", "level", "alpha_dot_max", "n_equilibria"};
+  if (o.quantity == SweepQuantity::kThreshold) columns = {p, "k1_threshold", "k1_fold", "eps_max"};
+  CsvTable t(columns, {Provenance(r, "sweep") + fmt::format(", param {}, quantity {}", p, a.quantity)});
+  for (const SweepRow& row : s.rows) {
+    json j = {{"value", row.value}};
+    if (o.quantity == SweepQuantity::kEquilibria) {
+      j["equilibria"] = json::array();
+      for (const Equilibrium& e : row.equilibria) {
+        j["equilibria"].push_back({{"alpha", e.alpha}, {"type", ToString(e.type)},
+                                   {"energy", e.energy}, {"beta_ddot", e.beta_ddot},
+                                   {"tangent", e.tangent}});
+        t.AddTextRow({FormatNumber(row.value), FormatNumber(e.alpha),
+                      std::string(ToString(e.type)), FormatNumber(e.energy),
+                      FormatNumber(e.beta_ddot)});
+      }
+    } else if (o.quantity == SweepQuantity::kArea) {
+      j["kind"] = ToString(row.kind);
+      j["area"] = row.area;
+      j["level"] = row.level;
+      j["alpha_dot_max"] = row.alpha_dot_max;
+      j["n_equilibria"] = row.equilibria.size();
+      t.AddTextRow({FormatNumber(row.value), std::string(ToString(row.kind)),
+                    FormatNumber(row.area), FormatNumber(row.level),
+                    FormatNumber(row.alpha_dot_max), std::to_string(row.equilibria.size())});
+    } else {
+      j["k1_threshold"] = row.k1_threshold;
+      j["k1_fold"] = row.has_k1_fold ? json(row.k1_fold) : json(nullptr);
+      j["eps_max"] = row.has_eps_max ? json(row.eps_max) : json(nullptr);
+      t.AddTextRow({FormatNumber(row.value), FormatNumber(row.k1_threshold),
+                    row.has_k1_fold ? FormatNumber(row.k1_fold) : "nan",
+                    row.has_eps_max ? FormatNumber(row.eps_max) : "nan"});
+    }
+    rows.push_back(j);
+  }
+  if (!a.model.out.empty()) t.Write(a.model.out);
+  json folds = json::array();
+  for (const Fold& f : s.folds) folds.push_back({{"value", f.parameter}, {"alpha", f.alpha}});
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    j["param"] = p;
+    j["quantity"] = a.quantity;
+    j["rows"] = rows;
+    j["folds"] = folds;
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip sweep: %s\n", s.message.c_str());
+  for (const Fold& f : s.folds) {
+    std::printf("  fold at %s = %.10f, alpha = %.10f\n", p.c_str(), f.parameter, f.alpha);
+  }
+  if (!a.model.out.empty()) std::printf("  table: %s\n", a.model.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void RegisterPhaseCommands(CLI::App& app, Runner* runner) {
+  {
+    auto args = std::make_shared<EquilibriaArgs>();
+    CLI::App* sub = app.add_subcommand("equilibria", "all equilibria, their types and folds");
+    AddModelOptions(sub, &args->model);
+    sub->add_option("--range", args->range, "search interval LO HI for alpha (default -pi pi)")
+        ->expected(2);
+    sub->callback([runner, args] { *runner = [args] { return RunEquilibria(*args); }; });
+  }
+  {
+    auto args = std::make_shared<SeparatrixArgs>();
+    CLI::App* sub = app.add_subcommand("separatrix", "the curves that bound the caught region");
+    AddModelOptions(sub, &args->model);
+    sub->add_option("--rtol", args->rtol, "tolerance of the manifold tracing")->capture_default_str();
+    sub->add_option("--atol", args->atol)->capture_default_str();
+    sub->callback([runner, args] { *runner = [args] { return RunSeparatrix(*args); }; });
+  }
+  {
+    auto args = std::make_shared<BasinArgs>();
+    CLI::App* sub = app.add_subcommand("basin", "classify a grid of initial states");
+    AddModelOptions(sub, &args->model);
+    sub->add_option("--grid", args->grid, "NxM: alpha points x alpha-dot points")->capture_default_str();
+    sub->add_option("--alpha", args->alpha, "LO:HI")->capture_default_str();
+    sub->add_option("--alpha-dot", args->alpha_dot, "LO:HI")->capture_default_str();
+    sub->add_option("--tau", args->tau, "integration time per state")->capture_default_str();
+    sub->add_option("--rtol", args->rtol)->capture_default_str();
+    sub->add_option("--atol", args->atol)->capture_default_str();
+    sub->add_option("--caught-radius", args->caught_radius)->capture_default_str();
+    sub->add_option("--fall-angle", args->fall_angle)->capture_default_str();
+    sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+    sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
+  }
+  {
+    auto args = std::make_shared<SweepArgs>();
+    CLI::App* sub = app.add_subcommand("sweep", "one-parameter continuation (bifurcation diagram)");
+    AddModelOptions(sub, &args->model);
+    sub->add_option("--param", args->param, "k1 | k2 | h0 | eps | zeta | rho")->capture_default_str();
+    sub->add_option("--from", args->from)->capture_default_str();
+    sub->add_option("--to", args->to)->capture_default_str();
+    sub->add_option("--steps", args->steps, "number of values, >= 2")->capture_default_str();
+    sub->add_option("--quantity", args->quantity, "equilibria | area | threshold")
+        ->capture_default_str();
+    sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+    sub->callback([runner, args] { *runner = [args] { return RunSweep(*args); }; });
+  }
+}
+
+}  // namespace wip::cli

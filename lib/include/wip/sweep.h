@@ -1,0 +1,59 @@
+// One-parameter continuation: equilibria and their types, the stability-region area, and the
+// thresholds as functions of k1, k2, h0, eps, zeta or rho (the paper's "change of the area of the
+// stability on the horizontal and on the inclined line"), with folds located exactly (G = G' = 0).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wip/equilibria.h"
+#include "wip/parallel.h"
+#include "wip/separatrix.h"
+
+namespace wip {
+
+enum class SweepParameter { kK1, kK2, kH0, kEps, kZeta, kRho };
+std::string_view ToString(SweepParameter p);
+SweepParameter ParseSweepParameter(std::string_view name);  // throws invalid_argument("param")
+
+enum class SweepQuantity { kEquilibria, kArea, kThreshold };
+std::string_view ToString(SweepQuantity q);
+SweepQuantity ParseSweepQuantity(std::string_view name);  // throws invalid_argument("quantity")
+
+struct SweepOptions {
+  SweepParameter parameter = SweepParameter::kK1;
+  double from = 0.5, to = 3.0;
+  int steps = 50;  // number of values, >= 2
+  SweepQuantity quantity = SweepQuantity::kEquilibria;
+  int threads = 0;
+  void Validate() const;
+};
+
+struct SweepRow {
+  double value = 0.0;
+  std::vector<Equilibrium> equilibria;  // quantity equilibria (and area, for the count)
+  // quantity area: the bounding separatrix of the k2 = 0 flow
+  SeparatrixKind kind = SeparatrixKind::kNone;
+  double area = 0.0, level = 0.0, alpha_dot_max = 0.0;
+  // quantity threshold
+  double k1_threshold = 0.0;  // flat-ground pitchfork (ERRATA row 25) of the model at this value
+  bool has_k1_fold = false;   // incline saddle-node in k1 (eps != 0)
+  double k1_fold = 0.0;
+  bool has_eps_max = false;   // largest eps with three equilibria at the gains' k1
+  double eps_max = 0.0;
+};
+
+struct SweepSummary {
+  std::vector<SweepRow> rows;
+  std::vector<Fold> folds;  // exact saddle-node points along the sweep (k1, eps, h0, zeta, rho)
+  std::string message;
+};
+
+SweepSummary Sweep(const Model& model, const Controller& controller, const SweepOptions& options,
+                   const ProgressCallback& progress = {});
+
+// The model and controller with the sweep parameter set to `value`.
+void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller);
+
+}  // namespace wip

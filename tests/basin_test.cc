@@ -1,0 +1,127 @@
+#include "wip/basin.h"
+
+#include <cmath>
+
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+#include "wip/invariants.h"
+#include "wip/separatrix.h"
+#include "wip/simulate.h"
+
+namespace wip {
+namespace {
+
+const Params kParams(reference::kZeta, reference::kRho);
+
+Controller Pd(double k1, double k2) {
+  Controller c;
+  c.gains = {k1, k2, 0.0, 0.0};
+  return c;
+}
+
+// Points strictly inside the separatrix: the level set E = E_c + f (E_s - E_c), f < 1.
+std::vector<std::array<double, 2>> InsidePoints(const Model& m, const Gains& g, double fraction) {
+  const SeparatrixSummary s = TraceSeparatrix(m, g);
+  const double e_center = ConservationLaw(m, g, s.center, 0.0);
+  const double level = e_center + fraction * (s.level - e_center);
+  std::vector<std::array<double, 2>> points;
+  for (double a = s.alpha_range[0]; a <= s.alpha_range[1]; a += 0.02) {
+    const double v = LevelSetSpeed(m, g, level, a);
+    if (v >= 0) {
+      points.push_back({a, v});
+      points.push_back({a, -v});
+    }
+  }
+  return points;
+}
+
+TEST(Basin, StatesInsideTheSeparatrixAreCaughtForPositiveK2) {
+  // The paper's claim (sections 4-5): the conservation-law region is caught when k2 > 0.
+  for (double eps : {0.0, 0.2}) {
+    const Model m(kParams, Preset::kPaper, Incline{eps});
+    const Controller c = Pd(1.5, 0.05);
+    FateOptions o;
+    o.tau_end = 400.0;
+    o.target_alpha = NearestEquilibrium(m, c.gains);
+    const auto points = InsidePoints(m, c.gains, 0.98);
+    ASSERT_GT(points.size(), 20u);
+    for (const auto& p : points) {
+      EXPECT_EQ(ClassifyInitialState(m, c, p[0], p[1], o).fate, Fate::kCaught)
+          << "eps " << eps << " at (" << p[0] << ", " << p[1] << ")";
+    }
+  }
+}
+
+TEST(Basin, WithoutDampingStatesJustInsideStayInsideAndJustOutsideFall) {
+  const Model m(kParams, Preset::kPaper);
+  const Gains g{1.5, 0.0, 0.0, 0.0};
+  const SeparatrixSummary s = TraceSeparatrix(m, g);
+  Controller c;
+  c.gains = g;
+  SimulateOptions o;
+  o.method = Method::kRk78;
+  o.rtol = 1e-12;
+  o.atol = 1e-14;
+  o.tau_end = 200.0;
+  o.dt_out = 0.1;
+  State inside;
+  inside.alpha_dot = 0.99 * s.alpha_dot_max;
+  const SimulateSummary in = Simulate(m, c, inside, o);
+  EXPECT_EQ(in.termination, Termination::kReachedEnd);
+  for (const Sample& p : in.trajectory) {
+    EXPECT_LT(std::fabs(p.state.alpha), s.saddles[1]);  // bounded by the saddles
+  }
+  State outside;
+  outside.alpha_dot = 1.01 * s.alpha_dot_max;
+  EXPECT_EQ(Simulate(m, c, outside, o).termination, Termination::kFell);
+}
+
+TEST(Basin, ResultsAreIdenticalForOneAndTwoThreads) {
+  const Model m(kParams, Preset::kPaper);
+  BasinOptions o;
+  o.alpha_points = 24;
+  o.alpha_dot_points = 20;
+  o.fate.tau_end = 150.0;
+  o.threads = 1;
+  const BasinSummary one = Basin(m, Pd(1.5, 0.05), o);
+  o.threads = 2;
+  const BasinSummary two = Basin(m, Pd(1.5, 0.05), o);
+  EXPECT_EQ(one.fates, two.fates);
+  EXPECT_EQ(one.rhs_evaluations, two.rhs_evaluations);
+  EXPECT_GT(one.caught, 0);
+  EXPECT_GT(one.fell, 0);
+}
+
+TEST(Basin, EveryCellInsideTheSeparatrixIsCaught) {
+  const Model m(kParams, Preset::kPaper);
+  const Controller c = Pd(1.5, 0.05);
+  BasinOptions o;
+  o.alpha_points = 30;
+  o.alpha_dot_points = 30;
+  o.fate.tau_end = 300.0;
+  const BasinSummary s = Basin(m, c, o);
+  const SeparatrixSummary sep = TraceSeparatrix(m, c.gains);
+  EXPECT_NEAR(s.separatrix_area, sep.area, 1e-12);
+  int inside = 0;
+  for (int row = 0; row < o.alpha_dot_points; ++row) {
+    for (int col = 0; col < o.alpha_points; ++col) {
+      const double a = s.alphas[col], ad = s.alpha_dots[row];
+      if (ConservationLaw(m, c.gains, a, ad) < sep.level && std::fabs(a) < sep.saddles[1]) {
+        ++inside;
+        EXPECT_EQ(s.at(row, col), Fate::kCaught) << a << ", " << ad;
+      }
+    }
+  }
+  EXPECT_GT(inside, 50);
+  EXPECT_GE(s.caught_area, 0.9 * sep.area);
+}
+
+TEST(Basin, BadGridNamesTheOption) {
+  BasinOptions o;
+  o.alpha_points = 0;
+  EXPECT_INVALID_ARGUMENT(Basin(Model(kParams, Preset::kPaper), Pd(1.5, 0.05), o), "grid",
+                          "at least 1");
+}
+
+}  // namespace
+}  // namespace wip
