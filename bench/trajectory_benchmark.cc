@@ -23,11 +23,11 @@ Controller Pd() {
 }
 
 void BM_LibraryFullRhs(benchmark::State& state) {
-  const Controller c = Pd();
+  const wip::Flow flow = wip::Flow::Of(PaperFlat(), Pd());
   std::array<double, 5> y{0.3, -0.2, 1.0, 0.5, 0.1}, f{};
   for (auto _ : state) {
     benchmark::DoNotOptimize(y);
-    wip::FullRhs(PaperFlat(), c, y.data(), f.data());
+    wip::FullRhs(flow, y.data(), f.data());
     benchmark::DoNotOptimize(f);
   }
 }
@@ -91,10 +91,10 @@ BENCHMARK(BM_HandLoopTrajectory)->Unit(benchmark::kMicrosecond);
 // The hand loop driving the library's right-hand side: separates the cost of the equations from
 // the cost of the stepping machinery.
 void BM_HandLoopLibraryRhs(benchmark::State& state) {
-  const Controller c = Pd();
+  const wip::Flow flow = wip::Flow::Of(PaperFlat(), Pd());
   for (auto _ : state) {
     const auto r = wip::bench::HandDopri5<5>(
-        [&](const double* y, double* f) { wip::FullRhs(PaperFlat(), c, y, f); },
+        [&flow](const double* y, double* f) { wip::FullRhs(flow, y, f); },
         {0.5, 0.0, 0.0, 0.0, 0.0}, 20.0, 1e-10, 1e-12);
     benchmark::DoNotOptimize(r.y[0]);
   }

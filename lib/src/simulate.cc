@@ -121,22 +121,18 @@ Vec ToVec(const State& s) { return {s.alpha, s.alpha_dot, s.beta, s.beta_dot, s.
 
 // The right-hand side as Odeint sees it, counting its calls.
 struct System {
-  const Model* model;
-  const Controller* controller;
+  Flow flow;  // by value: see Flow
   Equations equations;
   long* evaluations;
   WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& dydt, double /*tau*/) const {
     ++*evaluations;
     if (equations == Equations::kFull) {
-      FullRhs(*model, *controller, y.data(), dydt.data());
+      FullRhs(flow, y.data(), dydt.data());
     } else {
-      const double alpha_ddot =
-          ReducedAlphaDdot(*model, *controller, y[kAlpha], y[kAlphaDot], y[kIntegral]);
       dydt[kAlpha] = y[kAlphaDot];
-      dydt[kAlphaDot] = alpha_ddot;
+      dydt[kAlphaDot] = ReducedAlphaDdot(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
       dydt[kBeta] = y[kBetaDot];
-      dydt[kBetaDot] =
-          ReducedWheelAcceleration(*model, *controller, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+      dydt[kBetaDot] = ReducedWheelAcceleration(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
       dydt[kIntegral] = y[kAlpha];
     }
   }
@@ -184,7 +180,7 @@ class Driver {
  public:
   Driver(const Model& m, const Controller& c, const SimulateOptions& o, SimulateSummary* s)
       : model_(m), controller_(c), options_(o), summary_(s),
-        system_{&m, &c, o.equations, &s->rhs_evaluations} {
+        system_{Flow::Of(m, c), o.equations, &s->rhs_evaluations} {
     BuildEvents();
   }
 
@@ -315,8 +311,17 @@ bool AllFinite(const Vec& x) {
 }
 
 // Shared loop of the adaptive methods. `try_step(t, x, t_new, x_new, dt)` returns true on success.
+// `flatten` inlines Odeint's stage computations together with the right-hand side into the step
+// loop; without it GCC keeps do_step_impl out of line once the right-hand side is inlined into
+// it, which measured 1.5x slower than a hand-written loop (bench/).
+#if defined(__GNUC__)
+#define WIP_FLATTEN __attribute__((flatten))
+#else
+#define WIP_FLATTEN
+#endif
+
 template <typename TryStep, typename Interpolate>
-void AdaptiveLoop(Driver& driver, const SimulateOptions& o, SimulateSummary* s, Vec x,
+WIP_FLATTEN void AdaptiveLoop(Driver& driver, const SimulateOptions& o, SimulateSummary* s, Vec x,
                   TryStep&& try_step, Interpolate&& make_interpolate) {
   double t = 0.0, dt = std::min(o.step, o.tau_end);
   const double t_end = o.tau_end;
@@ -396,7 +401,7 @@ void RunRk78(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const
 // Dormand-Prince and Fehlberg with fixed steps serve the convergence-order tests). Events and
 // output points are located on a re-step of the needed length from the step's start.
 template <typename Stepper>
-void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+WIP_FLATTEN void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
   Stepper stepper;
   const System& sys = driver.system();
   Vec x = x0;
@@ -446,21 +451,20 @@ namespace {
 // The reduced PD flow (alpha, alpha') or PID flow (alpha, alpha', A) with its own small state.
 template <int N>
 struct ReducedSystem {
-  const Model* model;
-  const Controller* controller;
+  Flow flow;  // by value: see Flow
   long* evaluations;
   WIP_ALWAYS_INLINE void operator()(const std::array<double, N>& y, std::array<double, N>& dydt,
                                     double) const {
     ++*evaluations;
     const double A = N == 3 ? y[N - 1] : 0.0;
     dydt[0] = y[1];
-    dydt[1] = ReducedAlphaDdot(*model, *controller, y[0], y[1], A);
+    dydt[1] = ReducedAlphaDdot(flow, y[0], y[1], A);
     if constexpr (N == 3) dydt[2] = y[0];
   }
 };
 
 template <int N>
-FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, double alpha_dot0,
+WIP_FLATTEN FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, double alpha_dot0,
                            const FateOptions& o) {
   using V = std::array<double, N>;
   using Stepper = odeint::runge_kutta_dopri5<V>;
@@ -468,7 +472,7 @@ FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, d
                                                      odeint::default_operations>;
   odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
   FateResult r;
-  ReducedSystem<N> sys{&m, &c, &r.rhs_evaluations};
+  ReducedSystem<N> sys{Flow::Of(m, c), &r.rhs_evaluations};
   V x{}, dxdt{}, x_new{}, dxdt_new{};
   x[0] = alpha0;
   x[1] = alpha_dot0;

@@ -25,9 +25,39 @@ inline constexpr int kFullDim = 5;
 // Reduced state (beta'' eliminated, beta and beta' cyclic): alpha, alpha', A.
 inline constexpr int kReducedDim = 3;
 
+// Everything a right-hand side reads, copied by value out of the Model and the Controller. An
+// integrator keeps one in its system functor: values held there stay in registers, where fields
+// read through a Model& must be reloaded after every store into the state arrays (doubles may
+// alias), which measured 1.4x slower on a basin grid.
+struct Flow {
+  double zeta, rho, inv_rho;
+  double sigma, gamma, c_a, c_b, p, q;
+  double eps, sin_eps;
+  double k1, k2, k3, h0;
+  bool saturated;
+  double torque_limit;
+  const Curve* curve;  // null on straight paths
+
+  static Flow Of(const Model& m, const Controller& c) {
+    const Coefficients& k = m.coefficients();
+    return {m.zeta(), m.rho(), m.inv_rho(), k.sigma, k.gamma, k.c_a, k.c_b, k.p, k.q, m.eps(),
+            m.sin_eps(), c.gains.k1, c.gains.k2, c.gains.k3, c.gains.h0,
+            c.torque_limit.has_value(), c.torque_limit.value_or(0.0), m.curve()};
+  }
+};
+
+// h = h0 + k1 alpha + k2 alpha' + k3 A, saturated to the torque limit (control.h).
+template <typename T>
+WIP_ALWAYS_INLINE T Torque(const Flow& f, const T& alpha, const T& alpha_dot, const T& A) {
+  T h = f.h0 + f.k1 * alpha + f.k2 * alpha_dot + f.k3 * A;
+  if (f.saturated) {
+    if (h > f.torque_limit) return T(f.torque_limit);
+    if (h < -f.torque_limit) return T(-f.torque_limit);
+  }
+  return h;
+}
+
 namespace detail {
-using std::cos;
-using std::sin;
 // z(beta) and z'(beta) of a curved path for a double or a Jet-like scalar (value .a, gradient .v).
 template <typename T>
 void PathSlope(const Curve& curve, const T& beta, T* z, T* z_prime) {
@@ -49,43 +79,41 @@ void PathSlope(const Curve& curve, const T& beta, T* z, T* z_prime) {
 // th = alpha - sigma z; det = rho (2 + zeta sin^2 th) > 0. phi is the rolling-resistance torque
 // (SOFT.md section 1, units M g r), zero off soft ground.
 template <typename T>
-WIP_ALWAYS_INLINE void FullRhs(const Model& m, const Controller& c, const T* y, T* dydt, const T& phi = T(0.0)) {
+WIP_ALWAYS_INLINE void FullRhs(const Flow& f, const T* y, T* dydt, const T& phi = T(0.0)) {
   using std::cos;
   using std::sin;
-  const Coefficients& k = m.coefficients();
-  const double zeta = m.zeta(), rho = m.rho();
   const T& alpha = y[kAlpha];
   const T& alpha_dot = y[kAlphaDot];
   const T& beta_dot = y[kBetaDot];
   const T sin_alpha = sin(alpha), cos_alpha = cos(alpha);  // one sincos call
   T s, co, sin_z, z_prime;
-  if (const Curve* curve = m.curve()) {
+  if (f.curve != nullptr) {
     T z;
-    detail::PathSlope(*curve, y[kBeta], &z, &z_prime);
-    const T theta = alpha - k.sigma * z;
+    detail::PathSlope(*f.curve, y[kBeta], &z, &z_prime);
+    const T theta = alpha - f.sigma * z;
     s = sin(theta);
     co = cos(theta);
     sin_z = sin(z);
-  } else if (m.eps() == 0.0) {  // flat ground: theta = alpha, two trigonometric calls in all
+  } else if (f.eps == 0.0) {  // flat ground: theta = alpha, two trigonometric calls in all
     s = sin_alpha;
     co = cos_alpha;
     sin_z = T(0.0);
     z_prime = T(0.0);
   } else {
-    const T theta = alpha - k.sigma * m.eps();
+    const T theta = alpha - f.sigma * f.eps;
     s = sin(theta);
     co = cos(theta);
-    sin_z = T(m.sin_eps());
+    sin_z = T(f.sin_eps);
     z_prime = T(0.0);
   }
-  const T h = Torque(c, alpha, alpha_dot, y[kIntegral]);
-  const T r1 = sin_alpha - k.sigma * rho * z_prime * s * beta_dot * beta_dot - k.c_a * h;
-  const T r2 = -k.gamma * sin_z + zeta * s * alpha_dot * alpha_dot + k.c_b * h + phi;
-  const T inv_a = 1.0 / (2.0 + zeta * s * s);  // rho / det: one division for both rows
+  const T h = Torque(f, alpha, alpha_dot, y[kIntegral]);
+  const T r1 = sin_alpha - f.sigma * f.rho * z_prime * s * beta_dot * beta_dot - f.c_a * h;
+  const T r2 = -f.gamma * sin_z + f.zeta * s * alpha_dot * alpha_dot + f.c_b * h + phi;
+  const T inv_a = 1.0 / (2.0 + f.zeta * s * s);  // rho / det: one division for both rows
   dydt[kAlpha] = alpha_dot;
-  dydt[kAlphaDot] = ((zeta + 2.0) * r1 - co * r2) * inv_a;
+  dydt[kAlphaDot] = ((f.zeta + 2.0) * r1 - co * r2) * inv_a;
   dydt[kBeta] = beta_dot;
-  dydt[kBetaDot] = (r2 - zeta * co * r1) * (inv_a * m.inv_rho());
+  dydt[kBetaDot] = (r2 - f.zeta * co * r1) * (inv_a * f.inv_rho);
   dydt[kIntegral] = alpha;
 }
 
@@ -95,50 +123,67 @@ WIP_ALWAYS_INLINE void FullRhs(const Model& m, const Controller& c, const T* y, 
 //   th = alpha - sigma eps, a = 2 + zeta sin^2 th, N = (zeta+2) sin alpha + gamma sin eps cos th,
 //   f = p cos th + q. phi is the rolling resistance on a soft slip branch (SOFT.md section 1).
 template <typename T>
-WIP_ALWAYS_INLINE T ReducedAlphaDdot(const Model& m, const Controller& c, const T& alpha, const T& alpha_dot,
-                   const T& A, double phi = 0.0) {
+WIP_ALWAYS_INLINE T ReducedAlphaDdot(const Flow& f, const T& alpha, const T& alpha_dot,
+                                     const T& A, double phi = 0.0) {
   using std::cos;
   using std::sin;
-  const Coefficients& k = m.coefficients();
-  const double zeta = m.zeta(), eps = m.eps();
   const T sin_alpha = sin(alpha), cos_alpha = cos(alpha);  // one sincos call
   T s, co;
-  if (eps == 0.0) {
+  if (f.eps == 0.0) {
     s = sin_alpha;
     co = cos_alpha;
   } else {
-    const T theta = alpha - k.sigma * eps;
+    const T theta = alpha - f.sigma * f.eps;
     s = sin(theta);
     co = cos(theta);
   }
-  const T n = (zeta + 2.0) * sin_alpha + k.gamma * m.sin_eps() * co;
-  const T f = k.p * co + k.q;
-  const T h = Torque(c, alpha, alpha_dot, A);
-  return (n - zeta * alpha_dot * alpha_dot * s * co - 2.0 * f * h - phi * co) / (2.0 + zeta * s * s);
+  const T n = (f.zeta + 2.0) * sin_alpha + f.gamma * f.sin_eps * co;
+  const T weight = f.p * co + f.q;
+  const T h = Torque(f, alpha, alpha_dot, A);
+  return (n - f.zeta * alpha_dot * alpha_dot * s * co - 2.0 * weight * h - phi * co) /
+         (2.0 + f.zeta * s * s);
 }
 
 template <typename T>
-WIP_ALWAYS_INLINE void ReducedRhs(const Model& m, const Controller& c, const T* y, T* dydt, double phi = 0.0) {
+WIP_ALWAYS_INLINE void ReducedRhs(const Flow& f, const T* y, T* dydt, double phi = 0.0) {
   dydt[0] = y[1];
-  dydt[1] = ReducedAlphaDdot(m, c, y[0], y[1], y[2], phi);
+  dydt[1] = ReducedAlphaDdot(f, y[0], y[1], y[2], phi);
   dydt[2] = y[0];
 }
 
 // Wheel acceleration on a straight path from the second row (ERRATA.md 2.3):
 //   beta'' = (-gamma sin eps + 2 p h - zeta (alpha'' cos th - alpha'^2 sin th) + phi) / ((zeta+2) rho)
 template <typename T>
-T ReducedWheelAcceleration(const Model& m, const Controller& c, const T& alpha, const T& alpha_dot,
-                           const T& A, double phi = 0.0) {
+WIP_ALWAYS_INLINE T ReducedWheelAcceleration(const Flow& f, const T& alpha, const T& alpha_dot,
+                                             const T& A, double phi = 0.0) {
   using std::cos;
   using std::sin;
-  const Coefficients& k = m.coefficients();
-  const double zeta = m.zeta(), eps = m.eps();
-  const T alpha_ddot = ReducedAlphaDdot(m, c, alpha, alpha_dot, A, phi);
-  const T theta = alpha - k.sigma * eps;
-  const T h = Torque(c, alpha, alpha_dot, A);
-  return (-k.gamma * std::sin(eps) + 2.0 * k.p * h -
-          zeta * (alpha_ddot * cos(theta) - alpha_dot * alpha_dot * sin(theta)) + phi) /
-         ((zeta + 2.0) * m.rho());
+  const T alpha_ddot = ReducedAlphaDdot(f, alpha, alpha_dot, A, phi);
+  const T theta = alpha - f.sigma * f.eps;
+  const T h = Torque(f, alpha, alpha_dot, A);
+  return (-f.gamma * f.sin_eps + 2.0 * f.p * h -
+          f.zeta * (alpha_ddot * cos(theta) - alpha_dot * alpha_dot * sin(theta)) + phi) /
+         ((f.zeta + 2.0) * f.rho);
+}
+
+// The same right-hand sides for a Model and a Controller (tests, one-off evaluations).
+template <typename T>
+void FullRhs(const Model& m, const Controller& c, const T* y, T* dydt, const T& phi = T(0.0)) {
+  FullRhs(Flow::Of(m, c), y, dydt, phi);
+}
+template <typename T>
+T ReducedAlphaDdot(const Model& m, const Controller& c, const T& alpha, const T& alpha_dot,
+                   const T& A, double phi = 0.0) {
+  return ReducedAlphaDdot(Flow::Of(m, c), alpha, alpha_dot, A, phi);
+}
+template <typename T>
+void ReducedRhs(const Model& m, const Controller& c, const T* y, T* dydt, double phi = 0.0) {
+  ReducedRhs(Flow::Of(m, c), y, dydt, phi);
+}
+template <typename T>
+T ReducedWheelAcceleration(const Model& m, const Controller& c, const T& alpha, const T& alpha_dot,
+                           const T& A, double phi = 0.0) {
+  return ReducedWheelAcceleration(Flow::Of(m, c), alpha, alpha_dot, A, phi);
 }
 
 // Stationary-point function G(alpha) = -V'(alpha) = N - 2 f (h0 + k1 alpha) - phi cos th
