@@ -13,6 +13,7 @@ add_library(wip
   src/parallel.cc
   src/basin.cc
   src/sweep.cc
+  src/uneven.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

@@ -17,6 +17,7 @@ set(WIP_TESTS
   separatrix_test
   basin_test
   sweep_test
+  uneven_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

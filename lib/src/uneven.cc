@@ -1,0 +1,181 @@
+#include "wip/uneven.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <boost/math/tools/roots.hpp>
+#include <ceres/jet.h>
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/error.h"
+#include "wip/simulate.h"
+
+namespace wip {
+
+void UnevenOptions::Validate() const {
+  RequireFinite("beta", beta_lo);
+  RequireFinite("beta", beta_hi);
+  if (!(beta_lo < beta_hi)) throw invalid_argument("beta", "beta range must have LO < HI");
+  if (grid < 2) throw invalid_argument("grid", "grid must be >= 2");
+  RequirePositive("perturbation", perturbation);
+  RequirePositive("tau", tau);
+}
+
+namespace {
+
+template <typename T>
+void Demands(const Model& m, double alpha_s, double h, const T& beta, T* B, T* W) {
+  using std::cos;
+  using std::sin;
+  const Coefficients& k = m.coefficients();
+  T z, zp;
+  detail::PathSlope(*m.curve(), beta, &z, &zp);
+  const T th = alpha_s - k.sigma * z;
+  *B = (-k.gamma * sin(z) + k.c_b * h) / ((m.zeta() + 2.0) * m.rho());
+  *W = (std::sin(alpha_s) - k.c_a * h - m.rho() * cos(th) * *B) / (k.sigma * m.rho() * zp * sin(th));
+}
+
+template <typename F>
+std::vector<double> Roots(F f, double lo, double hi, int n) {
+  std::vector<double> roots;
+  double a = lo, fa = f(a);
+  for (int i = 1; i <= n; ++i) {
+    const double b = lo + (hi - lo) * i / n, fb = f(b);
+    if (fa == 0.0) roots.push_back(a);
+    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
+      boost::math::tools::eps_tolerance<double> tol(52);
+      std::uintmax_t it = 200;
+      const auto br = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, it);
+      roots.push_back(0.5 * (br.first + br.second));
+    }
+    a = b;
+    fa = fb;
+  }
+  return roots;
+}
+
+}  // namespace
+
+CurveConditionValue CurveCondition(const Model& model, const Gains& gains, double alpha_s,
+                                   double beta) {
+  if (model.curve() == nullptr) {
+    throw invalid_argument("surface", "the curve condition needs --surface curve");
+  }
+  using Jet = ceres::Jet<double, 1>;
+  const double h = gains.h0 + gains.k1 * alpha_s;
+  Jet B, W;
+  Demands<Jet>(model, alpha_s, h, Jet(beta, 0), &B, &W);
+  return {beta, B.a, W.a, W.v[0] - 2.0 * B.a};
+}
+
+UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controller,
+                                  const UnevenOptions& o) {
+  o.Validate();
+  controller.Validate();
+  if (model.curve() == nullptr) {
+    throw invalid_argument("surface", "uneven-ground analysis needs --surface curve");
+  }
+  const Coefficients& k = model.coefficients();
+  const Gains& g = controller.gains;
+  UnevenSummary s;
+  // Tilts that balance the body with the wheel at rest: sin a = c_a (h0 + k1 a).
+  s.tilts = Roots([&](double a) { return std::sin(a) - k.c_a * (g.h0 + g.k1 * a); },
+                  -M_PI / 2 + 1e-9, M_PI / 2 - 1e-9, 4000);
+  if (s.tilts.empty()) {
+    s.message = "no tilt balances the body with the wheel at rest";
+    return s;
+  }
+  s.alpha_s = *std::min_element(s.tilts.begin(), s.tilts.end(),
+                                [](double x, double y) { return std::fabs(x) < std::fabs(y); });
+  s.holding_torque = g.h0 + g.k1 * s.alpha_s;
+  const Curve& curve = *model.curve();
+  const double target = k.c_b * s.holding_torque / k.gamma;  // sin z(beta*) must equal this
+  if (std::fabs(target) <= 1.0) {
+    const auto betas = Roots([&](double b) { return std::sin(curve.z(b)) - target; }, o.beta_lo,
+                             o.beta_hi, o.grid);
+    for (double b : betas) {
+      RestPoint r;
+      r.beta = b;
+      r.z = curve.z(b);
+      // Linearisation of the full model in (alpha, alpha', beta, beta') at the rest point.
+      using Jet = ceres::Jet<double, kFullDim>;
+      Jet y[kFullDim] = {Jet(s.alpha_s, 0), Jet(0.0, 1), Jet(b, 2), Jet(0.0, 3), Jet(0.0, 4)};
+      Jet f[kFullDim];
+      Controller pd = controller;
+      pd.gains.k3 = 0.0;
+      FullRhs<Jet>(Flow::Of(model, pd), y, f);
+      Eigen::Matrix4d J;
+      for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) J(i, j) = f[i].v[j];
+      }
+      Eigen::EigenSolver<Eigen::Matrix4d> es(J, false);
+      r.stable = true;
+      for (int i = 0; i < 4; ++i) {
+        r.eigenvalues.push_back(es.eigenvalues()[i]);
+        if (!(es.eigenvalues()[i].real() < -1e-12)) r.stable = false;
+      }
+      // Confirm with the full nonlinear model from a small offset: the deviation must shrink
+      // (stable) or grow (unstable) between the first and the last tenth of a run long enough
+      // for the linear rate to show (5 e-foldings of the fastest mode, within [tau, 25 tau]).
+      double max_re = -std::numeric_limits<double>::infinity();
+      for (const auto& l : r.eigenvalues) max_re = std::max(max_re, l.real());
+      SimulateOptions so;
+      so.method = Method::kRk78;
+      so.rtol = 1e-11;
+      so.atol = 1e-13;
+      so.tau_end = std::clamp(5.0 / std::max(std::fabs(max_re), 1e-12), o.tau, 25 * o.tau);
+      so.dt_out = so.tau_end / 1000;
+      so.detect_fall = true;
+      State start{s.alpha_s + o.perturbation, 0.0, b + o.perturbation, 0.0, 0.0};
+      const SimulateSummary run = Simulate(model, pd, start, so);
+      double first = 0.0, last = 0.0;
+      const size_t n = run.trajectory.size();
+      for (size_t i = 0; i < n; ++i) {
+        const State& q = run.trajectory[i].state;
+        const double d = std::fabs(q.alpha - s.alpha_s) + std::fabs(q.beta - b);
+        r.simulated_deviation = std::max(r.simulated_deviation, d);
+        if (i < n / 10) first = std::max(first, d);
+        if (i >= n - n / 10) last = std::max(last, d);
+      }
+      if (run.termination != Termination::kReachedEnd) {
+        r.simulated_deviation = std::numeric_limits<double>::infinity();
+        last = r.simulated_deviation;
+      }
+      r.simulation_confirms = r.stable ? last < first : last > first;
+      s.rest_points.push_back(r);
+    }
+  }
+  // The rolling motion at constant tilt: C(beta) over the grid, away from the points where
+  // z' sin th = 0 and W is singular (within 1e-3 of its largest size on the grid).
+  auto denominator = [&](double b) {
+    return std::fabs(curve.z_prime(b) * std::sin(s.alpha_s - k.sigma * curve.z(b)));
+  };
+  double largest = 0.0;
+  for (int i = 0; i <= o.grid; ++i) {
+    largest = std::max(largest, denominator(o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid));
+  }
+  int evaluated = 0;
+  for (int i = 0; i <= o.grid && largest > 0.0; ++i) {
+    const double b = o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid;
+    if (denominator(b) < 1e-3 * largest) continue;
+    const CurveConditionValue c = CurveCondition(model, g, s.alpha_s, b);
+    if (std::isfinite(c.condition)) {
+      s.moving_condition_max = std::max(s.moving_condition_max, std::fabs(c.condition));
+      ++evaluated;
+    }
+  }
+  s.moving_condition_holds = evaluated > 0 && s.moving_condition_max < 1e-9;
+  const long stable = std::count_if(s.rest_points.begin(), s.rest_points.end(),
+                                    [](const RestPoint& r) { return r.stable; });
+  s.message = fmt::format("tilt {:.10g}: {} rest points in [{:g}, {:g}], {} stable; rolling at "
+                          "constant tilt {} (max |C| = {:.3g})", s.alpha_s, s.rest_points.size(),
+                          o.beta_lo, o.beta_hi, stable,
+                          s.moving_condition_holds ? "possible" : "impossible",
+                          s.moving_condition_max);
+  return s;
+}
+
+}  // namespace wip
