@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   Runner runner;
   RegisterSimulate(app, &runner);
   RegisterPhaseCommands(app, &runner);
+  RegisterPidCommands(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -14,6 +14,10 @@ add_library(wip
   src/basin.cc
   src/sweep.cc
   src/uneven.cc
+  src/linearize.cc
+  src/routh_hurwitz.cc
+  src/stability_map.cc
+  src/tuning.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

@@ -18,6 +18,9 @@ set(WIP_TESTS
   basin_test
   sweep_test
   uneven_test
+  routh_hurwitz_test
+  stability_map_test
+  tuning_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

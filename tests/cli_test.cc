@@ -196,6 +196,53 @@ TEST(CliPhaseCommands, BadInputExitsWithStatus2) {
   }
 }
 
+TEST(CliRh, JsonHasTheCubicRouthArrayAndBothConditions) {
+  const auto r = RunCli("rh --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // golden_smooth.json PID_linearised.P: coefficients 1, 1.048, 1.86, 0.262, k3_max = 1.86 k2
+  EXPECT_NEAR(j["coefficients"][1].get<double>(), 1.048, 1e-12);
+  EXPECT_NEAR(j["coefficients"][3].get<double>(), 0.262, 1e-12);
+  EXPECT_TRUE(j["hurwitz"].get<bool>());
+  EXPECT_NEAR(j["k3_max"].get<double>(), 0.372, 1e-12);
+  EXPECT_NEAR(j["s"].get<double>(), 5.24, 1e-12);
+  for (const char* key : {"roots", "routh_array", "conditions", "k1_min", "paper_condition"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  const auto bad = nlohmann::json::parse(RunCli("rh --k3 0.45 --json").out);
+  EXPECT_FALSE(bad["hurwitz"].get<bool>());
+  EXPECT_TRUE(bad["paper_condition"]["holds"].get<bool>());
+  EXPECT_FALSE(bad["paper_condition"]["agrees_with_exact"].get<bool>());
+}
+
+TEST(CliMap, JsonAndCsvOfTheK2K3Plane) {
+  const fs::path csv = TempPath("map.csv");
+  const auto r = RunCli("map --x k2:0:1:21 --y k3:0:1:21 --json --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"].get<int>(), 441);
+  EXPECT_GT(j["stable_fraction"].get<double>(), 0.5);
+  EXPECT_TRUE(j.contains("rhs_evaluations"));
+  EXPECT_EQ(Lines(testing::ReadFile(csv)), 2 + 441);
+  fs::remove(csv);
+}
+
+TEST(CliTune, ReportsGainsObjectiveAndThePapersValue) {
+  const fs::path hist = TempPath("hist.csv");
+  const auto r = RunCli("tune --objective decay --bound k1:0.5:5 --bound k2:0.01:2 --bound k3:0:1 "
+                        "--seed 3 --json --history " + hist.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["objective"].get<double>(), j["paper_objective"].get<double>());
+  for (const char* key : {"gains", "evaluations", "termination", "history_csv"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(Lines(testing::ReadFile(hist)), 1 + j["evaluations"].get<int>());
+  fs::remove(hist);
+  EXPECT_EQ(RunCli("tune --objective decay").status, 2);  // no bound
+  EXPECT_EQ(RunCli("tune --bound k9:0:1").status, 2);
+}
+
 TEST(CliHelp, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   const auto v = RunCli("--version");

@@ -95,7 +95,7 @@ TEST(Sweep, BadValuesNameTheField) {
   o.to = 1.0;
   EXPECT_INVALID_ARGUMENT(Sweep(Model(kParams, Preset::kPaper), Pd(1.5, 0.0), o), "zeta",
                           "(0, inf)");
-  EXPECT_INVALID_ARGUMENT(ParseSweepParameter("k4"), "param", "k1, k2, h0, eps, zeta, rho");
+  EXPECT_INVALID_ARGUMENT(ParseSweepParameter("k4"), "param", "k1, k2, k3, h0, eps, zeta, rho");
 }
 
 }  // namespace

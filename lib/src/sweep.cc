@@ -14,6 +14,7 @@ std::string_view ToString(SweepParameter p) {
   switch (p) {
     case SweepParameter::kK1: return "k1";
     case SweepParameter::kK2: return "k2";
+    case SweepParameter::kK3: return "k3";
     case SweepParameter::kH0: return "h0";
     case SweepParameter::kEps: return "eps";
     case SweepParameter::kZeta: return "zeta";
@@ -23,12 +24,13 @@ std::string_view ToString(SweepParameter p) {
 }
 
 SweepParameter ParseSweepParameter(std::string_view name) {
-  for (SweepParameter p : {SweepParameter::kK1, SweepParameter::kK2, SweepParameter::kH0,
+  for (SweepParameter p : {SweepParameter::kK1, SweepParameter::kK2, SweepParameter::kK3,
+                           SweepParameter::kH0,
                            SweepParameter::kEps, SweepParameter::kZeta, SweepParameter::kRho}) {
     if (name == ToString(p)) return p;
   }
-  throw invalid_argument("param", fmt::format("param = '{}' is unknown: allowed k1, k2, h0, eps, "
-                                              "zeta, rho", name));
+  throw invalid_argument("param", fmt::format("param = '{}' is unknown: allowed k1, k2, k3, h0, "
+                                              "eps, zeta, rho", name));
 }
 
 std::string_view ToString(SweepQuantity q) {
@@ -63,6 +65,7 @@ void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* c
   switch (p) {
     case SweepParameter::kK1: controller->gains.k1 = value; break;
     case SweepParameter::kK2: controller->gains.k2 = value; break;
+    case SweepParameter::kK3: controller->gains.k3 = value; break;
     case SweepParameter::kH0: controller->gains.h0 = value; break;
     case SweepParameter::kEps: *model = model->WithSurface(Incline{value}); break;
     case SweepParameter::kZeta: *model = model->WithParams(Params(value, model->rho())); break;
@@ -79,7 +82,8 @@ bool FoldParameterOf(SweepParameter p, FoldParameter* out) {
     case SweepParameter::kEps: *out = FoldParameter::kEps; return true;
     case SweepParameter::kZeta: *out = FoldParameter::kZeta; return true;
     case SweepParameter::kRho: *out = FoldParameter::kRho; return true;
-    case SweepParameter::kK2: return false;  // k2 moves no equilibrium
+    case SweepParameter::kK2:
+    case SweepParameter::kK3: return false;  // k2 moves no equilibrium; k3 only the integral
   }
   return false;
 }

@@ -13,7 +13,7 @@
 
 namespace wip {
 
-enum class SweepParameter { kK1, kK2, kH0, kEps, kZeta, kRho };
+enum class SweepParameter { kK1, kK2, kK3, kH0, kEps, kZeta, kRho };
 std::string_view ToString(SweepParameter p);
 SweepParameter ParseSweepParameter(std::string_view name);  // throws invalid_argument("param")
 

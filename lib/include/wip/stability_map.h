@@ -1,0 +1,53 @@
+// Gain-plane (or parameter-plane) stability maps: over any two of k1, k2, k3, h0, eps, zeta, rho,
+// the spectral abscissa of the linearised closed loop, its Routh-Hurwitz verdict, or the caught
+// area of a basin grid, in parallel; and the exact stability boundary, traced as points where the
+// spectral abscissa crosses zero (root-found along every grid row and column).
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wip/basin.h"
+#include "wip/parallel.h"
+#include "wip/sweep.h"
+
+namespace wip {
+
+enum class MapMetric { kSpectralAbscissa, kHurwitz, kBasinArea };
+std::string_view ToString(MapMetric m);
+MapMetric ParseMapMetric(std::string_view name);  // throws invalid_argument("metric")
+
+struct MapAxis {
+  SweepParameter parameter = SweepParameter::kK2;
+  double lo = 0.0, hi = 1.0;
+  int points = 50;  // >= 2
+};
+// Parses NAME:LO:HI:N; throws invalid_argument(field).
+MapAxis ParseMapAxis(const std::string& field, const std::string& spec);
+
+struct MapOptions {
+  MapAxis x, y;
+  MapMetric metric = MapMetric::kSpectralAbscissa;
+  int threads = 0;
+  BasinOptions basin;  // for kBasinArea: the grid run at every map point
+  bool trace_boundary = true;
+  void Validate() const;
+};
+
+struct MapSummary {
+  std::vector<double> xs, ys;
+  std::vector<double> spectral_abscissa;  // row-major: [iy * xs.size() + ix]
+  std::vector<int> hurwitz;               // Routh-Hurwitz verdict of the characteristic polynomial
+  std::vector<double> basin_area;         // kBasinArea only
+  double stable_fraction = 0.0;
+  long rhs_evaluations = 0;
+  std::vector<std::array<double, 2>> boundary;  // (x, y) points with spectral abscissa = 0
+  std::string message;
+};
+
+MapSummary StabilityMap(const Model& model, const Controller& controller, const MapOptions& options,
+                        const ProgressCallback& progress = {});
+
+}  // namespace wip

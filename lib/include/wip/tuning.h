@@ -1,0 +1,86 @@
+// Gain tuning with NLopt (the only file that touches NLopt, STYLE.md practice 8): a global
+// algorithm (ISRES, seeded) then a local polish (COBYLA), with bounds, a Hurwitz-margin
+// constraint, and a history of every evaluation. Exceptions never cross an NLopt callback: a
+// failed evaluation is recorded and scored as infeasible (STYLE.md practice 5).
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wip/control.h"
+#include "wip/io.h"
+#include "wip/model.h"
+#include "wip/parallel.h"
+
+namespace wip {
+
+enum class TuneObjective {
+  kDecay,   // minimise the spectral abscissa, subject to a damping-ratio floor
+  kBasin,   // maximise the area inside the k2 = 0 separatrix (checked at the optimum by a basin)
+  kIse,     // minimise sum of int alpha^2 dtau from a set of initial tilts, within the limits
+  kRobust,  // minimise the worst case of kDecay (or kIse) over ranges of zeta, rho, eps
+};
+std::string_view ToString(TuneObjective o);
+TuneObjective ParseTuneObjective(std::string_view name);  // throws invalid_argument("objective")
+
+struct GainBound {
+  std::string name;  // k1, k2, k3 or h0
+  double lo = 0.0, hi = 1.0;
+};
+GainBound ParseGainBound(const std::string& spec);  // NAME:LO:HI; throws invalid_argument("bound")
+
+struct TuneOptions {
+  TuneObjective objective = TuneObjective::kDecay;
+  std::vector<GainBound> bounds;     // the free gains; the others keep the controller's values
+  unsigned seed = 1;                 // the global phase is stochastic: the same seed, the same run
+  int global_evaluations = 0;        // 0: the objective's default budget (under a minute here)
+  int local_evaluations = 0;
+  double damping_floor = 0.2;        // kDecay: min over roots of -Re/|lambda|
+  double hurwitz_margin = 1e-3;      // every objective: spectral abscissa <= -margin
+  std::vector<double> initial_tilts = {0.1, 0.2, 0.3};  // kIse
+  double ise_tau = 30.0;             // kIse horizon
+  // kRobust: the parameter box sampled at its corners and centre.
+  double zeta_spread = 0.1;          // relative, zeta (1 +- spread)
+  double rho_spread = 0.1;
+  double eps_max = 0.05;             // eps in [-eps_max, eps_max]
+  bool robust_ise = false;           // kRobust over kIse instead of kDecay
+  void Validate() const;
+};
+
+struct TuneEvaluation {
+  int index = 0;
+  std::string phase;          // global, local, paper
+  Gains gains;
+  double objective = 0.0;     // the value minimised (areas are negated)
+  double constraint = 0.0;    // <= 0 when feasible
+  bool feasible = false;
+  bool failed = false;        // the evaluation threw; recorded, never propagated
+  std::string note;
+};
+
+struct TuneSummary {
+  Gains gains;                 // the optimum
+  double objective = 0.0;      // at the optimum (natural sign: areas positive)
+  double paper_objective = 0.0;  // the same objective at the paper's gains (1.5, 0.2, 0.05)
+  bool paper_feasible = false;
+  int evaluations = 0;
+  std::string termination;     // NLopt's result of the last phase
+  std::vector<TuneEvaluation> history;
+  double basin_caught_area = 0.0;  // kBasin: caught area of a basin grid at the optimum (k2 of
+                                   // the controller, > 0)
+  bool feasible = false;
+  std::string message;
+  CsvTable HistoryTable() const;
+};
+
+TuneSummary Tune(const Model& model, const Controller& controller, const TuneOptions& options,
+                 const ProgressCallback& progress = {});
+
+// The objective and constraint as Tune evaluates them (for tests and for reports):
+// returns {objective, constraint}; throws nothing (a failure gives {inf, inf}).
+std::array<double, 2> EvaluateTuneObjective(const Model& model, const Controller& controller,
+                                            const TuneOptions& options);
+
+}  // namespace wip

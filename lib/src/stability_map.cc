@@ -1,0 +1,180 @@
+#include "wip/stability_map.h"
+
+#include <cmath>
+
+#include <boost/math/tools/roots.hpp>
+#include <fmt/format.h>
+
+#include "wip/error.h"
+#include "wip/linearize.h"
+#include "wip/routh_hurwitz.h"
+
+namespace wip {
+
+std::string_view ToString(MapMetric m) {
+  switch (m) {
+    case MapMetric::kSpectralAbscissa: return "spectral_abscissa";
+    case MapMetric::kHurwitz: return "hurwitz";
+    case MapMetric::kBasinArea: return "basin_area";
+  }
+  return "?";
+}
+
+MapMetric ParseMapMetric(std::string_view name) {
+  for (MapMetric m : {MapMetric::kSpectralAbscissa, MapMetric::kHurwitz, MapMetric::kBasinArea}) {
+    if (name == ToString(m)) return m;
+  }
+  throw invalid_argument("metric", fmt::format("metric = '{}' is unknown: allowed "
+                                               "spectral_abscissa, hurwitz, basin_area", name));
+}
+
+MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
+  // NAME:LO:HI:N
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t colon = spec.find(':', start);
+    parts.push_back(spec.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  auto fail = [&]() {
+    return invalid_argument(field, fmt::format("{} = '{}' is malformed: allowed NAME:LO:HI:N, NAME "
+                                               "in k1, k2, k3, h0, eps, zeta, rho, N >= 2",
+                                               field, spec));
+  };
+  if (parts.size() != 4) throw fail();
+  MapAxis a;
+  a.parameter = ParseSweepParameter(parts[0]);
+  try {
+    size_t u1 = 0, u2 = 0, u3 = 0;
+    a.lo = std::stod(parts[1], &u1);
+    a.hi = std::stod(parts[2], &u2);
+    a.points = std::stoi(parts[3], &u3);
+    if (u1 != parts[1].size() || u2 != parts[2].size() || u3 != parts[3].size()) throw fail();
+  } catch (const std::logic_error&) {
+    throw fail();
+  }
+  if (!(a.lo < a.hi) || a.points < 2 || a.points > 100000 || !std::isfinite(a.lo) ||
+      !std::isfinite(a.hi)) {
+    throw fail();
+  }
+  return a;
+}
+
+void MapOptions::Validate() const {
+  if (x.points < 2 || y.points < 2) throw invalid_argument("x", "map axes need N >= 2 points");
+  if (!(x.lo < x.hi)) throw invalid_argument("x", "x axis must have LO < HI");
+  if (!(y.lo < y.hi)) throw invalid_argument("y", "y axis must have LO < HI");
+  if (x.parameter == y.parameter) throw invalid_argument("y", "x and y must be different parameters");
+  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  if (metric == MapMetric::kBasinArea) basin.Validate();
+}
+
+namespace {
+
+struct PointResult {
+  double abscissa = NAN;
+  int hurwitz = 0;
+};
+
+PointResult Evaluate(const Model& base_model, const Controller& base, const MapOptions& o,
+                     double xv, double yv, Model* model_out = nullptr,
+                     Controller* controller_out = nullptr) {
+  Model m = base_model;
+  Controller c = base;
+  ApplySweepValue(o.x.parameter, xv, &m, &c);
+  ApplySweepValue(o.y.parameter, yv, &m, &c);
+  PointResult r;
+  const Linearization l = Linearize(m, c);
+  if (l.found) {
+    r.abscissa = l.spectral_abscissa;
+    r.hurwitz = RouthHurwitz(l.coefficients).hurwitz ? 1 : 0;
+  }
+  if (model_out) *model_out = m;
+  if (controller_out) *controller_out = c;
+  return r;
+}
+
+}  // namespace
+
+MapSummary StabilityMap(const Model& model, const Controller& controller, const MapOptions& o,
+                        const ProgressCallback& progress) {
+  o.Validate();
+  controller.Validate();
+  MapSummary s;
+  for (int i = 0; i < o.x.points; ++i) s.xs.push_back(o.x.lo + (o.x.hi - o.x.lo) * i / (o.x.points - 1));
+  for (int j = 0; j < o.y.points; ++j) s.ys.push_back(o.y.lo + (o.y.hi - o.y.lo) * j / (o.y.points - 1));
+  // Validate every axis value once, before the parallel work.
+  {
+    Model m = model;
+    Controller c = controller;
+    for (double v : {o.x.lo, o.x.hi}) ApplySweepValue(o.x.parameter, v, &m, &c);
+    for (double v : {o.y.lo, o.y.hi}) ApplySweepValue(o.y.parameter, v, &m, &c);
+    c.Validate();
+  }
+  const size_t nx = s.xs.size(), ny = s.ys.size();
+  s.spectral_abscissa.assign(nx * ny, NAN);
+  s.hurwitz.assign(nx * ny, 0);
+  if (o.metric == MapMetric::kBasinArea) s.basin_area.assign(nx * ny, 0.0);
+  std::vector<long> evaluations(ny, 0);
+  ParallelFor(
+      ny, o.threads,
+      [&](size_t iy) {
+        for (size_t ix = 0; ix < nx; ++ix) {
+          Model m = model;
+          Controller c = controller;
+          const PointResult r = Evaluate(model, controller, o, s.xs[ix], s.ys[iy], &m, &c);
+          s.spectral_abscissa[iy * nx + ix] = r.abscissa;
+          s.hurwitz[iy * nx + ix] = r.hurwitz;
+          if (o.metric == MapMetric::kBasinArea) {
+            BasinOptions bo = o.basin;
+            bo.threads = 1;  // the map is already parallel
+            const BasinSummary b = Basin(m, c, bo);
+            s.basin_area[iy * nx + ix] = b.caught_area;
+            evaluations[iy] += b.rhs_evaluations;
+          }
+        }
+      },
+      progress ? ProgressCallback([&](size_t d, size_t t) { progress(d * nx, t * nx); })
+               : ProgressCallback());
+  long stable = 0;
+  for (int h : s.hurwitz) stable += h;
+  s.stable_fraction = static_cast<double>(stable) / static_cast<double>(s.hurwitz.size());
+  for (long e : evaluations) s.rhs_evaluations += e;
+  if (o.trace_boundary) {
+    auto abscissa = [&](double xv, double yv) { return Evaluate(model, controller, o, xv, yv).abscissa; };
+    auto crossing = [&](auto f, double a, double b, double fa, double fb) {
+      boost::math::tools::eps_tolerance<double> tol(48);
+      std::uintmax_t it = 100;
+      const auto br = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, it);
+      return 0.5 * (br.first + br.second);
+    };
+    for (size_t iy = 0; iy < ny; ++iy) {
+      for (size_t ix = 0; ix + 1 < nx; ++ix) {
+        const double fa = s.spectral_abscissa[iy * nx + ix], fb = s.spectral_abscissa[iy * nx + ix + 1];
+        if (std::isfinite(fa) && std::isfinite(fb) && (fa < 0) != (fb < 0) && fa != 0 && fb != 0) {
+          const double yv = s.ys[iy];
+          s.boundary.push_back(
+              {crossing([&](double xv) { return abscissa(xv, yv); }, s.xs[ix], s.xs[ix + 1], fa, fb), yv});
+        }
+      }
+    }
+    for (size_t ix = 0; ix < nx; ++ix) {
+      for (size_t iy = 0; iy + 1 < ny; ++iy) {
+        const double fa = s.spectral_abscissa[iy * nx + ix], fb = s.spectral_abscissa[(iy + 1) * nx + ix];
+        if (std::isfinite(fa) && std::isfinite(fb) && (fa < 0) != (fb < 0) && fa != 0 && fb != 0) {
+          const double xv = s.xs[ix];
+          s.boundary.push_back(
+              {xv, crossing([&](double yv) { return abscissa(xv, yv); }, s.ys[iy], s.ys[iy + 1], fa, fb)});
+        }
+      }
+    }
+  }
+  s.message = fmt::format("{}x{} map of {} over ({}, {}): stable fraction {:.4f}, {} boundary "
+                          "points", nx, ny, ToString(o.metric), ToString(o.x.parameter),
+                          ToString(o.y.parameter), s.stable_fraction, s.boundary.size());
+  return s;
+}
+
+}  // namespace wip

@@ -1,0 +1,385 @@
+// The only file that includes NLopt.
+#include "wip/tuning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlopt.hpp>
+
+#include "wip/basin.h"
+#include "wip/error.h"
+#include "wip/linearize.h"
+#include "wip/separatrix.h"
+#include "wip/simulate.h"
+
+namespace wip {
+
+std::string_view ToString(TuneObjective o) {
+  switch (o) {
+    case TuneObjective::kDecay: return "decay";
+    case TuneObjective::kBasin: return "basin";
+    case TuneObjective::kIse: return "ise";
+    case TuneObjective::kRobust: return "robust";
+  }
+  return "?";
+}
+
+TuneObjective ParseTuneObjective(std::string_view name) {
+  for (TuneObjective o : {TuneObjective::kDecay, TuneObjective::kBasin, TuneObjective::kIse,
+                          TuneObjective::kRobust}) {
+    if (name == ToString(o)) return o;
+  }
+  throw invalid_argument("objective", fmt::format("objective = '{}' is unknown: allowed decay, "
+                                                  "basin, ise, robust", name));
+}
+
+GainBound ParseGainBound(const std::string& spec) {
+  const auto c1 = spec.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : spec.find(':', c1 + 1);
+  GainBound b;
+  bool ok = c2 != std::string::npos;
+  if (ok) {
+    b.name = spec.substr(0, c1);
+    try {
+      size_t u1 = 0, u2 = 0;
+      const std::string lo = spec.substr(c1 + 1, c2 - c1 - 1), hi = spec.substr(c2 + 1);
+      b.lo = std::stod(lo, &u1);
+      b.hi = std::stod(hi, &u2);
+      ok = u1 == lo.size() && u2 == hi.size();
+    } catch (const std::logic_error&) {
+      ok = false;
+    }
+  }
+  if (!ok || (b.name != "k1" && b.name != "k2" && b.name != "k3" && b.name != "h0") ||
+      !std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo <= b.hi)) {
+    throw invalid_argument("bound", fmt::format("bound = '{}' is malformed: allowed NAME:LO:HI with "
+                                                "NAME in k1, k2, k3, h0 and LO <= HI", spec));
+  }
+  return b;
+}
+
+void TuneOptions::Validate() const {
+  if (bounds.empty()) throw invalid_argument("bound", "tuning needs at least one --bound NAME:LO:HI");
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (bounds[i].name == bounds[j].name) {
+        throw invalid_argument("bound", "bound " + bounds[i].name + " is given twice");
+      }
+    }
+  }
+  if (global_evaluations < 0 || local_evaluations < 0) {
+    throw invalid_argument("evaluations", "evaluation budgets must be >= 0");
+  }
+  RequireInRange("damping_floor", damping_floor, 0.0, 1.0, true, true);
+  RequireNonNegative("hurwitz_margin", hurwitz_margin);
+  for (double t : initial_tilts) RequireInRange("initial_tilts", t, -M_PI / 2, M_PI / 2, false, false);
+  RequirePositive("ise_tau", ise_tau);
+  RequireInRange("zeta_spread", zeta_spread, 0.0, 1.0, true, false);
+  RequireInRange("rho_spread", rho_spread, 0.0, 1.0, true, false);
+  RequireInRange("eps_max", eps_max, 0.0, M_PI / 2, true, false);
+}
+
+namespace {
+
+constexpr double kInfeasible = 1e10;
+
+// {objective, constraint <= 0} of the decay objective for one model.
+std::array<double, 2> Decay(const Model& m, const Controller& c, const TuneOptions& o) {
+  const Linearization l = Linearize(m, c);
+  if (!l.found) return {kInfeasible, kInfeasible};
+  const double margin = l.spectral_abscissa + o.hurwitz_margin;
+  const double damping = o.damping_floor - l.damping_ratio;
+  return {l.spectral_abscissa, std::max(margin, damping)};
+}
+
+// Integrated squared error of alpha from each initial tilt, with the torque and wheel-speed
+// limits as constraints (the runs are unsaturated: the limits bound what the gains may demand).
+std::array<double, 2> Ise(const Model& m, const Controller& c, const TuneOptions& o) {
+  const Linearization l = Linearize(m, c);
+  if (!l.found) return {kInfeasible, kInfeasible};
+  double constraint = l.spectral_abscissa + o.hurwitz_margin;
+  double total = 0.0;
+  Controller free = c;
+  free.torque_limit.reset();
+  free.wheel_speed_limit.reset();
+  for (double tilt : o.initial_tilts) {
+    SimulateOptions so;
+    so.equations = m.is_straight() ? Equations::kReduced : Equations::kFull;
+    so.tau_end = o.ise_tau;
+    so.rtol = 1e-8;
+    so.atol = 1e-10;
+    so.dt_out = 0.01;
+    State s0;
+    s0.alpha = tilt;
+    const SimulateSummary run = Simulate(m, free, s0, so);
+    if (run.termination != Termination::kReachedEnd) return {kInfeasible, kInfeasible};
+    const auto& t = run.trajectory;
+    // Simpson on the uniform samples (tau_end is a multiple of dt_out).
+    const size_t n = (t.size() - 1) & ~size_t{1};
+    for (size_t i = 0; i + 2 <= n; i += 2) {
+      const double h = t[i + 1].tau - t[i].tau;
+      const double a0 = t[i].state.alpha, a1 = t[i + 1].state.alpha, a2 = t[i + 2].state.alpha;
+      total += h / 3 * (a0 * a0 + 4 * a1 * a1 + a2 * a2);
+    }
+    double max_h = 0.0, max_speed = 0.0;
+    for (const Sample& p : t) {
+      max_h = std::max(max_h, std::fabs(Torque(c, p.state.alpha, p.state.alpha_dot, p.state.A)));
+      max_speed = std::max(max_speed, std::fabs(p.state.beta_dot));
+    }
+    if (c.torque_limit) constraint = std::max(constraint, max_h / *c.torque_limit - 1.0);
+    if (c.wheel_speed_limit) constraint = std::max(constraint, max_speed / *c.wheel_speed_limit - 1.0);
+  }
+  return {total, constraint};
+}
+
+std::array<double, 2> Basin(const Model& m, const Controller& c, const TuneOptions& o) {
+  const Linearization l = Linearize(m, c);
+  const double constraint = l.found ? l.spectral_abscissa + o.hurwitz_margin : kInfeasible;
+  const SeparatrixSummary s = TraceSeparatrix(m, c.gains);
+  return {s.found() ? -s.area : 0.0, constraint};
+}
+
+std::array<double, 2> Robust(const Model& m, const Controller& c, const TuneOptions& o) {
+  std::array<double, 2> worst{-std::numeric_limits<double>::infinity(),
+                              -std::numeric_limits<double>::infinity()};
+  const double z = m.zeta(), r = m.rho();
+  std::vector<std::array<double, 3>> box;
+  for (double dz : {-1.0, 1.0}) {
+    for (double dr : {-1.0, 1.0}) {
+      for (double de : {-1.0, 1.0}) box.push_back({dz, dr, de});
+    }
+  }
+  box.push_back({0.0, 0.0, 0.0});
+  for (const auto& corner : box) {
+    const Model mm(Params(z * (1 + corner[0] * o.zeta_spread), r * (1 + corner[1] * o.rho_spread)),
+                   m.preset(), corner[2] == 0.0 && o.eps_max == 0.0
+                                   ? Surface(Flat{})
+                                   : Surface(Incline{corner[2] * o.eps_max}));
+    const auto v = o.robust_ise ? Ise(mm, c, o) : Decay(mm, c, o);
+    worst[0] = std::max(worst[0], v[0]);
+    worst[1] = std::max(worst[1], v[1]);
+  }
+  return worst;
+}
+
+}  // namespace
+
+std::array<double, 2> EvaluateTuneObjective(const Model& model, const Controller& controller,
+                                            const TuneOptions& options) {
+  try {
+    switch (options.objective) {
+      case TuneObjective::kDecay: return Decay(model, controller, options);
+      case TuneObjective::kIse: return Ise(model, controller, options);
+      case TuneObjective::kBasin: return Basin(model, controller, options);
+      case TuneObjective::kRobust: return Robust(model, controller, options);
+    }
+  } catch (const std::exception&) {
+  }
+  return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+}
+
+CsvTable TuneSummary::HistoryTable() const {
+  CsvTable t({"index", "phase", "k1", "k2", "k3", "h0", "objective", "constraint", "feasible",
+              "failed"});
+  for (const TuneEvaluation& e : history) {
+    t.AddTextRow({std::to_string(e.index), e.phase, FormatNumber(e.gains.k1),
+                  FormatNumber(e.gains.k2), FormatNumber(e.gains.k3), FormatNumber(e.gains.h0),
+                  FormatNumber(e.objective), FormatNumber(e.constraint), e.feasible ? "1" : "0",
+                  e.failed ? "1" : "0"});
+  }
+  return t;
+}
+
+namespace {
+
+struct Problem {
+  const Model* model;
+  Controller base;
+  const TuneOptions* options;
+  std::vector<GainBound> bounds;
+  std::vector<TuneEvaluation>* history;
+  std::string phase;
+  const ProgressCallback* progress;
+  int budget = 0;
+  // Cache of the last evaluation (NLopt asks for the objective and the constraint separately).
+  std::vector<double> last_x;
+  std::array<double, 2> last{0.0, 0.0};
+
+  Gains GainsAt(const double* x) const {
+    Gains g = base.gains;
+    for (size_t i = 0; i < bounds.size(); ++i) {
+      if (bounds[i].name == "k1") g.k1 = x[i];
+      if (bounds[i].name == "k2") g.k2 = x[i];
+      if (bounds[i].name == "k3") g.k3 = x[i];
+      if (bounds[i].name == "h0") g.h0 = x[i];
+    }
+    return g;
+  }
+
+  const std::array<double, 2>& At(const double* x) {
+    const std::vector<double> key(x, x + bounds.size());
+    if (key == last_x) return last;
+    TuneEvaluation e;
+    e.index = static_cast<int>(history->size());
+    e.phase = phase;
+    e.gains = GainsAt(x);
+    Controller c = base;
+    c.gains = e.gains;
+    try {
+      last = EvaluateTuneObjective(*model, c, *options);
+      e.failed = !std::isfinite(last[0]) || !std::isfinite(last[1]);
+    } catch (...) {  // never across the callback
+      e.failed = true;
+    }
+    if (e.failed) {
+      last = {kInfeasible, kInfeasible};
+      e.note = "evaluation failed";
+    }
+    e.objective = last[0];
+    e.constraint = last[1];
+    e.feasible = !e.failed && last[1] <= 0.0;
+    history->push_back(e);
+    last_x = key;
+    if (*progress) (*progress)(history->size(), static_cast<size_t>(budget));
+    return last;
+  }
+};
+
+double ObjectiveCallback(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  return static_cast<Problem*>(data)->At(x)[0];
+}
+
+double ConstraintCallback(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;
+  return static_cast<Problem*>(data)->At(x)[1];
+}
+
+std::string ResultName(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval_reached";
+    case nlopt::FTOL_REACHED: return "ftol_reached";
+    case nlopt::XTOL_REACHED: return "xtol_reached";
+    case nlopt::MAXEVAL_REACHED: return "maxeval_reached";
+    case nlopt::MAXTIME_REACHED: return "maxtime_reached";
+    default: return "failure";
+  }
+}
+
+}  // namespace
+
+TuneSummary Tune(const Model& model, const Controller& controller, const TuneOptions& o,
+                 const ProgressCallback& progress) {
+  o.Validate();
+  controller.Validate();
+  for (const GainBound& b : o.bounds) {
+    RequireFinite(b.name, b.lo);
+    RequireFinite(b.name, b.hi);
+  }
+  const bool heavy = o.objective == TuneObjective::kIse ||
+                     (o.objective == TuneObjective::kRobust && o.robust_ise);
+  const int global = o.global_evaluations > 0 ? o.global_evaluations
+                     : o.objective == TuneObjective::kBasin ? 300 : heavy ? 400 : 1500;
+  const int local = o.local_evaluations > 0 ? o.local_evaluations
+                    : o.objective == TuneObjective::kBasin ? 100 : heavy ? 150 : 400;
+  TuneSummary s;
+  Problem p{&model, controller, &o, o.bounds, &s.history, "global", &progress, global + local, {}, {0.0, 0.0}};
+  const unsigned n = static_cast<unsigned>(o.bounds.size());
+  std::vector<double> lo, hi, x;
+  for (const GainBound& b : o.bounds) {
+    lo.push_back(b.lo);
+    hi.push_back(b.hi);
+    x.push_back(0.5 * (b.lo + b.hi));
+  }
+  nlopt::srand(o.seed);
+  double best = 0.0;
+  nlopt::result result = nlopt::FAILURE;
+  {
+    nlopt::opt opt(nlopt::GN_ISRES, n);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(ObjectiveCallback, &p);
+    opt.add_inequality_constraint(ConstraintCallback, &p, 0.0);
+    opt.set_maxeval(global);
+    try {
+      result = opt.optimize(x, best);
+    } catch (const std::exception&) {
+      result = nlopt::FAILURE;
+    }
+  }
+  // Start the local phase from the best feasible point seen (ISRES returns its own best).
+  const TuneEvaluation* incumbent = nullptr;
+  for (const TuneEvaluation& e : s.history) {
+    if (e.feasible && (incumbent == nullptr || e.objective < incumbent->objective)) incumbent = &e;
+  }
+  if (incumbent != nullptr) {
+    const Gains g = incumbent->gains;
+    for (size_t i = 0; i < n; ++i) {
+      const std::string& name = o.bounds[i].name;
+      x[i] = name == "k1" ? g.k1 : name == "k2" ? g.k2 : name == "k3" ? g.k3 : g.h0;
+    }
+  }
+  p.phase = "local";
+  p.last_x.clear();
+  {
+    nlopt::opt opt(nlopt::LN_COBYLA, n);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(ObjectiveCallback, &p);
+    opt.add_inequality_constraint(ConstraintCallback, &p, 0.0);
+    opt.set_maxeval(local);
+    opt.set_xtol_rel(1e-10);
+    opt.set_ftol_abs(1e-14);
+    std::vector<double> dx;
+    for (size_t i = 0; i < n; ++i) dx.push_back(std::max(1e-6, 0.05 * (hi[i] - lo[i])));
+    opt.set_initial_step(dx);
+    try {
+      result = opt.optimize(x, best);
+    } catch (const std::exception&) {
+      result = nlopt::FAILURE;
+    }
+  }
+  s.termination = ResultName(result);
+  s.evaluations = static_cast<int>(s.history.size());
+  // The optimum: the best feasible evaluation of both phases.
+  incumbent = nullptr;
+  for (const TuneEvaluation& e : s.history) {
+    if (e.feasible && (incumbent == nullptr || e.objective < incumbent->objective)) incumbent = &e;
+  }
+  const bool negate = o.objective == TuneObjective::kBasin;
+  if (incumbent != nullptr) {
+    s.feasible = true;
+    s.gains = incumbent->gains;
+    s.objective = negate ? -incumbent->objective : incumbent->objective;
+  } else {
+    s.gains = p.GainsAt(x.data());
+    s.objective = NAN;
+  }
+  Controller paper = controller;
+  paper.gains = {1.5, 0.2, 0.05, 0.0};
+  const auto at_paper = EvaluateTuneObjective(model, paper, o);
+  s.paper_objective = negate ? -at_paper[0] : at_paper[0];
+  s.paper_feasible = at_paper[1] <= 0.0;
+  if (o.objective == TuneObjective::kBasin && s.feasible) {
+    Controller c = controller;
+    c.gains = s.gains;
+    BasinOptions bo;
+    bo.alpha_points = bo.alpha_dot_points = 40;
+    bo.alpha_lo = bo.alpha_dot_lo = -2.0;
+    bo.alpha_hi = bo.alpha_dot_hi = 2.0;
+    bo.fate.tau_end = 200.0;
+    if (c.gains.k2 > 0) s.basin_caught_area = wip::Basin(model, c, bo).caught_area;
+  }
+  s.message = fmt::format("{}: {} evaluations, optimum {:.10g} at k1 = {:.8g}, k2 = {:.8g}, "
+                          "k3 = {:.8g}, h0 = {:.8g} (paper's gains: {:.10g})", ToString(o.objective),
+                          s.evaluations, s.objective, s.gains.k1, s.gains.k2, s.gains.k3,
+                          s.gains.h0, s.paper_objective);
+  return s;
+}
+
+}  // namespace wip

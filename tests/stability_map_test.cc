@@ -1,0 +1,76 @@
+#include "wip/stability_map.h"
+
+#include <cmath>
+
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+#include "wip/routh_hurwitz.h"
+
+namespace wip {
+namespace {
+
+const Params kParams(reference::kZeta, reference::kRho);
+
+MapOptions K2K3(int n) {
+  MapOptions o;
+  o.x = {SweepParameter::kK2, 0.01, 1.0, n};
+  o.y = {SweepParameter::kK3, 0.01, 1.0, n};
+  return o;
+}
+
+Controller Pid() {
+  Controller c;
+  c.gains = {1.5, 0.2, 0.05, 0.0};
+  return c;
+}
+
+TEST(StabilityMap, TracedBoundaryIsTheExactK3MaxLine) {
+  const Model m(kParams, Preset::kPaper);
+  const MapSummary s = StabilityMap(m, Pid(), K2K3(41));
+  ASSERT_GT(s.boundary.size(), 20u);
+  for (const auto& p : s.boundary) {
+    // k3 = k2 (k1 S - zeta/2 - 1) = 1.86 k2 (ERRATA row 51); the root finder is exact to 1e-9.
+    EXPECT_NEAR(p[1], 1.86 * p[0], 1e-8) << p[0] << ", " << p[1];
+  }
+}
+
+TEST(StabilityMap, HurwitzCellsAgreeWithTheClosedFormAndTheSpectralAbscissa) {
+  const Model m(kParams, Preset::kPaper);
+  const MapSummary s = StabilityMap(m, Pid(), K2K3(30));
+  int stable = 0;
+  for (size_t iy = 0; iy < s.ys.size(); ++iy) {
+    for (size_t ix = 0; ix < s.xs.size(); ++ix) {
+      const size_t k = iy * s.xs.size() + ix;
+      const bool closed = PidStabilityConditions(m, {1.5, s.xs[ix], s.ys[iy], 0.0}).hurwitz;
+      if (std::fabs(s.ys[iy] - 1.86 * s.xs[ix]) < 1e-9) continue;
+      EXPECT_EQ(s.hurwitz[k] == 1, closed);
+      EXPECT_EQ(s.spectral_abscissa[k] < 0, closed);
+      stable += s.hurwitz[k];
+    }
+  }
+  EXPECT_NEAR(s.stable_fraction, stable / 900.0, 1e-12);
+}
+
+TEST(StabilityMap, ResultsDoNotDependOnTheThreadCount) {
+  const Model m(kParams, Preset::kPaper);
+  MapOptions o = K2K3(20);
+  o.threads = 1;
+  const MapSummary a = StabilityMap(m, Pid(), o);
+  o.threads = 2;
+  const MapSummary b = StabilityMap(m, Pid(), o);
+  EXPECT_EQ(a.spectral_abscissa, b.spectral_abscissa);
+  EXPECT_EQ(a.hurwitz, b.hurwitz);
+}
+
+TEST(StabilityMap, AxisSpecsAreValidated) {
+  const MapAxis a = ParseMapAxis("x", "k1:0.5:3:11");
+  EXPECT_EQ(a.parameter, SweepParameter::kK1);
+  EXPECT_EQ(a.points, 11);
+  EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "k1:0.5:3"), "x", "NAME:LO:HI:N");
+  EXPECT_INVALID_ARGUMENT(ParseMapAxis("y", "k1:3:0.5:10"), "y", "NAME:LO:HI:N");
+  EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "kk:0:1:10"), "param", "k1, k2");
+  EXPECT_INVALID_ARGUMENT(ParseMapMetric("speed"), "metric", "spectral_abscissa");
+}
+
+}  // namespace
+}  // namespace wip

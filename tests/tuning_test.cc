@@ -1,0 +1,111 @@
+#include "wip/tuning.h"
+
+#include <cmath>
+
+#include "test_utilities/matchers.h"
+#include "test_utilities/reference.h"
+#include "wip/linearize.h"
+
+namespace wip {
+namespace {
+
+const Params kParams(reference::kZeta, reference::kRho);
+
+Controller Pd(double k1, double k2) {
+  Controller c;
+  c.gains = {k1, k2, 0.0, 0.0};
+  return c;
+}
+
+TEST(Tune, DecayReachesTheCriticalDampingOptimum) {
+  // PD on flat ground at fixed k1: lambda^2 + k2 S lambda + c = 0, c = k1 S - zeta/2 - 1. The
+  // spectral abscissa is smallest, -sqrt(c), at critical damping k2* = 2 sqrt(c)/S
+  // (golden_smooth.json horizontal_PD.P.cases[1] k2_focus_to_node = 0.5205412861444983).
+  const Model m(kParams, Preset::kPaper);
+  TuneOptions o;
+  o.objective = TuneObjective::kDecay;
+  o.damping_floor = 0.0;
+  o.bounds = {{"k2", 0.0, 2.0}};
+  const TuneSummary s = Tune(m, Pd(1.5, 0.05), o);
+  ASSERT_TRUE(s.feasible);
+  const double c = 1.5 * 5.24 - 6.0;
+  EXPECT_NEAR(s.objective, -std::sqrt(c), 1e-6);
+  EXPECT_NEAR(s.gains.k2, 0.5205412861444983, 1e-3);  // flat minimum: the abscissa is a kink
+  EXPECT_EQ(s.gains.k1, 1.5);
+}
+
+TEST(Tune, IsReproducibleWithASeed) {
+  const Model m(kParams, Preset::kPaper);
+  TuneOptions o;
+  o.objective = TuneObjective::kDecay;
+  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 1.0}};
+  o.seed = 123;
+  Controller c = Pd(1.5, 0.2);
+  c.gains.k3 = 0.05;
+  const TuneSummary a = Tune(m, c, o);
+  const TuneSummary b = Tune(m, c, o);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (size_t i = 0; i < a.history.size(); ++i) {
+    EXPECT_EQ(a.history[i].objective, b.history[i].objective);
+  }
+  EXPECT_EQ(a.gains, b.gains);
+  // Better than the paper's gains (spectral abscissa -0.1520).
+  EXPECT_LT(a.objective, a.paper_objective);
+  EXPECT_NEAR(a.paper_objective, -0.15198831831776283, 1e-10);
+}
+
+TEST(Tune, EveryFeasibleRecordedEvaluationRespectsTheConstraints) {
+  const Model m(kParams, Preset::kPaper);
+  TuneOptions o;
+  o.objective = TuneObjective::kDecay;
+  o.damping_floor = 0.4;
+  o.hurwitz_margin = 0.05;
+  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.0, 2.0}, {"k3", -0.5, 1.0}};
+  Controller c = Pd(1.5, 0.2);
+  c.gains.k3 = 0.05;
+  const TuneSummary s = Tune(m, c, o);
+  int feasible = 0;
+  for (const TuneEvaluation& e : s.history) {
+    if (!e.feasible) continue;
+    ++feasible;
+    Controller at = c;
+    at.gains = e.gains;
+    const Linearization l = Linearize(m, at);
+    EXPECT_LE(l.spectral_abscissa, -0.05 + 1e-12);
+    EXPECT_GE(l.damping_ratio, 0.4 - 1e-12);
+    for (const GainBound& b : o.bounds) {
+      const double v = b.name == "k1" ? e.gains.k1 : b.name == "k2" ? e.gains.k2 : e.gains.k3;
+      EXPECT_GE(v, b.lo);
+      EXPECT_LE(v, b.hi);
+    }
+  }
+  EXPECT_GT(feasible, 10);
+}
+
+TEST(Tune, IseWithinTorqueLimitsBeatsThePapersGains) {
+  const Model m(kParams, Preset::kPaper);
+  Controller c = Pd(1.5, 0.2);
+  c.gains.k3 = 0.05;
+  c.torque_limit = 2.0;
+  c.wheel_speed_limit = 10.0;
+  TuneOptions o;
+  o.objective = TuneObjective::kIse;
+  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 0.5}};
+  o.global_evaluations = 150;
+  o.local_evaluations = 60;
+  const TuneSummary s = Tune(m, c, o);
+  ASSERT_TRUE(s.feasible);
+  EXPECT_TRUE(s.paper_feasible);
+  EXPECT_LT(s.objective, s.paper_objective);
+}
+
+TEST(Tune, BadBoundsNameTheOption) {
+  EXPECT_INVALID_ARGUMENT(ParseGainBound("k4:0:1"), "bound", "NAME in k1, k2, k3, h0");
+  EXPECT_INVALID_ARGUMENT(ParseGainBound("k1:2:1"), "bound", "LO <= HI");
+  EXPECT_INVALID_ARGUMENT(ParseTuneObjective("fast"), "objective", "decay, basin, ise, robust");
+  TuneOptions o;
+  EXPECT_INVALID_ARGUMENT(o.Validate(), "bound", "at least one");
+}
+
+}  // namespace
+}  // namespace wip
