@@ -13,5 +13,6 @@ using Runner = std::function<int()>;
 void RegisterSimulate(CLI::App& app, Runner* runner);
 void RegisterPhaseCommands(CLI::App& app, Runner* runner);
 void RegisterPidCommands(CLI::App& app, Runner* runner);
+void RegisterSoftCommands(CLI::App& app, Runner* runner);
 
 }  // namespace wip::cli

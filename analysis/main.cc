@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   RegisterSimulate(app, &runner);
   RegisterPhaseCommands(app, &runner);
   RegisterPidCommands(app, &runner);
+  RegisterSoftCommands(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

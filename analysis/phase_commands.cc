@@ -13,6 +13,7 @@
 #include "wip/error.h"
 #include "wip/io.h"
 #include "wip/separatrix.h"
+#include "wip/soft.h"
 #include "wip/sweep.h"
 #include "wip/uneven.h"
 
@@ -47,7 +48,58 @@ json FoldJson(const Fold& f, std::string_view parameter) {
 struct EquilibriaArgs {
   ModelOptions model;
   std::vector<double> range;
+  int branch = 0;
 };
+
+// Soft ground: the equilibria of the slip branch sgn beta' = branch, which of them are virtual,
+// the blocked-wheel equilibria and whether the branch fixed point is an equilibrium of the
+// inclusion (SOFT.md sections 2, D2-D4, D13).
+int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
+  const std::vector<int> branches = a.branch != 0 ? std::vector<int>{a.branch} : std::vector<int>{1, -1};
+  const bool pid = r.controller.is_pid();
+  json j = Envelope(r.model, r.controller);
+  j["equilibria"] = json::array();
+  for (int b : branches) {
+    for (const BranchEquilibrium& e : BranchEquilibria(r.model, r.controller, b)) {
+      json q = EquilibriumJson(e.equilibrium, pid);
+      q["branch"] = b;
+      q["virtual"] = e.is_virtual;
+      j["equilibria"].push_back(q);
+    }
+  }
+  j["blocked_wheel"] = json::array();
+  for (const BlockedEquilibrium& e : BlockedWheelEquilibria(r.model, r.controller)) {
+    j["blocked_wheel"].push_back({{"alpha", e.alpha}, {"required_friction", e.required_friction},
+                                  {"sticks", e.sticks}, {"eigenvalues", ComplexListJson(e.eigenvalues)}});
+  }
+  const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
+  j["branch_fixed_point"] = {{"A_plus", ic.A_branch}, {"slip_beta_ddot", ic.slip_beta_ddot},
+                             {"stick_alpha_ddot", ic.stick_alpha_ddot}, {"f_over_nu", ic.f_over_nu},
+                             {"equilibrium_of_inclusion", ic.equilibrium_of_inclusion},
+                             {"stick_roots", ComplexListJson(ic.stick_roots)}};
+  j["k1_threshold"] = K1Threshold(r.model);
+  j["folds"] = json::array();
+  if (a.model.json) {
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip equilibria: soft ground, nu = %g, model %s\n", r.model.nu(),
+              std::string(ToString(r.model.preset())).c_str());
+  for (const auto& q : j["equilibria"]) {
+    std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s\n", q["branch"].get<int>(),
+                q["alpha"].get<double>(), q["type"].get<std::string>().c_str(),
+                q["beta_ddot"].get<double>(), q["virtual"].get<bool>() ? "  (virtual)" : "");
+  }
+  for (const auto& q : j["blocked_wheel"]) {
+    std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)\n", q["alpha"].get<double>(),
+                q["required_friction"].get<double>(), q["sticks"].get<bool>() ? "sticks" : "slips");
+  }
+  std::printf("  branch fixed point A+ = %.10g: slip beta'' = %.6g, stick alpha'' = %.6g -> %s\n",
+              ic.A_branch, ic.slip_beta_ddot, ic.stick_alpha_ddot,
+              ic.equilibrium_of_inclusion ? "an equilibrium of the inclusion"
+                                          : "not an equilibrium of the inclusion");
+  return 0;
+}
 
 int RunEquilibria(const EquilibriaArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
@@ -56,10 +108,8 @@ int RunEquilibria(const EquilibriaArgs& a) {
     o.lo = a.range[0];
     o.hi = a.range[1];
   }
-  if (r.model.is_soft()) {
-    throw invalid_argument("surface", "soft-ground branch equilibria are computed by "
-                                      "`wip equilibria --surface soft --branch`, not yet available");
-  }
+  if (r.model.is_soft()) return RunSoftEquilibria(a, r);
+  if (a.branch != 0) throw invalid_argument("branch", "--branch needs --surface soft");
   const EquilibriaSummary s = FindEquilibria(r.model, r.controller, o);
   const double k1_star = K1Threshold(r.model);
   std::vector<json> folds;
@@ -401,6 +451,7 @@ void RegisterPhaseCommands(CLI::App& app, Runner* runner) {
     AddModelOptions(sub, &args->model);
     sub->add_option("--range", args->range, "search interval LO HI for alpha (default -pi pi)")
         ->expected(2);
+    sub->add_option("--branch", args->branch, "soft ground: slip branch +1 or -1 (default both)");
     sub->callback([runner, args] { *runner = [args] { return RunEquilibria(*args); }; });
   }
   {

@@ -11,6 +11,7 @@
 #include "wip/error.h"
 #include "wip/io.h"
 #include "wip/simulate.h"
+#include "wip/soft.h"
 
 namespace wip::cli {
 namespace {
@@ -28,6 +29,10 @@ struct SimulateArgs {
   double caught_radius = 1e-3;
   bool stop_when_caught = false;
   std::string threshold;
+  double delta = 1e-4;
+  double noise = 0.0;
+  unsigned seed = 0;
+  bool method_given = false;
 };
 
 json StateJson(const State& s) {
@@ -73,8 +78,80 @@ Threshold ParseThreshold(const std::string& spec) {
   return t;
 }
 
+int RunSoft(const SimulateArgs& a, const Resolved& r) {
+  SoftOptions o;
+  o.method = ParseSoftMethod(a.method_given ? a.method : "filippov");
+  o.tau_end = a.tau;
+  o.rtol = a.rtol;
+  o.atol = a.atol;
+  o.step = a.step;
+  o.delta = a.delta;
+  o.dt_out = a.dt_out > 0 ? a.dt_out : (a.model.out.empty() ? 0.0 : 0.1);
+  o.fall_angle = a.fall_angle;
+  if (a.noise > 0) {
+    Kicks k;
+    k.amplitude = a.noise;
+    k.seed = a.seed;
+    o.kicks = k;
+  }
+  const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
+  if (!a.model.out.empty()) {
+    CsvTable table({"tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode"},
+                   {fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, rtol "
+                                "{:g}, atol {:g}, step {:g}", Version(), ToString(r.model.preset()),
+                                r.model.nu(), ToString(o.method), a.rtol, a.atol, a.step)});
+    for (size_t i = 0; i < s.trajectory.size(); ++i) {
+      const Sample& p = s.trajectory[i];
+      table.AddRow({p.tau, p.state.alpha, p.state.alpha_dot, p.state.beta, p.state.beta_dot,
+                    p.state.A, static_cast<double>(s.trajectory_modes[i])});
+    }
+    table.Write(a.model.out);
+  }
+  if (a.model.json) {
+    json j = Envelope(r.model, r.controller);
+    json final = StateJson(s.final);
+    final["tau"] = s.tau_final;
+    final["mode"] = s.final_mode;
+    j["final"] = final;
+    j["events"] = json::array();
+    for (const Event& e : s.events) {
+      j["events"].push_back({{"tau", e.tau}, {"kind", ToString(e.kind)},
+                             {"mode_after", e.mode_after}, {"state", StateJson(e.state)}});
+    }
+    j["switches"] = json::array();
+    for (const auto& [tau, dir] : s.switches) j["switches"].push_back({{"tau", tau}, {"direction", dir}});
+    j["steps"] = s.steps;
+    j["rejected"] = s.rejected;
+    j["rhs_evaluations"] = s.rhs_evaluations;
+    j["zeno_fallbacks"] = s.zeno_fallbacks;
+    j["termination"] = ToString(s.termination);
+    j["method"] = ToString(o.method);
+    std::printf("%s\n", j.dump(1).c_str());
+    return 0;
+  }
+  std::printf("wip simulate: model %s on soft ground (nu = %g), method %s, k1 = %g, k2 = %g, k3 = %g\n",
+              std::string(ToString(r.model.preset())).c_str(), r.model.nu(),
+              std::string(ToString(o.method)).c_str(), r.controller.gains.k1, r.controller.gains.k2,
+              r.controller.gains.k3);
+  std::printf("  %s\n", s.message.c_str());
+  std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  beta' = %.12g  "
+              "A = %.12g  mode %+d\n", s.tau_final, s.final.alpha, s.final.alpha_dot, s.final.beta,
+              s.final.beta_dot, s.final.A, s.final_mode);
+  size_t shown = 0;
+  for (const Event& e : s.events) {
+    if (++shown > 12) {
+      std::printf("  ... %zu more events (--json lists all)\n", s.events.size() - 12);
+      break;
+    }
+    std::printf("  event %-6s at tau = %.10f -> mode %+d\n", std::string(ToString(e.kind)).c_str(),
+                e.tau, e.mode_after);
+  }
+  return 0;
+}
+
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  if (r.model.is_soft()) return RunSoft(a, r);
   SimulateOptions o;
   o.method = ParseMethod(a.method);
   if (a.equations == "full") o.equations = Equations::kFull;
@@ -152,7 +229,10 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--A0", args->initial.A, "initial integral state A");
   sub->add_option("--tau", args->tau, "end time in tau = sqrt(g/l) t")->capture_default_str();
   sub->add_option("--dt-out", args->dt_out, "trajectory spacing (default 0.01 with --out)");
-  sub->add_option("--method", args->method, "dopri5 | rk4 | rk78")->capture_default_str();
+  sub->add_option("--method", args->method,
+                  "dopri5 | rk4 | rk78; on soft ground filippov | naive-sign | tanh | moreau-jean")
+      ->capture_default_str()
+      ->each([args](const std::string&) { args->method_given = true; });
   sub->add_option("--equations", args->equations, "full (2-DOF) | reduced (straight paths)")
       ->capture_default_str();
   sub->add_option("--rtol", args->rtol, "relative tolerance")->capture_default_str();
@@ -165,6 +245,9 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_flag("--stop-when-caught", args->stop_when_caught, "end the run when caught");
   sub->add_option("--threshold", args->threshold, "NAME:VALUE[:up|down]: stop when crossed");
+  sub->add_option("--delta", args->delta, "tanh regularisation width (soft)")->capture_default_str();
+  sub->add_option("--noise", args->noise, "kicks noise*U(-1,1) on alpha' and beta' every 0.1 (soft)");
+  sub->add_option("--seed", args->seed, "seed of the kicks");
   sub->callback([runner, args] { *runner = [args] { return Run(*args); }; });
 }
 

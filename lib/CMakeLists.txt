@@ -18,6 +18,7 @@ add_library(wip
   src/routh_hurwitz.cc
   src/stability_map.cc
   src/tuning.cc
+  src/soft.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC

@@ -21,6 +21,7 @@ set(WIP_TESTS
   routh_hurwitz_test
   stability_map_test
   tuning_test
+  soft_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

@@ -243,6 +243,52 @@ TEST(CliTune, ReportsGainsObjectiveAndThePapersValue) {
   EXPECT_EQ(RunCli("tune --bound k9:0:1").status, 2);
 }
 
+TEST(CliSoft, FilippovSimulationListsModeEvents) {
+  const auto r = RunCli("simulate --surface soft --method filippov --alpha0 -0.1 --alpha-dot0 -0.1 "
+                        "--tau 1000 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GE(j["events"].size(), 2u);
+  // golden_soft.json pid.exact.IC1_bd0.events[0..1]
+  EXPECT_EQ(j["events"][0]["kind"], "stick");
+  EXPECT_NEAR(j["events"][0]["tau"].get<double>(), 741.5648179065994, 1e-5);
+  EXPECT_EQ(j["events"][1]["kind"], "slip");
+  EXPECT_EQ(j["events"][1]["mode_after"].get<int>(), 1);
+  EXPECT_EQ(j["final"]["mode"].get<int>(), 1);
+  for (const char* m : {"naive-sign", "tanh", "moreau-jean"}) {
+    EXPECT_EQ(RunCli(std::string("simulate --surface soft --tau 10 --method ") + m).status, 0) << m;
+  }
+  EXPECT_EQ(RunCli("simulate --surface soft --method dopri5").status, 2);
+}
+
+TEST(CliCycle, JsonReportsPeriodDwellAndNoise) {
+  const auto r = RunCli("cycle --noise 1e-6 --runs 2 --noise-horizon 900 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // golden_soft.json pid.exact.IC1_bd0.period and stick_dwell
+  EXPECT_NEAR(j["period"].get<double>(), 1925.1868606790729, 1e-4);
+  EXPECT_NEAR(j["stick_dwell"].get<double>(), 4.976413443030651, 1e-5);
+  for (const char* key : {"switch_times", "amplitude", "contraction", "noise"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"switch_time_mean", "switch_time_std", "period_mean", "period_std",
+                          "wrong_way_fraction"}) {
+    EXPECT_TRUE(j["noise"].contains(key)) << key;
+  }
+}
+
+TEST(CliEquilibria, SoftBranchesMarkVirtualRoots) {
+  const auto r = RunCli("equilibria --surface soft --nu 0.5 --k3 0 --branch 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["equilibria"].size(), 3u);
+  EXPECT_TRUE(j["equilibria"][0]["virtual"].get<bool>());
+  EXPECT_FALSE(j["equilibria"][1]["virtual"].get<bool>());
+  // golden_soft.json pd_stationary_points.branches["s=+1"].roots[1]
+  EXPECT_NEAR(j["equilibria"][1]["alpha"].get<double>(), 0.13694028270838146, 1e-10);
+  EXPECT_EQ(RunCli("equilibria --surface soft --branch 2").status, 2);
+}
+
 TEST(CliHelp, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   const auto v = RunCli("--version");
