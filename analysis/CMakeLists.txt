@@ -5,6 +5,7 @@ add_executable(wip_cli
   phase_commands.cc
   pid_commands.cc
   soft_commands.cc
+  report_command.cc
 )
 set_target_properties(wip_cli PROPERTIES OUTPUT_NAME wip)
 target_compile_definitions(wip_cli PRIVATE WIP_VERSION="${PROJECT_VERSION}")

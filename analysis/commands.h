@@ -14,5 +14,6 @@ void RegisterSimulate(CLI::App& app, Runner* runner);
 void RegisterPhaseCommands(CLI::App& app, Runner* runner);
 void RegisterPidCommands(CLI::App& app, Runner* runner);
 void RegisterSoftCommands(CLI::App& app, Runner* runner);
+void RegisterReportCommand(CLI::App& app, Runner* runner);
 
 }  // namespace wip::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   RegisterPhaseCommands(app, &runner);
   RegisterPidCommands(app, &runner);
   RegisterSoftCommands(app, &runner);
+  RegisterReportCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

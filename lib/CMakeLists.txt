@@ -19,12 +19,15 @@ add_library(wip
   src/stability_map.cc
   src/tuning.cc
   src/soft.cc
+  src/study.cc
+  src/report.cc
 )
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(wip PUBLIC cxx_std_17)
+target_compile_definitions(wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads)

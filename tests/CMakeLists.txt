@@ -22,13 +22,19 @@ set(WIP_TESTS
   stability_map_test
   tuning_test
   soft_test
+  report_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
   target_link_libraries(${t} PRIVATE wip_test_utilities)
-  target_compile_definitions(${t} PRIVATE WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(${t} PRIVATE WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             WIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+add_executable(report_pdf_test report_pdf_test.cc)
+target_link_libraries(report_pdf_test PRIVATE wip_test_utilities)
+gtest_discover_tests(report_pdf_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS slow)
 
 if(TARGET wip_cli)
   add_executable(cli_test cli_test.cc)

@@ -289,6 +289,40 @@ TEST(CliEquilibria, SoftBranchesMarkVirtualRoots) {
   EXPECT_EQ(RunCli("equilibria --surface soft --branch 2").status, 2);
 }
 
+TEST(CliReport, MalformedStudyExitsWith2AndLeavesNothingInDir) {
+  const fs::path study = TempPath("bad-study.toml");
+  {
+    std::ofstream f(study);
+    f << "[model]\nzeta = 10\n[soft]\nnu_pid = -0.1\n";
+  }
+  const fs::path dir = TempPath("report-never");
+  fs::remove_all(dir);
+  const auto r = RunCli("report --out " + dir.string() + " --study " + study.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("soft.nu_pid"));
+  EXPECT_THAT(r.err, HasSubstr(":4:"));
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(CliReport, SmallStudyListsItsFiles) {
+  const fs::path study = TempPath("small-study.toml");
+  {
+    std::ofstream f(study);
+    f << "title = \"small\"\n[model]\npresets = [\"paper\"]\n[pid]\nmap_points = 5\n"
+         "[tuning]\nenabled = false\n[soft]\ntau = 1000.0\n";
+  }
+  const fs::path dir = TempPath("report-small");
+  fs::remove_all(dir);
+  const auto r = RunCli("report --out " + dir.string() + " --study " + study.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["files"].size(), 15u);
+  for (const auto& f : j["files"]) EXPECT_TRUE(fs::exists(dir / f.get<std::string>())) << f;
+  EXPECT_TRUE(j["key_numbers"].contains("soft_cycle_period"));
+  fs::remove_all(dir);
+}
+
 TEST(CliHelp, HelpAndVersionExitZero) {
   EXPECT_EQ(RunCli("--help").status, 0);
   const auto v = RunCli("--version");

@@ -1,0 +1,62 @@
+// `wip report --out DIR [--pdf] [--study FILE.toml]`: the whole paper, recomputed (CLI.md).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "common.h"
+#include "wip/report.h"
+#include "wip/study.h"
+
+namespace wip::cli {
+namespace {
+
+struct ReportArgs {
+  std::string out, study;
+  bool pdf = false, json = false;
+  int threads = 0;
+};
+
+int RunReport(const ReportArgs& a) {
+  // The study is read and validated before anything is written.
+  const Study study = a.study.empty() ? PaperStudy() : LoadStudy(a.study);
+  ReportOptions o;
+  o.out_dir = a.out;
+  o.pdf = a.pdf;
+  o.threads = a.threads;
+  const auto start = std::chrono::steady_clock::now();
+  ReportSummary s;
+  {
+    ProgressBar bar("report");
+    s = WriteReport(study, o, bar.enabled() ? ProgressCallback(std::ref(bar)) : ProgressCallback());
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (a.json) {
+    json j = {{"wip_version", Version()}, {"out", a.out}, {"study", study.source}, {"files", s.files},
+              {"pdf", s.pdf_built}, {"pdf_message", s.pdf_message}, {"seconds", seconds}};
+    json keys = json::object();
+    for (const auto& [k, v] : s.key_numbers) keys[k] = v;
+    j["key_numbers"] = keys;
+    PrintJson(j);
+  } else {
+    for (const std::string& f : s.files) std::printf("%s/%s\n", a.out.c_str(), f.c_str());
+    if (a.pdf && !s.pdf_built) std::fprintf(stderr, "wip report: %s\n", s.pdf_message.c_str());
+    std::fprintf(stderr, "wip report: %zu files in %.1f s\n", s.files.size(), seconds);
+  }
+  return a.pdf && !s.pdf_built && s.pdf_message.rfind("pdflatex failed", 0) == 0 ? 1 : 0;
+}
+
+}  // namespace
+
+void RegisterReportCommand(CLI::App& app, Runner* runner) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand("report", "regenerate the report: LaTeX, CSV and PDF");
+  sub->add_option("--out", args->out, "output directory")->required();
+  sub->add_option("--study", args->study, "study file (TOML); default: the paper's study");
+  sub->add_flag("--pdf", args->pdf, "build report.pdf with pdflatex where TeX Live is installed");
+  sub->add_flag("--json", args->json, "print a JSON summary");
+  sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+  sub->callback([runner, args] { *runner = [args] { return RunReport(*args); }; });
+}
+
+}  // namespace wip::cli

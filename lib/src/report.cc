@@ -1,0 +1,827 @@
+#include "wip/report.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/equilibria.h"
+#include "wip/error.h"
+#include "wip/invariants.h"
+#include "wip/io.h"
+#include "wip/linearize.h"
+#include "wip/routh_hurwitz.h"
+#include "wip/separatrix.h"
+#include "wip/simulate.h"
+#include "wip/soft.h"
+#include "wip/stability_map.h"
+#include "wip/tuning.h"
+
+#ifndef WIP_VERSION
+#define WIP_VERSION "0.0.0"
+#endif
+
+namespace wip {
+
+const char* LibraryVersion() { return WIP_VERSION; }
+
+bool TexAvailable() { return std::system("command -v pdflatex >/dev/null 2>&1") == 0; }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string N(double v, int digits = 10) {
+  if (std::isnan(v)) return "--";
+  if (std::isinf(v)) return v > 0 ? "$\\infty$" : "$-\\infty$";
+  std::string s = fmt::format("{:.{}g}", v, digits);
+  const auto e = s.find('e');
+  if (e != std::string::npos) {
+    const int exponent = std::stoi(s.substr(e + 1));
+    s = fmt::format("{}\\cdot 10^{{{}}}", s.substr(0, e), exponent);
+  }
+  return "$" + s + "$";
+}
+
+// The same number for use inside math mode (no dollars).
+std::string M(double v, int digits = 10) {
+  std::string s = N(v, digits);
+  if (s.size() >= 2 && s.front() == '$' && s.back() == '$') s = s.substr(1, s.size() - 2);
+  return s;
+}
+
+std::string Complex(const std::complex<double>& z) {
+  if (std::fabs(z.imag()) < 1e-14) return N(z.real(), 8);
+  return fmt::format("${:.8g} {} {:.8g}i$", z.real(), z.imag() < 0 ? "-" : "+", std::fabs(z.imag()));
+}
+
+std::string PresetTex(Preset p) {
+  switch (p) {
+    case Preset::kPaper: return "\\texttt{paper}";
+    case Preset::kPhysical: return "\\texttt{physical}";
+    case Preset::kPhysicalL: return "\\texttt{physical-l}";
+  }
+  return "?";
+}
+
+// The gain scale of a preset: physical (mu = 2 M r g h) needs the paper's gains divided by rho to
+// act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
+double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
+
+// One row of the paper's equations against the verified forms (ERRATA.md, SOFT.md).
+struct ErratumRow {
+  const char* label;
+  const char* paper;
+  const char* verdict;
+  const char* correct;
+};
+
+constexpr ErratumRow kErrata[] = {
+    {"eqForPendulumOnWheelFull ($\\beta$-eq.)", "$-\\sin z$ gravity term", "wrong",
+     "$-(1+\\zeta)\\sin z$ (S-convention); the pendulum's weight acts along the path (row 7)"},
+    {"EqPendulumOnWheel0", "$(2+\\zeta\\sin^2\\alpha)\\ddot\\alpha=(\\zeta+2)\\sin\\alpha-\\tfrac12\\zeta\\dot\\alpha^2\\sin2\\alpha$",
+     "agrees", "elimination of $\\ddot\\beta$, the same for all presets (row 9)"},
+    {"EqPendulumOnWheel1", "$\\dots+\\sin\\varepsilon\\cos(\\varepsilon-\\alpha)$", "inconsistent",
+     "consistent with the paper's $\\beta$-equation; physically $(1+\\zeta)\\sin\\varepsilon\\cos(\\alpha+\\varepsilon)$ (row 10)"},
+    {"$\\alpha_s$ (uncontrolled incline)", "$+\\arctan\\frac{\\sin2\\varepsilon}{2(2+\\zeta+\\sin^2\\varepsilon)}$", "typo",
+     "sign: $-\\arctan(\\dots)$ solves the paper's own equation (row 16)"},
+    {"eqForPendulumOnWheelFullWithStab (torques)", "$-2\\rho h/\\zeta$, $+2h/\\rho$", "inconsistent",
+     "not an action-reaction pair; $\\mu=2Mrgh$: $-2\\rho h/\\zeta$, $+2h$ (row 19)"},
+    {"eqForPendulumOnWheelFullWithStab ($z'\\dot\\beta^2$)", "$-\\sin(\\alpha-z)z'\\dot\\beta^2$", "typo",
+     "$+\\sin(\\alpha-z)z'\\dot\\beta^2$ (row 20)"},
+    {"$\\mathcal E_0$ (PD)", "$k_1(\\frac2\\rho(\\alpha\\sin\\alpha+\\cos\\alpha+\\alpha^2\\rho(1+\\frac2\\zeta))$", "typo",
+     "parenthesis: $k_1(\\frac2\\rho(\\alpha\\sin\\alpha+\\cos\\alpha)+\\rho(1+\\frac2\\zeta)\\alpha^2)$ (row 23)"},
+    {"conditonForPendulumOnHorizontalSurface", "$k_1>\\frac{\\zeta\\rho(2+\\zeta)}{2\\zeta+2\\rho^2(2+\\zeta)}$", "agrees",
+     "generic $k_1^*=(\\zeta+2)/(2(p+q))$ (row 25)"},
+    {"EqPendulumOnWheel1WithStab1", "drops $\\sin\\varepsilon\\cos(\\varepsilon-\\alpha)$, flips $\\dot\\alpha^2$", "wrong",
+     "= EqPendulumOnWheel1WithStab with $h=k_1\\alpha+k_2\\dot\\alpha$ (row 31)"},
+    {"formulaForConservationLawOnSlantedSurface", "$-2\\alpha\\sin(\\varepsilon-\\alpha)$", "not\\_conserved",
+     "$-\\alpha\\sin(\\varepsilon-\\alpha)$: then conserved (row 32)"},
+    {"Theorem 3 (wheel at rest)", "$\\ddot\\beta=0$ at $(\\alpha_0,0)$", "wrong",
+     "$\\ddot\\beta\\neq0$; holding needs $h_0$ (row 41)"},
+    {"blocked wheel", "$\\ddot\\alpha-\\sin\\alpha+\\frac\\rho\\zeta h=0$", "typo",
+     "$\\frac{2\\rho}{\\zeta}h$; threshold $k_1>\\zeta/(2\\rho)$ (row 42, D2-D3)"},
+    {"eqForPendulumOnWheelFullWithStabAndDump", "$=+\\rho\\cos\\alpha\\,\\ddot\\beta$", "typo",
+     "$=-\\rho\\cos\\alpha\\,\\ddot\\beta$ (row 43, D1)"},
+    {"$A^\\pm$", "$\\mathrm{sgn}(\\dot\\beta)\\zeta\\nu\\rho/((2k_3\\zeta+4k_3)\\rho^2+2k_3\\zeta)$", "agrees",
+     "$=\\mathrm{sgn}(\\dot\\beta)\\nu/(2Sk_3)$, a branch fixed point only (row 45, D13)"},
+    {"PID linearisation / characteristic equation", "$(s-\\zeta/2-1)$", "wrong",
+     "$\\lambda^3+k_2S\\lambda^2+(k_1S-\\zeta/2-1)\\lambda+k_3S$ ($k_1$ lost, rows 49-50)"},
+    {"conditionsForStabilityPID", "$0<k_3<k_2S$", "wrong",
+     "$k_2>0$, $0<k_3<k_2(k_1S-\\zeta/2-1)$, exact (row 51)"},
+    {"$E_\\nu$ (soft)", "$-\\nu\\,\\mathrm{sgn}(\\dot\\beta)\\cos\\alpha$", "not\\_conserved",
+     "$-\\nu s\\sin\\alpha$ (D6)"},
+    {"map $F$ (soft)", "``$\\cup$'', $(-\\nu,\\nu)$", "typo",
+     "$F=f-\\nu\\,\\mathrm{Sgn}(\\dot\\beta)$, closed $[-\\nu,\\nu]$, $f$ with $\\ddot\\beta=0$ (D5)"},
+};
+
+class Builder {
+ public:
+  Builder(const Study& study, const ReportOptions& o, const ProgressCallback& p)
+      : st_(study), o_(o), progress_(p), params_(study.params()) {}
+
+  ReportSummary Run() {
+    fs::create_directories(o_.out_dir);
+    const std::vector<std::function<void()>> sections = {
+        [&] { SectionModel(); },    [&] { SectionFlat(); },     [&] { SectionIncline(); }, [&] { SectionPid(); },
+        [&] { SectionSoft(); },     [&] { SectionPhysical(); }, [&] { SectionTuning(); },  [&] { SectionErrata(); },
+        [&] { SectionClaims(); }};
+    for (size_t i = 0; i < sections.size(); ++i) {
+      sections[i]();
+      if (progress_) progress_(i + 1, sections.size() + 1);
+    }
+    WriteKeyNumbers();
+    WriteTex();
+    if (o_.pdf) BuildPdf();
+    if (progress_) progress_(sections.size() + 1, sections.size() + 1);
+    return summary_;
+  }
+
+ private:
+  std::string Provenance(const std::string& what) const {
+    return fmt::format("wip {} report: study {}; zeta {:g}, rho {:g}; {}", LibraryVersion(),
+                       fs::path(st_.source).filename().string(), params_.zeta(), params_.rho(), what);
+  }
+  void Csv(const std::string& name, const CsvTable& t) {
+    t.Write((fs::path(o_.out_dir) / name).string());
+    summary_.files.push_back(name);
+  }
+  void Key(const std::string& name, double v) { summary_.key_numbers.push_back({name, v}); }
+  wip::Model MakeModel(Preset p, Surface s = wip::Flat{}) const { return wip::Model(params_, p, std::move(s)); }
+  static Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
+    Controller c;
+    c.gains = {k1, k2, k3, h0};
+    return c;
+  }
+  Preset Main() const { return st_.presets.front(); }
+
+  // ---- section 2: the model ----
+  void SectionModel() {
+    tex_ += R"(\section{The model}
+\begin{figure}[H]\centering
+\begin{tikzpicture}[thick,scale=0.8]
+\draw (-1.5,0)--(2,0); \foreach \x in {-1.5,-1.2,...,1.8} \draw (\x,-0.3)--(\x+0.3,0);
+\draw (0,1) circle [radius=1]; \fill (0,1) circle [radius=0.08];
+\draw (0,1)--(1,4); \draw[fill=white] (1,4) circle [radius=0.35];
+\draw[thin,dashed] (0,1)--(0,4.5); \draw[thin,->] (0,3) arc[start angle=90,end angle=72,radius=2]; \node at (0.35,3.25) {$\alpha$};
+\draw[thin,->] (1.3,1) arc[start angle=0,end angle=60,radius=1.3]; \node at (1.5,1.9) {$\beta$};
+\node at (1.55,4.2) {$m$}; \node at (-1.2,1.6) {$M, r$}; \node at (0.75,2.4) {$l$};
+\end{tikzpicture}
+\caption{The wheeled inverted pendulum: a point mass $m$ on a massless rod of length $l$ on a wheel rim of mass $M$ and radius $r$; $\alpha$ is the tilt, $\beta$ the wheel angle, both positive towards $+x$. $\zeta=m/M$, $\rho=r/l$, $\tau=\sqrt{g/l}\,t$.}
+\end{figure}
+The toolkit implements the generic form of the corrected equations (ERRATA \S2.2--2.3):
+\[ a(\alpha)\ddot\alpha = (\zeta+2)\sin\alpha + \gamma\sin\varepsilon\cos\theta - \tfrac{\zeta}{2}\dot\alpha^2\sin2\theta - 2f(\alpha)h,\quad
+\theta=\alpha-\sigma\varepsilon,\ a=2+\zeta\sin^2\theta,\ f=p\cos\theta+q, \]
+with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-freedom system on a path of slope $z(\beta)$ with torque coefficients $c_a$ (in the $\alpha$-equation) and $c_b$ (in the $\beta$-equation). The three presets:
+)";
+    CsvTable t({"preset", "sigma", "gamma", "c_a", "c_b", "p", "q", "k1_threshold"},
+               {Provenance("preset coefficients (ERRATA.md 2.3)")});
+    tex_ += "\\begin{table}[H]\\centering\\begin{tabular}{lrrrrrrr}\\toprule\n"
+            "preset & $\\sigma$ & $\\gamma$ & $c_a$ & $c_b$ & $p$ & $q$ & $k_1^*$\\\\\\midrule\n";
+    for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+      const wip::Model m = MakeModel(p);
+      const Coefficients& k = m.coefficients();
+      t.AddTextRow({std::string(ToString(p)), FormatNumber(k.sigma), FormatNumber(k.gamma),
+                    FormatNumber(k.c_a), FormatNumber(k.c_b), FormatNumber(k.p), FormatNumber(k.q),
+                    FormatNumber(K1Threshold(m))});
+      tex_ += fmt::format("{} & {} & {} & {} & {} & {} & {} & {}\\\\\n", PresetTex(p), N(k.sigma),
+                          N(k.gamma), N(k.c_a), N(k.c_b), N(k.p), N(k.q), N(K1Threshold(m)));
+      Key(fmt::format("k1_threshold_{}", ToString(p)), K1Threshold(m));
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{Presets (\\texttt{presets.csv}). \\texttt{paper} is "
+            "the paper's own system with its typos fixed: it reproduces the paper's numbers but its "
+            "torques are not an action-reaction pair. \\texttt{physical}: $\\mu=2Mr\\,g\\,h$; "
+            "\\texttt{physical-l}: $\\mu=2Ml\\,g\\,h$.}\\end{table}\n";
+    Csv("presets.csv", t);
+  }
+
+  // ---- section 4: flat ground ----
+  void SectionFlat() {
+    const Preset p = Main();
+    const wip::Model m = MakeModel(p);
+    const double k1 = st_.k1 * GainScale(p, params_.rho()), k2 = st_.k2 * GainScale(p, params_.rho());
+    const Controller c = Pd(k1, k2);
+    const SeparatrixSummary sep = TraceSeparatrix(m, c.gains);
+    CsvTable curve({"alpha", "alpha_dot"}, {Provenance(fmt::format("flat separatrix, preset {}, k1 {:g} (k2 = 0 flow)", ToString(p), k1))});
+    for (const auto& q : sep.curve) curve.AddRow({q[0], q[1]});
+    Csv("flat-separatrix.csv", curve);
+    CsvTable traj({"tau", "alpha", "alpha_dot"}, {Provenance(fmt::format("flat trajectories, preset {}, k1 {:g}, k2 {:g}, alpha'(0) = 0, rk78 rtol 1e-10", ToString(p), k1, k2))});
+    for (double a0 : st_.portrait_tilts) {
+      for (double sign : {1.0, -1.0}) {
+        SimulateOptions so;
+        so.method = Method::kRk78;
+        so.rtol = 1e-10;
+        so.atol = 1e-12;
+        so.equations = Equations::kReduced;
+        so.tau_end = 40.0;
+        so.dt_out = 0.1;  // pgfplots keeps every point in TeX's memory: a few thousand per plot
+        so.fall_angle = 1.6;
+        State s0;
+        s0.alpha = sign * a0;
+        for (const Sample& q : Simulate(m, c, s0, so).trajectory) {
+          traj.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
+        }
+        traj.AddRow({NAN, NAN, NAN});
+      }
+    }
+    Csv("flat-trajectories.csv", traj);
+    tex_ += fmt::format(R"(\section{{Flat ground (paper, section 4)}}
+\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[width=0.8\textwidth,height=0.5\textwidth,xlabel=$\alpha$,ylabel=$\dot\alpha$,xmin=-1.6,xmax=1.6,ymin=-1.6,ymax=1.6,unbounded coords=jump]
+\addplot[gray,thin] table[x=alpha,y=alpha_dot,col sep=comma,comment chars={{\#}}] {{flat-trajectories.csv}};
+\addplot[red,thick] table[x=alpha,y=alpha_dot,col sep=comma,comment chars={{\#}}] {{flat-separatrix.csv}};
+\end{{axis}}\end{{tikzpicture}}
+\caption{{Phase portrait on flat ground, preset {}, $\zeta={}$, $\rho={}$, $k_1={}$, $k_2={}$ (grey, \texttt{{flat-trajectories.csv}}), and the heteroclinic separatrices of the $k_2=0$ flow (red, \texttt{{flat-separatrix.csv}}): level {}, area {}.}}
+\end{{figure}}
+)", PresetTex(p), M(params_.zeta()), M(params_.rho()), M(k1), M(k2), N(sep.level), N(sep.area));
+    Key("flat_separatrix_area", sep.area);
+    Key("flat_separatrix_level", sep.level);
+    // Equilibria of every preset.
+    CsvTable eq({"preset", "k1", "alpha", "type_k2_0", "type_k2", "energy", "beta_ddot"},
+                {Provenance(fmt::format("flat-ground equilibria at k1 = {:g} (x 1/rho for physical), k2 = {:g}", st_.k1, st_.k2))});
+    tex_ += "\\begin{table}[H]\\centering\\begin{tabular}{llrllr}\\toprule\npreset & $k_1$ & $\\alpha$ & type ($k_2=0$) & type ($k_2>0$) & $\\mathcal E$\\\\\\midrule\n";
+    for (Preset q : st_.presets) {
+      const wip::Model mq = MakeModel(q);
+      const double g = GainScale(q, params_.rho());
+      const auto conservative = FindEquilibria(mq, Pd(st_.k1 * g, 0.0)).equilibria;
+      const auto damped = FindEquilibria(mq, Pd(st_.k1 * g, st_.k2 * g)).equilibria;
+      for (size_t i = 0; i < damped.size(); ++i) {
+        const Equilibrium& e = damped[i];
+        const std::string t0(i < conservative.size() ? ToString(conservative[i].type) : "");
+        eq.AddTextRow({std::string(ToString(q)), FormatNumber(st_.k1 * g), FormatNumber(e.alpha), t0,
+                       std::string(ToString(e.type)), FormatNumber(e.energy), FormatNumber(e.beta_ddot)});
+        tex_ += fmt::format("{} & {} & {} & {} & {} & {}\\\\\n", PresetTex(q), N(st_.k1 * g), N(e.alpha, 12),
+                            Escape(t0), Escape(std::string(ToString(e.type))), N(e.energy));
+      }
+      if (q == Preset::kPaper) {
+        for (const Equilibrium& e : damped) {
+          if (e.alpha > 0.1) Key("flat_saddle_alpha", e.alpha);
+        }
+      }
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{Equilibria on flat ground (\\texttt{flat-equilibria.csv}); types from the exact Jacobian, centres decided by the conservation law.}\\end{table}\n";
+    Csv("flat-equilibria.csv", eq);
+  }
+
+  static std::string Escape(const std::string& s) {
+    std::string out;
+    for (char ch : s) {
+      if (ch == '_') out += "\\_";
+      else out += ch;
+    }
+    return out;
+  }
+
+  // ---- section 5: incline ----
+  void SectionIncline() {
+    const Preset p = Main();
+    const double g = GainScale(p, params_.rho());
+    const wip::Model m = MakeModel(p, wip::Incline{st_.eps});
+    // The graphical solution: k1 alpha against N(alpha) / (2 f(alpha)) (EqForStabPointsOnSlantedLine).
+    std::vector<std::string> cols = {"alpha", "rhs"};
+    for (size_t i = 0; i < st_.k1_graphical.size(); ++i) cols.push_back(fmt::format("line{}", i));
+    CsvTable gr(cols, {Provenance(fmt::format("incline stationary-point equation, preset {}, eps {:g}: k1 alpha = N/(2f)", ToString(p), st_.eps))});
+    const Coefficients& k = m.coefficients();
+    for (int i = 0; i <= 400; ++i) {
+      const double a = -1.5 + 3.0 * i / 400;
+      const double th = a - k.sigma * st_.eps;
+      const double rhs = ((params_.zeta() + 2) * std::sin(a) + k.gamma * std::sin(st_.eps) * std::cos(th)) /
+                         (2 * (k.p * std::cos(th) + k.q));
+      std::vector<double> row = {a, rhs};
+      for (double k1 : st_.k1_graphical) row.push_back(k1 * g * a);
+      gr.AddRow(row);
+    }
+    Csv("incline-graphical.csv", gr);
+    std::string lines;
+    std::string counts;
+    for (size_t i = 0; i < st_.k1_graphical.size(); ++i) {
+      lines += fmt::format("\\addplot[blue,dashed] table[x=alpha,y=line{},col sep=comma,comment chars={{\\#}}] {{incline-graphical.csv}};\n", i);
+      const auto eqs = FindEquilibria(m, Pd(st_.k1_graphical[i] * g, 0.0)).equilibria;
+      counts += fmt::format("{}$k_1={}$: {} crossing{} at", i ? "; " : "", M(st_.k1_graphical[i] * g), eqs.size(), eqs.size() == 1 ? "" : "s");
+      for (const auto& e : eqs) counts += " " + N(e.alpha, 8);
+    }
+    // The loops and a caught trajectory.
+    const Controller c = Pd(st_.k1 * g, st_.k2 * g);
+    const SeparatrixSummary sep = TraceSeparatrix(m, c.gains);
+    CsvTable loop({"alpha", "alpha_dot"}, {Provenance(fmt::format("incline smaller homoclinic loop, preset {}, eps {:g}, k1 {:g}", ToString(p), st_.eps, st_.k1 * g))});
+    for (const auto& q : sep.curve) loop.AddRow({q[0], q[1]});
+    Csv("incline-loop.csv", loop);
+    CsvTable other({"alpha", "alpha_dot"}, {Provenance("level set of the other saddle within |alpha| < pi/2")});
+    for (const SeparatrixLoop& l : sep.loops) {
+      if (l.bounds_region) continue;
+      for (double sign : {1.0, -1.0}) {
+        for (int i = 0; i <= 400; ++i) {
+          const double a = -1.55 + 3.1 * i / 400;
+          const double v = LevelSetSpeed(m, c.gains, l.level, a);
+          other.AddRow({a, v >= 0 ? sign * v : NAN});
+        }
+        other.AddRow({NAN, NAN});
+      }
+    }
+    Csv("incline-other-saddle.csv", other);
+    CsvTable caught({"tau", "alpha", "alpha_dot"}, {Provenance(fmt::format("caught trajectory, k2 {:g}, from inside the loop", st_.k2 * g))});
+    if (sep.found()) {
+      SimulateOptions so;
+      so.method = Method::kRk78;
+      so.equations = Equations::kReduced;
+      so.rtol = 1e-10;
+      so.atol = 1e-12;
+      so.tau_end = 150.0;
+      so.dt_out = 0.1;
+      State s0;
+      s0.alpha = sep.center;
+      s0.alpha_dot = 0.95 * sep.alpha_dot_max;
+      for (const Sample& q : Simulate(m, c, s0, so).trajectory) caught.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
+    }
+    Csv("incline-caught.csv", caught);
+    Key("incline_loop_area", sep.area);
+    Key("incline_loop_level", sep.level);
+    tex_ += fmt::format(R"(\section{{The incline (paper, section 5)}}
+\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[width=0.42\textwidth,height=0.36\textwidth,xlabel=$\alpha$,ymin=-3,ymax=3,restrict y to domain=-20:20,unbounded coords=jump]
+\addplot[red,thick] table[x=alpha,y=rhs,col sep=comma,comment chars={{\#}}] {{incline-graphical.csv}};
+{}\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[width=0.42\textwidth,height=0.36\textwidth,xlabel=$\alpha$,ylabel=$\dot\alpha$,xmin=-1.6,xmax=1.6,ymin=-1.5,ymax=1.5,unbounded coords=jump]
+\addplot[gray] table[x=alpha,y=alpha_dot,col sep=comma,comment chars={{\#}}] {{incline-other-saddle.csv}};
+\addplot[blue] table[x=alpha,y=alpha_dot,col sep=comma,comment chars={{\#}}] {{incline-caught.csv}};
+\addplot[red,thick] table[x=alpha,y=alpha_dot,col sep=comma,comment chars={{\#}}] {{incline-loop.csv}};
+\end{{axis}}\end{{tikzpicture}}
+\caption{{Left: graphical solution of the stationary-point equation on the incline, $\varepsilon={}$, preset {} (\texttt{{incline-graphical.csv}}): {}. Right: the smaller homoclinic loop (red, area {}, level {}), the other saddle's level set (grey) and a trajectory with $k_2={}$ caught from inside the loop (blue).}}
+\end{{figure}}
+)", lines, M(st_.eps), PresetTex(p), counts, N(sep.area), N(sep.level), M(st_.k2 * g));
+    // Area of the smaller loop against eps for each preset, with the fold.
+    CsvTable area({"preset", "eps", "kind", "area", "level", "alpha_dot_max"}, {Provenance(fmt::format("smaller-loop area against eps at k1 = {:g} (x 1/rho for physical)", st_.k1))});
+    tex_ += "\\begin{table}[H]\\centering\\begin{tabular}{l" + std::string(st_.eps_table.size(), 'r') + "l}\\toprule\npreset";
+    for (double e : st_.eps_table) tex_ += " & $\\varepsilon=" + fmt::format("{:g}", e) + "$";
+    tex_ += " & fold $\\varepsilon_{\\max}$\\\\\\midrule\n";
+    for (Preset q : st_.presets) {
+      const double gq = GainScale(q, params_.rho());
+      tex_ += PresetTex(q);
+      for (double e : st_.eps_table) {
+        const SeparatrixSummary s = TraceSeparatrix(MakeModel(q, wip::Incline{e}), Pd(st_.k1 * gq, 0.0).gains);
+        area.AddTextRow({std::string(ToString(q)), FormatNumber(e), std::string(ToString(s.kind)),
+                         FormatNumber(s.area), FormatNumber(s.level), FormatNumber(s.alpha_dot_max)});
+        tex_ += " & " + (s.found() ? N(s.area, 8) : std::string("none"));
+      }
+      const auto folds = FindFolds(MakeModel(q), Pd(st_.k1 * gq, 0.0).gains, FoldParameter::kEps, 0.0, M_PI / 2 - 1e-6, 100);
+      tex_ += " & " + (folds.empty() ? std::string("none up to $\\pi/2$") : N(folds.front().parameter)) + "\\\\\n";
+      if (q == Preset::kPhysicalL && !folds.empty()) Key("eps_max_physical_l", folds.front().parameter);
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{Area of the region bounded by the smaller homoclinic loop (\\texttt{incline-area.csv}); "
+            "$\\varepsilon=0$ is the heteroclinic region. The fold is where the centre and a saddle merge (solved exactly, $G=G'=0$).}\\end{table}\n";
+    Csv("incline-area.csv", area);
+    const auto fold = FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.0, 4 * K1Threshold(m) + 1, 100);
+    if (!fold.empty()) {
+      Key("incline_k1_fold", fold.front().parameter);
+      tex_ += fmt::format("On this incline three equilibria exist iff $k_1>{}$ (saddle-node at $\\alpha={}$).\n", M(fold.front().parameter), M(fold.front().alpha));
+    }
+  }
+
+  // ---- PID: Routh-Hurwitz and the map ----
+  void SectionPid() {
+    const Preset p = Main();
+    const wip::Model m = MakeModel(p);
+    const auto& pg = st_.pid_gains;
+    const Linearization l = Linearize(m, Pd(pg[0], pg[1], pg[2]));
+    const PidConditions pc = PidStabilityConditions(m, {pg[0], pg[1], pg[2], 0.0});
+    Key("pid_s", pc.s);
+    Key("pid_k3_max", pc.k3_max);
+    const std::vector<double> printed = {1.0, pg[1] * pc.s, pc.s - params_.zeta() / 2 - 1, pg[2] * pc.s};
+    const auto printed_roots = PolynomialRoots(printed);
+    CsvTable rh({"k1", "k2", "k3", "exact_hurwitz", "paper_condition", "agrees", "spectral_abscissa", "nonlinear"},
+                {Provenance(fmt::format("PID Routh-Hurwitz, preset {}; nonlinear: reduced PID from alpha = 0.05, tau 400", ToString(p)))});
+    tex_ += fmt::format(R"(\section{{PID: linearisation and Routh--Hurwitz}}
+The exact characteristic polynomial at $(k_1,k_2,k_3)=({},{},{})$ is $\lambda^3+{}\lambda^2+{}\lambda+{}$ with roots {}, {}, {}. The paper's printed cubic (with $k_1$ lost) has roots {}, {}, {}.
+Exact condition: $k_2>0$, $0<k_3<k_2(k_1S-\zeta/2-1)={}$ (paper: $k_3<k_2S={}$).
+\begin{{table}}[H]\centering\begin{{tabular}}{{rrrllll}}\toprule
+$k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midrule
+)", M(pg[0]), M(pg[1]), M(pg[2]), M(l.coefficients[1]), M(l.coefficients[2]), M(l.coefficients[3]),
+                        Complex(l.roots[0]), Complex(l.roots[1]), Complex(l.roots[2]), Complex(printed_roots[0]),
+                        Complex(printed_roots[1]), Complex(printed_roots[2]), M(pc.k3_max), M(pc.paper_k3_max));
+    for (double k3 : {pg[2], 0.3, 0.45, 0.5}) {
+      const Controller c = Pd(pg[0], pg[1], k3);
+      const PidConditions q = PidStabilityConditions(m, c.gains);
+      const Linearization lq = Linearize(m, c);
+      SimulateOptions so;
+      so.equations = Equations::kReduced;
+      so.tau_end = 400.0;
+      so.stop_when_caught = true;
+      so.caught_radius = 1e-6;
+      State s0;
+      s0.alpha = 0.05;
+      const SimulateSummary run = Simulate(m, c, s0, so);
+      const std::string fate = run.termination == Termination::kCaught ? "converges"
+                               : run.termination == Termination::kFell ? "diverges (falls)" : "undecided";
+      rh.AddTextRow({FormatNumber(pg[0]), FormatNumber(pg[1]), FormatNumber(k3), q.hurwitz ? "stable" : "unstable",
+                     q.paper_condition ? "stable" : "unstable", q.paper_agrees ? "yes" : "no",
+                     FormatNumber(lq.spectral_abscissa), fate});
+      tex_ += fmt::format("{} & {} & {} & {} & {} & {} & {}\\\\\n", N(pg[0]), N(pg[1]), N(k3), q.hurwitz ? "stable" : "unstable",
+                          q.paper_condition ? "stable" : "unstable", N(lq.spectral_abscissa, 6), fate);
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{Routh--Hurwitz against the paper's condition (\\texttt{pid-routh-hurwitz.csv}); "
+            "the nonlinear run confirms the exact verdict.}\\end{table}\n";
+    Csv("pid-routh-hurwitz.csv", rh);
+    MapOptions mo;
+    mo.x = {SweepParameter::kK2, 0.0, st_.map_k2_max, st_.map_points};
+    mo.y = {SweepParameter::kK3, 0.0, st_.map_k3_max, st_.map_points};
+    mo.threads = o_.threads;
+    const MapSummary ms = StabilityMap(m, Pd(pg[0], pg[1], pg[2]), mo);
+    CsvTable map({"k2", "k3", "spectral_abscissa", "hurwitz"}, {Provenance(fmt::format("(k2, k3) stability map, k1 {:g}", pg[0]))});
+    for (size_t iy = 0; iy < ms.ys.size(); ++iy) {
+      for (size_t ix = 0; ix < ms.xs.size(); ++ix) {
+        const size_t i = iy * ms.xs.size() + ix;
+        map.AddRow({ms.xs[ix], ms.ys[iy], std::isfinite(ms.spectral_abscissa[i]) ? std::min(ms.spectral_abscissa[i], 0.5) : 0.5,
+                    static_cast<double>(ms.hurwitz[i])});
+      }
+    }
+    Csv("pid-map.csv", map);
+    std::vector<std::array<double, 2>> boundary = ms.boundary;
+    std::sort(boundary.begin(), boundary.end());
+    CsvTable b({"k2", "k3"}, {Provenance("traced stability boundary (spectral abscissa = 0)")});
+    for (const auto& q : boundary) b.AddRow({q[0], q[1]});
+    Csv("pid-map-boundary.csv", b);
+    Key("pid_map_stable_fraction", ms.stable_fraction);
+    tex_ += fmt::format(R"(\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[width=0.6\textwidth,height=0.5\textwidth,xlabel=$k_2$,ylabel=$k_3$,colorbar,view={{0}}{{90}},xmin=0,xmax={},ymin=0,ymax={}]
+\addplot[matrix plot*,mesh/cols={},point meta=explicit] table[x=k2,y=k3,meta=spectral_abscissa,col sep=comma,comment chars={{\#}}] {{pid-map.csv}};
+\addplot[only marks,mark=*,mark size=0.6pt,white] table[x=k2,y=k3,col sep=comma,comment chars={{\#}}] {{pid-map-boundary.csv}};
+\addplot[black,dashed,domain=0:{}] {{{}*x}};
+\end{{axis}}\end{{tikzpicture}}
+\caption{{Spectral abscissa of the linearised PID loop over $(k_2,k_3)$ at $k_1={}$ (\texttt{{pid-map.csv}}, capped at 0.5), the traced boundary (white, \texttt{{pid-map-boundary.csv}}) on the exact line $k_3={}k_2$, and the paper's bound $k_3<{}k_2$ (dashed). Stable fraction {}.}}
+\end{{figure}}
+)", st_.map_k2_max, st_.map_k3_max, st_.map_points, st_.map_k2_max, pc.s, M(pg[0]), M(pg[0] * pc.s - params_.zeta() / 2 - 1), M(pc.s), N(ms.stable_fraction, 4));
+  }
+
+  // ---- section 6: soft ground ----
+  void SectionSoft() {
+    const Preset p = Main();
+    const double g = GainScale(p, params_.rho());
+    // Branch curves: k1 alpha against (N - phi cos a)/(2 f) for s = +-1.
+    const wip::Model mb = MakeModel(p, wip::Soft{st_.nu_branches});
+    const Coefficients& k = mb.coefficients();
+    const double k1 = st_.soft_pd_gains[0] * g;
+    CsvTable br({"alpha", "rhs_plus", "rhs_minus", "k1_alpha"}, {Provenance(fmt::format("soft branch curves, nu {:g}, k1 {:g}", st_.nu_branches, k1))});
+    for (int i = 0; i <= 400; ++i) {
+      const double a = -1.5 + 3.0 * i / 400;
+      const double f = k.p * std::cos(a) + k.q;
+      br.AddRow({a, ((params_.zeta() + 2) * std::sin(a) + st_.nu_branches * std::cos(a)) / (2 * f),
+                 ((params_.zeta() + 2) * std::sin(a) - st_.nu_branches * std::cos(a)) / (2 * f), k1 * a});
+    }
+    Csv("soft-branches.csv", br);
+    CsvTable bt({"branch", "alpha", "type", "beta_ddot", "virtual"}, {Provenance(fmt::format("soft branch equilibria, nu {:g}", st_.nu_branches))});
+    std::string branch_rows;
+    for (int s : {1, -1}) {
+      for (const BranchEquilibrium& e : BranchEquilibria(mb, Pd(k1, st_.soft_pd_gains[1] * g), s)) {
+        bt.AddTextRow({std::to_string(s), FormatNumber(e.equilibrium.alpha), std::string(ToString(e.equilibrium.type)),
+                       FormatNumber(e.equilibrium.beta_ddot), e.is_virtual ? "1" : "0"});
+        branch_rows += fmt::format("${:+d}$ & {} & {} & {} & {}\\\\\n", s, N(e.equilibrium.alpha), Escape(std::string(ToString(e.equilibrium.type))),
+                                   N(e.equilibrium.beta_ddot, 6), e.is_virtual ? "virtual" : "");
+      }
+    }
+    Csv("soft-branch-equilibria.csv", bt);
+    // PD on soft ground.
+    const wip::Model mpd = MakeModel(p, wip::Soft{st_.nu_pd});
+    const Controller cpd = Pd(st_.soft_pd_gains[0] * g, st_.soft_pd_gains[1] * g, st_.soft_pd_gains[2] * g);
+    SoftOptions so;
+    so.tau_end = 200.0;
+    so.dt_out = 0.25;
+    const SoftSummary pd = SimulateSoft(mpd, cpd, {-0.1, -0.1, 0.0, 0.1, 0.0}, so);
+    CsvTable pdt({"tau", "alpha", "beta", "beta_dot", "mode"}, {Provenance(fmt::format("PD on soft ground, nu {:g}, filippov rtol 1e-10", st_.nu_pd))});
+    for (size_t i = 0; i < pd.trajectory.size(); ++i) {
+      const auto& q = pd.trajectory[i];
+      pdt.AddRow({q.tau, q.state.alpha, q.state.beta, q.state.beta_dot, static_cast<double>(pd.trajectory_modes[i])});
+    }
+    Csv("soft-pd.csv", pdt);
+    const double pd_accel = (HoldingFriction(mpd, cpd, pd.final) - st_.nu_pd * pd.final_mode) / SoftDeterminant(mpd, pd.final.alpha);
+    Key("soft_pd_beta_ddot", pd_accel);
+    // Least-squares line fit of beta on [100, 200]: beta is quadratic, not linear.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const auto& q : pd.trajectory) {
+      if (q.tau < 100) continue;
+      sx += q.tau; sy += q.state.beta; sxx += q.tau * q.tau; sxy += q.tau * q.state.beta; ++n;
+    }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), icpt = (sy - slope * sx) / n;
+    double residual = 0.0;
+    for (const auto& q : pd.trajectory) {
+      if (q.tau >= 100) residual = std::max(residual, std::fabs(q.state.beta - (slope * q.tau + icpt)));
+    }
+    Key("soft_pd_linear_fit_residual", residual);
+    linear_fit_residual_ = residual;
+    // PID on soft ground.
+    const wip::Model mpid = MakeModel(p, wip::Soft{st_.nu_pid});
+    const Controller cpid = Pd(st_.soft_pid_gains[0] * g, st_.soft_pid_gains[1] * g, st_.soft_pid_gains[2] * g);
+    so.tau_end = st_.soft_tau;
+    so.dt_out = 1.0;
+    const State ic{-0.1, -0.1, 0.0, 0.0, 0.0};
+    const SoftSummary pid = SimulateSoft(mpid, cpid, ic, so);
+    CsvTable pt({"tau", "alpha", "alpha_dot", "A", "beta", "beta_dot", "mode"}, {Provenance(fmt::format("PID on soft ground, nu {:g}, filippov rtol 1e-10", st_.nu_pid))});
+    for (size_t i = 0; i < pid.trajectory.size(); ++i) {
+      const auto& q = pid.trajectory[i];
+      pt.AddRow({q.tau, q.state.alpha, q.state.alpha_dot, q.state.A, q.state.beta, q.state.beta_dot, static_cast<double>(pid.trajectory_modes[i])});
+    }
+    Csv("soft-pid.csv", pt);
+    CycleOptions co;
+    co.threads = o_.threads;
+    co.noise = 1e-5;
+    co.noise_runs = 8;
+    co.noise_horizon = 2000.0;
+    cycle_ = AnalyseCycle(mpid, cpid, ic, co);
+    inclusion_ = CheckBranchFixedPoint(mpid, cpid);
+    Key("soft_A_plus", inclusion_.A_branch);
+    Key("soft_first_stick_entry", cycle_.first_stick_entry);
+    Key("soft_first_switch", cycle_.first_switch);
+    Key("soft_stick_dwell", cycle_.stick_dwell);
+    Key("soft_cycle_period", cycle_.period);
+    // Zoom at the first switch, and one cycle in the phase planes.
+    SoftOptions zoom = so;
+    zoom.tau_end = cycle_.first_switch + 15.0;
+    zoom.dt_out = 0.05;
+    const SoftSummary z = SimulateSoft(mpid, cpid, ic, zoom);
+    CsvTable zt({"tau", "alpha", "alpha_dot", "A", "beta_dot", "mode"}, {Provenance("PID on soft ground, zoom at the first stick phase")});
+    for (size_t i = 0; i < z.trajectory.size(); ++i) {
+      const auto& q = z.trajectory[i];
+      if (q.tau < cycle_.first_stick_entry - 10.0) continue;
+      zt.AddRow({q.tau, q.state.alpha, q.state.alpha_dot, q.state.A, q.state.beta_dot, static_cast<double>(z.trajectory_modes[i])});
+    }
+    Csv("soft-pid-zoom.csv", zt);
+    CsvTable cyc({"alpha", "alpha_dot", "beta", "beta_dot"}, {Provenance("the stick-slip limit cycle, one period after the transient")});
+    if (cycle_.periodic && cycle_.switch_times.size() >= 3) {
+      const double t0 = cycle_.switch_times[cycle_.switch_times.size() - 3];
+      SoftOptions last = so;
+      last.tau_end = t0 + cycle_.period;
+      last.dt_out = 0.5;
+      const SoftSummary lc = SimulateSoft(mpid, cpid, ic, last);
+      for (const auto& q : lc.trajectory) {
+        if (q.tau >= t0) cyc.AddRow({q.state.alpha, q.state.alpha_dot, q.state.beta, q.state.beta_dot});
+      }
+    }
+    Csv("soft-cycle.csv", cyc);
+    const std::string axis = "width=0.42\\textwidth,height=0.28\\textwidth,xlabel=$\\tau$";
+    const std::string tbl = "col sep=comma,comment chars={\\#}";
+    tex_ += "\\section{Soft ground (paper, section 6)}\n";
+    tex_ += fmt::format(R"(\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[width=0.6\textwidth,height=0.4\textwidth,xlabel=$\alpha$,ymin=-3,ymax=3,restrict y to domain=-20:20,unbounded coords=jump,legend pos=north west]
+\addplot[red] table[x=alpha,y=rhs_plus,{0}] {{soft-branches.csv}}; \addlegendentry{{$s=+1$}}
+\addplot[blue] table[x=alpha,y=rhs_minus,{0}] {{soft-branches.csv}}; \addlegendentry{{$s=-1$}}
+\addplot[black,dashed] table[x=alpha,y=k1_alpha,{0}] {{soft-branches.csv}}; \addlegendentry{{$k_1\alpha$}}
+\end{{axis}}\end{{tikzpicture}}
+\caption{{Branch curves on soft ground, $\nu={1}$ (\texttt{{soft-branches.csv}}): the stationary points of the slip branches $\mathrm{{sgn}}\,\dot\beta=s$ are the crossings with $k_1\alpha$.}}
+\end{{figure}}
+\begin{{table}}[H]\centering\begin{{tabular}}{{rrlrl}}\toprule $s$ & $\alpha$ & type & $\ddot\beta$ & \\\midrule
+{2}\bottomrule\end{{tabular}}\caption{{Branch equilibria (\texttt{{soft-branch-equilibria.csv}}); a root is virtual where $\ddot\beta$ has the wrong sign for its branch.}}\end{{table}}
+\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[{3},ylabel=$\alpha$]\addplot[red] table[x=tau,y=alpha,{0}] {{soft-pd.csv}};\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[{3},ylabel=$\beta$]\addplot[blue] table[x=tau,y=beta,{0}] {{soft-pd.csv}};\end{{axis}}\end{{tikzpicture}}
+\caption{{PD on soft ground, $\nu={4}$ (\texttt{{soft-pd.csv}}): $\alpha\to\alpha_0^-$ while the wheel accelerates for ever, $\ddot\beta\to{5}$; $\beta$ is quadratic in $\tau$ (best line on $[100,200]$ misses by {6} rad), not linear as the paper's caption says.}}
+\end{{figure}}
+)", tbl, M(st_.nu_branches), branch_rows, axis, M(st_.nu_pd), M(pd_accel), N(residual, 4));
+    tex_ += fmt::format(R"(\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$\alpha$]\addplot[red] table[x=tau,y=alpha,{1}] {{soft-pid.csv}};\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$\dot\alpha$]\addplot[red] table[x=tau,y=alpha_dot,{1}] {{soft-pid.csv}};\end{{axis}}\end{{tikzpicture}}
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$A$]\addplot[black] table[x=tau,y=A,{1}] {{soft-pid.csv}};\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$\dot\beta$]\addplot[blue] table[x=tau,y=beta_dot,{1}] {{soft-pid.csv}};\end{{axis}}\end{{tikzpicture}}
+\caption{{PID on soft ground, $\nu={2}$, exact event-driven solution (\texttt{{soft-pid.csv}}).}}
+\end{{figure}}
+\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$\alpha$]\addplot[red] table[x=tau,y=alpha,{1}] {{soft-pid-zoom.csv}};\addplot[black] table[x=tau,y=A,{1}] {{soft-pid-zoom.csv}};\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[{0},ylabel=$\dot\beta$]\addplot[blue] table[x=tau,y=beta_dot,{1}] {{soft-pid-zoom.csv}};\end{{axis}}\end{{tikzpicture}}
+\caption{{Zoom at the first stick phase (\texttt{{soft-pid-zoom.csv}}; $\alpha$ red, $A$ black): the wheel sticks at $\tau={3}$ and breaks loose at $\tau={4}$, deterministically.}}
+\end{{figure}}
+\begin{{figure}}[H]\centering
+\begin{{tikzpicture}}\begin{{axis}}[width=0.42\textwidth,height=0.36\textwidth,xlabel=$\alpha$,ylabel=$\dot\alpha$]\addplot[red] table[x=alpha,y=alpha_dot,{1}] {{soft-cycle.csv}};\end{{axis}}\end{{tikzpicture}}\hfill
+\begin{{tikzpicture}}\begin{{axis}}[width=0.42\textwidth,height=0.36\textwidth,xlabel=$\beta$,ylabel=$\dot\beta$]\addplot[blue] table[x=beta,y=beta_dot,{1}] {{soft-cycle.csv}};\end{{axis}}\end{{tikzpicture}}
+\caption{{The stick--slip limit cycle in the $(\alpha,\dot\alpha)$ and $(\beta,\dot\beta)$ planes (\texttt{{soft-cycle.csv}}): period {5}, stick dwell {6}, contraction between cycles {7}.}}
+\end{{figure}}
+)", axis, tbl, M(st_.nu_pid), M(cycle_.first_stick_entry), M(cycle_.first_switch), N(cycle_.period), N(cycle_.stick_dwell), N(cycle_.contraction, 3));
+    CsvTable ct({"quantity", "value"}, {Provenance(fmt::format("PID cycle on soft ground, nu {:g}; noise 8 runs of 1e-5 kicks", st_.nu_pid))});
+    const std::vector<std::pair<std::string, double>> rows = {
+        {"A_plus", inclusion_.A_branch}, {"slip_beta_ddot_at_A_plus", inclusion_.slip_beta_ddot},
+        {"stick_alpha_ddot_at_A_plus", inclusion_.stick_alpha_ddot}, {"f_over_nu_at_A_plus", inclusion_.f_over_nu},
+        {"first_stick_entry", cycle_.first_stick_entry}, {"first_switch", cycle_.first_switch},
+        {"stick_dwell", cycle_.stick_dwell}, {"period", cycle_.period}, {"alpha_max", cycle_.alpha.hi},
+        {"beta_dot_max", cycle_.beta_dot.hi}, {"noise_switch_time_mean", cycle_.switch_time_mean},
+        {"noise_switch_time_std", cycle_.switch_time_std}};
+    tex_ += "\\begin{table}[H]\\centering\\begin{tabular}{lr}\\toprule quantity & value\\\\\\midrule\n";
+    for (const auto& [name, value] : rows) {
+      ct.AddTextRow({name, FormatNumber(value)});
+      tex_ += fmt::format("{} & {}\\\\\n", Escape(name), N(value));
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{The PID on soft ground (\\texttt{soft-cycle-summary.csv}). $A^+$ is only a fixed point of the slip branch: there the wheel still decelerates, and in stick the integral torque tips the body, so the upright is no equilibrium of the inclusion.}\\end{table}\n";
+    Csv("soft-cycle-summary.csv", ct);
+  }
+
+  // ---- the physical presets side by side ----
+  void SectionPhysical() {
+    CsvTable t({"preset", "k1", "k2", "k3", "k1_threshold", "flat_area", "incline_area", "pid_hurwitz", "pid_abscissa", "soft_period"},
+               {Provenance("the presets side by side; physical at the paper's gains / rho")});
+    tex_ += "\\section{The physical presets beside the paper's}\n\\begin{table}[H]\\centering\\begin{tabular}{lrrrrlr}\\toprule\n"
+            "preset & $k_1$ & $k_1^*$ & flat area & incline area & PID & soft period\\\\\\midrule\n";
+    for (Preset p : st_.presets) {
+      const double g = GainScale(p, params_.rho());
+      const wip::Model flat = MakeModel(p);
+      const SeparatrixSummary sf = TraceSeparatrix(flat, Pd(st_.k1 * g, 0.0).gains);
+      const SeparatrixSummary si = TraceSeparatrix(MakeModel(p, wip::Incline{st_.eps}), Pd(st_.k1 * g, 0.0).gains);
+      const auto& pg = st_.pid_gains;
+      const Linearization l = Linearize(flat, Pd(pg[0] * g, pg[1] * g, pg[2] * g));
+      const bool hurwitz = RouthHurwitz(l.coefficients).hurwitz;
+      CycleOptions co;
+      co.threads = o_.threads;
+      const CycleSummary c = AnalyseCycle(MakeModel(p, wip::Soft{st_.nu_pid}), Pd(st_.soft_pid_gains[0] * g, st_.soft_pid_gains[1] * g, st_.soft_pid_gains[2] * g),
+                                          {-0.1, -0.1, 0.0, 0.0, 0.0}, co);
+      t.AddTextRow({std::string(ToString(p)), FormatNumber(st_.k1 * g), FormatNumber(pg[1] * g), FormatNumber(pg[2] * g),
+                    FormatNumber(K1Threshold(flat)), FormatNumber(sf.area), FormatNumber(si.area), hurwitz ? "1" : "0",
+                    FormatNumber(l.spectral_abscissa), c.periodic ? FormatNumber(c.period) : "nan"});
+      tex_ += fmt::format("{} & {} & {} & {} & {} & {} & {}\\\\\n", PresetTex(p), N(st_.k1 * g, 6), N(K1Threshold(flat), 8),
+                          sf.found() ? N(sf.area, 8) : "none", si.found() ? N(si.area, 8) : "none",
+                          hurwitz ? "stable" : "unstable", c.periodic ? N(c.period, 8) : "--");
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{The same analyses for each preset (\\texttt{presets-compared.csv}); \\texttt{physical} "
+            "runs at the paper's gains divided by $\\rho$, where it acts as \\texttt{physical-l} does at the paper's gains. "
+            "The paper's numbers hold only for its own (non-physical) system.}\\end{table}\n";
+    Csv("presets-compared.csv", t);
+  }
+
+  // ---- tuning ----
+  void SectionTuning() {
+    if (!st_.tuning) return;
+    const wip::Model m = MakeModel(Main());
+    const auto& pg = st_.pid_gains;
+    Controller c = Pd(pg[0], pg[1], pg[2]);
+    c.torque_limit = 2.0;
+    c.wheel_speed_limit = 10.0;
+    CsvTable t({"objective", "k1", "k2", "k3", "optimum", "paper", "evaluations"},
+               {Provenance(fmt::format("NLopt ISRES + COBYLA, seed {}, {} evaluations each; ise with |h| <= 2, |beta'| <= 10", st_.tuning_seed, st_.tuning_evaluations))});
+    tex_ += "\\section{Tuning}\n\\begin{table}[H]\\centering\\begin{tabular}{lrrrrrr}\\toprule\nobjective & $k_1$ & $k_2$ & $k_3$ & optimum & paper's gains & evaluations\\\\\\midrule\n";
+    for (TuneObjective obj : {TuneObjective::kDecay, TuneObjective::kIse}) {
+      TuneOptions o;
+      o.objective = obj;
+      o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 1.0}};
+      o.seed = st_.tuning_seed;
+      o.global_evaluations = st_.tuning_evaluations * 2 / 3;
+      o.local_evaluations = st_.tuning_evaluations / 3;
+      const TuneSummary s = Tune(m, c, o);
+      t.AddTextRow({std::string(ToString(obj)), FormatNumber(s.gains.k1), FormatNumber(s.gains.k2), FormatNumber(s.gains.k3),
+                    FormatNumber(s.objective), FormatNumber(s.paper_objective), std::to_string(s.evaluations)});
+      tex_ += fmt::format("{} & {} & {} & {} & {} & {} & {}\\\\\n", ToString(obj), N(s.gains.k1, 6), N(s.gains.k2, 6), N(s.gains.k3, 6),
+                          N(s.objective, 8), N(s.paper_objective, 8), s.evaluations);
+      Key(fmt::format("tune_{}_optimum", ToString(obj)), s.objective);
+    }
+    tex_ += "\\bottomrule\\end{tabular}\\caption{Gains tuned for the fastest decay (spectral abscissa, damping ratio $\\geq0.2$) and for the smallest "
+            "$\\sum\\int\\alpha^2$ from tilts 0.1, 0.2, 0.3 within the torque and wheel-speed limits (\\texttt{tuning.csv}).}\\end{table}\n";
+    Csv("tuning.csv", t);
+  }
+
+  // ---- errata ----
+  void SectionErrata() {
+    CsvTable t({"equation", "verdict"}, {Provenance("the paper's equations against the verified forms (ERRATA.md, SOFT.md)")});
+    tex_ += "\\section{The paper's equations, checked}\n\\begin{longtable}{p{0.27\\textwidth}p{0.25\\textwidth}lp{0.3\\textwidth}}\\toprule\n"
+            "equation & paper & verdict & correct form\\\\\\midrule\\endhead\n";
+    for (const ErratumRow& r : kErrata) {
+      tex_ += fmt::format("{} & {} & \\texttt{{{}}} & {}\\\\\n", r.label, r.paper, r.verdict, r.correct);
+      std::string verdict = r.verdict;
+      verdict.erase(std::remove(verdict.begin(), verdict.end(), '\\'), verdict.end());
+      std::string label = r.label;
+      std::replace(label.begin(), label.end(), ',', ';');
+      t.AddTextRow({label, verdict});
+    }
+    tex_ += "\\bottomrule\\caption{The paper's equations with the verified correct form (\\texttt{errata.csv}); the row numbers refer to ERRATA.md and SOFT.md.}\\end{longtable}\n";
+    Csv("errata.csv", t);
+  }
+
+  // ---- claims ----
+  void SectionClaims() {
+    const wip::Model paper = MakeModel(Preset::kPaper);
+    const wip::Model incline = MakeModel(Preset::kPaper, wip::Incline{st_.eps});
+    const Gains none{0, 0, 0, 0};
+    const double printed_alpha_s = std::atan(std::sin(2 * st_.eps) / (2 * (2 + params_.zeta() + std::pow(std::sin(st_.eps), 2))));
+    const double root_alpha_s = NearestEquilibrium(incline, none);
+    const Linearization lin = Linearize(incline, Pd(st_.k1, st_.k2));
+    const PidConditions bad = PidStabilityConditions(paper, {1.5, 0.2, 0.45, 0.0});
+    const auto center = FindEquilibria(paper, Pd(st_.k1, st_.k2)).equilibria;
+    std::string center_type = "--";
+    for (const auto& e : center) {
+      if (std::fabs(e.alpha) < 1e-9) center_type = std::string(ToString(e.type));
+    }
+    const double physical_k1 = K1Threshold(MakeModel(Preset::kPhysical));
+    struct Claim {
+      std::string claim, verdict, number;
+    };
+    const std::vector<Claim> claims = {
+        {"three equilibria above $k_1^*$ on flat ground", "correct", "$k_1^*=$ " + N(K1Threshold(paper))},
+        {"$\\alpha_0$ is a center for $k_2>0$", "wrong", "type for $k_2=" + fmt::format("{:g}", st_.k2) + "$: " + Escape(center_type)},
+        {"$\\alpha_s=+\\arctan(\\dots)$ on the incline", "wrong (sign)", "printed " + N(printed_alpha_s) + ", root " + N(root_alpha_s)},
+        {"Theorem 3: the wheel is at rest at $(\\alpha_0,0)$", "wrong", "$\\ddot\\beta=$ " + N(lin.beta_ddot) + "; $h_0=$ " + N(lin.holding_h0) + " holds it"},
+        {"the smaller homoclinic loop bounds the caught region", "correct", "area " + N(summary_value("incline_loop_area"))},
+        {"PID stable iff $0<k_3<k_2S$", "wrong", "$k_3=0.45$: exact " + std::string(bad.hurwitz ? "stable" : "unstable") + ", paper " + (bad.paper_condition ? "stable" : "unstable")},
+        {"$k_1=1.5$ stabilises the robot ($\\mu=2Mrgh$)", "wrong for the physics", "physical needs $k_1>$ " + N(physical_k1)},
+        {"PD on soft ground: $\\alpha$ settles, the wheel accelerates", "correct", "$\\ddot\\beta\\to$ " + N(summary_value("soft_pd_beta_ddot"))},
+        {"$\\beta(\\tau)$ is linear for large $\\tau$ (caption)", "wrong", "line misses by " + N(linear_fit_residual_, 4) + " rad on $[100,200]$"},
+        {"blocked wheel stable iff $k_1>\\zeta/\\rho$", "wrong (factor 2)", "$k_1>\\zeta/(2\\rho)=$ " + N(params_.zeta() / (2 * params_.rho()))},
+        {"$A^\\pm$ formula", "correct", "$A^+=$ " + N(inclusion_.A_branch)},
+        {"$(\\alpha,\\dot\\beta,A)=(0,0,A^\\pm)$ is a semistable stationary solution", "wrong", "slip $\\ddot\\beta=$ " + N(inclusion_.slip_beta_ddot, 4) + ", stick $\\ddot\\alpha=$ " + N(inclusion_.stick_alpha_ddot, 4)},
+        {"switching comes from rounding errors; the period is random", "wrong", "deterministic period " + N(cycle_.period) + "; noise $10^{-5}$: switch std " + N(cycle_.switch_time_std, 3)},
+        {"the PID cannot stabilise the WIP on soft ground", "right in substance", "$|\\alpha|\\le$ " + N(cycle_.alpha.hi, 4) + " but $|\\dot\\beta|$ up to " + N(cycle_.beta_dot.hi, 4)},
+    };
+    CsvTable t({"claim", "verdict"}, {Provenance("the paper's claims with the toolkit's verdict")});
+    tex_ += "\\section{The paper's claims, checked}\n\\begin{longtable}{p{0.42\\textwidth}p{0.16\\textwidth}p{0.34\\textwidth}}\\toprule\nclaim & verdict & the number behind it\\\\\\midrule\\endhead\n";
+    for (const Claim& c : claims) {
+      tex_ += c.claim + " & " + c.verdict + " & " + c.number + "\\\\\n";
+      std::string label = c.claim;
+      std::replace(label.begin(), label.end(), ',', ';');
+      t.AddTextRow({label, c.verdict});
+    }
+    tex_ += "\\bottomrule\\caption{The paper's claims and the toolkit's verdicts (\\texttt{claims.csv}).}\\end{longtable}\n";
+    Csv("claims.csv", t);
+  }
+
+  double summary_value(const std::string& key) const {
+    for (const auto& [k, v] : summary_.key_numbers) {
+      if (k == key) return v;
+    }
+    return NAN;
+  }
+
+  void WriteKeyNumbers() {
+    CsvTable t({"name", "value"}, {Provenance("key numbers of the report")});
+    for (const auto& [k, v] : summary_.key_numbers) t.AddTextRow({k, FormatNumber(v)});
+    Csv("key-numbers.csv", t);
+  }
+
+  void WriteTex() {
+    std::string doc = fmt::format("% {}\n", Provenance("report.tex"));
+    doc += R"(\documentclass[a4paper,10pt]{article}
+\usepackage[margin=2cm]{geometry}
+\usepackage{amsmath,amssymb,booktabs,longtable,float,tikz,pgfplots}
+\usepgfplotslibrary{colormaps}
+\pgfplotsset{compat=1.17}
+\usepackage[hidelinks]{hyperref}
+\floatplacement{figure}{H}\floatplacement{table}{H}
+)";
+    doc += "\\title{" + st_.title + "}\n\\author{generated by \\texttt{wip " + std::string(LibraryVersion()) + "} from \\texttt{" +
+           Escape(fs::path(st_.source).filename().string()) + "}}\n\\date{}\n\\begin{document}\\maketitle\n";
+    doc += "\\begin{abstract}Every figure and table below is computed by the toolkit from the study file and written as CSV beside this file; "
+           "the paper's own system (preset \\texttt{paper}) is compared with two physically consistent presets. Where the paper is wrong the "
+           "report says so and shows both.\\end{abstract}\n";
+    doc += tex_;
+    doc += "\\end{document}\n";
+    WriteFileAtomically((fs::path(o_.out_dir) / "report.tex").string(), doc);
+    summary_.files.push_back("report.tex");
+  }
+
+  void BuildPdf() {
+    if (!TexAvailable()) {
+      summary_.pdf_message = "pdflatex not found: report.tex and the CSVs are written, no PDF";
+      return;
+    }
+    // Build in a private directory, then move the PDF in: an interrupted TeX run leaves no file.
+    const fs::path build = fs::path(o_.out_dir) / fmt::format(".latex.{}", static_cast<long>(::getpid()));
+    fs::create_directories(build);
+    for (const std::string& f : summary_.files) fs::copy_file(fs::path(o_.out_dir) / f, build / f, fs::copy_options::overwrite_existing);
+    const std::string cmd = fmt::format("cd '{}' && pdflatex -interaction=nonstopmode -halt-on-error report.tex >latex.log 2>&1 && "
+                                        "pdflatex -interaction=nonstopmode -halt-on-error report.tex >>latex.log 2>&1",
+                                        build.string());
+    const int rc = std::system(cmd.c_str());
+    if (rc == 0 && fs::exists(build / "report.pdf")) {
+      fs::rename(build / "report.pdf", fs::path(o_.out_dir) / "report.pdf");
+      summary_.files.push_back("report.pdf");
+      summary_.pdf_built = true;
+    } else {
+      // Keep the log for the user; report its first error line.
+      const fs::path log = fs::path(o_.out_dir) / "report.latex.log";
+      if (fs::exists(build / "latex.log")) fs::copy_file(build / "latex.log", log, fs::copy_options::overwrite_existing);
+      summary_.pdf_message = "pdflatex failed: see report.latex.log";
+    }
+    fs::remove_all(build);
+  }
+
+  const Study& st_;
+  const ReportOptions& o_;
+  const ProgressCallback& progress_;
+  Params params_;
+  std::string tex_;
+  ReportSummary summary_;
+  CycleSummary cycle_;
+  InclusionCheck inclusion_;
+  double linear_fit_residual_ = 0.0;
+};
+
+}  // namespace
+
+ReportSummary WriteReport(const Study& study, const ReportOptions& options,
+                          const ProgressCallback& progress) {
+  if (options.out_dir.empty()) throw invalid_argument("out", "the report needs --out DIR");
+  if (options.threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  (void)study.params();  // validates zeta, rho or the robot before anything is written
+  Builder b(study, options, progress);
+  return b.Run();
+}
+
+}  // namespace wip

@@ -1,0 +1,148 @@
+#include "wip/report.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_utilities/golden.h"
+#include "test_utilities/matchers.h"
+#include "wip/io.h"
+#include "wip/separatrix.h"
+#include "wip/study.h"
+
+namespace wip {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::GoldenSmooth;
+using testing::GoldenSoft;
+
+fs::path Dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("wip_report_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A small study: one preset, few points, no tuning.
+Study SmallStudy() {
+  Study s = PaperStudy();
+  s.presets = {Preset::kPaper};
+  s.portrait_tilts = {0.5};
+  s.eps_table = {0.0, 0.2};
+  s.map_points = 11;
+  s.soft_tau = 2000.0;
+  s.tuning = false;
+  s.source = "small.toml";
+  return s;
+}
+
+std::map<std::string, double> KeyNumbers(const ReportSummary& s) {
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : s.key_numbers) m[k] = v;
+  return m;
+}
+
+TEST(Report, SmallStudyWritesTexAndCsvsWithTheLibrarysNumbers) {
+  const fs::path dir = Dir("small");
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  const ReportSummary s = WriteReport(SmallStudy(), o);
+  ASSERT_TRUE(fs::exists(dir / "report.tex"));
+  for (const std::string& f : s.files) {
+    ASSERT_TRUE(fs::exists(dir / f)) << f;
+    const std::string text = Read(dir / f);
+    // Provenance first: the version and the study.
+    EXPECT_EQ(text.rfind(f == "report.tex" ? "% wip " : "# wip ", 0), 0u) << f;
+    EXPECT_NE(text.find("small.toml"), std::string::npos) << f;
+  }
+  // Every number of a table equals the library's result for the same inputs.
+  const auto keys = KeyNumbers(s);
+  const SeparatrixSummary flat = TraceSeparatrix(Model(Params(10, 0.2), Preset::kPaper), {1.5, 0, 0, 0});
+  EXPECT_EQ(keys.at("flat_separatrix_area"), flat.area);
+  const std::string area_csv = Read(dir / "incline-area.csv");
+  EXPECT_NE(area_csv.find("preset,eps,kind,area,level,alpha_dot_max\n"), std::string::npos);
+  EXPECT_NE(area_csv.find(FormatNumber(flat.area)), std::string::npos);
+  EXPECT_NE(Read(dir / "report.tex").find("\\begin{document}"), std::string::npos);
+  // The documented columns of the figure tables.
+  EXPECT_NE(Read(dir / "soft-pid.csv").find("tau,alpha,alpha_dot,A,beta,beta_dot,mode\n"), std::string::npos);
+  EXPECT_NE(Read(dir / "pid-map.csv").find("k2,k3,spectral_abscissa,hurwitz\n"), std::string::npos);
+  EXPECT_NE(Read(dir / "flat-separatrix.csv").find("alpha,alpha_dot\n"), std::string::npos);
+}
+
+TEST(Report, PaperStudyKeyNumbersMatchTheReference) {
+  const fs::path dir = Dir("paper");
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  const Study study = LoadStudy(std::string(WIP_SOURCE_DIR) + "/reports/paper.toml");
+  const auto keys = KeyNumbers(WriteReport(study, o));
+  const auto& smooth = GoldenSmooth();
+  EXPECT_NEAR(keys.at("k1_threshold_paper"), smooth["horizontal_PD"]["P"]["k1_threshold"].get<double>(), 1e-12);
+  EXPECT_NEAR(keys.at("k1_threshold_physical"), smooth["horizontal_PD"]["A"]["k1_threshold"].get<double>(), 1e-12);
+  EXPECT_NEAR(keys.at("flat_saddle_alpha"), smooth["horizontal_PD"]["P"]["cases"][1]["equilibria"][2]["alpha"].get<double>(), 1e-10);
+  EXPECT_NEAR(keys.at("flat_separatrix_area"), smooth["horizontal_PD"]["P"]["cases"][1]["separatrix"]["area_quadrature"].get<double>(), 1e-8);
+  EXPECT_NEAR(keys.at("incline_loop_area"), smooth["inclined_PD"]["P"]["cases"][1]["separatrix"]["area_quadrature"].get<double>(), 1e-8);
+  EXPECT_NEAR(keys.at("incline_k1_fold"), smooth["inclined_PD"]["P"]["k1_saddle_node"]["k1"].get<double>(), 1e-10);
+  EXPECT_NEAR(keys.at("eps_max_physical_l"), smooth["eps_table_k1_1p5"]["B"]["eps_max"].get<double>(), 1e-10);
+  EXPECT_NEAR(keys.at("pid_k3_max"), 0.372, 1e-12);  // PID_linearised.P.k3_max_table[2]
+  const auto& soft = GoldenSoft()["pid"];
+  EXPECT_NEAR(keys.at("soft_A_plus"), soft["analytic"]["A_plus"].get<double>(), 1e-14);
+  EXPECT_NEAR(keys.at("soft_first_stick_entry"), soft["exact"]["IC1_bd0"]["first_stick_entry"].get<double>(), 1e-5);
+  EXPECT_NEAR(keys.at("soft_first_switch"), soft["exact"]["IC1_bd0"]["first_sign_change_of_betadot"].get<double>(), 1e-5);
+  EXPECT_NEAR(keys.at("soft_stick_dwell"), soft["exact"]["IC1_bd0"]["stick_dwell"][0].get<double>(), 1e-5);
+  EXPECT_NEAR(keys.at("soft_cycle_period"), soft["exact"]["IC1_bd0"]["period"].get<double>(), 1e-4);
+  EXPECT_NEAR(keys.at("soft_pd_beta_ddot"), GoldenSoft()["pd"]["betaddot_fit_late"].get<double>(), 1e-9);
+  // The numbers appear in the report itself.
+  const std::string tex = Read(dir / "report.tex");
+  EXPECT_NE(tex.find("1.145038168"), std::string::npos);
+  EXPECT_NE(tex.find("1925.18686"), std::string::npos);
+}
+
+TEST(Report, CsvsAreByteIdenticalForOneAndTwoThreads) {
+  const fs::path a = Dir("threads1"), b = Dir("threads2");
+  ReportOptions o;
+  o.pdf = false;
+  o.out_dir = a.string();
+  o.threads = 1;
+  const ReportSummary sa = WriteReport(SmallStudy(), o);
+  o.out_dir = b.string();
+  o.threads = 2;
+  const ReportSummary sb = WriteReport(SmallStudy(), o);
+  ASSERT_EQ(sa.files, sb.files);
+  for (const std::string& f : sa.files) EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+}
+
+TEST(Study, MalformedStudyNamesTheKeyAndLine) {
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\nzeta = 10\nrhoo = 0.2\n", "s.toml"), "model.rhoo", "s.toml:3:",
+                          "unknown key", "rho");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\nzeta = -1\n", "s.toml"), "model.zeta", "s.toml:2:", "(0, inf)");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[soft]\npid_gains = [1.5, 0.2]\n", "s.toml"), "soft.pid_gains", "s.toml:2:");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[analysis]\nx = 1\n", "s.toml"), "analysis", "s.toml:1:", "unknown key");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\npresets = [\"paper\", \"bogus\"]\n", "s.toml"), "model.presets", "s.toml:2:",
+                          "bogus");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[model\n", "s.toml"), "study", "s.toml:1:");
+  const Study s = ParseStudy("title = \"x\"\n[incline]\neps = 0.1\n", "s.toml");
+  EXPECT_EQ(s.eps, 0.1);
+  EXPECT_EQ(s.title, "x");
+}
+
+TEST(Study, TheDefaultStudyFileIsThePapersStudy) {
+  const Study file = LoadStudy(std::string(WIP_SOURCE_DIR) + "/reports/paper.toml");
+  const Study builtin = PaperStudy();
+  EXPECT_EQ(file.zeta, builtin.zeta);
+  EXPECT_EQ(file.presets, builtin.presets);
+  EXPECT_EQ(file.k1, builtin.k1);
+  EXPECT_EQ(file.eps, builtin.eps);
+  EXPECT_EQ(file.soft_pid_gains, builtin.soft_pid_gains);
+}
+
+}  // namespace
+}  // namespace wip
