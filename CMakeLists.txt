@@ -25,7 +25,10 @@ if(WIP_WERROR)
   add_compile_options(-Werror)
 endif()
 if(WIP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's -Wmaybe-uninitialized misfires on std::variant moves once the sanitizers instrument
+  # them (seen in soft.cc); the Release build keeps the warning as an error.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

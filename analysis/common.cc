@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include <fmt/format.h>
+
 #include "wip/error.h"
 #include "wip/io.h"
 #include "wip/robot_file.h"
@@ -108,6 +110,14 @@ json ModelJson(const Model& m, const Controller& c) {
   j["torque_limit"] = c.torque_limit ? json(*c.torque_limit) : json(nullptr);
   j["wheel_speed_limit"] = c.wheel_speed_limit ? json(*c.wheel_speed_limit) : json(nullptr);
   return j;
+}
+
+std::string CommandProvenance(const Resolved& r, const std::string& command) {
+  const auto& g = r.controller.gains;
+  return fmt::format("wip {} {}: model {}, surface {}, zeta {:g}, rho {:g}, eps {:g}, nu {:g}, k1 {:g}, "
+                     "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
+                     SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
+                     r.model.nu(), g.k1, g.k2, g.k3, g.h0);
 }
 
 json Envelope(const Model& m, const Controller& c) {

@@ -54,6 +54,9 @@ struct Resolved {
 Resolved Resolve(const ModelOptions& options, GainDefaults defaults);
 
 json ModelJson(const Model& model, const Controller& controller);
+
+// The first line of every CSV a command writes: version, command and the options that change results.
+std::string CommandProvenance(const Resolved& r, const std::string& command);
 json Envelope(const Model& model, const Controller& controller);  // model echo + wip_version
 
 // The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.

@@ -20,13 +20,6 @@
 namespace wip::cli {
 namespace {
 
-std::string Provenance(const Resolved& r, const std::string& command) {
-  const auto& g = r.controller.gains;
-  return fmt::format("wip {} {}: model {}, surface {}, zeta {:g}, rho {:g}, eps {:g}, k1 {:g}, "
-                     "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
-                     SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
-                     g.k1, g.k2, g.k3, g.h0);
-}
 
 json EquilibriumJson(const Equilibrium& e, bool pid) {
   json j = {{"alpha", e.alpha},
@@ -126,7 +119,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
   }
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "type", "re1", "im1", "re2", "im2", "energy", "beta_ddot", "tangent"},
-               {Provenance(r, "equilibria")});
+               {CommandProvenance(r, "equilibria")});
     for (const Equilibrium& e : s.equilibria) {
       std::vector<std::string> cells = {FormatNumber(e.alpha), std::string(ToString(e.type))};
       for (int i = 0; i < 2; ++i) {
@@ -186,7 +179,7 @@ int RunSeparatrix(const SeparatrixArgs& a) {
   o.atol = a.atol;
   const SeparatrixSummary s = TraceSeparatrix(r.model, r.controller.gains, o);
   if (!a.model.out.empty()) {
-    CsvTable t({"alpha", "alpha_dot"}, {Provenance(r, "separatrix") + " (k2 = 0 flow)"});
+    CsvTable t({"alpha", "alpha_dot"}, {CommandProvenance(r, "separatrix") + " (k2 = 0 flow)"});
     for (const auto& p : s.curve) t.AddRow({p[0], p[1]});
     t.Write(a.model.out);
   }
@@ -268,7 +261,7 @@ int RunBasin(const BasinArgs& a) {
   }
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "alpha_dot", "fate"},
-               {Provenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",
+               {CommandProvenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",
                                                      a.grid, a.tau, a.rtol, a.atol)});
     for (size_t row = 0; row < s.alpha_dots.size(); ++row) {
       for (size_t col = 0; col < s.alphas.size(); ++col) {
@@ -327,7 +320,7 @@ int RunSweep(const SweepArgs& a) {
   if (o.quantity == SweepQuantity::kEquilibria) columns = {p, "alpha", "type", "energy", "beta_ddot"};
   if (o.quantity == SweepQuantity::kArea) columns = {p, "kind", "area", "level", "alpha_dot_max", "n_equilibria"};
   if (o.quantity == SweepQuantity::kThreshold) columns = {p, "k1_threshold", "k1_fold", "eps_max"};
-  CsvTable t(columns, {Provenance(r, "sweep") + fmt::format(", param {}, quantity {}", p, a.quantity)});
+  CsvTable t(columns, {CommandProvenance(r, "sweep") + fmt::format(", param {}, quantity {}", p, a.quantity)});
   for (const SweepRow& row : s.rows) {
     json j = {{"value", row.value}};
     if (o.quantity == SweepQuantity::kEquilibria) {
@@ -396,7 +389,7 @@ int RunUneven(const UnevenArgs& a) {
   const UnevenSummary s = AnalyseUnevenGround(r.model, r.controller, o);
   if (!a.model.out.empty()) {
     CsvTable t({"beta", "z", "stable", "max_re", "simulated_deviation", "simulation_confirms"},
-               {Provenance(r, "uneven") + " curve " + r.model.curve()->description});
+               {CommandProvenance(r, "uneven") + " curve " + r.model.curve()->description});
     for (const RestPoint& p : s.rest_points) {
       double max_re = -1e300;
       for (const auto& l : p.eigenvalues) max_re = std::max(max_re, l.real());

@@ -18,13 +18,6 @@
 namespace wip::cli {
 namespace {
 
-std::string ProvenanceOf(const Resolved& r, const std::string& command) {
-  const auto& g = r.controller.gains;
-  return fmt::format("wip {} {}: model {}, surface {}, zeta {:g}, rho {:g}, eps {:g}, k1 {:g}, "
-                     "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
-                     SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
-                     g.k1, g.k2, g.k3, g.h0);
-}
 
 // ---- rh -----------------------------------------------------------------------------------
 struct RhArgs {
@@ -40,7 +33,7 @@ int RunRh(const RhArgs& a) {
   const bool closed_form_applies = r.model.eps() == 0.0 && r.controller.is_pid() &&
                                    !r.controller.torque_limit;
   if (!a.model.out.empty()) {
-    CsvTable t({"row", "c0", "c1", "c2"}, {ProvenanceOf(r, "rh")});
+    CsvTable t({"row", "c0", "c1", "c2"}, {CommandProvenance(r, "rh")});
     for (size_t i = 0; i < routh.array.size(); ++i) {
       std::vector<double> row = {static_cast<double>(routh.array.size() - 1 - i)};
       for (size_t j = 0; j < 3; ++j) row.push_back(j < routh.array[i].size() ? routh.array[i][j] : 0.0);
@@ -117,7 +110,7 @@ int RunMap(const MapArgs& a) {
   if (!a.model.out.empty()) {
     std::vector<std::string> cols = {xn, yn, "spectral_abscissa", "hurwitz"};
     if (o.metric == MapMetric::kBasinArea) cols.push_back("basin_area");
-    CsvTable t(cols, {ProvenanceOf(r, "map") + fmt::format(", x {}, y {}, metric {}", a.x, a.y,
+    CsvTable t(cols, {CommandProvenance(r, "map") + fmt::format(", x {}, y {}, metric {}", a.x, a.y,
                                                            a.metric)});
     for (size_t iy = 0; iy < s.ys.size(); ++iy) {
       for (size_t ix = 0; ix < s.xs.size(); ++ix) {
@@ -131,7 +124,7 @@ int RunMap(const MapArgs& a) {
     t.Write(a.model.out);
   }
   if (!a.boundary_out.empty()) {
-    CsvTable t({xn, yn}, {ProvenanceOf(r, "map") + ": points where the spectral abscissa is 0"});
+    CsvTable t({xn, yn}, {CommandProvenance(r, "map") + ": points where the spectral abscissa is 0"});
     for (const auto& p : s.boundary) t.AddRow({p[0], p[1]});
     t.Write(a.boundary_out);
   }

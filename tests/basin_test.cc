@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
@@ -11,13 +12,10 @@
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, 0.0};
-  return c;
-}
 
 // Points strictly inside the separatrix: the level set E = E_c + f (E_s - E_c), f < 1.
 std::vector<std::array<double, 2>> InsidePoints(const Model& m, const Gains& g, double fraction) {

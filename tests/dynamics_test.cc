@@ -5,20 +5,18 @@
 
 #include <ceres/jet.h>
 
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 const Params kParams(reference::kZeta, reference::kRho);
 constexpr double kZ = reference::kZeta, kR = reference::kRho;
 
-Controller Pd(double k1, double k2, double h0 = 0.0) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, h0};
-  return c;
-}
 
 struct RandomStates {
   std::mt19937_64 rng{20261213};

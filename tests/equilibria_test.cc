@@ -3,11 +3,14 @@
 #include <cmath>
 
 #include "test_utilities/golden.h"
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 
 namespace wip {
 namespace {
+
+using testing::Pd;
 
 using testing::GoldenSmooth;
 using testing::kRootTol;
@@ -15,11 +18,6 @@ using testing::PresetOfReference;
 
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2, double h0 = 0.0) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, h0};
-  return c;
-}
 
 EquilibriumType TypeOfReference(const std::string& s) {
   if (s == "saddle") return EquilibriumType::kSaddle;

@@ -6,6 +6,7 @@
 
 #include <ceres/jet.h>
 
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/dynamics.h"
@@ -14,13 +15,10 @@
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2, double h0 = 0.0) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, h0};
-  return c;
-}
 
 // dE/dtau along the reduced flow, by exact (Jet) differentiation of E(alpha, alpha').
 double RateAlongFlow(const Model& m, const Controller& c, double a, double ad) {

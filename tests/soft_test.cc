@@ -6,12 +6,15 @@
 #include <sstream>
 
 #include "test_utilities/golden.h"
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
 
 namespace wip {
 namespace {
+
+using testing::Pd;
 
 using testing::GoldenSoft;
 const Params kParams(reference::kZeta, reference::kRho);
@@ -22,11 +25,6 @@ constexpr double kStateTol = 1e-7;
 constexpr double kBetaTol = 1e-5;
 constexpr double kPeriodTol = 1e-4;
 
-Controller Gains3(double k1, double k2, double k3) {
-  Controller c;
-  c.gains = {k1, k2, k3, 0.0};
-  return c;
-}
 Model Soft(double nu) { return Model(kParams, Preset::kPaper, wip::Soft{nu}); }
 
 const State kPdStart{-0.1, -0.1, 0.0, 0.1, 0.0};    // golden_soft.json pd.y0 (alpha, a', A, b, b')
@@ -39,14 +37,14 @@ SoftSummary RunPid(const State& s0, double tau, double rtol = 1e-10, double dt_o
   o.rtol = rtol;
   o.atol = rtol * 1e-2;
   o.dt_out = dt_out;
-  return SimulateSoft(Soft(0.1), Gains3(1.5, 0.2, 0.05), s0, o);
+  return SimulateSoft(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), s0, o);
 }
 
 TEST(SoftPd, WheelAcceleratesForEverAtTheBranchEquilibrium) {
   const auto& ref = GoldenSoft()["pd"];
   SoftOptions o;
   o.tau_end = 200.0;
-  const Controller c = Gains3(1.5, 0.2, 0.0);
+  const Controller c = testing::Pid(1.5, 0.2, 0.0);
   const SoftSummary s = SimulateSoft(Soft(0.05), c, kPdStart, o);
   ASSERT_EQ(s.termination, Termination::kReachedEnd);
   ASSERT_GE(s.events.size(), 1u);
@@ -76,7 +74,7 @@ TEST(SoftPd, StatesMatchTheReferenceTrajectory) {
   SoftOptions o;
   o.tau_end = 200.0;
   o.dt_out = 0.5;
-  const SoftSummary s = SimulateSoft(Soft(0.05), Gains3(1.5, 0.2, 0.0), kPdStart, o);
+  const SoftSummary s = SimulateSoft(Soft(0.05), testing::Pid(1.5, 0.2, 0.0), kPdStart, o);
   for (const auto& [key, ref] : states.items()) {
     const double tau = std::stod(key);
     const auto& p = s.trajectory.at(static_cast<size_t>(std::lround(tau / 0.5)));
@@ -110,7 +108,7 @@ TEST(SoftPid, EventTimesDwellAndPeriodMatchTheReference) {
 TEST(SoftPid, CycleAnalysisFindsTheDeterministicLimitCycle) {
   const auto& ref = GoldenSoft()["pid"]["exact"]["IC1_bd0"];
   CycleOptions o;
-  const CycleSummary c = AnalyseCycle(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const CycleSummary c = AnalyseCycle(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   ASSERT_TRUE(c.periodic);
   EXPECT_NEAR(c.period, ref["period"].get<double>(), kPeriodTol);
   EXPECT_NEAR(c.half_period, ref["half_periods_between_stick_exits"][0].get<double>(), kPeriodTol);
@@ -145,7 +143,7 @@ TEST(SoftPid, ReferenceTrajectoryCsvIsReproduced) {
   SoftOptions o;
   o.tau_end = last;
   o.dt_out = 1.0;  // the reference times are all integers
-  const SoftSummary s = SimulateSoft(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const SoftSummary s = SimulateSoft(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   for (const Row& r : rows) {
     const size_t i = static_cast<size_t>(std::lround(r.tau));
     ASSERT_LT(i, s.trajectory.size());
@@ -171,7 +169,7 @@ TEST(SoftPid, EventTimesDoNotDependOnTheTolerance) {
 
 TEST(SoftPid, StickHoldsTheWheelExactlyAndSwitchesSatisfyTheirConditions) {
   const Model m = Soft(0.1);
-  const Controller c = Gains3(1.5, 0.2, 0.05);
+  const Controller c = testing::Pid(1.5, 0.2, 0.05);
   const SoftSummary s = RunPid(kPidIc1, 2000.0, 1e-10, 0.05);
   int stuck = 0;
   double beta_stuck = NAN;
@@ -216,7 +214,7 @@ double FirstSwitchError(SoftMethod method, double parameter) {
   o.tau_end = 800.0;
   if (method == SoftMethod::kTanh) o.delta = parameter;
   else o.step = parameter;
-  const SoftSummary s = SimulateSoft(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const SoftSummary s = SimulateSoft(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   for (const auto& [tau, dir] : s.switches) {
     if (dir == 1) return std::fabs(tau - exact);
   }
@@ -254,7 +252,7 @@ TEST(SoftIntegrators, MoreauJeanConvergesToFirstOrder) {
 
 TEST(SoftAnalysis, BranchEquilibriaMatchTheReferenceAndFlagVirtualRoots) {
   const auto& ref = GoldenSoft()["pd_stationary_points"]["branches"];
-  const Controller c = Gains3(1.5, 0.2, 0.0);
+  const Controller c = testing::Pid(1.5, 0.2, 0.0);
   for (int s : {1, -1}) {
     const auto& b = ref[s > 0 ? "s=+1" : "s=-1"];
     const auto eq = BranchEquilibria(Soft(0.5), c, s);
@@ -270,7 +268,7 @@ TEST(SoftAnalysis, BranchEquilibriaMatchTheReferenceAndFlagVirtualRoots) {
 TEST(SoftAnalysis, BlockedWheelEquilibriaNeedFarMoreFrictionThanThePaperSays) {
   // SOFT.md D2-D4, golden_soft.json blocked_wheel["correct (2 rho/zeta)"].
   const auto& ref = GoldenSoft()["blocked_wheel"]["correct (2 rho/zeta)"];
-  const auto eq = BlockedWheelEquilibria(Soft(0.1), Gains3(1.5, 0.2, 0.0));
+  const auto eq = BlockedWheelEquilibria(Soft(0.1), testing::Pid(1.5, 0.2, 0.0));
   bool found = false;
   for (const auto& e : eq) {
     if (e.alpha > 1.0) {
@@ -286,7 +284,7 @@ TEST(SoftAnalysis, BlockedWheelEquilibriaNeedFarMoreFrictionThanThePaperSays) {
 TEST(SoftAnalysis, BranchFixedPointIsNotAnEquilibriumOfTheInclusion) {
   // SOFT.md D13 and golden_soft.json pid.analytic.
   const auto& ref = GoldenSoft()["pid"]["analytic"];
-  const InclusionCheck r = CheckBranchFixedPoint(Soft(0.1), Gains3(1.5, 0.2, 0.05));
+  const InclusionCheck r = CheckBranchFixedPoint(Soft(0.1), testing::Pid(1.5, 0.2, 0.05));
   EXPECT_NEAR(r.A_branch, ref["A_plus"].get<double>(), 1e-14);
   EXPECT_NEAR(r.slip_beta_ddot, ref["betaddot_at_Aplus_branch"].get<double>(), 1e-14);
   EXPECT_NEAR(r.f_over_nu, ref["f_over_nu_at_A"].get<double>(), 1e-12);
@@ -299,7 +297,7 @@ TEST(SoftAnalysis, BranchFixedPointIsNotAnEquilibriumOfTheInclusion) {
     EXPECT_LT(best, 1e-10);
   }
   // The same A^+ as the PID branch equilibrium of SLIP(+1).
-  const auto branch = BranchEquilibria(Soft(0.1), Gains3(1.5, 0.2, 0.05), 1);
+  const auto branch = BranchEquilibria(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), 1);
   ASSERT_EQ(branch.size(), 1u);
   EXPECT_NEAR(branch[0].equilibrium.A, ref["A_plus"].get<double>(), 1e-14);
 }
@@ -307,7 +305,7 @@ TEST(SoftAnalysis, BranchFixedPointIsNotAnEquilibriumOfTheInclusion) {
 TEST(SoftAnalysis, BranchConservationLawIsConservedWithoutDamping) {
   // SOFT.md D6: E_nu with -nu s sin(alpha) is conserved along a slip branch when k2 = 0.
   const Model m = Soft(0.05);
-  const Controller c = Gains3(1.5, 0.0, 0.0);
+  const Controller c = testing::Pid(1.5, 0.0, 0.0);
   SoftOptions o;
   o.tau_end = 20.0;
   o.rtol = 1e-12;
@@ -331,26 +329,26 @@ TEST(SoftNoise, RunsAreReproducibleAndIndependentOfTheThreadCount) {
   o.cycles = 1;
   o.seed = 9;
   o.threads = 1;
-  const CycleSummary a = AnalyseCycle(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const CycleSummary a = AnalyseCycle(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   o.threads = 2;
-  const CycleSummary b = AnalyseCycle(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const CycleSummary b = AnalyseCycle(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   EXPECT_EQ(a.switch_time_mean, b.switch_time_mean);
   EXPECT_EQ(a.switch_time_std, b.switch_time_std);
   EXPECT_GT(a.switch_time_std, 0.0);
   // The spread is small against the deterministic switch (SOFT.md: std ~ 4e4 eps = 0.4).
   EXPECT_NEAR(a.switch_time_mean, 747.0, 2.0);
   o.seed = 10;
-  const CycleSummary c = AnalyseCycle(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o);
+  const CycleSummary c = AnalyseCycle(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o);
   EXPECT_NE(a.switch_time_mean, c.switch_time_mean);
 }
 
 TEST(Soft, BadInputNamesTheField) {
   SoftOptions o;
   o.delta = 0.0;
-  EXPECT_INVALID_ARGUMENT(SimulateSoft(Soft(0.1), Gains3(1.5, 0.2, 0.05), kPidIc1, o), "delta",
+  EXPECT_INVALID_ARGUMENT(SimulateSoft(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o), "delta",
                           "(0, inf)");
   EXPECT_INVALID_ARGUMENT(ParseSoftMethod("euler"), "method", "filippov, naive-sign");
-  EXPECT_INVALID_ARGUMENT(BranchEquilibria(Soft(0.1), Gains3(1.5, 0.2, 0.0), 0), "branch", "+1, -1");
+  EXPECT_INVALID_ARGUMENT(BranchEquilibria(Soft(0.1), testing::Pid(1.5, 0.2, 0.0), 0), "branch", "+1, -1");
 }
 
 }  // namespace

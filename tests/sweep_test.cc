@@ -3,20 +3,18 @@
 #include <cmath>
 
 #include "test_utilities/golden.h"
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 using testing::GoldenSmooth;
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, 0.0};
-  return c;
-}
 
 TEST(Sweep, AreaAgainstEpsMatchesTheReferenceTableAndFindsTheSaddleNode) {
   // golden_smooth.json eps_table_k1_1p5.B: rows at eps = 0, 0.05, 0.1, 0.2; eps_max.

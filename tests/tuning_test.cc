@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/linearize.h"
@@ -9,13 +10,10 @@
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, 0.0};
-  return c;
-}
 
 TEST(Tune, DecayReachesTheCriticalDampingOptimum) {
   // PD on flat ground at fixed k1: lambda^2 + k2 S lambda + c = 0, c = k1 S - zeta/2 - 1. The

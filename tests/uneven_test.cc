@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/dynamics.h"
@@ -9,13 +10,10 @@
 namespace wip {
 namespace {
 
+using testing::Pd;
+
 const Params kParams(reference::kZeta, reference::kRho);
 
-Controller Pd(double k1, double k2, double h0 = 0.0) {
-  Controller c;
-  c.gains = {k1, k2, 0.0, h0};
-  return c;
-}
 
 TEST(UnevenGround, WithoutConstantTorqueTheWheelRestsWhereTheSlopeVanishes) {
   // h0 = 0: sin a = c_a k1 a has only a = 0 (c_a k1 < 1), so h_s = 0 and z(beta*) = 0, i.e.

@@ -314,7 +314,9 @@ bool AllFinite(const Vec& x) {
 // `flatten` inlines Odeint's stage computations together with the right-hand side into the step
 // loop; without it GCC keeps do_step_impl out of line once the right-hand side is inlined into
 // it, which measured 1.5x slower than a hand-written loop (bench/).
-#if defined(__GNUC__)
+// Not under the sanitizers: flattening instrumented code makes GCC take many minutes and
+// gigabytes on this file, for a build whose speed does not matter.
+#if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define WIP_FLATTEN __attribute__((flatten))
 #else
 #define WIP_FLATTEN
