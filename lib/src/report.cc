@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -268,6 +269,21 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
     }
     tex_ += "\\bottomrule\\end{tabular}\\caption{Equilibria on flat ground (\\texttt{flat-equilibria.csv}); types from the exact Jacobian, centres decided by the conservation law.}\\end{table}\n";
     Csv("flat-equilibria.csv", eq);
+  }
+
+  // CamelCase equation labels, breakable between words (outside math).
+  static std::string Breakable(const std::string& s) {
+    std::string out;
+    bool math = false;
+    for (size_t i = 0; i < s.size(); ++i) {
+      if (s[i] == '$') math = !math;
+      if (!math && i > 0 && std::isupper(static_cast<unsigned char>(s[i])) &&
+          std::islower(static_cast<unsigned char>(s[i - 1]))) {
+        out += "\\allowbreak{}";
+      }
+      out += s[i];
+    }
+    return out;
   }
 
   static std::string Escape(const std::string& s) {
@@ -682,17 +698,17 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
   // ---- errata ----
   void SectionErrata() {
     CsvTable t({"equation", "verdict"}, {Provenance("the paper's equations against the verified forms (ERRATA.md, SOFT.md)")});
-    tex_ += "\\section{The paper's equations, checked}\n\\begin{longtable}{p{0.27\\textwidth}p{0.25\\textwidth}lp{0.3\\textwidth}}\\toprule\n"
+    tex_ += "\\section{The paper's equations, checked}\n{\\small\\begin{longtable}{>{\\raggedright}p{0.25\\textwidth}>{\\raggedright}p{0.27\\textwidth}l>{\\raggedright\\arraybackslash}p{0.3\\textwidth}}\\toprule\n"
             "equation & paper & verdict & correct form\\\\\\midrule\\endhead\n";
     for (const ErratumRow& r : kErrata) {
-      tex_ += fmt::format("{} & {} & \\texttt{{{}}} & {}\\\\\n", r.label, r.paper, r.verdict, r.correct);
+      tex_ += fmt::format("{} & {} & \\texttt{{{}}} & {}\\tabularnewline\n", Breakable(r.label), r.paper, r.verdict, r.correct);
       std::string verdict = r.verdict;
       verdict.erase(std::remove(verdict.begin(), verdict.end(), '\\'), verdict.end());
       std::string label = r.label;
       std::replace(label.begin(), label.end(), ',', ';');
       t.AddTextRow({label, verdict});
     }
-    tex_ += "\\bottomrule\\caption{The paper's equations with the verified correct form (\\texttt{errata.csv}); the row numbers refer to ERRATA.md and SOFT.md.}\\end{longtable}\n";
+    tex_ += "\\bottomrule\\caption{The paper's equations with the verified correct form (\\texttt{errata.csv}); the row numbers refer to ERRATA.md and SOFT.md.}\\end{longtable}}\n";
     Csv("errata.csv", t);
   }
 
@@ -759,7 +775,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     std::string doc = fmt::format("% {}\n", Provenance("report.tex"));
     doc += R"(\documentclass[a4paper,10pt]{article}
 \usepackage[margin=2cm]{geometry}
-\usepackage{amsmath,amssymb,booktabs,longtable,float,tikz,pgfplots}
+\usepackage{amsmath,amssymb,array,booktabs,longtable,float,tikz,pgfplots}
 \usepgfplotslibrary{colormaps}
 \pgfplotsset{compat=1.17}
 \usepackage[hidelinks]{hyperref}
