@@ -44,3 +44,9 @@ if(TARGET wip_cli)
   add_dependencies(cli_test wip_cli)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# Packaging tested like code: install, find_package(wip) from a separate project, run it.
+add_test(NAME PackageConsumer.FindPackageBuildsAndRuns
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/package)
+set_tests_properties(PackageConsumer.FindPackageBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 600)

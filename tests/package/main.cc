@@ -1,0 +1,10 @@
+// Prints the paper preset's flat-ground threshold; the test compares it with the reference.
+#include <cstdio>
+
+#include "wip/equilibria.h"
+
+int main() {
+  const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
+  std::printf("%.10f\n", wip::K1Threshold(m));
+  return 0;
+}
