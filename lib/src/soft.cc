@@ -238,6 +238,10 @@ class PhaseRunner {
 struct Hysteresis {
   double theta;
   int direction = 0;
+  // The direction beta' already has at the start, if it is past the threshold.
+  static Hysteresis From(double theta, double beta_dot0) {
+    return {theta, std::fabs(beta_dot0) > theta ? (beta_dot0 > 0 ? 1 : -1) : 0};
+  }
   void Update(double t, double beta_dot, std::vector<std::pair<double, int>>* out) {
     if (beta_dot > theta && direction != 1) {
       direction = 1;
@@ -286,7 +290,7 @@ SoftSummary RunFilippov(const Model& m, const Controller& c, const State& initia
   int mode = InitialMode(m, c, initial);
   if (mode == 0) y[kBetaDot] = 0.0;
   double t = 0.0;
-  Hysteresis hyst{o.hysteresis, Sgn(initial.beta_dot) * (std::fabs(initial.beta_dot) > o.hysteresis)};
+  Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   std::vector<double> recent_switches;
   bool stick_exit_disarmed = false;  // a grazing touch of |f| = nu: wait until |f| < nu again
@@ -437,7 +441,7 @@ SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, 
   odeint::runge_kutta4<Vec> rk4;
   PhaseRunner sampler(o, &s);
   Vec y = ToVec(initial);
-  Hysteresis hyst{o.hysteresis, Sgn(initial.beta_dot) * (std::fabs(initial.beta_dot) > o.hysteresis)};
+  Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
   double t = 0.0;
@@ -469,7 +473,7 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
   PhaseRunner runner(o, &s);
   Vec y = ToVec(initial);
   double t = 0.0;
-  Hysteresis hyst{o.hysteresis, Sgn(initial.beta_dot) * (std::fabs(initial.beta_dot) > o.hysteresis)};
+  Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   const double fa = o.fall_angle, th = o.hysteresis;
   while (t < o.tau_end) {
@@ -515,7 +519,7 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
   const double nu = m.nu();
   PhaseRunner sampler(o, &s);
   Vec y = ToVec(initial);
-  Hysteresis hyst{o.hysteresis, Sgn(initial.beta_dot) * (std::fabs(initial.beta_dot) > o.hysteresis)};
+  Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
   double t = 0.0;
