@@ -26,18 +26,11 @@ double PathHeight(const Model& m, const double beta) {
 }
 
 double FullEnergy(const Model& m, const double* y) {
-  const Coefficients& k = m.coefficients();
-  const double zeta = m.zeta(), rho = m.rho();
-  const double z = m.curve() ? m.curve()->z(y[kBeta]) : m.eps();
-  const double theta = y[kAlpha] - k.sigma * z;
-  const double ad = y[kAlphaDot], bd = y[kBetaDot];
-  return 0.5 * zeta * (ad * ad + rho * rho * bd * bd + 2.0 * rho * ad * bd * std::cos(theta)) +
-         rho * rho * bd * bd + zeta * std::cos(y[kAlpha]) + k.gamma * PathHeight(m, y[kBeta]);
+  return FullEnergy(Flow::Of(m, Controller{}), y, PathHeight(m, y[kBeta]));
 }
 
 double MotorPower(const Model& m, const double h, const double alpha_dot, const double beta_dot) {
-  const Coefficients& k = m.coefficients();
-  return h * (m.rho() * k.c_b * beta_dot - m.zeta() * k.c_a * alpha_dot);
+  return MotorPower(Flow::Of(m, Controller{}), h, alpha_dot, beta_dot);
 }
 
 }  // namespace wip

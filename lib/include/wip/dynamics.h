@@ -29,26 +29,42 @@ inline constexpr int kReducedDim = 3;
 // integrator keeps one in its system functor: values held there stay in registers, where fields
 // read through a Model& must be reloaded after every store into the state arrays (doubles may
 // alias), which measured 1.4x slower on a basin grid.
-struct Flow {
-  double zeta, rho, inv_rho;
-  double sigma, gamma, c_a, c_b, p, q;
-  double eps, sin_eps;
-  double k1, k2, k3, h0;
+template <typename S>
+struct BasicFlow {
+  using Scalar = S;
+  S zeta, rho, inv_rho;
+  S sigma, gamma, c_a, c_b, p, q;
+  S eps, sin_eps;
+  S k1, k2, k3, h0;
   bool saturated;
-  double torque_limit;
+  S torque_limit;
   const Curve* curve;  // null on straight paths
 
-  static Flow Of(const Model& m, const Controller& c) {
+  static BasicFlow Of(const Model& m, const Controller& c) {
     const Coefficients& k = m.coefficients();
     return {m.zeta(), m.rho(), m.inv_rho(), k.sigma, k.gamma, k.c_a, k.c_b, k.p, k.q, m.eps(),
             m.sin_eps(), c.gains.k1, c.gains.k2, c.gains.k3, c.gains.h0,
             c.torque_limit.has_value(), c.torque_limit.value_or(0.0), m.curve()};
   }
 };
+// The flow of numeric work. The symbolic layer (symbolic.h) instantiates the same right-hand sides
+// with a BasicFlow of computer-algebra expressions, which is how it proves them equal to the
+// equations it derives from the Lagrangian.
+using Flow = BasicFlow<double>;
+
+namespace detail {
+template <typename S>
+struct Identity {
+  using type = S;
+};
+// A parameter of the flow's scalar type that takes no part in template argument deduction.
+template <typename S>
+using Param = typename Identity<S>::type;
+}  // namespace detail
 
 // h = h0 + k1 alpha + k2 alpha' + k3 A, saturated to the torque limit (control.h).
-template <typename T>
-WIP_ALWAYS_INLINE T Torque(const Flow& f, const T& alpha, const T& alpha_dot, const T& A) {
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T Torque(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const T& A) {
   T h = f.h0 + f.k1 * alpha + f.k2 * alpha_dot + f.k3 * A;
   if (f.saturated) {
     if (h > f.torque_limit) return T(f.torque_limit);
@@ -78,8 +94,8 @@ void PathSlope(const Curve& curve, const T& beta, T* z, T* z_prime) {
 //   [ zeta cos th  (zeta+2)rho] [beta'' ] = [ -gamma sin z + zeta sin th alpha'^2 + c_b h + phi ]
 // th = alpha - sigma z; det = rho (2 + zeta sin^2 th) > 0. phi is the rolling-resistance torque
 // (SOFT.md section 1, units M g r), zero off soft ground.
-template <typename T>
-WIP_ALWAYS_INLINE void FullRhs(const Flow& f, const T* y, T* dydt, const T& phi = T(0.0)) {
+template <typename T, typename S>
+WIP_ALWAYS_INLINE void FullRhs(const BasicFlow<S>& f, const T* y, T* dydt, const T& phi = T(0.0)) {
   using std::cos;
   using std::sin;
   const T& alpha = y[kAlpha];
@@ -122,9 +138,9 @@ WIP_ALWAYS_INLINE void FullRhs(const Flow& f, const T* y, T* dydt, const T& phi 
 //   a alpha'' = N - (zeta/2) alpha'^2 sin 2th - 2 f h - phi cos th,
 //   th = alpha - sigma eps, a = 2 + zeta sin^2 th, N = (zeta+2) sin alpha + gamma sin eps cos th,
 //   f = p cos th + q. phi is the rolling resistance on a soft slip branch (SOFT.md section 1).
-template <typename T>
-WIP_ALWAYS_INLINE T ReducedAlphaDdot(const Flow& f, const T& alpha, const T& alpha_dot,
-                                     const T& A, double phi = 0.0) {
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T ReducedAlphaDdot(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot,
+                                     const T& A, const detail::Param<S>& phi = S(0.0)) {
   using std::cos;
   using std::sin;
   const T sin_alpha = sin(alpha), cos_alpha = cos(alpha);  // one sincos call
@@ -144,8 +160,9 @@ WIP_ALWAYS_INLINE T ReducedAlphaDdot(const Flow& f, const T& alpha, const T& alp
          (2.0 + f.zeta * s * s);
 }
 
-template <typename T>
-WIP_ALWAYS_INLINE void ReducedRhs(const Flow& f, const T* y, T* dydt, double phi = 0.0) {
+template <typename T, typename S>
+WIP_ALWAYS_INLINE void ReducedRhs(const BasicFlow<S>& f, const T* y, T* dydt,
+                                  const detail::Param<S>& phi = S(0.0)) {
   dydt[0] = y[1];
   dydt[1] = ReducedAlphaDdot(f, y[0], y[1], y[2], phi);
   dydt[2] = y[0];
@@ -153,9 +170,10 @@ WIP_ALWAYS_INLINE void ReducedRhs(const Flow& f, const T* y, T* dydt, double phi
 
 // Wheel acceleration on a straight path from the second row (ERRATA.md 2.3):
 //   beta'' = (-gamma sin eps + 2 p h - zeta (alpha'' cos th - alpha'^2 sin th) + phi) / ((zeta+2) rho)
-template <typename T>
-WIP_ALWAYS_INLINE T ReducedWheelAcceleration(const Flow& f, const T& alpha, const T& alpha_dot,
-                                             const T& A, double phi = 0.0) {
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T ReducedWheelAcceleration(const BasicFlow<S>& f, const T& alpha,
+                                             const T& alpha_dot, const T& A,
+                                             const detail::Param<S>& phi = S(0.0)) {
   using std::cos;
   using std::sin;
   const T alpha_ddot = ReducedAlphaDdot(f, alpha, alpha_dot, A, phi);
