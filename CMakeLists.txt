@@ -39,6 +39,10 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# GiNaC (Debian libginac-dev) has no CMake package: pkg-config finds it. Only the symbolic layer,
+# lib/src/symbolic.cc, includes its headers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
 add_subdirectory(lib)
 if(WIP_BUILD_CLI)

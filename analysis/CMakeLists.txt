@@ -6,6 +6,7 @@ add_executable(wip_cli
   pid_commands.cc
   soft_commands.cc
   report_command.cc
+  derive_command.cc
 )
 set_target_properties(wip_cli PROPERTIES OUTPUT_NAME wip)
 target_compile_definitions(wip_cli PRIVATE WIP_VERSION="${PROJECT_VERSION}")

@@ -15,5 +15,6 @@ void RegisterPhaseCommands(CLI::App& app, Runner* runner);
 void RegisterPidCommands(CLI::App& app, Runner* runner);
 void RegisterSoftCommands(CLI::App& app, Runner* runner);
 void RegisterReportCommand(CLI::App& app, Runner* runner);
+void RegisterDeriveCommand(CLI::App& app, Runner* runner);
 
 }  // namespace wip::cli

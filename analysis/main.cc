@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   RegisterPidCommands(app, &runner);
   RegisterSoftCommands(app, &runner);
   RegisterReportCommand(app, &runner);
+  RegisterDeriveCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

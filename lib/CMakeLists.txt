@@ -21,7 +21,15 @@ add_library(wip
   src/soft.cc
   src/study.cc
   src/report.cc
+  src/symbolic.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
 )
+# The paper's printed equations (lib/data/paper_equations.toml) are compiled into the library, so
+# `wip derive --check-paper` needs no file at run time; editing the data file re-runs CMake.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/paper_equations.toml WIP_PAPER_EQUATIONS)
+configure_file(src/paper_equations_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
+  @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equations.toml)
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -30,7 +38,8 @@ target_compile_features(wip PUBLIC cxx_std_17)
 target_compile_definitions(wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads
+          PkgConfig::GINAC)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -23,6 +23,7 @@ set(WIP_TESTS
   tuning_test
   soft_test
   report_test
+  symbolic_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

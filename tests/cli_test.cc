@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +100,40 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--threshold gamma:1", {"--threshold", "gamma"}},
         BadInput{"--params /nonexistent.toml", {"--params", "/nonexistent.toml"}}),
     CaseName);
+
+TEST(CliDerive, CheckPaperJsonListsEquationsProofsAndVerdicts) {
+  const fs::path tex = TempPath("derive.tex");
+  fs::remove(tex);
+  const auto r = RunCli("derive --check-paper --states 20 --json --latex " + tex.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("all_passed").get<bool>());
+  EXPECT_EQ(j.at("model"), "paper");
+  bool has_alpha_ddot = false;
+  for (const auto& e : j.at("equations")) {
+    has_alpha_ddot = has_alpha_ddot || e.at("name") == "alpha_ddot";
+    EXPECT_FALSE(e.at("latex").get<std::string>().empty());
+  }
+  EXPECT_TRUE(has_alpha_ddot);
+  for (const auto& c : j.at("checks")) EXPECT_TRUE(c.at("passed").get<bool>()) << c.at("name");
+  std::map<std::string, std::string> verdict;
+  for (const auto& v : j.at("paper")) verdict[v.at("label")] = v.at("verdict");
+  EXPECT_EQ(verdict.at("PID characteristic equation"), "wrong");
+  EXPECT_EQ(verdict.at("calE_nu"), "not_conserved");
+  EXPECT_EQ(verdict.at("EqPendulumOnWheel1WithStab1"), "inconsistent");
+  EXPECT_THAT(testing::ReadFile(tex), HasSubstr("EqPendulumOnWheel1WithStab1"));
+}
+
+TEST(CliDerive, UnknownModelOrSurfaceExitsWith2AndWritesNoLatex) {
+  const fs::path tex = TempPath("never.tex");
+  fs::remove(tex);
+  for (const std::string args : {"--model paperr", "--surface ice", "--states -5"}) {
+    const auto r = RunCli("derive " + args + " --latex " + tex.string());
+    EXPECT_EQ(r.status, 2) << args << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fs::exists(tex));
+  }
+}
 
 TEST(CliParams, MalformedRobotFileNamesTheKeyAndLine) {
   const fs::path toml = TempPath("robot.toml");

@@ -123,6 +123,26 @@ constexpr ErratumRow kErrata[] = {
      "$F=f-\\nu\\,\\mathrm{Sgn}(\\dot\\beta)$, closed $[-\\nu,\\nu]$, $f$ with $\\ddot\\beta=0$ (D5)"},
 };
 
+std::string TexText(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '^') {
+      out += "\\textasciicircum{}";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+// A display that may be wider than the page is scaled down to it.
+std::string FitMath(const std::string& latex) {
+  return "\\resizebox{\\ifdim\\width>\\linewidth\\linewidth\\else\\width\\fi}{!}{$" + latex + "$}";
+}
+
 class Builder {
  public:
   Builder(const Study& study, const ReportOptions& o, const ProgressCallback& p)
@@ -838,6 +858,61 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   (void)study.params();  // validates zeta, rho or the robot before anything is written
   Builder b(study, options, progress);
   return b.Run();
+}
+
+}  // namespace wip
+
+namespace wip {
+
+std::string DerivationLatex(const Derivation& d) {
+  std::string tex = fmt::format(
+      "\\subsection{{Derived from the Lagrangian: preset \\texttt{{{}}}, {} ground}}\n",
+      ToString(d.preset), ToString(d.surface));
+  tex += "\\begin{itemize}\\setlength\\itemsep{2pt}\n";
+  for (const DerivedEquation& e : d.equations) {
+    if (e.name == "alpha_ddot" || e.name == "beta_ddot") continue;  // long; in the JSON
+    tex += fmt::format("\\item \\texttt{{{}}}: {}\n", TexText(e.name), FitMath(e.latex));
+  }
+  tex += "\\end{itemize}\n";
+  int passed = 0;
+  for (const SymbolicCheck& c : d.checks) passed += c.passed ? 1 : 0;
+  tex += fmt::format("{} of {} checks hold:\n{{\\small\\begin{{longtable}}{{>{{\\raggedright}}p{{0.7\\textwidth}}l>{{\\raggedright\\arraybackslash}}p{{0.15\\textwidth}}}}\\toprule\n"
+                     "check & result & difference\\\\\\midrule\\endhead\n",
+                     passed, d.checks.size());
+  for (const SymbolicCheck& c : d.checks) {
+    tex += fmt::format("{} & {} & \\texttt{{{}}}\\tabularnewline\n", TexText(c.name),
+                       c.passed ? "proved" : "\\textbf{fails}",
+                       TexText(c.difference.size() > 40 ? c.difference.substr(0, 40) + "..." : c.difference));
+  }
+  tex += "\\bottomrule\\end{longtable}}\n";
+  return tex;
+}
+
+std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
+  std::string tex =
+      "{\\small\\begin{longtable}{>{\\raggedright}p{0.2\\textwidth}>{\\raggedright}p{0.36\\textwidth}l>{\\raggedright\\arraybackslash}p{0.27\\textwidth}}\\toprule\n"
+      "equation (ERRATA row) & as printed & verdict & what the derivation says\\\\\\midrule\\endhead\n";
+  for (const PaperVerdict& v : verdicts) {
+    std::string said = v.fix;
+    if (said.empty() && v.verdict != Verdict::kAgrees) said = "differs by " + v.difference;
+    if (said.size() > 160) said = said.substr(0, 160) + "...";
+    std::string against = v.reference == "physics" ? "physics" : "paper's model";
+    if (v.verdict != Verdict::kAgrees && v.agrees_with_paper_model && v.reference == "physics") {
+      said += " (holds in the paper's own model)";
+    }
+    if (v.verdict == Verdict::kAgrees && !v.agrees_with_physics && v.reference == "paper") {
+      said += said.empty() ? "physically not (rows 7, 19)" : "; physically not (rows 7, 19)";
+    }
+    tex += fmt::format("{} ({}) & {} & \\texttt{{{}}} & {}\\tabularnewline\n", TexText(v.label),
+                       TexText(v.errata), FitMath(v.printed_latex),
+                       TexText(std::string(ToString(v.verdict))), TexText(said));
+  }
+  tex += "\\bottomrule\\caption{The paper's displayed equations, entered as printed "
+         "(\\texttt{lib/data/paper\\_equations.toml}) and checked by \\texttt{wip derive --check-paper} "
+         "against the derivation from the Lagrangian: \\emph{physics} is section 2's Lagrangian "
+         "with one motor torque, \\emph{paper's model} the paper's own torque and gravity terms.}"
+         "\\end{longtable}}\n";
+  return tex;
 }
 
 }  // namespace wip

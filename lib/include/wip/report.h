@@ -9,6 +9,7 @@
 
 #include "wip/parallel.h"
 #include "wip/study.h"
+#include "wip/symbolic.h"
 
 namespace wip {
 
@@ -27,6 +28,11 @@ struct ReportSummary {
 
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress = {});
+
+// LaTeX of a derivation (its equations and the proofs of the library) and of the paper's checked
+// equations: what `wip derive --latex` writes and the report includes.
+std::string DerivationLatex(const Derivation& derivation);
+std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts);
 
 // pdflatex (and latexmk) on PATH.
 bool TexAvailable();

@@ -1,0 +1,142 @@
+// `wip derive [--model M] [--surface S] [--check-paper] [--latex FILE] [--json]`: the equations of
+// motion derived from the Lagrangian, the library proved against them, the paper checked (CLI.md).
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "common.h"
+#include "wip/io.h"
+#include "wip/report.h"
+#include "wip/symbolic.h"
+
+namespace wip::cli {
+namespace {
+
+struct DeriveArgs {
+  std::string model = "paper", surface = "flat", latex;
+  bool check_paper = false, json = false, all = false;
+  int states = 1000;
+  std::uint64_t seed = 1;
+};
+
+json PaperJson(const PaperVerdict& v) {
+  return {{"label", v.label},
+          {"section", v.section},
+          {"errata", v.errata},
+          {"reference", v.reference},
+          {"verdict", std::string(ToString(v.verdict))},
+          {"difference", v.difference},
+          {"numeric_difference", v.numeric_difference},
+          {"fix", v.fix},
+          {"agrees_with_paper_model", v.agrees_with_paper_model},
+          {"agrees_with_physics", v.agrees_with_physics},
+          {"printed", v.printed},
+          {"printed_latex", v.printed_latex},
+          {"derived_latex", v.derived_latex}};
+}
+
+int RunDerive(const DeriveArgs& a) {
+  std::vector<std::pair<Preset, SymbolicSurface>> cases;
+  if (a.all) {
+    for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+      for (SymbolicSurface s : {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
+                                SymbolicSurface::kSoft, SymbolicSurface::kCurve}) {
+        cases.emplace_back(p, s);
+      }
+    }
+  } else {
+    cases.emplace_back(ParsePreset(a.model), ParseSymbolicSurface(a.surface));
+  }
+  std::vector<Derivation> derivations;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    DeriveOptions o;
+    o.preset = cases[i].first;
+    o.surface = cases[i].second;
+    o.random_states = a.states;
+    o.seed = a.seed;
+    o.check_paper = a.check_paper && i == 0;
+    derivations.push_back(Derive(o));
+  }
+  const std::vector<PaperVerdict>& paper = derivations.front().paper;
+  bool passed = true;
+  for (const Derivation& d : derivations) passed = passed && d.all_passed();
+  if (!a.latex.empty()) {
+    std::string tex;
+    for (const Derivation& d : derivations) tex += DerivationLatex(d);
+    if (a.check_paper) tex += PaperChecksLatex(paper);
+    WriteFileAtomically(a.latex, tex);
+  }
+  if (a.json) {
+    json list = json::array();
+    for (const Derivation& d : derivations) {
+      json equations = json::array(), checks = json::array();
+      for (const DerivedEquation& e : d.equations) {
+        equations.push_back({{"name", e.name}, {"expression", e.expression}, {"latex", e.latex}});
+      }
+      for (const SymbolicCheck& c : d.checks) {
+        checks.push_back({{"name", c.name}, {"passed", c.passed}, {"difference", c.difference},
+                          {"numeric_difference", c.numeric_difference}, {"states", c.states}});
+      }
+      json properties = json::array();
+      for (const SymbolicCheck& c : d.properties) {
+        properties.push_back({{"name", c.name}, {"holds", c.passed}, {"difference", c.difference}});
+      }
+      list.push_back({{"model", std::string(ToString(d.preset))},
+                      {"properties", properties},
+                      {"surface", std::string(ToString(d.surface))},
+                      {"equations", equations},
+                      {"checks", checks},
+                      {"all_passed", d.all_passed()}});
+    }
+    json j = {{"wip_version", Version()}, {"all_passed", passed}};
+    if (a.all) {
+      j["derivations"] = list;
+    } else {
+      j.update(list.front());
+    }
+    json verdicts = json::array();
+    for (const PaperVerdict& v : paper) verdicts.push_back(PaperJson(v));
+    if (a.check_paper) j["paper"] = verdicts;
+    PrintJson(j);
+  } else {
+    for (const Derivation& d : derivations) {
+      std::printf("model %s, surface %s\n", ToString(d.preset).data(), ToString(d.surface).data());
+      for (const DerivedEquation& e : d.equations) {
+        std::printf("  %s = %s\n", e.name.c_str(), e.expression.c_str());
+      }
+      for (const SymbolicCheck& c : d.properties) {
+        std::printf("  [%s] %s%s\n", c.passed ? "holds" : "does not hold", c.name.c_str(),
+                    c.passed ? "" : (": " + c.difference).c_str());
+      }
+      for (const SymbolicCheck& c : d.checks) {
+        std::printf("  [%s] %s%s\n", c.passed ? "proved" : "FAILED", c.name.c_str(),
+                    c.passed ? "" : (": difference " + c.difference).c_str());
+      }
+    }
+    for (const PaperVerdict& v : paper) {
+      std::printf("%-14s %-58s %s%s%s\n", ToString(v.verdict).data(), v.label.c_str(),
+                  v.errata.c_str(), v.fix.empty() ? "" : ": ", v.fix.c_str());
+    }
+  }
+  return passed ? 0 : 1;
+}
+
+}  // namespace
+
+void RegisterDeriveCommand(CLI::App& app, Runner* runner) {
+  auto args = std::make_shared<DeriveArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "derive", "derive the equations from the Lagrangian, prove the library, check the paper");
+  sub->add_option("--model", args->model, "paper, physical, physical-l")->capture_default_str();
+  sub->add_option("--surface", args->surface, "flat, incline, soft, curve")->capture_default_str();
+  sub->add_flag("--all", args->all, "every model on every surface");
+  sub->add_flag("--check-paper", args->check_paper, "check the paper's printed equations");
+  sub->add_option("--latex", args->latex, "write the derivation (and checks) as LaTeX to FILE");
+  sub->add_option("--states", args->states, "random states per right-hand side [0, 1e6]")
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "seed of the random states")->capture_default_str();
+  sub->add_flag("--json", args->json, "print JSON");
+  sub->callback([runner, args] { *runner = [args] { return RunDerive(*args); }; });
+}
+
+}  // namespace wip::cli

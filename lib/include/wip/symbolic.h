@@ -1,0 +1,109 @@
+// The symbolic layer: the equations of motion derived from the paper's Lagrangian (section 2), the
+// library's own right-hand sides and conservation laws proved equal to them, and the paper's
+// printed equations checked one by one. Computer algebra is GiNaC, behind lib/src/symbolic.cc only:
+// this header speaks in strings (GiNaC syntax for input, GiNaC and LaTeX text for output).
+//
+// Derivation (units M, l, sqrt(l/g); ERRATA.md section 2): x = u + sin a, y = v + cos a,
+// u' = rho beta' cos z, v' = -sigma rho beta' sin z (sigma = -1 is the stated S-convention, +1 the
+// cos(alpha - z) look the paper prints), T = (zeta/2)(x'^2 + y'^2) + (1/2)(rho^2 beta'^2 + u'^2 + v'^2),
+// Pi = zeta cos a + gamma Y(beta) with Y' = rho sin z, generalised forces Q_alpha = -zeta c_a h and
+// Q_beta = rho (c_b h + phi). The preset supplies (sigma, gamma, c_a, c_b); the Lagrangian is the
+// section-2 one exactly when gamma = -sigma (1 + zeta), i.e. when the potential's path is the
+// kinetic energy's path and carries both masses.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wip/model.h"
+
+namespace wip {
+
+// The grounds a derivation covers: flat (z = 0), incline (z = eps), soft (flat with the rolling
+// resistance phi on the wheel, a slip branch phi = -nu sgn), curve (z = z(beta)).
+enum class SymbolicSurface { kFlat, kIncline, kSoft, kCurve };
+std::string_view ToString(SymbolicSurface surface);
+SymbolicSurface ParseSymbolicSurface(std::string_view name);  // throws invalid_argument("surface")
+
+struct DerivedEquation {
+  std::string name;        // e.g. "alpha_ddot"
+  std::string expression;  // GiNaC text
+  std::string latex;
+};
+
+struct SymbolicCheck {
+  std::string name;
+  bool passed = false;
+  std::string difference;            // the simplified symbolic difference: "0" when proved
+  double numeric_difference = 0.0;   // largest |difference| at the random states (0 if none)
+  int states = 0;                    // random states evaluated
+};
+
+enum class Verdict {
+  kAgrees,        // equal to the derivation (after simplification)
+  kTypo,          // one sign, factor 2 or bracket away from the derivation
+  kWrong,         // differs from the derivation in more than a typo
+  kInconsistent,  // contradicts another printed equation it claims to follow from
+  kNotConserved,  // a conservation law whose derivative along the flow is not its stated rate
+};
+std::string_view ToString(Verdict verdict);
+
+// One printed equation of the paper, checked.
+struct PaperVerdict {
+  std::string label;            // the paper's \label, or what the display is
+  std::string section;          // the paper's section
+  std::string errata;           // the ERRATA.md / SOFT.md row it covers
+  std::string reference;        // "physics" (section-2 Lagrangian) or "paper" (the paper's model)
+  Verdict verdict = Verdict::kWrong;
+  bool agrees_with_paper_model = false;  // holds in the paper's own system (preset paper)
+  bool agrees_with_physics = false;      // holds in the section-2 Lagrangian with mu = 2Mrgh
+  std::string difference;       // derived minus printed, simplified ("0" when it agrees)
+  double numeric_difference = 0.0;  // |difference| at the paper's parameters (quantities)
+  std::string fix;              // what makes it agree, or what it contradicts
+  std::string printed;          // as entered (GiNaC text)
+  std::string printed_latex;
+  std::string derived_latex;    // the derived form it is compared with
+};
+
+struct DeriveOptions {
+  Preset preset = Preset::kPaper;
+  SymbolicSurface surface = SymbolicSurface::kFlat;
+  int random_states = 1000;  // per right-hand side; [0, 1e6]
+  std::uint64_t seed = 1;
+  bool check_paper = false;
+};
+
+struct Derivation {
+  Preset preset = Preset::kPaper;
+  SymbolicSurface surface = SymbolicSurface::kFlat;
+  std::vector<DerivedEquation> equations;
+  std::vector<SymbolicCheck> checks;      // the library proved against the derivation
+  std::vector<SymbolicCheck> properties;  // facts of the preset's model (hold or not, no defect)
+  std::vector<PaperVerdict> paper;        // filled when check_paper
+  bool all_passed() const;
+};
+
+// Derives the equations of the preset on the surface, proves the library's right-hand sides,
+// conservation laws and PID polynomial against them, and (check_paper) checks the paper.
+Derivation Derive(const DeriveOptions& options);
+
+// The paper's printed equations (lib/data/paper_equations.toml, compiled in), checked. A different
+// data file may be passed as TOML text; a malformed one throws invalid_argument naming the entry.
+std::vector<PaperVerdict> CheckPaper();
+std::vector<PaperVerdict> CheckPaper(std::string_view toml_text, std::string_view source);
+std::string_view PaperEquationsData();
+
+// Derived minus expected, simplified; "0" when they are equal. `quantity` is alpha_ddot or
+// beta_ddot of the preset's full system on the surface, with the torque h left symbolic. The
+// expected form is GiNaC text in the symbols alpha, alpha_dot, beta_dot, eps, z, z1 (= z'), zeta,
+// rho, h, nu, sgn (the slip branch, phi = -nu sgn). Tests compare it with ERRATA.md 2.2-2.4.
+std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::string_view quantity,
+                              std::string_view expected);
+
+// Simplified a - b for two expressions in the symbols above ("0" when equal): trigonometric
+// functions of sums and multiples are expanded and sin^2 + cos^2 = 1 applied.
+std::string SimplifiedDifference(std::string_view a, std::string_view b);
+
+}  // namespace wip

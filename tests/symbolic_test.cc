@@ -1,0 +1,313 @@
+// The symbolic layer: the derivation against ERRATA.md section 2 (typed here from the document, not
+// from the code), the library proved against the derivation, and the paper's printed equations
+// with the verdicts of ERRATA.md section 1 and SOFT.md section 2.
+#include "wip/symbolic.h"
+
+#include <map>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "test_utilities/matchers.h"
+#include "wip/error.h"
+
+namespace wip {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr Preset kPresets[] = {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL};
+constexpr SymbolicSurface kSurfaces[] = {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
+                                         SymbolicSurface::kSoft, SymbolicSurface::kCurve};
+
+// ERRATA.md 2.3, the generic reduced equation with the (sigma, gamma, p, q) of its table.
+struct Generic {
+  const char* theta;
+  const char* gamma;
+  const char* p;
+  const char* q;
+};
+Generic GenericOf(Preset preset) {
+  switch (preset) {
+    case Preset::kPaper: return {"(alpha-eps)", "1", "(1/rho)", "(rho*(1+2/zeta))"};
+    case Preset::kPhysical: return {"(alpha+eps)", "(1+zeta)", "1", "(rho*(1+2/zeta))"};
+    case Preset::kPhysicalL: return {"(alpha+eps)", "(1+zeta)", "(1/rho)", "(1+2/zeta)"};
+  }
+  return {};
+}
+std::string ReducedAlphaDdotOfErrata(const Generic& g) {
+  const std::string th = g.theta;
+  return "((zeta+2)*sin(alpha) + " + std::string(g.gamma) + "*sin(eps)*cos(" + th +
+         ") - zeta/2*alpha_dot^2*sin(2*" + th + ") - 2*(" + g.p + "*cos(" + th + ") + " + g.q +
+         ")*h)/(2 + zeta*sin(" + th + ")^2)";
+}
+
+TEST(Derivation, ReducedInclineEquationsEqualErrataSection2_3ForEveryPreset) {
+  for (Preset preset : kPresets) {
+    const Generic g = GenericOf(preset);
+    const std::string alpha_ddot = ReducedAlphaDdotOfErrata(g);
+    EXPECT_EQ(DerivedDifference(preset, SymbolicSurface::kIncline, "alpha_ddot", alpha_ddot), "0")
+        << ToString(preset);
+    const std::string th = g.theta;
+    const std::string beta_ddot = "(-" + std::string(g.gamma) + "*sin(eps) + 2*" + g.p +
+                                  "*h - zeta*((" + alpha_ddot + ")*cos(" + th +
+                                  ") - alpha_dot^2*sin(" + th + ")))/((zeta+2)*rho)";
+    EXPECT_EQ(DerivedDifference(preset, SymbolicSurface::kIncline, "beta_ddot", beta_ddot), "0")
+        << ToString(preset);
+  }
+}
+
+TEST(Derivation, HorizontalEquationOfThePhysicalModelIsErrataSection2_3) {
+  // "(2+zeta sin^2 a) a'' = (zeta+2) sin a - (zeta/2) a'^2 sin 2a - 2(cos a + rho(1+2/zeta)) h"
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kFlat, "alpha_ddot",
+                              "((zeta+2)*sin(alpha) - zeta/2*alpha_dot^2*sin(2*alpha) - "
+                              "2*(cos(alpha) + rho*(1+2/zeta))*h)/(2+zeta*sin(alpha)^2)"),
+            "0");
+}
+
+TEST(Derivation, FullSystemOnACurveIsErrataSection2_2) {
+  // Model A (S-convention): M [a'', b''] = [R1, R2], solved by Cramer's rule.
+  const std::string th = "(alpha+z)";
+  const std::string r1 = "(sin(alpha) + rho*z1*sin" + th + "*beta_dot^2 - 2*rho/zeta*h)";
+  const std::string r2 = "(-(1+zeta)*sin(z) + zeta*sin" + th + "*alpha_dot^2 + 2*h)";
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kCurve, "alpha_ddot",
+                              "((zeta+2)*" + r1 + " - cos" + th + "*" + r2 + ")/(2+zeta*sin" + th +
+                                  "^2)"),
+            "0");
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kCurve, "beta_ddot",
+                              "(" + r2 + " - zeta*cos" + th + "*" + r1 + ")/(rho*(2+zeta*sin" + th +
+                                  "^2))"),
+            "0");
+  // Model P, ERRATA 2.3 last paragraph: a'' + rho cos(a-z) b'' = sin a - rho z' sin(a-z) b'^2 -
+  // (2 rho/zeta) h, zeta cos(a-z) a'' + (zeta+2) rho b'' = -sin z + zeta a'^2 sin(a-z) + (2/rho) h.
+  const std::string pt = "(alpha-z)";
+  const std::string p1 = "(sin(alpha) - rho*z1*sin" + pt + "*beta_dot^2 - 2*rho/zeta*h)";
+  const std::string p2 = "(-sin(z) + zeta*alpha_dot^2*sin" + pt + " + 2/rho*h)";
+  EXPECT_EQ(DerivedDifference(Preset::kPaper, SymbolicSurface::kCurve, "alpha_ddot",
+                              "((zeta+2)*" + p1 + " - cos" + pt + "*" + p2 + ")/(2+zeta*sin" + pt +
+                                  "^2)"),
+            "0");
+}
+
+TEST(Derivation, SoftBranchAddsMinusPhiCosAlphaToTheReducedEquation) {
+  // SOFT.md section 1 with phi = -nu sgn: a alpha'' = ... + nu sgn cos(alpha).
+  const Generic g = GenericOf(Preset::kPaper);
+  std::string flat = ReducedAlphaDdotOfErrata(g);
+  const std::string expected = "((zeta+2)*sin(alpha) - zeta/2*alpha_dot^2*sin(2*alpha) - "
+                               "2*(1/rho*cos(alpha) + rho*(1+2/zeta))*h + nu*sgn*cos(alpha))/"
+                               "(2+zeta*sin(alpha)^2)";
+  EXPECT_EQ(DerivedDifference(Preset::kPaper, SymbolicSurface::kSoft, "alpha_ddot", expected), "0");
+}
+
+TEST(Derivation, ADifferentEquationIsNotReportedEqual) {
+  // The check can fail: the paper preset's incline equation is not the physical one.
+  EXPECT_NE(DerivedDifference(Preset::kPaper, SymbolicSurface::kIncline, "alpha_ddot",
+                              ReducedAlphaDdotOfErrata(GenericOf(Preset::kPhysical))),
+            "0");
+}
+
+TEST(Simplifier, TrigonometricIdentitiesSimplifyToZeroAndDistinctFunctionsDoNot) {
+  EXPECT_EQ(SimplifiedDifference("sin(2*alpha)", "2*sin(alpha)*cos(alpha)"), "0");
+  EXPECT_EQ(SimplifiedDifference("cos(eps-alpha)", "cos(alpha-eps)"), "0");
+  EXPECT_EQ(SimplifiedDifference("sin(alpha)^2", "1-cos(alpha)^2"), "0");
+  EXPECT_EQ(SimplifiedDifference("sin(3*alpha+eps)",
+                                 "sin(3*alpha)*cos(eps)+cos(3*alpha)*sin(eps)"),
+            "0");
+  EXPECT_EQ(SimplifiedDifference("1/(1+cos(alpha))", "(1-cos(alpha))/sin(alpha)^2"), "0");
+  EXPECT_NE(SimplifiedDifference("sin(alpha)", "cos(alpha)"), "0");
+  EXPECT_NE(SimplifiedDifference("alpha*sin(alpha)", "sin(alpha)"), "0");
+}
+
+// Every right-hand side, law and polynomial of the library, for every preset and ground.
+TEST(LibraryProof, EveryRightHandSideLawAndPolynomialIsProvedForEveryPresetAndSurface) {
+  for (Preset preset : kPresets) {
+    for (SymbolicSurface surface : kSurfaces) {
+      DeriveOptions o;
+      o.preset = preset;
+      o.surface = surface;
+      o.random_states = 0;
+      const Derivation d = Derive(o);
+      ASSERT_FALSE(d.checks.empty());
+      for (const SymbolicCheck& c : d.checks) {
+        EXPECT_TRUE(c.passed) << c.name << ": " << c.difference;
+        EXPECT_EQ(c.difference, c.states > 0 ? c.difference : "0") << c.name;
+      }
+    }
+  }
+}
+
+TEST(LibraryProof, ConservationLawRatesAndMotorPowerAreAmongTheProofs) {
+  DeriveOptions o;
+  o.surface = SymbolicSurface::kIncline;
+  o.random_states = 0;
+  const Derivation d = Derive(o);
+  std::map<std::string, bool> proved;
+  for (const SymbolicCheck& c : d.checks) proved[c.name] = c.passed;
+  EXPECT_TRUE(proved.at("dE_eps/dtau = 0 uncontrolled (paper incline)"));
+  EXPECT_TRUE(proved.at("dcalE_eps/dtau = ConservationLawRate, PD + h0 (paper incline)"));
+  EXPECT_TRUE(proved.at("dH/dtau = MotorPower + rho phi beta' (paper incline)"));
+  o.surface = SymbolicSurface::kSoft;
+  proved.clear();
+  for (const SymbolicCheck& c : Derive(o).checks) proved[c.name] = c.passed;
+  EXPECT_TRUE(proved.at("dcalE_nu (branch sgn)/dtau = ConservationLawRate, PD + h0 (paper soft)"));
+}
+
+TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPreset) {
+  for (Preset preset : kPresets) {
+    for (SymbolicSurface surface : kSurfaces) {
+      DeriveOptions o;
+      o.preset = preset;
+      o.surface = surface;
+      o.random_states = 1000;
+      o.seed = 2026;
+      int numeric = 0;
+      for (const SymbolicCheck& c : Derive(o).checks) {
+        if (c.states == 0 || c.name.rfind("PID", 0) == 0) continue;
+        ++numeric;
+        EXPECT_EQ(c.states, 1000) << c.name;
+        EXPECT_LE(c.numeric_difference, 1e-13) << c.name;
+        EXPECT_TRUE(c.passed) << c.name;
+      }
+      EXPECT_EQ(numeric, surface == SymbolicSurface::kCurve ? 1 : 2);
+    }
+  }
+}
+
+TEST(LibraryProof, PaperModelIsNotTheSectionTwoLagrangianAndPhysicalModelsAre) {
+  for (Preset preset : kPresets) {
+    DeriveOptions o;
+    o.preset = preset;
+    o.random_states = 0;
+    const Derivation d = Derive(o);
+    ASSERT_EQ(d.properties.size(), 2u);
+    for (const SymbolicCheck& p : d.properties) {
+      EXPECT_EQ(p.passed, preset != Preset::kPaper) << ToString(preset) << " " << p.name;
+    }
+  }
+}
+
+// ---- the paper, checked -------------------------------------------------------------------------
+
+std::map<std::string, PaperVerdict> Verdicts() {
+  std::map<std::string, PaperVerdict> m;
+  for (const PaperVerdict& v : CheckPaper()) m[v.label] = v;
+  return m;
+}
+
+TEST(PaperCheck, PrintedCalEpsWithFactorTwoAndCalENuWithCosineAreNotConserved) {
+  const auto v = Verdicts();
+  const PaperVerdict& eps = v.at("formulaForConservationLawOnSlantedSurface (calE_eps)");
+  EXPECT_EQ(eps.verdict, Verdict::kNotConserved);
+  EXPECT_THAT(eps.fix, HasSubstr("factor 2"));  // ERRATA row 32: "2 alpha sin" -> "alpha sin"
+  const PaperVerdict& nu = v.at("calE_nu");
+  EXPECT_EQ(nu.verdict, Verdict::kNotConserved);
+  // SOFT D6: dE_nu/dtau = sqrt(2) nu s alpha' sin(alpha + pi/4) off the stated rate.
+  EXPECT_EQ(SimplifiedDifference(nu.difference, "nu*sgn*alpha_dot*(sin(alpha)+cos(alpha))"), "0");
+}
+
+TEST(PaperCheck, PidCubicWithoutK1AndWithStab1AreFlaggedAndTheirDifferencesNamed) {
+  const auto v = Verdicts();
+  const PaperVerdict& cubic = v.at("PID characteristic equation");
+  EXPECT_EQ(cubic.verdict, Verdict::kWrong);
+  // ERRATA row 50: the lambda coefficient loses k1, (k1 s - zeta/2 - 1) against (s - zeta/2 - 1).
+  EXPECT_EQ(SimplifiedDifference(cubic.difference, "(k1-1)*(2*rho/zeta+rho+1/rho)*lambda"), "0");
+  EXPECT_EQ(v.at("EqPendulumOnWheel1WithStab1").verdict, Verdict::kInconsistent);
+  EXPECT_THAT(v.at("EqPendulumOnWheel1WithStab1").fix, HasSubstr("EqPendulumOnWheel1WithStab"));
+}
+
+TEST(PaperCheck, EqPendulumOnWheel0AndTheBranchIntegralAreConfirmed) {
+  const auto v = Verdicts();
+  EXPECT_EQ(v.at("EqPendulumOnWheel0").verdict, Verdict::kAgrees);
+  EXPECT_TRUE(v.at("EqPendulumOnWheel0").agrees_with_physics);
+  EXPECT_EQ(v.at("A^+- (branch fixed point of the integral)").verdict, Verdict::kAgrees);
+}
+
+TEST(PaperCheck, TheoremThreeWheelAccelerationIsTheErrataValue) {
+  // ERRATA row 41: beta'' = 0.2614978230 at (alpha_0, 0), zeta = 10, rho = 0.2, eps = 0.2, k1 = 1.5.
+  const PaperVerdict& t = Verdicts().at("Theorem 3: beta'' = 0 at (alpha_0, 0)");
+  EXPECT_EQ(t.verdict, Verdict::kWrong);
+  EXPECT_NEAR(t.numeric_difference, 0.2614978230, 1e-10);
+}
+
+// ERRATA.md section 1 and SOFT.md section 2, row by row, in the verdicts of symbolic.h.
+TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
+  const std::map<std::string, Verdict> expected = {
+      {"eqForPendulumOnWheelFull (alpha row)", Verdict::kAgrees},        // row 6: correct (v' = -r b' sin z)
+      {"eqForPendulumOnWheelFull (beta row)", Verdict::kWrong},          // row 7: wrong
+      {"EqPendulumOnWheel0", Verdict::kAgrees},                          // row 9: correct
+      {"EqPendulumOnWheel1", Verdict::kWrong},                           // row 10: physically wrong
+      {"E (pendulum)", Verdict::kAgrees},                                // row 11: correct
+      {"E_0", Verdict::kAgrees},                                         // row 12: correct
+      {"E_eps", Verdict::kAgrees},                                       // row 13: consistent with row 10
+      {"stationary equation on the incline", Verdict::kAgrees},          // row 15: consistent with row 10
+      {"alpha_s = arctan(...)", Verdict::kTypo},                         // row 16: sign error
+      {"wheel acceleration beta''_s on the incline", Verdict::kWrong},   // row 17: physically wrong
+      {"eqForPendulumOnWheelFullWithStab (torque terms)", Verdict::kInconsistent},  // row 19
+      {"eqForPendulumOnWheelFullWithStab (alpha row)", Verdict::kTypo},  // row 20: typo
+      {"eqForPendulumOnWheelFullWithStab (beta row)", Verdict::kWrong},  // row 21: wrong (row 7)
+      {"EqPendulumOnWheel0WithStab", Verdict::kAgrees},                  // row 22: consistent with P
+      {"calE_0", Verdict::kTypo},                                        // row 23: unbalanced parenthesis
+      {"stationary points on the horizontal", Verdict::kAgrees},         // row 24: correct
+      {"conditonForPendulumOnHorizontalSurface (k1 threshold)", Verdict::kAgrees},  // row 25
+      {"dcalE_0/dtau", Verdict::kAgrees},                                // row 28: correct
+      {"EqPendulumOnWheel1WithStab", Verdict::kAgrees},                  // row 30: consistent with P
+      {"EqPendulumOnWheel1WithStab1", Verdict::kInconsistent},           // row 31: inconsistent with row 30
+      {"formulaForConservationLawOnSlantedSurface (calE_eps)", Verdict::kNotConserved},  // row 32
+      {"EqForEquilibriumPointsOnSlanetedLine", Verdict::kAgrees},        // row 33: correct for row 30
+      {"EqForStabPointsOnSlantedLine", Verdict::kAgrees},                // row 34: correct
+      {"f_eps (dcalE_eps/dtau = -2 k2 alpha'^2 f_eps)", Verdict::kAgrees},  // row 39: correct
+      {"Theorem 3: beta'' = 0 at (alpha_0, 0)", Verdict::kWrong},        // row 41: wrong
+      {"eqForPendulumOnWheelFullWithStabAndDump (alpha row)", Verdict::kTypo},  // row 43, D1: sign
+      {"EqForPendulumWith BlockedWheel", Verdict::kTypo},                // row 42, D2: factor 2
+      {"branch equation (sgn beta' constant)", Verdict::kAgrees},        // SOFT 2: checks out
+      {"calE_nu", Verdict::kNotConserved},                               // SOFT D6: not conserved
+      {"EqForStationaryPointsOnSoftLineForPD", Verdict::kAgrees},        // SOFT 2: checks out
+      {"A^+- (branch fixed point of the integral)", Verdict::kAgrees},   // row 45: correct
+      {"dcalE_0/dtau with the integral term", Verdict::kAgrees},         // row 48: correct
+      {"linearised PID equation", Verdict::kWrong},                      // row 49: wrong (k1 lost)
+      {"PID characteristic equation", Verdict::kWrong},                  // row 50: wrong (k1 lost)
+      {"conditionsForStabilityPID (first: k1 s > zeta/2 + 1)", Verdict::kAgrees},  // row 51: first correct
+      {"conditionsForStabilityPID (second: k3 < k2 s)", Verdict::kWrong},  // row 51: second wrong
+  };
+  const auto v = Verdicts();
+  EXPECT_EQ(v.size(), expected.size());
+  for (const auto& [label, verdict] : expected) {
+    ASSERT_TRUE(v.count(label)) << label;
+    EXPECT_EQ(v.at(label).verdict, verdict) << label << ": " << ToString(v.at(label).verdict)
+                                             << " (" << v.at(label).fix << ")";
+  }
+  // Physically wrong but consistent with the paper's own model (ERRATA rows 7, 10, 17, 21).
+  for (const char* label : {"eqForPendulumOnWheelFull (beta row)", "EqPendulumOnWheel1",
+                            "wheel acceleration beta''_s on the incline",
+                            "eqForPendulumOnWheelFullWithStab (beta row)"}) {
+    EXPECT_TRUE(v.at(label).agrees_with_paper_model) << label;
+    EXPECT_FALSE(v.at(label).agrees_with_physics) << label;
+  }
+}
+
+TEST(PaperCheck, MalformedDataFileNamesTheEntryAndTheProblem) {
+  EXPECT_INVALID_ARGUMENT(CheckPaper("[[equation]]\nlabel = 'x'\nkind = 'law'\nprinted = 'alpha +'\n",
+                                     "bad.toml"),
+                          "equation", "bad.toml:1");
+  EXPECT_INVALID_ARGUMENT(CheckPaper("[[equation]]\nlabel = 'x'\nkind = 'guess'\nprinted = '0'\n",
+                                     "bad.toml"),
+                          "kind", "guess");
+  EXPECT_INVALID_ARGUMENT(CheckPaper("[[equation]]\nlabel = 'x'\nkind = 'law'\nprinted = 'q'\n",
+                                     "bad.toml"),
+                          "equation", "q");
+  EXPECT_INVALID_ARGUMENT(CheckPaper("[[equation]]\nlabel = 'x'\nkind = 'law'\ncolour = 'red'\n",
+                                     "bad.toml"),
+                          "colour", "unknown key");
+  EXPECT_INVALID_ARGUMENT(CheckPaper("title = 'empty'\n", "bad.toml"), "equation", "no [[equation]]");
+}
+
+TEST(PaperCheck, BadOptionsAreRejectedWithTheField) {
+  DeriveOptions o;
+  o.random_states = -1;
+  EXPECT_INVALID_ARGUMENT(Derive(o), "states", "[0, 1e6]");
+  EXPECT_INVALID_ARGUMENT(ParseSymbolicSurface("ice"), "surface", "flat, incline, soft, curve");
+}
+
+}  // namespace
+}  // namespace wip
