@@ -121,7 +121,7 @@ TEST(CliDerive, CheckPaperJsonListsEquationsProofsAndVerdicts) {
   EXPECT_EQ(verdict.at("PID characteristic equation"), "wrong");
   EXPECT_EQ(verdict.at("calE_nu"), "not_conserved");
   EXPECT_EQ(verdict.at("EqPendulumOnWheel1WithStab1"), "inconsistent");
-  EXPECT_THAT(testing::ReadFile(tex), HasSubstr("EqPendulumOnWheel1WithStab1"));
+  EXPECT_THAT(testing::ReadFile(tex), HasSubstr("Stab1 (ERRATA row 31) & \\texttt{inconsistent}"));
 }
 
 TEST(CliDerive, UnknownModelOrSurfaceExitsWith2AndWritesNoLatex) {

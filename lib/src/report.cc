@@ -76,53 +76,6 @@ std::string PresetTex(Preset p) {
 // act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
 double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
 
-// One row of the paper's equations against the verified forms (ERRATA.md, SOFT.md).
-struct ErratumRow {
-  const char* label;
-  const char* paper;
-  const char* verdict;
-  const char* correct;
-};
-
-constexpr ErratumRow kErrata[] = {
-    {"eqForPendulumOnWheelFull ($\\beta$-eq.)", "$-\\sin z$ gravity term", "wrong",
-     "$-(1+\\zeta)\\sin z$ (S-convention); the pendulum's weight acts along the path (row 7)"},
-    {"EqPendulumOnWheel0", "$(2+\\zeta\\sin^2\\alpha)\\ddot\\alpha=(\\zeta+2)\\sin\\alpha-\\tfrac12\\zeta\\dot\\alpha^2\\sin2\\alpha$",
-     "agrees", "elimination of $\\ddot\\beta$, the same for all presets (row 9)"},
-    {"EqPendulumOnWheel1", "$\\dots+\\sin\\varepsilon\\cos(\\varepsilon-\\alpha)$", "inconsistent",
-     "consistent with the paper's $\\beta$-equation; physically $(1+\\zeta)\\sin\\varepsilon\\cos(\\alpha+\\varepsilon)$ (row 10)"},
-    {"$\\alpha_s$ (uncontrolled incline)", "$+\\arctan\\frac{\\sin2\\varepsilon}{2(2+\\zeta+\\sin^2\\varepsilon)}$", "typo",
-     "sign: $-\\arctan(\\dots)$ solves the paper's own equation (row 16)"},
-    {"eqForPendulumOnWheelFullWithStab (torques)", "$-2\\rho h/\\zeta$, $+2h/\\rho$", "inconsistent",
-     "not an action-reaction pair; $\\mu=2Mrgh$: $-2\\rho h/\\zeta$, $+2h$ (row 19)"},
-    {"eqForPendulumOnWheelFullWithStab ($z'\\dot\\beta^2$)", "$-\\sin(\\alpha-z)z'\\dot\\beta^2$", "typo",
-     "$+\\sin(\\alpha-z)z'\\dot\\beta^2$ (row 20)"},
-    {"$\\mathcal E_0$ (PD)", "$k_1(\\frac2\\rho(\\alpha\\sin\\alpha+\\cos\\alpha+\\alpha^2\\rho(1+\\frac2\\zeta))$", "typo",
-     "parenthesis: $k_1(\\frac2\\rho(\\alpha\\sin\\alpha+\\cos\\alpha)+\\rho(1+\\frac2\\zeta)\\alpha^2)$ (row 23)"},
-    {"conditonForPendulumOnHorizontalSurface", "$k_1>\\frac{\\zeta\\rho(2+\\zeta)}{2\\zeta+2\\rho^2(2+\\zeta)}$", "agrees",
-     "generic $k_1^*=(\\zeta+2)/(2(p+q))$ (row 25)"},
-    {"EqPendulumOnWheel1WithStab1", "drops $\\sin\\varepsilon\\cos(\\varepsilon-\\alpha)$, flips $\\dot\\alpha^2$", "wrong",
-     "= EqPendulumOnWheel1WithStab with $h=k_1\\alpha+k_2\\dot\\alpha$ (row 31)"},
-    {"formulaForConservationLawOnSlantedSurface", "$-2\\alpha\\sin(\\varepsilon-\\alpha)$", "not\\_conserved",
-     "$-\\alpha\\sin(\\varepsilon-\\alpha)$: then conserved (row 32)"},
-    {"Theorem 3 (wheel at rest)", "$\\ddot\\beta=0$ at $(\\alpha_0,0)$", "wrong",
-     "$\\ddot\\beta\\neq0$; holding needs $h_0$ (row 41)"},
-    {"blocked wheel", "$\\ddot\\alpha-\\sin\\alpha+\\frac\\rho\\zeta h=0$", "typo",
-     "$\\frac{2\\rho}{\\zeta}h$; threshold $k_1>\\zeta/(2\\rho)$ (row 42, D2-D3)"},
-    {"eqForPendulumOnWheelFullWithStabAndDump", "$=+\\rho\\cos\\alpha\\,\\ddot\\beta$", "typo",
-     "$=-\\rho\\cos\\alpha\\,\\ddot\\beta$ (row 43, D1)"},
-    {"$A^\\pm$", "$\\mathrm{sgn}(\\dot\\beta)\\zeta\\nu\\rho/((2k_3\\zeta+4k_3)\\rho^2+2k_3\\zeta)$", "agrees",
-     "$=\\mathrm{sgn}(\\dot\\beta)\\nu/(2Sk_3)$, a branch fixed point only (row 45, D13)"},
-    {"PID linearisation / characteristic equation", "$(s-\\zeta/2-1)$", "wrong",
-     "$\\lambda^3+k_2S\\lambda^2+(k_1S-\\zeta/2-1)\\lambda+k_3S$ ($k_1$ lost, rows 49-50)"},
-    {"conditionsForStabilityPID", "$0<k_3<k_2S$", "wrong",
-     "$k_2>0$, $0<k_3<k_2(k_1S-\\zeta/2-1)$, exact (row 51)"},
-    {"$E_\\nu$ (soft)", "$-\\nu\\,\\mathrm{sgn}(\\dot\\beta)\\cos\\alpha$", "not\\_conserved",
-     "$-\\nu s\\sin\\alpha$ (D6)"},
-    {"map $F$ (soft)", "``$\\cup$'', $(-\\nu,\\nu)$", "typo",
-     "$F=f-\\nu\\,\\mathrm{Sgn}(\\dot\\beta)$, closed $[-\\nu,\\nu]$, $f$ with $\\ddot\\beta=0$ (D5)"},
-};
-
 std::string TexText(const std::string& s) {
   std::string out;
   for (char ch : s) {
@@ -715,20 +668,56 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     Csv("tuning.csv", t);
   }
 
-  // ---- errata ----
+  // ---- errata: the symbolic layer's derivation and its verdicts on the paper ----
   void SectionErrata() {
-    CsvTable t({"equation", "verdict"}, {Provenance("the paper's equations against the verified forms (ERRATA.md, SOFT.md)")});
-    tex_ += "\\section{The paper's equations, checked}\n{\\small\\begin{longtable}{>{\\raggedright}p{0.25\\textwidth}>{\\raggedright}p{0.27\\textwidth}l>{\\raggedright\\arraybackslash}p{0.3\\textwidth}}\\toprule\n"
-            "equation & paper & verdict & correct form\\\\\\midrule\\endhead\n";
-    for (const ErratumRow& r : kErrata) {
-      tex_ += fmt::format("{} & {} & \\texttt{{{}}} & {}\\tabularnewline\n", Breakable(r.label), r.paper, r.verdict, r.correct);
-      std::string verdict = r.verdict;
-      verdict.erase(std::remove(verdict.begin(), verdict.end(), '\\'), verdict.end());
-      std::string label = r.label;
-      std::replace(label.begin(), label.end(), ',', ';');
-      t.AddTextRow({label, verdict});
+    tex_ += "\\section{The derivation, and the paper's equations checked}\n"
+            "The symbolic layer (\\texttt{wip derive}) derives the equations of motion from the Lagrangian of the paper's section 2 "
+            "with GiNaC, instantiates the library's own right-hand sides and conservation laws on symbolic expressions, and proves "
+            "them equal (every check below is an exact simplification to zero, or agreement to $10^{-13}$ at random states).\n";
+    CsvTable proofs({"preset", "surface", "check", "passed", "difference"},
+                    {Provenance("the library proved against the derivation (wip derive)")});
+    int total = 0, passed = 0;
+    for (Preset preset : {Preset::kPaper, Preset::kPhysical}) {
+      for (SymbolicSurface surface : {SymbolicSurface::kFlat, SymbolicSurface::kIncline}) {
+        DeriveOptions o;
+        o.preset = preset;
+        o.surface = surface;
+        o.random_states = 200;
+        const Derivation d = Derive(o);
+        if (surface == SymbolicSurface::kIncline) tex_ += DerivationLatex(d);
+        for (const SymbolicCheck& c : d.checks) {
+          std::string name = c.name;
+          std::replace(name.begin(), name.end(), ',', ';');
+          proofs.AddTextRow({std::string(ToString(preset)), std::string(ToString(surface)), name,
+                             c.passed ? "1" : "0", c.difference});
+          ++total;
+          passed += c.passed ? 1 : 0;
+        }
+      }
     }
-    tex_ += "\\bottomrule\\caption{The paper's equations with the verified correct form (\\texttt{errata.csv}); the row numbers refer to ERRATA.md and SOFT.md.}\\end{longtable}}\n";
+    Key("symbolic_checks", total);
+    Key("symbolic_checks_passed", passed);
+    Csv("derivation-checks.csv", proofs);
+
+    const std::vector<PaperVerdict> verdicts = CheckPaper();
+    CsvTable t({"equation", "errata", "reference", "verdict", "agrees_with_paper_model", "agrees_with_physics"},
+               {Provenance("the paper's printed equations checked against the derivation (wip derive --check-paper)")});
+    int wrong = 0;
+    for (const PaperVerdict& v : verdicts) {
+      auto clean = [](std::string x) {
+        std::replace(x.begin(), x.end(), ',', ';');
+        return x;
+      };
+      t.AddTextRow({clean(v.label), clean(v.errata), v.reference, std::string(ToString(v.verdict)),
+                    v.agrees_with_paper_model ? "1" : "0", v.agrees_with_physics ? "1" : "0"});
+      wrong += v.verdict == Verdict::kAgrees ? 0 : 1;
+    }
+    Key("paper_equations_checked", static_cast<double>(verdicts.size()));
+    Key("paper_equations_flagged", wrong);
+    tex_ += fmt::format("\\subsection{{The paper as printed}}\n{} displayed equations of the paper are entered as printed; {} of them "
+                        "differ from the derivation. Where the paper is wrong the table shows both the printed form and what the derivation gives.\n",
+                        verdicts.size(), wrong);
+    tex_ += PaperChecksLatex(verdicts);
     Csv("errata.csv", t);
   }
 
@@ -795,7 +784,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     std::string doc = fmt::format("% {}\n", Provenance("report.tex"));
     doc += R"(\documentclass[a4paper,10pt]{article}
 \usepackage[margin=2cm]{geometry}
-\usepackage{amsmath,amssymb,array,booktabs,longtable,float,tikz,pgfplots}
+\usepackage{amsmath,amssymb,array,booktabs,longtable,float,graphicx,tikz,pgfplots}
 \usepgfplotslibrary{colormaps}
 \pgfplotsset{compat=1.17}
 \usepackage[hidelinks]{hyperref}
@@ -889,23 +878,37 @@ std::string DerivationLatex(const Derivation& d) {
 }
 
 std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
+  // Labels are the paper's long camel-case \label names: allow a break before each capital.
+  auto breakable = [](const std::string& label) {
+    std::string out;
+    for (size_t i = 0; i < label.size(); ++i) {
+      if (i > 0 && std::isupper(static_cast<unsigned char>(label[i])) &&
+          std::islower(static_cast<unsigned char>(label[i - 1]))) {
+        out += "\\allowbreak{}";
+      }
+      out += TexText(std::string(1, label[i]));
+    }
+    return out;
+  };
   std::string tex =
-      "{\\small\\begin{longtable}{>{\\raggedright}p{0.2\\textwidth}>{\\raggedright}p{0.36\\textwidth}l>{\\raggedright\\arraybackslash}p{0.27\\textwidth}}\\toprule\n"
-      "equation (ERRATA row) & as printed & verdict & what the derivation says\\\\\\midrule\\endhead\n";
+      "{\\small\\begin{longtable}{>{\\raggedright}p{0.34\\textwidth}l>{\\raggedright\\arraybackslash}p{0.46\\textwidth}}\\toprule\n"
+      "equation (ERRATA row) & verdict & what the derivation says\\\\\\midrule\\endhead\n";
   for (const PaperVerdict& v : verdicts) {
     std::string said = v.fix;
     if (said.empty() && v.verdict != Verdict::kAgrees) said = "differs by " + v.difference;
-    if (said.size() > 160) said = said.substr(0, 160) + "...";
-    std::string against = v.reference == "physics" ? "physics" : "paper's model";
+    if (said.size() > 170) said = said.substr(0, 170) + "...";
+    said = TexText(said);
     if (v.verdict != Verdict::kAgrees && v.agrees_with_paper_model && v.reference == "physics") {
       said += " (holds in the paper's own model)";
     }
     if (v.verdict == Verdict::kAgrees && !v.agrees_with_physics && v.reference == "paper") {
-      said += said.empty() ? "physically not (rows 7, 19)" : "; physically not (rows 7, 19)";
+      said += said.empty() ? "holds in the paper's model; physically not (rows 7, 19)"
+                           : "; physically not (rows 7, 19)";
     }
-    tex += fmt::format("{} ({}) & {} & \\texttt{{{}}} & {}\\tabularnewline\n", TexText(v.label),
-                       TexText(v.errata), FitMath(v.printed_latex),
-                       TexText(std::string(ToString(v.verdict))), TexText(said));
+    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", breakable(v.label),
+                       TexText(v.errata), TexText(std::string(ToString(v.verdict))), said);
+    tex += fmt::format("\\multicolumn{{3}}{{l}}{{\\quad printed: \\resizebox{{\\ifdim\\width>0.9\\textwidth 0.9\\textwidth\\else\\width\\fi}}{{!}}{{${}$}}}}\\tabularnewline[3pt]\n",
+                       v.printed_latex);
   }
   tex += "\\bottomrule\\caption{The paper's displayed equations, entered as printed "
          "(\\texttt{lib/data/paper\\_equations.toml}) and checked by \\texttt{wip derive --check-paper} "

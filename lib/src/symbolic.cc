@@ -746,17 +746,33 @@ Derivation Derive(const DeriveOptions& o) {
   add("Pi", L.Pi);
   add("Q_alpha", L.Q_alpha);
   add("Q_beta", L.Q_beta);
-  add("lagrange_alpha", GiNaC::collect(L.eq_alpha.expand(), lst{s.alpha_ddot, s.beta_ddot}));
-  add("lagrange_beta", GiNaC::collect(L.eq_beta.expand(), lst{s.beta_ddot, s.alpha_ddot}));
-  add("alpha_ddot", L.alpha_ddot);
-  add("beta_ddot", L.beta_ddot);
+  Canonical simplify;
+  add("lagrange_alpha", GiNaC::collect(simplify.Display(L.eq_alpha).expand(),
+                                       lst{s.alpha_ddot, s.beta_ddot}));
+  add("lagrange_beta", GiNaC::collect(simplify.Display(L.eq_beta).expand(),
+                                      lst{s.beta_ddot, s.alpha_ddot}));
+  add("alpha_ddot", GiNaC::collect(simplify.Display(L.alpha_ddot), lst{s.h, s.alpha_dot}));
+  add("beta_ddot", GiNaC::collect(simplify.Display(L.beta_ddot), lst{s.h, s.alpha_dot}));
+  {
+    // The same accelerations in the library's compact form (proved equal below), torque h.
+    BasicFlow<ex> torque = SymbolicFlow(o.preset, o.surface, Control::kNone);
+    torque.h0 = s.h;
+    const ex phi = o.surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+    ex y[kFullDim] = {s.alpha, s.alpha_dot, s.beta, s.beta_dot, s.A};
+    ex dydt[kFullDim];
+    FullRhs(torque, y, dydt, phi);
+    add("alpha_ddot_library_form", Exact(dydt[kAlphaDot]));
+    add("beta_ddot_library_form", Exact(dydt[kBetaDot]));
+  }
   if (o.surface != SymbolicSurface::kCurve) {
     const ex phi = o.surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
     const BasicFlow<ex> pd = SymbolicFlow(o.preset, o.surface, Control::kPdH0);
     add("conservation_law", Exact(ConservationLaw(pd, ex(s.alpha), ex(s.alpha_dot), phi)));
     add("conservation_law_rate", Exact(ConservationLawRate(pd, ex(s.alpha), ex(s.alpha_dot))));
   }
-  if (o.surface == SymbolicSurface::kFlat) add("pid_characteristic_polynomial", PidPolynomial(L));
+  if (o.surface == SymbolicSurface::kFlat) {
+    add("pid_characteristic_polynomial", GiNaC::collect(PidPolynomial(L), s.lambda));
+  }
 
   // The Lagrangian is the section-2 one only if the potential's path is the kinetic path and
   // carries both masses (gamma = -sigma (1 + zeta)); the paper's own model fails this (row 7).
