@@ -9,6 +9,9 @@ add_executable(wip_cli
   derive_command.cc
 )
 set_target_properties(wip_cli PROPERTIES OUTPUT_NAME wip)
+if(WIP_SANITIZE)
+  target_sources(wip_cli PRIVATE ${PROJECT_SOURCE_DIR}/cmake/lsan_suppressions.cc)
+endif()
 target_compile_definitions(wip_cli PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip_cli PRIVATE wip::wip fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json
                       Threads::Threads)

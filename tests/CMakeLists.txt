@@ -4,6 +4,9 @@ add_library(wip_test_utilities INTERFACE)
 target_include_directories(wip_test_utilities INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wip_test_utilities INTERFACE wip::wip GTest::gtest_main GTest::gmock
                       Ceres::ceres fmt::fmt Boost::boost nlohmann_json::nlohmann_json)
+if(WIP_SANITIZE)
+  target_sources(wip_test_utilities INTERFACE ${PROJECT_SOURCE_DIR}/cmake/lsan_suppressions.cc)
+endif()
 
 # One test program per header (STYLE.md practice 13).
 set(WIP_TESTS
