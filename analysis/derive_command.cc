@@ -21,6 +21,7 @@ struct DeriveArgs {
 
 json PaperJson(const PaperVerdict& v) {
   return {{"label", v.label},
+          {"part", v.part},
           {"section", v.section},
           {"errata", v.errata},
           {"reference", v.reference},
@@ -61,9 +62,7 @@ int RunDerive(const DeriveArgs& a) {
   bool passed = true;
   for (const Derivation& d : derivations) passed = passed && d.all_passed();
   if (!a.latex.empty()) {
-    std::string tex;
-    for (const Derivation& d : derivations) tex += DerivationLatex(d);
-    if (a.check_paper) tex += PaperChecksLatex(paper);
+    const std::string tex = DerivationDocument(derivations, a.check_paper ? &paper : nullptr);
     WriteFileAtomically(a.latex, tex);
   }
   if (a.json) {
@@ -114,7 +113,7 @@ int RunDerive(const DeriveArgs& a) {
       }
     }
     for (const PaperVerdict& v : paper) {
-      std::printf("%-14s %-58s %s%s%s\n", ToString(v.verdict).data(), v.label.c_str(),
+      std::printf("%-14s %-58s %s%s%s\n", ToString(v.verdict).data(), v.name().c_str(),
                   v.errata.c_str(), v.fix.empty() ? "" : ": ", v.fix.c_str());
     }
   }
@@ -131,7 +130,7 @@ void RegisterDeriveCommand(CLI::App& app, Runner* runner) {
   sub->add_option("--surface", args->surface, "flat, incline, soft, curve")->capture_default_str();
   sub->add_flag("--all", args->all, "every model on every surface");
   sub->add_flag("--check-paper", args->check_paper, "check the paper's printed equations");
-  sub->add_option("--latex", args->latex, "write the derivation (and checks) as LaTeX to FILE");
+  sub->add_option("--latex", args->latex, "write the derivation and checks as a LaTeX document");
   sub->add_option("--states", args->states, "random states per right-hand side [0, 1e6]")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the random states")->capture_default_str();

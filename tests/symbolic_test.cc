@@ -191,7 +191,7 @@ TEST(LibraryProof, PaperModelIsNotTheSectionTwoLagrangianAndPhysicalModelsAre) {
 
 std::map<std::string, PaperVerdict> Verdicts() {
   std::map<std::string, PaperVerdict> m;
-  for (const PaperVerdict& v : CheckPaper()) m[v.label] = v;
+  for (const PaperVerdict& v : CheckPaper()) m[v.name()] = v;
   return m;
 }
 
@@ -225,7 +225,7 @@ TEST(PaperCheck, EqPendulumOnWheel0AndTheBranchIntegralAreConfirmed) {
 
 TEST(PaperCheck, TheoremThreeWheelAccelerationIsTheErrataValue) {
   // ERRATA row 41: beta'' = 0.2614978230 at (alpha_0, 0), zeta = 10, rho = 0.2, eps = 0.2, k1 = 1.5.
-  const PaperVerdict& t = Verdicts().at("Theorem 3: beta'' = 0 at (alpha_0, 0)");
+  const PaperVerdict& t = Verdicts().at("theoremAboutStabPDOnSlantedLine (beta'' = 0 at (alpha_0, 0))");
   EXPECT_EQ(t.verdict, Verdict::kWrong);
   EXPECT_NEAR(t.numeric_difference, 0.2614978230, 1e-10);
 }
@@ -257,7 +257,8 @@ TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
       {"EqForEquilibriumPointsOnSlanetedLine", Verdict::kAgrees},        // row 33: correct for row 30
       {"EqForStabPointsOnSlantedLine", Verdict::kAgrees},                // row 34: correct
       {"f_eps (dcalE_eps/dtau = -2 k2 alpha'^2 f_eps)", Verdict::kAgrees},  // row 39: correct
-      {"Theorem 3: beta'' = 0 at (alpha_0, 0)", Verdict::kWrong},        // row 41: wrong
+      {"theoremAboutStabPDOnSlantedLine (beta'' = 0 at (alpha_0, 0))", Verdict::kWrong},  // row 41
+      {"wheel acceleration at alpha_0^+- (PD on a slip branch)", Verdict::kAgrees},  // SOFT 2: correct
       {"eqForPendulumOnWheelFullWithStabAndDump (alpha row)", Verdict::kTypo},  // row 43, D1: sign
       {"EqForPendulumWith BlockedWheel", Verdict::kTypo},                // row 42, D2: factor 2
       {"branch equation (sgn beta' constant)", Verdict::kAgrees},        // SOFT 2: checks out
@@ -277,9 +278,10 @@ TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
     EXPECT_EQ(v.at(label).verdict, verdict) << label << ": " << ToString(v.at(label).verdict)
                                              << " (" << v.at(label).fix << ")";
   }
-  // Physically wrong but consistent with the paper's own model (ERRATA rows 7, 10, 17, 21).
+  // Physically wrong but consistent with the paper's own model (ERRATA rows 7, 10, 17, 19, 21).
   for (const char* label : {"eqForPendulumOnWheelFull (beta row)", "EqPendulumOnWheel1",
                             "wheel acceleration beta''_s on the incline",
+                            "eqForPendulumOnWheelFullWithStab (torque terms)",
                             "eqForPendulumOnWheelFullWithStab (beta row)"}) {
     EXPECT_TRUE(v.at(label).agrees_with_paper_model) << label;
     EXPECT_FALSE(v.at(label).agrees_with_physics) << label;

@@ -708,7 +708,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
         std::replace(x.begin(), x.end(), ',', ';');
         return x;
       };
-      t.AddTextRow({clean(v.label), clean(v.errata), v.reference, std::string(ToString(v.verdict)),
+      t.AddTextRow({clean(v.name()), clean(v.errata), v.reference, std::string(ToString(v.verdict)),
                     v.agrees_with_paper_model ? "1" : "0", v.agrees_with_physics ? "1" : "0"});
       wrong += v.verdict == Verdict::kAgrees ? 0 : 1;
     }
@@ -905,7 +905,7 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
       said += said.empty() ? "holds in the paper's model; physically not (rows 7, 19)"
                            : "; physically not (rows 7, 19)";
     }
-    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", breakable(v.label),
+    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", breakable(v.name()),
                        TexText(v.errata), TexText(std::string(ToString(v.verdict))), said);
     tex += fmt::format("\\multicolumn{{3}}{{l}}{{\\quad printed: \\resizebox{{\\ifdim\\width>0.9\\textwidth 0.9\\textwidth\\else\\width\\fi}}{{!}}{{${}$}}}}\\tabularnewline[3pt]\n",
                        v.printed_latex);
@@ -915,6 +915,18 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
          "against the derivation from the Lagrangian: \\emph{physics} is section 2's Lagrangian "
          "with one motor torque, \\emph{paper's model} the paper's own torque and gravity terms.}"
          "\\end{longtable}}\n";
+  return tex;
+}
+
+std::string DerivationDocument(const std::vector<Derivation>& derivations,
+                               const std::vector<PaperVerdict>* paper) {
+  std::string tex =
+      "\\documentclass[10pt]{article}\n\\usepackage[margin=2cm]{geometry}\n"
+      "\\usepackage{amsmath,amssymb,array,booktabs,longtable,graphicx}\n"
+      "\\begin{document}\n\\section*{wip derive}\n";
+  for (const Derivation& d : derivations) tex += DerivationLatex(d);
+  if (paper != nullptr) tex += "\\subsection*{The paper as printed}\n" + PaperChecksLatex(*paper);
+  tex += "\\end{document}\n";
   return tex;
 }
 

@@ -829,7 +829,7 @@ std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::strin
 namespace {
 
 struct Entry {
-  std::string label, section, errata, kind, reference, surface, control, printed, rate, follows,
+  std::string label, part, section, errata, kind, reference, surface, control, printed, rate, follows,
       quantity, alpha_torque, beta_torque, note;
   std::vector<std::string> readings;  // other readings of an unbalanced bracket
   GiNaC::symtab table;                // the symbols, with the entry's abbreviations (where)
@@ -876,6 +876,7 @@ class PaperChecker {
   PaperVerdict Check(const Entry& e, const std::map<std::string, bool>& agreed) {
     PaperVerdict v;
     v.label = e.label;
+    v.part = e.part;
     v.section = e.section;
     v.errata = e.errata;
     v.reference = e.reference;
@@ -896,7 +897,8 @@ class PaperChecker {
       other = CheckQuantity(e, other_reference);
     } else if (e.kind == "torque_pair") {
       mine = CheckTorquePair(e);
-      other = mine;
+      other.agrees = TorquesAre(e, CouplingOf(Preset::kPaper));
+      mine.agrees_with_model = TorquesAre(e, PhysicsInPaperLook());
     } else {
       throw invalid_argument("kind", fmt::format("{}: kind = '{}' is unknown: allowed equation, "
                                                  "law, polynomial, linearization, quantity, "
@@ -904,6 +906,10 @@ class PaperChecker {
     }
     (e.reference == "paper" ? v.agrees_with_paper_model : v.agrees_with_physics) = mine.agrees;
     (e.reference == "paper" ? v.agrees_with_physics : v.agrees_with_paper_model) = other.agrees;
+    if (e.kind == "torque_pair") {  // the row terms against each model's c_a, c_b
+      v.agrees_with_paper_model = other.agrees;
+      v.agrees_with_physics = mine.agrees_with_model;
+    }
     v.difference = Text(mine.difference);
     v.numeric_difference = mine.numeric;
     v.printed_latex = mine.printed_latex;
@@ -928,6 +934,7 @@ class PaperChecker {
  private:
   struct Outcome {
     bool agrees = false;
+    bool agrees_with_model = false;  // torque_pair: the row terms are the physics model's
     bool reading_fix = false;
     ex difference = 0;
     double numeric = 0.0;
@@ -1082,6 +1089,14 @@ class PaperChecker {
     return o;
   }
 
+  // The printed row terms are -c_a h (alpha row) and +c_b h (beta row) of the coupling.
+  bool TorquesAre(const Entry& e, const Coupling& k) {
+    const Symbols& s = Sym();
+    Canonical canonical;
+    return canonical.IsZero(Parse(e.alpha_torque, e.table, e.where) + k.c_a * s.h) &&
+           canonical.IsZero(Parse(e.beta_torque, e.table, e.where) - k.c_b * s.h);
+  }
+
   Outcome CheckTorquePair(const Entry& e) {
     const Symbols& s = Sym();
     Outcome o;
@@ -1140,8 +1155,10 @@ class PaperChecker {
       const ex a = 2 + s.zeta * GiNaC::pow(GiNaC::sin(s.alpha - s.eps), 2);
       compare(GiNaC::normal(-(a * L.alpha_ddot).diff(s.h) / 2));
     } else if (e.quantity == "beta_ddot_stationary") {
-      // The wheel acceleration with the body at rest: the beta row with alpha'' = alpha' = 0.
-      const ex row = L.eq_beta.subs(lst{s.alpha_ddot == 0, s.alpha_dot == 0, s.h == 0});
+      // The wheel acceleration with the body at rest: the beta row with alpha'' = alpha' = 0 and
+      // the entry's control.
+      const ex row =
+          WithControl(L.eq_beta, control_).subs(lst{s.alpha_ddot == 0, s.alpha_dot == 0});
       compare(GiNaC::lsolve(row == 0, s.beta_ddot));
     } else if (e.quantity == "stationary") {
       // Same zero set as alpha''|alpha'=0: the numerators differ by a factor free of alpha (a
@@ -1248,7 +1265,7 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source) 
     throw invalid_argument("equation", fmt::format("{}: no [[equation]] entries", source));
   }
   static const std::vector<std::string> kKeys = {
-      "label", "section", "errata", "kind", "reference", "surface", "control", "printed", "rate",
+      "label", "part", "section", "errata", "kind", "reference", "surface", "control", "printed", "rate",
       "follows", "quantity", "alpha_torque", "beta_torque", "note", "readings", "where", "latex"};
   std::vector<Entry> entries;
   for (const toml::node& node : *list) {
@@ -1265,6 +1282,7 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source) 
     Entry e;
     e.where = where;
     e.label = Str(*t, "label", where, true);
+    e.part = Str(*t, "part", where, false);
     e.section = Str(*t, "section", where, false);
     e.errata = Str(*t, "errata", where, false);
     e.kind = Str(*t, "kind", where, true);
@@ -1308,6 +1326,8 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source) 
 
 std::string_view PaperEquationsData() { return detail::kPaperEquationsToml; }
 
+std::string PaperVerdict::name() const { return part.empty() ? label : label + " (" + part + ")"; }
+
 std::vector<PaperVerdict> CheckPaper(std::string_view toml_text, std::string_view source) {
   const std::vector<Entry> entries = ParseEntries(toml_text, source);
   PaperChecker checker;
@@ -1315,7 +1335,7 @@ std::vector<PaperVerdict> CheckPaper(std::string_view toml_text, std::string_vie
   std::map<std::string, bool> agreed;  // label -> agrees with its reference
   for (const Entry& e : entries) {
     verdicts.push_back(checker.Check(e, agreed));
-    agreed[e.label] = verdicts.back().verdict == Verdict::kAgrees;
+    agreed[verdicts.back().name()] = verdicts.back().verdict == Verdict::kAgrees;
   }
   return verdicts;
 }

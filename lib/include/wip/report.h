@@ -33,6 +33,9 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
 // equations: what `wip derive --latex` writes and the report includes.
 std::string DerivationLatex(const Derivation& derivation);
 std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts);
+// A complete LaTeX document of derivations and, if given, the paper's checks (`wip derive --latex`).
+std::string DerivationDocument(const std::vector<Derivation>& derivations,
+                               const std::vector<PaperVerdict>* paper);
 
 // pdflatex (and latexmk) on PATH.
 bool TexAvailable();

@@ -10,6 +10,8 @@
 // Q_beta = rho (c_b h + phi). The preset supplies (sigma, gamma, c_a, c_b); the Lagrangian is the
 // section-2 one exactly when gamma = -sigma (1 + zeta), i.e. when the potential's path is the
 // kinetic energy's path and carries both masses.
+//
+// GiNaC is not thread-safe: call these functions from one thread at a time.
 #pragma once
 
 #include <cstdint>
@@ -52,7 +54,8 @@ std::string_view ToString(Verdict verdict);
 
 // One printed equation of the paper, checked.
 struct PaperVerdict {
-  std::string label;            // the paper's \label, or what the display is
+  std::string label;            // the paper's \label where it has one, else what the display is
+  std::string part;             // which row or term of the display ("alpha row"), may be empty
   std::string section;          // the paper's section
   std::string errata;           // the ERRATA.md / SOFT.md row it covers
   std::string reference;        // "physics" (section-2 Lagrangian) or "paper" (the paper's model)
@@ -65,6 +68,7 @@ struct PaperVerdict {
   std::string printed;          // as entered (GiNaC text)
   std::string printed_latex;
   std::string derived_latex;    // the derived form it is compared with
+  std::string name() const;     // "label (part)", or the label alone
 };
 
 struct DeriveOptions {
