@@ -107,6 +107,34 @@ TEST(Derivation, ADifferentEquationIsNotReportedEqual) {
             "0");
 }
 
+TEST(Derivation, ConservationLawOfErrataSection2_4HasItsStatedRateForEveryPreset) {
+  // E = (1 + (zeta/2) sin^2 th) a'^2 + V, V = (zeta+2) cos a - gamma sin eps sin th
+  //     + k1 (2p (a sin th + cos th) + q a^2) + 2 h0 (p sin th + q a); dE/dtau = -2 k2 f a'^2.
+  for (Preset preset : kPresets) {
+    const Generic g = GenericOf(preset);
+    const std::string th = g.theta, p = g.p, q = g.q;
+    const std::string law = "(1 + zeta/2*sin(" + th + ")^2)*alpha_dot^2 + (zeta+2)*cos(alpha) - " +
+                            g.gamma + "*sin(eps)*sin(" + th + ") + k1*(2*" + p + "*(alpha*sin(" +
+                            th + ") + cos(" + th + ")) + " + q + "*alpha^2) + 2*h0*(" + p +
+                            "*sin(" + th + ") + " + q + "*alpha)";
+    const std::string rate = "-2*k2*(" + p + "*cos(" + th + ") + " + q + ")*alpha_dot^2";
+    EXPECT_EQ(ConservationLawDifference(preset, SymbolicSurface::kIncline, law, rate), "0")
+        << ToString(preset);
+    // With the wrong sign of the slope term the law is not conserved.
+    std::string wrong = law;
+    wrong.replace(wrong.find(" - " + std::string(g.gamma)), 3, " + ");
+    EXPECT_NE(ConservationLawDifference(preset, SymbolicSurface::kIncline, wrong, rate), "0");
+  }
+  // Model A spelled out (ERRATA 2.4, third bullet).
+  EXPECT_EQ(ConservationLawDifference(
+                Preset::kPhysical, SymbolicSurface::kIncline,
+                "(1+zeta/2*sin(alpha+eps)^2)*alpha_dot^2 + (zeta+2)*cos(alpha) - (1+zeta)*sin(eps)*"
+                "sin(alpha+eps) + k1*(2*(alpha*sin(alpha+eps) + cos(alpha+eps)) + rho*(1+2/zeta)*"
+                "alpha^2) + 2*h0*(sin(alpha+eps) + rho*(1+2/zeta)*alpha)",
+                "-2*k2*(cos(alpha+eps) + rho*(1+2/zeta))*alpha_dot^2"),
+            "0");
+}
+
 TEST(Simplifier, TrigonometricIdentitiesSimplifyToZeroAndDistinctFunctionsDoNot) {
   EXPECT_EQ(SimplifiedDifference("sin(2*alpha)", "2*sin(alpha)*cos(alpha)"), "0");
   EXPECT_EQ(SimplifiedDifference("cos(eps-alpha)", "cos(alpha-eps)"), "0");

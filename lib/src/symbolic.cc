@@ -823,6 +823,18 @@ std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::strin
   return Text(canonical.Display(derived - Parse(expected, "expected")));
 }
 
+std::string ConservationLawDifference(Preset preset, SymbolicSurface surface,
+                                      std::string_view law, std::string_view rate) {
+  if (surface == SymbolicSurface::kCurve) {
+    throw invalid_argument("surface", "a conservation law of the reduced flow needs a straight "
+                                      "path: allowed flat, incline, soft");
+  }
+  const LagrangeSystem L = DeriveLagrange(CouplingOf(preset), surface);
+  const ex along = AlongFlow(Parse(law, "law"), WithControl(L.alpha_ddot, Control::kPdH0));
+  Canonical canonical;
+  return Text(canonical.Display(along - Parse(rate, "rate")));
+}
+
 // =============================================================================================
 // The paper, checked as printed.
 

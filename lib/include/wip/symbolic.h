@@ -106,6 +106,11 @@ std::string_view PaperEquationsData();
 std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::string_view quantity,
                               std::string_view expected);
 
+// dE/dtau of `law` along the derived reduced flow with h = h0 + k1 alpha + k2 alpha', minus `rate`,
+// simplified; "0" when the law has that rate. Tests check ERRATA.md 2.4 with it.
+std::string ConservationLawDifference(Preset preset, SymbolicSurface surface,
+                                      std::string_view law, std::string_view rate);
+
 // Simplified a - b for two expressions in the symbols above ("0" when equal): trigonometric
 // functions of sums and multiples are expanded and sin^2 + cos^2 = 1 applied.
 std::string SimplifiedDifference(std::string_view a, std::string_view b);
