@@ -253,7 +253,8 @@ TEST(PaperCheck, EqPendulumOnWheel0AndTheBranchIntegralAreConfirmed) {
 
 TEST(PaperCheck, TheoremThreeWheelAccelerationIsTheErrataValue) {
   // ERRATA row 41: beta'' = 0.2614978230 at (alpha_0, 0), zeta = 10, rho = 0.2, eps = 0.2, k1 = 1.5.
-  const PaperVerdict& t = Verdicts().at("theoremAboutStabPDOnSlantedLine (beta'' = 0 at (alpha_0, 0))");
+  const auto verdicts = Verdicts();
+  const PaperVerdict& t = verdicts.at("theoremAboutStabPDOnSlantedLine (beta'' = 0 at (alpha_0, 0))");
   EXPECT_EQ(t.verdict, Verdict::kWrong);
   EXPECT_NEAR(t.numeric_difference, 0.2614978230, 1e-10);
 }
