@@ -264,6 +264,7 @@ TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
   const std::map<std::string, Verdict> expected = {
       {"eqForPendulumOnWheelFull (alpha row)", Verdict::kAgrees},        // row 6: correct (v' = -r b' sin z)
       {"eqForPendulumOnWheelFull (beta row)", Verdict::kWrong},          // row 7: wrong
+      {"EqPendulum (rho = 0)", Verdict::kWrong},                         // row 8: misleading (zeta -> 0)
       {"EqPendulumOnWheel0", Verdict::kAgrees},                          // row 9: correct
       {"EqPendulumOnWheel1", Verdict::kWrong},                           // row 10: physically wrong
       {"E (pendulum)", Verdict::kAgrees},                                // row 11: correct
@@ -290,6 +291,9 @@ TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
       {"wheel acceleration at alpha_0^+- (PD on a slip branch)", Verdict::kAgrees},  // SOFT 2: correct
       {"eqForPendulumOnWheelFullWithStabAndDump (alpha row)", Verdict::kTypo},  // row 43, D1: sign
       {"EqForPendulumWith BlockedWheel", Verdict::kTypo},                // row 42, D2: factor 2
+      {"EqForPendulumWith BlockedWheel (stable iff k1 > zeta/rho)", Verdict::kTypo},  // SOFT D3
+      {"EqForPendulumWith BlockedWheel (stick iff 2 k1 rho |alpha| <= nu)", Verdict::kWrong},  // D4
+      {"third-order equation for A", Verdict::kAgrees},                  // row 44: consistent
       {"branch equation (sgn beta' constant)", Verdict::kAgrees},        // SOFT 2: checks out
       {"calE_nu", Verdict::kNotConserved},                               // SOFT D6: not conserved
       {"EqForStationaryPointsOnSoftLineForPD", Verdict::kAgrees},        // SOFT 2: checks out

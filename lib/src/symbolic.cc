@@ -1038,11 +1038,15 @@ class PaperChecker {
   // halved. Returns the description of the first that makes `residual` vanish.
   std::string FindTypo(const ex& printed, const std::function<ex(const ex&)>& residual) {
     const ex expanded = printed.expand();
-    if (!GiNaC::is_a<GiNaC::add>(expanded)) return "";
+    std::vector<ex> terms;
+    if (GiNaC::is_a<GiNaC::add>(expanded)) {
+      for (size_t i = 0; i < expanded.nops(); ++i) terms.push_back(expanded.op(i));
+    } else if (!expanded.is_zero()) {
+      terms.push_back(expanded);
+    }
     const std::vector<std::pair<numeric, std::string>> changes = {
         {-1, "the sign of"}, {2, "a factor 2 missing in"}, {numeric(1, 2), "a spurious factor 2 in"}};
-    for (size_t i = 0; i < expanded.nops(); ++i) {
-      const ex term = expanded.op(i);
+    for (const ex& term : terms) {
       for (const auto& [factor, what] : changes) {
         if (Zero(residual(expanded + (factor - 1) * term))) {
           return fmt::format("{} the term {}", what, Text(Canonical::ToSymbols(term)));
@@ -1172,6 +1176,13 @@ class PaperChecker {
       const ex row =
           WithControl(L.eq_beta, control_).subs(lst{s.alpha_ddot == 0, s.alpha_dot == 0});
       compare(GiNaC::lsolve(row == 0, s.beta_ddot));
+    } else if (e.quantity == "stick_friction_at_rest") {
+      // The friction f = -phi that holds the wheel with the body at rest (SOFT.md section 1): the
+      // beta row with alpha'' = alpha' = beta'' = beta' = 0 solved for phi = -nu sgn.
+      const ex row = WithControl(L.eq_beta, control_)
+                         .subs(lst{s.alpha_ddot == 0, s.alpha_dot == 0, s.beta_ddot == 0,
+                                   s.beta_dot == 0});
+      compare(GiNaC::normal(s.nu * GiNaC::lsolve(row == 0, s.sgn)));
     } else if (e.quantity == "stationary") {
       // Same zero set as alpha''|alpha'=0: the numerators differ by a factor free of alpha (a
       // printed fraction is equivalent where its denominator does not vanish).
