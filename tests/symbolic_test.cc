@@ -159,7 +159,9 @@ TEST(LibraryProof, EveryRightHandSideLawAndPolynomialIsProvedForEveryPresetAndSu
       ASSERT_FALSE(d.checks.empty());
       for (const SymbolicCheck& c : d.checks) {
         EXPECT_TRUE(c.passed) << c.name << ": " << c.difference;
-        EXPECT_EQ(c.difference, c.states > 0 ? c.difference : "0") << c.name;
+        if (c.states == 0) {
+          EXPECT_EQ(c.difference, "0") << c.name;  // an exact proof
+        }
       }
     }
   }

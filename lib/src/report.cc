@@ -91,6 +91,19 @@ std::string TexText(const std::string& s) {
   return out;
 }
 
+// Text for LaTeX, with a break allowed inside the paper's long camel-case \label names.
+std::string Breakable(const std::string& label) {
+  std::string out;
+  for (size_t i = 0; i < label.size(); ++i) {
+    if (i > 0 && std::isupper(static_cast<unsigned char>(label[i])) &&
+        std::islower(static_cast<unsigned char>(label[i - 1]))) {
+      out += "\\allowbreak{}";
+    }
+    out += TexText(std::string(1, label[i]));
+  }
+  return out;
+}
+
 // A display that may be wider than the page is scaled down to it.
 std::string FitMath(const std::string& latex) {
   return "\\resizebox{\\ifdim\\width>\\linewidth\\linewidth\\else\\width\\fi}{!}{$" + latex + "$}";
@@ -232,7 +245,7 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
         eq.AddTextRow({std::string(ToString(q)), FormatNumber(st_.k1 * g), FormatNumber(e.alpha), t0,
                        std::string(ToString(e.type)), FormatNumber(e.energy), FormatNumber(e.beta_ddot)});
         tex_ += fmt::format("{} & {} & {} & {} & {} & {}\\\\\n", PresetTex(q), N(st_.k1 * g), N(e.alpha, 12),
-                            Escape(t0), Escape(std::string(ToString(e.type))), N(e.energy));
+                            TexText(t0), TexText(std::string(ToString(e.type))), N(e.energy));
       }
       if (q == Preset::kPaper) {
         for (const Equilibrium& e : damped) {
@@ -244,29 +257,6 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
     Csv("flat-equilibria.csv", eq);
   }
 
-  // CamelCase equation labels, breakable between words (outside math).
-  static std::string Breakable(const std::string& s) {
-    std::string out;
-    bool math = false;
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s[i] == '$') math = !math;
-      if (!math && i > 0 && std::isupper(static_cast<unsigned char>(s[i])) &&
-          std::islower(static_cast<unsigned char>(s[i - 1]))) {
-        out += "\\allowbreak{}";
-      }
-      out += s[i];
-    }
-    return out;
-  }
-
-  static std::string Escape(const std::string& s) {
-    std::string out;
-    for (char ch : s) {
-      if (ch == '_') out += "\\_";
-      else out += ch;
-    }
-    return out;
-  }
 
   // ---- section 5: incline ----
   void SectionIncline() {
@@ -470,7 +460,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
       for (const BranchEquilibrium& e : BranchEquilibria(mb, Pd(k1, st_.soft_pd_gains[1] * g), s)) {
         bt.AddTextRow({std::to_string(s), FormatNumber(e.equilibrium.alpha), std::string(ToString(e.equilibrium.type)),
                        FormatNumber(e.equilibrium.beta_ddot), e.is_virtual ? "1" : "0"});
-        branch_rows += fmt::format("${:+d}$ & {} & {} & {} & {}\\\\\n", s, N(e.equilibrium.alpha), Escape(std::string(ToString(e.equilibrium.type))),
+        branch_rows += fmt::format("${:+d}$ & {} & {} & {} & {}\\\\\n", s, N(e.equilibrium.alpha), TexText(std::string(ToString(e.equilibrium.type))),
                                    N(e.equilibrium.beta_ddot, 6), e.is_virtual ? "virtual" : "");
       }
     }
@@ -601,7 +591,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     tex_ += "\\begin{table}[H]\\centering\\begin{tabular}{lr}\\toprule quantity & value\\\\\\midrule\n";
     for (const auto& [name, value] : rows) {
       ct.AddTextRow({name, FormatNumber(value)});
-      tex_ += fmt::format("{} & {}\\\\\n", Escape(name), N(value));
+      tex_ += fmt::format("{} & {}\\\\\n", TexText(name), N(value));
     }
     tex_ += "\\bottomrule\\end{tabular}\\caption{The PID on soft ground (\\texttt{soft-cycle-summary.csv}). $A^+$ is only a fixed point of the slip branch: there the wheel still decelerates, and in stick the integral torque tips the body, so the upright is no equilibrium of the inclusion.}\\end{table}\n";
     Csv("soft-cycle-summary.csv", ct);
@@ -741,7 +731,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     };
     const std::vector<Claim> claims = {
         {"three equilibria above $k_1^*$ on flat ground", "correct", "$k_1^*=$ " + N(K1Threshold(paper))},
-        {"$\\alpha_0$ is a center for $k_2>0$", "wrong", "type for $k_2=" + fmt::format("{:g}", st_.k2) + "$: " + Escape(center_type)},
+        {"$\\alpha_0$ is a center for $k_2>0$", "wrong", "type for $k_2=" + fmt::format("{:g}", st_.k2) + "$: " + TexText(center_type)},
         {"$\\alpha_s=+\\arctan(\\dots)$ on the incline", "wrong (sign)", "printed " + N(printed_alpha_s) + ", root " + N(root_alpha_s)},
         {"Theorem 3: the wheel is at rest at $(\\alpha_0,0)$", "wrong", "$\\ddot\\beta=$ " + N(lin.beta_ddot) + "; $h_0=$ " + N(lin.holding_h0) + " holds it"},
         {"the smaller homoclinic loop bounds the caught region", "correct", "area " + N(summary_value("incline_loop_area"))},
@@ -791,7 +781,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
 \floatplacement{figure}{H}\floatplacement{table}{H}
 )";
     doc += "\\title{" + st_.title + "}\n\\author{generated by \\texttt{wip " + std::string(LibraryVersion()) + "} from \\texttt{" +
-           Escape(fs::path(st_.source).filename().string()) + "}}\n\\date{}\n\\begin{document}\\maketitle\n";
+           TexText(fs::path(st_.source).filename().string()) + "}}\n\\date{}\n\\begin{document}\\maketitle\n";
     doc += "\\begin{abstract}Every figure and table below is computed by the toolkit from the study file and written as CSV beside this file; "
            "the paper's own system (preset \\texttt{paper}) is compared with two physically consistent presets. Where the paper is wrong the "
            "report says so and shows both.\\end{abstract}\n";
@@ -878,18 +868,6 @@ std::string DerivationLatex(const Derivation& d) {
 }
 
 std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
-  // Labels are the paper's long camel-case \label names: allow a break before each capital.
-  auto breakable = [](const std::string& label) {
-    std::string out;
-    for (size_t i = 0; i < label.size(); ++i) {
-      if (i > 0 && std::isupper(static_cast<unsigned char>(label[i])) &&
-          std::islower(static_cast<unsigned char>(label[i - 1]))) {
-        out += "\\allowbreak{}";
-      }
-      out += TexText(std::string(1, label[i]));
-    }
-    return out;
-  };
   std::string tex =
       "{\\small\\begin{longtable}{>{\\raggedright}p{0.34\\textwidth}l>{\\raggedright\\arraybackslash}p{0.46\\textwidth}}\\toprule\n"
       "equation (ERRATA row) & verdict & what the derivation says\\\\\\midrule\\endhead\n";
@@ -905,7 +883,7 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
       said += said.empty() ? "holds in the paper's model; physically not (rows 7, 19)"
                            : "; physically not (rows 7, 19)";
     }
-    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", breakable(v.name()),
+    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", Breakable(v.name()),
                        TexText(v.errata), TexText(std::string(ToString(v.verdict))), said);
     tex += fmt::format("\\multicolumn{{3}}{{l}}{{\\quad printed: \\resizebox{{\\ifdim\\width>0.9\\textwidth 0.9\\textwidth\\else\\width\\fi}}{{!}}{{${}$}}}}\\tabularnewline[3pt]\n",
                        v.printed_latex);

@@ -4,6 +4,7 @@
 #include <ginac/ginac.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -296,8 +297,11 @@ ex TimeDerivative(const ex& f) {
          f.diff(s.beta) * s.beta_dot + f.diff(s.beta_dot) * s.beta_ddot + f.diff(s.A) * s.alpha;
 }
 
-// The rolling resistance torque on a soft slip branch, phi = -nu sgn(beta') (SOFT.md section 1).
-ex SoftPhi() { return -Sym().nu * Sym().sgn; }
+// The rolling resistance torque of the ground: on a soft slip branch phi = -nu sgn(beta')
+// (SOFT.md section 1), elsewhere 0.
+ex PhiOf(SymbolicSurface surface) {
+  return surface == SymbolicSurface::kSoft ? ex(-Sym().nu * Sym().sgn) : ex(0);
+}
 
 // z(beta) of the surface: the path function on a curve, eps on an incline, 0 on flat ground.
 ex Specialise(const ex& e, SymbolicSurface surface) {
@@ -323,7 +327,7 @@ LagrangeSystem DeriveLagrange(const Coupling& k, SymbolicSurface surface) {
         (s.rho * s.rho * s.beta_dot * s.beta_dot + u_dot * u_dot + v_dot * v_dot) / 2;
   // Pi = g v M + g m y: zeta cos a for the pendulum, gamma Y(beta) for the path.
   L.Pi = s.zeta * GiNaC::cos(s.alpha) + k.gamma * path_height(s.beta);
-  const ex phi = surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+  const ex phi = PhiOf(surface);
   L.Q_alpha = -s.zeta * k.c_a * s.h;
   L.Q_beta = s.rho * (k.c_b * s.h + phi);
   const ex lagrangian = L.T - L.Pi;
@@ -366,6 +370,12 @@ ex TorqueOf(Control c) {
 }
 ex WithControl(const ex& e, Control c) { return e.subs(Sym().h == TorqueOf(c)); }
 
+// zeta -> 0 of an uncontrolled acceleration (ERRATA row 8). The common factor zeta of numerator
+// and denominator cancels only once the torque is gone, so simplify before the limit.
+ex PendulumLimit(const ex& alpha_ddot) {
+  return GiNaC::normal(GiNaC::normal(alpha_ddot).subs(Sym().zeta == 0));
+}
+
 // A BasicFlow of expressions: the library's right-hand sides and laws instantiated on it are the
 // library's own code, in symbols.
 const Curve& SymbolicCurve() {
@@ -388,6 +398,18 @@ BasicFlow<ex> SymbolicFlow(Preset preset, SymbolicSurface surface, Control contr
 
 // ---------------------------------------------------------------------------------------------
 // Numbers.
+
+// GiNaC's working precision for evalf, restored on every exit path.
+class ScopedDigits {
+ public:
+  explicit ScopedDigits(long digits) : saved_(GiNaC::Digits) { GiNaC::Digits = digits; }
+  ~ScopedDigits() { GiNaC::Digits = saved_; }
+  ScopedDigits(const ScopedDigits&) = delete;
+  ScopedDigits& operator=(const ScopedDigits&) = delete;
+
+ private:
+  long saved_;
+};
 
 double ToDouble(const ex& e) {
   const ex v = e.evalf();
@@ -472,6 +494,17 @@ ex ParseEquation(const std::string& text, const GiNaC::symtab& table, const std:
   return Parse(text.substr(0, eq), table, where) - Parse(text.substr(eq + 1), table, where);
 }
 
+// A comparison at `states` random points: passes when the worst difference is within tolerance.
+SymbolicCheck NumericCheck(std::string name, double worst, int states, double tolerance) {
+  SymbolicCheck c;
+  c.name = std::move(name);
+  c.numeric_difference = worst;
+  c.states = states;
+  c.passed = worst <= tolerance;
+  c.difference = fmt::format("{:.3g}", worst);
+  return c;
+}
+
 SymbolicCheck ExactCheck(std::string name, const ex& difference) {
   Canonical canonical;
   SymbolicCheck c;
@@ -526,7 +559,7 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
   BasicFlow<ex> pid = flow;
   pid.k3 = s.k3;
   const ex torque = s.h0 + s.k1 * s.alpha + s.k2 * s.alpha_dot + s.k3 * s.A;
-  const ex phi = surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+  const ex phi = PhiOf(surface);
   const ex derived_alpha = L.alpha_ddot.subs(s.h == torque);
   const ex derived_beta = L.beta_ddot.subs(s.h == torque);
 
@@ -554,7 +587,7 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
   // Random states: the derived expressions evaluated in 30 digits against the library in doubles.
   std::mt19937_64 rng(seed);
   double worst_full = 0.0, worst_reduced = 0.0;
-  GiNaC::Digits = 30;
+  const ScopedDigits digits(30);
   auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
@@ -593,24 +626,15 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
       }
     }
   }
-  GiNaC::Digits = 17;
   if (states > 0) {
-    SymbolicCheck full;
-    full.name = fmt::format("FullRhs at {} random states ({}), relative 1e-13", states, where);
-    full.numeric_difference = worst_full;
-    full.states = states;
-    full.passed = worst_full <= 1e-13;
-    full.difference = fmt::format("{:.3g}", worst_full);
-    checks->push_back(full);
+    checks->push_back(NumericCheck(
+        fmt::format("FullRhs at {} random states ({}), relative 1e-13", states, where), worst_full,
+        states, 1e-13));
     if (straight) {
-      SymbolicCheck reduced = full;
-      reduced.name =
+      checks->push_back(NumericCheck(
           fmt::format("Reduced right-hand side at {} random states ({}), relative 1e-13", states,
-                      where);
-      reduced.numeric_difference = worst_reduced;
-      reduced.passed = worst_reduced <= 1e-13;
-      reduced.difference = fmt::format("{:.3g}", worst_reduced);
-      checks->push_back(reduced);
+                      where),
+          worst_reduced, states, 1e-13));
     }
   }
 }
@@ -626,7 +650,7 @@ void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
                std::vector<SymbolicCheck>* checks) {
   const Symbols& s = Sym();
   const std::string where = fmt::format("{} {}", ToString(preset), ToString(surface));
-  const ex phi = surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+  const ex phi = PhiOf(surface);
   if (surface != SymbolicSurface::kCurve) {
     // The uncontrolled law (E_0 flat, E_eps incline, calE_nu with k = 0 on soft ground).
     const BasicFlow<ex> none = SymbolicFlow(preset, surface, Control::kNone);
@@ -671,14 +695,20 @@ void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
                                H - L.T - L.Pi));
 }
 
-// The PID cubic on flat ground: det(lambda I - J) of the (alpha, alpha', A) flow at 0.
-ex PidPolynomial(const LagrangeSystem& L) {
+// d alpha''/d(alpha, alpha', A) under PID at the upright, A = 0: the middle row of the Jacobian
+// of the (alpha, alpha', A) flow.
+std::array<ex, 3> PidJacobianRow(const LagrangeSystem& L) {
   const Symbols& s = Sym();
   const ex f = WithControl(L.alpha_ddot, Control::kPid);
   const exmap origin = {{s.alpha, 0}, {s.alpha_dot, 0}, {s.A, 0}};
-  const ex j10 = GiNaC::normal(f.diff(s.alpha).subs(origin));
-  const ex j11 = GiNaC::normal(f.diff(s.alpha_dot).subs(origin));
-  const ex j12 = GiNaC::normal(f.diff(s.A).subs(origin));
+  return {GiNaC::normal(f.diff(s.alpha).subs(origin)),
+          GiNaC::normal(f.diff(s.alpha_dot).subs(origin)), GiNaC::normal(f.diff(s.A).subs(origin))};
+}
+
+// The PID cubic on flat ground: det(lambda I - J) of the (alpha, alpha', A) flow at 0.
+ex PidPolynomial(const LagrangeSystem& L) {
+  const Symbols& s = Sym();
+  const auto [j10, j11, j12] = PidJacobianRow(L);
   const GiNaC::matrix J = {{0, 1, 0}, {j10, j11, j12}, {1, 0, 0}};
   GiNaC::matrix M = J.mul_scalar(-1);
   for (unsigned i = 0; i < 3; ++i) M(i, i) += s.lambda;
@@ -715,14 +745,10 @@ void CheckPid(Preset preset, const LagrangeSystem& L, std::uint64_t seed,
       }
     }
   }
-  SymbolicCheck c;
-  c.name = fmt::format("PID cubic = PidCharacteristicPolynomial and Linearize at 50 random gain "
-                       "sets ({}), relative 1e-12", ToString(preset));
-  c.numeric_difference = worst;
-  c.states = 50;
-  c.passed = worst <= 1e-12;
-  c.difference = fmt::format("{:.3g}", worst);
-  checks->push_back(c);
+  checks->push_back(NumericCheck(
+      fmt::format("PID cubic = PidCharacteristicPolynomial and Linearize at 50 random gain sets "
+                  "({}), relative 1e-12", ToString(preset)),
+      worst, 50, 1e-12));
 }
 
 }  // namespace
@@ -757,7 +783,7 @@ Derivation Derive(const DeriveOptions& o) {
     // The same accelerations in the library's compact form (proved equal below), torque h.
     BasicFlow<ex> torque = SymbolicFlow(o.preset, o.surface, Control::kNone);
     torque.h0 = s.h;
-    const ex phi = o.surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+    const ex phi = PhiOf(o.surface);
     ex y[kFullDim] = {s.alpha, s.alpha_dot, s.beta, s.beta_dot, s.A};
     ex dydt[kFullDim];
     FullRhs(torque, y, dydt, phi);
@@ -765,7 +791,7 @@ Derivation Derive(const DeriveOptions& o) {
     add("beta_ddot_library_form", Exact(dydt[kBetaDot]));
   }
   if (o.surface != SymbolicSurface::kCurve) {
-    const ex phi = o.surface == SymbolicSurface::kSoft ? SoftPhi() : ex(0);
+    const ex phi = PhiOf(o.surface);
     const BasicFlow<ex> pd = SymbolicFlow(o.preset, o.surface, Control::kPdH0);
     add("conservation_law", Exact(ConservationLaw(pd, ex(s.alpha), ex(s.alpha_dot), phi)));
     add("conservation_law_rate", Exact(ConservationLawRate(pd, ex(s.alpha), ex(s.alpha_dot))));
@@ -790,7 +816,7 @@ Derivation Derive(const DeriveOptions& o) {
   CheckLaws(o.preset, o.surface, L, &d.checks);
   if (o.surface == SymbolicSurface::kFlat) {
     // The pendulum limit zeta -> 0 (ERRATA row 8): alpha'' = sin alpha, E = alpha'^2/2 + cos alpha.
-    const ex pendulum = GiNaC::normal(GiNaC::normal(L.alpha_ddot.subs(s.h == 0)).subs(s.zeta == 0));
+    const ex pendulum = PendulumLimit(L.alpha_ddot.subs(s.h == 0));
     d.checks.push_back(ExactCheck("zeta -> 0: alpha'' = sin(alpha) (EqPendulum)",
                                   pendulum - GiNaC::sin(s.alpha)));
     d.checks.push_back(ExactCheck(
@@ -897,6 +923,7 @@ class PaperChecker {
     control_ = ParseControl(e.control, e.where);
     const bool law = e.kind == "law";
     Outcome mine, other;
+    bool torque_paper = false, torque_physics = false;  // torque_pair: row terms of each model
     const std::string other_reference = e.reference == "paper" ? "physics" : "paper";
     if (e.kind == "equation" || e.kind == "polynomial" || e.kind == "linearization") {
       mine = CheckEquation(e, e.reference);
@@ -909,18 +936,19 @@ class PaperChecker {
       other = CheckQuantity(e, other_reference);
     } else if (e.kind == "torque_pair") {
       mine = CheckTorquePair(e);
-      other.agrees = TorquesAre(e, CouplingOf(Preset::kPaper));
-      mine.agrees_with_model = TorquesAre(e, PhysicsInPaperLook());
+      torque_paper = TorquesAre(e, CouplingOf(Preset::kPaper));
+      torque_physics = TorquesAre(e, PhysicsInPaperLook());
     } else {
       throw invalid_argument("kind", fmt::format("{}: kind = '{}' is unknown: allowed equation, "
                                                  "law, polynomial, linearization, quantity, "
                                                  "torque_pair", e.where, e.kind));
     }
-    (e.reference == "paper" ? v.agrees_with_paper_model : v.agrees_with_physics) = mine.agrees;
-    (e.reference == "paper" ? v.agrees_with_physics : v.agrees_with_paper_model) = other.agrees;
-    if (e.kind == "torque_pair") {  // the row terms against each model's c_a, c_b
-      v.agrees_with_paper_model = other.agrees;
-      v.agrees_with_physics = mine.agrees_with_model;
+    if (e.kind == "torque_pair") {
+      v.agrees_with_paper_model = torque_paper;
+      v.agrees_with_physics = torque_physics;
+    } else {
+      v.agrees_with_paper_model = e.reference == "paper" ? mine.agrees : other.agrees;
+      v.agrees_with_physics = e.reference == "paper" ? other.agrees : mine.agrees;
     }
     v.difference = Text(mine.difference);
     v.numeric_difference = mine.numeric;
@@ -946,7 +974,6 @@ class PaperChecker {
  private:
   struct Outcome {
     bool agrees = false;
-    bool agrees_with_model = false;  // torque_pair: the row terms are the physics model's
     bool reading_fix = false;
     ex difference = 0;
     double numeric = 0.0;
@@ -968,7 +995,7 @@ class PaperChecker {
     }
     ex a = WithControl(L.alpha_ddot, control_), b = WithControl(L.beta_ddot, control_);
     if (ground_.pendulum) {
-      a = GiNaC::normal(GiNaC::normal(a).subs(s.zeta == 0));
+      a = PendulumLimit(a);
       b = 0;
     }
     return {a, b};
@@ -979,8 +1006,9 @@ class PaperChecker {
     return e.subs(lst{s.alpha_ddot == acc.first, s.beta_ddot == acc.second});
   }
 
-  // The residual of a printed relation once the reference's accelerations are put in.
-  std::function<ex(const ex&)> Residual(const Entry& e, const std::string& reference) {
+  // The residual of a printed relation once the reference's accelerations `acc` are put in.
+  std::function<ex(const ex&)> Residual(const Entry& e, const std::string& reference,
+                                        const std::pair<ex, ex>& acc) {
     const Symbols& s = Sym();
     if (e.kind == "polynomial") {
       const ex cubic = PidPolynomial(refs_.Get(reference, SymbolicSurface::kFlat));
@@ -991,15 +1019,10 @@ class PaperChecker {
       };
     }
     if (e.kind == "linearization") {
-      const ex f = WithControl(refs_.Get(reference, SymbolicSurface::kFlat).alpha_ddot,
-                               Control::kPid);
-      const exmap origin = {{s.alpha, 0}, {s.alpha_dot, 0}, {s.A, 0}};
-      const ex linear = GiNaC::normal(f.diff(s.alpha).subs(origin)) * s.a +
-                        GiNaC::normal(f.diff(s.alpha_dot).subs(origin)) * s.a_dot +
-                        GiNaC::normal(f.diff(s.A).subs(origin)) * s.I;
+      const auto [j10, j11, j12] = PidJacobianRow(refs_.Get(reference, SymbolicSurface::kFlat));
+      const ex linear = j10 * s.a + j11 * s.a_dot + j12 * s.I;
       return [linear](const ex& printed) { return printed.subs(Sym().a_ddot == linear); };
     }
-    const auto acc = Accelerations(reference);
     return [this, acc](const ex& printed) { return Substitute(printed, acc); };
   }
 
@@ -1059,7 +1082,8 @@ class PaperChecker {
   Outcome CheckEquation(const Entry& e, const std::string& reference) {
     Outcome o;
     const ex printed = ParseEquation(e.printed, e.table, e.where);
-    const auto residual = Residual(e, reference);
+    const auto acc = e.kind == "equation" ? Accelerations(reference) : std::pair<ex, ex>{0, 0};
+    const auto residual = Residual(e, reference, acc);
     const ex r = residual(printed);
     o.printed_latex = Latex(printed) + " = 0";
     Canonical canonical;
@@ -1067,12 +1091,11 @@ class PaperChecker {
     o.agrees = o.difference.is_zero();
     o.numeric = std::fabs(ToDouble(Canonical::ToSymbols(o.difference).subs(PaperPoint())));
     if (!o.agrees) o.fix = FindTypo(printed, residual);
-    const auto acc = e.kind == "equation" ? Accelerations(reference) : std::pair<ex, ex>{0, 0};
-    o.derived_latex = e.kind == "equation"
-                          ? Latex(Canonical::ToSymbols(GiNaC::collect(
-                                GiNaC::normal(acc.first), lst{Sym().alpha_dot, Sym().h}))) 
-                          : "";
-    if (e.kind == "equation") o.derived_latex = "\\ddot\\alpha = " + o.derived_latex;
+    if (e.kind == "equation") {
+      o.derived_latex = "\\ddot\\alpha = " + Latex(Canonical::ToSymbols(GiNaC::collect(
+                                                   GiNaC::normal(acc.first),
+                                                   lst{Sym().alpha_dot, Sym().h})));
+    }
     return o;
   }
 
@@ -1236,7 +1259,7 @@ class PaperChecker {
     const Symbols& s = Sym();
     std::mt19937_64 rng(99);
     double worst = 0.0, worst_negated = 0.0;
-    GiNaC::Digits = 30;
+    const ScopedDigits digits(30);
     for (int i = 0; i < 20; ++i) {
       const exmap point = {{s.zeta, std::uniform_real_distribution<double>(1, 20)(rng)},
                            {s.eps, std::uniform_real_distribution<double>(0.05, 1.0)(rng)},
@@ -1246,7 +1269,6 @@ class PaperChecker {
       worst_negated =
           std::max(worst_negated, std::fabs(ToDouble(g.subs(point).subs(s.alpha == -root))));
     }
-    GiNaC::Digits = 17;
     o->agrees = worst < 1e-20;
     o->numeric = worst;
     o->difference = numeric(worst);
