@@ -45,6 +45,7 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
 }
 
 Resolved Resolve(const ModelOptions& o, GainDefaults d) {
+  if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
   double zeta = o.zeta, rho = o.rho;
   const Preset preset = ParsePreset(o.model);
   Controller controller;
@@ -208,6 +209,14 @@ std::pair<int, int> ParseGrid(const std::string& field, const std::string& text)
 }
 
 void PrintJson(const json& j) { std::printf("%s\n", j.dump(2).c_str()); }
+
+json EnclosureJson(const Enclosure& e) { return json::array({e.lo, e.hi}); }
+
+json EnclosureListJson(const std::vector<Enclosure>& list) {
+  json j = json::array();
+  for (const Enclosure& e : list) j.push_back(EnclosureJson(e));
+  return j;
+}
 
 json ComplexListJson(const std::vector<std::complex<double>>& values) {
   json a = json::array();

@@ -92,5 +92,8 @@ std::pair<int, int> ParseGrid(const std::string& field, const std::string& text)
 // Prints a JSON document (2-space indent) on stdout.
 void PrintJson(const json& j);
 json ComplexListJson(const std::vector<std::complex<double>>& values);
+// [lo, hi] of an enclosure (certify.h), and a list of them.
+json EnclosureJson(const Enclosure& e);
+json EnclosureListJson(const std::vector<Enclosure>& list);
 
 }  // namespace wip::cli

@@ -28,6 +28,8 @@ json EquilibriumJson(const Equilibrium& e, bool pid) {
             {"energy", e.energy},
             {"beta_ddot", e.beta_ddot},
             {"stationary_slope", e.stationary_slope},
+            {"enclosure", EnclosureJson(e.enclosure)},
+            {"certified", e.certified},
             {"tangent", e.tangent}};
   if (pid) j["A"] = e.A;
   return j;
@@ -52,8 +54,10 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   const bool pid = r.controller.is_pid();
   json j = Envelope(r.model, r.controller);
   j["equilibria"] = json::array();
+  bool certified = true;
   for (int b : branches) {
     for (const BranchEquilibrium& e : BranchEquilibria(r.model, r.controller, b)) {
+      certified = certified && e.equilibrium.certified;
       json q = EquilibriumJson(e.equilibrium, pid);
       q["branch"] = b;
       q["virtual"] = e.is_virtual;
@@ -62,7 +66,10 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   }
   j["blocked_wheel"] = json::array();
   for (const BlockedEquilibrium& e : BlockedWheelEquilibria(r.model, r.controller)) {
-    j["blocked_wheel"].push_back({{"alpha", e.alpha}, {"required_friction", e.required_friction},
+    certified = certified && e.certified;
+    j["blocked_wheel"].push_back({{"alpha", e.alpha}, {"enclosure", EnclosureJson(e.enclosure)},
+                                  {"certified", e.certified},
+                                  {"required_friction", e.required_friction},
                                   {"sticks", e.sticks}, {"eigenvalues", ComplexListJson(e.eigenvalues)}});
   }
   const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
@@ -72,6 +79,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
                              {"stick_roots", ComplexListJson(ic.stick_roots)}};
   j["k1_threshold"] = K1Threshold(r.model);
   j["folds"] = json::array();
+  j["certified"] = certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
     PrintJson(j);
     return 0;
@@ -79,9 +87,10 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   std::printf("wip equilibria: soft ground, nu = %g, model %s\n", r.model.nu(),
               std::string(ToString(r.model.preset())).c_str());
   for (const auto& q : j["equilibria"]) {
-    std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s\n", q["branch"].get<int>(),
+    std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s%s\n", q["branch"].get<int>(),
                 q["alpha"].get<double>(), q["type"].get<std::string>().c_str(),
-                q["beta_ddot"].get<double>(), q["virtual"].get<bool>() ? "  (virtual)" : "");
+                q["beta_ddot"].get<double>(), q["virtual"].get<bool>() ? "  (virtual)" : "",
+                q["certified"].get<bool>() ? "" : "  (undecided: not proved)");
   }
   for (const auto& q : j["blocked_wheel"]) {
     std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)\n", q["alpha"].get<double>(),
@@ -118,7 +127,8 @@ int RunEquilibria(const EquilibriaArgs& a) {
     folds.push_back(FoldJson(f, "eps"));
   }
   if (!a.model.out.empty()) {
-    CsvTable t({"alpha", "type", "re1", "im1", "re2", "im2", "energy", "beta_ddot", "tangent"},
+    CsvTable t({"alpha", "type", "re1", "im1", "re2", "im2", "energy", "beta_ddot", "tangent",
+                "enclosure_lo", "enclosure_hi", "certified"},
                {CommandProvenance(r, "equilibria")});
     for (const Equilibrium& e : s.equilibria) {
       std::vector<std::string> cells = {FormatNumber(e.alpha), std::string(ToString(e.type))};
@@ -131,6 +141,9 @@ int RunEquilibria(const EquilibriaArgs& a) {
       cells.push_back(FormatNumber(e.energy));
       cells.push_back(FormatNumber(e.beta_ddot));
       cells.push_back(e.tangent ? "1" : "0");
+      cells.push_back(FormatNumber(e.enclosure.lo));
+      cells.push_back(FormatNumber(e.enclosure.hi));
+      cells.push_back(e.certified ? "1" : "0");
       t.AddTextRow(cells);
     }
     t.Write(a.model.out);
@@ -144,6 +157,9 @@ int RunEquilibria(const EquilibriaArgs& a) {
     j["k1_threshold"] = k1_star;
     j["folds"] = folds;
     j["certified"] = s.certified;
+    j["undecided"] = EnclosureListJson(s.undecided);
+    j["cells"] = s.cells;
+    j["root_free_cells"] = s.root_free_cells;
     j["range"] = {o.lo, o.hi};
     PrintJson(j);
     return 0;
@@ -156,7 +172,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
   for (const Equilibrium& e : s.equilibria) {
     std::printf("  alpha = %+.12f  %-15s energy %.10g  beta'' %+.6g%s\n", e.alpha,
                 std::string(ToString(e.type)).c_str(), e.energy, e.beta_ddot,
-                e.tangent ? "  (tangent)" : "");
+                e.tangent ? "  (tangent: undecided cell, not proved)" : "");
   }
   for (const json& f : folds) {
     std::printf("  fold in %s at %.10f (alpha = %.10f)\n",
@@ -401,11 +417,16 @@ int RunUneven(const UnevenArgs& a) {
   if (a.model.json) {
     json j = Envelope(r.model, r.controller);
     j["tilts"] = s.tilts;
+    j["tilt_enclosures"] = EnclosureListJson(s.tilt_enclosures);
+    j["certified"] = s.certified;
+    j["undecided"] = EnclosureListJson(s.undecided);
     j["alpha_s"] = s.alpha_s;
     j["holding_torque"] = s.holding_torque;
     j["rest_points"] = json::array();
     for (const RestPoint& p : s.rest_points) {
       j["rest_points"].push_back({{"beta", p.beta},
+                                  {"enclosure", EnclosureJson(p.enclosure)},
+                                  {"certified", p.certified},
                                   {"z", p.z},
                                   {"eigenvalues", ComplexListJson(p.eigenvalues)},
                                   {"stable", p.stable},

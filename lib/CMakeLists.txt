@@ -8,6 +8,8 @@ add_library(wip
   src/io.cc
   src/robot_file.cc
   src/classify.cc
+  src/certify.cc
+  src/claims.cc
   src/equilibria.cc
   src/separatrix.cc
   src/parallel.cc

@@ -16,6 +16,8 @@ set(WIP_TESTS
   invariants_test
   simulate_test
   io_test
+  certify_test
+  claims_test
   equilibria_test
   separatrix_test
   basin_test
@@ -47,6 +49,13 @@ if(TARGET wip_cli)
                              WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(cli_test wip_cli)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  # The executable run twice in separate processes: byte-identical files (issue 11).
+  add_executable(reproducible_test reproducible_test.cc)
+  target_link_libraries(reproducible_test PRIVATE wip_test_utilities)
+  target_compile_definitions(reproducible_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+  add_dependencies(reproducible_test wip_cli)
+  gtest_discover_tests(reproducible_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
 
 # Packaging tested like code: install, find_package(wip) from a separate project, run it.

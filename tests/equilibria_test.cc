@@ -142,6 +142,7 @@ TEST(Fold, TangentRootAtTheFoldIsFoundAndFlagged) {
   ASSERT_EQ(s.equilibria.size(), 2u);
   const Equilibrium& t = s.equilibria[1];
   EXPECT_TRUE(t.tangent);
+  EXPECT_FALSE(s.certified);  // the double root's cell is undecided, not proved (issue 11)
   EXPECT_EQ(t.type, EquilibriumType::kNonHyperbolic);
   EXPECT_NEAR(t.alpha, f.alpha, 1e-6);
 }

@@ -261,6 +261,10 @@ TEST(SoftAnalysis, BranchEquilibriaMatchTheReferenceAndFlagVirtualRoots) {
       EXPECT_NEAR(eq[i].equilibrium.alpha, b["roots"][i].get<double>(), 1e-10);
       EXPECT_NEAR(eq[i].equilibrium.beta_ddot, b["betaddot"][i].get<double>(), 1e-9);
       EXPECT_EQ(eq[i].is_virtual, b["betaddot"][i].get<double>() * s < 0);
+      // Certified: the enclosure is a proof of exactly one root and holds the reference root.
+      EXPECT_TRUE(eq[i].equilibrium.certified);
+      EXPECT_LE(eq[i].equilibrium.enclosure.lo, b["roots"][i].get<double>() + 1e-15);
+      EXPECT_GE(eq[i].equilibrium.enclosure.hi, b["roots"][i].get<double>() - 1e-15);
     }
   }
 }
@@ -277,6 +281,8 @@ TEST(SoftAnalysis, BlockedWheelEquilibriaNeedFarMoreFrictionThanThePaperSays) {
       EXPECT_NEAR(e.required_friction, ref["stick_friction_correct"][0].get<double>(), 1e-8);
       EXPECT_FALSE(e.sticks);
     }
+    EXPECT_TRUE(e.certified);
+    EXPECT_TRUE(e.enclosure.contains(e.alpha));
   }
   EXPECT_TRUE(found);
 }

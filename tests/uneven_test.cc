@@ -31,6 +31,36 @@ TEST(UnevenGround, WithoutConstantTorqueTheWheelRestsWhereTheSlopeVanishes) {
   }
 }
 
+TEST(UnevenGround, TiltsAndRestPointsOnBumpsAreCertifiedWithEnclosures) {
+  const double w = 0.3;
+  const Model m(kParams, Preset::kPaper, BumpsCurve(0.05, w));
+  UnevenOptions o;
+  o.beta_lo = -25.0;
+  o.beta_hi = 25.0;
+  const UnevenSummary s = AnalyseUnevenGround(m, Pd(1.5, 0.05), o);
+  EXPECT_TRUE(s.certified);
+  EXPECT_TRUE(s.undecided.empty());
+  ASSERT_EQ(s.tilt_enclosures.size(), 1u);
+  EXPECT_TRUE(s.tilt_enclosures[0].contains(0.0));
+  ASSERT_EQ(s.rest_points.size(), 5u);
+  for (size_t i = 0; i < s.rest_points.size(); ++i) {
+    const double exact = (static_cast<int>(i) - 2) * M_PI / w;  // z(beta*) = 0
+    EXPECT_TRUE(s.rest_points[i].certified);
+    EXPECT_LE(s.rest_points[i].enclosure.lo, exact + 1e-14);
+    EXPECT_GE(s.rest_points[i].enclosure.hi, exact - 1e-14);
+    if (i > 0) {
+      EXPECT_LT(s.rest_points[i - 1].enclosure.hi, s.rest_points[i].enclosure.lo);
+    }
+  }
+  // A curve without enclosures: the rest points are found by a scan, and nothing is certified.
+  Curve bare = BumpsCurve(0.05, w);
+  bare.z_enclosure = nullptr;
+  const UnevenSummary u = AnalyseUnevenGround(Model(kParams, Preset::kPaper, bare), Pd(1.5, 0.05), o);
+  EXPECT_FALSE(u.certified);
+  ASSERT_EQ(u.rest_points.size(), 5u);
+  EXPECT_FALSE(u.rest_points[0].certified);
+}
+
 TEST(UnevenGround, RestPointsBalanceBothRowsWithAConstantTorque) {
   const Model m(kParams, Preset::kPhysicalL, BumpsCurve(0.2, 0.5));
   const Controller c = Pd(1.5, 0.05, 0.05);

@@ -10,8 +10,10 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/interval.h"
 #include "wip/invariants.h"
 
 namespace wip {
@@ -29,18 +31,19 @@ Stationary<T> StationaryTerms(const Coefficients& k, double zeta, const T& eps, 
                               double h0, double phi, const T& alpha) {
   using std::cos;
   using std::sin;
+  // Every constant enters as T, so that an Interval evaluation encloses the exact value.
   const T th = alpha - k.sigma * eps;
   const T s = sin(th), c = cos(th), se = sin(eps);
-  const T h = h0 + k1 * alpha;
+  const T h = T(h0) + k1 * alpha;
+  const T weight = T(zeta) + 2.0, gamma = T(k.gamma), p = T(k.p), q = T(k.q), ph = T(phi);
   Stationary<T> r;
-  r.g = (zeta + 2.0) * sin(alpha) + k.gamma * se * c - 2.0 * (k.p * c + k.q) * h - phi * c;
-  r.dg = (zeta + 2.0) * cos(alpha) - k.gamma * se * s + 2.0 * k.p * s * h -
-         2.0 * k1 * (k.p * c + k.q) + phi * s;
-  r.ddg = -(zeta + 2.0) * sin(alpha) - k.gamma * se * c + 2.0 * k.p * c * h +
-          4.0 * k.p * k1 * s + phi * c;
+  r.g = weight * sin(alpha) + gamma * se * c - 2.0 * (p * c + q) * h - ph * c;
+  r.dg = weight * cos(alpha) - gamma * se * s + 2.0 * p * s * h - 2.0 * k1 * (p * c + q) + ph * s;
+  r.ddg = -weight * sin(alpha) - gamma * se * c + 2.0 * p * c * h + 4.0 * p * k1 * s + ph * c;
   return r;
 }
 
+// G, G' and G'' in double precision, counted.
 struct Scalar {
   const Model& m;
   const Gains& g;
@@ -52,37 +55,13 @@ struct Scalar {
   }
 };
 
-// Bounds on |G'| and |G''| over alpha in [-M, M].
-double BoundG1(const Model& m, const Gains& g, double phi, double big) {
-  const Coefficients& k = m.coefficients();
-  return (m.zeta() + 2) + std::fabs(k.gamma * m.sin_eps()) +
-         2 * std::fabs(k.p) * (std::fabs(g.h0) + std::fabs(g.k1) * big) +
-         2 * std::fabs(g.k1) * (std::fabs(k.p) + std::fabs(k.q)) + std::fabs(phi);
-}
-double BoundG2(const Model& m, const Gains& g, double phi, double big) {
-  const Coefficients& k = m.coefficients();
-  return (m.zeta() + 2) + std::fabs(k.gamma * m.sin_eps()) +
-         2 * std::fabs(k.p) * (std::fabs(g.h0) + std::fabs(g.k1) * big) +
-         4 * std::fabs(k.p * g.k1) + std::fabs(phi);
-}
-
-// Bracketed root of G on [a, b] (sign change), polished by Newton.
-double PolishRoot(const Scalar& G, double a, double b, double ga, double gb) {
-  if (ga == 0.0) return a;
-  if (gb == 0.0) return b;
-  boost::math::tools::eps_tolerance<double> tol(52);
-  std::uintmax_t iterations = 200;
-  auto f = [&](double x) { return G(x).g; };
-  const auto br = boost::math::tools::toms748_solve(f, a, b, ga, gb, tol, iterations);
-  double x = 0.5 * (br.first + br.second);
-  for (int i = 0; i < 2; ++i) {
-    const auto t = G(x);
-    if (t.dg == 0.0) break;
-    const double next = x - t.g / t.dg;
-    if (next < a || next > b) break;
-    x = next;
-  }
-  return x;
+// G, G' and G'' enclosed over an interval of alpha, for CertifyRoots.
+EnclosedFunction EnclosedStationary(const Model& m, const Gains& g, double phi) {
+  return [&m, &g, phi](const Enclosure& x) {
+    const auto t = StationaryTerms<Interval>(m.coefficients(), m.zeta(), Interval(m.eps()),
+                                             Interval(g.k1), g.h0, phi, ToInterval(x));
+    return TaylorEnclosure{ToEnclosure(t.g), ToEnclosure(t.dg), ToEnclosure(t.ddg)};
+  };
 }
 
 // A local extremum of G in [a, b] (a zero of G'), or the endpoint of smaller |G|.
@@ -122,9 +101,7 @@ void EquilibriaOptions::Validate() const {
     throw invalid_argument("range", fmt::format("range = [{:g}, {:g}] is empty: allowed LO < HI",
                                                 lo, hi));
   }
-  if (initial_grid < 1) throw invalid_argument("initial_grid", "initial_grid must be >= 1");
-  RequirePositive("min_cell", min_cell);
-  RequirePositive("tangent_tolerance", tangent_tolerance);
+  Certification().Validate();
   RequireFinite("phi", phi);
 }
 
@@ -159,11 +136,6 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;
   const double phi = options.phi;
-  struct Root {
-    double alpha;
-    bool tangent;
-  };
-  std::vector<Root> roots;
   const Coefficients& k = model.coefficients();
 
   if (controller.is_pid()) {
@@ -175,6 +147,8 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     Equilibrium e;
     e.alpha = 0.0;
     e.A = a_star;
+    e.enclosure = {0.0, 0.0};  // A' = alpha forces alpha = 0; A* solves a linear equation
+    e.certified = true;
     e.eigenvalues = Eigenvalues(ReducedJacobian(model, controller, 0.0, 0.0, a_star, phi));
     e.type = ClassifyByEigenvalues(e.eigenvalues, 1.0);
     Gains effective = gains;
@@ -185,80 +159,47 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     e.stationary_slope =
         StationaryTerms<double>(k, model.zeta(), model.eps(), gains.k1, effective.h0, phi, 0.0).dg;
     summary.equilibria.push_back(e);
+    summary.certified = true;
     summary.message = "PID: the only equilibrium is alpha = 0 with the balancing integral state";
     return summary;
   }
 
   Scalar G{model, gains, phi, &summary.function_evaluations};
-  struct Cell {
-    double a, b;
-    Stationary<double> ta, tb;
+  const RootCertificate proof = CertifyRoots(EnclosedStationary(model, gains, phi), options.lo,
+                                             options.hi, options.Certification());
+  summary.function_evaluations += proof.evaluations;
+  summary.cells = proof.root_free_cells + proof.root_cells + proof.undecided_cells;
+  summary.root_free_cells = proof.root_free_cells;
+  summary.undecided = proof.undecided;
+  summary.certified = proof.certified();
+  struct Root {
+    double alpha;
+    Enclosure enclosure;
+    bool proved;
   };
-  std::vector<Cell> stack;
-  const double w0 = (options.hi - options.lo) / options.initial_grid;
-  std::vector<Stationary<double>> grid(options.initial_grid + 1);
-  for (int i = 0; i <= options.initial_grid; ++i) {
-    const double x = i == options.initial_grid ? options.hi : options.lo + i * w0;
-    grid[i] = G(x);
+  std::vector<Root> roots;
+  const auto value_and_slope = [&G](double a) {
+    const Stationary<double> t = G(a);
+    return std::make_pair(t.g, t.dg);
+  };
+  for (const CertifiedRoot& r : proof.roots) {
+    roots.push_back({Polish(r.enclosure, r.value, value_and_slope), r.enclosure, true});
   }
-  for (int i = options.initial_grid - 1; i >= 0; --i) {
-    const double a = options.lo + i * w0;
-    const double b = i + 1 == options.initial_grid ? options.hi : options.lo + (i + 1) * w0;
-    stack.push_back({a, b, grid[i], grid[i + 1]});
+  // An undecided cell is kept as a candidate double root at G's extremum in it: flagged, never lost.
+  for (const Enclosure& u : proof.undecided) {
+    roots.push_back({ExtremumOf(G, u.lo, u.hi, G(u.lo), G(u.hi)), u, false});
   }
-  if (grid[0].g == 0.0) roots.push_back({options.lo, false});
-  while (!stack.empty()) {
-    const Cell c = stack.back();
-    stack.pop_back();
-    ++summary.cells;
-    const double w = c.b - c.a;
-    const double big = std::max(std::fabs(c.a), std::fabs(c.b));
-    if (c.tb.g == 0.0) roots.push_back({c.b, std::fabs(c.tb.dg) < 1e-9});
-    const bool sign_change = (c.ta.g < 0 && c.tb.g > 0) || (c.ta.g > 0 && c.tb.g < 0);
-    if (!sign_change && std::fabs(c.ta.g) + std::fabs(c.tb.g) > BoundG1(model, gains, phi, big) * w) {
-      continue;  // proved root-free
-    }
-    if (std::fabs(c.ta.dg) + std::fabs(c.tb.dg) > BoundG2(model, gains, phi, big) * w &&
-        (c.ta.dg < 0) == (c.tb.dg < 0)) {
-      // G is strictly monotone on the cell: at most one root, present iff the sign changes.
-      if (sign_change) roots.push_back({PolishRoot(G, c.a, c.b, c.ta.g, c.tb.g), false});
-      continue;
-    }
-    if (w < options.min_cell) {
-      if (sign_change) {
-        roots.push_back({PolishRoot(G, c.a, c.b, c.ta.g, c.tb.g), false});
-      } else {
-        const double x = ExtremumOf(G, c.a, c.b, c.ta, c.tb);
-        if (std::fabs(G(x).g) <= options.tangent_tolerance) roots.push_back({x, true});
-      }
-      continue;
-    }
-    const double mid = 0.5 * (c.a + c.b);
-    const Stationary<double> tm = G(mid);
-    stack.push_back({mid, c.b, tm, c.tb});
-    stack.push_back({c.a, mid, c.ta, tm});
-  }
-
-  // Merge the copies of a root found in adjacent cells; keep the best-resolved one.
   std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.alpha < y.alpha; });
-  std::vector<Root> merged;
-  for (const Root& r : roots) {
-    if (!merged.empty() && std::fabs(r.alpha - merged.back().alpha) < 1e-7) {
-      Root& last = merged.back();
-      if (std::fabs(G(r.alpha).g) < std::fabs(G(last.alpha).g)) last.alpha = r.alpha;
-      last.tangent = last.tangent || r.tangent;
-      continue;
-    }
-    merged.push_back(r);
-  }
 
   const bool conservative = gains.k2 == 0.0;
-  for (const Root& r : merged) {
+  for (const Root& r : roots) {
     Equilibrium e;
     e.alpha = r.alpha;
+    e.enclosure = r.enclosure;
+    e.certified = r.proved;
     const auto t = G(r.alpha);
     e.stationary_slope = t.dg;
-    e.tangent = r.tangent || std::fabs(t.dg) < 1e-8;
+    e.tangent = !r.proved;
     e.eigenvalues = Eigenvalues(ReducedJacobian(model, controller, r.alpha, 0.0, 0.0, phi));
     if (e.tangent) {
       e.type = EquilibriumType::kNonHyperbolic;
@@ -273,9 +214,11 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     e.beta_ddot = ReducedWheelAcceleration(model, controller, r.alpha, 0.0, 0.0, phi);
     summary.equilibria.push_back(e);
   }
-  summary.message = fmt::format("{} equilibria in [{:.6g}, {:.6g}], {} cells, {} evaluations",
-                                summary.equilibria.size(), options.lo, options.hi, summary.cells,
-                                summary.function_evaluations);
+  summary.message = fmt::format(
+      "{} equilibria in [{:.6g}, {:.6g}]: {} certified, {} undecided cell{}; {} cells, {} "
+      "evaluations", summary.equilibria.size(), options.lo, options.hi, proof.roots.size(),
+      proof.undecided.size(), proof.undecided.size() == 1 ? "" : "s", summary.cells,
+      summary.function_evaluations);
   return summary;
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/interval.h"
 
 namespace wip {
 
@@ -60,6 +61,14 @@ Curve BumpsCurve(double amplitude, double wavenumber) {
     return -amplitude * wavenumber * wavenumber * std::sin(wavenumber * b);
   };
   c.description = fmt::format("bumps:{:g},{:g}", amplitude, wavenumber);
+  const Interval a(amplitude), w(wavenumber);
+  c.z_enclosure = [=](const Enclosure& b) { return ToEnclosure(a * sin(w * ToInterval(b))); };
+  c.z_prime_enclosure = [=](const Enclosure& b) {
+    return ToEnclosure(a * w * cos(w * ToInterval(b)));
+  };
+  c.z_second_enclosure = [=](const Enclosure& b) {
+    return ToEnclosure(-(a * w * w) * sin(w * ToInterval(b)));
+  };
   return c;
 }
 

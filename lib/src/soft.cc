@@ -16,8 +16,10 @@
 #include <ceres/jet.h>
 #include <fmt/format.h>
 
+#include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/interval.h"
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;
@@ -627,39 +629,47 @@ std::vector<BranchEquilibrium> BranchEquilibria(const Model& model, const Contro
   return out;
 }
 
+std::vector<std::complex<double>> BlockedWheelEigenvalues(const Model& model,
+                                                          const Controller& controller,
+                                                          double alpha) {
+  const Flow f = Flow::Of(model, controller);
+  // alpha'' = sin a - c_a (k1 a + k2 a'): [[0, 1], [cos a - c_a k1, -c_a k2]]
+  const double j21 = std::cos(alpha) - f.c_a * controller.gains.k1;
+  const double j22 = -f.c_a * controller.gains.k2;
+  const std::complex<double> disc = std::sqrt(std::complex<double>(j22 * j22 + 4 * j21));
+  return {(j22 + disc) / 2.0, (j22 - disc) / 2.0};
+}
+
 std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
                                                        const Controller& controller) {
   const Flow f = Flow::Of(model, controller);
-  const double k1 = controller.gains.k1, k2 = controller.gains.k2;
-  auto g = [&](double a) { return std::sin(a) - f.c_a * k1 * a; };
+  const double k1 = controller.gains.k1;
+  // g(a) = sin a - c_a k1 a, enclosed with g' and g'' for the certified search.
+  const double c_a = f.c_a;
+  const EnclosedFunction g = [c_a, k1](const Enclosure& e) {
+    const Interval a = ToInterval(e);
+    const Interval gain = Interval(c_a) * k1;
+    return TaylorEnclosure{ToEnclosure(sin(a) - gain * a), ToEnclosure(cos(a) - gain),
+                           ToEnclosure(-sin(a))};
+  };
+  const RootCertificate proof = CertifyRoots(g, -M_PI, M_PI);
   std::vector<BlockedEquilibrium> out;
-  const int n = 4000;
-  double a0 = -M_PI, g0 = g(a0);
-  for (int i = 1; i <= n; ++i) {
-    const double a1 = -M_PI + 2 * M_PI * i / n, g1 = g(a1);
-    double root = NAN;
-    if (g0 == 0.0) {
-      root = a0;
-    } else if (g1 != 0.0 && (g0 < 0) != (g1 < 0)) {
-      boost::math::tools::eps_tolerance<double> tol(52);
-      std::uintmax_t it = 200;
-      const auto br = boost::math::tools::toms748_solve(g, a0, a1, g0, g1, tol, it);
-      root = 0.5 * (br.first + br.second);
-    }
-    if (std::isfinite(root)) {
-      BlockedEquilibrium b;
-      b.alpha = root;
-      b.required_friction = std::fabs(f.c_b * k1 * root);
-      b.sticks = b.required_friction <= model.nu();
-      // alpha'' = sin a - c_a (k1 a + k2 a'): [[0, 1], [cos a - c_a k1, -c_a k2]]
-      const double j21 = std::cos(root) - f.c_a * k1, j22 = -f.c_a * k2;
-      const std::complex<double> disc = std::sqrt(std::complex<double>(j22 * j22 + 4 * j21));
-      b.eigenvalues = {(j22 + disc) / 2.0, (j22 - disc) / 2.0};
-      out.push_back(b);
-    }
-    a0 = a1;
-    g0 = g1;
-  }
+  auto add = [&](double root, const Enclosure& enclosure, bool certified) {
+    BlockedEquilibrium b;
+    b.alpha = root;
+    b.enclosure = enclosure;
+    b.certified = certified;
+    b.required_friction = std::fabs(f.c_b * k1 * root);
+    b.sticks = b.required_friction <= model.nu();
+    b.eigenvalues = BlockedWheelEigenvalues(model, controller, root);
+    out.push_back(b);
+  };
+  const auto point = [&](double a) {
+    return std::make_pair(std::sin(a) - f.c_a * k1 * a, std::cos(a) - f.c_a * k1);
+  };
+  for (const CertifiedRoot& r : proof.roots) add(Polish(r.enclosure, r.value, point), r.enclosure, true);
+  for (const Enclosure& u : proof.undecided) add(u.mid(), u, false);  // a double root: kept
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.alpha < y.alpha; });
   return out;
 }
 

@@ -9,8 +9,10 @@
 #include <ceres/jet.h>
 #include <fmt/format.h>
 
+#include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/interval.h"
 #include "wip/simulate.h"
 
 namespace wip {
@@ -38,23 +40,49 @@ void Demands(const Model& m, double alpha_s, double h, const T& beta, T* B, T* W
   *W = (std::sin(alpha_s) - k.c_a * h - m.rho() * cos(th) * *B) / (k.sigma * m.rho() * zp * sin(th));
 }
 
-template <typename F>
-std::vector<double> Roots(F f, double lo, double hi, int n) {
+// A root search: certified where f has enclosures, else a sign-change scan that proves nothing.
+struct Found {
   std::vector<double> roots;
+  std::vector<Enclosure> enclosures;  // of certified roots, parallel to roots
+  std::vector<Enclosure> undecided;
+  bool certified = false;
+};
+
+// f encloses (value, slope, curvature); point gives (value, slope) in double precision.
+Found Certified(const EnclosedFunction& f,
+                const std::function<std::pair<double, double>(double)>& point, double lo,
+                double hi, int grid) {
+  CertifyOptions o;
+  o.initial_grid = std::max(grid, 1);
+  const RootCertificate c = CertifyRoots(f, lo, hi, o);
+  Found out;
+  for (const CertifiedRoot& r : c.roots) {
+    out.roots.push_back(Polish(r.enclosure, r.value, point));
+    out.enclosures.push_back(r.enclosure);
+  }
+  out.undecided = c.undecided;
+  out.certified = c.certified();
+  return out;
+}
+
+template <typename F>
+Found Scanned(F f, double lo, double hi, int n) {
+  Found out;
   double a = lo, fa = f(a);
   for (int i = 1; i <= n; ++i) {
     const double b = lo + (hi - lo) * i / n, fb = f(b);
-    if (fa == 0.0) roots.push_back(a);
+    if (fa == 0.0) out.roots.push_back(a);
     if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
       boost::math::tools::eps_tolerance<double> tol(52);
       std::uintmax_t it = 200;
       const auto br = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, it);
-      roots.push_back(0.5 * (br.first + br.second));
+      out.roots.push_back(0.5 * (br.first + br.second));
     }
     a = b;
     fa = fb;
   }
-  return roots;
+  out.enclosures.assign(out.roots.size(), Enclosure{});
+  return out;
 }
 
 }  // namespace
@@ -82,9 +110,22 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   const Gains& g = controller.gains;
   UnevenSummary s;
   // Tilts that balance the body with the wheel at rest: sin a = c_a (h0 + k1 a).
-  s.tilts = Roots([&](double a) { return std::sin(a) - k.c_a * (g.h0 + g.k1 * a); },
-                  -M_PI / 2 + 1e-9, M_PI / 2 - 1e-9, 4000);
+  const Interval c_a(k.c_a), h0(g.h0), k1(g.k1);
+  const Found tilts = Certified(
+      [=](const Enclosure& e) {
+        const Interval a = ToInterval(e);
+        return TaylorEnclosure{ToEnclosure(sin(a) - c_a * (h0 + k1 * a)),
+                               ToEnclosure(cos(a) - c_a * k1), ToEnclosure(-sin(a))};
+      },
+      [&](double a) {
+        return std::make_pair(std::sin(a) - k.c_a * (g.h0 + g.k1 * a), std::cos(a) - k.c_a * g.k1);
+      },
+      -M_PI / 2 + 1e-9, M_PI / 2 - 1e-9, 64);
+  s.tilts = tilts.roots;
+  s.tilt_enclosures = tilts.enclosures;
+  s.undecided = tilts.undecided;
   if (s.tilts.empty()) {
+    s.certified = tilts.certified;
     s.message = "no tilt balances the body with the wheel at rest";
     return s;
   }
@@ -93,12 +134,35 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   s.holding_torque = g.h0 + g.k1 * s.alpha_s;
   const Curve& curve = *model.curve();
   const double target = k.c_b * s.holding_torque / k.gamma;  // sin z(beta*) must equal this
+  // Rest points: S(beta) = sin z(beta) - target, S' = cos z z', S'' = cos z z'' - sin z z'^2.
+  const bool enclosed = curve.z_enclosure && curve.z_prime_enclosure && curve.z_second_enclosure;
+  bool rest_certified = enclosed || std::fabs(target) > 1.0;  // |target| > 1: no rest point
   if (std::fabs(target) <= 1.0) {
-    const auto betas = Roots([&](double b) { return std::sin(curve.z(b)) - target; }, o.beta_lo,
-                             o.beta_hi, o.grid);
-    for (double b : betas) {
+    const Interval t(target);
+    const Found found =
+        enclosed ? Certified(
+                       [&curve, t](const Enclosure& e) {
+                         const Interval z = ToInterval(curve.z_enclosure(e));
+                         const Interval z1 = ToInterval(curve.z_prime_enclosure(e));
+                         const Interval z2 = ToInterval(curve.z_second_enclosure(e));
+                         return TaylorEnclosure{ToEnclosure(sin(z) - t), ToEnclosure(cos(z) * z1),
+                                                ToEnclosure(cos(z) * z2 - sin(z) * z1 * z1)};
+                       },
+                       [&](double b) {
+                         return std::make_pair(std::sin(curve.z(b)) - target,
+                                               std::cos(curve.z(b)) * curve.z_prime(b));
+                       },
+                       o.beta_lo, o.beta_hi, o.grid)
+                 : Scanned([&](double b) { return std::sin(curve.z(b)) - target; }, o.beta_lo,
+                           o.beta_hi, o.grid);
+    rest_certified = rest_certified && found.certified;
+    s.undecided.insert(s.undecided.end(), found.undecided.begin(), found.undecided.end());
+    for (size_t i = 0; i < found.roots.size(); ++i) {
+      const double b = found.roots[i];
       RestPoint r;
       r.beta = b;
+      r.enclosure = found.enclosures[i];
+      r.certified = enclosed;
       r.z = curve.z(b);
       // Linearisation of the full model in (alpha, alpha', beta, beta') at the rest point.
       using Jet = ceres::Jet<double, kFullDim>;
@@ -167,6 +231,7 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
       ++evaluated;
     }
   }
+  s.certified = tilts.certified && rest_certified;
   s.moving_condition_holds = evaluated > 0 && s.moving_condition_max < 1e-9;
   const long stable = std::count_if(s.rest_points.begin(), s.rest_points.end(),
                                     [](const RestPoint& r) { return r.stable; });

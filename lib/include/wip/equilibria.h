@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "wip/certify.h"
 #include "wip/classify.h"
 #include "wip/control.h"
 #include "wip/model.h"
@@ -23,32 +24,43 @@ struct Equilibrium {
   double energy = 0.0;     // conservation law at (alpha, 0) (ERRATA.md 2.4)
   double beta_ddot = 0.0;  // wheel acceleration there; zero only if the wheel can be held
   double stationary_slope = 0.0;  // G'(alpha); zero at a tangent root
-  bool tangent = false;    // a double root (fold): flagged, never lost
+  Enclosure enclosure;     // proved to hold exactly this one root of G (certify.h); or the
+                           // undecided cell of a candidate double root
+  bool certified = false;  // the enclosure is a proof of exactly one root
+  bool tangent = false;    // an undecided cell (a double root at a fold): flagged, never lost
 };
 
 struct EquilibriaOptions {
   double lo = -M_PI;  // search interval for alpha, lo < hi
   double hi = M_PI;
   int initial_grid = 64;          // cells of the first scan; refined until proved
-  double min_cell = 1e-10;        // cells narrower than this are resolved as tangent candidates
-  double tangent_tolerance = 1e-9;  // |G| at a local extremum of G that counts as a double root
+  double min_cell = 1e-12;        // an unproved cell narrower than this is undecided
+  long max_cells = 2000000;       // cells examined at most; the rest are undecided
   // Rolling-resistance torque phi of a soft slip branch (SOFT.md), 0 elsewhere.
   double phi = 0.0;
   void Validate() const;
+  CertifyOptions Certification() const {
+    CertifyOptions c;
+    c.initial_grid = initial_grid;
+    c.min_cell = min_cell;
+    c.max_cells = max_cells;
+    return c;
+  }
 };
 
 struct EquilibriaSummary {
   std::vector<Equilibrium> equilibria;  // sorted by alpha
   long function_evaluations = 0;
-  int cells = 0;          // grid cells examined, refinements included
-  bool certified = true;  // every cell was proved root-free, single-root, or resolved tangent
+  long cells = 0;             // cells examined, refinements included
+  long root_free_cells = 0;   // cells proved to hold no root
+  std::vector<Enclosure> undecided;  // cells neither proved root-free nor single-root
+  bool certified = false;     // every cell proved root-free or single-root: no undecided cell
   std::string message;
 };
 
-// All zeros of G(alpha) = N - 2 f (h0 + k1 alpha) - phi cos(theta) in [lo, hi] (PD, ERRATA.md 2.4).
-// Proof of completeness: a cell [a, b] has no root when |G(a)| + |G(b)| > L1 (b - a), L1 a bound on
-// |G'|; it has exactly one when G' cannot vanish (|G'(a)| + |G'(b)| > L2 (b - a), L2 a bound on
-// |G''|) and G changes sign; otherwise it is bisected. Roots are polished to full precision.
+// All zeros of G(alpha) = N - 2 f (h0 + k1 alpha) - phi cos(theta) in [lo, hi] (PD, ERRATA.md 2.4),
+// certified by interval arithmetic (CertifyRoots): every cell is proved root-free or to hold
+// exactly one root, or is undecided and listed (and its G-extremum kept as a tangent candidate).
 // With k3 != 0 (PID) the equilibrium is alpha = 0 with the integral state A* that balances it.
 EquilibriaSummary FindEquilibria(const Model& model, const Controller& controller,
                                  const EquilibriaOptions& options = {});

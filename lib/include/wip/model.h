@@ -8,6 +8,7 @@
 #include <string_view>
 #include <variant>
 
+#include "wip/certify.h"
 #include "wip/params.h"
 
 namespace wip {
@@ -47,6 +48,9 @@ struct Curve {
   std::function<double(double)> z_prime;
   std::function<double(double)> z_second;
   std::string description;
+  // Enclosures of z, z', z'' over an interval of beta (certify.h), where the curve provides them
+  // (bumps does): its rest points are then certified; without them they are found, not proved.
+  std::function<Enclosure(const Enclosure&)> z_enclosure, z_prime_enclosure, z_second_enclosure;
 };
 // z(beta) = amplitude * sin(wavenumber * beta); the `bumps:AMP,WAVENUMBER` of the command line.
 Curve BumpsCurve(double amplitude, double wavenumber);

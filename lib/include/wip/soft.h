@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/certify.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
 #include "wip/model.h"
@@ -93,10 +94,16 @@ std::vector<BranchEquilibrium> BranchEquilibria(const Model& model, const Contro
 
 struct BlockedEquilibrium {
   double alpha = 0.0;                  // sin a = c_a k1 a (PD, wheel blocked)
+  Enclosure enclosure;                 // proved to hold exactly this root (certify.h), or the
+  bool certified = false;              //   undecided cell of a double root
   double required_friction = 0.0;      // |f| = |c_b h| there
   bool sticks = false;                 // required_friction <= nu
   std::vector<std::complex<double>> eigenvalues;  // of the blocked pendulum
 };
+// Eigenvalues of the blocked pendulum alpha'' = sin a - c_a (k1 a + k2 a') linearised at alpha.
+std::vector<std::complex<double>> BlockedWheelEigenvalues(const Model& model,
+                                                          const Controller& controller,
+                                                          double alpha);
 std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
                                                        const Controller& controller);
 

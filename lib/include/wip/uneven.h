@@ -31,6 +31,8 @@ CurveConditionValue CurveCondition(const Model& model, const Gains& gains, doubl
 
 struct RestPoint {
   double beta = 0.0;   // where the wheel stands
+  Enclosure enclosure;  // proved to hold exactly this root of sin z(beta) = c_b h_s / gamma
+  bool certified = false;
   double z = 0.0;      // path slope there
   std::vector<std::complex<double>> eigenvalues;  // of the full 2-DOF linearisation (4x4)
   bool stable = false;                            // all real parts < 0
@@ -48,11 +50,14 @@ struct UnevenOptions {
 
 struct UnevenSummary {
   std::vector<double> tilts;           // alpha_s with sin alpha_s = c_a (h0 + k1 alpha_s), |.|<pi/2
+  std::vector<Enclosure> tilt_enclosures;  // each proved to hold exactly one tilt
   double alpha_s = 0.0;                // the tilt nearest upright (rest points are for it)
   double holding_torque = 0.0;         // h_s
   std::vector<RestPoint> rest_points;  // in [beta_lo, beta_hi]
   double moving_condition_max = 0.0;   // max |C| over the grid: the curve admits no rolling
   bool moving_condition_holds = false; //   motion at constant tilt unless this is ~0
+  std::vector<Enclosure> undecided;    // cells of the tilt or rest-point search left unproved
+  bool certified = false;              // every cell proved (needs the curve's enclosures)
   std::string message;
 };
 

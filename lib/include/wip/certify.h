@@ -1,0 +1,67 @@
+// Certified roots of a smooth scalar function on an interval, by interval arithmetic: every cell
+// of the search range is proved root-free, proved to hold exactly one root (interval Newton, or
+// a strict sign change of a strictly monotone function), or reported undecided with its interval
+// (a tangency at a fold, a double root, roots closer than the finest cell). No cell is dropped.
+#pragma once
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace wip {
+
+// A closed interval [lo, hi] of doubles.
+struct Enclosure {
+  double lo = 0.0;
+  double hi = 0.0;
+  double width() const { return hi - lo; }
+  double mid() const { return 0.5 * (lo + hi); }
+  bool contains(double x) const { return lo <= x && x <= hi; }
+};
+
+// Enclosures of f, f' and f'' over an interval x: the function a certification needs.
+struct TaylorEnclosure {
+  Enclosure f, df, ddf;
+};
+using EnclosedFunction = std::function<TaylorEnclosure(const Enclosure& x)>;
+
+// A cell is open while neither proof applies: f may vanish on it and f' may vanish on it.
+struct CertifyOptions {
+  int initial_grid = 64;       // cells of the first partition of [lo, hi]
+  double min_cell = 1e-12;     // a cell narrower than this that is still open is undecided
+  double noise_cell = 1e-6;    // ... and one narrower than this where f(mid) may be zero
+  long max_cells = 2000000;    // cells examined at most; the rest are reported undecided
+  void Validate() const;       // throws wip::invalid_argument naming the field
+};
+
+struct CertifiedRoot {
+  double value = 0.0;      // the enclosure's midpoint (Polish gives the double-precision root)
+  Enclosure enclosure;     // exactly one root of f lies in it
+};
+
+struct RootCertificate {
+  std::vector<CertifiedRoot> roots;   // sorted, pairwise disjoint
+  std::vector<Enclosure> undecided;   // sorted, adjacent undecided cells merged
+  long root_free_cells = 0;
+  long root_cells = 0;
+  long undecided_cells = 0;
+  long evaluations = 0;
+  bool certified() const { return undecided.empty(); }
+};
+
+// All roots of f in [lo, hi], each proved unique in its enclosure, and the cells where no proof was
+// found. A root exactly at lo or hi is found (the search starts a hair outside the range and keeps
+// the roots whose enclosure meets it).
+RootCertificate CertifyRoots(const EnclosedFunction& f, double lo, double hi,
+                             const CertifyOptions& options = {});
+
+}  // namespace wip
+
+namespace wip {
+
+// The double-precision root in a certified enclosure: Newton on the function's double evaluation
+// (value, slope) from `start`, kept inside the enclosure, the iterate of smallest |f| returned.
+double Polish(const Enclosure& enclosure, double start,
+              const std::function<std::pair<double, double>(double)>& value_and_slope);
+
+}  // namespace wip
