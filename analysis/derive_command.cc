@@ -27,8 +27,10 @@ json PaperJson(const PaperVerdict& v) {
           {"reference", v.reference},
           {"verdict", std::string(ToString(v.verdict))},
           {"difference", v.difference},
+          {"difference_latex", v.difference_latex},
           {"numeric_difference", v.numeric_difference},
           {"fix", v.fix},
+          {"fix_latex", v.fix_latex},
           {"agrees_with_paper_model", v.agrees_with_paper_model},
           {"agrees_with_physics", v.agrees_with_physics},
           {"printed", v.printed},
@@ -37,6 +39,7 @@ json PaperJson(const PaperVerdict& v) {
 }
 
 int RunDerive(const DeriveArgs& a) {
+  if (!a.latex.empty()) RequireWritableFile("latex", a.latex);  // judged before any work
   std::vector<std::pair<Preset, SymbolicSurface>> cases;
   if (a.all) {
     for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {

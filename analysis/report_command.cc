@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "wip/io.h"
 #include "wip/report.h"
 #include "wip/study.h"
 
@@ -20,6 +21,7 @@ struct ReportArgs {
 int RunReport(const ReportArgs& a) {
   // The study is read and validated before anything is written.
   const Study study = a.study.empty() ? PaperStudy() : LoadStudy(a.study);
+  RequireWritableDirectory("out", a.out);
   ReportOptions o;
   o.out_dir = a.out;
   o.pdf = a.pdf;
@@ -34,6 +36,10 @@ int RunReport(const ReportArgs& a) {
   if (a.json) {
     json j = {{"wip_version", Version()}, {"out", a.out}, {"study", study.source}, {"files", s.files},
               {"pdf", s.pdf_built}, {"pdf_message", s.pdf_message}, {"seconds", seconds}};
+    if (s.pdf_built) {
+      j["overfull_boxes"] = s.overfull_boxes;
+      j["undefined_references"] = s.undefined_references;
+    }
     json keys = json::object();
     for (const auto& [k, v] : s.key_numbers) keys[k] = v;
     j["key_numbers"] = keys;
@@ -41,6 +47,10 @@ int RunReport(const ReportArgs& a) {
   } else {
     for (const std::string& f : s.files) std::printf("%s/%s\n", a.out.c_str(), f.c_str());
     if (a.pdf && !s.pdf_built) std::fprintf(stderr, "wip report: %s\n", s.pdf_message.c_str());
+    if (s.pdf_built) {
+      std::fprintf(stderr, "wip report: report.pdf: %d overfull boxes, %d undefined references\n",
+                   s.overfull_boxes, s.undefined_references);
+    }
     std::fprintf(stderr, "wip report: %zu files in %.1f s\n", s.files.size(), seconds);
   }
   return a.pdf && !s.pdf_built && s.pdf_message.rfind("pdflatex failed", 0) == 0 ? 1 : 0;

@@ -9,9 +9,10 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libginac-dev
 )
-# The report's PDF: pdflatex with pgfplots, and latexmk.
+# The report's PDF: pdflatex with pgfplots, latexmk, and Latin Modern (T1-encoded Type 1 fonts).
 if [[ "${WIP_NO_TEX:-0}" != 1 ]]; then
-  packages+=(texlive-latex-base texlive-latex-recommended texlive-pictures texlive-latex-extra latexmk)
+  packages+=(texlive-latex-base texlive-latex-recommended texlive-pictures texlive-latex-extra latexmk
+             lmodern)
 fi
 
 missing=()

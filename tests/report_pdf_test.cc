@@ -1,8 +1,18 @@
-// Builds the PDF of a small study where TeX Live is installed (labelled slow: about 20 s).
+// Builds the PDFs where TeX Live is installed (labelled slow: about two minutes): the default
+// report, twice under SOURCE_DATE_EPOCH, and the document of `wip derive --all --latex`. Both must
+// be typeset cleanly (no "Overfull \hbox", no undefined reference), and the report's PDF must be
+// byte-identical across builds (issue 11 items 3 and 4).
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "test_utilities/matchers.h"
 #include "wip/report.h"
@@ -12,53 +22,90 @@
 namespace wip {
 namespace {
 
-TEST(ReportPdf, BuildsWithoutLatexErrorsWhereTexLiveIsInstalled) {
-  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("wip_report_pdf_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  Study s = PaperStudy();
-  s.presets = {Preset::kPaper, Preset::kPhysicalL};
-  s.map_points = 21;
-  s.tuning_evaluations = 60;
-  ReportOptions o;
-  o.out_dir = dir.string();
-  o.pdf = true;
-  const ReportSummary r = WriteReport(s, o);
-  EXPECT_TRUE(r.pdf_built) << r.pdf_message;
-  EXPECT_TRUE(fs::exists(dir / "report.pdf"));
-  EXPECT_GT(fs::file_size(dir / "report.pdf"), 50000u);
-  // No build directory or log is left behind.
-  for (const auto& e : fs::directory_iterator(dir)) {
-    EXPECT_NE(e.path().filename().string().rfind(".latex", 0), 0u) << e.path();
-  }
-  EXPECT_FALSE(fs::exists(dir / "report.latex.log"));
-  fs::remove_all(dir);
+namespace fs = std::filesystem;
+
+std::string ReadBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
 }
 
-TEST(DerivationPdf, DeriveLatexDocumentBuildsWithPdflatex) {
+// Sets an environment variable for the scope, restoring what was there.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+TEST(ReportPdf, DefaultReportHasNoOverfullBoxAndIsByteIdenticalUnderSourceDateEpoch) {
   if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("wip_derive_pdf_" + std::to_string(::getpid()));
+  const ScopedEnv epoch("SOURCE_DATE_EPOCH", "1700000000");
+  std::string pdf[2];
+  for (int run = 0; run < 2; ++run) {
+    const fs::path dir = fs::temp_directory_path() /
+                         fmt::format("wip_report_pdf_{}_{}", static_cast<long>(::getpid()), run);
+    fs::remove_all(dir);
+    ReportOptions o;
+    o.out_dir = dir.string();
+    o.pdf = true;
+    const ReportSummary r = WriteReport(PaperStudy(), o);
+    ASSERT_TRUE(r.pdf_built) << r.pdf_message;
+    EXPECT_EQ(r.overfull_boxes, 0) << "pdflatex reports Overfull \\hbox in report.tex";
+    EXPECT_EQ(r.undefined_references, 0);
+    EXPECT_GT(fs::file_size(dir / "report.pdf"), 50000u);
+    // No build directory or log is left behind.
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_NE(e.path().filename().string().rfind(".latex", 0), 0u) << e.path();
+    }
+    EXPECT_FALSE(fs::exists(dir / "report.latex.log"));
+    pdf[run] = ReadBytes(dir / "report.pdf");
+    fs::remove_all(dir);
+  }
+  EXPECT_TRUE(pdf[0] == pdf[1]) << "two PDF builds under SOURCE_DATE_EPOCH differ";
+}
+
+TEST(DerivationPdf, DeriveAllLatexDocumentHasNoOverfullBox) {
+  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
+  const fs::path dir =
+      fs::temp_directory_path() / ("wip_derive_pdf_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  // What `wip derive --all --check-paper --latex` writes (fewer random states: the same LaTeX).
   std::vector<Derivation> derivations;
-  for (SymbolicSurface surface : {SymbolicSurface::kFlat, SymbolicSurface::kCurve}) {
-    DeriveOptions o;
-    o.preset = Preset::kPhysical;
-    o.surface = surface;
-    o.random_states = 10;
-    derivations.push_back(Derive(o));
+  for (Preset preset : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+    for (SymbolicSurface surface : {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
+                                    SymbolicSurface::kSoft, SymbolicSurface::kCurve}) {
+      DeriveOptions o;
+      o.preset = preset;
+      o.surface = surface;
+      o.random_states = 10;
+      derivations.push_back(Derive(o));
+    }
   }
   const std::vector<PaperVerdict> paper = CheckPaper();
   std::ofstream(dir / "derive.tex") << DerivationDocument(derivations, &paper);
-  const std::string command = "cd " + dir.string() +
-                              " && pdflatex -interaction=nonstopmode -halt-on-error derive.tex "
-                              ">/dev/null 2>&1 && pdflatex -interaction=nonstopmode -halt-on-error "
-                              "derive.tex >/dev/null 2>&1";
-  EXPECT_EQ(std::system(command.c_str()), 0) << "see " << (dir / "derive.log");
+  ASSERT_EQ(RunPdflatex(dir, "derive"), 0) << "see " << (dir / "latex.log");
   EXPECT_TRUE(fs::exists(dir / "derive.pdf"));
-  if (fs::exists(dir / "derive.pdf")) fs::remove_all(dir);
+  const LatexLog log = ReadLatexLog(dir / "derive.log");
+  EXPECT_EQ(log.overfull_boxes, 0) << "see " << (dir / "derive.log");
+  EXPECT_EQ(log.undefined_references, 0) << "see " << (dir / "derive.log");
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace

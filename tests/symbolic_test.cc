@@ -225,10 +225,10 @@ std::map<std::string, PaperVerdict> Verdicts() {
   return m;
 }
 
-TEST(PaperCheck, PrintedCalEpsWithFactorTwoAndCalENuWithCosineAreNotConserved) {
+TEST(PaperCheck, PrintedCalEpsIsATypoOfFactorTwoAndCalENuWithCosineIsNotConserved) {
   const auto v = Verdicts();
   const PaperVerdict& eps = v.at("formulaForConservationLawOnSlantedSurface (calE_eps)");
-  EXPECT_EQ(eps.verdict, Verdict::kNotConserved);
+  EXPECT_EQ(eps.verdict, Verdict::kTypo);  // ERRATA row 32: "typo (factor 2)", as an equation
   EXPECT_THAT(eps.fix, HasSubstr("factor 2"));  // ERRATA row 32: "2 alpha sin" -> "alpha sin"
   const PaperVerdict& nu = v.at("calE_nu");
   EXPECT_EQ(nu.verdict, Verdict::kNotConserved);
@@ -285,7 +285,7 @@ TEST(PaperCheck, EveryVerdictReproducesErrataAndSoftRows) {
       {"dcalE_0/dtau", Verdict::kAgrees},                                // row 28: correct
       {"EqPendulumOnWheel1WithStab", Verdict::kAgrees},                  // row 30: consistent with P
       {"EqPendulumOnWheel1WithStab1", Verdict::kInconsistent},           // row 31: inconsistent with row 30
-      {"formulaForConservationLawOnSlantedSurface (calE_eps)", Verdict::kNotConserved},  // row 32
+      {"formulaForConservationLawOnSlantedSurface (calE_eps)", Verdict::kTypo},  // row 32
       {"EqForEquilibriumPointsOnSlanetedLine", Verdict::kAgrees},        // row 33: correct for row 30
       {"EqForStabPointsOnSlantedLine", Verdict::kAgrees},                // row 34: correct
       {"f_eps (dcalE_eps/dtau = -2 k2 alpha'^2 f_eps)", Verdict::kAgrees},  // row 39: correct

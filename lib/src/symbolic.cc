@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -53,7 +56,8 @@ struct Symbols {
   symbol A{"A", "A"};
   symbol zeta{"zeta", "\\zeta"}, rho{"rho", "\\rho"}, eps{"eps", "\\varepsilon"};
   symbol h{"h", "h"}, k1{"k1", "k_1"}, k2{"k2", "k_2"}, k3{"k3", "k_3"}, h0{"h0", "h_0"};
-  symbol nu{"nu", "\\nu"}, sgn{"sgn", "\\mathrm{sgn}\\dot\\beta"}, lambda{"lambda", "\\lambda"};
+  symbol nu{"nu", "\\nu"}, sgn{"sgn", "\\operatorname{sgn}\\dot\\beta"},
+      lambda{"lambda", "\\lambda"};
   symbol z{"z", "z"}, z1{"z1", "z'"};
   symbol a{"a", "a"}, a_dot{"a_dot", "\\dot a"}, a_ddot{"a_ddot", "\\ddot a"},
       I{"int_a", "\\textstyle\\int a"};
@@ -230,16 +234,391 @@ class Canonical {
   std::vector<ex> order_;
 };
 
-std::string Text(const ex& e) {
-  std::ostringstream out;
-  out << e;
-  return out.str();
+// ---------------------------------------------------------------------------------------------
+// Printing. GiNaC keeps the operands of sums and products in the order of hash values that move
+// with address randomisation, so its own printers differ from process to process. This printer
+// visits the tree and orders them itself: a product's coefficient first, then its factors by kind
+// (number, symbol, function, sum) and canonical text; a sum's terms by the power of its main
+// variable, then degree, then canonical text, a positive term first; a sum in a product leads with
+// a positive term. Text is GiNaC syntax (it parses back). LaTeX has no \left..\right, so that TeX
+// may break a long formula after any + or - at any depth of parentheses.
+
+enum class Style { kText, kLatex };
+
+// A decimal in LaTeX: 1.5e-13 as 1.5\cdot 10^{-13}.
+std::string LatexDecimal(const std::string& s) {
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  return s.substr(0, e) + "\\cdot 10^{" + std::to_string(std::stoi(s.substr(e + 1))) + "}";
 }
-std::string Latex(const ex& e) {
-  std::ostringstream out;
-  out << GiNaC::latex << e;
-  return out.str();
-}
+
+class Printer {
+ public:
+  explicit Printer(Style style)
+      : latex_(style == Style::kLatex), keys_(std::make_shared<Keys>()) {}
+
+  std::string Print(const ex& e) const {
+    if (GiNaC::is_a<GiNaC::add>(e)) return Sum(e);
+    const Term t = Split(e);
+    return (Negative(t.coefficient) ? "-" : "") + Unsigned(t);
+  }
+
+ private:
+  struct Factor {
+    ex base, exponent;
+  };
+  // coefficient * prod(up) / prod(down), every exponent positive.
+  struct Term {
+    numeric coefficient = 1;
+    std::vector<Factor> up, down;
+  };
+
+  // The canonical text of subexpressions, computed once per Print.
+  using Keys = std::map<ex, std::string, GiNaC::ex_is_less>;
+  Printer(bool latex, std::shared_ptr<Keys> keys) : latex_(latex), keys_(std::move(keys)) {}
+  const std::string& Key(const ex& e) const {
+    auto it = keys_->find(e);
+    if (it == keys_->end()) it = keys_->emplace(e, Printer(false, keys_).Print(e)).first;
+    return it->second;
+  }
+
+  static bool Negative(const numeric& n) { return n.is_real() && n.is_negative(); }
+
+  // The degree of a term: symbols and functions count 1, powers their exponent, sums (factors in
+  // parentheses) 0, so that lambda^3 + lambda^2 (k2 s) + ... reads as a polynomial in lambda.
+  static double Degree(const ex& e) {
+    if (GiNaC::is_a<numeric>(e)) return 0.0;
+    if (GiNaC::is_a<GiNaC::power>(e)) {
+      const ex n = e.op(1);
+      return GiNaC::is_a<numeric>(n) ? GiNaC::ex_to<numeric>(n).to_double() * Degree(e.op(0))
+                                     : Degree(e.op(0));
+    }
+    if (GiNaC::is_a<GiNaC::add>(e)) return 0.0;
+    double d = 0.0;
+    if (GiNaC::is_a<GiNaC::mul>(e)) {
+      for (size_t i = 0; i < e.nops(); ++i) d += Degree(e.op(i));
+    } else {
+      d = 1.0;
+    }
+    return d;
+  }
+
+  // Numbers first, then symbols, functions, sums; within a kind by canonical text.
+  static int Rank(const ex& base) {
+    if (GiNaC::is_a<numeric>(base)) return 0;
+    if (GiNaC::is_a<symbol>(base)) return 1;
+    if (GiNaC::is_a<GiNaC::function>(base)) return 2;
+    if (GiNaC::is_a<GiNaC::add>(base)) return 3;
+    return 4;
+  }
+  void SortFactors(std::vector<Factor>* factors) const {
+    if (factors->size() < 2) return;
+    std::vector<std::pair<std::pair<int, std::string>, Factor>> keyed;
+    for (const Factor& f : *factors) {
+      keyed.push_back({{Rank(f.base), Key(GiNaC::pow(f.base, f.exponent))}, f});
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    factors->clear();
+    for (const auto& k : keyed) factors->push_back(k.second);
+  }
+
+  static void AddFactor(const ex& f, Term* t) {
+    if (GiNaC::is_a<numeric>(f)) {
+      t->coefficient *= GiNaC::ex_to<numeric>(f);
+    } else if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<numeric>(f.op(1)) &&
+               Negative(GiNaC::ex_to<numeric>(f.op(1)))) {
+      t->down.push_back({f.op(0), -f.op(1)});
+    } else if (GiNaC::is_a<GiNaC::power>(f)) {
+      t->up.push_back({f.op(0), f.op(1)});
+    } else {
+      t->up.push_back({f, 1});
+    }
+  }
+  Term Split(const ex& e) const {
+    Term t;
+    if (GiNaC::is_a<GiNaC::mul>(e)) {
+      for (size_t i = 0; i < e.nops(); ++i) AddFactor(e.op(i), &t);
+    } else {
+      AddFactor(e, &t);
+    }
+    for (std::vector<Factor>* factors : {&t.up, &t.down}) {
+      for (Factor& f : *factors) LeadPositive(&f, &t.coefficient);
+      SortFactors(factors);
+    }
+    return t;
+  }
+
+  // The integer power of the symbol x among the factors of a term (not inside sums or functions).
+  static int PowerOf(const ex& term, const ex& x) {
+    const auto power = [&x](const ex& f) {
+      if (f.is_equal(x)) return 1;
+      if (GiNaC::is_a<GiNaC::power>(f) && f.op(0).is_equal(x) && GiNaC::is_a<numeric>(f.op(1)) &&
+          GiNaC::ex_to<numeric>(f.op(1)).is_integer()) {
+        return GiNaC::ex_to<numeric>(f.op(1)).to_int();
+      }
+      return 0;
+    };
+    if (!GiNaC::is_a<GiNaC::mul>(term)) return power(term);
+    int n = 0;
+    for (size_t i = 0; i < term.nops(); ++i) n += power(term.op(i));
+    return n;
+  }
+  // The main variable of a sum: the symbol with the highest power in a term, ties by name.
+  static ex MainSymbol(const ex& sum) {
+    ex main = 0;
+    int highest = 0;
+    for (size_t i = 0; i < sum.nops(); ++i) {
+      const ex term = sum.op(i);
+      for (size_t j = 0; j < (GiNaC::is_a<GiNaC::mul>(term) ? term.nops() : 1); ++j) {
+        const ex f = GiNaC::is_a<GiNaC::mul>(term) ? term.op(j) : term;
+        const ex base = GiNaC::is_a<GiNaC::power>(f) ? f.op(0) : f;
+        if (!GiNaC::is_a<symbol>(base)) continue;
+        const int n = PowerOf(f, base);
+        const bool first_name = GiNaC::is_a<symbol>(main) &&
+                                GiNaC::ex_to<symbol>(base).get_name() <
+                                    GiNaC::ex_to<symbol>(main).get_name();
+        if (n > highest || (n == highest && n > 0 && first_name)) {
+          highest = n;
+          main = base;
+        }
+      }
+    }
+    return main;
+  }
+
+  // A sum's terms in canonical order: a polynomial in its main variable, highest power first;
+  // then degree, highest first; then text without the sign.
+  std::vector<ex> SortedTerms(const ex& sum) const {
+    const ex main = MainSymbol(sum);
+    std::vector<std::pair<std::tuple<int, double, std::string>, ex>> keyed;
+    for (size_t i = 0; i < sum.nops(); ++i) {
+      const ex& term = sum.op(i);
+      const std::string& text = Key(term);
+      keyed.push_back({{-PowerOf(term, main), -Degree(term), text.substr(text.front() == '-')},
+                       term});
+    }
+    std::sort(keyed.begin(), keyed.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<ex> terms;
+    for (const auto& k : keyed) terms.push_back(k.second);
+    return terms;
+  }
+
+  // A sum raised to an integer power leads with a positive term: (b - a)^n = (-1)^n (a - b)^n
+  // when a comes first. GiNaC keeps either sign, differently in different processes.
+  void LeadPositive(Factor* f, numeric* coefficient) const {
+    if (!GiNaC::is_a<GiNaC::add>(f->base) || !GiNaC::is_a<numeric>(f->exponent)) return;
+    const numeric& n = GiNaC::ex_to<numeric>(f->exponent);
+    if (!n.is_integer() || Key(SortedTerms(f->base).front()).front() != '-') return;
+    ex negated = 0;
+    for (size_t i = 0; i < f->base.nops(); ++i) negated += -f->base.op(i);
+    f->base = negated;
+    if (n.is_odd()) *coefficient = -*coefficient;
+  }
+
+  // a - b rather than -b + a: the first positive term in canonical order leads.
+  std::string Sum(const ex& e) const {
+    std::vector<ex> terms = SortedTerms(e);
+    const auto positive = std::find_if(terms.begin(), terms.end(),
+                                       [this](const ex& t) { return Key(t).front() != '-'; });
+    if (positive != terms.end()) std::rotate(terms.begin(), positive, positive + 1);
+    std::string out;
+    for (const ex& term : terms) {
+      const Term t = Split(term);
+      const bool minus = Negative(t.coefficient);
+      if (out.empty()) {
+        out = minus ? "-" : "";
+      } else {
+        out += latex_ ? (minus ? " - " : " + ") : (minus ? "-" : "+");
+      }
+      out += Unsigned(t);
+    }
+    return out;
+  }
+
+  // |coefficient| times the factors: a/b up / down as a fraction.
+  std::string Unsigned(const Term& t) const {
+    const numeric c = Negative(t.coefficient) ? numeric(-t.coefficient) : t.coefficient;
+    numeric up = c, down = 1;
+    if (c.is_rational()) {
+      up = c.numer();
+      down = c.denom();
+    }
+    const std::string numerator = Product(up, t.up), denominator = Product(down, t.down);
+    if (denominator == "1") return numerator;
+    if (!latex_) {
+      const bool single = t.down.size() + (down != 1 ? 1 : 0) == 1;
+      return numerator + "/" + (single ? denominator : "(" + denominator + ")");
+    }
+    const std::string over = "}{" + Bare(down, t.down, denominator) + "}";
+    // A wide numerator stays breakable: 1/den times it.
+    if (Width(numerator) > kWideNumerator) return "\\frac{1" + over + " " + numerator;
+    return "\\frac{" + Bare(up, t.up, numerator) + over;
+  }
+
+  // A numerator or denominator that is one sum needs no parentheses in \frac.
+  std::string Bare(const numeric& n, const std::vector<Factor>& factors,
+                   const std::string& product) const {
+    if (n == 1 && factors.size() == 1 && factors[0].exponent.is_equal(1) &&
+        GiNaC::is_a<GiNaC::add>(factors[0].base)) {
+      return Print(factors[0].base);
+    }
+    return product;
+  }
+
+  std::string Product(const numeric& n, const std::vector<Factor>& factors) const {
+    std::string out = n == 1 && !factors.empty() ? "" : Number(n);
+    for (const Factor& f : factors) {
+      const std::string p = Power(f);
+      if (!out.empty()) {
+        const bool digit = std::isdigit(static_cast<unsigned char>(p.front())) != 0;
+        out += latex_ ? (digit ? " \\cdot " : " ") : "*";
+      }
+      out += p;
+    }
+    return out;
+  }
+
+  std::string Power(const Factor& f) const {
+    const ex& n = f.exponent;
+    if (n.is_equal(1)) return Atom(f.base);
+    if (n.is_equal(numeric(1, 2))) {
+      return latex_ ? "\\sqrt{" + Print(f.base) + "}" : "sqrt(" + Print(f.base) + ")";
+    }
+    const bool integer = GiNaC::is_a<numeric>(n) && GiNaC::ex_to<numeric>(n).is_pos_integer();
+    if (!latex_) return Atom(f.base) + "^" + (integer ? Print(n) : "(" + Print(n) + ")");
+    if (integer && GiNaC::is_a<GiNaC::function>(f.base)) {
+      const std::string name = FunctionName(f.base);
+      if (name.rfind("\\", 0) == 0 && name != "\\operatorname") {  // \sin^{2}\alpha
+        return name + "^{" + Print(n) + "}" + Arguments(f.base, true);
+      }
+    }
+    const std::string base = Atom(f.base);
+    const bool grouped = base.front() == '{' && base.back() == '}';
+    return (grouped ? base : "{" + base + "}") + "^{" + Print(n) + "}";
+  }
+
+  // A factor: symbols, numbers and functions as they are, anything else in parentheses.
+  std::string Atom(const ex& e) const {
+    if (GiNaC::is_a<symbol>(e)) return SymbolName(GiNaC::ex_to<symbol>(e));
+    if (GiNaC::is_a<numeric>(e)) {
+      const numeric& n = GiNaC::ex_to<numeric>(e);
+      if (n.is_nonneg_integer()) return Number(n);
+      return Parenthesised(Print(e));
+    }
+    if (GiNaC::is_a<GiNaC::function>(e) && !GiNaC::is_a<GiNaC::fderivative>(e)) return Function(e);
+    if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e) ||
+        GiNaC::is_a<GiNaC::power>(e)) {
+      return Parenthesised(Print(e));
+    }
+    std::ostringstream out;  // other classes do not occur in the derivation
+    if (latex_) out << GiNaC::latex;
+    out << e;
+    return Parenthesised(out.str());
+  }
+
+  std::string Parenthesised(const std::string& s) const {
+    if (latex_ && s.find("\\frac") != std::string::npos) return "\\Bigl(" + s + "\\Bigr)";
+    return "(" + s + ")";
+  }
+
+  static std::string Integer(const numeric& n) {
+    std::ostringstream out;
+    out << n;
+    return out.str();
+  }
+  std::string Number(const numeric& n) const {
+    if (n.is_integer()) return Integer(n);
+    if (n.is_rational()) {
+      const numeric a = n.numer(), b = n.denom();
+      if (!latex_) return Integer(a) + "/" + Integer(b);
+      return (a.is_negative() ? "-\\frac{" + Integer(-a) : "\\frac{" + Integer(a)) + "}{" +
+             Integer(b) + "}";
+    }
+    if (!n.is_real()) return "(" + Integer(n) + ")";  // complex numbers do not occur
+    const std::string s = fmt::format("{:.17g}", n.to_double());
+    return latex_ ? LatexDecimal(s) : s;
+  }
+
+  std::string SymbolName(const symbol& s) const {
+    if (!latex_) return s.get_name();
+    const std::string tex = s.get_TeX_name();
+    if (tex.empty()) return "\\mathit{" + TexEscaped(s.get_name()) + "}";
+    // One letter or one control word as it is; a compound name (\dot\alpha) as one group.
+    const auto letter = [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; };
+    const bool word =
+        tex.size() > 1 && tex[0] == '\\' && std::all_of(tex.begin() + 1, tex.end(), letter);
+    return tex.size() == 1 || word ? tex : "{" + tex + "}";
+  }
+
+  // sin, cos, ... as LaTeX operators; the path functions by their names in the paper.
+  static std::string FunctionName(const ex& e) {
+    static const std::map<std::string, std::string> kNames = {
+        {"sin", "\\sin"},       {"cos", "\\cos"},      {"tan", "\\tan"},     {"exp", "\\exp"},
+        {"log", "\\ln"},        {"asin", "\\arcsin"},  {"acos", "\\arccos"}, {"atan", "\\arctan"},
+        {"sinh", "\\sinh"},     {"cosh", "\\cosh"},    {"tanh", "\\tanh"},   {"path_z", "z"},
+        {"path_z1", "z'"},      {"path_z2", "z''"},    {"path_height", "Y"}};
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    const auto it = kNames.find(name);
+    return it == kNames.end() ? "\\operatorname" : it->second;
+  }
+  std::string Arguments(const ex& e, bool operator_like) const {
+    std::string args;
+    for (size_t i = 0; i < e.nops(); ++i) args += (i > 0 ? ", " : "") + Print(e.op(i));
+    if (operator_like && e.nops() == 1 && GiNaC::is_a<symbol>(e.op(0))) return " " + args;
+    return "(" + args + ")";
+  }
+  std::string Function(const ex& e) const {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    if (!latex_) {
+      std::string args;
+      for (size_t i = 0; i < e.nops(); ++i) args += (i > 0 ? "," : "") + Print(e.op(i));
+      return name + "(" + args + ")";
+    }
+    if (name == "abs") return "\\lvert " + Print(e.op(0)) + "\\rvert";
+    const std::string tex = FunctionName(e);
+    if (tex == "\\operatorname") {
+      return "\\operatorname{" + TexEscaped(name) + "}" + Arguments(e, false);
+    }
+    return tex + Arguments(e, tex.front() == '\\');
+  }
+
+  static std::string TexEscaped(const std::string& s) {
+    std::string out;
+    for (char ch : s) out += ch == '_' ? std::string("\\_") : std::string(1, ch);
+    return out;
+  }
+
+  // Glyphs a LaTeX string sets, roughly: a control word or a character is one, braces, scripts
+  // and sizing none.
+  static int Width(const std::string& tex) {
+    int glyphs = 0;
+    for (size_t i = 0; i < tex.size(); ++i) {
+      if (tex[i] == '\\') {
+        size_t j = i + 1;
+        while (j < tex.size() && std::isalpha(static_cast<unsigned char>(tex[j]))) ++j;
+        const std::string word = tex.substr(i + 1, j - i - 1);
+        glyphs += word == "frac" || word == "Bigl" || word == "Bigr" || word == "dot" ||
+                          word == "ddot" || word == "sqrt" || word == "mathrm"
+                      ? 0
+                      : 1;
+        i = j > i + 1 ? j - 1 : i + 1;
+      } else if (tex[i] != '{' && tex[i] != '}' && tex[i] != '^' && tex[i] != '_' &&
+                 tex[i] != ' ') {
+        ++glyphs;
+      }
+    }
+    return glyphs;
+  }
+  static constexpr int kWideNumerator = 40;
+
+  bool latex_;
+  std::shared_ptr<Keys> keys_;
+};
+
+std::string Text(const ex& e) { return Printer(Style::kText).Print(e); }
+std::string Latex(const ex& e) { return Printer(Style::kLatex).Print(e); }
 
 // Doubles in the library's expressions (2.0, 0.5) become the exact rationals they are.
 ex Exact(const ex& e) {
@@ -494,24 +873,34 @@ ex ParseEquation(const std::string& text, const GiNaC::symtab& table, const std:
   return Parse(text.substr(0, eq), table, where) - Parse(text.substr(eq + 1), table, where);
 }
 
+// A name or what the checker says, as plain text and as LaTeX text (mathematics in $...$).
+struct Said {
+  std::string text, latex;
+  bool empty() const { return text.empty(); }
+};
+
 // A comparison at `states` random points: passes when the worst difference is within tolerance.
-SymbolicCheck NumericCheck(std::string name, double worst, int states, double tolerance) {
+SymbolicCheck NumericCheck(Said name, double worst, int states, double tolerance) {
   SymbolicCheck c;
-  c.name = std::move(name);
+  c.name = std::move(name.text);
+  c.name_latex = std::move(name.latex);
   c.numeric_difference = worst;
   c.states = states;
   c.passed = worst <= tolerance;
   c.difference = fmt::format("{:.3g}", worst);
+  c.difference_latex = LatexDecimal(c.difference);
   return c;
 }
 
-SymbolicCheck ExactCheck(std::string name, const ex& difference) {
+SymbolicCheck ExactCheck(Said name, const ex& difference) {
   Canonical canonical;
   SymbolicCheck c;
-  c.name = std::move(name);
+  c.name = std::move(name.text);
+  c.name_latex = std::move(name.latex);
   const ex shown = canonical.Display(difference);
   c.passed = shown.is_zero();
   c.difference = Text(shown);
+  c.difference_latex = Latex(shown);
   return c;
 }
 
@@ -568,20 +957,28 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
   FullRhs(pid, y, dydt, phi);
   const ex library_alpha = Exact(dydt[kAlphaDot]), library_beta = Exact(dydt[kBetaDot]);
   const std::string where = fmt::format("{} {}", ToString(preset), ToString(surface));
-  checks->push_back(ExactCheck(fmt::format("FullRhs alpha'' = Lagrange ({})", where),
-                               derived_alpha - library_alpha));
-  checks->push_back(ExactCheck(fmt::format("FullRhs beta'' = Lagrange ({})", where),
-                               derived_beta - library_beta));
+  checks->push_back(
+      ExactCheck({fmt::format("FullRhs alpha'' = Lagrange ({})", where),
+                  fmt::format("\\texttt{{FullRhs}} $\\ddot\\alpha$ = Lagrange ({})", where)},
+                 derived_alpha - library_alpha));
+  checks->push_back(
+      ExactCheck({fmt::format("FullRhs beta'' = Lagrange ({})", where),
+                  fmt::format("\\texttt{{FullRhs}} $\\ddot\\beta$ = Lagrange ({})", where)},
+                 derived_beta - library_beta));
   ex reduced_alpha, reduced_beta;
   const bool straight = surface != SymbolicSurface::kCurve;
   if (straight) {
     reduced_alpha = Exact(ReducedAlphaDdot(pid, ex(s.alpha), ex(s.alpha_dot), ex(s.A), phi));
     reduced_beta =
         Exact(ReducedWheelAcceleration(pid, ex(s.alpha), ex(s.alpha_dot), ex(s.A), phi));
-    checks->push_back(ExactCheck(fmt::format("ReducedAlphaDdot = Lagrange ({})", where),
-                                 derived_alpha - reduced_alpha));
-    checks->push_back(ExactCheck(fmt::format("ReducedWheelAcceleration = Lagrange ({})", where),
-                                 derived_beta - reduced_beta));
+    checks->push_back(
+        ExactCheck({fmt::format("ReducedAlphaDdot = Lagrange ({})", where),
+                    fmt::format("\\texttt{{ReducedAlphaDdot}} = Lagrange ({})", where)},
+                   derived_alpha - reduced_alpha));
+    checks->push_back(ExactCheck(
+        {fmt::format("ReducedWheelAcceleration = Lagrange ({})", where),
+         fmt::format("\\texttt{{ReducedWheelAcceleration}} = Lagrange ({})", where)},
+        derived_beta - reduced_beta));
   }
 
   // Random states: the derived expressions evaluated in 30 digits against the library in doubles.
@@ -628,12 +1025,16 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
   }
   if (states > 0) {
     checks->push_back(NumericCheck(
-        fmt::format("FullRhs at {} random states ({}), relative 1e-13", states, where), worst_full,
-        states, 1e-13));
+        {fmt::format("FullRhs at {} random states ({}), relative 1e-13", states, where),
+         fmt::format("\\texttt{{FullRhs}} at {} random states ({}), relative $10^{{-13}}$", states,
+                     where)},
+        worst_full, states, 1e-13));
     if (straight) {
       checks->push_back(NumericCheck(
-          fmt::format("Reduced right-hand side at {} random states ({}), relative 1e-13", states,
-                      where),
+          {fmt::format("Reduced right-hand side at {} random states ({}), relative 1e-13", states,
+                       where),
+           fmt::format("Reduced right-hand side at {} random states ({}), relative $10^{{-13}}$",
+                       states, where)},
           worst_reduced, states, 1e-13));
     }
   }
@@ -655,29 +1056,42 @@ void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
     // The uncontrolled law (E_0 flat, E_eps incline, calE_nu with k = 0 on soft ground).
     const BasicFlow<ex> none = SymbolicFlow(preset, surface, Control::kNone);
     const ex e_none = Exact(ConservationLaw(none, ex(s.alpha), ex(s.alpha_dot), phi));
-    const std::string name0 = surface == SymbolicSurface::kIncline ? "E_eps"
-                              : surface == SymbolicSurface::kSoft  ? "E_nu (k = 0)"
-                                                                   : "E_0";
+    const bool incline = surface == SymbolicSurface::kIncline;
+    const bool soft = surface == SymbolicSurface::kSoft;
+    const std::string name0 = incline ? "E_eps" : soft ? "E_nu (k = 0)" : "E_0";
+    const std::string tex0 = incline ? "dE_\\varepsilon/d\\tau = 0$"
+                             : soft  ? "dE_\\nu/d\\tau = 0$ ($k = 0$)"
+                                     : "dE_0/d\\tau = 0$";
     checks->push_back(ExactCheck(
-        fmt::format("d{}/dtau = 0 uncontrolled ({})", name0, where),
+        {fmt::format("d{}/dtau = 0 uncontrolled ({})", name0, where),
+         fmt::format("${} uncontrolled ({})", tex0, where)},
         AlongFlow(e_none, L.alpha_ddot.subs(s.h == 0))));
     // The PD law with h0 and its rate -2 k2 f alpha'^2.
     const BasicFlow<ex> pd = SymbolicFlow(preset, surface, Control::kPdH0);
     const ex law = Exact(ConservationLaw(pd, ex(s.alpha), ex(s.alpha_dot), phi));
     const ex rate = Exact(ConservationLawRate(pd, ex(s.alpha), ex(s.alpha_dot)));
-    const std::string name = surface == SymbolicSurface::kIncline ? "calE_eps"
-                             : surface == SymbolicSurface::kSoft  ? "calE_nu (branch sgn)"
-                                                                  : "calE_0";
+    const std::string name = incline ? "calE_eps" : soft ? "calE_nu (branch sgn)" : "calE_0";
+    const std::string tex = incline ? "\\mathcal{E}_\\varepsilon"
+                            : soft  ? "\\mathcal{E}_\\nu"
+                                    : "\\mathcal{E}_0";
+    const std::string branch = soft ? " (branch $\\operatorname{sgn}\\dot\\beta$)" : "";
     const ex along = AlongFlow(law, WithControl(L.alpha_ddot, Control::kPdH0));
     checks->push_back(ExactCheck(
-        fmt::format("d{}/dtau = ConservationLawRate, PD + h0 ({})", name, where), along - rate));
-    checks->push_back(ExactCheck(fmt::format("{} conserved for k2 = 0 ({})", name, where),
+        {fmt::format("d{}/dtau = ConservationLawRate, PD + h0 ({})", name, where),
+         fmt::format("$d{}/d\\tau$ = \\texttt{{ConservationLawRate}}, PD $+\\,h_0${} ({})", tex,
+                     branch, where)},
+        along - rate));
+    checks->push_back(ExactCheck({fmt::format("{} conserved for k2 = 0 ({})", name, where),
+                                  fmt::format("${}${} conserved for $k_2 = 0$ ({})", tex, branch,
+                                              where)},
                                  along.subs(s.k2 == 0)));
     // G(alpha) = -V'(alpha): the equilibria of the library are the stationary points of the law.
     const ex potential = Exact(Potential(pd, ex(s.alpha), phi));
     const ex a_coeff = 2 + s.zeta * GiNaC::pow(GiNaC::sin(s.alpha - pd.sigma * pd.eps), 2);
     checks->push_back(ExactCheck(
-        fmt::format("-V'(alpha) = a(alpha) alpha''|alpha'=0 ({})", where),
+        {fmt::format("-V'(alpha) = a(alpha) alpha''|alpha'=0 ({})", where),
+         fmt::format("$-V'(\\alpha) = a(\\alpha)\\,\\ddot\\alpha|_{{\\dot\\alpha=0}}$ ({})",
+                     where)},
         -potential.diff(s.alpha) -
             a_coeff * WithControl(L.alpha_ddot, Control::kPdH0).subs(s.alpha_dot == 0)));
   }
@@ -689,9 +1103,13 @@ void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
   const ex dH = TimeDerivative(H).subs(lst{s.alpha_ddot == L.alpha_ddot, s.beta_ddot == L.beta_ddot});
   const ex power = Exact(MotorPower(full, ex(s.h), ex(s.alpha_dot), ex(s.beta_dot))) +
                    s.rho * phi * s.beta_dot;
-  checks->push_back(ExactCheck(fmt::format("dH/dtau = MotorPower + rho phi beta' ({})", where),
-                               dH - power));
-  checks->push_back(ExactCheck(fmt::format("H = T + Pi of the Lagrangian ({})", where),
+  checks->push_back(ExactCheck(
+      {fmt::format("dH/dtau = MotorPower + rho phi beta' ({})", where),
+       fmt::format("$dH/d\\tau$ = \\texttt{{MotorPower}} $+\\,\\rho\\varphi\\dot\\beta$ ({})",
+                   where)},
+      dH - power));
+  checks->push_back(ExactCheck({fmt::format("H = T + Pi of the Lagrangian ({})", where),
+                                fmt::format("$H = T + \\Pi$ of the Lagrangian ({})", where)},
                                H - L.T - L.Pi));
 }
 
@@ -724,8 +1142,10 @@ void CheckPid(Preset preset, const LagrangeSystem& L, std::uint64_t seed,
   const ex closed = GiNaC::pow(s.lambda, 3) + s.k2 * S * GiNaC::pow(s.lambda, 2) +
                     (s.k1 * S - s.zeta / 2 - 1) * s.lambda + s.k3 * S;
   checks->push_back(ExactCheck(
-      fmt::format("PID cubic det(lambda I - J) = lambda^3 + k2 s lambda^2 + (k1 s - zeta/2 - 1) "
-                  "lambda + k3 s ({})", ToString(preset)),
+      {fmt::format("PID cubic det(lambda I - J) = lambda^3 + k2 s lambda^2 + (k1 s - zeta/2 - 1) "
+                   "lambda + k3 s ({})", ToString(preset)),
+       fmt::format("PID cubic $\\det(\\lambda I - J) = \\lambda^3 + k_2 s\\lambda^2 + (k_1 s - "
+                   "\\zeta/2 - 1)\\lambda + k_3 s$ ({})", ToString(preset))},
       cubic - closed));
   // Against the closed form `wip rh` uses and the Jet linearisation, at random gains.
   std::mt19937_64 rng(seed + 7);
@@ -746,8 +1166,10 @@ void CheckPid(Preset preset, const LagrangeSystem& L, std::uint64_t seed,
     }
   }
   checks->push_back(NumericCheck(
-      fmt::format("PID cubic = PidCharacteristicPolynomial and Linearize at 50 random gain sets "
-                  "({}), relative 1e-12", ToString(preset)),
+      {fmt::format("PID cubic = PidCharacteristicPolynomial and Linearize at 50 random gain sets "
+                   "({}), relative 1e-12", ToString(preset)),
+       fmt::format("PID cubic = \\texttt{{PidCharacteristicPolynomial}} and \\texttt{{Linearize}} "
+                   "at 50 random gain sets ({}), relative $10^{{-12}}$", ToString(preset))},
       worst, 50, 1e-12));
 }
 
@@ -804,23 +1226,28 @@ Derivation Derive(const DeriveOptions& o) {
   // carries both masses (gamma = -sigma (1 + zeta)); the paper's own model fails this (row 7).
   {
     d.properties.push_back(ExactCheck(
-        "potential path = kinetic path, both masses (gamma = -sigma(1+zeta))",
+        {"potential path = kinetic path, both masses (gamma = -sigma(1+zeta))",
+         "potential path = kinetic path, both masses ($\\gamma = -\\sigma(1+\\zeta)$)"},
         k.gamma + k.sigma * (1 + s.zeta)));
   }
   {
     // An internal motor torque does no work on the whole robot: Q_alpha + Q_beta = 0 (row 19).
-    d.properties.push_back(ExactCheck("action-reaction: Q_alpha + Q_beta = 0 for phi = 0",
-                                  (L.Q_alpha + L.Q_beta).subs(s.nu == 0)));
+    d.properties.push_back(ExactCheck(
+        {"action-reaction: Q_alpha + Q_beta = 0 for phi = 0",
+         "action--reaction: $Q_\\alpha + Q_\\beta = 0$ for $\\varphi = 0$"},
+        (L.Q_alpha + L.Q_beta).subs(s.nu == 0)));
   }
   CheckRightHandSides(o.preset, o.surface, L, o.random_states, o.seed, &d.checks);
   CheckLaws(o.preset, o.surface, L, &d.checks);
   if (o.surface == SymbolicSurface::kFlat) {
     // The pendulum limit zeta -> 0 (ERRATA row 8): alpha'' = sin alpha, E = alpha'^2/2 + cos alpha.
     const ex pendulum = PendulumLimit(L.alpha_ddot.subs(s.h == 0));
-    d.checks.push_back(ExactCheck("zeta -> 0: alpha'' = sin(alpha) (EqPendulum)",
+    d.checks.push_back(ExactCheck({"zeta -> 0: alpha'' = sin(alpha) (EqPendulum)",
+                                   "$\\zeta \\to 0$: $\\ddot\\alpha = \\sin\\alpha$ (EqPendulum)"},
                                   pendulum - GiNaC::sin(s.alpha)));
     d.checks.push_back(ExactCheck(
-        "dE/dtau = 0 for E = alpha'^2/2 + cos(alpha) along EqPendulum",
+        {"dE/dtau = 0 for E = alpha'^2/2 + cos(alpha) along EqPendulum",
+         "$dE/d\\tau = 0$ for $E = \\dot\\alpha^2/2 + \\cos\\alpha$ along EqPendulum"},
         AlongFlow(s.alpha_dot * s.alpha_dot / 2 + GiNaC::cos(s.alpha), pendulum)));
     CheckPid(o.preset, L, o.seed, &d.checks);
   }
@@ -869,10 +1296,31 @@ namespace {
 struct Entry {
   std::string label, part, section, errata, kind, reference, surface, control, printed, rate, follows,
       quantity, alpha_torque, beta_torque, note;
+  std::string label_latex, part_latex, note_latex;  // LaTeX where the plain text has mathematics
   std::vector<std::string> readings;  // other readings of an unbalanced bracket
   GiNaC::symtab table;                // the symbols, with the entry's abbreviations (where)
   std::string where;                  // source:line for messages
 };
+
+// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves).
+std::string TexText(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '^') {
+      out += "\\textasciicircum{}";
+    } else if (ch == '~') {
+      out += "\\textasciitilde{}";
+    } else if (ch == '\\') {
+      out += "\\textbackslash{}";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
 
 // The derived systems the paper is checked against, computed once per (reference, ground).
 class References {
@@ -915,6 +1363,8 @@ class PaperChecker {
     PaperVerdict v;
     v.label = e.label;
     v.part = e.part;
+    v.label_latex = e.label_latex;
+    v.part_latex = e.part_latex;
     v.section = e.section;
     v.errata = e.errata;
     v.reference = e.reference;
@@ -951,23 +1401,32 @@ class PaperChecker {
       v.agrees_with_physics = e.reference == "paper" ? other.agrees : mine.agrees;
     }
     v.difference = Text(mine.difference);
+    v.difference_latex = Latex(mine.difference);
     v.numeric_difference = mine.numeric;
     v.printed_latex = mine.printed_latex;
     v.derived_latex = mine.derived_latex;
-    v.fix = mine.fix;
+    Said fix = mine.fix;
     if (mine.agrees) {
       v.verdict = Verdict::kAgrees;
     } else if (!mine.fix.empty() && !law) {
       v.verdict = e.kind == "torque_pair" ? Verdict::kInconsistent : Verdict::kTypo;
     } else if (law) {
-      v.verdict = mine.reading_fix ? Verdict::kTypo : Verdict::kNotConserved;
+      // The rule of equations holds for laws too: a law that one corrected term (or another
+      // reading of a bracket) makes conserved is a typo; not_conserved only when none does.
+      v.verdict = mine.reading_fix || !mine.fix.empty() ? Verdict::kTypo : Verdict::kNotConserved;
     } else if (!e.follows.empty() && agreed.count(e.follows) && agreed.at(e.follows)) {
       v.verdict = Verdict::kInconsistent;
-      v.fix = fmt::format("contradicts {}, which agrees with the derivation", e.follows);
+      fix = {fmt::format("contradicts {}, which agrees with the derivation", e.follows),
+             fmt::format("contradicts {}, which agrees with the derivation", TexText(e.follows))};
     } else {
       v.verdict = Verdict::kWrong;
     }
-    if (!e.note.empty()) v.fix = v.fix.empty() ? e.note : v.fix + "; " + e.note;
+    if (!e.note.empty()) {
+      const Said note{e.note, e.note_latex.empty() ? TexText(e.note) : e.note_latex};
+      fix = fix.empty() ? note : Said{fix.text + "; " + note.text, fix.latex + "; " + note.latex};
+    }
+    v.fix = fix.text;
+    v.fix_latex = fix.latex;
     return v;
   }
 
@@ -977,7 +1436,8 @@ class PaperChecker {
     bool reading_fix = false;
     ex difference = 0;
     double numeric = 0.0;
-    std::string fix, printed_latex, derived_latex;
+    Said fix;
+    std::string printed_latex, derived_latex;
   };
 
   const LagrangeSystem& System(const std::string& reference) {
@@ -1058,25 +1518,32 @@ class PaperChecker {
   }
 
   // Single-term typos: one term of the printed expression with its sign flipped, doubled or
-  // halved. Returns the description of the first that makes `residual` vanish.
-  std::string FindTypo(const ex& printed, const std::function<ex(const ex&)>& residual) {
+  // halved. Returns the description of the first, in canonical order, that makes `residual`
+  // vanish.
+  Said FindTypo(const ex& printed, const std::function<ex(const ex&)>& residual) {
     const ex expanded = printed.expand();
-    std::vector<ex> terms;
+    std::vector<std::pair<std::string, ex>> terms;  // canonical text, term
     if (GiNaC::is_a<GiNaC::add>(expanded)) {
-      for (size_t i = 0; i < expanded.nops(); ++i) terms.push_back(expanded.op(i));
+      for (size_t i = 0; i < expanded.nops(); ++i) {
+        terms.push_back({Text(expanded.op(i)), expanded.op(i)});
+      }
     } else if (!expanded.is_zero()) {
-      terms.push_back(expanded);
+      terms.push_back({Text(expanded), expanded});
     }
+    std::sort(terms.begin(), terms.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     const std::vector<std::pair<numeric, std::string>> changes = {
         {-1, "the sign of"}, {2, "a factor 2 missing in"}, {numeric(1, 2), "a spurious factor 2 in"}};
-    for (const ex& term : terms) {
+    for (const auto& [text, term] : terms) {
       for (const auto& [factor, what] : changes) {
         if (Zero(residual(expanded + (factor - 1) * term))) {
-          return fmt::format("{} the term {}", what, Text(Canonical::ToSymbols(term)));
+          const ex shown = Canonical::ToSymbols(term);
+          return {fmt::format("{} the term {}", what, Text(shown)),
+                  fmt::format("{} the term ${}$", what, Latex(shown))};
         }
       }
     }
-    return "";
+    return {};
   }
 
   Outcome CheckEquation(const Entry& e, const std::string& reference) {
@@ -1119,12 +1586,17 @@ class PaperChecker {
     for (const std::string& reading : e.readings) {
       if (Zero(residual(Parse(reading, e.table, e.where)))) {
         o.reading_fix = true;
-        o.fix = "conserved when the unbalanced bracket is read as " + reading;
+        o.fix = {"conserved when the unbalanced bracket is read as " + reading,
+                 "conserved when the unbalanced bracket is read as $" +
+                     Latex(Parse(reading, e.table, e.where)) + "$"};
         return o;
       }
     }
-    const std::string typo = FindTypo(printed, residual);
-    o.fix = typo.empty() ? "" : "conserved with " + typo + " corrected";
+    const Said typo = FindTypo(printed, residual);
+    if (!typo.empty()) {
+      o.fix = {"conserved with " + typo.text + " corrected",
+               "conserved with " + typo.latex + " corrected"};
+    }
     return o;
   }
 
@@ -1148,8 +1620,11 @@ class PaperChecker {
     o.agrees = o.difference.is_zero();
     o.numeric = std::fabs(ToDouble(o.difference.subs(PaperPoint())));
     if (!o.agrees) {
-      o.fix = fmt::format("net torque Q_alpha + Q_beta = {} acts from nowhere; one motor torque "
-                          "mu = 2 M r g h gives Q_alpha = -Q_beta", Text(o.difference));
+      o.fix = {fmt::format("net torque Q_alpha + Q_beta = {} acts from nowhere; one motor torque "
+                           "mu = 2 M r g h gives Q_alpha = -Q_beta", Text(o.difference)),
+               fmt::format("net torque $Q_\\alpha + Q_\\beta = {}$ acts from nowhere; one motor "
+                           "torque $\\mu = 2Mrgh$ gives $Q_\\alpha = -Q_\\beta$",
+                           Latex(o.difference))};
     }
     return o;
   }
@@ -1222,8 +1697,10 @@ class PaperChecker {
       if (!o.agrees) {
         o.fix = FindTypo(printed, wronskian);
       } else {
-        o.fix = "the same zero set: its numerator is the derived one times " +
-                Text(canonical.Display(printed_numerator / derived));
+        const ex factor = canonical.Display(printed_numerator / derived);
+        o.fix = {"the same zero set: its numerator is the derived one times " + Text(factor),
+                 "the same zero set: its numerator is the derived one times $" + Latex(factor) +
+                     "$"};
       }
     } else if (e.quantity == "alpha_s_root") {
       // The printed root must solve alpha''(alpha) = 0 (uncontrolled); checked in 30 digits at 20
@@ -1274,7 +1751,8 @@ class PaperChecker {
     o->difference = numeric(worst);
     o->derived_latex = "\\ddot\\alpha(\\alpha_s)|_{\\dot\\alpha=0} = 0";
     if (!o->agrees && worst_negated < 1e-20) {
-      o->fix = "the sign: -(" + e.printed + ") solves it";
+      o->fix = {"the sign: -(" + e.printed + ") solves it",
+                "the sign: $" + Latex(-printed) + "$ solves it"};
     }
   }
 
@@ -1311,7 +1789,8 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source) 
   }
   static const std::vector<std::string> kKeys = {
       "label", "part", "section", "errata", "kind", "reference", "surface", "control", "printed", "rate",
-      "follows", "quantity", "alpha_torque", "beta_torque", "note", "readings", "where", "latex"};
+      "follows", "quantity", "alpha_torque", "beta_torque", "note", "readings", "where", "latex",
+      "label_latex", "part_latex", "note_latex"};
   std::vector<Entry> entries;
   for (const toml::node& node : *list) {
     const toml::table* t = node.as_table();
@@ -1345,6 +1824,9 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source) 
     e.alpha_torque = Str(*t, "alpha_torque", where, e.kind == "torque_pair");
     e.beta_torque = Str(*t, "beta_torque", where, e.kind == "torque_pair");
     e.note = Str(*t, "note", where, false);
+    e.label_latex = Str(*t, "label_latex", where, false);
+    e.part_latex = Str(*t, "part_latex", where, false);
+    e.note_latex = Str(*t, "note_latex", where, false);
     e.table = Sym().Table();
     if (const toml::table* abbreviations = (*t)["where"].as_table()) {
       for (const auto& [name, value] : *abbreviations) {

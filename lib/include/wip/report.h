@@ -4,6 +4,7 @@
 // count; every file is written to a temporary and renamed.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct ReportSummary {
   std::vector<std::string> files;  // written, relative to out_dir
   bool pdf_built = false;
   std::string pdf_message;         // why no PDF, or the LaTeX error
+  int overfull_boxes = 0;          // "Overfull \hbox" in the last pdflatex pass (0: clean)
+  int undefined_references = 0;    // LaTeX warnings about undefined references
   std::vector<std::pair<std::string, double>> key_numbers;  // name, value (also in key-numbers.csv)
 };
 
@@ -39,6 +42,18 @@ std::string DerivationDocument(const std::vector<Derivation>& derivations,
 
 // pdflatex (and latexmk) on PATH.
 bool TexAvailable();
+
+// Runs pdflatex on dir/job.tex until it asks for no rerun (at most four passes), with
+// FORCE_SOURCE_DATE=1 so that under SOURCE_DATE_EPOCH the PDF is byte-identical across runs;
+// the output goes to dir/latex.log. Returns the shell's status: 0 when every pass succeeded.
+int RunPdflatex(const std::filesystem::path& dir, const std::string& job);
+
+// What a pdflatex log (job.log, the last pass) says about the typesetting.
+struct LatexLog {
+  int overfull_boxes = 0;
+  int undefined_references = 0;
+};
+LatexLog ReadLatexLog(const std::filesystem::path& log);
 
 // The library's version, as written into every file's provenance.
 const char* LibraryVersion();

@@ -1,7 +1,9 @@
 // The symbolic layer: the equations of motion derived from the paper's Lagrangian (section 2), the
 // library's own right-hand sides and conservation laws proved equal to them, and the paper's
 // printed equations checked one by one. Computer algebra is GiNaC, behind lib/src/symbolic.cc only:
-// this header speaks in strings (GiNaC syntax for input, GiNaC and LaTeX text for output).
+// this header speaks in strings (GiNaC syntax for input, GiNaC and LaTeX text for output). Output
+// is canonical: the operands of sums and products are printed in an order of their own, so the
+// same expression gives the same text and LaTeX in every process.
 //
 // Derivation (units M, l, sqrt(l/g); ERRATA.md section 2): x = u + sin a, y = v + cos a,
 // u' = rho beta' cos z, v' = -sigma rho beta' sin z (sigma = -1 is the stated S-convention, +1 the
@@ -37,18 +39,22 @@ struct DerivedEquation {
 
 struct SymbolicCheck {
   std::string name;
+  std::string name_latex;            // the same, LaTeX (text mode, mathematics in $...$)
   bool passed = false;
   std::string difference;            // the simplified symbolic difference: "0" when proved
+  std::string difference_latex;      // the same, LaTeX (math mode)
   double numeric_difference = 0.0;   // largest |difference| at the random states (0 if none)
   int states = 0;                    // random states evaluated
 };
 
 enum class Verdict {
   kAgrees,        // equal to the derivation (after simplification)
-  kTypo,          // one sign, factor 2 or bracket away from the derivation
+  kTypo,          // one sign, factor 2 or bracket away from the derivation (for a law: one such
+                  // correction makes it conserved, e.g. ERRATA row 32)
   kWrong,         // differs from the derivation in more than a typo
   kInconsistent,  // contradicts another printed equation it claims to follow from
-  kNotConserved,  // a conservation law whose derivative along the flow is not its stated rate
+  kNotConserved,  // a conservation law whose derivative along the flow is not its stated rate,
+                  // and that no single-term correction makes conserved
 };
 std::string_view ToString(Verdict verdict);
 
@@ -56,6 +62,8 @@ std::string_view ToString(Verdict verdict);
 struct PaperVerdict {
   std::string label;            // the paper's \label where it has one, else what the display is
   std::string part;             // which row or term of the display ("alpha row"), may be empty
+  std::string label_latex;      // LaTeX (text mode) of a label or part with mathematics in it;
+  std::string part_latex;       // empty where the plain text is the name
   std::string section;          // the paper's section
   std::string errata;           // the ERRATA.md / SOFT.md row it covers
   std::string reference;        // "physics" (section-2 Lagrangian) or "paper" (the paper's model)
@@ -63,8 +71,10 @@ struct PaperVerdict {
   bool agrees_with_paper_model = false;  // holds in the paper's own system (preset paper)
   bool agrees_with_physics = false;      // holds in the section-2 Lagrangian with mu = 2Mrgh
   std::string difference;       // derived minus printed, simplified ("0" when it agrees)
+  std::string difference_latex; // the same, LaTeX (math mode)
   double numeric_difference = 0.0;  // |difference| at the paper's parameters (quantities)
   std::string fix;              // what makes it agree, or what it contradicts
+  std::string fix_latex;        // the same, LaTeX (text mode, its expressions in math mode)
   std::string printed;          // as entered (GiNaC text)
   std::string printed_latex;
   std::string derived_latex;    // the derived form it is compared with
