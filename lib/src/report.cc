@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 
+#include "wip/claims.h"
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
@@ -34,6 +36,33 @@ namespace wip {
 const char* LibraryVersion() { return WIP_VERSION; }
 
 bool TexAvailable() { return std::system("command -v pdflatex >/dev/null 2>&1") == 0; }
+
+int RunPdflatex(const std::filesystem::path& dir, const std::string& job) {
+  // FORCE_SOURCE_DATE=1: under SOURCE_DATE_EPOCH the PDF's dates are that time (reproducible).
+  const std::string pass = fmt::format("FORCE_SOURCE_DATE=1 pdflatex -interaction=nonstopmode "
+                                       "-halt-on-error {}.tex >>latex.log 2>&1", job);
+  // Two passes, then more while LaTeX asks for a rerun (references, longtable widths), four at most.
+  const std::string rerun = fmt::format("{{ ! grep -Eq 'Rerun to get|Rerun LaTeX' {}.log || {}; }}",
+                                        job, pass);
+  const std::string cmd = fmt::format("cd '{}' && : >latex.log && {} && {} && {} && {}", dir.string(),
+                                      pass, pass, rerun, rerun);
+  return std::system(cmd.c_str());
+}
+
+LatexLog ReadLatexLog(const std::filesystem::path& log) {
+  LatexLog result;
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Overfull \\hbox", 0) == 0) ++result.overfull_boxes;
+    if (line.find("LaTeX Warning: Reference") != std::string::npos ||
+        line.find("LaTeX Warning: Citation") != std::string::npos ||
+        line.find("There were undefined references") != std::string::npos) {
+      ++result.undefined_references;
+    }
+  }
+  return result;
+}
 
 namespace {
 
@@ -76,14 +105,19 @@ std::string PresetTex(Preset p) {
 // act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
 double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
 
+// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves).
 std::string TexText(const std::string& s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$') {
+    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
       out += '\\';
       out += ch;
     } else if (ch == '^') {
       out += "\\textasciicircum{}";
+    } else if (ch == '~') {
+      out += "\\textasciitilde{}";
+    } else if (ch == '\\') {
+      out += "\\textbackslash{}";
     } else {
       out += ch;
     }
@@ -104,9 +138,18 @@ std::string Breakable(const std::string& label) {
   return out;
 }
 
-// A display that may be wider than the page is scaled down to it.
-std::string FitMath(const std::string& latex) {
-  return "\\resizebox{\\ifdim\\width>\\linewidth\\linewidth\\else\\width\\fi}{!}{$" + latex + "$}";
+// A formula that may be wider than the line, broken rather than shrunk: the canonical printer
+// sets no \left..\right, so TeX may break it after any + or -; continued lines are indented.
+std::string BrokenMath(const std::string& lead, const std::string& latex, bool display) {
+  return "{\\raggedright\\hangindent=2em\\hangafter=1\\noindent " + lead + "$" +
+         (display ? "\\displaystyle " : "") + latex + "$\\par}";
+}
+
+// The preamble lines both documents share: T1 text (so <, >, | print as themselves) and, under
+// SOURCE_DATE_EPOCH with FORCE_SOURCE_DATE=1, a PDF without a time-dependent trailer /ID.
+std::string CommonPreamble() {
+  return "\\usepackage[T1]{fontenc}\n\\IfFileExists{lmodern.sty}{\\usepackage{lmodern}}{}\n"
+         "\\ifdefined\\pdftrailerid\\pdftrailerid{}\\fi\n";
 }
 
 class Builder {
@@ -320,6 +363,7 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
       for (const Sample& q : Simulate(m, c, s0, so).trajectory) caught.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
     }
     Csv("incline-caught.csv", caught);
+    if (p == Preset::kPaper) claims_.incline_loop = sep;
     Key("incline_loop_area", sep.area);
     Key("incline_loop_level", sep.level);
     tex_ += fmt::format(R"(\section{{The incline (paper, section 5)}}
@@ -493,7 +537,13 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
       if (q.tau >= 100) residual = std::max(residual, std::fabs(q.state.beta - (slope * q.tau + icpt)));
     }
     Key("soft_pd_linear_fit_residual", residual);
-    linear_fit_residual_ = residual;
+    claims_.soft_pd_alpha_dot_final = pd.final.alpha_dot;
+    claims_.soft_pd_beta_ddot = pd_accel;
+    for (const auto& q : pd.trajectory) {
+      if (q.tau >= 100) claims_.soft_pd_beta_window.push_back({q.tau, q.state.beta});
+    }
+    claims_.soft_preset = p;
+    claims_.soft_gain_scale = g;
     // PID on soft ground.
     const wip::Model mpid = MakeModel(p, wip::Soft{st_.nu_pid});
     const Controller cpid = Pd(st_.soft_pid_gains[0] * g, st_.soft_pid_gains[1] * g, st_.soft_pid_gains[2] * g);
@@ -514,6 +564,8 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     co.noise_horizon = 2000.0;
     cycle_ = AnalyseCycle(mpid, cpid, ic, co);
     inclusion_ = CheckBranchFixedPoint(mpid, cpid);
+    claims_.inclusion = inclusion_;
+    claims_.cycle = cycle_;
     Key("soft_A_plus", inclusion_.A_branch);
     Key("soft_first_stick_entry", cycle_.first_stick_entry);
     Key("soft_first_switch", cycle_.first_switch);
@@ -711,57 +763,40 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     Csv("errata.csv", t);
   }
 
-  // ---- claims ----
+  // ---- claims: each a computation over the results above (claims.h) ----
   void SectionClaims() {
-    const wip::Model paper = MakeModel(Preset::kPaper);
-    const wip::Model incline = MakeModel(Preset::kPaper, wip::Incline{st_.eps});
-    const Gains none{0, 0, 0, 0};
-    const double printed_alpha_s = std::atan(std::sin(2 * st_.eps) / (2 * (2 + params_.zeta() + std::pow(std::sin(st_.eps), 2))));
-    const double root_alpha_s = NearestEquilibrium(incline, none);
-    const Linearization lin = Linearize(incline, Pd(st_.k1, st_.k2));
-    const PidConditions bad = PidStabilityConditions(paper, {1.5, 0.2, 0.45, 0.0});
-    const auto center = FindEquilibria(paper, Pd(st_.k1, st_.k2)).equilibria;
-    std::string center_type = "--";
-    for (const auto& e : center) {
-      if (std::fabs(e.alpha) < 1e-9) center_type = std::string(ToString(e.type));
+    claims_.params = params_;
+    claims_.k1 = st_.k1;
+    claims_.k2 = st_.k2;
+    claims_.eps = st_.eps;
+    claims_.pid_gains = st_.pid_gains;
+    claims_.soft_pid_gains = st_.soft_pid_gains;
+    claims_.nu_pid = st_.nu_pid;
+    if (!(Main() == Preset::kPaper && claims_.incline_loop.found())) {
+      claims_.incline_loop = TraceSeparatrix(MakeModel(Preset::kPaper, wip::Incline{st_.eps}), Pd(st_.k1, 0.0).gains);
     }
-    const double physical_k1 = K1Threshold(MakeModel(Preset::kPhysical));
-    struct Claim {
-      std::string claim, verdict, number;
-    };
-    const std::vector<Claim> claims = {
-        {"three equilibria above $k_1^*$ on flat ground", "correct", "$k_1^*=$ " + N(K1Threshold(paper))},
-        {"$\\alpha_0$ is a center for $k_2>0$", "wrong", "type for $k_2=" + fmt::format("{:g}", st_.k2) + "$: " + TexText(center_type)},
-        {"$\\alpha_s=+\\arctan(\\dots)$ on the incline", "wrong (sign)", "printed " + N(printed_alpha_s) + ", root " + N(root_alpha_s)},
-        {"Theorem 3: the wheel is at rest at $(\\alpha_0,0)$", "wrong", "$\\ddot\\beta=$ " + N(lin.beta_ddot) + "; $h_0=$ " + N(lin.holding_h0) + " holds it"},
-        {"the smaller homoclinic loop bounds the caught region", "correct", "area " + N(summary_value("incline_loop_area"))},
-        {"PID stable iff $0<k_3<k_2S$", "wrong", "$k_3=0.45$: exact " + std::string(bad.hurwitz ? "stable" : "unstable") + ", paper " + (bad.paper_condition ? "stable" : "unstable")},
-        {"$k_1=1.5$ stabilises the robot ($\\mu=2Mrgh$)", "wrong for the physics", "physical needs $k_1>$ " + N(physical_k1)},
-        {"PD on soft ground: $\\alpha$ settles, the wheel accelerates", "correct", "$\\ddot\\beta\\to$ " + N(summary_value("soft_pd_beta_ddot"))},
-        {"$\\beta(\\tau)$ is linear for large $\\tau$ (caption)", "wrong", "line misses by " + N(linear_fit_residual_, 4) + " rad on $[100,200]$"},
-        {"blocked wheel stable iff $k_1>\\zeta/\\rho$", "wrong (factor 2)", "$k_1>\\zeta/(2\\rho)=$ " + N(params_.zeta() / (2 * params_.rho()))},
-        {"$A^\\pm$ formula", "correct", "$A^+=$ " + N(inclusion_.A_branch)},
-        {"$(\\alpha,\\dot\\beta,A)=(0,0,A^\\pm)$ is a semistable stationary solution", "wrong", "slip $\\ddot\\beta=$ " + N(inclusion_.slip_beta_ddot, 4) + ", stick $\\ddot\\alpha=$ " + N(inclusion_.stick_alpha_ddot, 4)},
-        {"switching comes from rounding errors; the period is random", "wrong", "deterministic period " + N(cycle_.period) + "; noise $10^{-5}$: switch std " + N(cycle_.switch_time_std, 3)},
-        {"the PID cannot stabilise the WIP on soft ground", "right in substance", "$|\\alpha|\\le$ " + N(cycle_.alpha.hi, 4) + " but $|\\dot\\beta|$ up to " + N(cycle_.beta_dot.hi, 4)},
-    };
-    CsvTable t({"claim", "verdict"}, {Provenance("the paper's claims with the toolkit's verdict")});
-    tex_ += "\\section{The paper's claims, checked}\n\\begin{longtable}{p{0.42\\textwidth}p{0.16\\textwidth}p{0.34\\textwidth}}\\toprule\nclaim & verdict & the number behind it\\\\\\midrule\\endhead\n";
+    const std::vector<Claim> claims = EvaluateClaims(claims_);
+    CsvTable t({"id", "claim", "verdict", "qualifier", "evidence"}, {Provenance("the paper's claims, each verdict computed (claims.h)")});
+    tex_ += "\\section{The paper's claims, checked}\nEach verdict below is computed: the numbers behind it come from the toolkit, "
+            "not from the formula the claim states; \\emph{does not apply} means the claim's premise fails at this study's parameters.\n"
+            "{\\small\\begin{longtable}{>{\\raggedright}p{0.3\\textwidth}>{\\raggedright}p{0.13\\textwidth}>{\\raggedright\\arraybackslash}p{0.49\\textwidth}}\\toprule\n"
+            "claim & verdict & the numbers behind it\\\\\\midrule\\endhead\n";
     for (const Claim& c : claims) {
-      tex_ += c.claim + " & " + c.verdict + " & " + c.number + "\\\\\n";
-      std::string label = c.claim;
-      std::replace(label.begin(), label.end(), ',', ';');
-      t.AddTextRow({label, c.verdict});
+      std::string numbers, csv_numbers;
+      for (const ClaimNumber& n : c.evidence) {
+        numbers += (numbers.empty() ? "" : ", ") + std::string("$") + n.name_tex + "=" + M(n.value) + "$";
+        csv_numbers += (csv_numbers.empty() ? "" : " ") + n.name + "=" + FormatNumber(n.value);
+      }
+      const std::string verdict = std::string(ToString(c.verdict)) + (c.qualifier.empty() ? "" : " (" + c.qualifier + ")");
+      tex_ += fmt::format("{} & {} & {}: {}\\\\\n", c.statement, TexText(verdict), c.reason, numbers);
+      auto clean = [](std::string x) {
+        std::replace(x.begin(), x.end(), ',', ';');
+        return x;
+      };
+      t.AddTextRow({c.id, clean(c.statement), std::string(ToString(c.verdict)), clean(c.qualifier), csv_numbers});
     }
-    tex_ += "\\bottomrule\\caption{The paper's claims and the toolkit's verdicts (\\texttt{claims.csv}).}\\end{longtable}\n";
+    tex_ += "\\bottomrule\\caption{The paper's claims and the toolkit's computed verdicts (\\texttt{claims.csv}).}\\end{longtable}}\n";
     Csv("claims.csv", t);
-  }
-
-  double summary_value(const std::string& key) const {
-    for (const auto& [k, v] : summary_.key_numbers) {
-      if (k == key) return v;
-    }
-    return NAN;
   }
 
   void WriteKeyNumbers() {
@@ -774,7 +809,9 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     std::string doc = fmt::format("% {}\n", Provenance("report.tex"));
     doc += R"(\documentclass[a4paper,10pt]{article}
 \usepackage[margin=2cm]{geometry}
-\usepackage{amsmath,amssymb,array,booktabs,longtable,float,graphicx,tikz,pgfplots}
+)";
+    doc += CommonPreamble();
+    doc += R"(\usepackage{amsmath,amssymb,array,booktabs,longtable,float,graphicx,tikz,pgfplots}
 \usepgfplotslibrary{colormaps}
 \pgfplotsset{compat=1.17}
 \usepackage[hidelinks]{hyperref}
@@ -800,11 +837,11 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     const fs::path build = fs::path(o_.out_dir) / fmt::format(".latex.{}", static_cast<long>(::getpid()));
     fs::create_directories(build);
     for (const std::string& f : summary_.files) fs::copy_file(fs::path(o_.out_dir) / f, build / f, fs::copy_options::overwrite_existing);
-    const std::string cmd = fmt::format("cd '{}' && pdflatex -interaction=nonstopmode -halt-on-error report.tex >latex.log 2>&1 && "
-                                        "pdflatex -interaction=nonstopmode -halt-on-error report.tex >>latex.log 2>&1",
-                                        build.string());
-    const int rc = std::system(cmd.c_str());
+    const int rc = RunPdflatex(build, "report");
     if (rc == 0 && fs::exists(build / "report.pdf")) {
+      const LatexLog log = ReadLatexLog(build / "report.log");
+      summary_.overfull_boxes = log.overfull_boxes;
+      summary_.undefined_references = log.undefined_references;
       fs::rename(build / "report.pdf", fs::path(o_.out_dir) / "report.pdf");
       summary_.files.push_back("report.pdf");
       summary_.pdf_built = true;
@@ -825,7 +862,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
   ReportSummary summary_;
   CycleSummary cycle_;
   InclusionCheck inclusion_;
-  double linear_fit_residual_ = 0.0;
+  ClaimInputs claims_;  // what the sections computed that the claims read
 };
 
 }  // namespace
@@ -847,21 +884,23 @@ std::string DerivationLatex(const Derivation& d) {
   std::string tex = fmt::format(
       "\\subsection{{Derived from the Lagrangian: preset \\texttt{{{}}}, {} ground}}\n",
       ToString(d.preset), ToString(d.surface));
-  tex += "\\begin{itemize}\\setlength\\itemsep{2pt}\n";
+  tex += "{\\parskip=3pt\n";
   for (const DerivedEquation& e : d.equations) {
     if (e.name == "alpha_ddot" || e.name == "beta_ddot") continue;  // long; in the JSON
-    tex += fmt::format("\\item \\texttt{{{}}}: {}\n", TexText(e.name), FitMath(e.latex));
+    tex += BrokenMath(fmt::format("\\texttt{{{}}}: ", TexText(e.name)), e.latex, true) + "\n";
   }
-  tex += "\\end{itemize}\n";
+  tex += "}\n";
   int passed = 0;
   for (const SymbolicCheck& c : d.checks) passed += c.passed ? 1 : 0;
   tex += fmt::format("{} of {} checks hold:\n{{\\small\\begin{{longtable}}{{>{{\\raggedright}}p{{0.7\\textwidth}}l>{{\\raggedright\\arraybackslash}}p{{0.15\\textwidth}}}}\\toprule\n"
                      "check & result & difference\\\\\\midrule\\endhead\n",
                      passed, d.checks.size());
   for (const SymbolicCheck& c : d.checks) {
-    tex += fmt::format("{} & {} & \\texttt{{{}}}\\tabularnewline\n", TexText(c.name),
-                       c.passed ? "proved" : "\\textbf{fails}",
-                       TexText(c.difference.size() > 40 ? c.difference.substr(0, 40) + "..." : c.difference));
+    // A long difference (of a failed proof) is in the JSON; the table says that it is not zero.
+    const std::string difference = c.difference.size() > 40 ? "\\neq 0" : c.difference_latex;
+    tex += fmt::format("{} & {} & ${}$\\tabularnewline\n",
+                       c.name_latex.empty() ? TexText(c.name) : c.name_latex,
+                       c.passed ? "proved" : "\\textbf{fails}", difference);
   }
   tex += "\\bottomrule\\end{longtable}}\n";
   return tex;
@@ -869,13 +908,15 @@ std::string DerivationLatex(const Derivation& d) {
 
 std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
   std::string tex =
-      "{\\small\\begin{longtable}{>{\\raggedright}p{0.34\\textwidth}l>{\\raggedright\\arraybackslash}p{0.46\\textwidth}}\\toprule\n"
+      "{\\small\\begin{longtable}{>{\\raggedright}p{0.33\\textwidth}l>{\\raggedright\\arraybackslash}p{0.45\\textwidth}}\\toprule\n"
       "equation (ERRATA row) & verdict & what the derivation says\\\\\\midrule\\endhead\n";
   for (const PaperVerdict& v : verdicts) {
-    std::string said = v.fix;
-    if (said.empty() && v.verdict != Verdict::kAgrees) said = "differs by " + v.difference;
-    if (said.size() > 170) said = said.substr(0, 170) + "...";
-    said = TexText(said);
+    std::string said = v.fix_latex;
+    if (said.empty() && v.verdict != Verdict::kAgrees) {
+      // A long difference is in the JSON of wip derive --check-paper.
+      said = v.difference.size() > 170 ? "differs (the difference is in the JSON)"
+                                       : "differs by $" + v.difference_latex + "$";
+    }
     if (v.verdict != Verdict::kAgrees && v.agrees_with_paper_model && v.reference == "physics") {
       said += " (holds in the paper's own model)";
     }
@@ -883,10 +924,13 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
       said += said.empty() ? "holds in the paper's model; physically not (rows 7, 19)"
                            : "; physically not (rows 7, 19)";
     }
-    tex += fmt::format("{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", Breakable(v.name()),
-                       TexText(v.errata), TexText(std::string(ToString(v.verdict))), said);
-    tex += fmt::format("\\multicolumn{{3}}{{l}}{{\\quad printed: \\resizebox{{\\ifdim\\width>0.9\\textwidth 0.9\\textwidth\\else\\width\\fi}}{{!}}{{${}$}}}}\\tabularnewline[3pt]\n",
-                       v.printed_latex);
+    const std::string label = v.label_latex.empty() ? Breakable(v.label) : v.label_latex;
+    const std::string part = v.part_latex.empty() ? Breakable(v.part) : v.part_latex;
+    tex += fmt::format("{}{} ({}) & \\texttt{{{}}} & {}\\tabularnewline*\n", label,
+                       v.part.empty() ? "" : " (" + part + ")", TexText(v.errata),
+                       TexText(std::string(ToString(v.verdict))), said);
+    tex += "\\multicolumn{3}{>{\\raggedright\\arraybackslash}p{0.95\\textwidth}}{" +
+           BrokenMath("\\quad printed: ", v.printed_latex, false) + "}\\tabularnewline[3pt]\n";
   }
   tex += "\\bottomrule\\caption{The paper's displayed equations, entered as printed "
          "(\\texttt{lib/data/paper\\_equations.toml}) and checked by \\texttt{wip derive --check-paper} "
@@ -898,10 +942,10 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
 
 std::string DerivationDocument(const std::vector<Derivation>& derivations,
                                const std::vector<PaperVerdict>* paper) {
-  std::string tex =
-      "\\documentclass[10pt]{article}\n\\usepackage[margin=2cm]{geometry}\n"
-      "\\usepackage{amsmath,amssymb,array,booktabs,longtable,graphicx}\n"
-      "\\begin{document}\n\\section*{wip derive}\n";
+  std::string tex = "\\documentclass[10pt]{article}\n\\usepackage[margin=2cm]{geometry}\n" +
+                    CommonPreamble() +
+                    "\\usepackage{amsmath,amssymb,array,booktabs,longtable,graphicx}\n"
+                    "\\begin{document}\n\\section*{wip derive}\n";
   for (const Derivation& d : derivations) tex += DerivationLatex(d);
   if (paper != nullptr) tex += "\\subsection*{The paper as printed}\n" + PaperChecksLatex(*paper);
   tex += "\\end{document}\n";

@@ -1,0 +1,378 @@
+// The paper's claims as computations (claims.h). Each Claim... function compares numbers that the
+// library computes independently of the paper's formula under test, and names them.
+#include "wip/claims.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/equilibria.h"
+#include "wip/linearize.h"
+#include "wip/routh_hurwitz.h"
+#include "wip/simulate.h"
+
+namespace wip {
+
+std::string_view ToString(ClaimVerdict verdict) {
+  switch (verdict) {
+    case ClaimVerdict::kCorrect: return "correct";
+    case ClaimVerdict::kWrong: return "wrong";
+    case ClaimVerdict::kDoesNotApply: return "does not apply";
+  }
+  return "?";
+}
+
+namespace {
+
+// A claim not yet decided: "does not apply" until a computation decides it.
+Claim NewClaim(std::string id, std::string statement) {
+  Claim c;
+  c.id = std::move(id);
+  c.statement = std::move(statement);
+  return c;
+}
+
+// Two computed numbers agree: relative 1e-9 (every quantity compared is a root or a closed form
+// computed to near machine precision).
+bool Agree(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
+
+Controller Gained(double k1, double k2, double k3 = 0.0) {
+  Controller c;
+  c.gains = {k1, k2, k3, 0.0};
+  return c;
+}
+
+double MaxRealPart(const std::vector<std::complex<double>>& roots) {
+  double m = -INFINITY;
+  for (const auto& r : roots) m = std::max(m, r.real());
+  return m;
+}
+
+// The equilibrium at alpha = 0 of a flat-ground model (always one there with h0 = 0).
+const Equilibrium* Upright(const std::vector<Equilibrium>& all) {
+  for (const Equilibrium& e : all) {
+    if (e.enclosure.contains(0.0) || std::fabs(e.alpha) < 1e-12) return &e;
+  }
+  return nullptr;
+}
+
+Claim ThreeEquilibriaAboveThreshold(const ClaimInputs& in) {
+  Claim c = NewClaim("flat_three_equilibria", "three equilibria above $k_1^*$ on flat ground");
+  const Model m(in.params, Preset::kPaper);
+  const double k1_star = K1Threshold(m);  // the paper's (zeta + 2)/(2(p + q))
+  const auto below = FindEquilibria(m, Gained(k1_star * (1 - 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
+  const auto above = FindEquilibria(m, Gained(k1_star * (1 + 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
+  const bool holds = below.certified && above.certified && below.equilibria.size() == 1 &&
+                     above.equilibria.size() == 3;
+  c.verdict = holds ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = "certified equilibria in $|\\alpha|<\\pi/2$ just below and above the printed $k_1^*$";
+  c.evidence = {{"k1_threshold", "k_1^*", k1_star},
+                {"equilibria_below", "n(k_1^*(1-10^{-6}))", double(below.equilibria.size())},
+                {"equilibria_above", "n(k_1^*(1+10^{-6}))", double(above.equilibria.size())}};
+  return c;
+}
+
+Claim UprightIsACenter(const ClaimInputs& in) {
+  Claim c = NewClaim("center_for_k2", "$\\alpha_0$ is a center for $k_2>0$");
+  c.evidence = {{"k2", "k_2", in.k2}};
+  if (!(in.k2 > 0.0)) {
+    c.reason = "the study's $k_2$ is not positive";
+    return c;
+  }
+  const Model m(in.params, Preset::kPaper);
+  const auto all = FindEquilibria(m, Gained(in.k1, in.k2)).equilibria;
+  const Equilibrium* e = Upright(all);
+  if (e == nullptr) {
+    c.reason = "no equilibrium at $\\alpha=0$";
+    return c;
+  }
+  const double re = MaxRealPart(e->eigenvalues);
+  c.verdict = e->type == EquilibriumType::kCenter ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.qualifier = std::string(ToString(e->type));
+  std::replace(c.qualifier.begin(), c.qualifier.end(), '_', ' ');  // "stable focus"
+  c.reason = "type from the eigenvalues of the exact Jacobian at $\\alpha=0$";
+  c.evidence.push_back({"max_real_part", "\\max\\mathrm{Re}\\,\\lambda", re});
+  return c;
+}
+
+Claim InclineRestTilt(const ClaimInputs& in) {
+  Claim c = NewClaim("alpha_s_sign", "$\\alpha_s=+\\arctan(\\dots)$ on the incline");
+  const double zeta = in.params.zeta(), eps = in.eps;
+  const double printed = std::atan(std::sin(2 * eps) / (2 * (2 + zeta + std::pow(std::sin(eps), 2))));
+  c.evidence = {{"eps", "\\varepsilon", eps}, {"printed", "\\alpha_s^{\\mathrm{paper}}", printed}};
+  if (eps == 0.0) {
+    c.reason = "flat ground: both are 0";
+    return c;
+  }
+  const Model m(in.params, Preset::kPaper, Incline{eps});
+  const double root = NearestEquilibrium(m, Gains{0, 0, 0, 0});
+  c.evidence.push_back({"root", "\\alpha_s", root});
+  c.reason = "the root of the uncontrolled incline equation nearest upright";
+  if (Agree(printed, root)) {
+    c.verdict = ClaimVerdict::kCorrect;
+  } else {
+    c.verdict = ClaimVerdict::kWrong;
+    if (Agree(-printed, root)) c.qualifier = "sign";
+  }
+  return c;
+}
+
+Claim WheelAtRestOnIncline(const ClaimInputs& in) {
+  Claim c = NewClaim("theorem_3", "Theorem 3: the wheel is at rest at $(\\alpha_0,0)$");
+  if (in.eps == 0.0) {
+    c.reason = "flat ground: the theorem is about the incline";
+    return c;
+  }
+  const Model m(in.params, Preset::kPaper, Incline{in.eps});
+  const Linearization l = Linearize(m, Gained(in.k1, in.k2));
+  c.evidence = {{"beta_ddot", "\\ddot\\beta", l.beta_ddot}, {"holding_h0", "h_0", l.holding_h0}};
+  c.reason = "$\\ddot\\beta$ at the equilibrium; $h_0$ is the offset that would hold the wheel";
+  c.verdict = std::fabs(l.beta_ddot) <= 1e-12 ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  return c;
+}
+
+// Inside the loop a damped trajectory is caught; just outside, the conservative one falls.
+Claim LoopBoundsCaughtRegion(const ClaimInputs& in) {
+  Claim c = NewClaim("loop_bounds_caught", "the smaller homoclinic loop bounds the caught region");
+  const SeparatrixSummary& sep = in.incline_loop;
+  if (!sep.found()) {
+    c.reason = "no homoclinic loop at these gains";
+    return c;
+  }
+  const Model m(in.params, Preset::kPaper, Incline{in.eps});
+  auto run = [&](double k2, double scale) {
+    SimulateOptions so;
+    so.equations = Equations::kReduced;
+    so.method = Method::kRk78;
+    so.rtol = 1e-10;
+    so.atol = 1e-12;
+    so.tau_end = 400.0;
+    so.stop_when_caught = k2 > 0.0;
+    so.caught_radius = 1e-4;
+    so.dt_out = so.tau_end;
+    State s0;
+    s0.alpha = sep.center;
+    s0.alpha_dot = scale * sep.alpha_dot_max;
+    return Simulate(m, Gained(in.k1, k2), s0, so).termination;
+  };
+  const bool inside_kept = in.k2 > 0.0 ? run(in.k2, 0.95) == Termination::kCaught
+                                        : run(0.0, 0.95) == Termination::kReachedEnd;
+  const bool outside_falls = run(0.0, 1.05) == Termination::kFell;
+  c.verdict = inside_kept && outside_falls ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = fmt::format("from $0.95\\,\\dot\\alpha_{{\\max}}$ inside the trajectory is {}; from "
+                         "$1.05\\,\\dot\\alpha_{{\\max}}$ outside the $k_2=0$ one {}",
+                         inside_kept ? (in.k2 > 0 ? "caught" : "bounded") : "lost",
+                         outside_falls ? "falls" : "does not fall");
+  c.evidence = {{"area", "\\text{area}", sep.area}, {"alpha_dot_max", "\\dot\\alpha_{\\max}", sep.alpha_dot_max}};
+  return c;
+}
+
+// The exact bound and the paper's; where they differ, a k3 between them separates the verdicts,
+// decided by the eigenvalues of the linearisation (not by either bound).
+Claim PidCondition(const ClaimInputs& in) {
+  Claim c = NewClaim("pid_condition", "PID stable iff $0<k_3<k_2S$");
+  const Model m(in.params, Preset::kPaper);
+  const auto& g = in.pid_gains;
+  const PidConditions pc = PidStabilityConditions(m, {g[0], g[1], g[2], 0.0});
+  c.evidence = {{"k3_max_exact", "k_2(k_1S-\\zeta/2-1)", pc.k3_max}, {"k3_max_paper", "k_2S", pc.paper_k3_max}};
+  const double hi = std::max(pc.k3_max, pc.paper_k3_max);
+  const double lo = std::max(0.0, std::min(pc.k3_max, pc.paper_k3_max));
+  if (Agree(pc.k3_max, pc.paper_k3_max) || !(g[1] > 0.0) || !(hi > lo)) {
+    c.reason = "the two bounds agree at these gains (or neither admits a $k_3>0$)";
+    return c;
+  }
+  const double k3 = 0.5 * (lo + hi);
+  const Linearization l = Linearize(m, Gained(g[0], g[1], k3));
+  const bool stable = l.spectral_abscissa < 0.0;
+  const bool paper_stable = k3 > 0.0 && k3 < pc.paper_k3_max;
+  c.verdict = stable == paper_stable ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = fmt::format("at $k_3$ between the bounds the eigenvalues say {}, the paper {}",
+                         stable ? "stable" : "unstable", paper_stable ? "stable" : "unstable");
+  c.evidence.push_back({"k3_counterexample", "k_3", k3});
+  c.evidence.push_back({"spectral_abscissa", "\\max\\mathrm{Re}\\,\\lambda", l.spectral_abscissa});
+  return c;
+}
+
+Claim GainStabilisesTheRobot(const ClaimInputs& in) {
+  Claim c = NewClaim("k1_stabilises_physical",
+          fmt::format("$k_1={:g}$ stabilises the robot ($\\mu=2Mrgh$)", in.k1));
+  const Model m(in.params, Preset::kPhysical);
+  const Equilibrium* e = nullptr;
+  const auto all = FindEquilibria(m, Gained(in.k1, in.k2)).equilibria;
+  e = Upright(all);
+  const double re = e ? MaxRealPart(e->eigenvalues) : NAN;
+  c.evidence = {{"k1", "k_1", in.k1}, {"k1_threshold_physical", "k_1^*", K1Threshold(m)}};
+  if (e == nullptr || !(in.k2 > 0.0)) {
+    c.reason = "needs $k_2>0$ and the upright equilibrium";
+    return c;
+  }
+  c.evidence.push_back({"max_real_part", "\\max\\mathrm{Re}\\,\\lambda", re});
+  c.reason = "eigenvalues of the upright of \\texttt{physical} at the paper's gains";
+  c.verdict = re < 0.0 ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  if (c.verdict == ClaimVerdict::kWrong) c.qualifier = "for the physics";
+  return c;
+}
+
+Claim SoftPdSettles(const ClaimInputs& in) {
+  Claim c = NewClaim("soft_pd", "PD on soft ground: $\\alpha$ settles, the wheel accelerates");
+  c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", in.soft_pd_alpha_dot_final},
+                {"beta_ddot", "\\ddot\\beta", in.soft_pd_beta_ddot}};
+  const bool settles = std::fabs(in.soft_pd_alpha_dot_final) < 1e-6;
+  const bool accelerates = std::fabs(in.soft_pd_beta_ddot) > 1e-9;
+  c.verdict = settles && accelerates ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = fmt::format("$\\alpha$ {}; the wheel {}", settles ? "settles" : "does not settle",
+                         accelerates ? "accelerates" : "does not accelerate");
+  return c;
+}
+
+// Least-squares fits of beta(tau) of degree 1 and 2 on the window; their largest misfits.
+std::pair<double, double> FitMisfits(const std::vector<std::pair<double, double>>& points) {
+  const int n = static_cast<int>(points.size());
+  double misfit[2] = {0.0, 0.0};
+  for (int degree = 1; degree <= 2; ++degree) {
+    Eigen::MatrixXd a(n, degree + 1);
+    Eigen::VectorXd b(n);
+    const double t0 = points.front().first, scale = std::max(1.0, points.back().first - t0);
+    for (int i = 0; i < n; ++i) {
+      const double t = (points[i].first - t0) / scale;
+      for (int d = 0; d <= degree; ++d) a(i, d) = std::pow(t, d);
+      b(i) = points[i].second;
+    }
+    const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
+    misfit[degree - 1] = (a * x - b).cwiseAbs().maxCoeff();
+  }
+  return {misfit[0], misfit[1]};
+}
+
+Claim BetaIsLinear(const ClaimInputs& in) {
+  Claim c = NewClaim("beta_linear", "$\\beta(\\tau)$ is linear for large $\\tau$ (caption)");
+  if (in.soft_pd_beta_window.size() < 4) {
+    c.reason = "too few samples on the window";
+    return c;
+  }
+  const auto [linear, quadratic] = FitMisfits(in.soft_pd_beta_window);
+  c.evidence = {{"line_misfit", "\\max|\\beta-\\text{line}|", linear},
+                {"parabola_misfit", "\\max|\\beta-\\text{parabola}|", quadratic}};
+  // Linear unless a parabola fits a thousand times better and the line misses visibly.
+  const bool linear_fits = !(linear > 1e3 * quadratic && linear > 1e-6);
+  c.verdict = linear_fits ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = fmt::format("best line and parabola on $\\tau\\in[{:g},{:g}]$",
+                         in.soft_pd_beta_window.front().first, in.soft_pd_beta_window.back().first);
+  return c;
+}
+
+// The blocked upright's stability threshold in k1, located from its eigenvalues by bisection.
+Claim BlockedWheelThreshold(const ClaimInputs& in) {
+  Claim c = NewClaim("blocked_wheel_threshold", "blocked wheel stable iff $k_1>\\zeta/\\rho$");
+  const Model m(in.params, Preset::kPaper, Soft{in.nu_pid});
+  const double k2 = in.k2 > 0.0 ? in.k2 : 0.05;
+  auto stable = [&](double k1) {  // the blocked upright alpha = 0, from its eigenvalues
+    return MaxRealPart(BlockedWheelEigenvalues(m, Gained(k1, k2), 0.0)) < 0.0;
+  };
+  const double printed = in.params.zeta() / in.params.rho();
+  double lo = 0.0, hi = 4.0 * printed;
+  c.evidence = {{"printed", "\\zeta/\\rho", printed}};
+  if (stable(lo) || !stable(hi)) {
+    c.reason = "the blocked upright does not change stability in $[0, 4\\zeta/\\rho]$";
+    c.verdict = ClaimVerdict::kWrong;
+    return c;
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? hi : lo) = mid;
+  }
+  const double threshold = 0.5 * (lo + hi);
+  c.evidence.push_back({"threshold", "k_1^{\\mathrm{blocked}}", threshold});
+  c.reason = "stability of the blocked upright from its eigenvalues, bisected in $k_1$";
+  if (Agree(threshold, printed)) {
+    c.verdict = ClaimVerdict::kCorrect;
+  } else {
+    c.verdict = ClaimVerdict::kWrong;
+    const double ratio = printed / threshold;
+    if (std::fabs(ratio - std::round(ratio)) < 1e-9 && std::round(ratio) > 1) {
+      c.qualifier = fmt::format("factor {:g}", std::round(ratio));
+    }
+  }
+  return c;
+}
+
+// A^+ from the paper's formula nu / (2 k3 (p + q)) against the zero of the slip branch's alpha''
+// at (0, 0, A), found from the library's right-hand side (alpha'' is affine in A).
+Claim BranchIntegralState(const ClaimInputs& in) {
+  Claim c = NewClaim("a_plus", "$A^\\pm$ formula");
+  const auto& g = in.soft_pid_gains;
+  const double s = in.soft_gain_scale, nu = in.nu_pid;
+  const Model m(in.params, in.soft_preset, Soft{nu});
+  const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
+  c.evidence = {{"A_plus_formula", "A^+", in.inclusion.A_branch}};
+  if (!(g[2] != 0.0) || !(nu > 0.0)) {
+    c.reason = "needs $k_3\\neq0$ and $\\nu>0$";
+    return c;
+  }
+  auto alpha_ddot = [&](double A) {
+    const double y[kReducedDim] = {0.0, 0.0, A};
+    double f[kReducedDim];
+    ReducedRhs<double>(m, pid, y, f, -nu);  // slip branch s = +1: phi = -nu
+    return f[1];
+  };
+  const double f0 = alpha_ddot(0.0), f1 = alpha_ddot(1.0);
+  const double root = -f0 / (f1 - f0);
+  c.evidence.push_back({"A_plus_root", "A:\\ddot\\alpha=0", root});
+  c.reason = "the zero of the slip branch's $\\ddot\\alpha(0,0,A)$ from the right-hand side";
+  c.verdict = Agree(in.inclusion.A_branch, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  return c;
+}
+
+Claim BranchPointIsStationary(const ClaimInputs& in) {
+  Claim c = NewClaim("a_plus_stationary",
+          "$(\\alpha,\\dot\\beta,A)=(0,0,A^\\pm)$ is a semistable stationary solution");
+  const InclusionCheck& ic = in.inclusion;
+  c.evidence = {{"slip_beta_ddot", "\\ddot\\beta_{\\mathrm{slip}}", ic.slip_beta_ddot},
+                {"stick_alpha_ddot", "\\ddot\\alpha_{\\mathrm{stick}}", ic.stick_alpha_ddot}};
+  const bool stationary = std::fabs(ic.slip_beta_ddot) <= 1e-12 && std::fabs(ic.stick_alpha_ddot) <= 1e-12;
+  c.verdict = stationary ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = "a stationary point of the inclusion needs both accelerations zero there";
+  return c;
+}
+
+Claim SwitchingIsRounding(const ClaimInputs& in) {
+  Claim c = NewClaim("switching_random", "switching comes from rounding errors; the period is random");
+  const CycleSummary& cy = in.cycle;
+  c.evidence = {{"period", "T", cy.period}, {"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std}};
+  if (cy.switch_times.empty()) {
+    c.reason = "the exact solution never switches";
+    c.verdict = ClaimVerdict::kCorrect;
+    return c;
+  }
+  c.verdict = ClaimVerdict::kWrong;
+  c.reason = cy.periodic ? "the exact event-driven solution switches, periodically"
+                         : "the exact event-driven solution switches without any noise";
+  return c;
+}
+
+Claim PidCannotStabiliseSoft(const ClaimInputs& in) {
+  Claim c = NewClaim("pid_soft", "the PID cannot stabilise the WIP on soft ground");
+  const CycleSummary& cy = in.cycle;
+  c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
+  const bool never_rests = cy.periodic && cy.beta_dot.hi > 1e-9;
+  c.verdict = never_rests ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  if (never_rests && cy.alpha.hi < 0.5) c.qualifier = "in substance: the tilt stays small";
+  c.reason = never_rests ? "a stick--slip cycle persists: the robot never comes to rest"
+                         : "the motion does not settle into a cycle";
+  return c;
+}
+
+}  // namespace
+
+std::vector<Claim> EvaluateClaims(const ClaimInputs& in) {
+  return {ThreeEquilibriaAboveThreshold(in), UprightIsACenter(in),     InclineRestTilt(in),
+          WheelAtRestOnIncline(in),          LoopBoundsCaughtRegion(in), PidCondition(in),
+          GainStabilisesTheRobot(in),        SoftPdSettles(in),        BetaIsLinear(in),
+          BlockedWheelThreshold(in),         BranchIntegralState(in),  BranchPointIsStationary(in),
+          SwitchingIsRounding(in),           PidCannotStabiliseSoft(in)};
+}
+
+}  // namespace wip

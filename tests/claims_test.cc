@@ -1,0 +1,192 @@
+// The paper's claims as computations (claims.h): the verdicts of claims.csv for three studies,
+// against verdicts this file derives from the reference files and from hand derivations.
+#include "wip/claims.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_utilities/golden.h"
+#include "test_utilities/reference.h"
+#include "wip/report.h"
+#include "wip/study.h"
+
+namespace wip {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::GoldenSmooth;
+using testing::GoldenSoft;
+
+struct Row {
+  std::string verdict, qualifier;
+  std::map<std::string, double> numbers;
+};
+
+// claims.csv: comment lines, a header "id,claim,verdict,qualifier,evidence", evidence "n=v n=v".
+std::map<std::string, Row> ReadClaims(const fs::path& file) {
+  std::ifstream in(file);
+  std::map<std::string, Row> rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      EXPECT_EQ(line, "id,claim,verdict,qualifier,evidence");
+      header = false;
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() == 4) cells.push_back("");
+    EXPECT_EQ(cells.size(), 5u) << line;
+    if (cells.size() != 5) continue;
+    Row r{cells[2], cells[3], {}};
+    std::stringstream ev(cells[4]);
+    std::string item;
+    while (ev >> item) {
+      const auto eq = item.find('=');
+      r.numbers[item.substr(0, eq)] = std::stod(item.substr(eq + 1));
+    }
+    rows[cells[0]] = r;
+  }
+  return rows;
+}
+
+// The report of a study (no PDF, no tuning), and its claims.csv.
+std::map<std::string, Row> ClaimsOf(Study study, const std::string& name) {
+  study.tuning = false;
+  study.presets = {Preset::kPaper};
+  study.map_points = 11;
+  study.eps_table = {0.2};
+  study.source = name + ".toml";
+  const fs::path dir = fs::temp_directory_path() / ("wip_claims_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  WriteReport(study, o);
+  auto rows = ReadClaims(dir / "claims.csv");
+  EXPECT_EQ(rows.size(), 14u);
+  fs::remove_all(dir);
+  return rows;
+}
+
+// The paper preset's S = p + q = 1/rho + (zeta + 2) rho / zeta (ERRATA.md, model P).
+double PaperS(double zeta, double rho) { return 1.0 / rho + (zeta + 2.0) * rho / zeta; }
+// The physical preset's flat threshold (zeta + 2) / (2 (p + q)), p = 1, q = (zeta + 2) rho / zeta.
+double PhysicalThreshold(double zeta, double rho) {
+  return (zeta + 2.0) / (2.0 * (1.0 + (zeta + 2.0) * rho / zeta));
+}
+
+// The PID claim: wrong with a counterexample strictly between the two bounds, or "does not apply"
+// where the bounds agree; the bounds derived here by hand.
+void ExpectPidVerdict(const Row& r, double zeta, double rho, double k1, double k2) {
+  const double S = PaperS(zeta, rho), exact = k2 * (k1 * S - zeta / 2 - 1), paper = k2 * S;
+  EXPECT_NEAR(r.numbers.at("k3_max_exact"), exact, 1e-12);
+  EXPECT_NEAR(r.numbers.at("k3_max_paper"), paper, 1e-12);
+  if (std::fabs(exact - paper) < 1e-9) {
+    EXPECT_EQ(r.verdict, "does not apply");
+    EXPECT_EQ(r.numbers.count("k3_counterexample"), 0u);
+  } else {
+    EXPECT_EQ(r.verdict, "wrong");
+    const double k3 = r.numbers.at("k3_counterexample");
+    EXPECT_GT(k3, std::min(exact, paper));
+    EXPECT_LT(k3, std::max(exact, paper));
+  }
+}
+
+TEST(Claims, PaperStudyVerdictsFollowTheReferences) {
+  const auto c = ClaimsOf(PaperStudy(), "paper");
+  const double zeta = reference::kZeta, rho = reference::kRho;
+  // ERRATA row 25: the printed threshold is right (golden_smooth.json horizontal_PD.P.k1_threshold).
+  EXPECT_EQ(c.at("flat_three_equilibria").verdict, "correct");
+  EXPECT_NEAR(c.at("flat_three_equilibria").numbers.at("k1_threshold"), reference::kPaperK1Threshold, 1e-12);
+  // k2 = 0.05 > 0 damps the upright: golden_smooth.json classifies it a stable focus, no centre.
+  EXPECT_EQ(c.at("center_for_k2").verdict, "wrong");
+  EXPECT_EQ(c.at("center_for_k2").qualifier, "stable focus");
+  // ERRATA row 16: the printed alpha_s has the wrong sign (paper_printed_formula_alpha_s, P_alpha_s).
+  EXPECT_EQ(c.at("alpha_s_sign").verdict, "wrong");
+  EXPECT_EQ(c.at("alpha_s_sign").qualifier, "sign");
+  EXPECT_NEAR(c.at("alpha_s_sign").numbers.at("root"), reference::kPaperAlphaS, 1e-12);
+  // ERRATA row 41: beta'' = 0.2614978229791054 at (alpha_0, 0) (inclined_PD.P betaddot_at_center).
+  EXPECT_EQ(c.at("theorem_3").verdict, "wrong");
+  EXPECT_NEAR(c.at("theorem_3").numbers.at("beta_ddot"), 0.2614978229791054, 1e-9);
+  EXPECT_EQ(c.at("loop_bounds_caught").verdict, "correct");
+  EXPECT_NEAR(c.at("loop_bounds_caught").numbers.at("area"), 0.7804679903829641, 1e-8);
+  ExpectPidVerdict(c.at("pid_condition"), zeta, rho, 1.5, 0.2);
+  // physical needs k1 > 4.8387 (kPhysicalK1Threshold): 1.5 does not stabilise it.
+  EXPECT_NEAR(PhysicalThreshold(zeta, rho), reference::kPhysicalK1Threshold, 1e-12);
+  EXPECT_EQ(c.at("k1_stabilises_physical").verdict, "wrong");
+  EXPECT_EQ(c.at("k1_stabilises_physical").qualifier, "for the physics");
+  EXPECT_EQ(c.at("soft_pd").verdict, "correct");
+  EXPECT_EQ(c.at("beta_linear").verdict, "wrong");
+  // golden_soft.json blocked_wheel "alpha=0 stable iff k1 >": correct 25, paper 50.
+  const auto& blocked = GoldenSoft()["blocked_wheel"]["alpha=0 stable iff k1 >"];
+  EXPECT_EQ(c.at("blocked_wheel_threshold").verdict, "wrong");
+  EXPECT_EQ(c.at("blocked_wheel_threshold").qualifier, "factor 2");
+  EXPECT_NEAR(c.at("blocked_wheel_threshold").numbers.at("threshold"), blocked["correct"].get<double>(), 1e-9);
+  EXPECT_NEAR(c.at("blocked_wheel_threshold").numbers.at("printed"), blocked["paper"].get<double>(), 1e-12);
+  // golden_soft.json pid.analytic: A+ = 0.19083969465648856, stick alpha'' there -3.8e-4 != 0.
+  const auto& pid = GoldenSoft()["pid"]["analytic"];
+  EXPECT_EQ(c.at("a_plus").verdict, "correct");
+  EXPECT_NEAR(c.at("a_plus").numbers.at("A_plus_root"), pid["A_plus"].get<double>(), 1e-12);
+  EXPECT_EQ(c.at("a_plus_stationary").verdict, "wrong");
+  EXPECT_NEAR(c.at("a_plus_stationary").numbers.at("stick_alpha_ddot"), pid["stick_alphaddot_at_Aplus"].get<double>(), 1e-12);
+  EXPECT_EQ(c.at("switching_random").verdict, "wrong");
+  EXPECT_EQ(c.at("pid_soft").verdict, "correct");
+}
+
+TEST(Claims, AtZetaOneHalfThePhysicalPresetIsStabilisedByThePapersGain) {
+  Study s = PaperStudy();
+  s.zeta = 0.5;
+  const auto c = ClaimsOf(s, "zeta-half");
+  // Hand derivation: physical k1* = 2.5 / (2 (1 + 2.5 * 0.2 / 0.5)) = 0.625 < 1.5, and k2 > 0.
+  EXPECT_NEAR(PhysicalThreshold(0.5, 0.2), 0.625, 1e-15);
+  EXPECT_EQ(c.at("k1_stabilises_physical").verdict, "correct");
+  EXPECT_EQ(c.at("k1_stabilises_physical").qualifier, "");
+  EXPECT_NEAR(c.at("k1_stabilises_physical").numbers.at("k1_threshold_physical"), 0.625, 1e-12);
+  // S = 1/0.2 + 2.5 * 0.2 / 0.5 = 6: exact k3 < 0.2 (1.5 * 6 - 1.25) = 1.55, paper k3 < 1.2.
+  ExpectPidVerdict(c.at("pid_condition"), 0.5, 0.2, 1.5, 0.2);
+  EXPECT_NEAR(c.at("pid_condition").numbers.at("k3_max_exact"), 1.55, 1e-12);
+  // The blocked upright: alpha'' = sin a - (2 rho / zeta) k1 a, stable iff k1 > zeta/(2 rho) = 1.25.
+  EXPECT_EQ(c.at("blocked_wheel_threshold").verdict, "wrong");
+  EXPECT_NEAR(c.at("blocked_wheel_threshold").numbers.at("threshold"), 1.25, 1e-9);
+  EXPECT_EQ(c.at("center_for_k2").verdict, "wrong");
+  EXPECT_EQ(c.at("alpha_s_sign").qualifier, "sign");
+  EXPECT_EQ(c.at("flat_three_equilibria").verdict, "correct");
+  EXPECT_NEAR(c.at("flat_three_equilibria").numbers.at("k1_threshold"), 2.5 / (2 * PaperS(0.5, 0.2)), 1e-12);
+}
+
+TEST(Claims, WhereThePapersPidBoundEqualsTheExactOneTheClaimDoesNotApply) {
+  // k1 = 1 + (zeta/2 + 1)/S = 2.1450381679: k2 S = k2 (k1 S - zeta/2 - 1).
+  Study s = PaperStudy();
+  s.pid_gains = {2.1450381679, 0.2, 0.05};
+  const auto c = ClaimsOf(s, "pid-bounds-agree");
+  EXPECT_NEAR(1 + 6 / reference::kPaperS, 2.1450381679, 1e-10);
+  ExpectPidVerdict(c.at("pid_condition"), reference::kZeta, reference::kRho, 2.1450381679, 0.2);
+  EXPECT_EQ(c.at("pid_condition").verdict, "does not apply");
+}
+
+TEST(Claims, PremisesThatFailMakeTheClaimNotApply) {
+  ClaimInputs in;
+  in.k2 = 0.0;
+  in.eps = 0.0;
+  std::map<std::string, Claim> c;
+  for (const Claim& x : EvaluateClaims(in)) c[x.id] = x;
+  EXPECT_EQ(c.at("center_for_k2").verdict, ClaimVerdict::kDoesNotApply);    // needs k2 > 0
+  EXPECT_EQ(c.at("alpha_s_sign").verdict, ClaimVerdict::kDoesNotApply);     // needs eps != 0
+  EXPECT_EQ(c.at("theorem_3").verdict, ClaimVerdict::kDoesNotApply);        // needs eps != 0
+  EXPECT_EQ(c.at("loop_bounds_caught").verdict, ClaimVerdict::kDoesNotApply);  // no loop given
+  for (const auto& [id, claim] : c) EXPECT_FALSE(claim.reason.empty()) << id;
+}
+
+}  // namespace
+}  // namespace wip
