@@ -98,6 +98,7 @@ int RunMap(const MapArgs& a) {
   o.y = ParseMapAxis("y", a.y);
   o.metric = ParseMapMetric(a.metric);
   o.threads = a.threads;
+  if (!a.boundary_out.empty()) RequireWritableFile("boundary_out", a.boundary_out);
   o.basin.alpha_points = o.basin.alpha_dot_points = 24;
   o.basin.fate.tau_end = 100.0;
   MapSummary s;
@@ -158,6 +159,7 @@ struct TuneArgs {
 
 int RunTune(const TuneArgs& a) {
   const Resolved r = Resolve(a.model, kPidGains);
+  if (!a.history.empty()) RequireWritableFile("history", a.history);
   if (a.algorithm != "isres+cobyla") {
     throw invalid_argument("algorithm", "algorithm = '" + a.algorithm +
                            "' is unknown: allowed isres+cobyla");
@@ -177,6 +179,14 @@ int RunTune(const TuneArgs& a) {
                                                      : ProgressCallback());
   }
   if (!a.history.empty()) s.HistoryTable().Write(a.history);
+  if (!a.model.out.empty()) {  // the tuned gains, one row
+    CsvTable t({"k1", "k2", "k3", "h0", "objective", "feasible", "paper_objective", "evaluations"},
+               {CommandProvenance(r, "tune") + " objective " + a.objective});
+    t.AddTextRow({FormatNumber(s.gains.k1), FormatNumber(s.gains.k2), FormatNumber(s.gains.k3),
+                  FormatNumber(s.gains.h0), FormatNumber(s.objective), s.feasible ? "1" : "0",
+                  FormatNumber(s.paper_objective), std::to_string(s.evaluations)});
+    t.Write(a.model.out);
+  }
   if (a.model.json) {
     json j = Envelope(r.model, r.controller);
     j["objective_name"] = a.objective;

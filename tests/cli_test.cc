@@ -2,8 +2,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -176,12 +178,37 @@ TEST(CliEquilibria, JsonListsEquilibriaThresholdAndFolds) {
   // golden_smooth.json inclined_PD.P.cases[1]: center 0.055084273729660946 (stable focus, k2 > 0)
   EXPECT_NEAR(j["equilibria"][1]["alpha"].get<double>(), 0.055084273729660946, 1e-10);
   EXPECT_EQ(j["equilibria"][1]["type"], "stable_focus");
-  for (const char* key : {"alpha", "type", "eigenvalues", "energy", "beta_ddot", "tangent"}) {
+  for (const char* key : {"alpha", "type", "eigenvalues", "energy", "beta_ddot", "tangent", "enclosure", "certified"}) {
     EXPECT_TRUE(j["equilibria"][0].contains(key)) << key;
   }
   EXPECT_NEAR(j["k1_threshold"].get<double>(), reference::kPaperK1Threshold, 1e-12);
   ASSERT_GE(j["folds"].size(), 1u);
   EXPECT_NEAR(j["folds"][0]["value"].get<double>(), 1.1826397142731022, 1e-9);
+}
+
+TEST(CliEquilibria, JsonListsEachEnclosureAndTheCertificate) {
+  // Issue 11 (a): 2.7e-11 above the incline fold (golden_smooth.json inclined_PD.P.k1_saddle_node)
+  const auto r = RunCli("equilibria --surface incline --eps 0.2 --k1 1.1826397143 --k2 0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_TRUE(j["undecided"].empty());
+  ASSERT_EQ(j["equilibria"].size(), 3u);
+  for (const auto& e : j["equilibria"]) {
+    ASSERT_EQ(e["enclosure"].size(), 2u);
+    EXPECT_LE(e["enclosure"][0].get<double>(), e["alpha"].get<double>());
+    EXPECT_GE(e["enclosure"][1].get<double>(), e["alpha"].get<double>());
+    EXPECT_TRUE(e["certified"].get<bool>());
+  }
+  EXPECT_LT(j["equilibria"][1]["enclosure"][1].get<double>(), j["equilibria"][2]["enclosure"][0].get<double>());
+  // At the fold itself the double root is an undecided cell, and the search is not certified.
+  const auto f = RunCli("equilibria --surface incline --eps 0.2 --k1 1.1826397142731022 --k2 0 --json");
+  ASSERT_EQ(f.status, 0) << f.err;
+  const auto k = nlohmann::json::parse(f.out);
+  EXPECT_FALSE(k["certified"].get<bool>());
+  ASSERT_EQ(k["undecided"].size(), 1u);
+  EXPECT_LE(k["undecided"][0][0].get<double>(), 0.4415560493);
+  EXPECT_GE(k["undecided"][0][1].get<double>(), 0.4415560493);
 }
 
 TEST(CliSeparatrix, JsonDescribesTheBoundingCurveAndWritesIt) {
@@ -363,6 +390,63 @@ TEST(CliHelp, HelpAndVersionExitZero) {
   const auto v = RunCli("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_THAT(v.out, HasSubstr("0."));
+}
+
+// Issue 12: an output that cannot be written is refused before any work, naming the option.
+struct BadOutput {
+  std::string command;  // with PATH for the output
+  std::string option;   // the option the message names
+};
+
+class CliBadOutput : public ::testing::TestWithParam<BadOutput> {};
+
+TEST_P(CliBadOutput, IsRefusedUpFrontWithStatus2NamingTheOption) {
+  for (const std::string& path : std::vector<std::string>{"/nonexistent/dir/x.csv", fs::temp_directory_path().string(), "/dev/full"}) {
+    std::string command = GetParam().command;
+    command.replace(command.find("PATH"), 4, path);
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = RunCli(command);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(GetParam().option + ": ")) << command;
+    EXPECT_THAT(r.err, HasSubstr("allowed")) << command;
+    EXPECT_LT(seconds, 5.0) << command << ": refused after the work, not before";
+  }
+  EXPECT_FALSE(fs::exists("/dev/full") && !fs::is_character_file("/dev/full"));  // never replaced
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Outputs, CliBadOutput,
+    ::testing::Values(BadOutput{"simulate --tau 5 --out PATH", "--out"},
+                      BadOutput{"basin --grid 40x40 --out PATH", "--out"},
+                      BadOutput{"map --x k2:0:1:41 --y k3:0:1:41 --boundary-out PATH", "--boundary-out"},
+                      BadOutput{"tune --objective decay --bound k1:0.5:5 --global-evaluations 50 --local-evaluations 20 --history PATH", "--history"},
+                      BadOutput{"derive --latex PATH", "--latex"}),
+    [](const ::testing::TestParamInfo<BadOutput>& info) {
+      return info.param.command.substr(0, info.param.command.find(' '));
+    });
+
+TEST(CliOutput, ASymlinkIsFollowedAndKept) {
+  const fs::path target = TempPath("target.csv"), link = TempPath("link.csv");
+  fs::remove(link);
+  { std::ofstream(target) << "old\n"; }
+  fs::create_symlink(target, link);
+  const auto r = RunCli("simulate --tau 1 --out " + link.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_THAT(testing::ReadFile(target), HasSubstr("tau,alpha"));
+  fs::remove(link);
+  fs::remove(target);
+}
+
+TEST(CliOutput, TuneWritesItsGainsToOut) {
+  const fs::path csv = TempPath("tuned.csv");
+  fs::remove(csv);
+  const auto r = RunCli("tune --objective decay --bound k1:0.5:5 --bound k2:0.01:2 --bound k3:0:1 --global-evaluations 40 --local-evaluations 20 --history '' --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(testing::ReadFile(csv), HasSubstr("k1,k2,k3,h0,objective,feasible"));
+  fs::remove(csv);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -13,7 +14,86 @@
 
 namespace wip {
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The file a path names: a symlink's target (so that the link is kept, its target replaced).
+std::string Target(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(path, ec))) {
+    const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
+    if (!ec) return resolved.string();
+  }
+  return path;
+}
+
+// The directory a new file or directory at `path` is created in.
+fs::path ParentOf(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? fs::path(".") : parent;
+}
+
+void RequireWritableParent(const std::string& field, const std::string& path) {
+  const fs::path parent = ParentOf(path);
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw invalid_argument(field, fmt::format("{} = '{}': directory '{}' does not exist: allowed a "
+                                              "path in an existing, writable directory",
+                                              field, path, parent.string()));
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw invalid_argument(field, fmt::format("{} = '{}': directory '{}' is not writable: allowed "
+                                              "a path in an existing, writable directory",
+                                              field, path, parent.string()));
+  }
+}
+
+}  // namespace
+
+void RequireWritableFile(const std::string& field, const std::string& path) {
+  if (path.empty()) {
+    throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a file path", field));
+  }
+  const std::string target = Target(path);
+  std::error_code ec;
+  const fs::file_status st = fs::status(target, ec);
+  if (fs::exists(st)) {
+    if (fs::is_directory(st)) {
+      throw invalid_argument(field, fmt::format("{} = '{}' is a directory: allowed a file path",
+                                                field, path));
+    }
+    if (!fs::is_regular_file(st)) {
+      throw invalid_argument(field, fmt::format("{} = '{}' is a special file (device, FIFO or "
+                                                "socket): allowed a regular file path",
+                                                field, path));
+    }
+  }
+  RequireWritableParent(field, target);
+}
+
+void RequireWritableDirectory(const std::string& field, const std::string& path) {
+  if (path.empty()) {
+    throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a directory path", field));
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) {
+      throw invalid_argument(field, fmt::format("{} = '{}' exists and is not a directory: allowed "
+                                                "a directory path", field, path));
+    }
+    if (::access(path.c_str(), W_OK) != 0) {
+      throw invalid_argument(field, fmt::format("{} = '{}' is not writable: allowed a writable "
+                                                "directory", field, path));
+    }
+    return;
+  }
+  RequireWritableParent(field, path);
+}
+
+void WriteFileAtomically(const std::string& requested, const std::string& content) {
+  const std::string path = Target(requested);
   const std::string tmp = fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

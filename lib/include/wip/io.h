@@ -11,6 +11,14 @@ namespace wip {
 // when the directory cannot be written.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+// Judges an output file before any work: refuses (wip::invalid_argument naming `field`, e.g. "out")
+// a path whose directory is missing or not writable, a directory, or a special file (a device, a
+// FIFO: never replaced). A symlink is judged by its target, which WriteFileAtomically replaces
+// in place of the link.
+void RequireWritableFile(const std::string& field, const std::string& path);
+// The same for an output directory (a report): it may exist as a directory, or be creatable.
+void RequireWritableDirectory(const std::string& field, const std::string& path);
+
 // A CSV table: header row, one column per quantity, numbers printed with 17 significant digits
 // (round-trip exact), so the same inputs give byte-identical files.
 class CsvTable {
