@@ -93,8 +93,9 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
                 q["certified"].get<bool>() ? "" : "  (undecided: not proved)");
   }
   for (const auto& q : j["blocked_wheel"]) {
-    std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)\n", q["alpha"].get<double>(),
-                q["required_friction"].get<double>(), q["sticks"].get<bool>() ? "sticks" : "slips");
+    std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)%s\n", q["alpha"].get<double>(),
+                q["required_friction"].get<double>(), q["sticks"].get<bool>() ? "sticks" : "slips",
+                q["certified"].get<bool>() ? "" : "  (undecided: not proved)");
   }
   std::printf("  branch fixed point A+ = %.10g: slip beta'' = %.6g, stick alpha'' = %.6g -> %s\n",
               ic.A_branch, ic.slip_beta_ddot, ic.stick_alpha_ddot,
@@ -425,7 +426,7 @@ int RunUneven(const UnevenArgs& a) {
     j["rest_points"] = json::array();
     for (const RestPoint& p : s.rest_points) {
       j["rest_points"].push_back({{"beta", p.beta},
-                                  {"enclosure", EnclosureJson(p.enclosure)},
+                                  {"enclosure", p.certified ? EnclosureJson(p.enclosure) : json(nullptr)},
                                   {"certified", p.certified},
                                   {"z", p.z},
                                   {"eigenvalues", ComplexListJson(p.eigenvalues)},
@@ -441,8 +442,9 @@ int RunUneven(const UnevenArgs& a) {
   }
   std::printf("wip uneven: %s\n", s.message.c_str());
   for (const RestPoint& p : s.rest_points) {
-    std::printf("  rest at beta = %+.8f (z = %+.3g): %s, simulation %s\n", p.beta, p.z,
-                p.stable ? "stable" : "unstable", p.simulation_confirms ? "agrees" : "DISAGREES");
+    std::printf("  rest at beta = %+.8f (z = %+.3g): %s, simulation %s%s\n", p.beta, p.z,
+                p.stable ? "stable" : "unstable", p.simulation_confirms ? "agrees" : "DISAGREES",
+                p.certified ? "" : " (found by a scan, not certified)");
   }
   return 0;
 }

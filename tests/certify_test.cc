@@ -84,11 +84,51 @@ TEST(CertifyRoots, EnclosuresHoldTheRootsOfATranscendentalFunction) {
   }
 }
 
+TEST(CertifyRoots, ACellWhereTheFunctionCannotBeEvaluatedIsNeverProvedRootFree) {
+  // f = x - 0.7, but NaN for x > 0.5 (an overflow): the root there must not be lost.
+  const auto f = [](const Enclosure& e) {
+    if (e.hi > 0.5) return TaylorEnclosure{{NAN, NAN}, {NAN, NAN}, {NAN, NAN}};
+    const Interval x = ToInterval(e);
+    return TaylorEnclosure{ToEnclosure(x - 0.7), {1.0, 1.0}, {0.0, 0.0}};
+  };
+  const RootCertificate c = CertifyRoots(f, 0.0, 1.0);
+  EXPECT_FALSE(c.certified());
+  EXPECT_TRUE(c.roots.empty());
+  bool covered = false;
+  for (const Enclosure& u : c.undecided) covered = covered || u.contains(0.7);
+  EXPECT_TRUE(covered);
+}
+
+TEST(CertifyRoots, CellsThatRunOutAreUndecidedNotDropped) {
+  const auto f = [](const Enclosure& e) {
+    const Interval x = ToInterval(e);
+    return TaylorEnclosure{ToEnclosure(sin(x)), ToEnclosure(cos(x)), ToEnclosure(-sin(x))};
+  };
+  CertifyOptions o;
+  o.initial_grid = 4;
+  o.max_cells = 3;
+  const RootCertificate c = CertifyRoots(f, -10.0, 10.0, o);
+  EXPECT_FALSE(c.certified());
+  double width = 0.0;
+  for (const Enclosure& u : c.undecided) width += u.width();
+  EXPECT_GT(width, 0.0);
+}
+
+TEST(CertifyRoots, ADoubleRootWhereAnUlpExceedsTheFinestCellEndsUndecided) {
+  // ulp(1e5) = 1.5e-11 > min_cell = 1e-12: cells stop at a few ulps instead of looping.
+  const RootCertificate c = CertifyRoots(TwoRoots(1e5, 1e5), 1e5 - 1.0, 1e5 + 1.0);
+  EXPECT_FALSE(c.certified());
+  ASSERT_EQ(c.undecided.size(), 1u);
+  EXPECT_TRUE(c.undecided[0].contains(1e5));
+  EXPECT_LT(c.evaluations, 100000);
+}
+
 TEST(CertifyRoots, BadOptionsNameTheField) {
   CertifyOptions o;
   o.min_cell = 0.0;
   EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), -1, 1, o), "min_cell", "allowed");
   EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), 1, -1), "range", "LO < HI");
+  EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), -1e308, 1e308), "range", "finite width");
 }
 
 // Issue 11 (a): the incline fold (golden_smooth.json inclined_PD.P.k1_saddle_node.k1 =

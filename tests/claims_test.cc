@@ -92,7 +92,7 @@ void ExpectPidVerdict(const Row& r, double zeta, double rho, double k1, double k
   const double S = PaperS(zeta, rho), exact = k2 * (k1 * S - zeta / 2 - 1), paper = k2 * S;
   EXPECT_NEAR(r.numbers.at("k3_max_exact"), exact, 1e-12);
   EXPECT_NEAR(r.numbers.at("k3_max_paper"), paper, 1e-12);
-  if (std::fabs(exact - paper) < 1e-9) {
+  if (std::fabs(exact - paper) <= 1e-9 * std::max(1.0, std::fabs(paper))) {
     EXPECT_EQ(r.verdict, "does not apply");
     EXPECT_EQ(r.numbers.count("k3_counterexample"), 0u);
   } else {
@@ -103,8 +103,8 @@ void ExpectPidVerdict(const Row& r, double zeta, double rho, double k1, double k
   }
 }
 
-TEST(Claims, PaperStudyVerdictsFollowTheReferences) {
-  const auto c = ClaimsOf(PaperStudy(), "paper");
+// Every claim but the PID one at the paper's zeta, rho and gains, from the reference files.
+void ExpectPaperVerdicts(const std::map<std::string, Row>& c) {
   const double zeta = reference::kZeta, rho = reference::kRho;
   // ERRATA row 25: the printed threshold is right (golden_smooth.json horizontal_PD.P.k1_threshold).
   EXPECT_EQ(c.at("flat_three_equilibria").verdict, "correct");
@@ -121,7 +121,6 @@ TEST(Claims, PaperStudyVerdictsFollowTheReferences) {
   EXPECT_NEAR(c.at("theorem_3").numbers.at("beta_ddot"), 0.2614978229791054, 1e-9);
   EXPECT_EQ(c.at("loop_bounds_caught").verdict, "correct");
   EXPECT_NEAR(c.at("loop_bounds_caught").numbers.at("area"), 0.7804679903829641, 1e-8);
-  ExpectPidVerdict(c.at("pid_condition"), zeta, rho, 1.5, 0.2);
   // physical needs k1 > 4.8387 (kPhysicalK1Threshold): 1.5 does not stabilise it.
   EXPECT_NEAR(PhysicalThreshold(zeta, rho), reference::kPhysicalK1Threshold, 1e-12);
   EXPECT_EQ(c.at("k1_stabilises_physical").verdict, "wrong");
@@ -140,8 +139,16 @@ TEST(Claims, PaperStudyVerdictsFollowTheReferences) {
   EXPECT_NEAR(c.at("a_plus").numbers.at("A_plus_root"), pid["A_plus"].get<double>(), 1e-12);
   EXPECT_EQ(c.at("a_plus_stationary").verdict, "wrong");
   EXPECT_NEAR(c.at("a_plus_stationary").numbers.at("stick_alpha_ddot"), pid["stick_alphaddot_at_Aplus"].get<double>(), 1e-12);
+  // golden_soft.json pid.exact.IC1_bd0: the exact (noise-free) solution switches, periodically.
   EXPECT_EQ(c.at("switching_random").verdict, "wrong");
+  EXPECT_GT(GoldenSoft()["pid"]["exact"]["IC1_bd0"]["events"].size(), 2u);
   EXPECT_EQ(c.at("pid_soft").verdict, "correct");
+}
+
+TEST(Claims, PaperStudyVerdictsFollowTheReferences) {
+  const auto c = ClaimsOf(PaperStudy(), "paper");
+  ExpectPaperVerdicts(c);
+  ExpectPidVerdict(c.at("pid_condition"), reference::kZeta, reference::kRho, 1.5, 0.2);
 }
 
 TEST(Claims, AtZetaOneHalfThePhysicalPresetIsStabilisedByThePapersGain) {
@@ -173,6 +180,7 @@ TEST(Claims, WhereThePapersPidBoundEqualsTheExactOneTheClaimDoesNotApply) {
   EXPECT_NEAR(1 + 6 / reference::kPaperS, 2.1450381679, 1e-10);
   ExpectPidVerdict(c.at("pid_condition"), reference::kZeta, reference::kRho, 2.1450381679, 0.2);
   EXPECT_EQ(c.at("pid_condition").verdict, "does not apply");
+  ExpectPaperVerdicts(c);  // the other claims do not read [pid]
 }
 
 TEST(Claims, PremisesThatFailMakeTheClaimNotApply) {
@@ -185,6 +193,10 @@ TEST(Claims, PremisesThatFailMakeTheClaimNotApply) {
   EXPECT_EQ(c.at("alpha_s_sign").verdict, ClaimVerdict::kDoesNotApply);     // needs eps != 0
   EXPECT_EQ(c.at("theorem_3").verdict, ClaimVerdict::kDoesNotApply);        // needs eps != 0
   EXPECT_EQ(c.at("loop_bounds_caught").verdict, ClaimVerdict::kDoesNotApply);  // no loop given
+  // No soft-ground runs given: none of the soft claims is decided.
+  for (const char* id : {"soft_pd", "beta_linear", "a_plus", "a_plus_stationary", "switching_random", "pid_soft"}) {
+    EXPECT_EQ(c.at(id).verdict, ClaimVerdict::kDoesNotApply) << id;
+  }
   for (const auto& [id, claim] : c) EXPECT_FALSE(claim.reason.empty()) << id;
 }
 

@@ -1,4 +1,5 @@
 // The command line's contract (CLI.md): JSON fields, CSV output, and the error channel.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -410,10 +411,37 @@ TEST_P(CliBadOutput, IsRefusedUpFrontWithStatus2NamingTheOption) {
     EXPECT_EQ(r.status, 2) << command << ": " << r.err;
     EXPECT_EQ(Lines(r.err), 1) << r.err;
     EXPECT_THAT(r.err, HasSubstr(GetParam().option + ": ")) << command;
+    EXPECT_THAT(r.err, HasSubstr(path)) << command;
     EXPECT_THAT(r.err, HasSubstr("allowed")) << command;
     EXPECT_LT(seconds, 5.0) << command << ": refused after the work, not before";
   }
   EXPECT_FALSE(fs::exists("/dev/full") && !fs::is_character_file("/dev/full"));  // never replaced
+}
+
+TEST(CliOutput, AFifoIsRefusedAndKept) {
+  const fs::path fifo = TempPath("fifo.csv");
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto r = RunCli("simulate --tau 1 --out " + fifo.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--out: "));
+  EXPECT_THAT(r.err, HasSubstr("special file"));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  fs::remove(fifo);
+}
+
+TEST(CliOutput, AReportOutThatIsAFileOrInAMissingDirectoryIsRefusedBeforeAnyWork) {
+  const fs::path file = TempPath("not-a-dir");
+  { std::ofstream(file) << "x\n"; }
+  for (const std::string& out : {file.string(), std::string("/nonexistent/dir/report")}) {
+    const auto r = RunCli("report --out " + out);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--out: "));
+    EXPECT_THAT(r.err, HasSubstr(out));
+  }
+  EXPECT_EQ(testing::ReadFile(file), "x\n");
+  fs::remove(file);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -426,6 +454,19 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadOutput>& info) {
       return info.param.command.substr(0, info.param.command.find(' '));
     });
+
+TEST(CliOutput, ADanglingSymlinkIsKeptAndItsTargetCreated) {
+  const fs::path target = TempPath("dangling-target.csv"), link = TempPath("dangling.csv");
+  fs::remove(link);
+  fs::remove(target);
+  fs::create_symlink(target, link);
+  const auto r = RunCli("simulate --tau 1 --out " + link.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_THAT(testing::ReadFile(target), HasSubstr("tau,alpha"));
+  fs::remove(link);
+  fs::remove(target);
+}
 
 TEST(CliOutput, ASymlinkIsFollowedAndKept) {
   const fs::path target = TempPath("target.csv"), link = TempPath("link.csv");

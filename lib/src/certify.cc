@@ -20,7 +20,8 @@ using boost::numeric::zero_in;
 
 // kOpenInNoise: open, and f at the cell's midpoint cannot be told from zero in double precision
 // (the neighbourhood of a double root): bisecting further down to min_cell would not decide it.
-enum class Outcome { kRootFree, kOneRoot, kOpen, kOpenInNoise };
+// kUnevaluable: f overflowed or gave NaN on the cell: undecided at once (bisecting would not help).
+enum class Outcome { kRootFree, kOneRoot, kOpen, kOpenInNoise, kUnevaluable };
 
 class Certifier {
  public:
@@ -53,16 +54,21 @@ class Certifier {
           ++out_.root_cells;
           if (root.enclosure.hi >= lo && root.enclosure.lo <= hi) out_.roots.push_back(root);
           break;
+        case Outcome::kUnevaluable: Undecided(cell); break;
         case Outcome::kOpen:
         case Outcome::kOpenInNoise:
           if (cell.width() < o_.min_cell ||
               (outcome == Outcome::kOpenInNoise && cell.width() < o_.noise_cell)) {
             Undecided(cell);
-          } else {
-            const double m = PartitionPoint(cell.mid(), cell.width());
-            stack.push_back({m, cell.hi});
-            stack.push_back({cell.lo, m});
+            break;
           }
+          const double m = PartitionPoint(cell.mid(), cell.width());
+          if (!(m > cell.lo && m < cell.hi)) {  // a cell of a few ulps: it cannot be split
+            Undecided(cell);
+            break;
+          }
+          stack.push_back({m, cell.hi});
+          stack.push_back({cell.lo, m});
           break;
       }
     }
@@ -75,8 +81,15 @@ class Certifier {
     ++out_.evaluations;
     return f_(ToEnclosure(x));
   }
-  Interval ValueAt(double x) { return ToInterval(Eval(Interval(x)).f); }
-  bool MayVanishAt(double x) { return zero_in(ValueAt(x)); }
+  static bool Finite(const Enclosure& e) {
+    return std::isfinite(e.lo) && std::isfinite(e.hi) && e.lo <= e.hi;
+  }
+  static bool Finite(const TaylorEnclosure& t) { return Finite(t.f) && Finite(t.df) && Finite(t.ddf); }
+  // Whether f may vanish at x (or cannot be evaluated there).
+  bool MayVanishAt(double x) {
+    const Enclosure e = Eval(Interval(x)).f;
+    return !Finite(e) || (e.lo <= 0.0 && 0.0 <= e.hi);
+  }
 
   // p, or a point near it where f is proved nonzero, so that no root sits on a cell boundary.
   double PartitionPoint(double p, double width) {
@@ -91,6 +104,8 @@ class Certifier {
     const Interval X = ToInterval(cell);
     const double m = cell.mid();
     const TaylorEnclosure tx = Eval(X), tm = Eval(Interval(m));
+    // An evaluation that overflowed or produced NaN proves nothing: the cell stays open.
+    if (!Finite(tx) || !Finite(tm)) return Outcome::kUnevaluable;
     // f(X) by the natural and the centred (mean-value) forms.
     const Interval value = intersect(ToInterval(tx.f), ToInterval(tm.f) + ToInterval(tx.df) * (X - m));
     if (!zero_in(value)) return Outcome::kRootFree;
@@ -102,7 +117,9 @@ class Certifier {
     if (!overlap(newton, X)) return Outcome::kRootFree;
     const bool inside = newton.lower() > cell.lo && newton.upper() < cell.hi;
     if (!inside) {
-      const Interval fa = ValueAt(cell.lo), fb = ValueAt(cell.hi);
+      const Enclosure ea = Eval(Interval(cell.lo)).f, eb = Eval(Interval(cell.hi)).f;
+      if (!Finite(ea) || !Finite(eb)) return Outcome::kUnevaluable;
+      const Interval fa = ToInterval(ea), fb = ToInterval(eb);
       const bool same_sign = (fa.lower() > 0 && fb.lower() > 0) || (fa.upper() < 0 && fb.upper() < 0);
       if (same_sign) return Outcome::kRootFree;
       const bool opposite = (fa.upper() < 0 && fb.lower() > 0) || (fa.lower() > 0 && fb.upper() < 0);
@@ -117,6 +134,7 @@ class Certifier {
     for (int i = 0; i < 64; ++i) {
       const double c = boost::numeric::median(y);
       const TaylorEnclosure ty = Eval(y), tc = Eval(Interval(c));
+      if (!Finite(ty) || !Finite(tc)) break;
       const Interval d = intersect(intersect(ToInterval(ty.df), slope),
                                    ToInterval(tc.df) + ToInterval(ty.ddf) * (y - c));
       const Interval next = intersect(c - ToInterval(tc.f) / d, y);
@@ -131,6 +149,13 @@ class Certifier {
     out_.undecided.push_back(cell);
   }
 
+  bool RootBetween(double a, double b) const {
+    for (const CertifiedRoot& r : out_.roots) {
+      if (r.enclosure.hi >= a && r.enclosure.lo <= b) return true;
+    }
+    return false;
+  }
+
   void Finish(double lo, double hi) {
     std::sort(out_.roots.begin(), out_.roots.end(),
               [](const CertifiedRoot& x, const CertifiedRoot& y) { return x.value < y.value; });
@@ -140,8 +165,9 @@ class Certifier {
     for (const Enclosure& e : out_.undecided) {
       if (e.hi < lo || e.lo > hi) continue;
       // Undecided cells of one cluster (a double root's neighbourhood, cut by root-free cells)
-      // are reported as one enclosure.
-      if (!merged.empty() && e.lo - merged.back().hi <= std::max(merged.back().width(), e.width())) {
+      // are reported as one enclosure; never across a proved root.
+      if (!merged.empty() && e.lo - merged.back().hi <= std::max(merged.back().width(), e.width()) &&
+          !RootBetween(merged.back().hi, e.lo)) {
         merged.back().hi = std::max(merged.back().hi, e.hi);
       } else {
         merged.push_back(e);
@@ -196,9 +222,9 @@ double Polish(const Enclosure& enclosure, double start,
 RootCertificate CertifyRoots(const EnclosedFunction& f, double lo, double hi,
                              const CertifyOptions& options) {
   options.Validate();
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi) || !std::isfinite(hi - lo)) {
     throw invalid_argument("range", fmt::format("range = [{:g}, {:g}] is out of range: allowed "
-                                                "finite LO < HI", lo, hi));
+                                                "finite LO < HI with a finite width", lo, hi));
   }
   return Certifier(f, options).Run(lo, hi);
 }

@@ -54,7 +54,7 @@ double MaxRealPart(const std::vector<std::complex<double>>& roots) {
 // The equilibrium at alpha = 0 of a flat-ground model (always one there with h0 = 0).
 const Equilibrium* Upright(const std::vector<Equilibrium>& all) {
   for (const Equilibrium& e : all) {
-    if (e.enclosure.contains(0.0) || std::fabs(e.alpha) < 1e-12) return &e;
+    if (e.certified && e.enclosure.contains(0.0)) return &e;
   }
   return nullptr;
 }
@@ -65,13 +65,16 @@ Claim ThreeEquilibriaAboveThreshold(const ClaimInputs& in) {
   const double k1_star = K1Threshold(m);  // the paper's (zeta + 2)/(2(p + q))
   const auto below = FindEquilibria(m, Gained(k1_star * (1 - 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
   const auto above = FindEquilibria(m, Gained(k1_star * (1 + 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
-  const bool holds = below.certified && above.certified && below.equilibria.size() == 1 &&
-                     above.equilibria.size() == 3;
-  c.verdict = holds ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
-  c.reason = "certified equilibria in $|\\alpha|<\\pi/2$ just below and above the printed $k_1^*$";
   c.evidence = {{"k1_threshold", "k_1^*", k1_star},
                 {"equilibria_below", "n(k_1^*(1-10^{-6}))", double(below.equilibria.size())},
                 {"equilibria_above", "n(k_1^*(1+10^{-6}))", double(above.equilibria.size())}};
+  if (!below.certified || !above.certified) {
+    c.reason = "the equilibrium counts are not certified here";
+    return c;
+  }
+  const bool holds = below.equilibria.size() == 1 && above.equilibria.size() == 3;
+  c.verdict = holds ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.reason = "certified equilibria in $|\\alpha|<\\pi/2$ just below and above the printed $k_1^*$";
   return c;
 }
 
@@ -218,10 +221,15 @@ Claim GainStabilisesTheRobot(const ClaimInputs& in) {
 
 Claim SoftPdSettles(const ClaimInputs& in) {
   Claim c = NewClaim("soft_pd", "PD on soft ground: $\\alpha$ settles, the wheel accelerates");
+  if (!in.soft_computed) {
+    c.reason = "no PD run on soft ground in this study";
+    return c;
+  }
   c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", in.soft_pd_alpha_dot_final},
                 {"beta_ddot", "\\ddot\\beta", in.soft_pd_beta_ddot}};
+  c.evidence.push_back({"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(in.soft_pd_final_mode)});
   const bool settles = std::fabs(in.soft_pd_alpha_dot_final) < 1e-6;
-  const bool accelerates = std::fabs(in.soft_pd_beta_ddot) > 1e-9;
+  const bool accelerates = in.soft_pd_final_mode != 0 && std::fabs(in.soft_pd_beta_ddot) > 1e-9;
   c.verdict = settles && accelerates ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = fmt::format("$\\alpha$ {}; the wheel {}", settles ? "settles" : "does not settle",
                          accelerates ? "accelerates" : "does not accelerate");
@@ -268,16 +276,15 @@ Claim BetaIsLinear(const ClaimInputs& in) {
 Claim BlockedWheelThreshold(const ClaimInputs& in) {
   Claim c = NewClaim("blocked_wheel_threshold", "blocked wheel stable iff $k_1>\\zeta/\\rho$");
   const Model m(in.params, Preset::kPaper, Soft{in.nu_pid});
-  const double k2 = in.k2 > 0.0 ? in.k2 : 0.05;
+  const double k2 = in.k2 > 0.0 ? in.k2 : 0.05;  // the threshold in k1 needs some damping
   auto stable = [&](double k1) {  // the blocked upright alpha = 0, from its eigenvalues
     return MaxRealPart(BlockedWheelEigenvalues(m, Gained(k1, k2), 0.0)) < 0.0;
   };
   const double printed = in.params.zeta() / in.params.rho();
   double lo = 0.0, hi = 4.0 * printed;
-  c.evidence = {{"printed", "\\zeta/\\rho", printed}};
+  c.evidence = {{"printed", "\\zeta/\\rho", printed}, {"k2", "k_2", k2}};
   if (stable(lo) || !stable(hi)) {
     c.reason = "the blocked upright does not change stability in $[0, 4\\zeta/\\rho]$";
-    c.verdict = ClaimVerdict::kWrong;
     return c;
   }
   for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i) {
@@ -308,8 +315,8 @@ Claim BranchIntegralState(const ClaimInputs& in) {
   const Model m(in.params, in.soft_preset, Soft{nu});
   const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
   c.evidence = {{"A_plus_formula", "A^+", in.inclusion.A_branch}};
-  if (!(g[2] != 0.0) || !(nu > 0.0)) {
-    c.reason = "needs $k_3\\neq0$ and $\\nu>0$";
+  if (!in.soft_computed || !(g[2] != 0.0) || !(nu > 0.0)) {
+    c.reason = "needs the PID run on soft ground, $k_3\\neq0$ and $\\nu>0$";
     return c;
   }
   auto alpha_ddot = [&](double A) {
@@ -330,10 +337,14 @@ Claim BranchPointIsStationary(const ClaimInputs& in) {
   Claim c = NewClaim("a_plus_stationary",
           "$(\\alpha,\\dot\\beta,A)=(0,0,A^\\pm)$ is a semistable stationary solution");
   const InclusionCheck& ic = in.inclusion;
+  if (!in.soft_computed) {
+    c.reason = "no PID run on soft ground in this study";
+    return c;
+  }
   c.evidence = {{"slip_beta_ddot", "\\ddot\\beta_{\\mathrm{slip}}", ic.slip_beta_ddot},
                 {"stick_alpha_ddot", "\\ddot\\alpha_{\\mathrm{stick}}", ic.stick_alpha_ddot}};
-  const bool stationary = std::fabs(ic.slip_beta_ddot) <= 1e-12 && std::fabs(ic.stick_alpha_ddot) <= 1e-12;
-  c.verdict = stationary ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  // The library's test (CheckBranchFixedPoint): both accelerations zero to 1e-14.
+  c.verdict = ic.equilibrium_of_inclusion ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = "a stationary point of the inclusion needs both accelerations zero there";
   return c;
 }
@@ -342,9 +353,8 @@ Claim SwitchingIsRounding(const ClaimInputs& in) {
   Claim c = NewClaim("switching_random", "switching comes from rounding errors; the period is random");
   const CycleSummary& cy = in.cycle;
   c.evidence = {{"period", "T", cy.period}, {"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std}};
-  if (cy.switch_times.empty()) {
-    c.reason = "the exact solution never switches";
-    c.verdict = ClaimVerdict::kCorrect;
+  if (!in.soft_computed || cy.switch_times.empty()) {
+    c.reason = in.soft_computed ? "the exact solution never switches" : "no PID run on soft ground in this study";
     return c;
   }
   c.verdict = ClaimVerdict::kWrong;
@@ -356,10 +366,18 @@ Claim SwitchingIsRounding(const ClaimInputs& in) {
 Claim PidCannotStabiliseSoft(const ClaimInputs& in) {
   Claim c = NewClaim("pid_soft", "the PID cannot stabilise the WIP on soft ground");
   const CycleSummary& cy = in.cycle;
+  if (!in.soft_computed) {
+    c.reason = "no PID run on soft ground in this study";
+    return c;
+  }
   c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
-  const bool never_rests = cy.periodic && cy.beta_dot.hi > 1e-9;
+  // Stabilised means coming to rest at the upright: the wheel still turning over the last cycle
+  // (or a cycle that never closes) means it does not.
+  const bool never_rests = cy.periodic || cy.beta_dot.hi > 1e-9;
   c.verdict = never_rests ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
-  if (never_rests && cy.alpha.hi < 0.5) c.qualifier = "in substance: the tilt stays small";
+  if (never_rests && cy.periodic) {
+    c.qualifier = fmt::format("in substance: a stick-slip cycle with |alpha| <= {:.3g}", cy.alpha.hi);
+  }
   c.reason = never_rests ? "a stick--slip cycle persists: the robot never comes to rest"
                          : "the motion does not settle into a cycle";
   return c;

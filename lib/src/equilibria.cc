@@ -31,7 +31,9 @@ Stationary<T> StationaryTerms(const Coefficients& k, double zeta, const T& eps, 
                               double h0, double phi, const T& alpha) {
   using std::cos;
   using std::sin;
-  // Every constant enters as T, so that an Interval evaluation encloses the exact value.
+  // Every constant enters as T, so that an Interval evaluation encloses the exact value of G with
+  // the model's coefficients as the doubles they are (gamma, p, q, sigma are rounded once, in
+  // CoefficientsOf): the certificate is for the G the library evaluates.
   const T th = alpha - k.sigma * eps;
   const T s = sin(th), c = cos(th), se = sin(eps);
   const T h = T(h0) + k1 * alpha;
@@ -165,8 +167,9 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   }
 
   Scalar G{model, gains, phi, &summary.function_evaluations};
-  const RootCertificate proof = CertifyRoots(EnclosedStationary(model, gains, phi), options.lo,
-                                             options.hi, options.Certification());
+  const EnclosedFunction enclosed = EnclosedStationary(model, gains, phi);
+  const RootCertificate proof =
+      CertifyRoots(enclosed, options.lo, options.hi, options.Certification());
   summary.function_evaluations += proof.evaluations;
   summary.cells = proof.root_free_cells + proof.root_cells + proof.undecided_cells;
   summary.root_free_cells = proof.root_free_cells;
@@ -185,9 +188,14 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   for (const CertifiedRoot& r : proof.roots) {
     roots.push_back({Polish(r.enclosure, r.value, value_and_slope), r.enclosure, true});
   }
-  // An undecided cell is kept as a candidate double root at G's extremum in it: flagged, never lost.
+  // An undecided cell where G may vanish at its extremum is kept as a candidate double root there:
+  // flagged (tangent, not certified), never lost. Every undecided cell is in summary.undecided.
   for (const Enclosure& u : proof.undecided) {
-    roots.push_back({ExtremumOf(G, u.lo, u.hi, G(u.lo), G(u.hi)), u, false});
+    const Stationary<double> ta = G(u.lo), tb = G(u.hi);
+    if (!std::isfinite(ta.dg) || !std::isfinite(tb.dg)) continue;  // G overflows: listed only
+    const double x = ExtremumOf(G, u.lo, u.hi, ta, tb);
+    const Enclosure gx = enclosed({x, x}).f;
+    if (gx.lo <= 0.0 && 0.0 <= gx.hi) roots.push_back({x, u, false});
   }
   std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.alpha < y.alpha; });
 

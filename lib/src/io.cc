@@ -18,14 +18,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The file a path names: a symlink's target (so that the link is kept, its target replaced).
+// The file a path names: a symlink's final target, followed hop by hop (a dangling link names
+// the file it would create), so that the link is kept and its target replaced. A loop throws.
 std::string Target(const std::string& path) {
+  fs::path p(path);
   std::error_code ec;
-  if (fs::is_symlink(fs::symlink_status(path, ec))) {
-    const fs::path resolved = fs::weakly_canonical(fs::path(path), ec);
-    if (!ec) return resolved.string();
+  for (int hop = 0; hop < 40; ++hop) {
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p.string();
+    const fs::path next = fs::read_symlink(p, ec);
+    if (ec) return p.string();
+    p = next.is_absolute() ? next : p.parent_path() / next;
   }
-  return path;
+  throw invalid_argument("out", fmt::format("'{}' is a loop of symbolic links: allowed a file path", path));
 }
 
 // The directory a new file or directory at `path` is created in.
@@ -42,7 +46,7 @@ void RequireWritableParent(const std::string& field, const std::string& path) {
                                               "path in an existing, writable directory",
                                               field, path, parent.string()));
   }
-  if (::access(parent.c_str(), W_OK) != 0) {
+  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
     throw invalid_argument(field, fmt::format("{} = '{}': directory '{}' is not writable: allowed "
                                               "a path in an existing, writable directory",
                                               field, path, parent.string()));
@@ -55,7 +59,12 @@ void RequireWritableFile(const std::string& field, const std::string& path) {
   if (path.empty()) {
     throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a file path", field));
   }
-  const std::string target = Target(path);
+  std::string target;
+  try {
+    target = Target(path);
+  } catch (const invalid_argument& e) {
+    throw invalid_argument(field, fmt::format("{} = {}", field, e.what()));
+  }
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);
   if (fs::exists(st)) {
@@ -83,7 +92,7 @@ void RequireWritableDirectory(const std::string& field, const std::string& path)
       throw invalid_argument(field, fmt::format("{} = '{}' exists and is not a directory: allowed "
                                                 "a directory path", field, path));
     }
-    if (::access(path.c_str(), W_OK) != 0) {
+    if (::access(path.c_str(), W_OK | X_OK) != 0) {
       throw invalid_argument(field, fmt::format("{} = '{}' is not writable: allowed a writable "
                                                 "directory", field, path));
     }
@@ -109,6 +118,25 @@ void WriteFileAtomically(const std::string& requested, const std::string& conten
     std::remove(tmp.c_str());
     throw std::runtime_error(fmt::format("cannot rename {} to {}", tmp, path));
   }
+}
+
+std::string TexText(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '^') {
+      out += "\\textasciicircum{}";
+    } else if (ch == '~') {
+      out += "\\textasciitilde{}";
+    } else if (ch == '\\') {
+      out += "\\textbackslash{}";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
 }
 
 std::string FormatNumber(double value) {

@@ -105,26 +105,6 @@ std::string PresetTex(Preset p) {
 // act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
 double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
 
-// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves).
-std::string TexText(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
-      out += '\\';
-      out += ch;
-    } else if (ch == '^') {
-      out += "\\textasciicircum{}";
-    } else if (ch == '~') {
-      out += "\\textasciitilde{}";
-    } else if (ch == '\\') {
-      out += "\\textbackslash{}";
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
-
 // Text for LaTeX, with a break allowed inside the paper's long camel-case \label names.
 std::string Breakable(const std::string& label) {
   std::string out;
@@ -280,8 +260,8 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
     for (Preset q : st_.presets) {
       const wip::Model mq = MakeModel(q);
       const double g = GainScale(q, params_.rho());
-      const auto conservative = FindEquilibria(mq, Pd(st_.k1 * g, 0.0)).equilibria;
-      const auto damped = FindEquilibria(mq, Pd(st_.k1 * g, st_.k2 * g)).equilibria;
+      const auto conservative = Equilibria(mq, Pd(st_.k1 * g, 0.0));
+      const auto damped = Equilibria(mq, Pd(st_.k1 * g, st_.k2 * g));
       for (size_t i = 0; i < damped.size(); ++i) {
         const Equilibrium& e = damped[i];
         const std::string t0(i < conservative.size() ? ToString(conservative[i].type) : "");
@@ -325,7 +305,7 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
     std::string counts;
     for (size_t i = 0; i < st_.k1_graphical.size(); ++i) {
       lines += fmt::format("\\addplot[blue,dashed] table[x=alpha,y=line{},col sep=comma,comment chars={{\\#}}] {{incline-graphical.csv}};\n", i);
-      const auto eqs = FindEquilibria(m, Pd(st_.k1_graphical[i] * g, 0.0)).equilibria;
+      const auto eqs = Equilibria(m, Pd(st_.k1_graphical[i] * g, 0.0));
       counts += fmt::format("{}$k_1={}$: {} crossing{} at", i ? "; " : "", M(st_.k1_graphical[i] * g), eqs.size(), eqs.size() == 1 ? "" : "s");
       for (const auto& e : eqs) counts += " " + N(e.alpha, 8);
     }
@@ -502,6 +482,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     std::string branch_rows;
     for (int s : {1, -1}) {
       for (const BranchEquilibrium& e : BranchEquilibria(mb, Pd(k1, st_.soft_pd_gains[1] * g), s)) {
+        ++(e.equilibrium.certified ? certified_roots_ : undecided_cells_);
         bt.AddTextRow({std::to_string(s), FormatNumber(e.equilibrium.alpha), std::string(ToString(e.equilibrium.type)),
                        FormatNumber(e.equilibrium.beta_ddot), e.is_virtual ? "1" : "0"});
         branch_rows += fmt::format("${:+d}$ & {} & {} & {} & {}\\\\\n", s, N(e.equilibrium.alpha), TexText(std::string(ToString(e.equilibrium.type))),
@@ -538,7 +519,8 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     }
     Key("soft_pd_linear_fit_residual", residual);
     claims_.soft_pd_alpha_dot_final = pd.final.alpha_dot;
-    claims_.soft_pd_beta_ddot = pd_accel;
+    claims_.soft_pd_final_mode = pd.final_mode;
+    claims_.soft_pd_beta_ddot = pd.final_mode != 0 ? pd_accel : 0.0;
     for (const auto& q : pd.trajectory) {
       if (q.tau >= 100) claims_.soft_pd_beta_window.push_back({q.tau, q.state.beta});
     }
@@ -566,6 +548,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     inclusion_ = CheckBranchFixedPoint(mpid, cpid);
     claims_.inclusion = inclusion_;
     claims_.cycle = cycle_;
+    claims_.soft_computed = true;
     Key("soft_A_plus", inclusion_.A_branch);
     Key("soft_first_stick_entry", cycle_.first_stick_entry);
     Key("soft_first_switch", cycle_.first_switch);
@@ -799,7 +782,17 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     Csv("claims.csv", t);
   }
 
+  // The certified equilibria of a table, counted for key-numbers.csv (certify.h).
+  std::vector<Equilibrium> Equilibria(const wip::Model& m, const Controller& c) {
+    const EquilibriaSummary s = FindEquilibria(m, c);
+    certified_roots_ += static_cast<long>(s.equilibria.size() - s.undecided.size());
+    undecided_cells_ += static_cast<long>(s.undecided.size());
+    return s.equilibria;
+  }
+
   void WriteKeyNumbers() {
+    Key("equilibria_certified_roots", static_cast<double>(certified_roots_));
+    Key("equilibria_undecided_cells", static_cast<double>(undecided_cells_));
     CsvTable t({"name", "value"}, {Provenance("key numbers of the report")});
     for (const auto& [k, v] : summary_.key_numbers) t.AddTextRow({k, FormatNumber(v)});
     Csv("key-numbers.csv", t);
@@ -863,6 +856,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
   CycleSummary cycle_;
   InclusionCheck inclusion_;
   ClaimInputs claims_;  // what the sections computed that the claims read
+  long certified_roots_ = 0, undecided_cells_ = 0;
 };
 
 }  // namespace

@@ -668,7 +668,10 @@ std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
     return std::make_pair(std::sin(a) - f.c_a * k1 * a, std::cos(a) - f.c_a * k1);
   };
   for (const CertifiedRoot& r : proof.roots) add(Polish(r.enclosure, r.value, point), r.enclosure, true);
-  for (const Enclosure& u : proof.undecided) add(u.mid(), u, false);  // a double root: kept
+  for (const Enclosure& u : proof.undecided) {  // a double root where g may vanish: kept, flagged
+    const Enclosure gm = g({u.mid(), u.mid()}).f;
+    if (gm.lo <= 0.0 && 0.0 <= gm.hi) add(u.mid(), u, false);
+  }
   std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.alpha < y.alpha; });
   return out;
 }

@@ -20,6 +20,7 @@
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/invariants.h"
+#include "wip/io.h"
 #include "wip/linearize.h"
 
 namespace wip::detail {
@@ -123,6 +124,8 @@ ex Map(const ex& e, std::function<ex(const ex&)> f) {
 // c_x^2 = 1 - s_x^2, which leaves a canonical form of degree <= 1 in every c_x. The difference of
 // two expressions is zero exactly when that reduced numerator is.
 
+std::string Text(const ex& e);
+
 class Canonical {
  public:
   // Returns the canonical numerator and denominator of e.
@@ -154,9 +157,7 @@ class Canonical {
   std::pair<ex, ex> Base(const ex& x) {
     auto it = bases_.find(x);
     if (it == bases_.end()) {
-      std::ostringstream name;
-      name << x;
-      const std::string n = name.str();
+      const std::string n = Text(x);  // the canonical printer: a name independent of hash order
       it = bases_.emplace(x, std::make_pair(symbol("sin(" + n + ")"), symbol("cos(" + n + ")")))
                .first;
       order_.push_back(x);
@@ -512,10 +513,10 @@ class Printer {
         GiNaC::is_a<GiNaC::power>(e)) {
       return Parenthesised(Print(e));
     }
-    std::ostringstream out;  // other classes do not occur in the derivation
-    if (latex_) out << GiNaC::latex;
-    out << e;
-    return Parenthesised(out.str());
+    // Other classes (derivatives of unknown functions, ...) do not occur in the derivation; GiNaC's
+    // own printer would bring its hash order back, so they are refused.
+    throw std::logic_error("canonical printer: unexpected expression class " +
+                           std::string(GiNaC::ex_to<GiNaC::basic>(e).class_name()));
   }
 
   std::string Parenthesised(const std::string& s) const {
@@ -1301,26 +1302,6 @@ struct Entry {
   GiNaC::symtab table;                // the symbols, with the entry's abbreviations (where)
   std::string where;                  // source:line for messages
 };
-
-// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves).
-std::string TexText(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
-      out += '\\';
-      out += ch;
-    } else if (ch == '^') {
-      out += "\\textasciicircum{}";
-    } else if (ch == '~') {
-      out += "\\textasciitilde{}";
-    } else if (ch == '\\') {
-      out += "\\textbackslash{}";
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
 
 // The derived systems the paper is checked against, computed once per (reference, ground).
 class References {

@@ -126,6 +126,11 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   s.undecided = tilts.undecided;
   if (s.tilts.empty()) {
     s.certified = tilts.certified;
+    if (!tilts.certified) {
+      s.message = "no tilt proved to balance the body with the wheel at rest; the search left "
+                  "undecided cells";
+      return s;
+    }
     s.message = "no tilt balances the body with the wheel at rest";
     return s;
   }
@@ -134,11 +139,19 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   s.holding_torque = g.h0 + g.k1 * s.alpha_s;
   const Curve& curve = *model.curve();
   const double target = k.c_b * s.holding_torque / k.gamma;  // sin z(beta*) must equal this
+  // ... enclosed over the tilt's enclosure, so that the rest points' proofs hold for the exact tilt.
+  const size_t tilt = static_cast<size_t>(
+      std::find(s.tilts.begin(), s.tilts.end(), s.alpha_s) - s.tilts.begin());
+  const Interval tilt_range = ToInterval(s.tilt_enclosures[tilt]);
+  const Interval target_range =
+      Interval(k.c_b) * (Interval(g.h0) + Interval(g.k1) * tilt_range) / Interval(k.gamma);
   // Rest points: S(beta) = sin z(beta) - target, S' = cos z z', S'' = cos z z'' - sin z z'^2.
   const bool enclosed = curve.z_enclosure && curve.z_prime_enclosure && curve.z_second_enclosure;
-  bool rest_certified = enclosed || std::fabs(target) > 1.0;  // |target| > 1: no rest point
-  if (std::fabs(target) <= 1.0) {
-    const Interval t(target);
+  // |target| > 1 for every tilt in its enclosure: no rest point, proved.
+  const bool no_rest_point = target_range.lower() > 1.0 || target_range.upper() < -1.0;
+  bool rest_certified = enclosed || no_rest_point;
+  if (!no_rest_point) {
+    const Interval t = target_range;
     const Found found =
         enclosed ? Certified(
                        [&curve, t](const Enclosure& e) {

@@ -44,12 +44,14 @@ struct ClaimInputs {
   std::array<double, 3> pid_gains = {1.5, 0.2, 0.05};  // [pid]
   std::array<double, 3> soft_pid_gains = {1.5, 0.2, 0.05};
   double nu_pid = 0.1;
+  bool soft_computed = false;              // the soft-ground results below were computed
   Preset soft_preset = Preset::kPaper;     // the preset the soft-ground results are for
   double soft_gain_scale = 1.0;            // its gains are the study's times this
   SeparatrixSummary incline_loop;          // paper, incline eps, k1, k2 = 0 flow
   // PD on soft ground: the end of the run and (tau, beta) on the window of the linear-fit claim.
   double soft_pd_alpha_dot_final = 0.0;
-  double soft_pd_beta_ddot = 0.0;
+  int soft_pd_final_mode = 0;       // sgn beta' of the slip branch at the end, 0 in stick
+  double soft_pd_beta_ddot = 0.0;   // on that slip branch (0 in stick: the wheel is held)
   std::vector<std::pair<double, double>> soft_pd_beta_window;
   // PID on soft ground.
   InclusionCheck inclusion;

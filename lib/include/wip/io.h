@@ -11,6 +11,9 @@ namespace wip {
 // when the directory cannot be written.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves), specials escaped.
+std::string TexText(const std::string& text);
+
 // Judges an output file before any work: refuses (wip::invalid_argument naming `field`, e.g. "out")
 // a path whose directory is missing or not writable, a directory, or a special file (a device, a
 // FIFO: never replaced). A symlink is judged by its target, which WriteFileAtomically replaces
