@@ -1,6 +1,7 @@
 // The `wip` command line (CLI.md): wiring and output only; the numerics live in lib/.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.h"
 #include "common.h"
@@ -18,6 +19,33 @@ int main(int argc, char** argv) {
   RegisterSoftCommands(app, &runner);
   RegisterReportCommand(app, &runner);
   RegisterDeriveCommand(app, &runner);
+  // An unknown or missing subcommand is named, with the ones there are.
+  std::string names;
+  bool known = argc < 2 || argv[1][0] == '-';
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || sub->get_name() == argv[1];
+  }
+  if (!known) {
+    PrintError(std::string("unknown subcommand '") + argv[1] + "': allowed " + names);
+    return 2;
+  }
+  if (argc < 2) {
+    PrintError("a subcommand is required: allowed " + names);
+    return 2;
+  }
+  // An empty value is refused (it would silently become the default), except where documented.
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i], previous = argv[i - 1];
+    const bool empty_after = arg.empty() && previous.rfind("--", 0) == 0 && previous != "--history";
+    const bool empty_joined = arg.rfind("--", 0) == 0 && arg.back() == '=' && arg != "--history=";
+    if (empty_after || empty_joined) {
+      const std::string option = empty_after ? previous : arg.substr(0, arg.size() - 1);
+      PrintError(option + ": " + option.substr(2) + " = '' is empty: allowed a value (see wip " +
+                 argv[1] + " --help)");
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,6 +54,18 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    // CLI11 says "Could not convert: --k1 = abc": name the option, the value and what is allowed.
+    std::string what = e.what();
+    const auto colon = what.find(": ");
+    const std::string rest = colon == std::string::npos ? what : what.substr(colon + 2);
+    const auto eq = rest.find(" = ");
+    const std::string option = eq == std::string::npos ? rest : rest.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : rest.substr(eq + 3);
+    PrintError(option + ": " + option.substr(option.find_first_not_of('-')) + " = '" + value +
+               "' is not a number of the option's kind: allowed a finite number (an integer for "
+               "counts)");
+    return 2;
   } catch (const CLI::ParseError& e) {
     PrintError(e.what());
     return 2;

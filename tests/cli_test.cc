@@ -89,6 +89,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--zeta -1", {"--zeta", "-1", "(0, inf)"}},
         BadInput{"--rho 0", {"--rho", "(0, inf)"}},
         BadInput{"--zeta nan", {"--zeta", "not a finite number"}},
+        BadInput{"--k1 ''", {"--k1", "k1 = '' is empty", "allowed"}},     // issue 12: not the default
+        BadInput{"--k1 abc", {"--k1", "'abc'", "allowed a finite number"}},  // CLI11's conversion error
         BadInput{"--model paperr", {"--model", "paperr", "paper, physical, physical-l"}},
         BadInput{"--surface ice", {"--surface", "ice", "flat, incline, soft, curve"}},
         BadInput{"--surface incline --eps 1.6", {"--eps", "1.6", "(-1.5708, 1.5708)"}},
@@ -488,6 +490,21 @@ TEST(CliOutput, TuneWritesItsGainsToOut) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(testing::ReadFile(csv), HasSubstr("k1,k2,k3,h0,objective,feasible"));
   fs::remove(csv);
+}
+
+TEST(CliErrors, AnUnknownSubcommandIsNamedWithTheOnesThereAre) {
+  const auto r = RunCli("foo");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("unknown subcommand 'foo': allowed simulate"));
+  EXPECT_THAT(r.err, HasSubstr("derive"));
+}
+
+TEST(CliErrors, ThreadsBeyondASmallMultipleOfTheCoresAreRefused) {
+  const auto r = RunCli("basin --grid 10x10 --threads 10000");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--threads: threads = 10000 is out of range: allowed 0"));
 }
 
 }  // namespace

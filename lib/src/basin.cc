@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/parallel.h"
 #include "wip/separatrix.h"
 
 namespace wip {
@@ -20,7 +21,7 @@ void BasinOptions::Validate() const {
   if (!(alpha_dot_lo < alpha_dot_hi)) {
     throw invalid_argument("alpha_dot", "alpha-dot range must have LO < HI");
   }
-  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(threads);
   fate.Validate();
 }
 

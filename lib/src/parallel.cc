@@ -7,6 +7,8 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "wip/error.h"
 
 namespace wip {
@@ -16,9 +18,19 @@ int HardwareThreads() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
+int MaxThreads() { return 4 * HardwareThreads(); }
+
+void ValidateThreads(int threads) {
+  if (threads < 0 || threads > MaxThreads()) {
+    throw invalid_argument("threads", fmt::format("threads = {} is out of range: allowed 0 (all "
+                                                  "cores) to {} (4 x {} cores)",
+                                                  threads, MaxThreads(), HardwareThreads()));
+  }
+}
+
 void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& body,
                  const ProgressCallback& progress) {
-  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(threads);
   const int t = threads == 0 ? HardwareThreads() : threads;
   std::atomic<size_t> next{0}, done{0};
   std::exception_ptr error;

@@ -20,6 +20,7 @@
 #include "wip/invariants.h"
 #include "wip/io.h"
 #include "wip/linearize.h"
+#include "wip/parallel.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
@@ -864,7 +865,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "the report needs --out DIR");
-  if (options.threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(options.threads);
   (void)study.params();  // validates zeta, rho or the robot before anything is written
   Builder b(study, options, progress);
   return b.Run();

@@ -19,6 +19,7 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/parallel.h"
 #include "wip/interval.h"
 
 namespace wip {
@@ -706,7 +707,7 @@ void CycleOptions::Validate() const {
   if (noise_runs < 1) throw invalid_argument("noise_runs", "noise_runs must be >= 1");
   RequireNonNegative("noise_start", noise_start);
   RequirePositive("noise_horizon", noise_horizon);
-  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(threads);
 }
 
 CycleSummary AnalyseCycle(const Model& model, const Controller& controller, const State& initial,

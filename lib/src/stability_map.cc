@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/parallel.h"
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 
@@ -67,7 +68,7 @@ void MapOptions::Validate() const {
   if (!(x.lo < x.hi)) throw invalid_argument("x", "x axis must have LO < HI");
   if (!(y.lo < y.hi)) throw invalid_argument("y", "y axis must have LO < HI");
   if (x.parameter == y.parameter) throw invalid_argument("y", "x and y must be different parameters");
-  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(threads);
   if (metric == MapMetric::kBasinArea) basin.Validate();
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/parallel.h"
 
 namespace wip {
 
@@ -58,7 +59,7 @@ void SweepOptions::Validate() const {
     throw invalid_argument("steps", fmt::format("steps = {} is out of range: allowed [2, inf)",
                                                 steps));
   }
-  if (threads < 0) throw invalid_argument("threads", "threads must be >= 0 (0 = all cores)");
+  ValidateThreads(threads);
 }
 
 void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller) {
