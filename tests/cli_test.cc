@@ -457,10 +457,12 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.command.substr(0, info.param.command.find(' '));
     });
 
-TEST(CliOutput, ADanglingSymlinkIsKeptAndItsTargetCreated) {
-  const fs::path target = TempPath("dangling-target.csv"), link = TempPath("dangling.csv");
+// --out through a symlink: the link is kept and its target written (created if the link dangles).
+void ExpectWrittenThroughLink(bool target_exists) {
+  const fs::path target = TempPath("link-target.csv"), link = TempPath("link.csv");
   fs::remove(link);
   fs::remove(target);
+  if (target_exists) std::ofstream(target) << "old\n";
   fs::create_symlink(target, link);
   const auto r = RunCli("simulate --tau 1 --out " + link.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -470,18 +472,9 @@ TEST(CliOutput, ADanglingSymlinkIsKeptAndItsTargetCreated) {
   fs::remove(target);
 }
 
-TEST(CliOutput, ASymlinkIsFollowedAndKept) {
-  const fs::path target = TempPath("target.csv"), link = TempPath("link.csv");
-  fs::remove(link);
-  { std::ofstream(target) << "old\n"; }
-  fs::create_symlink(target, link);
-  const auto r = RunCli("simulate --tau 1 --out " + link.string());
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(fs::is_symlink(link));
-  EXPECT_THAT(testing::ReadFile(target), HasSubstr("tau,alpha"));
-  fs::remove(link);
-  fs::remove(target);
-}
+TEST(CliOutput, ADanglingSymlinkIsKeptAndItsTargetCreated) { ExpectWrittenThroughLink(false); }
+
+TEST(CliOutput, ASymlinkIsFollowedAndKept) { ExpectWrittenThroughLink(true); }
 
 TEST(CliOutput, TuneWritesItsGainsToOut) {
   const fs::path csv = TempPath("tuned.csv");

@@ -55,10 +55,6 @@ struct RootCertificate {
 RootCertificate CertifyRoots(const EnclosedFunction& f, double lo, double hi,
                              const CertifyOptions& options = {});
 
-}  // namespace wip
-
-namespace wip {
-
 // The double-precision root in a certified enclosure: Newton on the function's double evaluation
 // (value, slope) from `start`, kept inside the enclosure, the iterate of smallest |f| returned.
 double Polish(const Enclosure& enclosure, double start,
