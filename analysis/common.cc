@@ -28,9 +28,9 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
                   "physical-l (model B, mu = 2Mlgh)")
       ->capture_default_str();
   app->add_option("--surface", o->surface, "flat | incline | soft | curve")->capture_default_str();
-  app->add_option("--eps", o->eps, "incline angle in radians, |eps| < pi/2")->capture_default_str();
-  app->add_option("--nu", o->nu, "rolling-resistance torque in units of M g r, >= 0 (soft)")
-      ->capture_default_str();
+  app->add_option("--eps", o->eps, "incline angle in radians, |eps| < pi/2 (incline; default 0)");
+  app->add_option("--nu", o->nu, "rolling-resistance torque in units of M g r, in [0, 100] (soft; "
+                  "default 0.1)");
   app->add_option("--curve", o->curve, "bumps:AMP,WAVENUMBER, z(beta) = AMP sin(WAVENUMBER beta)");
   app->add_option("--k1", o->k1, "proportional gain of h = k1 alpha + k2 alpha' + k3 A");
   app->add_option("--k2", o->k2, "derivative gain");
@@ -58,13 +58,21 @@ Resolved Resolve(const ModelOptions& o, GainDefaults d) {
     controller.wheel_speed_limit = robot.DimensionlessWheelSpeedLimit();
   }
   const Params params(zeta, rho);
+  // An option the chosen surface does not use is refused rather than ignored.
+  auto unused = [&](const char* field, const char* needs) {
+    return invalid_argument(field, fmt::format("{} is given but --surface {} does not use it: allowed "
+                                               "only with --surface {}", field, o.surface, needs));
+  };
+  if (o.eps && o.surface != "incline") throw unused("eps", "incline");
+  if (o.nu && o.surface != "soft") throw unused("nu", "soft");
+  if (!o.curve.empty() && o.surface != "curve") throw unused("curve", "curve");
   Surface surface = Flat{};
   if (o.surface == "flat") {
     surface = Flat{};
   } else if (o.surface == "incline") {
-    surface = Incline{o.eps};
+    surface = Incline{o.eps.value_or(0.0)};
   } else if (o.surface == "soft") {
-    surface = Soft{o.nu};
+    surface = Soft{o.nu.value_or(0.1)};
   } else if (o.surface == "curve") {
     if (o.curve.empty()) {
       throw invalid_argument("curve", "--surface curve needs --curve bumps:AMP,WAVENUMBER");
@@ -159,53 +167,6 @@ void ProgressBar::operator()(size_t done, size_t total) {
                total);
   std::fflush(stderr);
   drawn_ = true;
-}
-
-namespace {
-double ParseNumber(const std::string& field, const std::string& text) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::logic_error&) {
-  }
-  throw invalid_argument(field, field + " value '" + text + "' is not a number");
-}
-}  // namespace
-
-std::pair<double, double> ParseRange(const std::string& field, const std::string& text) {
-  const auto colon = text.find(':', text[0] == '-' ? 1 : 0);
-  if (colon == std::string::npos) {
-    throw invalid_argument(field, field + " = '" + text + "' is malformed: allowed LO:HI");
-  }
-  const double lo = ParseNumber(field, text.substr(0, colon));
-  const double hi = ParseNumber(field, text.substr(colon + 1));
-  RequireFinite(field, lo);
-  RequireFinite(field, hi);
-  if (!(lo < hi)) throw invalid_argument(field, field + " = '" + text + "' is empty: allowed LO < HI");
-  return {lo, hi};
-}
-
-std::pair<int, int> ParseGrid(const std::string& field, const std::string& text) {
-  const auto x = text.find('x');
-  int n = 0, m = 0;
-  bool ok = x != std::string::npos;
-  if (ok) {
-    try {
-      size_t u1 = 0, u2 = 0;
-      const std::string a = text.substr(0, x), b = text.substr(x + 1);
-      n = std::stoi(a, &u1);
-      m = std::stoi(b, &u2);
-      ok = u1 == a.size() && u2 == b.size() && n >= 1 && m >= 1 && n <= 100000 && m <= 100000;
-    } catch (const std::logic_error&) {
-      ok = false;
-    }
-  }
-  if (!ok) {
-    throw invalid_argument(field, field + " = '" + text + "' is malformed: allowed NxM with "
-                           "1 <= N, M <= 100000");
-  }
-  return {n, m};
 }
 
 void PrintJson(const json& j) { std::printf("%s\n", j.dump(2).c_str()); }

@@ -14,6 +14,7 @@
 #include "wip/control.h"
 #include "wip/model.h"
 #include "wip/params.h"
+#include "wip/parse.h"
 
 namespace wip::cli {
 
@@ -32,8 +33,8 @@ struct ModelOptions {
   double rho = 0.2;
   std::string model = "paper";
   std::string surface = "flat";
-  double eps = 0.0;
-  double nu = 0.1;
+  std::optional<double> eps;  // default 0; only with --surface incline
+  std::optional<double> nu;   // default 0.1; only with --surface soft
   std::string curve;
   std::optional<double> k1, k2, k3;
   double h0 = 0.0;
@@ -83,11 +84,6 @@ class ProgressBar {
   bool enabled_;
   bool drawn_ = false;
 };
-
-// Parses "LO:HI" (and "NAME:LO:HI:N" pieces) for range options; throws invalid_argument(field).
-std::pair<double, double> ParseRange(const std::string& field, const std::string& text);
-// Parses "NxM"; throws invalid_argument(field).
-std::pair<int, int> ParseGrid(const std::string& field, const std::string& text);
 
 // Prints a JSON document (2-space indent) on stdout.
 void PrintJson(const json& j);

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "wip/limits.h"
 #include "wip/basin.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
@@ -261,7 +262,7 @@ struct BasinArgs {
 int RunBasin(const BasinArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
   BasinOptions o;
-  std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid);
+  std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid, limits::kMaxAxisPoints);
   std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
   std::tie(o.alpha_dot_lo, o.alpha_dot_hi) = ParseRange("alpha_dot", a.alpha_dot);
   o.fate.tau_end = a.tau;

@@ -236,7 +236,9 @@ void RegisterPidCommands(CLI::App& app, Runner* runner) {
     sub->add_option("--objective", args->objective, "decay | basin | ise | robust")
         ->capture_default_str();
     sub->add_option("--bound", args->bounds, "NAME:LO:HI, NAME in k1, k2, k3, h0 (repeat)");
-    sub->add_option("--seed", args->seed, "seed of the global phase")->capture_default_str();
+    sub->add_option("--seed", args->seed, "seed of the global phase")
+        ->check(CLI::Range(0.0, 4294967295.0))
+        ->capture_default_str();
     sub->add_option("--algorithm", args->algorithm, "isres+cobyla")->capture_default_str();
     sub->add_option("--global-evaluations", args->global, "0 = the objective's default");
     sub->add_option("--local-evaluations", args->local, "0 = the objective's default");

@@ -20,7 +20,7 @@ struct SimulateArgs {
   ModelOptions model;
   State initial{0.5, 0.0, 0.0, 0.0, 0.0};
   double tau = 20.0;
-  double dt_out = 0.0;
+  std::optional<double> dt_out;  // default 0.1 (soft) or 0.01 with --out, else none
   std::string method = "dopri5";
   std::string equations = "full";
   double rtol = 1e-10, atol = 1e-12;
@@ -30,7 +30,7 @@ struct SimulateArgs {
   bool stop_when_caught = false;
   std::string threshold;
   double delta = 1e-4;
-  double noise = 0.0;
+  std::optional<double> noise;
   unsigned seed = 0;
   bool method_given = false;
 };
@@ -62,13 +62,7 @@ Threshold ParseThreshold(const std::string& spec) {
   else if (name == "A") t.index = kIntegral;
   else throw invalid_argument("threshold", "threshold variable '" + name + "' is unknown: "
                               "allowed alpha, alpha_dot, beta, beta_dot, A");
-  try {
-    size_t used = 0;
-    t.value = std::stod(rest, &used);
-    if (used != rest.size()) throw std::invalid_argument(rest);
-  } catch (const std::logic_error&) {
-    throw invalid_argument("threshold", "threshold value '" + rest + "' is not a number");
-  }
+  t.value = ParseReal("threshold", rest);
   if (dir == "up") t.direction = 1;
   else if (dir == "down") t.direction = -1;
   else if (dir == "both") t.direction = 0;
@@ -86,11 +80,11 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
   o.atol = a.atol;
   o.step = a.step;
   o.delta = a.delta;
-  o.dt_out = a.dt_out > 0 ? a.dt_out : (a.model.out.empty() ? 0.0 : 0.1);
+  o.dt_out = a.dt_out.value_or(a.model.out.empty() ? 0.0 : 0.1);
   o.fall_angle = a.fall_angle;
-  if (a.noise > 0) {
+  if (a.noise && *a.noise != 0.0) {  // NaN and negative amplitudes reach Validate
     Kicks k;
-    k.amplitude = a.noise;
+    k.amplitude = *a.noise;
     k.seed = a.seed;
     o.kicks = k;
   }
@@ -152,6 +146,10 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
   if (r.model.is_soft()) return RunSoft(a, r);
+  if (a.noise) {
+    throw invalid_argument("noise", fmt::format("noise is given but --surface {} does not use it: "
+                                                "allowed only with --surface soft", a.model.surface));
+  }
   SimulateOptions o;
   o.method = ParseMethod(a.method);
   if (a.equations == "full") o.equations = Equations::kFull;
@@ -162,7 +160,7 @@ int Run(const SimulateArgs& a) {
   o.rtol = a.rtol;
   o.atol = a.atol;
   o.step = a.step;
-  o.dt_out = a.dt_out > 0 ? a.dt_out : (a.model.out.empty() ? 0.0 : 0.01);
+  o.dt_out = a.dt_out.value_or(a.model.out.empty() ? 0.0 : 0.01);
   o.fall_angle = a.fall_angle;
   o.caught_radius = a.caught_radius;
   o.stop_when_caught = a.stop_when_caught;
@@ -247,7 +245,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--threshold", args->threshold, "NAME:VALUE[:up|down]: stop when crossed");
   sub->add_option("--delta", args->delta, "tanh regularisation width (soft)")->capture_default_str();
   sub->add_option("--noise", args->noise, "kicks noise*U(-1,1) on alpha' and beta' every 0.1 (soft)");
-  sub->add_option("--seed", args->seed, "seed of the kicks");
+  sub->add_option("--seed", args->seed, "seed of the kicks")->check(CLI::Range(0.0, 4294967295.0));
   sub->callback([runner, args] { *runner = [args] { return Run(*args); }; });
 }
 

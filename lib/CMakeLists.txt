@@ -1,5 +1,7 @@
 add_library(wip
   src/error.cc
+  src/limits.cc
+  src/parse.cc
   src/params.cc
   src/model.cc
   src/control.cc
@@ -22,6 +24,7 @@ add_library(wip
   src/tuning.cc
   src/soft.cc
   src/study.cc
+  src/toml_reader.cc
   src/report.cc
   src/symbolic.cc
   ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc

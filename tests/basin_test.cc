@@ -118,7 +118,7 @@ TEST(Basin, BadGridNamesTheOption) {
   BasinOptions o;
   o.alpha_points = 0;
   EXPECT_INVALID_ARGUMENT(Basin(Model(kParams, Preset::kPaper), Pd(1.5, 0.05), o), "grid",
-                          "at least 1");
+                          "grid = 0", "[1, 10000]");
 }
 
 }  // namespace

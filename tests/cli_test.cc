@@ -86,8 +86,8 @@ TEST_P(CliBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndLeavesNoFile) {
 INSTANTIATE_TEST_SUITE_P(
     ErrorPaths, CliBadInput,
     ::testing::Values(
-        BadInput{"--zeta -1", {"--zeta", "-1", "(0, inf)"}},
-        BadInput{"--rho 0", {"--rho", "(0, inf)"}},
+        BadInput{"--zeta -1", {"--zeta", "-1", "[1e-06, 1e+06]"}},
+        BadInput{"--rho 0", {"--rho", "[1e-06, 1e+06]"}},
         BadInput{"--zeta nan", {"--zeta", "not a finite number"}},
         BadInput{"--k1 ''", {"--k1", "k1 = '' is empty", "allowed"}},     // issue 12: not the default
         BadInput{"--k1 abc", {"--k1", "'abc'", "allowed a finite number"}},  // CLI11's conversion error
@@ -96,8 +96,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--surface incline --eps 1.6", {"--eps", "1.6", "(-1.5708, 1.5708)"}},
         BadInput{"--surface curve --curve bumps:1", {"--curve", "bumps:AMP,WAVENUMBER"}},
         BadInput{"--surface curve", {"--curve"}},
-        BadInput{"--tau 0", {"--tau", "(0, inf)"}},
-        BadInput{"--rtol 5", {"--rtol", "(0, 1)"}},
+        BadInput{"--tau 0", {"--tau", "[1e-06, 1e+06]"}},
+        BadInput{"--rtol 5", {"--rtol", "[1e-15, 1)"}},
         BadInput{"--k1 inf", {"--k1", "not a finite number"}},
         BadInput{"--method euler", {"--method", "euler", "dopri5, rk4, rk78"}},
         BadInput{"--alpha0 abc", {"--alpha0"}},
@@ -149,7 +149,8 @@ TEST(CliParams, MalformedRobotFileNamesTheKeyAndLine) {
   }
   auto r = RunCli("simulate --params " + toml.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.err, HasSubstr("--wheel-radius"));
+  EXPECT_THAT(r.err, HasSubstr("--params"));  // issue 12: the option; the key is in the file
+  EXPECT_THAT(r.err, HasSubstr("robot.wheel_radius = -0.05"));
   EXPECT_THAT(r.err, HasSubstr(":4:"));
   {
     std::ofstream f(toml);

@@ -71,7 +71,7 @@ TEST(Model, InclineAngleIsValidated) {
   EXPECT_INVALID_ARGUMENT(Model(kPaperParams, Preset::kPaper, Incline{2.0}), "eps", "eps = 2",
                           "(-1.5708, 1.5708)");
   EXPECT_INVALID_ARGUMENT(Model(kPaperParams, Preset::kPaper, Soft{-0.1}), "nu", "nu = -0.1",
-                          "[0, inf)");
+                          "[0, 100]");
 }
 
 TEST(Model, CachesSlopeAndResistance) {

@@ -213,10 +213,10 @@ TEST(Simulate, BadInputNamesTheField) {
   const Model m(kParams, Preset::kPaper);
   SimulateOptions o;
   o.tau_end = -1;
-  EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(1, 0), Tilt(0.1), o), "tau", "tau = -1", "(0, inf)");
+  EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(1, 0), Tilt(0.1), o), "tau", "tau = -1", "[1e-06, 1e+06]");
   o = SimulateOptions{};
   o.rtol = 2.0;
-  EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(1, 0), Tilt(0.1), o), "rtol", "rtol = 2", "(0, 1)");
+  EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(1, 0), Tilt(0.1), o), "rtol", "rtol = 2", "[1e-15, 1)");
   EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(1, 0), Tilt(std::nan("")), SimulateOptions{}), "alpha0",
                           "not a finite number");
   EXPECT_INVALID_ARGUMENT(Simulate(m, Pd(std::nan(""), 0), Tilt(0.1), SimulateOptions{}), "k1",

@@ -352,7 +352,7 @@ TEST(Soft, BadInputNamesTheField) {
   SoftOptions o;
   o.delta = 0.0;
   EXPECT_INVALID_ARGUMENT(SimulateSoft(Soft(0.1), testing::Pid(1.5, 0.2, 0.05), kPidIc1, o), "delta",
-                          "(0, inf)");
+                          "[1e-12, 1]");
   EXPECT_INVALID_ARGUMENT(ParseSoftMethod("euler"), "method", "filippov, naive-sign");
   EXPECT_INVALID_ARGUMENT(BranchEquilibria(Soft(0.1), testing::Pid(1.5, 0.2, 0.0), 0), "branch", "+1, -1");
 }

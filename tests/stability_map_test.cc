@@ -68,7 +68,7 @@ TEST(StabilityMap, AxisSpecsAreValidated) {
   EXPECT_EQ(a.points, 11);
   EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "k1:0.5:3"), "x", "NAME:LO:HI:N");
   EXPECT_INVALID_ARGUMENT(ParseMapAxis("y", "k1:3:0.5:10"), "y", "NAME:LO:HI:N");
-  EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "kk:0:1:10"), "param", "k1, k2");
+  EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "kk:0:1:10"), "x", "k1, k2");  // issue 12: names --x
   EXPECT_INVALID_ARGUMENT(ParseMapMetric("speed"), "metric", "spectral_abscissa");
 }
 

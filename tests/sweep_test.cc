@@ -91,8 +91,9 @@ TEST(Sweep, BadValuesNameTheField) {
   o.parameter = SweepParameter::kZeta;
   o.from = -1.0;
   o.to = 1.0;
-  EXPECT_INVALID_ARGUMENT(Sweep(Model(kParams, Preset::kPaper), Pd(1.5, 0.0), o), "zeta",
-                          "(0, inf)");
+  // Issue 12: the option that holds the bad value (from), with zeta's domain.
+  EXPECT_INVALID_ARGUMENT(Sweep(Model(kParams, Preset::kPaper), Pd(1.5, 0.0), o), "from",
+                          "from = -1", "[1e-06, 1e+06]");
   EXPECT_INVALID_ARGUMENT(ParseSweepParameter("k4"), "param", "k1, k2, k3, h0, eps, zeta, rho");
 }
 

@@ -5,18 +5,21 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/parallel.h"
 #include "wip/separatrix.h"
 
 namespace wip {
 
 void BasinOptions::Validate() const {
-  if (alpha_points < 1) throw invalid_argument("grid", "grid must have at least 1 column");
-  if (alpha_dot_points < 1) throw invalid_argument("grid", "grid must have at least 1 row");
-  RequireFinite("alpha", alpha_lo);
-  RequireFinite("alpha", alpha_hi);
-  RequireFinite("alpha_dot", alpha_dot_lo);
-  RequireFinite("alpha_dot", alpha_dot_hi);
+  limits::RequireCount("grid", alpha_points, 1, limits::kMaxAxisPoints);
+  limits::RequireCount("grid", alpha_dot_points, 1, limits::kMaxAxisPoints);
+  limits::RequireCount("grid", static_cast<long>(alpha_points) * alpha_dot_points, 1,
+                       limits::kMaxCells);
+  RequireMagnitude("alpha", alpha_lo, limits::kMaxAngle);
+  RequireMagnitude("alpha", alpha_hi, limits::kMaxAngle);
+  RequireMagnitude("alpha_dot", alpha_dot_lo, limits::kMaxAngle);
+  RequireMagnitude("alpha_dot", alpha_dot_hi, limits::kMaxAngle);
   if (!(alpha_lo < alpha_hi)) throw invalid_argument("alpha", "alpha range must have LO < HI");
   if (!(alpha_dot_lo < alpha_dot_hi)) {
     throw invalid_argument("alpha_dot", "alpha-dot range must have LO < HI");

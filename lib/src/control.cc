@@ -1,14 +1,15 @@
 #include "wip/control.h"
 
 #include "wip/error.h"
+#include "wip/limits.h"
 
 namespace wip {
 
 void Gains::Validate() const {
-  RequireFinite("k1", k1);
-  RequireFinite("k2", k2);
-  RequireFinite("k3", k3);
-  RequireFinite("h0", h0);
+  RequireMagnitude("k1", k1, limits::kMaxGain);
+  RequireMagnitude("k2", k2, limits::kMaxGain);
+  RequireMagnitude("k3", k3, limits::kMaxGain);
+  RequireMagnitude("h0", h0, limits::kMaxGain);
 }
 
 void Controller::Validate() const {

@@ -13,6 +13,7 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/interval.h"
 #include "wip/invariants.h"
 

@@ -15,19 +15,24 @@ std::string Bound(double v) {
 
 void RequireFinite(const std::string& field, double value) {
   if (!std::isfinite(value)) {
-    throw invalid_argument(field, fmt::format("{} = {} is not a finite number", field, value));
+    throw invalid_argument(field, fmt::format("{} = {} is not a finite number: allowed any finite "
+                                              "value", field, value));
   }
 }
 
 void RequireInRange(const std::string& field, double value, double lo, double hi, bool lo_closed,
                     bool hi_closed) {
-  RequireFinite(field, value);
+  const std::string range = fmt::format("{}{}, {}{}", lo_closed ? "[" : "(", Bound(lo), Bound(hi),
+                                        hi_closed ? "]" : ")");
+  if (!std::isfinite(value)) {
+    throw invalid_argument(field, fmt::format("{} = {} is not a finite number: allowed {}", field,
+                                              value, range));
+  }
   const bool ok_lo = lo_closed ? value >= lo : value > lo;
   const bool ok_hi = hi_closed ? value <= hi : value < hi;
   if (!ok_lo || !ok_hi) {
-    throw invalid_argument(field, fmt::format("{} = {:g} is out of range: allowed {}{}, {}{}", field,
-                                              value, lo_closed ? "[" : "(", Bound(lo), Bound(hi),
-                                              hi_closed ? "]" : ")"));
+    throw invalid_argument(field, fmt::format("{} = {:g} is out of range: allowed {}", field, value,
+                                              range));
   }
 }
 
@@ -37,6 +42,10 @@ void RequirePositive(const std::string& field, double value) {
 
 void RequireNonNegative(const std::string& field, double value) {
   RequireInRange(field, value, 0.0, std::numeric_limits<double>::infinity(), true, false);
+}
+
+void RequireMagnitude(const std::string& field, double value, double max) {
+  RequireInRange(field, value, -max, max, true, true);
 }
 
 }  // namespace wip

@@ -55,6 +55,30 @@ void RequireWritableParent(const std::string& field, const std::string& path) {
 
 }  // namespace
 
+std::string ReadTextFile(const std::string& field, const std::string& path, size_t max_bytes) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  auto refuse = [&](const std::string& why) {
+    return invalid_argument(field, fmt::format("{} = '{}' {}: allowed a readable regular file",
+                                               field, path, why));
+  };
+  if (path.empty()) throw refuse("is empty");
+  if (ec || !fs::exists(st)) throw refuse("does not exist");
+  if (fs::is_directory(st)) throw refuse("is a directory");
+  if (!fs::is_regular_file(st)) throw refuse("is not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw refuse("cannot be read");
+  if (size > max_bytes) {
+    throw refuse(fmt::format("has {} bytes, more than the {} allowed", size, max_bytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw refuse("cannot be read");
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (static_cast<size_t>(in.gcount()) != size) throw refuse("cannot be read");
+  return text;
+}
+
 void RequireWritableFile(const std::string& field, const std::string& path) {
   if (path.empty()) {
     throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a file path", field));

@@ -7,6 +7,8 @@
 
 #include "wip/error.h"
 #include "wip/interval.h"
+#include "wip/limits.h"
+#include "wip/parse.h"
 
 namespace wip {
 
@@ -53,7 +55,7 @@ Coefficients CoefficientsOf(Preset preset, const Params& params) {
 
 Curve BumpsCurve(double amplitude, double wavenumber) {
   RequireInRange("curve amplitude", amplitude, -M_PI / 2, M_PI / 2, false, false);
-  RequireFinite("curve wavenumber", wavenumber);
+  RequireMagnitude("curve wavenumber", wavenumber, limits::kMaxWavenumber);
   Curve c;
   c.z = [=](double b) { return amplitude * std::sin(wavenumber * b); };
   c.z_prime = [=](double b) { return amplitude * wavenumber * std::cos(wavenumber * b); };
@@ -81,20 +83,19 @@ Curve ParseCurve(std::string_view spec) {
     if (comma != std::string::npos) {
       const std::string a = rest.substr(0, comma), w = rest.substr(comma + 1);
       double amp = 0.0, wave = 0.0;
-      bool parsed = false;
+      bool parsed = true;
       try {
-        size_t used1 = 0, used2 = 0;
-        amp = std::stod(a, &used1);
-        wave = std::stod(w, &used2);
-        parsed = used1 == a.size() && used2 == w.size();
-      } catch (const std::logic_error&) {  // std::stod: not a number or out of range
+        amp = ParseReal("curve amplitude", a);
+        wave = ParseReal("curve wavenumber", w);
+      } catch (const invalid_argument&) {
         parsed = false;
       }
       if (parsed) return BumpsCurve(amp, wave);
     }
   }
   throw invalid_argument("curve", fmt::format("curve = '{}' is malformed: allowed bumps:AMP,"
-                                              "WAVENUMBER with |AMP| < pi/2", s));
+                                              "WAVENUMBER with |AMP| < pi/2 and |WAVENUMBER| <= {:g}", s,
+                                              limits::kMaxWavenumber));
 }
 
 std::string_view SurfaceName(const Surface& surface) {
@@ -111,7 +112,7 @@ Model::Model(Params params, Preset preset, Surface surface)
   if (const auto* inc = std::get_if<Incline>(&surface_)) {
     RequireInRange("eps", inc->eps, -M_PI / 2, M_PI / 2, false, false);
   }
-  if (const auto* soft = std::get_if<Soft>(&surface_)) RequireNonNegative("nu", soft->nu);
+  if (const auto* soft = std::get_if<Soft>(&surface_)) RequireInRange("nu", soft->nu, 0.0, 100.0, true, true);
   if (const auto* curve = std::get_if<Curve>(&surface_)) {
     if (!curve->z || !curve->z_prime || !curve->z_second) {
       throw invalid_argument("curve", "curve needs z, z_prime and z_second");

@@ -2,23 +2,47 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "wip/error.h"
+#include "wip/limits.h"
 
 namespace wip {
 
 Params::Params(double zeta, double rho) : zeta_(zeta), rho_(rho) {
-  RequirePositive("zeta", zeta);
-  RequirePositive("rho", rho);
+  RequireInRange("zeta", zeta, limits::kMinRatio, limits::kMaxRatio, true, true);
+  RequireInRange("rho", rho, limits::kMinRatio, limits::kMaxRatio, true, true);
 }
 
+namespace {
+// A ratio of two robot fields must give a zeta or rho in the model's domain; the message names the
+// field that is given, not the derived one.
+void RequireRatio(const char* field, double value, const char* over, double denominator,
+                  const char* derived) {
+  const double ratio = value / denominator;
+  if (!(ratio >= limits::kMinRatio && ratio <= limits::kMaxRatio)) {
+    throw invalid_argument(field, fmt::format("{} = {:g} gives {} = {} / {} = {:g}, out of range: "
+                                              "allowed {} in [{:g}, {:g}], so {} in [{:g}, {:g}]",
+                                              field, value, derived, field, over, ratio, derived,
+                                              limits::kMinRatio, limits::kMaxRatio, field,
+                                              limits::kMinRatio * denominator,
+                                              limits::kMaxRatio * denominator));
+  }
+}
+}  // namespace
+
 void PhysicalRobot::Validate() const {
-  RequirePositive("pendulum_mass", pendulum_mass);
-  RequirePositive("wheel_mass", wheel_mass);
-  RequirePositive("wheel_radius", wheel_radius);
-  RequirePositive("pendulum_length", pendulum_length);
-  RequirePositive("gravity", gravity);
-  if (torque_limit) RequirePositive("torque_limit", *torque_limit);
-  if (wheel_speed_limit) RequirePositive("wheel_speed_limit", *wheel_speed_limit);
+  RequireInRange("pendulum_mass", pendulum_mass, 0.0, 1e9, false, true);   // kg
+  RequireInRange("wheel_mass", wheel_mass, 0.0, 1e9, false, true);         // kg
+  RequireInRange("wheel_radius", wheel_radius, 0.0, 1e6, false, true);     // m
+  RequireInRange("pendulum_length", pendulum_length, 0.0, 1e6, false, true);  // m
+  RequireInRange("gravity", gravity, 0.0, 1e3, false, true);              // m/s^2
+  RequireRatio("pendulum_mass", pendulum_mass, "wheel_mass", wheel_mass, "zeta");
+  RequireRatio("wheel_radius", wheel_radius, "pendulum_length", pendulum_length, "rho");
+  if (torque_limit) RequireInRange("torque_limit", *torque_limit, 0.0, 1e12, false, true);  // N m
+  if (wheel_speed_limit) {
+    RequireInRange("wheel_speed_limit", *wheel_speed_limit, 0.0, 1e12, false, true);  // rad/s
+  }
 }
 
 Params PhysicalRobot::ToParams() const {

@@ -102,9 +102,6 @@ std::string PresetTex(Preset p) {
   return "?";
 }
 
-// The gain scale of a preset: physical (mu = 2 M r g h) needs the paper's gains divided by rho to
-// act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
-double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
 
 // Text for LaTeX, with a break allowed inside the paper's long camel-case \label names.
 std::string Breakable(const std::string& label) {
@@ -866,7 +863,7 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "the report needs --out DIR");
   ValidateThreads(options.threads);
-  (void)study.params();  // validates zeta, rho or the robot before anything is written
+  ValidateStudy(study);  // the study as a whole, before anything is written
   Builder b(study, options, progress);
   return b.Run();
 }

@@ -10,6 +10,7 @@
 
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/invariants.h"
 #include "wip/simulate.h"
 

@@ -15,6 +15,7 @@
 
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;
@@ -64,19 +65,19 @@ std::string_view ToString(Termination termination) {
 }
 
 void State::Validate() const {
-  RequireFinite("alpha0", alpha);
-  RequireFinite("alpha_dot0", alpha_dot);
-  RequireFinite("beta0", beta);
-  RequireFinite("beta_dot0", beta_dot);
-  RequireFinite("A0", A);
+  RequireMagnitude("alpha0", alpha, limits::kMaxAngle);
+  RequireMagnitude("alpha_dot0", alpha_dot, limits::kMaxAngle);
+  RequireMagnitude("beta0", beta, 1e9);
+  RequireMagnitude("beta_dot0", beta_dot, 1e6);
+  RequireMagnitude("A0", A, 1e9);
 }
 
 void SimulateOptions::Validate() const {
-  RequirePositive("tau", tau_end);
-  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
-  RequirePositive("atol", atol);
-  RequirePositive("step", step);
-  RequireNonNegative("dt_out", dt_out);
+  limits::RequireRunLength("tau", tau_end);
+  RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
+  RequireInRange("atol", atol, 1e-300, 1.0, true, true);
+  RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
+  limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("caught_radius", caught_radius);
   if (target_alpha) RequireFinite("target_alpha", *target_alpha);
@@ -440,9 +441,9 @@ std::string_view ToString(Fate fate) {
 }
 
 void FateOptions::Validate() const {
-  RequirePositive("tau", tau_end);
-  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
-  RequirePositive("atol", atol);
+  limits::RequireRunLength("tau", tau_end);
+  RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
+  RequireInRange("atol", atol, 1e-300, 1.0, true, true);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("caught_radius", caught_radius);
   RequireFinite("target_alpha", target_alpha);

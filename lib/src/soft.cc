@@ -19,6 +19,7 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/parallel.h"
 #include "wip/interval.h"
 
@@ -45,20 +46,20 @@ SoftMethod ParseSoftMethod(std::string_view name) {
 }
 
 void SoftOptions::Validate() const {
-  RequirePositive("tau", tau_end);
-  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
-  RequirePositive("atol", atol);
-  RequirePositive("step", step);
-  RequirePositive("delta", delta);
-  RequireNonNegative("dt_out", dt_out);
+  limits::RequireRunLength("tau", tau_end);
+  RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
+  RequireInRange("atol", atol, 1e-300, 1.0, true, true);
+  RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
+  RequireInRange("delta", delta, 1e-12, 1.0, true, true);
+  limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("hysteresis", hysteresis);
   if (zeno_switches < 2) throw invalid_argument("zeno_switches", "zeno_switches must be >= 2");
   RequirePositive("zeno_window", zeno_window);
   if (kicks) {
-    RequireNonNegative("noise", kicks->amplitude);
-    RequirePositive("kick_interval", kicks->interval);
-    RequireNonNegative("kick_start", kicks->start);
+    RequireInRange("noise", kicks->amplitude, 0.0, 10.0, true, true);
+    RequireInRange("kick_interval", kicks->interval, tau_end / limits::kMaxRows, tau_end, true, true);
+    RequireInRange("kick_start", kicks->start, 0.0, limits::kMaxTau, true, true);
   }
 }
 
@@ -702,11 +703,11 @@ InclusionCheck CheckBranchFixedPoint(const Model& model, const Controller& contr
 
 void CycleOptions::Validate() const {
   soft.Validate();
-  if (cycles < 1) throw invalid_argument("cycles", "cycles must be >= 1");
-  RequireNonNegative("noise", noise);
-  if (noise_runs < 1) throw invalid_argument("noise_runs", "noise_runs must be >= 1");
-  RequireNonNegative("noise_start", noise_start);
-  RequirePositive("noise_horizon", noise_horizon);
+  limits::RequireCount("cycles", cycles, 1, limits::kMaxCycles);
+  RequireInRange("noise", noise, 0.0, 10.0, true, true);
+  limits::RequireCount("noise_runs", noise_runs, 1, limits::kMaxRuns);
+  RequireInRange("noise_start", noise_start, 0.0, limits::kMaxTau, true, true);
+  limits::RequireRunLength("noise_horizon", noise_horizon);
   ValidateThreads(threads);
 }
 

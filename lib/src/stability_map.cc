@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/parallel.h"
+#include "wip/parse.h"
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 
@@ -31,42 +33,41 @@ MapMetric ParseMapMetric(std::string_view name) {
 
 MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
   // NAME:LO:HI:N
-  std::vector<std::string> parts;
-  size_t start = 0;
-  while (true) {
-    const size_t colon = spec.find(':', start);
-    parts.push_back(spec.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
-    if (colon == std::string::npos) break;
-    start = colon + 1;
-  }
+  const std::vector<std::string> parts = SplitAt(spec, ':');
   auto fail = [&]() {
     return invalid_argument(field, fmt::format("{} = '{}' is malformed: allowed NAME:LO:HI:N, NAME "
-                                               "in k1, k2, k3, h0, eps, zeta, rho, N >= 2",
-                                               field, spec));
+                                               "in k1, k2, k3, h0, eps, zeta, rho, 2 <= N <= {}",
+                                               field, spec, limits::kMaxAxisPoints));
   };
   if (parts.size() != 4) throw fail();
   MapAxis a;
-  a.parameter = ParseSweepParameter(parts[0]);
   try {
-    size_t u1 = 0, u2 = 0, u3 = 0;
-    a.lo = std::stod(parts[1], &u1);
-    a.hi = std::stod(parts[2], &u2);
-    a.points = std::stoi(parts[3], &u3);
-    if (u1 != parts[1].size() || u2 != parts[2].size() || u3 != parts[3].size()) throw fail();
-  } catch (const std::logic_error&) {
-    throw fail();
+    a.parameter = ParseSweepParameter(parts[0]);
+  } catch (const invalid_argument& e) {
+    throw invalid_argument(field, fmt::format("{} = '{}': {}", field, spec, e.what()));
   }
-  if (!(a.lo < a.hi) || a.points < 2 || a.points > 100000 || !std::isfinite(a.lo) ||
-      !std::isfinite(a.hi)) {
-    throw fail();
-  }
+  a.lo = ParseReal(field, parts[1]);
+  a.hi = ParseReal(field, parts[2]);
+  const long points = ParseInteger(field, parts[3]);
+  limits::RequireCount(field, points, 2, limits::kMaxAxisPoints);
+  a.points = static_cast<int>(points);
+  RequireParameterValue(a.parameter, field, a.lo);
+  RequireParameterValue(a.parameter, field, a.hi);
+  if (!(a.lo < a.hi)) throw fail();
   return a;
 }
 
 void MapOptions::Validate() const {
-  if (x.points < 2 || y.points < 2) throw invalid_argument("x", "map axes need N >= 2 points");
-  if (!(x.lo < x.hi)) throw invalid_argument("x", "x axis must have LO < HI");
-  if (!(y.lo < y.hi)) throw invalid_argument("y", "y axis must have LO < HI");
+  for (const auto& [field, axis] : {std::pair{"x", &x}, std::pair{"y", &y}}) {
+    limits::RequireCount(field, axis->points, 2, limits::kMaxAxisPoints);
+    RequireParameterValue(axis->parameter, field, axis->lo);
+    RequireParameterValue(axis->parameter, field, axis->hi);
+    if (!(axis->lo < axis->hi)) {
+      throw invalid_argument(field, fmt::format("{} axis = {:g}:{:g} is empty: allowed LO < HI", field,
+                                                axis->lo, axis->hi));
+    }
+  }
+  limits::RequireCount("x", static_cast<long>(x.points) * y.points, 4, limits::kMaxCells);
   if (x.parameter == y.parameter) throw invalid_argument("y", "x and y must be different parameters");
   ValidateThreads(threads);
   if (metric == MapMetric::kBasinArea) basin.Validate();

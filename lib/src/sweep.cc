@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/parallel.h"
 
 namespace wip {
@@ -53,13 +54,24 @@ SweepQuantity ParseSweepQuantity(std::string_view name) {
 }
 
 void SweepOptions::Validate() const {
-  RequireFinite("from", from);
-  RequireFinite("to", to);
-  if (steps < 2) {
-    throw invalid_argument("steps", fmt::format("steps = {} is out of range: allowed [2, inf)",
-                                                steps));
-  }
+  RequireParameterValue(parameter, "from", from);
+  RequireParameterValue(parameter, "to", to);
+  limits::RequireCount("steps", steps, 2, limits::kMaxSweepSteps);
   ValidateThreads(threads);
+}
+
+void RequireParameterValue(SweepParameter p, const std::string& field, double value) {
+  switch (p) {
+    case SweepParameter::kK1:
+    case SweepParameter::kK2:
+    case SweepParameter::kK3:
+    case SweepParameter::kH0: RequireMagnitude(field, value, limits::kMaxGain); break;
+    case SweepParameter::kEps: RequireInRange(field, value, -M_PI / 2, M_PI / 2, false, false); break;
+    case SweepParameter::kZeta:
+    case SweepParameter::kRho:
+      RequireInRange(field, value, limits::kMinRatio, limits::kMaxRatio, true, true);
+      break;
+  }
 }
 
 void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller) {

@@ -10,6 +10,8 @@
 
 #include "wip/basin.h"
 #include "wip/error.h"
+#include "wip/limits.h"
+#include "wip/parse.h"
 #include "wip/linearize.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
@@ -36,42 +38,36 @@ TuneObjective ParseTuneObjective(std::string_view name) {
 }
 
 GainBound ParseGainBound(const std::string& spec) {
-  const auto c1 = spec.find(':');
-  const auto c2 = c1 == std::string::npos ? c1 : spec.find(':', c1 + 1);
+  const std::vector<std::string> parts = SplitAt(spec, ':');
   GainBound b;
-  bool ok = c2 != std::string::npos;
-  if (ok) {
-    b.name = spec.substr(0, c1);
-    try {
-      size_t u1 = 0, u2 = 0;
-      const std::string lo = spec.substr(c1 + 1, c2 - c1 - 1), hi = spec.substr(c2 + 1);
-      b.lo = std::stod(lo, &u1);
-      b.hi = std::stod(hi, &u2);
-      ok = u1 == lo.size() && u2 == hi.size();
-    } catch (const std::logic_error&) {
-      ok = false;
-    }
-  }
-  if (!ok || (b.name != "k1" && b.name != "k2" && b.name != "k3" && b.name != "h0") ||
-      !std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.lo <= b.hi)) {
-    throw invalid_argument("bound", fmt::format("bound = '{}' is malformed: allowed NAME:LO:HI with "
-                                                "NAME in k1, k2, k3, h0 and LO <= HI", spec));
-  }
+  auto fail = [&] {
+    return invalid_argument("bound", fmt::format("bound = '{}' is malformed: allowed NAME:LO:HI with "
+                                                 "NAME in k1, k2, k3, h0 and LO <= HI", spec));
+  };
+  if (parts.size() != 3) throw fail();
+  b.name = parts[0];
+  if (b.name != "k1" && b.name != "k2" && b.name != "k3" && b.name != "h0") throw fail();
+  b.lo = ParseReal("bound", parts[1]);
+  b.hi = ParseReal("bound", parts[2]);
+  RequireMagnitude("bound", b.lo, limits::kMaxGain);
+  RequireMagnitude("bound", b.hi, limits::kMaxGain);
+  if (!(b.lo <= b.hi)) throw fail();
   return b;
 }
 
 void TuneOptions::Validate() const {
   if (bounds.empty()) throw invalid_argument("bound", "tuning needs at least one --bound NAME:LO:HI");
   for (size_t i = 0; i < bounds.size(); ++i) {
+    RequireMagnitude("bound", bounds[i].lo, limits::kMaxGain);
+    RequireMagnitude("bound", bounds[i].hi, limits::kMaxGain);
     for (size_t j = 0; j < i; ++j) {
       if (bounds[i].name == bounds[j].name) {
         throw invalid_argument("bound", "bound " + bounds[i].name + " is given twice");
       }
     }
   }
-  if (global_evaluations < 0 || local_evaluations < 0) {
-    throw invalid_argument("evaluations", "evaluation budgets must be >= 0");
-  }
+  limits::RequireCount("global_evaluations", global_evaluations, 0, limits::kMaxEvaluations);
+  limits::RequireCount("local_evaluations", local_evaluations, 0, limits::kMaxEvaluations);
   RequireInRange("damping_floor", damping_floor, 0.0, 1.0, true, true);
   RequireNonNegative("hurwitz_margin", hurwitz_margin);
   for (double t : initial_tilts) RequireInRange("initial_tilts", t, -M_PI / 2, M_PI / 2, false, false);

@@ -12,18 +12,19 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/interval.h"
 #include "wip/simulate.h"
 
 namespace wip {
 
 void UnevenOptions::Validate() const {
-  RequireFinite("beta", beta_lo);
-  RequireFinite("beta", beta_hi);
+  RequireMagnitude("beta", beta_lo, 1e4);
+  RequireMagnitude("beta", beta_hi, 1e4);
   if (!(beta_lo < beta_hi)) throw invalid_argument("beta", "beta range must have LO < HI");
-  if (grid < 2) throw invalid_argument("grid", "grid must be >= 2");
-  RequirePositive("perturbation", perturbation);
-  RequirePositive("tau", tau);
+  limits::RequireCount("grid", grid, 2, limits::kMaxSweepSteps);
+  RequireInRange("perturbation", perturbation, 1e-12, 1e-1, true, true);
+  limits::RequireRunLength("tau", tau);
 }
 
 namespace {

@@ -26,5 +26,6 @@ void RequireInRange(const std::string& field, double value, double lo, double hi
                     bool hi_closed);
 void RequirePositive(const std::string& field, double value);     // (0, inf)
 void RequireNonNegative(const std::string& field, double value);  // [0, inf)
+void RequireMagnitude(const std::string& field, double value, double max);  // [-max, max]
 
 }  // namespace wip

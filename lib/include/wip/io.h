@@ -22,6 +22,11 @@ void RequireWritableFile(const std::string& field, const std::string& path);
 // The same for an output directory (a report): it may exist as a directory, or be creatable.
 void RequireWritableDirectory(const std::string& field, const std::string& path);
 
+// Reads a whole input file (a study, a robot): refuses, naming `field`, a missing or unreadable
+// path, a directory, a special file, or a file over `max_bytes`.
+std::string ReadTextFile(const std::string& field, const std::string& path,
+                         size_t max_bytes = 1 << 20);
+
 // A CSV table: header row, one column per quantity, numbers printed with 17 significant digits
 // (round-trip exact), so the same inputs give byte-identical files.
 class CsvTable {

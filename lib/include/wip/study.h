@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,8 +42,20 @@ struct Study {
   int tuning_evaluations = 300;
   unsigned tuning_seed = 1;
 
+  std::map<std::string, int> key_lines;  // line of each key read from the file (messages)
+
   Params params() const { return robot ? robot->ToParams() : Params(zeta, rho); }
+  // "FILE:LINE" of a key read from the file, else the source name.
+  std::string Where(const std::string& key) const;
 };
+
+// The gain scale of a preset: physical (mu = 2 M r g h) needs the paper's gains divided by rho to
+// act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).
+double GainScale(Preset p, double rho);
+
+// Judges the study as a whole before any work: every value the report derives (each preset's
+// scaled gains) must lie in its domain; throws wip::invalid_argument("study") naming FILE:LINE: key.
+void ValidateStudy(const Study& study);
 
 Study PaperStudy();
 Study ParseStudy(const std::string& toml_text, const std::string& source_name);

@@ -54,6 +54,9 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
                    const ProgressCallback& progress = {});
 
 // The model and controller with the sweep parameter set to `value`.
+// Throws wip::invalid_argument(field) unless `value` lies in the domain of parameter p (limits.h):
+// |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio].
+void RequireParameterValue(SweepParameter p, const std::string& field, double value);
 void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller);
 
 }  // namespace wip

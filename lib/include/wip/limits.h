@@ -1,0 +1,40 @@
+// The documented domain of every parameter and the bounds on every piece of work (README "Limits").
+// Values outside them are refused before any work with wip::invalid_argument naming the field, the
+// value and the range; a run whose estimated memory exceeds what the machine has is refused too.
+#pragma once
+
+#include <string>
+
+namespace wip::limits {
+
+inline constexpr double kMinRatio = 1e-6;  // zeta = m/M and rho = r/l lie in [kMinRatio, kMaxRatio]
+inline constexpr double kMaxRatio = 1e6;
+inline constexpr double kMaxGain = 1e4;    // |k1|, |k2|, |k3|, |h0| <= kMaxGain
+inline constexpr double kMinTau = 1e-6;    // any run length in tau lies in [kMinTau, kMaxTau]
+inline constexpr double kMaxTau = 1e6;
+inline constexpr double kMaxAngle = 100.0;  // |alpha|, |alpha'| of initial states and grid ranges
+inline constexpr double kMaxWavenumber = 50.0;  // |WAVENUMBER| of bumps:AMP,WAVENUMBER
+inline constexpr long kMaxRows = 10'000'000;    // rows of any table; samples of any trajectory
+inline constexpr long kMaxSweepSteps = 1'000'000;
+inline constexpr long kMaxAxisPoints = 10'000;  // per axis of a map or a basin grid
+inline constexpr long kMaxCells = 10'000'000;   // cells of a map or a basin grid
+inline constexpr long kMaxRuns = 100'000;       // noisy runs of a cycle analysis
+inline constexpr long kMaxEvaluations = 1'000'000;  // objective evaluations of a tuning phase
+inline constexpr long kMaxCycles = 10'000;
+
+// Throws wip::invalid_argument(field) unless lo <= value <= hi, with the range in the message.
+void RequireCount(const std::string& field, long value, long lo, long hi);
+
+// Throws wip::invalid_argument(field) when `bytes` (an estimate of what the run will hold) exceeds
+// half the memory available now, giving the estimate and the available memory in the message.
+void RequireMemory(const std::string& field, double bytes);
+
+// Run length tau_end in [kMinTau, kMaxTau]; trajectory spacing dt_out either 0 (none) or at least
+// tau_end / kMaxRows, so that no run records more than kMaxRows samples.
+void RequireRunLength(const std::string& field, double tau_end);
+void RequireOutputSpacing(const std::string& field, double dt_out, double tau_end);
+
+// Bytes available now: MemAvailable of /proc/meminfo, else the physical memory.
+double AvailableMemory();
+
+}  // namespace wip::limits

@@ -1,0 +1,130 @@
+#include "toml_reader.h"
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "wip/error.h"
+#include "wip/limits.h"
+
+namespace wip::detail {
+
+void TomlReader::Fail(const std::string& key, const toml::node& node, const std::string& what) const {
+  throw invalid_argument(field, fmt::format("{}:{}: {}", source, node.source().begin.line,
+                                            what.rfind(key, 0) == 0 ? what : key + " " + what));
+}
+
+void TomlReader::Record(const std::string& key, const toml::node& node) const {
+  if (lines != nullptr) (*lines)[key] = static_cast<int>(node.source().begin.line);
+}
+
+double TomlReader::Number(const std::string& key, const toml::node& node, double lo, double hi,
+                          bool open_lo, bool open_hi) const {
+  const auto v = node.value<double>();
+  if (!v || !node.is_number()) Fail(key, node, "must be a number");
+  try {
+    RequireInRange(key, *v, lo, hi, !open_lo, !open_hi);
+  } catch (const invalid_argument& e) {
+    Fail(key, node, e.what());
+  }
+  Record(key, node);
+  return *v;
+}
+
+std::vector<double> TomlReader::Numbers(const std::string& key, const toml::node& node,
+                                        size_t min_size, size_t max_size, double lo, double hi,
+                                        bool open_ends) const {
+  const toml::array* a = node.as_array();
+  if (a == nullptr) Fail(key, node, "must be an array of numbers");
+  if (a->size() < min_size || a->size() > max_size) {
+    Fail(key, node, fmt::format("has {} entries: allowed {} to {} numbers", a->size(), min_size,
+                                max_size));
+  }
+  std::vector<double> out;
+  for (const toml::node& item : *a) out.push_back(Number(key, item, lo, hi, open_ends, open_ends));
+  Record(key, node);
+  return out;
+}
+
+std::array<double, 3> TomlReader::Gains(const std::string& key, const toml::node& node) const {
+  const auto v = Numbers(key, node, 3, 3, -limits::kMaxGain, limits::kMaxGain);
+  return {v[0], v[1], v[2]};
+}
+
+long TomlReader::Integer(const std::string& key, const toml::node& node, long lo, long hi) const {
+  const auto v = node.value<int64_t>();
+  if (!v || !node.is_integer()) Fail(key, node, fmt::format("must be an integer in [{}, {}]", lo, hi));
+  if (*v < lo || *v > hi) {
+    Fail(key, node, fmt::format("{} = {} is out of range: allowed [{}, {}]", key, *v, lo, hi));
+  }
+  Record(key, node);
+  return static_cast<long>(*v);
+}
+
+bool TomlReader::Bool(const std::string& key, const toml::node& node) const {
+  const auto v = node.value<bool>();
+  if (!v || !node.is_boolean()) Fail(key, node, "must be true or false");
+  Record(key, node);
+  return *v;
+}
+
+std::string TomlReader::String(const std::string& key, const toml::node& node) const {
+  const auto v = node.value<std::string>();
+  if (!v || !node.is_string()) Fail(key, node, "must be a string");
+  if (v->size() > 1000) Fail(key, node, fmt::format("has {} characters: allowed at most 1000", v->size()));
+  Record(key, node);
+  return *v;
+}
+
+toml::table ParseToml(const TomlReader& reader, const std::string& text) {
+  try {
+    return toml::parse(text, reader.source);
+  } catch (const toml::parse_error& e) {
+    throw invalid_argument(reader.field, fmt::format("{}:{}: {}: allowed a TOML document",
+                                                     reader.source, e.source().begin.line,
+                                                     e.description()));
+  }
+}
+
+PhysicalRobot ReadRobotTable(const TomlReader& r, const toml::table& table, const std::string& prefix) {
+  static const std::set<std::string> kKeys = {"pendulum_mass",   "wheel_mass", "wheel_radius",
+                                              "pendulum_length", "gravity",    "torque_limit",
+                                              "wheel_speed_limit"};
+  PhysicalRobot robot;
+  std::map<std::string, const toml::node*> nodes;
+  for (auto&& [key, node] : table) {
+    const std::string k(key.str()), name = prefix + k;
+    if (!kKeys.count(k)) r.Fail(name, node, fmt::format("is an unknown key: allowed {}", fmt::join(kKeys, ", ")));
+    nodes[k] = &node;
+    const bool mass = k == "pendulum_mass" || k == "wheel_mass";
+    const bool length = k == "wheel_radius" || k == "pendulum_length";
+    const double hi = mass ? 1e9 : length ? 1e6 : k == "gravity" ? 1e3 : 1e12;
+    const double v = r.Number(name, node, 0.0, hi, true, false);
+    if (k == "pendulum_mass") robot.pendulum_mass = v;
+    if (k == "wheel_mass") robot.wheel_mass = v;
+    if (k == "wheel_radius") robot.wheel_radius = v;
+    if (k == "pendulum_length") robot.pendulum_length = v;
+    if (k == "gravity") robot.gravity = v;
+    if (k == "torque_limit") robot.torque_limit = v;
+    if (k == "wheel_speed_limit") robot.wheel_speed_limit = v;
+  }
+  for (const char* required : {"pendulum_mass", "wheel_mass", "wheel_radius", "pendulum_length"}) {
+    if (!nodes.count(required)) {
+      throw invalid_argument(r.field, fmt::format("{}:{}: {}{} is missing: allowed a number > 0 (a "
+                                                  "[robot] table needs pendulum_mass, wheel_mass, "
+                                                  "wheel_radius, pendulum_length)", r.source,
+                                                  table.source().begin.line, prefix, required));
+    }
+  }
+  try {
+    robot.Validate();
+  } catch (const invalid_argument& e) {
+    const auto at = nodes.find(e.field());
+    if (at == nodes.end()) throw invalid_argument(r.field, fmt::format("{}: {}", r.source, e.what()));
+    r.Fail(prefix + e.field(), *at->second, prefix + e.what());
+  }
+  return robot;
+}
+
+}  // namespace wip::detail
