@@ -365,8 +365,8 @@ int RunSweep(const SweepArgs& a) {
       j["k1_fold"] = row.has_k1_fold ? json(row.k1_fold) : json(nullptr);
       j["eps_max"] = row.has_eps_max ? json(row.eps_max) : json(nullptr);
       t.AddTextRow({FormatNumber(row.value), FormatNumber(row.k1_threshold),
-                    row.has_k1_fold ? FormatNumber(row.k1_fold) : "nan",
-                    row.has_eps_max ? FormatNumber(row.eps_max) : "nan"});
+                    row.has_k1_fold ? FormatNumber(row.k1_fold) : kNone,
+                    row.has_eps_max ? FormatNumber(row.eps_max) : kNone});
     }
     rows.push_back(j);
   }

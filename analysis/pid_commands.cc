@@ -180,11 +180,12 @@ int RunTune(const TuneArgs& a) {
   }
   if (!a.history.empty()) s.HistoryTable().Write(a.history);
   if (!a.model.out.empty()) {  // the tuned gains, one row
-    CsvTable t({"k1", "k2", "k3", "h0", "objective", "feasible", "paper_objective", "evaluations"},
+    CsvTable t({"k1", "k2", "k3", "h0", "objective", "feasible", "paper_objective", "evaluations",
+                "status"},
                {CommandProvenance(r, "tune") + " objective " + a.objective});
     t.AddTextRow({FormatNumber(s.gains.k1), FormatNumber(s.gains.k2), FormatNumber(s.gains.k3),
                   FormatNumber(s.gains.h0), FormatNumber(s.objective), s.feasible ? "1" : "0",
-                  FormatNumber(s.paper_objective), std::to_string(s.evaluations)});
+                  FormatNumber(s.paper_objective), std::to_string(s.evaluations), s.status});
     t.Write(a.model.out);
   }
   if (a.model.json) {
@@ -195,6 +196,7 @@ int RunTune(const TuneArgs& a) {
     j["paper_objective"] = s.paper_objective;
     j["paper_feasible"] = s.paper_feasible;
     j["feasible"] = s.feasible;
+    j["status"] = s.status;
     j["evaluations"] = s.evaluations;
     j["termination"] = s.termination;
     j["history_csv"] = a.history;

@@ -70,7 +70,9 @@ int RunCycle(const CycleArgs& a) {
     j["noise"] = {{"amplitude", a.noise}, {"runs", s.noise_runs},
                   {"switch_time_mean", s.switch_time_mean}, {"switch_time_std", s.switch_time_std},
                   {"period_mean", s.period_mean}, {"period_std", s.period_std},
-                  {"wrong_way_fraction", s.wrong_way_fraction}};
+                  {"wrong_way_fraction", s.wrong_way_fraction},
+                  {"switching_runs", s.noise_switching_runs},
+                  {"half_periods", s.noise_half_periods}, {"status", s.noise_status}};
     PrintJson(j);
     return 0;
   }
@@ -81,10 +83,14 @@ int RunCycle(const CycleArgs& a) {
     std::printf("  |alpha| <= %.6g, |alpha'| <= %.6g, |A| <= %.6g, |beta'| <= %.6g\n", s.alpha.hi,
                 s.alpha_dot.hi, s.A.hi, s.beta_dot.hi);
   }
-  if (a.noise > 0) {
+  if (a.noise > 0 && s.noise_status == "measured") {
     std::printf("  noise %g (%d runs): first switch %.6f +- %.3g, period %.6f +- %.3g, wrong way "
                 "%.3f\n", a.noise, s.noise_runs, s.switch_time_mean, s.switch_time_std,
                 s.period_mean, s.period_std, s.wrong_way_fraction);
+  } else if (a.noise > 0) {
+    std::printf("  noise %g (%d runs): statistics not computed: %s (%d runs switched, %d half "
+                "periods)\n", a.noise, s.noise_runs, s.noise_status.c_str(),
+                s.noise_switching_runs, s.noise_half_periods);
   }
   return 0;
 }

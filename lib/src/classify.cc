@@ -14,6 +14,7 @@ std::string_view ToString(EquilibriumType type) {
     case EquilibriumType::kUnstableNode: return "unstable_node";
     case EquilibriumType::kCenter: return "center";
     case EquilibriumType::kNonHyperbolic: return "non_hyperbolic";
+    case EquilibriumType::kUndetermined: return "undetermined";
   }
   return "?";
 }
@@ -23,6 +24,9 @@ EquilibriumType ClassifyByEigenvalues(const std::vector<std::complex<double>>& e
   const double zero = 1e-12 * std::max(1.0, scale);
   int positive = 0, negative = 0;
   bool complex_pair = false;
+  for (const auto& l : eigenvalues) {
+    if (!std::isfinite(l.real()) || !std::isfinite(l.imag())) return EquilibriumType::kUndetermined;
+  }
   for (const auto& l : eigenvalues) {
     if (std::fabs(l.real()) <= zero) return EquilibriumType::kNonHyperbolic;
     (l.real() > 0 ? positive : negative)++;

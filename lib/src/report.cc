@@ -650,7 +650,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
                                           {-0.1, -0.1, 0.0, 0.0, 0.0}, co);
       t.AddTextRow({std::string(ToString(p)), FormatNumber(st_.k1 * g), FormatNumber(pg[1] * g), FormatNumber(pg[2] * g),
                     FormatNumber(K1Threshold(flat)), FormatNumber(sf.area), FormatNumber(si.area), hurwitz ? "1" : "0",
-                    FormatNumber(l.spectral_abscissa), c.periodic ? FormatNumber(c.period) : "nan"});
+                    FormatNumber(l.spectral_abscissa), c.periodic ? FormatNumber(c.period) : kNone});
       tex_ += fmt::format("{} & {} & {} & {} & {} & {} & {}\\\\\n", PresetTex(p), N(st_.k1 * g, 6), N(K1Threshold(flat), 8),
                           sf.found() ? N(sf.area, 8) : "none", si.found() ? N(si.area, 8) : "none",
                           hurwitz ? "stable" : "unstable", c.periodic ? N(c.period, 8) : "--");

@@ -818,16 +818,22 @@ CycleSummary AnalyseCycle(const Model& model, const Controller& controller, cons
       same += nr.same;
       total += nr.same + nr.opposite;
     }
+    // A mean needs one sample and a spread two; else NaN, and noise_status says which is missing.
     auto mean_std = [](const std::vector<double>& v, double* mean, double* sd) {
-      if (v.empty()) {
-        *mean = *sd = NAN;
-        return;
-      }
+      *mean = *sd = NAN;
+      if (v.empty()) return;
       *mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
       double acc = 0.0;
       for (double x : v) acc += (x - *mean) * (x - *mean);
-      *sd = v.size() > 1 ? std::sqrt(acc / (v.size() - 1)) : 0.0;
+      if (v.size() > 1) *sd = std::sqrt(acc / (v.size() - 1));
     };
+    r.noise_switching_runs = static_cast<int>(firsts.size());
+    r.noise_half_periods = static_cast<int>(halves.size());
+    r.noise_status = firsts.empty()      ? "no switch after noise_start"
+                     : halves.empty()    ? "no half period after noise_start"
+                     : firsts.size() < 2 ? "one run switched: no spread"
+                     : halves.size() < 2 ? "one half period: no spread"
+                                         : "measured";
     mean_std(firsts, &r.switch_time_mean, &r.switch_time_std);
     double half_mean = NAN, half_std = NAN;
     mean_std(halves, &half_mean, &half_std);

@@ -353,8 +353,14 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
     s.gains = incumbent->gains;
     s.objective = negate ? -incumbent->objective : incumbent->objective;
   } else {
-    s.gains = p.GainsAt(x.data());
+    // No feasible point: report the least violation, not a number where there is none.
+    const TuneEvaluation* least = nullptr;
+    for (const TuneEvaluation& e : s.history) {
+      if (!e.failed && (least == nullptr || e.constraint < least->constraint)) least = &e;
+    }
+    s.gains = least != nullptr ? least->gains : p.GainsAt(x.data());
     s.objective = NAN;
+    s.status = "infeasible";
   }
   Controller paper = controller;
   paper.gains = {1.5, 0.2, 0.05, 0.0};
@@ -371,10 +377,16 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
     bo.fate.tau_end = 200.0;
     if (c.gains.k2 > 0) s.basin_caught_area = wip::Basin(model, c, bo).caught_area;
   }
-  s.message = fmt::format("{}: {} evaluations, optimum {:.10g} at k1 = {:.8g}, k2 = {:.8g}, "
-                          "k3 = {:.8g}, h0 = {:.8g} (paper's gains: {:.10g})", ToString(o.objective),
-                          s.evaluations, s.objective, s.gains.k1, s.gains.k2, s.gains.k3,
-                          s.gains.h0, s.paper_objective);
+  s.message = s.feasible
+      ? fmt::format("{}: {} evaluations, optimum {:.10g} at k1 = {:.8g}, k2 = {:.8g}, k3 = {:.8g}, "
+                    "h0 = {:.8g} (paper's gains: {:.10g})", ToString(o.objective), s.evaluations,
+                    s.objective, s.gains.k1, s.gains.k2, s.gains.k3, s.gains.h0, s.paper_objective)
+      : fmt::format("{}: {} evaluations, infeasible: no evaluated gains met the constraints "
+                    "(Hurwitz margin {:g}{}); least violation at k1 = {:.8g}, k2 = {:.8g}, k3 = "
+                    "{:.8g}, h0 = {:.8g}", ToString(o.objective), s.evaluations, o.hurwitz_margin,
+                    o.objective == TuneObjective::kDecay
+                        ? fmt::format(", damping floor {:g}", o.damping_floor) : "",
+                    s.gains.k1, s.gains.k2, s.gains.k3, s.gains.h0);
   return s;
 }
 

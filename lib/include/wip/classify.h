@@ -16,6 +16,7 @@ enum class EquilibriumType {
   kUnstableNode,
   kCenter,
   kNonHyperbolic,
+  kUndetermined,  // an eigenvalue is not finite: no verdict (never a stable label)
 };
 std::string_view ToString(EquilibriumType type);
 

@@ -46,6 +46,10 @@ class CsvTable {
   std::vector<std::string> rows_;
 };
 
-std::string FormatNumber(double value);  // "%.17g"; nan, inf, -inf spelled out
+// How every CSV spells a value that does not exist or could not be computed (NaN inside the
+// library); a status column or the JSON's status field says why.
+inline constexpr const char* kNone = "none";
+
+std::string FormatNumber(double value);  // "%.17g"; inf, -inf spelled out, NaN as kNone
 
 }  // namespace wip

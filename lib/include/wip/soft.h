@@ -151,6 +151,12 @@ struct CycleSummary {
   double switch_time_mean = 0.0, switch_time_std = 0.0;  // first hysteresis switch after start
   double period_mean = 0.0, period_std = 0.0;            // half periods (hysteresis), x 2
   double wrong_way_fraction = 0.0;
+  // What the noise statistics rest on: runs with a switch after noise_start and measured half
+  // periods. Where they are too few, the statistic is NaN internally and `noise_status` says why
+  // (JSON gives null, CSV "none", text the status): "measured", "no switch after noise_start",
+  // "one run switched: no spread", "no half period after noise_start".
+  int noise_switching_runs = 0, noise_half_periods = 0;
+  std::string noise_status = "measured";
   std::string message;
 };
 

@@ -71,6 +71,9 @@ struct TuneSummary {
   double basin_caught_area = 0.0;  // kBasin: caught area of a basin grid at the optimum (k2 of
                                    // the controller, > 0)
   bool feasible = false;
+  // "optimal" when a feasible point was found; else "infeasible" (objective NaN internally, null in
+  // JSON, "none" in CSV) and `gains` are those of the least constraint violation.
+  std::string status = "optimal";
   std::string message;
   CsvTable HistoryTable() const;
 };
