@@ -2,6 +2,7 @@
 // against verdicts this file derives from the reference files and from hand derivations.
 #include "wip/claims.h"
 
+#include <cmath>
 #include <unistd.h>
 
 #include <filesystem>
@@ -53,7 +54,8 @@ std::map<std::string, Row> ReadClaims(const fs::path& file) {
     std::string item;
     while (ev >> item) {
       const auto eq = item.find('=');
-      r.numbers[item.substr(0, eq)] = std::stod(item.substr(eq + 1));
+      const std::string value = item.substr(eq + 1);  // "none": not computed (io.h kNone)
+      r.numbers[item.substr(0, eq)] = value == "none" ? std::nan("") : std::stod(value);
     }
     rows[cells[0]] = r;
   }
