@@ -5,10 +5,12 @@
 
 #include "commands.h"
 #include "common.h"
+#include "wip/cleanup.h"
 #include "wip/error.h"
 
 int main(int argc, char** argv) {
   using namespace wip::cli;
+  wip::InstallInterruptCleanup();  // SIGINT/SIGTERM/SIGHUP remove every temporary output
   CLI::App app{"wip: symbolic-numeric analysis of the wheeled inverted pendulum"};
   app.set_version_flag("--version", Version());
   app.require_subcommand(1);

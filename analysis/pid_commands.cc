@@ -108,6 +108,7 @@ int RunMap(const MapArgs& a) {
                      bar.enabled() ? ProgressCallback(std::ref(bar)) : ProgressCallback());
   }
   const std::string xn(ToString(o.x.parameter)), yn(ToString(o.y.parameter));
+  std::vector<std::pair<std::string, std::string>> outputs;  // written together: all or none
   if (!a.model.out.empty()) {
     std::vector<std::string> cols = {xn, yn, "spectral_abscissa", "hurwitz"};
     if (o.metric == MapMetric::kBasinArea) cols.push_back("basin_area");
@@ -122,13 +123,14 @@ int RunMap(const MapArgs& a) {
         t.AddRow(row);
       }
     }
-    t.Write(a.model.out);
+    outputs.emplace_back(a.model.out, t.ToString());
   }
   if (!a.boundary_out.empty()) {
     CsvTable t({xn, yn}, {CommandProvenance(r, "map") + ": points where the spectral abscissa is 0"});
     for (const auto& p : s.boundary) t.AddRow({p[0], p[1]});
-    t.Write(a.boundary_out);
+    outputs.emplace_back(a.boundary_out, t.ToString());
   }
+  WriteFilesAtomically(outputs);
   if (a.model.json) {
     json j = Envelope(r.model, r.controller);
     j["points"] = s.spectral_abscissa.size();
@@ -178,7 +180,8 @@ int RunTune(const TuneArgs& a) {
     s = Tune(r.model, r.controller, o, bar.enabled() ? ProgressCallback(std::ref(bar))
                                                      : ProgressCallback());
   }
-  if (!a.history.empty()) s.HistoryTable().Write(a.history);
+  std::vector<std::pair<std::string, std::string>> outputs;  // written together: all or none
+  if (!a.history.empty()) outputs.emplace_back(a.history, s.HistoryTable().ToString());
   if (!a.model.out.empty()) {  // the tuned gains, one row
     CsvTable t({"k1", "k2", "k3", "h0", "objective", "feasible", "paper_objective", "evaluations",
                 "status"},
@@ -186,8 +189,9 @@ int RunTune(const TuneArgs& a) {
     t.AddTextRow({FormatNumber(s.gains.k1), FormatNumber(s.gains.k2), FormatNumber(s.gains.k3),
                   FormatNumber(s.gains.h0), FormatNumber(s.objective), s.feasible ? "1" : "0",
                   FormatNumber(s.paper_objective), std::to_string(s.evaluations), s.status});
-    t.Write(a.model.out);
+    outputs.emplace_back(a.model.out, t.ToString());
   }
+  WriteFilesAtomically(outputs);
   if (a.model.json) {
     json j = Envelope(r.model, r.controller);
     j["objective_name"] = a.objective;

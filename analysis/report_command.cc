@@ -21,7 +21,7 @@ struct ReportArgs {
 int RunReport(const ReportArgs& a) {
   // The study is read and validated before anything is written.
   const Study study = a.study.empty() ? PaperStudy() : LoadStudy(a.study);
-  RequireWritableDirectory("out", a.out);
+  RequireReplaceableReport(a.out);
   ReportOptions o;
   o.out_dir = a.out;
   o.pdf = a.pdf;

@@ -11,6 +11,7 @@ add_library(wip
   src/robot_file.cc
   src/classify.cc
   src/certify.cc
+  src/cleanup.cc
   src/claims.cc
   src/equilibria.cc
   src/separatrix.cc

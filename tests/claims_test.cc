@@ -71,6 +71,7 @@ std::map<std::string, Row> ClaimsOf(Study study, const std::string& name) {
   study.source = name + ".toml";
   const fs::path dir = fs::temp_directory_path() / ("wip_claims_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
   ReportOptions o;
   o.out_dir = dir.string();
   o.pdf = false;

@@ -20,6 +20,7 @@ using testing::GoldenSoft;
 fs::path Dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("wip_report_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
+  fs::create_directories(d.parent_path());  // a report needs an existing parent, as on the CLI
   return d;
 }
 

@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "wip/cleanup.h"
 #include "wip/error.h"
 
 namespace wip {
@@ -126,21 +128,30 @@ void RequireWritableDirectory(const std::string& field, const std::string& path)
 }
 
 void WriteFileAtomically(const std::string& requested, const std::string& content) {
-  const std::string path = Target(requested);
-  const std::string tmp = fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  WriteFilesAtomically({{requested, content}});
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  // Every temporary is guarded (cleanup.h): an exception or a signal removes them all.
+  std::vector<std::unique_ptr<TemporaryGuard>> temporaries;
+  std::vector<std::string> targets;
+  for (const auto& [requested, content] : files) {
+    const std::string path = Target(requested);
+    temporaries.push_back(std::make_unique<TemporaryGuard>(
+        fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()))));
+    targets.push_back(path);
+    std::ofstream out(temporaries.back()->path(), std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
     out << content;
     out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(fmt::format("cannot write {}", path));
-    }
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot rename {} to {}", tmp, path));
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const std::string& tmp = temporaries[i]->path();
+    if (std::rename(tmp.c_str(), targets[i].c_str()) != 0) {
+      throw std::runtime_error(fmt::format("cannot rename {} to {}", tmp, targets[i]));
+    }
+    temporaries[i]->Release();
   }
 }
 

@@ -10,10 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <fmt/format.h>
 
 #include "wip/claims.h"
+#include "wip/cleanup.h"
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
@@ -136,7 +138,6 @@ class Builder {
       : st_(study), o_(o), progress_(p), params_(study.params()) {}
 
   ReportSummary Run() {
-    fs::create_directories(o_.out_dir);
     const std::vector<std::function<void()>> sections = {
         [&] { SectionModel(); },    [&] { SectionFlat(); },     [&] { SectionIncline(); }, [&] { SectionPid(); },
         [&] { SectionSoft(); },     [&] { SectionPhysical(); }, [&] { SectionTuning(); },  [&] { SectionErrata(); },
@@ -859,13 +860,87 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
 
 }  // namespace
 
+namespace {
+
+// The directory a report goes to, absolute and without a trailing separator.
+fs::path ReportTarget(const std::string& out_dir) {
+  fs::path target = fs::weakly_canonical(fs::absolute(out_dir));
+  if (target.filename().empty()) target = target.parent_path();
+  if (target.filename().empty() || target == target.root_path()) {
+    throw invalid_argument("out", fmt::format("out = '{}' names no directory of its own: allowed a "
+                                              "directory path such as report/", out_dir));
+  }
+  return target;
+}
+
+// The files a previous report's manifest lists (empty when there is no manifest).
+std::set<std::string> ManifestFiles(const fs::path& dir) {
+  std::set<std::string> files;
+  std::ifstream in(dir / kReportManifest);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') files.insert(line);
+  }
+  return files;
+}
+
+}  // namespace
+
+void RequireReplaceableReport(const std::string& out_dir) {
+  RequireWritableDirectory("out", out_dir);
+  const fs::path target = ReportTarget(out_dir);
+  std::error_code ec;
+  if (!fs::is_directory(target, ec)) return;
+  RequireWritableDirectory("out", target.parent_path().string());  // the new one is built beside it
+  const std::set<std::string> listed = ManifestFiles(target);
+  for (const fs::directory_entry& e : fs::directory_iterator(target)) {
+    const std::string name = e.path().filename().string();
+    if (name != kReportManifest && !(listed.count(name) && e.is_regular_file())) {
+      throw invalid_argument("out", fmt::format("out = '{}' holds '{}', which no previous report's "
+                                                "{} lists: allowed a new or empty directory, or a "
+                                                "previous wip report (your files are never deleted)",
+                                                out_dir, name, kReportManifest));
+    }
+  }
+}
+
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "the report needs --out DIR");
   ValidateThreads(options.threads);
   ValidateStudy(study);  // the study as a whole, before anything is written
-  Builder b(study, options, progress);
-  return b.Run();
+  RequireReplaceableReport(options.out_dir);
+  // Built in a guarded directory beside the target, then moved into place: an error or a signal
+  // leaves no part of a report, and a previous report is replaced only once the new one is whole.
+  const fs::path target = ReportTarget(options.out_dir);
+  const std::string pid = std::to_string(static_cast<long>(::getpid()));
+  TemporaryGuard staging((target.parent_path() / ("." + target.filename().string() + ".wip-new." + pid)).string());
+  fs::create_directory(staging.path());
+  ReportOptions staged = options;
+  staged.out_dir = staging.path();
+  Builder b(study, staged, progress);
+  ReportSummary summary = b.Run();
+  std::string manifest = fmt::format("# wip {} report of {}: the files of this report. wip report --out "
+                                     "replaces this directory only while it holds nothing else.\n",
+                                     LibraryVersion(), fs::path(study.source).filename().string());
+  summary.files.push_back(kReportManifest);
+  for (const std::string& f : summary.files) manifest += f + "\n";
+  WriteFileAtomically((fs::path(staging.path()) / kReportManifest).string(), manifest);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(target, ec))) {
+    const fs::path old = target.parent_path() / ("." + target.filename().string() + ".wip-old." + pid);
+    fs::rename(target, old);
+    if (std::rename(staging.path().c_str(), target.c_str()) != 0) {
+      fs::rename(old, target);  // restore the previous report
+      throw std::runtime_error(fmt::format("cannot move the new report into {}", target.string()));
+    }
+    staging.Release();
+    fs::remove_all(old, ec);
+  } else {
+    fs::rename(staging.path(), target);
+    staging.Release();
+  }
+  return summary;
 }
 
 }  // namespace wip

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace wip {
@@ -10,6 +11,9 @@ namespace wip {
 // Writes `content` to `path` through `path.tmp.<pid>` and a rename. Throws std::runtime_error
 // when the directory cannot be written.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+// Several outputs of one run, all or none: every file is written to its temporary first, then all
+// are renamed; a failure before the renames leaves none of them.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 // Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves), specials escaped.
 std::string TexText(const std::string& text);

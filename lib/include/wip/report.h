@@ -29,8 +29,16 @@ struct ReportSummary {
   std::vector<std::pair<std::string, double>> key_numbers;  // name, value (also in key-numbers.csv)
 };
 
+// The report's own list of its files, written last. An existing out_dir is replaced only when it
+// holds nothing but the files its manifest lists (a previous report) or nothing at all.
+inline constexpr const char* kReportManifest = "wip-manifest.txt";
+
+// Builds the report in a temporary directory beside out_dir and moves it into place; throws
+// wip::invalid_argument("out") before any work when out_dir holds files of the user's.
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress = {});
+// The check WriteReport makes first: out_dir is new, empty, or a previous report.
+void RequireReplaceableReport(const std::string& out_dir);
 
 // LaTeX of a derivation (its equations and the proofs of the library) and of the paper's checked
 // equations: what `wip derive --latex` writes and the report includes.

@@ -1,0 +1,30 @@
+// Temporaries that no run leaves behind. Each temporary file or directory of an output is guarded
+// while it exists: on an exception its guard removes it, and on SIGINT, SIGTERM or SIGHUP the
+// handler (installed once by the program) removes every guarded path with async-signal-safe calls,
+// then lets the signal end the process as it would have.
+#pragma once
+
+#include <string>
+
+namespace wip {
+
+// Installs the SIGINT/SIGTERM/SIGHUP handler. Idempotent.
+void InstallInterruptCleanup();
+
+// Guards `path` (a file or a directory tree) until Release(); removes it on destruction otherwise.
+class TemporaryGuard {
+ public:
+  explicit TemporaryGuard(std::string path);
+  ~TemporaryGuard();
+  TemporaryGuard(const TemporaryGuard&) = delete;
+  TemporaryGuard& operator=(const TemporaryGuard&) = delete;
+  // The temporary became the output (it was renamed): stop guarding it.
+  void Release();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int slot_ = -1;
+};
+
+}  // namespace wip
