@@ -44,6 +44,20 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--out", o->out, "write the table as CSV");
 }
 
+CLI::Validator SeedRange(unsigned long long max) {
+  return CLI::Validator(
+      [max](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && (text.size() < 20 || text <= "18446744073709551615") &&
+            std::stoull(text) <= max) {
+          return "";
+        }
+        return fmt::format("seed = '{}' is out of range: allowed a whole number in [0, {}]", text, max);
+      },
+      "SEED");
+}
+
 Resolved Resolve(const ModelOptions& o, GainDefaults d) {
   if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
   double zeta = o.zeta, rho = o.rho;
@@ -134,6 +148,8 @@ json Envelope(const Model& m, const Controller& c) {
 }
 
 std::string OptionName(const std::string& field) {
+  // Library fields whose option is spelled otherwise.
+  if (field == "noise_runs") return "--runs";
   std::string name = field.substr(0, field.find(' '));
   for (char& ch : name) {
     if (ch == '_') ch = '-';

@@ -47,6 +47,10 @@ struct ModelOptions {
 
 void AddModelOptions(CLI::App* app, ModelOptions* options);
 
+// A seed option's check: a whole number in [0, max], else "seed = 'TEXT' is out of range: allowed
+// a whole number in [0, MAX]".
+CLI::Validator SeedRange(unsigned long long max);
+
 struct Resolved {
   Model model;
   Controller controller;

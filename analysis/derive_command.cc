@@ -137,7 +137,7 @@ void RegisterDeriveCommand(CLI::App& app, Runner* runner) {
   sub->add_option("--states", args->states, "random states per right-hand side [0, 1e6]")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the random states")
-      ->check(CLI::Range(0.0, 18446744073709551615.0))
+      ->check(SeedRange(18446744073709551615ull))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON");
   sub->callback([runner, args] { *runner = [args] { return RunDerive(*args); }; });

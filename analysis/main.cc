@@ -1,4 +1,5 @@
 // The `wip` command line (CLI.md): wiring and output only; the numerics live in lib/.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -68,8 +69,25 @@ int main(int argc, char** argv) {
                "' is not a number of the option's kind: allowed a finite number (an integer for "
                "counts)");
     return 2;
+  } catch (const CLI::ExtrasError& e) {
+    // "The following arguments were not expected: --foo 1": name the first, then the rest.
+    std::string what = e.what();
+    const auto colon = what.find(": ");
+    const std::string rest = colon == std::string::npos ? what : what.substr(colon + 2);
+    std::string first = rest.substr(0, rest.find(' '));
+    for (size_t at = 0; at < rest.size();) {  // CLI11 lists them last first: name an option
+      const size_t end = std::min(rest.find(' ', at), rest.size());
+      if (rest.compare(at, 2, "--") == 0) first = rest.substr(at, end - at);
+      at = end + 1;
+    }
+    PrintError(first + ": '" + rest + "' is not an option or value of wip " + argv[1] +
+               ": allowed the options of wip " + argv[1] + " --help");
+    return 2;
   } catch (const CLI::ParseError& e) {
-    PrintError(e.what());
+    const std::string what = e.what();
+    PrintError(what.find("allowed") == std::string::npos
+                   ? what + ": allowed the forms of wip " + argv[1] + " --help"
+                   : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
     PrintError(OptionName(e.field()) + ": " + e.what());

@@ -107,13 +107,20 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
 
 int RunEquilibria(const EquilibriaArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  if (a.branch < -1 || a.branch > 1) {
+    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
+                                                 "none: both)", a.branch));
+  }
   EquilibriaOptions o;
   if (!a.range.empty()) {
     o.lo = a.range[0];
     o.hi = a.range[1];
   }
   if (r.model.is_soft()) return RunSoftEquilibria(a, r);
-  if (a.branch != 0) throw invalid_argument("branch", "--branch needs --surface soft");
+  if (a.branch != 0) {
+    throw invalid_argument("branch", fmt::format("branch is given but --surface {} does not use it: "
+                                                 "allowed only with --surface soft", a.model.surface));
+  }
   const EquilibriaSummary s = FindEquilibria(r.model, r.controller, o);
   const double k1_star = K1Threshold(r.model);
   std::vector<json> folds;

@@ -243,7 +243,7 @@ void RegisterPidCommands(CLI::App& app, Runner* runner) {
         ->capture_default_str();
     sub->add_option("--bound", args->bounds, "NAME:LO:HI, NAME in k1, k2, k3, h0 (repeat)");
     sub->add_option("--seed", args->seed, "seed of the global phase")
-        ->check(CLI::Range(0.0, 4294967295.0))
+        ->check(SeedRange(4294967295ull))
         ->capture_default_str();
     sub->add_option("--algorithm", args->algorithm, "isres+cobyla")->capture_default_str();
     sub->add_option("--global-evaluations", args->global, "0 = the objective's default");

@@ -245,7 +245,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--threshold", args->threshold, "NAME:VALUE[:up|down]: stop when crossed");
   sub->add_option("--delta", args->delta, "tanh regularisation width (soft)")->capture_default_str();
   sub->add_option("--noise", args->noise, "kicks noise*U(-1,1) on alpha' and beta' every 0.1 (soft)");
-  sub->add_option("--seed", args->seed, "seed of the kicks")->check(CLI::Range(0.0, 4294967295.0));
+  sub->add_option("--seed", args->seed, "seed of the kicks")->check(SeedRange(4294967295ull));
   sub->callback([runner, args] { *runner = [args] { return Run(*args); }; });
 }
 

@@ -109,7 +109,7 @@ void RegisterSoftCommands(CLI::App& app, Runner* runner) {
   sub->add_option("--noise", args->noise, "kick amplitude on alpha' and beta' every 0.1")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the noise runs")
-      ->check(CLI::Range(0.0, 4294967295.0))
+      ->check(SeedRange(4294967295ull))
       ->capture_default_str();
   sub->add_option("--cycles", args->cycles, "full periods to measure")->capture_default_str();
   sub->add_option("--runs", args->runs, "noisy runs")->capture_default_str();

@@ -35,7 +35,7 @@ void ReadModel(const detail::TomlReader& r, const std::string& leaf, const std::
   if (leaf == "presets") {
     const toml::array* a = value.as_array();
     if (a == nullptr || a->empty() || a->size() > 3) {
-      r.Fail(name, value, "must be an array of 1 to 3 preset names: allowed paper, physical, physical-l");
+      r.Fail(name, value, "is not an array of 1 to 3 preset names: allowed paper, physical, physical-l");
     }
     s->presets.clear();
     for (const toml::node& item : *a) {
@@ -113,7 +113,7 @@ Study ParseStudy(const std::string& text, const std::string& source) {
                       "[soft], [pid], [tuning]");
     }
     const toml::table* table = node.as_table();
-    if (table == nullptr) r.Fail(k, node, "must be a table");
+    if (table == nullptr) r.Fail(k, node, "is not a table: allowed a [" + k + "] section");
     if (k == "robot") {
       s.robot = detail::ReadRobotTable(r, *table, "robot.");
       r.Record("robot", node);

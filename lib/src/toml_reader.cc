@@ -1,5 +1,6 @@
 #include "toml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -22,7 +23,10 @@ void TomlReader::Record(const std::string& key, const toml::node& node) const {
 double TomlReader::Number(const std::string& key, const toml::node& node, double lo, double hi,
                           bool open_lo, bool open_hi) const {
   const auto v = node.value<double>();
-  if (!v || !node.is_number()) Fail(key, node, "must be a number");
+  if (!v || !node.is_number()) {
+    Fail(key, node, fmt::format("is not a number: allowed a number in {}{:g}, {:g}{}", open_lo ? "(" : "[",
+                                lo, hi, open_hi ? ")" : "]"));
+  }
   try {
     RequireInRange(key, *v, lo, hi, !open_lo, !open_hi);
   } catch (const invalid_argument& e) {
@@ -36,7 +40,9 @@ std::vector<double> TomlReader::Numbers(const std::string& key, const toml::node
                                         size_t min_size, size_t max_size, double lo, double hi,
                                         bool open_ends) const {
   const toml::array* a = node.as_array();
-  if (a == nullptr) Fail(key, node, "must be an array of numbers");
+  if (a == nullptr) {
+    Fail(key, node, fmt::format("is not an array: allowed an array of {} to {} numbers", min_size, max_size));
+  }
   if (a->size() < min_size || a->size() > max_size) {
     Fail(key, node, fmt::format("has {} entries: allowed {} to {} numbers", a->size(), min_size,
                                 max_size));
@@ -54,7 +60,9 @@ std::array<double, 3> TomlReader::Gains(const std::string& key, const toml::node
 
 long TomlReader::Integer(const std::string& key, const toml::node& node, long lo, long hi) const {
   const auto v = node.value<int64_t>();
-  if (!v || !node.is_integer()) Fail(key, node, fmt::format("must be an integer in [{}, {}]", lo, hi));
+  if (!v || !node.is_integer()) {
+    Fail(key, node, fmt::format("is not an integer: allowed a whole number in [{}, {}]", lo, hi));
+  }
   if (*v < lo || *v > hi) {
     Fail(key, node, fmt::format("{} = {} is out of range: allowed [{}, {}]", key, *v, lo, hi));
   }
@@ -64,14 +72,14 @@ long TomlReader::Integer(const std::string& key, const toml::node& node, long lo
 
 bool TomlReader::Bool(const std::string& key, const toml::node& node) const {
   const auto v = node.value<bool>();
-  if (!v || !node.is_boolean()) Fail(key, node, "must be true or false");
+  if (!v || !node.is_boolean()) Fail(key, node, "is not a boolean: allowed true or false");
   Record(key, node);
   return *v;
 }
 
 std::string TomlReader::String(const std::string& key, const toml::node& node) const {
   const auto v = node.value<std::string>();
-  if (!v || !node.is_string()) Fail(key, node, "must be a string");
+  if (!v || !node.is_string()) Fail(key, node, "is not a string: allowed a quoted string");
   if (v->size() > 1000) Fail(key, node, fmt::format("has {} characters: allowed at most 1000", v->size()));
   Record(key, node);
   return *v;
@@ -117,6 +125,18 @@ PhysicalRobot ReadRobotTable(const TomlReader& r, const toml::table& table, cons
                                                   table.source().begin.line, prefix, required));
     }
   }
+  // zeta = m/M and rho = r/l must lie in the model's domain: name both keys and their lines.
+  auto ratio = [&](const char* a, const char* b, double va, double vb, const char* derived) {
+    const double v = va / vb;
+    if (v >= limits::kMinRatio && v <= limits::kMaxRatio) return;
+    const auto la = nodes.at(a)->source().begin.line, lb = nodes.at(b)->source().begin.line;
+    throw invalid_argument(r.field, fmt::format("{}:{}-{}: {}{} = {:g} over {}{} = {:g} gives {} = {:g}: "
+                                                "allowed {} in [{:g}, {:g}]", r.source, std::min(la, lb),
+                                                std::max(la, lb), prefix, a, va, prefix, b, vb, derived,
+                                                v, derived, limits::kMinRatio, limits::kMaxRatio));
+  };
+  ratio("pendulum_mass", "wheel_mass", robot.pendulum_mass, robot.wheel_mass, "zeta");
+  ratio("wheel_radius", "pendulum_length", robot.wheel_radius, robot.pendulum_length, "rho");
   try {
     robot.Validate();
   } catch (const invalid_argument& e) {
