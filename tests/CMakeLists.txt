@@ -58,6 +58,13 @@ if(TARGET wip_cli)
   add_dependencies(fuzz_test wip_cli)
   gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS fuzz)
 
+  # Issue 12's listed failures, one regression case each.
+  add_executable(reliability_test reliability_test.cc)
+  target_link_libraries(reliability_test PRIVATE wip_test_utilities)
+  target_compile_definitions(reliability_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+  add_dependencies(reliability_test wip_cli)
+  gtest_discover_tests(reliability_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
   # The executable run twice in separate processes: byte-identical files (issue 11).
   add_executable(reproducible_test reproducible_test.cc)
   target_link_libraries(reproducible_test PRIVATE wip_test_utilities)
