@@ -16,6 +16,7 @@ void BasinOptions::Validate() const {
   limits::RequireCount("grid", alpha_dot_points, 1, limits::kMaxAxisPoints);
   limits::RequireCount("grid", static_cast<long>(alpha_points) * alpha_dot_points, 1,
                        limits::kMaxCells);
+  limits::RequireMemory("grid", static_cast<double>(alpha_points) * alpha_dot_points * limits::kBytesPerRow);
   RequireMagnitude("alpha", alpha_lo, limits::kMaxAngle);
   RequireMagnitude("alpha", alpha_hi, limits::kMaxAngle);
   RequireMagnitude("alpha_dot", alpha_dot_lo, limits::kMaxAngle);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -38,17 +39,37 @@ void RequireOutputSpacing(const std::string& field, double dt_out, double tau_en
   }
 }
 
+namespace {
+// A number read from a one-value file such as /sys/fs/cgroup/memory.max ("max" or absent: none).
+double ReadBytes(const char* path) {
+  std::ifstream in(path);
+  double v = 0.0;
+  return in >> v ? v : -1.0;
+}
+}  // namespace
+
 double AvailableMemory() {
+  double available = -1.0;
   std::ifstream in("/proc/meminfo");
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("MemAvailable:", 0) == 0) {
       std::istringstream fields(line.substr(13));
       double kib = 0.0;
-      if (fields >> kib && kib > 0.0) return kib * 1024.0;
+      if (fields >> kib && kib > 0.0) available = kib * 1024.0;
     }
   }
-  return static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (available < 0.0) {
+    available = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                static_cast<double>(::sysconf(_SC_PAGESIZE));
+  }
+  // A container's memory limit (cgroup v2) counts, less what the group already uses.
+  const double limit = ReadBytes("/sys/fs/cgroup/memory.max");
+  if (limit > 0.0) {
+    const double used = std::max(0.0, ReadBytes("/sys/fs/cgroup/memory.current"));
+    available = std::min(available, std::max(0.0, limit - used));
+  }
+  return available;
 }
 
 void RequireMemory(const std::string& field, double bytes) {

@@ -78,6 +78,7 @@ void SimulateOptions::Validate() const {
   RequireInRange("atol", atol, 1e-300, 1.0, true, true);
   RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
   limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
+  if (dt_out > 0.0) limits::RequireMemory("dt_out", (tau_end / dt_out + 1.0) * limits::kBytesPerRow);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("caught_radius", caught_radius);
   if (target_alpha) RequireFinite("target_alpha", *target_alpha);

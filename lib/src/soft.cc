@@ -52,6 +52,7 @@ void SoftOptions::Validate() const {
   RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
   RequireInRange("delta", delta, 1e-12, 1.0, true, true);
   limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
+  if (dt_out > 0.0) limits::RequireMemory("dt_out", (tau_end / dt_out + 1.0) * limits::kBytesPerRow);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("hysteresis", hysteresis);
   if (zeno_switches < 2) throw invalid_argument("zeno_switches", "zeno_switches must be >= 2");

@@ -34,7 +34,12 @@ void RequireMemory(const std::string& field, double bytes);
 void RequireRunLength(const std::string& field, double tau_end);
 void RequireOutputSpacing(const std::string& field, double dt_out, double tau_end);
 
-// Bytes available now: MemAvailable of /proc/meminfo, else the physical memory.
+// Bytes held per row of a recorded trajectory or table: the sample, its CSV line and the growth of
+// the vectors that hold them (an estimate, on the high side).
+inline constexpr double kBytesPerRow = 400.0;
+
+// Bytes available now: MemAvailable of /proc/meminfo (else the physical memory), and no more than a
+// cgroup v2 memory.max allows beyond its memory.current.
 double AvailableMemory();
 
 }  // namespace wip::limits
