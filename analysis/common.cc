@@ -44,6 +44,17 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--out", o->out, "write the table as CSV");
 }
 
+void RequireUsed(const CLI::App* sub, const std::vector<std::string>& options, bool used,
+                 const std::string& when) {
+  if (used) return;
+  for (const std::string& option : options) {
+    if (sub->count(option) > 0) {
+      throw invalid_argument(option.substr(2), fmt::format("{} is given but has no effect here: "
+                                                           "allowed only {}", option.substr(2), when));
+    }
+  }
+}
+
 CLI::Validator SeedRange(unsigned long long max) {
   return CLI::Validator(
       [max](std::string& text) -> std::string {

@@ -47,6 +47,11 @@ struct ModelOptions {
 
 void AddModelOptions(CLI::App* app, ModelOptions* options);
 
+// Refuses (wip::invalid_argument naming the first given) any of `options` given on the command
+// line of `sub` when `used` is false: "OPTION is given but has no effect: allowed only WHEN".
+void RequireUsed(const CLI::App* sub, const std::vector<std::string>& options, bool used,
+                 const std::string& when);
+
 // A seed option's check: a whole number in [0, max], else "seed = 'TEXT' is out of range: allowed
 // a whole number in [0, MAX]".
 CLI::Validator SeedRange(unsigned long long max);

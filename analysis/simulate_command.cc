@@ -246,7 +246,13 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--delta", args->delta, "tanh regularisation width (soft)")->capture_default_str();
   sub->add_option("--noise", args->noise, "kicks noise*U(-1,1) on alpha' and beta' every 0.1 (soft)");
   sub->add_option("--seed", args->seed, "seed of the kicks")->check(SeedRange(4294967295ull));
-  sub->callback([runner, args] { *runner = [args] { return Run(*args); }; });
+  sub->callback([runner, args, sub] {
+    const bool soft = args->model.surface == "soft";
+    RequireUsed(sub, {"--delta"}, soft && args->method == "tanh", "with --surface soft --method tanh");
+    RequireUsed(sub, {"--seed"}, soft && args->noise.value_or(0.0) != 0.0,
+                "with --surface soft and --noise > 0");
+    *runner = [args] { return Run(*args); };
+  });
 }
 
 }  // namespace wip::cli

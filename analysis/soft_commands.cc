@@ -118,7 +118,11 @@ void RegisterSoftCommands(CLI::App& app, Runner* runner) {
   sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
   sub->add_option("--rtol", args->rtol)->capture_default_str();
   sub->add_option("--atol", args->atol)->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunCycle(*args); }; });
+  sub->callback([runner, args, sub] {
+    RequireUsed(sub, {"--seed", "--runs", "--noise-start", "--noise-horizon"}, args->noise != 0.0,
+                "with --noise > 0 (the noisy runs)");
+    *runner = [args] { return RunCycle(*args); };
+  });
 }
 
 }  // namespace wip::cli

@@ -9,7 +9,8 @@ seconds=${1:-300}
 if ! command -v clang++ >/dev/null || [[ ! -e /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ]]; then
   apt-get install -y --no-install-recommends clang libclang-rt-14-dev >/dev/null
 fi
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g"
+# UBSan findings stop the run (-fno-sanitize-recover), as a crash does.
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DWIP_BUILD_TESTS=OFF -DWIP_BUILD_CLI=OFF -DWIP_WERROR=OFF -DWIP_FUZZ=ON >/dev/null

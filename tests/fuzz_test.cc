@@ -154,7 +154,9 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   texts("simulate", "--method", {"", "euler", "DOPRI5"});
   texts("simulate", "--equations", {"", "half", "Full"});
   texts("simulate", "--threshold", {"", "gamma:1", "alpha", "alpha:x", "alpha:1:sideways", "alpha:nan"});
-  texts("simulate", "--seed", {"-1", "4294967296", "1.5", "x", ""});
+  texts("simulate", "--seed", {"-1", "4294967296", "1.5", "x", ""}, {"--surface", "soft", "--noise", "0.01"});
+  texts("simulate", "--seed", {"3"});  // without noise
+  texts("simulate", "--delta", {"1e-3"}, {"--surface", "soft"});  // not the tanh method
   texts("equilibria", "--branch", {"2", "-2", "x", "1"});  // 1 on flat ground: unused
   texts("basin", "--grid", {"", "0x10", "10x0", "100000x100000", "10", "axb", "10x10x10", "-1x5", "10001x2"});
   texts("basin", "--alpha", {"", "1", "2:1", "nan:1", "-1e308:1e308", "a:b", "1:1", "-101:0"});
@@ -187,9 +189,10 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   numeric("cycle", "--nu", kNu);
   numeric("cycle", "--noise", kNoise);
   numeric("cycle", "--cycles", Domain{1, 1e4, false, false, true});
-  numeric("cycle", "--runs", Domain{1, 1e5, false, false, true});
-  numeric("cycle", "--noise-start", Domain{0, 1e6});
-  numeric("cycle", "--noise-horizon", kTau);
+  numeric("cycle", "--runs", Domain{1, 1e5, false, false, true}, {"--noise", "0.01"});
+  numeric("cycle", "--noise-start", Domain{0, 1e6}, {"--noise", "0.01"});
+  numeric("cycle", "--noise-horizon", kTau, {"--noise", "0.01"});
+  texts("cycle", "--runs", {"2"});  // without --noise: no noisy runs to count
   numeric("cycle", "--rtol", kTol);
   texts("derive", "--model", bad_names);
   texts("derive", "--surface", {"", "ice"});

@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"map_axis_100000", V{"map", "--x", "k2:0:1:100000"}, "--x", {"[2, 10000]"}},
         Refusal{"sweep_steps_int_max", V{"sweep", "--steps", "2147483647"}, "--steps", {"[2, 1000000]"}},
         Refusal{"sweep_steps_1e8", V{"sweep", "--steps", "100000000"}, "--steps", {"[2, 1000000]"}},
-        Refusal{"cycle_runs_int_max", V{"cycle", "--runs", "2147483647"}, "--runs", {"[1, 100000]"}},
+        Refusal{"cycle_runs_int_max", V{"cycle", "--noise", "0.01", "--runs", "2147483647"}, "--runs", {"[1, 100000]"}},
         Refusal{"tune_evaluations_int_max", V{"tune", "--bound", "k1:1:2", "--global-evaluations", "2147483647"}, "--global-evaluations", {"[0, 1000000]"}},
         Refusal{"basin_threads_10000", V{"basin", "--threads", "10000"}, "--threads", {}}),
     Name);
@@ -119,6 +119,9 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"k1_empty", V{"equilibria", "--k1", ""}, "--k1", {"empty"}},
         Refusal{"curve_garbage", V{"uneven", "--surface", "curve", "--curve", "garbage"}, "--curve", {"bumps:AMP,WAVENUMBER"}},
         Refusal{"derive_seed_minus_one", V{"derive", "--seed", "-1"}, "--seed", {"[0, 18446744073709551615]"}, false},
+        Refusal{"cycle_runs_without_noise", V{"cycle", "--runs", "3"}, "--runs", {"--noise > 0"}},
+        Refusal{"simulate_seed_without_noise", V{"simulate", "--seed", "3"}, "--seed", {"--noise > 0"}},
+        Refusal{"simulate_delta_without_tanh", V{"simulate", "--surface", "soft", "--delta", "1e-3"}, "--delta", {"--method tanh"}},
         Refusal{"study_is_a_directory", V{"report", "--study", "/", "--out", "r"}, "--study", {"is a directory"}, false}),
     Name);
 

@@ -148,3 +148,20 @@ TEST(Study, TheDefaultStudyFileIsThePapersStudy) {
 
 }  // namespace
 }  // namespace wip
+
+namespace wip {
+namespace {
+// Found by fuzz/study_parser_fuzzer: toml++ quotes the text it stopped at, newline included.
+TEST(Study, AParseErrorQuotingANewlineStaysOneLine) {
+  try {
+    ParseStudy("[tuning]\nenabled = t\nseed = 1\n", "s.toml");
+    ADD_FAILURE() << "a broken boolean was accepted";
+  } catch (const invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_THAT(what, ::testing::StartsWith("s.toml:2:"));
+    EXPECT_THAT(what, ::testing::HasSubstr("allowed"));
+  }
+}
+}  // namespace
+}  // namespace wip

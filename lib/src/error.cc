@@ -13,6 +13,23 @@ std::string Bound(double v) {
 }
 }  // namespace
 
+namespace {
+std::string OneLine(const std::string& message) {
+  std::string out;
+  for (unsigned char ch : message) {
+    if (ch < 0x20 || ch == 0x7f) {
+      out += fmt::format("\\x{:02x}", ch);
+    } else {
+      out += static_cast<char>(ch);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+invalid_argument::invalid_argument(std::string field, const std::string& message)
+    : std::invalid_argument(OneLine(message)), field_(std::move(field)) {}
+
 void RequireFinite(const std::string& field, double value) {
   if (!std::isfinite(value)) {
     throw invalid_argument(field, fmt::format("{} = {} is not a finite number: allowed any finite "

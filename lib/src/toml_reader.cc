@@ -22,8 +22,10 @@ void TomlReader::Record(const std::string& key, const toml::node& node) const {
 
 double TomlReader::Number(const std::string& key, const toml::node& node, double lo, double hi,
                           bool open_lo, bool open_hi) const {
-  const auto v = node.value<double>();
-  if (!v || !node.is_number()) {
+  // value<T>() only of a node's own kind: toml++ converts otherwise (a huge float to int64 is UB,
+  // found by fuzz/study_parser_fuzzer).
+  const auto v = node.is_number() ? node.value<double>() : std::nullopt;
+  if (!v) {
     Fail(key, node, fmt::format("is not a number: allowed a number in {}{:g}, {:g}{}", open_lo ? "(" : "[",
                                 lo, hi, open_hi ? ")" : "]"));
   }
@@ -59,8 +61,8 @@ std::array<double, 3> TomlReader::Gains(const std::string& key, const toml::node
 }
 
 long TomlReader::Integer(const std::string& key, const toml::node& node, long lo, long hi) const {
-  const auto v = node.value<int64_t>();
-  if (!v || !node.is_integer()) {
+  const auto v = node.is_integer() ? node.value<int64_t>() : std::nullopt;
+  if (!v) {
     Fail(key, node, fmt::format("is not an integer: allowed a whole number in [{}, {}]", lo, hi));
   }
   if (*v < lo || *v > hi) {
@@ -71,15 +73,15 @@ long TomlReader::Integer(const std::string& key, const toml::node& node, long lo
 }
 
 bool TomlReader::Bool(const std::string& key, const toml::node& node) const {
-  const auto v = node.value<bool>();
-  if (!v || !node.is_boolean()) Fail(key, node, "is not a boolean: allowed true or false");
+  const auto v = node.is_boolean() ? node.value<bool>() : std::nullopt;
+  if (!v) Fail(key, node, "is not a boolean: allowed true or false");
   Record(key, node);
   return *v;
 }
 
 std::string TomlReader::String(const std::string& key, const toml::node& node) const {
-  const auto v = node.value<std::string>();
-  if (!v || !node.is_string()) Fail(key, node, "is not a string: allowed a quoted string");
+  const auto v = node.is_string() ? node.value<std::string>() : std::nullopt;
+  if (!v) Fail(key, node, "is not a string: allowed a quoted string");
   if (v->size() > 1000) Fail(key, node, fmt::format("has {} characters: allowed at most 1000", v->size()));
   Record(key, node);
   return *v;

@@ -10,9 +10,9 @@ namespace wip {
 
 class invalid_argument : public std::invalid_argument {
  public:
-  // `field` is the parameter's name as the paper spells it (zeta, rho, alpha_dot0, ...).
-  invalid_argument(std::string field, const std::string& message)
-      : std::invalid_argument(message), field_(std::move(field)) {}
+  // `field` is the parameter's name as the paper spells it (zeta, rho, alpha_dot0, ...). The message
+  // is kept to one line: control characters of echoed input (a newline in a file) are escaped.
+  invalid_argument(std::string field, const std::string& message);
   const std::string& field() const noexcept { return field_; }
 
  private:
