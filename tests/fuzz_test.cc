@@ -208,6 +208,21 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   return cases;
 }
 
+// The kind of an option, for the counts the suite prints.
+std::string KindOf(const std::string& option) {
+  static const std::map<std::string, std::string> kinds = {
+      {"--out", "output path"}, {"--history", "output path"}, {"--boundary-out", "output path"},
+      {"--latex", "output path"}, {"--params", "input file"}, {"--study", "input file"},
+      {"--model", "name"}, {"--surface", "name"}, {"--method", "name"}, {"--equations", "name"},
+      {"--param", "name"}, {"--quantity", "name"}, {"--metric", "name"}, {"--objective", "name"},
+      {"--algorithm", "name"}, {"--grid", "form"}, {"--alpha", "form"}, {"--alpha-dot", "form"},
+      {"--beta", "form"}, {"--x", "form"}, {"--y", "form"}, {"--bound", "form"}, {"--curve", "form"},
+      {"--threshold", "form"}, {"--branch", "form"}, {"--seed", "form"},
+      {"--no-such-option", "unknown option"}};
+  const auto at = kinds.find(option);
+  return at == kinds.end() ? "number" : at->second;
+}
+
 // The directory each case runs in; it must be empty afterwards (no output, no temporary).
 struct CaseDir {
   fs::path path;
@@ -253,7 +268,11 @@ void RunOptionCases(int half, long n) {
     for (const std::string& v : c.bad) pairs.emplace_back(&c, v);
   }
   std::shuffle(pairs.begin(), pairs.end(), rng);
-  std::printf("[ fuzz     ] %zu (option, value) pairs; this half runs %ld cases\n", pairs.size(), n);
+  std::map<std::string, int> kinds;  // what the pairs exercise, for the record
+  for (const auto& [c, v] : pairs) kinds[KindOf(c->option)]++;
+  std::printf("[ fuzz     ] %zu (option, value) pairs (", pairs.size());
+  for (const auto& [k, count] : kinds) std::printf("%s %d; ", k.c_str(), count);
+  std::printf("); this half runs %ld cases\n", n);
   rng.seed(1000 + half);
   // A context of valid options, drawn at random, that must not change the verdict.
   const std::vector<std::vector<std::string>> context = {
@@ -421,6 +440,7 @@ struct Mutation {
   std::string text;
   std::string key;  // the key the message must name ("" for a structural break)
   int line = 0;     // its line (a range "A-B" of two keys may hold it); 0: any
+  std::string kind;  // for the counts: bad value, unknown key, section, syntax
 };
 
 Mutation Mutate(const char* base, const std::vector<KeyLine>& keys, std::mt19937_64& rng) {
@@ -436,19 +456,19 @@ Mutation Mutate(const char* base, const std::vector<KeyLine>& keys, std::mt19937
     const std::string& value = k.bad[rng() % k.bad.size()];
     std::string& line = lines[k.line - 1];
     line = line.substr(0, line.find('=') + 1) + " " + value;
-    return {join(), k.key, k.line};
+    return {join(), k.key, k.line, "bad value"};
   }
   const int at = 1 + static_cast<int>(rng() % (lines.size() - 1));
   if (kind == 7) {  // an unknown key inside a section
     lines.insert(lines.begin() + at, "bogus_key = 1");
-    return {join(), "bogus_key", at + 1};
+    return {join(), "bogus_key", at + 1, "unknown key"};
   }
   if (kind == 8) {  // an unknown or duplicate section header
     lines.insert(lines.begin() + at, rng() % 2 ? "[analysis]" : lines[0][0] == '[' ? lines[0] : "[model]");
-    return {join(), "", 0};
+    return {join(), "", 0, "unknown or repeated section"};
   }
   lines[at] = lines[at] + (rng() % 2 ? " = =" : " ]");  // TOML syntax broken
-  return {join(), "", 0};
+  return {join(), "", 0, "syntax"};
 }
 
 void RunFileCases(const std::string& which, std::uint64_t seed, long n) {
@@ -457,8 +477,10 @@ void RunFileCases(const std::string& which, std::uint64_t seed, long n) {
   const std::vector<KeyLine> keys = study ? StudyKeys() : RobotKeys();
   const CaseDir dir(which + "_" + std::to_string(seed));
   const fs::path input = dir.path / "input.toml";
+  std::map<std::string, int> kinds;
   for (long i = 0; i < n; ++i) {
     const Mutation m = Mutate(study ? kStudy : kRobot, keys, rng);
+    kinds[m.kind]++;
     std::ofstream(input, std::ios::trunc) << m.text;
     const std::vector<std::string> args =
         study ? std::vector<std::string>{"report", "--study", input.string(), "--out", "report"}
@@ -476,6 +498,9 @@ void RunFileCases(const std::string& which, std::uint64_t seed, long n) {
     }
     if (::testing::Test::HasFailure()) return;
   }
+  std::printf("[ fuzz     ] %ld %s files: ", n, which.c_str());
+  for (const auto& [k, count] : kinds) std::printf("%s %d; ", k.c_str(), count);
+  std::printf("\n");
 }
 
 // The unmutated files are accepted (a test that cannot fail is no test): the study is read whole

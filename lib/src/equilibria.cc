@@ -6,7 +6,7 @@
 #include <limits>
 
 #include <Eigen/Dense>
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
@@ -71,11 +71,7 @@ EnclosedFunction EnclosedStationary(const Model& m, const Gains& g, double phi) 
 double ExtremumOf(const Scalar& G, double a, double b, const Stationary<double>& ta,
                   const Stationary<double>& tb) {
   if ((ta.dg < 0) != (tb.dg < 0)) {
-    boost::math::tools::eps_tolerance<double> tol(52);
-    std::uintmax_t iterations = 200;
-    auto f = [&](double x) { return G(x).dg; };
-    const auto br = boost::math::tools::toms748_solve(f, a, b, ta.dg, tb.dg, tol, iterations);
-    return 0.5 * (br.first + br.second);
+    return detail::BracketRoot([&](double x) { return G(x).dg; }, a, b, ta.dg, tb.dg).mid();
   }
   return std::fabs(ta.g) < std::fabs(tb.g) ? a : b;
 }

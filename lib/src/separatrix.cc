@@ -5,7 +5,9 @@
 
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/tools/minima.hpp>
-#include <boost/math/tools/roots.hpp>
+#include <boost/math/tools/minima.hpp>
+
+#include "roots.h"
 #include <fmt/format.h>
 
 #include "wip/equilibria.h"
@@ -61,13 +63,8 @@ bool FindTurningPoint(const Model& m, const Gains& g, double level, double from,
     const double b = a + dir * step;
     const double vb = Potential(m, g, b) - level;
     if (va < 0 && vb >= 0) {
-      boost::math::tools::eps_tolerance<double> tol(52);
-      std::uintmax_t it = 200;
       auto f = [&](double x) { return Potential(m, g, x) - level; };
-      const auto br = boost::math::tools::toms748_solve(f, std::min(a, b), std::max(a, b),
-                                                        dir > 0 ? va : vb, dir > 0 ? vb : va, tol,
-                                                        it);
-      *turning = 0.5 * (br.first + br.second);
+      *turning = detail::BracketRoot(f, a, b, va, vb).mid();
       return true;
     }
     a = b;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 // Odeint's Fehlberg stepper copies its uninitialised scratch arrays on construction (harmless: they
 // are written before they are read); GCC 12 flags that at -O3 from inside the system header.
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -208,11 +208,7 @@ class Driver {
           interpolate(t, x);
           return e.g(x);
         };
-        boost::math::tools::eps_tolerance<double> tol(48);
-        std::uintmax_t iterations = 100;
-        const auto bracket =
-            boost::math::tools::toms748_solve(fn, t0, t1, g0, g1, tol, iterations);
-        root = 0.5 * (bracket.first + bracket.second);
+        root = detail::BracketRoot(fn, t0, t1, g0, g1).mid();
       }
       if (root < t_event || first < 0) {
         t_event = root;

@@ -11,7 +11,7 @@
 #include <random>
 
 #include <Eigen/Dense>
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 #include <boost/numeric/odeint.hpp>
 #include <ceres/jet.h>
 #include <fmt/format.h>
@@ -182,10 +182,7 @@ class PhaseRunner {
               interpolate(at, y);
               return ev[i].g(y);
             };
-            boost::math::tools::eps_tolerance<double> tol(50);
-            std::uintmax_t it = 100;
-            const auto br = boost::math::tools::toms748_solve(fn, t, tt, g0[i], g1, tol, it);
-            root = br.second;  // the side past the crossing
+            root = detail::BracketRoot(fn, t, tt, g0[i], g1).hi;  // the side past the crossing
           }
           if (first < 0 || root < t_event) {
             first = static_cast<int>(i);

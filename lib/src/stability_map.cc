@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 #include <fmt/format.h>
 
 #include "wip/error.h"
@@ -148,10 +148,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   if (o.trace_boundary) {
     auto abscissa = [&](double xv, double yv) { return Evaluate(model, controller, o, xv, yv).abscissa; };
     auto crossing = [&](auto f, double a, double b, double fa, double fb) {
-      boost::math::tools::eps_tolerance<double> tol(48);
-      std::uintmax_t it = 100;
-      const auto br = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, it);
-      return 0.5 * (br.first + br.second);
+      return detail::BracketRoot(f, a, b, fa, fb).mid();
     };
     for (size_t iy = 0; iy < ny; ++iy) {
       for (size_t ix = 0; ix + 1 < nx; ++ix) {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 #include <fmt/format.h>
 
 #include "wip/error.h"
@@ -187,13 +187,9 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         };
         const double s0 = slope(v0), s1 = slope(v1);
         if ((s0 < 0) != (s1 < 0)) {
-          boost::math::tools::eps_tolerance<double> tol(52);
-          std::uintmax_t it = 200;
-          const auto br = boost::math::tools::toms748_solve(slope, std::min(v0, v1),
-                                                            std::max(v0, v1), v0 < v1 ? s0 : s1,
-                                                            v0 < v1 ? s1 : s0, tol, it);
+          const detail::Bracket br = detail::BracketRoot(slope, v0, v1, s0, s1);
           Fold f;
-          f.parameter = 0.5 * (br.first + br.second);
+          f.parameter = br.mid();
           f.alpha = 0.0;
           f.converged = true;
           f.message = "pitchfork of the symmetric flat-ground flow";

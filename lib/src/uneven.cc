@@ -5,7 +5,7 @@
 #include <limits>
 
 #include <Eigen/Dense>
-#include <boost/math/tools/roots.hpp>
+#include "roots.h"
 #include <ceres/jet.h>
 #include <fmt/format.h>
 
@@ -74,10 +74,7 @@ Found Scanned(F f, double lo, double hi, int n) {
     const double b = lo + (hi - lo) * i / n, fb = f(b);
     if (fa == 0.0) out.roots.push_back(a);
     if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
-      boost::math::tools::eps_tolerance<double> tol(52);
-      std::uintmax_t it = 200;
-      const auto br = boost::math::tools::toms748_solve(f, a, b, fa, fb, tol, it);
-      out.roots.push_back(0.5 * (br.first + br.second));
+      out.roots.push_back(detail::BracketRoot(f, a, b, fa, fb).mid());
     }
     a = b;
     fa = fb;
