@@ -9,6 +9,26 @@
 #include "wip/cleanup.h"
 #include "wip/error.h"
 
+namespace {
+// The value of `option` as typed, where the message prints it otherwise (1e-320 as 9.99989e-321,
+// 0x10 as 16): " (given as '0x10')", else "".
+std::string GivenAs(int argc, char** argv, const std::string& option, const std::string& message) {
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i], value;
+    if (arg == option && i + 1 < argc) {
+      value = argv[i + 1];
+    } else if (arg.rfind(option + "=", 0) == 0) {
+      value = arg.substr(option.size() + 1);
+    } else {
+      continue;
+    }
+    if (!value.empty() && message.find(value) == std::string::npos) return " (given as '" + value + "')";
+    return "";
+  }
+  return "";
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace wip::cli;
   wip::InstallInterruptCleanup();  // SIGINT/SIGTERM/SIGHUP remove every temporary output
@@ -39,11 +59,15 @@ int main(int argc, char** argv) {
   }
   // An empty value is refused (it would silently become the default), except where documented.
   for (int i = 2; i < argc; ++i) {
-    const std::string arg = argv[i], previous = argv[i - 1];
-    const bool empty_after = arg.empty() && previous.rfind("--", 0) == 0 && previous != "--history";
+    const std::string arg = argv[i];
+    std::string owner;  // the option an empty value belongs to (also the second of two values)
+    for (int j = i - 1; j >= 2 && owner.empty(); --j) {
+      if (std::string(argv[j]).rfind("--", 0) == 0) owner = argv[j];
+    }
+    const bool empty_value = arg.empty() && !owner.empty() && owner != "--history";
     const bool empty_joined = arg.rfind("--", 0) == 0 && arg.back() == '=' && arg != "--history=";
-    if (empty_after || empty_joined) {
-      const std::string option = empty_after ? previous : arg.substr(0, arg.size() - 1);
+    if (empty_value || empty_joined) {
+      const std::string option = empty_value ? owner : arg.substr(0, arg.size() - 1);
       PrintError(option + ": " + option.substr(2) + " = '' is empty: allowed a value (see wip " +
                  argv[1] + " --help)");
       return 2;
@@ -83,6 +107,13 @@ int main(int argc, char** argv) {
     PrintError(first + ": '" + rest + "' is not an option or value of wip " + argv[1] +
                ": allowed the options of wip " + argv[1] + " --help");
     return 2;
+  } catch (const CLI::RequiredError& e) {
+    // "--out is required": name the option first, as every other refusal does.
+    const std::string what = e.what();
+    const std::string option = what.substr(0, what.find(' '));
+    PrintError(option + ": " + option.substr(option.find_first_not_of('-')) + " is missing: allowed " +
+               option + " VALUE (see wip " + argv[1] + " --help)");
+    return 2;
   } catch (const CLI::ParseError& e) {
     const std::string what = e.what();
     PrintError(what.find("allowed") == std::string::npos
@@ -90,13 +121,13 @@ int main(int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what());
+    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
     return 2;
   }
   try {
     return runner ? runner() : 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what());
+    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
     return 2;
   } catch (const std::exception& e) {
     PrintError(e.what());

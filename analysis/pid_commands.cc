@@ -99,6 +99,7 @@ int RunMap(const MapArgs& a) {
   o.metric = ParseMapMetric(a.metric);
   o.threads = a.threads;
   if (!a.boundary_out.empty()) RequireWritableFile("boundary_out", a.boundary_out);
+  RequireDistinctOutputs({{"out", a.model.out}, {"boundary_out", a.boundary_out}});
   o.basin.alpha_points = o.basin.alpha_dot_points = 24;
   o.basin.fate.tau_end = 100.0;
   MapSummary s;
@@ -162,6 +163,7 @@ struct TuneArgs {
 int RunTune(const TuneArgs& a) {
   const Resolved r = Resolve(a.model, kPidGains);
   if (!a.history.empty()) RequireWritableFile("history", a.history);
+  RequireDistinctOutputs({{"out", a.model.out}, {"history", a.history}});
   if (a.algorithm != "isres+cobyla") {
     throw invalid_argument("algorithm", "algorithm = '" + a.algorithm +
                            "' is unknown: allowed isres+cobyla");

@@ -86,8 +86,8 @@ TEST_P(CliBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndLeavesNoFile) {
 INSTANTIATE_TEST_SUITE_P(
     ErrorPaths, CliBadInput,
     ::testing::Values(
-        BadInput{"--zeta -1", {"--zeta", "-1", "[1e-06, 1e+06]"}},
-        BadInput{"--rho 0", {"--rho", "[1e-06, 1e+06]"}},
+        BadInput{"--zeta -1", {"--zeta", "-1", "[0.001, 1000]"}},
+        BadInput{"--rho 0", {"--rho", "[0.001, 1000]"}},
         BadInput{"--zeta nan", {"--zeta", "not a finite number"}},
         BadInput{"--k1 ''", {"--k1", "k1 = '' is empty", "allowed"}},     // issue 12: not the default
         BadInput{"--k1 abc", {"--k1", "'abc'", "allowed a finite number"}},  // CLI11's conversion error

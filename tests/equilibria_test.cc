@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "wip/classify.h"
+
 #include "test_utilities/golden.h"
 #include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
@@ -186,6 +188,15 @@ TEST(FindEquilibria, PidEquilibriumIsUprightWithTheCharacteristicRoots) {
 TEST(FindEquilibria, BadIntervalNamesTheRange) {
   const Model m(kParams, Preset::kPaper);
   EXPECT_INVALID_ARGUMENT(FindEquilibria(m, Pd(1.5, 0), {1.0, -1.0}), "range", "LO < HI");
+}
+
+// Issue 12, no silent NaN: an eigenvalue that is not finite gives no stability verdict.
+TEST(ClassifyByEigenvalues, ANonFiniteEigenvalueIsUndeterminedNeverStable) {
+  const double nan = std::nan("");
+  EXPECT_EQ(ClassifyByEigenvalues({{nan, 0.0}, {-1.0, 0.0}}), EquilibriumType::kUndetermined);
+  EXPECT_EQ(ClassifyByEigenvalues({{-1.0, INFINITY}, {-1.0, -INFINITY}}), EquilibriumType::kUndetermined);
+  EXPECT_EQ(ToString(EquilibriumType::kUndetermined), "undetermined");
+  EXPECT_EQ(ClassifyByEigenvalues({{-1.0, 0.0}, {-2.0, 0.0}}), EquilibriumType::kStableNode);
 }
 
 }  // namespace

@@ -80,15 +80,15 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Refusal{"equilibria_k1_1e308", V{"equilibria", "--k1", "1e308"}, "--k1", {"[-10000, 10000]"}},
         Refusal{"equilibria_h0_1e308", V{"equilibria", "--h0", "1e308"}, "--h0", {"[-10000, 10000]"}},
-        Refusal{"equilibria_rho_1e_320", V{"equilibria", "--rho", "1e-320"}, "--rho", {"[1e-06, 1e+06]"}},
+        Refusal{"equilibria_rho_1e_320", V{"equilibria", "--rho", "1e-320"}, "--rho", {"[0.001, 1000]"}},
         Refusal{"separatrix_rho_1e_320", V{"separatrix", "--rho", "1e-320"}, "--rho", {}},
         Refusal{"basin_rho_1e_320", V{"basin", "--rho", "1e-320"}, "--rho", {}},
         Refusal{"sweep_rho_1e_320", V{"sweep", "--rho", "1e-320"}, "--rho", {}},
         Refusal{"map_rho_1e_320", V{"map", "--rho", "1e-320"}, "--rho", {}},
         Refusal{"equilibria_range_1e308", V{"equilibria", "--range", "-1e308", "1e308"}, "--range", {}},
         Refusal{"uneven_tau_1e_320", V{"uneven", kCurve[0], kCurve[1], kCurve[2], kCurve[3], "--tau", "1e-320"}, "--tau", {"[1e-06, 1e+06]"}},
-        Refusal{"uneven_curve_bumps_1000", V{"uneven", "--surface", "curve", "--curve", "bumps:1.57,1000"}, "--curve", {"wavenumber", "[-50, 50]"}},
-        Refusal{"sweep_from_1e_320", V{"sweep", "--param", "rho", "--from", "1e-320", "--to", "1", "--steps", "3"}, "--from", {"[1e-06, 1e+06]"}},
+        Refusal{"uneven_curve_bumps_1000", V{"uneven", "--surface", "curve", "--curve", "bumps:1.57,1000"}, "--curve", {"wavenumber", "[-10, 10]"}},
+        Refusal{"sweep_from_1e_320", V{"sweep", "--param", "rho", "--from", "1e-320", "--to", "1", "--steps", "3"}, "--from", {"[0.001, 1000]"}},
         Refusal{"simulate_dt_out_1e_320", V{"simulate", "--dt-out", "1e-320"}, "--dt-out", {"10000000 samples"}}),
     Name);
 
@@ -122,6 +122,13 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"cycle_runs_without_noise", V{"cycle", "--runs", "3"}, "--runs", {"--noise > 0"}},
         Refusal{"simulate_seed_without_noise", V{"simulate", "--seed", "3"}, "--seed", {"--noise > 0"}},
         Refusal{"simulate_delta_without_tanh", V{"simulate", "--surface", "soft", "--delta", "1e-3"}, "--delta", {"--method tanh"}},
+        Refusal{"range_second_value_empty", V{"equilibria", "--range", "1", ""}, "--range", {"empty"}},
+        Refusal{"range_wider_than_the_domain", V{"equilibria", "--range", "0", "1e7"}, "--range", {"[-100, 100]"}},
+        Refusal{"soft_fixed_step_too_small", V{"simulate", "--surface", "soft", "--method", "moreau-jean", "--step", "2e-11"}, "--step", {"fixed steps"}},
+        Refusal{"uneven_window_too_many_periods", V{"uneven", "--surface", "curve", "--curve", "bumps:0.1,10", "--beta", "-100:100"}, "--beta", {"periods"}},
+        Refusal{"same_file_twice", V{"map", "--x", "k2:0:1:5", "--y", "k3:0:1:5", "--boundary-out", "out.csv"}, "--boundary-out", {"--out writes too"}},
+        Refusal{"value_echoed_as_given", V{"cycle", "--noise", "0x10"}, "--noise", {"given as '0x10'"}},
+        Refusal{"report_without_out", V{"report"}, "--out", {"missing"}, false},
         Refusal{"study_is_a_directory", V{"report", "--study", "/", "--out", "r"}, "--study", {"is a directory"}, false}),
     Name);
 
@@ -201,8 +208,11 @@ INSTANTIATE_TEST_SUITE_P(
         FileRefusal{"soft_tau_1e308", "[soft]\ntau = 1e308\n", true, {":2: soft.tau", "[10, 100000]"}},
         FileRefusal{"scaled_gain", "[phase_plane]\nk1 = 5000.0\n", true, {":2: phase_plane.k1", "preset physical"}},
         FileRefusal{"study_robot_without_pendulum_mass", "[robot]\nwheel_mass = 0.2\nwheel_radius = 0.05\npendulum_length = 0.25\n", true, {"robot.pendulum_mass is missing"}},
-        FileRefusal{"robot_pendulum_mass_1e_300", Robot("pendulum_mass", "1e-300"), false, {"robot.pendulum_mass", "zeta"}},
-        FileRefusal{"robot_wheel_mass_1e308", Robot("wheel_mass", "1e308"), false, {":3: robot.wheel_mass", "(0, 1e+09]"}},
+        FileRefusal{"robot_pendulum_mass_1e_300", Robot("pendulum_mass", "1e-300"), false, {":2: robot.pendulum_mass", "[1e-06, 1e+09]"}},
+        FileRefusal{"robot_mass_ratio", Robot("pendulum_mass", "1e-5"), false, {":2-3: robot.pendulum_mass", "robot.wheel_mass", "zeta", "[0.001, 1000]"}},
+        FileRefusal{"robot_wheel_mass_1e308", Robot("wheel_mass", "1e308"), false, {":3: robot.wheel_mass", "[1e-06, 1e+09]"}},
+        FileRefusal{"robot_gravity_tiny", Robot("pendulum_length", "0.25\ngravity = 1e-300\ntorque_limit = 1e12"), false, {":6: robot.gravity", "[0.01, 1000]"}},
+        FileRefusal{"study_rho_scales_a_default_gain", "[model]\nrho = 1e-3\n[pid]\nmap_k2_max = 20.0\n", true, {":4: pid.map_k2_max", "preset physical"}},
         FileRefusal{"robot_unknown_key", std::string(kRobot) + "wheel_colour = 3\n", false, {":6: robot.wheel_colour"}}),
     FileName);
 
@@ -260,6 +270,55 @@ TEST(ReportOut, AUsersDirectoryIsRefusedAndAPreviousReportIsReplaced) {
   r = SpawnCli({"report", "--out", "r"}, dir, 60);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("extra.txt"));
+  fs::remove_all(dir);
+}
+
+// --out: a directory named like the manifest is the user's; a trailing slash, a dangling symlink
+// (followed, kept) and a nested new directory behave as a user expects; the current directory is
+// refused.
+TEST(ReportOut, EdgesOfTheOutputDirectory) {
+  const fs::path dir = FreshDir("edges");
+  fs::create_directories(dir / "m" / "wip-manifest.txt");
+  std::ofstream(dir / "m" / "wip-manifest.txt" / "thesis.tex") << "mine";
+  auto r = SpawnCli({"report", "--out", "m"}, dir, 60);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "m" / "wip-manifest.txt" / "thesis.tex"));
+  r = SpawnCli({"report", "--out", "."}, dir, 60);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("current directory"));
+  r = SpawnCli({"report", "--out", "new/"}, dir, 120);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "new" / "wip-manifest.txt"));
+  fs::create_symlink("target", dir / "link");  // dangling
+  r = SpawnCli({"report", "--out", "link"}, dir, 120);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link")));
+  EXPECT_TRUE(fs::exists(dir / "target" / "wip-manifest.txt"));
+  r = SpawnCli({"report", "--out", "a/b"}, dir, 60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, StartsWith("wip: error: --out:"));
+  fs::remove_all(dir);
+}
+
+// A signal the caller ignores (nohup, a background job) stays ignored.
+TEST(Interrupt, AnIgnoredSignalStaysIgnored) {
+  const fs::path dir = FreshDir("ignored");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::chdir(dir.c_str());
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::signal(SIGINT, SIG_IGN);
+    ::execl(WIP_CLI_PATH, WIP_CLI_PATH, "report", "--out", "r", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGINT);
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+  EXPECT_EQ(WEXITSTATUS(raw), 0);
+  EXPECT_TRUE(fs::exists(dir / "r" / "wip-manifest.txt"));
   fs::remove_all(dir);
 }
 

@@ -125,7 +125,7 @@ TEST(Study, MalformedStudyNamesTheKeyAndLine) {
   // Issue 12: every study error is the --study option's, naming FILE:LINE: key inside.
   EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\nzeta = 10\nrhoo = 0.2\n", "s.toml"), "study", "s.toml:3: model.rhoo",
                           "unknown key", "rho");
-  EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\nzeta = -1\n", "s.toml"), "study", "s.toml:2: model.zeta", "[1e-06, 1e+06]");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\nzeta = -1\n", "s.toml"), "study", "s.toml:2: model.zeta", "[0.001, 1000]");
   EXPECT_INVALID_ARGUMENT(ParseStudy("[soft]\npid_gains = [1.5, 0.2]\n", "s.toml"), "study", "s.toml:2: soft.pid_gains");
   EXPECT_INVALID_ARGUMENT(ParseStudy("[analysis]\nx = 1\n", "s.toml"), "study", "s.toml:1: analysis", "unknown key");
   EXPECT_INVALID_ARGUMENT(ParseStudy("[model]\npresets = [\"paper\", \"bogus\"]\n", "s.toml"), "study", "s.toml:2: model.presets",

@@ -93,7 +93,7 @@ TEST(Sweep, BadValuesNameTheField) {
   o.to = 1.0;
   // Issue 12: the option that holds the bad value (from), with zeta's domain.
   EXPECT_INVALID_ARGUMENT(Sweep(Model(kParams, Preset::kPaper), Pd(1.5, 0.0), o), "from",
-                          "from = -1", "[1e-06, 1e+06]");
+                          "from = -1", "[0.001, 1000]");
   EXPECT_INVALID_ARGUMENT(ParseSweepParameter("k4"), "param", "k1, k2, k3, h0, eps, zeta, rho");
 }
 

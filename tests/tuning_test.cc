@@ -102,7 +102,7 @@ TEST(Tune, BadBoundsNameTheOption) {
   EXPECT_INVALID_ARGUMENT(ParseGainBound("k1:2:1"), "bound", "LO <= HI");
   EXPECT_INVALID_ARGUMENT(ParseTuneObjective("fast"), "objective", "decay, basin, ise, robust");
   TuneOptions o;
-  EXPECT_INVALID_ARGUMENT(o.Validate(), "bound", "at least one");
+  EXPECT_INVALID_ARGUMENT(o.Validate(), "bound", "bound is missing");
 }
 
 }  // namespace

@@ -21,9 +21,9 @@ void BasinOptions::Validate() const {
   RequireMagnitude("alpha", alpha_hi, limits::kMaxAngle);
   RequireMagnitude("alpha_dot", alpha_dot_lo, limits::kMaxAngle);
   RequireMagnitude("alpha_dot", alpha_dot_hi, limits::kMaxAngle);
-  if (!(alpha_lo < alpha_hi)) throw invalid_argument("alpha", "alpha range must have LO < HI");
+  if (!(alpha_lo < alpha_hi)) throw invalid_argument("alpha", "alpha range is empty: allowed LO:HI with LO < HI");
   if (!(alpha_dot_lo < alpha_dot_hi)) {
-    throw invalid_argument("alpha_dot", "alpha-dot range must have LO < HI");
+    throw invalid_argument("alpha_dot", "alpha-dot range is empty: allowed LO:HI with LO < HI");
   }
   ValidateThreads(threads);
   fate.Validate();

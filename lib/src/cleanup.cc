@@ -11,16 +11,19 @@
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <stdexcept>
 
 namespace wip {
 namespace {
 
-constexpr int kSlots = 64;
+constexpr int kSlots = 256;
 constexpr int kPathMax = 4096;
 
+// A guarded path: removed on a signal, or (restore_to set) renamed back to where it came from.
 struct Slot {
   std::atomic<bool> used{false};
   char path[kPathMax];
+  char restore_to[kPathMax];
 };
 Slot g_slots[kSlots];
 std::mutex g_register;
@@ -73,10 +76,37 @@ void RemovePathFromHandler(const char* path) {
 
 void OnInterrupt(int sig) {
   for (Slot& s : g_slots) {
-    if (s.used.load(std::memory_order_acquire)) RemovePathFromHandler(s.path);
+    if (!s.used.load(std::memory_order_acquire)) continue;
+    if (s.restore_to[0] != '\0') {
+      ::rename(s.path, s.restore_to);
+    } else {
+      RemovePathFromHandler(s.path);
+    }
   }
   ::signal(sig, SIG_DFL);
   ::raise(sig);
+}
+
+int Register(const std::string& path, const std::string& restore_to) {
+  if (path.size() >= static_cast<size_t>(kPathMax) || restore_to.size() >= static_cast<size_t>(kPathMax)) {
+    throw std::runtime_error("a temporary path is too long to guard: " + path);
+  }
+  std::lock_guard<std::mutex> lock(g_register);
+  for (int i = 0; i < kSlots; ++i) {
+    if (!g_slots[i].used.load(std::memory_order_relaxed)) {
+      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+      std::memcpy(g_slots[i].restore_to, restore_to.c_str(), restore_to.size() + 1);
+      g_slots[i].used.store(true, std::memory_order_release);
+      return i;
+    }
+  }
+  throw std::runtime_error("more than 256 temporaries at once: " + path);
+}
+
+void Unregister(int slot) {
+  if (slot < 0) return;
+  std::lock_guard<std::mutex> lock(g_register);
+  g_slots[slot].used.store(false, std::memory_order_release);
 }
 
 }  // namespace
@@ -85,29 +115,36 @@ void InstallInterruptCleanup() {
   struct sigaction action {};
   action.sa_handler = OnInterrupt;
   sigemptyset(&action.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &action, nullptr);
-}
-
-TemporaryGuard::TemporaryGuard(std::string path) : path_(std::move(path)) {
-  if (path_.size() >= static_cast<size_t>(kPathMax)) return;  // unguarded against signals only
-  std::lock_guard<std::mutex> lock(g_register);
-  for (int i = 0; i < kSlots; ++i) {
-    if (!g_slots[i].used.load(std::memory_order_relaxed)) {
-      std::memcpy(g_slots[i].path, path_.c_str(), path_.size() + 1);
-      g_slots[i].used.store(true, std::memory_order_release);
-      slot_ = i;
-      return;
-    }
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&action.sa_mask, sig);  // one handler at a time
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    ::sigaction(sig, nullptr, &old);
+    if (old.sa_handler == SIG_IGN) continue;  // nohup, a background job: the signal stays ignored
+    ::sigaction(sig, &action, nullptr);
   }
 }
+
+TemporaryGuard::TemporaryGuard(std::string path) : path_(std::move(path)), slot_(Register(path_, "")) {}
 
 void TemporaryGuard::Release() {
-  if (slot_ >= 0) {
-    std::lock_guard<std::mutex> lock(g_register);
-    g_slots[slot_].used.store(false, std::memory_order_release);
-  }
+  Unregister(slot_);
   slot_ = -1;
   path_.clear();
+}
+
+RestoreGuard::RestoreGuard(std::string moved, std::string original)
+    : moved_(std::move(moved)), original_(std::move(original)), slot_(Register(moved_, original_)) {}
+
+RestoreGuard::~RestoreGuard() {
+  if (slot_ < 0) return;
+  std::error_code ec;
+  std::filesystem::rename(moved_, original_, ec);
+  Unregister(slot_);
+}
+
+void RestoreGuard::Release() {
+  Unregister(slot_);
+  slot_ = -1;
 }
 
 TemporaryGuard::~TemporaryGuard() {

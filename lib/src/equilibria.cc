@@ -94,8 +94,8 @@ std::vector<std::complex<double>> Eigenvalues(const std::vector<std::vector<doub
 }  // namespace
 
 void EquilibriaOptions::Validate() const {
-  RequireFinite("range", lo);
-  RequireFinite("range", hi);
+  RequireMagnitude("range", lo, limits::kMaxAngle);  // bounded work: the scan is linear in the width
+  RequireMagnitude("range", hi, limits::kMaxAngle);
   if (!(lo < hi)) {
     throw invalid_argument("range", fmt::format("range = [{:g}, {:g}] is empty: allowed LO < HI",
                                                 lo, hi));
@@ -129,8 +129,8 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   options.Validate();
   controller.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "equilibria of the reduced flow need a straight path (flat, "
-                                      "incline or soft); on a curve see the uneven-ground analysis");
+    throw invalid_argument("surface", "equilibria of the reduced flow need a straight path: allowed "
+                                      "--surface flat, incline or soft (on a curve: wip uneven)");
   }
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;

@@ -57,6 +57,25 @@ void RequireWritableParent(const std::string& field, const std::string& path) {
 
 }  // namespace
 
+std::string FinalTarget(const std::string& path) { return Target(path); }
+
+void RequireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (outputs[i].second.empty() || outputs[j].second.empty()) continue;
+      std::error_code ec;
+      const fs::path a = fs::weakly_canonical(fs::absolute(Target(outputs[i].second)), ec);
+      const fs::path b = fs::weakly_canonical(fs::absolute(Target(outputs[j].second)), ec);
+      if (a == b) {
+        throw invalid_argument(outputs[i].first,
+                               fmt::format("{} = '{}' is the file --{} writes too: allowed a path of "
+                                           "its own", outputs[i].first, outputs[i].second,
+                                           outputs[j].first));
+      }
+    }
+  }
+}
+
 std::string ReadTextFile(const std::string& field, const std::string& path, size_t max_bytes) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -107,10 +126,12 @@ void RequireWritableFile(const std::string& field, const std::string& path) {
   RequireWritableParent(field, target);
 }
 
-void RequireWritableDirectory(const std::string& field, const std::string& path) {
-  if (path.empty()) {
+void RequireWritableDirectory(const std::string& field, const std::string& given) {
+  if (given.empty()) {
     throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a directory path", field));
   }
+  std::string path = given;  // "new/" is the directory "new"
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (fs::exists(st)) {

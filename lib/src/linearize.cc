@@ -39,7 +39,7 @@ std::vector<double> PidCharacteristicPolynomial(const Model& model, const Gains&
 Linearization Linearize(const Model& model, const Controller& controller) {
   controller.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "the linearisation needs a straight path (flat or incline)");
+    throw invalid_argument("surface", "the linearisation needs a straight path: allowed --surface flat or incline");
   }
   Linearization l;
   const Coefficients& k = model.coefficients();

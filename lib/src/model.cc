@@ -63,6 +63,7 @@ Curve BumpsCurve(double amplitude, double wavenumber) {
     return -amplitude * wavenumber * wavenumber * std::sin(wavenumber * b);
   };
   c.description = fmt::format("bumps:{:g},{:g}", amplitude, wavenumber);
+  c.wavenumber = wavenumber;
   const Interval a(amplitude), w(wavenumber);
   c.z_enclosure = [=](const Enclosure& b) { return ToEnclosure(a * sin(w * ToInterval(b))); };
   c.z_prime_enclosure = [=](const Enclosure& b) {

@@ -32,11 +32,13 @@ void RequireRatio(const char* field, double value, const char* over, double deno
 }  // namespace
 
 void PhysicalRobot::Validate() const {
-  RequireInRange("pendulum_mass", pendulum_mass, 0.0, 1e9, false, true);   // kg
-  RequireInRange("wheel_mass", wheel_mass, 0.0, 1e9, false, true);         // kg
-  RequireInRange("wheel_radius", wheel_radius, 0.0, 1e6, false, true);     // m
-  RequireInRange("pendulum_length", pendulum_length, 0.0, 1e6, false, true);  // m
-  RequireInRange("gravity", gravity, 0.0, 1e3, false, true);              // m/s^2
+  // Lower bounds too: the torque unit 2 M r g and the time unit sqrt(l/g) stay normal numbers, so
+  // the dimensionless limits derived from them are finite.
+  RequireInRange("pendulum_mass", pendulum_mass, 1e-6, 1e9, true, true);     // kg
+  RequireInRange("wheel_mass", wheel_mass, 1e-6, 1e9, true, true);           // kg
+  RequireInRange("wheel_radius", wheel_radius, 1e-6, 1e6, true, true);       // m
+  RequireInRange("pendulum_length", pendulum_length, 1e-6, 1e6, true, true);  // m
+  RequireInRange("gravity", gravity, 1e-2, 1e3, true, true);                // m/s^2
   RequireRatio("pendulum_mass", pendulum_mass, "wheel_mass", wheel_mass, "zeta");
   RequireRatio("wheel_radius", wheel_radius, "pendulum_length", pendulum_length, "rho");
   if (torque_limit) RequireInRange("torque_limit", *torque_limit, 0.0, 1e12, false, true);  // N m

@@ -1,10 +1,13 @@
 #include "wip/report.h"
 
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,6 +43,22 @@ const char* LibraryVersion() { return WIP_VERSION; }
 
 bool TexAvailable() { return std::system("command -v pdflatex >/dev/null 2>&1") == 0; }
 
+namespace {
+// Runs `/bin/sh -c command` and returns its exit status (-1: not started or killed).
+int RunShell(const std::string& command) {
+  const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+  pid_t pid = -1;
+  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) {
+    return -1;
+  }
+  int raw = 0;
+  while (::waitpid(pid, &raw, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+}  // namespace
+
 int RunPdflatex(const std::filesystem::path& dir, const std::string& job) {
   // FORCE_SOURCE_DATE=1: under SOURCE_DATE_EPOCH the PDF's dates are that time (reproducible).
   const std::string pass = fmt::format("FORCE_SOURCE_DATE=1 pdflatex -interaction=nonstopmode "
@@ -49,7 +68,8 @@ int RunPdflatex(const std::filesystem::path& dir, const std::string& job) {
                                         job, pass);
   const std::string cmd = fmt::format("cd '{}' && : >latex.log && {} && {} && {} && {}", dir.string(),
                                       pass, pass, rerun, rerun);
-  return std::system(cmd.c_str());
+  // Not std::system: it ignores SIGINT in the caller, so Ctrl-C would not reach the cleanup.
+  return RunShell(cmd);
 }
 
 LatexLog ReadLatexLog(const std::filesystem::path& log) {
@@ -840,7 +860,10 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     } else {
       // Keep the log for the user; report its first error line.
       const fs::path log = fs::path(o_.out_dir) / "report.latex.log";
-      if (fs::exists(build / "latex.log")) fs::copy_file(build / "latex.log", log, fs::copy_options::overwrite_existing);
+      if (fs::exists(build / "latex.log")) {
+        fs::copy_file(build / "latex.log", log, fs::copy_options::overwrite_existing);
+        summary_.files.push_back("report.latex.log");  // in the manifest, so a rerun may replace it
+      }
       summary_.pdf_message = "pdflatex failed: see report.latex.log";
     }
     fs::remove_all(build);
@@ -863,12 +886,19 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
 namespace {
 
 // The directory a report goes to, absolute and without a trailing separator.
+// A symlink is followed (its target is replaced, the link kept), a dangling one too.
 fs::path ReportTarget(const std::string& out_dir) {
-  fs::path target = fs::weakly_canonical(fs::absolute(out_dir));
+  std::string given = out_dir;
+  while (given.size() > 1 && given.back() == '/') given.pop_back();
+  fs::path target = fs::weakly_canonical(fs::absolute(FinalTarget(given)));
   if (target.filename().empty()) target = target.parent_path();
-  if (target.filename().empty() || target == target.root_path()) {
-    throw invalid_argument("out", fmt::format("out = '{}' names no directory of its own: allowed a "
-                                              "directory path such as report/", out_dir));
+  std::error_code ec;
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec));
+  const auto [end, unused] = std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end());
+  if (target.filename().empty() || target == target.root_path() || end == target.end()) {
+    throw invalid_argument("out", fmt::format("out = '{}' is the current directory, holds it or is "
+                                              "the root: allowed a directory of its own, such as "
+                                              "report/", out_dir));
   }
   return target;
 }
@@ -876,6 +906,8 @@ fs::path ReportTarget(const std::string& out_dir) {
 // The files a previous report's manifest lists (empty when there is no manifest).
 std::set<std::string> ManifestFiles(const fs::path& dir) {
   std::set<std::string> files;
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(dir / kReportManifest, ec))) return files;
   std::ifstream in(dir / kReportManifest);
   std::string line;
   while (std::getline(in, line)) {
@@ -886,27 +918,34 @@ std::set<std::string> ManifestFiles(const fs::path& dir) {
 
 }  // namespace
 
+namespace {
+// Throws unless `dir` holds only regular files its manifest lists (and the manifest).
+void RequireOnlyReportFiles(const fs::path& dir, const std::string& out_dir) {
+  const std::set<std::string> listed = ManifestFiles(dir);
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const bool regular = fs::is_regular_file(e.symlink_status());
+    if (!regular || !(name == kReportManifest || listed.count(name))) {
+      throw invalid_argument("out", fmt::format("out = '{}' holds '{}', which no previous report's "
+                                                "{} lists as a file: allowed a new or empty "
+                                                "directory, or a previous wip report (your files are "
+                                                "never deleted)", out_dir, name, kReportManifest));
+    }
+  }
+}
+}  // namespace
+
 void RequireReplaceableReport(const std::string& out_dir) {
   RequireWritableDirectory("out", out_dir);
   const fs::path target = ReportTarget(out_dir);
-  std::error_code ec;
-  if (!fs::is_directory(target, ec)) return;
   RequireWritableDirectory("out", target.parent_path().string());  // the new one is built beside it
-  const std::set<std::string> listed = ManifestFiles(target);
-  for (const fs::directory_entry& e : fs::directory_iterator(target)) {
-    const std::string name = e.path().filename().string();
-    if (name != kReportManifest && !(listed.count(name) && e.is_regular_file())) {
-      throw invalid_argument("out", fmt::format("out = '{}' holds '{}', which no previous report's "
-                                                "{} lists: allowed a new or empty directory, or a "
-                                                "previous wip report (your files are never deleted)",
-                                                out_dir, name, kReportManifest));
-    }
-  }
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) RequireOnlyReportFiles(target, out_dir);
 }
 
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
-  if (options.out_dir.empty()) throw invalid_argument("out", "the report needs --out DIR");
+  if (options.out_dir.empty()) throw invalid_argument("out", "out is missing: allowed --out DIR");
   ValidateThreads(options.threads);
   ValidateStudy(study);  // the study as a whole, before anything is written
   RequireReplaceableReport(options.out_dir);
@@ -928,14 +967,18 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   WriteFileAtomically((fs::path(staging.path()) / kReportManifest).string(), manifest);
   std::error_code ec;
   if (fs::exists(fs::symlink_status(target, ec))) {
+    // Move the previous report aside (renamed back on any failure or signal), judge it again (a
+    // file may have appeared during the run), put the new one in, then delete the old.
     const fs::path old = target.parent_path() / ("." + target.filename().string() + ".wip-old." + pid);
     fs::rename(target, old);
+    RestoreGuard restore(old.string(), target.string());
+    RequireOnlyReportFiles(old, options.out_dir);
     if (std::rename(staging.path().c_str(), target.c_str()) != 0) {
-      fs::rename(old, target);  // restore the previous report
       throw std::runtime_error(fmt::format("cannot move the new report into {}", target.string()));
     }
     staging.Release();
-    fs::remove_all(old, ec);
+    restore.Release();
+    TemporaryGuard previous(old.string());  // removed now, or by a signal
   } else {
     fs::rename(staging.path(), target);
     staging.Release();

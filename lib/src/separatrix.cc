@@ -28,14 +28,14 @@ std::string_view ToString(SeparatrixKind kind) {
 }
 
 void SeparatrixOptions::Validate() const {
-  RequireFinite("range", lo);
-  RequireFinite("range", hi);
+  RequireMagnitude("range", lo, limits::kMaxAngle);  // bounded work: the scan is linear in the width
+  RequireMagnitude("range", hi, limits::kMaxAngle);
   if (!(lo < hi)) throw invalid_argument("range", "range is empty: allowed LO < HI");
   RequirePositive("search_limit", search_limit);
   if (curve_points < 4) throw invalid_argument("curve_points", "curve_points must be >= 4");
   RequireInRange("manifold_offset", manifold_offset, 0.0, 1e-2, false, true);
-  RequireInRange("rtol", rtol, 0.0, 1.0, false, false);
-  RequirePositive("atol", atol);
+  RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
+  RequireInRange("atol", atol, 1e-300, 1.0, true, true);
   RequirePositive("sample_spacing", sample_spacing);
 }
 
@@ -128,7 +128,7 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   o.Validate();
   gains_in.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "separatrices need a straight path (flat or incline)");
+    throw invalid_argument("surface", "separatrices need a straight path: allowed --surface flat or incline");
   }
   Gains gains = gains_in;
   gains.k2 = 0.0;

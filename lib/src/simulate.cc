@@ -515,7 +515,7 @@ FateResult ClassifyInitialState(const Model& model, const Controller& controller
                                 double alpha_dot0, const FateOptions& options) {
   options.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "basin classification needs a straight path");
+    throw invalid_argument("surface", "basin classification needs a straight path: allowed --surface flat or incline");
   }
   return controller.is_pid() ? ClassifyReduced<3>(model, controller, alpha0, alpha_dot0, options)
                              : ClassifyReduced<2>(model, controller, alpha0, alpha_dot0, options);
@@ -527,8 +527,8 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   initial.Validate();
   options.Validate();
   if (model.is_soft()) {
-    throw invalid_argument("surface", "the soft surface is a differential inclusion: simulate it "
-                                      "with SimulateSoft (soft.h)");
+    throw invalid_argument("surface", "the soft surface is a differential inclusion: allowed "
+                                      "--surface flat, incline or curve here (soft ground: wip simulate, wip cycle)");
   }
   if (options.equations == Equations::kReduced && !model.is_straight()) {
     throw invalid_argument("equations", "the reduced equation needs a straight path (flat or "

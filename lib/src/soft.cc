@@ -51,6 +51,15 @@ void SoftOptions::Validate() const {
   RequireInRange("atol", atol, 1e-300, 1.0, true, true);
   RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
   RequireInRange("delta", delta, 1e-12, 1.0, true, true);
+  if (max_steps < 1) throw invalid_argument("max_steps", "max_steps is not positive: allowed >= 1");
+  if (method == SoftMethod::kNaiveSign || method == SoftMethod::kMoreauJean) {
+    const double floor = tau_end / static_cast<double>(max_steps);  // the fixed steps are bounded
+    if (step < floor) {
+      throw invalid_argument("step", fmt::format("step = {:g} gives {:.3g} fixed steps over tau = {:g}: "
+                                                 "allowed step >= tau / {} = {:g}", step,
+                                                 tau_end / step, tau_end, max_steps, floor));
+    }
+  }
   limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
   if (dt_out > 0.0) limits::RequireMemory("dt_out", (tau_end / dt_out + 1.0) * limits::kBytesPerRow);
   RequirePositive("fall_angle", fall_angle);
@@ -591,7 +600,7 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
   controller.Validate();
   initial.Validate();
   if (!model.is_soft()) {
-    throw invalid_argument("surface", "SimulateSoft needs --surface soft");
+    throw invalid_argument("surface", "the stick-slip integrator needs soft ground: allowed --surface soft");
   }
   SoftSummary s;
   switch (options.method) {

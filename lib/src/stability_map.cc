@@ -69,7 +69,7 @@ void MapOptions::Validate() const {
   }
   limits::RequireCount("x", static_cast<long>(x.points) * y.points, 4, limits::kMaxCells);
   limits::RequireMemory("x", static_cast<double>(x.points) * y.points * limits::kBytesPerRow);
-  if (x.parameter == y.parameter) throw invalid_argument("y", "x and y must be different parameters");
+  if (x.parameter == y.parameter) throw invalid_argument("y", "x and y name the same parameter: allowed two different parameters");
   ValidateThreads(threads);
   if (metric == MapMetric::kBasinArea) basin.Validate();
 }

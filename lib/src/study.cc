@@ -138,10 +138,16 @@ void ValidateStudy(const Study& s) {
   auto gain = [&](const std::string& key, double value, Preset p) {
     const double scaled = value * GainScale(p, params.rho());
     if (!(std::fabs(scaled) <= kG)) {
-      throw invalid_argument("study", fmt::format("{}: {} = {:g} gives the gain {:g} for preset {} "
-                                                  "(scaled by 1/rho = {:g}): allowed |gain| <= {:g}, "
-                                                  "so |{}| <= {:g}", s.Where(key), key, value, scaled,
-                                                  ToString(p), GainScale(p, params.rho()), kG, key,
+      // Name the key where the file sets it, else the ratio that scaled the default.
+      const bool in_file = s.key_lines.count(key) > 0;
+      const std::string rho_key = s.robot ? "robot" : "model.rho";
+      throw invalid_argument("study", fmt::format("{}: {} = {:g}{} gives the gain {:g} for preset {} "
+                                                  "(scaled by 1/rho = {:g}, rho = {:g} from {}): "
+                                                  "allowed |gain| <= {:g}, so |{}| <= {:g}",
+                                                  s.Where(in_file ? key : rho_key), key, value,
+                                                  in_file ? "" : " (the default)", scaled, ToString(p),
+                                                  GainScale(p, params.rho()), params.rho(),
+                                                  s.Where(rho_key), kG, key,
                                                   kG / GainScale(p, params.rho())));
     }
   };

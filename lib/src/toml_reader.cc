@@ -109,8 +109,10 @@ PhysicalRobot ReadRobotTable(const TomlReader& r, const toml::table& table, cons
     nodes[k] = &node;
     const bool mass = k == "pendulum_mass" || k == "wheel_mass";
     const bool length = k == "wheel_radius" || k == "pendulum_length";
+    const bool limit = k == "torque_limit" || k == "wheel_speed_limit";
+    const double lo = mass || length ? 1e-6 : k == "gravity" ? 1e-2 : 0.0;
     const double hi = mass ? 1e9 : length ? 1e6 : k == "gravity" ? 1e3 : 1e12;
-    const double v = r.Number(name, node, 0.0, hi, true, false);
+    const double v = r.Number(name, node, lo, hi, limit, false);
     if (k == "pendulum_mass") robot.pendulum_mass = v;
     if (k == "wheel_mass") robot.wheel_mass = v;
     if (k == "wheel_radius") robot.wheel_radius = v;

@@ -56,13 +56,13 @@ GainBound ParseGainBound(const std::string& spec) {
 }
 
 void TuneOptions::Validate() const {
-  if (bounds.empty()) throw invalid_argument("bound", "tuning needs at least one --bound NAME:LO:HI");
+  if (bounds.empty()) throw invalid_argument("bound", "bound is missing: allowed one or more --bound NAME:LO:HI, NAME in k1, k2, k3, h0");
   for (size_t i = 0; i < bounds.size(); ++i) {
     RequireMagnitude("bound", bounds[i].lo, limits::kMaxGain);
     RequireMagnitude("bound", bounds[i].hi, limits::kMaxGain);
     for (size_t j = 0; j < i; ++j) {
       if (bounds[i].name == bounds[j].name) {
-        throw invalid_argument("bound", "bound " + bounds[i].name + " is given twice");
+        throw invalid_argument("bound", "bound " + bounds[i].name + " is given twice: allowed each gain once");
       }
     }
   }

@@ -21,7 +21,7 @@ namespace wip {
 void UnevenOptions::Validate() const {
   RequireMagnitude("beta", beta_lo, 1e4);
   RequireMagnitude("beta", beta_hi, 1e4);
-  if (!(beta_lo < beta_hi)) throw invalid_argument("beta", "beta range must have LO < HI");
+  if (!(beta_lo < beta_hi)) throw invalid_argument("beta", "beta range is empty: allowed LO:HI with LO < HI");
   limits::RequireCount("grid", grid, 2, limits::kMaxSweepSteps);
   RequireInRange("perturbation", perturbation, 1e-12, 1e-1, true, true);
   limits::RequireRunLength("tau", tau);
@@ -88,7 +88,7 @@ Found Scanned(F f, double lo, double hi, int n) {
 CurveConditionValue CurveCondition(const Model& model, const Gains& gains, double alpha_s,
                                    double beta) {
   if (model.curve() == nullptr) {
-    throw invalid_argument("surface", "the curve condition needs --surface curve");
+    throw invalid_argument("surface", "the curve condition needs a curve: allowed --surface curve --curve bumps:AMP,WAVENUMBER");
   }
   using Jet = ceres::Jet<double, 1>;
   const double h = gains.h0 + gains.k1 * alpha_s;
@@ -102,7 +102,17 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   o.Validate();
   controller.Validate();
   if (model.curve() == nullptr) {
-    throw invalid_argument("surface", "uneven-ground analysis needs --surface curve");
+    throw invalid_argument("surface", "uneven-ground analysis needs a curve: allowed --surface curve --curve bumps:AMP,WAVENUMBER");
+  }
+  // Bounded work: every period holds rest points, each confirmed by a run.
+  const double periods = std::fabs(model.curve()->wavenumber) * (o.beta_hi - o.beta_lo) / (2 * M_PI);
+  if (periods > limits::kMaxCurvePeriods) {
+    throw invalid_argument("beta", fmt::format("beta = {:g}:{:g} spans {:.4g} periods of {}: allowed at "
+                                               "most {:g}, a window of width <= {:.6g}", o.beta_lo,
+                                               o.beta_hi, periods, model.curve()->description,
+                                               limits::kMaxCurvePeriods,
+                                               limits::kMaxCurvePeriods * 2 * M_PI /
+                                                   std::fabs(model.curve()->wavenumber)));
   }
   const Coefficients& k = model.coefficients();
   const Gains& g = controller.gains;

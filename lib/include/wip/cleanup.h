@@ -8,7 +8,8 @@
 
 namespace wip {
 
-// Installs the SIGINT/SIGTERM/SIGHUP handler. Idempotent.
+// Installs the SIGINT/SIGTERM/SIGHUP handler (a signal the process inherited as ignored stays
+// ignored). Idempotent.
 void InstallInterruptCleanup();
 
 // Guards `path` (a file or a directory tree) until Release(); removes it on destruction otherwise.
@@ -24,6 +25,21 @@ class TemporaryGuard {
 
  private:
   std::string path_;
+  int slot_ = -1;
+};
+
+// A directory moved aside (`moved`, once at `original`) while its replacement is put in place: on
+// destruction or a signal it is renamed back, until Release() says the replacement is in.
+class RestoreGuard {
+ public:
+  RestoreGuard(std::string moved, std::string original);
+  ~RestoreGuard();
+  RestoreGuard(const RestoreGuard&) = delete;
+  RestoreGuard& operator=(const RestoreGuard&) = delete;
+  void Release();
+
+ private:
+  std::string moved_, original_;
   int slot_ = -1;
 };
 

@@ -26,6 +26,14 @@ void RequireWritableFile(const std::string& field, const std::string& path);
 // The same for an output directory (a report): it may exist as a directory, or be creatable.
 void RequireWritableDirectory(const std::string& field, const std::string& path);
 
+// The file a path names: a symlink's final target, followed hop by hop (a dangling link names the
+// file it would create).
+std::string FinalTarget(const std::string& path);
+
+// Refuses (naming the later field) two outputs of one run that are the same file, by any path.
+// Each pair is {field, path}; empty paths are skipped.
+void RequireDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+
 // Reads a whole input file (a study, a robot): refuses, naming `field`, a missing or unreadable
 // path, a directory, a special file, or a file over `max_bytes`.
 std::string ReadTextFile(const std::string& field, const std::string& path,

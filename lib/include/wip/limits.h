@@ -7,13 +7,16 @@
 
 namespace wip::limits {
 
-inline constexpr double kMinRatio = 1e-6;  // zeta = m/M and rho = r/l lie in [kMinRatio, kMaxRatio]
-inline constexpr double kMaxRatio = 1e6;
+// zeta = m/M and rho = r/l lie in [kMinRatio, kMaxRatio]; the report at either end takes seconds, not
+// the hours the flow's stiffness would cost beyond.
+inline constexpr double kMinRatio = 1e-3;
+inline constexpr double kMaxRatio = 1e3;
 inline constexpr double kMaxGain = 1e4;    // |k1|, |k2|, |k3|, |h0| <= kMaxGain
 inline constexpr double kMinTau = 1e-6;    // any run length in tau lies in [kMinTau, kMaxTau]
 inline constexpr double kMaxTau = 1e6;
 inline constexpr double kMaxAngle = 100.0;  // |alpha|, |alpha'| of initial states and grid ranges
-inline constexpr double kMaxWavenumber = 50.0;  // |WAVENUMBER| of bumps:AMP,WAVENUMBER
+inline constexpr double kMaxWavenumber = 10.0;  // |WAVENUMBER| of bumps:AMP,WAVENUMBER
+inline constexpr double kMaxCurvePeriods = 64.0;  // periods of a curve in wip uneven's beta window
 inline constexpr long kMaxRows = 10'000'000;    // rows of any table; samples of any trajectory
 inline constexpr long kMaxSweepSteps = 1'000'000;
 inline constexpr long kMaxAxisPoints = 10'000;  // per axis of a map or a basin grid

@@ -48,6 +48,7 @@ struct Curve {
   std::function<double(double)> z_prime;
   std::function<double(double)> z_second;
   std::string description;
+  double wavenumber = 0.0;  // periods per 2 pi of beta, where the curve is periodic (bumps); 0: not
   // Enclosures of z, z', z'' over an interval of beta (certify.h), where the curve provides them
   // (bumps does): its rest points are then certified; without them they are found, not proved.
   std::function<Enclosure(const Enclosure&)> z_enclosure, z_prime_enclosure, z_second_enclosure;
