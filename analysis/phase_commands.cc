@@ -359,14 +359,17 @@ int RunSweep(const SweepArgs& a) {
                       FormatNumber(e.beta_ddot)});
       }
     } else if (o.quantity == SweepQuantity::kArea) {
+      // No bounding separatrix: no area, level or speed (null in JSON, none in CSV), not zeros.
+      const bool found = row.kind != SeparatrixKind::kNone;
+      auto value = [&](double v) { return found ? json(v) : json(nullptr); };
+      auto cell = [&](double v) { return found ? FormatNumber(v) : std::string(kNone); };
       j["kind"] = ToString(row.kind);
-      j["area"] = row.area;
-      j["level"] = row.level;
-      j["alpha_dot_max"] = row.alpha_dot_max;
+      j["area"] = value(row.area);
+      j["level"] = value(row.level);
+      j["alpha_dot_max"] = value(row.alpha_dot_max);
       j["n_equilibria"] = row.equilibria.size();
-      t.AddTextRow({FormatNumber(row.value), std::string(ToString(row.kind)),
-                    FormatNumber(row.area), FormatNumber(row.level),
-                    FormatNumber(row.alpha_dot_max), std::to_string(row.equilibria.size())});
+      t.AddTextRow({FormatNumber(row.value), std::string(ToString(row.kind)), cell(row.area),
+                    cell(row.level), cell(row.alpha_dot_max), std::to_string(row.equilibria.size())});
     } else {
       j["k1_threshold"] = row.k1_threshold;
       j["k1_fold"] = row.has_k1_fold ? json(row.k1_fold) : json(nullptr);

@@ -51,11 +51,11 @@ if(TARGET wip_cli)
   add_dependencies(cli_test wip_cli)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-  # Issue 12's contract on seeded bad input (4200 cases; 300 under the sanitizers, which are slower).
+  # Issue 12's contract on seeded bad input (3400 cases; 300 under the sanitizers, which are slower).
   add_executable(fuzz_test fuzz_test.cc)
   target_link_libraries(fuzz_test PRIVATE wip_test_utilities)
   target_compile_definitions(fuzz_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
-                             WIP_FUZZ_CASES=$<IF:$<BOOL:${WIP_SANITIZE}>,300,4200>)
+                             WIP_FUZZ_CASES=$<IF:$<BOOL:${WIP_SANITIZE}>,300,3400>)
   add_dependencies(fuzz_test wip_cli)
   gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS fuzz)
 

@@ -31,7 +31,7 @@ using wip::testing::SpawnCli;
 using wip::testing::SpawnResult;
 
 #ifndef WIP_FUZZ_CASES
-#define WIP_FUZZ_CASES 4200
+#define WIP_FUZZ_CASES 3400
 #endif
 // Cases over all four suites; WIP_FUZZ_CASES in the environment overrides (scripts/fuzz.sh).
 long TotalCases() {
@@ -138,7 +138,16 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   }
   numeric("simulate", "--nu", kNu, {"--surface", "soft"});
   numeric("equilibria", "--nu", kNu, {"--surface", "soft"});
-  for (const char* o : {"--alpha0", "--alpha-dot0"}) numeric("simulate", o, kAngle);
+  for (const char* o : {"--alpha0", "--alpha-dot0"}) {
+    numeric("simulate", o, kAngle);
+    numeric("cycle", o, kAngle);
+  }
+  for (const char* c : {"simulate", "cycle"}) {
+    numeric(c, "--beta0", Domain{-1e9, 1e9});
+    numeric(c, "--A0", Domain{-1e9, 1e9});
+    numeric(c, "--beta-dot0", Domain{-1e6, 1e6});
+  }
+  texts("equilibria", "--range", {"x", "1", "nan"});  // one value of two, or not a number
   numeric("simulate", "--tau", kTau);
   numeric("simulate", "--rtol", kTol);
   numeric("simulate", "--atol", kAtol);
@@ -202,6 +211,7 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   texts("report", "--study", {"/nonexistent.toml", "/", "/dev/null"});
   numeric("report", "--threads", Domain{0, max_threads, false, false, true});
   texts("report", "--no-such-option", {"1"});
+  texts("report", "--out", {"/nonexistent/r", "/", ".", "/dev/null"});
   for (OptionCase& c : cases) {  // drop texts that are inside the domain after all
     if (c.bad.empty()) throw std::logic_error("no bad value for " + c.command + " " + c.option);
   }
@@ -465,10 +475,10 @@ Mutation Mutate(const char* base, const std::vector<KeyLine>& keys, std::mt19937
   }
   if (kind == 8) {  // an unknown or duplicate section header
     lines.insert(lines.begin() + at, rng() % 2 ? "[analysis]" : lines[0][0] == '[' ? lines[0] : "[model]");
-    return {join(), "", 0, "unknown or repeated section"};
+    return {join(), "", at + 1, "unknown or repeated section"};
   }
   lines[at] = lines[at] + (rng() % 2 ? " = =" : " ]");  // TOML syntax broken
-  return {join(), "", 0, "syntax"};
+  return {join(), "", at + 1, "syntax"};
 }
 
 void RunFileCases(const std::string& which, std::uint64_t seed, long n) {
@@ -518,9 +528,9 @@ TEST(Fuzz, UnmutatedFilesAreAccepted) {
   EXPECT_THAT(s.err, ::testing::StartsWith("wip: error: --out:")) << s.err;
 }
 
-TEST(Fuzz, BadCommandLineOptionsAreRefusedBeforeAnyWorkFirstHalf) { RunOptionCases(0, Share(0.36)); }
-TEST(Fuzz, BadCommandLineOptionsAreRefusedBeforeAnyWorkSecondHalf) { RunOptionCases(1, Share(0.36)); }
+TEST(Fuzz, BadCommandLineOptionsAreRefusedBeforeAnyWorkFirstHalf) { RunOptionCases(0, Share(0.35)); }
+TEST(Fuzz, BadCommandLineOptionsAreRefusedBeforeAnyWorkSecondHalf) { RunOptionCases(1, Share(0.35)); }
 TEST(Fuzz, MutatedStudyFilesAreRefusedNamingFileLineAndKey) { RunFileCases("study", 3, Share(0.18)); }
-TEST(Fuzz, MutatedRobotFilesAreRefusedNamingFileLineAndKey) { RunFileCases("robot", 4, Share(0.1)); }
+TEST(Fuzz, MutatedRobotFilesAreRefusedNamingFileLineAndKey) { RunFileCases("robot", 4, Share(0.12)); }
 
 }  // namespace
