@@ -189,7 +189,8 @@ int RunTune(const TuneArgs& a) {
                 "status"},
                {CommandProvenance(r, "tune") + " objective " + a.objective});
     t.AddTextRow({FormatNumber(s.gains.k1), FormatNumber(s.gains.k2), FormatNumber(s.gains.k3),
-                  FormatNumber(s.gains.h0), FormatNumber(s.objective), s.feasible ? "1" : "0",
+                  FormatNumber(s.gains.h0), s.feasible ? FormatNumber(s.objective) : kNone,
+                  s.feasible ? "1" : "0",
                   FormatNumber(s.paper_objective), std::to_string(s.evaluations), s.status});
     outputs.emplace_back(a.model.out, t.ToString());
   }

@@ -5,4 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
+mkdir -p out  # the report's parent directory must exist
 ./build/analysis/wip report --study reports/paper.toml --out out/paper --pdf

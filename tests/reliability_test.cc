@@ -294,7 +294,11 @@ TEST(ReportOut, EdgesOfTheOutputDirectory) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link")));
   EXPECT_TRUE(fs::exists(dir / "target" / "wip-manifest.txt"));
-  r = SpawnCli({"report", "--out", "a/b"}, dir, 60);
+  r = SpawnCli({"report", "--out", "a/b/c"}, dir, 60);  // the parent must exist, as for files
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("does not exist"));
+  std::ofstream(dir / "file") << "x";
+  r = SpawnCli({"report", "--out", "file/x"}, dir, 60);  // an ancestor that is a file
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out:"));
   fs::remove_all(dir);

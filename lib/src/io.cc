@@ -196,7 +196,7 @@ std::string TexText(const std::string& s) {
 }
 
 std::string FormatNumber(double value) {
-  if (std::isnan(value)) return kNone;
+  if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   return fmt::format("{:.17g}", value);
 }

@@ -936,11 +936,22 @@ void RequireOnlyReportFiles(const fs::path& dir, const std::string& out_dir) {
 }  // namespace
 
 void RequireReplaceableReport(const std::string& out_dir) {
-  RequireWritableDirectory("out", out_dir);
+  if (out_dir.empty()) throw invalid_argument("out", "out = '' is empty: allowed a directory path");
   const fs::path target = ReportTarget(out_dir);
-  RequireWritableDirectory("out", target.parent_path().string());  // the new one is built beside it
   std::error_code ec;
-  if (fs::is_directory(target, ec)) RequireOnlyReportFiles(target, out_dir);
+  if (fs::exists(target, ec)) {
+    RequireWritableDirectory("out", target.string());
+    RequireWritableDirectory("out", target.parent_path().string());  // the new one is built beside it
+    RequireOnlyReportFiles(target, out_dir);
+    return;
+  }
+  // A new report directory: its parent must exist and be writable, as for every output file.
+  if (!fs::is_directory(target.parent_path(), ec)) {
+    throw invalid_argument("out", fmt::format("out = '{}': directory '{}' does not exist: allowed a path "
+                                              "in an existing, writable directory", out_dir,
+                                              target.parent_path().string()));
+  }
+  RequireWritableDirectory("out", target.parent_path().string());
 }
 
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,

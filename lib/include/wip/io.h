@@ -58,10 +58,12 @@ class CsvTable {
   std::vector<std::string> rows_;
 };
 
-// How every CSV spells a value that does not exist or could not be computed (NaN inside the
-// library); a status column or the JSON's status field says why.
+// How every CSV spells a result that does not exist or could not be computed; the writers put it in
+// explicitly, and a status column or the JSON's status field says why.
 inline constexpr const char* kNone = "none";
 
-std::string FormatNumber(double value);  // "%.17g"; inf, -inf spelled out, NaN as kNone
+// "%.17g"; inf and -inf spelled out. NaN is written "nan": the report's plotted CSVs use NaN rows
+// only as breaks between curves, which pgfplots reads as unbounded points.
+std::string FormatNumber(double value);
 
 }  // namespace wip
