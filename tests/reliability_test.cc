@@ -230,6 +230,7 @@ TEST(Interrupt, ASignalDuringAReportLeavesNoTemporaryAndNoPartialReport) {
         ::execl(WIP_CLI_PATH, WIP_CLI_PATH, "report", "--out", "r", static_cast<char*>(nullptr));
         ::_exit(127);
       }
+      ASSERT_GT(pid, 0) << "fork failed";  // never kill(-1, ...): that signals every process
       std::this_thread::sleep_for(std::chrono::duration<double>(at));
       ::kill(pid, sig);
       int raw = 0;
@@ -316,6 +317,7 @@ TEST(Interrupt, AnIgnoredSignalStaysIgnored) {
     ::execl(WIP_CLI_PATH, WIP_CLI_PATH, "report", "--out", "r", static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  ASSERT_GT(pid, 0) << "fork failed";
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ::kill(pid, SIGINT);
   int raw = 0;
