@@ -20,13 +20,12 @@ namespace wip::cli {
 
 using nlohmann::json;
 
-// Default gains differ by subcommand (CLI.md): the phase-plane case 1.5, 0.05, 0 or the PID case
-// 1.5, 0.2, 0.05.
+// Default gains differ by subcommand (CLI.md): the paper's phase-plane case or its PID case.
 struct GainDefaults {
   double k1, k2, k3;
 };
-inline constexpr GainDefaults kPhasePlaneGains{1.5, 0.05, 0.0};
-inline constexpr GainDefaults kPidGains{1.5, 0.2, 0.05};
+inline constexpr GainDefaults kPhasePlaneGains{kPaperPdGains.k1, kPaperPdGains.k2, kPaperPdGains.k3};
+inline constexpr GainDefaults kPidGains{kPaperPidGains.k1, kPaperPidGains.k2, kPaperPidGains.k3};
 
 struct ModelOptions {
   double zeta = 10.0;

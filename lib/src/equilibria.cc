@@ -20,60 +20,35 @@
 namespace wip {
 namespace {
 
-// G, G' and G'' in closed form (ERRATA.md 2.4), templated so that the fold solver can carry eps
-// or k1 as a Jet. th = alpha - sigma eps.
-template <typename T>
-struct Stationary {
-  T g, dg, ddg;
-};
-
-template <typename T>
-Stationary<T> StationaryTerms(const Coefficients& k, double zeta, const T& eps, const T& k1,
-                              double h0, double phi, const T& alpha) {
-  using std::cos;
-  using std::sin;
-  // Every constant enters as T, so that an Interval evaluation encloses the exact value of G with
-  // the model's coefficients as the doubles they are (gamma, p, q, sigma are rounded once, in
-  // CoefficientsOf): the certificate is for the G the library evaluates.
-  const T th = alpha - k.sigma * eps;
-  const T s = sin(th), c = cos(th), se = sin(eps);
-  const T h = T(h0) + k1 * alpha;
-  const T weight = T(zeta) + 2.0, gamma = T(k.gamma), p = T(k.p), q = T(k.q), ph = T(phi);
-  Stationary<T> r;
-  r.g = weight * sin(alpha) + gamma * se * c - 2.0 * (p * c + q) * h - ph * c;
-  r.dg = weight * cos(alpha) - gamma * se * s + 2.0 * p * s * h - 2.0 * k1 * (p * c + q) + ph * s;
-  r.ddg = -weight * sin(alpha) - gamma * se * c + 2.0 * p * c * h + 4.0 * p * k1 * s + ph * c;
-  return r;
-}
-
-// G, G' and G'' in double precision, counted.
+// G, G' and G'' in double precision (dynamics.h StationaryTaylor), counted.
 struct Scalar {
-  const Model& m;
-  const Gains& g;
+  Flow flow;
   double phi;
   long* evaluations;
-  Stationary<double> operator()(double alpha) const {
+  SecondOrder<double> operator()(double alpha) const {
     ++*evaluations;
-    return StationaryTerms<double>(m.coefficients(), m.zeta(), m.eps(), g.k1, g.h0, phi, alpha);
+    return StationaryTaylor(flow, alpha, phi);
   }
 };
 
-// G, G' and G'' enclosed over an interval of alpha, for CertifyRoots.
-EnclosedFunction EnclosedStationary(const Model& m, const Gains& g, double phi) {
-  return [&m, &g, phi](const Enclosure& x) {
-    const auto t = StationaryTerms<Interval>(m.coefficients(), m.zeta(), Interval(m.eps()),
-                                             Interval(g.k1), g.h0, phi, ToInterval(x));
-    return TaylorEnclosure{ToEnclosure(t.g), ToEnclosure(t.dg), ToEnclosure(t.ddg)};
+// G, G' and G'' enclosed over an interval of alpha, for CertifyRoots: the same StationaryTaylor
+// on Intervals, every coefficient the double the library evaluates with (rounded once, in
+// CoefficientsOf), so the certificate is for the G the library evaluates.
+EnclosedFunction EnclosedStationary(const Flow& flow, double phi) {
+  return [f = FlowCast<Interval>(flow), phi](const Enclosure& x) {
+    const SecondOrder<Interval> t = StationaryTaylor(f, ToInterval(x), Interval(phi));
+    return TaylorEnclosure{ToEnclosure(t.value), ToEnclosure(t.first), ToEnclosure(t.second)};
   };
 }
 
 // A local extremum of G in [a, b] (a zero of G'), or the endpoint of smaller |G|.
-double ExtremumOf(const Scalar& G, double a, double b, const Stationary<double>& ta,
-                  const Stationary<double>& tb) {
-  if ((ta.dg < 0) != (tb.dg < 0)) {
-    return detail::BracketRoot([&](double x) { return G(x).dg; }, a, b, ta.dg, tb.dg).mid();
+double ExtremumOf(const Scalar& G, double a, double b, const SecondOrder<double>& ta,
+                  const SecondOrder<double>& tb) {
+  if ((ta.first < 0) != (tb.first < 0)) {
+    return detail::BracketRoot([&](double x) { return G(x).first; }, a, b, ta.first, tb.first)
+        .mid();
   }
-  return std::fabs(ta.g) < std::fabs(tb.g) ? a : b;
+  return std::fabs(ta.value) < std::fabs(tb.value) ? a : b;
 }
 
 std::vector<std::complex<double>> Eigenvalues(const std::vector<std::vector<double>>& j) {
@@ -135,14 +110,14 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;
   const double phi = options.phi;
-  const Coefficients& k = model.coefficients();
+  const Flow flow = Flow::Of(model, controller);
 
   if (controller.is_pid()) {
-    // alpha* = 0 (A' = alpha); the integral state balances the slope: G(0) = 0 with h0 + k3 A.
-    const double c0 = std::cos(k.sigma * model.eps());
-    const double f0 = k.p * c0 + k.q;
-    const double a_star =
-        ((k.gamma * model.sin_eps() * c0 - phi * c0) / (2.0 * f0) - gains.h0) / gains.k3;
+    // alpha* = 0 (A' = alpha); the integral state balances the slope: G(0) = 0 with h0 + k3 A,
+    // N(0) - 2 f(0) (h0 + k3 A*) - phi cos theta(0) = 0 (dynamics.h, ERRATA.md 2.4).
+    const double c0 = std::cos(flow.sigma * flow.eps);
+    const double a_star = ((GravityTerm(flow, 0.0, c0) - phi * c0) / (2.0 * TorqueWeight(flow, c0)) -
+                           gains.h0) / gains.k3;
     Equilibrium e;
     e.alpha = 0.0;
     e.A = a_star;
@@ -155,16 +130,15 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     effective.k3 = 0.0;
     e.energy = ConservationLaw(model, effective, 0.0, 0.0, phi);
     e.beta_ddot = ReducedWheelAcceleration(model, controller, 0.0, 0.0, a_star, phi);
-    e.stationary_slope =
-        StationaryTerms<double>(k, model.zeta(), model.eps(), gains.k1, effective.h0, phi, 0.0).dg;
+    e.stationary_slope = StationaryTaylor(Flow::Of(model, ControllerWith(effective)), 0.0, phi).first;
     summary.equilibria.push_back(e);
     summary.certified = true;
     summary.message = "PID: the only equilibrium is alpha = 0 with the balancing integral state";
     return summary;
   }
 
-  Scalar G{model, gains, phi, &summary.function_evaluations};
-  const EnclosedFunction enclosed = EnclosedStationary(model, gains, phi);
+  Scalar G{flow, phi, &summary.function_evaluations};
+  const EnclosedFunction enclosed = EnclosedStationary(flow, phi);
   const RootCertificate proof =
       CertifyRoots(enclosed, options.lo, options.hi, options.Certification());
   summary.function_evaluations += proof.evaluations;
@@ -179,8 +153,8 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   };
   std::vector<Root> roots;
   const auto value_and_slope = [&G](double a) {
-    const Stationary<double> t = G(a);
-    return std::make_pair(t.g, t.dg);
+    const SecondOrder<double> t = G(a);
+    return std::make_pair(t.value, t.first);
   };
   for (const CertifiedRoot& r : proof.roots) {
     roots.push_back({Polish(r.enclosure, r.value, value_and_slope), r.enclosure, true});
@@ -188,8 +162,8 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   // An undecided cell where G may vanish at its extremum is kept as a candidate double root there:
   // flagged (tangent, not certified), never lost. Every undecided cell is in summary.undecided.
   for (const Enclosure& u : proof.undecided) {
-    const Stationary<double> ta = G(u.lo), tb = G(u.hi);
-    if (!std::isfinite(ta.dg) || !std::isfinite(tb.dg)) continue;  // G overflows: listed only
+    const SecondOrder<double> ta = G(u.lo), tb = G(u.hi);
+    if (!std::isfinite(ta.first) || !std::isfinite(tb.first)) continue;  // G overflows: listed only
     const double x = ExtremumOf(G, u.lo, u.hi, ta, tb);
     const Enclosure gx = enclosed({x, x}).f;
     if (gx.lo <= 0.0 && 0.0 <= gx.hi) roots.push_back({x, u, false});
@@ -202,8 +176,8 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     e.alpha = r.alpha;
     e.enclosure = r.enclosure;
     e.certified = r.proved;
-    const auto t = G(r.alpha);
-    e.stationary_slope = t.dg;
+    const SecondOrder<double> t = G(r.alpha);
+    e.stationary_slope = t.first;
     e.tangent = !r.proved;
     e.eigenvalues = Eigenvalues(ReducedJacobian(model, controller, r.alpha, 0.0, 0.0, phi));
     if (e.tangent) {
@@ -211,7 +185,7 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     } else if (conservative) {
       // k2 = 0: the flow conserves E, and a strict local minimum of E (G' < 0, V'' > 0) is a
       // center; decided by the conservation law, never by floating-point eigenvalues.
-      e.type = t.dg < 0 ? EquilibriumType::kCenter : EquilibriumType::kSaddle;
+      e.type = t.first < 0 ? EquilibriumType::kCenter : EquilibriumType::kSaddle;
     } else {
       e.type = ClassifyByEigenvalues(e.eigenvalues, 1.0);
     }
@@ -229,51 +203,23 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
 
 namespace {
 
-// Coefficients of the preset as functions of (zeta, rho), templated so that zeta or rho can be
-// the fold's free parameter (ERRATA.md 2.3, the same table as CoefficientsOf).
-template <typename T>
-struct CoefficientsT {
-  double sigma;
-  T gamma, p, q;
-};
-
-template <typename T>
-CoefficientsT<T> CoefficientsFor(Preset preset, const T& zeta, const T& rho) {
-  CoefficientsT<T> k;
-  switch (preset) {
-    case Preset::kPaper:
-      k = {+1.0, T(1.0), 1.0 / rho, (zeta + 2.0) * rho / zeta};
-      break;
-    case Preset::kPhysical:
-      k = {-1.0, 1.0 + zeta, T(1.0), (zeta + 2.0) * rho / zeta};
-      break;
-    case Preset::kPhysicalL:
-      k = {-1.0, 1.0 + zeta, 1.0 / rho, (zeta + 2.0) / zeta};
-      break;
-  }
-  return k;
-}
-
+// A fold of the PD flow: G = 0 and G' = 0 (ERRATA.md 2.4) in (alpha, p), p the free parameter,
+// both from dynamics.h StationaryTaylor on the flow with p as a Jet.
 struct FoldResidual {
   Preset preset;
   double zeta, rho, eps, k1, h0;
   FoldParameter which;
   template <typename T>
   bool operator()(const T* x, T* residual) const {
-    using std::cos;
-    using std::sin;
     const T alpha = x[0], p = x[1];
-    const T z = which == FoldParameter::kZeta ? p : T(zeta);
-    const T r = which == FoldParameter::kRho ? p : T(rho);
-    const T e = which == FoldParameter::kEps ? p : T(eps);
-    const T k = which == FoldParameter::kK1 ? p : T(k1);
-    const T h = (which == FoldParameter::kH0 ? p : T(h0)) + k * alpha;
-    const CoefficientsT<T> c = CoefficientsFor<T>(preset, z, r);
-    const T th = alpha - c.sigma * e;
-    const T s = sin(th), co = cos(th), se = sin(e);
-    residual[0] = (z + 2.0) * sin(alpha) + c.gamma * se * co - 2.0 * (c.p * co + c.q) * h;
-    residual[1] = (z + 2.0) * cos(alpha) - c.gamma * se * s + 2.0 * c.p * s * h -
-                  2.0 * k * (c.p * co + c.q);
+    const auto free_or = [&](FoldParameter w, double value) { return which == w ? p : T(value); };
+    const BasicFlow<T> flow =
+        FlowOf<T>(preset, free_or(FoldParameter::kZeta, zeta), free_or(FoldParameter::kRho, rho),
+                  free_or(FoldParameter::kEps, eps), free_or(FoldParameter::kH0, h0),
+                  free_or(FoldParameter::kK1, k1), T(0.0), T(0.0));
+    const SecondOrder<T> g = StationaryTaylor(flow, alpha);
+    residual[0] = g.value;
+    residual[1] = g.first;
     return true;
   }
 };
@@ -365,6 +311,12 @@ std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParamete
         }
       }
       Fold f = SolveFold(model, gains, parameter, 0.5 * (v0 + v1), guess);
+      // Flat ground without h0 is mirror-symmetric, G(-alpha; -eps) = -G(alpha; eps): a solve
+      // that lands on the mirror image of the bracketed fold is reflected back into the range.
+      if (parameter == FoldParameter::kEps && gains.h0 == 0.0 && f.parameter < std::min(lo, hi)) {
+        f.parameter = -f.parameter;
+        f.alpha = -f.alpha;
+      }
       const double span = std::fabs(v1 - v0);
       if (f.converged && f.parameter >= std::min(v0, v1) - span &&
           f.parameter <= std::max(v0, v1) + span && std::fabs(f.alpha) < M_PI) {

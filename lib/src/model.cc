@@ -33,24 +33,8 @@ TorqueScale TorqueScaleOf(Preset preset) {
   return preset == Preset::kPhysicalL ? TorqueScale::kPendulumLength : TorqueScale::kWheelRadius;
 }
 
-// ERRATA.md section 2.3 and SOFT.md section 1: (sigma, gamma, c_a, c_b) per preset.
 Coefficients CoefficientsOf(Preset preset, const Params& params) {
-  const double zeta = params.zeta(), rho = params.rho();
-  Coefficients k{};
-  switch (preset) {
-    case Preset::kPaper:  // eqForPendulumOnWheelFullWithStab: -2 rho h / zeta, +2 h / rho
-      k = {+1.0, 1.0, 2.0 * rho / zeta, 2.0 / rho, 0, 0};
-      break;
-    case Preset::kPhysical:  // Q_alpha = -mu, Q_beta = +mu, mu = 2 M r g h
-      k = {-1.0, 1.0 + zeta, 2.0 * rho / zeta, 2.0, 0, 0};
-      break;
-    case Preset::kPhysicalL:  // mu = 2 M l g h
-      k = {-1.0, 1.0 + zeta, 2.0 / zeta, 2.0 / rho, 0, 0};
-      break;
-  }
-  k.p = k.c_b / 2.0;
-  k.q = (zeta + 2.0) * k.c_a / 2.0;
-  return k;
+  return CoefficientsOf<double>(preset, params.zeta(), params.rho());
 }
 
 Curve BumpsCurve(double amplitude, double wavenumber) {

@@ -309,12 +309,11 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
     std::vector<std::string> cols = {"alpha", "rhs"};
     for (size_t i = 0; i < st_.k1_graphical.size(); ++i) cols.push_back(fmt::format("line{}", i));
     CsvTable gr(cols, {Provenance(fmt::format("incline stationary-point equation, preset {}, eps {:g}: k1 alpha = N/(2f)", ToString(p), st_.eps))});
-    const Coefficients& k = m.coefficients();
+    const Flow flow = Flow::Of(m, ControllerWith(Gains{}));
     for (int i = 0; i <= 400; ++i) {
       const double a = -1.5 + 3.0 * i / 400;
-      const double th = a - k.sigma * st_.eps;
-      const double rhs = ((params_.zeta() + 2) * std::sin(a) + k.gamma * std::sin(st_.eps) * std::cos(th)) /
-                         (2 * (k.p * std::cos(th) + k.q));
+      const double co = std::cos(a - flow.sigma * flow.eps);  // theta (ERRATA.md 2.3)
+      const double rhs = GravityTerm(flow, std::sin(a), co) / (2 * TorqueWeight(flow, co));
       std::vector<double> row = {a, rhs};
       for (double k1 : st_.k1_graphical) row.push_back(k1 * g * a);
       gr.AddRow(row);
@@ -487,14 +486,16 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     const double g = GainScale(p, params_.rho());
     // Branch curves: k1 alpha against (N - phi cos a)/(2 f) for s = +-1.
     const wip::Model mb = MakeModel(p, wip::Soft{st_.nu_branches});
-    const Coefficients& k = mb.coefficients();
+    const Flow flow = Flow::Of(mb, ControllerWith(Gains{}));
     const double k1 = st_.soft_pd_gains[0] * g;
     CsvTable br({"alpha", "rhs_plus", "rhs_minus", "k1_alpha"}, {Provenance(fmt::format("soft branch curves, nu {:g}, k1 {:g}", st_.nu_branches, k1))});
     for (int i = 0; i <= 400; ++i) {
       const double a = -1.5 + 3.0 * i / 400;
-      const double f = k.p * std::cos(a) + k.q;
-      br.AddRow({a, ((params_.zeta() + 2) * std::sin(a) + st_.nu_branches * std::cos(a)) / (2 * f),
-                 ((params_.zeta() + 2) * std::sin(a) - st_.nu_branches * std::cos(a)) / (2 * f), k1 * a});
+      const double co = std::cos(a);  // flat: theta = alpha
+      // G = 0 with h = k1 alpha on the branch phi = -s nu: k1 alpha = (N - phi cos a) / (2 f).
+      const double n = GravityTerm(flow, std::sin(a), co), f = TorqueWeight(flow, co);
+      br.AddRow({a, (n + st_.nu_branches * co) / (2 * f), (n - st_.nu_branches * co) / (2 * f),
+                 k1 * a});
     }
     Csv("soft-branches.csv", br);
     CsvTable bt({"branch", "alpha", "type", "beta_ddot", "virtual"}, {Provenance(fmt::format("soft branch equilibria, nu {:g}", st_.nu_branches))});

@@ -178,7 +178,10 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   const double a = s.alpha_range[0], b = s.alpha_range[1];
   for (int i = 0; i <= o.curve_points; ++i) {
     const double x = a + (b - a) * 0.5 * (1 - std::cos(M_PI * i / o.curve_points));
-    s.curve.push_back({x, std::sqrt(std::max(0.0, ls.w(x)))});
+    // alpha' = 0 at the saddle and the turning point by definition (the level's root, not a
+    // rounding-level w there).
+    const bool end = i == 0 || i == o.curve_points;
+    s.curve.push_back({x, end ? 0.0 : std::sqrt(std::max(0.0, ls.w(x)))});
   }
   for (int i = o.curve_points - 1; i >= 1; --i) s.curve.push_back({s.curve[i][0], -s.curve[i][1]});
   s.curve.push_back(s.curve.front());

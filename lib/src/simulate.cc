@@ -99,19 +99,14 @@ std::string SimulateSummary::BriefReport() const {
 
 double NearestEquilibrium(const Model& model, const Gains& gains, double guess) {
   if (gains.k3 != 0.0) return 0.0;  // A' = alpha forces alpha* = 0 under PID
-  double x = guess;
-  for (int i = 0; i < 60; ++i) {
-    const double g = StationaryFunction(model, gains, x);
-    const double d = 1e-6;
-    const double dg = (StationaryFunction(model, gains, x + d) -
-                       StationaryFunction(model, gains, x - d)) / (2 * d);
-    if (!(std::fabs(dg) > 0)) break;
-    const double step = g / dg;
-    x -= step;
-    if (std::fabs(step) < 1e-15) return x;
-    if (!std::isfinite(x) || std::fabs(x) > M_PI) break;
-  }
-  return std::isfinite(x) && std::fabs(x) <= M_PI ? x : 0.0;
+  const Flow flow = Flow::Of(model, ControllerWith(gains));
+  const detail::NewtonResult r = detail::NewtonRoot(
+      [&flow](double x) {
+        const SecondOrder<double> g = StationaryTaylor(flow, x);
+        return std::make_pair(g.value, g.first);
+      },
+      guess, -M_PI, M_PI);
+  return r.converged ? r.x : 0.0;
 }
 
 namespace {

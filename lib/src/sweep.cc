@@ -6,6 +6,7 @@
 #include "roots.h"
 #include <fmt/format.h>
 
+#include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/limits.h"
 #include "wip/parallel.h"
@@ -182,8 +183,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
           Model m = model;
           Controller c = controller;
           ApplySweepValue(o.parameter, v, &m, &c);
-          const Coefficients& k = m.coefficients();
-          return (m.zeta() + 2.0) - 2.0 * c.gains.k1 * (k.p + k.q);
+          return StationaryTaylor(Flow::Of(m, c), 0.0).first;  // dynamics.h, ERRATA.md 2.4
         };
         const double s0 = slope(v0), s1 = slope(v1);
         if ((s0 < 0) != (s1 < 0)) {

@@ -363,7 +363,7 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
     s.status = "infeasible";
   }
   Controller paper = controller;
-  paper.gains = {1.5, 0.2, 0.05, 0.0};
+  paper.gains = kPaperPidGains;
   const auto at_paper = EvaluateTuneObjective(model, paper, o);
   s.paper_objective = negate ? -at_paper[0] : at_paper[0];
   s.paper_feasible = at_paper[1] <= 0.0;

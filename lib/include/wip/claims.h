@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "wip/control.h"
 #include "wip/params.h"
 #include "wip/separatrix.h"
 #include "wip/soft.h"
@@ -40,9 +41,9 @@ struct Claim {
 // computed from these by the library.
 struct ClaimInputs {
   Params params{10.0, 0.2};
-  double k1 = 1.5, k2 = 0.05, eps = 0.2;              // [phase_plane], [incline]
-  std::array<double, 3> pid_gains = {1.5, 0.2, 0.05};  // [pid]
-  std::array<double, 3> soft_pid_gains = {1.5, 0.2, 0.05};
+  double k1 = kPaperPdGains.k1, k2 = kPaperPdGains.k2, eps = 0.2;  // [phase_plane], [incline]
+  std::array<double, 3> pid_gains = PidTriple(kPaperPidGains);     // [pid]
+  std::array<double, 3> soft_pid_gains = PidTriple(kPaperPidGains);
   double nu_pid = 0.1;
   bool soft_computed = false;              // the soft-ground results below were computed
   Preset soft_preset = Preset::kPaper;     // the preset the soft-ground results are for

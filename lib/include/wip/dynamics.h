@@ -7,15 +7,7 @@
 
 #include "wip/control.h"
 #include "wip/model.h"
-
-// The right-hand sides are small and called six times per Dormand-Prince step: inlining them into
-// the stepper lets the compiler overlap their trigonometric calls with the stage arithmetic (a
-// measured 1.6x on a whole trajectory, bench/trajectory_benchmark).
-#if defined(__GNUC__)
-#define WIP_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define WIP_ALWAYS_INLINE inline
-#endif
+#include "wip/second_order.h"
 
 namespace wip {
 
@@ -62,15 +54,42 @@ template <typename S>
 using Param = typename Identity<S>::type;
 }  // namespace detail
 
-// h = h0 + k1 alpha + k2 alpha' + k3 A, saturated to the torque limit (control.h).
+// h = h0 + k1 alpha + k2 alpha' + k3 A, saturated to the torque limit (control.h ControlLaw).
 template <typename T, typename S>
 WIP_ALWAYS_INLINE T Torque(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const T& A) {
-  T h = f.h0 + f.k1 * alpha + f.k2 * alpha_dot + f.k3 * A;
-  if (f.saturated) {
-    if (h > f.torque_limit) return T(f.torque_limit);
-    if (h < -f.torque_limit) return T(-f.torque_limit);
-  }
-  return h;
+  return ControlLaw(f.h0, f.k1, f.k2, f.k3, f.saturated, f.torque_limit, alpha, alpha_dot, A);
+}
+
+// The flow of a preset at (zeta, rho) on a straight path of slope eps under the gains, on any
+// scalar: how a fold carries its free parameter (zeta, rho, eps, k1 or h0) as a Jet.
+template <typename S>
+BasicFlow<S> FlowOf(Preset preset, const S& zeta, const S& rho, const S& eps, const S& h0,
+                    const S& k1, const S& k2, const S& k3) {
+  using std::sin;
+  const BasicCoefficients<S> k = CoefficientsOf<S>(preset, zeta, rho);
+  return {zeta, rho, S(1) / rho, k.sigma, k.gamma, k.c_a, k.c_b, k.p, k.q, eps, sin(eps),
+          k1, k2, k3, h0, false, S(0), nullptr};
+}
+
+// A numeric flow with every value carried as S (an Interval encloses the double values exactly).
+template <typename S>
+BasicFlow<S> FlowCast(const Flow& f) {
+  return {S(f.zeta), S(f.rho), S(f.inv_rho), S(f.sigma), S(f.gamma), S(f.c_a), S(f.c_b), S(f.p),
+          S(f.q), S(f.eps), S(f.sin_eps), S(f.k1), S(f.k2), S(f.k3), S(f.h0), f.saturated,
+          S(f.torque_limit), f.curve};
+}
+
+// The terms of the reduced equation on a straight path (ERRATA.md 2.3), from sin(alpha) and
+// cos(theta), theta = alpha - sigma eps:
+//   N(alpha) = (zeta + 2) sin alpha + gamma sin eps cos theta, the gravity torque;
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T GravityTerm(const BasicFlow<S>& f, const T& sin_alpha, const T& cos_theta) {
+  return (f.zeta + 2.0) * sin_alpha + f.gamma * f.sin_eps * cos_theta;
+}
+//   f(alpha) = p cos theta + q, the weight of the torque h.
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T TorqueWeight(const BasicFlow<S>& f, const T& cos_theta) {
+  return f.p * cos_theta + f.q;
 }
 
 namespace detail {
@@ -153,8 +172,8 @@ WIP_ALWAYS_INLINE T ReducedAlphaDdot(const BasicFlow<S>& f, const T& alpha, cons
     s = sin(theta);
     co = cos(theta);
   }
-  const T n = (f.zeta + 2.0) * sin_alpha + f.gamma * f.sin_eps * co;
-  const T weight = f.p * co + f.q;
+  const T n = GravityTerm(f, sin_alpha, co);
+  const T weight = TorqueWeight(f, co);
   const T h = Torque(f, alpha, alpha_dot, A);
   return (n - f.zeta * alpha_dot * alpha_dot * s * co - 2.0 * weight * h - phi * co) /
          (2.0 + f.zeta * s * s);
@@ -205,18 +224,33 @@ T ReducedWheelAcceleration(const Model& m, const Controller& c, const T& alpha, 
 }
 
 // Stationary-point function G(alpha) = -V'(alpha) = N - 2 f (h0 + k1 alpha) - phi cos th
-// (ERRATA.md 2.4; the paper's EqForEquilibriumPointsOnSlanetedLine up to the factor -rho zeta).
-// The equilibria of the PD flow are its zeros; A is absorbed into h0 for PID (A* = 0 or A^+-).
-template <typename T>
-T StationaryFunction(const Model& m, const Gains& g, const T& alpha, double phi = 0.0) {
+// (ERRATA.md 2.4; the paper's EqForEquilibriumPointsOnSlanetedLine up to the factor -rho zeta):
+// a alpha'' at alpha' = 0 under PD with h0. The equilibria of the PD flow are its zeros; A is
+// absorbed into h0 for PID (A* = 0 or A^+-). Written once: its G' and G'' are this function on
+// SecondOrder numbers (StationaryTaylor), its Interval form certifies the roots, its Jet form
+// locates folds, and `wip derive` proves its expression form.
+template <typename T, typename S>
+T StationaryFunction(const BasicFlow<S>& f, const T& alpha, const detail::Param<S>& phi = S(0.0)) {
   using std::cos;
   using std::sin;
-  const Coefficients& k = m.coefficients();
-  const double zeta = m.zeta(), eps = m.eps();
-  const T theta = alpha - k.sigma * eps;
+  const T theta = alpha - f.sigma * f.eps;
   const T co = cos(theta);
-  return (zeta + 2.0) * sin(alpha) + k.gamma * std::sin(eps) * co -
-         2.0 * (k.p * co + k.q) * (g.h0 + g.k1 * alpha) - phi * co;
+  return GravityTerm(f, sin(alpha), co) - 2.0 * TorqueWeight(f, co) * (f.h0 + f.k1 * alpha) -
+         phi * co;
+}
+
+// G, G' and G'' at alpha (ERRATA.md 2.4), from StationaryFunction by second-order forward
+// differentiation.
+template <typename T, typename S>
+SecondOrder<T> StationaryTaylor(const BasicFlow<S>& f, const T& alpha,
+                                const detail::Param<S>& phi = S(0.0)) {
+  return StationaryFunction(f, SecondOrder<T>::Variable(alpha), phi);
+}
+
+// G for a Model and gains (h0 and k1 are read; k2 and k3 do not enter).
+template <typename T>
+T StationaryFunction(const Model& m, const Gains& g, const T& alpha, double phi = 0.0) {
+  return StationaryFunction(Flow::Of(m, ControllerWith(g)), alpha, phi);
 }
 
 }  // namespace wip

@@ -22,15 +22,40 @@ std::string_view ToString(Preset preset);
 Preset ParsePreset(std::string_view name);  // throws wip::invalid_argument("model", ...)
 TorqueScale TorqueScaleOf(Preset preset);
 
-// Coefficients of the generic reduced and full equations (ERRATA.md sections 2.2-2.3).
-struct Coefficients {
-  double sigma;  // theta = alpha - sigma*z: +1 paper (cos(alpha - z) look), -1 physical (S-convention)
-  double gamma;  // weight of the slope gravity term: 1 (paper), 1 + zeta (physical, physical-l)
-  double c_a;    // coefficient of h in the alpha equation (enters with a minus sign)
-  double c_b;    // coefficient of h in the beta equation
-  double p;      // c_b / 2: f(alpha) = p cos(theta) + q
-  double q;      // (zeta + 2) c_a / 2
+// Coefficients of the generic reduced and full equations (ERRATA.md sections 2.2-2.3), on any
+// scalar: double for numerical work, ceres::Jet where zeta or rho is a fold's free parameter,
+// GiNaC expressions in the symbolic proofs.
+template <typename S>
+struct BasicCoefficients {
+  S sigma;  // theta = alpha - sigma*z: +1 paper (cos(alpha - z) look), -1 physical (S-convention)
+  S gamma;  // weight of the slope gravity term: 1 (paper), 1 + zeta (physical, physical-l)
+  S c_a;    // coefficient of h in the alpha equation (enters with a minus sign)
+  S c_b;    // coefficient of h in the beta equation
+  S p;      // c_b / 2: f(alpha) = p cos(theta) + q
+  S q;      // (zeta + 2) c_a / 2
 };
+using Coefficients = BasicCoefficients<double>;
+
+// The presets' (sigma, gamma, c_a, c_b) as functions of zeta and rho, ERRATA.md section 2.3 and
+// SOFT.md section 1; the one table of the library, its proofs and its reports.
+template <typename S>
+BasicCoefficients<S> CoefficientsOf(Preset preset, const S& zeta, const S& rho) {
+  BasicCoefficients<S> k{S(1), S(1), S(1), S(1), S(0), S(0)};
+  switch (preset) {
+    case Preset::kPaper:  // eqForPendulumOnWheelFullWithStab: -2 rho h / zeta, +2 h / rho
+      k = {S(+1), S(1), S(2) * rho / zeta, S(2) / rho, S(0), S(0)};
+      break;
+    case Preset::kPhysical:  // Q_alpha = -mu, Q_beta = +mu, mu = 2 M r g h
+      k = {S(-1), S(1) + zeta, S(2) * rho / zeta, S(2), S(0), S(0)};
+      break;
+    case Preset::kPhysicalL:  // mu = 2 M l g h
+      k = {S(-1), S(1) + zeta, S(2) / zeta, S(2) / rho, S(0), S(0)};
+      break;
+  }
+  k.p = k.c_b / S(2);
+  k.q = (zeta + S(2)) * k.c_a / S(2);
+  return k;
+}
 Coefficients CoefficientsOf(Preset preset, const Params& params);
 
 // Ground types. Flat: z = 0. Incline: z = eps, |eps| < pi/2, sign per preset (CLI.md). Soft: flat

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "wip/control.h"
 #include "wip/model.h"
 #include "wip/params.h"
 
@@ -22,7 +23,7 @@ struct Study {
   std::optional<PhysicalRobot> robot;             // [robot] overrides zeta, rho
   std::vector<Preset> presets = {Preset::kPaper, Preset::kPhysicalL, Preset::kPhysical};
   // [phase_plane] flat ground, PD
-  double k1 = 1.5, k2 = 0.05;
+  double k1 = kPaperPdGains.k1, k2 = kPaperPdGains.k2;
   std::vector<double> portrait_tilts = {0.3, 0.6, 0.84, 0.86, 1.0};
   // [incline]
   double eps = 0.2;
@@ -30,11 +31,11 @@ struct Study {
   std::vector<double> eps_table = {0.0, 0.05, 0.1, 0.2, 0.3};
   // [soft]
   double nu_branches = 0.5, nu_pd = 0.05, nu_pid = 0.1;
-  std::array<double, 3> soft_pd_gains = {1.5, 0.2, 0.0};
-  std::array<double, 3> soft_pid_gains = {1.5, 0.2, 0.05};
+  std::array<double, 3> soft_pd_gains = PidTriple(kPaperSoftPdGains);
+  std::array<double, 3> soft_pid_gains = PidTriple(kPaperPidGains);
   double soft_tau = 4000.0;
   // [pid]
-  std::array<double, 3> pid_gains = {1.5, 0.2, 0.05};
+  std::array<double, 3> pid_gains = PidTriple(kPaperPidGains);
   int map_points = 61;
   double map_k2_max = 1.0, map_k3_max = 1.0;
   // [tuning]
