@@ -41,7 +41,7 @@ find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
 # GiNaC (Debian libginac-dev) has no CMake package: pkg-config finds it. Only the symbolic layer,
-# lib/src/symbolic.cc, includes its headers.
+# lib/src/symbolic/, includes its headers.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 

@@ -27,7 +27,12 @@ add_library(wip
   src/study.cc
   src/toml_reader.cc
   src/report.cc
-  src/symbolic.cc
+  src/symbolic/symbols.cc
+  src/symbolic/printer.cc
+  src/symbolic/lagrange.cc
+  src/symbolic/derive.cc
+  src/symbolic/paper_checker.cc
+  src/symbolic/entries.cc
   ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
 )
 # The paper's printed equations (lib/data/paper_equations.toml) are compiled into the library, so

@@ -1,6 +1,6 @@
 // The symbolic layer: the equations of motion derived from the paper's Lagrangian (section 2), the
 // library's own right-hand sides and conservation laws proved equal to them, and the paper's
-// printed equations checked one by one. Computer algebra is GiNaC, behind lib/src/symbolic.cc only:
+// printed equations checked one by one. Computer algebra is GiNaC, behind lib/src/symbolic/ only:
 // this header speaks in strings (GiNaC syntax for input, GiNaC and LaTeX text for output). Output
 // is canonical: the operands of sums and products are printed in an order of their own, so the
 // same expression gives the same text and LaTeX in every process.
