@@ -45,7 +45,7 @@ fields within tolerance: ...)`, or `VERDICT: DIFFERENT (N fields)`.  Exit status
 DIFFERENT, which includes a case whose exit status differs, or that fails in both with a
 different stderr; a case failing in both alike is listed and is fine.
 """
-import argparse, csv, io, json, math, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, csv, difflib, io, json, math, os, re, shutil, subprocess, sys, tempfile, time
 from concurrent.futures import ThreadPoolExecutor
 
 PRESETS = ["paper", "physical", "physical-l"]
@@ -96,6 +96,13 @@ CAUSES = [
      "EXPLAINED: at k1 = 1 the fold in eps is at +-0.0050357 (flat ground is mirror-symmetric, "
      "G(-a; -e) = -G(a; e)); the baseline reported the mirror image, outside the scanned range "
      "[0, pi/2), and FindFolds now reflects it back: the positive eps_max"),
+    (r"^derive/",
+     "EXPLAINED: three proofs added on every straight ground (StationaryFunction G = a alpha'', "
+     "StationaryTaylor G' and G''); the checks after them move three places (arrays compare by index)"),
+    (r"^report:(rep/derivation-checks\.csv|stdout:key_numbers\.symbolic_checks|"
+     r"rep/key-numbers\.csv:value\[symbolic_checks|rep/report\.tex:L\d+[+-]? .*(Stationary|checks))",
+     "EXPLAINED: the report's derivation section lists the three new proofs of the stationary "
+     "function per preset and ground, and counts them"),
     (r"^(separatrix/|report:rep/incline-caught)", "the saddle moved by an ulp (Newton polish on "
      "the exact slope): the traced manifold starts 1e-16 away"),
 ]
@@ -267,12 +274,23 @@ class Comparer:
                 self.number(f"{key}#{i}" if len(na) > 1 else key, x, y, x, y)
 
     def lines(self, key, a, b):
+        """Lines aligned by their number-free text (difflib), so that an inserted line is one
+        difference, not a shift of every line after it; aligned lines compared by text()."""
         la, lb = mask(a).splitlines(), mask(b).splitlines()
-        if len(la) != len(lb):
-            self.add(key + ":lines", len(la), len(lb), math.inf, "DIFFERENT")
-        for i, (x, y) in enumerate(zip(la, lb)):
-            if x != y:
-                self.text(f"{key}:L{i + 1} {NUM.sub('#', x)}", x, y)
+        shape = difflib.SequenceMatcher(None, [NUM.sub("#", l) for l in la],
+                                        [NUM.sub("#", l) for l in lb], autojunk=False)
+        for op, i1, i2, j1, j2 in shape.get_opcodes():
+            if op == "equal" or (op == "replace" and i2 - i1 == j2 - j1):
+                for i, j in zip(range(i1, i2), range(j1, j2)):
+                    if la[i] != lb[j]:
+                        self.text(f"{key}:L{j + 1} {NUM.sub('#', la[i])}", la[i], lb[j])
+                continue
+            for i in range(i1, i2):
+                self.add(f"{key}:L{i + 1}- {NUM.sub('#', la[i])}", la[i], "<deleted>", math.inf,
+                         "DIFFERENT")
+            for j in range(j1, j2):
+                self.add(f"{key}:L{j + 1}+ {NUM.sub('#', lb[j])}", "<inserted>", lb[j], math.inf,
+                         "DIFFERENT")
 
     def csv(self, key, a, b):
         ca = [l for l in a.splitlines() if l.startswith("#")]

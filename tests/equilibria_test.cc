@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "wip/classify.h"
+#include "wip/dynamics.h"
+#include "wip/soft.h"
 
 #include "test_utilities/golden.h"
 #include "test_utilities/controllers.h"
@@ -164,6 +166,51 @@ TEST(Fold, PaperPresetHasNoSaddleNodeInEpsUpToHalfPi) {
   // saddle leaves (-pi, pi), which is not a fold.
   const Model m(kParams, Preset::kPaper);
   EXPECT_TRUE(FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 1.5).empty());
+}
+
+// The functions equilibria, folds and the soft branches call are the ones `wip derive` proves
+// (symbolic_test StationaryFunctionAndItsTwoDerivativesAreProvedOnEveryStraightGround): their
+// results are those templates' values, bit for bit.
+TEST(ProvedFunctions, EquilibriaSlopesAreTheProvedStationaryTaylorBitForBit) {
+  for (Preset preset : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
+    const Model m(kParams, preset, Incline{0.2});
+    const Controller c = Pd(2.0, 0.3);
+    const Flow flow = Flow::Of(m, c);
+    const EquilibriaSummary s = FindEquilibria(m, c);
+    ASSERT_FALSE(s.equilibria.empty());
+    for (const Equilibrium& e : s.equilibria) {
+      EXPECT_EQ(e.stationary_slope, StationaryTaylor(flow, e.alpha).first) << ToString(preset);
+      EXPECT_LT(std::fabs(StationaryFunction(flow, e.alpha)), 1e-13) << ToString(preset);
+    }
+  }
+}
+
+TEST(ProvedFunctions, AFoldIsADoubleZeroOfTheProvedStationaryFunction) {
+  const Model m(kParams, Preset::kPhysicalL);
+  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 0.5);
+  ASSERT_EQ(folds.size(), 1u);
+  const SecondOrder<double> g = StationaryTaylor(
+      FlowOf<double>(Preset::kPhysicalL, kParams.zeta(), kParams.rho(), folds[0].parameter, 0.0,
+                     1.5, 0.0, 0.0),
+      folds[0].alpha);
+  EXPECT_LT(std::fabs(g.value), 1e-12);
+  EXPECT_LT(std::fabs(g.first), 1e-12);
+  EXPECT_GT(std::fabs(g.second), 1e-3);  // a fold, not a cusp
+}
+
+TEST(ProvedFunctions, SoftBranchEquilibriaAreZerosOfTheProvedStationaryFunctionWithPhi) {
+  const Model soft(kParams, Preset::kPaper, Soft{0.5});
+  const Controller c = Pd(1.5, 0.2);
+  const Flow flow = Flow::Of(soft.WithSurface(Flat{}), c);
+  for (int branch : {1, -1}) {
+    const double phi = -0.5 * branch;
+    const auto eqs = BranchEquilibria(soft, c, branch);
+    ASSERT_FALSE(eqs.empty());
+    for (const BranchEquilibrium& b : eqs) {
+      EXPECT_EQ(b.equilibrium.stationary_slope, StationaryTaylor(flow, b.equilibrium.alpha, phi).first);
+      EXPECT_LT(std::fabs(StationaryFunction(flow, b.equilibrium.alpha, phi)), 1e-13);
+    }
+  }
 }
 
 TEST(FindEquilibria, PidEquilibriumIsUprightWithTheCharacteristicRoots) {

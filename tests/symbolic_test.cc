@@ -183,6 +183,26 @@ TEST(LibraryProof, ConservationLawRatesAndMotorPowerAreAmongTheProofs) {
   EXPECT_TRUE(proved.at("dcalE_nu (branch sgn)/dtau = ConservationLawRate, PD + h0 (paper soft)"));
 }
 
+TEST(LibraryProof, StationaryFunctionAndItsTwoDerivativesAreProvedOnEveryStraightGround) {
+  // The G that equilibria, folds, the soft branches and the report call (dynamics.h), and the
+  // G', G'' they take from StationaryTaylor: the proof instantiates these very templates.
+  for (Preset preset : kPresets) {
+    for (SymbolicSurface surface :
+         {SymbolicSurface::kFlat, SymbolicSurface::kIncline, SymbolicSurface::kSoft}) {
+      DeriveOptions o;
+      o.preset = preset;
+      o.surface = surface;
+      o.random_states = 0;
+      std::map<std::string, bool> proved;
+      for (const SymbolicCheck& c : Derive(o).checks) proved[c.name] = c.passed;
+      const std::string where = std::string(ToString(preset)) + " " + std::string(ToString(surface));
+      EXPECT_TRUE(proved.at("StationaryFunction G = a alpha'' at alpha' = 0 (" + where + ")"));
+      EXPECT_TRUE(proved.at("StationaryTaylor G' = dG/dalpha (" + where + ")"));
+      EXPECT_TRUE(proved.at("StationaryTaylor G'' = d2G/dalpha2 (" + where + ")"));
+    }
+  }
+}
+
 TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPreset) {
   for (Preset preset : kPresets) {
     for (SymbolicSurface surface : kSurfaces) {

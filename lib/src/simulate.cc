@@ -1,17 +1,15 @@
-// The only file that includes Boost.Odeint (STYLE.md practice 8).
+// The simulation driver (simulate.h): events, output and the fixed-step methods on the one
+// integration engine (integrate/adaptive.h), and the basin classification of initial states.
 #include "wip/simulate.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "roots.h"
-// Odeint's Fehlberg stepper copies its uninitialised scratch arrays on construction (harmless: they
-// are written before they are read); GCC 12 flags that at -O3 from inside the system header.
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
+
+#include "integrate/adaptive.h"
+#include "roots.h"
 
 #include "wip/dynamics.h"
 #include "wip/error.h"
@@ -19,6 +17,7 @@
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;
+using detail::Stop;
 
 std::string_view ToString(Method method) {
   switch (method) {
@@ -185,7 +184,6 @@ class Driver {
   // Returns true when the run must stop at an event inside [t0, t1].
   template <typename Interpolate>
   bool AfterStep(double t0, const Vec& x0, double t1, const Vec& x1, Interpolate&& interpolate) {
-    ++summary_->steps;
     // Earliest event in the step.
     int first = -1;
     double t_event = t1;
@@ -194,17 +192,8 @@ class Driver {
       if (!e.active) continue;
       const double g0 = e.g(x0), g1 = e.g(x1);
       if (!Crossed(e, g0, g1)) continue;
-      double root = t1;
-      if (g1 != 0.0) {
-        auto fn = [&](double t) {
-          if (t <= t0) return g0;
-          if (t >= t1) return g1;
-          Vec x;
-          interpolate(t, x);
-          return e.g(x);
-        };
-        root = detail::BracketRoot(fn, t0, t1, g0, g1).mid();
-      }
+      const double root = detail::LocateEvent<Vec>([&e](const Vec& x) { return e.g(x); }, t0, t1,
+                                                   g0, g1, interpolate);
       if (root < t_event || first < 0) {
         t_event = root;
         first = static_cast<int>(i);
@@ -255,8 +244,7 @@ class Driver {
  private:
   template <typename Interpolate>
   bool AfterStepTail(double t0, const Vec& x0, double t1, const Vec& x1, Interpolate&& interp) {
-    --summary_->steps;  // the same step, not a new one
-    return AfterStep(t0, x0, t1, x1, interp);
+    return AfterStep(t0, x0, t1, x1, interp);  // the same step, not a new one
   }
 
   static Termination TerminationOf(EventKind kind) {
@@ -299,97 +287,28 @@ class Driver {
   long out_index_ = 0;
 };
 
-bool AllFinite(const Vec& x) {
-  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
-}
-
-// Shared loop of the adaptive methods. `try_step(t, x, t_new, x_new, dt)` returns true on success.
-// `flatten` inlines Odeint's stage computations together with the right-hand side into the step
-// loop; without it GCC keeps do_step_impl out of line once the right-hand side is inlined into
-// it, which measured 1.5x slower than a hand-written loop (bench/).
-// Not under the sanitizers: flattening instrumented code makes GCC take many minutes and
-// gigabytes on this file, for a build whose speed does not matter.
-#if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#define WIP_FLATTEN __attribute__((flatten))
-#else
-#define WIP_FLATTEN
-#endif
-
-template <typename TryStep, typename Interpolate>
-WIP_FLATTEN void AdaptiveLoop(Driver& driver, const SimulateOptions& o, SimulateSummary* s, Vec x,
-                  TryStep&& try_step, Interpolate&& make_interpolate) {
-  double t = 0.0, dt = std::min(o.step, o.tau_end);
-  const double t_end = o.tau_end;
-  const double dt_min = 1e-14 * std::max(1.0, t_end);
-  while (true) {
-    if (t >= t_end * (1 - 1e-15)) return driver.Finish(t, x, Termination::kReachedEnd);
-    if (s->steps >= o.max_steps) return driver.Finish(t, x, Termination::kMaxSteps);
-    double dt_try = std::min(dt, t_end - t);
-    const bool clipped = dt_try < dt;
-    Vec x_new;
-    double t_new = t;
-    if (!try_step(t, x, t_new, x_new, dt_try)) {
-      ++s->rejected;
-      dt = dt_try;
-      if (dt < dt_min) return driver.Finish(t, x, Termination::kStepSizeUnderflow);
-      continue;
-    }
-    if (!AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
-    if (!clipped) dt = dt_try;  // keep the controller's proposal unless we shortened the step
-    if (t_new >= t_end * (1 - 1e-15)) t_new = t_end;
-    if (driver.AfterStep(t, x, t_new, x_new, make_interpolate(t, x, t_new, x_new))) return;
-    t = t_new;
-    x = x_new;
+// An adaptive method on the engine; the driver locates events and samples output after each step.
+template <typename Stepper>
+void RunAdaptive(Driver& driver, Stepper& stepper, const SimulateOptions& o, SimulateSummary* s,
+                 const Vec& x0) {
+  detail::StepState st{std::min(o.step, o.tau_end)};
+  st.max_steps = o.max_steps;
+  double t = 0.0;
+  Vec x = x0;
+  const Stop stop = detail::Integrate(
+      stepper, driver.system(), t, x, o.tau_end, st,
+      [&driver](double t0, const Vec& xa, double t1, const Vec& xb, auto& interpolate) {
+        return driver.AfterStep(t0, xa, t1, xb, interpolate);
+      });
+  s->steps = st.steps;
+  s->rejected = st.rejected;
+  switch (stop) {
+    case Stop::kObserver: return;  // the driver finished at its terminal event
+    case Stop::kEnd: return driver.Finish(t, x, Termination::kReachedEnd);
+    case Stop::kMaxSteps: return driver.Finish(t, x, Termination::kMaxSteps);
+    case Stop::kUnderflow: return driver.Finish(t, x, Termination::kStepSizeUnderflow);
+    case Stop::kNonFinite: return driver.Finish(t, x, Termination::kNonFinite);
   }
-}
-
-void RunDopri5(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
-  using Stepper = odeint::runge_kutta_dopri5<Vec>;
-  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
-                                                     odeint::default_operations>;
-  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
-  const System& sys = driver.system();
-  Vec dxdt, dxdt_new, dxdt_old;
-  sys(x0, dxdt, 0.0);
-  Vec x_old;
-  auto try_step = [&](double t, const Vec& x, double& t_new, Vec& x_new, double& dt) {
-    double tt = t;
-    const auto result = controlled.try_step(sys, x, dxdt, tt, x_new, dxdt_new, dt);
-    if (result != odeint::success) return false;
-    t_new = tt;
-    return true;
-  };
-  auto make_interpolate = [&](double t0, const Vec& xa, double t1, const Vec& xb) {
-    x_old = xa;
-    dxdt_old = dxdt;
-    dxdt = dxdt_new;  // first-same-as-last: the new start derivative
-    return [&, t0, t1, xb](double t, Vec& out) {
-      controlled.stepper().calc_state(t, out, x_old, dxdt_old, t0, xb, dxdt, t1);
-    };
-  };
-  AdaptiveLoop(driver, o, s, x0, try_step, make_interpolate);
-}
-
-void RunRk78(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
-  using Stepper = odeint::runge_kutta_fehlberg78<Vec>;
-  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
-                                                     odeint::default_operations>;
-  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
-  Stepper plain;
-  const System& sys = driver.system();
-  auto try_step = [&](double t, const Vec& x, double& t_new, Vec& x_new, double& dt) {
-    double tt = t;
-    const auto result = controlled.try_step(sys, x, tt, x_new, dt);
-    if (result != odeint::success) return false;
-    t_new = tt;
-    return true;
-  };
-  // Between steps the state is recomputed by one Fehlberg step of the needed length from the
-  // step's start: as accurate as the step itself.
-  auto make_interpolate = [&](double t0, const Vec& xa, double, const Vec&) {
-    return [&, t0, xa](double t, Vec& out) { plain.do_step(sys, xa, t0, out, t - t0); };
-  };
-  AdaptiveLoop(driver, o, s, x0, try_step, make_interpolate);
 }
 
 // Fixed steps of size options.step with any explicit Odeint stepper (RK4 is the paper's method;
@@ -407,7 +326,8 @@ WIP_FLATTEN void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSumm
     const double t_new = (i + 1 == n) ? o.tau_end : (i + 1) * o.step;
     Vec x_new;
     stepper.do_step(sys, x, t, x_new, t_new - t);
-    if (!AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
+    if (!detail::AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
+    ++s->steps;
     const Vec xa = x;
     const double ta = t;
     auto interpolate = [&](double tt, Vec& out) {
@@ -458,48 +378,36 @@ struct ReducedSystem {
   }
 };
 
+// Caught (inside the ball around the target), fell (past the fall angle; a non-finite state
+// counts as fallen) or undecided at the horizon, judged after every accepted step.
 template <int N>
-WIP_FLATTEN FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, double alpha_dot0,
+FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, double alpha_dot0,
                            const FateOptions& o) {
   using V = std::array<double, N>;
-  using Stepper = odeint::runge_kutta_dopri5<V>;
-  using ErrorChecker = odeint::default_error_checker<double, odeint::array_algebra,
-                                                     odeint::default_operations>;
-  odeint::controlled_runge_kutta<Stepper> controlled{ErrorChecker(o.atol, o.rtol)};
   FateResult r;
   ReducedSystem<N> sys{Flow::Of(m, c), &r.rhs_evaluations};
-  V x{}, dxdt{}, x_new{}, dxdt_new{};
+  V x{};
   x[0] = alpha0;
   x[1] = alpha_dot0;
-  sys(x, dxdt, 0.0);
   const double r2 = o.caught_radius * o.caught_radius;
-  double t = 0.0, dt = 1e-2;
-  while (t < o.tau_end) {
-    double h = std::min(dt, o.tau_end - t);
-    const bool clipped = h < dt;
-    double tt = t;
-    if (controlled.try_step(sys, x, dxdt, tt, x_new, dxdt_new, h) != odeint::success) {
-      dt = h;
-      if (dt < 1e-14) break;
-      continue;
-    }
-    if (!clipped) dt = h;
-    t = tt;
-    x = x_new;
-    dxdt = dxdt_new;
-    ++r.steps;
-    if (!(std::fabs(x[0]) < o.fall_angle)) {  // NaN counts as fallen
-      r.fate = Fate::kFell;
-      r.tau = t;
-      return r;
-    }
-    const double da = x[0] - o.target_alpha;
-    if (da * da + x[1] * x[1] < r2) {
-      r.fate = Fate::kCaught;
-      r.tau = t;
-      return r;
-    }
-  }
+  detail::Dopri5<V> stepper(o.atol, o.rtol);
+  detail::StepState st{1e-2};
+  double t = 0.0;
+  const Stop stop = detail::Integrate(
+      stepper, sys, t, x, o.tau_end, st, [&](double, const V&, double, const V& x1, auto&) {
+        if (!(std::fabs(x1[0]) < o.fall_angle)) {
+          r.fate = Fate::kFell;
+          return true;
+        }
+        const double da = x1[0] - o.target_alpha;
+        if (da * da + x1[1] * x1[1] < r2) {
+          r.fate = Fate::kCaught;
+          return true;
+        }
+        return false;
+      });
+  if (stop == Stop::kNonFinite) r.fate = Fate::kFell;
+  r.steps = st.steps;
   r.tau = t;
   return r;
 }
@@ -539,9 +447,11 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   } else if (options.fixed_step) {
     RunFixed<odeint::runge_kutta_fehlberg78<Vec>>(driver, options, &summary, x0);
   } else if (options.method == Method::kDopri5) {
-    RunDopri5(driver, options, &summary, x0);
+    detail::Dopri5<Vec> stepper(options.atol, options.rtol);
+    RunAdaptive(driver, stepper, options, &summary, x0);
   } else {
-    RunRk78(driver, options, &summary, x0);
+    detail::Rk78<Vec, System> stepper(options.atol, options.rtol, driver.system());
+    RunAdaptive(driver, stepper, options, &summary, x0);
   }
   summary.message = summary.BriefReport();
   return summary;

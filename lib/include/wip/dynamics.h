@@ -234,8 +234,8 @@ T StationaryFunction(const BasicFlow<S>& f, const T& alpha, const detail::Param<
   using std::cos;
   using std::sin;
   const T theta = alpha - f.sigma * f.eps;
-  const T co = cos(theta);
-  return GravityTerm(f, sin(alpha), co) - 2.0 * TorqueWeight(f, co) * (f.h0 + f.k1 * alpha) -
+  const T co = cos(theta), sin_alpha = sin(alpha);
+  return GravityTerm(f, sin_alpha, co) - 2.0 * TorqueWeight(f, co) * (f.h0 + f.k1 * alpha) -
          phi * co;
 }
 

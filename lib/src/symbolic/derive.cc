@@ -181,6 +181,38 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
   }
 }
 
+// The stationary function G that equilibria, folds, the soft branches, NearestEquilibrium and the
+// report call (dynamics.h StationaryFunction) is a(alpha) alpha'' at alpha' = 0 under PD with h0,
+// a = 2 + zeta sin^2 theta (ERRATA.md 2.4), and the G', G'' they use (StationaryTaylor, forward
+// differentiation) are its derivatives: all three exactly, on the Lagrangian's alpha''.
+void CheckStationaryFunction(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
+                             std::vector<SymbolicCheck>* checks) {
+  if (surface == SymbolicSurface::kCurve) return;  // G is the straight path's
+  const Symbols& s = Sym();
+  const BasicFlow<ex> flow = SymbolicFlow(preset, surface, Control::kPdH0);
+  const ex phi = PhiOf(surface);
+  const ex theta = s.alpha - flow.sigma * flow.eps;
+  const ex a = 2 + s.zeta * GiNaC::pow(GiNaC::sin(theta), 2);
+  const ex torque = s.h0 + s.k1 * s.alpha + s.k2 * s.alpha_dot;
+  const ex derived = L.alpha_ddot.subs(s.h == torque).subs(s.alpha_dot == 0) * a;
+  const ex g = Exact(StationaryFunction(flow, ex(s.alpha), phi));
+  const SecondOrder<ex> taylor = StationaryTaylor(flow, ex(s.alpha), phi);
+  const std::string where = fmt::format("{} {}", ToString(preset), ToString(surface));
+  checks->push_back(ExactCheck(
+      {fmt::format("StationaryFunction G = a alpha'' at alpha' = 0 ({})", where),
+       fmt::format("\\texttt{{StationaryFunction}} $G = a\\ddot\\alpha|_{{\\dot\\alpha=0}}$ ({})",
+                   where)},
+      derived - g));
+  checks->push_back(ExactCheck(
+      {fmt::format("StationaryTaylor G' = dG/dalpha ({})", where),
+       fmt::format("\\texttt{{StationaryTaylor}} $G' = dG/d\\alpha$ ({})", where)},
+      Exact(taylor.first) - g.diff(s.alpha)));
+  checks->push_back(ExactCheck(
+      {fmt::format("StationaryTaylor G'' = d2G/dalpha2 ({})", where),
+       fmt::format("\\texttt{{StationaryTaylor}} $G'' = d^2G/d\\alpha^2$ ({})", where)},
+      Exact(taylor.second) - g.diff(s.alpha, 2)));
+}
+
 void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
                std::vector<SymbolicCheck>* checks) {
   const Symbols& s = Sym();
@@ -361,6 +393,7 @@ Derivation Derive(const DeriveOptions& o) {
         (L.Q_alpha + L.Q_beta).subs(s.nu == 0)));
   }
   CheckRightHandSides(o.preset, o.surface, L, o.random_states, o.seed, &d.checks);
+  CheckStationaryFunction(o.preset, o.surface, L, &d.checks);
   CheckLaws(o.preset, o.surface, L, &d.checks);
   if (o.surface == SymbolicSurface::kFlat) {
     // The pendulum limit zeta -> 0 (ERRATA row 8): alpha'' = sin alpha, E = alpha'^2/2 + cos alpha.

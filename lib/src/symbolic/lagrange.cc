@@ -11,15 +11,12 @@
 
 namespace wip::symbolic_detail {
 
-// The presets' (sigma, gamma, c_a, c_b), model.cc CoefficientsOf with zeta and rho as symbols.
+// The presets' (sigma, gamma, c_a, c_b): the library's own table, model.h CoefficientsOf, with
+// zeta and rho as symbols.
 Coupling CouplingOf(Preset preset) {
   const Symbols& s = Sym();
-  switch (preset) {
-    case Preset::kPaper: return {1, 1, 2 * s.rho / s.zeta, 2 / s.rho, "paper"};
-    case Preset::kPhysical: return {-1, 1 + s.zeta, 2 * s.rho / s.zeta, 2, "physical"};
-    case Preset::kPhysicalL: return {-1, 1 + s.zeta, 2 / s.zeta, 2 / s.rho, "physical-l"};
-  }
-  return {};
+  const BasicCoefficients<ex> k = CoefficientsOf<ex>(preset, s.zeta, s.rho);
+  return {k.sigma, k.gamma, k.c_a, k.c_b, std::string(ToString(preset))};
 }
 
 // The section-2 Lagrangian in the cos(alpha - z) look of the paper's printed equations (z -> -z of
@@ -128,15 +125,15 @@ const Curve& SymbolicCurve() {
 // library's own code, in symbols.
 BasicFlow<ex> SymbolicFlow(Preset preset, SymbolicSurface surface, Control control) {
   const Symbols& s = Sym();
-  const Coupling k = CouplingOf(preset);
   const ex eps = surface == SymbolicSurface::kIncline ? ex(s.eps) : ex(0);
   const bool pid = control == Control::kPid;
   const bool none = control == Control::kNone;
-  BasicFlow<ex> f{s.zeta, s.rho, 1 / s.rho, k.sigma, k.gamma, k.c_a, k.c_b, k.c_b / 2,
-                  (s.zeta + 2) * k.c_a / 2, eps, GiNaC::sin(eps),
-                  none ? ex(0) : ex(s.k1), none ? ex(0) : ex(s.k2), pid ? ex(s.k3) : ex(0),
-                  control == Control::kPdH0 ? ex(s.h0) : ex(0), false, 0,
-                  surface == SymbolicSurface::kCurve ? &SymbolicCurve() : nullptr};
+  // dynamics.h FlowOf: the coefficients are model.h CoefficientsOf on symbols.
+  BasicFlow<ex> f = FlowOf<ex>(preset, s.zeta, s.rho, eps,
+                               control == Control::kPdH0 ? ex(s.h0) : ex(0),
+                               none ? ex(0) : ex(s.k1), none ? ex(0) : ex(s.k2),
+                               pid ? ex(s.k3) : ex(0));
+  f.curve = surface == SymbolicSurface::kCurve ? &SymbolicCurve() : nullptr;
   return f;
 }
 

@@ -1,0 +1,180 @@
+// Private to lib/: the library's one adaptive integration engine. Odeint's controlled steppers
+// (Dormand-Prince 5(4) with first-same-as-last and dense output, Fehlberg 7(8)) are driven through
+// one step loop with one rule for the end of the interval, the step-size underflow, the step
+// budget and non-finite states; the caller's observer sees every accepted step with an
+// interpolant of it, locates its events there (LocateEvent), samples output and says whether the
+// run stops. The simulation driver, the soft-ground phases and the basin classification all run
+// on it (STYLE.md practice 8: the only header that includes Odeint).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+// Odeint's steppers copy their uninitialised scratch arrays on construction (harmless: they are
+// written before they are read); GCC 12 flags that at -O3 where the steppers are instantiated, so
+// the warning stays off in the files that include this header.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/numeric/odeint.hpp>
+
+#include "../roots.h"
+
+// `flatten` inlines Odeint's stage computations together with the right-hand side into the step
+// loop; without it GCC keeps do_step_impl out of line once the right-hand side is inlined into
+// it, which measured 1.5x slower than a hand-written loop (bench/).
+// Not under the sanitizers: flattening instrumented code makes GCC take many minutes and
+// gigabytes, for a build whose speed does not matter.
+#if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define WIP_FLATTEN __attribute__((flatten))
+#else
+#define WIP_FLATTEN
+#endif
+
+namespace wip::detail {
+
+namespace odeint = boost::numeric::odeint;
+
+// Why a run of the engine ended.
+enum class Stop {
+  kEnd,        // reached t_end
+  kObserver,   // the observer stopped it (an event)
+  kMaxSteps,   // the step budget is spent
+  kUnderflow,  // the step size fell below the one underflow rule
+  kNonFinite,  // a step produced a non-finite state
+};
+
+// The one step-size underflow rule: a step below 1e-14 max(1, |t|) cannot advance t meaningfully
+// (50 ulp of t).
+inline bool StepUnderflows(double dt, double t) { return dt < 1e-14 * std::max(1.0, std::fabs(t)); }
+
+// The step state that persists across calls (a soft-ground run's phases share one step size) and
+// the counters of the run.
+struct StepState {
+  double dt;            // the next step size to try
+  long steps = 0;       // accepted steps
+  long rejected = 0;    // rejected step attempts
+  long max_steps = -1;  // accepted-step budget; < 0: none
+};
+
+template <typename V>
+bool AllFinite(const V& x) {
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+
+// Dormand-Prince 5(4) with first-same-as-last and its Hermite dense output.
+template <typename V>
+class Dopri5 {
+ public:
+  using Checker = odeint::default_error_checker<double, odeint::array_algebra,
+                                                odeint::default_operations>;
+  Dopri5(double atol, double rtol) : controlled_(Checker(atol, rtol)) {}
+
+  template <typename System>
+  void Start(const System& sys, const V& x, double t) { sys(x, dxdt_, t); }
+
+  // One attempt from (t, x) with step dt: true and (t_new, x_new) on success; dt is updated by the
+  // controller either way (shrunk on failure, the proposal for the next step on success).
+  template <typename System>
+  bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
+    t_new = t;
+    return controlled_.try_step(sys, x, dxdt_, t_new, x_new, dxdt_new_, dt) == odeint::success;
+  }
+
+  // After an accepted step: remembers its ends for the interpolant and moves the derivative on.
+  void Accept(double t0, const V& x0, double t1, const V& x1) {
+    t0_ = t0;
+    t1_ = t1;
+    x0_ = x0;
+    x1_ = x1;
+    dxdt0_ = dxdt_;
+    dxdt_ = dxdt_new_;  // first-same-as-last: the new start derivative
+  }
+  // The state at t inside the last accepted step.
+  void Interpolate(double t, V& out) {
+    controlled_.stepper().calc_state(t, out, x0_, dxdt0_, t0_, x1_, dxdt_, t1_);
+  }
+
+ private:
+  odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<V>> controlled_;
+  V dxdt_{}, dxdt_new_{}, dxdt0_{}, x0_{}, x1_{};
+  double t0_ = 0.0, t1_ = 0.0;
+};
+
+// Fehlberg 7(8); inside a step the state is recomputed by one Fehlberg step of the needed length
+// from the step's start: as accurate as the step itself.
+template <typename V, typename System>
+class Rk78 {
+ public:
+  using Checker = typename Dopri5<V>::Checker;
+  Rk78(double atol, double rtol, const System& sys) : controlled_(Checker(atol, rtol)), sys_(sys) {}
+  void Start(const System&, const V&, double) {}
+  bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
+    t_new = t;
+    return controlled_.try_step(sys, x, t_new, x_new, dt) == odeint::success;
+  }
+  void Accept(double t0, const V& x0, double, const V&) {
+    t0_ = t0;
+    x0_ = x0;
+  }
+  void Interpolate(double t, V& out) { plain_.do_step(sys_, x0_, t0_, out, t - t0_); }
+
+ private:
+  odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<V>> controlled_;
+  odeint::runge_kutta_fehlberg78<V> plain_;
+  const System& sys_;
+  V x0_{};
+  double t0_ = 0.0;
+};
+
+// Advances (t, x) towards t_end with the adaptive `stepper`. After every accepted step from
+// (t0, x0) to (t1, x1), `observer(t0, x0, t1, x1, interpolate)` runs (interpolate(t, out): the
+// state at t in [t0, t1]); it returns true to stop the run there (the observer keeps what it
+// found: the event time and state). On return (t, x) is the last accepted step's end.
+template <typename V, typename Stepper, typename System, typename Observer>
+WIP_FLATTEN Stop Integrate(Stepper& stepper, const System& sys, double& t, V& x, double t_end,
+                           StepState& st, Observer&& observer) {
+  stepper.Start(sys, x, t);
+  auto interpolate = [&stepper](double at, V& out) { stepper.Interpolate(at, out); };
+  while (true) {
+    if (t >= t_end * (1 - 1e-15)) return Stop::kEnd;
+    if (st.max_steps >= 0 && st.steps >= st.max_steps) return Stop::kMaxSteps;
+    double dt = std::min(st.dt, t_end - t);
+    const bool clipped = dt < st.dt;
+    V x_new;
+    double t_new;
+    if (!stepper.TryStep(sys, x, t, t_new, x_new, dt)) {
+      ++st.rejected;
+      st.dt = dt;
+      if (StepUnderflows(st.dt, t)) return Stop::kUnderflow;
+      continue;
+    }
+    if (!AllFinite(x_new)) return Stop::kNonFinite;
+    ++st.steps;
+    if (!clipped) st.dt = dt;  // keep the controller's proposal unless the end shortened the step
+    if (t_new >= t_end * (1 - 1e-15)) t_new = t_end;
+    stepper.Accept(t, x, t_new, x_new);
+    const bool stop = observer(t, x, t_new, x_new, interpolate);
+    t = t_new;
+    x = x_new;
+    if (stop) return Stop::kObserver;
+  }
+}
+
+// Where an event function g crossed zero inside a step [t0, t1] (g0 = g(t0), g1 = g(t1) of
+// different sign, or g1 = 0): the root on the interpolant, to the library's one bracketing
+// tolerance, on the side of the bracket past the crossing (g has changed sign there).
+template <typename V, typename G, typename Interpolate>
+double LocateEvent(G&& g, double t0, double t1, double g0, double g1, Interpolate&& interpolate) {
+  if (g1 == 0.0) return t1;
+  auto at = [&](double t) {
+    if (t <= t0) return g0;
+    if (t >= t1) return g1;
+    V y;
+    interpolate(t, y);
+    return g(y);
+  };
+  return BracketRoot(at, t0, t1, g0, g1).hi;
+}
+
+}  // namespace wip::detail
