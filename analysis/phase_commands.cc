@@ -127,11 +127,11 @@ int RunEquilibria(const EquilibriaArgs& a) {
   Gains pd = r.controller.gains;
   pd.k3 = 0.0;
   if (r.model.eps() != 0.0) {
-    for (const Fold& f : FindFolds(r.model, pd, FoldParameter::kK1, 0.0, 4 * k1_star + 1, 100)) {
+    for (const Fold& f : FindFolds(r.model, pd, Parameter::kK1, 0.0, 4 * k1_star + 1, 100)) {
       folds.push_back(FoldJson(f, "k1"));
     }
   }
-  for (const Fold& f : FindFolds(r.model.WithSurface(Flat{}), pd, FoldParameter::kEps, 0.0,
+  for (const Fold& f : FindFolds(r.model.WithSurface(Flat{}), pd, Parameter::kEps, 0.0,
                                  M_PI / 2 - 1e-6, 100)) {
     folds.push_back(FoldJson(f, "eps"));
   }
@@ -327,7 +327,7 @@ struct SweepArgs {
 int RunSweep(const SweepArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
   SweepOptions o;
-  o.parameter = ParseSweepParameter(a.param);
+  o.parameter = ParseParameter("param", a.param);
   o.quantity = ParseSweepQuantity(a.quantity);
   o.from = a.from;
   o.to = a.to;
@@ -508,11 +508,11 @@ void RegisterPhaseCommands(CLI::App& app, Runner* runner) {
     auto args = std::make_shared<SweepArgs>();
     CLI::App* sub = app.add_subcommand("sweep", "one-parameter continuation (bifurcation diagram)");
     AddModelOptions(sub, &args->model);
-    sub->add_option("--param", args->param, "k1 | k2 | h0 | eps | zeta | rho")->capture_default_str();
+    sub->add_option("--param", args->param, AllowedNames(kParameterNames, " | "))->capture_default_str();
     sub->add_option("--from", args->from)->capture_default_str();
     sub->add_option("--to", args->to)->capture_default_str();
     sub->add_option("--steps", args->steps, "number of values, >= 2")->capture_default_str();
-    sub->add_option("--quantity", args->quantity, "equilibria | area | threshold")
+    sub->add_option("--quantity", args->quantity, AllowedNames(kSweepQuantityNames, " | "))
         ->capture_default_str();
     sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
     sub->callback([runner, args] { *runner = [args] { return RunSweep(*args); }; });

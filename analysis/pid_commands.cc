@@ -232,7 +232,7 @@ void RegisterPidCommands(CLI::App& app, Runner* runner) {
     AddModelOptions(sub, &args->model);
     sub->add_option("--x", args->x, "NAME:LO:HI:N")->capture_default_str();
     sub->add_option("--y", args->y, "NAME:LO:HI:N")->capture_default_str();
-    sub->add_option("--metric", args->metric, "spectral_abscissa | hurwitz | basin_area")
+    sub->add_option("--metric", args->metric, AllowedNames(kMapMetricNames, " | "))
         ->capture_default_str();
     sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
     sub->add_option("--boundary-out", args->boundary_out, "CSV of the traced stability boundary");
@@ -242,9 +242,9 @@ void RegisterPidCommands(CLI::App& app, Runner* runner) {
     auto args = std::make_shared<TuneArgs>();
     CLI::App* sub = app.add_subcommand("tune", "optimise the gains with NLopt");
     AddModelOptions(sub, &args->model);
-    sub->add_option("--objective", args->objective, "decay | basin | ise | robust")
+    sub->add_option("--objective", args->objective, AllowedNames(kTuneObjectiveNames, " | "))
         ->capture_default_str();
-    sub->add_option("--bound", args->bounds, "NAME:LO:HI, NAME in k1, k2, k3, h0 (repeat)");
+    sub->add_option("--bound", args->bounds, "NAME:LO:HI, NAME in " + AllowedNames(kGainNames) + " (repeat)");
     sub->add_option("--seed", args->seed, "seed of the global phase")
         ->check(SeedRange(4294967295ull))
         ->capture_default_str();

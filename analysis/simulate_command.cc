@@ -228,7 +228,8 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--tau", args->tau, "end time in tau = sqrt(g/l) t")->capture_default_str();
   sub->add_option("--dt-out", args->dt_out, "trajectory spacing (default 0.01 with --out)");
   sub->add_option("--method", args->method,
-                  "dopri5 | rk4 | rk78; on soft ground filippov | naive-sign | tanh | moreau-jean")
+                  AllowedNames(kMethodNames, " | ") + "; on soft ground " +
+                      AllowedNames(kSoftMethodNames, " | "))
       ->capture_default_str()
       ->each([args](const std::string&) { args->method_given = true; });
   sub->add_option("--equations", args->equations, "full (2-DOF) | reduced (straight paths)")

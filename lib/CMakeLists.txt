@@ -3,6 +3,7 @@ add_library(wip
   src/limits.cc
   src/parse.cc
   src/params.cc
+  src/parameter.cc
   src/model.cc
   src/control.cc
   src/invariants.cc

@@ -124,7 +124,7 @@ TEST(Fold, InclineSaddleNodeInK1MatchesReference) {
   for (const char* name : {"P", "B"}) {
     const auto& ref = GoldenSmooth()["inclined_PD"][name]["k1_saddle_node"];
     const Model m(kParams, PresetOfReference(name), Incline{0.2});
-    const std::vector<Fold> folds = FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.5, 3.0);
+    const std::vector<Fold> folds = FindFolds(m, Pd(1.0, 0.0).gains, Parameter::kK1, 0.5, 3.0);
     ASSERT_EQ(folds.size(), 1u) << name;
     EXPECT_NEAR(folds[0].parameter, ref["k1"].get<double>(), 1e-10) << name;
     EXPECT_NEAR(folds[0].alpha, ref["alpha"].get<double>(), 1e-8) << name;
@@ -140,7 +140,7 @@ TEST(Fold, EquilibriumCountChangesExactlyAtTheInclineFold) {
 
 TEST(Fold, TangentRootAtTheFoldIsFoundAndFlagged) {
   const Model m(kParams, Preset::kPaper, Incline{0.2});
-  const Fold f = SolveFold(m, Pd(1.2, 0.0).gains, FoldParameter::kK1, 1.2, 0.4);
+  const Fold f = SolveFold(m, Pd(1.2, 0.0).gains, Parameter::kK1, 1.2, 0.4);
   ASSERT_TRUE(f.converged) << f.message;
   const EquilibriaSummary s = FindEquilibria(m, Pd(f.parameter, 0.0));
   ASSERT_EQ(s.equilibria.size(), 2u);
@@ -155,7 +155,7 @@ TEST(Fold, LargestInclineForThreeEquilibriaInPhysicalL) {
   // golden_smooth.json eps_table_k1_1p5.B.eps_max and alpha_at_saddle_node
   const auto& ref = GoldenSmooth()["eps_table_k1_1p5"]["B"];
   const Model m(kParams, Preset::kPhysicalL);
-  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 0.5);
+  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, Parameter::kEps, 0.0, 0.5);
   ASSERT_EQ(folds.size(), 1u);
   EXPECT_NEAR(folds[0].parameter, ref["eps_max"].get<double>(), 1e-10);
   EXPECT_NEAR(folds[0].alpha, ref["alpha_at_saddle_node"].get<double>(), 1e-7);
@@ -165,7 +165,7 @@ TEST(Fold, PaperPresetHasNoSaddleNodeInEpsUpToHalfPi) {
   // ERRATA row 36: the saddle-center-saddle triple persists; counts change only where the right
   // saddle leaves (-pi, pi), which is not a fold.
   const Model m(kParams, Preset::kPaper);
-  EXPECT_TRUE(FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 1.5).empty());
+  EXPECT_TRUE(FindFolds(m, Pd(1.5, 0.0).gains, Parameter::kEps, 0.0, 1.5).empty());
 }
 
 // The functions equilibria, folds and the soft branches call are the ones `wip derive` proves
@@ -187,7 +187,7 @@ TEST(ProvedFunctions, EquilibriaSlopesAreTheProvedStationaryTaylorBitForBit) {
 
 TEST(ProvedFunctions, AFoldIsADoubleZeroOfTheProvedStationaryFunction) {
   const Model m(kParams, Preset::kPhysicalL);
-  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, FoldParameter::kEps, 0.0, 0.5);
+  const std::vector<Fold> folds = FindFolds(m, Pd(1.5, 0.0).gains, Parameter::kEps, 0.0, 0.5);
   ASSERT_EQ(folds.size(), 1u);
   const SecondOrder<double> g = StationaryTaylor(
       FlowOf<double>(Preset::kPhysicalL, kParams.zeta(), kParams.rho(), folds[0].parameter, 0.0,

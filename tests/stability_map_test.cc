@@ -13,8 +13,8 @@ const Params kParams(reference::kZeta, reference::kRho);
 
 MapOptions K2K3(int n) {
   MapOptions o;
-  o.x = {SweepParameter::kK2, 0.01, 1.0, n};
-  o.y = {SweepParameter::kK3, 0.01, 1.0, n};
+  o.x = {Parameter::kK2, 0.01, 1.0, n};
+  o.y = {Parameter::kK3, 0.01, 1.0, n};
   return o;
 }
 
@@ -64,7 +64,7 @@ TEST(StabilityMap, ResultsDoNotDependOnTheThreadCount) {
 
 TEST(StabilityMap, AxisSpecsAreValidated) {
   const MapAxis a = ParseMapAxis("x", "k1:0.5:3:11");
-  EXPECT_EQ(a.parameter, SweepParameter::kK1);
+  EXPECT_EQ(a.parameter, Parameter::kK1);
   EXPECT_EQ(a.points, 11);
   EXPECT_INVALID_ARGUMENT(ParseMapAxis("x", "k1:0.5:3"), "x", "NAME:LO:HI:N");
   EXPECT_INVALID_ARGUMENT(ParseMapAxis("y", "k1:3:0.5:10"), "y", "NAME:LO:HI:N");

@@ -19,7 +19,7 @@ const Params kParams(reference::kZeta, reference::kRho);
 TEST(Sweep, AreaAgainstEpsMatchesTheReferenceTableAndFindsTheSaddleNode) {
   // golden_smooth.json eps_table_k1_1p5.B: rows at eps = 0, 0.05, 0.1, 0.2; eps_max.
   SweepOptions o;
-  o.parameter = SweepParameter::kEps;
+  o.parameter = Parameter::kEps;
   o.quantity = SweepQuantity::kArea;
   o.from = 0.0;
   o.to = 0.25;
@@ -42,7 +42,7 @@ TEST(Sweep, PitchforkAtTheThresholdIsLocatedExactlyInK1) {
   for (Preset p : {Preset::kPaper, Preset::kPhysicalL}) {
     const Model m(kParams, p);
     SweepOptions o;
-    o.parameter = SweepParameter::kK1;
+    o.parameter = Parameter::kK1;
     o.from = 0.5;
     o.to = 2.0;
     o.steps = 16;
@@ -55,7 +55,7 @@ TEST(Sweep, PitchforkAtTheThresholdIsLocatedExactlyInK1) {
 
 TEST(Sweep, ThresholdRowsGiveK1StarInclineFoldAndEpsMax) {
   SweepOptions o;
-  o.parameter = SweepParameter::kEps;
+  o.parameter = Parameter::kEps;
   o.quantity = SweepQuantity::kThreshold;
   o.from = 0.2;
   o.to = 0.2;
@@ -74,7 +74,7 @@ TEST(Sweep, ThresholdRowsGiveK1StarInclineFoldAndEpsMax) {
 
 TEST(Sweep, ResultsDoNotDependOnTheThreadCount) {
   SweepOptions o;
-  o.parameter = SweepParameter::kZeta;
+  o.parameter = Parameter::kZeta;
   o.quantity = SweepQuantity::kArea;
   o.from = 5.0;
   o.to = 15.0;
@@ -88,13 +88,13 @@ TEST(Sweep, ResultsDoNotDependOnTheThreadCount) {
 
 TEST(Sweep, BadValuesNameTheField) {
   SweepOptions o;
-  o.parameter = SweepParameter::kZeta;
+  o.parameter = Parameter::kZeta;
   o.from = -1.0;
   o.to = 1.0;
   // Issue 12: the option that holds the bad value (from), with zeta's domain.
   EXPECT_INVALID_ARGUMENT(Sweep(Model(kParams, Preset::kPaper), Pd(1.5, 0.0), o), "from",
                           "from = -1", "[0.001, 1000]");
-  EXPECT_INVALID_ARGUMENT(ParseSweepParameter("k4"), "param", "k1, k2, k3, h0, eps, zeta, rho");
+  EXPECT_INVALID_ARGUMENT(ParseParameter("param", "k4"), "param", "k1, k2, k3, h0, eps, zeta, rho");
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ TEST(Tune, DecayReachesTheCriticalDampingOptimum) {
   TuneOptions o;
   o.objective = TuneObjective::kDecay;
   o.damping_floor = 0.0;
-  o.bounds = {{"k2", 0.0, 2.0}};
+  o.bounds = {{Parameter::kK2, 0.0, 2.0}};
   const TuneSummary s = Tune(m, Pd(1.5, 0.05), o);
   ASSERT_TRUE(s.feasible);
   const double c = 1.5 * 5.24 - 6.0;
@@ -36,7 +36,7 @@ TEST(Tune, IsReproducibleWithASeed) {
   const Model m(kParams, Preset::kPaper);
   TuneOptions o;
   o.objective = TuneObjective::kDecay;
-  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 1.0}};
+  o.bounds = {{Parameter::kK1, 0.5, 5.0}, {Parameter::kK2, 0.01, 2.0}, {Parameter::kK3, 0.0, 1.0}};
   o.seed = 123;
   Controller c = Pd(1.5, 0.2);
   c.gains.k3 = 0.05;
@@ -58,7 +58,7 @@ TEST(Tune, EveryFeasibleRecordedEvaluationRespectsTheConstraints) {
   o.objective = TuneObjective::kDecay;
   o.damping_floor = 0.4;
   o.hurwitz_margin = 0.05;
-  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.0, 2.0}, {"k3", -0.5, 1.0}};
+  o.bounds = {{Parameter::kK1, 0.5, 5.0}, {Parameter::kK2, 0.0, 2.0}, {Parameter::kK3, -0.5, 1.0}};
   Controller c = Pd(1.5, 0.2);
   c.gains.k3 = 0.05;
   const TuneSummary s = Tune(m, c, o);
@@ -72,7 +72,7 @@ TEST(Tune, EveryFeasibleRecordedEvaluationRespectsTheConstraints) {
     EXPECT_LE(l.spectral_abscissa, -0.05 + 1e-12);
     EXPECT_GE(l.damping_ratio, 0.4 - 1e-12);
     for (const GainBound& b : o.bounds) {
-      const double v = b.name == "k1" ? e.gains.k1 : b.name == "k2" ? e.gains.k2 : e.gains.k3;
+      const double v = GainOf(b.gain, e.gains);
       EXPECT_GE(v, b.lo);
       EXPECT_LE(v, b.hi);
     }
@@ -88,7 +88,7 @@ TEST(Tune, IseWithinTorqueLimitsBeatsThePapersGains) {
   c.wheel_speed_limit = 10.0;
   TuneOptions o;
   o.objective = TuneObjective::kIse;
-  o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 0.5}};
+  o.bounds = {{Parameter::kK1, 0.5, 5.0}, {Parameter::kK2, 0.01, 2.0}, {Parameter::kK3, 0.0, 0.5}};
   o.global_evaluations = 150;
   o.local_evaluations = 60;
   const TuneSummary s = Tune(m, c, o);

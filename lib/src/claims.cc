@@ -16,14 +16,7 @@
 
 namespace wip {
 
-std::string_view ToString(ClaimVerdict verdict) {
-  switch (verdict) {
-    case ClaimVerdict::kCorrect: return "correct";
-    case ClaimVerdict::kWrong: return "wrong";
-    case ClaimVerdict::kDoesNotApply: return "does not apply";
-  }
-  return "?";
-}
+std::string_view ToString(ClaimVerdict verdict) { return NameIn(kClaimVerdictNames, verdict); }
 
 namespace {
 

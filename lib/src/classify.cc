@@ -5,19 +5,7 @@
 
 namespace wip {
 
-std::string_view ToString(EquilibriumType type) {
-  switch (type) {
-    case EquilibriumType::kSaddle: return "saddle";
-    case EquilibriumType::kStableFocus: return "stable_focus";
-    case EquilibriumType::kStableNode: return "stable_node";
-    case EquilibriumType::kUnstableFocus: return "unstable_focus";
-    case EquilibriumType::kUnstableNode: return "unstable_node";
-    case EquilibriumType::kCenter: return "center";
-    case EquilibriumType::kNonHyperbolic: return "non_hyperbolic";
-    case EquilibriumType::kUndetermined: return "undetermined";
-  }
-  return "?";
-}
+std::string_view ToString(EquilibriumType type) { return NameIn(kEquilibriumTypeNames, type); }
 
 EquilibriumType ClassifyByEigenvalues(const std::vector<std::complex<double>>& eigenvalues,
                                       double scale) {

@@ -203,20 +203,29 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
 
 namespace {
 
+// Folds exist only along the parameters of G (k2 moves no equilibrium, k3 only the integral).
+void RequireFoldParameter(Parameter p) {
+  if (!EntersStationaryFunction(p)) {
+    throw invalid_argument("parameter", fmt::format("parameter = {} moves no equilibrium, so it has "
+                                                    "no fold: allowed {}", ToString(p),
+                                                    AllowedNames(kFoldParameterNames)));
+  }
+}
+
 // A fold of the PD flow: G = 0 and G' = 0 (ERRATA.md 2.4) in (alpha, p), p the free parameter,
 // both from dynamics.h StationaryTaylor on the flow with p as a Jet.
 struct FoldResidual {
   Preset preset;
   double zeta, rho, eps, k1, h0;
-  FoldParameter which;
+  Parameter which;
   template <typename T>
   bool operator()(const T* x, T* residual) const {
     const T alpha = x[0], p = x[1];
-    const auto free_or = [&](FoldParameter w, double value) { return which == w ? p : T(value); };
+    const auto free_or = [&](Parameter w, double value) { return which == w ? p : T(value); };
     const BasicFlow<T> flow =
-        FlowOf<T>(preset, free_or(FoldParameter::kZeta, zeta), free_or(FoldParameter::kRho, rho),
-                  free_or(FoldParameter::kEps, eps), free_or(FoldParameter::kH0, h0),
-                  free_or(FoldParameter::kK1, k1), T(0.0), T(0.0));
+        FlowOf<T>(preset, free_or(Parameter::kZeta, zeta), free_or(Parameter::kRho, rho),
+                  free_or(Parameter::kEps, eps), free_or(Parameter::kH0, h0),
+                  free_or(Parameter::kK1, k1), T(0.0), T(0.0));
     const SecondOrder<T> g = StationaryTaylor(flow, alpha);
     residual[0] = g.value;
     residual[1] = g.first;
@@ -226,8 +235,9 @@ struct FoldResidual {
 
 }  // namespace
 
-Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
+Fold SolveFold(const Model& model, const Gains& gains, Parameter parameter,
                double parameter_guess, double alpha_guess) {
+  RequireFoldParameter(parameter);
   RequireFinite("parameter_guess", parameter_guess);
   RequireFinite("alpha_guess", alpha_guess);
   double x[2] = {alpha_guess, parameter_guess};
@@ -237,11 +247,11 @@ Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FoldResidual, 2, 2>(
                                new FoldResidual(residual)),
                            nullptr, x);
-  if (parameter == FoldParameter::kEps) {
+  if (parameter == Parameter::kEps) {
     problem.SetParameterLowerBound(x, 1, -M_PI / 2);
     problem.SetParameterUpperBound(x, 1, M_PI / 2);
   }
-  if (parameter == FoldParameter::kZeta || parameter == FoldParameter::kRho) {
+  if (parameter == Parameter::kZeta || parameter == Parameter::kRho) {
     problem.SetParameterLowerBound(x, 1, 1e-12);
   }
   ceres::Solver::Options o;
@@ -264,28 +274,19 @@ Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
   return f;
 }
 
-std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParameter parameter,
+std::vector<Fold> FindFolds(const Model& model, const Gains& gains, Parameter parameter,
                             double lo, double hi, int scan_points) {
+  RequireFoldParameter(parameter);
   RequireFinite("lo", lo);
   RequireFinite("hi", hi);
   if (scan_points < 2) throw invalid_argument("scan_points", "scan_points must be >= 2");
-  auto configure = [&](double value, Model* m, Gains* g) {
-    switch (parameter) {
-      case FoldParameter::kK1: g->k1 = value; break;
-      case FoldParameter::kH0: g->h0 = value; break;
-      case FoldParameter::kEps: *m = model.WithSurface(Incline{value}); break;
-      case FoldParameter::kZeta: *m = model.WithParams(Params(value, model.rho())); break;
-      case FoldParameter::kRho: *m = model.WithParams(Params(model.zeta(), value)); break;
-    }
-  };
   auto roots_at = [&](double value) {
     Model m = model;
     Gains g = gains;
     g.k2 = 0.0;
     g.k3 = 0.0;
-    configure(value, &m, &g);
-    Controller c;
-    c.gains = g;
+    Controller c = ControllerWith(g);
+    Apply(parameter, value, &m, &c);
     EquilibriaOptions o;
     o.lo = -M_PI + 1e-9;
     o.hi = M_PI - 1e-9;
@@ -313,7 +314,7 @@ std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParamete
       Fold f = SolveFold(model, gains, parameter, 0.5 * (v0 + v1), guess);
       // Flat ground without h0 is mirror-symmetric, G(-alpha; -eps) = -G(alpha; eps): a solve
       // that lands on the mirror image of the bracketed fold is reflected back into the range.
-      if (parameter == FoldParameter::kEps && gains.h0 == 0.0 && f.parameter < std::min(lo, hi)) {
+      if (parameter == Parameter::kEps && gains.h0 == 0.0 && f.parameter < std::min(lo, hi)) {
         f.parameter = -f.parameter;
         f.alpha = -f.alpha;
       }

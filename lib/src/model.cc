@@ -12,21 +12,10 @@
 
 namespace wip {
 
-std::string_view ToString(Preset preset) {
-  switch (preset) {
-    case Preset::kPaper: return "paper";
-    case Preset::kPhysical: return "physical";
-    case Preset::kPhysicalL: return "physical-l";
-  }
-  return "?";
-}
+std::string_view ToString(Preset preset) { return NameIn(kPresetNames, preset); }
 
 Preset ParsePreset(std::string_view name) {
-  if (name == "paper") return Preset::kPaper;
-  if (name == "physical") return Preset::kPhysical;
-  if (name == "physical-l") return Preset::kPhysicalL;
-  throw invalid_argument("model", fmt::format("model = '{}' is unknown: allowed paper, physical, "
-                                              "physical-l", name));
+  return ValueIn(kPresetNames, "model", name);
 }
 
 TorqueScale TorqueScaleOf(Preset preset) {

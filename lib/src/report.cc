@@ -391,14 +391,14 @@ with $h=h_0+k_1\alpha+k_2\dot\alpha+k_3\int\alpha$, and the full two-degree-of-f
                          FormatNumber(s.area), FormatNumber(s.level), FormatNumber(s.alpha_dot_max)});
         tex_ += " & " + (s.found() ? N(s.area, 8) : std::string("none"));
       }
-      const auto folds = FindFolds(MakeModel(q), Pd(st_.k1 * gq, 0.0).gains, FoldParameter::kEps, 0.0, M_PI / 2 - 1e-6, 100);
+      const auto folds = FindFolds(MakeModel(q), Pd(st_.k1 * gq, 0.0).gains, Parameter::kEps, 0.0, M_PI / 2 - 1e-6, 100);
       tex_ += " & " + (folds.empty() ? std::string("none up to $\\pi/2$") : N(folds.front().parameter)) + "\\\\\n";
       if (q == Preset::kPhysicalL && !folds.empty()) Key("eps_max_physical_l", folds.front().parameter);
     }
     tex_ += "\\bottomrule\\end{tabular}\\caption{Area of the region bounded by the smaller homoclinic loop (\\texttt{incline-area.csv}); "
             "$\\varepsilon=0$ is the heteroclinic region. The fold is where the centre and a saddle merge (solved exactly, $G=G'=0$).}\\end{table}\n";
     Csv("incline-area.csv", area);
-    const auto fold = FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.0, 4 * K1Threshold(m) + 1, 100);
+    const auto fold = FindFolds(m, Pd(1.0, 0.0).gains, Parameter::kK1, 0.0, 4 * K1Threshold(m) + 1, 100);
     if (!fold.empty()) {
       Key("incline_k1_fold", fold.front().parameter);
       tex_ += fmt::format("On this incline three equilibria exist iff $k_1>{}$ (saddle-node at $\\alpha={}$).\n", M(fold.front().parameter), M(fold.front().alpha));
@@ -450,8 +450,8 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
             "the nonlinear run confirms the exact verdict.}\\end{table}\n";
     Csv("pid-routh-hurwitz.csv", rh);
     MapOptions mo;
-    mo.x = {SweepParameter::kK2, 0.0, st_.map_k2_max, st_.map_points};
-    mo.y = {SweepParameter::kK3, 0.0, st_.map_k3_max, st_.map_points};
+    mo.x = {Parameter::kK2, 0.0, st_.map_k2_max, st_.map_points};
+    mo.y = {Parameter::kK3, 0.0, st_.map_k3_max, st_.map_points};
     mo.threads = o_.threads;
     const MapSummary ms = StabilityMap(m, Pd(pg[0], pg[1], pg[2]), mo);
     CsvTable map({"k2", "k3", "spectral_abscissa", "hurwitz"}, {Provenance(fmt::format("(k2, k3) stability map, k1 {:g}", pg[0]))});
@@ -697,7 +697,7 @@ $k_1$ & $k_2$ & $k_3$ & exact & paper & spectral abscissa & nonlinear run\\\midr
     for (TuneObjective obj : {TuneObjective::kDecay, TuneObjective::kIse}) {
       TuneOptions o;
       o.objective = obj;
-      o.bounds = {{"k1", 0.5, 5.0}, {"k2", 0.01, 2.0}, {"k3", 0.0, 1.0}};
+      o.bounds = {{Parameter::kK1, 0.5, 5.0}, {Parameter::kK2, 0.01, 2.0}, {Parameter::kK3, 0.0, 1.0}};
       o.seed = st_.tuning_seed;
       o.global_evaluations = st_.tuning_evaluations * 2 / 3;
       o.local_evaluations = st_.tuning_evaluations / 3;

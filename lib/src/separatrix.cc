@@ -18,14 +18,7 @@
 
 namespace wip {
 
-std::string_view ToString(SeparatrixKind kind) {
-  switch (kind) {
-    case SeparatrixKind::kHeteroclinic: return "heteroclinic";
-    case SeparatrixKind::kHomoclinic: return "homoclinic";
-    case SeparatrixKind::kNone: return "none";
-  }
-  return "?";
-}
+std::string_view ToString(SeparatrixKind kind) { return NameIn(kSeparatrixKindNames, kind); }
 
 void SeparatrixOptions::Validate() const {
   RequireMagnitude("range", lo, limits::kMaxAngle);  // bounded work: the scan is linear in the width

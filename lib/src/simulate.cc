@@ -19,49 +19,15 @@ namespace wip {
 namespace odeint = boost::numeric::odeint;
 using detail::Stop;
 
-std::string_view ToString(Method method) {
-  switch (method) {
-    case Method::kDopri5: return "dopri5";
-    case Method::kRk4: return "rk4";
-    case Method::kRk78: return "rk78";
-  }
-  return "?";
-}
+std::string_view ToString(Method method) { return NameIn(kMethodNames, method); }
 
 Method ParseMethod(std::string_view name) {
-  if (name == "dopri5") return Method::kDopri5;
-  if (name == "rk4") return Method::kRk4;
-  if (name == "rk78") return Method::kRk78;
-  throw invalid_argument("method", fmt::format("method = '{}' is unknown: allowed dopri5, rk4, rk78",
-                                               name));
+  return ValueIn(kMethodNames, "method", name);
 }
 
-std::string_view ToString(EventKind kind) {
-  switch (kind) {
-    case EventKind::kFall: return "fall";
-    case EventKind::kCaught: return "caught";
-    case EventKind::kMotorLimit: return "motor_limit";
-    case EventKind::kThreshold: return "threshold";
-    case EventKind::kStick: return "stick";
-    case EventKind::kSlip: return "slip";
-    case EventKind::kCross: return "cross";
-  }
-  return "?";
-}
+std::string_view ToString(EventKind kind) { return NameIn(kEventKindNames, kind); }
 
-std::string_view ToString(Termination termination) {
-  switch (termination) {
-    case Termination::kReachedEnd: return "reached_end";
-    case Termination::kFell: return "fell";
-    case Termination::kCaught: return "caught";
-    case Termination::kMotorLimit: return "motor_limit";
-    case Termination::kThreshold: return "threshold";
-    case Termination::kStepSizeUnderflow: return "step_size_underflow";
-    case Termination::kMaxSteps: return "max_steps";
-    case Termination::kNonFinite: return "non_finite";
-  }
-  return "?";
-}
+std::string_view ToString(Termination termination) { return NameIn(kTerminationNames, termination); }
 
 void State::Validate() const {
   RequireMagnitude("alpha0", alpha, limits::kMaxAngle);
@@ -343,14 +309,7 @@ WIP_FLATTEN void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSumm
 
 }  // namespace
 
-std::string_view ToString(Fate fate) {
-  switch (fate) {
-    case Fate::kCaught: return "caught";
-    case Fate::kFell: return "fell";
-    case Fate::kUndecided: return "undecided";
-  }
-  return "?";
-}
+std::string_view ToString(Fate fate) { return NameIn(kFateNames, fate); }
 
 void FateOptions::Validate() const {
   limits::RequireRunLength("tau", tau_end);

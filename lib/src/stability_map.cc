@@ -14,21 +14,10 @@
 
 namespace wip {
 
-std::string_view ToString(MapMetric m) {
-  switch (m) {
-    case MapMetric::kSpectralAbscissa: return "spectral_abscissa";
-    case MapMetric::kHurwitz: return "hurwitz";
-    case MapMetric::kBasinArea: return "basin_area";
-  }
-  return "?";
-}
+std::string_view ToString(MapMetric m) { return NameIn(kMapMetricNames, m); }
 
 MapMetric ParseMapMetric(std::string_view name) {
-  for (MapMetric m : {MapMetric::kSpectralAbscissa, MapMetric::kHurwitz, MapMetric::kBasinArea}) {
-    if (name == ToString(m)) return m;
-  }
-  throw invalid_argument("metric", fmt::format("metric = '{}' is unknown: allowed "
-                                               "spectral_abscissa, hurwitz, basin_area", name));
+  return ValueIn(kMapMetricNames, "metric", name);
 }
 
 MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
@@ -42,7 +31,7 @@ MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
   if (parts.size() != 4) throw fail();
   MapAxis a;
   try {
-    a.parameter = ParseSweepParameter(parts[0]);
+    a.parameter = ParseParameter("param", parts[0]);
   } catch (const invalid_argument& e) {
     throw invalid_argument(field, fmt::format("{} = '{}': {}", field, spec, e.what()));
   }
@@ -86,8 +75,8 @@ PointResult Evaluate(const Model& base_model, const Controller& base, const MapO
                      Controller* controller_out = nullptr) {
   Model m = base_model;
   Controller c = base;
-  ApplySweepValue(o.x.parameter, xv, &m, &c);
-  ApplySweepValue(o.y.parameter, yv, &m, &c);
+  Apply(o.x.parameter, xv, &m, &c);
+  Apply(o.y.parameter, yv, &m, &c);
   PointResult r;
   const Linearization l = Linearize(m, c);
   if (l.found) {
@@ -112,8 +101,8 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   {
     Model m = model;
     Controller c = controller;
-    for (double v : {o.x.lo, o.x.hi}) ApplySweepValue(o.x.parameter, v, &m, &c);
-    for (double v : {o.y.lo, o.y.hi}) ApplySweepValue(o.y.parameter, v, &m, &c);
+    for (double v : {o.x.lo, o.x.hi}) Apply(o.x.parameter, v, &m, &c);
+    for (double v : {o.y.lo, o.y.hi}) Apply(o.y.parameter, v, &m, &c);
     c.Validate();
   }
   const size_t nx = s.xs.size(), ny = s.ys.size();

@@ -13,45 +13,10 @@
 
 namespace wip {
 
-std::string_view ToString(SweepParameter p) {
-  switch (p) {
-    case SweepParameter::kK1: return "k1";
-    case SweepParameter::kK2: return "k2";
-    case SweepParameter::kK3: return "k3";
-    case SweepParameter::kH0: return "h0";
-    case SweepParameter::kEps: return "eps";
-    case SweepParameter::kZeta: return "zeta";
-    case SweepParameter::kRho: return "rho";
-  }
-  return "?";
-}
-
-SweepParameter ParseSweepParameter(std::string_view name) {
-  for (SweepParameter p : {SweepParameter::kK1, SweepParameter::kK2, SweepParameter::kK3,
-                           SweepParameter::kH0,
-                           SweepParameter::kEps, SweepParameter::kZeta, SweepParameter::kRho}) {
-    if (name == ToString(p)) return p;
-  }
-  throw invalid_argument("param", fmt::format("param = '{}' is unknown: allowed k1, k2, k3, h0, "
-                                              "eps, zeta, rho", name));
-}
-
-std::string_view ToString(SweepQuantity q) {
-  switch (q) {
-    case SweepQuantity::kEquilibria: return "equilibria";
-    case SweepQuantity::kArea: return "area";
-    case SweepQuantity::kThreshold: return "threshold";
-  }
-  return "?";
-}
+std::string_view ToString(SweepQuantity q) { return NameIn(kSweepQuantityNames, q); }
 
 SweepQuantity ParseSweepQuantity(std::string_view name) {
-  for (SweepQuantity q : {SweepQuantity::kEquilibria, SweepQuantity::kArea,
-                          SweepQuantity::kThreshold}) {
-    if (name == ToString(q)) return q;
-  }
-  throw invalid_argument("quantity", fmt::format("quantity = '{}' is unknown: allowed "
-                                                 "equilibria, area, threshold", name));
+  return ValueIn(kSweepQuantityNames, "quantity", name);
 }
 
 void SweepOptions::Validate() const {
@@ -61,46 +26,7 @@ void SweepOptions::Validate() const {
   ValidateThreads(threads);
 }
 
-void RequireParameterValue(SweepParameter p, const std::string& field, double value) {
-  switch (p) {
-    case SweepParameter::kK1:
-    case SweepParameter::kK2:
-    case SweepParameter::kK3:
-    case SweepParameter::kH0: RequireMagnitude(field, value, limits::kMaxGain); break;
-    case SweepParameter::kEps: RequireInRange(field, value, -M_PI / 2, M_PI / 2, false, false); break;
-    case SweepParameter::kZeta:
-    case SweepParameter::kRho:
-      RequireInRange(field, value, limits::kMinRatio, limits::kMaxRatio, true, true);
-      break;
-  }
-}
-
-void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller) {
-  switch (p) {
-    case SweepParameter::kK1: controller->gains.k1 = value; break;
-    case SweepParameter::kK2: controller->gains.k2 = value; break;
-    case SweepParameter::kK3: controller->gains.k3 = value; break;
-    case SweepParameter::kH0: controller->gains.h0 = value; break;
-    case SweepParameter::kEps: *model = model->WithSurface(Incline{value}); break;
-    case SweepParameter::kZeta: *model = model->WithParams(Params(value, model->rho())); break;
-    case SweepParameter::kRho: *model = model->WithParams(Params(model->zeta(), value)); break;
-  }
-}
-
 namespace {
-
-bool FoldParameterOf(SweepParameter p, FoldParameter* out) {
-  switch (p) {
-    case SweepParameter::kK1: *out = FoldParameter::kK1; return true;
-    case SweepParameter::kH0: *out = FoldParameter::kH0; return true;
-    case SweepParameter::kEps: *out = FoldParameter::kEps; return true;
-    case SweepParameter::kZeta: *out = FoldParameter::kZeta; return true;
-    case SweepParameter::kRho: *out = FoldParameter::kRho; return true;
-    case SweepParameter::kK2:
-    case SweepParameter::kK3: return false;  // k2 moves no equilibrium; k3 only the integral
-  }
-  return false;
-}
 
 // Flat ground with no constant torque: G is odd, equilibria are born in symmetric pairs at 0.
 bool IsPitchfork(const Model& m, const Controller& c) {
@@ -122,7 +48,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
     Model m = model;
     Controller c = controller;
     const double v = o.from + (o.to - o.from) * i / (o.steps - 1);
-    ApplySweepValue(o.parameter, v, &m, &c);
+    Apply(o.parameter, v, &m, &c);
     c.Validate();
     models.push_back(m);
     controllers.push_back(c);
@@ -146,13 +72,13 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         if (o.quantity == SweepQuantity::kThreshold) {
           row.k1_threshold = K1Threshold(m);
           if (m.eps() != 0.0) {
-            const auto f = FindFolds(m, pd.gains, FoldParameter::kK1, 0.0, 4.0 * row.k1_threshold + 1.0, 80);
+            const auto f = FindFolds(m, pd.gains, Parameter::kK1, 0.0, 4.0 * row.k1_threshold + 1.0, 80);
             if (!f.empty()) {
               row.has_k1_fold = true;
               row.k1_fold = f.front().parameter;
             }
           }
-          const auto e = FindFolds(m.WithSurface(Flat{}), pd.gains, FoldParameter::kEps, 0.0,
+          const auto e = FindFolds(m.WithSurface(Flat{}), pd.gains, Parameter::kEps, 0.0,
                                    M_PI / 2 - 1e-6, 80);
           if (!e.empty()) {
             row.has_eps_max = true;
@@ -161,8 +87,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         }
       },
       progress);
-  FoldParameter fp;
-  if (FoldParameterOf(o.parameter, &fp)) {
+  if (EntersStationaryFunction(o.parameter)) {
     for (int i = 1; i < o.steps; ++i) {
       const auto& a = s.rows[i - 1].equilibria;
       const auto& b = s.rows[i].equilibria;
@@ -182,7 +107,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         auto slope = [&](double v) {
           Model m = model;
           Controller c = controller;
-          ApplySweepValue(o.parameter, v, &m, &c);
+          Apply(o.parameter, v, &m, &c);
           return StationaryTaylor(Flow::Of(m, c), 0.0).first;  // dynamics.h, ERRATA.md 2.4
         };
         const double s0 = slope(v0), s1 = slope(v1);
@@ -199,7 +124,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
       }
       Model m = models[i - 1];
       Controller c = controllers[i - 1];
-      const Fold f = SolveFold(m, c.gains, fp, 0.5 * (v0 + v1), guess);
+      const Fold f = SolveFold(m, c.gains, o.parameter, 0.5 * (v0 + v1), guess);
       const double span = std::fabs(v1 - v0);
       if (f.converged && f.parameter >= std::min(v0, v1) - span &&
           f.parameter <= std::max(v0, v1) + span && std::fabs(f.alpha) < M_PI) {

@@ -18,23 +18,10 @@
 
 namespace wip {
 
-std::string_view ToString(TuneObjective o) {
-  switch (o) {
-    case TuneObjective::kDecay: return "decay";
-    case TuneObjective::kBasin: return "basin";
-    case TuneObjective::kIse: return "ise";
-    case TuneObjective::kRobust: return "robust";
-  }
-  return "?";
-}
+std::string_view ToString(TuneObjective o) { return NameIn(kTuneObjectiveNames, o); }
 
 TuneObjective ParseTuneObjective(std::string_view name) {
-  for (TuneObjective o : {TuneObjective::kDecay, TuneObjective::kBasin, TuneObjective::kIse,
-                          TuneObjective::kRobust}) {
-    if (name == ToString(o)) return o;
-  }
-  throw invalid_argument("objective", fmt::format("objective = '{}' is unknown: allowed decay, "
-                                                  "basin, ise, robust", name));
+  return ValueIn(kTuneObjectiveNames, "objective", name);
 }
 
 GainBound ParseGainBound(const std::string& spec) {
@@ -42,11 +29,14 @@ GainBound ParseGainBound(const std::string& spec) {
   GainBound b;
   auto fail = [&] {
     return invalid_argument("bound", fmt::format("bound = '{}' is malformed: allowed NAME:LO:HI with "
-                                                 "NAME in k1, k2, k3, h0 and LO <= HI", spec));
+                                                 "NAME in {} and LO <= HI", spec,
+                                                 AllowedNames(kGainNames)));
   };
   if (parts.size() != 3) throw fail();
-  b.name = parts[0];
-  if (b.name != "k1" && b.name != "k2" && b.name != "k3" && b.name != "h0") throw fail();
+  const auto gain = std::find_if(std::begin(kGainNames), std::end(kGainNames),
+                                 [&](const EnumName<Parameter>& e) { return e.name == parts[0]; });
+  if (gain == std::end(kGainNames)) throw fail();
+  b.gain = gain->value;
   b.lo = ParseReal("bound", parts[1]);
   b.hi = ParseReal("bound", parts[2]);
   RequireMagnitude("bound", b.lo, limits::kMaxGain);
@@ -56,13 +46,17 @@ GainBound ParseGainBound(const std::string& spec) {
 }
 
 void TuneOptions::Validate() const {
-  if (bounds.empty()) throw invalid_argument("bound", "bound is missing: allowed one or more --bound NAME:LO:HI, NAME in k1, k2, k3, h0");
+  if (bounds.empty()) {
+    throw invalid_argument("bound", "bound is missing: allowed one or more --bound NAME:LO:HI, "
+                                    "NAME in " + AllowedNames(kGainNames));
+  }
   for (size_t i = 0; i < bounds.size(); ++i) {
     RequireMagnitude("bound", bounds[i].lo, limits::kMaxGain);
     RequireMagnitude("bound", bounds[i].hi, limits::kMaxGain);
     for (size_t j = 0; j < i; ++j) {
-      if (bounds[i].name == bounds[j].name) {
-        throw invalid_argument("bound", "bound " + bounds[i].name + " is given twice: allowed each gain once");
+      if (bounds[i].gain == bounds[j].gain) {
+        throw invalid_argument("bound", "bound " + std::string(ToString(bounds[i].gain)) +
+                                            " is given twice: allowed each gain once");
       }
     }
   }
@@ -206,10 +200,7 @@ struct Problem {
   Gains GainsAt(const double* x) const {
     Gains g = base.gains;
     for (size_t i = 0; i < bounds.size(); ++i) {
-      if (bounds[i].name == "k1") g.k1 = x[i];
-      if (bounds[i].name == "k2") g.k2 = x[i];
-      if (bounds[i].name == "k3") g.k3 = x[i];
-      if (bounds[i].name == "h0") g.h0 = x[i];
+      SetGain(bounds[i].gain, x[i], &g);
     }
     return g;
   }
@@ -274,8 +265,8 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
   o.Validate();
   controller.Validate();
   for (const GainBound& b : o.bounds) {
-    RequireFinite(b.name, b.lo);
-    RequireFinite(b.name, b.hi);
+    RequireFinite(std::string(ToString(b.gain)), b.lo);
+    RequireFinite(std::string(ToString(b.gain)), b.hi);
   }
   const bool heavy = o.objective == TuneObjective::kIse ||
                      (o.objective == TuneObjective::kRobust && o.robust_ise);
@@ -316,8 +307,7 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
   if (incumbent != nullptr) {
     const Gains g = incumbent->gains;
     for (size_t i = 0; i < n; ++i) {
-      const std::string& name = o.bounds[i].name;
-      x[i] = name == "k1" ? g.k1 : name == "k2" ? g.k2 : name == "k3" ? g.k3 : g.h0;
+      x[i] = GainOf(o.bounds[i].gain, g);
     }
   }
   p.phase = "local";

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/control.h"
 #include "wip/params.h"
 #include "wip/separatrix.h"
@@ -18,6 +19,11 @@
 namespace wip {
 
 enum class ClaimVerdict { kCorrect, kWrong, kDoesNotApply };
+inline constexpr EnumName<ClaimVerdict> kClaimVerdictNames[] = {
+    {ClaimVerdict::kCorrect, "correct"},
+    {ClaimVerdict::kWrong, "wrong"},
+    {ClaimVerdict::kDoesNotApply, "does not apply"},
+};
 std::string_view ToString(ClaimVerdict verdict);  // correct, wrong, does not apply
 
 // One number behind a verdict: its name in CSV and in LaTeX mathematics, and its value.

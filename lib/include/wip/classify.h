@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 namespace wip {
 
 enum class EquilibriumType {
@@ -17,6 +18,16 @@ enum class EquilibriumType {
   kCenter,
   kNonHyperbolic,
   kUndetermined,  // an eigenvalue is not finite: no verdict (never a stable label)
+};
+inline constexpr EnumName<EquilibriumType> kEquilibriumTypeNames[] = {
+    {EquilibriumType::kSaddle, "saddle"},
+    {EquilibriumType::kStableFocus, "stable_focus"},
+    {EquilibriumType::kStableNode, "stable_node"},
+    {EquilibriumType::kUnstableFocus, "unstable_focus"},
+    {EquilibriumType::kUnstableNode, "unstable_node"},
+    {EquilibriumType::kCenter, "center"},
+    {EquilibriumType::kNonHyperbolic, "non_hyperbolic"},
+    {EquilibriumType::kUndetermined, "undetermined"},
 };
 std::string_view ToString(EquilibriumType type);
 

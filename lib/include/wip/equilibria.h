@@ -13,6 +13,7 @@
 #include "wip/classify.h"
 #include "wip/control.h"
 #include "wip/model.h"
+#include "wip/parameter.h"
 
 namespace wip {
 
@@ -82,16 +83,15 @@ struct Fold {
   int iterations = 0;
   std::string message;
 };
-enum class FoldParameter { kK1, kEps, kH0, kZeta, kRho };
 
 // Solves G(alpha; p) = 0, dG/dalpha = 0 with Ceres (Jet autodiff) from the initial guess, p one
 // of k1, eps, h0, zeta, rho; the others keep the model's and the gains' values.
-Fold SolveFold(const Model& model, const Gains& gains, FoldParameter parameter,
+Fold SolveFold(const Model& model, const Gains& gains, Parameter parameter,
                double parameter_guess, double alpha_guess);
 
 // Scans the parameter over [lo, hi] for a change in the number of equilibria in (-pi, pi) and
 // solves each change exactly; empty when the count never changes.
-std::vector<Fold> FindFolds(const Model& model, const Gains& gains, FoldParameter parameter,
+std::vector<Fold> FindFolds(const Model& model, const Gains& gains, Parameter parameter,
                             double lo, double hi, int scan_points = 200);
 
 }  // namespace wip

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <variant>
 
+#include "wip/enum_names.h"
 #include "wip/certify.h"
 #include "wip/params.h"
 
@@ -17,6 +18,11 @@ enum class Preset {
   kPaper,      // model P: the paper's own system, z'beta'^2 typo fixed (ERRATA row 20). Not physical.
   kPhysical,   // model A: one internal motor torque mu = 2 M r g h (ERRATA row 19).
   kPhysicalL,  // model B: the same physics with mu = 2 M l g h; gains k equal A's gains k/rho.
+};
+inline constexpr EnumName<Preset> kPresetNames[] = {
+    {Preset::kPaper, "paper"},
+    {Preset::kPhysical, "physical"},
+    {Preset::kPhysicalL, "physical-l"},
 };
 std::string_view ToString(Preset preset);
 Preset ParsePreset(std::string_view name);  // throws wip::invalid_argument("model", ...)

@@ -9,12 +9,18 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/control.h"
 #include "wip/model.h"
 
 namespace wip {
 
 enum class SeparatrixKind { kHeteroclinic, kHomoclinic, kNone };
+inline constexpr EnumName<SeparatrixKind> kSeparatrixKindNames[] = {
+    {SeparatrixKind::kHeteroclinic, "heteroclinic"},
+    {SeparatrixKind::kHomoclinic, "homoclinic"},
+    {SeparatrixKind::kNone, "none"},
+};
 std::string_view ToString(SeparatrixKind kind);
 
 // The loop through one saddle: from the saddle round the center to the turning point where

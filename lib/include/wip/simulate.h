@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/control.h"
 #include "wip/dynamics.h"
 #include "wip/model.h"
@@ -30,6 +31,11 @@ enum class Method {
   kRk4,     // classical fixed-step Runge-Kutta 4 (the paper's method)
   kRk78,    // adaptive Runge-Kutta-Fehlberg 7(8), the high-order reference
 };
+inline constexpr EnumName<Method> kMethodNames[] = {
+    {Method::kDopri5, "dopri5"},
+    {Method::kRk4, "rk4"},
+    {Method::kRk78, "rk78"},
+};
 std::string_view ToString(Method method);
 Method ParseMethod(std::string_view name);  // throws wip::invalid_argument("method", ...)
 
@@ -38,6 +44,15 @@ Method ParseMethod(std::string_view name);  // throws wip::invalid_argument("met
 enum class Equations { kFull, kReduced };
 
 enum class EventKind { kFall, kCaught, kMotorLimit, kThreshold, kStick, kSlip, kCross };
+inline constexpr EnumName<EventKind> kEventKindNames[] = {
+    {EventKind::kFall, "fall"},
+    {EventKind::kCaught, "caught"},
+    {EventKind::kMotorLimit, "motor_limit"},
+    {EventKind::kThreshold, "threshold"},
+    {EventKind::kStick, "stick"},
+    {EventKind::kSlip, "slip"},
+    {EventKind::kCross, "cross"},
+};
 std::string_view ToString(EventKind kind);
 
 enum class Termination {
@@ -49,6 +64,16 @@ enum class Termination {
   kStepSizeUnderflow,  // the adaptive step collapsed
   kMaxSteps,           // step budget exhausted
   kNonFinite,          // the state became NaN or infinite
+};
+inline constexpr EnumName<Termination> kTerminationNames[] = {
+    {Termination::kReachedEnd, "reached_end"},
+    {Termination::kFell, "fell"},
+    {Termination::kCaught, "caught"},
+    {Termination::kMotorLimit, "motor_limit"},
+    {Termination::kThreshold, "threshold"},
+    {Termination::kStepSizeUnderflow, "step_size_underflow"},
+    {Termination::kMaxSteps, "max_steps"},
+    {Termination::kNonFinite, "non_finite"},
 };
 std::string_view ToString(Termination termination);
 
@@ -115,6 +140,11 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
 // cheapest integration that decides caught / fell / undecided. Checks are made at accepted step
 // ends (the classification, not the event time, is wanted), the same checks as in Simulate.
 enum class Fate { kCaught, kFell, kUndecided };
+inline constexpr EnumName<Fate> kFateNames[] = {
+    {Fate::kCaught, "caught"},
+    {Fate::kFell, "fell"},
+    {Fate::kUndecided, "undecided"},
+};
 std::string_view ToString(Fate fate);
 
 struct FateOptions {

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/certify.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
@@ -30,6 +31,12 @@ enum class SoftMethod {
   kNaiveSign,   // fixed-step RK4 with phi = -nu sign(beta'), sign(0) = 0 (what the paper did)
   kTanh,        // phi = -nu tanh(beta'/delta), adaptive Dormand-Prince
   kMoreauJean,  // first-order time-stepping, friction implicit in the new velocity (exact stick)
+};
+inline constexpr EnumName<SoftMethod> kSoftMethodNames[] = {
+    {SoftMethod::kFilippov, "filippov"},
+    {SoftMethod::kNaiveSign, "naive-sign"},
+    {SoftMethod::kTanh, "tanh"},
+    {SoftMethod::kMoreauJean, "moreau-jean"},
 };
 std::string_view ToString(SoftMethod m);
 SoftMethod ParseSoftMethod(std::string_view name);  // throws invalid_argument("method")

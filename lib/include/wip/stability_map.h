@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/basin.h"
 #include "wip/parallel.h"
 #include "wip/sweep.h"
@@ -16,11 +17,16 @@
 namespace wip {
 
 enum class MapMetric { kSpectralAbscissa, kHurwitz, kBasinArea };
+inline constexpr EnumName<MapMetric> kMapMetricNames[] = {
+    {MapMetric::kSpectralAbscissa, "spectral_abscissa"},
+    {MapMetric::kHurwitz, "hurwitz"},
+    {MapMetric::kBasinArea, "basin_area"},
+};
 std::string_view ToString(MapMetric m);
 MapMetric ParseMapMetric(std::string_view name);  // throws invalid_argument("metric")
 
 struct MapAxis {
-  SweepParameter parameter = SweepParameter::kK2;
+  Parameter parameter = Parameter::kK2;
   double lo = 0.0, hi = 1.0;
   int points = 50;  // >= 2
 };

@@ -7,22 +7,25 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/equilibria.h"
 #include "wip/parallel.h"
+#include "wip/parameter.h"
 #include "wip/separatrix.h"
 
 namespace wip {
 
-enum class SweepParameter { kK1, kK2, kK3, kH0, kEps, kZeta, kRho };
-std::string_view ToString(SweepParameter p);
-SweepParameter ParseSweepParameter(std::string_view name);  // throws invalid_argument("param")
-
 enum class SweepQuantity { kEquilibria, kArea, kThreshold };
+inline constexpr EnumName<SweepQuantity> kSweepQuantityNames[] = {
+    {SweepQuantity::kEquilibria, "equilibria"},
+    {SweepQuantity::kArea, "area"},
+    {SweepQuantity::kThreshold, "threshold"},
+};
 std::string_view ToString(SweepQuantity q);
 SweepQuantity ParseSweepQuantity(std::string_view name);  // throws invalid_argument("quantity")
 
 struct SweepOptions {
-  SweepParameter parameter = SweepParameter::kK1;
+  Parameter parameter = Parameter::kK1;
   double from = 0.5, to = 3.0;
   int steps = 50;  // number of values, >= 2
   SweepQuantity quantity = SweepQuantity::kEquilibria;
@@ -52,11 +55,5 @@ struct SweepSummary {
 
 SweepSummary Sweep(const Model& model, const Controller& controller, const SweepOptions& options,
                    const ProgressCallback& progress = {});
-
-// The model and controller with the sweep parameter set to `value`.
-// Throws wip::invalid_argument(field) unless `value` lies in the domain of parameter p (limits.h):
-// |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio].
-void RequireParameterValue(SweepParameter p, const std::string& field, double value);
-void ApplySweepValue(SweepParameter p, double value, Model* model, Controller* controller);
 
 }  // namespace wip

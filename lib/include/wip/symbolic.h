@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/model.h"
 
 namespace wip {
@@ -28,6 +29,12 @@ namespace wip {
 // The grounds a derivation covers: flat (z = 0), incline (z = eps), soft (flat with the rolling
 // resistance phi on the wheel, a slip branch phi = -nu sgn), curve (z = z(beta)).
 enum class SymbolicSurface { kFlat, kIncline, kSoft, kCurve };
+inline constexpr EnumName<SymbolicSurface> kSymbolicSurfaceNames[] = {
+    {SymbolicSurface::kFlat, "flat"},
+    {SymbolicSurface::kIncline, "incline"},
+    {SymbolicSurface::kSoft, "soft"},
+    {SymbolicSurface::kCurve, "curve"},
+};
 std::string_view ToString(SymbolicSurface surface);
 SymbolicSurface ParseSymbolicSurface(std::string_view name);  // throws invalid_argument("surface")
 
@@ -55,6 +62,13 @@ enum class Verdict {
   kInconsistent,  // contradicts another printed equation it claims to follow from
   kNotConserved,  // a conservation law whose derivative along the flow is not its stated rate,
                   // and that no single-term correction makes conserved
+};
+inline constexpr EnumName<Verdict> kVerdictNames[] = {
+    {Verdict::kAgrees, "agrees"},
+    {Verdict::kTypo, "typo"},
+    {Verdict::kWrong, "wrong"},
+    {Verdict::kInconsistent, "inconsistent"},
+    {Verdict::kNotConserved, "not_conserved"},
 };
 std::string_view ToString(Verdict verdict);
 

@@ -9,10 +9,12 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/enum_names.h"
 #include "wip/control.h"
 #include "wip/io.h"
 #include "wip/model.h"
 #include "wip/parallel.h"
+#include "wip/parameter.h"
 
 namespace wip {
 
@@ -22,11 +24,17 @@ enum class TuneObjective {
   kIse,     // minimise sum of int alpha^2 dtau from a set of initial tilts, within the limits
   kRobust,  // minimise the worst case of kDecay (or kIse) over ranges of zeta, rho, eps
 };
+inline constexpr EnumName<TuneObjective> kTuneObjectiveNames[] = {
+    {TuneObjective::kDecay, "decay"},
+    {TuneObjective::kBasin, "basin"},
+    {TuneObjective::kIse, "ise"},
+    {TuneObjective::kRobust, "robust"},
+};
 std::string_view ToString(TuneObjective o);
 TuneObjective ParseTuneObjective(std::string_view name);  // throws invalid_argument("objective")
 
 struct GainBound {
-  std::string name;  // k1, k2, k3 or h0
+  Parameter gain = Parameter::kK1;  // k1, k2, k3 or h0 (parameter.h kGainNames)
   double lo = 0.0, hi = 1.0;
 };
 GainBound ParseGainBound(const std::string& spec);  // NAME:LO:HI; throws invalid_argument("bound")

@@ -168,23 +168,10 @@ ex PidPolynomial(const LagrangeSystem& L) {
 
 namespace wip {
 
-std::string_view ToString(SymbolicSurface surface) {
-  switch (surface) {
-    case SymbolicSurface::kFlat: return "flat";
-    case SymbolicSurface::kIncline: return "incline";
-    case SymbolicSurface::kSoft: return "soft";
-    case SymbolicSurface::kCurve: return "curve";
-  }
-  return "?";
-}
+std::string_view ToString(SymbolicSurface surface) { return NameIn(kSymbolicSurfaceNames, surface); }
 
 SymbolicSurface ParseSymbolicSurface(std::string_view name) {
-  if (name == "flat") return SymbolicSurface::kFlat;
-  if (name == "incline") return SymbolicSurface::kIncline;
-  if (name == "soft") return SymbolicSurface::kSoft;
-  if (name == "curve") return SymbolicSurface::kCurve;
-  throw invalid_argument("surface", fmt::format("surface = '{}' is unknown: allowed flat, incline, "
-                                                "soft, curve", name));
+  return ValueIn(kSymbolicSurfaceNames, "surface", name);
 }
 
 }  // namespace wip

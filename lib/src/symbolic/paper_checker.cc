@@ -472,16 +472,7 @@ namespace wip {
 
 using namespace symbolic_detail;  // the layer's shared parts (symbolic_internal.h)
 
-std::string_view ToString(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::kAgrees: return "agrees";
-    case Verdict::kTypo: return "typo";
-    case Verdict::kWrong: return "wrong";
-    case Verdict::kInconsistent: return "inconsistent";
-    case Verdict::kNotConserved: return "not_conserved";
-  }
-  return "?";
-}
+std::string_view ToString(Verdict verdict) { return NameIn(kVerdictNames, verdict); }
 
 std::string PaperVerdict::name() const { return part.empty() ? label : label + " (" + part + ")"; }
 

@@ -1,0 +1,49 @@
+// The scalar parameters of a model and its controller, one type for everything that varies one:
+// sweeps, stability maps, folds and tuning bounds. Get and Apply are the one place a parameter is
+// read from or written into a Model and a Controller.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "wip/control.h"
+#include "wip/enum_names.h"
+#include "wip/model.h"
+
+namespace wip {
+
+enum class Parameter { kK1, kK2, kK3, kH0, kEps, kZeta, kRho };
+inline constexpr EnumName<Parameter> kParameterNames[] = {
+    {Parameter::kK1, "k1"},   {Parameter::kK2, "k2"},     {Parameter::kK3, "k3"},
+    {Parameter::kH0, "h0"},   {Parameter::kEps, "eps"},   {Parameter::kZeta, "zeta"},
+    {Parameter::kRho, "rho"},
+};
+// The gains: what a tuning bound may name.
+inline constexpr EnumName<Parameter> kGainNames[] = {
+    {Parameter::kK1, "k1"}, {Parameter::kK2, "k2"}, {Parameter::kK3, "k3"}, {Parameter::kH0, "h0"}};
+// The parameters of the stationary function G (ERRATA.md 2.4), along which folds exist: k2 moves
+// no equilibrium and k3 only the integral state.
+inline constexpr EnumName<Parameter> kFoldParameterNames[] = {
+    {Parameter::kK1, "k1"}, {Parameter::kH0, "h0"}, {Parameter::kEps, "eps"},
+    {Parameter::kZeta, "zeta"}, {Parameter::kRho, "rho"}};
+
+std::string_view ToString(Parameter p);
+// Throws invalid_argument(field) naming the allowed parameters.
+Parameter ParseParameter(std::string_view field, std::string_view name);
+bool IsGain(Parameter p);
+bool EntersStationaryFunction(Parameter p);  // a fold parameter: k1, h0, eps, zeta, rho
+
+// A gain's value in, or written into, a gain set; throws invalid_argument("parameter") for a
+// parameter that is not a gain.
+double GainOf(Parameter gain, const Gains& gains);
+void SetGain(Parameter gain, double value, Gains* gains);
+
+// The value of p in the model and controller (eps: the slope angle of a straight path).
+double Get(Parameter p, const Model& model, const Controller& controller);
+// The model and controller with p set to `value` (eps makes the ground an incline).
+void Apply(Parameter p, double value, Model* model, Controller* controller);
+// Throws wip::invalid_argument(field) unless `value` lies in the domain of p (limits.h):
+// |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio].
+void RequireParameterValue(Parameter p, const std::string& field, double value);
+
+}  // namespace wip

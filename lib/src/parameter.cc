@@ -1,0 +1,81 @@
+// The scalar parameters (parameter.h): names, domains, and reading and writing them.
+#include "wip/parameter.h"
+
+#include <cmath>
+
+#include "wip/error.h"
+#include "wip/limits.h"
+
+namespace wip {
+
+std::string_view ToString(Parameter p) { return NameIn(kParameterNames, p); }
+
+Parameter ParseParameter(std::string_view field, std::string_view name) {
+  return ValueIn(kParameterNames, field, name);
+}
+
+bool IsGain(Parameter p) { return NameIn(kGainNames, p) != "?"; }
+
+bool EntersStationaryFunction(Parameter p) { return NameIn(kFoldParameterNames, p) != "?"; }
+
+namespace {
+void RequireGain(Parameter p) {
+  if (!IsGain(p)) {
+    throw invalid_argument("parameter", "parameter = " + std::string(ToString(p)) +
+                                            " is not a gain: allowed " + AllowedNames(kGainNames));
+  }
+}
+}  // namespace
+
+double GainOf(Parameter gain, const Gains& g) {
+  RequireGain(gain);
+  return gain == Parameter::kK1 ? g.k1 : gain == Parameter::kK2 ? g.k2
+                                       : gain == Parameter::kK3 ? g.k3 : g.h0;
+}
+
+void SetGain(Parameter gain, double value, Gains* g) {
+  RequireGain(gain);
+  (gain == Parameter::kK1 ? g->k1 : gain == Parameter::kK2 ? g->k2
+                                  : gain == Parameter::kK3 ? g->k3 : g->h0) = value;
+}
+
+double Get(Parameter p, const Model& model, const Controller& controller) {
+  switch (p) {
+    case Parameter::kK1:
+    case Parameter::kK2:
+    case Parameter::kK3:
+    case Parameter::kH0: return GainOf(p, controller.gains);
+    case Parameter::kEps: return model.eps();
+    case Parameter::kZeta: return model.zeta();
+    case Parameter::kRho: return model.rho();
+  }
+  return 0.0;
+}
+
+void Apply(Parameter p, double value, Model* model, Controller* controller) {
+  switch (p) {
+    case Parameter::kK1:
+    case Parameter::kK2:
+    case Parameter::kK3:
+    case Parameter::kH0: SetGain(p, value, &controller->gains); break;
+    case Parameter::kEps: *model = model->WithSurface(Incline{value}); break;
+    case Parameter::kZeta: *model = model->WithParams(Params(value, model->rho())); break;
+    case Parameter::kRho: *model = model->WithParams(Params(model->zeta(), value)); break;
+  }
+}
+
+void RequireParameterValue(Parameter p, const std::string& field, double value) {
+  switch (p) {
+    case Parameter::kK1:
+    case Parameter::kK2:
+    case Parameter::kK3:
+    case Parameter::kH0: RequireMagnitude(field, value, limits::kMaxGain); break;
+    case Parameter::kEps: RequireInRange(field, value, -M_PI / 2, M_PI / 2, false, false); break;
+    case Parameter::kZeta:
+    case Parameter::kRho:
+      RequireInRange(field, value, limits::kMinRatio, limits::kMaxRatio, true, true);
+      break;
+  }
+}
+
+}  // namespace wip
