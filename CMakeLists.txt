@@ -27,7 +27,7 @@ if(WIP_WERROR)
 endif()
 if(WIP_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized misfires on std::variant moves once the sanitizers instrument
-  # them (seen in soft.cc); the Release build keeps the warning as an error.
+  # them (seen in lib/src/soft/); the Release build keeps the warning as an error.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
                       -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)

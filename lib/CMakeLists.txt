@@ -23,7 +23,10 @@ add_library(wip
   src/routh_hurwitz.cc
   src/stability_map.cc
   src/tuning.cc
-  src/soft.cc
+  src/soft/model.cc
+  src/soft/integrators.cc
+  src/soft/equilibria.cc
+  src/soft/cycle.cc
   src/study.cc
   src/toml_reader.cc
   src/report.cc

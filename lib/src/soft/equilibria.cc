@@ -1,0 +1,113 @@
+// Fixed points of the soft model (soft.h): branch and blocked-wheel equilibria, the inclusion check.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "wip/certify.h"
+#include "wip/dynamics.h"
+#include "wip/equilibria.h"
+#include "wip/error.h"
+#include "wip/interval.h"
+#include "wip/soft.h"
+
+namespace wip {
+
+// ---- analysis -------------------------------------------------------------------------------
+
+std::vector<BranchEquilibrium> BranchEquilibria(const Model& model, const Controller& controller,
+                                                int branch) {
+  if (branch != 1 && branch != -1) {
+    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed +1, -1",
+                                                 branch));
+  }
+  EquilibriaOptions o;
+  o.phi = -model.nu() * branch;
+  o.lo = -M_PI / 2;
+  o.hi = M_PI / 2;
+  const Model flat = model.WithSurface(Flat{});
+  std::vector<BranchEquilibrium> out;
+  for (const Equilibrium& e : FindEquilibria(flat, controller, o).equilibria) {
+    BranchEquilibrium b;
+    b.equilibrium = e;
+    b.is_virtual = e.beta_ddot * branch < 0;
+    out.push_back(b);
+  }
+  return out;
+}
+
+std::vector<std::complex<double>> BlockedWheelEigenvalues(const Model& model,
+                                                          const Controller& controller,
+                                                          double alpha) {
+  const Flow f = Flow::Of(model, controller);
+  // alpha'' = sin a - c_a (k1 a + k2 a'): [[0, 1], [cos a - c_a k1, -c_a k2]]
+  const double j21 = std::cos(alpha) - f.c_a * controller.gains.k1;
+  const double j22 = -f.c_a * controller.gains.k2;
+  const std::complex<double> disc = std::sqrt(std::complex<double>(j22 * j22 + 4 * j21));
+  return {(j22 + disc) / 2.0, (j22 - disc) / 2.0};
+}
+
+std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
+                                                       const Controller& controller) {
+  const Flow f = Flow::Of(model, controller);
+  const double k1 = controller.gains.k1;
+  // g(a) = sin a - c_a k1 a, enclosed with g' and g'' for the certified search.
+  const double c_a = f.c_a;
+  const EnclosedFunction g = [c_a, k1](const Enclosure& e) {
+    const Interval a = ToInterval(e);
+    const Interval gain = Interval(c_a) * k1;
+    return TaylorEnclosure{ToEnclosure(sin(a) - gain * a), ToEnclosure(cos(a) - gain),
+                           ToEnclosure(-sin(a))};
+  };
+  const RootCertificate proof = CertifyRoots(g, -M_PI, M_PI);
+  std::vector<BlockedEquilibrium> out;
+  auto add = [&](double root, const Enclosure& enclosure, bool certified) {
+    BlockedEquilibrium b;
+    b.alpha = root;
+    b.enclosure = enclosure;
+    b.certified = certified;
+    b.required_friction = std::fabs(f.c_b * k1 * root);
+    b.sticks = b.required_friction <= model.nu();
+    b.eigenvalues = BlockedWheelEigenvalues(model, controller, root);
+    out.push_back(b);
+  };
+  const auto point = [&](double a) {
+    return std::make_pair(std::sin(a) - f.c_a * k1 * a, std::cos(a) - f.c_a * k1);
+  };
+  for (const CertifiedRoot& r : proof.roots) add(Polish(r.enclosure, r.value, point), r.enclosure, true);
+  for (const Enclosure& u : proof.undecided) {  // a double root where g may vanish: kept, flagged
+    const Enclosure gm = g({u.mid(), u.mid()}).f;
+    if (gm.lo <= 0.0 && 0.0 <= gm.hi) add(u.mid(), u, false);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.alpha < y.alpha; });
+  return out;
+}
+
+InclusionCheck CheckBranchFixedPoint(const Model& model, const Controller& controller) {
+  InclusionCheck r;
+  const Flow f = Flow::Of(model, controller);
+  const double nu = model.nu();
+  const double s = f.p + f.q;
+  r.A_branch = controller.gains.k3 != 0.0 ? nu / (2 * s * controller.gains.k3) : 0.0;  // A^+
+  const State st{0.0, 0.0, 0.0, 0.0, r.A_branch};
+  const double fr = HoldingFriction(model, controller, st);
+  r.f_over_nu = nu > 0 ? fr / nu : NAN;
+  r.slip_beta_ddot = (fr - nu) / SoftDeterminant(model, 0.0);
+  const double h = Torque(f, 0.0, 0.0, r.A_branch);
+  r.stick_alpha_ddot = -f.c_a * h;
+  r.equilibrium_of_inclusion = std::fabs(r.slip_beta_ddot) < 1e-14 && std::fabs(r.stick_alpha_ddot) < 1e-14;
+  // Blocked-wheel dynamics (alpha, alpha', A): alpha'' = sin a - c_a (k1 a + k2 a' + k3 A).
+  Eigen::Matrix3d J;
+  J << 0, 1, 0, 1 - f.c_a * f.k1, -f.c_a * f.k2, -f.c_a * f.k3, 1, 0, 0;
+  Eigen::EigenSolver<Eigen::Matrix3d> es(J, false);
+  for (int i = 0; i < 3; ++i) r.stick_roots.push_back(es.eigenvalues()[i]);
+  std::sort(r.stick_roots.begin(), r.stick_roots.end(),
+            [](const auto& a, const auto& b) { return a.real() > b.real(); });
+  return r;
+}
+
+}  // namespace wip

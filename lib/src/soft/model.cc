@@ -1,0 +1,96 @@
+// The soft-ground model (soft.h): its methods and options, the friction law f, D, the initial mode.
+#include "soft_internal.h"
+
+#include <cmath>
+#include <string_view>
+
+#include <ceres/jet.h>
+#include <fmt/format.h>
+
+#include "wip/dynamics.h"
+#include "wip/error.h"
+#include "wip/limits.h"
+
+namespace wip {
+
+std::string_view ToString(SoftMethod m) {
+  switch (m) {
+    case SoftMethod::kFilippov: return "filippov";
+    case SoftMethod::kNaiveSign: return "naive-sign";
+    case SoftMethod::kTanh: return "tanh";
+    case SoftMethod::kMoreauJean: return "moreau-jean";
+  }
+  return "?";
+}
+
+SoftMethod ParseSoftMethod(std::string_view name) {
+  for (SoftMethod m : {SoftMethod::kFilippov, SoftMethod::kNaiveSign, SoftMethod::kTanh,
+                       SoftMethod::kMoreauJean}) {
+    if (name == ToString(m)) return m;
+  }
+  throw invalid_argument("method", fmt::format("method = '{}' is unknown on soft ground: allowed "
+                                               "filippov, naive-sign, tanh, moreau-jean", name));
+}
+
+void SoftOptions::Validate() const {
+  limits::RequireRunLength("tau", tau_end);
+  RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
+  RequireInRange("atol", atol, 1e-300, 1.0, true, true);
+  RequireInRange("step", step, tau_end * 1e-12, tau_end, true, true);
+  RequireInRange("delta", delta, 1e-12, 1.0, true, true);
+  if (max_steps < 1) throw invalid_argument("max_steps", "max_steps is not positive: allowed >= 1");
+  if (method == SoftMethod::kNaiveSign || method == SoftMethod::kMoreauJean) {
+    const double floor = tau_end / static_cast<double>(max_steps);  // the fixed steps are bounded
+    if (step < floor) {
+      throw invalid_argument("step", fmt::format("step = {:g} gives {:.3g} fixed steps over tau = {:g}: "
+                                                 "allowed step >= tau / {} = {:g}", step,
+                                                 tau_end / step, tau_end, max_steps, floor));
+    }
+  }
+  limits::RequireOutputSpacing("dt_out", dt_out, tau_end);
+  if (dt_out > 0.0) limits::RequireMemory("dt_out", (tau_end / dt_out + 1.0) * limits::kBytesPerRow);
+  RequirePositive("fall_angle", fall_angle);
+  RequirePositive("hysteresis", hysteresis);
+  if (zeno_switches < 2) throw invalid_argument("zeno_switches", "zeno_switches must be >= 2");
+  RequirePositive("zeno_window", zeno_window);
+  if (kicks) {
+    RequireInRange("noise", kicks->amplitude, 0.0, 10.0, true, true);
+    RequireInRange("kick_interval", kicks->interval, tau_end / limits::kMaxRows, tau_end, true, true);
+    RequireInRange("kick_start", kicks->start, 0.0, limits::kMaxTau, true, true);
+  }
+}
+
+namespace soft_detail {
+
+// df/dtau along the stick flow, exact through a Jet.
+double FrictionRate(const Flow& f, const Vec& y) {
+  using Jet = ceres::Jet<double, 1>;
+  const double h = Torque(f, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+  const double alpha_ddot = std::sin(y[kAlpha]) - f.c_a * h;
+  Jet a(y[kAlpha], 0), ad(y[kAlphaDot], 0), A(y[kIntegral], 0);
+  a.v[0] = y[kAlphaDot];
+  ad.v[0] = alpha_ddot;
+  A.v[0] = y[kAlpha];
+  return Friction<Jet>(f, a, ad, A).v[0];
+}
+
+}  // namespace soft_detail
+
+using namespace soft_detail;  // the soft model's shared parts (soft_internal.h)
+
+double HoldingFriction(const Model& model, const Controller& controller, const State& st) {
+  return Friction(Flow::Of(model, controller), st.alpha, st.alpha_dot, st.A);
+}
+
+double SoftDeterminant(const Model& model, double alpha) {
+  const double s = std::sin(alpha);
+  return model.rho() * (2.0 + model.zeta() * s * s);
+}
+
+int InitialMode(const Model& model, const Controller& controller, const State& st) {
+  if (st.beta_dot != 0.0) return Sgn(st.beta_dot);
+  const double f = HoldingFriction(model, controller, st);
+  return std::fabs(f) <= model.nu() ? 0 : Sgn(f);
+}
+
+}  // namespace wip
