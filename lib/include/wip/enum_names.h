@@ -36,15 +36,17 @@ std::string AllowedNames(const EnumName<E> (&table)[N], std::string_view separat
   return out;
 }
 
-// The value named `name`; throws invalid_argument(field, "FIELD = 'NAME' is unknown: allowed
-// a, b, c") otherwise.
+// The value named `name`; throws invalid_argument(field, "FIELD = 'NAME' is unknown[ WHERE]:
+// allowed a, b, c") otherwise (`where`: " on soft ground", say).
 template <typename E, std::size_t N>
-E ValueIn(const EnumName<E> (&table)[N], std::string_view field, std::string_view name) {
+E ValueIn(const EnumName<E> (&table)[N], std::string_view field, std::string_view name,
+          std::string_view where = "") {
   for (const EnumName<E>& e : table) {
     if (e.name == name) return e.value;
   }
   throw invalid_argument(std::string(field), std::string(field) + " = '" + std::string(name) +
-                                                 "' is unknown: allowed " + AllowedNames(table));
+                                                 "' is unknown" + std::string(where) +
+                                                 ": allowed " + AllowedNames(table));
 }
 
 }  // namespace wip

@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include "../roots.h"
-#include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
+
+#include "../integrate/adaptive.h"
 
 #include "wip/dynamics.h"
 #include "wip/error.h"
@@ -60,61 +60,48 @@ struct EventSpec {
   std::function<double(const Vec&)> g;
 };
 
+// The termination of a run whose phase the engine could not finish: the step budget, a step-size
+// underflow or a non-finite state; none when the phase reached its end or an event.
+std::optional<Termination> EngineFailure(detail::Stop stop) {
+  switch (stop) {
+    case detail::Stop::kMaxSteps: return Termination::kMaxSteps;
+    case detail::Stop::kUnderflow: return Termination::kStepSizeUnderflow;
+    case detail::Stop::kNonFinite: return Termination::kNonFinite;
+    case detail::Stop::kEnd:
+    case detail::Stop::kObserver: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 struct PhaseEnd {
   double t;
   Vec x;
-  int event = -1;  // id of the event that ended the phase; -1: reached t_end
+  detail::Stop stop = detail::Stop::kEnd;  // kObserver: an event ended the phase
+  int event = -1;                          // the id of that event
 };
 
-// Integrates one phase of a mode with Dormand-Prince dense output until t_end or the earliest
-// event; samples the trajectory on the global output grid.
+// Integrates one phase of a mode on the integration engine (Dormand-Prince with dense output)
+// until t_end or the earliest event; samples the trajectory on the global output grid. The step
+// size and the step budget carry over from phase to phase.
 class PhaseRunner {
  public:
-  PhaseRunner(const SoftOptions& o, SoftSummary* s) : o_(o), s_(s) {}
+  PhaseRunner(const SoftOptions& o, SoftSummary* s) : o_(o), s_(s) { st_.max_steps = o.max_steps; }
 
   template <typename System>
   PhaseEnd Run(const System& sys, double t, Vec x, double t_end, const std::vector<EventSpec>& ev,
                int mode) {
-    using Stepper = odeint::runge_kutta_dopri5<Vec>;
-    using Checker = odeint::default_error_checker<double, odeint::array_algebra,
-                                                  odeint::default_operations>;
-    odeint::controlled_runge_kutta<Stepper> c{Checker(o_.atol, o_.rtol)};
-    Vec dxdt, x_new, dxdt_new;
-    sys(x, dxdt, t);
+    detail::Dopri5<Vec> stepper(o_.atol, o_.rtol);
     std::vector<double> g0(ev.size());
     for (size_t i = 0; i < ev.size(); ++i) g0[i] = ev[i].g(x);
-    while (t < t_end) {
-      if (s_->steps >= o_.max_steps) return {t, x, -2};
-      double h = std::min(dt_, t_end - t);
-      const bool clipped = h < dt_;
-      double tt = t;
-      if (c.try_step(sys, x, dxdt, tt, x_new, dxdt_new, h) != odeint::success) {
-        ++s_->rejected;
-        dt_ = h;
-        if (dt_ < 1e-15 * std::max(1.0, t)) return {t, x, -3};
-        continue;
-      }
-      ++s_->steps;
-      if (!clipped) dt_ = h;
-      if (tt > t_end) tt = t_end;
-      auto interpolate = [&](double at, Vec& out) {
-        c.stepper().calc_state(at, out, x, dxdt, t, x_new, dxdt_new, tt);
-      };
+    PhaseEnd end;
+    auto observer = [&](double t0, const Vec&, double t1, const Vec& x1, auto& interpolate) {
       int first = -1;
-      double t_event = tt;
+      double t_event = t1;
       for (size_t i = 0; i < ev.size(); ++i) {
-        const double g1 = ev[i].g(x_new);
+        const double g1 = ev[i].g(x1);
         const bool crossed = ev[i].direction > 0 ? (g0[i] < 0 && g1 >= 0) : (g0[i] > 0 && g1 <= 0);
         if (crossed) {
-          double root = tt;
-          if (g1 != 0.0) {
-            auto fn = [&](double at) {
-              Vec y;
-              interpolate(at, y);
-              return ev[i].g(y);
-            };
-            root = detail::BracketRoot(fn, t, tt, g0[i], g1).hi;  // the side past the crossing
-          }
+          const double root = detail::LocateEvent<Vec>(ev[i].g, t0, t1, g0[i], g1, interpolate);
           if (first < 0 || root < t_event) {
             first = static_cast<int>(i);
             t_event = root;
@@ -122,18 +109,22 @@ class PhaseRunner {
         }
         g0[i] = g1;
       }
-      const double t_stop = first >= 0 ? t_event : tt;
-      Sample(t, t_stop, tt, x_new, interpolate, mode);
-      if (first >= 0) {
-        Vec xe;
-        if (t_event >= tt) xe = x_new; else interpolate(t_event, xe);
-        return {t_event, xe, ev[first].id};
-      }
-      t = tt;
-      x = x_new;
-      dxdt = dxdt_new;
+      Sample(t0, first >= 0 ? t_event : t1, t1, x1, interpolate, mode);
+      if (first < 0) return false;
+      end.t = t_event;
+      if (t_event >= t1) end.x = x1; else interpolate(t_event, end.x);
+      end.event = ev[first].id;
+      return true;
+    };
+    const detail::Stop stop = detail::Integrate(stepper, sys, t, x, t_end, st_, observer);
+    s_->steps = st_.steps;
+    s_->rejected = st_.rejected;
+    end.stop = stop;
+    if (stop != detail::Stop::kObserver) {
+      end.t = t;
+      end.x = x;
     }
-    return {t, x, -1};
+    return end;
   }
 
   // Output on the global grid k * dt_out for t in (t0, t1].
@@ -162,7 +153,7 @@ class PhaseRunner {
  private:
   const SoftOptions& o_;
   SoftSummary* s_;
-  double dt_ = 1e-3;
+  detail::StepState st_{1e-3};
   double next_out_ = 0.0;
   long out_index_ = 0;
 };
@@ -209,7 +200,7 @@ class KickSource {
   long count_ = 0;
 };
 
-enum EventId { kBetaDotZero = 0, kFrictionUp, kFrictionDown, kFallUp, kFallDown, kHystUp, kHystDown, kSpeed };
+enum EventId { kPhaseEnd = -1, kBetaDotZero = 0, kFrictionUp, kFrictionDown, kFallUp, kFallDown, kHystUp, kHystDown, kSpeed };
 
 // One event-driven (Filippov) run: the state its phases share. Each phase integrates one mode
 // until the earliest of its events (PhaseEvents), a kick or the horizon; OnEvent applies what
@@ -238,17 +229,12 @@ class FilippovRun {
       }
       t = end.t;
       y = end.x;
-      if (end.event == -2) {
-        s.termination = Termination::kMaxSteps;
+      if (const std::optional<Termination> why = EngineFailure(end.stop)) {
+        s.termination = *why;
         break;
       }
-      if (end.event == -3) {
-        s.termination = Termination::kStepSizeUnderflow;
-        break;
-      }
-      OnEvent(end.event);
+      if (!OnEvent(end.stop == detail::Stop::kObserver ? end.event : kPhaseEnd)) break;
     }
-    if (t > o.tau_end) t = s.events.empty() ? o.tau_end : s.events.back().tau;
     s.final = ToState(y);
     s.final_mode = mode;
     s.tau_final = std::min(t, o.tau_end);
@@ -302,10 +288,10 @@ class FilippovRun {
   }
 
   // What the event that ended a phase (at t, y) does: a kick, a fall, the motor limit, a
-  // hysteresis switch, or a mode change.
-  void OnEvent(int event) {
+  // hysteresis switch, or a mode change; false when the run ends there.
+  bool OnEvent(int event) {
     switch (event) {
-      case -1:  // phase end: the horizon, or a kick
+      case kPhaseEnd:  // the horizon, or a kick
         if (t >= kicks.next() && t < o.tau_end) {
           kicks.Apply(&y);
           if (mode == 0 && y[kBetaDot] != 0.0) {
@@ -321,13 +307,11 @@ class FilippovRun {
       case kFallDown:
         s.events.push_back({t, EventKind::kFall, mode, ToState(y)});
         s.termination = Termination::kFell;
-        t = o.tau_end + 1;  // leave the loop
-        break;
+        return false;
       case kSpeed:
         s.events.push_back({t, EventKind::kMotorLimit, mode, ToState(y)});
         s.termination = Termination::kMotorLimit;
-        t = o.tau_end + 1;
-        break;
+        return false;
       case kHystUp:
         hyst.direction = 1;
         s.switches.push_back({t, 1});
@@ -365,6 +349,7 @@ class FilippovRun {
       default:
         break;
     }
+    return true;
   }
 
   void Record(EventKind kind, int after) {
@@ -466,11 +451,11 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
     if (end.event == kHystUp || end.event == kHystDown) {
       hyst.direction = end.event == kHystUp ? 1 : -1;
       s.switches.push_back({t, hyst.direction});
-    } else if (end.event == -1 && t >= kicks.next() && t < o.tau_end) {
-      kicks.Apply(&y);
-    } else if (end.event < -1) {
-      s.termination = end.event == -2 ? Termination::kMaxSteps : Termination::kStepSizeUnderflow;
+    } else if (const std::optional<Termination> why = EngineFailure(end.stop)) {
+      s.termination = *why;
       break;
+    } else if (end.stop == detail::Stop::kEnd && t >= kicks.next() && t < o.tau_end) {
+      kicks.Apply(&y);
     }
   }
   s.final = ToState(y);

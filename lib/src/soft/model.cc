@@ -13,23 +13,10 @@
 
 namespace wip {
 
-std::string_view ToString(SoftMethod m) {
-  switch (m) {
-    case SoftMethod::kFilippov: return "filippov";
-    case SoftMethod::kNaiveSign: return "naive-sign";
-    case SoftMethod::kTanh: return "tanh";
-    case SoftMethod::kMoreauJean: return "moreau-jean";
-  }
-  return "?";
-}
+std::string_view ToString(SoftMethod m) { return NameIn(kSoftMethodNames, m); }
 
 SoftMethod ParseSoftMethod(std::string_view name) {
-  for (SoftMethod m : {SoftMethod::kFilippov, SoftMethod::kNaiveSign, SoftMethod::kTanh,
-                       SoftMethod::kMoreauJean}) {
-    if (name == ToString(m)) return m;
-  }
-  throw invalid_argument("method", fmt::format("method = '{}' is unknown on soft ground: allowed "
-                                               "filippov, naive-sign, tanh, moreau-jean", name));
+  return ValueIn(kSoftMethodNames, "method", name, " on soft ground");
 }
 
 void SoftOptions::Validate() const {
