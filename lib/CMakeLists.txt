@@ -51,9 +51,9 @@ target_include_directories(wip PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_features(wip PUBLIC cxx_std_17)
 target_compile_definitions(wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
+# No public header includes Eigen, Ceres, Boost.Odeint, NLopt or GiNaC: they are private.
 target_link_libraries(wip
-  PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads
+  PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads
           PkgConfig::GINAC)
 
 include(GNUInstallDirs)

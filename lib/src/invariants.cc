@@ -8,11 +8,6 @@
 
 namespace wip {
 
-double DampingWeight(const Model& m, const double alpha) {
-  const Coefficients& k = m.coefficients();
-  return k.p * std::cos(alpha - k.sigma * m.eps()) + k.q;
-}
-
 double PathHeight(const Model& m, const double beta) {
   const double rho = m.rho();
   if (const Curve* curve = m.curve()) {

@@ -104,7 +104,6 @@ SeparatrixLoop MakeLoop(const Model& m, const Gains& g, double saddle, double ce
   const double h = (b - a) / n;
   const auto r = boost::math::tools::brent_find_minima(neg, std::max(a, best_x - h),
                                                        std::min(b, best_x + h), 52);
-  loop.alpha_at_max = r.first;
   loop.alpha_dot_max = std::sqrt(std::max(0.0, -r.second));
   return loop;
 }

@@ -154,8 +154,8 @@ std::array<double, 2> Robust(const Model& m, const Controller& c, const TuneOpti
   return worst;
 }
 
-}  // namespace
-
+// The objective and constraint as Tune evaluates them: {objective, constraint}; throws nothing
+// (a failure gives {inf, inf}).
 std::array<double, 2> EvaluateTuneObjective(const Model& model, const Controller& controller,
                                             const TuneOptions& options) {
   try {
@@ -169,6 +169,8 @@ std::array<double, 2> EvaluateTuneObjective(const Model& model, const Controller
   }
   return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
 }
+
+}  // namespace
 
 CsvTable TuneSummary::HistoryTable() const {
   CsvTable t({"index", "phase", "k1", "k2", "k3", "h0", "objective", "constraint", "feasible",

@@ -61,14 +61,6 @@ T ConservationLawRate(const Model& m, const Gains& g, const T& alpha, const T& a
   return ConservationLawRate(Flow::Of(m, Controller{g, {}, {}}), alpha, alpha_dot);
 }
 
-// f(alpha) = p cos th + q, the damping weight of the rate.
-double DampingWeight(const Model& m, double alpha);
-
-// The pendulum energy E = alpha'^2/2 + cos alpha of the zeta -> 0 limit (ERRATA row 8, 11).
-inline double PendulumEnergy(double alpha, double alpha_dot) {
-  return 0.5 * alpha_dot * alpha_dot + std::cos(alpha);
-}
-
 // Height of the wheel-centre path in units of l: Y(beta) = int_0^beta rho sin z(b) db
 // (closed form on straight paths, Gauss-Kronrod quadrature on a curve).
 double PathHeight(const Model& m, double beta);

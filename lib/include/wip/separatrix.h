@@ -33,7 +33,6 @@ struct SeparatrixLoop {
   bool closes_in_range = false;  // the turning point lies inside the analysis interval
   double area = 0.0;           // 2 int sqrt((E_s - V)/(1 + zeta/2 sin^2 th)) dalpha (tanh-sinh)
   double alpha_dot_max = 0.0;  // largest |alpha'| on the curve
-  double alpha_at_max = 0.0;
   bool bounds_region = false;  // the smaller loop: the boundary of the stability region
 };
 

@@ -89,9 +89,4 @@ struct TuneSummary {
 TuneSummary Tune(const Model& model, const Controller& controller, const TuneOptions& options,
                  const ProgressCallback& progress = {});
 
-// The objective and constraint as Tune evaluates them (for tests and for reports):
-// returns {objective, constraint}; throws nothing (a failure gives {inf, inf}).
-std::array<double, 2> EvaluateTuneObjective(const Model& model, const Controller& controller,
-                                            const TuneOptions& options);
-
 }  // namespace wip
