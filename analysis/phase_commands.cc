@@ -124,17 +124,9 @@ int RunEquilibria(const EquilibriaArgs& a) {
   const EquilibriaSummary s = FindEquilibria(r.model, r.controller, o);
   const double k1_star = K1Threshold(r.model);
   std::vector<json> folds;
-  Gains pd = r.controller.gains;
-  pd.k3 = 0.0;
-  if (r.model.eps() != 0.0) {
-    for (const Fold& f : FindFolds(r.model, pd, Parameter::kK1, 0.0, 4 * k1_star + 1, 100)) {
-      folds.push_back(FoldJson(f, "k1"));
-    }
-  }
-  for (const Fold& f : FindFolds(r.model.WithSurface(Flat{}), pd, Parameter::kEps, 0.0,
-                                 M_PI / 2 - 1e-6, 100)) {
-    folds.push_back(FoldJson(f, "eps"));
-  }
+  const ThresholdFolds thresholds = FindThresholdFolds(r.model, r.controller.gains);
+  for (const Fold& f : thresholds.k1) folds.push_back(FoldJson(f, "k1"));
+  for (const Fold& f : thresholds.eps) folds.push_back(FoldJson(f, "eps"));
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "type", "re1", "im1", "re2", "im2", "energy", "beta_ddot", "tangent",
                 "enclosure_lo", "enclosure_hi", "certified"},
@@ -261,23 +253,18 @@ int RunSeparatrix(const SeparatrixArgs& a) {
 // ---- basin --------------------------------------------------------------------------------
 struct BasinArgs {
   ModelOptions model;
-  std::string grid = "100x100", alpha = "-1.5:1.5", alpha_dot = "-1.5:1.5";
-  double tau = 200.0, rtol = 1e-8, atol = 1e-10, caught_radius = 1e-3, fall_angle = M_PI / 2;
-  int threads = 0;
+  BasinOptions options;  // the library's defaults; --tau, --rtol, ... bind into its fields
+  std::string grid = fmt::format("{}x{}", options.alpha_points, options.alpha_dot_points);
+  std::string alpha = fmt::format("{:g}:{:g}", options.alpha_lo, options.alpha_hi);
+  std::string alpha_dot = fmt::format("{:g}:{:g}", options.alpha_dot_lo, options.alpha_dot_hi);
 };
 
 int RunBasin(const BasinArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
-  BasinOptions o;
+  BasinOptions o = a.options;
   std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid, limits::kMaxAxisPoints);
   std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
   std::tie(o.alpha_dot_lo, o.alpha_dot_hi) = ParseRange("alpha_dot", a.alpha_dot);
-  o.fate.tau_end = a.tau;
-  o.fate.rtol = a.rtol;
-  o.fate.atol = a.atol;
-  o.fate.caught_radius = a.caught_radius;
-  o.fate.fall_angle = a.fall_angle;
-  o.threads = a.threads;
   BasinSummary s;
   {
     ProgressBar bar("basin");
@@ -287,7 +274,8 @@ int RunBasin(const BasinArgs& a) {
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "alpha_dot", "fate"},
                {CommandProvenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",
-                                                     a.grid, a.tau, a.rtol, a.atol)});
+                                                     a.grid, o.fate.tau_end, o.fate.rtol,
+                                                     o.fate.atol)});
     for (size_t row = 0; row < s.alpha_dots.size(); ++row) {
       for (size_t col = 0; col < s.alphas.size(); ++col) {
         t.AddTextRow({FormatNumber(s.alphas[col]), FormatNumber(s.alpha_dots[row]),
@@ -319,20 +307,15 @@ int RunBasin(const BasinArgs& a) {
 // ---- sweep --------------------------------------------------------------------------------
 struct SweepArgs {
   ModelOptions model;
-  std::string param = "k1", quantity = "equilibria";
-  double from = 0.5, to = 3.0;
-  int steps = 51, threads = 0;
+  SweepOptions options;  // the library's defaults; --from, --to, --steps, --threads bind into it
+  std::string param{ToString(options.parameter)}, quantity{ToString(options.quantity)};
 };
 
 int RunSweep(const SweepArgs& a) {
   const Resolved r = Resolve(a.model, kPhasePlaneGains);
-  SweepOptions o;
+  SweepOptions o = a.options;
   o.parameter = ParseParameter("param", a.param);
   o.quantity = ParseSweepQuantity(a.quantity);
-  o.from = a.from;
-  o.to = a.to;
-  o.steps = a.steps;
-  o.threads = a.threads;
   SweepSummary s;
   {
     ProgressBar bar("sweep");
@@ -496,12 +479,13 @@ void RegisterPhaseCommands(CLI::App& app, Runner* runner) {
     sub->add_option("--grid", args->grid, "NxM: alpha points x alpha-dot points")->capture_default_str();
     sub->add_option("--alpha", args->alpha, "LO:HI")->capture_default_str();
     sub->add_option("--alpha-dot", args->alpha_dot, "LO:HI")->capture_default_str();
-    sub->add_option("--tau", args->tau, "integration time per state")->capture_default_str();
-    sub->add_option("--rtol", args->rtol)->capture_default_str();
-    sub->add_option("--atol", args->atol)->capture_default_str();
-    sub->add_option("--caught-radius", args->caught_radius)->capture_default_str();
-    sub->add_option("--fall-angle", args->fall_angle)->capture_default_str();
-    sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+    FateOptions& fate = args->options.fate;
+    sub->add_option("--tau", fate.tau_end, "integration time per state")->capture_default_str();
+    sub->add_option("--rtol", fate.rtol)->capture_default_str();
+    sub->add_option("--atol", fate.atol)->capture_default_str();
+    sub->add_option("--caught-radius", fate.caught_radius)->capture_default_str();
+    sub->add_option("--fall-angle", fate.fall_angle)->capture_default_str();
+    sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
     sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
   }
   {
@@ -509,12 +493,12 @@ void RegisterPhaseCommands(CLI::App& app, Runner* runner) {
     CLI::App* sub = app.add_subcommand("sweep", "one-parameter continuation (bifurcation diagram)");
     AddModelOptions(sub, &args->model);
     sub->add_option("--param", args->param, AllowedNames(kParameterNames, " | "))->capture_default_str();
-    sub->add_option("--from", args->from)->capture_default_str();
-    sub->add_option("--to", args->to)->capture_default_str();
-    sub->add_option("--steps", args->steps, "number of values, >= 2")->capture_default_str();
+    sub->add_option("--from", args->options.from)->capture_default_str();
+    sub->add_option("--to", args->options.to)->capture_default_str();
+    sub->add_option("--steps", args->options.steps, "number of values, >= 2")->capture_default_str();
     sub->add_option("--quantity", args->quantity, AllowedNames(kSweepQuantityNames, " | "))
         ->capture_default_str();
-    sub->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+    sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
     sub->callback([runner, args] { *runner = [args] { return RunSweep(*args); }; });
   }
 }

@@ -274,6 +274,20 @@ Fold SolveFold(const Model& model, const Gains& gains, Parameter parameter,
   return f;
 }
 
+ThresholdFolds FindThresholdFolds(const Model& model, const Gains& gains) {
+  Gains pd = gains;
+  pd.k2 = 0.0;
+  pd.k3 = 0.0;
+  ThresholdFolds t;
+  if (model.eps() != 0.0) {
+    t.k1 = FindFolds(model, pd, Parameter::kK1, 0.0, 4.0 * K1Threshold(model) + 1.0,
+                     kThresholdScanPoints);
+  }
+  t.eps = FindFolds(model.WithSurface(Flat{}), pd, Parameter::kEps, 0.0, M_PI / 2 - 1e-6,
+                    kThresholdScanPoints);
+  return t;
+}
+
 std::vector<Fold> FindFolds(const Model& model, const Gains& gains, Parameter parameter,
                             double lo, double hi, int scan_points) {
   RequireFoldParameter(parameter);

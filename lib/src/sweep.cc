@@ -71,18 +71,14 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         }
         if (o.quantity == SweepQuantity::kThreshold) {
           row.k1_threshold = K1Threshold(m);
-          if (m.eps() != 0.0) {
-            const auto f = FindFolds(m, pd.gains, Parameter::kK1, 0.0, 4.0 * row.k1_threshold + 1.0, 80);
-            if (!f.empty()) {
-              row.has_k1_fold = true;
-              row.k1_fold = f.front().parameter;
-            }
+          const ThresholdFolds folds = FindThresholdFolds(m, pd.gains);
+          if (!folds.k1.empty()) {
+            row.has_k1_fold = true;
+            row.k1_fold = folds.k1.front().parameter;
           }
-          const auto e = FindFolds(m.WithSurface(Flat{}), pd.gains, Parameter::kEps, 0.0,
-                                   M_PI / 2 - 1e-6, 80);
-          if (!e.empty()) {
+          if (!folds.eps.empty()) {
             row.has_eps_max = true;
-            row.eps_max = e.front().parameter;
+            row.eps_max = folds.eps.front().parameter;
           }
         }
       },

@@ -94,4 +94,16 @@ Fold SolveFold(const Model& model, const Gains& gains, Parameter parameter,
 std::vector<Fold> FindFolds(const Model& model, const Gains& gains, Parameter parameter,
                             double lo, double hi, int scan_points = 200);
 
+// The folds that bound the PD thresholds at the gains' k1 (k2 and k3 do not enter), the one policy
+// of `wip equilibria`, `wip sweep --quantity threshold` and the report: on an incline the
+// saddle-nodes in k1 over [0, 4 k1* + 1]; on flat ground (the model's slope set to 0) the
+// saddle-nodes in eps over [0, pi/2), the first of which is eps_max, the largest incline with three
+// equilibria. Scanned at kThresholdScanPoints values, each change solved exactly.
+inline constexpr int kThresholdScanPoints = 100;
+struct ThresholdFolds {
+  std::vector<Fold> k1;   // empty on flat ground
+  std::vector<Fold> eps;
+};
+ThresholdFolds FindThresholdFolds(const Model& model, const Gains& gains);
+
 }  // namespace wip
