@@ -384,41 +384,55 @@ SoftSummary RunFilippov(const Model& m, const Controller& c, const State& initia
   return FilippovRun(m, c, initial, o).Run();
 }
 
-// Fixed-step RK4 with phi = -nu sign(beta') (sign(0) = 0), the paper's integration.
-SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, const SoftOptions& o) {
-  SoftSummary s;
-  const Flow flow = Flow::Of(m, c);
-  const double nu = m.nu();
-  auto sys = [&](const Vec& y, Vec& d, double) {
-    ++s.rhs_evaluations;
-    FullRhs(flow, y.data(), d.data(), -nu * Sgn(y[kBetaDot]));
-  };
-  odeint::runge_kutta4<Vec> rk4;
+// The one loop of the fixed-step methods: `step(t, h, y)` advances y by one step of size h and
+// returns the mode it ends in; `mode_of(y, step_mode)` is the mode recorded after the step's kick.
+// Kicks, hysteresis switches, output samples and the fall check follow every step.
+template <typename Step, typename ModeOf>
+SoftSummary RunFixedSteps(const SoftOptions& o, const State& initial, int mode, SoftSummary s,
+                          Step&& step, ModeOf&& mode_of) {
   PhaseRunner sampler(o, &s);
   Vec y = ToVec(initial);
   Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
   double t = 0.0;
-  sampler.SampleAt(0.0, y, Sgn(y[kBetaDot]));
+  sampler.SampleAt(0.0, y, mode);
   for (long i = 0; i < n; ++i) {
     const double t_new = i + 1 == n ? o.tau_end : (i + 1) * o.step;
-    rk4.do_step(sys, y, t, t_new - t);
+    const int step_mode = step(t, t_new - t, y, s);
     t = t_new;
     ++s.steps;
     if (t >= kicks.next()) kicks.Apply(&y);
+    mode = mode_of(y, step_mode);
     hyst.Update(t, y[kBetaDot], &s.switches);
-    sampler.SampleAt(t, y, Sgn(y[kBetaDot]));
+    sampler.SampleAt(t, y, mode);
     if (o.detect_fall && std::fabs(y[kAlpha]) >= o.fall_angle) {
       s.termination = Termination::kFell;
-      s.events.push_back({t, EventKind::kFall, Sgn(y[kBetaDot]), ToState(y)});
+      s.events.push_back({t, EventKind::kFall, mode, ToState(y)});
       break;
     }
   }
   s.final = ToState(y);
-  s.final_mode = Sgn(y[kBetaDot]);
+  s.final_mode = mode;
   s.tau_final = t;
   return s;
+}
+
+// Fixed-step RK4 with phi = -nu sign(beta') (sign(0) = 0), the paper's integration.
+SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, const SoftOptions& o) {
+  const Flow flow = Flow::Of(m, c);
+  const double nu = m.nu();
+  odeint::runge_kutta4<Vec> rk4;
+  auto step = [&](double t, double h, Vec& y, SoftSummary& s) {
+    auto sys = [&](const Vec& x, Vec& d, double) {
+      ++s.rhs_evaluations;
+      FullRhs(flow, x.data(), d.data(), -nu * Sgn(x[kBetaDot]));
+    };
+    rk4.do_step(sys, y, t, h);
+    return Sgn(y[kBetaDot]);
+  };
+  return RunFixedSteps(o, initial, Sgn(initial.beta_dot), SoftSummary{}, step,
+                       [](const Vec& y, int) { return Sgn(y[kBetaDot]); });
 }
 
 // tanh regularisation, adaptive Dormand-Prince (one smooth phase; hysteresis events recorded).
@@ -469,20 +483,9 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
 // otherwise slips with phi = -nu sgn(v*). Positions follow with the new velocities.
 SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& initial,
                           const SoftOptions& o) {
-  SoftSummary s;
   const Flow flow = Flow::Of(m, c);
   const double nu = m.nu();
-  PhaseRunner sampler(o, &s);
-  Vec y = ToVec(initial);
-  Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
-  KickSource kicks(o.kicks);
-  const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
-  double t = 0.0;
-  int mode = InitialMode(m, c, initial);
-  sampler.SampleAt(0.0, y, mode);
-  for (long i = 0; i < n; ++i) {
-    const double t_new = i + 1 == n ? o.tau_end : (i + 1) * o.step;
-    const double h = t_new - t;
+  auto step = [&](double, double h, Vec& y, SoftSummary& s) {
     ++s.rhs_evaluations;
     const double alpha = y[kAlpha];
     const double torque = Torque(flow, alpha, y[kAlphaDot], y[kIntegral]);
@@ -491,6 +494,7 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
     const double d = SoftDeterminant(m, alpha);
     const double v_free = y[kBetaDot] + h * f / d;
     double phi;
+    int mode;
     if (std::fabs(v_free) <= h * nu / d) {
       phi = -d * y[kBetaDot] / h - f;  // lands exactly on beta' = 0
       mode = 0;
@@ -504,21 +508,10 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
     y[kAlpha] += h * y[kAlphaDot];
     y[kBeta] += h * y[kBetaDot];
     y[kIntegral] += h * y[kAlpha];
-    t = t_new;
-    ++s.steps;
-    if (t >= kicks.next()) kicks.Apply(&y);
-    hyst.Update(t, y[kBetaDot], &s.switches);
-    sampler.SampleAt(t, y, mode);
-    if (o.detect_fall && std::fabs(y[kAlpha]) >= o.fall_angle) {
-      s.termination = Termination::kFell;
-      s.events.push_back({t, EventKind::kFall, mode, ToState(y)});
-      break;
-    }
-  }
-  s.final = ToState(y);
-  s.final_mode = mode;
-  s.tau_final = t;
-  return s;
+    return mode;
+  };
+  return RunFixedSteps(o, initial, InitialMode(m, c, initial), SoftSummary{}, step,
+                       [](const Vec&, int step_mode) { return step_mode; });
 }
 
 }  // namespace
