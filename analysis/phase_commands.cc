@@ -56,6 +56,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   json j = Envelope(r.model, r.controller);
   j["equilibria"] = json::array();
   bool certified = true;
+  std::vector<std::pair<int, BranchEquilibrium>> branch_equilibria;
   for (int b : branches) {
     for (const BranchEquilibrium& e : BranchEquilibria(r.model, r.controller, b)) {
       certified = certified && e.equilibrium.certified;
@@ -63,10 +64,12 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
       q["branch"] = b;
       q["virtual"] = e.is_virtual;
       j["equilibria"].push_back(q);
+      branch_equilibria.emplace_back(b, e);
     }
   }
   j["blocked_wheel"] = json::array();
-  for (const BlockedEquilibrium& e : BlockedWheelEquilibria(r.model, r.controller)) {
+  const std::vector<BlockedEquilibrium> blocked = BlockedWheelEquilibria(r.model, r.controller);
+  for (const BlockedEquilibrium& e : blocked) {
     certified = certified && e.certified;
     j["blocked_wheel"].push_back({{"alpha", e.alpha}, {"enclosure", EnclosureJson(e.enclosure)},
                                   {"certified", e.certified},
@@ -87,16 +90,16 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   }
   std::printf("wip equilibria: soft ground, nu = %g, model %s\n", r.model.nu(),
               std::string(ToString(r.model.preset())).c_str());
-  for (const auto& q : j["equilibria"]) {
-    std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s%s\n", q["branch"].get<int>(),
-                q["alpha"].get<double>(), q["type"].get<std::string>().c_str(),
-                q["beta_ddot"].get<double>(), q["virtual"].get<bool>() ? "  (virtual)" : "",
-                q["certified"].get<bool>() ? "" : "  (undecided: not proved)");
+  for (const auto& [b, e] : branch_equilibria) {
+    std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s%s\n", b, e.equilibrium.alpha,
+                std::string(ToString(e.equilibrium.type)).c_str(), e.equilibrium.beta_ddot,
+                e.is_virtual ? "  (virtual)" : "",
+                e.equilibrium.certified ? "" : "  (undecided: not proved)");
   }
-  for (const auto& q : j["blocked_wheel"]) {
-    std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)%s\n", q["alpha"].get<double>(),
-                q["required_friction"].get<double>(), q["sticks"].get<bool>() ? "sticks" : "slips",
-                q["certified"].get<bool>() ? "" : "  (undecided: not proved)");
+  for (const BlockedEquilibrium& e : blocked) {
+    std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)%s\n", e.alpha,
+                e.required_friction, e.sticks ? "sticks" : "slips",
+                e.certified ? "" : "  (undecided: not proved)");
   }
   std::printf("  branch fixed point A+ = %.10g: slip beta'' = %.6g, stick alpha'' = %.6g -> %s\n",
               ic.A_branch, ic.slip_beta_ddot, ic.stick_alpha_ddot,
@@ -175,10 +178,10 @@ int RunEquilibria(const EquilibriaArgs& a) {
                 std::string(ToString(e.type)).c_str(), e.energy, e.beta_ddot,
                 e.tangent ? "  (tangent: undecided cell, not proved)" : "");
   }
-  for (const json& f : folds) {
-    std::printf("  fold in %s at %.10f (alpha = %.10f)\n",
-                f["parameter"].get<std::string>().c_str(), f["value"].get<double>(),
-                f["alpha"].get<double>());
+  for (const auto& [name, list] : {std::pair{"k1", &thresholds.k1}, std::pair{"eps", &thresholds.eps}}) {
+    for (const Fold& f : *list) {
+      std::printf("  fold in %s at %.10f (alpha = %.10f)\n", name, f.parameter, f.alpha);
+    }
   }
   return 0;
 }
