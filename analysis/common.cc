@@ -69,7 +69,7 @@ CLI::Validator SeedRange(unsigned long long max) {
       "SEED");
 }
 
-Resolved Resolve(const ModelOptions& o, GainDefaults d) {
+Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
   if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
   double zeta = o.zeta, rho = o.rho;
   const Preset preset = ParsePreset(o.model);
@@ -107,8 +107,7 @@ Resolved Resolve(const ModelOptions& o, GainDefaults d) {
     throw invalid_argument("surface", "surface = '" + o.surface +
                                           "' is unknown: allowed flat, incline, soft, curve");
   }
-  const bool soft = o.surface == "soft";
-  const GainDefaults g = soft ? kPidGains : d;
+  const Gains g = DefaultGains(gain_case, surface);  // the library's policy (parameter.h)
   controller.gains.k1 = o.k1.value_or(g.k1);
   controller.gains.k2 = o.k2.value_or(g.k2);
   controller.gains.k3 = o.k3.value_or(g.k3);
@@ -135,10 +134,7 @@ json ModelJson(const Model& m, const Controller& c) {
       {"p", k.p},
       {"q", k.q},
       {"gains", {{"k1", c.gains.k1}, {"k2", c.gains.k2}, {"k3", c.gains.k3}, {"h0", c.gains.h0}}},
-      {"convention",
-       m.preset() == Preset::kPaper
-           ? "paper: theta = alpha - eps (the paper's own sign of eps and z)"
-           : "physical: theta = alpha + eps; eps > 0 and z > 0 mean the path rises as beta grows"},
+      {"convention", SignConvention(m.preset())},
   };
   if (const Curve* curve = m.curve()) j["curve"] = curve->description;
   j["torque_limit"] = c.torque_limit ? json(*c.torque_limit) : json(nullptr);

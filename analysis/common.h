@@ -13,6 +13,7 @@
 
 #include "wip/control.h"
 #include "wip/model.h"
+#include "wip/parameter.h"
 #include "wip/params.h"
 #include "wip/parse.h"
 
@@ -20,12 +21,6 @@ namespace wip::cli {
 
 using nlohmann::json;
 
-// Default gains differ by subcommand (CLI.md): the paper's phase-plane case or its PID case.
-struct GainDefaults {
-  double k1, k2, k3;
-};
-inline constexpr GainDefaults kPhasePlaneGains{kPaperPdGains.k1, kPaperPdGains.k2, kPaperPdGains.k3};
-inline constexpr GainDefaults kPidGains{kPaperPidGains.k1, kPaperPidGains.k2, kPaperPidGains.k3};
 
 struct ModelOptions {
   double zeta = 10.0;
@@ -60,7 +55,7 @@ struct Resolved {
   Controller controller;
 };
 // Builds the model and controller; the library validates (wip::invalid_argument).
-Resolved Resolve(const ModelOptions& options, GainDefaults defaults);
+Resolved Resolve(const ModelOptions& options, GainCase gain_case);
 
 json ModelJson(const Model& model, const Controller& controller);
 

@@ -109,7 +109,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
 }
 
 int RunEquilibria(const EquilibriaArgs& a) {
-  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   if (a.branch < -1 || a.branch > 1) {
     throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
                                                  "none: both)", a.branch));
@@ -193,7 +193,7 @@ struct SeparatrixArgs {
 };
 
 int RunSeparatrix(const SeparatrixArgs& a) {
-  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   SeparatrixOptions o;
   o.rtol = a.rtol;
   o.atol = a.atol;
@@ -263,7 +263,7 @@ struct BasinArgs {
 };
 
 int RunBasin(const BasinArgs& a) {
-  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   BasinOptions o = a.options;
   std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid, limits::kMaxAxisPoints);
   std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
@@ -315,7 +315,7 @@ struct SweepArgs {
 };
 
 int RunSweep(const SweepArgs& a) {
-  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   SweepOptions o = a.options;
   o.parameter = ParseParameter("param", a.param);
   o.quantity = ParseSweepQuantity(a.quantity);
@@ -396,7 +396,7 @@ struct UnevenArgs {
 int RunUneven(const UnevenArgs& a) {
   ModelOptions mo = a.model;
   if (mo.surface == "flat" && !mo.curve.empty()) mo.surface = "curve";
-  const Resolved r = Resolve(mo, kPhasePlaneGains);
+  const Resolved r = Resolve(mo, GainCase::kPhasePlane);
   UnevenOptions o;
   std::tie(o.beta_lo, o.beta_hi) = ParseRange("beta", a.beta);
   o.tau = a.tau;

@@ -25,7 +25,7 @@ struct RhArgs {
 };
 
 int RunRh(const RhArgs& a) {
-  const Resolved r = Resolve(a.model, kPidGains);
+  const Resolved r = Resolve(a.model, GainCase::kPid);
   const Linearization l = Linearize(r.model, r.controller);
   if (!l.found) throw invalid_argument("k1", "no equilibrium to linearise about: " + l.message);
   const RouthResult routh = RouthHurwitz(l.coefficients);
@@ -92,7 +92,7 @@ struct MapArgs {
 };
 
 int RunMap(const MapArgs& a) {
-  const Resolved r = Resolve(a.model, kPidGains);
+  const Resolved r = Resolve(a.model, GainCase::kPid);
   MapOptions o;
   o.x = ParseMapAxis("x", a.x);
   o.y = ParseMapAxis("y", a.y);
@@ -161,7 +161,7 @@ struct TuneArgs {
 };
 
 int RunTune(const TuneArgs& a) {
-  const Resolved r = Resolve(a.model, kPidGains);
+  const Resolved r = Resolve(a.model, GainCase::kPid);
   if (!a.history.empty()) RequireWritableFile("history", a.history);
   RequireDistinctOutputs({{"out", a.model.out}, {"history", a.history}});
   if (a.algorithm != "isres+cobyla") {

@@ -144,7 +144,7 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
 }
 
 int Run(const SimulateArgs& a) {
-  const Resolved r = Resolve(a.model, kPhasePlaneGains);
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   if (r.model.is_soft()) return RunSoft(a, r);
   if (a.noise) {
     throw invalid_argument("noise", fmt::format("noise is given but --surface {} does not use it: "

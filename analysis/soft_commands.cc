@@ -27,7 +27,7 @@ json RangeJson(const CycleSummary::Range& r) { return {r.lo, r.hi}; }
 int RunCycle(const CycleArgs& a) {
   ModelOptions mo = a.model;
   mo.surface = "soft";
-  const Resolved r = Resolve(mo, kPidGains);
+  const Resolved r = Resolve(mo, GainCase::kPid);
   CycleOptions o;
   o.soft.rtol = a.rtol;
   o.soft.atol = a.atol;

@@ -18,6 +18,12 @@ Preset ParsePreset(std::string_view name) {
   return ValueIn(kPresetNames, "model", name);
 }
 
+std::string_view SignConvention(Preset preset) {
+  return preset == Preset::kPaper
+             ? "paper: theta = alpha - eps (the paper's own sign of eps and z)"
+             : "physical: theta = alpha + eps; eps > 0 and z > 0 mean the path rises as beta grows";
+}
+
 TorqueScale TorqueScaleOf(Preset preset) {
   return preset == Preset::kPhysicalL ? TorqueScale::kPendulumLength : TorqueScale::kWheelRadius;
 }

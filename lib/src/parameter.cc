@@ -78,4 +78,9 @@ void RequireParameterValue(Parameter p, const std::string& field, double value) 
   }
 }
 
+Gains DefaultGains(GainCase gain_case, const Surface& surface) {
+  if (std::holds_alternative<Soft>(surface) || gain_case == GainCase::kPid) return kPaperPidGains;
+  return kPaperPdGains;
+}
+
 }  // namespace wip

@@ -91,6 +91,8 @@ Curve ParseCurve(std::string_view spec);
 
 using Surface = std::variant<Flat, Incline, Soft, Curve>;
 std::string_view SurfaceName(const Surface& surface);  // flat, incline, soft, curve
+// The sign convention of eps and z(beta) in the preset, in words (CLI.md, ERRATA.md 2.3).
+std::string_view SignConvention(Preset preset);
 
 // Immutable model shared by all threads of a sweep (STYLE.md practice 6).
 class Model {

@@ -46,4 +46,10 @@ void Apply(Parameter p, double value, Model* model, Controller* controller);
 // |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio].
 void RequireParameterValue(Parameter p, const std::string& field, double value);
 
+// The gains an analysis starts from where the user gives none (CLI.md): the paper's phase-plane
+// case (kPaperPdGains) for the phase-plane analyses, its PID case (kPaperPidGains) for the PID
+// ones, and on soft ground always the PID case, the paper's soft-ground controller (section 6).
+enum class GainCase { kPhasePlane, kPid };
+Gains DefaultGains(GainCase gain_case, const Surface& surface);
+
 }  // namespace wip
