@@ -26,7 +26,17 @@ add_library(wip
   src/soft.cc
   src/study.cc
   src/toml_reader.cc
-  src/report.cc
+  src/report/compute_ground.cc
+  src/report/compute_control.cc
+  src/report/compute_soft.cc
+  src/report/compute_study.cc
+  src/report/render_csv.cc
+  src/report/render_latex.cc
+  src/report/derivation_latex.cc
+  src/report/text_template.cc
+  src/report/files.cc
+  src/report/pdflatex.cc
+  src/report/report.cc
   src/symbolic/symbols.cc
   src/symbolic/printer.cc
   src/symbolic/lagrange.cc
@@ -34,6 +44,7 @@ add_library(wip
   src/symbolic/paper_checker.cc
   src/symbolic/entries.cc
   ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/report_templates_data.cc
 )
 # The paper's printed equations (lib/data/paper_equations.toml) are compiled into the library, so
 # `wip derive --check-paper` needs no file at run time; editing the data file re-runs CMake.
@@ -41,6 +52,19 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/paper_equations.toml WIP_PAPER_EQUATI
 configure_file(src/paper_equations_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
   @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equations.toml)
+# The report's LaTeX templates (reports/templates/*.tex, text_template.h) are compiled in the same
+# way: nothing is read from the source tree at run time.
+set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning errata claims
+    derivation)
+set(WIP_REPORT_TEMPLATES "")
+foreach(name IN LISTS WIP_REPORT_TEMPLATE_FILES)
+  set(template ${PROJECT_SOURCE_DIR}/reports/templates/${name}.tex)
+  file(READ ${template} text)
+  string(APPEND WIP_REPORT_TEMPLATES "    {\"${name}\", R\"wiptex(${text})wiptex\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${template})
+endforeach()
+configure_file(src/report/templates_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/report_templates_data.cc
+  @ONLY)
 add_library(wip::wip ALIAS wip)
 target_include_directories(wip PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -29,6 +29,7 @@ set(WIP_TESTS
   tuning_test
   soft_test
   report_test
+  text_template_test
   symbolic_test
 )
 foreach(t IN LISTS WIP_TESTS)

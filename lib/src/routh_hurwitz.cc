@@ -89,4 +89,8 @@ PidConditions PidStabilityConditions(const Model& model, const Gains& g) {
   return c;
 }
 
+std::vector<double> PaperPidPolynomial(const PidConditions& c, const Gains& g, double zeta) {
+  return {1.0, g.k2 * c.s, c.s - zeta / 2 - 1, g.k3 * c.s};
+}
+
 }  // namespace wip

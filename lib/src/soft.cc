@@ -588,6 +588,11 @@ double SoftDeterminant(const Model& model, double alpha) {
   return model.rho() * (2.0 + model.zeta() * s * s);
 }
 
+double SlipWheelAcceleration(const Model& model, const Controller& controller, const State& st,
+                             int mode) {
+  return (HoldingFriction(model, controller, st) - model.nu() * mode) / SoftDeterminant(model, st.alpha);
+}
+
 int InitialMode(const Model& model, const Controller& controller, const State& st) {
   if (st.beta_dot != 0.0) return Sgn(st.beta_dot);
   const double f = HoldingFriction(model, controller, st);

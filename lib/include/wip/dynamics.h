@@ -239,6 +239,17 @@ T StationaryFunction(const BasicFlow<S>& f, const T& alpha, const detail::Param<
          phi * co;
 }
 
+// G = 0 at h0 = 0 solved for the line: k1 alpha = (N - phi cos th) / (2 f) (ERRATA.md 2.4; the
+// paper's EqForStabPointsOnSlantedLine). The stationary points at a gain k1 are the crossings of
+// this curve with the line k1 alpha: the report's graphical solution and soft branch curves.
+template <typename T, typename S>
+T StationaryCurve(const BasicFlow<S>& f, const T& alpha, const detail::Param<S>& phi = S(0.0)) {
+  using std::cos;
+  using std::sin;
+  const T co = cos(alpha - f.sigma * f.eps);
+  return (GravityTerm(f, sin(alpha), co) - phi * co) / (2.0 * TorqueWeight(f, co));
+}
+
 // G, G' and G'' at alpha (ERRATA.md 2.4), from StationaryFunction by second-order forward
 // differentiation.
 template <typename T, typename S>

@@ -40,5 +40,9 @@ struct PidConditions {
   bool paper_agrees = false;     // the paper's verdict equals the exact one
 };
 PidConditions PidStabilityConditions(const Model& model, const Gains& gains);
+// The paper's printed characteristic polynomial of the PID loop, k1 lost (ERRATA.md row 50):
+// lambda^3 + k2 S lambda^2 + (S - zeta/2 - 1) lambda + k3 S, highest degree first.
+std::vector<double> PaperPidPolynomial(const PidConditions& conditions, const Gains& gains,
+                                       double zeta);
 
 }  // namespace wip

@@ -78,6 +78,10 @@ struct SoftSummary {
 // The holding friction f and the mass-matrix determinant D at a state (SOFT.md section 1).
 double HoldingFriction(const Model& model, const Controller& controller, const State& s);
 double SoftDeterminant(const Model& model, double alpha);
+// beta'' on the slip branch `mode` (sgn beta' = +-1) at a state: (f - nu mode) / D (SOFT.md
+// section 1); the wheel's acceleration that a PD on soft ground settles into.
+double SlipWheelAcceleration(const Model& model, const Controller& controller, const State& s,
+                             int mode);
 // The initial mode: sgn beta' if beta' != 0; else stick if |f| <= nu, else sgn f.
 int InitialMode(const Model& model, const Controller& controller, const State& s);
 

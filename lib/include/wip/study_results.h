@@ -1,0 +1,185 @@
+// The report's computation: a study in, typed results out, one struct a section (compute, then
+// render: STYLE.md practice 19). Every number the report writes is a field here or the study's;
+// the CSV and LaTeX renderers (report.h) and the claims (claims.h) only read these, and no section
+// computes what another already has (the flat and incline loops of each preset, for example, are
+// traced once and read by the flat, incline, presets-compared and claims sections).
+#pragma once
+
+#include <array>
+#include <complex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wip/claims.h"
+#include "wip/equilibria.h"
+#include "wip/linearize.h"
+#include "wip/model.h"
+#include "wip/parallel.h"
+#include "wip/routh_hurwitz.h"
+#include "wip/separatrix.h"
+#include "wip/simulate.h"
+#include "wip/soft.h"
+#include "wip/stability_map.h"
+#include "wip/study.h"
+#include "wip/symbolic.h"
+#include "wip/tuning.h"
+
+namespace wip {
+
+// Roots of the report's equilibrium searches: certified, or cells left undecided (certify.h).
+struct Certification {
+  long certified_roots = 0;
+  long undecided_cells = 0;
+};
+
+// ---- section 2: the model (ERRATA.md 2.3) ----
+struct PresetCoefficients {
+  Preset preset = Preset::kPaper;
+  Coefficients coefficients;
+  double k1_threshold = 0.0;  // (zeta + 2) / (2 (p + q)) on flat ground
+};
+struct ModelSection {
+  std::vector<PresetCoefficients> presets;  // paper, physical, physical-l
+};
+// The row of a preset; throws std::logic_error when the section does not hold it.
+const PresetCoefficients& CoefficientsOf(const ModelSection& model, Preset preset);
+
+// ---- section 4: flat ground, PD at the study's gains times GainScale ----
+struct FlatPreset {
+  Preset preset = Preset::kPaper;
+  double k1 = 0.0, k2 = 0.0;              // the study's k1, k2 scaled for the preset
+  SeparatrixSummary separatrix;           // of the k2 = 0 flow
+  std::vector<Equilibrium> conservative;  // k2 = 0
+  std::vector<Equilibrium> damped;        // at k2
+};
+struct FlatSection {
+  std::vector<std::vector<Sample>> portrait;  // main preset: each portrait tilt, then its mirror
+  std::vector<FlatPreset> presets;            // the study's presets, the main one first
+  Certification certification;
+};
+
+// ---- section 5: the incline ----
+// The level set of a saddle: |alpha'| along alpha, negative where the level is not reached.
+struct LevelSetCurve {
+  std::vector<double> alpha, speed;
+};
+// The crossings of one line k1 alpha with the graphical curve: the equilibria at that k1, k2 = 0.
+struct GraphicalLine {
+  double k1 = 0.0;  // scaled
+  std::vector<double> values;  // k1 alpha on the section's grid
+  std::vector<Equilibrium> crossings;
+};
+struct InclinePreset {
+  Preset preset = Preset::kPaper;
+  double k1 = 0.0;                        // scaled
+  std::vector<SeparatrixSummary> by_eps;  // at each eps of the study's eps_table, k2 = 0 flow
+  SeparatrixSummary at_eps;               // at the study's eps (a copy of by_eps where listed)
+  std::vector<Fold> eps_folds;            // centre and saddle merge: the largest eps of a loop
+};
+struct InclineSection {
+  double k2 = 0.0;                          // main preset, scaled: the caught run's damping
+  std::vector<double> alpha, curve;         // k1 alpha = N / (2 f) (EqForStabPointsOnSlantedLine)
+  std::vector<GraphicalLine> lines;         // one per study k1_graphical
+  std::vector<LevelSetCurve> other_saddles; // loops of the main preset that bound no region
+  std::vector<Sample> caught;               // from inside the main loop at k2 (none: no loop)
+  std::vector<InclinePreset> presets;       // the study's presets, the main one first
+  std::vector<Fold> k1_folds;               // main preset: three equilibria iff k1 above
+  SeparatrixSummary paper_loop;             // paper preset at eps, k1 (the claims')
+  Certification certification;
+};
+
+// ---- the PID: linearisation, Routh-Hurwitz, the (k2, k3) map ----
+struct PidRow {
+  double k3 = 0.0;
+  PidConditions conditions;
+  Linearization linearization;
+  Termination nonlinear = Termination::kReachedEnd;  // the reduced PID run from a small tilt
+};
+struct PidSection {
+  Linearization linearization;   // main preset at the study's gains
+  PidConditions conditions;
+  std::vector<std::complex<double>> printed_roots;  // of the paper's printed cubic
+  double exact_slope = 0.0;      // k1 S - zeta/2 - 1: the exact boundary is k3 = slope k2
+  std::vector<PidRow> rows;      // the study's k3, then pid.k3_rows
+  MapSummary map;
+  std::vector<std::array<double, 2>> boundary;  // the map's boundary, sorted
+};
+
+// ---- section 6: soft ground ----
+struct SoftBranchRoot {
+  int branch = 1;  // sgn beta' of the slip branch
+  BranchEquilibrium root;
+};
+struct SoftSection {
+  Preset preset = Preset::kPaper;           // the main preset
+  double gain_scale = 1.0;                  // its gains are the study's times this
+  double k1 = 0.0;                          // of the branch curves, scaled
+  std::vector<double> alpha, rhs_plus, rhs_minus, k1_alpha;  // the branch curves at nu_branches
+  std::vector<SoftBranchRoot> roots;        // branch +1, then -1
+  SoftSummary pd;                           // PD at nu_pd
+  double pd_beta_ddot = 0.0;                // on the final slip branch
+  double pd_line_misfit = 0.0;              // of the best line through beta on the fit window
+  std::vector<std::pair<double, double>> pd_beta_window;  // (tau, beta) on the fit window
+  SoftSummary pid;                          // PID at nu_pid
+  CycleSummary cycle;
+  InclusionCheck inclusion;
+  std::vector<Sample> zoom;                 // the first stick phase
+  std::vector<int> zoom_modes;
+  std::vector<Sample> limit_cycle;          // one period after the transient (none: no cycle)
+  Certification certification;
+};
+
+// ---- the presets side by side ----
+struct ComparedPreset {
+  Preset preset = Preset::kPaper;
+  double k1 = 0.0;                          // the study's phase-plane k1, scaled
+  std::array<double, 3> pid_gains{};        // the study's PID gains, scaled
+  Linearization linearization;              // flat, at pid_gains
+  bool hurwitz = false;
+  CycleSummary cycle;                       // PID on soft ground (the soft section's for main)
+};
+struct ComparedSection {
+  std::vector<ComparedPreset> presets;      // the study's presets, the main one first
+};
+
+// ---- tuning ----
+struct TuningRow {
+  TuneOptions options;
+  TuneSummary summary;
+};
+struct TuningSection {
+  std::vector<TuningRow> rows;              // decay, then ise
+};
+
+// ---- the derivation and the paper checked (symbolic.h) ----
+struct ErrataSection {
+  std::vector<Derivation> derivations;      // paper, physical; each flat, then incline
+  int checks = 0, checks_passed = 0;
+  std::vector<PaperVerdict> verdicts;
+  int flagged = 0;                          // verdicts other than "agrees"
+};
+
+struct StudyResults {
+  Study study;                              // as run
+  ModelSection model;
+  FlatSection flat;
+  InclineSection incline;
+  PidSection pid;
+  std::optional<SoftSection> soft;          // always computed by ComputeStudy
+  ComparedSection compared;
+  std::optional<TuningSection> tuning;      // when the study's [tuning] is enabled
+  ErrataSection errata;
+  std::vector<Claim> claims;
+};
+
+// Every section of the report, in order; progress counts the sections done (of total).
+StudyResults ComputeStudy(const Study& study, int threads = 0, const ProgressCallback& progress = {});
+// The model section alone (what claims read of it).
+ModelSection ComputeModelSection(const Study& study);
+
+// The report's key numbers, in the order of key-numbers.csv (each a field of the results).
+std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& results);
+
+}  // namespace wip

@@ -1,0 +1,376 @@
+// The report's CSV files and key numbers, rendered from StudyResults: formatting only.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "report_internal.h"
+
+namespace wip {
+
+namespace report {
+
+std::string_view StabilityLabel(bool stable) { return stable ? "stable" : "unstable"; }
+
+std::string_view FateLabel(Termination fate) {
+  return fate == Termination::kCaught ? "converges"
+         : fate == Termination::kFell ? "diverges (falls)"
+                                      : "undecided";
+}
+
+std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& s) {
+  const InclusionCheck& in = s.inclusion;
+  const CycleSummary& c = s.cycle;
+  return {{"A_plus", in.A_branch}, {"slip_beta_ddot_at_A_plus", in.slip_beta_ddot},
+          {"stick_alpha_ddot_at_A_plus", in.stick_alpha_ddot}, {"f_over_nu_at_A_plus", in.f_over_nu},
+          {"first_stick_entry", c.first_stick_entry}, {"first_switch", c.first_switch},
+          {"stick_dwell", c.stick_dwell}, {"period", c.period}, {"alpha_max", c.alpha.hi},
+          {"beta_dot_max", c.beta_dot.hi}, {"noise_switch_time_mean", c.switch_time_mean},
+          {"noise_switch_time_std", c.switch_time_std}};
+}
+
+std::string Provenance(const Study& study, const std::string& what) {
+  const Params params = study.params();
+  return fmt::format("wip {} report: study {}; zeta {:g}, rho {:g}; {}", LibraryVersion(),
+                     std::filesystem::path(study.source).filename().string(), params.zeta(),
+                     params.rho(), what);
+}
+
+namespace {
+
+using Tables = std::vector<std::pair<std::string, CsvTable>>;
+
+// A number as provenance prints it: "%g" with the exponent's leading zero dropped (1e-5).
+std::string Short(double v) {
+  std::string s = fmt::format("{:g}", v);
+  const auto e = s.find("e-0");
+  if (e != std::string::npos) s.erase(e + 2, 1);
+  return s;
+}
+
+// CSV text: a comma would start a new cell.
+std::string Clean(std::string text) {
+  std::replace(text.begin(), text.end(), ',', ';');
+  return text;
+}
+
+void AddPhaseCurve(const SeparatrixSummary& s, CsvTable* t) {
+  for (const auto& q : s.curve) t->AddRow({q[0], q[1]});
+}
+
+void ModelAndFlat(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  CsvTable t({"preset", "sigma", "gamma", "c_a", "c_b", "p", "q", "k1_threshold"},
+             {Provenance(st, "preset coefficients (ERRATA.md 2.3)")});
+  for (const PresetCoefficients& row : r.model.presets) {
+    const Coefficients& k = row.coefficients;
+    t.AddTextRow({std::string(ToString(row.preset)), FormatNumber(k.sigma), FormatNumber(k.gamma),
+                  FormatNumber(k.c_a), FormatNumber(k.c_b), FormatNumber(k.p), FormatNumber(k.q),
+                  FormatNumber(row.k1_threshold)});
+  }
+  out->push_back({"presets.csv", t});
+  const FlatPreset& main = r.flat.presets.front();
+  const std::string preset(ToString(main.preset));
+  CsvTable curve({"alpha", "alpha_dot"}, {Provenance(st, fmt::format(
+      "flat separatrix, preset {}, k1 {:g} (k2 = 0 flow)", preset, main.k1))});
+  AddPhaseCurve(main.separatrix, &curve);
+  out->push_back({"flat-separatrix.csv", curve});
+  CsvTable traj({"tau", "alpha", "alpha_dot"}, {Provenance(st, fmt::format(
+      "flat trajectories, preset {}, k1 {:g}, k2 {:g}, alpha'(0) = 0, rk78 rtol {:g}", preset,
+      main.k1, main.k2, kRtol))});
+  for (const std::vector<Sample>& run : r.flat.portrait) {
+    for (const Sample& q : run) traj.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
+    traj.AddRow({NAN, NAN, NAN});
+  }
+  out->push_back({"flat-trajectories.csv", traj});
+  CsvTable eq({"preset", "k1", "alpha", "type_k2_0", "type_k2", "energy", "beta_ddot"},
+              {Provenance(st, fmt::format("flat-ground equilibria at k1 = {:g} (x 1/rho for "
+                                          "physical), k2 = {:g}", st.k1, st.k2))});
+  for (const FlatPreset& f : r.flat.presets) {
+    for (size_t i = 0; i < f.damped.size(); ++i) {
+      const Equilibrium& e = f.damped[i];
+      const std::string t0(i < f.conservative.size() ? ToString(f.conservative[i].type) : "");
+      eq.AddTextRow({std::string(ToString(f.preset)), FormatNumber(f.k1), FormatNumber(e.alpha), t0,
+                     std::string(ToString(e.type)), FormatNumber(e.energy), FormatNumber(e.beta_ddot)});
+    }
+  }
+  out->push_back({"flat-equilibria.csv", eq});
+}
+
+void Incline(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  const InclineSection& s = r.incline;
+  const InclinePreset& main = s.presets.front();
+  const std::string preset(ToString(main.preset));
+  std::vector<std::string> cols = {"alpha", "rhs"};
+  for (size_t i = 0; i < s.lines.size(); ++i) cols.push_back(fmt::format("line{}", i));
+  CsvTable gr(cols, {Provenance(st, fmt::format("incline stationary-point equation, preset {}, eps "
+                                                "{:g}: k1 alpha = N/(2f)", preset, st.eps))});
+  for (size_t i = 0; i < s.alpha.size(); ++i) {
+    std::vector<double> row = {s.alpha[i], s.curve[i]};
+    for (const GraphicalLine& line : s.lines) row.push_back(line.values[i]);
+    gr.AddRow(row);
+  }
+  out->push_back({"incline-graphical.csv", gr});
+  CsvTable loop({"alpha", "alpha_dot"}, {Provenance(st, fmt::format(
+      "incline smaller homoclinic loop, preset {}, eps {:g}, k1 {:g}", preset, st.eps, main.k1))});
+  AddPhaseCurve(main.at_eps, &loop);
+  out->push_back({"incline-loop.csv", loop});
+  CsvTable other({"alpha", "alpha_dot"},
+                 {Provenance(st, "level set of the other saddle within |alpha| < pi/2")});
+  for (const LevelSetCurve& c : s.other_saddles) {
+    for (double sign : {1.0, -1.0}) {  // the upper branch, then the lower
+      for (size_t i = 0; i < c.alpha.size(); ++i) {
+        other.AddRow({c.alpha[i], c.speed[i] >= 0 ? sign * c.speed[i] : NAN});
+      }
+      other.AddRow({NAN, NAN});
+    }
+  }
+  out->push_back({"incline-other-saddle.csv", other});
+  CsvTable caught({"tau", "alpha", "alpha_dot"}, {Provenance(st, fmt::format(
+      "caught trajectory, k2 {:g}, from inside the loop", s.k2))});
+  for (const Sample& q : s.caught) caught.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
+  out->push_back({"incline-caught.csv", caught});
+  CsvTable area({"preset", "eps", "kind", "area", "level", "alpha_dot_max"},
+                {Provenance(st, fmt::format("smaller-loop area against eps at k1 = {:g} (x 1/rho "
+                                            "for physical)", st.k1))});
+  for (const InclinePreset& ip : s.presets) {
+    for (size_t i = 0; i < st.eps_table.size(); ++i) {
+      const SeparatrixSummary& l = ip.by_eps[i];
+      area.AddTextRow({std::string(ToString(ip.preset)), FormatNumber(st.eps_table[i]),
+                       std::string(ToString(l.kind)), FormatNumber(l.area), FormatNumber(l.level),
+                       FormatNumber(l.alpha_dot_max)});
+    }
+  }
+  out->push_back({"incline-area.csv", area});
+}
+
+void Pid(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  const PidSection& s = r.pid;
+  const auto& pg = st.pid_gains;
+  CsvTable rh({"k1", "k2", "k3", "exact_hurwitz", "paper_condition", "agrees", "spectral_abscissa",
+               "nonlinear"},
+              {Provenance(st, fmt::format("PID Routh-Hurwitz, preset {}; nonlinear: reduced PID "
+                                          "from alpha = {:g}, tau {:g}",
+                                          ToString(st.presets.front()), kPidTilt, st.pid_run_tau))});
+  for (const PidRow& row : s.rows) {
+    const PidConditions& q = row.conditions;
+    rh.AddTextRow({FormatNumber(pg[0]), FormatNumber(pg[1]), FormatNumber(row.k3),
+                   std::string(StabilityLabel(q.hurwitz)), std::string(StabilityLabel(q.paper_condition)),
+                   q.paper_agrees ? "yes" : "no", FormatNumber(row.linearization.spectral_abscissa),
+                   std::string(FateLabel(row.nonlinear))});
+  }
+  out->push_back({"pid-routh-hurwitz.csv", rh});
+  const MapSummary& ms = s.map;
+  CsvTable map({"k2", "k3", "spectral_abscissa", "hurwitz"},
+               {Provenance(st, fmt::format("(k2, k3) stability map, k1 {:g}", pg[0]))});
+  for (size_t iy = 0; iy < ms.ys.size(); ++iy) {
+    for (size_t ix = 0; ix < ms.xs.size(); ++ix) {
+      const size_t i = iy * ms.xs.size() + ix;
+      const double a = ms.spectral_abscissa[i];
+      map.AddRow({ms.xs[ix], ms.ys[iy], std::isfinite(a) ? std::min(a, kMapCap) : kMapCap,
+                  static_cast<double>(ms.hurwitz[i])});
+    }
+  }
+  out->push_back({"pid-map.csv", map});
+  CsvTable b({"k2", "k3"}, {Provenance(st, "traced stability boundary (spectral abscissa = 0)")});
+  for (const auto& q : s.boundary) b.AddRow({q[0], q[1]});
+  out->push_back({"pid-map-boundary.csv", b});
+}
+
+void SoftBranchesAndPd(const Study& st, const SoftSection& s, Tables* out) {
+  CsvTable br({"alpha", "rhs_plus", "rhs_minus", "k1_alpha"}, {Provenance(st, fmt::format(
+      "soft branch curves, nu {:g}, k1 {:g}", st.nu_branches, s.k1))});
+  for (size_t i = 0; i < s.alpha.size(); ++i) {
+    br.AddRow({s.alpha[i], s.rhs_plus[i], s.rhs_minus[i], s.k1_alpha[i]});
+  }
+  out->push_back({"soft-branches.csv", br});
+  CsvTable bt({"branch", "alpha", "type", "beta_ddot", "virtual"},
+              {Provenance(st, fmt::format("soft branch equilibria, nu {:g}", st.nu_branches))});
+  for (const SoftBranchRoot& b : s.roots) {
+    const Equilibrium& e = b.root.equilibrium;
+    bt.AddTextRow({std::to_string(b.branch), FormatNumber(e.alpha), std::string(ToString(e.type)),
+                   FormatNumber(e.beta_ddot), b.root.is_virtual ? "1" : "0"});
+  }
+  out->push_back({"soft-branch-equilibria.csv", bt});
+  const double rtol = SoftOptions{}.rtol;
+  CsvTable pdt({"tau", "alpha", "beta", "beta_dot", "mode"}, {Provenance(st, fmt::format(
+      "PD on soft ground, nu {:g}, filippov rtol {:g}", st.nu_pd, rtol))});
+  for (size_t i = 0; i < s.pd.trajectory.size(); ++i) {
+    const auto& q = s.pd.trajectory[i];
+    pdt.AddRow({q.tau, q.state.alpha, q.state.beta, q.state.beta_dot,
+                static_cast<double>(s.pd.trajectory_modes[i])});
+  }
+  out->push_back({"soft-pd.csv", pdt});
+}
+
+void SoftPid(const Study& st, const SoftSection& s, Tables* out) {
+  CsvTable pt({"tau", "alpha", "alpha_dot", "A", "beta", "beta_dot", "mode"},
+              {Provenance(st, fmt::format("PID on soft ground, nu {:g}, filippov rtol {:g}",
+                                          st.nu_pid, SoftOptions{}.rtol))});
+  for (size_t i = 0; i < s.pid.trajectory.size(); ++i) {
+    const auto& q = s.pid.trajectory[i];
+    pt.AddRow({q.tau, q.state.alpha, q.state.alpha_dot, q.state.A, q.state.beta, q.state.beta_dot,
+               static_cast<double>(s.pid.trajectory_modes[i])});
+  }
+  out->push_back({"soft-pid.csv", pt});
+  CsvTable zt({"tau", "alpha", "alpha_dot", "A", "beta_dot", "mode"},
+              {Provenance(st, "PID on soft ground, zoom at the first stick phase")});
+  for (size_t i = 0; i < s.zoom.size(); ++i) {
+    const auto& q = s.zoom[i];
+    zt.AddRow({q.tau, q.state.alpha, q.state.alpha_dot, q.state.A, q.state.beta_dot,
+               static_cast<double>(s.zoom_modes[i])});
+  }
+  out->push_back({"soft-pid-zoom.csv", zt});
+  CsvTable cyc({"alpha", "alpha_dot", "beta", "beta_dot"},
+               {Provenance(st, "the stick-slip limit cycle, one period after the transient")});
+  for (const Sample& q : s.limit_cycle) {
+    cyc.AddRow({q.state.alpha, q.state.alpha_dot, q.state.beta, q.state.beta_dot});
+  }
+  out->push_back({"soft-cycle.csv", cyc});
+  CsvTable ct({"quantity", "value"}, {Provenance(st, fmt::format(
+      "PID cycle on soft ground, nu {:g}; noise {} runs of {} kicks", st.nu_pid, st.noise_runs,
+      Short(st.noise)))});
+  for (const auto& [name, value] : CycleQuantities(s)) ct.AddTextRow({name, FormatNumber(value)});
+  out->push_back({"soft-cycle-summary.csv", ct});
+}
+
+void ComparedAndTuning(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  CsvTable t({"preset", "k1", "k2", "k3", "k1_threshold", "flat_area", "incline_area", "pid_hurwitz",
+              "pid_abscissa", "soft_period"},
+             {Provenance(st, "the presets side by side; physical at the paper's gains / rho")});
+  for (size_t i = 0; i < r.compared.presets.size(); ++i) {
+    const ComparedPreset& c = r.compared.presets[i];
+    t.AddTextRow({std::string(ToString(c.preset)), FormatNumber(c.k1), FormatNumber(c.pid_gains[1]),
+                  FormatNumber(c.pid_gains[2]),
+                  FormatNumber(CoefficientsOf(r.model, c.preset).k1_threshold),
+                  FormatNumber(r.flat.presets[i].separatrix.area),
+                  FormatNumber(r.incline.presets[i].at_eps.area), c.hurwitz ? "1" : "0",
+                  FormatNumber(c.linearization.spectral_abscissa),
+                  c.cycle.periodic ? FormatNumber(c.cycle.period) : kNone});
+  }
+  out->push_back({"presets-compared.csv", t});
+  if (!r.tuning) return;
+  CsvTable tu({"objective", "k1", "k2", "k3", "optimum", "paper", "evaluations"},
+              {Provenance(st, fmt::format("NLopt ISRES + COBYLA, seed {}, {} evaluations each; ise "
+                                          "with |h| <= {:g}, |beta'| <= {:g}", st.tuning_seed,
+                                          st.tuning_evaluations, st.tuning_torque_limit,
+                                          st.tuning_wheel_speed_limit))});
+  for (const TuningRow& row : r.tuning->rows) {
+    const TuneSummary& s = row.summary;
+    tu.AddTextRow({std::string(ToString(row.options.objective)), FormatNumber(s.gains.k1),
+                   FormatNumber(s.gains.k2), FormatNumber(s.gains.k3), FormatNumber(s.objective),
+                   FormatNumber(s.paper_objective), std::to_string(s.evaluations)});
+  }
+  out->push_back({"tuning.csv", tu});
+}
+
+void ErrataAndClaims(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  CsvTable proofs({"preset", "surface", "check", "passed", "difference"},
+                  {Provenance(st, "the library proved against the derivation (wip derive)")});
+  for (const Derivation& d : r.errata.derivations) {
+    for (const SymbolicCheck& c : d.checks) {
+      proofs.AddTextRow({std::string(ToString(d.preset)), std::string(ToString(d.surface)),
+                         Clean(c.name), c.passed ? "1" : "0", c.difference});
+    }
+  }
+  out->push_back({"derivation-checks.csv", proofs});
+  CsvTable t({"equation", "errata", "reference", "verdict", "agrees_with_paper_model",
+              "agrees_with_physics"},
+             {Provenance(st, "the paper's printed equations checked against the derivation (wip "
+                             "derive --check-paper)")});
+  for (const PaperVerdict& v : r.errata.verdicts) {
+    t.AddTextRow({Clean(v.name()), Clean(v.errata), v.reference, std::string(ToString(v.verdict)),
+                  v.agrees_with_paper_model ? "1" : "0", v.agrees_with_physics ? "1" : "0"});
+  }
+  out->push_back({"errata.csv", t});
+  CsvTable c({"id", "claim", "verdict", "qualifier", "evidence"},
+             {Provenance(st, "the paper's claims, each verdict computed (claims.h)")});
+  for (const Claim& claim : r.claims) {
+    std::string numbers;
+    for (const ClaimNumber& n : claim.evidence) {
+      numbers += (numbers.empty() ? "" : " ") + n.name + "=" + FormatNumber(n.value);
+    }
+    c.AddTextRow({claim.id, Clean(claim.statement), std::string(ToString(claim.verdict)),
+                  Clean(claim.qualifier), numbers});
+  }
+  out->push_back({"claims.csv", c});
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& r) {
+  Tables out;
+  ModelAndFlat(r, &out);
+  Incline(r, &out);
+  Pid(r, &out);
+  SoftBranchesAndPd(r.study, r.soft.value(), &out);
+  SoftPid(r.study, r.soft.value(), &out);
+  ComparedAndTuning(r, &out);
+  ErrataAndClaims(r, &out);
+  CsvTable keys({"name", "value"}, {Provenance(r.study, "key numbers of the report")});
+  for (const auto& [k, v] : KeyNumbers(r)) keys.AddTextRow({k, FormatNumber(v)});
+  out.push_back({"key-numbers.csv", keys});
+  return out;
+}
+
+}  // namespace report
+
+std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
+  std::vector<std::pair<std::string, double>> k;
+  for (const PresetCoefficients& row : r.model.presets) {
+    k.push_back({fmt::format("k1_threshold_{}", ToString(row.preset)), row.k1_threshold});
+  }
+  const SeparatrixSummary& flat = r.flat.presets.front().separatrix;
+  k.push_back({"flat_separatrix_area", flat.area});
+  k.push_back({"flat_separatrix_level", flat.level});
+  for (const FlatPreset& f : r.flat.presets) {
+    if (f.preset != Preset::kPaper) continue;
+    for (const Equilibrium& e : f.damped) {
+      if (e.alpha > 0.1) k.push_back({"flat_saddle_alpha", e.alpha});
+    }
+  }
+  const SeparatrixSummary& loop = r.incline.presets.front().at_eps;
+  k.push_back({"incline_loop_area", loop.area});
+  k.push_back({"incline_loop_level", loop.level});
+  for (const InclinePreset& ip : r.incline.presets) {
+    if (ip.preset == Preset::kPhysicalL && !ip.eps_folds.empty()) {
+      k.push_back({"eps_max_physical_l", ip.eps_folds.front().parameter});
+    }
+  }
+  if (!r.incline.k1_folds.empty()) k.push_back({"incline_k1_fold", r.incline.k1_folds.front().parameter});
+  k.push_back({"pid_s", r.pid.conditions.s});
+  k.push_back({"pid_k3_max", r.pid.conditions.k3_max});
+  k.push_back({"pid_map_stable_fraction", r.pid.map.stable_fraction});
+  const SoftSection& soft = r.soft.value();
+  k.push_back({"soft_pd_beta_ddot", soft.pd_beta_ddot});
+  k.push_back({"soft_pd_linear_fit_residual", soft.pd_line_misfit});
+  k.push_back({"soft_A_plus", soft.inclusion.A_branch});
+  k.push_back({"soft_first_stick_entry", soft.cycle.first_stick_entry});
+  k.push_back({"soft_first_switch", soft.cycle.first_switch});
+  k.push_back({"soft_stick_dwell", soft.cycle.stick_dwell});
+  k.push_back({"soft_cycle_period", soft.cycle.period});
+  if (r.tuning) {
+    for (const TuningRow& row : r.tuning->rows) {
+      k.push_back({fmt::format("tune_{}_optimum", ToString(row.options.objective)), row.summary.objective});
+    }
+  }
+  k.push_back({"symbolic_checks", r.errata.checks});
+  k.push_back({"symbolic_checks_passed", r.errata.checks_passed});
+  k.push_back({"paper_equations_checked", static_cast<double>(r.errata.verdicts.size())});
+  k.push_back({"paper_equations_flagged", r.errata.flagged});
+  Certification all;
+  for (const Certification* c : {&r.flat.certification, &r.incline.certification, &soft.certification}) {
+    all.certified_roots += c->certified_roots;
+    all.undecided_cells += c->undecided_cells;
+  }
+  k.push_back({"equilibria_certified_roots", static_cast<double>(all.certified_roots)});
+  k.push_back({"equilibria_undecided_cells", static_cast<double>(all.undecided_cells)});
+  return k;
+}
+
+}  // namespace wip

@@ -1,0 +1,97 @@
+// Private to lib/src/report/: what the report's computation, renderers and file handling share.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "wip/io.h"
+#include "wip/report.h"
+#include "wip/study_results.h"
+
+namespace wip::report {
+
+// The report's numerical settings that no study key sets: the library's defaults for the report.
+inline constexpr double kRtol = 1e-10;          // every rk78 run of a figure
+inline constexpr double kAtol = 1e-12;
+inline constexpr double kPlotDt = 0.1;          // pgfplots keeps every point in TeX's memory: a few
+                                                // thousand per plot
+inline constexpr double kPortraitFall = 1.6;    // the portrait's fall angle, just past the axes
+inline constexpr int kCurveIntervals = 400;     // of each graphical curve and level set
+inline constexpr double kInsideLoop = 0.95;     // the caught run starts at 0.95 alpha'_max
+inline constexpr double kPidTilt = 0.05;        // each Routh-Hurwitz row's nonlinear run starts here
+inline constexpr double kPidCaughtRadius = 1e-6;
+inline constexpr double kMapCap = 0.5;          // the map's spectral abscissa is plotted up to this
+inline constexpr double kSoftPdTau = 200.0;     // the PD run on soft ground
+inline constexpr double kSoftPdDt = 0.25;
+inline constexpr double kFitFrom = 100.0;       // beta is fitted on [kFitFrom, kSoftPdTau]
+inline constexpr double kZoomAfter = 15.0;      // the zoom runs to the first switch plus this ...
+inline constexpr double kZoomBefore = 10.0;     // ... and shows from the first stick entry less this
+inline constexpr double kZoomDt = 0.05;
+inline constexpr double kCycleDt = 0.5;         // the plotted limit cycle
+inline constexpr double kFoldEpsMargin = 1e-6;  // the eps fold is sought on [0, pi/2 - margin]
+inline constexpr int kFoldScan = 100;           // scan points of each fold search
+inline constexpr int kDerivationStates = 200;   // random states of each derivation's checks
+
+// A PD or PID controller with the given gains, no limits.
+inline Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
+  Controller c;
+  c.gains = {k1, k2, k3, h0};
+  return c;
+}
+// The initial state of every soft-ground PID run (the paper's IC1 with beta' = 0).
+inline State SoftPidStart() { return {-0.1, -0.1, 0.0, 0.0, 0.0}; }
+
+// The equilibria of a search, its certified roots and undecided cells counted (certify.h).
+std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
+                                           Certification* certification);
+
+// The sections' computations (compute_*.cc), in the report's order.
+FlatSection ComputeFlat(const Study& study);
+InclineSection ComputeIncline(const Study& study);
+PidSection ComputePid(const Study& study, int threads);
+SoftSection ComputeSoft(const Study& study, int threads);
+ComparedSection ComputeCompared(const Study& study, const SoftSection& soft, int threads);
+std::optional<TuningSection> ComputeTuning(const Study& study);
+ErrataSection ComputeErrata();
+
+// Labels that a CSV and the LaTeX share.
+std::string_view StabilityLabel(bool stable);     // stable, unstable
+std::string_view FateLabel(Termination fate);     // converges, diverges (falls), undecided
+// The table of the PID cycle on soft ground (soft-cycle-summary.csv and its LaTeX table).
+std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& soft);
+
+// "wip VERSION report: study FILE; zeta Z, rho R; WHAT": the first line of every file.
+std::string Provenance(const Study& study, const std::string& what);
+
+// The renderers: every CSV of the report in the order written, key-numbers.csv last, and
+// report.tex.
+std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& results);
+std::string ReportLatex(const StudyResults& results);
+
+// The report's directory (files.cc): absolute, a symlink followed; refuses the current
+// directory, one holding it, and the root.
+std::filesystem::path ReportTarget(const std::string& out_dir);
+// Throws unless `dir` holds only regular files its manifest lists (and the manifest).
+void RequireOnlyReportFiles(const std::filesystem::path& dir, const std::string& out_dir);
+// Writes the manifest of `files` (itself appended) into dir.
+void WriteManifest(const std::filesystem::path& dir, const Study& study,
+                   std::vector<std::string>* files);
+// Moves the finished report in `staged` to `target`, replacing a previous report only once the
+// new one is whole (and judging it again: a file may have appeared during the run).
+void MoveReportIntoPlace(const std::filesystem::path& staged, const std::filesystem::path& target,
+                         const std::string& out_dir);
+
+// pdflatex on dir/report.tex (pdflatex.cc) in a private build directory; on success report.pdf
+// moves into dir, on failure the log does (its name appended to files either way).
+struct PdfBuild {
+  bool built = false;
+  std::string message;  // why no PDF
+  LatexLog log;
+};
+PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files);
+
+}  // namespace wip::report
