@@ -16,6 +16,7 @@
 #include "test_utilities/reference.h"
 #include "wip/report.h"
 #include "wip/study.h"
+#include "wip/study_results.h"
 
 namespace wip {
 namespace {
@@ -187,9 +188,11 @@ TEST(Claims, WhereThePapersPidBoundEqualsTheExactOneTheClaimDoesNotApply) {
 }
 
 TEST(Claims, PremisesThatFailMakeTheClaimNotApply) {
-  ClaimInputs in;
-  in.k2 = 0.0;
-  in.eps = 0.0;
+  // Results of the model section alone: no loop, no PID or soft-ground runs.
+  StudyResults in;
+  in.study.k2 = 0.0;
+  in.study.eps = 0.0;
+  in.model = ComputeModelSection(in.study);
   std::map<std::string, Claim> c;
   for (const Claim& x : EvaluateClaims(in)) c[x.id] = x;
   EXPECT_EQ(c.at("center_for_k2").verdict, ClaimVerdict::kDoesNotApply);    // needs k2 > 0

@@ -13,6 +13,7 @@
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/simulate.h"
+#include "wip/study_results.h"
 
 namespace wip {
 
@@ -51,6 +52,15 @@ double MaxRealPart(const std::vector<std::complex<double>>& roots) {
   return m;
 }
 
+// The flat-ground equilibria of a preset under PD (k1, k2): the flat section's where it has them
+// at these gains, else searched.
+std::vector<Equilibrium> FlatEquilibria(const StudyResults& r, Preset preset, double k1, double k2) {
+  for (const FlatPreset& f : r.flat.presets) {
+    if (f.preset == preset && f.k1 == k1 && f.k2 == k2) return f.damped;
+  }
+  return FindEquilibria(Model(r.study.params(), preset), Gained(k1, k2)).equilibria;
+}
+
 // The equilibrium at alpha = 0 of a flat-ground model (always one there with h0 = 0).
 const Equilibrium* Upright(const std::vector<Equilibrium>& all) {
   for (const Equilibrium& e : all) {
@@ -59,10 +69,11 @@ const Equilibrium* Upright(const std::vector<Equilibrium>& all) {
   return nullptr;
 }
 
-Claim ThreeEquilibriaAboveThreshold(const ClaimInputs& in) {
+Claim ThreeEquilibriaAboveThreshold(const StudyResults& r) {
   Claim c = NewClaim("flat_three_equilibria", "three equilibria above $k_1^*$ on flat ground");
-  const Model m(in.params, Preset::kPaper);
-  const double k1_star = K1Threshold(m);  // the paper's (zeta + 2)/(2(p + q))
+  const Model m(r.study.params(), Preset::kPaper);
+  // The paper's (zeta + 2)/(2(p + q)), from the model section.
+  const double k1_star = CoefficientsOf(r.model, Preset::kPaper).k1_threshold;
   const auto below = FindEquilibria(m, Gained(k1_star * (1 - 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
   const auto above = FindEquilibria(m, Gained(k1_star * (1 + 1e-6), 0.0), {-M_PI / 2, M_PI / 2});
   c.evidence = {{"k1_threshold", "k_1^*", k1_star},
@@ -78,15 +89,15 @@ Claim ThreeEquilibriaAboveThreshold(const ClaimInputs& in) {
   return c;
 }
 
-Claim UprightIsACenter(const ClaimInputs& in) {
+Claim UprightIsACenter(const StudyResults& r) {
+  const Study& in = r.study;
   Claim c = NewClaim("center_for_k2", "$\\alpha_0$ is a center for $k_2>0$");
   c.evidence = {{"k2", "k_2", in.k2}};
   if (!(in.k2 > 0.0)) {
     c.reason = "the study's $k_2$ is not positive";
     return c;
   }
-  const Model m(in.params, Preset::kPaper);
-  const auto all = FindEquilibria(m, Gained(in.k1, in.k2)).equilibria;
+  const auto all = FlatEquilibria(r, Preset::kPaper, in.k1, in.k2);
   const Equilibrium* e = Upright(all);
   if (e == nullptr) {
     c.reason = "no equilibrium at $\\alpha=0$";
@@ -101,16 +112,17 @@ Claim UprightIsACenter(const ClaimInputs& in) {
   return c;
 }
 
-Claim InclineRestTilt(const ClaimInputs& in) {
+Claim InclineRestTilt(const StudyResults& r) {
   Claim c = NewClaim("alpha_s_sign", "$\\alpha_s=+\\arctan(\\dots)$ on the incline");
-  const double zeta = in.params.zeta(), eps = in.eps;
+  const Params params = r.study.params();
+  const double zeta = params.zeta(), eps = r.study.eps;
   const double printed = std::atan(std::sin(2 * eps) / (2 * (2 + zeta + std::pow(std::sin(eps), 2))));
   c.evidence = {{"eps", "\\varepsilon", eps}, {"printed", "\\alpha_s^{\\mathrm{paper}}", printed}};
   if (eps == 0.0) {
     c.reason = "flat ground: both are 0";
     return c;
   }
-  const Model m(in.params, Preset::kPaper, Incline{eps});
+  const Model m(params, Preset::kPaper, Incline{eps});
   const double root = NearestEquilibrium(m, Gains{0, 0, 0, 0});
   c.evidence.push_back({"root", "\\alpha_s", root});
   c.reason = "the root of the uncontrolled incline equation nearest upright";
@@ -123,13 +135,14 @@ Claim InclineRestTilt(const ClaimInputs& in) {
   return c;
 }
 
-Claim WheelAtRestOnIncline(const ClaimInputs& in) {
+Claim WheelAtRestOnIncline(const StudyResults& r) {
+  const Study& in = r.study;
   Claim c = NewClaim("theorem_3", "Theorem 3: the wheel is at rest at $(\\alpha_0,0)$");
   if (in.eps == 0.0) {
     c.reason = "flat ground: the theorem is about the incline";
     return c;
   }
-  const Model m(in.params, Preset::kPaper, Incline{in.eps});
+  const Model m(in.params(), Preset::kPaper, Incline{in.eps});
   const Linearization l = Linearize(m, Gained(in.k1, in.k2));
   c.evidence = {{"beta_ddot", "\\ddot\\beta", l.beta_ddot}, {"holding_h0", "h_0", l.holding_h0}};
   c.reason = "$\\ddot\\beta$ at the equilibrium; $h_0$ is the offset that would hold the wheel";
@@ -138,14 +151,15 @@ Claim WheelAtRestOnIncline(const ClaimInputs& in) {
 }
 
 // Inside the loop a damped trajectory is caught; just outside, the conservative one falls.
-Claim LoopBoundsCaughtRegion(const ClaimInputs& in) {
+Claim LoopBoundsCaughtRegion(const StudyResults& r) {
+  const Study& in = r.study;
   Claim c = NewClaim("loop_bounds_caught", "the smaller homoclinic loop bounds the caught region");
-  const SeparatrixSummary& sep = in.incline_loop;
+  const SeparatrixSummary& sep = r.incline.paper_loop;
   if (!sep.found()) {
     c.reason = "no homoclinic loop at these gains";
     return c;
   }
-  const Model m(in.params, Preset::kPaper, Incline{in.eps});
+  const Model m(in.params(), Preset::kPaper, Incline{in.eps});
   auto run = [&](double k2, double scale) {
     SimulateOptions so;
     so.equations = Equations::kReduced;
@@ -175,11 +189,14 @@ Claim LoopBoundsCaughtRegion(const ClaimInputs& in) {
 
 // The exact bound and the paper's; where they differ, a k3 between them separates the verdicts,
 // decided by the eigenvalues of the linearisation (not by either bound).
-Claim PidCondition(const ClaimInputs& in) {
+Claim PidCondition(const StudyResults& r) {
   Claim c = NewClaim("pid_condition", "PID stable iff $0<k_3<k_2S$");
-  const Model m(in.params, Preset::kPaper);
-  const auto& g = in.pid_gains;
-  const PidConditions pc = PidStabilityConditions(m, {g[0], g[1], g[2], 0.0});
+  const Model m(r.study.params(), Preset::kPaper);
+  const auto& g = r.study.pid_gains;
+  // The PID section's conditions where it ran the paper's preset at these gains.
+  const bool computed = !r.pid.rows.empty() && r.pid.preset == Preset::kPaper && r.pid.gains == g;
+  const PidConditions pc =
+      computed ? r.pid.conditions : PidStabilityConditions(m, {g[0], g[1], g[2], 0.0});
   c.evidence = {{"k3_max_exact", "k_2(k_1S-\\zeta/2-1)", pc.k3_max}, {"k3_max_paper", "k_2S", pc.paper_k3_max}};
   const double hi = std::max(pc.k3_max, pc.paper_k3_max);
   const double lo = std::max(0.0, std::min(pc.k3_max, pc.paper_k3_max));
@@ -199,15 +216,15 @@ Claim PidCondition(const ClaimInputs& in) {
   return c;
 }
 
-Claim GainStabilisesTheRobot(const ClaimInputs& in) {
+Claim GainStabilisesTheRobot(const StudyResults& r) {
+  const Study& in = r.study;
   Claim c = NewClaim("k1_stabilises_physical",
           fmt::format("$k_1={:g}$ stabilises the robot ($\\mu=2Mrgh$)", in.k1));
-  const Model m(in.params, Preset::kPhysical);
-  const Equilibrium* e = nullptr;
-  const auto all = FindEquilibria(m, Gained(in.k1, in.k2)).equilibria;
-  e = Upright(all);
+  const auto all = FlatEquilibria(r, Preset::kPhysical, in.k1, in.k2);
+  const Equilibrium* e = Upright(all);
   const double re = e ? MaxRealPart(e->eigenvalues) : NAN;
-  c.evidence = {{"k1", "k_1", in.k1}, {"k1_threshold_physical", "k_1^*", K1Threshold(m)}};
+  c.evidence = {{"k1", "k_1", in.k1},
+                {"k1_threshold_physical", "k_1^*", CoefficientsOf(r.model, Preset::kPhysical).k1_threshold}};
   if (e == nullptr || !(in.k2 > 0.0)) {
     c.reason = "needs $k_2>0$ and the upright equilibrium";
     return c;
@@ -219,17 +236,20 @@ Claim GainStabilisesTheRobot(const ClaimInputs& in) {
   return c;
 }
 
-Claim SoftPdSettles(const ClaimInputs& in) {
+Claim SoftPdSettles(const StudyResults& r) {
   Claim c = NewClaim("soft_pd", "PD on soft ground: $\\alpha$ settles, the wheel accelerates");
-  if (!in.soft_computed) {
+  if (!r.soft) {
     c.reason = "no PD run on soft ground in this study";
     return c;
   }
-  c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", in.soft_pd_alpha_dot_final},
-                {"beta_ddot", "\\ddot\\beta", in.soft_pd_beta_ddot}};
-  c.evidence.push_back({"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(in.soft_pd_final_mode)});
-  const bool settles = std::fabs(in.soft_pd_alpha_dot_final) < 1e-6;
-  const bool accelerates = in.soft_pd_final_mode != 0 && std::fabs(in.soft_pd_beta_ddot) > 1e-9;
+  const SoftSummary& pd = r.soft->pd;
+  // beta'' on the slip branch the run ends on; 0 in stick, where the wheel is held.
+  const double beta_ddot = pd.final_mode != 0 ? r.soft->pd_beta_ddot : 0.0;
+  c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", pd.final.alpha_dot},
+                {"beta_ddot", "\\ddot\\beta", beta_ddot}};
+  c.evidence.push_back({"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(pd.final_mode)});
+  const bool settles = std::fabs(pd.final.alpha_dot) < 1e-6;
+  const bool accelerates = pd.final_mode != 0 && std::fabs(beta_ddot) > 1e-9;
   c.verdict = settles && accelerates ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = fmt::format("$\\alpha$ {}; the wheel {}", settles ? "settles" : "does not settle",
                          accelerates ? "accelerates" : "does not accelerate");
@@ -255,32 +275,35 @@ std::pair<double, double> FitMisfits(const std::vector<std::pair<double, double>
   return {misfit[0], misfit[1]};
 }
 
-Claim BetaIsLinear(const ClaimInputs& in) {
+Claim BetaIsLinear(const StudyResults& r) {
   Claim c = NewClaim("beta_linear", "$\\beta(\\tau)$ is linear for large $\\tau$ (caption)");
-  if (in.soft_pd_beta_window.size() < 4) {
+  if (!r.soft || r.soft->pd_beta_window.size() < 4) {
     c.reason = "too few samples on the window";
     return c;
   }
-  const auto [linear, quadratic] = FitMisfits(in.soft_pd_beta_window);
+  const auto& window = r.soft->pd_beta_window;
+  const auto [linear, quadratic] = FitMisfits(window);
   c.evidence = {{"line_misfit", "\\max|\\beta-\\text{line}|", linear},
                 {"parabola_misfit", "\\max|\\beta-\\text{parabola}|", quadratic}};
   // Linear unless a parabola fits a thousand times better and the line misses visibly.
   const bool linear_fits = !(linear > 1e3 * quadratic && linear > 1e-6);
   c.verdict = linear_fits ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = fmt::format("best line and parabola on $\\tau\\in[{:g},{:g}]$",
-                         in.soft_pd_beta_window.front().first, in.soft_pd_beta_window.back().first);
+                         window.front().first, window.back().first);
   return c;
 }
 
 // The blocked upright's stability threshold in k1, located from its eigenvalues by bisection.
-Claim BlockedWheelThreshold(const ClaimInputs& in) {
+Claim BlockedWheelThreshold(const StudyResults& r) {
+  const Study& in = r.study;
+  const Params params = in.params();
   Claim c = NewClaim("blocked_wheel_threshold", "blocked wheel stable iff $k_1>\\zeta/\\rho$");
-  const Model m(in.params, Preset::kPaper, Soft{in.nu_pid});
+  const Model m(params, Preset::kPaper, Soft{in.nu_pid});
   const double k2 = in.k2 > 0.0 ? in.k2 : 0.05;  // the threshold in k1 needs some damping
   auto stable = [&](double k1) {  // the blocked upright alpha = 0, from its eigenvalues
     return MaxRealPart(BlockedWheelEigenvalues(m, Gained(k1, k2), 0.0)) < 0.0;
   };
-  const double printed = in.params.zeta() / in.params.rho();
+  const double printed = params.zeta() / params.rho();
   double lo = 0.0, hi = 4.0 * printed;
   c.evidence = {{"printed", "\\zeta/\\rho", printed}, {"k2", "k_2", k2}};
   if (stable(lo) || !stable(hi)) {
@@ -308,17 +331,19 @@ Claim BlockedWheelThreshold(const ClaimInputs& in) {
 
 // A^+ from the paper's formula nu / (2 k3 (p + q)) against the zero of the slip branch's alpha''
 // at (0, 0, A), found from the library's right-hand side (alpha'' is affine in A).
-Claim BranchIntegralState(const ClaimInputs& in) {
+Claim BranchIntegralState(const StudyResults& r) {
   Claim c = NewClaim("a_plus", "$A^\\pm$ formula");
-  const auto& g = in.soft_pid_gains;
-  const double s = in.soft_gain_scale, nu = in.nu_pid;
-  const Model m(in.params, in.soft_preset, Soft{nu});
-  const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
-  c.evidence = {{"A_plus_formula", "A^+", in.inclusion.A_branch}};
-  if (!in.soft_computed || !(g[2] != 0.0) || !(nu > 0.0)) {
+  const auto& g = r.study.soft_pid_gains;
+  const double nu = r.study.nu_pid;
+  const InclusionCheck inclusion = r.soft ? r.soft->inclusion : InclusionCheck{};
+  c.evidence = {{"A_plus_formula", "A^+", inclusion.A_branch}};
+  if (!r.soft || !(g[2] != 0.0) || !(nu > 0.0)) {
     c.reason = "needs the PID run on soft ground, $k_3\\neq0$ and $\\nu>0$";
     return c;
   }
+  const double s = r.soft->gain_scale;
+  const Model m(r.study.params(), r.soft->preset, Soft{nu});
+  const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
   auto alpha_ddot = [&](double A) {
     const double y[kReducedDim] = {0.0, 0.0, A};
     double f[kReducedDim];
@@ -329,18 +354,18 @@ Claim BranchIntegralState(const ClaimInputs& in) {
   const double root = -f0 / (f1 - f0);
   c.evidence.push_back({"A_plus_root", "A:\\ddot\\alpha=0", root});
   c.reason = "the zero of the slip branch's $\\ddot\\alpha(0,0,A)$ from the right-hand side";
-  c.verdict = Agree(in.inclusion.A_branch, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.verdict = Agree(inclusion.A_branch, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   return c;
 }
 
-Claim BranchPointIsStationary(const ClaimInputs& in) {
+Claim BranchPointIsStationary(const StudyResults& r) {
   Claim c = NewClaim("a_plus_stationary",
           "$(\\alpha,\\dot\\beta,A)=(0,0,A^\\pm)$ is a semistable stationary solution");
-  const InclusionCheck& ic = in.inclusion;
-  if (!in.soft_computed) {
+  if (!r.soft) {
     c.reason = "no PID run on soft ground in this study";
     return c;
   }
+  const InclusionCheck& ic = r.soft->inclusion;
   c.evidence = {{"slip_beta_ddot", "\\ddot\\beta_{\\mathrm{slip}}", ic.slip_beta_ddot},
                 {"stick_alpha_ddot", "\\ddot\\alpha_{\\mathrm{stick}}", ic.stick_alpha_ddot}};
   // The library's test (CheckBranchFixedPoint): both accelerations zero to 1e-14.
@@ -349,12 +374,12 @@ Claim BranchPointIsStationary(const ClaimInputs& in) {
   return c;
 }
 
-Claim SwitchingIsRounding(const ClaimInputs& in) {
+Claim SwitchingIsRounding(const StudyResults& r) {
   Claim c = NewClaim("switching_random", "switching comes from rounding errors; the period is random");
-  const CycleSummary& cy = in.cycle;
+  const CycleSummary cy = r.soft ? r.soft->cycle : CycleSummary{};
   c.evidence = {{"period", "T", cy.period}, {"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std}};
-  if (!in.soft_computed || cy.switch_times.empty()) {
-    c.reason = in.soft_computed ? "the exact solution never switches" : "no PID run on soft ground in this study";
+  if (!r.soft || cy.switch_times.empty()) {
+    c.reason = r.soft ? "the exact solution never switches" : "no PID run on soft ground in this study";
     return c;
   }
   c.verdict = ClaimVerdict::kWrong;
@@ -363,13 +388,13 @@ Claim SwitchingIsRounding(const ClaimInputs& in) {
   return c;
 }
 
-Claim PidCannotStabiliseSoft(const ClaimInputs& in) {
+Claim PidCannotStabiliseSoft(const StudyResults& r) {
   Claim c = NewClaim("pid_soft", "the PID cannot stabilise the WIP on soft ground");
-  const CycleSummary& cy = in.cycle;
-  if (!in.soft_computed) {
+  if (!r.soft) {
     c.reason = "no PID run on soft ground in this study";
     return c;
   }
+  const CycleSummary& cy = r.soft->cycle;
   c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
   // Stabilised means coming to rest at the upright: the wheel still turning over the last cycle
   // (or a cycle that never closes) means it does not.
@@ -385,12 +410,12 @@ Claim PidCannotStabiliseSoft(const ClaimInputs& in) {
 
 }  // namespace
 
-std::vector<Claim> EvaluateClaims(const ClaimInputs& in) {
-  return {ThreeEquilibriaAboveThreshold(in), UprightIsACenter(in),     InclineRestTilt(in),
-          WheelAtRestOnIncline(in),          LoopBoundsCaughtRegion(in), PidCondition(in),
-          GainStabilisesTheRobot(in),        SoftPdSettles(in),        BetaIsLinear(in),
-          BlockedWheelThreshold(in),         BranchIntegralState(in),  BranchPointIsStationary(in),
-          SwitchingIsRounding(in),           PidCannotStabiliseSoft(in)};
+std::vector<Claim> EvaluateClaims(const StudyResults& r) {
+  return {ThreeEquilibriaAboveThreshold(r), UprightIsACenter(r),     InclineRestTilt(r),
+          WheelAtRestOnIncline(r),          LoopBoundsCaughtRegion(r), PidCondition(r),
+          GainStabilisesTheRobot(r),        SoftPdSettles(r),        BetaIsLinear(r),
+          BlockedWheelThreshold(r),         BranchIntegralState(r),  BranchPointIsStationary(r),
+          SwitchingIsRounding(r),           PidCannotStabiliseSoft(r)};
 }
 
 }  // namespace wip

@@ -98,7 +98,9 @@ struct PidRow {
   Termination nonlinear = Termination::kReachedEnd;  // the reduced PID run from a small tilt
 };
 struct PidSection {
-  Linearization linearization;   // main preset at the study's gains
+  Preset preset = Preset::kPaper;  // the main preset
+  std::array<double, 3> gains{};   // the study's PID gains, unscaled
+  Linearization linearization;     // at those gains
   PidConditions conditions;
   std::vector<std::complex<double>> printed_roots;  // of the paper's printed cubic
   double exact_slope = 0.0;      // k1 S - zeta/2 - 1: the exact boundary is k3 = slope k2

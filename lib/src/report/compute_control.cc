@@ -13,6 +13,8 @@ PidSection ComputePid(const Study& study, int threads) {
   const Model m(params, study.presets.front());
   const auto& pg = study.pid_gains;
   PidSection s;
+  s.preset = study.presets.front();
+  s.gains = pg;
   s.linearization = Linearize(m, Pd(pg[0], pg[1], pg[2]));
   s.conditions = PidStabilityConditions(m, {pg[0], pg[1], pg[2], 0.0});
   s.printed_roots = PolynomialRoots(PaperPidPolynomial(s.conditions, {pg[0], pg[1], pg[2], 0.0},

@@ -60,31 +60,6 @@ ErrataSection ComputeErrata() {
   return s;
 }
 
-// What the claims read (claims.h): the study's parameters and the sections' results.
-ClaimInputs ClaimInputsOf(const StudyResults& r) {
-  const Study& st = r.study;
-  ClaimInputs in;
-  in.params = st.params();
-  in.k1 = st.k1;
-  in.k2 = st.k2;
-  in.eps = st.eps;
-  in.pid_gains = st.pid_gains;
-  in.soft_pid_gains = st.soft_pid_gains;
-  in.nu_pid = st.nu_pid;
-  in.incline_loop = r.incline.paper_loop;
-  const SoftSection& s = r.soft.value();
-  in.soft_computed = true;
-  in.soft_preset = s.preset;
-  in.soft_gain_scale = s.gain_scale;
-  in.soft_pd_alpha_dot_final = s.pd.final.alpha_dot;
-  in.soft_pd_final_mode = s.pd.final_mode;
-  in.soft_pd_beta_ddot = s.pd.final_mode != 0 ? s.pd_beta_ddot : 0.0;
-  in.soft_pd_beta_window = s.pd_beta_window;
-  in.inclusion = s.inclusion;
-  in.cycle = s.cycle;
-  return in;
-}
-
 }  // namespace report
 
 StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallback& progress) {
@@ -101,7 +76,7 @@ StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallbac
       [&] { r.compared = report::ComputeCompared(study, *r.soft, threads); },
       [&] { r.tuning = report::ComputeTuning(study); },
       [&] { r.errata = report::ComputeErrata(); },
-      [&] { r.claims = EvaluateClaims(report::ClaimInputsOf(r)); }};
+      [&] { r.claims = EvaluateClaims(r); }};
   for (size_t i = 0; i < sections.size(); ++i) {
     sections[i]();
     if (progress) progress(i + 1, sections.size());
