@@ -35,8 +35,9 @@ int RunReport(const ReportArgs& a) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (a.json) {
     json j = {{"wip_version", Version()}, {"out", a.out}, {"study", study.source}, {"files", s.files},
-              {"pdf", s.pdf_built}, {"pdf_message", s.pdf_message}, {"seconds", seconds}};
-    if (s.pdf_built) {
+              {"pdf", s.pdf == PdfStatus::kBuilt}, {"pdf_message", s.pdf_message},
+              {"seconds", seconds}};
+    if (s.pdf == PdfStatus::kBuilt) {
       j["overfull_boxes"] = s.overfull_boxes;
       j["undefined_references"] = s.undefined_references;
     }
@@ -46,14 +47,17 @@ int RunReport(const ReportArgs& a) {
     PrintJson(j);
   } else {
     for (const std::string& f : s.files) std::printf("%s/%s\n", a.out.c_str(), f.c_str());
-    if (a.pdf && !s.pdf_built) std::fprintf(stderr, "wip report: %s\n", s.pdf_message.c_str());
-    if (s.pdf_built) {
+    if (s.pdf == PdfStatus::kNoTex || s.pdf == PdfStatus::kFailed) {
+      std::fprintf(stderr, "wip report: %s\n", s.pdf_message.c_str());
+    }
+    if (s.pdf == PdfStatus::kBuilt) {
       std::fprintf(stderr, "wip report: report.pdf: %d overfull boxes, %d undefined references\n",
                    s.overfull_boxes, s.undefined_references);
     }
     std::fprintf(stderr, "wip report: %zu files in %.1f s\n", s.files.size(), seconds);
   }
-  return a.pdf && !s.pdf_built && s.pdf_message.rfind("pdflatex failed", 0) == 0 ? 1 : 0;
+  // A missing TeX is no error (the .tex and CSVs are the report); a failed typesetting is.
+  return s.pdf == PdfStatus::kFailed ? 1 : 0;
 }
 
 }  // namespace

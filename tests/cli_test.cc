@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -387,6 +388,36 @@ TEST(CliReport, SmallStudyListsItsFiles) {
   for (const auto& f : j["files"]) EXPECT_TRUE(fs::exists(dir / f.get<std::string>())) << f;
   EXPECT_TRUE(j["key_numbers"].contains("soft_cycle_period"));
   fs::remove_all(dir);
+}
+
+// The exit status of `report --pdf` follows the PDF's status: a missing TeX is no error (the .tex
+// and CSVs are the report), a failed typesetting is. A stand-in pdflatex on PATH decides which.
+TEST(CliReport, PdfExitStatusFollowsThePdfStatus) {
+  const fs::path bin = TempPath("fake-tex-bin");
+  fs::create_directories(bin);
+  const fs::path study = TempPath("pdf-study.toml");
+  std::ofstream(study) << "[model]\npresets = [\"paper\"]\n[phase_plane]\nportrait_tilts = [0.5]\n"
+                          "[pid]\nmap_points = 5\n[tuning]\nenabled = false\n[soft]\ntau = 1000.0\n";
+  const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  const fs::path dir = TempPath("report-pdf-status");
+  const std::string args = "report --pdf --out " + dir.string() + " --study " + study.string();
+  // No pdflatex on PATH: exit 0, the reason on stderr, no PDF.
+  ::setenv("PATH", bin.c_str(), 1);
+  const auto none = RunCli(args);
+  EXPECT_EQ(none.status, 0) << none.err;
+  EXPECT_THAT(none.err, HasSubstr("pdflatex not found"));
+  EXPECT_FALSE(fs::exists(dir / "report.pdf"));
+  // A pdflatex that fails: exit 1, its log kept as report.latex.log.
+  const fs::path tex = bin / "pdflatex";
+  std::ofstream(tex) << "#!/bin/sh\necho 'stand-in pdflatex fails'\nexit 1\n";
+  fs::permissions(tex, fs::perms::owner_all);
+  const auto failed = RunCli(args);
+  ::setenv("PATH", old_path.c_str(), 1);
+  EXPECT_EQ(failed.status, 1) << failed.err;
+  EXPECT_THAT(failed.err, HasSubstr("pdflatex failed"));
+  EXPECT_THAT(testing::ReadFile(dir / "report.latex.log"), HasSubstr("stand-in pdflatex fails"));
+  fs::remove_all(dir);
+  fs::remove_all(bin);
 }
 
 TEST(CliHelp, HelpAndVersionExitZero) {

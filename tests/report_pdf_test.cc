@@ -65,7 +65,7 @@ TEST(ReportPdf, DefaultReportHasNoOverfullBoxAndIsByteIdenticalUnderSourceDateEp
     o.out_dir = dir.string();
     o.pdf = true;
     const ReportSummary r = WriteReport(PaperStudy(), o);
-    ASSERT_TRUE(r.pdf_built) << r.pdf_message;
+    ASSERT_EQ(r.pdf, PdfStatus::kBuilt) << ToString(r.pdf) << ": " << r.pdf_message;
     EXPECT_EQ(r.overfull_boxes, 0) << "pdflatex reports Overfull \\hbox in report.tex";
     EXPECT_EQ(r.undefined_references, 0);
     EXPECT_GT(fs::file_size(dir / "report.pdf"), 50000u);
@@ -100,7 +100,7 @@ TEST(DerivationPdf, DeriveAllLatexDocumentHasNoOverfullBox) {
   }
   const std::vector<PaperVerdict> paper = CheckPaper();
   std::ofstream(dir / "derive.tex") << DerivationDocument(derivations, &paper);
-  ASSERT_EQ(RunPdflatex(dir, "derive"), 0) << "see " << (dir / "latex.log");
+  ASSERT_EQ(RunPdflatex(dir, "derive"), PdfStatus::kBuilt) << "see " << (dir / "latex.log");
   EXPECT_TRUE(fs::exists(dir / "derive.pdf"));
   const LatexLog log = ReadLatexLog(dir / "derive.log");
   EXPECT_EQ(log.overfull_boxes, 0) << "see " << (dir / "derive.log");

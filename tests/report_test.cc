@@ -1,5 +1,6 @@
 #include "wip/report.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,6 +120,33 @@ TEST(Report, CsvsAreByteIdenticalForOneAndTwoThreads) {
   const ReportSummary sb = WriteReport(SmallStudy(), o);
   ASSERT_EQ(sa.files, sb.files);
   for (const std::string& f : sa.files) EXPECT_EQ(Read(a / f), Read(b / f)) << f;
+}
+
+// pdflatex runs from an argument vector in the job's directory, with FORCE_SOURCE_DATE=1, twice
+// (no rerun asked): a stand-in on PATH records each call. Its status is an enum, not a string.
+TEST(RunPdflatex, RunsTheArgumentVectorInTheDirectoryAndReturnsItsStatus) {
+  const fs::path bin = Dir("fake-bin"), job = Dir("job");
+  fs::create_directories(bin);
+  fs::create_directories(job);
+  const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", bin.c_str(), 1);
+  EXPECT_FALSE(TexAvailable());
+  EXPECT_EQ(RunPdflatex(job, "doc"), PdfStatus::kNoTex);
+  const fs::path tex = bin / "pdflatex";
+  std::ofstream(tex) << "#!/bin/sh\necho \"$(pwd)|$*|$FORCE_SOURCE_DATE\" >>calls.txt\necho run\n";
+  fs::permissions(tex, fs::perms::owner_all);
+  EXPECT_TRUE(TexAvailable());
+  const PdfStatus built = RunPdflatex(job, "doc");
+  std::ofstream(tex) << "#!/bin/sh\nexit 3\n";
+  const PdfStatus failed = RunPdflatex(job, "doc");
+  ::setenv("PATH", old_path.c_str(), 1);
+  EXPECT_EQ(built, PdfStatus::kBuilt);
+  EXPECT_EQ(failed, PdfStatus::kFailed);
+  const std::string call = fs::canonical(job).string() + "|-interaction=nonstopmode -halt-on-error doc.tex|1\n";
+  EXPECT_EQ(Read(job / "calls.txt"), call + call);
+  EXPECT_EQ(ToString(PdfStatus::kNoTex), "no TeX");
+  fs::remove_all(bin);
+  fs::remove_all(job);
 }
 
 TEST(Study, MalformedStudyNamesTheKeyAndLine) {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wip/parallel.h"
@@ -20,10 +21,19 @@ struct ReportOptions {
   int threads = 0;   // 0 = all cores; results do not depend on it
 };
 
+// What became of report.pdf.
+enum class PdfStatus {
+  kBuilt,         // typeset and moved into out_dir
+  kNotRequested,  // ReportOptions::pdf was false
+  kNoTex,         // pdflatex is not on PATH: the .tex and CSVs are written, no PDF
+  kFailed,        // pdflatex failed: its log is out_dir/report.latex.log
+};
+std::string_view ToString(PdfStatus status);  // built, not requested, no TeX, failed
+
 struct ReportSummary {
   std::vector<std::string> files;  // written, relative to out_dir
-  bool pdf_built = false;
-  std::string pdf_message;         // why no PDF, or the LaTeX error
+  PdfStatus pdf = PdfStatus::kNotRequested;
+  std::string pdf_message;         // why no PDF (empty when built or not requested)
   int overfull_boxes = 0;          // "Overfull \hbox" in the last pdflatex pass (0: clean)
   int undefined_references = 0;    // LaTeX warnings about undefined references
   std::vector<std::pair<std::string, double>> key_numbers;  // name, value (also in key-numbers.csv)
@@ -48,13 +58,15 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts);
 std::string DerivationDocument(const std::vector<Derivation>& derivations,
                                const std::vector<PaperVerdict>* paper);
 
-// pdflatex (and latexmk) on PATH.
+// pdflatex is on PATH (searched as execvp does).
 bool TexAvailable();
 
-// Runs pdflatex on dir/job.tex until it asks for no rerun (at most four passes), with
-// FORCE_SOURCE_DATE=1 so that under SOURCE_DATE_EPOCH the PDF is byte-identical across runs;
-// the output goes to dir/latex.log. Returns the shell's status: 0 when every pass succeeded.
-int RunPdflatex(const std::filesystem::path& dir, const std::string& job);
+// Runs pdflatex -interaction=nonstopmode -halt-on-error job.tex in dir, from an argument vector
+// (no shell), twice and then while it asks for a rerun (at most four passes), with
+// FORCE_SOURCE_DATE=1 so that under SOURCE_DATE_EPOCH the PDF is byte-identical across runs; the
+// output goes to dir/latex.log. kBuilt when every pass succeeded, kNoTex when pdflatex is not on
+// PATH, else kFailed.
+PdfStatus RunPdflatex(const std::filesystem::path& dir, const std::string& job);
 
 // What a pdflatex log (job.log, the last pass) says about the typesetting.
 struct LatexLog {

@@ -47,7 +47,7 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   summary.key_numbers = KeyNumbers(results);
   if (options.pdf) {
     const report::PdfBuild pdf = report::BuildReportPdf(dir, &summary.files);
-    summary.pdf_built = pdf.built;
+    summary.pdf = pdf.status;
     summary.pdf_message = pdf.message;
     summary.overfull_boxes = pdf.log.overfull_boxes;
     summary.undefined_references = pdf.log.undefined_references;

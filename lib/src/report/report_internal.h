@@ -88,7 +88,7 @@ void MoveReportIntoPlace(const std::filesystem::path& staged, const std::filesys
 // pdflatex on dir/report.tex (pdflatex.cc) in a private build directory; on success report.pdf
 // moves into dir, on failure the log does (its name appended to files either way).
 struct PdfBuild {
-  bool built = false;
+  PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex or kFailed once run
   std::string message;  // why no PDF
   LatexLog log;
 };
