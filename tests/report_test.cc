@@ -1,5 +1,7 @@
 #include "wip/report.h"
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +110,27 @@ TEST(Report, PaperStudyKeyNumbersMatchTheReference) {
   EXPECT_NE(tex.find("1925.18686"), std::string::npos);
 }
 
+// The study's run lengths, rows and noise runs reach the computation and the provenance.
+TEST(Report, TheStudysRunSettingsReachTheReport) {
+  const fs::path dir = Dir("settings");
+  Study study = SmallStudy();
+  study.portrait_tau = 10.0;
+  study.pid_k3_rows = {0.45};
+  study.pid_run_tau = 100.0;
+  study.noise_runs = 2;
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  WriteReport(study, o);
+  const std::string rh = Read(dir / "pid-routh-hurwitz.csv");
+  EXPECT_NE(rh.find("tau 100\n"), std::string::npos) << rh;
+  EXPECT_EQ(std::count(rh.begin(), rh.end(), '\n'), 4) << rh;  // provenance, header, k3 0.05 and 0.45
+  EXPECT_NE(rh.find("\n1.5,0.20000000000000001,0.45000000000000001,"), std::string::npos) << rh;
+  EXPECT_NE(Read(dir / "soft-cycle-summary.csv").find("noise 2 runs of 1e-5 kicks"), std::string::npos);
+  EXPECT_EQ(Read(dir / "flat-trajectories.csv").find("\n10.0"), std::string::npos);  // no tau past 10
+  EXPECT_NE(Read(dir / "flat-trajectories.csv").find("\n10,"), std::string::npos);
+}
+
 TEST(Report, CsvsAreByteIdenticalForOneAndTwoThreads) {
   const fs::path a = Dir("threads1"), b = Dir("threads2");
   ReportOptions o;
@@ -164,6 +187,31 @@ TEST(Study, MalformedStudyNamesTheKeyAndLine) {
   EXPECT_EQ(s.title, "x");
 }
 
+TEST(Study, TheReportsRunLengthsRowsAndTuningBoundsAreKeysWithDomains) {
+  const Study s = ParseStudy("[phase_plane]\ntau = 30\n[incline]\ncaught_tau = 100\n[soft]\nnoise_runs = 4\n"
+                             "[pid]\nk3_rows = [0.4]\nrun_tau = 200\n[tuning]\nk1_range = [1, 2]\n"
+                             "k2_range = [0.1, 0.1]\nk3_range = [0, 0.5]\ntorque_limit = 1.5\n"
+                             "wheel_speed_limit = 20\n", "s.toml");
+  EXPECT_EQ(s.portrait_tau, 30.0);
+  EXPECT_EQ(s.caught_tau, 100.0);
+  EXPECT_EQ(s.noise_runs, 4);
+  EXPECT_EQ(s.pid_k3_rows, std::vector<double>{0.4});
+  EXPECT_EQ(s.pid_run_tau, 200.0);
+  EXPECT_EQ(s.tuning_k1, (std::array<double, 2>{1.0, 2.0}));
+  EXPECT_EQ(s.tuning_k2, (std::array<double, 2>{0.1, 0.1}));
+  EXPECT_EQ(s.tuning_k3, (std::array<double, 2>{0.0, 0.5}));
+  EXPECT_EQ(s.tuning_torque_limit, 1.5);
+  EXPECT_EQ(s.tuning_wheel_speed_limit, 20.0);
+  EXPECT_TRUE(ParseStudy("[pid]\nk3_rows = []\n", "s.toml").pid_k3_rows.empty());  // the study's k3 alone
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[tuning]\nk1_range = [2, 1]\n", "s.toml"), "study", "s.toml:2: tuning.k1_range",
+                          "lower first");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[tuning]\nk2_range = [1]\n", "s.toml"), "study", "s.toml:2: tuning.k2_range");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[phase_plane]\ntau = 0\n", "s.toml"), "study", "s.toml:2: phase_plane.tau");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[soft]\nnoise_runs = 0\n", "s.toml"), "study", "s.toml:2: soft.noise_runs");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[tuning]\ntorque_limit = 0\n", "s.toml"), "study", "s.toml:2: tuning.torque_limit");
+  EXPECT_INVALID_ARGUMENT(ParseStudy("[pid]\nrun_tau = 1e9\n", "s.toml"), "study", "s.toml:2: pid.run_tau");
+}
+
 TEST(Study, TheDefaultStudyFileIsThePapersStudy) {
   const Study file = LoadStudy(std::string(WIP_SOURCE_DIR) + "/reports/paper.toml");
   const Study builtin = PaperStudy();
@@ -172,6 +220,16 @@ TEST(Study, TheDefaultStudyFileIsThePapersStudy) {
   EXPECT_EQ(file.k1, builtin.k1);
   EXPECT_EQ(file.eps, builtin.eps);
   EXPECT_EQ(file.soft_pid_gains, builtin.soft_pid_gains);
+  EXPECT_EQ(file.portrait_tau, builtin.portrait_tau);
+  EXPECT_EQ(file.caught_tau, builtin.caught_tau);
+  EXPECT_EQ(file.noise_runs, builtin.noise_runs);
+  EXPECT_EQ(file.pid_k3_rows, builtin.pid_k3_rows);
+  EXPECT_EQ(file.pid_run_tau, builtin.pid_run_tau);
+  EXPECT_EQ(file.tuning_k1, builtin.tuning_k1);
+  EXPECT_EQ(file.tuning_k2, builtin.tuning_k2);
+  EXPECT_EQ(file.tuning_k3, builtin.tuning_k3);
+  EXPECT_EQ(file.tuning_torque_limit, builtin.tuning_torque_limit);
+  EXPECT_EQ(file.tuning_wheel_speed_limit, builtin.tuning_wheel_speed_limit);
 }
 
 }  // namespace

@@ -27,6 +27,15 @@ namespace {
 
 constexpr double kG = limits::kMaxGain;
 constexpr size_t kMaxList = 64;  // entries of any list of a study (tilts, gains, eps values)
+constexpr double kMaxRunTau = 1e4;  // a report run's length: at dt 0.1, 1e5 rows of a CSV
+
+// The bounds [lo, hi] of a tuned gain: two gains, lo <= hi (as wip tune --bound).
+std::array<double, 2> ReadRange(const detail::TomlReader& r, const std::string& name,
+                                const toml::node& value) {
+  const std::vector<double> v = r.Numbers(name, value, 2, 2, -kG, kG);
+  if (!(v[0] <= v[1])) r.Fail(name, value, "is not [lo, hi]: allowed two gains, the lower first");
+  return {v[0], v[1]};
+}
 
 void ReadModel(const detail::TomlReader& r, const std::string& leaf, const std::string& name,
                const toml::node& value, Study* s) {
@@ -60,12 +69,14 @@ void ReadSection(const detail::TomlReader& r, const std::string& section, const 
     if (leaf == "portrait_tilts") {
       s->portrait_tilts = r.Numbers(name, value, 1, kMaxList, -M_PI / 2, M_PI / 2, true);
     }
+    if (leaf == "tau") s->portrait_tau = r.Number(name, value, 1.0, kMaxRunTau);
   } else if (section == "incline") {
     if (leaf == "eps") s->eps = r.Number(name, value, -M_PI / 2, M_PI / 2, true, true);
     if (leaf == "k1_graphical") s->k1_graphical = r.Numbers(name, value, 1, kMaxList, -kG, kG);
     if (leaf == "eps_table") {
       s->eps_table = r.Numbers(name, value, 1, kMaxList, -M_PI / 2, M_PI / 2, true);
     }
+    if (leaf == "caught_tau") s->caught_tau = r.Number(name, value, 1.0, kMaxRunTau);
   } else if (section == "soft") {
     if (leaf == "nu_branches") s->nu_branches = r.Number(name, value, 0.0, 100.0, true);
     if (leaf == "nu_pd") s->nu_pd = r.Number(name, value, 0.0, 100.0, true);
@@ -73,15 +84,23 @@ void ReadSection(const detail::TomlReader& r, const std::string& section, const 
     if (leaf == "pd_gains") s->soft_pd_gains = r.Gains(name, value);
     if (leaf == "pid_gains") s->soft_pid_gains = r.Gains(name, value);
     if (leaf == "tau") s->soft_tau = r.Number(name, value, 10.0, 1e5);
+    if (leaf == "noise_runs") s->noise_runs = static_cast<int>(r.Integer(name, value, 1, 1000));
   } else if (section == "pid") {
     if (leaf == "gains") s->pid_gains = r.Gains(name, value);
     if (leaf == "map_points") s->map_points = static_cast<int>(r.Integer(name, value, 2, 400));
     if (leaf == "map_k2_max") s->map_k2_max = r.Number(name, value, 0.0, kG, true);
     if (leaf == "map_k3_max") s->map_k3_max = r.Number(name, value, 0.0, kG, true);
+    if (leaf == "k3_rows") s->pid_k3_rows = r.Numbers(name, value, 0, kMaxList, -kG, kG);
+    if (leaf == "run_tau") s->pid_run_tau = r.Number(name, value, 1.0, kMaxRunTau);
   } else if (section == "tuning") {
     if (leaf == "enabled") s->tuning = r.Bool(name, value);
     if (leaf == "evaluations") s->tuning_evaluations = static_cast<int>(r.Integer(name, value, 10, 100000));
     if (leaf == "seed") s->tuning_seed = static_cast<unsigned>(r.Integer(name, value, 0, 1 << 30));
+    if (leaf == "k1_range") s->tuning_k1 = ReadRange(r, name, value);
+    if (leaf == "k2_range") s->tuning_k2 = ReadRange(r, name, value);
+    if (leaf == "k3_range") s->tuning_k3 = ReadRange(r, name, value);
+    if (leaf == "torque_limit") s->tuning_torque_limit = r.Number(name, value, 0.0, 1e6, true);
+    if (leaf == "wheel_speed_limit") s->tuning_wheel_speed_limit = r.Number(name, value, 0.0, 1e6, true);
   }
 }
 
@@ -95,11 +114,12 @@ Study ParseStudy(const std::string& text, const std::string& source) {
   static const std::map<std::string, std::set<std::string>> kSchema = {
       {"model", {"zeta", "rho", "presets"}},
       {"robot", {}},  // the keys of a robot file (robot_file.h)
-      {"phase_plane", {"k1", "k2", "portrait_tilts"}},
-      {"incline", {"eps", "k1_graphical", "eps_table"}},
-      {"soft", {"nu_branches", "nu_pd", "nu_pid", "pd_gains", "pid_gains", "tau"}},
-      {"pid", {"gains", "map_points", "map_k2_max", "map_k3_max"}},
-      {"tuning", {"enabled", "evaluations", "seed"}},
+      {"phase_plane", {"k1", "k2", "portrait_tilts", "tau"}},
+      {"incline", {"eps", "k1_graphical", "eps_table", "caught_tau"}},
+      {"soft", {"nu_branches", "nu_pd", "nu_pid", "pd_gains", "pid_gains", "tau", "noise_runs"}},
+      {"pid", {"gains", "map_points", "map_k2_max", "map_k3_max", "k3_rows", "run_tau"}},
+      {"tuning", {"enabled", "evaluations", "seed", "k1_range", "k2_range", "k3_range",
+                  "torque_limit", "wheel_speed_limit"}},
   };
   for (auto&& [key, node] : root) {
     const std::string k(key.str());

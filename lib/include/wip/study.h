@@ -25,35 +25,35 @@ struct Study {
   // [phase_plane] flat ground, PD
   double k1 = kPaperPdGains.k1, k2 = kPaperPdGains.k2;
   std::vector<double> portrait_tilts = {0.3, 0.6, 0.84, 0.86, 1.0};
-  double portrait_tau = 40.0;        // each portrait trajectory's length
+  double portrait_tau = 40.0;        // tau: each portrait trajectory's length
   // [incline]
   double eps = 0.2;
   std::vector<double> k1_graphical = {0.3, 2.0};
   std::vector<double> eps_table = {0.0, 0.05, 0.1, 0.2, 0.3};
-  double caught_tau = 150.0;         // the run caught from inside the loop
+  double caught_tau = 150.0;         // caught_tau: the run caught from inside the loop
   // [soft]
   double nu_branches = 0.5, nu_pd = 0.05, nu_pid = 0.1;
   std::array<double, 3> soft_pd_gains = PidTriple(kPaperSoftPdGains);
   std::array<double, 3> soft_pid_gains = PidTriple(kPaperPidGains);
   double soft_tau = 4000.0;
-  int noise_runs = 8;                // noisy runs of the PID cycle's switch-time statistics
+  int noise_runs = 8;                // noise_runs: noisy runs of the PID cycle's switch times
   double noise = 1e-5;               // their kick amplitude (no study key: CycleOptions' domain)
   double noise_horizon = 2000.0;     // each noisy run's length (no study key, as noise)
   // [pid]
   std::array<double, 3> pid_gains = PidTriple(kPaperPidGains);
-  std::vector<double> pid_k3_rows = {0.3, 0.45, 0.5};  // Routh-Hurwitz rows after the gains' k3
-  double pid_run_tau = 400.0;        // each row's nonlinear run
+  std::vector<double> pid_k3_rows = {0.3, 0.45, 0.5};  // k3_rows: Routh-Hurwitz rows after k3
+  double pid_run_tau = 400.0;        // run_tau: each row's nonlinear run
   int map_points = 61;
   double map_k2_max = 1.0, map_k3_max = 1.0;
   // [tuning]
   bool tuning = true;
   int tuning_evaluations = 300;
   unsigned tuning_seed = 1;
-  std::array<double, 2> tuning_k1 = {0.5, 5.0};   // the bounds of each tuned gain
-  std::array<double, 2> tuning_k2 = {0.01, 2.0};
-  std::array<double, 2> tuning_k3 = {0.0, 1.0};
-  double tuning_torque_limit = 2.0;        // |h| <= this in the ise objective's runs
-  double tuning_wheel_speed_limit = 10.0;  // |beta'| <= this
+  std::array<double, 2> tuning_k1 = {0.5, 5.0};   // k1_range: [lo, hi] of each tuned gain
+  std::array<double, 2> tuning_k2 = {0.01, 2.0};  // k2_range
+  std::array<double, 2> tuning_k3 = {0.0, 1.0};   // k3_range
+  double tuning_torque_limit = 2.0;        // torque_limit: |h| <= this in the ise runs
+  double tuning_wheel_speed_limit = 10.0;  // wheel_speed_limit: |beta'| <= this
 
   std::map<std::string, int> key_lines;  // line of each key read from the file (messages)
 
