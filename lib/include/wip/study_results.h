@@ -67,7 +67,7 @@ struct LevelSetCurve {
 };
 // The crossings of one line k1 alpha with the graphical curve: the equilibria at that k1, k2 = 0.
 struct GraphicalLine {
-  double k1 = 0.0;  // scaled
+  double k1 = 0.0;             // scaled
   std::vector<double> values;  // k1 alpha on the section's grid
   std::vector<Equilibrium> crossings;
 };
@@ -79,14 +79,14 @@ struct InclinePreset {
   std::vector<Fold> eps_folds;            // centre and saddle merge: the largest eps of a loop
 };
 struct InclineSection {
-  double k2 = 0.0;                          // main preset, scaled: the caught run's damping
-  std::vector<double> alpha, curve;         // k1 alpha = N / (2 f) (EqForStabPointsOnSlantedLine)
-  std::vector<GraphicalLine> lines;         // one per study k1_graphical
-  std::vector<LevelSetCurve> other_saddles; // loops of the main preset that bound no region
-  std::vector<Sample> caught;               // from inside the main loop at k2 (none: no loop)
-  std::vector<InclinePreset> presets;       // the study's presets, the main one first
-  std::vector<Fold> k1_folds;               // main preset: three equilibria iff k1 above
-  SeparatrixSummary paper_loop;             // paper preset at eps, k1 (the claims')
+  double k2 = 0.0;                           // main preset, scaled: the caught run's damping
+  std::vector<double> alpha, curve;          // k1 alpha = N / (2 f) (EqForStabPointsOnSlantedLine)
+  std::vector<GraphicalLine> lines;          // one per study k1_graphical
+  std::vector<LevelSetCurve> other_saddles;  // loops of the main preset that bound no region
+  std::vector<Sample> caught;                // from inside the main loop at k2 (none: no loop)
+  std::vector<InclinePreset> presets;        // the study's presets, the main one first
+  std::vector<Fold> k1_folds;                // main preset: three equilibria iff k1 above
+  SeparatrixSummary paper_loop;              // paper preset at eps, k1 (the claims')
   Certification certification;
 };
 
@@ -103,8 +103,8 @@ struct PidSection {
   Linearization linearization;     // at those gains
   PidConditions conditions;
   std::vector<std::complex<double>> printed_roots;  // of the paper's printed cubic
-  double exact_slope = 0.0;      // k1 S - zeta/2 - 1: the exact boundary is k3 = slope k2
-  std::vector<PidRow> rows;      // the study's k3, then pid.k3_rows
+  double exact_slope = 0.0;  // k1 S - zeta/2 - 1: the exact boundary is k3 = slope k2
+  std::vector<PidRow> rows;  // the study's k3, then pid.k3_rows
   MapSummary map;
   std::vector<std::array<double, 2>> boundary;  // the map's boundary, sorted
 };
@@ -115,35 +115,35 @@ struct SoftBranchRoot {
   BranchEquilibrium root;
 };
 struct SoftSection {
-  Preset preset = Preset::kPaper;           // the main preset
-  double gain_scale = 1.0;                  // its gains are the study's times this
-  double k1 = 0.0;                          // of the branch curves, scaled
+  Preset preset = Preset::kPaper;                            // the main preset
+  double gain_scale = 1.0;                                   // its gains are the study's times this
+  double k1 = 0.0;                                           // of the branch curves, scaled
   std::vector<double> alpha, rhs_plus, rhs_minus, k1_alpha;  // the branch curves at nu_branches
-  std::vector<SoftBranchRoot> roots;        // branch +1, then -1
-  SoftSummary pd;                           // PD at nu_pd
-  double pd_beta_ddot = 0.0;                // on the final slip branch
-  double pd_line_misfit = 0.0;              // of the best line through beta on the fit window
+  std::vector<SoftBranchRoot> roots;                         // branch +1, then -1
+  SoftSummary pd;                                            // PD at nu_pd
+  double pd_beta_ddot = 0.0;                                 // on the final slip branch
+  double pd_line_misfit = 0.0;  // of the best line through beta on the fit window
   std::vector<std::pair<double, double>> pd_beta_window;  // (tau, beta) on the fit window
-  SoftSummary pid;                          // PID at nu_pid
+  SoftSummary pid;                                        // PID at nu_pid
   CycleSummary cycle;
   InclusionCheck inclusion;
-  std::vector<Sample> zoom;                 // the first stick phase
+  std::vector<Sample> zoom;  // the first stick phase
   std::vector<int> zoom_modes;
-  std::vector<Sample> limit_cycle;          // one period after the transient (none: no cycle)
+  std::vector<Sample> limit_cycle;  // one period after the transient (none: no cycle)
   Certification certification;
 };
 
 // ---- the presets side by side ----
 struct ComparedPreset {
   Preset preset = Preset::kPaper;
-  double k1 = 0.0;                          // the study's phase-plane k1, scaled
-  std::array<double, 3> pid_gains{};        // the study's PID gains, scaled
-  Linearization linearization;              // flat, at pid_gains
+  double k1 = 0.0;                    // the study's phase-plane k1, scaled
+  std::array<double, 3> pid_gains{};  // the study's PID gains, scaled
+  Linearization linearization;        // flat, at pid_gains (the PID section's where equal)
   bool hurwitz = false;
-  CycleSummary cycle;                       // PID on soft ground (the soft section's for main)
+  CycleSummary cycle;  // PID on soft ground (the soft section's for main)
 };
 struct ComparedSection {
-  std::vector<ComparedPreset> presets;      // the study's presets, the main one first
+  std::vector<ComparedPreset> presets;  // the study's presets, the main one first
 };
 
 // ---- tuning ----
@@ -152,32 +152,33 @@ struct TuningRow {
   TuneSummary summary;
 };
 struct TuningSection {
-  std::vector<TuningRow> rows;              // decay, then ise
+  std::vector<TuningRow> rows;  // decay, then ise
 };
 
 // ---- the derivation and the paper checked (symbolic.h) ----
 struct ErrataSection {
-  std::vector<Derivation> derivations;      // paper, physical; each flat, then incline
+  std::vector<Derivation> derivations;  // paper, physical; each flat, then incline
   int checks = 0, checks_passed = 0;
   std::vector<PaperVerdict> verdicts;
-  int flagged = 0;                          // verdicts other than "agrees"
+  int flagged = 0;  // verdicts other than "agrees"
 };
 
 struct StudyResults {
-  Study study;                              // as run
+  Study study;  // as run
   ModelSection model;
   FlatSection flat;
   InclineSection incline;
   PidSection pid;
-  std::optional<SoftSection> soft;          // always computed by ComputeStudy
+  std::optional<SoftSection> soft;  // always computed by ComputeStudy
   ComparedSection compared;
-  std::optional<TuningSection> tuning;      // when the study's [tuning] is enabled
+  std::optional<TuningSection> tuning;  // when the study's [tuning] is enabled
   ErrataSection errata;
   std::vector<Claim> claims;
 };
 
 // Every section of the report, in order; progress counts the sections done (of total).
-StudyResults ComputeStudy(const Study& study, int threads = 0, const ProgressCallback& progress = {});
+StudyResults ComputeStudy(const Study& study, int threads = 0,
+                          const ProgressCallback& progress = {});
 // The model section alone (what claims read of it).
 ModelSection ComputeModelSection(const Study& study);
 

@@ -17,8 +17,8 @@ PidSection ComputePid(const Study& study, int threads) {
   s.gains = pg;
   s.linearization = Linearize(m, Pd(pg[0], pg[1], pg[2]));
   s.conditions = PidStabilityConditions(m, {pg[0], pg[1], pg[2], 0.0});
-  s.printed_roots = PolynomialRoots(PaperPidPolynomial(s.conditions, {pg[0], pg[1], pg[2], 0.0},
-                                                       params.zeta()));
+  s.printed_roots =
+      PolynomialRoots(PaperPidPolynomial(s.conditions, {pg[0], pg[1], pg[2], 0.0}, params.zeta()));
   s.exact_slope = pg[0] * s.conditions.s - params.zeta() / 2 - 1;
   std::vector<double> k3s = {pg[2]};
   k3s.insert(k3s.end(), study.pid_k3_rows.begin(), study.pid_k3_rows.end());

@@ -149,11 +149,12 @@ InclineSection ComputeIncline(const Study& study) {
     s0.alpha_dot = kInsideLoop * loop.alpha_dot_max;
     s.caught = Simulate(m, damped, s0, FigureRun(study.caught_tau)).trajectory;
   }
-  s.k1_folds = FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.0, 4 * K1Threshold(m) + 1,
-                         kFoldScan);
+  s.k1_folds =
+      FindFolds(m, Pd(1.0, 0.0).gains, FoldParameter::kK1, 0.0, 4 * K1Threshold(m) + 1, kFoldScan);
   // The claims' loop is the paper preset's (scale 1), traced above where the study lists it.
-  const auto paper = std::find_if(s.presets.begin(), s.presets.end(),
-                                  [](const InclinePreset& ip) { return ip.preset == Preset::kPaper; });
+  const auto paper = std::find_if(s.presets.begin(), s.presets.end(), [](const InclinePreset& ip) {
+    return ip.preset == Preset::kPaper;
+  });
   s.paper_loop = paper != s.presets.end()
                      ? paper->at_eps
                      : TraceSeparatrix(Model(params, Preset::kPaper, Incline{study.eps}),

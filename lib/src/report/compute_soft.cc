@@ -54,8 +54,8 @@ void BranchCurves(const Study& study, SoftSection* s) {
 void PdRun(const Study& study, SoftSection* s) {
   const double g = s->gain_scale;
   const Model m(study.params(), s->preset, Soft{study.nu_pd});
-  const Controller pd = Pd(study.soft_pd_gains[0] * g, study.soft_pd_gains[1] * g,
-                           study.soft_pd_gains[2] * g);
+  const Controller pd =
+      Pd(study.soft_pd_gains[0] * g, study.soft_pd_gains[1] * g, study.soft_pd_gains[2] * g);
   SoftOptions so;
   so.tau_end = kSoftPdTau;
   so.dt_out = kSoftPdDt;
@@ -72,8 +72,8 @@ void PdRun(const Study& study, SoftSection* s) {
 void PidRun(const Study& study, int threads, SoftSection* s) {
   const double g = s->gain_scale;
   const Model m(study.params(), s->preset, Soft{study.nu_pid});
-  const Controller pid = Pd(study.soft_pid_gains[0] * g, study.soft_pid_gains[1] * g,
-                            study.soft_pid_gains[2] * g);
+  const Controller pid =
+      Pd(study.soft_pid_gains[0] * g, study.soft_pid_gains[1] * g, study.soft_pid_gains[2] * g);
   const State ic = SoftPidStart();
   SoftOptions so;
   so.tau_end = study.soft_tau;

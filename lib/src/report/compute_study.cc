@@ -10,9 +10,11 @@ namespace wip {
 
 namespace report {
 
-// Each preset at the study's gains times its scale: the flat PID linearisation and the soft-ground
-// PID cycle (the soft section's for its own preset, whose deterministic cycle this is).
-ComparedSection ComputeCompared(const Study& study, const SoftSection& soft, int threads) {
+// Each preset at the study's gains times its scale: the flat PID linearisation (the PID section's
+// where it ran the same preset and gains) and the soft-ground PID cycle (the soft section's for
+// its own preset, whose deterministic cycle this is).
+ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,
+                                int threads) {
   const Params params = study.params();
   ComparedSection s;
   for (Preset p : study.presets) {
@@ -22,7 +24,10 @@ ComparedSection ComputeCompared(const Study& study, const SoftSection& soft, int
     c.k1 = study.k1 * g;
     const auto& pg = study.pid_gains;
     c.pid_gains = {pg[0] * g, pg[1] * g, pg[2] * g};
-    c.linearization = Linearize(Model(params, p), Pd(c.pid_gains[0], c.pid_gains[1], c.pid_gains[2]));
+    c.linearization =
+        p == pid.preset && c.pid_gains == pid.gains
+            ? pid.linearization
+            : Linearize(Model(params, p), Pd(c.pid_gains[0], c.pid_gains[1], c.pid_gains[2]));
     c.hurwitz = RouthHurwitz(c.linearization.coefficients).hurwitz;
     if (p == soft.preset) {
       c.cycle = soft.cycle;
@@ -30,8 +35,8 @@ ComparedSection ComputeCompared(const Study& study, const SoftSection& soft, int
       CycleOptions co;
       co.threads = threads;
       const auto& sg = study.soft_pid_gains;
-      c.cycle = AnalyseCycle(Model(params, p, Soft{study.nu_pid}), Pd(sg[0] * g, sg[1] * g, sg[2] * g),
-                             SoftPidStart(), co);
+      c.cycle = AnalyseCycle(Model(params, p, Soft{study.nu_pid}),
+                             Pd(sg[0] * g, sg[1] * g, sg[2] * g), SoftPidStart(), co);
     }
     s.presets.push_back(c);
   }
@@ -73,7 +78,7 @@ StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallbac
       [&] { r.incline = report::ComputeIncline(study); },
       [&] { r.pid = report::ComputePid(study, threads); },
       [&] { r.soft = report::ComputeSoft(study, threads); },
-      [&] { r.compared = report::ComputeCompared(study, *r.soft, threads); },
+      [&] { r.compared = report::ComputeCompared(study, r.pid, *r.soft, threads); },
       [&] { r.tuning = report::ComputeTuning(study); },
       [&] { r.errata = report::ComputeErrata(); },
       [&] { r.claims = EvaluateClaims(r); }};

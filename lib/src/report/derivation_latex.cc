@@ -31,7 +31,8 @@ std::string Breakable(const std::string& label) {
 
 // A formula that may be wider than the line, broken rather than shrunk.
 std::string BrokenMath(const std::string& lead, const std::string& latex, bool display) {
-  return T("broken_math", {{"lead", lead}, {"style", display ? T("display_style") : ""}, {"math", latex}});
+  return T("broken_math",
+           {{"lead", lead}, {"style", display ? T("display_style") : ""}, {"math", latex}});
 }
 
 // What the derivation says of a printed equation: the paper's fix, or the difference, with the
@@ -40,7 +41,8 @@ std::string Said(const PaperVerdict& v) {
   std::string said = v.fix_latex;
   if (said.empty() && v.verdict != Verdict::kAgrees) {
     // A long difference is in the JSON of wip derive --check-paper.
-    said = v.difference.size() > 170 ? T("differs_long") : T("differs_by", {{"difference", v.difference_latex}});
+    said = v.difference.size() > 170 ? T("differs_long")
+                                     : T("differs_by", {{"difference", v.difference_latex}});
   }
   if (v.verdict != Verdict::kAgrees && v.agrees_with_paper_model && v.reference == "physics") {
     said += T("holds_in_paper_model");
@@ -57,21 +59,25 @@ std::string DerivationLatex(const Derivation& d) {
   std::string equations;
   for (const DerivedEquation& e : d.equations) {
     if (e.name == "alpha_ddot" || e.name == "beta_ddot") continue;  // long; in the JSON
-    equations += T("equation", {{"math", BrokenMath(T("equation_lead", {{"name", TexText(e.name)}}),
-                                                    e.latex, true)}});
+    equations +=
+        T("equation",
+          {{"math", BrokenMath(T("equation_lead", {{"name", TexText(e.name)}}), e.latex, true)}});
   }
   int passed = 0;
   std::string checks;
   for (const SymbolicCheck& c : d.checks) {
     passed += c.passed ? 1 : 0;
     // A long difference (of a failed proof) is in the JSON; the table says that it is not zero.
-    checks += T("check", {{"name", c.name_latex.empty() ? TexText(c.name) : c.name_latex},
-                          {"result", c.passed ? T("proved") : T("fails")},
-                          {"difference", c.difference.size() > 40 ? T("nonzero") : c.difference_latex}});
+    checks +=
+        T("check", {{"name", c.name_latex.empty() ? TexText(c.name) : c.name_latex},
+                    {"result", c.passed ? T("proved") : T("fails")},
+                    {"difference", c.difference.size() > 40 ? T("nonzero") : c.difference_latex}});
   }
   return T("derivation", {{"preset", std::string(ToString(d.preset))},
-                          {"surface", std::string(ToString(d.surface))}, {"equations", equations},
-                          {"passed", std::to_string(passed)}, {"total", std::to_string(d.checks.size())},
+                          {"surface", std::string(ToString(d.surface))},
+                          {"equations", equations},
+                          {"passed", std::to_string(passed)},
+                          {"total", std::to_string(d.checks.size())},
                           {"checks", checks}});
 }
 
@@ -80,9 +86,11 @@ std::string PaperChecksLatex(const std::vector<PaperVerdict>& verdicts) {
   for (const PaperVerdict& v : verdicts) {
     const std::string label = v.label_latex.empty() ? Breakable(v.label) : v.label_latex;
     const std::string part = v.part_latex.empty() ? Breakable(v.part) : v.part_latex;
-    rows += T("paper_row", {{"label", label}, {"part", v.part.empty() ? "" : T("part", {{"part", part}})},
+    rows += T("paper_row", {{"label", label},
+                            {"part", v.part.empty() ? "" : T("part", {{"part", part}})},
                             {"errata", TexText(v.errata)},
-                            {"verdict", TexText(std::string(ToString(v.verdict)))}, {"said", Said(v)},
+                            {"verdict", TexText(std::string(ToString(v.verdict)))},
+                            {"said", Said(v)},
                             {"printed", BrokenMath(T("printed_lead"), v.printed_latex, false)}});
   }
   return T("paper_checks", {{"rows", rows}});
@@ -92,9 +100,10 @@ std::string DerivationDocument(const std::vector<Derivation>& derivations,
                                const std::vector<PaperVerdict>* paper) {
   std::string tex;
   for (const Derivation& d : derivations) tex += DerivationLatex(d);
-  return T("document", {{"common_preamble", ReportTemplate("document", "common_preamble")},
-                        {"derivations", tex},
-                        {"paper", paper ? T("paper", {{"paper_checks", PaperChecksLatex(*paper)}}) : ""}});
+  return T("document",
+           {{"common_preamble", ReportTemplate("document", "common_preamble")},
+            {"derivations", tex},
+            {"paper", paper ? T("paper", {{"paper_checks", PaperChecksLatex(*paper)}}) : ""}});
 }
 
 }  // namespace wip

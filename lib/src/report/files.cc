@@ -31,7 +31,8 @@ fs::path ReportTarget(const std::string& out_dir) {
   if (target.filename().empty() || target == target.root_path() || end == target.end()) {
     throw invalid_argument("out", fmt::format("out = '{}' is the current directory, holds it or is "
                                               "the root: allowed a directory of its own, such as "
-                                              "report/", out_dir));
+                                              "report/",
+                                              out_dir));
   }
   return target;
 }
@@ -59,24 +60,28 @@ void RequireOnlyReportFiles(const fs::path& dir, const std::string& out_dir) {
     const std::string name = e.path().filename().string();
     const bool regular = fs::is_regular_file(e.symlink_status());
     if (!regular || !(name == kReportManifest || listed.count(name))) {
-      throw invalid_argument("out", fmt::format("out = '{}' holds '{}', which no previous report's "
-                                                "{} lists as a file: allowed a new or empty "
-                                                "directory, or a previous wip report (your files are "
-                                                "never deleted)", out_dir, name, kReportManifest));
+      throw invalid_argument("out",
+                             fmt::format("out = '{}' holds '{}', which no previous report's "
+                                         "{} lists as a file: allowed a new or empty "
+                                         "directory, or a previous wip report (your files are "
+                                         "never deleted)",
+                                         out_dir, name, kReportManifest));
     }
   }
 }
 
 void WriteManifest(const fs::path& dir, const Study& study, std::vector<std::string>* files) {
-  std::string manifest = fmt::format("# wip {} report of {}: the files of this report. wip report --out "
-                                     "replaces this directory only while it holds nothing else.\n",
-                                     LibraryVersion(), fs::path(study.source).filename().string());
+  std::string manifest = fmt::format(
+      "# wip {} report of {}: the files of this report. wip report --out "
+      "replaces this directory only while it holds nothing else.\n",
+      LibraryVersion(), fs::path(study.source).filename().string());
   files->push_back(kReportManifest);
   for (const std::string& f : *files) manifest += f + "\n";
   WriteFileAtomically((dir / kReportManifest).string(), manifest);
 }
 
-void MoveReportIntoPlace(const fs::path& staged, const fs::path& target, const std::string& out_dir) {
+void MoveReportIntoPlace(const fs::path& staged, const fs::path& target,
+                         const std::string& out_dir) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(target, ec))) {
     fs::rename(staged, target);
@@ -85,7 +90,8 @@ void MoveReportIntoPlace(const fs::path& staged, const fs::path& target, const s
   // Move the previous report aside (renamed back on any failure or signal), judge it again (a
   // file may have appeared during the run), put the new one in, then delete the old.
   const std::string pid = std::to_string(static_cast<long>(::getpid()));
-  const fs::path old = target.parent_path() / ("." + target.filename().string() + ".wip-old." + pid);
+  const fs::path old =
+      target.parent_path() / ("." + target.filename().string() + ".wip-old." + pid);
   fs::rename(target, old);
   RestoreGuard restore(old.string(), target.string());
   RequireOnlyReportFiles(old, out_dir);
@@ -104,15 +110,17 @@ void RequireReplaceableReport(const std::string& out_dir) {
   std::error_code ec;
   if (fs::exists(target, ec)) {
     RequireWritableDirectory("out", target.string());
-    RequireWritableDirectory("out", target.parent_path().string());  // the new one is built beside it
+    RequireWritableDirectory("out",
+                             target.parent_path().string());  // the new one is built beside it
     report::RequireOnlyReportFiles(target, out_dir);
     return;
   }
   // A new report directory: its parent must exist and be writable, as for every output file.
   if (!fs::is_directory(target.parent_path(), ec)) {
-    throw invalid_argument("out", fmt::format("out = '{}': directory '{}' does not exist: allowed a path "
-                                              "in an existing, writable directory", out_dir,
-                                              target.parent_path().string()));
+    throw invalid_argument("out",
+                           fmt::format("out = '{}': directory '{}' does not exist: allowed a path "
+                                       "in an existing, writable directory",
+                                       out_dir, target.parent_path().string()));
   }
   RequireWritableDirectory("out", target.parent_path().string());
 }

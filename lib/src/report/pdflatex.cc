@@ -41,7 +41,8 @@ std::string FindOnPath(const std::string& program) {
   while (std::getline(dirs, dir, ':')) {
     const std::string file = (dir.empty() ? std::string(".") : dir) + "/" + program;
     struct stat st {};
-    if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(file.c_str(), X_OK) == 0) {
+    if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+        ::access(file.c_str(), X_OK) == 0) {
       return fs::absolute(file).string();  // the child runs it after changing directory
     }
   }
@@ -72,7 +73,8 @@ int Spawn(const std::string& program, const std::vector<std::string>& args, cons
   ::posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   ::posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
-  const int started = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
+  const int started =
+      ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
   ::posix_spawn_file_actions_destroy(&actions);
   if (started != 0) return -1;
   int raw = 0;
@@ -87,7 +89,8 @@ bool AsksForRerun(const fs::path& log) {
   std::ifstream in(log);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.find("Rerun to get") != std::string::npos || line.find("Rerun LaTeX") != std::string::npos) {
+    if (line.find("Rerun to get") != std::string::npos ||
+        line.find("Rerun LaTeX") != std::string::npos) {
       return true;
     }
   }
@@ -140,7 +143,9 @@ PdfBuild BuildReportPdf(const fs::path& dir, std::vector<std::string>* files) {
   // Build in a private directory, then move the PDF in: an interrupted TeX run leaves no file.
   const fs::path build = dir / fmt::format(".latex.{}", static_cast<long>(::getpid()));
   fs::create_directories(build);
-  for (const std::string& f : *files) fs::copy_file(dir / f, build / f, fs::copy_options::overwrite_existing);
+  for (const std::string& f : *files) {
+    fs::copy_file(dir / f, build / f, fs::copy_options::overwrite_existing);
+  }
   b.status = RunPdflatex(build, "report");
   if (b.status == PdfStatus::kBuilt && fs::exists(build / "report.pdf")) {
     b.log = ReadLatexLog(build / "report.log");
@@ -149,7 +154,8 @@ PdfBuild BuildReportPdf(const fs::path& dir, std::vector<std::string>* files) {
   } else {
     // Keep the log for the user.
     if (fs::exists(build / "latex.log")) {
-      fs::copy_file(build / "latex.log", dir / "report.latex.log", fs::copy_options::overwrite_existing);
+      fs::copy_file(build / "latex.log", dir / "report.latex.log",
+                    fs::copy_options::overwrite_existing);
       files->push_back("report.latex.log");  // in the manifest, so a rerun may replace it
     }
     b.status = PdfStatus::kFailed;

@@ -22,11 +22,17 @@ std::string_view FateLabel(Termination fate) {
 std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& s) {
   const InclusionCheck& in = s.inclusion;
   const CycleSummary& c = s.cycle;
-  return {{"A_plus", in.A_branch}, {"slip_beta_ddot_at_A_plus", in.slip_beta_ddot},
-          {"stick_alpha_ddot_at_A_plus", in.stick_alpha_ddot}, {"f_over_nu_at_A_plus", in.f_over_nu},
-          {"first_stick_entry", c.first_stick_entry}, {"first_switch", c.first_switch},
-          {"stick_dwell", c.stick_dwell}, {"period", c.period}, {"alpha_max", c.alpha.hi},
-          {"beta_dot_max", c.beta_dot.hi}, {"noise_switch_time_mean", c.switch_time_mean},
+  return {{"A_plus", in.A_branch},
+          {"slip_beta_ddot_at_A_plus", in.slip_beta_ddot},
+          {"stick_alpha_ddot_at_A_plus", in.stick_alpha_ddot},
+          {"f_over_nu_at_A_plus", in.f_over_nu},
+          {"first_stick_entry", c.first_stick_entry},
+          {"first_switch", c.first_switch},
+          {"stick_dwell", c.stick_dwell},
+          {"period", c.period},
+          {"alpha_max", c.alpha.hi},
+          {"beta_dot_max", c.beta_dot.hi},
+          {"noise_switch_time_mean", c.switch_time_mean},
           {"noise_switch_time_std", c.switch_time_std}};
 }
 
@@ -72,13 +78,17 @@ void ModelAndFlat(const StudyResults& r, Tables* out) {
   out->push_back({"presets.csv", t});
   const FlatPreset& main = r.flat.presets.front();
   const std::string preset(ToString(main.preset));
-  CsvTable curve({"alpha", "alpha_dot"}, {Provenance(st, fmt::format(
-      "flat separatrix, preset {}, k1 {:g} (k2 = 0 flow)", preset, main.k1))});
+  CsvTable curve({"alpha", "alpha_dot"},
+                 {Provenance(st, fmt::format("flat separatrix, preset {}, k1 {:g} (k2 = 0 flow)",
+                                             preset, main.k1))});
   AddPhaseCurve(main.separatrix, &curve);
   out->push_back({"flat-separatrix.csv", curve});
-  CsvTable traj({"tau", "alpha", "alpha_dot"}, {Provenance(st, fmt::format(
-      "flat trajectories, preset {}, k1 {:g}, k2 {:g}, alpha'(0) = 0, rk78 rtol {:g}", preset,
-      main.k1, main.k2, kRtol))});
+  CsvTable traj(
+      {"tau", "alpha", "alpha_dot"},
+      {Provenance(
+          st, fmt::format(
+                  "flat trajectories, preset {}, k1 {:g}, k2 {:g}, alpha'(0) = 0, rk78 rtol {:g}",
+                  preset, main.k1, main.k2, kRtol))});
   for (const std::vector<Sample>& run : r.flat.portrait) {
     for (const Sample& q : run) traj.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
     traj.AddRow({NAN, NAN, NAN});
@@ -86,13 +96,15 @@ void ModelAndFlat(const StudyResults& r, Tables* out) {
   out->push_back({"flat-trajectories.csv", traj});
   CsvTable eq({"preset", "k1", "alpha", "type_k2_0", "type_k2", "energy", "beta_ddot"},
               {Provenance(st, fmt::format("flat-ground equilibria at k1 = {:g} (x 1/rho for "
-                                          "physical), k2 = {:g}", st.k1, st.k2))});
+                                          "physical), k2 = {:g}",
+                                          st.k1, st.k2))});
   for (const FlatPreset& f : r.flat.presets) {
     for (size_t i = 0; i < f.damped.size(); ++i) {
       const Equilibrium& e = f.damped[i];
       const std::string t0(i < f.conservative.size() ? ToString(f.conservative[i].type) : "");
       eq.AddTextRow({std::string(ToString(f.preset)), FormatNumber(f.k1), FormatNumber(e.alpha), t0,
-                     std::string(ToString(e.type)), FormatNumber(e.energy), FormatNumber(e.beta_ddot)});
+                     std::string(ToString(e.type)), FormatNumber(e.energy),
+                     FormatNumber(e.beta_ddot)});
     }
   }
   out->push_back({"flat-equilibria.csv", eq});
@@ -106,15 +118,18 @@ void Incline(const StudyResults& r, Tables* out) {
   std::vector<std::string> cols = {"alpha", "rhs"};
   for (size_t i = 0; i < s.lines.size(); ++i) cols.push_back(fmt::format("line{}", i));
   CsvTable gr(cols, {Provenance(st, fmt::format("incline stationary-point equation, preset {}, eps "
-                                                "{:g}: k1 alpha = N/(2f)", preset, st.eps))});
+                                                "{:g}: k1 alpha = N/(2f)",
+                                                preset, st.eps))});
   for (size_t i = 0; i < s.alpha.size(); ++i) {
     std::vector<double> row = {s.alpha[i], s.curve[i]};
     for (const GraphicalLine& line : s.lines) row.push_back(line.values[i]);
     gr.AddRow(row);
   }
   out->push_back({"incline-graphical.csv", gr});
-  CsvTable loop({"alpha", "alpha_dot"}, {Provenance(st, fmt::format(
-      "incline smaller homoclinic loop, preset {}, eps {:g}, k1 {:g}", preset, st.eps, main.k1))});
+  CsvTable loop(
+      {"alpha", "alpha_dot"},
+      {Provenance(st, fmt::format("incline smaller homoclinic loop, preset {}, eps {:g}, k1 {:g}",
+                                  preset, st.eps, main.k1))});
   AddPhaseCurve(main.at_eps, &loop);
   out->push_back({"incline-loop.csv", loop});
   CsvTable other({"alpha", "alpha_dot"},
@@ -128,13 +143,15 @@ void Incline(const StudyResults& r, Tables* out) {
     }
   }
   out->push_back({"incline-other-saddle.csv", other});
-  CsvTable caught({"tau", "alpha", "alpha_dot"}, {Provenance(st, fmt::format(
-      "caught trajectory, k2 {:g}, from inside the loop", s.k2))});
+  CsvTable caught(
+      {"tau", "alpha", "alpha_dot"},
+      {Provenance(st, fmt::format("caught trajectory, k2 {:g}, from inside the loop", s.k2))});
   for (const Sample& q : s.caught) caught.AddRow({q.tau, q.state.alpha, q.state.alpha_dot});
   out->push_back({"incline-caught.csv", caught});
   CsvTable area({"preset", "eps", "kind", "area", "level", "alpha_dot_max"},
                 {Provenance(st, fmt::format("smaller-loop area against eps at k1 = {:g} (x 1/rho "
-                                            "for physical)", st.k1))});
+                                            "for physical)",
+                                            st.k1))});
   for (const InclinePreset& ip : s.presets) {
     for (size_t i = 0; i < st.eps_table.size(); ++i) {
       const SeparatrixSummary& l = ip.by_eps[i];
@@ -150,16 +167,18 @@ void Pid(const StudyResults& r, Tables* out) {
   const Study& st = r.study;
   const PidSection& s = r.pid;
   const auto& pg = st.pid_gains;
-  CsvTable rh({"k1", "k2", "k3", "exact_hurwitz", "paper_condition", "agrees", "spectral_abscissa",
-               "nonlinear"},
-              {Provenance(st, fmt::format("PID Routh-Hurwitz, preset {}; nonlinear: reduced PID "
-                                          "from alpha = {:g}, tau {:g}",
-                                          ToString(st.presets.front()), kPidTilt, st.pid_run_tau))});
+  CsvTable rh(
+      {"k1", "k2", "k3", "exact_hurwitz", "paper_condition", "agrees", "spectral_abscissa",
+       "nonlinear"},
+      {Provenance(st, fmt::format("PID Routh-Hurwitz, preset {}; nonlinear: reduced PID "
+                                  "from alpha = {:g}, tau {:g}",
+                                  ToString(st.presets.front()), kPidTilt, st.pid_run_tau))});
   for (const PidRow& row : s.rows) {
     const PidConditions& q = row.conditions;
     rh.AddTextRow({FormatNumber(pg[0]), FormatNumber(pg[1]), FormatNumber(row.k3),
-                   std::string(StabilityLabel(q.hurwitz)), std::string(StabilityLabel(q.paper_condition)),
-                   q.paper_agrees ? "yes" : "no", FormatNumber(row.linearization.spectral_abscissa),
+                   std::string(StabilityLabel(q.hurwitz)),
+                   std::string(StabilityLabel(q.paper_condition)), q.paper_agrees ? "yes" : "no",
+                   FormatNumber(row.linearization.spectral_abscissa),
                    std::string(FateLabel(row.nonlinear))});
   }
   out->push_back({"pid-routh-hurwitz.csv", rh});
@@ -181,8 +200,9 @@ void Pid(const StudyResults& r, Tables* out) {
 }
 
 void SoftBranchesAndPd(const Study& st, const SoftSection& s, Tables* out) {
-  CsvTable br({"alpha", "rhs_plus", "rhs_minus", "k1_alpha"}, {Provenance(st, fmt::format(
-      "soft branch curves, nu {:g}, k1 {:g}", st.nu_branches, s.k1))});
+  CsvTable br(
+      {"alpha", "rhs_plus", "rhs_minus", "k1_alpha"},
+      {Provenance(st, fmt::format("soft branch curves, nu {:g}, k1 {:g}", st.nu_branches, s.k1))});
   for (size_t i = 0; i < s.alpha.size(); ++i) {
     br.AddRow({s.alpha[i], s.rhs_plus[i], s.rhs_minus[i], s.k1_alpha[i]});
   }
@@ -196,8 +216,9 @@ void SoftBranchesAndPd(const Study& st, const SoftSection& s, Tables* out) {
   }
   out->push_back({"soft-branch-equilibria.csv", bt});
   const double rtol = SoftOptions{}.rtol;
-  CsvTable pdt({"tau", "alpha", "beta", "beta_dot", "mode"}, {Provenance(st, fmt::format(
-      "PD on soft ground, nu {:g}, filippov rtol {:g}", st.nu_pd, rtol))});
+  CsvTable pdt({"tau", "alpha", "beta", "beta_dot", "mode"},
+               {Provenance(st, fmt::format("PD on soft ground, nu {:g}, filippov rtol {:g}",
+                                           st.nu_pd, rtol))});
   for (size_t i = 0; i < s.pd.trajectory.size(); ++i) {
     const auto& q = s.pd.trajectory[i];
     pdt.AddRow({q.tau, q.state.alpha, q.state.beta, q.state.beta_dot,
@@ -230,17 +251,18 @@ void SoftPid(const Study& st, const SoftSection& s, Tables* out) {
     cyc.AddRow({q.state.alpha, q.state.alpha_dot, q.state.beta, q.state.beta_dot});
   }
   out->push_back({"soft-cycle.csv", cyc});
-  CsvTable ct({"quantity", "value"}, {Provenance(st, fmt::format(
-      "PID cycle on soft ground, nu {:g}; noise {} runs of {} kicks", st.nu_pid, st.noise_runs,
-      Short(st.noise)))});
+  CsvTable ct(
+      {"quantity", "value"},
+      {Provenance(st, fmt::format("PID cycle on soft ground, nu {:g}; noise {} runs of {} kicks",
+                                  st.nu_pid, st.noise_runs, Short(st.noise)))});
   for (const auto& [name, value] : CycleQuantities(s)) ct.AddTextRow({name, FormatNumber(value)});
   out->push_back({"soft-cycle-summary.csv", ct});
 }
 
 void ComparedAndTuning(const StudyResults& r, Tables* out) {
   const Study& st = r.study;
-  CsvTable t({"preset", "k1", "k2", "k3", "k1_threshold", "flat_area", "incline_area", "pid_hurwitz",
-              "pid_abscissa", "soft_period"},
+  CsvTable t({"preset", "k1", "k2", "k3", "k1_threshold", "flat_area", "incline_area",
+              "pid_hurwitz", "pid_abscissa", "soft_period"},
              {Provenance(st, "the presets side by side; physical at the paper's gains / rho")});
   for (size_t i = 0; i < r.compared.presets.size(); ++i) {
     const ComparedPreset& c = r.compared.presets[i];
@@ -256,9 +278,9 @@ void ComparedAndTuning(const StudyResults& r, Tables* out) {
   if (!r.tuning) return;
   CsvTable tu({"objective", "k1", "k2", "k3", "optimum", "paper", "evaluations"},
               {Provenance(st, fmt::format("NLopt ISRES + COBYLA, seed {}, {} evaluations each; ise "
-                                          "with |h| <= {:g}, |beta'| <= {:g}", st.tuning_seed,
-                                          st.tuning_evaluations, st.tuning_torque_limit,
-                                          st.tuning_wheel_speed_limit))});
+                                          "with |h| <= {:g}, |beta'| <= {:g}",
+                                          st.tuning_seed, st.tuning_evaluations,
+                                          st.tuning_torque_limit, st.tuning_wheel_speed_limit))});
   for (const TuningRow& row : r.tuning->rows) {
     const TuneSummary& s = row.summary;
     tu.AddTextRow({std::string(ToString(row.options.objective)), FormatNumber(s.gains.k1),
@@ -281,8 +303,9 @@ void ErrataAndClaims(const StudyResults& r, Tables* out) {
   out->push_back({"derivation-checks.csv", proofs});
   CsvTable t({"equation", "errata", "reference", "verdict", "agrees_with_paper_model",
               "agrees_with_physics"},
-             {Provenance(st, "the paper's printed equations checked against the derivation (wip "
-                             "derive --check-paper)")});
+             {Provenance(st,
+                         "the paper's printed equations checked against the derivation (wip "
+                         "derive --check-paper)")});
   for (const PaperVerdict& v : r.errata.verdicts) {
     t.AddTextRow({Clean(v.name()), Clean(v.errata), v.reference, std::string(ToString(v.verdict)),
                   v.agrees_with_paper_model ? "1" : "0", v.agrees_with_physics ? "1" : "0"});
@@ -342,7 +365,9 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
       k.push_back({"eps_max_physical_l", ip.eps_folds.front().parameter});
     }
   }
-  if (!r.incline.k1_folds.empty()) k.push_back({"incline_k1_fold", r.incline.k1_folds.front().parameter});
+  if (!r.incline.k1_folds.empty()) {
+    k.push_back({"incline_k1_fold", r.incline.k1_folds.front().parameter});
+  }
   k.push_back({"pid_s", r.pid.conditions.s});
   k.push_back({"pid_k3_max", r.pid.conditions.k3_max});
   k.push_back({"pid_map_stable_fraction", r.pid.map.stable_fraction});
@@ -356,7 +381,8 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
   k.push_back({"soft_cycle_period", soft.cycle.period});
   if (r.tuning) {
     for (const TuningRow& row : r.tuning->rows) {
-      k.push_back({fmt::format("tune_{}_optimum", ToString(row.options.objective)), row.summary.objective});
+      k.push_back(
+          {fmt::format("tune_{}_optimum", ToString(row.options.objective)), row.summary.objective});
     }
   }
   k.push_back({"symbolic_checks", r.errata.checks});
@@ -364,7 +390,8 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
   k.push_back({"paper_equations_checked", static_cast<double>(r.errata.verdicts.size())});
   k.push_back({"paper_equations_flagged", r.errata.flagged});
   Certification all;
-  for (const Certification* c : {&r.flat.certification, &r.incline.certification, &soft.certification}) {
+  for (const Certification* c :
+       {&r.flat.certification, &r.incline.certification, &soft.certification}) {
     all.certified_roots += c->certified_roots;
     all.undecided_cells += c->undecided_cells;
   }

@@ -13,31 +13,33 @@ namespace wip::report {
 
 namespace {
 
-// A number in LaTeX text: $...$ with 10 (or `digits`) significant digits, an exponent as
-// \cdot 10^{e}; NaN as --, infinities as $\infty$.
-std::string N(double v, int digits = 10) {
-  if (std::isnan(v)) return "--";
-  if (std::isinf(v)) return v > 0 ? "$\\infty$" : "$-\\infty$";
-  std::string s = fmt::format("{:.{}g}", v, digits);
-  const auto e = s.find('e');
-  if (e != std::string::npos) {
-    const int exponent = std::stoi(s.substr(e + 1));
-    s = fmt::format("{}\\cdot 10^{{{}}}", s.substr(0, e), exponent);
-  }
-  return "$" + s + "$";
+std::string Number(std::string_view block, const TemplateValues& values = {}) {
+  return ReportTemplate("document", block, values);
 }
 
-// The same number for use inside math mode (no dollars).
+// A number for math mode with 10 (or `digits`) significant digits, an exponent as a power of ten.
 std::string M(double v, int digits = 10) {
-  std::string s = N(v, digits);
-  if (s.size() >= 2 && s.front() == '$' && s.back() == '$') s = s.substr(1, s.size() - 2);
-  return s;
+  if (std::isnan(v)) return Number("no_number");
+  if (std::isinf(v)) return Number(v > 0 ? "infinity" : "minus_infinity");
+  const std::string s = fmt::format("{:.{}g}", v, digits);
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  return Number("power_of_ten", {{"mantissa", s.substr(0, e)},
+                                 {"exponent", std::to_string(std::stoi(s.substr(e + 1)))}});
 }
 
-// A complex root: real, or $a +- bi$ with 8 digits.
+// The same number in text: inline mathematics (NaN stays text).
+std::string N(double v, int digits = 10) {
+  return std::isnan(v) ? M(v) : Number("inline_math", {{"math", M(v, digits)}});
+}
+
+// A complex root: real, or a +- bi with 8 digits.
 std::string Complex(const std::complex<double>& z) {
   if (std::fabs(z.imag()) < 1e-14) return N(z.real(), 8);
-  return fmt::format("${:.8g} {} {:.8g}i$", z.real(), z.imag() < 0 ? "-" : "+", std::fabs(z.imag()));
+  const std::string math = Number("complex", {{"re", fmt::format("{:.8g}", z.real())},
+                                              {"sign", z.imag() < 0 ? "-" : "+"},
+                                              {"im", fmt::format("{:.8g}", std::fabs(z.imag()))}});
+  return Number("inline_math", {{"math", math}});
 }
 
 std::string PresetTex(Preset p) {
@@ -52,10 +54,15 @@ std::string ModelLatex(const StudyResults& r) {
   std::string rows;
   for (const PresetCoefficients& row : r.model.presets) {
     const Coefficients& k = row.coefficients;
-    rows += ReportTemplate("model", "row", {{"preset", PresetTex(row.preset)}, {"sigma", N(k.sigma)},
-                                           {"gamma", N(k.gamma)}, {"c_a", N(k.c_a)}, {"c_b", N(k.c_b)},
-                                           {"p", N(k.p)}, {"q", N(k.q)},
-                                           {"k1_threshold", N(row.k1_threshold)}});
+    rows += ReportTemplate("model", "row",
+                           {{"preset", PresetTex(row.preset)},
+                            {"sigma", N(k.sigma)},
+                            {"gamma", N(k.gamma)},
+                            {"c_a", N(k.c_a)},
+                            {"c_b", N(k.c_b)},
+                            {"p", N(k.p)},
+                            {"q", N(k.q)},
+                            {"k1_threshold", N(row.k1_threshold)}});
   }
   return ReportTemplate("model", "section", {{"rows", rows}});
 }
@@ -68,16 +75,23 @@ std::string FlatLatex(const StudyResults& r) {
       const Equilibrium& e = f.damped[i];
       const std::string t0(i < f.conservative.size() ? ToString(f.conservative[i].type) : "");
       rows += ReportTemplate("flat", "equilibrium_row",
-                             {{"preset", PresetTex(f.preset)}, {"k1", N(f.k1)}, {"alpha", N(e.alpha, 12)},
-                              {"type_k2_0", Text(t0)}, {"type_k2", Text(ToString(e.type))},
+                             {{"preset", PresetTex(f.preset)},
+                              {"k1", N(f.k1)},
+                              {"alpha", N(e.alpha, 12)},
+                              {"type_k2_0", Text(t0)},
+                              {"type_k2", Text(ToString(e.type))},
                               {"energy", N(e.energy)}});
     }
   }
   const FlatPreset& main = r.flat.presets.front();
   return ReportTemplate("flat", "section",
-                        {{"preset", PresetTex(main.preset)}, {"zeta", M(params.zeta())},
-                         {"rho", M(params.rho())}, {"k1", M(main.k1)}, {"k2", M(main.k2)},
-                         {"level", N(main.separatrix.level)}, {"area", N(main.separatrix.area)},
+                        {{"preset", PresetTex(main.preset)},
+                         {"zeta", M(params.zeta())},
+                         {"rho", M(params.rho())},
+                         {"k1", M(main.k1)},
+                         {"k2", M(main.k2)},
+                         {"level", N(main.separatrix.level)},
+                         {"area", N(main.separatrix.area)},
                          {"rows", rows}});
 }
 
@@ -91,10 +105,13 @@ std::string InclineLatex(const StudyResults& r) {
     const GraphicalLine& line = s.lines[i];
     lines += T("graphical_line", {{"index", std::to_string(i)}});
     std::string roots;
-    for (const Equilibrium& e : line.crossings) roots += T("crossing_root", {{"alpha", N(e.alpha, 8)}});
+    for (const Equilibrium& e : line.crossings) {
+      roots += T("crossing_root", {{"alpha", N(e.alpha, 8)}});
+    }
     if (i > 0) counts += T("crossings_separator");
-    counts += T(line.crossings.size() == 1 ? "crossings_one" : "crossings_many",
-                {{"k1", M(line.k1)}, {"count", std::to_string(line.crossings.size())}, {"roots", roots}});
+    counts +=
+        T(line.crossings.size() == 1 ? "crossings_one" : "crossings_many",
+          {{"k1", M(line.k1)}, {"count", std::to_string(line.crossings.size())}, {"roots", roots}});
   }
   std::string columns, eps_cells, rows;
   for (double e : r.study.eps_table) {
@@ -106,17 +123,25 @@ std::string InclineLatex(const StudyResults& r) {
     for (const SeparatrixSummary& l : ip.by_eps) {
       cells += T("area_cell", {{"area", l.found() ? N(l.area, 8) : T("no_loop")}});
     }
-    const std::string fold = ip.eps_folds.empty() ? T("no_fold") : N(ip.eps_folds.front().parameter);
+    const std::string fold =
+        ip.eps_folds.empty() ? T("no_fold") : N(ip.eps_folds.front().parameter);
     rows += T("area_row", {{"preset", PresetTex(ip.preset)}, {"cells", cells}, {"fold", fold}});
   }
-  const std::string k1_fold =
-      s.k1_folds.empty() ? "" : T("k1_fold", {{"k1", M(s.k1_folds.front().parameter)},
-                                              {"alpha", M(s.k1_folds.front().alpha)}});
+  const std::string k1_fold = s.k1_folds.empty()
+                                  ? ""
+                                  : T("k1_fold", {{"k1", M(s.k1_folds.front().parameter)},
+                                                  {"alpha", M(s.k1_folds.front().alpha)}});
   const SeparatrixSummary& loop = s.presets.front().at_eps;
-  return T("section", {{"lines", lines}, {"eps", M(r.study.eps)},
-                       {"preset", PresetTex(s.presets.front().preset)}, {"counts", counts},
-                       {"area", N(loop.area)}, {"level", N(loop.level)}, {"k2", M(s.k2)},
-                       {"columns", columns}, {"eps_cells", eps_cells}, {"rows", rows},
+  return T("section", {{"lines", lines},
+                       {"eps", M(r.study.eps)},
+                       {"preset", PresetTex(s.presets.front().preset)},
+                       {"counts", counts},
+                       {"area", N(loop.area)},
+                       {"level", N(loop.level)},
+                       {"k2", M(s.k2)},
+                       {"columns", columns},
+                       {"eps_cells", eps_cells},
+                       {"rows", rows},
                        {"k1_fold", k1_fold}});
 }
 
@@ -126,7 +151,9 @@ std::string PidLatex(const StudyResults& r) {
   std::string rows;
   for (const PidRow& row : s.rows) {
     rows += ReportTemplate("pid", "row",
-                           {{"k1", N(pg[0])}, {"k2", N(pg[1])}, {"k3", N(row.k3)},
+                           {{"k1", N(pg[0])},
+                            {"k2", N(pg[1])},
+                            {"k3", N(row.k3)},
                             {"exact", std::string(StabilityLabel(row.conditions.hurwitz))},
                             {"paper", std::string(StabilityLabel(row.conditions.paper_condition))},
                             {"spectral_abscissa", N(row.linearization.spectral_abscissa, 6)},
@@ -134,19 +161,30 @@ std::string PidLatex(const StudyResults& r) {
   }
   const Linearization& l = s.linearization;
   const PidConditions& pc = s.conditions;
-  return ReportTemplate(
-      "pid", "section",
-      {{"k1", M(pg[0])}, {"k2", M(pg[1])}, {"k3", M(pg[2])}, {"a2", M(l.coefficients[1])},
-       {"a1", M(l.coefficients[2])}, {"a0", M(l.coefficients[3])}, {"root1", Complex(l.roots[0])},
-       {"root2", Complex(l.roots[1])}, {"root3", Complex(l.roots[2])},
-       {"printed1", Complex(s.printed_roots[0])}, {"printed2", Complex(s.printed_roots[1])},
-       {"printed3", Complex(s.printed_roots[2])}, {"k3_max", M(pc.k3_max)},
-       {"paper_k3_max", M(pc.paper_k3_max)}, {"rows", rows},
-       {"k2_max", fmt::format("{}", r.study.map_k2_max)},
-       {"k3_max_map", fmt::format("{}", r.study.map_k3_max)},
-       {"points", fmt::format("{}", r.study.map_points)}, {"paper_slope", fmt::format("{}", pc.s)},
-       {"cap", G(kMapCap)}, {"exact_slope", M(s.exact_slope)}, {"paper_slope_tex", M(pc.s)},
-       {"stable_fraction", N(s.map.stable_fraction, 4)}});
+  return ReportTemplate("pid", "section",
+                        {{"k1", M(pg[0])},
+                         {"k2", M(pg[1])},
+                         {"k3", M(pg[2])},
+                         {"a2", M(l.coefficients[1])},
+                         {"a1", M(l.coefficients[2])},
+                         {"a0", M(l.coefficients[3])},
+                         {"root1", Complex(l.roots[0])},
+                         {"root2", Complex(l.roots[1])},
+                         {"root3", Complex(l.roots[2])},
+                         {"printed1", Complex(s.printed_roots[0])},
+                         {"printed2", Complex(s.printed_roots[1])},
+                         {"printed3", Complex(s.printed_roots[2])},
+                         {"k3_max", M(pc.k3_max)},
+                         {"paper_k3_max", M(pc.paper_k3_max)},
+                         {"rows", rows},
+                         {"k2_max", fmt::format("{}", r.study.map_k2_max)},
+                         {"k3_max_map", fmt::format("{}", r.study.map_k3_max)},
+                         {"points", fmt::format("{}", r.study.map_points)},
+                         {"paper_slope", fmt::format("{}", pc.s)},
+                         {"cap", G(kMapCap)},
+                         {"exact_slope", M(s.exact_slope)},
+                         {"paper_slope_tex", M(pc.s)},
+                         {"stable_fraction", N(s.map.stable_fraction, 4)}});
 }
 
 std::string SoftLatex(const StudyResults& r) {
@@ -155,25 +193,35 @@ std::string SoftLatex(const StudyResults& r) {
   std::string branch_rows;
   for (const SoftBranchRoot& b : s.roots) {
     const Equilibrium& e = b.root.equilibrium;
-    branch_rows += ReportTemplate(
-        "soft", "branch_row",
-        {{"branch", fmt::format("{:+d}", b.branch)}, {"alpha", N(e.alpha)},
-         {"type", Text(ToString(e.type))}, {"beta_ddot", N(e.beta_ddot, 6)},
-         {"virtual", b.root.is_virtual ? ReportTemplate("soft", "virtual") : ""}});
+    branch_rows +=
+        ReportTemplate("soft", "branch_row",
+                       {{"branch", fmt::format("{:+d}", b.branch)},
+                        {"alpha", N(e.alpha)},
+                        {"type", Text(ToString(e.type))},
+                        {"beta_ddot", N(e.beta_ddot, 6)},
+                        {"virtual", b.root.is_virtual ? ReportTemplate("soft", "virtual") : ""}});
   }
   std::string quantity_rows;
   for (const auto& [name, value] : CycleQuantities(s)) {
-    quantity_rows += ReportTemplate("soft", "quantity_row", {{"quantity", Text(name)}, {"value", N(value)}});
+    quantity_rows +=
+        ReportTemplate("soft", "quantity_row", {{"quantity", Text(name)}, {"value", N(value)}});
   }
   const CycleSummary& c = s.cycle;
-  return ReportTemplate(
-      "soft", "section",
-      {{"nu_branches", M(st.nu_branches)}, {"branch_rows", branch_rows}, {"nu_pd", M(st.nu_pd)},
-       {"pd_beta_ddot", M(s.pd_beta_ddot)}, {"fit_from", G(kFitFrom)}, {"fit_to", G(kSoftPdTau)},
-       {"line_misfit", N(s.pd_line_misfit, 4)}, {"nu_pid", M(st.nu_pid)},
-       {"first_stick_entry", M(c.first_stick_entry)}, {"first_switch", M(c.first_switch)},
-       {"period", N(c.period)}, {"stick_dwell", N(c.stick_dwell)},
-       {"contraction", N(c.contraction, 3)}, {"quantity_rows", quantity_rows}});
+  return ReportTemplate("soft", "section",
+                        {{"nu_branches", M(st.nu_branches)},
+                         {"branch_rows", branch_rows},
+                         {"nu_pd", M(st.nu_pd)},
+                         {"pd_beta_ddot", M(s.pd_beta_ddot)},
+                         {"fit_from", G(kFitFrom)},
+                         {"fit_to", G(kSoftPdTau)},
+                         {"line_misfit", N(s.pd_line_misfit, 4)},
+                         {"nu_pid", M(st.nu_pid)},
+                         {"first_stick_entry", M(c.first_stick_entry)},
+                         {"first_switch", M(c.first_switch)},
+                         {"period", N(c.period)},
+                         {"stick_dwell", N(c.stick_dwell)},
+                         {"contraction", N(c.contraction, 3)},
+                         {"quantity_rows", quantity_rows}});
 }
 
 std::string ComparedLatex(const StudyResults& r) {
@@ -185,7 +233,8 @@ std::string ComparedLatex(const StudyResults& r) {
     const ComparedPreset& c = r.compared.presets[i];
     const SeparatrixSummary& flat = r.flat.presets[i].separatrix;
     const SeparatrixSummary& incline = r.incline.presets[i].at_eps;
-    rows += T("row", {{"preset", PresetTex(c.preset)}, {"k1", N(c.k1, 6)},
+    rows += T("row", {{"preset", PresetTex(c.preset)},
+                      {"k1", N(c.k1, 6)},
                       {"k1_threshold", N(CoefficientsOf(r.model, c.preset).k1_threshold, 8)},
                       {"flat_area", flat.found() ? N(flat.area, 8) : T("no_loop")},
                       {"incline_area", incline.found() ? N(incline.area, 8) : T("no_loop")},
@@ -202,13 +251,18 @@ std::string TuningLatex(const StudyResults& r) {
     const TuneSummary& s = row.summary;
     rows += ReportTemplate("tuning", "row",
                            {{"objective", std::string(ToString(row.options.objective))},
-                            {"k1", N(s.gains.k1, 6)}, {"k2", N(s.gains.k2, 6)}, {"k3", N(s.gains.k3, 6)},
-                            {"optimum", N(s.objective, 8)}, {"paper", N(s.paper_objective, 8)},
+                            {"k1", N(s.gains.k1, 6)},
+                            {"k2", N(s.gains.k2, 6)},
+                            {"k3", N(s.gains.k3, 6)},
+                            {"optimum", N(s.objective, 8)},
+                            {"paper", N(s.paper_objective, 8)},
                             {"evaluations", std::to_string(s.evaluations)}});
   }
   const TuneOptions& o = r.tuning->rows.front().options;
   std::string tilts;
-  for (double t : o.initial_tilts) tilts += (tilts.empty() ? "" : ", ") + G(t);
+  for (double t : o.initial_tilts) {
+    tilts += (tilts.empty() ? "" : ReportTemplate("tuning", "tilt_separator")) + G(t);
+  }
   return ReportTemplate("tuning", "section",
                         {{"rows", rows}, {"damping_floor", G(o.damping_floor)}, {"tilts", tilts}});
 }
@@ -237,11 +291,14 @@ std::string ClaimsLatex(const StudyResults& r) {
       numbers += T("number", {{"name", n.name_tex}, {"value", M(n.value)}});
     }
     const std::string verdict = Text(ToString(c.verdict));
-    rows += T("row", {{"statement", c.statement},
-                      {"verdict", c.qualifier.empty()
-                                      ? T("verdict", {{"verdict", verdict}})
-                                      : T("qualified", {{"verdict", verdict}, {"qualifier", Text(c.qualifier)}})},
-                      {"reason", c.reason}, {"numbers", numbers}});
+    rows +=
+        T("row", {{"statement", c.statement},
+                  {"verdict",
+                   c.qualifier.empty()
+                       ? T("verdict", {{"verdict", verdict}})
+                       : T("qualified", {{"verdict", verdict}, {"qualifier", Text(c.qualifier)}})},
+                  {"reason", c.reason},
+                  {"numbers", numbers}});
   }
   return T("section", {{"rows", rows}});
 }
@@ -250,12 +307,13 @@ std::string ClaimsLatex(const StudyResults& r) {
 
 std::string ReportLatex(const StudyResults& r) {
   const std::string sections = ModelLatex(r) + FlatLatex(r) + InclineLatex(r) + PidLatex(r) +
-                               SoftLatex(r) + ComparedLatex(r) + TuningLatex(r) +
-                               ErrataLatex(r) + ClaimsLatex(r);
+                               SoftLatex(r) + ComparedLatex(r) + TuningLatex(r) + ErrataLatex(r) +
+                               ClaimsLatex(r);
   return ReportTemplate(
       "document", "document",
       {{"provenance", Provenance(r.study, "report.tex")},
-       {"common_preamble", ReportTemplate("document", "common_preamble")}, {"title", r.study.title},
+       {"common_preamble", ReportTemplate("document", "common_preamble")},
+       {"title", r.study.title},
        {"version", LibraryVersion()},
        {"study_file", Text(std::filesystem::path(r.study.source).filename().string())},
        {"sections", sections}});

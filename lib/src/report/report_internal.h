@@ -15,21 +15,21 @@
 namespace wip::report {
 
 // The report's numerical settings that no study key sets: the library's defaults for the report.
-inline constexpr double kRtol = 1e-10;          // every rk78 run of a figure
+inline constexpr double kRtol = 1e-10;  // every rk78 run of a figure
 inline constexpr double kAtol = 1e-12;
-inline constexpr double kPlotDt = 0.1;          // pgfplots keeps every point in TeX's memory: a few
-                                                // thousand per plot
-inline constexpr double kPortraitFall = 1.6;    // the portrait's fall angle, just past the axes
-inline constexpr int kCurveIntervals = 400;     // of each graphical curve and level set
-inline constexpr double kInsideLoop = 0.95;     // the caught run starts at 0.95 alpha'_max
-inline constexpr double kPidTilt = 0.05;        // each Routh-Hurwitz row's nonlinear run starts here
+inline constexpr double kPlotDt = 0.1;        // pgfplots keeps every point in TeX's memory: a few
+                                              // thousand per plot
+inline constexpr double kPortraitFall = 1.6;  // the portrait's fall angle, just past the axes
+inline constexpr int kCurveIntervals = 400;   // of each graphical curve and level set
+inline constexpr double kInsideLoop = 0.95;   // the caught run starts at 0.95 alpha'_max
+inline constexpr double kPidTilt = 0.05;      // each Routh-Hurwitz row's nonlinear run starts here
 inline constexpr double kPidCaughtRadius = 1e-6;
-inline constexpr double kMapCap = 0.5;          // the map's spectral abscissa is plotted up to this
-inline constexpr double kSoftPdTau = 200.0;     // the PD run on soft ground
+inline constexpr double kMapCap = 0.5;       // the map's spectral abscissa is plotted up to this
+inline constexpr double kSoftPdTau = 200.0;  // the PD run on soft ground
 inline constexpr double kSoftPdDt = 0.25;
-inline constexpr double kFitFrom = 100.0;       // beta is fitted on [kFitFrom, kSoftPdTau]
-inline constexpr double kZoomAfter = 15.0;      // the zoom runs to the first switch plus this ...
-inline constexpr double kZoomBefore = 10.0;     // ... and shows from the first stick entry less this
+inline constexpr double kFitFrom = 100.0;    // beta is fitted on [kFitFrom, kSoftPdTau]
+inline constexpr double kZoomAfter = 15.0;   // the zoom runs to the first switch plus this ...
+inline constexpr double kZoomBefore = 10.0;  // ... and shows from the first stick entry less this
 inline constexpr double kZoomDt = 0.05;
 inline constexpr double kCycleDt = 0.5;         // the plotted limit cycle
 inline constexpr double kFoldEpsMargin = 1e-6;  // the eps fold is sought on [0, pi/2 - margin]
@@ -54,13 +54,14 @@ FlatSection ComputeFlat(const Study& study);
 InclineSection ComputeIncline(const Study& study);
 PidSection ComputePid(const Study& study, int threads);
 SoftSection ComputeSoft(const Study& study, int threads);
-ComparedSection ComputeCompared(const Study& study, const SoftSection& soft, int threads);
+ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,
+                                int threads);
 std::optional<TuningSection> ComputeTuning(const Study& study);
 ErrataSection ComputeErrata();
 
 // Labels that a CSV and the LaTeX share.
-std::string_view StabilityLabel(bool stable);     // stable, unstable
-std::string_view FateLabel(Termination fate);     // converges, diverges (falls), undecided
+std::string_view StabilityLabel(bool stable);  // stable, unstable
+std::string_view FateLabel(Termination fate);  // converges, diverges (falls), undecided
 // The table of the PID cycle on soft ground (soft-cycle-summary.csv and its LaTeX table).
 std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& soft);
 
@@ -89,7 +90,7 @@ void MoveReportIntoPlace(const std::filesystem::path& staged, const std::filesys
 // moves into dir, on failure the log does (its name appended to files either way).
 struct PdfBuild {
   PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex or kFailed once run
-  std::string message;  // why no PDF
+  std::string message;                          // why no PDF
   LatexLog log;
 };
 PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files);

@@ -38,13 +38,15 @@ bool IsName(std::string_view name) {
 void CheckLine(std::string_view line, std::string_view where, int number) {
   for (size_t at = line.find('@'); at != std::string_view::npos; at = line.find('@', at + 1)) {
     if (at + 1 >= line.size() || line[at + 1] != '{') {
-      Fail(where, number, fmt::format("stray '@' in '{}': allowed @{{NAME}}, or @- at a line's end",
-                                      line));
+      Fail(where, number,
+           fmt::format("stray '@' in '{}': allowed @{{NAME}}, or @- at a line's end", line));
     }
     const size_t close = line.find('}', at + 2);
     if (close == std::string_view::npos || !IsName(line.substr(at + 2, close - at - 2))) {
-      Fail(where, number, fmt::format("bad placeholder in '{}': allowed @{{NAME}} of letters, digits "
-                                      "and '_'", line));
+      Fail(where, number,
+           fmt::format("bad placeholder in '{}': allowed @{{NAME}} of letters, digits "
+                       "and '_'",
+                       line));
     }
   }
 }
@@ -67,7 +69,9 @@ std::map<std::string, std::string, std::less<>> ParseTemplateBlocks(std::string_
     if (line.rfind("@#", 0) == 0) continue;
     if (line.rfind("@@", 0) == 0) {
       const std::string name(line.size() > 3 && line[2] == ' ' ? line.substr(3) : "");
-      if (!IsName(name)) Fail(where, number, fmt::format("bad block line '{}': allowed '@@ NAME'", line));
+      if (!IsName(name)) {
+        Fail(where, number, fmt::format("bad block line '{}': allowed '@@ NAME'", line));
+      }
       if (blocks.count(name)) Fail(where, number, fmt::format("block '{}' is defined twice", name));
       block = &blocks[name];
       continue;
@@ -94,10 +98,11 @@ std::string FillTemplate(std::string_view text, const TemplateValues& values,
       throw std::logic_error(fmt::format("template {}: unclosed placeholder", where));
     }
     const std::string_view name = text.substr(at + 2, close - at - 2);
-    const auto value = std::find_if(values.begin(), values.end(),
-                                    [&](const auto& v) { return v.first == name; });
+    const auto value =
+        std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == name; });
     if (value == values.end()) {
-      throw std::logic_error(fmt::format("template {}: placeholder @{{{}}} has no value", where, name));
+      throw std::logic_error(
+          fmt::format("template {}: placeholder @{{{}}} has no value", where, name));
     }
     out += value->second;
     used.insert(name);
@@ -110,7 +115,8 @@ std::string FillTemplate(std::string_view text, const TemplateValues& values,
       throw std::logic_error(fmt::format("template {}: value '{}' is given twice", where, name));
     }
     if (!used.count(name)) {
-      throw std::logic_error(fmt::format("template {}: value '{}' fills no placeholder", where, name));
+      throw std::logic_error(
+          fmt::format("template {}: value '{}' fills no placeholder", where, name));
     }
   }
   return out;
