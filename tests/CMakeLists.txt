@@ -30,6 +30,7 @@ set(WIP_TESTS
   soft_test
   report_test
   text_template_test
+  study_results_test
   symbolic_test
 )
 foreach(t IN LISTS WIP_TESTS)
