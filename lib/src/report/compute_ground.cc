@@ -100,7 +100,7 @@ InclineSection ComputeIncline(const Study& study) {
   InclineSection s;
   const Flow flow = Flow::Of(m, ControllerWith(Gains{}));
   for (int i = 0; i <= kCurveIntervals; ++i) {
-    const double a = CurvePoint(-1.5, 3.0, i);
+    const double a = CurvePoint(kCurveFrom, kCurveWidth, i);
     s.alpha.push_back(a);
     s.curve.push_back(StationaryCurve(flow, a));
   }
@@ -137,7 +137,7 @@ InclineSection ComputeIncline(const Study& study) {
     if (l.bounds_region) continue;
     LevelSetCurve curve;
     for (int i = 0; i <= kCurveIntervals; ++i) {
-      const double a = CurvePoint(-1.55, 3.1, i);
+      const double a = CurvePoint(kLevelFrom, kLevelWidth, i);
       curve.alpha.push_back(a);
       curve.speed.push_back(LevelSetSpeed(m, damped.gains, l.level, a));
     }

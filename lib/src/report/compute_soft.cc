@@ -34,7 +34,7 @@ void BranchCurves(const Study& study, SoftSection* s) {
   const Flow flow = Flow::Of(mb, ControllerWith(Gains{}));
   s->k1 = study.soft_pd_gains[0] * s->gain_scale;
   for (int i = 0; i <= kCurveIntervals; ++i) {
-    const double a = -1.5 + 3.0 * i / kCurveIntervals;
+    const double a = kCurveFrom + kCurveWidth * i / kCurveIntervals;
     s->alpha.push_back(a);
     s->rhs_plus.push_back(StationaryCurve(flow, a, -study.nu_branches));  // s = +1: phi = -nu
     s->rhs_minus.push_back(StationaryCurve(flow, a, study.nu_branches));
@@ -59,7 +59,7 @@ void PdRun(const Study& study, SoftSection* s) {
   SoftOptions so;
   so.tau_end = kSoftPdTau;
   so.dt_out = kSoftPdDt;
-  s->pd = SimulateSoft(m, pd, {-0.1, -0.1, 0.0, 0.1, 0.0}, so);
+  s->pd = SimulateSoft(m, pd, SoftPdStart(), so);
   s->pd_beta_ddot = SlipWheelAcceleration(m, pd, s->pd.final, s->pd.final_mode);
   for (const Sample& q : s->pd.trajectory) {
     if (q.tau >= kFitFrom) s->pd_beta_window.push_back({q.tau, q.state.beta});
@@ -77,7 +77,7 @@ void PidRun(const Study& study, int threads, SoftSection* s) {
   const State ic = SoftPidStart();
   SoftOptions so;
   so.tau_end = study.soft_tau;
-  so.dt_out = 1.0;
+  so.dt_out = kSoftPidDt;
   s->pid = SimulateSoft(m, pid, ic, so);
   CycleOptions co;
   co.threads = threads;

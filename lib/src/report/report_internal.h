@@ -17,10 +17,14 @@ namespace wip::report {
 // The report's numerical settings that no study key sets: the library's defaults for the report.
 inline constexpr double kRtol = 1e-10;  // every rk78 run of a figure
 inline constexpr double kAtol = 1e-12;
-inline constexpr double kPlotDt = 0.1;        // pgfplots keeps every point in TeX's memory: a few
-                                              // thousand per plot
+// pgfplots keeps every point in TeX's memory: a few thousand per plot.
+inline constexpr double kPlotDt = 0.1;
 inline constexpr double kPortraitFall = 1.6;  // the portrait's fall angle, just past the axes
 inline constexpr int kCurveIntervals = 400;   // of each graphical curve and level set
+inline constexpr double kCurveFrom = -1.5;    // the graphical curves span [-1.5, 1.5] in alpha
+inline constexpr double kCurveWidth = 3.0;
+inline constexpr double kLevelFrom = -1.55;   // the level sets span [-1.55, 1.55]: |alpha| < pi/2
+inline constexpr double kLevelWidth = 3.1;
 inline constexpr double kInsideLoop = 0.95;   // the caught run starts at 0.95 alpha'_max
 inline constexpr double kPidTilt = 0.05;      // each Routh-Hurwitz row's nonlinear run starts here
 inline constexpr double kPidCaughtRadius = 1e-6;
@@ -31,6 +35,7 @@ inline constexpr double kFitFrom = 100.0;    // beta is fitted on [kFitFrom, kSo
 inline constexpr double kZoomAfter = 15.0;   // the zoom runs to the first switch plus this ...
 inline constexpr double kZoomBefore = 10.0;  // ... and shows from the first stick entry less this
 inline constexpr double kZoomDt = 0.05;
+inline constexpr double kSoftPidDt = 1.0;       // the plotted PID run on soft ground
 inline constexpr double kCycleDt = 0.5;         // the plotted limit cycle
 inline constexpr double kFoldEpsMargin = 1e-6;  // the eps fold is sought on [0, pi/2 - margin]
 inline constexpr int kFoldScan = 100;           // scan points of each fold search
@@ -42,8 +47,10 @@ inline Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
   c.gains = {k1, k2, k3, h0};
   return c;
 }
-// The initial state of every soft-ground PID run (the paper's IC1 with beta' = 0).
+// The initial state of every soft-ground PID run (the paper's IC1 with beta' = 0), and of the PD
+// run (beta' = 0.1).
 inline State SoftPidStart() { return {-0.1, -0.1, 0.0, 0.0, 0.0}; }
+inline State SoftPdStart() { return {-0.1, -0.1, 0.0, 0.1, 0.0}; }
 
 // The equilibria of a search, its certified roots and undecided cells counted (certify.h).
 std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
