@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlopt.hpp>
@@ -260,6 +261,18 @@ std::string ResultName(nlopt::result r) {
   }
 }
 
+// The global and local evaluation budgets: the options' where given, else by the objective's
+// cost (a basin or an ISE run costs many trajectories).
+std::pair<int, int> EvaluationBudget(const TuneOptions& o) {
+  const bool heavy = o.objective == TuneObjective::kIse ||
+                     (o.objective == TuneObjective::kRobust && o.robust_ise);
+  const int global = o.global_evaluations > 0 ? o.global_evaluations
+                     : o.objective == TuneObjective::kBasin ? 300 : heavy ? 400 : 1500;
+  const int local = o.local_evaluations > 0 ? o.local_evaluations
+                    : o.objective == TuneObjective::kBasin ? 100 : heavy ? 150 : 400;
+  return {global, local};
+}
+
 }  // namespace
 
 TuneSummary Tune(const Model& model, const Controller& controller, const TuneOptions& o,
@@ -270,12 +283,7 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
     RequireFinite(std::string(ToString(b.gain)), b.lo);
     RequireFinite(std::string(ToString(b.gain)), b.hi);
   }
-  const bool heavy = o.objective == TuneObjective::kIse ||
-                     (o.objective == TuneObjective::kRobust && o.robust_ise);
-  const int global = o.global_evaluations > 0 ? o.global_evaluations
-                     : o.objective == TuneObjective::kBasin ? 300 : heavy ? 400 : 1500;
-  const int local = o.local_evaluations > 0 ? o.local_evaluations
-                    : o.objective == TuneObjective::kBasin ? 100 : heavy ? 150 : 400;
+  const auto [global, local] = EvaluationBudget(o);
   TuneSummary s;
   Problem p{&model, controller, &o, o.bounds, &s.history, "global", &progress, global + local, {}, {0.0, 0.0}};
   const unsigned n = static_cast<unsigned>(o.bounds.size());

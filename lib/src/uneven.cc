@@ -97,6 +97,95 @@ CurveConditionValue CurveCondition(const Model& model, const Gains& gains, doubl
   return {beta, B.a, W.a, W.v[0] - 2.0 * B.a};
 }
 
+namespace {
+
+// A rest point at the tilt alpha_s and wheel angle b: its linearisation in (alpha, alpha', beta,
+// beta') by Jets, and the full nonlinear model's run from a small offset that confirms it.
+RestPoint AnalyseRestPoint(const Model& model, const Controller& controller, double alpha_s,
+                           double b, const Enclosure& enclosure, bool certified,
+                           const UnevenOptions& o) {
+  RestPoint r;
+  r.beta = b;
+  r.enclosure = enclosure;
+  r.certified = certified;
+  r.z = model.curve()->z(b);
+  // Linearisation of the full model in (alpha, alpha', beta, beta') at the rest point.
+  using Jet = ceres::Jet<double, kFullDim>;
+  Jet y[kFullDim] = {Jet(alpha_s, 0), Jet(0.0, 1), Jet(b, 2), Jet(0.0, 3), Jet(0.0, 4)};
+  Jet f[kFullDim];
+  Controller pd = controller;
+  pd.gains.k3 = 0.0;
+  FullRhs<Jet>(Flow::Of(model, pd), y, f);
+  Eigen::Matrix4d J;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) J(i, j) = f[i].v[j];
+  }
+  Eigen::EigenSolver<Eigen::Matrix4d> es(J, false);
+  r.stable = true;
+  for (int i = 0; i < 4; ++i) {
+    r.eigenvalues.push_back(es.eigenvalues()[i]);
+    if (!(es.eigenvalues()[i].real() < -1e-12)) r.stable = false;
+  }
+  // Confirm with the full nonlinear model from a small offset: the deviation must shrink
+  // (stable) or grow (unstable) between the first and the last tenth of a run long enough
+  // for the linear rate to show (5 e-foldings of the fastest mode, within [tau, 25 tau]).
+  double max_re = -std::numeric_limits<double>::infinity();
+  for (const auto& l : r.eigenvalues) max_re = std::max(max_re, l.real());
+  SimulateOptions so;
+  so.method = Method::kRk78;
+  so.rtol = 1e-11;
+  so.atol = 1e-13;
+  so.tau_end = std::clamp(5.0 / std::max(std::fabs(max_re), 1e-12), o.tau, 25 * o.tau);
+  so.dt_out = so.tau_end / 1000;
+  so.detect_fall = true;
+  State start{alpha_s + o.perturbation, 0.0, b + o.perturbation, 0.0, 0.0};
+  const SimulateSummary run = Simulate(model, pd, start, so);
+  double first = 0.0, last = 0.0;
+  const size_t n = run.trajectory.size();
+  for (size_t i = 0; i < n; ++i) {
+    const State& q = run.trajectory[i].state;
+    const double d = std::fabs(q.alpha - alpha_s) + std::fabs(q.beta - b);
+    r.simulated_deviation = std::max(r.simulated_deviation, d);
+    if (i < n / 10) first = std::max(first, d);
+    if (i >= n - n / 10) last = std::max(last, d);
+  }
+  if (run.termination != Termination::kReachedEnd) {
+    r.simulated_deviation = std::numeric_limits<double>::infinity();
+    last = r.simulated_deviation;
+  }
+  r.simulation_confirms = r.stable ? last < first : last > first;
+  return r;
+}
+
+// The rolling motion at constant tilt alpha_s: the largest |C(beta)| over the grid, away from the
+// points where z' sin th = 0 and W is singular (within 1e-3 of its largest size on the grid);
+// `evaluated` counts the finite values.
+double MovingConditionMax(const Model& model, const Gains& g, double alpha_s,
+                          const UnevenOptions& o, int* evaluated) {
+  const Coefficients& k = model.coefficients();
+  const Curve& curve = *model.curve();
+  double worst = 0.0;
+  auto denominator = [&](double b) {
+    return std::fabs(curve.z_prime(b) * std::sin(alpha_s - k.sigma * curve.z(b)));
+  };
+  double largest = 0.0;
+  for (int i = 0; i <= o.grid; ++i) {
+    largest = std::max(largest, denominator(o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid));
+  }
+  for (int i = 0; i <= o.grid && largest > 0.0; ++i) {
+    const double b = o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid;
+    if (denominator(b) < 1e-3 * largest) continue;
+    const CurveConditionValue c = CurveCondition(model, g, alpha_s, b);
+    if (std::isfinite(c.condition)) {
+      worst = std::max(worst, std::fabs(c.condition));
+      ++*evaluated;
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
 UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controller,
                                   const UnevenOptions& o) {
   o.Validate();
@@ -180,78 +269,11 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
     s.undecided.insert(s.undecided.end(), found.undecided.begin(), found.undecided.end());
     for (size_t i = 0; i < found.roots.size(); ++i) {
       const double b = found.roots[i];
-      RestPoint r;
-      r.beta = b;
-      r.enclosure = found.enclosures[i];
-      r.certified = enclosed;
-      r.z = curve.z(b);
-      // Linearisation of the full model in (alpha, alpha', beta, beta') at the rest point.
-      using Jet = ceres::Jet<double, kFullDim>;
-      Jet y[kFullDim] = {Jet(s.alpha_s, 0), Jet(0.0, 1), Jet(b, 2), Jet(0.0, 3), Jet(0.0, 4)};
-      Jet f[kFullDim];
-      Controller pd = controller;
-      pd.gains.k3 = 0.0;
-      FullRhs<Jet>(Flow::Of(model, pd), y, f);
-      Eigen::Matrix4d J;
-      for (int i = 0; i < 4; ++i) {
-        for (int j = 0; j < 4; ++j) J(i, j) = f[i].v[j];
-      }
-      Eigen::EigenSolver<Eigen::Matrix4d> es(J, false);
-      r.stable = true;
-      for (int i = 0; i < 4; ++i) {
-        r.eigenvalues.push_back(es.eigenvalues()[i]);
-        if (!(es.eigenvalues()[i].real() < -1e-12)) r.stable = false;
-      }
-      // Confirm with the full nonlinear model from a small offset: the deviation must shrink
-      // (stable) or grow (unstable) between the first and the last tenth of a run long enough
-      // for the linear rate to show (5 e-foldings of the fastest mode, within [tau, 25 tau]).
-      double max_re = -std::numeric_limits<double>::infinity();
-      for (const auto& l : r.eigenvalues) max_re = std::max(max_re, l.real());
-      SimulateOptions so;
-      so.method = Method::kRk78;
-      so.rtol = 1e-11;
-      so.atol = 1e-13;
-      so.tau_end = std::clamp(5.0 / std::max(std::fabs(max_re), 1e-12), o.tau, 25 * o.tau);
-      so.dt_out = so.tau_end / 1000;
-      so.detect_fall = true;
-      State start{s.alpha_s + o.perturbation, 0.0, b + o.perturbation, 0.0, 0.0};
-      const SimulateSummary run = Simulate(model, pd, start, so);
-      double first = 0.0, last = 0.0;
-      const size_t n = run.trajectory.size();
-      for (size_t i = 0; i < n; ++i) {
-        const State& q = run.trajectory[i].state;
-        const double d = std::fabs(q.alpha - s.alpha_s) + std::fabs(q.beta - b);
-        r.simulated_deviation = std::max(r.simulated_deviation, d);
-        if (i < n / 10) first = std::max(first, d);
-        if (i >= n - n / 10) last = std::max(last, d);
-      }
-      if (run.termination != Termination::kReachedEnd) {
-        r.simulated_deviation = std::numeric_limits<double>::infinity();
-        last = r.simulated_deviation;
-      }
-      r.simulation_confirms = r.stable ? last < first : last > first;
-      s.rest_points.push_back(r);
+      s.rest_points.push_back(AnalyseRestPoint(model, controller, s.alpha_s, b, found.enclosures[i], enclosed, o));
     }
-  }
-  // The rolling motion at constant tilt: C(beta) over the grid, away from the points where
-  // z' sin th = 0 and W is singular (within 1e-3 of its largest size on the grid).
-  auto denominator = [&](double b) {
-    return std::fabs(curve.z_prime(b) * std::sin(s.alpha_s - k.sigma * curve.z(b)));
-  };
-  double largest = 0.0;
-  for (int i = 0; i <= o.grid; ++i) {
-    largest = std::max(largest, denominator(o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid));
   }
   int evaluated = 0;
-  for (int i = 0; i <= o.grid && largest > 0.0; ++i) {
-    const double b = o.beta_lo + (o.beta_hi - o.beta_lo) * i / o.grid;
-    if (denominator(b) < 1e-3 * largest) continue;
-    const CurveConditionValue c = CurveCondition(model, g, s.alpha_s, b);
-    if (std::isfinite(c.condition)) {
-      s.moving_condition_max = std::max(s.moving_condition_max, std::fabs(c.condition));
-      ++evaluated;
-    }
-  }
+  s.moving_condition_max = MovingConditionMax(model, g, s.alpha_s, o, &evaluated);
   s.certified = tilts.certified && rest_certified;
   s.moving_condition_holds = evaluated > 0 && s.moving_condition_max < 1e-9;
   const long stable = std::count_if(s.rest_points.begin(), s.rest_points.end(),
