@@ -152,10 +152,7 @@ int Run(const SimulateArgs& a) {
   }
   SimulateOptions o;
   o.method = ParseMethod(a.method);
-  if (a.equations == "full") o.equations = Equations::kFull;
-  else if (a.equations == "reduced") o.equations = Equations::kReduced;
-  else throw invalid_argument("equations", "equations = '" + a.equations +
-                              "' is unknown: allowed full, reduced");
+  o.equations = ValueIn(kEquationsNames, "equations", a.equations);
   o.tau_end = a.tau;
   o.rtol = a.rtol;
   o.atol = a.atol;

@@ -19,6 +19,7 @@ set(WIP_TESTS
   io_test
   certify_test
   claims_test
+  enum_names_test
   equilibria_test
   separatrix_test
   basin_test

@@ -213,6 +213,42 @@ TEST(ProvedFunctions, SoftBranchEquilibriaAreZerosOfTheProvedStationaryFunctionW
   }
 }
 
+TEST(Fold, AFoldAlongAParameterThatMovesNoEquilibriumIsRefusedByName) {
+  const Model m(kParams, Preset::kPaper, Incline{0.2});
+  EXPECT_INVALID_ARGUMENT(FindFolds(m, Pd(1.5, 0.2).gains, Parameter::kK2, 0.0, 1.0), "parameter",
+                          "k2 moves no equilibrium", "k1, h0, eps, zeta, rho");
+  EXPECT_INVALID_ARGUMENT(SolveFold(m, Pd(1.5, 0.2).gains, Parameter::kK3, 0.1, 0.0), "parameter",
+                          "k3 moves no equilibrium", "k1, h0, eps, zeta, rho");
+}
+
+TEST(Fold, AnEpsFoldFoundAsItsMirrorImageIsReportedInsideTheScannedRange) {
+  // physical-l at k1 = 1, just above k1*: the eps folds at +-0.00504 are mirror images
+  // (G(-a; -e) = -G(a; e) with h0 = 0); a scan of [0, pi/2) must report the positive one, a double
+  // zero of the proved stationary function there.
+  const Model m(kParams, Preset::kPhysicalL);
+  const std::vector<Fold> folds = FindThresholdFolds(m, Pd(1.0, 0.0).gains).eps;
+  ASSERT_FALSE(folds.empty());
+  for (const Fold& f : folds) {
+    EXPECT_GE(f.parameter, 0.0);
+    EXPECT_LT(f.parameter, M_PI / 2);
+    const SecondOrder<double> g = StationaryTaylor(
+        FlowOf<double>(Preset::kPhysicalL, kParams.zeta(), kParams.rho(), f.parameter, 0.0, 1.0,
+                       0.0, 0.0),
+        f.alpha);
+    EXPECT_LT(std::fabs(g.value), 1e-12);
+    EXPECT_LT(std::fabs(g.first), 1e-12);
+  }
+}
+
+TEST(Fold, ThresholdFoldsOnFlatGroundHaveNoK1Fold) {
+  const Model m(kParams, Preset::kPhysicalL);
+  const ThresholdFolds t = FindThresholdFolds(m, Pd(1.5, 0.0).gains);
+  EXPECT_TRUE(t.k1.empty());
+  ASSERT_FALSE(t.eps.empty());  // the first eps fold is eps_max
+  const auto& ref = GoldenSmooth()["eps_table_k1_1p5"]["B"];
+  EXPECT_NEAR(t.eps.front().parameter, ref["eps_max"].get<double>(), 1e-10);
+}
+
 TEST(FindEquilibria, PidEquilibriumIsUprightWithTheCharacteristicRoots) {
   // golden_smooth.json PID_linearised.P.roots at (k1, k2, k3) = (1.5, 0.2, 0.05)
   const Model m(kParams, Preset::kPaper);

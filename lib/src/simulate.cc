@@ -71,7 +71,11 @@ double NearestEquilibrium(const Model& model, const Gains& gains, double guess) 
         return std::make_pair(g.value, g.first);
       },
       guess, -M_PI, M_PI);
-  return r.converged ? r.x : 0.0;
+  // At a double root Newton converges linearly and stalls short of 4 ulp: its last iterate is kept
+  // where G vanishes there to within rounding.
+  const bool root = r.converged || (std::isfinite(r.x) && std::fabs(r.x) <= M_PI &&
+                                    std::fabs(StationaryFunction(flow, r.x)) < 1e-12);
+  return root ? r.x : 0.0;
 }
 
 namespace {
@@ -409,7 +413,7 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
     detail::Dopri5<Vec> stepper(options.atol, options.rtol);
     RunAdaptive(driver, stepper, options, &summary, x0);
   } else {
-    detail::Rk78<Vec, System> stepper(options.atol, options.rtol, driver.system());
+    detail::Rk78<Vec, System> stepper(options.atol, options.rtol);
     RunAdaptive(driver, stepper, options, &summary, x0);
   }
   summary.message = summary.BriefReport();

@@ -44,7 +44,8 @@ void ReadModel(const detail::TomlReader& r, const std::string& leaf, const std::
   if (leaf == "presets") {
     const toml::array* a = value.as_array();
     if (a == nullptr || a->empty() || a->size() > 3) {
-      r.Fail(name, value, "is not an array of 1 to 3 preset names: allowed paper, physical, physical-l");
+      r.Fail(name, value, "is not an array of 1 to 3 preset names: allowed " +
+                              AllowedNames(kPresetNames));
     }
     s->presets.clear();
     for (const toml::node& item : *a) {

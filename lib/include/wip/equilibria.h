@@ -1,7 +1,8 @@
 // Equilibria of the reduced flow on a straight path (flat ground, incline), with a guarantee that
 // none is missed in the interval, their types, energy levels and wheel accelerations, the
 // analytic pitchfork threshold, and folds (saddle-node points) located by solving G = G' = 0.
-// The only file that uses Ceres (least squares for the folds, Jets for exact Jacobians).
+// Its source is the only file that uses Ceres' solver (least squares for the folds); Jets give
+// exact Jacobians here and in uneven.cc and soft/model.cc.
 #pragma once
 
 #include <complex>

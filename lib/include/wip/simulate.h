@@ -1,5 +1,5 @@
-// Simulation of the controlled WIP with Boost.Odeint (the only file that touches Odeint,
-// STYLE.md practice 8). Events are located by root finding on the dense output (Dormand-Prince)
+// Simulation of the controlled WIP on the library's integration engine (Boost.Odeint's steppers,
+// lib/src/integrate/adaptive.h). Events are located by root finding on the dense output (Dormand-Prince)
 // or on a re-step from the last accepted state (fixed-step RK4, Fehlberg 7(8)), never at step ends.
 #pragma once
 
@@ -42,6 +42,11 @@ Method ParseMethod(std::string_view name);  // throws wip::invalid_argument("met
 // Which equations are integrated: the full 2-DOF system (alpha, alpha', beta, beta', A), or the
 // reduced one-degree-of-freedom equation (alpha, alpha', A) on a straight path; beta stays 0 then.
 enum class Equations { kFull, kReduced };
+inline constexpr EnumName<Equations> kEquationsNames[] = {
+    {Equations::kFull, "full"},
+    {Equations::kReduced, "reduced"},
+};
+inline std::string_view ToString(Equations e) { return NameIn(kEquationsNames, e); }
 
 enum class EventKind { kFall, kCaught, kMotorLimit, kThreshold, kStick, kSlip, kCross };
 inline constexpr EnumName<EventKind> kEventKindNames[] = {

@@ -51,7 +51,7 @@ inline bool StepUnderflows(double dt, double t) { return dt < 1e-14 * std::max(1
 // The step state that persists across calls (a soft-ground run's phases share one step size) and
 // the counters of the run.
 struct StepState {
-  double dt;            // the next step size to try
+  double dt = 0.0;      // the next step size to try
   long steps = 0;       // accepted steps
   long rejected = 0;    // rejected step attempts
   long max_steps = -1;  // accepted-step budget; < 0: none
@@ -107,8 +107,8 @@ template <typename V, typename System>
 class Rk78 {
  public:
   using Checker = typename Dopri5<V>::Checker;
-  Rk78(double atol, double rtol, const System& sys) : controlled_(Checker(atol, rtol)), sys_(sys) {}
-  void Start(const System&, const V&, double) {}
+  Rk78(double atol, double rtol) : controlled_(Checker(atol, rtol)) {}
+  void Start(const System& sys, const V&, double) { sys_ = &sys; }
   bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
     t_new = t;
     return controlled_.try_step(sys, x, t_new, x_new, dt) == odeint::success;
@@ -117,12 +117,12 @@ class Rk78 {
     t0_ = t0;
     x0_ = x0;
   }
-  void Interpolate(double t, V& out) { plain_.do_step(sys_, x0_, t0_, out, t - t0_); }
+  void Interpolate(double t, V& out) { plain_.do_step(*sys_, x0_, t0_, out, t - t0_); }
 
  private:
   odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<V>> controlled_;
   odeint::runge_kutta_fehlberg78<V> plain_;
-  const System& sys_;
+  const System* sys_ = nullptr;  // the system Integrate runs (set by Start)
   V x0_{};
   double t0_ = 0.0;
 };
@@ -137,7 +137,10 @@ WIP_FLATTEN Stop Integrate(Stepper& stepper, const System& sys, double& t, V& x,
   stepper.Start(sys, x, t);
   auto interpolate = [&stepper](double at, V& out) { stepper.Interpolate(at, out); };
   while (true) {
-    if (t >= t_end * (1 - 1e-15)) return Stop::kEnd;
+    if (t >= t_end * (1 - 1e-15)) {  // within rounding of the end: there (a caller's loop on
+      t = std::max(t, t_end);        // t < t_end must see it reached)
+      return Stop::kEnd;
+    }
     if (st.max_steps >= 0 && st.steps >= st.max_steps) return Stop::kMaxSteps;
     double dt = std::min(st.dt, t_end - t);
     const bool clipped = dt < st.dt;

@@ -33,7 +33,8 @@ namespace report {
 std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
                                            Certification* certification) {
   const EquilibriaSummary s = FindEquilibria(model, controller);
-  certification->certified_roots += static_cast<long>(s.equilibria.size() - s.undecided.size());
+  certification->certified_roots += std::count_if(
+      s.equilibria.begin(), s.equilibria.end(), [](const Equilibrium& e) { return e.certified; });
   certification->undecided_cells += static_cast<long>(s.undecided.size());
   return s.equilibria;
 }
@@ -125,8 +126,7 @@ InclineSection ComputeIncline(const Study& study) {
       }
     }
     if (!listed) ip.at_eps = TraceSeparatrix(Model(params, q, Incline{study.eps}), conservative);
-    ip.eps_folds = FindFolds(Model(params, q), conservative, Parameter::kEps, 0.0,
-                             M_PI / 2 - kFoldEpsMargin, kFoldScan);
+    ip.eps_folds = FindThresholdFolds(Model(params, q), conservative).eps;
     s.presets.push_back(ip);
   }
   // The main preset's loops at the study's eps, and a damped run caught from inside the loop.
@@ -149,8 +149,7 @@ InclineSection ComputeIncline(const Study& study) {
     s0.alpha_dot = kInsideLoop * loop.alpha_dot_max;
     s.caught = Simulate(m, damped, s0, FigureRun(study.caught_tau)).trajectory;
   }
-  s.k1_folds =
-      FindFolds(m, Pd(1.0, 0.0).gains, Parameter::kK1, 0.0, 4 * K1Threshold(m) + 1, kFoldScan);
+  s.k1_folds = FindThresholdFolds(m, Pd(1.0, 0.0).gains).k1;
   // The claims' loop is the paper preset's (scale 1), traced above where the study lists it.
   const auto paper = std::find_if(s.presets.begin(), s.presets.end(), [](const InclinePreset& ip) {
     return ip.preset == Preset::kPaper;

@@ -27,7 +27,7 @@ double LineMisfit(const std::vector<std::pair<double, double>>& points) {
   return misfit;
 }
 
-// The branch curves k1 alpha = (N -+ nu cos alpha) / (2 f) of the slips s = +-1 (ERRATA.md 2.4)
+// The branch curves k1 alpha = (N +- nu cos alpha) / (2 f) of the slips s = +-1 (phi = -s nu) (ERRATA.md 2.4)
 // and the roots of both branches.
 void BranchCurves(const Study& study, SoftSection* s) {
   const Model mb(study.params(), s->preset, Soft{study.nu_branches});

@@ -37,8 +37,6 @@ inline constexpr double kZoomBefore = 10.0;  // ... and shows from the first sti
 inline constexpr double kZoomDt = 0.05;
 inline constexpr double kSoftPidDt = 1.0;       // the plotted PID run on soft ground
 inline constexpr double kCycleDt = 0.5;         // the plotted limit cycle
-inline constexpr double kFoldEpsMargin = 1e-6;  // the eps fold is sought on [0, pi/2 - margin]
-inline constexpr int kFoldScan = 100;           // scan points of each fold search
 inline constexpr int kDerivationStates = 200;   // random states of each derivation's checks
 
 // A PD or PID controller with the given gains, no limits.

@@ -1,0 +1,74 @@
+// Every enum's {value, name} table (enum_names.h): names unique, each parses back to its value,
+// ToString never falls back to "?", and an unknown name is refused with the whole allowed list.
+#include "wip/enum_names.h"
+
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_utilities/matchers.h"
+#include "wip/claims.h"
+#include "wip/classify.h"
+#include "wip/model.h"
+#include "wip/parameter.h"
+#include "wip/separatrix.h"
+#include "wip/simulate.h"
+#include "wip/soft.h"
+#include "wip/stability_map.h"
+#include "wip/sweep.h"
+#include "wip/symbolic.h"
+#include "wip/tuning.h"
+
+namespace wip {
+namespace {
+
+template <typename E, std::size_t N>
+void ExpectRoundTrip(const EnumName<E> (&table)[N]) {
+  std::set<std::string_view> names;
+  for (const EnumName<E>& e : table) {
+    EXPECT_TRUE(names.insert(e.name).second) << "duplicate name " << e.name;
+    EXPECT_EQ(ValueIn(table, "field", e.name), e.value) << e.name;
+    EXPECT_EQ(ToString(e.value), e.name);
+    EXPECT_NE(NameIn(table, e.value), "?");
+  }
+  EXPECT_INVALID_ARGUMENT(ValueIn(table, "field", "no-such-name"), "field",
+                          "'no-such-name' is unknown", AllowedNames(table));
+}
+
+TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
+  ExpectRoundTrip(kPresetNames);
+  ExpectRoundTrip(kMethodNames);
+  ExpectRoundTrip(kEquationsNames);
+  ExpectRoundTrip(kEventKindNames);
+  ExpectRoundTrip(kTerminationNames);
+  ExpectRoundTrip(kFateNames);
+  ExpectRoundTrip(kSoftMethodNames);
+  ExpectRoundTrip(kSweepQuantityNames);
+  ExpectRoundTrip(kMapMetricNames);
+  ExpectRoundTrip(kTuneObjectiveNames);
+  ExpectRoundTrip(kEquilibriumTypeNames);
+  ExpectRoundTrip(kSeparatrixKindNames);
+  ExpectRoundTrip(kClaimVerdictNames);
+  ExpectRoundTrip(kSymbolicSurfaceNames);
+  ExpectRoundTrip(kVerdictNames);
+  ExpectRoundTrip(kParameterNames);
+}
+
+TEST(EnumNames, TheGainAndFoldSubsetsNameTheirParametersAsTheWholeTableDoes) {
+  for (const auto& e : kGainNames) EXPECT_EQ(ToString(e.value), e.name);
+  for (const auto& e : kFoldParameterNames) EXPECT_EQ(ToString(e.value), e.name);
+  EXPECT_TRUE(IsGain(Parameter::kH0));
+  EXPECT_FALSE(IsGain(Parameter::kEps));
+  EXPECT_TRUE(EntersStationaryFunction(Parameter::kRho));
+  EXPECT_FALSE(EntersStationaryFunction(Parameter::kK2));
+  EXPECT_FALSE(EntersStationaryFunction(Parameter::kK3));
+}
+
+TEST(EnumNames, HelpListsUseTheGivenSeparator) {
+  EXPECT_EQ(AllowedNames(kEquationsNames, " | "), "full | reduced");
+  EXPECT_EQ(AllowedNames(kGainNames), "k1, k2, k3, h0");
+}
+
+}  // namespace
+}  // namespace wip
