@@ -370,6 +370,13 @@ json PointJson(const Branch& b, const ContinuationPoint& p) {
   j["type"] = ToString(p.type);
   j["eigenvalues"] = ToJson(p.eigenvalues);
   if (p.lyapunov_coefficient) j["lyapunov_coefficient"] = *p.lyapunov_coefficient;
+  if (p.period) j["period"] = *p.period;
+  if (p.dwell) j["dwell"] = *p.dwell;
+  if (p.amplitude) j["amplitude"] = {{"alpha", p.amplitude->alpha}, {"beta_dot", p.amplitude->beta_dot}};
+  if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
+    j["multipliers"] = ToJson(p.multipliers);
+    j["stable"] = p.stable;
+  }
   return j;
 }
 

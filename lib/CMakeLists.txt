@@ -32,6 +32,8 @@ add_library(wip
   src/continuation/engine.cc
   src/continuation/normal_form.cc
   src/continuation/continuation.cc
+  src/continuation/cycles.cc
+  src/continuation/stick_slip.cc
   src/study.cc
   src/toml_reader.cc
   src/report/compute_ground.cc

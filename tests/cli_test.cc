@@ -602,9 +602,12 @@ TEST(CliContinuation, BadInputExitsWith2NamingTheOptionAndWritesNothing) {
     EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(csv)) << args;
   }
-  const auto cycle = RunCli("continue --param k3 --from 0.05 --to 1 --start cycle");
-  EXPECT_THAT(cycle.err, HasSubstr("start"));
-  EXPECT_THAT(cycle.err, HasSubstr("not built yet"));
+  const auto nu = RunCli("continue --param nu --from 0.1 --to 0.2");
+  EXPECT_EQ(nu.status, 2);
+  EXPECT_THAT(nu.err, HasSubstr("param = nu with start = equilibrium"));
+  const auto sweep_nu = RunCli("sweep --param nu --from 0.1 --to 0.2 --steps 3");
+  EXPECT_EQ(sweep_nu.status, 2);
+  EXPECT_THAT(sweep_nu.err, HasSubstr("param = nu enters only the soft ground"));
 }
 
 }  // namespace

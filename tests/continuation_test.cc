@@ -81,7 +81,18 @@ TEST(ContinuationOptions, RefusesBadInputNamingTheField) {
   ContinuationOptions o = Branch1(Parameter::kK1, 1.0, 2.0);
   EXPECT_EQ(field_of(o), "none");
   o.start = ContinuationStart::kCycle;
-  EXPECT_EQ(field_of(o), "start");
+  EXPECT_EQ(field_of(o), "none");
+  o.parameter = Parameter::kNu;  // nu only on the stick-slip branch
+  EXPECT_EQ(field_of(o), "param");
+  o.start = ContinuationStart::kStickSlip;
+  o.from = 0.1;
+  o.to = 0.2;
+  EXPECT_EQ(field_of(o), "none");
+  o.parameter = Parameter::kEps;  // soft ground is flat
+  EXPECT_EQ(field_of(o), "param");
+  o = Branch1(Parameter::kK1, 1.0, 2.0);
+  o.rtol = 1e-3;
+  EXPECT_EQ(field_of(o), "rtol");
   o = Branch1(Parameter::kK1, 1.0, 1.0);
   EXPECT_EQ(field_of(o), "to");
   o = Branch1(Parameter::kK3, -0.1, 0.5);

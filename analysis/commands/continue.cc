@@ -1,5 +1,6 @@
 // `wip continue`: a branch of equilibria in one parameter, or a fold or Hopf curve in two, with
 // its special points (CLI.md, "Added in the second round"; continuation.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -64,6 +65,18 @@ CsvTable BranchTable(const Branch& b, const Resolved& r) {
   }
   cols.emplace_back("special");
   cols.emplace_back("lyapunov_coefficient");
+  const bool cycles = b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip;
+  std::size_t multipliers = 0;
+  for (const ContinuationPoint& p : b.points) multipliers = std::max(multipliers, p.multipliers.size());
+  if (cycles) {
+    for (const char* c : {"period", "dwell", "amplitude_alpha", "amplitude_beta_dot", "stable"}) {
+      cols.emplace_back(c);
+    }
+    for (std::size_t i = 0; i < multipliers; ++i) {
+      cols.push_back(fmt::format("mult{}_re", i + 1));
+      cols.push_back(fmt::format("mult{}_im", i + 1));
+    }
+  }
   CsvTable t(cols, {CommandProvenance(r, "continue") +
                     fmt::format(", curve {}", ToString(b.curve))});
   for (const ContinuationPoint& p : b.points) {
@@ -79,6 +92,18 @@ CsvTable BranchTable(const Branch& b, const Resolved& r) {
     }
     row.emplace_back(p.special ? std::string(ToString(*p.special)) : std::string(kNone));
     row.push_back(p.lyapunov_coefficient ? Cell(*p.lyapunov_coefficient) : kNone);
+    if (cycles) {
+      row.push_back(p.period ? Cell(*p.period) : kNone);
+      row.push_back(p.dwell ? Cell(*p.dwell) : kNone);
+      row.push_back(p.amplitude ? Cell(p.amplitude->alpha) : kNone);
+      row.push_back(p.amplitude ? Cell(p.amplitude->beta_dot) : kNone);
+      row.emplace_back(p.stable ? "true" : "false");
+      for (std::size_t i = 0; i < multipliers; ++i) {
+        const bool has = i < p.multipliers.size();
+        row.push_back(has ? Cell(p.multipliers[i].real()) : kNone);
+        row.push_back(has ? Cell(p.multipliers[i].imag()) : kNone);
+      }
+    }
     t.AddTextRow(row);
   }
   return t;
@@ -103,6 +128,8 @@ int Run(const ContinueArgs& a, const CLI::App* sub) {
     std::printf("  %-16s %s, alpha = %.12g, A = %.12g", std::string(ToString(s.kind)).c_str(),
                 where.c_str(), s.point.alpha, s.point.A);
     if (s.lyapunov_coefficient) std::printf(", l1 = %.10g", *s.lyapunov_coefficient);
+    if (s.point.period) std::printf(", period = %.10g", *s.point.period);
+    if (s.point.dwell) std::printf(", dwell = %.10g", *s.point.dwell);
     std::printf("\n    %s\n", s.note.c_str());
   }
   if (b.rejected_neutral_saddles > 0) {
@@ -117,7 +144,7 @@ int Run(const ContinueArgs& a, const CLI::App* sub) {
 void RegisterContinue(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<ContinueArgs>();
   CLI::App* sub = app.add_subcommand("continue", "pseudo-arclength continuation of equilibria, "
-                                                 "folds and Hopf points");
+                                                 "folds, Hopf points and cycles");
   AddModelOptions(sub, &args->model);
   sub->add_option("--param", args->param, AllowedNames(kParameterNames, " | "));
   sub->add_option("--from", args->from, "the parameter's value where the branch starts");
@@ -127,12 +154,14 @@ void RegisterContinue(CLI::App& app, Runner* runner) {
   sub->add_option("--to2", args->to2, "the other end of param2's range");
   sub->add_option("--start", args->start,
                   AllowedNames(kContinuationStartNames, " | ") +
-                      " (cycle, stick-slip: not built); the default gains are the PID case, "
+                      "; the default gains are the PID case, "
                       "--k3 0 gives the PD flow")
       ->capture_default_str();
   sub->add_option("--alpha", args->options.alpha, "guess of the starting equilibrium's alpha, [-pi, pi]")
       ->capture_default_str();
   sub->add_option("--max-step", args->options.max_step, "largest arclength step, (0, 1]")
+      ->capture_default_str();
+  sub->add_option("--rtol", args->options.rtol, "cycles: integration tolerance, [1e-13, 1e-6]")
       ->capture_default_str();
   sub->callback([runner, args, sub] { *runner = [args, sub] { return Run(*args, sub); }; });
 }

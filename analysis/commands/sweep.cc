@@ -87,7 +87,7 @@ void RegisterSweep(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sub = AddModelCommand(app, "sweep",
                                  "one-parameter continuation (bifurcation diagram)", &args->model);
-  sub->add_option("--param", args->param, AllowedNames(kParameterNames, " | "))->capture_default_str();
+  sub->add_option("--param", args->param, AllowedNames(kSmoothParameterNames, " | "))->capture_default_str();
   sub->add_option("--from", args->options.from)->capture_default_str();
   sub->add_option("--to", args->options.to)->capture_default_str();
   sub->add_option("--steps", args->options.steps, "number of values, >= 2")->capture_default_str();

@@ -87,7 +87,7 @@ Model::Model(Params params, Preset preset, Surface surface)
   if (const auto* inc = std::get_if<Incline>(&surface_)) {
     RequireInRange("eps", inc->eps, -M_PI / 2, M_PI / 2, false, false);
   }
-  if (const auto* soft = std::get_if<Soft>(&surface_)) RequireInRange("nu", soft->nu, 0.0, 100.0, true, true);
+  if (const auto* soft = std::get_if<Soft>(&surface_)) RequireInRange("nu", soft->nu, 0.0, limits::kMaxNu, true, true);
   if (const auto* curve = std::get_if<Curve>(&surface_)) {
     if (!curve->z || !curve->z_prime || !curve->z_second) {
       throw invalid_argument("curve", "curve needs z, z_prime and z_second");

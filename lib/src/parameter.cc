@@ -5,6 +5,7 @@
 
 #include "wip/error.h"
 #include "wip/limits.h"
+#include "wip/model.h"
 
 namespace wip {
 
@@ -48,6 +49,7 @@ double Get(Parameter p, const Model& model, const Controller& controller) {
     case Parameter::kEps: return model.eps();
     case Parameter::kZeta: return model.zeta();
     case Parameter::kRho: return model.rho();
+    case Parameter::kNu: return model.nu();
   }
   return 0.0;
 }
@@ -61,6 +63,7 @@ void Apply(Parameter p, double value, Model* model, Controller* controller) {
     case Parameter::kEps: *model = model->WithSurface(Incline{value}); break;
     case Parameter::kZeta: *model = model->WithParams(Params(value, model->rho())); break;
     case Parameter::kRho: *model = model->WithParams(Params(model->zeta(), value)); break;
+    case Parameter::kNu: *model = model->WithSurface(Soft{value}); break;
   }
 }
 
@@ -75,6 +78,15 @@ void RequireParameterValue(Parameter p, const std::string& field, double value) 
     case Parameter::kRho:
       RequireInRange(field, value, limits::kMinRatio, limits::kMaxRatio, true, true);
       break;
+    case Parameter::kNu: RequireInRange(field, value, 0.0, limits::kMaxNu, true, true); break;
+  }
+}
+
+void RequireSmoothParameter(const std::string& field, Parameter p) {
+  if (p == Parameter::kNu) {
+    throw invalid_argument(field, field + " = nu enters only the soft ground's stick-slip (wip "
+                                          "continue --start stick-slip): allowed " +
+                                          AllowedNames(kSmoothParameterNames));
   }
 }
 

@@ -35,6 +35,7 @@ MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
   } catch (const invalid_argument& e) {
     throw invalid_argument(field, fmt::format("{} = '{}': {}", field, spec, e.what()));
   }
+  RequireSmoothParameter(field, a.parameter);
   a.lo = ParseReal(field, parts[1]);
   a.hi = ParseReal(field, parts[2]);
   const long points = ParseInteger(field, parts[3]);
@@ -49,6 +50,7 @@ MapAxis ParseMapAxis(const std::string& field, const std::string& spec) {
 void MapOptions::Validate() const {
   for (const auto& [field, axis] : {std::pair{"x", &x}, std::pair{"y", &y}}) {
     limits::RequireCount(field, axis->points, 2, limits::kMaxAxisPoints);
+    RequireSmoothParameter(field, axis->parameter);
     RequireParameterValue(axis->parameter, field, axis->lo);
     RequireParameterValue(axis->parameter, field, axis->hi);
     if (!(axis->lo < axis->hi)) {

@@ -20,6 +20,7 @@ SweepQuantity ParseSweepQuantity(std::string_view name) {
 }
 
 void SweepOptions::Validate() const {
+  RequireSmoothParameter("param", parameter);
   RequireParameterValue(parameter, "from", from);
   RequireParameterValue(parameter, "to", to);
   limits::RequireCount("steps", steps, 2, limits::kMaxSweepSteps);

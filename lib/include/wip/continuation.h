@@ -20,7 +20,7 @@
 
 namespace wip {
 
-// What a continuation starts from (CLI.md `wip continue --start`); cycles are not built yet.
+// What a continuation starts from (CLI.md `wip continue --start`).
 enum class ContinuationStart { kEquilibrium, kFold, kHopf, kCycle, kStickSlip };
 inline constexpr EnumName<ContinuationStart> kContinuationStartNames[] = {
     {ContinuationStart::kEquilibrium, "equilibrium"},
@@ -39,6 +39,9 @@ enum class SpecialKind {
   kGeneralisedHopf,  // on a Hopf curve: the first Lyapunov coefficient changes sign
   kBogdanovTakens,   // on a fold or Hopf curve: a double zero eigenvalue
   kCusp,             // on a fold curve: G = G_alpha = G_alpha_alpha = 0
+  kFoldOfCycles,     // on a cycle branch: dparameter/ds = 0, a multiplier +1 (two cycles meet)
+  kPeriodDoubling,   // on a cycle branch: a multiplier -1
+  kStructureChange,  // a stick-slip cycle gains or loses a phase (dwell -> 0, grazing)
   kEnd,              // the branch left the range
 };
 inline constexpr EnumName<SpecialKind> kSpecialKindNames[] = {
@@ -48,14 +51,19 @@ inline constexpr EnumName<SpecialKind> kSpecialKindNames[] = {
     {SpecialKind::kGeneralisedHopf, "generalised_hopf"},
     {SpecialKind::kBogdanovTakens, "bogdanov_takens"},
     {SpecialKind::kCusp, "cusp"},
+    {SpecialKind::kFoldOfCycles, "fold_of_cycles"},
+    {SpecialKind::kPeriodDoubling, "period_doubling"},
+    {SpecialKind::kStructureChange, "structure_change"},
     {SpecialKind::kEnd, "end"},
 };
 std::string_view ToString(SpecialKind kind);
 
-// The curve a Branch follows: equilibria in one parameter, folds or Hopf points in two.
-enum class CurveKind { kEquilibria, kFolds, kHopf };
+// The curve a Branch follows: equilibria in one parameter, folds or Hopf points in two, the
+// periodic orbits born at a Hopf point, or the soft ground's stick-slip cycle, in one parameter.
+enum class CurveKind { kEquilibria, kFolds, kHopf, kCycles, kStickSlip };
 inline constexpr EnumName<CurveKind> kCurveKindNames[] = {
-    {CurveKind::kEquilibria, "equilibria"}, {CurveKind::kFolds, "fold"}, {CurveKind::kHopf, "hopf"}};
+    {CurveKind::kEquilibria, "equilibria"}, {CurveKind::kFolds, "fold"}, {CurveKind::kHopf, "hopf"},
+    {CurveKind::kCycles, "cycle"}, {CurveKind::kStickSlip, "stick-slip"}};
 std::string_view ToString(CurveKind kind);
 
 // How the first Lyapunov coefficient is normalised (MATCONT's convention), as the JSON states it.
@@ -74,10 +82,17 @@ struct ContinuationOptions {
   double max_step = 0.02;      // arclength step bound, (0, 1]
   double min_step = 1e-9;      // (0, max_step]: a smaller step ends the branch
   int max_points = 20000;      // [2, 1e6]
+  double rtol = 1e-11;         // cycles: relative (and, x 1e-2, absolute) tolerance, [1e-13, 1e-6]
   // Throws wip::invalid_argument naming the field: parameter values in their domains (parameter.h),
-  // from != to, parameter2 distinct and only with start fold|hopf (then required), cycle and
-  // stick-slip refused (not built), k3 ranges that do not contain 0 (A* = h*/k3 leaves to infinity).
+  // from != to, parameter2 distinct and only with start fold|hopf (then required), nu only with
+  // start stick-slip and eps not with it (soft ground is flat), k3 ranges that do not contain 0
+  // (A* = h*/k3 leaves to infinity).
   void Validate() const;
+};
+
+// Half the range of alpha and of beta' over one period of a cycle.
+struct CycleAmplitude {
+  double alpha = 0.0, beta_dot = 0.0;
 };
 
 struct ContinuationPoint {
@@ -89,6 +104,13 @@ struct ContinuationPoint {
   std::vector<std::complex<double>> eigenvalues;   // of the 2x2 (PD) or 3x3 (PID) Jacobian
   std::optional<SpecialKind> special;              // a located special point, else a step
   std::optional<double> lyapunov_coefficient;      // along Hopf curves (and at Hopf points)
+  // Cycles (curve cycle | stick-slip): alpha, A above are the orbit's point on its section, the
+  // period (tau), the stick dwell per period (stick-slip), the amplitudes, and the multipliers:
+  // Floquet (cycle: the monodromy matrix's, the trivial +1 included) or the return map's.
+  std::optional<double> period, dwell;
+  std::optional<CycleAmplitude> amplitude;
+  std::vector<std::complex<double>> multipliers;
+  bool stable = false;  // cycles: every nontrivial multiplier inside the unit circle
 };
 
 struct SpecialPoint {
@@ -114,9 +136,13 @@ struct Branch {
 
 // Continues from `start`: equilibrium: the branch in `parameter` from the equilibrium nearest
 // options.alpha at `from`; fold | hopf: the first such point on that branch (parameter2 at from2)
-// is continued as a curve in (parameter, parameter2), both ways, inside the box of the two ranges.
-// Needs a straight path (flat or incline); throws wip::invalid_argument on bad input, including
-// a branch without the requested starting point.
+// is continued as a curve in (parameter, parameter2), both ways, inside the box of the two ranges;
+// cycle: the periodic orbits born at the first Hopf point of that branch, continued in
+// `parameter` by shooting; stick-slip: the soft ground's stick-slip cycle at `from` (nu or a
+// gain), continued in `parameter` as a fixed point of its event-to-event return map.
+// equilibrium, fold, hopf and cycle need a straight rigid path (flat or incline), stick-slip soft
+// ground; throws wip::invalid_argument on bad input, including a branch without the requested
+// starting point.
 Branch Continue(const Model& model, const Gains& gains, const ContinuationOptions& options);
 
 // The Hopf normal form at an equilibrium (alpha, 0, A) with a pair +-i omega: eigenvectors

@@ -12,6 +12,7 @@ namespace wip::limits {
 inline constexpr double kMinRatio = 1e-3;
 inline constexpr double kMaxRatio = 1e3;
 inline constexpr double kMaxGain = 1e4;    // |k1|, |k2|, |k3|, |h0| <= kMaxGain
+inline constexpr double kMaxNu = 100.0;    // rolling resistance nu in [0, kMaxNu] (units of M g r)
 inline constexpr double kMinTau = 1e-6;    // any run length in tau lies in [kMinTau, kMaxTau]
 inline constexpr double kMaxTau = 1e6;
 inline constexpr double kMaxAngle = 100.0;  // |alpha|, |alpha'| of initial states and grid ranges

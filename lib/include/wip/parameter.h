@@ -12,8 +12,15 @@
 
 namespace wip {
 
-enum class Parameter { kK1, kK2, kK3, kH0, kEps, kZeta, kRho };
+enum class Parameter { kK1, kK2, kK3, kH0, kEps, kZeta, kRho, kNu };
 inline constexpr EnumName<Parameter> kParameterNames[] = {
+    {Parameter::kK1, "k1"},   {Parameter::kK2, "k2"},     {Parameter::kK3, "k3"},
+    {Parameter::kH0, "h0"},   {Parameter::kEps, "eps"},   {Parameter::kZeta, "zeta"},
+    {Parameter::kRho, "rho"}, {Parameter::kNu, "nu"},
+};
+// The smooth model's parameters: all but nu, which only the soft ground's stick-slip has (what a
+// sweep or a stability map may vary).
+inline constexpr EnumName<Parameter> kSmoothParameterNames[] = {
     {Parameter::kK1, "k1"},   {Parameter::kK2, "k2"},     {Parameter::kK3, "k3"},
     {Parameter::kH0, "h0"},   {Parameter::kEps, "eps"},   {Parameter::kZeta, "zeta"},
     {Parameter::kRho, "rho"},
@@ -38,12 +45,16 @@ bool EntersStationaryFunction(Parameter p);  // a fold parameter: k1, h0, eps, z
 double GainOf(Parameter gain, const Gains& gains);
 void SetGain(Parameter gain, double value, Gains* gains);
 
-// The value of p in the model and controller (eps: the slope angle of a straight path).
+// Throws invalid_argument(field) for nu, naming the smooth parameters.
+void RequireSmoothParameter(const std::string& field, Parameter p);
+
+// The value of p in the model and controller (eps: the slope angle of a straight path; nu: the
+// rolling resistance of soft ground, 0 elsewhere).
 double Get(Parameter p, const Model& model, const Controller& controller);
-// The model and controller with p set to `value` (eps makes the ground an incline).
+// The model and controller with p set to `value` (eps makes the ground an incline, nu soft).
 void Apply(Parameter p, double value, Model* model, Controller* controller);
 // Throws wip::invalid_argument(field) unless `value` lies in the domain of p (limits.h):
-// |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio].
+// |k| <= kMaxGain, |eps| < pi/2, zeta and rho in [kMinRatio, kMaxRatio], nu in [0, kMaxNu].
 void RequireParameterValue(Parameter p, const std::string& field, double value);
 
 // The gains an analysis starts from where the user gives none (CLI.md): the paper's phase-plane

@@ -30,10 +30,15 @@ void RequireK3Range(const std::string& field, double lo, double hi) {
 }  // namespace
 
 void ContinuationOptions::Validate() const {
-  if (start == ContinuationStart::kCycle || start == ContinuationStart::kStickSlip) {
-    throw invalid_argument("start", fmt::format("start = {} is not built yet (issue 15 item 4, "
-                                                "cycles): allowed equilibrium, fold, hopf",
-                                                ToString(start)));
+  if (parameter == Parameter::kNu && start != ContinuationStart::kStickSlip) {
+    throw invalid_argument("param", fmt::format("param = nu with start = {}: nu enters only the "
+                                                "soft ground's stick-slip: allowed start = "
+                                                "stick-slip, or param one of {}", ToString(start),
+                                                AllowedNames(kSmoothParameterNames)));
+  }
+  if (parameter == Parameter::kEps && start == ContinuationStart::kStickSlip) {
+    throw invalid_argument("param", "param = eps with start = stick-slip: soft ground is flat: "
+                                    "allowed nu, k1, k2, k3, h0, zeta, rho");
   }
   RequireParameterValue(parameter, "from", from);
   RequireParameterValue(parameter, "to", to);
@@ -41,14 +46,14 @@ void ContinuationOptions::Validate() const {
     throw invalid_argument("to", fmt::format("to = {:g} equals from: allowed a range FROM != TO", to));
   }
   if (parameter == Parameter::kK3) RequireK3Range("from", from, to);
-  const bool curve = start != ContinuationStart::kEquilibrium;
+  const bool curve = start == ContinuationStart::kFold || start == ContinuationStart::kHopf;
   if (parameter2.has_value() != curve) {
     throw invalid_argument("param2", curve ? fmt::format("start = {} continues a curve in two "
                                                          "parameters: allowed --param2 NAME2 "
                                                          "--from2 X2 --to2 Y2", ToString(start))
-                                           : std::string("param2 is given with start = "
-                                                         "equilibrium: allowed only with start = "
-                                                         "fold or hopf"));
+                                           : fmt::format("param2 is given with start = {}: "
+                                                         "allowed only with start = fold or hopf",
+                                                         ToString(start)));
   }
   if (parameter2) {
     if (*parameter2 == parameter) {
@@ -67,6 +72,7 @@ void ContinuationOptions::Validate() const {
   RequireInRange("max_step", max_step, 0.0, 1.0, false, true);
   RequireInRange("min_step", min_step, 0.0, max_step, false, true);
   limits::RequireCount("max_points", max_points, 2, 1'000'000);
+  RequireInRange("rtol", rtol, 1e-13, 1e-6, true, true);
 }
 
 namespace detail {
@@ -185,11 +191,15 @@ std::vector<TestFunction> CurveTests(const Setting& s, CurveKind kind) {
   };
 }
 
+}  // namespace
+
 std::string HopfVerdict(double l1) {
   if (l1 < 0.0) return "supercritical (l1 < 0): a small stable cycle is born, the robot wobbles";
   if (l1 > 0.0) return "subcritical (l1 > 0): an unstable cycle shrinks onto it, the robot falls";
   return "degenerate (l1 = 0)";
 }
+
+namespace {
 
 // Turns the traced samples into the Branch's points and special points, checking each Hopf
 // candidate: a real pair +-lambda (omega^2 <= 0) or a zero eigenvalue is no Hopf point.
@@ -233,6 +243,11 @@ void Collect(const Setting& s, const Trace& trace, Branch* b) {
           break;
         case SpecialKind::kEnd:
           sp.note = "the branch left the range";
+          break;
+        case SpecialKind::kFoldOfCycles:
+        case SpecialKind::kPeriodDoubling:
+        case SpecialKind::kStructureChange:
+          sp.note = "a cycle's special point (not on an equilibrium curve)";
           break;
       }
       sp.point = p;
@@ -285,6 +300,8 @@ TraceOptions BoxOf(const Setting& s, const ContinuationOptions& o) {
   return t;
 }
 
+}  // namespace
+
 Branch EquilibriumBranch(const Setting& s, const ContinuationOptions& o) {
   Branch b;
   b.curve = CurveKind::kEquilibria;
@@ -300,6 +317,21 @@ Branch EquilibriumBranch(const Setting& s, const ContinuationOptions& o) {
   return b;
 }
 
+const SpecialPoint& RequireSpecialPoint(const Branch& branch, SpecialKind wanted,
+                                        const ContinuationOptions& o, std::string_view at) {
+  const auto it = std::find_if(branch.special_points.begin(), branch.special_points.end(),
+                               [&](const SpecialPoint& p) { return p.kind == wanted; });
+  if (it == branch.special_points.end()) {
+    throw invalid_argument("start", fmt::format("no {} point on the {} branch from {:g} to {:g}{}: "
+                                                "allowed a range that crosses one",
+                                                ToString(wanted), ToString(o.parameter), o.from,
+                                                o.to, at));
+  }
+  return *it;
+}
+
+namespace {
+
 // A fold or Hopf curve from the first such point on the branch at parameter2 = from2, both ways.
 Branch CodimOneCurve(const Model& model, const Gains& gains, const ContinuationOptions& o) {
   const CurveKind kind =
@@ -309,18 +341,12 @@ Branch CodimOneCurve(const Model& model, const Gains& gains, const ContinuationO
   one.base[static_cast<int>(*o.parameter2)] = o.from2;
   one.pid = one.pid || *o.parameter2 == Parameter::kK3;
   const Branch first = EquilibriumBranch(one, o);
-  const auto it = std::find_if(first.special_points.begin(), first.special_points.end(),
-                               [&](const SpecialPoint& p) { return p.kind == wanted; });
-  if (it == first.special_points.end()) {
-    throw invalid_argument("start", fmt::format("no {} point on the {} branch from {:g} to {:g} at "
-                                                "{} = {:g}: allowed a range that crosses one",
-                                                ToString(wanted), ToString(o.parameter), o.from,
-                                                o.to, ToString(*o.parameter2), o.from2));
-  }
+  const SpecialPoint& start = RequireSpecialPoint(
+      first, wanted, o, fmt::format(" at {} = {:g}", ToString(*o.parameter2), o.from2));
   Setting s = one;
   s.p2 = o.parameter2;
   Vec z0(3);
-  z0 << (s.pid ? it->point.A : it->point.alpha), it->point.parameter, o.from2;
+  z0 << (s.pid ? start.point.A : start.point.alpha), start.point.parameter, o.from2;
   const CurveSystem system = CodimOneSystem(s, kind);
   const std::vector<TestFunction> tests = CurveTests(s, kind);
   const TraceOptions box = BoxOf(s, o);
@@ -349,6 +375,14 @@ Branch CodimOneCurve(const Model& model, const Gains& gains, const ContinuationO
 
 Branch Continue(const Model& model, const Gains& gains, const ContinuationOptions& options) {
   options.Validate();
+  if (options.start == ContinuationStart::kStickSlip) {
+    if (!model.is_soft()) {
+      throw invalid_argument("surface", fmt::format("surface = {}: the stick-slip cycle lives on "
+                                                    "soft ground: allowed soft",
+                                                    SurfaceName(model.surface())));
+    }
+    return detail::StickSlipBranch(model, gains, options);
+  }
   if (!model.is_straight() || model.is_soft()) {
     throw invalid_argument("surface", fmt::format("surface = {}: continuation of equilibria needs "
                                                   "a straight rigid path: allowed flat, incline",
@@ -358,6 +392,7 @@ Branch Continue(const Model& model, const Gains& gains, const ContinuationOption
     return detail::EquilibriumBranch(
         detail::SettingOf(model, gains, options.parameter, std::nullopt), options);
   }
+  if (options.start == ContinuationStart::kCycle) return detail::CycleBranch(model, gains, options);
   return detail::CodimOneCurve(model, gains, options);
 }
 

@@ -7,6 +7,8 @@
 #include <functional>
 #include <iterator>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -162,6 +164,22 @@ struct Trace {
 // the tests and locating each (TOMS 748 on the arclength, the corrector at every evaluation).
 Trace TraceCurve(const CurveSystem& system, const Vec& z0, const Vec& orient,
                  const std::vector<TestFunction>& tests, const TraceOptions& options);
+
+// ---- the branches (continuation.cc, cycles.cc, stick_slip.cc) -----------------------------
+
+// The equilibrium branch in s.p1 from the equilibrium nearest o.alpha at o.from (continuation.cc).
+Branch EquilibriumBranch(const Setting& s, const ContinuationOptions& o);
+// The first special point of `wanted` on `branch`; throws invalid_argument("start") naming the
+// range (and `at`, the fixed parameter's value) where there is none.
+const SpecialPoint& RequireSpecialPoint(const Branch& branch, SpecialKind wanted,
+                                        const ContinuationOptions& o, std::string_view at = {});
+// The verdict of a Hopf point's first Lyapunov coefficient.
+std::string HopfVerdict(double l1);
+
+// The periodic orbits born at the first Hopf point of the branch in o.parameter (cycles.cc).
+Branch CycleBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);
+// The soft ground's stick-slip cycle at o.from, continued in o.parameter (stick_slip.cc).
+Branch StickSlipBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);
 
 // ---- the Hopf normal form (normal_form.cc) ------------------------------------------------
 
