@@ -374,6 +374,7 @@ json PointJson(const Branch& b, const ContinuationPoint& p) {
   if (p.dwell) j["dwell"] = *p.dwell;
   if (p.amplitude) j["amplitude"] = {{"alpha", p.amplitude->alpha}, {"beta_dot", p.amplitude->beta_dot}};
   if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
+    if (p.period) j["type"] = p.stable ? "stable_cycle" : "unstable_cycle";
     j["multipliers"] = ToJson(p.multipliers);
     j["stable"] = p.stable;
   }

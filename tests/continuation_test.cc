@@ -337,6 +337,152 @@ TEST(ContinuationLyapunov, SupercriticalOnTheInclineAsSimulationShows) {
   EXPECT_NEAR(amplitude[2] / amplitude[1], 2.0, 0.08);
 }
 
+// ---- item 4a: the cycles born at a Hopf point, continued by shooting -------------------------
+
+ContinuationOptions CycleOptions(double from, double to) {
+  ContinuationOptions o = Branch1(Parameter::kK3, from, to);
+  o.start = ContinuationStart::kCycle;
+  return o;
+}
+
+// The trivial Floquet multiplier (+1, the flow's direction) of every cycle of the branch. Near
+// a fold of cycles a second multiplier nears +1 and the two split by the square root of the
+// monodromy matrix's error (a Jordan block): there 1e-5.
+void ExpectTrivialMultiplier(const Branch& b) {
+  for (const ContinuationPoint& p : b.points) {
+    ASSERT_FALSE(p.multipliers.empty());
+    std::vector<double> d;
+    for (const auto& mu : p.multipliers) d.push_back(std::abs(mu - 1.0));
+    std::sort(d.begin(), d.end());
+    EXPECT_LT(d[0], d[1] < 1e-3 ? 1e-5 : 1e-7) << "k3 = " << p.parameter;
+  }
+}
+
+// The normal form's small cycle: alpha amplitude 2 |q_alpha| sqrt(-mu / (omega l1)), mu the
+// pair's real part at the cycle's k3. Shooting knows nothing of l1, so a branch that follows this
+// law near the Hopf point checks the coefficient independently of its formula.
+double PredictedAmplitude(const Model& m, const Gains& g, const HopfHere& h, double k3) {
+  Gains at = g;
+  at.k3 = k3;
+  const double mu = PairRealPartAndA(m, at).first;
+  return 2.0 * std::abs(h.nf.q[0]) * std::sqrt(-mu / (h.nf.omega * h.l1));
+}
+
+TEST(ContinuationCycles, SubcriticalCyclesAreUnstableBeforeTheHopfPointWithTheNormalFormsAmplitude) {
+  const Model m = Flat(Preset::kPaper);
+  const Gains g{1.5, 0.2, 0.05, 0.0};
+  const HopfHere h = HopfOnK3Branch(m, g);
+  const Branch b = Continue(m, g, CycleOptions(0.05, 1.0));
+  ASSERT_GT(b.points.size(), 10u) << b.message;
+  EXPECT_EQ(b.curve, CurveKind::kCycles);
+  // Born at the Hopf point of the equilibrium branch, with its period 2 pi / omega.
+  ASSERT_EQ(b.special_points.front().kind, SpecialKind::kHopf);
+  EXPECT_NEAR(b.points.front().parameter, h.k3, 1e-12);
+  EXPECT_NEAR(*b.points.front().period, 2.0 * M_PI / h.nf.omega, 1e-12);
+  // l1 > 0: the cycles exist where the upright is still stable (k3 < k3_H) and are unstable.
+  for (std::size_t i = 1; i < b.points.size(); ++i) {
+    EXPECT_LT(b.points[i].parameter, h.k3);
+    EXPECT_FALSE(b.points[i].stable);
+  }
+  ExpectTrivialMultiplier(b);
+  // The smallest cycles follow the normal form: relative error of order the amplitude squared.
+  for (std::size_t i = 1; i <= 3; ++i) {
+    const ContinuationPoint& p = b.points[i];
+    const double predicted = PredictedAmplitude(m, g, h, p.parameter);
+    std::printf("flat: k3 = %.10f amplitude %.6g predicted %.6g ratio %.6f\n", p.parameter,
+                p.amplitude->alpha, predicted, p.amplitude->alpha / predicted);
+    EXPECT_NEAR(p.amplitude->alpha / predicted, 1.0, 0.01) << "k3 = " << p.parameter;
+  }
+  // It grows until the range ends (k3 = 0.05) without reaching the fall angle.
+  EXPECT_EQ(b.special_points.back().kind, SpecialKind::kEnd);
+  EXPECT_NEAR(b.points.back().parameter, 0.05, 1e-12);
+  EXPECT_GT(b.points.back().amplitude->alpha, 0.5);
+}
+
+TEST(ContinuationCycles, SupercriticalCyclesAreStableAndMatchSimulation) {
+  const Model m = Incline(Preset::kPaper, 0.4);
+  const Gains g{1.5, 0.2, 0.05, 0.0};
+  const HopfHere h = HopfOnK3Branch(m, g);
+  const Branch b = Continue(m, g, CycleOptions(0.05, 0.2));
+  ASSERT_GT(b.points.size(), 5u) << b.message;
+  // The stable cycle grows past the Hopf point until it meets an unstable one in a fold of
+  // cycles; the branch turns back on the unstable cycle.
+  const auto folds = OfKind(b, SpecialKind::kFoldOfCycles);
+  ASSERT_EQ(folds.size(), 1u);
+  const double k3_fold = folds[0].point.parameter;
+  std::printf("incline: fold of cycles at k3 = %.12f, period %.10f, alpha amplitude %.6f\n",
+              k3_fold, *folds[0].point.period, folds[0].point.amplitude->alpha);
+  bool past_fold = false;
+  for (std::size_t i = 1; i < b.points.size(); ++i) {
+    const ContinuationPoint& p = b.points[i];
+    if (p.special == SpecialKind::kFoldOfCycles) {
+      past_fold = true;
+      continue;
+    }
+    EXPECT_LE(p.parameter, k3_fold + 1e-12);
+    if (!past_fold) {
+      EXPECT_GT(p.parameter, h.k3);
+    }
+    EXPECT_EQ(p.stable, !past_fold) << "k3 = " << p.parameter;
+  }
+  ExpectTrivialMultiplier(b);
+  // Simulation on both sides of the fold, from near the (unstable) upright: the robot wobbles on
+  // the stable cycle before it and falls past it.
+  for (const double dk3 : {-0.002, 0.002}) {
+    Gains at = g;
+    at.k3 = k3_fold + dk3;
+    const auto [mu, A] = PairRealPartAndA(m, at);
+    ASSERT_GT(mu, 0.0);
+    const SimulateSummary s = RunFrom(m, at, A, h.nf, 1e-3, 3000);
+    EXPECT_EQ(s.termination, dk3 < 0.0 ? Termination::kReachedEnd : Termination::kFell)
+        << "k3 = " << at.k3;
+  }
+  for (std::size_t i = 1; i <= 3; ++i) {
+    const ContinuationPoint& p = b.points[i];
+    EXPECT_NEAR(p.amplitude->alpha / PredictedAmplitude(m, g, h, p.parameter), 1.0, 0.01);
+  }
+  // A point well past the Hopf point: the library's simulation from the cycle's section point
+  // returns to it after one period, and from a point off the cycle it is attracted to it.
+  const auto it = std::find_if(b.points.begin(), b.points.end(),
+                               [&](const ContinuationPoint& p) { return p.parameter > h.k3 + 0.01; });
+  ASSERT_NE(it, b.points.end());
+  Gains at = g;
+  at.k3 = it->parameter;
+  SimulateOptions o;
+  o.equations = Equations::kReduced;
+  o.rtol = 1e-12;
+  o.atol = 1e-14;
+  o.tau_end = *it->period;
+  State x0;
+  x0.alpha = it->alpha;
+  x0.A = it->A;
+  const SimulateSummary one = Simulate(m, ControllerWith(at), x0, o);
+  EXPECT_NEAR(one.final.alpha, x0.alpha, 1e-8);
+  EXPECT_NEAR(one.final.alpha_dot, 0.0, 1e-8);
+  EXPECT_NEAR(one.final.A, x0.A, 1e-8);
+  State off = x0;
+  off.alpha += 0.2 * it->amplitude->alpha;
+  o.tau_end = 400.0 * *it->period;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  o.dt_out = 0.01;
+  const SimulateSummary attracted = Simulate(m, ControllerWith(at), off, o);
+  ASSERT_EQ(attracted.termination, Termination::kReachedEnd);
+  EXPECT_NEAR(LateAmplitude(attracted, *it->period), it->amplitude->alpha,
+              1e-4 * it->amplitude->alpha);
+}
+
+TEST(ContinuationCycles, ThePdFlowHasNoCycleToContinueWithoutAHopfPoint) {
+  // k2 = 0.2 > 0, k3 = 0: the planar flow's trace is -c k2 < 0 along the k1 branch: no Hopf point.
+  EXPECT_THROW(Continue(Flat(Preset::kPaper), Gains{1.5, 0.2, 0.0, 0.0},
+                        [] {
+                          ContinuationOptions o = Branch1(Parameter::kK1, 1.2, 3.0);
+                          o.start = ContinuationStart::kCycle;
+                          return o;
+                        }()),
+               invalid_argument);
+}
+
 // ---- item 3: two-parameter curves -----------------------------------------------------------
 
 TEST(ContinuationCurves, HopfCurveInK2K3IsTheLinearBoundary) {

@@ -121,6 +121,9 @@ using Mat = Eigen::MatrixXd;
 struct CurveSystem {
   int m = 1;
   std::function<void(const Vec& z, Vec* f, Mat* jacobian)> evaluate;
+  // The corrector's residual bound |F| <= tolerance (1 + |z|): exact equations reach 1e-12; a
+  // shooting residual only the integration's accuracy.
+  double tolerance = 1e-12;
 };
 
 // The unit tangent: the kernel of the Jacobian, oriented along `orient` (solves [J; orient^T] t =

@@ -12,7 +12,6 @@ namespace wip::detail {
 namespace {
 
 inline constexpr int kCorrectorIterations = 12;
-inline constexpr double kResidualTolerance = 1e-12;
 // Consecutive tangents further apart than this (cosine) mean a jump: the step is halved.
 inline constexpr double kMinTangentCosine = 0.95;
 
@@ -91,11 +90,11 @@ std::optional<Corrected> Correct(const CurveSystem& system, const Vec& base, con
     // Quadratic convergence: after a step of 1e-10 the error is of order 1e-20.
     if (dz.norm() <= 1e-10 * (1.0 + z.norm())) {
       system.evaluate(z, &f, &j);
-      if (f.norm() <= kResidualTolerance * (1.0 + z.norm())) return Corrected{z, it};
+      if (f.norm() <= system.tolerance * (1.0 + z.norm())) return Corrected{z, it};
     }
   }
   system.evaluate(z, &f, &j);
-  if (f.allFinite() && f.norm() <= kResidualTolerance * (1.0 + z.norm())) {
+  if (f.allFinite() && f.norm() <= system.tolerance * (1.0 + z.norm())) {
     return Corrected{z, kCorrectorIterations};  // converged, if slowly (near a branch point)
   }
   return std::nullopt;
