@@ -567,6 +567,30 @@ TEST(CliContinuation, HopfPointWithItsLyapunovCoefficientInJsonAndCsv) {
   EXPECT_THAT(all, HasSubstr(",hopf,"));
 }
 
+TEST(CliContinuation, CyclesFromTheHopfPointWithPeriodsAmplitudesAndMultipliersInJsonAndCsv) {
+  const fs::path csv = TempPath("continue_cycles.csv");
+  fs::remove(csv);
+  const auto r = RunCli("continue --surface incline --eps 0.4 --param k3 --from 0.05 --to 0.2 "
+                        "--start cycle --json --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["curve"], "cycle");
+  ASSERT_GT(j["branch"].size(), 10u);
+  const auto& p = j["branch"][5];
+  for (const char* key : {"k3", "alpha", "A", "type", "period", "amplitude", "multipliers", "stable"}) {
+    EXPECT_TRUE(p.contains(key)) << key;
+  }
+  EXPECT_TRUE(p["amplitude"].contains("beta_dot"));
+  EXPECT_EQ(p["multipliers"].size(), 3u);
+  EXPECT_EQ(p["type"], "stable_cycle");  // supercritical: the cycle born is stable
+  std::vector<std::string> kinds;
+  for (const auto& s : j["special_points"]) kinds.push_back(s["kind"]);
+  EXPECT_THAT(kinds, ::testing::ElementsAre("hopf", "fold_of_cycles", "end"));
+  const std::string text = testing::ReadFile(csv);
+  EXPECT_THAT(text, HasSubstr("period,dwell,amplitude_alpha,amplitude_beta_dot,stable"));
+  EXPECT_THAT(text, HasSubstr("fold_of_cycles"));
+}
+
 TEST(CliContinuation, FoldCurveInTwoParametersEndsInTheCusp) {
   const auto r = RunCli("continue --model physical-l --k3 0 --k2 0.05 --param eps --from -0.1 "
                         "--to 0.5 --start fold --param2 k1 --from2 1.5 --to2 0.5 --json");
@@ -590,8 +614,9 @@ TEST(CliContinuation, FoldCurveInTwoParametersEndsInTheCusp) {
 TEST(CliContinuation, BadInputExitsWith2NamingTheOptionAndWritesNothing) {
   const fs::path csv = TempPath("continue_refused.csv");
   for (const std::string args :
-       {"--param k3 --from 0.05 --to 1 --start cycle", "--param k3 --from 0.05 --to 1 --start "
-        "stick-slip", "--param k9 --from 0 --to 1", "--param k1 --from 1 --to 1",
+       {"--param k3 --from 0.5 --to 1 --start cycle", "--param k3 --from 0.05 --to 1 --start "
+        "stick-slip", "--param k3 --from 0.05 --to 1 --start cycle --rtol 1e-3",
+        "--param k3 --from 0.05 --to 1 --start cycle --param2 k2 --from2 0.1 --to2 0.3", "--param k9 --from 0 --to 1", "--param k1 --from 1 --to 1",
         "--param k3 --from 0.1", "--param k1 --from 1 --to 2 --max-step 0",
         "--param k1 --from 1 --to 2 --surface soft", "--param k3 --from -0.1 --to 1",
         "--param k3 --from 0.1 --to 1 --start hopf", "--param k1 --from 1 --to 2 --alpha 9",

@@ -1,5 +1,5 @@
-// continue_branch (Continue, continuation.h): a branch of equilibria, or a fold or Hopf curve, with
-// its special points, as `wip continue --json` prints them; the branch's columns also as NumPy arrays.
+// continue_branch (Continue, continuation.h): a branch of equilibria, a fold or Hopf curve, or a
+// branch of cycles, with its special points, as `wip continue --json` prints them; the branch's columns also as NumPy arrays.
 #include <string>
 
 #include "bindings.h"
@@ -20,6 +20,19 @@ py::dict PointDict(const Branch& b, const ContinuationPoint& p) {
   d["type"] = std::string(ToString(p.type));
   d["eigenvalues"] = ComplexList(p.eigenvalues);
   if (p.lyapunov_coefficient) d["lyapunov_coefficient"] = *p.lyapunov_coefficient;
+  if (p.period) d["period"] = *p.period;
+  if (p.dwell) d["dwell"] = *p.dwell;
+  if (p.amplitude) {
+    py::dict a;
+    a["alpha"] = p.amplitude->alpha;
+    a["beta_dot"] = p.amplitude->beta_dot;
+    d["amplitude"] = a;
+  }
+  if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
+    if (p.period) d["type"] = p.stable ? "stable_cycle" : "unstable_cycle";
+    d["multipliers"] = ComplexList(p.multipliers);
+    d["stable"] = p.stable;
+  }
   return d;
 }
 
@@ -74,7 +87,8 @@ void BindContinuation(py::module_& m) {
       .def_readwrite("alpha", &ContinuationOptions::alpha)
       .def_readwrite("max_step", &ContinuationOptions::max_step)
       .def_readwrite("min_step", &ContinuationOptions::min_step)
-      .def_readwrite("max_points", &ContinuationOptions::max_points);
+      .def_readwrite("max_points", &ContinuationOptions::max_points)
+      .def_readwrite("rtol", &ContinuationOptions::rtol);
   m.def("continue_branch", &RunContinue, py::arg("model"), py::arg("controller"),
         py::arg("options"));
 }

@@ -60,6 +60,9 @@ CASES = [
     (["continue", "--param", "k3", "--from", "0.01", "--to", "2", "--start", "hopf", "--param2",
       "eps", "--from2", "0.4", "--to2", "0"], "continue_branch",
      dict(param="k3", from_=0.01, to=2.0, start="hopf", param2="eps", from2=0.4, to2=0.0), "pid"),
+    (["continue", "--surface", "incline", "--eps", "0.4", "--param", "k3", "--from", "0.05", "--to",
+      "0.2", "--start", "cycle"], "continue_branch",
+     dict(surface="incline", eps=0.4, param="k3", from_=0.05, to=0.2, start="cycle"), "pid"),
 ]
 
 

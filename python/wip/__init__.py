@@ -361,6 +361,7 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
 # ---- continuation ----------------------------------------------------------------------------
 def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
                     surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
+                    nu: Optional[float] = None,
                     k1: Optional[float] = None, k2: Optional[float] = None,
                     k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
                     controller: Optional[Controller] = None,
@@ -368,13 +369,16 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "
                     param2: Union[None, str, Parameter] = None, from2: Optional[float] = None,
                     to2: Optional[float] = None,
                     start: Union[str, ContinuationStart] = "equilibrium",
-                    alpha: Optional[float] = None, max_step: Optional[float] = None) -> BranchSummary:
+                    alpha: Optional[float] = None, max_step: Optional[float] = None,
+                    rtol: Optional[float] = None) -> BranchSummary:
     """Pseudo-arclength continuation (``wip continue``): the branch of equilibria in ``param``
     from ``from_`` towards ``to`` (start ``equilibrium``, nearest ``alpha``), or with ``param2``
     the fold or Hopf curve (start ``fold`` | ``hopf``) through the first such point, inside the
-    box of the two ranges; special points with their first Lyapunov coefficient. ``alpha`` and
-    ``max_step`` default to the library's (None). The control law is continued unsaturated: the
-    controller's limits do not enter."""
+    box of the two ranges; start ``cycle``: the cycles born at the branch's first Hopf point;
+    start ``stick-slip`` (soft ground): the stick-slip cycle at ``from_``, continued in ``param``
+    (``nu`` or a gain). Special points with their first Lyapunov coefficient. ``alpha``,
+    ``max_step`` and ``rtol`` (the cycles' integration tolerance) default to the library's
+    (None). The control law is continued unsaturated: the controller's limits do not enter."""
     m, c = _resolve(locals(), "pid")
     o = _wip.ContinuationOptions()
     o.parameter = param if isinstance(param, Parameter) else _wip.parse_parameter("param", param)
@@ -394,4 +398,6 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "
         o.alpha = alpha
     if max_step is not None:
         o.max_step = max_step
+    if rtol is not None:
+        o.rtol = rtol
     return BranchSummary(_wip.continue_branch(m, c, o))

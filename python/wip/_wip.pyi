@@ -126,6 +126,7 @@ class Parameter(_Enum):
     eps: Parameter
     zeta: Parameter
     rho: Parameter
+    nu: Parameter
     @staticmethod
     def from_name(name: str) -> Parameter: ...
 
@@ -294,6 +295,7 @@ class ContinuationOptions:
     max_step: float
     min_step: float
     max_points: int
+    rtol: float
 
 class MapAxis:
     parameter: Parameter
