@@ -367,14 +367,13 @@ json PointJson(const Branch& b, const ContinuationPoint& p) {
   if (b.parameter2) j[std::string(ToString(*b.parameter2))] = *p.parameter2;
   j["alpha"] = p.alpha;
   j["A"] = p.A;
-  j["type"] = ToString(p.type);
+  j["type"] = PointType(b, p);
   j["eigenvalues"] = ToJson(p.eigenvalues);
   if (p.lyapunov_coefficient) j["lyapunov_coefficient"] = *p.lyapunov_coefficient;
   if (p.period) j["period"] = *p.period;
   if (p.dwell) j["dwell"] = *p.dwell;
   if (p.amplitude) j["amplitude"] = {{"alpha", p.amplitude->alpha}, {"beta_dot", p.amplitude->beta_dot}};
   if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
-    if (p.period) j["type"] = p.stable ? "stable_cycle" : "unstable_cycle";
     j["multipliers"] = ToJson(p.multipliers);
     j["stable"] = p.stable;
   }

@@ -34,10 +34,12 @@ add_library(wip
   src/continuation/continuation.cc
   src/continuation/cycles.cc
   src/continuation/stick_slip.cc
+  src/continuation/table.cc
   src/study.cc
   src/toml_reader.cc
   src/report/compute_ground.cc
   src/report/compute_control.cc
+  src/report/compute_continuation.cc
   src/report/compute_soft.cc
   src/report/compute_study.cc
   src/report/render_csv.cc
@@ -64,8 +66,8 @@ configure_file(src/paper_equations_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/paper_
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equations.toml)
 # The report's LaTeX templates (reports/templates/*.tex, text_template.h) are compiled in the same
 # way: nothing is read from the source tree at run time.
-set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning errata claims
-    derivation)
+set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning continuation
+    errata claims derivation)
 set(WIP_REPORT_TEMPLATES "")
 foreach(name IN LISTS WIP_REPORT_TEMPLATE_FILES)
   set(template ${PROJECT_SOURCE_DIR}/reports/templates/${name}.tex)

@@ -1,6 +1,5 @@
 // `wip continue`: a branch of equilibria in one parameter, or a fold or Hopf curve in two, with
 // its special points (CLI.md, "Added in the second round"; continuation.h).
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -52,70 +51,16 @@ ContinuationOptions OptionsOf(const ContinueArgs& a) {
   return o;
 }
 
-std::string Cell(double x) { return fmt::format("{:.17g}", x); }
-
-CsvTable BranchTable(const Branch& b, const Resolved& r) {
-  std::vector<std::string> cols = {std::string(ToString(b.parameter))};
-  if (b.parameter2) cols.emplace_back(ToString(*b.parameter2));
-  const int n = b.pid ? 3 : 2;
-  for (const char* c : {"alpha", "A", "type"}) cols.emplace_back(c);
-  for (int i = 0; i < n; ++i) {
-    cols.push_back(fmt::format("eig{}_re", i + 1));
-    cols.push_back(fmt::format("eig{}_im", i + 1));
-  }
-  cols.emplace_back("special");
-  cols.emplace_back("lyapunov_coefficient");
-  const bool cycles = b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip;
-  std::size_t multipliers = 0;
-  for (const ContinuationPoint& p : b.points) multipliers = std::max(multipliers, p.multipliers.size());
-  if (cycles) {
-    for (const char* c : {"period", "dwell", "amplitude_alpha", "amplitude_beta_dot", "stable"}) {
-      cols.emplace_back(c);
-    }
-    for (std::size_t i = 0; i < multipliers; ++i) {
-      cols.push_back(fmt::format("mult{}_re", i + 1));
-      cols.push_back(fmt::format("mult{}_im", i + 1));
-    }
-  }
-  CsvTable t(cols, {CommandProvenance(r, "continue") +
-                    fmt::format(", curve {}", ToString(b.curve))});
-  for (const ContinuationPoint& p : b.points) {
-    std::vector<std::string> row = {Cell(p.parameter)};
-    if (b.parameter2) row.push_back(Cell(*p.parameter2));
-    row.push_back(Cell(p.alpha));
-    row.push_back(Cell(p.A));
-    row.emplace_back(ToString(p.type));
-    for (int i = 0; i < n; ++i) {
-      const bool has = i < static_cast<int>(p.eigenvalues.size());
-      row.push_back(has ? Cell(p.eigenvalues[i].real()) : kNone);
-      row.push_back(has ? Cell(p.eigenvalues[i].imag()) : kNone);
-    }
-    row.emplace_back(p.special ? std::string(ToString(*p.special)) : std::string(kNone));
-    row.push_back(p.lyapunov_coefficient ? Cell(*p.lyapunov_coefficient) : kNone);
-    if (cycles) {
-      row.push_back(p.period ? Cell(*p.period) : kNone);
-      row.push_back(p.dwell ? Cell(*p.dwell) : kNone);
-      row.push_back(p.amplitude ? Cell(p.amplitude->alpha) : kNone);
-      row.push_back(p.amplitude ? Cell(p.amplitude->beta_dot) : kNone);
-      row.emplace_back(p.stable ? "true" : "false");
-      for (std::size_t i = 0; i < multipliers; ++i) {
-        const bool has = i < p.multipliers.size();
-        row.push_back(has ? Cell(p.multipliers[i].real()) : kNone);
-        row.push_back(has ? Cell(p.multipliers[i].imag()) : kNone);
-      }
-    }
-    t.AddTextRow(row);
-  }
-  return t;
-}
-
 int Run(const ContinueArgs& a, const CLI::App* sub) {
   const ContinuationOptions o = OptionsOf(a);
   RequireUsed(sub, {"--torque-limit", "--wheel-speed-limit"}, false,
               "in simulations (continuation follows the unsaturated control law)");
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const Branch b = Continue(r.model, r.controller.gains, o);
-  if (!a.model.out.empty()) BranchTable(b, r).Write(a.model.out);
+  if (!a.model.out.empty()) {
+    BranchTable(b, {CommandProvenance(r, "continue") + fmt::format(", curve {}", ToString(b.curve))})
+        .Write(a.model.out);
+  }
   if (a.model.json) {
     PrintJson(Envelope(r.model, r.controller, ToJson(b)));
     return 0;

@@ -17,7 +17,7 @@ py::dict PointDict(const Branch& b, const ContinuationPoint& p) {
   if (b.parameter2) d[py::str(std::string(ToString(*b.parameter2)))] = *p.parameter2;
   d["alpha"] = p.alpha;
   d["A"] = p.A;
-  d["type"] = std::string(ToString(p.type));
+  d["type"] = std::string(PointType(b, p));
   d["eigenvalues"] = ComplexList(p.eigenvalues);
   if (p.lyapunov_coefficient) d["lyapunov_coefficient"] = *p.lyapunov_coefficient;
   if (p.period) d["period"] = *p.period;
@@ -29,7 +29,6 @@ py::dict PointDict(const Branch& b, const ContinuationPoint& p) {
     d["amplitude"] = a;
   }
   if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
-    if (p.period) d["type"] = p.stable ? "stable_cycle" : "unstable_cycle";
     d["multipliers"] = ComplexList(p.multipliers);
     d["stable"] = p.stable;
   }

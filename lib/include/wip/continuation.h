@@ -15,6 +15,7 @@
 #include "wip/classify.h"
 #include "wip/control.h"
 #include "wip/enum_names.h"
+#include "wip/io.h"
 #include "wip/model.h"
 #include "wip/parameter.h"
 
@@ -144,6 +145,14 @@ struct Branch {
 // ground; throws wip::invalid_argument on bad input, including a branch without the requested
 // starting point.
 Branch Continue(const Model& model, const Gains& gains, const ContinuationOptions& options);
+
+// The verdict of a Hopf point's first Lyapunov coefficient, in words.
+std::string HopfVerdict(double l1);
+
+// The type a point is listed with: its equilibrium's, or stable_cycle | unstable_cycle.
+std::string_view PointType(const Branch& b, const ContinuationPoint& p);
+// The branch as a CSV table, one row a point with its special kind (CLI.md `wip continue --out`).
+CsvTable BranchTable(const Branch& b, std::vector<std::string> provenance);
 
 // The Hopf normal form at an equilibrium (alpha, 0, A) with a pair +-i omega: eigenvectors
 // A q = i omega q, A^T p = -i omega p with <q, q> = 1, <p, q> = conj(p)^T q = 1, and Kuznetsov's

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wip/claims.h"
+#include "wip/continuation.h"
 #include "wip/equilibria.h"
 #include "wip/linearize.h"
 #include "wip/model.h"
@@ -133,6 +134,29 @@ struct SoftSection {
   Certification certification;
 };
 
+// ---- continuation (continuation.h): bifurcation curves and cycle branches, main preset ----
+// One run of Continue; no branch where it found no starting point (message: why).
+struct ContinuationRun {
+  std::optional<Branch> branch;
+  std::string message;
+};
+struct ContinuationSection {
+  Preset preset = Preset::kPaper;
+  std::array<double, 3> gains{};  // the PID section's (the study's, unscaled)
+  double k1_from = 0.0, k1_to = 0.0;  // the k1 range of the two-parameter curves
+  double fold_eps = 0.0;              // the fold curve starts on the k1 branch at this slope
+  double hopf_eps = 0.0;              // the Hopf curve starts at this slope, heads for -hopf_eps
+  double cycle_eps = 0.0;             // the incline of the second cycle branch
+  ContinuationRun equilibria_k3;      // PID equilibria in k3 on flat ground: the Hopf point
+  ContinuationRun fold_curve;         // PD (k3 = 0) folds in (k1, eps)
+  ContinuationRun hopf_curve;         // PID Hopf points in (k1, eps) at the study's k2, k3
+  ContinuationRun cycles_flat;        // the cycles born at the flat Hopf point, in k3
+  ContinuationRun cycles_incline;     // the same on the incline cycle_eps
+  ContinuationRun stick_slip;         // the soft ground's stick-slip cycle (the soft section's
+                                      // gains and nu_pid) continued in nu
+  double nu_to = 0.0;                 // the nu range of stick_slip: [nu_pid, nu_to]
+};
+
 // ---- the presets side by side ----
 struct ComparedPreset {
   Preset preset = Preset::kPaper;
@@ -172,6 +196,7 @@ struct StudyResults {
   std::optional<SoftSection> soft;  // always computed by ComputeStudy
   ComparedSection compared;
   std::optional<TuningSection> tuning;  // when the study's [tuning] is enabled
+  ContinuationSection continuation;
   ErrataSection errata;
   std::vector<Claim> claims;
 };

@@ -16,6 +16,12 @@ std::string_view ToString(ContinuationStart start) { return NameIn(kContinuation
 std::string_view ToString(SpecialKind kind) { return NameIn(kSpecialKindNames, kind); }
 std::string_view ToString(CurveKind kind) { return NameIn(kCurveKindNames, kind); }
 
+std::string HopfVerdict(double l1) {
+  if (l1 < 0.0) return "supercritical (l1 < 0): a small stable cycle is born, the robot wobbles";
+  if (l1 > 0.0) return "subcritical (l1 > 0): an unstable cycle shrinks onto it, the robot falls";
+  return "degenerate (l1 = 0)";
+}
+
 namespace {
 
 // A k3 range must not contain 0 (the PID equilibrium A* = h*/k3 leaves to infinity there).
@@ -191,15 +197,6 @@ std::vector<TestFunction> CurveTests(const Setting& s, CurveKind kind) {
   };
 }
 
-}  // namespace
-
-std::string HopfVerdict(double l1) {
-  if (l1 < 0.0) return "supercritical (l1 < 0): a small stable cycle is born, the robot wobbles";
-  if (l1 > 0.0) return "subcritical (l1 > 0): an unstable cycle shrinks onto it, the robot falls";
-  return "degenerate (l1 = 0)";
-}
-
-namespace {
 
 // Turns the traced samples into the Branch's points and special points, checking each Hopf
 // candidate: a real pair +-lambda (omega^2 <= 0) or a zero eigenvalue is no Hopf point.

@@ -176,8 +176,6 @@ Branch EquilibriumBranch(const Setting& s, const ContinuationOptions& o);
 // range (and `at`, the fixed parameter's value) where there is none.
 const SpecialPoint& RequireSpecialPoint(const Branch& branch, SpecialKind wanted,
                                         const ContinuationOptions& o, std::string_view at = {});
-// The verdict of a Hopf point's first Lyapunov coefficient.
-std::string HopfVerdict(double l1);
 
 // The periodic orbits born at the first Hopf point of the branch in o.parameter (cycles.cc).
 Branch CycleBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);

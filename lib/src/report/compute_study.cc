@@ -80,6 +80,7 @@ StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallbac
       [&] { r.soft = report::ComputeSoft(study, threads); },
       [&] { r.compared = report::ComputeCompared(study, r.pid, *r.soft, threads); },
       [&] { r.tuning = report::ComputeTuning(study); },
+      [&] { r.continuation = report::ComputeContinuation(study); },
       [&] { r.errata = report::ComputeErrata(); },
       [&] { r.claims = EvaluateClaims(r); }};
   for (size_t i = 0; i < sections.size(); ++i) {

@@ -290,6 +290,56 @@ void ComparedAndTuning(const StudyResults& r, Tables* out) {
   out->push_back({"tuning.csv", tu});
 }
 
+// The continuation runs: each branch as `wip continue --out` writes it (an empty table with the
+// branch's columns where the run found no starting point), and every special point.
+void Continuation(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  const ContinuationSection& s = r.continuation;
+  const auto table = [&](const std::string& file, const ContinuationRun& run, CurveKind curve,
+                         Parameter p, std::optional<Parameter> p2, const std::string& what) {
+    Branch empty;
+    empty.curve = curve;
+    empty.parameter = p;
+    empty.parameter2 = p2;
+    empty.pid = true;
+    std::vector<std::string> provenance = {Provenance(st, what)};
+    if (!run.branch) provenance.push_back("no branch: " + run.message);
+    out->push_back({file, BranchTable(run.branch ? *run.branch : empty, provenance)});
+  };
+  table("continuation-fold-curve.csv", s.fold_curve, CurveKind::kFolds, Parameter::kK1,
+        Parameter::kEps, fmt::format("PD fold curve in (k1, eps) from eps = {:g}", s.fold_eps));
+  table("continuation-hopf-curve.csv", s.hopf_curve, CurveKind::kHopf, Parameter::kK1,
+        Parameter::kEps, fmt::format("PID Hopf curve in (k1, eps) from eps = {:g}", s.hopf_eps));
+  table("continuation-cycles-flat.csv", s.cycles_flat, CurveKind::kCycles, Parameter::kK3,
+        std::nullopt, "cycles born at the flat Hopf point, continued in k3 by shooting");
+  table("continuation-cycles-incline.csv", s.cycles_incline, CurveKind::kCycles, Parameter::kK3,
+        std::nullopt, fmt::format("cycles born at the Hopf point on the incline eps = {:g}",
+                                  s.cycle_eps));
+  table("continuation-stick-slip.csv", s.stick_slip, CurveKind::kStickSlip, Parameter::kNu,
+        std::nullopt, fmt::format("the stick-slip cycle continued in nu from {:g}", st.nu_pid));
+  CsvTable sp({"run", "kind", "parameter", "value", "parameter2", "value2", "alpha", "A",
+               "lyapunov_coefficient", "period", "note"},
+              {Provenance(st, "the special points of the continuation runs")});
+  const std::pair<const char*, const ContinuationRun*> runs[] = {
+      {"equilibria_k3", &s.equilibria_k3}, {"fold_curve", &s.fold_curve},
+      {"hopf_curve", &s.hopf_curve},       {"cycles_flat", &s.cycles_flat},
+      {"cycles_incline", &s.cycles_incline}, {"stick_slip", &s.stick_slip}};
+  for (const auto& [name, run] : runs) {
+    if (!run->branch) continue;
+    const Branch& b = *run->branch;
+    for (const SpecialPoint& p : b.special_points) {
+      sp.AddTextRow({name, std::string(ToString(p.kind)), std::string(ToString(b.parameter)),
+                     FormatNumber(p.point.parameter),
+                     b.parameter2 ? std::string(ToString(*b.parameter2)) : kNone,
+                     p.point.parameter2 ? FormatNumber(*p.point.parameter2) : kNone,
+                     FormatNumber(p.point.alpha), FormatNumber(p.point.A),
+                     p.lyapunov_coefficient ? FormatNumber(*p.lyapunov_coefficient) : kNone,
+                     p.point.period ? FormatNumber(*p.point.period) : kNone, Clean(p.note)});
+    }
+  }
+  out->push_back({"continuation-special-points.csv", sp});
+}
+
 void ErrataAndClaims(const StudyResults& r, Tables* out) {
   const Study& st = r.study;
   CsvTable proofs({"preset", "surface", "check", "passed", "difference"},
@@ -334,6 +384,7 @@ std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& r
   SoftBranchesAndPd(r.study, r.soft.value(), &out);
   SoftPid(r.study, r.soft.value(), &out);
   ComparedAndTuning(r, &out);
+  Continuation(r, &out);
   ErrataAndClaims(r, &out);
   CsvTable keys({"name", "value"}, {Provenance(r.study, "key numbers of the report")});
   for (const auto& [k, v] : KeyNumbers(r)) keys.AddTextRow({k, FormatNumber(v)});
@@ -384,6 +435,38 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
       k.push_back(
           {fmt::format("tune_{}_optimum", ToString(row.options.objective)), row.summary.objective});
     }
+  }
+  const auto special = [&](const ContinuationRun& run, SpecialKind kind) -> const SpecialPoint* {
+    if (!run.branch) return nullptr;
+    for (const SpecialPoint& p : run.branch->special_points) {
+      if (p.kind == kind) return &p;
+    }
+    return nullptr;
+  };
+  const ContinuationSection& cs = r.continuation;
+  if (const SpecialPoint* h = special(cs.equilibria_k3, SpecialKind::kHopf)) {
+    k.push_back({"continuation_hopf_k3", h->point.parameter});
+    if (h->lyapunov_coefficient) k.push_back({"continuation_hopf_l1", *h->lyapunov_coefficient});
+  }
+  if (const SpecialPoint* h = special(cs.cycles_incline, SpecialKind::kHopf)) {
+    k.push_back({"continuation_incline_hopf_k3", h->point.parameter});
+    if (h->lyapunov_coefficient) {
+      k.push_back({"continuation_incline_hopf_l1", *h->lyapunov_coefficient});
+    }
+  }
+  if (const SpecialPoint* f = special(cs.cycles_incline, SpecialKind::kFoldOfCycles)) {
+    k.push_back({"continuation_incline_fold_of_cycles_k3", f->point.parameter});
+  }
+  if (const SpecialPoint* c = special(cs.fold_curve, SpecialKind::kCusp)) {
+    k.push_back({"continuation_cusp_k1", c->point.parameter});
+  }
+  if (const SpecialPoint* g = special(cs.hopf_curve, SpecialKind::kGeneralisedHopf)) {
+    k.push_back({"continuation_generalised_hopf_k1", g->point.parameter});
+    k.push_back({"continuation_generalised_hopf_eps", g->point.parameter2.value_or(NAN)});
+  }
+  if (cs.stick_slip.branch && !cs.stick_slip.branch->points.empty()) {
+    const ContinuationPoint& p = cs.stick_slip.branch->points.front();
+    if (p.period) k.push_back({"continuation_stick_slip_period", *p.period});
   }
   k.push_back({"symbolic_checks", r.errata.checks});
   k.push_back({"symbolic_checks_passed", r.errata.checks_passed});

@@ -1,8 +1,10 @@
 // report.tex, rendered from StudyResults into the templates of reports/templates/: the numbers
 // are formatted here, every word and command of LaTeX is in the templates.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -267,6 +269,144 @@ std::string TuningLatex(const StudyResults& r) {
                         {{"rows", rows}, {"damping_floor", G(o.damping_floor)}, {"tilts", tilts}});
 }
 
+// ---- continuation ----
+const SpecialPoint* FirstOf(const ContinuationRun& run, SpecialKind kind) {
+  if (!run.branch) return nullptr;
+  for (const SpecialPoint& p : run.branch->special_points) {
+    if (p.kind == kind) return &p;
+  }
+  return nullptr;
+}
+
+// A special point's kind in words: its name with spaces for underscores.
+std::string KindText(SpecialKind kind) {
+  std::string s(ToString(kind));
+  std::replace(s.begin(), s.end(), '_', ' ');
+  return Text(s);
+}
+
+// The runs of the section with their labels, in the special-point table's order.
+std::vector<std::pair<std::string_view, const ContinuationRun*>> ContinuationRuns(
+    const ContinuationSection& s) {
+  return {{"PID equilibria in k3 (flat)", &s.equilibria_k3},
+          {"fold curve (PD)", &s.fold_curve},
+          {"Hopf curve (PID)", &s.hopf_curve},
+          {"cycles (flat)", &s.cycles_flat},
+          {"cycles (incline)", &s.cycles_incline},
+          {"stick-slip cycle", &s.stick_slip}};
+}
+
+std::string ContinuationLatex(const StudyResults& r) {
+  const ContinuationSection& s = r.continuation;
+  const auto T = [](std::string_view block, const TemplateValues& v = {}) {
+    return ReportTemplate("continuation", block, v);
+  };
+  // Marks at the special points (ends excluded) of `runs`, x and y read from each point.
+  const auto marks = [&](std::initializer_list<const ContinuationRun*> runs,
+                         const std::function<std::pair<double, double>(const SpecialPoint&)>& at,
+                         std::string* text) {
+    std::string out;
+    for (const ContinuationRun* run : runs) {
+      if (!run->branch) continue;
+      for (const SpecialPoint& p : run->branch->special_points) {
+        if (p.kind == SpecialKind::kEnd) continue;
+        const auto [x, y] = at(p);
+        const std::string colour = p.kind == SpecialKind::kHopf ? "red" : "black";
+        out += T("mark", {{"colour", colour}, {"x", fmt::format("{:.10g}", x)},
+                          {"y", fmt::format("{:.10g}", y)}});
+        if (!text->empty()) *text += T("mark_separator");
+        *text += T("mark_text", {{"kind", KindText(p.kind)}, {"x", M(x, 6)}, {"y", M(y, 6)}});
+      }
+    }
+    if (text->empty()) *text = T("no_marks");
+    return out;
+  };
+  std::string curve_text, cycle_text;
+  const std::string curve_marks = marks(
+      {&s.fold_curve, &s.hopf_curve},
+      [](const SpecialPoint& p) { return std::pair{p.point.parameter2.value_or(0.0), p.point.parameter}; },
+      &curve_text);
+  const std::string cycle_marks = marks(
+      {&s.cycles_flat, &s.cycles_incline},
+      [](const SpecialPoint& p) {
+        return std::pair{p.point.parameter, p.point.amplitude ? p.point.amplitude->alpha : 0.0};
+      },
+      &cycle_text);
+  // The sentence on a run's Hopf point (found: its k3, l1 and verdict, plus `extra`), or why none.
+  const auto hopf_sentence = [&](const ContinuationRun& run, std::string_view found,
+                                 std::string_view missing, const TemplateValues& common,
+                                 const TemplateValues& extra) {
+    TemplateValues v = common;
+    const SpecialPoint* h = FirstOf(run, SpecialKind::kHopf);
+    if (!h || !h->lyapunov_coefficient) {
+      v.push_back({"message", Text(run.message)});
+      return T(missing, v);
+    }
+    v.insert(v.end(), extra.begin(), extra.end());
+    v.push_back({"k3_hopf", M(h->point.parameter)});
+    v.push_back({"l1", M(*h->lyapunov_coefficient, 8)});
+    v.push_back({"verdict", Text(HopfVerdict(*h->lyapunov_coefficient))});
+    return T(found, v);
+  };
+  std::string fold_of_cycles;
+  if (const SpecialPoint* f = FirstOf(s.cycles_incline, SpecialKind::kFoldOfCycles)) {
+    fold_of_cycles = T("fold_of_cycles", {{"k3_fold", M(f->point.parameter)}});
+  }
+  const std::string incline =
+      hopf_sentence(s.cycles_incline, "incline_sentence", "no_incline_hopf",
+                    {{"eps", G(s.cycle_eps)}}, {{"fold_of_cycles", fold_of_cycles}});
+  std::string stick_slip;
+  if (s.stick_slip.branch && !s.stick_slip.branch->points.empty()) {
+    std::string text;
+    const std::string m = marks(
+        {&s.stick_slip},
+        [](const SpecialPoint& p) { return std::pair{p.point.parameter, p.point.period.value_or(0.0)}; },
+        &text);
+    stick_slip = T("stick_slip", {{"nu", G(r.study.nu_pid)}, {"marks", m}, {"marks_text", text}});
+  } else {
+    stick_slip = T("no_stick_slip", {{"nu", G(r.study.nu_pid)}, {"message", Text(s.stick_slip.message)}});
+  }
+  const auto name = [&](Parameter p) { return T("param_" + std::string(ToString(p))); };
+  std::string rows;
+  for (const auto& [label, run] : ContinuationRuns(s)) {
+    if (!run->branch) continue;
+    const Branch& b = *run->branch;
+    for (const SpecialPoint& p : b.special_points) {
+      const std::string where =
+          b.parameter2 ? T("where2", {{"name", name(b.parameter)},
+                                      {"value", M(p.point.parameter)},
+                                      {"name2", name(*b.parameter2)},
+                                      {"value2", M(*p.point.parameter2)}})
+                       : T("where", {{"name", name(b.parameter)}, {"value", M(p.point.parameter)}});
+      std::string detail;
+      if (p.lyapunov_coefficient) {
+        detail = T("lyapunov", {{"l1", M(*p.lyapunov_coefficient, 8)}});
+      } else if (p.point.period) {
+        detail = T("period", {{"period", M(*p.point.period)}});
+      }
+      rows += T("row", {{"run", Text(label)}, {"kind", KindText(p.kind)}, {"where", where},
+                        {"detail", detail}});
+    }
+  }
+  return T("section",
+           {{"preset", PresetTex(s.preset)},
+            {"k1", M(s.gains[0])},
+            {"k2", M(s.gains[1])},
+            {"k3", M(s.gains[2])},
+            {"hopf_sentence", hopf_sentence(s.equilibria_k3, "hopf_sentence", "no_hopf", {}, {})},
+            {"incline_sentence", incline},
+            {"fold_eps", G(s.fold_eps)},
+            {"k1_lo", G(std::min(s.k1_from, s.k1_to))},
+            {"k1_hi", G(std::max(s.k1_from, s.k1_to))},
+            {"curve_marks", curve_marks},
+            {"curve_marks_text", curve_text},
+            {"cycle_eps", G(s.cycle_eps)},
+            {"cycle_marks", cycle_marks},
+            {"cycle_marks_text", cycle_text},
+            {"stick_slip", stick_slip},
+            {"rows", rows}});
+}
+
 std::string ErrataLatex(const StudyResults& r) {
   std::string derivations;
   for (const Derivation& d : r.errata.derivations) {
@@ -307,7 +447,8 @@ std::string ClaimsLatex(const StudyResults& r) {
 
 std::string ReportLatex(const StudyResults& r) {
   const std::string sections = ModelLatex(r) + FlatLatex(r) + InclineLatex(r) + PidLatex(r) +
-                               SoftLatex(r) + ComparedLatex(r) + TuningLatex(r) + ErrataLatex(r) +
+                               SoftLatex(r) + ComparedLatex(r) + TuningLatex(r) +
+                               ContinuationLatex(r) + ErrataLatex(r) +
                                ClaimsLatex(r);
   return ReportTemplate(
       "document", "document",

@@ -38,6 +38,22 @@ inline constexpr double kZoomDt = 0.05;
 inline constexpr double kSoftPidDt = 1.0;       // the plotted PID run on soft ground
 inline constexpr double kCycleDt = 0.5;         // the plotted limit cycle
 inline constexpr int kDerivationStates = 200;   // random states of each derivation's checks
+// Continuation: the fold curve starts on the k1 branch at the slope kFoldEps, the Hopf curve at
+// kHopfEps (both continue to the mirror slope); the second cycle branch runs on the incline
+// kCycleEps, past the paper preset's generalised Hopf point (eps ~ 0.2355 at k1 = 1.5), where
+// its Hopf point is supercritical; the stick-slip cycle is continued in nu up to kNuTo times the
+// study's nu_pid. The k1 range of the curves is [kK1From, kK1To] times the study's k1.
+inline constexpr double kFoldEps = 0.8;
+inline constexpr double kHopfEps = 0.5;
+inline constexpr double kCycleEps = 0.4;
+inline constexpr double kNuTo = 2.0;
+inline constexpr double kK1From = 2.0;
+inline constexpr double kK1To = 1.0 / 3.0;
+// The arclength step of the report's continuation runs: a hundred or so points a branch, which
+// pgfplots holds in TeX's memory with the rest of the report.
+inline constexpr double kContinuationStep = 0.1;
+inline constexpr int kContinuationPoints = 400;  // a branch that crawls (a period growing without
+                                                  // bound) stops here
 
 // A PD or PID controller with the given gains, no limits.
 inline Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
@@ -62,6 +78,7 @@ SoftSection ComputeSoft(const Study& study, int threads);
 ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,
                                 int threads);
 std::optional<TuningSection> ComputeTuning(const Study& study);
+ContinuationSection ComputeContinuation(const Study& study);
 ErrataSection ComputeErrata();
 
 // Labels that a CSV and the LaTeX share.
