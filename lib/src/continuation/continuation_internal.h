@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <complex>
 #include <functional>
 #include <iterator>
@@ -180,6 +181,33 @@ std::string HopfVerdict(double l1);
 Branch CycleBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);
 // The soft ground's stick-slip cycle at o.from, continued in o.parameter (stick_slip.cc).
 Branch StickSlipBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);
+
+// ---- the stick-slip return map (stick_slip.cc) -------------------------------------------
+
+// The return map of the soft ground's stick-slip cycle on the section "stick entry" (beta' = 0,
+// |f| <= nu): x = (alpha, alpha', A) -> the state at the stick_phases-th stick entry after x, for
+// s.p1 = p. `structure`: the modes of the phases in order (0 STICK, +-1 SLIP(+-1)), starting with
+// the stick phase at x; empty: the physical transitions decide (and are recorded). `events` >= 0
+// stops the map at that event instead (its derivative with the same event-time correction), for
+// tests. Derivatives from the variational equations and the saltation matrices (stick_slip.cc).
+struct StickSlipReturn {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();   // the image, (alpha, alpha', A)
+  Eigen::Matrix3d dx = Eigen::Matrix3d::Zero();  // dP/dx
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();  // dP/dparameter
+  double beta_dot = 0.0;                         // at the end (0 at a stick entry)
+  double period = 0.0;                           // the time to the end
+  Eigen::Vector3d dperiod_dx = Eigen::Vector3d::Zero();
+  double dperiod_dp = 0.0;
+  std::vector<int> modes;                        // the phases' modes, in order
+  std::vector<double> durations;                 // of each phase
+  double margin = INFINITY;                      // > 0 while the physical structure is `modes`
+  std::string margin_what;                       // which condition sets the margin
+  CycleAmplitude amplitude;
+  std::string failure;                           // not empty: no image (fall, no event, engine)
+};
+StickSlipReturn StickSlipMap(const Setting& s, const Eigen::Vector3d& x, double p,
+                             const std::vector<int>& structure, int stick_phases,
+                             double rtol, int events = -1);
 
 // ---- the Hopf normal form (normal_form.cc) ------------------------------------------------
 

@@ -16,9 +16,10 @@ inline Vec ToVec(const State& s) { return {s.alpha, s.alpha_dot, s.beta, s.beta_
 
 inline int Sgn(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
-// f with beta'' = 0 (SOFT.md section 1), templated for exact df/dtau.
-template <typename T>
-T Friction(const Flow& f, const T& alpha, const T& alpha_dot, const T& A) {
+// f with beta'' = 0 (SOFT.md section 1), templated for exact df/dtau (and, on a flow of Jets, for
+// its derivative in a parameter: the stick-slip return map, continuation/stick_slip.cc).
+template <typename T, typename S = double>
+T Friction(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const T& A) {
   using std::cos;
   using std::sin;
   const T h = Torque(f, alpha, alpha_dot, A);
