@@ -35,6 +35,7 @@ set(WIP_TESTS
   study_results_test
   symbolic_test
   continuation_test
+  stick_slip_continuation_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

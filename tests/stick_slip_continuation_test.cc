@@ -1,0 +1,164 @@
+// The soft ground's stick-slip cycle continued as a fixed point of its return map (continuation.h
+// start = stick-slip; lib/src/continuation/stick_slip.cc), checked against the simulation-based
+// measurement (soft.h AnalyseCycle) and the reference numbers of the exact event-driven solution.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "../lib/src/continuation/continuation_internal.h"
+#include "wip/continuation.h"
+#include "wip/soft.h"
+
+namespace wip {
+namespace {
+
+// The paper's soft-ground case (SOFT.md 3b): zeta = 10, rho = 0.2, PID (1.5, 0.2, 0.05).
+const Params kParams(10.0, 0.2);
+Model SoftGround(double nu) { return Model(kParams, Preset::kPaper, Soft{nu}); }
+
+ContinuationOptions StickSlip(Parameter p, double from, double to) {
+  ContinuationOptions o;
+  o.start = ContinuationStart::kStickSlip;
+  o.parameter = p;
+  o.from = from;
+  o.to = to;
+  return o;
+}
+
+// The period AnalyseCycle measures by simulation from wip cycle's initial state.
+CycleSummary Simulated(double nu, Gains gains = kPaperPidGains) {
+  CycleOptions o;
+  o.soft.rtol = 1e-11;
+  o.soft.atol = 1e-13;
+  return AnalyseCycle(SoftGround(nu), ControllerWith(gains),
+                      State{-0.1, -0.1, 0.0, 0.0, 0.0}, o);
+}
+
+std::vector<SpecialPoint> OfKind(const Branch& b, SpecialKind kind) {
+  std::vector<SpecialPoint> out;
+  for (const SpecialPoint& p : b.special_points) {
+    if (p.kind == kind) out.push_back(p);
+  }
+  return out;
+}
+
+TEST(StickSlipContinuation, StartsOnThePaperCycleThatWipCycleFinds) {
+  const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kNu, 0.1, 0.12));
+  ASSERT_GE(b.points.size(), 2u) << b.message;
+  EXPECT_EQ(b.curve, CurveKind::kStickSlip);
+  const ContinuationPoint& p = b.points.front();
+  EXPECT_EQ(p.parameter, 0.1);
+  // SOFT.md 3b, the exact event-driven solution: period and the dwell of each stick phase.
+  ASSERT_TRUE(p.period && p.dwell && p.amplitude);
+  EXPECT_NEAR(*p.period, 1925.186861, 1e-6 * 1925.186861);
+  EXPECT_NEAR(*p.dwell, 4.976413443, 1e-7);
+  EXPECT_NEAR(p.amplitude->alpha, 0.054959, 2e-6);  // SOFT.md gives 6 digits
+  EXPECT_NEAR(p.amplitude->beta_dot, 1.753727, 2e-6);
+  EXPECT_NEAR(std::fabs(p.A), 0.19083969, 1e-8);  // the slip branch's |A^s| (SOFT.md D13): it sticks there
+  // Super-stable (SOFT.md 3b): the ~957-unit slip phases contract by e^-145.
+  ASSERT_EQ(p.multipliers.size(), 3u);
+  for (const auto& m : p.multipliers) EXPECT_LT(std::abs(m), 1e-6);
+  EXPECT_TRUE(p.stable);
+  EXPECT_EQ(b.special_points.back().kind, SpecialKind::kEnd);
+  EXPECT_NEAR(b.points.back().parameter, 0.12, 1e-12);
+}
+
+TEST(StickSlipContinuation, MatchesTheSimulatedCycleAtOtherNu) {
+  for (const double nu : {0.08, 0.12, 0.15}) {
+    const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kNu, 0.1, nu));
+    ASSERT_EQ(b.special_points.back().kind, SpecialKind::kEnd) << nu << ": " << b.message;
+    const ContinuationPoint& end = b.points.back();
+    ASSERT_NEAR(end.parameter, nu, 1e-12);
+    const CycleSummary s = Simulated(nu);
+    ASSERT_TRUE(s.periodic) << nu;
+    EXPECT_NEAR(*end.period, s.period, 1e-6 * s.period) << nu;
+    EXPECT_NEAR(*end.dwell, s.stick_dwell, 1e-6) << nu;
+  }
+}
+
+TEST(StickSlipContinuation, SensitivityJacobianAgreesWithCentralDifferences) {
+  const Model m = SoftGround(0.1);
+  const Controller c = ControllerWith(kPaperPidGains);
+  for (const Parameter p : {Parameter::kNu, Parameter::kK3}) {
+    const detail::Setting s = detail::SettingOf(m, c.gains, p, std::nullopt);
+    const double p0 = s.base[static_cast<int>(p)];
+    // The cycle's stick entry: Newton's start, from the simulation.
+    const Branch b = Continue(m, kPaperPidGains, StickSlip(p, p0, p0 * 1.001));
+    ASSERT_FALSE(b.points.empty());
+    const Eigen::Vector3d x(b.points.front().alpha, 0.0, b.points.front().A);
+    const double rtol = 1e-12;
+    // events = 1: the stick phase to its exit (a large Jacobian: the blocked wheel is unstable);
+    // 3: through the slip, the stick entry (saltation) and the next stick; -1: the whole map.
+    const std::vector<int> structure = detail::StickSlipMap(s, x, p0, {}, 2, rtol).modes;
+    ASSERT_EQ(structure.size(), 4u);  // stick, slip, stick, slip
+    for (const int events : {1, 3, -1}) {
+      const auto at = [&](const Eigen::Vector3d& y, double q) {
+        return detail::StickSlipMap(s, y, q, structure, 2, rtol, events);
+      };
+      const detail::StickSlipReturn r = at(x, p0);
+      ASSERT_TRUE(r.failure.empty()) << r.failure;
+      // Small steps: the cycle sticks with |f| = 0.9924 nu (SOFT.md 3b), so a perturbation of
+      // ~1e-3 changes the structure and the map's curvature is large; O(h^2) below 1e-6.
+      const double h = 1e-7;
+      Eigen::Matrix3d fd;
+      Eigen::Vector3d fd_period;
+      for (int k = 0; k < 3; ++k) {
+        Eigen::Vector3d e = Eigen::Vector3d::Zero();
+        e[k] = h;
+        const detail::StickSlipReturn plus = at(x + e, p0), minus = at(x - e, p0);
+        fd.col(k) = (plus.x - minus.x) / (2 * h);
+        fd_period[k] = (plus.period - minus.period) / (2 * h);
+      }
+      const double hp = 1e-6 * std::fabs(p0);
+      const detail::StickSlipReturn plus = at(x, p0 + hp), minus = at(x, p0 - hp);
+      const Eigen::Vector3d fd_p = (plus.x - minus.x) / (2 * hp);
+      const double fd_period_p = (plus.period - minus.period) / (2 * hp);
+      const auto tol = [](double scale) { return 1e-6 * std::max(1.0, scale); };
+      EXPECT_LE((r.dx - fd).norm(), tol(fd.norm())) << events << "\n" << r.dx << "\n" << fd;
+      EXPECT_LE((r.dp - fd_p).norm(), tol(fd_p.norm())) << events << "\n" << r.dp << "\n" << fd_p;
+      EXPECT_LE((r.dperiod_dx - fd_period).norm(), tol(fd_period.norm()))
+          << events << "\n" << r.dperiod_dx << "\n" << fd_period;
+      EXPECT_NEAR(r.dperiod_dp, fd_period_p, tol(std::fabs(fd_period_p))) << events;
+    }
+  }
+}
+
+TEST(StickSlipContinuation, ContinuesInK3FromThePaperPoint) {
+  const double k3 = 0.08;
+  const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kK3, 0.05, k3));
+  ASSERT_GE(b.points.size(), 2u) << b.message;
+  EXPECT_NEAR(*b.points.front().period, 1925.186861, 1e-6 * 1925.186861);
+  ASSERT_EQ(b.special_points.back().kind, SpecialKind::kEnd) << b.message;
+  const ContinuationPoint& end = b.points.back();
+  ASSERT_NEAR(end.parameter, k3, 1e-12);
+  Gains g = kPaperPidGains;
+  g.k3 = k3;
+  const CycleSummary s = Simulated(0.1, g);
+  ASSERT_TRUE(s.periodic);
+  EXPECT_NEAR(*end.period, s.period, 1e-6 * s.period);
+  EXPECT_NEAR(*end.dwell, s.stick_dwell, 1e-6);
+}
+
+}  // namespace
+}  // namespace wip
+
+namespace wip {
+namespace {
+TEST(StickSlipExplore, Print) {
+  struct Case { Parameter p; double from, to; };
+  for (const Case c : {Case{Parameter::kNu, 0.1, 0.6}, Case{Parameter::kNu, 0.1, 0.005},
+                       Case{Parameter::kK3, 0.05, 0.4}, Case{Parameter::kK3, 0.05, 0.005}}) {
+    const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(c.p, c.from, c.to));
+    std::printf("%s %g -> %g: %zu points: %s\n", std::string(ToString(c.p)).c_str(), c.from, c.to,
+                b.points.size(), b.message.c_str());
+    for (const auto& q : b.points) {
+      std::printf("  %.10g period %.10g dwell %.10g A %.8g amp %.6g %.6g %s\n", q.parameter,
+                  q.period.value_or(NAN), q.dwell.value_or(NAN), q.A,
+                  q.amplitude ? q.amplitude->alpha : NAN, q.amplitude ? q.amplitude->beta_dot : NAN,
+                  q.special ? std::string(ToString(*q.special)).c_str() : "");
+    }
+    for (const auto& s : OfKind(b, SpecialKind::kStructureChange)) std::printf("  SC %s\n", s.note.c_str());
+  }
+}
+}  // namespace
+}  // namespace wip
