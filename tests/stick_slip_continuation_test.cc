@@ -3,6 +3,7 @@
 // measurement (soft.h AnalyseCycle) and the reference numbers of the exact event-driven solution.
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "../lib/src/continuation/continuation_internal.h"
@@ -139,26 +140,28 @@ TEST(StickSlipContinuation, ContinuesInK3FromThePaperPoint) {
   EXPECT_NEAR(*end.dwell, s.stick_dwell, 1e-6);
 }
 
-}  // namespace
-}  // namespace wip
-
-namespace wip {
-namespace {
-TEST(StickSlipExplore, Print) {
-  struct Case { Parameter p; double from, to; };
-  for (const Case c : {Case{Parameter::kNu, 0.1, 0.6}, Case{Parameter::kNu, 0.1, 0.005},
-                       Case{Parameter::kK3, 0.05, 0.4}, Case{Parameter::kK3, 0.05, 0.005}}) {
-    const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(c.p, c.from, c.to));
-    std::printf("%s %g -> %g: %zu points: %s\n", std::string(ToString(c.p)).c_str(), c.from, c.to,
-                b.points.size(), b.message.c_str());
-    for (const auto& q : b.points) {
-      std::printf("  %.10g period %.10g dwell %.10g A %.8g amp %.6g %.6g %s\n", q.parameter,
-                  q.period.value_or(NAN), q.dwell.value_or(NAN), q.A,
-                  q.amplitude ? q.amplitude->alpha : NAN, q.amplitude ? q.amplitude->beta_dot : NAN,
-                  q.special ? std::string(ToString(*q.special)).c_str() : "");
-    }
-    for (const auto& s : OfKind(b, SpecialKind::kStructureChange)) std::printf("  SC %s\n", s.note.c_str());
-  }
+TEST(StickSlipContinuation, LocatesTheStructureChangeWhereASlipPhaseGrazes) {
+  // Lowering k1 from 1.5, a slip phase's interior minimum of |beta'| sinks to 0: past it the
+  // wheel sticks there too, a cycle of another structure (more stick phases per period).
+  const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kK1, 1.5, 1.0));
+  const std::vector<SpecialPoint> change = OfKind(b, SpecialKind::kStructureChange);
+  ASSERT_EQ(change.size(), 1u) << b.message;
+  const double k1 = change[0].point.parameter;
+  std::printf("structure change at k1 = %.12g: %s\n", k1, change[0].note.c_str());
+  EXPECT_THAT(change[0].note, testing::HasSubstr("grazes beta' = 0"));
+  EXPECT_EQ(b.points.back().special, SpecialKind::kStructureChange);  // the branch ends there
+  EXPECT_GT(k1, 1.2027);
+  EXPECT_LT(k1, 1.2028);
+  // The simulation on either side, 1e-6 away: the same cycle just before, another just past.
+  Gains g = kPaperPidGains;
+  g.k1 = k1 + 1e-6;
+  const CycleSummary before = Simulated(0.1, g);
+  ASSERT_TRUE(before.periodic);
+  EXPECT_NEAR(before.period, *change[0].point.period, 1e-5 * before.period);
+  g.k1 = k1 - 1e-6;
+  const CycleSummary past = Simulated(0.1, g);
+  EXPECT_GT(std::fabs(past.period - *change[0].point.period), 0.1 * before.period);
 }
+
 }  // namespace
 }  // namespace wip

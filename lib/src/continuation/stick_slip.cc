@@ -38,8 +38,9 @@
 // margin says how far the physical transitions are from changing it: at each stick entry
 // nu - |f| (0: the dwell shrinks to 0, the stick becomes a crossing; the map then gives the
 // stick phase zero duration, which is the crossing, so it stays continuous), at a crossing
-// |f| - nu, at each stick exit s f' (0: the exit becomes tangential), in each slip phase the
-// interior minima of s beta' (0: the phase grazes beta' = 0). Its zero is the structure-change
+// |f| - nu, at each stick exit s f' (0: the exit becomes tangential), in each stick phase
+// nu - the interior maxima of s f before the exit (0: f touches nu earlier, the dwell jumps), in
+// each slip phase the interior minima of s beta' (0: the phase grazes beta' = 0). Its zero is the structure-change
 // test; the branch ends at the first one.
 #include <algorithm>
 #include <cmath>
@@ -168,11 +169,12 @@ EventGradient ExitGradient(const Ground<Jet5>& g, int s, const Aug& y) {
 EventGradient EntryGradient(int s) { return {Vec4(0.0, 0.0, 0.0, -1.0 * s), 0.0}; }
 
 // What one phase saw besides its end: the ranges of alpha and beta', the smallest interior
-// minimum of s beta' (slip), the smallest (nu + s_next f)/nu (stick: the other exit's distance).
+// minimum of s beta' (slip), the smallest (nu + s_next f)/nu (stick: the other exit's distance)
+// and the largest interior maximum of s_next f (stick, before the exit).
 struct Watch {
   double alpha_lo = INFINITY, alpha_hi = -INFINITY, beta_dot_lo = INFINITY,
          beta_dot_hi = -INFINITY;
-  double dip = INFINITY, other_exit = INFINITY;
+  double dip = INFINITY, other_exit = INFINITY, exit_peak = -INFINITY;
   void Extend(const Aug& y) {
     alpha_lo = std::min(alpha_lo, y[kY_Alpha]);
     alpha_hi = std::max(alpha_hi, y[kY_Alpha]);
@@ -204,6 +206,12 @@ PhaseEnd RunPhase(const Ground<double>& g, const Ground<Jet5>& gj, int mode, dou
   const auto beta_ddot = [&](const Aug& v) { return FieldAt(g, mode, v)[kY_BetaDot]; };
   const auto alpha_dot = [](const Aug& v) { return v[kY_AlphaDot]; };
   double bdd0 = mode != 0 ? beta_ddot(y) : 0.0;
+  // s f' along the stick flow (soft_internal.h FrictionRate), s the exit's sign.
+  const auto exit_rate = [&](const Aug& v) {
+    const soft_detail::Vec full{v[kY_Alpha], v[kY_AlphaDot], 0.0, 0.0, v[kY_A]};
+    return next_if_forced * soft_detail::FrictionRate(g.flow, full);
+  };
+  double rate0 = mode == 0 && next_if_forced != 0 ? exit_rate(y) : 0.0;
   bool hit = false, fell = false;
   auto observer = [&](double t0, const Aug& y0, double t1, const Aug& y1, auto& interpolate) {
     watch->Extend(y1);
@@ -232,6 +240,16 @@ PhaseEnd RunPhase(const Ground<double>& g, const Ground<Jet5>& gj, int mode, dou
     } else if (next_if_forced != 0) {
       const double f = soft_detail::Friction(g.flow, y1[kY_Alpha], y1[kY_AlphaDot], y1[kY_A]);
       watch->other_exit = std::min(watch->other_exit, (g.nu + next_if_forced * f) / g.nu);
+      // An interior maximum of s f (s f' falling through 0) before the exit: where it touches nu
+      // the exit time jumps.
+      const double rate1 = exit_rate(y1);
+      if (rate0 > 0.0 && rate1 <= 0.0) {
+        const double te = LocateEvent<Aug>(exit_rate, t0, t1, rate0, rate1, interpolate);
+        Aug ye;
+        interpolate(std::min(te, t1), ye);
+        watch->exit_peak = std::max(watch->exit_peak, ExitEvent(g, next_if_forced, ye) + g.nu);
+      }
+      rate0 = rate1;
     }
     int first = -1;
     double t_event = t1;
@@ -327,6 +345,10 @@ StickSlipReturn StickSlipMap(const Setting& s, const Eigen::Vector3d& x, double 
     if (pw.dip < INFINITY) {
       margin(pw.dip / std::max(1e-300, std::max(-pw.beta_dot_lo, pw.beta_dot_hi)),
              fmt::format("a slip phase (mode {:+d}) grazes beta' = 0", mode));
+    }
+    if (pw.exit_peak > -INFINITY) {
+      margin((g.nu - pw.exit_peak) / g.nu, "a stick phase's f touches the exit |f| = nu before "
+                                           "its exit (the dwell jumps)");
     }
     if (pw.other_exit < INFINITY) {
       margin(pw.other_exit, "a stick phase reaches the opposite exit |f| = nu");
@@ -618,7 +640,9 @@ Branch StickSlipBranch(const Model& model, const Gains& gains, const Continuatio
       break;
     }
   }
-  if (trace.message.rfind("the step fell", 0) == 0 && !pr->last_failure.empty()) {
+  const bool changed = !b.special_points.empty() &&
+                       b.special_points.back().kind == SpecialKind::kStructureChange;
+  if (!changed && trace.message.rfind("the step fell", 0) == 0 && !pr->last_failure.empty()) {
     b.message += fmt::format(" (the map's last failure: {})", pr->last_failure);
   }
   b.message += fmt::format("; structure per period: {}", StructureName(pr->structure));
