@@ -587,6 +587,37 @@ TEST(CliContinuation, FoldCurveInTwoParametersEndsInTheCusp) {
   EXPECT_EQ(cusps, 1);
 }
 
+TEST(CliContinuation, StickSlipBranchInNuStartsOnThePaperCycleInJsonAndCsv) {
+  const fs::path csv = TempPath("continue_stick_slip.csv");
+  fs::remove(csv);
+  const auto r = RunCli("continue --surface soft --nu 0.1 --param nu --from 0.1 --to 0.15 --start "
+                        "stick-slip --json --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["curve"], "stick-slip");
+  ASSERT_GE(j["branch"].size(), 2u);
+  const auto& first = j["branch"][0];
+  EXPECT_EQ(first["nu"].get<double>(), 0.1);
+  // SOFT.md 3b: the exact event-driven cycle's period and stick dwell.
+  EXPECT_NEAR(first["period"].get<double>(), 1925.186861, 1e-6 * 1925.186861);
+  EXPECT_NEAR(first["dwell"].get<double>(), 4.976413443, 1e-7);
+  EXPECT_TRUE(first["stable"].get<bool>());
+  EXPECT_EQ(first["multipliers"].size(), 3u);
+  EXPECT_EQ(j["special_points"].back()["kind"], "end");
+  EXPECT_NEAR(j["special_points"].back()["nu"].get<double>(), 0.15, 1e-12);
+  std::ifstream in(csv);
+  std::string line, header;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) header = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(j["branch"].size()) + 1);  // the header and one row per point
+  EXPECT_THAT(header, HasSubstr("nu,alpha,A,"));
+  EXPECT_THAT(header, HasSubstr("period,dwell,amplitude_alpha,amplitude_beta_dot,stable,mult1_re"));
+}
+
 TEST(CliContinuation, BadInputExitsWith2NamingTheOptionAndWritesNothing) {
   const fs::path csv = TempPath("continue_refused.csv");
   for (const std::string args :
