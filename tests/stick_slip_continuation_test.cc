@@ -141,9 +141,9 @@ TEST(StickSlipContinuation, ContinuesInK3FromThePaperPoint) {
 }
 
 TEST(StickSlipContinuation, LocatesTheStructureChangeWhereASlipPhaseGrazes) {
-  // Lowering k1 from 1.5, a slip phase's interior minimum of |beta'| sinks to 0: past it the
+  // Lowering k1 from 1.25, a slip phase's interior minimum of |beta'| sinks to 0: past it the
   // wheel sticks there too, a cycle of another structure (more stick phases per period).
-  const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kK1, 1.5, 1.0));
+  const Branch b = Continue(SoftGround(0.1), kPaperPidGains, StickSlip(Parameter::kK1, 1.25, 1.0));
   const std::vector<SpecialPoint> change = OfKind(b, SpecialKind::kStructureChange);
   ASSERT_EQ(change.size(), 1u) << b.message;
   const double k1 = change[0].point.parameter;
@@ -153,6 +153,7 @@ TEST(StickSlipContinuation, LocatesTheStructureChangeWhereASlipPhaseGrazes) {
   EXPECT_GT(k1, 1.2027);
   EXPECT_LT(k1, 1.2028);
   // The simulation on either side, 1e-6 away: the same cycle just before, another just past.
+  // (Closer, the simulation's steps straddle the shallow dip below beta' = 0 and miss it.)
   Gains g = kPaperPidGains;
   g.k1 = k1 + 1e-6;
   const CycleSummary before = Simulated(0.1, g);

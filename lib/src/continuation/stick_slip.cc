@@ -459,6 +459,10 @@ Entry SimulatedEntry(const Model& model, const Controller& controller, const Con
                                              ToString(o.parameter), o.from));
 }
 
+// A margin below this is no continuous change of structure (which passes through 0) but a jump of
+// the corrector to another orbit (an entry at |f| = 9 nu, say): such a point is refused.
+inline constexpr double kFarOutside = -1.0;
+
 // The map's evaluations, the last one kept (the engine asks for the same z several times).
 struct Problem {
   Setting s;
@@ -472,6 +476,10 @@ struct Problem {
     if (last_z.size() == z.size() && last_z == z) return last;
     last = StickSlipMap(s, z.head<3>(), z[3], structure, stick_phases, rtol);
     last_z = z;
+    if (last.failure.empty() && last.margin < kFarOutside) {
+      last.failure = fmt::format("the corrector reached an orbit far outside the structure ({}: "
+                                 "margin {:.3g})", last.margin_what, last.margin);
+    }
     if (!last.failure.empty()) last_failure = last.failure;
     return last;
   }
