@@ -8,6 +8,7 @@
 
 #include "../lib/src/continuation/continuation_internal.h"
 #include "wip/continuation.h"
+#include "wip/dynamics.h"
 #include "wip/soft.h"
 
 namespace wip {
@@ -162,6 +163,33 @@ TEST(StickSlipContinuation, LocatesTheStructureChangeWhereASlipPhaseGrazes) {
   g.k1 = k1 - 1e-6;
   const CycleSummary past = Simulated(0.1, g);
   EXPECT_GT(std::fabs(past.period - *change[0].point.period), 0.1 * before.period);
+}
+
+TEST(StickSlipContinuation, TheFieldIsContinuousAtTheStickExit) {
+  // stick_slip.cc applies the saltation matrix at every event; at a stick exit it must be the
+  // identity: there f = s nu, so the slip field's beta'' = (f - nu s)/D = 0 and its alpha'' is
+  // the stick's g_a (SOFT.md section 1).
+  const Model m = SoftGround(0.1);
+  const Controller c = ControllerWith(kPaperPidGains);
+  SoftOptions o;
+  o.tau_end = 2000.0;
+  const SoftSummary run = SimulateSoft(m, c, State{-0.1, -0.1, 0.0, 0.0, 0.0}, o);
+  int exits = 0;
+  bool stuck = false;
+  for (const Event& e : run.events) {
+    if (e.kind == EventKind::kStick) stuck = true;
+    if (e.kind != EventKind::kSlip || !stuck) continue;
+    ++exits;
+    const State& x = e.state;
+    const double y[kFullDim] = {x.alpha, x.alpha_dot, x.beta, 0.0, x.A};
+    double slip[kFullDim];
+    FullRhs(m, c, y, slip, -m.nu() * e.mode_after);
+    const Flow flow = Flow::Of(m, c);
+    const double stick = StickAlphaDdot(flow, x.alpha, Torque(flow, x.alpha, x.alpha_dot, x.A));
+    EXPECT_NEAR(slip[kBetaDot], 0.0, 1e-10);
+    EXPECT_NEAR(slip[kAlphaDot], stick, 1e-10);
+  }
+  EXPECT_GE(exits, 1);
 }
 
 }  // namespace
