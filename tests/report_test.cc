@@ -104,6 +104,15 @@ TEST(Report, PaperStudyKeyNumbersMatchTheReference) {
   EXPECT_NEAR(keys.at("soft_stick_dwell"), soft["exact"]["IC1_bd0"]["stick_dwell"][0].get<double>(), 1e-5);
   EXPECT_NEAR(keys.at("soft_cycle_period"), soft["exact"]["IC1_bd0"]["period"].get<double>(), 1e-4);
   EXPECT_NEAR(keys.at("soft_pd_beta_ddot"), GoldenSoft()["pd"]["betaddot_fit_late"].get<double>(), 1e-9);
+  // The continuation section: the Hopf point in k3 on the exact bound (PID_linearised.P.k3_max_table),
+  // the cusp of the fold curve at the flat pitchfork k1* (horizontal_PD.P.k1_threshold), and the
+  // stick-slip branch through the cycle that `wip cycle` finds (golden_soft.json IC1_bd0 period).
+  EXPECT_NEAR(keys.at("continuation_hopf_k3"), 0.372, 1e-10);
+  EXPECT_GT(keys.at("continuation_hopf_l1"), 0.0);
+  EXPECT_LT(keys.at("continuation_incline_hopf_l1"), 0.0);
+  EXPECT_GT(keys.at("continuation_incline_fold_of_cycles_k3"), keys.at("continuation_incline_hopf_k3"));
+  EXPECT_NEAR(keys.at("continuation_cusp_k1"), smooth["horizontal_PD"]["P"]["k1_threshold"].get<double>(), 1e-10);
+  EXPECT_NEAR(keys.at("continuation_stick_slip_period"), soft["exact"]["IC1_bd0"]["period"].get<double>(), 1e-4);
   // The numbers appear in the report itself.
   const std::string tex = Read(dir / "report.tex");
   EXPECT_NE(tex.find("1.145038168"), std::string::npos);

@@ -106,7 +106,8 @@ struct ContinuationPoint {
   std::optional<SpecialKind> special;              // a located special point, else a step
   std::optional<double> lyapunov_coefficient;      // along Hopf curves (and at Hopf points)
   // Cycles (curve cycle | stick-slip): alpha, A above are the orbit's point on its section, the
-  // period (tau), the stick dwell per period (stick-slip), the amplitudes, and the multipliers:
+  // period (tau), the dwell of the stick phase that starts on the section (stick-slip; as
+  // wip cycle's stick_dwell), the amplitudes, and the multipliers:
   // Floquet (cycle: the monodromy matrix's, the trivial +1 included) or the return map's.
   std::optional<double> period, dwell;
   std::optional<CycleAmplitude> amplitude;

@@ -79,8 +79,10 @@ ContinuationSection ComputeContinuation(const Study& study) {
   });
   const auto& sg = study.soft_pid_gains;
   s.stick_slip = Run([&] {
-    return Continue(Model(params, s.preset, Soft{study.nu_pid}), Gains{sg[0], sg[1], sg[2], 0.0},
-                    Range(Parameter::kNu, study.nu_pid, s.nu_to, ContinuationStart::kStickSlip));
+    ContinuationOptions o =
+        Range(Parameter::kNu, study.nu_pid, s.nu_to, ContinuationStart::kStickSlip);
+    o.max_step = kStickSlipStep;
+    return Continue(Model(params, s.preset, Soft{study.nu_pid}), Gains{sg[0], sg[1], sg[2], 0.0}, o);
   });
   return s;
 }

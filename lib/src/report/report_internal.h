@@ -42,16 +42,17 @@ inline constexpr int kDerivationStates = 200;   // random states of each derivat
 // kHopfEps (both continue to the mirror slope); the second cycle branch runs on the incline
 // kCycleEps, past the paper preset's generalised Hopf point (eps ~ 0.2355 at k1 = 1.5), where
 // its Hopf point is supercritical; the stick-slip cycle is continued in nu up to kNuTo times the
-// study's nu_pid. The k1 range of the curves is [kK1From, kK1To] times the study's k1.
+// study's nu_pid (the paper's cycle is lost near nu = 0.919). The k1 range of the curves is [kK1From, kK1To] times the study's k1.
 inline constexpr double kFoldEps = 0.8;
 inline constexpr double kHopfEps = 0.5;
 inline constexpr double kCycleEps = 0.4;
-inline constexpr double kNuTo = 2.0;
+inline constexpr double kNuTo = 9.0;
 inline constexpr double kK1From = 2.0;
 inline constexpr double kK1To = 1.0 / 3.0;
 // The arclength step of the report's continuation runs: a hundred or so points a branch, which
 // pgfplots holds in TeX's memory with the rest of the report.
 inline constexpr double kContinuationStep = 0.1;
+inline constexpr double kStickSlipStep = 0.02;  // the stick-slip period changes slowly with nu
 inline constexpr int kContinuationPoints = 400;  // a branch that crawls (a period growing without
                                                   // bound) stops here
 
