@@ -95,11 +95,13 @@ struct OptionCase {
 };
 
 const std::vector<std::string> kModelCommands = {"simulate", "equilibria", "separatrix", "basin",
-                                                 "sweep", "uneven", "rh", "map", "tune", "cycle"};
+                                                 "sweep", "uneven", "rh", "map", "tune", "cycle",
+                                                 "continue"};
 
 // The base arguments a command needs to run at all (tune needs a bound, uneven a curve).
 std::vector<std::string> CommandBase(const std::string& command) {
   if (command == "tune") return {"--bound", "k1:1:2"};
+  if (command == "continue") return {"--param", "k3", "--from", "0.05", "--to", "1"};
   if (command == "uneven") return {"--surface", "curve", "--curve", "bumps:0.1,1"};
   return {};
 }
@@ -203,6 +205,13 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   numeric("cycle", "--noise-horizon", kTau, {"--noise", "0.01"});
   texts("cycle", "--runs", {"2"});  // without --noise: no noisy runs to count
   numeric("cycle", "--rtol", kTol);
+  numeric("continue", "--max-step", Domain{0, 1, true, false});
+  numeric("continue", "--rtol", Domain{1e-13, 1e-6}, {"--start", "cycle"});
+  numeric("continue", "--alpha", Domain{-M_PI, M_PI}, {"--k3", "0"});
+  texts("continue", "--start", {"", "cycles", "Hopf", "stick_slip"});
+  texts("continue", "--param", {"", "k9", "NU", "nu"});  // nu: only with start stick-slip
+  texts("continue", "--param2", {"k3", "bogus"}, {"--start", "hopf", "--from2", "0.1", "--to2", "1"});
+  texts("continue", "--from2", {"0.1"});  // without --param2
   texts("derive", "--model", bad_names);
   texts("derive", "--surface", {"", "ice"});
   texts("derive", "--latex", {"/nonexistent/x.tex", "/", "/dev/null"});

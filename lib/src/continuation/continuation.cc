@@ -264,6 +264,12 @@ Vec StartingPoint(const Setting& s, const ContinuationOptions& o) {
     return std::pair<double, double>{t.value, t.first};
   };
   const NewtonResult r = NewtonRoot(g, guess, -bound, bound);
+  if (!r.converged && s.pid) {  // the integral state A solves a linear equation: k3 N(0) = 0
+    throw invalid_argument("from", fmt::format("no PID equilibrium (alpha = 0, |A| <= 1e6) at "
+                                               "{} = {:g}: allowed a value where the integral "
+                                               "state A* = h*/k3 is finite",
+                                               ToString(o.parameter), o.from));
+  }
   if (!r.converged) {
     throw invalid_argument("alpha", fmt::format("no equilibrium found from alpha = {:g} at {} = "
                                                 "{:g}: allowed a guess near an equilibrium in "

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 
 #include "continuation_internal.h"
 #include "wip/error.h"
@@ -109,6 +110,11 @@ namespace wip {
 HopfNormalForm HopfCoefficients(const Model& model, const Gains& gains, double alpha, double A) {
   RequireFinite("alpha", alpha);
   RequireFinite("A", A);
+  if (!model.is_straight() || model.is_soft()) {
+    throw invalid_argument("surface", fmt::format("surface = {}: the Hopf normal form needs the "
+                                                  "smooth flow of a straight rigid path: allowed "
+                                                  "flat, incline", SurfaceName(model.surface())));
+  }
   const bool pid = gains.k3 != 0.0;
   const Flow flow = Flow::Of(model, ControllerWith(gains));
   return detail::HopfNormalFormOf(flow, {alpha, 0.0, pid ? A : 0.0}, pid ? 3 : 2);
