@@ -52,7 +52,7 @@ TEST(StickSlipContinuation, StartsOnThePaperCycleThatWipCycleFinds) {
   EXPECT_EQ(p.parameter, 0.1);
   // SOFT.md 3b, the exact event-driven solution: period and the dwell of each stick phase.
   ASSERT_TRUE(p.period && p.dwell && p.amplitude);
-  EXPECT_NEAR(*p.period, 1925.186861, 1e-6 * 1925.186861);
+  EXPECT_NEAR(*p.period, 1925.186861, 1e-6);  // to the reference's last digit
   EXPECT_NEAR(*p.dwell, 4.976413443, 1e-7);
   EXPECT_NEAR(p.amplitude->alpha, 0.054959, 2e-6);  // SOFT.md gives 6 digits
   EXPECT_NEAR(p.amplitude->beta_dot, 1.753727, 2e-6);
@@ -73,7 +73,7 @@ TEST(StickSlipContinuation, MatchesTheSimulatedCycleAtOtherNu) {
     ASSERT_NEAR(end.parameter, nu, 1e-12);
     const CycleSummary s = Simulated(nu);
     ASSERT_TRUE(s.periodic) << nu;
-    EXPECT_NEAR(*end.period, s.period, 1e-6 * s.period) << nu;
+    EXPECT_NEAR(*end.period, s.period, 1e-6) << nu;  // absolute: 5e-10 relative
     EXPECT_NEAR(*end.dwell, s.stick_dwell, 1e-6) << nu;
   }
 }
