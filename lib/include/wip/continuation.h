@@ -147,6 +147,9 @@ struct Branch {
 // starting point.
 Branch Continue(const Model& model, const Gains& gains, const ContinuationOptions& options);
 
+// The first special point of `kind` on the branch, or null.
+const SpecialPoint* FirstSpecialPoint(const Branch& b, SpecialKind kind);
+
 // The verdict of a Hopf point's first Lyapunov coefficient, in words.
 std::string HopfVerdict(double l1);
 

@@ -322,15 +322,14 @@ Branch EquilibriumBranch(const Setting& s, const ContinuationOptions& o) {
 
 const SpecialPoint& RequireSpecialPoint(const Branch& branch, SpecialKind wanted,
                                         const ContinuationOptions& o, std::string_view at) {
-  const auto it = std::find_if(branch.special_points.begin(), branch.special_points.end(),
-                               [&](const SpecialPoint& p) { return p.kind == wanted; });
-  if (it == branch.special_points.end()) {
+  const SpecialPoint* found = FirstSpecialPoint(branch, wanted);
+  if (!found) {
     throw invalid_argument("start", fmt::format("no {} point on the {} branch from {:g} to {:g}{}: "
                                                 "allowed a range that crosses one",
                                                 ToString(wanted), ToString(o.parameter), o.from,
                                                 o.to, at));
   }
-  return *it;
+  return *found;
 }
 
 namespace {

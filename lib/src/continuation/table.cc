@@ -1,5 +1,6 @@
-// A branch as a CSV table (continuation.h BranchTable): one row a point, the special points
-// marked; what `wip continue --out` writes and the report's continuation figures read.
+// A branch read and written (continuation.h): its special points by kind, and the CSV table, one
+// row a point with the special points marked, that `wip continue --out` writes and the report's
+// continuation figures read.
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -7,6 +8,12 @@
 #include "wip/continuation.h"
 
 namespace wip {
+
+const SpecialPoint* FirstSpecialPoint(const Branch& b, SpecialKind kind) {
+  const auto it = std::find_if(b.special_points.begin(), b.special_points.end(),
+                               [&](const SpecialPoint& p) { return p.kind == kind; });
+  return it == b.special_points.end() ? nullptr : &*it;
+}
 
 std::string_view PointType(const Branch& b, const ContinuationPoint& p) {
   const bool cycles = b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip;

@@ -63,20 +63,18 @@ ContinuationSection ComputeContinuation(const Study& study) {
     return Continue(Model(params, s.preset, Incline{s.cycle_eps}), pid,
                     Range(Parameter::kK3, k3_lo, k3_hi, ContinuationStart::kCycle));
   });
-  s.fold_curve = Run([&] {
-    ContinuationOptions o = Range(Parameter::kK1, s.k1_from, s.k1_to, ContinuationStart::kFold);
-    o.parameter2 = Parameter::kEps;
-    o.from2 = s.fold_eps;
-    o.to2 = -s.fold_eps;
-    return Continue(Model(params, s.preset, Incline{s.fold_eps}), pd, o);
-  });
-  s.hopf_curve = Run([&] {
-    ContinuationOptions o = Range(Parameter::kK1, s.k1_from, s.k1_to, ContinuationStart::kHopf);
-    o.parameter2 = Parameter::kEps;
-    o.from2 = s.hopf_eps;
-    o.to2 = -s.hopf_eps;
-    return Continue(Model(params, s.preset, Incline{s.hopf_eps}), pid, o);
-  });
+  // A curve in (k1, eps) from the first `start` point of the k1 branch at eps, to -eps.
+  const auto curve = [&](ContinuationStart start, double eps, const Gains& gains) {
+    return Run([&] {
+      ContinuationOptions o = Range(Parameter::kK1, s.k1_from, s.k1_to, start);
+      o.parameter2 = Parameter::kEps;
+      o.from2 = eps;
+      o.to2 = -eps;
+      return Continue(Model(params, s.preset, Incline{eps}), gains, o);
+    });
+  };
+  s.fold_curve = curve(ContinuationStart::kFold, s.fold_eps, pd);
+  s.hopf_curve = curve(ContinuationStart::kHopf, s.hopf_eps, pid);
   const auto& sg = study.soft_pid_gains;
   s.stick_slip = Run([&] {
     ContinuationOptions o =

@@ -436,12 +436,8 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
           {fmt::format("tune_{}_optimum", ToString(row.options.objective)), row.summary.objective});
     }
   }
-  const auto special = [&](const ContinuationRun& run, SpecialKind kind) -> const SpecialPoint* {
-    if (!run.branch) return nullptr;
-    for (const SpecialPoint& p : run.branch->special_points) {
-      if (p.kind == kind) return &p;
-    }
-    return nullptr;
+  const auto special = [&](const ContinuationRun& run, SpecialKind kind) {
+    return run.branch ? FirstSpecialPoint(*run.branch, kind) : nullptr;
   };
   const ContinuationSection& cs = r.continuation;
   if (const SpecialPoint* h = special(cs.equilibria_k3, SpecialKind::kHopf)) {

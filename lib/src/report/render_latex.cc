@@ -271,11 +271,7 @@ std::string TuningLatex(const StudyResults& r) {
 
 // ---- continuation ----
 const SpecialPoint* FirstOf(const ContinuationRun& run, SpecialKind kind) {
-  if (!run.branch) return nullptr;
-  for (const SpecialPoint& p : run.branch->special_points) {
-    if (p.kind == kind) return &p;
-  }
-  return nullptr;
+  return run.branch ? FirstSpecialPoint(*run.branch, kind) : nullptr;
 }
 
 // A special point's kind in words: its name with spaces for underscores.
