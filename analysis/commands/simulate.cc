@@ -36,17 +36,15 @@ struct SimulateArgs {
   std::optional<double> noise;  // refused off soft ground, so "given" matters
 };
 
-// The --out table: tau, the state and the mode (+1 throughout where `modes` is empty: off soft
-// ground).
-void WriteTrajectory(const std::string& path, const std::string& provenance,
-                     const std::vector<Sample>& trajectory, const std::vector<int>& modes) {
-  CsvTable table({"tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode"}, {provenance});
-  for (size_t i = 0; i < trajectory.size(); ++i) {
-    const Sample& p = trajectory[i];
-    table.AddRow({p.tau, p.state.alpha, p.state.alpha_dot, p.state.beta, p.state.beta_dot,
-                  p.state.A, modes.empty() ? 1.0 : static_cast<double>(modes[i])});
-  }
-  table.Write(path);
+// The --out table's columns: tau, the state and the mode (+1 off soft ground); its format follows
+// the file's extension (io.h TableWriter: .npy, else CSV).
+const std::vector<std::string> kTrajectoryColumns = {"tau",      "alpha", "alpha_dot", "beta",
+                                                     "beta_dot", "A",     "mode"};
+
+void AddSample(TableWriter* table, const Sample& p, int mode) {
+  const double row[] = {p.tau,        p.state.alpha, p.state.alpha_dot,       p.state.beta,
+                        p.state.beta_dot, p.state.A, static_cast<double>(mode)};
+  table->AddRow(row);
 }
 
 // A run on soft ground: the --out table, the JSON document (its summary and "method") or the
@@ -66,11 +64,15 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
   }
   const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
   if (!a.model.out.empty()) {
-    WriteTrajectory(a.model.out,
-                    fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, rtol "
-                                "{:g}, atol {:g}, step {:g}", Version(), ToString(r.model.preset()),
-                                r.model.nu(), ToString(o.method), o.rtol, o.atol, o.step),
-                    s.trajectory, s.trajectory_modes);
+    TableWriter table(a.model.out, kTrajectoryColumns,
+                      {fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, "
+                                   "rtol {:g}, atol {:g}, step {:g}", Version(),
+                                   ToString(r.model.preset()), r.model.nu(), ToString(o.method),
+                                   o.rtol, o.atol, o.step)});
+    for (size_t i = 0; i < s.trajectory.size(); ++i) {
+      AddSample(&table, s.trajectory[i], s.trajectory_modes[i]);
+    }
+    table.Commit();
   }
   if (a.model.json) {
     json j = Envelope(r.model, r.controller, ToJson(s));
@@ -112,15 +114,22 @@ int Run(const SimulateArgs& a) {
   o.equations = ValueIn(kEquationsNames, "equations", a.equations);
   o.dt_out = a.dt_out.value_or(a.model.out.empty() ? a.options.dt_out : kOutSpacing);
   if (!a.threshold.empty()) o.thresholds.push_back(ParseThreshold(a.threshold));
-  const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
-
+  o.Validate();  // before the output file is opened
+  // The trajectory streams to the file's temporary as it is produced (constant memory); the file
+  // appears, by rename, only once the run is whole.
+  std::unique_ptr<TableWriter> table;
   if (!a.model.out.empty()) {
-    WriteTrajectory(a.model.out,
-                    fmt::format("wip {} simulate: model {}, surface {}, method {}, rtol {:g}, "
-                                "atol {:g}", Version(), ToString(r.model.preset()),
-                                SurfaceName(r.model.surface()), a.method, o.rtol, o.atol),
-                    s.trajectory, {});
+    table = std::make_unique<TableWriter>(
+        a.model.out, kTrajectoryColumns,
+        std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface {}, method {}, "
+                                             "rtol {:g}, atol {:g}", Version(),
+                                             ToString(r.model.preset()),
+                                             SurfaceName(r.model.surface()), a.method, o.rtol,
+                                             o.atol)});
+    o.on_sample = [&table](const Sample& p) { AddSample(table.get(), p, 1); };
   }
+  const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
+  if (table) table->Commit();
   if (a.model.json) {
     json j = Envelope(r.model, r.controller, ToJson(s));
     j["method"] = a.method;

@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 
@@ -198,7 +200,7 @@ std::string TexText(const std::string& s) {
 std::string FormatNumber(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return fmt::format("{:.17g}", value);
+  return fmt::format("{}", value);
 }
 
 CsvTable::CsvTable(std::vector<std::string> columns, std::vector<std::string> provenance)
@@ -225,6 +227,132 @@ std::string CsvTable::ToString() const {
   out += fmt::format("{}\n", fmt::join(columns_, ","));
   for (const auto& row : rows_) out += row + "\n";
   return out;
+}
+
+// ---- TableWriter ----------------------------------------------------------------------------
+
+struct TableWriter::Impl {
+  Format format = Format::kCsv;
+  std::string target;
+  TemporaryGuard temporary;
+  std::FILE* file = nullptr;
+  long header_bytes = 0;  // .npy: the header's fixed length, rewritten with the row count
+  fmt::memory_buffer line;
+  std::vector<char> buffer = std::vector<char>(1 << 20);
+
+  Impl(Format f, std::string t)
+      : format(f), target(std::move(t)),
+        temporary(fmt::format("{}.tmp.{}", target, static_cast<long>(::getpid()))) {}
+  ~Impl() {
+    if (file) std::fclose(file);
+  }
+  void Write(const void* data, size_t n) {
+    if (std::fwrite(data, 1, n, file) != n) {
+      throw std::runtime_error(fmt::format("cannot write {}", target));
+    }
+  }
+};
+
+namespace {
+
+// The .npy header (format 1.0): the structured dtype of the columns and the shape (rows,), padded
+// with spaces so that magic, version, length and header end on a 64-byte boundary; the row count
+// is written with a fixed width so that Commit can rewrite it in place.
+std::string NpyHeader(const std::vector<std::string>& columns, long rows) {
+  std::string descr = "[";
+  for (const std::string& c : columns) descr += fmt::format("('{}', '<f8'), ", c);
+  descr += "]";
+  std::string dict = fmt::format("{{'descr': {}, 'fortran_order': False, 'shape': ({:>20},), }}",
+                                 descr, rows);
+  const size_t unpadded = 10 + dict.size() + 1;  // magic 6, version 2, length 2, dict, '\n'
+  dict.append((64 - unpadded % 64) % 64, ' ');
+  dict += '\n';
+  std::string out = "\x93NUMPY";
+  out += '\x01';
+  out += '\x00';
+  const auto len = static_cast<uint16_t>(dict.size());
+  out += static_cast<char>(len & 0xff);
+  out += static_cast<char>(len >> 8);
+  return out + dict;
+}
+
+}  // namespace
+
+TableWriter::Format TableWriter::FormatOf(const std::string& path) {
+  return fs::path(path).extension() == ".npy" ? Format::kNpy : Format::kCsv;
+}
+
+TableWriter::TableWriter(const std::string& path, std::vector<std::string> columns,
+                         std::vector<std::string> provenance)
+    : columns_(std::move(columns)) {
+  impl_ = std::make_unique<Impl>(FormatOf(path), Target(path));
+  impl_->file = std::fopen(impl_->temporary.path().c_str(), "wb");
+  if (!impl_->file) throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+  std::setvbuf(impl_->file, impl_->buffer.data(), _IOFBF, impl_->buffer.size());
+  if (impl_->format == Format::kNpy) {
+    const std::string header = NpyHeader(columns_, 0);
+    impl_->header_bytes = static_cast<long>(header.size());
+    impl_->Write(header.data(), header.size());
+    return;
+  }
+  std::string head;
+  for (const auto& line : provenance) head += "# " + line + "\n";
+  head += fmt::format("{}\n", fmt::join(columns_, ","));
+  impl_->Write(head.data(), head.size());
+}
+
+TableWriter::~TableWriter() = default;
+
+void TableWriter::AddRow(const double* values) {
+  ++rows_;
+  const size_t n = columns_.size();
+  if (impl_->format == Format::kNpy) {
+    static_assert(sizeof(double) == 8, "the .npy columns are '<f8'");
+    impl_->Write(values, n * sizeof(double));  // x86-64 and AArch64 Linux are little-endian
+    return;
+  }
+  fmt::memory_buffer& line = impl_->line;
+  line.clear();
+  for (size_t i = 0; i < n; ++i) {
+    if (i > 0) line.push_back(',');
+    const double v = values[i];
+    if (std::isnan(v)) {
+      fmt::format_to(std::back_inserter(line), "nan");
+    } else if (std::isinf(v)) {
+      fmt::format_to(std::back_inserter(line), "{}", v > 0 ? "inf" : "-inf");
+    } else {
+      fmt::format_to(std::back_inserter(line), "{}", v);
+    }
+  }
+  line.push_back('\n');
+  impl_->Write(line.data(), line.size());
+}
+
+void TableWriter::AddRow(const std::vector<double>& values) {
+  if (values.size() != columns_.size()) {
+    throw std::logic_error(fmt::format("table row has {} values, table has {} columns",
+                                       values.size(), columns_.size()));
+  }
+  AddRow(values.data());
+}
+
+void TableWriter::Commit() {
+  if (impl_->format == Format::kNpy) {
+    const std::string header = NpyHeader(columns_, rows_);
+    if (static_cast<long>(header.size()) != impl_->header_bytes || std::fflush(impl_->file) != 0 ||
+        std::fseek(impl_->file, 0, SEEK_SET) != 0) {
+      throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+    }
+    impl_->Write(header.data(), header.size());
+  }
+  const int closed = std::fclose(impl_->file);
+  impl_->file = nullptr;
+  if (closed != 0) throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+  const std::string& tmp = impl_->temporary.path();
+  if (std::rename(tmp.c_str(), impl_->target.c_str()) != 0) {
+    throw std::runtime_error(fmt::format("cannot rename {} to {}", tmp, impl_->target));
+  }
+  impl_->temporary.Release();
 }
 
 }  // namespace wip

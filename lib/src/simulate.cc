@@ -212,7 +212,7 @@ class Driver {
         Vec x;
         const double t = std::min(next_out_, t1);
         if (t >= t1) x = x1; else interpolate(t, x);
-        summary_->trajectory.push_back({t, ToState(x)});
+        Record({t, ToState(x)});
         next_out_ = (++out_index_) * options_.dt_out;
       }
     }
@@ -237,9 +237,16 @@ class Driver {
     summary_->final = ToState(x);
     summary_->tau_final = t;
     summary_->termination = why;
-    if (options_.dt_out > 0.0 &&
-        (summary_->trajectory.empty() || summary_->trajectory.back().tau < t)) {
-      summary_->trajectory.push_back({t, ToState(x)});
+    if (options_.dt_out > 0.0 && !(last_sample_ >= t)) Record({t, ToState(x)});
+  }
+
+  // A trajectory sample: to the options' sink where there is one, else into the summary.
+  void Record(const Sample& p) {
+    last_sample_ = p.tau;
+    if (options_.on_sample) {
+      options_.on_sample(p);
+    } else {
+      summary_->trajectory.push_back(p);
     }
   }
 
@@ -289,6 +296,7 @@ class Driver {
   std::vector<EventFunction> events_;
   double next_out_ = 0.0;
   long out_index_ = 0;
+  double last_sample_ = NAN;  // tau of the last trajectory sample recorded (none: NaN)
 };
 
 // An adaptive method on the engine; the driver locates events and samples output after each step.

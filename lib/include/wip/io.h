@@ -2,6 +2,8 @@
 // rename (atomic on POSIX file systems). Also a minimal CSV table used by every writer.
 #pragma once
 
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,8 +41,8 @@ void RequireDistinctOutputs(const std::vector<std::pair<std::string, std::string
 std::string ReadTextFile(const std::string& field, const std::string& path,
                          size_t max_bytes = 1 << 20);
 
-// A CSV table: header row, one column per quantity, numbers printed with 17 significant digits
-// (round-trip exact), so the same inputs give byte-identical files.
+// A CSV table: header row, one column per quantity, numbers printed in their shortest round-trip
+// form (exact), so the same inputs give byte-identical files.
 class CsvTable {
  public:
   explicit CsvTable(std::vector<std::string> columns, std::vector<std::string> provenance = {});
@@ -58,12 +60,45 @@ class CsvTable {
   std::vector<std::string> rows_;
 };
 
+// A table streamed to its file as its rows are produced (constant memory), through a temporary
+// beside the target that Commit() renames into place: a run that fails or is interrupted leaves
+// no file. The format follows the path's extension: ".npy" is NumPy's binary format (a structured
+// array of little-endian doubles, one field per column, that numpy.load and pandas read
+// directly); any other, CSV with the provenance as "# " lines and numbers in their shortest
+// round-trip form. Rows must have one value per column.
+class TableWriter {
+ public:
+  enum class Format { kCsv, kNpy };
+  static Format FormatOf(const std::string& path);  // by extension: .npy, else CSV
+
+  TableWriter(const std::string& path, std::vector<std::string> columns,
+              std::vector<std::string> provenance = {});
+  ~TableWriter();
+  TableWriter(const TableWriter&) = delete;
+  TableWriter& operator=(const TableWriter&) = delete;
+
+  void AddRow(const double* values);  // columns().size() values
+  void AddRow(const std::vector<double>& values);
+  // Writes the end (the .npy header's row count), closes and renames; throws std::runtime_error
+  // when the disk refuses (the temporary is removed).
+  void Commit();
+  long rows() const { return rows_; }
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> columns_;
+  long rows_ = 0;
+};
+
 // How every CSV spells a result that does not exist or could not be computed; the writers put it in
 // explicitly, and a status column or the JSON's status field says why.
 inline constexpr const char* kNone = "none";
 
-// "%.17g"; inf and -inf spelled out. NaN is written "nan": the report's plotted CSVs use NaN rows
-// only as breaks between curves, which pgfplots reads as unbounded points.
+// The shortest text that reads back as the same double (fmt's round-trip form, e.g. 0.2, not
+// 0.20000000000000001); inf and -inf spelled out. NaN is written "nan": the report's plotted CSVs
+// use NaN rows only as breaks between curves, which pgfplots reads as unbounded points.
 std::string FormatNumber(double value);
 
 }  // namespace wip

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -100,6 +101,11 @@ inline constexpr EnumName<int> kCrossingNames[] = {{1, "up"}, {-1, "down"}, {0, 
 // Throws wip::invalid_argument("threshold") naming what is malformed or unknown and what is allowed.
 Threshold ParseThreshold(const std::string& spec);
 
+struct Sample {
+  double tau;
+  State state;
+};
+
 struct SimulateOptions {
   Method method = Method::kDopri5;
   Equations equations = Equations::kFull;
@@ -117,6 +123,9 @@ struct SimulateOptions {
   bool stop_when_caught = false;
   std::vector<Threshold> thresholds;  // user thresholds, each with its own stop flag
   long max_steps = 50'000'000;
+  // Where the trajectory's samples go when set: each one as it is produced, none kept in
+  // SimulateSummary::trajectory (a long run streamed to disk in constant memory).
+  std::function<void(const Sample&)> on_sample;
   void Validate() const;
 };
 
@@ -127,10 +136,6 @@ struct Event {
   State state;
 };
 
-struct Sample {
-  double tau;
-  State state;
-};
 
 struct SimulateSummary {
   State final;
