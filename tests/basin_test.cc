@@ -114,6 +114,87 @@ TEST(Basin, EveryCellInsideTheSeparatrixIsCaught) {
   EXPECT_GE(s.caught_area, 0.9 * sep.area);
 }
 
+// The W1 settings of issue 14 (tau 200, rtol 1e-8, the default window) at n x n cells.
+BasinOptions W1Grid(int n) {
+  BasinOptions o;
+  o.alpha_points = o.alpha_dot_points = n;
+  o.fate.tau_end = 200.0;
+  o.fate.rtol = 1e-8;
+  return o;
+}
+
+TEST(ExactBasin, GridsOf100To400CellsAgreeWithTheExactAreaWithinLTimesH) {
+  // |A_grid - A_exact| <= L h (issue 14 item 3); 1000^2 cells take about a minute: not here.
+  const Model m(kParams, Preset::kPaper);
+  const Controller c = Pd(1.5, 0.05);
+  for (int n : {100, 200, 400}) {
+    const BasinSummary s = Basin(m, c, W1Grid(n));
+    ASSERT_TRUE(s.exact) << s.exact_message;
+    EXPECT_GT(s.boundary_length, 1.0);
+    EXPECT_NEAR(s.grid_error_bound, s.boundary_length * std::hypot(3.0 / n, 3.0 / n), 1e-12);
+    EXPECT_LE(std::fabs(s.caught_area - s.exact_area), s.grid_error_bound)
+        << n << ": grid " << s.caught_area << ", exact " << s.exact_area;
+  }
+}
+
+TEST(ExactBasin, ContainsTheSeparatrixRegionAndLiesInTheWindow) {
+  const Model m(kParams, Preset::kPaper);
+  const Controller c = Pd(1.5, 0.05);
+  const ExactBasinSummary e = ExactBasin(m, c, W1Grid(10));
+  ASSERT_TRUE(e.closed) << e.message;
+  EXPECT_EQ(e.saddles.size(), 2u);
+  EXPECT_GT(e.area, TraceSeparatrix(m, c.gains).area);  // damping catches more than k2 = 0
+  EXPECT_LT(e.area, 9.0);
+}
+
+TEST(ExactBasin, OnFlatGroundTheHalvesAlphaBelowAndAboveZeroAreEqual) {
+  // The flat reduced flow is odd under (alpha, alpha') -> (-alpha, -alpha'), so is its basin: the
+  // windows alpha < 0 and alpha > 0 hold equal areas, which add up to the whole window's.
+  const Model m(kParams, Preset::kPaper);
+  const Controller c = Pd(1.5, 0.05);
+  BasinOptions o = W1Grid(10);
+  const ExactBasinSummary whole = ExactBasin(m, c, o);
+  o.alpha_hi = 0.0;
+  const ExactBasinSummary left = ExactBasin(m, c, o);
+  o.alpha_lo = 0.0;
+  o.alpha_hi = 1.5;
+  const ExactBasinSummary right = ExactBasin(m, c, o);
+  ASSERT_TRUE(whole.closed && left.closed && right.closed)
+      << whole.message << " / " << left.message << " / " << right.message;
+  EXPECT_NEAR(left.area, right.area, 1e-6);
+  EXPECT_NEAR(left.area + right.area, whole.area, 1e-6);
+}
+
+TEST(ExactBasin, OnAnInclineOnlyTheLowerSaddleBoundsAndTheGridAgreesWithinLTimesH) {
+  // At eps = 0.2 the higher saddle's inward branch crosses over the lower saddle and falls: only
+  // the lower saddle's stable manifold bounds the basin.
+  const Model m(kParams, Preset::kPaper, Incline{0.2});
+  const Controller c = Pd(1.5, 0.05);
+  const ExactBasinSummary e = ExactBasin(m, c, W1Grid(10));
+  ASSERT_TRUE(e.closed) << e.message;
+  ASSERT_EQ(e.saddles.size(), 1u);
+  EXPECT_LT(e.saddles[0], 0.0);
+  const BasinSummary s = Basin(m, c, W1Grid(200));
+  ASSERT_TRUE(s.exact) << s.exact_message;
+  EXPECT_LE(std::fabs(s.caught_area - s.exact_area), s.grid_error_bound)
+      << "grid " << s.caught_area << ", exact " << s.exact_area;
+}
+
+TEST(ExactBasin, PidAndUndampedFlowsAreRefusedWithTheReason) {
+  const Model m(kParams, Preset::kPaper);
+  const ExactBasinSummary pid = ExactBasin(m, testing::Pid(1.5, 0.2, 0.05), W1Grid(10));
+  EXPECT_FALSE(pid.closed);
+  EXPECT_THAT(pid.message, ::testing::HasSubstr("3-D"));
+  const ExactBasinSummary undamped = ExactBasin(m, Pd(1.5, 0.0), W1Grid(10));
+  EXPECT_FALSE(undamped.closed);
+  EXPECT_THAT(undamped.message, ::testing::HasSubstr("k2 <= 0"));
+  BasinOptions o = W1Grid(4);
+  o.fate.tau_end = 5.0;
+  const BasinSummary s = Basin(m, testing::Pid(1.5, 0.2, 0.05), o);
+  EXPECT_FALSE(s.exact);
+  EXPECT_EQ(s.exact_message, pid.message);
+}
+
 TEST(Basin, BadGridNamesTheOption) {
   BasinOptions o;
   o.alpha_points = 0;

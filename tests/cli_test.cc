@@ -236,10 +236,13 @@ TEST(CliBasin, JsonReportsTheCaughtFraction) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["trajectories"].get<int>(), 120);
-  for (const char* key : {"caught_fraction", "caught_area", "separatrix_area", "rhs_evaluations"}) {
+  for (const char* key : {"caught_fraction", "caught_area", "separatrix_area", "rhs_evaluations",
+                          "exact", "exact_area", "boundary_length", "grid_error_bound"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_GT(j["caught_fraction"].get<double>(), 0.0);
+  ASSERT_TRUE(j["exact"].get<bool>()) << j["exact_message"];
+  EXPECT_GT(j["exact_area"].get<double>(), j["separatrix_area"].get<double>());
 }
 
 TEST(CliSweep, JsonRowsAndExactFold) {

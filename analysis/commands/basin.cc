@@ -57,6 +57,13 @@ int RunBasin(const BasinArgs& a) {
   std::printf("wip basin: %s\n  caught fraction %.6f, caught area %.6f, separatrix area %.6f, "
               "%ld rhs evaluations\n", s.message.c_str(), s.caught_fraction, s.caught_area,
               s.separatrix_area, s.rhs_evaluations);
+  if (s.exact) {
+    std::printf("  exact basin area %.6f (grid differs by %.6f; bound L h = %.6f, boundary length "
+                "L %.6f in the window)\n", s.exact_area, s.caught_area - s.exact_area,
+                s.grid_error_bound, s.boundary_length);
+  } else {
+    std::printf("  no exact basin area: %s\n", s.exact_message.c_str());
+  }
   return 0;
 }
 

@@ -115,6 +115,43 @@ double LevelSetSpeed(const Model& model, const Gains& gains, double level, doubl
   return w < 0 ? -1.0 : std::sqrt(w);
 }
 
+StableBranch TraceStableBranch(const Model& model, const Controller& controller, double saddle,
+                               const std::array<double, 2>& direction,
+                               const std::array<double, 2>& escape, double tau_max,
+                               const SeparatrixOptions& o) {
+  o.Validate();
+  // Backward in time: x(tau) = alpha(-tau) solves the reduced equation with k2 -> -k2, because the
+  // equation is even in alpha' but for the k2 alpha' of h (ERRATA.md 2.3); its x' = -alpha'.
+  Controller reversed = controller;
+  reversed.gains.k2 = -controller.gains.k2;
+  reversed.wheel_speed_limit.reset();
+  State start;
+  start.alpha = saddle + o.manifold_offset * direction[0];
+  start.alpha_dot = -o.manifold_offset * direction[1];
+  SimulateOptions so;
+  so.method = Method::kRk78;
+  so.equations = Equations::kReduced;
+  so.rtol = o.rtol;
+  so.atol = o.atol;
+  so.detect_fall = false;  // the escape interval's ends stop it instead
+  so.thresholds = {{kAlpha, escape[0], -1, true}, {kAlpha, escape[1], +1, true}};
+  so.tau_end = tau_max;
+  so.target_alpha = saddle;
+  so.caught_radius = 1e-300;
+  // Traced once for the escape time, then sampled on a grid that ends there (bounded memory).
+  const SimulateSummary first = Simulate(model, reversed, start, so);
+  StableBranch b;
+  b.escaped = first.termination == Termination::kThreshold;
+  b.tau = first.tau_final;
+  so.tau_end = std::max(first.tau_final, 1e-3);
+  so.dt_out = std::min(o.sample_spacing, so.tau_end / 4);
+  const SimulateSummary traced = Simulate(model, reversed, start, so);
+  b.points.push_back({saddle, 0.0});
+  for (const Sample& p : traced.trajectory) b.points.push_back({p.state.alpha, -p.state.alpha_dot});
+  b.points.push_back({traced.final.alpha, -traced.final.alpha_dot});
+  return b;
+}
+
 SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
                                   const SeparatrixOptions& o) {
   o.Validate();

@@ -124,6 +124,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
           if (o.metric == MapMetric::kBasinArea) {
             BasinOptions bo = o.basin;
             bo.threads = 1;  // the map is already parallel
+            bo.exact = false;  // the grid's area is the metric
             const BasinSummary b = Basin(m, c, bo);
             s.basin_area[iy * nx + ix] = b.caught_area;
             evaluations[iy] += b.rhs_evaluations;

@@ -387,6 +387,7 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
     bo.alpha_lo = bo.alpha_dot_lo = -2.0;
     bo.alpha_hi = bo.alpha_dot_hi = 2.0;
     bo.fate.tau_end = 200.0;
+    bo.exact = false;  // the grid's area is reported
     if (c.gains.k2 > 0) s.basin_caught_area = wip::Basin(model, c, bo).caught_area;
   }
   s.message = s.feasible

@@ -2,6 +2,7 @@
 // integrated and classified caught / fell / undecided, in parallel on all cores.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct BasinOptions {
   double alpha_dot_lo = -1.5, alpha_dot_hi = 1.5;
   FateOptions fate;            // tau, tolerances, fall angle, catch ball (target set by Basin)
   int threads = 0;             // 0 = all cores; the result does not depend on it
+  bool exact = true;           // also trace the exact boundary (ExactBasin) where it applies
   void Validate() const;
 };
 
@@ -30,11 +32,34 @@ struct BasinSummary {
   double caught_fraction = 0.0;
   double caught_area = 0.0;        // caught cells times the cell area
   double separatrix_area = 0.0;    // area inside the k2 = 0 separatrix (0 when there is none)
+  // The exact basin in the window (ExactBasin) where it applies: its area, the length L of its
+  // boundary inside the window and the grid's resolution L h (h the cell diagonal), which bounds
+  // |caught_area - exact_area|; exact_message says why not where it does not apply.
+  bool exact = false;
+  double exact_area = 0.0;
+  double boundary_length = 0.0;
+  double grid_error_bound = 0.0;
+  std::string exact_message;
   double target_alpha = 0.0;
   long rhs_evaluations = 0;
   std::string message;
   Fate at(int row, int column) const { return fates[row * alphas.size() + column]; }
 };
+
+// The upright's basin of the reduced PD flow (k3 = 0, k2 > 0, straight rigid path) inside the
+// window of `options`, exactly: its boundary is the stable manifolds of the saddles beside the
+// target, traced backward in time (TraceStableBranch) and closed with the window's edges; the area
+// is 1/2 of the integral of (alpha dalpha' - alpha' dalpha) round it (Green's theorem).
+struct ExactBasinSummary {
+  bool closed = false;      // the region was closed: area and length hold; else message says why
+  double area = 0.0;
+  double length = 0.0;      // of the manifold arcs inside the window
+  std::vector<double> saddles;
+  std::vector<std::vector<std::array<double, 2>>> arcs;  // inside the window, basin on the left
+  std::string message;
+};
+ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
+                             const BasinOptions& options);
 
 BasinSummary Basin(const Model& model, const Controller& controller, const BasinOptions& options,
                    const ProgressCallback& progress = {});

@@ -73,6 +73,19 @@ struct SeparatrixSummary {
 SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains,
                                   const SeparatrixOptions& options = {});
 
+// A branch of the stable manifold of a saddle (alpha_s, 0) of the damped PD flow (k3 = 0), traced
+// backward in time from alpha_s + offset * direction (direction: a unit stable eigenvector, either
+// sign) until alpha leaves the interval (escape[0], escape[1]) or tau_max has passed.
+struct StableBranch {
+  std::vector<std::array<double, 2>> points;  // (alpha, alpha') from the saddle outward
+  bool escaped = false;                       // alpha left the escape interval
+  double tau = 0.0;                           // the backward time traced
+};
+StableBranch TraceStableBranch(const Model& model, const Controller& controller, double saddle,
+                               const std::array<double, 2>& direction,
+                               const std::array<double, 2>& escape, double tau_max,
+                               const SeparatrixOptions& options = {});
+
 // alpha'(alpha) >= 0 on the level E = level, or -1 where the level is not reached.
 double LevelSetSpeed(const Model& model, const Gains& gains, double level, double alpha);
 
