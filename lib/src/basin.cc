@@ -260,9 +260,13 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
   for (int i = 0; i < n; ++i) {
     if (std::fabs(eqs[i].alpha - target) < 1e-6) ti = i;
   }
-  if (ti < 0 || (eqs[ti].type != EquilibriumType::kStableFocus &&
-                 eqs[ti].type != EquilibriumType::kStableNode)) {
-    s.message = "the target equilibrium is not a stable focus or node: there is no basin to trace";
+  if (ti < 0) {
+    s.message = fmt::format("the target alpha = {:.6g} is not among the equilibria within the fall angle", target);
+    return s;
+  }
+  if (eqs[ti].type != EquilibriumType::kStableFocus && eqs[ti].type != EquilibriumType::kStableNode) {
+    s.message = fmt::format("the target (the equilibrium nearest alpha = 0, at {:.6g}) is a {}, not a "
+                            "stable focus or node: there is no basin to trace", target, ToString(eqs[ti].type));
     return s;
   }
   if (ti >= 2 || ti + 2 < n) {
@@ -280,7 +284,7 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
     if (i < 0 || i >= n) {
       if (!(Potential(model, controller.gains, edge) > e_max)) {
         s.message = fmt::format("no saddle at alpha {} the target within the fall angle, and states of "
-                                "the window reach the fall angle there: the grid's region is cut by it",
+                                "the window can reach the fall angle there: the grid's region may be cut by it",
                                 side == 0 ? "below" : "above");
         return s;
       }
