@@ -323,7 +323,8 @@ json ToJson(const PidConditions& c) {
 // `wip map --json`: the points, the stable fraction and the traced boundary.
 json ToJson(const MapSummary& s) {
   return {{"points", s.spectral_abscissa.size()}, {"stable_fraction", s.stable_fraction},
-          {"rhs_evaluations", s.rhs_evaluations}, {"boundary", s.boundary}};
+          {"rhs_evaluations", s.rhs_evaluations}, {"basin_exact_points", s.basin_exact_points},
+          {"boundary", s.boundary}};
 }
 
 // `wip tune --json`: the tuned gains, their objective and the paper's, the status.

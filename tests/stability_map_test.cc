@@ -75,6 +75,29 @@ TEST(StabilityMap, DefaultsAreTheK2K3PlaneWithACoarseBasinPerPoint) {
   EXPECT_EQ(o.basin.fate.tau_end, 100.0);
 }
 
+TEST(StabilityMap, OnFlatGroundWithPdTheBasinAreaIsTheExactBasinsWithinLTimesHOfAGrid) {
+  const Model m(kParams, Preset::kPaper);
+  Controller pd;
+  pd.gains = {1.5, 0.05, 0.0, 0.0};
+  MapOptions o;
+  o.x = {Parameter::kK1, 1.3, 2.0, 3};
+  o.y = {Parameter::kK2, 0.05, 0.3, 3};
+  o.metric = MapMetric::kBasinArea;
+  const MapSummary s = StabilityMap(m, pd, o);
+  EXPECT_EQ(s.basin_exact_points, 9);
+  for (size_t k : {size_t{0}, size_t{8}}) {  // two sampled points against a 100 x 100 grid
+    Controller c = pd;
+    c.gains.k1 = s.xs[k % 3];
+    c.gains.k2 = s.ys[k / 3];
+    BasinOptions bo = o.basin;
+    bo.alpha_points = bo.alpha_dot_points = 100;
+    const BasinSummary b = Basin(m, c, bo);
+    ASSERT_TRUE(b.exact) << b.exact_message;
+    EXPECT_EQ(s.basin_area[k], b.exact_area);
+    EXPECT_LE(std::fabs(b.caught_area - b.exact_area), b.grid_error_bound) << k;
+  }
+}
+
 TEST(StabilityMap, AxisSpecsAreValidated) {
   const MapAxis a = ParseMapAxis("x", "k1:0.5:3:11");
   EXPECT_EQ(a.parameter, Parameter::kK1);

@@ -111,7 +111,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   s.spectral_abscissa.assign(nx * ny, NAN);
   s.hurwitz.assign(nx * ny, 0);
   if (o.metric == MapMetric::kBasinArea) s.basin_area.assign(nx * ny, 0.0);
-  std::vector<long> evaluations(ny, 0);
+  std::vector<long> evaluations(ny, 0), exact_points(ny, 0);
   ParallelFor(
       ny, o.threads,
       [&](size_t iy) {
@@ -124,10 +124,17 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
           if (o.metric == MapMetric::kBasinArea) {
             BasinOptions bo = o.basin;
             bo.threads = 1;  // the map is already parallel
-            bo.exact = false;  // the grid's area is the metric
-            const BasinSummary b = Basin(m, c, bo);
-            s.basin_area[iy * nx + ix] = b.caught_area;
-            evaluations[iy] += b.rhs_evaluations;
+            bo.exact = false;
+            // The exact basin where it applies (PD, k2 > 0, straight rigid ground), else the grid.
+            const ExactBasinSummary e = ExactBasin(m, c, bo);
+            if (e.closed) {
+              s.basin_area[iy * nx + ix] = e.area;
+              ++exact_points[iy];
+            } else {
+              const BasinSummary b = Basin(m, c, bo);
+              s.basin_area[iy * nx + ix] = b.caught_area;
+              evaluations[iy] += b.rhs_evaluations;
+            }
           }
         }
       },
@@ -137,6 +144,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   for (int h : s.hurwitz) stable += h;
   s.stable_fraction = static_cast<double>(stable) / static_cast<double>(s.hurwitz.size());
   for (long e : evaluations) s.rhs_evaluations += e;
+  for (long e : exact_points) s.basin_exact_points += e;
   if (o.trace_boundary) {
     auto abscissa = [&](double xv, double yv) { return Evaluate(model, controller, o, xv, yv).abscissa; };
     auto crossing = [&](auto f, double a, double b, double fa, double fb) {
@@ -166,6 +174,10 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   s.message = fmt::format("{}x{} map of {} over ({}, {}): stable fraction {:.4f}, {} boundary "
                           "points", nx, ny, ToString(o.metric), ToString(o.x.parameter),
                           ToString(o.y.parameter), s.stable_fraction, s.boundary.size());
+  if (o.metric == MapMetric::kBasinArea) {
+    s.message += fmt::format(", basin area exact at {} of {} points (the grid's elsewhere)",
+                             s.basin_exact_points, nx * ny);
+  }
   return s;
 }
 

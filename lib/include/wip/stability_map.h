@@ -57,6 +57,8 @@ struct MapSummary {
   std::vector<double> spectral_abscissa;  // row-major: [iy * xs.size() + ix]
   std::vector<int> hurwitz;               // Routh-Hurwitz verdict of the characteristic polynomial
   std::vector<double> basin_area;         // kBasinArea only
+  long basin_exact_points = 0;            // of them, the points whose area is ExactBasin's (the
+                                          // rest are the grid's caught area)
   double stable_fraction = 0.0;
   long rhs_evaluations = 0;
   std::vector<std::array<double, 2>> boundary;  // (x, y) points with spectral abscissa = 0
