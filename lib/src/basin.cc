@@ -189,8 +189,11 @@ bool StableCurve(const Model& m, const Controller& c, double saddle, double targ
   const double sign = target > saddle ? 1.0 : -1.0;
   const double norm = std::hypot(1.0, lambda_s);
   const Point t{sign / norm, sign * lambda_s / norm};
-  const StableBranch ahead = TraceStableBranch(m, c, saddle, t, escape, tau_max);
-  const StableBranch behind = TraceStableBranch(m, c, saddle, {-t[0], -t[1]}, escape, tau_max);
+  SeparatrixOptions so;  // rtol 1e-10: the area moves by < 1e-8, the chords' error is ~1e-6
+  so.rtol = 1e-10;
+  so.atol = 1e-12;
+  const StableBranch ahead = TraceStableBranch(m, c, saddle, t, escape, tau_max, so);
+  const StableBranch behind = TraceStableBranch(m, c, saddle, {-t[0], -t[1]}, escape, tau_max, so);
   if (!ahead.escaped || !behind.escaped) return false;
   curve->assign(behind.points.rbegin(), behind.points.rend());
   curve->insert(curve->end(), ahead.points.begin() + 1, ahead.points.end());

@@ -129,7 +129,7 @@ StableBranch TraceStableBranch(const Model& model, const Controller& controller,
   start.alpha = saddle + o.manifold_offset * direction[0];
   start.alpha_dot = -o.manifold_offset * direction[1];
   SimulateOptions so;
-  so.method = Method::kRk78;
+  so.method = Method::kDopri5;  // dense output: the samples cost no extra steps
   so.equations = Equations::kReduced;
   so.rtol = o.rtol;
   so.atol = o.atol;
