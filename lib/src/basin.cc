@@ -189,9 +189,13 @@ bool StableCurve(const Model& m, const Controller& c, double saddle, double targ
   const double sign = target > saddle ? 1.0 : -1.0;
   const double norm = std::hypot(1.0, lambda_s);
   const Point t{sign / norm, sign * lambda_s / norm};
-  SeparatrixOptions so;  // rtol 1e-10: the area moves by < 1e-8, the chords' error is ~1e-6
+  // rtol 1e-10 moves the area by < 1e-8; the chords between samples cut off ~ L kappa ds^2 / 12,
+  // 1e-6 at the samples' default spacing 2e-3, 3e-7 at 1e-3 (measured: quadratic in the spacing;
+  // 5e-4 costs a 10 x 10 map 3x more).
+  SeparatrixOptions so;
   so.rtol = 1e-10;
   so.atol = 1e-12;
+  so.sample_spacing = 1e-3;
   const StableBranch ahead = TraceStableBranch(m, c, saddle, t, escape, tau_max, so);
   const StableBranch behind = TraceStableBranch(m, c, saddle, {-t[0], -t[1]}, escape, tau_max, so);
   if (!ahead.escaped || !behind.escaped) return false;
