@@ -1,5 +1,6 @@
 // equilibria (FindEquilibria, and the slip branches and blocked wheel on soft ground), separatrix
 // (TraceSeparatrix), basin (Basin) and sweep (Sweep): the CLI's JSON fields, grids as NumPy arrays.
+#include <cmath>
 #include <fmt/format.h>
 
 #include "bindings.h"
@@ -173,6 +174,12 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   d["caught_fraction"] = s.caught_fraction;
   d["caught_area"] = s.caught_area;
   d["separatrix_area"] = s.separatrix_area;
+  // The exact basin (NaN, the CLI's null, where it does not apply; exact_message says why).
+  d["exact"] = s.exact;
+  d["exact_area"] = s.exact ? s.exact_area : NAN;
+  d["boundary_length"] = s.exact ? s.boundary_length : NAN;
+  d["grid_error_bound"] = s.exact ? s.grid_error_bound : NAN;
+  d["exact_message"] = s.exact_message;
   d["target_alpha"] = s.target_alpha;
   d["rhs_evaluations"] = s.rhs_evaluations;
   d["message"] = s.message;
@@ -271,7 +278,8 @@ void BindPhase(py::module_& m) {
       .def_readwrite("alpha_dot_lo", &BasinOptions::alpha_dot_lo)
       .def_readwrite("alpha_dot_hi", &BasinOptions::alpha_dot_hi)
       .def_readwrite("fate", &BasinOptions::fate)
-      .def_readwrite("threads", &BasinOptions::threads);
+      .def_readwrite("threads", &BasinOptions::threads)
+      .def_readwrite("exact", &BasinOptions::exact);
   py::class_<SweepOptions>(m, "SweepOptions", "wip::SweepOptions, the library's defaults")
       .def(py::init<>())
       .def_readwrite("parameter", &SweepOptions::parameter)

@@ -78,6 +78,7 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
   d["points"] = s.spectral_abscissa.size();
   d["stable_fraction"] = s.stable_fraction;
   d["rhs_evaluations"] = s.rhs_evaluations;
+  d["basin_exact_points"] = s.basin_exact_points;
   d["x"] = AxisDict(o.x);
   d["y"] = AxisDict(o.y);
   d["metric"] = std::string(ToString(o.metric));

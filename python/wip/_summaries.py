@@ -90,6 +90,11 @@ class BasinSummary(Record):
     caught_fraction: float
     caught_area: float
     separatrix_area: float
+    exact: bool               # the exact basin (stable manifolds, Green's theorem) applies
+    exact_area: float         # NaN where it does not (exact_message says why)
+    boundary_length: float    # L inside the window; NaN where not exact
+    grid_error_bound: float   # L h, h the cell diagonal: bounds |caught_area - exact_area|
+    exact_message: str
     target_alpha: float
     rhs_evaluations: int
     message: str
@@ -137,6 +142,7 @@ class MapSummary(Record):
     points: int
     stable_fraction: float
     rhs_evaluations: int
+    basin_exact_points: int   # basin_area points that are the exact basin's (the rest the grid's)
     x: Record
     y: Record
     metric: str

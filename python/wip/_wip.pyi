@@ -274,6 +274,7 @@ class BasinOptions:
     alpha_dot_hi: float
     fate: FateOptions
     threads: int
+    exact: bool
 
 class SweepOptions:
     parameter: Parameter
