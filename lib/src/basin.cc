@@ -404,7 +404,12 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
     if (sep.found()) s.separatrix_area = sep.area;
   }
   if (options.exact) {
-    const ExactBasinSummary e = ExactBasin(model, controller, options);
+    ExactBasinSummary e;
+    try {  // the grid stands whatever befalls the boundary's tracing
+      e = ExactBasin(model, controller, options);
+    } catch (const std::exception& x) {
+      e.message = fmt::format("the exact basin failed: {}", x.what());
+    }
     s.exact = e.closed;
     s.exact_message = e.message;
     if (e.closed) {

@@ -144,7 +144,8 @@ StableBranch TraceStableBranch(const Model& model, const Controller& controller,
   b.escaped = first.termination == Termination::kThreshold;
   b.tau = first.tau_final;
   so.tau_end = std::max(first.tau_final, 1e-3);
-  so.dt_out = std::min(o.sample_spacing, so.tau_end / 4);
+  // At most 2e5 samples (a long trace on a side without a saddle is sampled more coarsely).
+  so.dt_out = std::max(std::min(o.sample_spacing, so.tau_end / 4), so.tau_end / 2e5);
   const SimulateSummary traced = Simulate(model, reversed, start, so);
   b.points.push_back({saddle, 0.0});
   for (const Sample& p : traced.trajectory) b.points.push_back({p.state.alpha, -p.state.alpha_dot});
