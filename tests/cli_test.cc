@@ -245,6 +245,16 @@ TEST(CliBasin, JsonReportsTheCaughtFraction) {
   EXPECT_GT(j["exact_area"].get<double>(), j["separatrix_area"].get<double>());
 }
 
+TEST(CliBasin, JsonSaysWhyThereIsNoExactAreaForPid) {
+  const auto r = RunCli("basin --k3 0.05 --grid 4x4 --tau 5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["exact"].get<bool>());
+  EXPECT_TRUE(j["exact_area"].is_null());
+  EXPECT_TRUE(j["grid_error_bound"].is_null());
+  EXPECT_THAT(j["exact_message"].get<std::string>(), HasSubstr("3-D"));
+}
+
 TEST(CliSweep, JsonRowsAndExactFold) {
   const auto r = RunCli("sweep --param eps --from 0 --to 0.3 --steps 7 --model physical-l "
                         "--quantity area --json");
