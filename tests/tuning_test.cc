@@ -5,7 +5,9 @@
 #include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
+#include "wip/basin.h"
 #include "wip/linearize.h"
+#include "wip/separatrix.h"
 
 namespace wip {
 namespace {
@@ -34,6 +36,24 @@ TEST(Tune, DecayReachesTheCriticalDampingOptimum) {
   ASSERT_FALSE(s.history.empty());
   EXPECT_EQ(s.history.front().phase, TunePhase::kGlobal);
   EXPECT_EQ(s.history.back().phase, TunePhase::kLocal);  // COBYLA polishes ISRES's best
+}
+
+TEST(Tune, TheBasinObjectiveOfAPdControllerIsTheExactDampedBasin) {
+  // k3 = 0: the planar flow, whose basin ExactBasin closes; with k3 != 0 the k2 = 0 separatrix.
+  const Model m(kParams, Preset::kPaper);
+  TuneOptions o;
+  o.objective = TuneObjective::kBasin;
+  o.bounds = {{Parameter::kK2, 0.02, 0.5}};
+  o.global_evaluations = 20;
+  o.local_evaluations = 10;
+  const TuneSummary s = Tune(m, Pd(1.5, 0.05), o);
+  ASSERT_TRUE(s.feasible);
+  Controller best = Pd(1.5, 0.05);
+  best.gains = s.gains;
+  EXPECT_NEAR(s.objective, ExactBasin(m, best, BasinOptions{}).area, 1e-12);
+  EXPECT_GT(s.objective, ExactBasin(m, Pd(1.5, 0.05), BasinOptions{}).area);  // more damping, more caught
+  // The paper's gains are PID (k3 = 0.05): their objective is the k2 = 0 separatrix's area.
+  EXPECT_NEAR(s.paper_objective, TraceSeparatrix(m, kPaperPidGains).area, 1e-12);
 }
 
 TEST(Tune, IsReproducibleWithASeed) {

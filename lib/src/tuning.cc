@@ -133,9 +133,16 @@ std::array<double, 2> Ise(const Model& m, const Controller& c, const TuneOptions
   return {total, constraint};
 }
 
+// The basin objective: where the flow is planar (PD, k3 = 0, k2 > 0) the true damped basin's area
+// in the basin window (ExactBasin); else, and where that basin does not close, the k2 = 0
+// separatrix's area (with k3 != 0 the flow is 3-D, issue 14 item 3).
 std::array<double, 2> Basin(const Model& m, const Controller& c, const TuneOptions& o) {
   const Linearization l = Linearize(m, c);
   const double constraint = l.found ? l.spectral_abscissa + o.hurwitz_margin : kInfeasible;
+  if (!c.is_pid() && c.gains.k2 > 0.0) {
+    const ExactBasinSummary e = ExactBasin(m, c, BasinOptions{});
+    if (e.closed) return {-e.area, constraint};
+  }
   const SeparatrixSummary s = TraceSeparatrix(m, c.gains);
   return {s.found() ? -s.area : 0.0, constraint};
 }

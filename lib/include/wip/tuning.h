@@ -20,7 +20,9 @@ namespace wip {
 
 enum class TuneObjective {
   kDecay,   // minimise the spectral abscissa, subject to a damping-ratio floor
-  kBasin,   // maximise the area inside the k2 = 0 separatrix (checked at the optimum by a basin)
+  kBasin,   // maximise the basin: PD with k2 > 0, the exact damped basin's area in the default
+            // basin window (ExactBasin); else the area inside the k2 = 0 separatrix (checked at
+            // the optimum by a basin grid)
   kIse,     // minimise sum of int alpha^2 dtau from a set of initial tilts, within the limits
   kRobust,  // minimise the worst case of kDecay (or kIse) over ranges of zeta, rho, eps
 };
