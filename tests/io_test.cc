@@ -1,21 +1,111 @@
 #include "wip/io.h"
 
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 #include <sstream>
+
+#include <gmock/gmock.h>
 
 #include "test_utilities/matchers.h"
 
 namespace wip {
 namespace {
 
-TEST(CsvTable, NumbersRoundTripExactly) {
-  CsvTable t({"x", "y"}, {"provenance line"});
-  t.AddRow({0.1, 1.0 / 3.0});
+TEST(CsvTable, NumbersRoundTripExactlyInTheirShortestForm) {
+  CsvTable t({"x", "y", "z"}, {"provenance line"});
+  t.AddRow({0.1, 1.0 / 3.0, 5e-324});
   const std::string s = t.ToString();
-  EXPECT_EQ(s, "# provenance line\nx,y\n0.10000000000000001,0.33333333333333331\n");
-  EXPECT_EQ(std::stod("0.33333333333333331"), 1.0 / 3.0);
+  EXPECT_EQ(s, "# provenance line\nx,y,z\n0.1,0.3333333333333333,5e-324\n");
+  EXPECT_EQ(std::stod("0.3333333333333333"), 1.0 / 3.0);
+  // Every double reads back as itself: random bit patterns, the extremes, and their neighbours.
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 100000; ++i) {
+    double v;
+    const std::uint64_t bits = rng();
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    ASSERT_EQ(std::strtod(FormatNumber(v).c_str(), nullptr), v) << FormatNumber(v);
+  }
+  for (double v : {DBL_MAX, -DBL_MAX, DBL_MIN, DBL_TRUE_MIN, std::nextafter(1.0, 2.0), 0.0, -0.0}) {
+    EXPECT_EQ(std::strtod(FormatNumber(v).c_str(), nullptr), v) << FormatNumber(v);
+  }
+}
+
+// The streamed table: the same text as CsvTable for the same rows, and nothing at the target
+// until Commit.
+TEST(TableWriter, StreamsTheSameCsvAsCsvTableAndAppearsOnlyOnCommit) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "wip_table_writer_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "t.csv").string();
+  CsvTable table({"a", "b"}, {"made by a test"});
+  {
+    TableWriter w(path, {"a", "b"}, {"made by a test"});
+    for (int i = 0; i < 1000; ++i) {
+      const std::vector<double> row = {i * 0.1, std::sqrt(i + 0.5)};
+      w.AddRow(row);
+      table.AddRow(row);
+    }
+    EXPECT_FALSE(fs::exists(path));
+    w.Commit();
+  }
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, table.ToString());
+  // A writer destroyed without Commit (an error, an interrupt) leaves no file and no temporary.
+  {
+    TableWriter w((dir / "lost.csv").string(), {"a"});
+    w.AddRow({1.0});
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  fs::remove_all(dir);
+}
+
+// NumPy's .npy format 1.0, read back by hand: the magic, a header that ends on a 64-byte boundary
+// naming the columns as '<f8' fields and the row count, then the rows' doubles bit for bit.
+TEST(TableWriter, WritesNpyAStructuredArrayOfTheColumnsBitForBit) {
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / "wip_table_writer_test.npy";
+  fs::remove(path);
+  EXPECT_EQ(TableWriter::FormatOf(path.string()), TableWriter::Format::kNpy);
+  EXPECT_EQ(TableWriter::FormatOf("x.csv"), TableWriter::Format::kCsv);
+  std::vector<std::array<double, 3>> rows;
+  {
+    TableWriter w(path.string(), {"tau", "alpha", "mode"});
+    for (int i = 0; i < 257; ++i) {
+      rows.push_back({i * 0.01, std::sin(i * 0.37), -1.0});
+      w.AddRow(rows.back().data());
+    }
+    w.Commit();
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GE(bytes.size(), 10u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+  const size_t header = static_cast<unsigned char>(bytes[8]) + 256 * static_cast<unsigned char>(bytes[9]);
+  EXPECT_EQ((10 + header) % 64, 0u);
+  const std::string dict = bytes.substr(10, header);
+  EXPECT_THAT(dict, ::testing::HasSubstr("'descr': [('tau', '<f8'), ('alpha', '<f8'), ('mode', '<f8'), ]"));
+  EXPECT_THAT(dict, ::testing::HasSubstr("'shape': (                 257,)"));
+  EXPECT_EQ(dict.back(), '\n');
+  ASSERT_EQ(bytes.size(), 10 + header + rows.size() * 3 * sizeof(double));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (size_t c = 0; c < 3; ++c) {
+      double v;
+      std::memcpy(&v, bytes.data() + 10 + header + (i * 3 + c) * sizeof(double), sizeof v);
+      ASSERT_EQ(v, rows[i][c]) << i << "," << c;
+    }
+  }
+  fs::remove(path);
 }
 
 TEST(CsvTable, RowWidthMustMatchTheHeader) {

@@ -134,7 +134,7 @@ TEST(Report, TheStudysRunSettingsReachTheReport) {
   const std::string rh = Read(dir / "pid-routh-hurwitz.csv");
   EXPECT_NE(rh.find("tau 100\n"), std::string::npos) << rh;
   EXPECT_EQ(std::count(rh.begin(), rh.end(), '\n'), 4) << rh;  // provenance, header, k3 0.05 and 0.45
-  EXPECT_NE(rh.find("\n1.5,0.20000000000000001,0.45000000000000001,"), std::string::npos) << rh;
+  EXPECT_NE(rh.find("\n1.5,0.2,0.45,"), std::string::npos) << rh;
   EXPECT_NE(Read(dir / "soft-cycle-summary.csv").find("noise 2 runs of 1e-5 kicks"), std::string::npos);
   EXPECT_EQ(Read(dir / "flat-trajectories.csv").find("\n10.0"), std::string::npos);  // no tau past 10
   EXPECT_NE(Read(dir / "flat-trajectories.csv").find("\n10,"), std::string::npos);

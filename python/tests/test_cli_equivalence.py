@@ -88,3 +88,28 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
                     gain_case)
     assert_same(model_echo, dict(m.to_dict(), gains=c.to_dict(), **{
         k: v for k, v in c.to_dict().items() if k in ("torque_limit", "wheel_speed_limit")}))
+
+
+def test_simulate_out_npy_is_read_by_numpy_and_equals_the_csv_and_the_python_trajectory(tmp_path):
+    """`wip simulate --out traj.npy` (the format follows the extension) is a structured array that
+    numpy.load reads directly; its columns equal the CSV's, bit for bit (the CSV's shortest
+    round-trip numbers), and the Python trajectory."""
+    import subprocess
+
+    import numpy as np
+
+    from conftest import cli_path
+
+    args = ["simulate", "--alpha0", "0.3", "--tau", "20", "--dt-out", "0.05"]
+    npy, csv = tmp_path / "traj.npy", tmp_path / "traj.csv"
+    for out in (npy, csv):
+        subprocess.run([cli_path(), *args, "--out", str(out)], check=True, capture_output=True)
+    a = np.load(npy)
+    assert a.dtype.names == ("tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode")
+    assert a.shape == (401,)
+    b = np.genfromtxt(csv, delimiter=",", names=True, skip_header=1)
+    for name in a.dtype.names:
+        assert np.array_equal(a[name], b[name]), name
+    py = wip.simulate(alpha0=0.3, tau=20.0, dt_out=0.05)
+    assert np.array_equal(a["tau"], py.tau)
+    assert np.array_equal(a["alpha"], py.states[:, 0])
