@@ -93,6 +93,18 @@ TEST(ContinuationOptions, RefusesBadInputNamingTheField) {
   o = Branch1(Parameter::kK1, 1.0, 2.0);
   o.rtol = 1e-3;
   EXPECT_EQ(field_of(o), "rtol");
+  o = Curve(ContinuationStart::kHopf, Parameter::kK3, 0.1, 1, Parameter::kNu, 0.1, 0.2);
+  EXPECT_EQ(field_of(o), "param2");  // nu enters no smooth curve
+  o = Branch1(Parameter::kNu, 0.1, 0.0);
+  o.start = ContinuationStart::kStickSlip;
+  EXPECT_EQ(field_of(o), "to");  // the friction margins divide by nu
+  EXPECT_THROW(Continue(Model(kParams, Preset::kPaper, Soft{0.1}), Gains{1.5, 0.2, 0.0, 0.0},
+                        [] {
+                          ContinuationOptions s = Branch1(Parameter::kNu, 0.1, 0.2);
+                          s.start = ContinuationStart::kStickSlip;
+                          return s;
+                        }()),
+               invalid_argument);  // k3 = 0: A enters nothing, the map's fixed points not isolated
   o = Branch1(Parameter::kK1, 1.0, 1.0);
   EXPECT_EQ(field_of(o), "to");
   o = Branch1(Parameter::kK3, -0.1, 0.5);
@@ -440,7 +452,11 @@ TEST(ContinuationCycles, SupercriticalCyclesAreStableAndMatchSimulation) {
   for (std::size_t i = 1; i <= 3; ++i) {
     const ContinuationPoint& p = b.points[i];
     EXPECT_NEAR(p.amplitude->alpha / PredictedAmplitude(m, g, h, p.parameter), 1.0, 0.01);
+    // The wheel's swing is of the body's order, the steady drift of beta' on the incline removed
+    // (the drift over a period is of order 1 whatever the amplitude).
+    EXPECT_LT(p.amplitude->beta_dot, 20.0 * p.amplitude->alpha) << "k3 = " << p.parameter;
   }
+  EXPECT_TRUE(b.points.front().stable);  // the Hopf point itself: supercritical
   // A point well past the Hopf point: the library's simulation from the cycle's section point
   // returns to it after one period, and from a point off the cycle it is attracted to it.
   const auto it = std::find_if(b.points.begin(), b.points.end(),

@@ -242,12 +242,9 @@ bool CloseRegion(const std::vector<Polyline>& arcs, const Window& w, double* are
   return true;
 }
 
-}  // namespace
-
-ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
-                             const BasinOptions& options) {
-  options.Validate();
-  controller.Validate();
+// The exact basin's construction; throws where the tracing fails.
+ExactBasinSummary TracedExactBasin(const Model& model, const Controller& controller,
+                                   const BasinOptions& options) {
   ExactBasinSummary s;
   s.message = WhyNotPlanar(model, controller);
   if (!s.message.empty()) return s;
@@ -364,6 +361,23 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
   return s;
 }
 
+}  // namespace
+
+// Never throws: the callers (a grid, a map point, a tuning objective) stand whatever befalls the
+// boundary's tracing, and the message says what did.
+ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
+                             const BasinOptions& options) {
+  options.Validate();  // bad input is refused, not folded into the message
+  controller.Validate();
+  try {
+    return TracedExactBasin(model, controller, options);
+  } catch (const std::exception& x) {
+    ExactBasinSummary e;
+    e.message = fmt::format("the exact basin failed: {}", x.what());
+    return e;
+  }
+}
+
 BasinSummary Basin(const Model& model, const Controller& controller, const BasinOptions& options,
                    const ProgressCallback& progress) {
   options.Validate();
@@ -404,12 +418,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
     if (sep.found()) s.separatrix_area = sep.area;
   }
   if (options.exact) {
-    ExactBasinSummary e;
-    try {  // the grid stands whatever befalls the boundary's tracing
-      e = ExactBasin(model, controller, options);
-    } catch (const std::exception& x) {
-      e.message = fmt::format("the exact basin failed: {}", x.what());
-    }
+    const ExactBasinSummary e = ExactBasin(model, controller, options);
     s.exact = e.closed;
     s.exact_message = e.message;
     if (e.closed) {

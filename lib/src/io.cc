@@ -267,6 +267,9 @@ std::string NpyHeader(const std::vector<std::string>& columns, long rows) {
   const size_t unpadded = 10 + dict.size() + 1;  // magic 6, version 2, length 2, dict, '\n'
   dict.append((64 - unpadded % 64) % 64, ' ');
   dict += '\n';
+  if (dict.size() > 65535) {  // format 1.0's header length is 16 bits
+    throw std::logic_error(fmt::format(".npy header of {} bytes exceeds format 1.0", dict.size()));
+  }
   std::string out = "\x93NUMPY";
   out += '\x01';
   out += '\x00';
@@ -304,6 +307,7 @@ TableWriter::TableWriter(const std::string& path, std::vector<std::string> colum
 TableWriter::~TableWriter() = default;
 
 void TableWriter::AddRow(const double* values) {
+  if (!impl_->file) throw std::logic_error("TableWriter::AddRow after Commit");
   ++rows_;
   const size_t n = columns_.size();
   if (impl_->format == Format::kNpy) {
@@ -337,6 +341,7 @@ void TableWriter::AddRow(const std::vector<double>& values) {
 }
 
 void TableWriter::Commit() {
+  if (!impl_->file) throw std::logic_error("TableWriter::Commit twice");
   if (impl_->format == Format::kNpy) {
     const std::string header = NpyHeader(columns_, rows_);
     if (static_cast<long>(header.size()) != impl_->header_bytes || std::fflush(impl_->file) != 0 ||

@@ -58,6 +58,7 @@ struct ExactBasinSummary {
   std::vector<std::vector<std::array<double, 2>>> arcs;  // inside the window, basin on the left
   std::string message;
 };
+// Never throws: a failure of the tracing is an unclosed region whose message says what failed.
 ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
                              const BasinOptions& options);
 

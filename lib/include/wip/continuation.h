@@ -91,7 +91,8 @@ struct ContinuationOptions {
   void Validate() const;
 };
 
-// Half the range of alpha and of beta' over one period of a cycle.
+// Half the range of alpha, and of beta' about its steady drift (beta'(T) t / T: on an incline the
+// wheel accelerates while the body wobbles), over one period of a cycle.
 struct CycleAmplitude {
   double alpha = 0.0, beta_dot = 0.0;
 };

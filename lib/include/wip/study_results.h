@@ -143,6 +143,7 @@ struct ContinuationRun {
 struct ContinuationSection {
   Preset preset = Preset::kPaper;
   std::array<double, 3> gains{};  // the PID section's (the study's, unscaled)
+  double k3_bound = 0.0;  // the Routh-Hurwitz bound k2 (k1 S - zeta/2 - 1) on flat ground
   double k1_from = 0.0, k1_to = 0.0;  // the k1 range of the two-parameter curves
   double fold_eps = 0.0;              // the fold curve starts on the k1 branch at this slope
   double hopf_eps = 0.0;              // the Hopf curve starts at this slope, heads for -hopf_eps

@@ -61,11 +61,18 @@ void ContinuationOptions::Validate() const {
                                                          "allowed only with start = fold or hopf",
                                                          ToString(start)));
   }
+  if (parameter == Parameter::kNu && (!(from > 0.0) || !(to > 0.0))) {
+    throw invalid_argument(from > 0.0 ? "to" : "from",
+                           fmt::format("nu range [{:g}, {:g}] reaches 0, where the stick-slip "
+                                       "cycle's friction margins divide by nu: allowed (0, 100]",
+                                       from, to));
+  }
   if (parameter2) {
+    RequireSmoothParameter("param2", *parameter2);
     if (*parameter2 == parameter) {
       throw invalid_argument("param2", fmt::format("param2 = {} equals param: allowed another of "
                                                    "{}", ToString(parameter),
-                                                   AllowedNames(kParameterNames)));
+                                                   AllowedNames(kSmoothParameterNames)));
     }
     RequireParameterValue(*parameter2, "from2", from2);
     RequireParameterValue(*parameter2, "to2", to2);

@@ -84,17 +84,14 @@ Orbit Shoot(const Setting& s, const Vec& z, double rtol) {
     y[n + i * n + i] = 1.0;  // Phi(0) = I
   }
   o.alpha_lo = o.alpha_hi = y[0];
-  const auto beta_ddot = [&](const V& v) {
-    return ReducedWheelAcceleration(sys.plain, v[0], v[1], n == 3 ? v[2] : 0.0);
-  };
-  // The extremes of alpha (where alpha' = 0) and of beta' (where beta'' = 0), located on the
-  // engine's interpolant.
+  // beta' at every step's end and three points inside it: its range about the steady drift
+  // beta'(T) t / T (nonzero on an incline, where the wheel accelerates while the body wobbles).
+  std::vector<std::pair<double, double>> wheel = {{0.0, 0.0}};
+  // The extremes of alpha (where alpha' = 0) located on the engine's interpolant.
   const auto observe = [&](double t0, const V& a, double t1, const V& b, auto& interpolate) {
     for (const V* v : {&a, &b}) {
       o.alpha_lo = std::min(o.alpha_lo, (*v)[0]);
       o.alpha_hi = std::max(o.alpha_hi, (*v)[0]);
-      o.beta_dot_lo = std::min(o.beta_dot_lo, (*v)[Sys::kSize - 1]);
-      o.beta_dot_hi = std::max(o.beta_dot_hi, (*v)[Sys::kSize - 1]);
     }
     const double g0 = a[1], g1 = b[1];
     if (g0 * g1 < 0.0) {
@@ -104,14 +101,13 @@ Orbit Shoot(const Setting& s, const Vec& z, double rtol) {
       o.alpha_lo = std::min(o.alpha_lo, at[0]);
       o.alpha_hi = std::max(o.alpha_hi, at[0]);
     }
-    const double h0 = beta_ddot(a), h1 = beta_ddot(b);
-    if (h0 * h1 < 0.0) {
-      const double t = LocateEvent<V>(beta_ddot, t0, t1, h0, h1, interpolate);
+    for (int k = 1; k <= 3; ++k) {
+      const double t = t0 + 0.25 * k * (t1 - t0);
       V at;
       interpolate(t, at);
-      o.beta_dot_lo = std::min(o.beta_dot_lo, at[Sys::kSize - 1]);
-      o.beta_dot_hi = std::max(o.beta_dot_hi, at[Sys::kSize - 1]);
+      wheel.emplace_back(t, at[Sys::kSize - 1]);
     }
+    wheel.emplace_back(t1, b[Sys::kSize - 1]);
     return false;
   };
   Rk78<V, Sys> stepper(1e-2 * rtol, rtol);
@@ -131,6 +127,13 @@ Orbit Shoot(const Setting& s, const Vec& z, double rtol) {
     o.velocity[r] = dy[r];
     o.sensitivity[r] = y[n + n * n + r];
     for (int c = 0; c < n; ++c) o.monodromy(r, c) = y[n + c * n + r];
+  }
+  const double drift = y[Sys::kSize - 1] / period;
+  o.beta_dot_lo = INFINITY;
+  o.beta_dot_hi = -INFINITY;
+  for (const auto& [t, w] : wheel) {
+    o.beta_dot_lo = std::min(o.beta_dot_lo, w - drift * t);
+    o.beta_dot_hi = std::max(o.beta_dot_hi, w - drift * t);
   }
   o.ok = true;
   return o;
@@ -317,7 +320,9 @@ Branch TraceCycles(const Setting& s, const ContinuationOptions& o, const Special
   for (const auto& e : hopf.point.eigenvalues) origin.multipliers.push_back(std::exp(e * *origin.period));
   origin.multipliers = SortedByModulus(Eigen::Map<const Eigen::VectorXcd>(
       origin.multipliers.data(), static_cast<Eigen::Index>(origin.multipliers.size())));
-  origin.stable = StableCycle(origin.multipliers);
+  // Amplitude 0: the multipliers e^{+-i omega T} are both 1, so the first Lyapunov coefficient
+  // decides, as for the small cycles beside it (supercritical: stable).
+  origin.stable = hopf.lyapunov_coefficient && *hopf.lyapunov_coefficient < 0.0;
   origin.special = SpecialKind::kHopf;
   b.points.push_back(origin);
   SpecialPoint born = hopf;

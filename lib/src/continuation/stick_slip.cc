@@ -486,6 +486,7 @@ struct Problem {
 };
 
 CurveSystem SystemOf(const std::shared_ptr<Problem>& pr) {
+  // The map is as smooth as its integration: the corrector's residual bound follows rtol.
   return {3, [pr](const Vec& z, Vec* f, Mat* j) {
             const StickSlipReturn& r = pr->At(z);
             if (!r.failure.empty()) {
@@ -496,7 +497,8 @@ CurveSystem SystemOf(const std::shared_ptr<Problem>& pr) {
             *f = r.x - z.head<3>();
             j->leftCols(3) = r.dx - Eigen::Matrix3d::Identity();
             j->col(3) = r.dp;
-          }};
+          },
+          100.0 * pr->rtol};
 }
 
 std::vector<TestFunction> Tests(const std::shared_ptr<Problem>& pr) {
@@ -536,7 +538,7 @@ Vec StartingPoint(Problem* pr, const Entry& e, double p) {
     if (pr->structure.empty()) pr->structure = r.modes;
     const Eigen::Vector3d dx = (r.dx - Eigen::Matrix3d::Identity()).fullPivLu().solve(-(r.x - x));
     x += dx;
-    if (dx.norm() <= 1e-12 * (1.0 + x.norm())) {
+    if (dx.norm() <= std::max(1e-12, pr->rtol) * (1.0 + x.norm())) {
       Vec z(4);
       z << x, p;
       return z;
@@ -605,6 +607,13 @@ std::string StructureName(const std::vector<int>& modes) {
 }  // namespace
 
 Branch StickSlipBranch(const Model& model, const Gains& gains, const ContinuationOptions& o) {
+  // The map's state carries the integral A; without integral action A enters nothing, the map's
+  // A column is that of the identity and its fixed points are not isolated.
+  if (gains.k3 == 0.0 && o.parameter != Parameter::kK3) {
+    throw invalid_argument("k3", "k3 = 0 with start = stick-slip: the return map of (alpha, "
+                                 "alpha', A) needs integral action: allowed k3 != 0 (the paper's "
+                                 "soft-ground PID)");
+  }
   Model m = model;
   Controller c = ControllerWith(gains);
   Apply(o.parameter, o.from, &m, &c);

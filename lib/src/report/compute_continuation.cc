@@ -50,6 +50,7 @@ ContinuationSection ComputeContinuation(const Study& study) {
   s.cycle_eps = kCycleEps;
   s.nu_to = kNuTo * study.nu_pid;
   const Model flat(params, s.preset);
+  s.k3_bound = PidStabilityConditions(flat, pid).k3_max;
   // k3 from the study's to 2 (or twice the study's): the exact Hopf bound k2 (k1 S - zeta/2 - 1)
   // of the paper's gains is 0.372.
   const double k3_lo = s.gains[2], k3_hi = 2.0 * std::max(1.0, s.gains[2]);
