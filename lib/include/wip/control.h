@@ -43,18 +43,23 @@ inline Controller ControllerWith(const Gains& gains) {
 #define WIP_ALWAYS_INLINE inline
 #endif
 
+// h clamped to [-limit, limit] (a NaN stays NaN); SIMD lanes have their own, found by
+// argument-dependent lookup (ensemble/simd.cc).
+template <typename T, typename S>
+WIP_ALWAYS_INLINE T Saturate(const T& h, const S& limit) {
+  if (h > limit) return T(limit);
+  if (h < -limit) return T(-limit);
+  return h;
+}
+
 // The control law of the paper's sections 4-6 (ERRATA row 46 for the integral term), written once:
 // h = h0 + k1 alpha + k2 alpha' + k3 A, saturated to |h| <= limit where `saturated`. S is the
 // scalar of the gains (double, or a GiNaC expression in the proofs), T that of the state.
 template <typename T, typename S>
 WIP_ALWAYS_INLINE T ControlLaw(const S& h0, const S& k1, const S& k2, const S& k3, bool saturated,
                                const S& limit, const T& alpha, const T& alpha_dot, const T& A) {
-  T h = h0 + k1 * alpha + k2 * alpha_dot + k3 * A;
-  if (saturated) {
-    if (h > limit) return T(limit);
-    if (h < -limit) return T(-limit);
-  }
-  return h;
+  const T h = h0 + k1 * alpha + k2 * alpha_dot + k3 * A;
+  return saturated ? Saturate(h, limit) : h;
 }
 
 template <typename T>

@@ -19,6 +19,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "../roots.h"
+#include "step_rule.h"
 
 // `flatten` inlines Odeint's stage computations together with the right-hand side into the step
 // loop; without it GCC keeps do_step_impl out of line once the right-hand side is inlined into
@@ -62,23 +63,29 @@ bool AllFinite(const V& x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
 }
 
-// Dormand-Prince 5(4) with first-same-as-last and its Hermite dense output.
+// Dormand-Prince 5(4) with first-same-as-last and its Hermite dense output: Odeint's tableau
+// (runge_kutta_dopri5) under the library's one step rule (step_rule.h), the rule the ensemble
+// engine applies lane by lane.
 template <typename V>
 class Dopri5 {
  public:
-  using Checker = odeint::default_error_checker<double, odeint::array_algebra,
-                                                odeint::default_operations>;
-  Dopri5(double atol, double rtol) : controlled_(Checker(atol, rtol)) {}
+  using Stepper = odeint::runge_kutta_dopri5<V>;
+  Dopri5(double atol, double rtol) : atol_(atol), rtol_(rtol) {}
 
   template <typename System>
   void Start(const System& sys, const V& x, double t) { sys(x, dxdt_, t); }
 
   // One attempt from (t, x) with step dt: true and (t_new, x_new) on success; dt is updated by the
-  // controller either way (shrunk on failure, the proposal for the next step on success).
+  // rule either way (shrunk on failure, the proposal for the next step on success).
   template <typename System>
   bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
-    t_new = t;
-    return controlled_.try_step(sys, x, dxdt_, t_new, x_new, dxdt_new_, dt) == odeint::success;
+    stepper_.do_step(sys, x, dxdt_, t, x_new, dxdt_new_, dt, x_err_);
+    const double error = RelativeError(x, dxdt_, x_err_, dt, atol_, rtol_);
+    const double tried = dt;
+    dt = NextStepSize(tried, error, Stepper::error_order_value, Stepper::stepper_order_value);
+    if (error > 1.0) return false;
+    t_new = t + tried;
+    return true;
   }
 
   // After an accepted step: remembers its ends for the interpolant and moves the derivative on.
@@ -91,27 +98,34 @@ class Dopri5 {
     dxdt_ = dxdt_new_;  // first-same-as-last: the new start derivative
   }
   // The state at t inside the last accepted step.
-  void Interpolate(double t, V& out) {
-    controlled_.stepper().calc_state(t, out, x0_, dxdt0_, t0_, x1_, dxdt_, t1_);
-  }
+  void Interpolate(double t, V& out) { stepper_.calc_state(t, out, x0_, dxdt0_, t0_, x1_, dxdt_, t1_); }
 
  private:
-  odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<V>> controlled_;
-  V dxdt_{}, dxdt_new_{}, dxdt0_{}, x0_{}, x1_{};
+  Stepper stepper_;
+  double atol_, rtol_;
+  V dxdt_{}, dxdt_new_{}, dxdt0_{}, x0_{}, x1_{}, x_err_{};
   double t0_ = 0.0, t1_ = 0.0;
 };
 
-// Fehlberg 7(8); inside a step the state is recomputed by one Fehlberg step of the needed length
-// from the step's start: as accurate as the step itself.
+// Fehlberg 7(8) (Odeint's runge_kutta_fehlberg78) under the same step rule; inside a step the
+// state is recomputed by one Fehlberg step of the needed length from the step's start: as accurate
+// as the step itself.
 template <typename V, typename System>
 class Rk78 {
  public:
-  using Checker = typename Dopri5<V>::Checker;
-  Rk78(double atol, double rtol) : controlled_(Checker(atol, rtol)) {}
+  using Stepper = odeint::runge_kutta_fehlberg78<V>;
+  Rk78(double atol, double rtol) : atol_(atol), rtol_(rtol) {}
   void Start(const System& sys, const V&, double) { sys_ = &sys; }
   bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
-    t_new = t;
-    return controlled_.try_step(sys, x, t_new, x_new, dt) == odeint::success;
+    V dxdt;
+    sys(x, dxdt, t);
+    stepper_.do_step(sys, x, dxdt, t, x_new, dt, x_err_);
+    const double error = RelativeError(x, dxdt, x_err_, dt, atol_, rtol_);
+    const double tried = dt;
+    dt = NextStepSize(tried, error, Stepper::error_order_value, Stepper::stepper_order_value);
+    if (error > 1.0) return false;
+    t_new = t + tried;
+    return true;
   }
   void Accept(double t0, const V& x0, double, const V&) {
     t0_ = t0;
@@ -120,10 +134,10 @@ class Rk78 {
   void Interpolate(double t, V& out) { plain_.do_step(*sys_, x0_, t0_, out, t - t0_); }
 
  private:
-  odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<V>> controlled_;
-  odeint::runge_kutta_fehlberg78<V> plain_;
+  Stepper stepper_, plain_;
+  double atol_, rtol_;
   const System* sys_ = nullptr;  // the system Integrate runs (set by Start)
-  V x0_{};
+  V x0_{}, x_err_{};
   double t0_ = 0.0;
 };
 
