@@ -43,6 +43,8 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Highway (Debian libhwy-dev): the ensemble engine's SIMD lanes, dispatched at run time.
+find_package(hwy REQUIRED)
 # GiNaC (Debian libginac-dev) has no CMake package: pkg-config finds it. Only the symbolic layer,
 # lib/src/symbolic/, includes its headers.
 find_package(PkgConfig REQUIRED)

@@ -268,7 +268,10 @@ json ToJson(const BasinSummary& s) {
           {"exact", s.exact}, {"exact_area", exact(s.exact_area)},
           {"boundary_length", exact(s.boundary_length)},
           {"grid_error_bound", exact(s.grid_error_bound)}, {"exact_message", s.exact_message},
-          {"target_alpha", s.target_alpha}, {"rhs_evaluations", s.rhs_evaluations}};
+          {"target_alpha", s.target_alpha}, {"rhs_evaluations", s.rhs_evaluations},
+          {"engine", ToString(s.engine)},
+          {"simd_target", s.engine == Engine::kSimd ? json(s.simd_target) : json(nullptr)},
+          {"lanes", s.lanes}};
 }
 
 // `wip sweep --json`: a row per value and the folds along the sweep.

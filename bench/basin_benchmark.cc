@@ -8,6 +8,7 @@
 
 #include "hand_loop.h"
 #include "wip/basin.h"
+#include "wip/ensemble.h"
 
 namespace {
 
@@ -21,20 +22,50 @@ wip::BasinOptions Options(int n, int threads) {
   return o;
 }
 
+// The engines and instruction sets the third argument picks: 0 the scalar engine (libm), then the
+// SIMD lanes on the machine's best instruction set, or forced to AVX-512, AVX2, SSE4 (the default
+// build reaches them all by run-time dispatch; a set the machine lacks is skipped).
+constexpr const char* kTargets[] = {"scalar", "best", "avx512", "avx2", "sse4"};
+
 void BM_LibraryBasin(benchmark::State& state) {
   const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
   wip::Controller c;
   c.gains = {1.5, 0.05, 0.0, 0.0};
-  const auto o = Options(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  auto o = Options(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  o.exact = false;  // the grid alone: the exact boundary is BM_ExactBasin
+  const int target = static_cast<int>(state.range(2));
+  o.engine = target == 0 ? wip::Engine::kScalar : wip::Engine::kSimd;
+  try {
+    wip::detail::SetEnsembleTarget(target >= 2 ? kTargets[target] : "");
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
   long caught = 0;
   for (auto _ : state) {
     const auto s = wip::Basin(m, c, o);
     caught = s.caught;
   }
+  wip::detail::SetEnsembleTarget("");
+  state.SetLabel(target == 0 ? "scalar" : std::string("simd ") + kTargets[target]);
   state.counters["caught"] = static_cast<double>(caught);
 }
-BENCHMARK(BM_LibraryBasin)->Args({50, 1})->Args({50, 2})->Args({200, 1})->Args({200, 2})
+BENCHMARK(BM_LibraryBasin)
+    ->ArgsProduct({{50, 200}, {1, 2}, {0, 1}})
+    ->Args({200, 1, 2})->Args({200, 1, 3})->Args({200, 1, 4})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// The exact damped basin's boundary (stable manifolds, Green's theorem) for the same window.
+void BM_ExactBasin(benchmark::State& state) {
+  const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
+  wip::Controller c;
+  c.gains = {1.5, 0.05, 0.0, 0.0};
+  const auto o = Options(200, 1);
+  double area = 0.0;
+  for (auto _ : state) area = wip::ExactBasin(m, c, o).area;
+  state.counters["area"] = area;
+}
+BENCHMARK(BM_ExactBasin)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 void BM_HandLoopBasin(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -25,6 +25,7 @@ add_library(wip
   src/routh_hurwitz.cc
   src/stability_map.cc
   src/tuning.cc
+  src/ensemble/simd.cc
   src/soft/model.cc
   src/soft/integrators.cc
   src/soft/equilibria.cc
@@ -85,12 +86,18 @@ endif()
 target_include_directories(wip PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# lib/src: the private headers (Highway's foreach_target re-includes ensemble/simd.cc by this path).
+target_include_directories(wip PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(wip PUBLIC cxx_std_17)
 target_compile_definitions(wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 # No public header includes Eigen, Ceres, Boost.Odeint, NLopt or GiNaC: they are private.
 target_link_libraries(wip
   PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus Boost::boost Ceres::ceres NLopt::nlopt Threads::Threads
-          PkgConfig::GINAC)
+          PkgConfig::GINAC hwy::hwy)
+# The ensemble engine is compiled once per instruction set (Highway's foreach_target) and keeps
+# a * b + c as two roundings on each, so that a lane takes the steps the scalar engine takes; the
+# note is GCC's remark that a vector argument's ABI changed in GCC 4.6 (all callers are inlined).
+set_source_files_properties(src/ensemble/simd.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -23,6 +23,7 @@ set(WIP_TESTS
   equilibria_test
   separatrix_test
   basin_test
+  ensemble_test
   sweep_test
   uneven_test
   routh_hurwitz_test

@@ -39,7 +39,7 @@ TEST(Tune, DecayReachesTheCriticalDampingOptimum) {
 }
 
 TEST(Tune, TheBasinObjectiveOfAPdControllerIsTheExactDampedBasin) {
-  // k3 = 0: the planar flow, whose basin ExactBasin closes; with k3 != 0 the k2 = 0 separatrix.
+  // k3 = 0: the planar flow, whose basin ExactBasin closes.
   const Model m(kParams, Preset::kPaper);
   TuneOptions o;
   o.objective = TuneObjective::kBasin;
@@ -52,8 +52,18 @@ TEST(Tune, TheBasinObjectiveOfAPdControllerIsTheExactDampedBasin) {
   best.gains = s.gains;
   EXPECT_NEAR(s.objective, ExactBasin(m, best, BasinOptions{}).area, 1e-12);
   EXPECT_GT(s.objective, ExactBasin(m, Pd(1.5, 0.05), BasinOptions{}).area);  // more damping, more caught
-  // The paper's gains are PID (k3 = 0.05): their objective is the k2 = 0 separatrix's area.
-  EXPECT_NEAR(s.paper_objective, TraceSeparatrix(m, kPaperPidGains).area, 1e-12);
+  // The paper's gains are PID (k3 = 0.05): the flow is 3-D and their objective is the caught area
+  // of a 40 x 40 grid of (alpha, alpha', A = 0) on the ensemble engine, cell by cell the scalar
+  // engine's up to boundary cells (at most 2 of 1600 here, each 9/1600 of area).
+  Controller paper;
+  paper.gains = kPaperPidGains;
+  BasinOptions grid;
+  grid.alpha_points = grid.alpha_dot_points = 40;
+  grid.exact = false;
+  grid.engine = Engine::kScalar;
+  const double cell = 9.0 / 1600;
+  EXPECT_NEAR(s.paper_objective, Basin(m, paper, grid).caught_area, 2 * cell + 1e-12);
+  EXPECT_GT(s.paper_objective, 100 * cell);
 }
 
 TEST(Tune, IsReproducibleWithASeed) {

@@ -9,6 +9,7 @@
 #include "common.h"
 #include "to_json.h"
 #include "wip/basin.h"
+#include "wip/ensemble.h"
 #include "wip/io.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
@@ -22,6 +23,7 @@ struct BasinArgs {
   std::string grid = fmt::format("{}x{}", options.alpha_points, options.alpha_dot_points);
   std::string alpha = fmt::format("{:g}:{:g}", options.alpha_lo, options.alpha_hi);
   std::string alpha_dot = fmt::format("{:g}:{:g}", options.alpha_dot_lo, options.alpha_dot_hi);
+  std::string engine{ToString(options.engine)};
 };
 
 // The fates of the grid: the --out table (one row a state), the JSON document (the summary) or
@@ -32,6 +34,7 @@ int RunBasin(const BasinArgs& a) {
   std::tie(o.alpha_points, o.alpha_dot_points) = ParseGrid("grid", a.grid, limits::kMaxAxisPoints);
   std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
   std::tie(o.alpha_dot_lo, o.alpha_dot_hi) = ParseRange("alpha_dot", a.alpha_dot);
+  o.engine = ValueIn(kEngineNames, "engine", a.engine);
   BasinSummary s;
   {
     ProgressBar bar("basin");
@@ -82,6 +85,9 @@ void RegisterBasin(CLI::App& app, Runner* runner) {
   sub->add_option("--caught-radius", fate.caught_radius)->capture_default_str();
   sub->add_option("--fall-angle", fate.fall_angle)->capture_default_str();
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
+  sub->add_option("--engine", args->engine,
+                  "simd (one trajectory per SIMD lane) | scalar (the reference, on libm)")
+      ->capture_default_str();
   sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
 }
 

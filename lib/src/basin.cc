@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <future>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -390,18 +392,44 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   fo.target_alpha = s.target_alpha;
   const size_t nx = s.alphas.size(), ny = s.alpha_dots.size();
   s.fates.assign(nx * ny, Fate::kUndecided);
-  std::vector<long> evaluations(ny, 0);
+  // Blocks of whole rows through the ensemble engine's lanes: a lane idles only at a block's end,
+  // waiting for the block's slowest trajectory (rows of 200 cells left a quarter of 32 lanes idle),
+  // and eight blocks a thread balance the threads. A cell's fate does not depend on its block.
+  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+  const size_t block_cells = std::clamp<size_t>(nx * ny / (8 * threads), 256, 4096);
+  const size_t rows_per_block = std::max<size_t>(1, block_cells / nx);
+  const size_t blocks = (ny + rows_per_block - 1) / rows_per_block;
+  // The separatrix and the exact boundary are single curves: with more than one thread, traced
+  // beside the grid on a thread of their own rather than after it (they were an eighth of W1's
+  // time on two threads); on one thread, after it.
+  std::future<std::pair<double, ExactBasinSummary>> curves = std::async(
+      threads > 1 ? std::launch::async : std::launch::deferred, [&model, &controller, &options] {
+        double separatrix_area = 0.0;
+        if (model.is_straight() && !controller.is_pid()) {
+          const SeparatrixSummary sep = TraceSeparatrix(model, controller.gains);
+          if (sep.found()) separatrix_area = sep.area;
+        }
+        ExactBasinSummary e;
+        if (options.exact) e = ExactBasin(model, controller, options);
+        return std::pair{separatrix_area, e};
+      });
+  std::vector<long> evaluations(blocks, 0);
   ParallelFor(
-      ny, options.threads,
-      [&](size_t row) {
-        for (size_t col = 0; col < nx; ++col) {
-          const FateResult r =
-              ClassifyInitialState(model, controller, s.alphas[col], s.alpha_dots[row], fo);
-          s.fates[row * nx + col] = r.fate;
-          evaluations[row] += r.rhs_evaluations;
+      blocks, options.threads,
+      [&](size_t block) {
+        const size_t row0 = block * rows_per_block, row1 = std::min(ny, row0 + rows_per_block);
+        std::vector<std::array<double, 2>> cells;
+        for (size_t row = row0; row < row1; ++row)
+          for (size_t col = 0; col < nx; ++col) cells.push_back({s.alphas[col], s.alpha_dots[row]});
+        const std::vector<FateResult> r = ClassifyEnsemble(model, controller, cells, fo, options.engine);
+        for (size_t i = 0; i < r.size(); ++i) {
+          s.fates[row0 * nx + i] = r[i].fate;
+          evaluations[block] += r[i].rhs_evaluations;
         }
       },
-      progress ? ProgressCallback([&](size_t done, size_t total) { progress(done * nx, total * nx); })
+      progress ? ProgressCallback([&](size_t done, size_t) {
+        progress(std::min(done * rows_per_block, ny) * nx, ny * nx);
+      })
                : ProgressCallback());
   for (Fate f : s.fates) {
     if (f == Fate::kCaught) ++s.caught;
@@ -413,12 +441,9 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   const double cell = (options.alpha_hi - options.alpha_lo) / nx *
                       (options.alpha_dot_hi - options.alpha_dot_lo) / ny;
   s.caught_area = cell * static_cast<double>(s.caught);
-  if (model.is_straight() && !controller.is_pid()) {
-    const SeparatrixSummary sep = TraceSeparatrix(model, controller.gains);
-    if (sep.found()) s.separatrix_area = sep.area;
-  }
+  const auto [separatrix_area, e] = curves.get();
+  s.separatrix_area = separatrix_area;
   if (options.exact) {
-    const ExactBasinSummary e = ExactBasin(model, controller, options);
     s.exact = e.closed;
     s.exact_message = e.message;
     if (e.closed) {
@@ -427,6 +452,11 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
       s.grid_error_bound = e.length * std::hypot((options.alpha_hi - options.alpha_lo) / nx,
                                                  (options.alpha_dot_hi - options.alpha_dot_lo) / ny);
     }
+  }
+  s.engine = options.engine;
+  if (options.engine == Engine::kSimd) {
+    s.simd_target = EnsembleTarget();
+    s.lanes = EnsembleLanes();
   }
   s.message = fmt::format("{} trajectories: {} caught, {} fell, {} undecided", s.fates.size(),
                           s.caught, s.fell, s.undecided);

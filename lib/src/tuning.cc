@@ -134,14 +134,24 @@ std::array<double, 2> Ise(const Model& m, const Controller& c, const TuneOptions
 }
 
 // The basin objective: where the flow is planar (PD, k3 = 0, k2 > 0) the true damped basin's area
-// in the basin window (ExactBasin); else, and where that basin does not close, the k2 = 0
-// separatrix's area (with k3 != 0 the flow is 3-D, issue 14 item 3).
+// in the basin window (ExactBasin); with k3 != 0 the flow is 3-D in (alpha, alpha', A) and the
+// area is the caught area of a kTuneBasinGrid^2 grid of (alpha, alpha', A = 0) on the ensemble
+// engine's lanes (issue 14 items 2-3); where neither applies (k2 <= 0, or a planar basin that does
+// not close), the k2 = 0 separatrix's area.
+constexpr int kTuneBasinGrid = 40;
 std::array<double, 2> Basin(const Model& m, const Controller& c, const TuneOptions& o) {
   const Linearization l = Linearize(m, c);
   const double constraint = l.found ? l.spectral_abscissa + o.hurwitz_margin : kInfeasible;
   if (!c.is_pid() && c.gains.k2 > 0.0) {
     const ExactBasinSummary e = ExactBasin(m, c, BasinOptions{});
     if (e.closed) return {-e.area, constraint};
+  }
+  if (c.is_pid() && c.gains.k2 > 0.0 && m.is_straight()) {
+    BasinOptions grid;
+    grid.alpha_points = grid.alpha_dot_points = kTuneBasinGrid;
+    grid.exact = false;
+    grid.threads = 0;  // all cores: the optimiser evaluates one point at a time
+    return {-wip::Basin(m, c, grid).caught_area, constraint};
   }
   const SeparatrixSummary s = TraceSeparatrix(m, c.gains);
   return {s.found() ? -s.area : 0.0, constraint};

@@ -94,6 +94,7 @@ void BindEnums(py::module_& m) {
   BindEnum(m, "EventKind", kEventKindNames, "kind", "kinds of simulation events");
   BindEnum(m, "Termination", kTerminationNames, "termination", "why a simulation ended");
   BindEnum(m, "Fate", kFateNames, "fate", "the fate of one initial state of a basin grid");
+  BindEnum(m, "Engine", kEngineNames, "engine", "the ensemble engine: SIMD lanes or the scalar reference");
   BindEnum(m, "EquilibriumType", kEquilibriumTypeNames, "type", "types of equilibria");
   BindEnum(m, "SeparatrixKind", kSeparatrixKindNames, "kind", "kinds of bounding separatrix");
   BindEnum(m, "SweepQuantity", kSweepQuantityNames, "quantity", "what a sweep computes (--quantity)");

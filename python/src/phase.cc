@@ -182,6 +182,9 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   d["exact_message"] = s.exact_message;
   d["target_alpha"] = s.target_alpha;
   d["rhs_evaluations"] = s.rhs_evaluations;
+  d["engine"] = std::string(ToString(s.engine));
+  d["simd_target"] = s.engine == Engine::kSimd ? py::object(py::str(s.simd_target)) : py::none();
+  d["lanes"] = s.lanes;
   d["message"] = s.message;
   d["alphas"] = Array(s.alphas);
   d["alpha_dots"] = Array(s.alpha_dots);
@@ -279,7 +282,8 @@ void BindPhase(py::module_& m) {
       .def_readwrite("alpha_dot_hi", &BasinOptions::alpha_dot_hi)
       .def_readwrite("fate", &BasinOptions::fate)
       .def_readwrite("threads", &BasinOptions::threads)
-      .def_readwrite("exact", &BasinOptions::exact);
+      .def_readwrite("exact", &BasinOptions::exact)
+      .def_readwrite("engine", &BasinOptions::engine);
   py::class_<SweepOptions>(m, "SweepOptions", "wip::SweepOptions, the library's defaults")
       .def(py::init<>())
       .def_readwrite("parameter", &SweepOptions::parameter)

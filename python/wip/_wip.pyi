@@ -77,6 +77,12 @@ class Fate(_Enum):
     @staticmethod
     def from_name(name: str) -> Fate: ...
 
+class Engine(_Enum):
+    simd: Engine
+    scalar: Engine
+    @staticmethod
+    def from_name(name: str) -> Engine: ...
+
 class EquilibriumType(_Enum):
     saddle: EquilibriumType
     stable_focus: EquilibriumType
@@ -275,6 +281,7 @@ class BasinOptions:
     fate: FateOptions
     threads: int
     exact: bool
+    engine: Engine
 
 class SweepOptions:
     parameter: Parameter

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/ensemble.h"
 #include "wip/model.h"
 #include "wip/parallel.h"
 #include "wip/simulate.h"
@@ -21,6 +22,7 @@ struct BasinOptions {
   FateOptions fate;            // tau, tolerances, fall angle, catch ball (target set by Basin)
   int threads = 0;             // 0 = all cores; the result does not depend on it
   bool exact = true;           // also trace the exact boundary (ExactBasin) where it applies
+  Engine engine = Engine::kSimd;  // the ensemble engine's SIMD lanes, or the scalar reference
   void Validate() const;
 };
 
@@ -42,6 +44,9 @@ struct BasinSummary {
   std::string exact_message;
   double target_alpha = 0.0;
   long rhs_evaluations = 0;
+  Engine engine = Engine::kSimd;  // which engine classified the grid
+  std::string simd_target;        // the SIMD lanes' instruction set (EnsembleTarget), "" for scalar
+  int lanes = 1;                  // trajectories advanced at once
   std::string message;
   Fate at(int row, int column) const { return fates[row * alphas.size() + column]; }
 };
