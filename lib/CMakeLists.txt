@@ -97,7 +97,14 @@ target_link_libraries(wip
 # The ensemble engine is compiled once per instruction set (Highway's foreach_target) and keeps
 # a * b + c as two roundings on each, so that a lane takes the steps the scalar engine takes; the
 # note is GCC's remark that a vector argument's ABI changed in GCC 4.6 (all callers are inlined).
-set_source_files_properties(src/ensemble/simd.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+# Under the sanitizers nothing is flattened, and GCC 12 cannot pass another instruction set's
+# vectors through the generic (uninstrumented-target) Odeint templates (an internal compiler error):
+# that build has the baseline target only.
+set(WIP_SIMD_OPTIONS -ffp-contract=off -Wno-psabi)
+if(WIP_SANITIZE)
+  list(APPEND WIP_SIMD_OPTIONS -DHWY_COMPILE_ONLY_STATIC=1)
+endif()
+set_source_files_properties(src/ensemble/simd.cc PROPERTIES COMPILE_OPTIONS "${WIP_SIMD_OPTIONS}")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -137,7 +137,7 @@ TEST(Ensemble, EveryInstructionSetOfTheMachineClassifiesAlike) {
   const std::vector<std::array<double, 2>> cells = Cells(60);
   const auto scalar = ClassifyEnsemble(m, c, cells, W1Fate(), Engine::kScalar);
   int tried = 0;
-  for (const char* target : {"avx512", "avx2", "sse4", "ssse3", "emu128"}) {
+  for (const char* target : {"avx512", "avx2", "sse4", "ssse3", "emu128", "scalar"}) {
     try {
       detail::SetEnsembleTarget(target);
     } catch (const invalid_argument&) {

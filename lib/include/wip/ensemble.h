@@ -57,7 +57,8 @@ std::vector<FateResult> ClassifyEnsembleTraced(const Model& model, const Control
 // alpha'' of the reduced flow at each (alpha, alpha', A) evaluated on the SIMD lanes.
 std::vector<double> EnsembleAlphaDdot(const Model& model, const Controller& controller,
                                       const std::vector<std::array<double, 3>>& states);
-// Restricts the SIMD engine to one instruction set ("avx512", "avx2", "sse4", "ssse3", "emu128")
+// Restricts the SIMD engine to one instruction set ("avx512", "avx2", "sse4", "ssse3", "emu128",
+// "scalar": Highway's one-lane fallback)
 // or lifts the restriction (""): for benchmarks and tests on one machine. Refuses (invalid_argument
 // "simd") a name that is unknown or not supported here.
 void SetEnsembleTarget(const std::string& name);

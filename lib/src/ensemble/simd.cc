@@ -263,10 +263,12 @@ std::vector<double> EnsembleAlphaDdot(const Model& model, const Controller& cont
   return out;
 }
 
+int LanesOfChosenTarget() { return HWY_DYNAMIC_DISPATCH(LaneCount)(); }
+
 void SetEnsembleTarget(const std::string& name) {
   static constexpr std::pair<const char*, int64_t> kTargets[] = {
       {"avx512", HWY_AVX3}, {"avx2", HWY_AVX2}, {"sse4", HWY_SSE4}, {"ssse3", HWY_SSSE3},
-      {"emu128", HWY_EMU128}};
+      {"emu128", HWY_EMU128}, {"scalar", HWY_SCALAR}};
   if (name.empty()) {
     hwy::SetSupportedTargetsForTest(0);  // 0: the machine's own
     return;
@@ -279,7 +281,7 @@ void SetEnsembleTarget(const std::string& name) {
     hwy::SetSupportedTargetsForTest(target);
     return;
   }
-  throw invalid_argument("simd", "unknown instruction set '" + name + "': allowed avx512, avx2, sse4, ssse3, emu128");
+  throw invalid_argument("simd", "unknown instruction set '" + name + "': allowed avx512, avx2, sse4, ssse3, emu128, scalar");
 }
 
 }  // namespace detail
@@ -296,7 +298,7 @@ std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& c
 
 std::string EnsembleTarget() { return hwy::TargetName(detail::ChosenTarget()); }
 
-int EnsembleLanes() { return HWY_DYNAMIC_DISPATCH(detail::LaneCount)(); }
+int EnsembleLanes() { return detail::LanesOfChosenTarget(); }
 
 }  // namespace wip
 #endif  // HWY_ONCE
