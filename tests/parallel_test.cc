@@ -1,14 +1,20 @@
 // ParallelFor's cooperative cancellation (issue 17): a progress callback that requests it stops the
 // loop, Basin and Tune with wip::cancelled, clears the request, and leaves other threads alone.
+// DistributedFor over ranks (issue 14 item 4), the ranks simulated by threads.
 #include "wip/parallel.h"
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "wip/basin.h"
+#include "wip/error.h"
 #include "wip/model.h"
+#include "wip/sweep.h"
 #include "wip/tuning.h"
 
 namespace wip {
@@ -109,6 +115,185 @@ TEST(Tune, IsCancelledFromItsProgressCallback) {
                cancelled);
   EXPECT_EQ(seen, 5u);  // no evaluation after the request: not even the local phase's
   EXPECT_FALSE(CancelRequested());
+}
+
+// Ranks simulated by threads of this process: AllGather waits until every rank has passed its
+// bytes, as MPI_Allgatherv does.
+class ThreadRanks {
+ public:
+  explicit ThreadRanks(int size) : size_(size), slots_(size) {}
+  int size() const { return size_; }
+  std::vector<std::string> AllGather(int rank, const std::string& mine) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    slots_[rank] = mine;
+    const long generation = generation_;
+    if (++arrived_ == size_) {
+      result_ = slots_;
+      arrived_ = 0;
+      ++generation_;
+      changed_.notify_all();
+    } else {
+      changed_.wait(lock, [&] { return generation_ != generation; });
+    }
+    return result_;
+  }
+
+ private:
+  int size_;
+  std::vector<std::string> slots_, result_;
+  int arrived_ = 0;
+  long generation_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+};
+
+class ThreadRank : public Distribution {
+ public:
+  ThreadRank(ThreadRanks* ranks, int rank) : ranks_(ranks), rank_(rank) {}
+  int rank() const override { return rank_; }
+  int size() const override { return ranks_->size(); }
+  std::vector<std::string> AllGather(const std::string& mine) override {
+    return ranks_->AllGather(rank_, mine);
+  }
+
+ private:
+  ThreadRanks* ranks_;
+  int rank_;
+};
+
+// f() on `size` simulated ranks, each thread with its rank installed; the results by rank.
+template <class F>
+auto OnRanks(int size, F f) {
+  ThreadRanks ranks(size);
+  std::vector<decltype(f())> results(size);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < size; ++r) {
+    threads.emplace_back([&, r] {
+      ThreadRank rank(&ranks, r);
+      SetDistribution(&rank);
+      results[r] = f();
+      SetDistribution(nullptr);
+    });
+  }
+  for (auto& t : threads) t.join();
+  return results;
+}
+
+TEST(DistributedFor, EveryRankEndsWithEveryIndexsResultComputedOnce) {
+  for (int size : {1, 2, 3, 5}) {
+    std::atomic<int> computed{0};
+    const auto results = OnRanks(size, [&] {
+      std::vector<double> v(11, -1.0);
+      std::vector<std::vector<int>> lists(11);
+      DistributedFor(
+          v.size(), 2,
+          [&](size_t i) {
+            ++computed;
+            v[i] = 1.0 / (i + 1);
+            lists[i].assign(i, static_cast<int>(i));
+          },
+          [&](size_t i, Archive& ar) {
+            ar(v[i]);
+            ar(lists[i]);
+          });
+      return std::make_pair(v, lists);
+    });
+    EXPECT_EQ(computed.load(), 11) << size << " ranks";
+    for (const auto& [v, lists] : results) {
+      for (size_t i = 0; i < v.size(); ++i) {
+        EXPECT_EQ(v[i], 1.0 / (i + 1)) << size << " ranks, index " << i;
+        EXPECT_EQ(lists[i], std::vector<int>(i, static_cast<int>(i)));
+      }
+    }
+  }
+}
+
+TEST(DistributedFor, MoreRanksThanIndicesLeaveSomeRanksIdle) {
+  const auto results = OnRanks(4, [] {
+    std::vector<int> v(2, 0);
+    DistributedFor(v.size(), 1, [&](size_t i) { v[i] = static_cast<int>(i) + 7; },
+                   [&](size_t i, Archive& ar) { ar(v[i]); }, [](size_t done, size_t total) {
+                     EXPECT_LE(done, total);
+                   });
+    return v;
+  });
+  for (const auto& v : results) EXPECT_EQ(v, (std::vector<int>{7, 8}));
+}
+
+TEST(DistributedFor, AnErrorOnOneRankIsThrownOnEveryRank) {
+  const auto results = OnRanks(3, [] {
+    try {
+      DistributedFor(
+          9, 1,
+          [](size_t i) {
+            if (i == 4) throw invalid_argument("k1", "k1 = 4 is refused");
+          },
+          [](size_t, Archive&) {});
+    } catch (const invalid_argument& e) {
+      return std::string(e.field()) + ": " + e.what();
+    }
+    return std::string("nothing thrown");
+  });
+  for (const std::string& r : results) EXPECT_EQ(r, "k1: k1 = 4 is refused");
+}
+
+TEST(DistributedFor, ANestedLoopRunsOnItsRankAlone) {
+  // Distributed, the inner loop would wait on the other rank's and return its halves: 3 is all of it.
+  const auto results = OnRanks(2, [&] {
+    std::vector<int> v(4, 0);
+    DistributedFor(
+        v.size(), 1,
+        [&](size_t i) {
+          std::vector<int> inner(3, 0);
+          DistributedFor(inner.size(), 1, [&](size_t j) { inner[j] = 1; },
+                         [&](size_t j, Archive& ar) { ar(inner[j]); });
+          v[i] = inner[0] + inner[1] + inner[2];
+        },
+        [&](size_t i, Archive& ar) { ar(v[i]); });
+    return v;
+  });
+  for (const auto& v : results) EXPECT_EQ(v, (std::vector<int>{3, 3, 3, 3}));
+}
+
+TEST(DistributedFor, ABasinOnThreeRanksIsTheSingleProcessBasin) {
+  BasinOptions o;
+  o.alpha_points = 12;
+  o.alpha_dot_points = 10;
+  o.threads = 1;
+  const Controller c = ControllerWith({1.5, 0.05, 0.0, 0.0});
+  const BasinSummary one = Basin(kModel, c, o);
+  for (const BasinSummary& s : OnRanks(3, [&] { return Basin(kModel, c, o); })) {
+    EXPECT_TRUE(s.fates == one.fates);
+    EXPECT_EQ(s.rhs_evaluations, one.rhs_evaluations);
+    EXPECT_EQ(s.message, one.message);
+  }
+}
+
+TEST(DistributedFor, ASweepOnTwoRanksIsTheSingleProcessSweep) {
+  SweepOptions o;
+  o.parameter = Parameter::kEps;
+  o.from = 0.0;
+  o.to = 0.3;
+  o.steps = 5;
+  o.threads = 1;
+  const Model m(Params(10.0, 0.2), Preset::kPhysicalL);
+  const Controller c = ControllerWith({1.5, 0.0, 0.0, 0.0});
+  const SweepSummary one = Sweep(m, c, o);
+  for (const SweepSummary& s : OnRanks(2, [&] { return Sweep(m, c, o); })) {
+    ASSERT_EQ(s.rows.size(), one.rows.size());
+    for (size_t i = 0; i < s.rows.size(); ++i) {
+      const auto &a = s.rows[i].equilibria, &b = one.rows[i].equilibria;
+      ASSERT_EQ(a.size(), b.size()) << i;
+      for (size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k].alpha, b[k].alpha);
+        EXPECT_EQ(a[k].type, b[k].type);
+        EXPECT_TRUE(a[k].eigenvalues == b[k].eigenvalues);
+        EXPECT_EQ(a[k].certified, b[k].certified);
+      }
+    }
+    EXPECT_EQ(s.folds.size(), one.folds.size());
+    EXPECT_EQ(s.message, one.message);
+  }
 }
 
 }  // namespace

@@ -391,7 +391,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   const size_t nx = s.alphas.size(), ny = s.alpha_dots.size();
   s.fates.assign(nx * ny, Fate::kUndecided);
   std::vector<long> evaluations(ny, 0);
-  ParallelFor(
+  DistributedFor(
       ny, options.threads,
       [&](size_t row) {
         for (size_t col = 0; col < nx; ++col) {
@@ -400,6 +400,10 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
           s.fates[row * nx + col] = r.fate;
           evaluations[row] += r.rhs_evaluations;
         }
+      },
+      [&](size_t row, Archive& ar) {  // a row: its fates and its evaluation count
+        ar.Array(&s.fates[row * nx], nx);
+        ar(evaluations[row]);
       },
       progress ? ProgressCallback([&](size_t done, size_t total) { progress(done * nx, total * nx); })
                : ProgressCallback());

@@ -103,4 +103,92 @@ void ParallelFor(size_t n, int threads, const std::function<void(size_t)>& body,
   ThrowIfCancelled();
 }
 
+namespace {
+Distribution*& ThreadDistribution() {
+  thread_local Distribution* distribution = nullptr;
+  return distribution;
+}
+
+// Clears the calling thread's distribution for a scope: what runs inside runs on this rank alone.
+class Undistributed {
+ public:
+  Undistributed() : saved_(ThreadDistribution()) { ThreadDistribution() = nullptr; }
+  ~Undistributed() { ThreadDistribution() = saved_; }
+  Undistributed(const Undistributed&) = delete;
+  Undistributed& operator=(const Undistributed&) = delete;
+
+ private:
+  Distribution* saved_;
+};
+
+// A rank's outcome ahead of its results: 0 ok, 1 wip::invalid_argument, 2 wip::cancelled,
+// 3 any other exception.
+struct Outcome {
+  unsigned char kind = 0;
+  std::string field, message;
+  void Transfer(Archive& ar) {
+    ar(kind);
+    ar(field);
+    ar(message);
+  }
+  [[noreturn]] void Throw() const {
+    if (kind == 1) throw invalid_argument(field, message);
+    if (kind == 2) throw cancelled();
+    throw std::runtime_error(message);
+  }
+};
+}  // namespace
+
+void SetDistribution(Distribution* distribution) { ThreadDistribution() = distribution; }
+Distribution* CurrentDistribution() { return ThreadDistribution(); }
+
+void DistributedFor(size_t n, int threads, const std::function<void(size_t)>& body,
+                    const std::function<void(size_t, Archive&)>& transfer,
+                    const ProgressCallback& progress) {
+  Distribution* d = CurrentDistribution();
+  if (d == nullptr || d->size() <= 1) {
+    ParallelFor(n, threads, body, progress);
+    return;
+  }
+  const size_t rank = static_cast<size_t>(d->rank()), size = static_cast<size_t>(d->size());
+  // An interleaved share: neighbouring indices (rows of similar cost) go to different ranks.
+  const size_t mine = n > rank ? (n - rank + size - 1) / size : 0;
+  Outcome outcome;
+  Archive results;
+  try {
+    Undistributed alone;
+    ParallelFor(
+        mine, threads, [&](size_t k) { body(rank + k * size); },
+        progress ? ProgressCallback([&](size_t done, size_t total) {
+          progress(total == 0 ? n : done * n / total, n);
+        })
+                 : ProgressCallback());
+    for (size_t k = 0; k < mine; ++k) transfer(rank + k * size, results);
+  } catch (const invalid_argument& e) {
+    outcome = {1, e.field(), e.what()};
+  } catch (const cancelled&) {
+    outcome = {2, "", "cancelled"};
+  } catch (const std::exception& e) {
+    outcome = {3, "", e.what()};
+  } catch (...) {
+    outcome = {3, "", "unknown exception"};
+  }
+  Archive head;
+  outcome.Transfer(head);
+  const std::vector<std::string> all = d->AllGather(head.bytes() + results.bytes());
+  std::vector<Archive> ranks;
+  for (const std::string& bytes : all) {
+    ranks.emplace_back(bytes);
+    Outcome o;
+    o.Transfer(ranks.back());
+    if (o.kind != 0) o.Throw();  // the lowest failing rank's, alike on every rank
+  }
+  if (ranks.size() != size) throw std::runtime_error("the distribution gathered a wrong rank count");
+  for (size_t r = 0; r < size; ++r) {
+    if (r == rank) continue;
+    for (size_t i = r; i < n; i += size) transfer(i, ranks[r]);
+    if (!ranks[r].exhausted()) throw std::runtime_error("a distributed result has extra bytes");
+  }
+}
+
 }  // namespace wip

@@ -112,7 +112,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
   s.hurwitz.assign(nx * ny, 0);
   if (o.metric == MapMetric::kBasinArea) s.basin_area.assign(nx * ny, 0.0);
   std::vector<long> evaluations(ny, 0), exact_points(ny, 0);
-  ParallelFor(
+  DistributedFor(
       ny, o.threads,
       [&](size_t iy) {
         for (size_t ix = 0; ix < nx; ++ix) {
@@ -137,6 +137,13 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
             }
           }
         }
+      },
+      [&](size_t iy, Archive& ar) {  // a row: its points' values and counts
+        ar.Array(&s.spectral_abscissa[iy * nx], nx);
+        ar.Array(&s.hurwitz[iy * nx], nx);
+        if (o.metric == MapMetric::kBasinArea) ar.Array(&s.basin_area[iy * nx], nx);
+        ar(evaluations[iy]);
+        ar(exact_points[iy]);
       },
       progress ? ProgressCallback([&](size_t d, size_t t) { progress(d * nx, t * nx); })
                : ProgressCallback());

@@ -55,7 +55,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
     controllers.push_back(c);
     s.rows[i].value = v;
   }
-  ParallelFor(
+  DistributedFor(
       o.steps, o.threads,
       [&](size_t i) {
         SweepRow& row = s.rows[i];
@@ -82,6 +82,30 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
             row.eps_max = folds.eps.front().parameter;
           }
         }
+      },
+      [&](size_t i, Archive& ar) {  // a row: everything the body computed (value is set before)
+        SweepRow& row = s.rows[i];
+        ar.Each(row.equilibria, [&](Equilibrium& e) {
+          ar(e.alpha);
+          ar(e.A);
+          ar(e.type);
+          ar(e.eigenvalues);
+          ar(e.energy);
+          ar(e.beta_ddot);
+          ar(e.stationary_slope);
+          ar(e.enclosure);
+          ar(e.certified);
+          ar(e.tangent);
+        });
+        ar(row.kind);
+        ar(row.area);
+        ar(row.level);
+        ar(row.alpha_dot_max);
+        ar(row.k1_threshold);
+        ar(row.has_k1_fold);
+        ar(row.k1_fold);
+        ar(row.has_eps_max);
+        ar(row.eps_max);
       },
       progress);
   if (EntersStationaryFunction(o.parameter)) {

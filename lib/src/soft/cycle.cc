@@ -34,7 +34,7 @@ void MeasureNoise(const Model& model, const Controller& controller, const State&
     int same = 0, opposite = 0;
   };
   std::vector<NoiseRun> runs(o.noise_runs);
-  ParallelFor(
+  DistributedFor(
       runs.size(), o.threads,
       [&](size_t i) {
         SoftOptions ns = o.soft;
@@ -58,6 +58,13 @@ void MeasureNoise(const Model& model, const Controller& controller, const State&
           previous = dir;
           previous_t = tau;
         }
+      },
+      [&](size_t i, Archive& ar) {  // a run: its first switch, half periods and directions
+        NoiseRun& nr = runs[i];
+        ar(nr.first);
+        ar(nr.halves);
+        ar(nr.same);
+        ar(nr.opposite);
       },
       progress);
   std::vector<double> firsts, halves;
