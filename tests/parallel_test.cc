@@ -238,7 +238,7 @@ TEST(DistributedFor, AnErrorOnOneRankIsThrownOnEveryRank) {
 }
 
 TEST(DistributedFor, ANestedLoopRunsOnItsRankAlone) {
-  // Distributed, the inner loop would wait on the other rank's and return its halves: 3 is all of it.
+  // Distributed, the inner loop would wait on the other rank's and give its half: 3 is all of it.
   const auto results = OnRanks(2, [&] {
     std::vector<int> v(4, 0);
     DistributedFor(

@@ -176,6 +176,7 @@ void DistributedFor(size_t n, int threads, const std::function<void(size_t)>& bo
   Archive head;
   outcome.Transfer(head);
   const std::vector<std::string> all = d->AllGather(head.bytes() + results.bytes());
+  if (all.size() != size) throw std::runtime_error("the distribution gathered a wrong rank count");
   std::vector<Archive> ranks;
   for (const std::string& bytes : all) {
     ranks.emplace_back(bytes);
@@ -183,7 +184,6 @@ void DistributedFor(size_t n, int threads, const std::function<void(size_t)>& bo
     o.Transfer(ranks.back());
     if (o.kind != 0) o.Throw();  // the lowest failing rank's, alike on every rank
   }
-  if (ranks.size() != size) throw std::runtime_error("the distribution gathered a wrong rank count");
   for (size_t r = 0; r < size; ++r) {
     if (r == rank) continue;
     for (size_t i = r; i < n; i += size) transfer(i, ranks[r]);
