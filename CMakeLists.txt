@@ -56,6 +56,16 @@ add_subdirectory(lib)
 if(WIP_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json REQUIRED)
+  # `mpirun -n N wip basin|map|sweep|cycle` over MPI ranks (analysis/mpi_session.h): on when MPI
+  # (Open MPI, Debian libopenmpi-dev) is found. Only the CLI links MPI; the library has none.
+  # FindMPI looks only for the enabled languages' bindings: the C API (which C++ calls) needs C.
+  enable_language(C)
+  find_package(MPI COMPONENTS C QUIET)
+  option(WIP_MPI "Split the CLI's long loops over MPI ranks" ${MPI_C_FOUND})
+  if(WIP_MPI AND NOT MPI_C_FOUND)
+    message(FATAL_ERROR "WIP_MPI is ON but MPI was not found (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
+  message(STATUS "wip: WIP_MPI ${WIP_MPI}")
   add_subdirectory(analysis)
 endif()
 if(WIP_BUILD_TESTS)

@@ -25,3 +25,9 @@ target_compile_definitions(wip_cli PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip_cli PRIVATE wip::wip fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json
                       Threads::Threads)
 install(TARGETS wip_cli RUNTIME DESTINATION bin)
+if(WIP_MPI)
+  # mpirun -n N wip basin|map|sweep|cycle (mpi_session.h); MPI_Init only under a launcher.
+  target_sources(wip_cli PRIVATE mpi_session.cc)
+  target_compile_definitions(wip_cli PRIVATE WIP_MPI)
+  target_link_libraries(wip_cli PRIVATE MPI::MPI_C)
+endif()

@@ -99,7 +99,15 @@ std::string OptionName(const std::string& field) {
   return "--" + name;
 }
 
+namespace {
+bool output_rank = true;
+}  // namespace
+
+bool IsOutputRank() { return output_rank; }
+void SetOutputRank(bool output) { output_rank = output; }
+
 void PrintError(const std::string& message) {
+  if (!output_rank) return;
   std::string line = message;
   for (char& ch : line) {
     if (ch == '\n') ch = ' ';
@@ -107,9 +115,15 @@ void PrintError(const std::string& message) {
   std::fprintf(stderr, "wip: error: %s\n", line.c_str());
 }
 
-bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) != 0; }
+namespace {
+bool launcher_terminal = false;
+}  // namespace
 
-ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(StderrIsTerminal()) {}
+bool StderrIsTerminal() { return launcher_terminal || ::isatty(STDERR_FILENO) != 0; }
+void SetLauncherTerminal(bool terminal) { launcher_terminal = terminal; }
+
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), enabled_(StderrIsTerminal() && IsOutputRank()) {}
 
 ProgressBar::~ProgressBar() {
   if (drawn_) std::fprintf(stderr, "\n");

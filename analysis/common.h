@@ -52,11 +52,19 @@ std::string CommandProvenance(const Resolved& r, const std::string& command);
 // The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.
 std::string OptionName(const std::string& field);
 
-// Prints `message` as one line on stderr, prefixed "wip: error: ".
+// Whether this process writes the output: true, except on the ranks other than 0 of a run under
+// an MPI launcher (mpi_session.h), which compute their share and write nothing (no files, no
+// stdout, no error lines, no progress).
+bool IsOutputRank();
+void SetOutputRank(bool output);
+
+// Prints `message` as one line on stderr, prefixed "wip: error: " (on the output rank only).
 void PrintError(const std::string& message);
 
-// Whether stderr is a terminal (progress bars are shown only then).
+// Whether stderr is a terminal (progress bars are shown only then); on rank 0 under an MPI
+// launcher, whose stderr is a pipe to it, whether the launcher's is (SetLauncherTerminal).
 bool StderrIsTerminal();
+void SetLauncherTerminal(bool terminal);
 
 const char* Version();
 

@@ -2,10 +2,14 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "commands.h"
 #include "common.h"
+#ifdef WIP_MPI
+#include "mpi_session.h"
+#endif
 #include "wip/cleanup.h"
 #include "wip/error.h"
 
@@ -32,6 +36,21 @@ std::string GivenAs(int argc, char** argv, const std::string& option, const std:
 int main(int argc, char** argv) {
   using namespace wip::cli;
   wip::InstallInterruptCleanup();  // SIGINT/SIGTERM/SIGHUP remove every temporary output
+#ifdef WIP_MPI
+  // Under an MPI launcher only (mpi_session.h); finalised when main returns, whatever its status.
+  // Every rank parses and validates alike, so bad input fails on all of them with the same status;
+  // the ranks other than 0 print nothing.
+  std::unique_ptr<MpiSession> mpi;
+  if (LaunchedByMpi()) {
+    mpi = std::make_unique<MpiSession>();
+    if (mpi->rank() != 0) {
+      SetOutputRank(false);
+      if (std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+    } else {
+      SetLauncherTerminal(LauncherStderrIsTerminal());  // the progress bar, through the launcher
+    }
+  }
+#endif
   CLI::App app{"wip: symbolic-numeric analysis of the wheeled inverted pendulum"};
   app.set_version_flag("--version", Version());
   app.require_subcommand(1);
@@ -124,6 +143,18 @@ int main(int argc, char** argv) {
     PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
     return 2;
   }
+#ifdef WIP_MPI
+  if (mpi) {
+    // basin, map, sweep and cycle share their loops over the ranks; any other command runs on
+    // rank 0 alone.
+    const std::string command = argv[1];
+    if (command == "basin" || command == "map" || command == "sweep" || command == "cycle") {
+      wip::SetDistribution(mpi->distribution());
+    } else if (mpi->rank() != 0) {
+      return 0;
+    }
+  }
+#endif
   try {
     return runner ? runner() : 2;
   } catch (const wip::invalid_argument& e) {

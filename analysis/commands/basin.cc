@@ -37,6 +37,7 @@ int RunBasin(const BasinArgs& a) {
     ProgressBar bar("basin");
     s = Basin(r.model, r.controller, o, bar.callback());
   }
+  if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "alpha_dot", "fate"},
                {CommandProvenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",

@@ -32,6 +32,7 @@ int RunCycle(const CycleArgs& a) {
     ProgressBar bar("cycle");
     s = AnalyseCycle(r.model, r.controller, a.initial, o, bar.callback());
   }
+  if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   if (!a.model.out.empty()) {
     CsvTable t({"switch", "tau"}, {fmt::format("wip {} cycle: model {}, nu {:g}, k1 {:g}, k2 {:g}, "
                                                "k3 {:g}, rtol {:g}", Version(),

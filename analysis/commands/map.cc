@@ -41,6 +41,7 @@ int RunMap(const MapArgs& a) {
     ProgressBar bar("map");
     s = StabilityMap(r.model, r.controller, o, bar.callback());
   }
+  if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   const std::string xn(ToString(o.x.parameter)), yn(ToString(o.y.parameter));
   std::vector<std::pair<std::string, std::string>> outputs;  // written together: all or none
   if (!a.model.out.empty()) {

@@ -64,6 +64,7 @@ int RunSweep(const SweepArgs& a) {
     ProgressBar bar("sweep");
     s = Sweep(r.model, r.controller, o, bar.callback());
   }
+  if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   const std::string p(ToString(o.parameter));
   if (!a.model.out.empty()) SweepTable(r, s, o, a.quantity).Write(a.model.out);
   if (a.model.json) {
