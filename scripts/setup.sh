@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libboost-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libginac-dev
+  libopenmpi-dev openmpi-bin
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 # The report's PDF: pdflatex with pgfplots, latexmk, and Latin Modern (T1-encoded Type 1 fonts).

@@ -85,3 +85,16 @@ add_test(NAME PackageConsumer.FindPackageBuildsAndRuns
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/package)
 set_tests_properties(PackageConsumer.FindPackageBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 600)
+
+# `mpirun -n 1|2|3 wip basin|map|sweep|cycle` against the plain run (issue 14 item 4). Label mpi:
+# the sanitizer pass skips it (LeakSanitizer reports Open MPI's own allocations).
+if(TARGET wip_cli AND WIP_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(mpi_test mpi_test.cc)
+  target_link_libraries(mpi_test PRIVATE wip_test_utilities)
+  target_compile_definitions(mpi_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
+                             WIP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_test wip_cli)
+  # The test sets OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 for its mpirun (CI
+  # runs as root, which Open MPI refuses otherwise).
+  gtest_discover_tests(mpi_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS mpi)
+endif()
