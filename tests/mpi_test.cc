@@ -94,6 +94,13 @@ TEST(Mpi, MapCsvAndBoundaryAreByteIdenticalOnOneTwoAndThreeRanks) {
       {"map.csv", "boundary.csv"});
 }
 
+TEST(Mpi, MapOfBasinAreasIsByteIdenticalOnOneTwoAndThreeRanks) {
+  // Every point's basin is a DistributedFor inside the map's: it runs on the point's rank alone.
+  ExpectSameBytesOnEveryRankCount(
+      "map_basin", "map --x k1:1:2:4 --y k2:0.1:0.5:4 --metric basin_area --threads 1 --out map.csv",
+      {"map.csv"});
+}
+
 TEST(Mpi, SweepCsvIsByteIdenticalOnOneTwoAndThreeRanks) {
   ExpectSameBytesOnEveryRankCount("sweep",
                                   "sweep --param eps --from 0 --to 0.3 --steps 7 --model "
