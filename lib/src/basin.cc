@@ -414,7 +414,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
         return std::pair{separatrix_area, e};
       });
   std::vector<long> evaluations(blocks, 0);
-  ParallelFor(
+  DistributedFor(
       blocks, options.threads,
       [&](size_t block) {
         const size_t row0 = block * rows_per_block, row1 = std::min(ny, row0 + rows_per_block);
@@ -426,6 +426,11 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
           s.fates[row0 * nx + i] = r[i].fate;
           evaluations[block] += r[i].rhs_evaluations;
         }
+      },
+      [&](size_t block, Archive& ar) {  // a block: its rows' fates and its evaluation count
+        const size_t row0 = block * rows_per_block, row1 = std::min(ny, row0 + rows_per_block);
+        ar.Array(&s.fates[row0 * nx], (row1 - row0) * nx);
+        ar(evaluations[block]);
       },
       progress ? ProgressCallback([&](size_t done, size_t) {
         progress(std::min(done * rows_per_block, ny) * nx, ny * nx);
