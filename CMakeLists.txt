@@ -12,6 +12,9 @@ option(WIP_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(WIP_BUILD_CLI "Build the wip command-line program" ${WIP_IS_TOP_LEVEL})
 option(WIP_WERROR "Treat warnings as errors" ${WIP_IS_TOP_LEVEL})
 option(WIP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# -march=native: for benchmarks only. The default build already reaches AVX2 and AVX-512 in the
+# ensemble engine by run-time dispatch; a native build compiles everything else for the machine too.
+option(WIP_NATIVE "Build for this machine's instruction set (-march=native)" OFF)
 option(WIP_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 # The Python module (python/): built when Python 3, NumPy and pybind11 are found. Never with the
 # sanitizers: an ASan-instrumented extension cannot be imported into the distribution's python3.
@@ -25,6 +28,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(WIP_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(WIP_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -9,6 +9,7 @@
 #include "hand_loop.h"
 #include "wip/basin.h"
 #include "wip/ensemble.h"
+#include "wip/stability_map.h"
 
 namespace {
 
@@ -54,6 +55,32 @@ BENCHMARK(BM_LibraryBasin)
     ->ArgsProduct({{50, 200}, {1, 2}, {0, 1}})
     ->Args({200, 1, 2})->Args({200, 1, 3})->Args({200, 1, 4})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// Issue 14's map workload: a 20 x 20 basin-area map over (k1, k3) of the PID flow, 100 x 100
+// basins (tau 200, rtol 1e-8) at every point (the flow is 3-D: no exact basin, every point a
+// grid), on the scalar engine or the SIMD lanes, 1 or 2 threads.
+void BM_BasinAreaMap(benchmark::State& state) {
+  const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
+  wip::Controller c;
+  c.gains = {1.5, 0.2, 0.05, 0.0};
+  wip::MapOptions o;
+  o.x = {wip::Parameter::kK1, 1.3, 3.0, 20};
+  o.y = {wip::Parameter::kK3, 0.01, 0.3, 20};
+  o.metric = wip::MapMetric::kBasinArea;
+  o.basin = Options(100, 1);
+  o.basin.engine = state.range(1) == 0 ? wip::Engine::kScalar : wip::Engine::kSimd;
+  o.threads = static_cast<int>(state.range(0));
+  double total = 0.0;
+  for (auto _ : state) {
+    const auto s = wip::StabilityMap(m, c, o);
+    total = 0.0;
+    for (double a : s.basin_area) total += a;
+  }
+  state.SetLabel(state.range(1) == 0 ? "scalar" : "simd");
+  state.counters["area_sum"] = total;
+}
+BENCHMARK(BM_BasinAreaMap)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Iterations(1);
 
 // The exact damped basin's boundary (stable manifolds, Green's theorem) for the same window.
 void BM_ExactBasin(benchmark::State& state) {

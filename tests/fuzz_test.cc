@@ -170,6 +170,7 @@ std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
   texts("simulate", "--delta", {"1e-3"}, {"--surface", "soft"});  // not the tanh method
   texts("equilibria", "--branch", {"2", "-2", "x", "1"});  // 1 on flat ground: unused
   texts("basin", "--grid", {"", "0x10", "10x0", "100000x100000", "10", "axb", "10x10x10", "-1x5", "10001x2"});
+  texts("basin", "--engine", {"", "gpu", "SIMD", "simd ", "avx2"});
   texts("basin", "--alpha", {"", "1", "2:1", "nan:1", "-1e308:1e308", "a:b", "1:1", "-101:0"});
   texts("basin", "--alpha-dot", {"", "0:0", "inf:1", "-1e308:1e308"});
   numeric("basin", "--tau", kTau);

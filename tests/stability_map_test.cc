@@ -70,31 +70,40 @@ TEST(StabilityMap, DefaultsAreTheK2K3PlaneWithACoarseBasinPerPoint) {
   EXPECT_EQ(o.y.parameter, Parameter::kK3);
   EXPECT_EQ(o.x.points, 100);
   EXPECT_EQ(o.y.points, 100);
-  EXPECT_EQ(o.basin.alpha_points, 24);
-  EXPECT_EQ(o.basin.alpha_dot_points, 24);
-  EXPECT_EQ(o.basin.fate.tau_end, 100.0);
+  EXPECT_EQ(o.basin.alpha_points, 50);
+  EXPECT_EQ(o.basin.alpha_dot_points, 50);
+  EXPECT_EQ(o.basin.fate.tau_end, 200.0);
 }
 
 TEST(StabilityMap, OnFlatGroundWithPdTheBasinAreaIsTheExactBasinsWithinLTimesHOfAGrid) {
   const Model m(kParams, Preset::kPaper);
   Controller pd;
   pd.gains = {1.5, 0.05, 0.0, 0.0};
+  // Issue 14: 20 map points over (k1, k2), each against a 200 x 200 grid of W1's fate (tau 200,
+  // rtol 1e-8) on the ensemble engine: the grid's caught area is within L h of the exact one.
+#if defined(__SANITIZE_ADDRESS__)
+  const int n = 100;  // the instrumented engine is slow
+#else
+  const int n = 200;
+#endif
   MapOptions o;
-  o.x = {Parameter::kK1, 1.3, 2.0, 3};
-  o.y = {Parameter::kK2, 0.05, 0.3, 3};
+  o.x = {Parameter::kK1, 1.3, 3.0, 5};
+  o.y = {Parameter::kK2, 0.03, 0.6, 4};
   o.metric = MapMetric::kBasinArea;
   const MapSummary s = StabilityMap(m, pd, o);
-  EXPECT_EQ(s.basin_exact_points, 9);
-  for (size_t k : {size_t{0}, size_t{8}}) {  // two sampled points against a 100 x 100 grid
+  EXPECT_EQ(s.basin_exact_points, 20);
+  for (size_t k = 0; k < 20; ++k) {
     Controller c = pd;
-    c.gains.k1 = s.xs[k % 3];
-    c.gains.k2 = s.ys[k / 3];
+    c.gains.k1 = s.xs[k % 5];
+    c.gains.k2 = s.ys[k / 5];
     BasinOptions bo = o.basin;
-    bo.alpha_points = bo.alpha_dot_points = 100;
+    bo.alpha_points = bo.alpha_dot_points = n;
+    bo.fate.rtol = 1e-8;
     const BasinSummary b = Basin(m, c, bo);
     ASSERT_TRUE(b.exact) << b.exact_message;
     EXPECT_EQ(s.basin_area[k], b.exact_area);
-    EXPECT_LE(std::fabs(b.caught_area - b.exact_area), b.grid_error_bound) << k;
+    EXPECT_LE(std::fabs(b.caught_area - b.exact_area), b.grid_error_bound)
+        << "k1 " << c.gains.k1 << ", k2 " << c.gains.k2 << ": grid " << b.caught_area;
   }
 }
 

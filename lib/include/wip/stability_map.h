@@ -33,12 +33,13 @@ struct MapAxis {
 // Parses NAME:LO:HI:N; throws invalid_argument(field).
 MapAxis ParseMapAxis(const std::string& field, const std::string& spec);
 
-// The basin grid run at every point of a kBasinArea map: 24 x 24 states over tau 100, coarser than
-// a lone basin's (BasinOptions), so that a map of many points stays affordable.
+// The basin run at every point of a kBasinArea map: the exact basin where it applies (PD, k2 > 0,
+// straight rigid path), else a 50 x 50 grid on the ensemble engine; both over W1's tau = 200 (the
+// saddles' unstable branches of the exact basin are decided within it).
 inline BasinOptions MapPointBasin() {
   BasinOptions b;
-  b.alpha_points = b.alpha_dot_points = 24;
-  b.fate.tau_end = 100.0;
+  b.alpha_points = b.alpha_dot_points = 50;
+  b.fate.tau_end = 200.0;
   return b;
 }
 
