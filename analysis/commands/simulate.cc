@@ -62,18 +62,20 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
     o.kicks = a.kicks;
     o.kicks->amplitude = *a.noise;
   }
-  const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
+  o.Validate();  // before the output file is opened
+  // Streamed, as on rigid ground: each sample to the file's temporary as it is produced.
+  std::unique_ptr<TableWriter> table;
   if (!a.model.out.empty()) {
-    TableWriter table(a.model.out, kTrajectoryColumns,
-                      {fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, "
-                                   "rtol {:g}, atol {:g}, step {:g}", Version(),
-                                   ToString(r.model.preset()), r.model.nu(), ToString(o.method),
-                                   o.rtol, o.atol, o.step)});
-    for (size_t i = 0; i < s.trajectory.size(); ++i) {
-      AddSample(&table, s.trajectory[i], s.trajectory_modes[i]);
-    }
-    table.Commit();
+    table = std::make_unique<TableWriter>(
+        a.model.out, kTrajectoryColumns,
+        std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, "
+                                             "method {}, rtol {:g}, atol {:g}, step {:g}", Version(),
+                                             ToString(r.model.preset()), r.model.nu(),
+                                             ToString(o.method), o.rtol, o.atol, o.step)});
+    o.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
   }
+  const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
+  if (table) table->Commit();
   if (a.model.json) {
     json j = Envelope(r.model, r.controller, ToJson(s));
     j["method"] = ToString(o.method);

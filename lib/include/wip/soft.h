@@ -11,6 +11,7 @@
 
 #include <complex>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -65,6 +66,9 @@ struct SoftOptions {
   double zeno_window = 1e-6;          // ... within this time -> stick while |f| <= nu
   std::optional<Kicks> kicks;
   long max_steps = 100'000'000;
+  // Where set, each trajectory sample (and its mode) goes here as it is produced, and not into
+  // SoftSummary::trajectory: a long run streams to a file in constant memory.
+  std::function<void(const Sample&, int mode)> on_sample;
   void Validate() const;
 };
 

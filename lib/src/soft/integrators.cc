@@ -136,18 +136,25 @@ class PhaseRunner {
     while (next_out_ <= t1 + 1e-12) {
       Vec y;
       if (next_out_ >= t_step_end) y = x_end; else interp(next_out_, y);
-      s_->trajectory.push_back({next_out_, ToState(y)});
-      s_->trajectory_modes.push_back(mode);
+      Emit({next_out_, ToState(y)}, mode);
       next_out_ = (++out_index_) * o_.dt_out;
     }
   }
   void SampleAt(double t, const Vec& y, int mode) {  // for fixed-step methods
     if (o_.dt_out <= 0.0) return;
     while (next_out_ <= t + 1e-9 * o_.step) {
-      s_->trajectory.push_back({t, ToState(y)});
-      s_->trajectory_modes.push_back(mode);
+      Emit({t, ToState(y)}, mode);
       next_out_ = (++out_index_) * o_.dt_out;
     }
+  }
+  // A sample to the caller's sink (SoftOptions::on_sample) or into the summary.
+  void Emit(const wip::Sample& p, int mode) {
+    if (o_.on_sample) {
+      o_.on_sample(p, mode);
+      return;
+    }
+    s_->trajectory.push_back(p);
+    s_->trajectory_modes.push_back(mode);
   }
 
  private:
@@ -241,8 +248,7 @@ class FilippovRun {
     if (s.termination == Termination::kFell || s.termination == Termination::kMotorLimit) {
       s.tau_final = s.events.back().tau;
       if (o.dt_out > 0) {
-        s.trajectory.push_back({s.tau_final, s.final});
-        s.trajectory_modes.push_back(mode);
+        runner.Emit({s.tau_final, s.final}, mode);
       }
     }
     return std::move(s);
