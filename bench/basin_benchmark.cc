@@ -24,9 +24,10 @@ wip::BasinOptions Options(int n, int threads) {
 }
 
 // The engines and instruction sets the third argument picks: 0 the scalar engine (libm), then the
-// SIMD lanes on the machine's best instruction set, or forced to AVX-512, AVX2, SSE4 (the default
-// build reaches them all by run-time dispatch; a set the machine lacks is skipped).
-constexpr const char* kTargets[] = {"scalar", "best", "avx512", "avx2", "sse4"};
+// SIMD lanes on the machine's best instruction set, or forced to AVX-512, AVX2, SSE4, SSSE3, or
+// Highway's one-lane scalar fallback (x86-64 baseline code: Highway 1.0 has no SSE2 target). The
+// default build reaches them all by run-time dispatch; a set the machine lacks is skipped.
+constexpr const char* kTargets[] = {"", "best", "avx512", "avx2", "sse4", "ssse3", "scalar"};
 
 void BM_LibraryBasin(benchmark::State& state) {
   const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
@@ -48,12 +49,12 @@ void BM_LibraryBasin(benchmark::State& state) {
     caught = s.caught;
   }
   wip::detail::SetEnsembleTarget("");
-  state.SetLabel(target == 0 ? "scalar" : std::string("simd ") + kTargets[target]);
+  state.SetLabel(target == 0 ? "scalar engine" : std::string("simd ") + kTargets[target]);
   state.counters["caught"] = static_cast<double>(caught);
 }
 BENCHMARK(BM_LibraryBasin)
     ->ArgsProduct({{50, 200}, {1, 2}, {0, 1}})
-    ->Args({200, 1, 2})->Args({200, 1, 3})->Args({200, 1, 4})
+    ->Args({200, 1, 2})->Args({200, 1, 3})->Args({200, 1, 4})->Args({200, 1, 5})->Args({200, 1, 6})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // Issue 14's map workload: a 20 x 20 basin-area map over (k1, k3) of the PID flow, 100 x 100

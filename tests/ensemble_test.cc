@@ -150,7 +150,11 @@ TEST(Ensemble, EveryInstructionSetOfTheMachineClassifiesAlike) {
     EXPECT_LE(differ, 4) << target << " (" << EnsembleTarget() << ", " << EnsembleLanes() << " lanes)";
   }
   detail::SetEnsembleTarget("");
-  EXPECT_GE(tried, 1);
+#if defined(__SANITIZE_ADDRESS__)
+  EXPECT_GE(tried, 1);  // that build has the baseline instruction set only
+#else
+  EXPECT_GE(tried, 2);  // any x86-64 machine has SSSE3 and SSE4 besides its best
+#endif
 }
 
 TEST(Ensemble, TheLanesRightHandSideIsTheLibrarysTemplatedFlow) {

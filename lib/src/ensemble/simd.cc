@@ -269,10 +269,8 @@ void SetEnsembleTarget(const std::string& name) {
   static constexpr std::pair<const char*, int64_t> kTargets[] = {
       {"avx512", HWY_AVX3}, {"avx2", HWY_AVX2}, {"sse4", HWY_SSE4}, {"ssse3", HWY_SSSE3},
       {"emu128", HWY_EMU128}, {"scalar", HWY_SCALAR}};
-  if (name.empty()) {
-    hwy::SetSupportedTargetsForTest(0);  // 0: the machine's own
-    return;
-  }
+  hwy::SetSupportedTargetsForTest(0);  // 0: the machine's own, before judging the name
+  if (name.empty()) return;
   for (const auto& [n, target] : kTargets) {
     if (name != n) continue;
     if (!(hwy::SupportedTargets() & HWY_TARGETS & target)) {
