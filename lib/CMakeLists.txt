@@ -11,6 +11,7 @@ add_library(wip
   src/simulate.cc
   src/io.cc
   src/robot_file.cc
+  src/si.cc
   src/classify.cc
   src/certify.cc
   src/cleanup.cc

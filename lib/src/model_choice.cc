@@ -51,26 +51,38 @@ Controller WithGainsAndLimits(const ModelChoice& o, const Surface& surface, Gain
 
 }  // namespace
 
+Preset PresetOf(const ModelChoice& o) {
+  if (!o.model.empty()) return ParsePreset(o.model);
+  return o.params_file.empty() ? Preset::kPaper : Preset::kPhysical;
+}
+
 Controller ResolveController(const ModelChoice& choice, const Model& model, GainCase gain_case) {
   return WithGainsAndLimits(choice, model.surface(), gain_case, Controller{});
 }
 
-ModelAndController Resolve(const ModelChoice& o, GainCase gain_case) {
-  double zeta = o.zeta, rho = o.rho;
-  const Preset preset = ParsePreset(o.model);
+ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
+  ModelChoice o = choice;
+  const Preset preset = PresetOf(o);
   Controller controller;
+  std::optional<SiUnits> si;
   if (!o.params_file.empty()) {
-    const PhysicalRobot robot = LoadRobot(o.params_file);
-    const Params p = robot.ToParams();
-    zeta = p.zeta();
-    rho = p.rho();
-    controller.torque_limit = robot.DimensionlessTorqueLimit(TorqueScaleOf(preset));
-    controller.wheel_speed_limit = robot.DimensionlessWheelSpeedLimit();
+    const RobotFile file = LoadRobotFile(o.params_file);
+    const Params p = file.robot.ToParams();
+    o.zeta = p.zeta();
+    o.rho = p.rho();
+    controller.torque_limit = file.robot.DimensionlessTorqueLimit(TorqueScaleOf(preset));
+    controller.wheel_speed_limit = file.robot.DimensionlessWheelSpeedLimit();
+    si.emplace(file.robot, preset);
+    // The file's SI gains where the command line gives none: k1 = Kp/U, k2 = Kd/(U T), k3 = Ki T/U.
+    const SiController& c = file.controller;
+    if (c.kp && !o.k1) o.k1 = si->K1(*c.kp);
+    if (c.kd && !o.k2) o.k2 = si->K2(*c.kd);
+    if (c.ki && !o.k3) o.k3 = si->K3(*c.ki);
   }
-  const Params params(zeta, rho);
+  const Params params(o.zeta, o.rho);
   Surface surface = SurfaceOf(o);
   controller = WithGainsAndLimits(o, surface, gain_case, controller);
-  return {Model(params, preset, std::move(surface)), controller};
+  return {Model(params, preset, std::move(surface)), controller, si};
 }
 
 }  // namespace wip

@@ -7,13 +7,34 @@
 #include "wip/io.h"
 
 namespace wip {
+namespace {
 
-PhysicalRobot ParseRobot(const std::string& text, const std::string& source) {
+// The [controller] table: kp, kd, ki in SI, any finite number (the dimensionless gains they give
+// are validated by the controller once the preset's torque unit is known).
+SiController ReadController(const detail::TomlReader& r, const toml::table& table) {
+  SiController c;
+  for (auto&& [key, node] : table) {
+    const std::string k(key.str()), name = "controller." + k;
+    if (k != "kp" && k != "kd" && k != "ki") {
+      r.Fail(name, node, "is an unknown key: allowed kp, kd, ki");
+    }
+    const double v = r.Number(name, node, -1e12, 1e12);
+    (k == "kp" ? c.kp : k == "kd" ? c.kd : c.ki) = v;
+  }
+  return c;
+}
+
+}  // namespace
+
+RobotFile ParseRobotFile(const std::string& text, const std::string& source) {
   const detail::TomlReader reader{source, "params"};
   const toml::table root = detail::ParseToml(reader, text);
   for (auto&& [key, node] : root) {
-    if (key.str() != "robot") {
-      reader.Fail(std::string(key.str()), node, "is an unknown key: allowed [robot]");
+    if (key.str() != "robot" && key.str() != "controller") {
+      reader.Fail(std::string(key.str()), node, "is an unknown key: allowed [robot], [controller]");
+    }
+    if (!node.is_table()) {
+      reader.Fail(std::string(key.str()), node, "is not a table: allowed [robot], [controller]");
     }
   }
   const toml::table* robot = root["robot"].as_table();
@@ -21,11 +42,21 @@ PhysicalRobot ParseRobot(const std::string& text, const std::string& source) {
     throw invalid_argument("params", fmt::format("{}:1: [robot] is missing: allowed a file with a "
                                                  "[robot] table", source));
   }
-  return detail::ReadRobotTable(reader, *robot, "robot.");
+  RobotFile file{detail::ReadRobotTable(reader, *robot, "robot."), {}};
+  if (const toml::table* controller = root["controller"].as_table()) {
+    file.controller = ReadController(reader, *controller);
+  }
+  return file;
 }
 
-PhysicalRobot LoadRobot(const std::string& path) {
-  return ParseRobot(ReadTextFile("params", path), path);
+PhysicalRobot ParseRobot(const std::string& text, const std::string& source) {
+  return ParseRobotFile(text, source).robot;
 }
+
+RobotFile LoadRobotFile(const std::string& path) {
+  return ParseRobotFile(ReadTextFile("params", path), path);
+}
+
+PhysicalRobot LoadRobot(const std::string& path) { return LoadRobotFile(path).robot; }
 
 }  // namespace wip

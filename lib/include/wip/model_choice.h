@@ -9,20 +9,22 @@
 #include "wip/control.h"
 #include "wip/model.h"
 #include "wip/parameter.h"
+#include "wip/si.h"
 
 namespace wip {
 
 struct ModelChoice {
   double zeta = 10.0;
   double rho = 0.2;
-  std::string model = "paper";      // a preset name (kPresetNames)
+  // A preset name (kPresetNames); empty: "physical" with a robot file (params_file), else "paper".
+  std::string model;
   std::string surface = "flat";     // a ground name (kSurfaceKindNames)
   std::optional<double> eps;        // only on an incline; 0 where not given
   std::optional<double> nu;         // only on soft ground; kDefaultNu where not given
   std::string curve;                // only on a curve, and needed there: bumps:AMP,WAVENUMBER
   std::optional<double> k1, k2, k3;  // DefaultGains(gain case, ground) where not given
   double h0 = 0.0;
-  std::string params_file;          // a robot file (robot_file.h): zeta, rho and the limits
+  std::string params_file;          // a robot file (robot_file.h): zeta, rho, limits and SI gains
   std::optional<double> torque_limit, wheel_speed_limit;  // over a robot file's
 };
 
@@ -32,9 +34,14 @@ inline constexpr double kDefaultNu = 0.1;
 struct ModelAndController {
   Model model;
   Controller controller;
+  std::optional<SiUnits> si;  // the robot file's units under the model's preset, where one is given
 };
 
-// The model and controller `choice` names. An option the chosen ground does not use is refused
+// The preset `choice` names, or its default (ModelChoice::model).
+Preset PresetOf(const ModelChoice& choice);
+
+// The model and controller `choice` names. With a robot file, the gains its [controller] gives in
+// SI are converted with the preset's units (si.h) where --k1, --k2, --k3 are not given. An option the chosen ground does not use is refused
 // rather than ignored ("eps is given but surface = 'flat' does not use it: allowed only with
 // surface = 'incline'"); every value is validated by the library (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);

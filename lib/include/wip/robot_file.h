@@ -7,15 +7,35 @@
 //   gravity = 9.81           # optional
 //   torque_limit = 1.5       # optional, N m
 //   wheel_speed_limit = 40   # optional, rad/s
+//   [controller]             # optional: the gains in SI (si.h), each optional
+//   kp = 0.6                 # N m/rad     (k1 = kp / U)
+//   kd = 0.01                # N m s/rad   (k2 = kd / (U T))
+//   ki = 0.1                 # N m/(rad s) (k3 = ki T / U)
 // Unknown keys and bad values throw wip::invalid_argument naming the key and its line.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "wip/params.h"
 
 namespace wip {
 
+// The gains a robot file's [controller] gives in SI, each where given.
+struct SiController {
+  std::optional<double> kp;  // N m/rad
+  std::optional<double> kd;  // N m s/rad
+  std::optional<double> ki;  // N m/(rad s)
+};
+
+struct RobotFile {
+  PhysicalRobot robot;
+  SiController controller;
+};
+
+RobotFile LoadRobotFile(const std::string& path);
+RobotFile ParseRobotFile(const std::string& toml_text, const std::string& source_name);
+// The [robot] table alone (a [controller] is read and checked, then dropped).
 PhysicalRobot LoadRobot(const std::string& path);
 PhysicalRobot ParseRobot(const std::string& toml_text, const std::string& source_name);
 
