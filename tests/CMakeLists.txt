@@ -11,6 +11,7 @@ endif()
 # One test program per header (STYLE.md practice 13).
 set(WIP_TESTS
   params_test
+  si_test
   limits_test
   model_test
   dynamics_test
