@@ -25,8 +25,7 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
       ->capture_default_str();
   app->add_option("--model", o->model,
                   "paper (model P, the paper's system) | physical (model A, mu = 2Mrgh) | "
-                  "physical-l (model B, mu = 2Mlgh)")
-      ->capture_default_str();
+                  "physical-l (model B, mu = 2Mlgh); default physical with --params, else paper");
   app->add_option("--surface", o->surface, AllowedNames(kSurfaceKindNames, " | "))->capture_default_str();
   app->add_option("--eps", o->eps, "incline angle in radians, |eps| < pi/2 (incline; default 0)");
   app->add_option("--nu", o->nu, fmt::format("rolling-resistance torque in units of M g r, in [0, 100] (soft; "
@@ -36,7 +35,8 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--k2", o->k2, "derivative gain");
   app->add_option("--k3", o->k3, "integral gain");
   app->add_option("--h0", o->h0, "constant torque added to h")->capture_default_str();
-  app->add_option("--params", o->params_file, "physical robot (TOML, SI); overrides zeta, rho");
+  app->add_option("--params", o->params_file, "physical robot (TOML, SI: [robot], optional [controller] kp, kd, ki); "
+                  "overrides zeta, rho; adds the SI quantities to the output");
   app->add_option("--torque-limit", o->torque_limit, "saturation |h| <= LIMIT (dimensionless)");
   app->add_option("--wheel-speed-limit", o->wheel_speed_limit,
                   "|beta'| limit (dimensionless); a run ends with a motor_limit event");
@@ -87,6 +87,32 @@ std::string CommandProvenance(const Resolved& r, const std::string& command) {
                      "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
                      SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
                      r.model.nu(), g.k1, g.k2, g.k3, g.h0);
+}
+
+void PrintSi(const Resolved& r) {
+  if (!r.si || !IsOutputRank()) return;
+  const SiUnits& si = *r.si;
+  const Gains& g = r.controller.gains;
+  std::printf("  SI (%s%s): T = sqrt(l/g) = %.6g s, U = %s = %.6g N·m\n",
+              std::string(ToString(si.preset())).c_str(),
+              si.physical() ? "" : ", not physical: no action-reaction torque",
+              si.time_scale(), TorqueScaleOf(si.preset()) == TorqueScale::kWheelRadius ? "2 M r g"
+                                                                                       : "2 M l g",
+              si.torque_unit());
+  std::printf("  SI gains: Kp = %.6g N·m/rad, Kd = %.6g N·m·s/rad, Ki = %.6g N·m/(rad·s), "
+              "mu0 = %.6g N·m\n", si.Kp(g.k1), si.Kd(g.k2), si.Ki(g.k3), si.Torque(g.h0));
+  const Controller& c = r.controller;
+  if (c.torque_limit || c.wheel_speed_limit) {
+    std::printf("  SI limits: torque %s, wheel speed %s\n",
+                c.torque_limit ? fmt::format("{:.6g} N·m", si.Torque(*c.torque_limit)).c_str() : "none",
+                c.wheel_speed_limit ? fmt::format("{:.6g} rad/s ({:.6g} m/s)",
+                                                  si.RatePerSecond(*c.wheel_speed_limit),
+                                                  si.GroundSpeed(*c.wheel_speed_limit)).c_str()
+                                    : "none");
+  }
+  if (std::holds_alternative<Soft>(r.model.surface())) {
+    std::printf("  SI rolling resistance: nu M g r = %.6g N·m\n", si.RollingResistance(r.model.nu()));
+  }
 }
 
 std::string OptionName(const std::string& field) {

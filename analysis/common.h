@@ -49,6 +49,9 @@ Resolved Resolve(const ModelOptions& options, GainCase gain_case);
 // The first line of every CSV a command writes: version, command and the options that change results.
 std::string CommandProvenance(const Resolved& r, const std::string& command);
 
+// With a robot file, the SI lines of every text summary (si.h): the units, the gains and limits.
+void PrintSi(const Resolved& r);
+
 // The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.
 std::string OptionName(const std::string& field);
 

@@ -36,6 +36,149 @@ json Envelope(const Model& m, const Controller& c, const json& fields) {
   return j;
 }
 
+// The head of a document, the summary's fields and, with a robot file, their units.
+json Envelope(const ModelAndController& r, const json& fields) {
+  json j = Envelope(r.model, r.controller, fields);
+  if (r.si) j["si"] = SiJson(*r.si, r.model, r.controller);
+  return j;
+}
+
+json SiGainsJson(const SiUnits& si, const Gains& g) {
+  return {{"kp_N_m_per_rad", si.Kp(g.k1)}, {"kd_N_m_s_per_rad", si.Kd(g.k2)},
+          {"ki_N_m_per_rad_s", si.Ki(g.k3)}, {"h0_N_m", si.Torque(g.h0)}};
+}
+
+json SecondsJson(const SiUnits& si, const json& tau) {
+  if (tau.is_number()) return si.Seconds(tau.get<double>());
+  if (!tau.is_array()) return tau;
+  json a = json::array();
+  for (const json& t : tau) a.push_back(SecondsJson(si, t));
+  return a;
+}
+
+json SiJson(const SiUnits& si, const Model& m, const Controller& c) {
+  const PhysicalRobot& robot = si.robot();
+  json j = {{"physical", si.physical()},
+            {"preset", ToString(si.preset())},
+            {"torque_scale", TorqueScaleOf(si.preset()) == TorqueScale::kWheelRadius ? "2 M r g"
+                                                                                     : "2 M l g"},
+            {"time_scale_s", si.time_scale()},
+            {"torque_unit_N_m", si.torque_unit()},
+            {"robot", {{"pendulum_mass_kg", robot.pendulum_mass}, {"wheel_mass_kg", robot.wheel_mass},
+                       {"wheel_radius_m", robot.wheel_radius},
+                       {"pendulum_length_m", robot.pendulum_length},
+                       {"gravity_m_per_s2", robot.gravity}}}};
+  j.update(SiGainsJson(si, c.gains));
+  j["torque_limit_N_m"] = c.torque_limit ? json(si.Torque(*c.torque_limit)) : json(nullptr);
+  j["wheel_speed_limit_rad_per_s"] =
+      c.wheel_speed_limit ? json(si.RatePerSecond(*c.wheel_speed_limit)) : json(nullptr);
+  j["wheel_speed_limit_m_per_s"] =
+      c.wheel_speed_limit ? json(si.GroundSpeed(*c.wheel_speed_limit)) : json(nullptr);
+  if (std::holds_alternative<Soft>(m.surface())) j["nu_N_m"] = si.RollingResistance(m.nu());
+  return j;
+}
+
+// ---- SI (si.h) -------------------------------------------------------------------------------
+namespace {
+// A list of times tau in seconds.
+json Seconds(const SiUnits& si, const std::vector<double>& tau) {
+  json a = json::array();
+  for (double t : tau) a.push_back(si.Seconds(t));
+  return a;
+}
+// An area in the (alpha, alpha') plane, rad^2 per tau, in rad^2/s.
+double AreaPerSecond(const SiUnits& si, double area) { return si.RatePerSecond(area); }
+}  // namespace
+
+json SiJson(const SiUnits& si, const State& s) {
+  return {{"alpha_rad", s.alpha}, {"alpha_dot_rad_per_s", si.RatePerSecond(s.alpha_dot)},
+          {"beta_rad", s.beta}, {"beta_dot_rad_per_s", si.RatePerSecond(s.beta_dot)},
+          {"ground_speed_m_per_s", si.GroundSpeed(s.beta_dot)},
+          {"distance_m", si.robot().wheel_radius * s.beta}, {"A_rad_s", si.Seconds(s.A)}};
+}
+
+json SiJson(const SiUnits& si, const SimulateSummary& s) {
+  json events = json::array();
+  for (const Event& e : s.events) events.push_back({{"t_s", si.Seconds(e.tau)}, {"kind", ToString(e.kind)}});
+  json final = SiJson(si, s.final);
+  final["t_s"] = si.Seconds(s.tau_final);
+  return {{"final", final}, {"events", events}};
+}
+
+json SiJson(const SiUnits& si, const SoftSummary& s) {
+  json events = json::array();
+  for (const Event& e : s.events) events.push_back({{"t_s", si.Seconds(e.tau)}, {"kind", ToString(e.kind)}});
+  json switches = json::array();
+  for (const auto& [tau, dir] : s.switches) switches.push_back(si.Seconds(tau));
+  json final = SiJson(si, s.final);
+  final["t_s"] = si.Seconds(s.tau_final);
+  return {{"final", final}, {"events", events}, {"switch_times_s", switches}};
+}
+
+json SiJson(const SiUnits& si, const CycleSummary& s) {
+  auto rate = [&](const CycleSummary::Range& r) {
+    return json::array({si.RatePerSecond(r.lo), si.RatePerSecond(r.hi)});
+  };
+  return {{"period_s", si.Seconds(s.period)}, {"half_period_s", si.Seconds(s.half_period)},
+          {"dwell_s", si.Seconds(s.stick_dwell)},
+          {"first_stick_entry_s", si.Seconds(s.first_stick_entry)},
+          {"first_switch_s", si.Seconds(s.first_switch)},
+          {"switch_times_s", Seconds(si, s.switch_times)},
+          {"stick_entries_s", Seconds(si, s.stick_entries)},
+          {"amplitude", {{"alpha_rad", ToJson(s.alpha)}, {"alpha_dot_rad_per_s", rate(s.alpha_dot)},
+                         {"beta_dot_rad_per_s", rate(s.beta_dot)},
+                         {"ground_speed_m_per_s",
+                          json::array({si.GroundSpeed(s.beta_dot.lo), si.GroundSpeed(s.beta_dot.hi)})},
+                         {"A_rad_s", json::array({si.Seconds(s.A.lo), si.Seconds(s.A.hi)})}}},
+          {"noise", {{"switch_time_mean_s", si.Seconds(s.switch_time_mean)},
+                     {"switch_time_std_s", si.Seconds(s.switch_time_std)},
+                     {"period_mean_s", si.Seconds(s.period_mean)},
+                     {"period_std_s", si.Seconds(s.period_std)}}}};
+}
+
+json SiJson(const SiUnits& si, const BasinSummary& s, const BasinOptions& o) {
+  auto exact = [&](double v) { return s.exact ? json(AreaPerSecond(si, v)) : json(nullptr); };
+  return {{"alpha_window_rad", json::array({o.alpha_lo, o.alpha_hi})},
+          {"alpha_dot_window_rad_per_s",
+           json::array({si.RatePerSecond(o.alpha_dot_lo), si.RatePerSecond(o.alpha_dot_hi)})},
+          {"horizon_s", si.Seconds(o.fate.tau_end)},
+          {"caught_area_rad2_per_s", AreaPerSecond(si, s.caught_area)},
+          {"separatrix_area_rad2_per_s", AreaPerSecond(si, s.separatrix_area)},
+          {"exact_area_rad2_per_s", exact(s.exact_area)}};
+}
+
+json SiJson(const SiUnits& si, const TuneSummary& s) { return SiGainsJson(si, s.gains); }
+
+json SiJson(const SiUnits& si, const Linearization& l, const PidConditions& c) {
+  json roots = json::array();  // exp(s tau) = exp((s / T) t): a root per second
+  for (const auto& z : l.roots) {
+    roots.push_back({{"re_per_s", si.RatePerSecond(z.real())}, {"im_per_s", si.RatePerSecond(z.imag())}});
+  }
+  return {{"kp_threshold_N_m_per_rad", si.Kp(c.k1_min)}, {"ki_max_N_m_per_rad_s", si.Ki(c.k3_max)},
+          {"roots_per_s", roots},
+          {"spectral_abscissa_per_s", si.RatePerSecond(l.spectral_abscissa)},
+          {"holding_torque_N_m", si.Torque(l.holding_torque)},
+          {"holding_mu0_N_m", si.Torque(l.holding_h0)}};
+}
+
+json SiJson(const SiUnits& si, const SeparatrixSummary& s) {
+  return {{"alpha_dot_max_rad_per_s", si.RatePerSecond(s.alpha_dot_max)},
+          {"area_rad2_per_s", AreaPerSecond(si, s.area)}};
+}
+
+json SiJson(const SiUnits& si, const Branch& b) {
+  json points = json::array();  // index for index with "branch"
+  for (const ContinuationPoint& p : b.points) {
+    points.push_back({{"period_s", p.period ? json(si.Seconds(*p.period)) : json(nullptr)},
+                      {"dwell_s", p.dwell ? json(si.Seconds(*p.dwell)) : json(nullptr)}});
+  }
+  return {{"branch", points}};
+}
+
+json SiJson(const SiUnits& si, const UnevenSummary& s) {
+  return {{"holding_torque_N_m", si.Torque(s.holding_torque)}};
+}
+
 // ---- elements ------------------------------------------------------------------------------
 
 // An eigenvalue or root: {"re", "im"}.

@@ -15,6 +15,7 @@
 #include "wip/equilibria.h"
 #include "wip/linearize.h"
 #include "wip/model.h"
+#include "wip/model_choice.h"
 #include "wip/report.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/separatrix.h"
@@ -39,6 +40,27 @@ json ModelJson(const Model& model, const Controller& controller);
 json Envelope(const Model& model, const Controller& controller);
 // The envelope with a summary's `fields` beside it: Envelope(m, c, ToJson(summary)).
 json Envelope(const Model& model, const Controller& controller, const json& fields);
+// As above, and "si" (SiJson) where a robot file was given.
+json Envelope(const ModelAndController& r, const json& fields);
+// The SI echo of a robot file (CLI.md "si"): whether the preset is physical, the time and torque
+// units, the gains and limits of `controller` in SI, each quantity's unit in its name.
+json SiJson(const SiUnits& si, const Model& model, const Controller& controller);
+// `gains` in SI: kp_N_m_per_rad, kd_N_m_s_per_rad, ki_N_m_per_rad_s, h0_N_m.
+json SiGainsJson(const SiUnits& si, const Gains& gains);
+// A time (tau) in seconds and a list of them; null stays null.
+json SecondsJson(const SiUnits& si, const json& tau);
+
+// ---- SI, with a robot file (si.h): the fields a summary adds to "si" -------------------------
+json SiJson(const SiUnits& si, const State& s);           // alpha_rad, rates in rad/s, ground speed
+json SiJson(const SiUnits& si, const SimulateSummary& s);  // final time and state, event times
+json SiJson(const SiUnits& si, const SoftSummary& s);      // as above, and the switch times
+json SiJson(const SiUnits& si, const CycleSummary& s);     // period, dwell, switch times, amplitudes
+json SiJson(const SiUnits& si, const BasinSummary& s, const BasinOptions& o);  // windows, areas
+json SiJson(const SiUnits& si, const TuneSummary& s);      // the tuned gains (firmware-ready)
+json SiJson(const SiUnits& si, const Linearization& l, const PidConditions& c);  // thresholds, roots
+json SiJson(const SiUnits& si, const SeparatrixSummary& s);  // alpha_dot_max, area
+json SiJson(const SiUnits& si, const Branch& b);             // each point's period and dwell
+json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
 
 // ---- elements ------------------------------------------------------------------------------
 json ToJson(const std::complex<double>& z);  // {"re", "im"}

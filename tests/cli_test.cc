@@ -175,6 +175,143 @@ TEST(CliParams, MalformedRobotFileNamesTheKeyAndLine) {
   fs::remove(toml);
 }
 
+// Issue 16 item 1: SI out wherever SI came in. The robot of si_test.cc, worked by hand:
+// m = 5 kg, M = 0.5 kg, r = 0.08 m, l = 0.4 m, g = 10 m/s^2 (zeta = 10, rho = 0.2), so
+// T = sqrt(l/g) = 0.2 s, U = 2 M r g = 0.8 N m (paper, physical) or 2 M l g = 4 N m (physical-l).
+fs::path HandRobotFile(const std::string& name, const std::string& controller) {
+  const fs::path toml = TempPath(name);
+  std::ofstream f(toml);
+  f << "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\npendulum_length = 0.4\n"
+       "gravity = 10\ntorque_limit = 100\nwheel_speed_limit = 400\n" << controller;
+  return toml;
+}
+constexpr double kSiTol = 1e-9;
+
+TEST(CliSi, ControllerSectionInSiSetsTheGainsOfEachPreset) {
+  // Kp = 1.2 N m/rad, Kd = 0.008 N m s/rad, Ki = 0.8 N m/(rad s):
+  // physical: k1 = 1.2/0.8 = 1.5, k2 = 0.008/(0.8 * 0.2) = 0.05, k3 = 0.8 * 0.2/0.8 = 0.2;
+  // physical-l (U = 4): k1 = 0.3, k2 = 0.01, k3 = 0.04, the same SI gains.
+  const fs::path toml = HandRobotFile("si_pid.toml", "[controller]\nkp = 1.2\nkd = 0.008\nki = 0.8\n");
+  struct Case { const char* model; double u, k1, k2, k3; bool physical; };
+  for (const Case& c : {Case{"", 0.8, 1.5, 0.05, 0.2, true}, Case{"physical-l", 4.0, 0.3, 0.01, 0.04, true},
+                        Case{"paper", 0.8, 1.5, 0.05, 0.2, false}}) {
+    const std::string model = *c.model ? std::string(" --model ") + c.model : "";
+    const auto r = RunCli("rh --params " + toml.string() + model + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["model"]["preset"], *c.model ? c.model : "physical");  // the default with --params
+    const auto& g = j["model"]["gains"];
+    EXPECT_NEAR(g["k1"].get<double>(), c.k1, kSiTol) << c.model;  // k1 = Kp / U
+    EXPECT_NEAR(g["k2"].get<double>(), c.k2, kSiTol) << c.model;
+    EXPECT_NEAR(g["k3"].get<double>(), c.k3, kSiTol) << c.model;
+    const auto& si = j.at("si");
+    EXPECT_EQ(si["physical"].get<bool>(), c.physical) << c.model;
+    EXPECT_NEAR(si["time_scale_s"].get<double>(), 0.2, kSiTol);
+    EXPECT_NEAR(si["torque_unit_N_m"].get<double>(), c.u, kSiTol);
+    EXPECT_NEAR(si["kp_N_m_per_rad"].get<double>(), 1.2, kSiTol);
+    EXPECT_NEAR(si["kd_N_m_s_per_rad"].get<double>(), 0.008, kSiTol);
+    EXPECT_NEAR(si["ki_N_m_per_rad_s"].get<double>(), 0.8, kSiTol);
+    EXPECT_NEAR(si["torque_limit_N_m"].get<double>(), 100.0, 1e-9);
+    EXPECT_NEAR(si["wheel_speed_limit_rad_per_s"].get<double>(), 400.0, 1e-9);
+    EXPECT_NEAR(si["wheel_speed_limit_m_per_s"].get<double>(), 32.0, 1e-9);  // r * 400
+    // The threshold as Kp: U k1_min (a property of the robot, not of the gains' units).
+    EXPECT_NEAR(si["kp_threshold_N_m_per_rad"].get<double>(),
+                c.u * j["k1_min"].get<double>(), 1e-9);
+  }
+  // The physical threshold of model A, zeta (zeta + 2) / (2 (zeta + rho (zeta + 2))) = 4.8387...
+  // (ERRATA.md row 25), times U = 0.8 N m.
+  const auto e = RunCli("equilibria --params " + toml.string() + " --k3 0 --json");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const auto je = nlohmann::json::parse(e.out);
+  EXPECT_NEAR(je["si"]["kp_threshold_N_m_per_rad"].get<double>(), 0.8 * 4.8387096774, 1e-8);
+  // A command-line gain wins over the file's.
+  const auto k = RunCli("rh --params " + toml.string() + " --k1 2 --json");
+  ASSERT_EQ(k.status, 0) << k.err;
+  EXPECT_NEAR(nlohmann::json::parse(k.out)["si"]["kp_N_m_per_rad"].get<double>(), 1.6, kSiTol);
+  fs::remove(toml);
+}
+
+TEST(CliSi, WithoutParamsThereIsNoSiBlockAndThePresetStaysPaper) {
+  const auto r = RunCli("rh --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.contains("si"));
+  EXPECT_EQ(j["model"]["preset"], "paper");
+}
+
+TEST(CliSi, SimulateGivesTimesAndWheelSpeedsInSeconds) {
+  const fs::path toml = HandRobotFile("si_sim.toml", "");
+  const auto r = RunCli("simulate --params " + toml.string() + " --k1 6 --alpha0 0.1 --tau 5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& f = j["final"];
+  const auto& sf = j.at("si").at("final");
+  EXPECT_NEAR(sf["t_s"].get<double>(), 0.2 * f["tau"].get<double>(), kSiTol);  // t = T tau = 1 s
+  EXPECT_NEAR(sf["t_s"].get<double>(), 1.0, kSiTol);
+  EXPECT_NEAR(sf["beta_dot_rad_per_s"].get<double>(), f["beta_dot"].get<double>() / 0.2, kSiTol);
+  EXPECT_NEAR(sf["ground_speed_m_per_s"].get<double>(), 0.08 * f["beta_dot"].get<double>() / 0.2,
+              kSiTol);
+  EXPECT_NEAR(sf["alpha_dot_rad_per_s"].get<double>(), f["alpha_dot"].get<double>() / 0.2, kSiTol);
+  EXPECT_TRUE(j["si"]["physical"].get<bool>());
+  // The text summary gives the same in SI.
+  const auto t = RunCli("simulate --params " + toml.string() + " --k1 6 --alpha0 0.1 --tau 5");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_THAT(t.out, HasSubstr("T = sqrt(l/g) = 0.2 s, U = 2 M r g = 0.8 N·m"));
+  EXPECT_THAT(t.out, HasSubstr("Kp = 4.8 N·m/rad"));  // U k1 = 0.8 * 6
+  EXPECT_THAT(t.out, HasSubstr("SI final: t = 1 s"));
+  fs::remove(toml);
+}
+
+TEST(CliSi, PaperCycleGivesPeriodAndDwellInSecondsAndIsMarkedNotPhysical) {
+  const fs::path toml = HandRobotFile("si_cycle.toml", "");
+  const auto r = RunCli("cycle --params " + toml.string() + " --model paper --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // golden_soft.json pid.exact.IC1_bd0.period and stick_dwell, times T = 0.2 s
+  EXPECT_NEAR(j["period"].get<double>(), 1925.1868606790729, 1e-4);
+  const auto& si = j.at("si");
+  EXPECT_FALSE(si["physical"].get<bool>());
+  EXPECT_NEAR(si["period_s"].get<double>(), 0.2 * 1925.1868606790729, 2e-5);
+  EXPECT_NEAR(si["dwell_s"].get<double>(), 0.2 * 4.976413443030651, 2e-6);
+  EXPECT_NEAR(si["nu_N_m"].get<double>(), 0.1 * 0.4, kSiTol);  // nu M g r
+  ASSERT_EQ(si["switch_times_s"].size(), j["switch_times"].size());
+  EXPECT_NEAR(si["switch_times_s"][0].get<double>(), 0.2 * j["switch_times"][0].get<double>(), kSiTol);
+  fs::remove(toml);
+}
+
+TEST(CliSi, BasinGivesItsWindowsInRadAndRadPerSecond) {
+  const fs::path toml = HandRobotFile("si_basin.toml", "");
+  const auto r = RunCli("basin --params " + toml.string() + " --k1 6 --grid 4x4 --tau 5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto si = nlohmann::json::parse(r.out).at("si");
+  EXPECT_NEAR(si["alpha_window_rad"][0].get<double>(), -1.5, kSiTol);
+  EXPECT_NEAR(si["alpha_dot_window_rad_per_s"][1].get<double>(), 1.5 / 0.2, kSiTol);
+  EXPECT_NEAR(si["horizon_s"].get<double>(), 1.0, kSiTol);
+  EXPECT_NEAR(si["kp_N_m_per_rad"].get<double>(), 4.8, kSiTol);
+  fs::remove(toml);
+}
+
+TEST(CliSi, TunePrintsFirmwareReadyTunedGains) {
+  const fs::path toml = HandRobotFile("si_tune.toml", "");
+  const auto r = RunCli("tune --params " + toml.string() + " --objective decay --bound k1:5:20 "
+                        "--bound k2:0.01:2 --bound k3:0:1 --global-evaluations 40 "
+                        "--local-evaluations 20 --history '' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& g = j["gains"];  // the tuned ones
+  const auto& si = j.at("si");
+  EXPECT_NEAR(si["kp_N_m_per_rad"].get<double>(), 0.8 * g["k1"].get<double>(), kSiTol);
+  EXPECT_NEAR(si["kd_N_m_s_per_rad"].get<double>(), 0.8 * 0.2 * g["k2"].get<double>(), kSiTol);
+  EXPECT_NEAR(si["ki_N_m_per_rad_s"].get<double>(), 0.8 * g["k3"].get<double>() / 0.2, kSiTol);
+  EXPECT_TRUE(si.contains("start"));
+  const auto t = RunCli("tune --params " + toml.string() + " --objective decay --bound k1:5:20 "
+                        "--bound k2:0.01:2 --bound k3:0:1 --global-evaluations 40 "
+                        "--local-evaluations 20 --history ''");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_THAT(t.out, HasSubstr("firmware gains (tuned, SI): Kp = "));
+  fs::remove(toml);
+}
+
 TEST(CliEquilibria, JsonListsEquilibriaThresholdAndFolds) {
   const auto r = RunCli("equilibria --surface incline --eps 0.2 --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -55,12 +55,21 @@ int RunBasin(const BasinArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    PrintJson(Envelope(r.model, r.controller, ToJson(s)));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s, o));
+    PrintJson(j);
     return 0;
   }
   std::printf("wip basin: %s\n  caught fraction %.6f, caught area %.6f, separatrix area %.6f, "
               "%ld rhs evaluations\n", s.message.c_str(), s.caught_fraction, s.caught_area,
               s.separatrix_area, s.rhs_evaluations);
+  PrintSi(r);
+  if (r.si) {
+    std::printf("  SI window: alpha in [%.6g, %.6g] rad, alpha' in [%.6g, %.6g] rad/s, %.6g s per "
+                "state; caught area %.6g rad^2/s\n", o.alpha_lo, o.alpha_hi,
+                r.si->RatePerSecond(o.alpha_dot_lo), r.si->RatePerSecond(o.alpha_dot_hi),
+                r.si->Seconds(o.fate.tau_end), r.si->RatePerSecond(s.caught_area));
+  }
   if (s.exact) {
     std::printf("  exact basin area %.6f (grid differs by %.6f; bound L h = %.6f, boundary length "
                 "L %.6f in the window)\n", s.exact_area, s.caught_area - s.exact_area,

@@ -62,11 +62,14 @@ int Run(const ContinueArgs& a, const CLI::App* sub) {
         .Write(a.model.out);
   }
   if (a.model.json) {
-    PrintJson(Envelope(r.model, r.controller, ToJson(b)));
+    json j = Envelope(r, ToJson(b));
+    if (r.si) j["si"].update(SiJson(*r.si, b));
+    PrintJson(j);
     return 0;
   }
   std::printf("wip continue: %s curve, %zu points (%s)\n", std::string(ToString(b.curve)).c_str(),
               b.points.size(), b.message.c_str());
+  PrintSi(r);
   for (const SpecialPoint& s : b.special_points) {
     std::string where = fmt::format("{} = {:.12g}", ToString(b.parameter), s.point.parameter);
     if (b.parameter2) where += fmt::format(", {} = {:.12g}", ToString(*b.parameter2), *s.point.parameter2);

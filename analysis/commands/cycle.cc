@@ -43,12 +43,20 @@ int RunCycle(const CycleArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s));
     j["noise"]["amplitude"] = o.noise;
     PrintJson(j);
     return 0;
   }
   std::printf("wip cycle: %s\n", s.message.c_str());
+  PrintSi(r);
+  if (r.si && s.periodic) {
+    std::printf("  SI: period %.6g s, half period %.6g s, stick dwell %.6g s, |beta'| <= %.6g rad/s "
+                "(%.6g m/s)\n", r.si->Seconds(s.period), r.si->Seconds(s.half_period),
+                r.si->Seconds(s.stick_dwell), r.si->RatePerSecond(s.beta_dot.hi),
+                r.si->GroundSpeed(s.beta_dot.hi));
+  }
   if (s.periodic) {
     std::printf("  first stick entry %.10f, contraction between cycles %.3g\n", s.first_stick_entry,
                 s.contraction);

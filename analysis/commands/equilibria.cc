@@ -29,7 +29,7 @@ struct EquilibriaArgs {
 int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   const std::vector<int> branches = a.branch != 0 ? std::vector<int>{a.branch} : std::vector<int>{1, -1};
   const bool pid = r.controller.is_pid();
-  json j = Envelope(r.model, r.controller);
+  json j = Envelope(r, json::object());
   j["equilibria"] = json::array();
   bool certified = true;
   std::vector<std::pair<int, BranchEquilibrium>> branch_equilibria;
@@ -48,6 +48,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
   j["branch_fixed_point"] = ToJson(ic);
   j["k1_threshold"] = K1Threshold(r.model);
+  if (r.si) j["si"]["kp_threshold_N_m_per_rad"] = r.si->Kp(K1Threshold(r.model));
   j["folds"] = json::array();
   j["certified"] = certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
@@ -56,6 +57,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   }
   std::printf("wip equilibria: soft ground, nu = %g, model %s\n", r.model.nu(),
               std::string(ToString(r.model.preset())).c_str());
+  PrintSi(r);
   for (const auto& [b, e] : branch_equilibria) {
     std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s%s\n", b, e.equilibrium.alpha,
                 std::string(ToString(e.equilibrium.type)).c_str(), e.equilibrium.beta_ddot,
@@ -118,10 +120,15 @@ int RunEquilibria(const EquilibriaArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s, r.controller.is_pid()));
+    json j = Envelope(r, ToJson(s, r.controller.is_pid()));
     j["k1_threshold"] = k1_star;
     j["folds"] = ToJson(thresholds);
     j["range"] = {o.lo, o.hi};
+    if (r.si) {  // the thresholds as Kp; the k1 folds as Kp (the eps folds are angles, rad)
+      j["si"]["kp_threshold_N_m_per_rad"] = r.si->Kp(k1_star);
+      j["si"]["kp_folds_N_m_per_rad"] = json::array();
+      for (const Fold& f : thresholds.k1) j["si"]["kp_folds_N_m_per_rad"].push_back(r.si->Kp(f.parameter));
+    }
     PrintJson(j);
     return 0;
   }
@@ -129,7 +136,9 @@ int RunEquilibria(const EquilibriaArgs& a) {
               std::string(ToString(r.model.preset())).c_str(),
               std::string(SurfaceName(r.model.surface())).c_str(), r.model.eps(),
               r.controller.gains.k1, r.controller.gains.k2);
+  PrintSi(r);
   std::printf("  %s\n  flat-ground threshold k1* = %.10g\n", s.message.c_str(), k1_star);
+  if (r.si) std::printf("  SI threshold: Kp* = U k1* = %.6g N·m/rad\n", r.si->Kp(k1_star));
   for (const Equilibrium& e : s.equilibria) {
     std::printf("  alpha = %+.12f  %-15s energy %.10g  beta'' %+.6g%s\n", e.alpha,
                 std::string(ToString(e.type)).c_str(), e.energy, e.beta_ddot,

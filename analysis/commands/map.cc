@@ -67,7 +67,7 @@ int RunMap(const MapArgs& a) {
   }
   WriteFilesAtomically(outputs);
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
     j["x"] = ToJson(o.x);
     j["y"] = ToJson(o.y);
     j["metric"] = a.metric;
@@ -75,6 +75,7 @@ int RunMap(const MapArgs& a) {
     return 0;
   }
   std::printf("wip map: %s\n", s.message.c_str());
+  PrintSi(r);
   return 0;
 }
 

@@ -40,10 +40,11 @@ int RunRh(const RhArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(l));
+    json j = Envelope(r, ToJson(l));
     j.update(ToJson(routh));
     j.update(ToJson(pc));
     j["conditions"]["closed_form_applies"] = closed_form_applies;
+    if (r.si) j["si"].update(SiJson(*r.si, l, pc));
     PrintJson(j);
     return 0;
   }
@@ -51,6 +52,7 @@ int RunRh(const RhArgs& a) {
               std::string(ToString(r.model.preset())).c_str(),
               std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
               r.controller.gains.k2, r.controller.gains.k3);
+  PrintSi(r);
   std::printf("  characteristic polynomial:");
   for (double c : l.coefficients) std::printf(" %.10g", c);
   std::printf("\n  roots:");
@@ -58,6 +60,10 @@ int RunRh(const RhArgs& a) {
   std::printf("\n  Routh-Hurwitz: %s (%d sign changes)%s%s\n", routh.hurwitz ? "stable" : "unstable",
               routh.sign_changes, routh.note.empty() ? "" : "; ", routh.note.c_str());
   std::printf("  exact: k1 > k1_min = %.10g, 0 < k3 < k3_max = %.10g\n", pc.k1_min, pc.k3_max);
+  if (r.si) {
+    std::printf("  SI: Kp > %.6g N·m/rad, 0 < Ki < %.6g N·m/(rad·s); spectral abscissa %.6g 1/s\n",
+                r.si->Kp(pc.k1_min), r.si->Ki(pc.k3_max), r.si->RatePerSecond(l.spectral_abscissa));
+  }
   std::printf("  paper: 0 < k3 < k2 s = %.10g -> %s, %s the exact verdict\n", pc.paper_k3_max,
               pc.paper_condition ? "holds" : "fails", pc.paper_agrees ? "agrees with" : "DISAGREES with");
   return 0;

@@ -30,7 +30,8 @@ int RunSeparatrix(const SeparatrixArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s));
     j["note"] = "separatrices of the conservative flow (k2 = 0); k2 is ignored";
     PrintJson(j);
     return 0;
@@ -39,6 +40,7 @@ int RunSeparatrix(const SeparatrixArgs& a) {
               std::string(ToString(r.model.preset())).c_str(),
               std::string(SurfaceName(r.model.surface())).c_str(), r.model.eps(),
               r.controller.gains.k1);
+  PrintSi(r);
   if (!s.found()) {
     std::printf("  %s\n", s.message.c_str());
     return 0;

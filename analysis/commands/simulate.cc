@@ -49,6 +49,16 @@ void AddSample(TableWriter* table, const Sample& p, int mode) {
 
 // A run on soft ground: the --out table, the JSON document (its summary and "method") or the
 // text summary with at most 12 events.
+// With a robot file, the SI lines of the text summary: the units and gains, the final state.
+void PrintSiFinal(const Resolved& r, double tau, const State& x) {
+  if (!r.si) return;
+  PrintSi(r);
+  const SiUnits& si = *r.si;
+  std::printf("  SI final: t = %.6g s  alpha = %.6g rad  d alpha/dt = %.6g rad/s  "
+              "d beta/dt = %.6g rad/s  ground speed %.6g m/s\n", si.Seconds(tau), x.alpha,
+              si.RatePerSecond(x.alpha_dot), si.RatePerSecond(x.beta_dot), si.GroundSpeed(x.beta_dot));
+}
+
 int RunSoft(const SimulateArgs& a, const Resolved& r) {
   SoftOptions o = a.soft;
   if (a.method_given) o.method = ParseSoftMethod(a.method);
@@ -75,7 +85,8 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
     table.Commit();
   }
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s));
     j["method"] = ToString(o.method);
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
@@ -88,6 +99,7 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
   std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  beta' = %.12g  "
               "A = %.12g  mode %+d\n", s.tau_final, s.final.alpha, s.final.alpha_dot, s.final.beta,
               s.final.beta_dot, s.final.A, s.final_mode);
+  PrintSiFinal(r, s.tau_final, s.final);
   size_t shown = 0;
   for (const Event& e : s.events) {
     if (++shown > 12) {
@@ -131,7 +143,8 @@ int Run(const SimulateArgs& a) {
   const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s));
     j["method"] = a.method;
     j["equations"] = a.equations;
     std::printf("%s\n", j.dump(1).c_str());
@@ -144,6 +157,7 @@ int Run(const SimulateArgs& a) {
     std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
                 "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
                 s.final.beta, s.final.beta_dot, s.final.A);
+    PrintSiFinal(r, s.tau_final, s.final);
     for (const Event& e : s.events) {
       std::printf("  event %-11s at tau = %.10g  alpha = %.8g  alpha' = %.8g\n",
                   std::string(ToString(e.kind)).c_str(), e.tau, e.state.alpha, e.state.alpha_dot);

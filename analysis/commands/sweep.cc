@@ -68,13 +68,14 @@ int RunSweep(const SweepArgs& a) {
   const std::string p(ToString(o.parameter));
   if (!a.model.out.empty()) SweepTable(r, s, o, a.quantity).Write(a.model.out);
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s, o.quantity));
+    json j = Envelope(r, ToJson(s, o.quantity));
     j["param"] = p;
     j["quantity"] = a.quantity;
     PrintJson(j);
     return 0;
   }
   std::printf("wip sweep: %s\n", s.message.c_str());
+  PrintSi(r);
   for (const Fold& f : s.folds) {
     std::printf("  fold at %s = %.10f, alpha = %.10f\n", p.c_str(), f.parameter, f.alpha);
   }

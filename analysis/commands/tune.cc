@@ -58,7 +58,11 @@ int RunTune(const TuneArgs& a) {
   }
   WriteFilesAtomically(outputs);
   if (a.model.json) {
-    json j = Envelope(r.model, r.controller, ToJson(s));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) {  // the tuned gains in SI; the gains the tuning started from beside them
+      j["si"]["start"] = SiGainsJson(*r.si, r.controller.gains);
+      j["si"].update(SiJson(*r.si, s));
+    }
     j["objective_name"] = a.objective;
     j["history_csv"] = a.history;
     j["seed"] = o.seed;
@@ -67,6 +71,12 @@ int RunTune(const TuneArgs& a) {
     return 0;
   }
   std::printf("wip tune: %s\n", s.message.c_str());
+  if (r.si) {
+    PrintSi(r);
+    std::printf("  firmware gains (tuned, SI): Kp = %.6g N·m/rad, Kd = %.6g N·m·s/rad, "
+                "Ki = %.6g N·m/(rad·s), mu0 = %.6g N·m\n", r.si->Kp(s.gains.k1),
+                r.si->Kd(s.gains.k2), r.si->Ki(s.gains.k3), r.si->Torque(s.gains.h0));
+  }
   if (!a.history.empty()) std::printf("  history: %s\n", a.history.c_str());
   return 0;
 }

@@ -42,10 +42,13 @@ int RunUneven(const UnevenArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    PrintJson(Envelope(r.model, r.controller, ToJson(s)));
+    json j = Envelope(r, ToJson(s));
+    if (r.si) j["si"].update(SiJson(*r.si, s));
+    PrintJson(j);
     return 0;
   }
   std::printf("wip uneven: %s\n", s.message.c_str());
+  PrintSi(r);
   for (const RestPoint& p : s.rest_points) {
     std::printf("  rest at beta = %+.8f (z = %+.3g): %s, simulation %s%s\n", p.beta, p.z,
                 p.stable ? "stable" : "unstable", p.simulation_confirms ? "agrees" : "DISAGREES",
