@@ -175,6 +175,32 @@ json SiJson(const SiUnits& si, const Branch& b) {
   return {{"branch", points}};
 }
 
+json SiJson(const SiUnits& si, const SweepSummary& s, Parameter p, SweepQuantity quantity) {
+  const char* name = p == Parameter::kK1 ? "kp_N_m_per_rad" : p == Parameter::kK2 ? "kd_N_m_s_per_rad"
+                   : p == Parameter::kK3 ? "ki_N_m_per_rad_s" : p == Parameter::kH0 ? "h0_N_m"
+                   : p == Parameter::kEps ? "eps_rad" : nullptr;
+  auto value = [&](double v) -> json {
+    switch (p) {
+      case Parameter::kK1: return si.Kp(v);
+      case Parameter::kK2: return si.Kd(v);
+      case Parameter::kK3: return si.Ki(v);
+      case Parameter::kH0: return si.Torque(v);
+      case Parameter::kEps: return v;
+      default: return nullptr;
+    }
+  };
+  json values = json::array(), folds = json::array(), thresholds = json::array();
+  for (const SweepRow& row : s.rows) {
+    values.push_back(value(row.value));
+    thresholds.push_back(si.Kp(row.k1_threshold));
+  }
+  for (const Fold& f : s.folds) folds.push_back(value(f.parameter));
+  json j = {{"sweep", {{"param", name ? json(name) : json(nullptr)}, {"values", values},
+                       {"folds", folds}}}};
+  if (quantity == SweepQuantity::kThreshold) j["sweep"]["kp_threshold_N_m_per_rad"] = thresholds;
+  return j;
+}
+
 json SiJson(const SiUnits& si, const UnevenSummary& s) {
   return {{"holding_torque_N_m", si.Torque(s.holding_torque)}};
 }

@@ -60,6 +60,9 @@ json SiJson(const SiUnits& si, const TuneSummary& s);      // the tuned gains (f
 json SiJson(const SiUnits& si, const Linearization& l, const PidConditions& c);  // thresholds, roots
 json SiJson(const SiUnits& si, const SeparatrixSummary& s);  // alpha_dot_max, area
 json SiJson(const SiUnits& si, const Branch& b);             // each point's period and dwell
+// The swept values and folds in SI (a gain, h0 or eps; zeta, rho and nu have no unit: null), and
+// the rows' thresholds as Kp.
+json SiJson(const SiUnits& si, const SweepSummary& s, Parameter parameter, SweepQuantity quantity);
 json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
 
 // ---- elements ------------------------------------------------------------------------------

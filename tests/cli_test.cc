@@ -291,6 +291,21 @@ TEST(CliSi, BasinGivesItsWindowsInRadAndRadPerSecond) {
   fs::remove(toml);
 }
 
+TEST(CliSi, SweepGivesTheSweptGainAndTheThresholdsInSi) {
+  const fs::path toml = HandRobotFile("si_sweep.toml", "");
+  const auto r = RunCli("sweep --params " + toml.string() + " --param k1 --from 1 --to 2 --steps 3 "
+                        "--quantity threshold --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& sweep = j.at("si").at("sweep");
+  EXPECT_EQ(sweep["param"], "kp_N_m_per_rad");
+  ASSERT_EQ(sweep["values"].size(), 3u);
+  EXPECT_NEAR(sweep["values"][2].get<double>(), 0.8 * 2.0, kSiTol);  // Kp = U k1
+  EXPECT_NEAR(sweep["kp_threshold_N_m_per_rad"][0].get<double>(),
+              0.8 * j["rows"][0]["k1_threshold"].get<double>(), kSiTol);
+  fs::remove(toml);
+}
+
 TEST(CliSi, TunePrintsFirmwareReadyTunedGains) {
   const fs::path toml = HandRobotFile("si_tune.toml", "");
   const auto r = RunCli("tune --params " + toml.string() + " --objective decay --bound k1:5:20 "
