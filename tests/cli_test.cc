@@ -231,6 +231,16 @@ TEST(CliSi, ControllerSectionInSiSetsTheGainsOfEachPreset) {
   fs::remove(toml);
 }
 
+TEST(CliSi, AnSiGainOutOfRangeIsRefusedNamingItsKeyLineAndSiRange) {
+  const fs::path toml = HandRobotFile("si_bad.toml", "[controller]\nkp = 1e9\n");
+  const auto r = RunCli("rh --params " + toml.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.err), 1);
+  EXPECT_THAT(r.err, HasSubstr(":10: controller.kp = 1e+09 gives k1 = 1.25e+09"));
+  EXPECT_THAT(r.err, HasSubstr("allowed controller.kp in [-8000, 8000] N m/rad"));  // U kMaxGain
+  fs::remove(toml);
+}
+
 TEST(CliSi, WithoutParamsThereIsNoSiBlockAndThePresetStaysPaper) {
   const auto r = RunCli("rh --json");
   ASSERT_EQ(r.status, 0) << r.err;

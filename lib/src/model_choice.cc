@@ -1,12 +1,14 @@
 // The model options resolved into a Model and a Controller (model_choice.h).
 #include "wip/model_choice.h"
 
+#include <cmath>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "wip/enum_names.h"
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/params.h"
 #include "wip/robot_file.h"
 
@@ -49,6 +51,20 @@ Controller WithGainsAndLimits(const ModelChoice& o, const Surface& surface, Gain
   return controller;
 }
 
+// A [controller] gain in SI turned into its dimensionless gain k = value / per_k, refused (naming
+// the file, line and key, and the SI range) when k leaves [-kMaxGain, kMaxGain].
+double GainFromSi(const RobotFile& file, const char* key, double value, int line, double per_k,
+                  const char* gain, const char* unit) {
+  const double k = value / per_k;
+  if (!(std::fabs(k) <= limits::kMaxGain)) {
+    throw invalid_argument("params", fmt::format("{}:{}: controller.{} = {:g} gives {} = {:g}: allowed "
+                                                 "controller.{} in [{:g}, {:g}] {}", file.source, line,
+                                                 key, value, gain, k, key, -limits::kMaxGain * per_k,
+                                                 limits::kMaxGain * per_k, unit));
+  }
+  return k;
+}
+
 }  // namespace
 
 Preset PresetOf(const ModelChoice& o) {
@@ -75,9 +91,9 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
     si.emplace(file.robot, preset);
     // The file's SI gains where the command line gives none: k1 = Kp/U, k2 = Kd/(U T), k3 = Ki T/U.
     const SiController& c = file.controller;
-    if (c.kp && !o.k1) o.k1 = si->K1(*c.kp);
-    if (c.kd && !o.k2) o.k2 = si->K2(*c.kd);
-    if (c.ki && !o.k3) o.k3 = si->K3(*c.ki);
+    if (c.kp && !o.k1) o.k1 = GainFromSi(file, "kp", *c.kp, c.kp_line, si->Kp(1.0), "k1", "N m/rad");
+    if (c.kd && !o.k2) o.k2 = GainFromSi(file, "kd", *c.kd, c.kd_line, si->Kd(1.0), "k2", "N m s/rad");
+    if (c.ki && !o.k3) o.k3 = GainFromSi(file, "ki", *c.ki, c.ki_line, si->Ki(1.0), "k3", "N m/(rad s)");
   }
   const Params params(o.zeta, o.rho);
   Surface surface = SurfaceOf(o);

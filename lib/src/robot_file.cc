@@ -20,6 +20,8 @@ SiController ReadController(const detail::TomlReader& r, const toml::table& tabl
     }
     const double v = r.Number(name, node, -1e12, 1e12);
     (k == "kp" ? c.kp : k == "kd" ? c.kd : c.ki) = v;
+    (k == "kp" ? c.kp_line : k == "kd" ? c.kd_line : c.ki_line) =
+        static_cast<int>(node.source().begin.line);
   }
   return c;
 }
@@ -42,7 +44,7 @@ RobotFile ParseRobotFile(const std::string& text, const std::string& source) {
     throw invalid_argument("params", fmt::format("{}:1: [robot] is missing: allowed a file with a "
                                                  "[robot] table", source));
   }
-  RobotFile file{detail::ReadRobotTable(reader, *robot, "robot."), {}};
+  RobotFile file{source, detail::ReadRobotTable(reader, *robot, "robot."), {}};
   if (const toml::table* controller = root["controller"].as_table()) {
     file.controller = ReadController(reader, *controller);
   }

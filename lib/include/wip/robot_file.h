@@ -26,9 +26,11 @@ struct SiController {
   std::optional<double> kp;  // N m/rad
   std::optional<double> kd;  // N m s/rad
   std::optional<double> ki;  // N m/(rad s)
+  int kp_line = 0, kd_line = 0, ki_line = 0;  // where each was read, for messages
 };
 
 struct RobotFile {
+  std::string source;  // the file's name, for messages
   PhysicalRobot robot;
   SiController controller;
 };
