@@ -56,7 +56,7 @@ ModelArg = Union[str, Preset, Model]
 
 
 # ---- simulate -----------------------------------------------------------------------------
-def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
              surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
              nu: Optional[float] = None, curve: Optional[str] = None,
              k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
@@ -134,7 +134,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------
-def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
                surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                nu: Optional[float] = None, curve: Optional[str] = None,
                k1: Optional[float] = None, k2: Optional[float] = None,
@@ -154,7 +154,7 @@ def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper
     return EquilibriaSummary(_wip.equilibria(m, c, o, 0 if branch is None else whole("branch", branch)))
 
 
-def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
                surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                nu: Optional[float] = None, curve: Optional[str] = None,
                k1: Optional[float] = None, k2: Optional[float] = None,
@@ -175,7 +175,7 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper
     return SeparatrixSummary(_wip.separatrix(m, c, o))
 
 
-def basin(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
           surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
           nu: Optional[float] = None, curve: Optional[str] = None,
           k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
@@ -203,7 +203,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
     return BasinSummary(_wip.basin(m, c, o, progress))
 
 
-def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
           surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
           nu: Optional[float] = None, curve: Optional[str] = None,
           k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
@@ -224,7 +224,7 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
 
 
 # ---- PID: rh, stability_map, tune; soft ground: cycle ---------------------------------------
-def rh(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
        surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
        nu: Optional[float] = None, curve: Optional[str] = None,
        k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
@@ -259,7 +259,7 @@ def _grid(field: str, value: Any) -> Tuple[int, int]:
     return whole(field, n), whole(field, m)
 
 
-def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
                   surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                   nu: Optional[float] = None, curve: Optional[str] = None,
                   k1: Optional[float] = None, k2: Optional[float] = None,
@@ -297,7 +297,7 @@ def _bound(value: Any) -> Any:
     return _wip.GainBound(p, lo, hi)
 
 
-def tune(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
          surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
          nu: Optional[float] = None, curve: Optional[str] = None,
          k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
@@ -326,7 +326,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
     return TuneSummary(_wip.tune(m, c, o, progress))
 
 
-def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
           nu: Optional[float] = None, k1: Optional[float] = None, k2: Optional[float] = None,
           k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
           torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
@@ -361,7 +361,7 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
 
 
 # ---- continuation ----------------------------------------------------------------------------
-def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: ModelArg = "paper",
+def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
                     surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                     nu: Optional[float] = None,
                     k1: Optional[float] = None, k2: Optional[float] = None,

@@ -55,9 +55,12 @@ def _given(options: Dict[str, Any], defaults: Dict[str, Any]) -> Optional[str]:
 
 def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.Controller]:
     """(Model, Controller) from a call's keywords, as the CLI resolves its options: `model` is a
-    preset (name or wip.Preset) or a wip.Model (used as it is); `controller` None or a
+    preset (name or wip.Preset), None (physical with `params`, else paper) or a wip.Model (used
+    as it is); `controller` None or a
     wip.Controller."""
     model, controller = options["model"], options.get("controller")
+    if model is None:  # the CLI's default: physical with a robot file (params), else paper
+        model = ""
     m = {k: options.get(k, v) for k, v in MODEL_DEFAULTS.items()}
     c = {k: options.get(k, v) for k, v in CONTROLLER_DEFAULTS.items()}
     if controller is not None:
