@@ -29,7 +29,9 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 if(WIP_NATIVE)
-  add_compile_options(-march=native)
+  # With FMA available GCC would contract a * b + c in the scalar engine but not in the ensemble
+  # engine's lanes (-ffp-contract=off there): the lanes would no longer decide as the scalar engine.
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 if(WIP_WERROR)
   add_compile_options(-Werror)

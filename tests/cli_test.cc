@@ -407,6 +407,60 @@ TEST(CliBasin, JsonReportsTheCaughtFraction) {
   EXPECT_GT(j["exact_area"].get<double>(), j["separatrix_area"].get<double>());
 }
 
+TEST(CliBasin, TheEnginesAreNamedInJsonAndWriteTheSameCsvOnW1Cells) {
+  // --engine simd (the default) and scalar: JSON says which ran where; a 40 x 40 W1 grid is the
+  // same bytes from both (no cell of it ends within the tolerance of the boundary).
+  const fs::path a = TempPath("basin_simd.csv"), b = TempPath("basin_scalar.csv");
+  const auto simd = RunCli("basin --grid 40x40 --tau 200 --rtol 1e-8 --json --out " + a.string());
+  const auto scalar = RunCli("basin --grid 40x40 --tau 200 --rtol 1e-8 --engine scalar --json --out " + b.string());
+  ASSERT_EQ(simd.status, 0) << simd.err;
+  ASSERT_EQ(scalar.status, 0) << scalar.err;
+  const auto js = nlohmann::json::parse(simd.out), jc = nlohmann::json::parse(scalar.out);
+  EXPECT_EQ(js["engine"], "simd");
+  EXPECT_FALSE(js["simd_target"].get<std::string>().empty());
+  EXPECT_GE(js["lanes"].get<int>(), 2);
+  EXPECT_EQ(jc["engine"], "scalar");
+  EXPECT_TRUE(jc["simd_target"].is_null());
+  EXPECT_EQ(jc["lanes"].get<int>(), 1);
+  EXPECT_EQ(js["caught"], jc["caught"]);
+  std::ifstream fa(a), fb(b);
+  const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(sa, sb);
+  EXPECT_GT(sa.size(), 1600u * 10);
+  const auto bad = RunCli("basin --grid 4x4 --engine gpu");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--engine"));
+  EXPECT_THAT(bad.err, HasSubstr("simd, scalar"));
+}
+
+TEST(CliSimulate, SoftGroundStreamsTheTrajectoryWithItsModes) {
+  // Soft ground streams its samples to --out (SoftOptions::on_sample): one row per dt_out to the
+  // JSON's final tau, each with its mode.
+  const fs::path csv = TempPath("soft_stream.csv");
+  const auto r = RunCli("simulate --surface soft --alpha0 -0.1 --alpha-dot0 -0.1 --tau 50 --dt-out 0.5 "
+                        "--json --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::ifstream in(csv);
+  std::string line, header;
+  int rows = 0;
+  std::string last;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = line;
+      continue;
+    }
+    ++rows;
+    last = line;
+    EXPECT_EQ(line.substr(line.rfind(',') + 1), "-1") << line;  // slipping backwards until tau ~ 1000
+  }
+  EXPECT_EQ(header, "tau,alpha,alpha_dot,beta,beta_dot,A,mode");
+  EXPECT_EQ(rows, 101);  // tau = 0, 0.5, ..., 50
+  EXPECT_EQ(last.substr(0, last.find(',')), "50");
+  EXPECT_NEAR(j["final"]["tau"].get<double>(), 50.0, 1e-12);
+}
+
 TEST(CliBasin, JsonSaysWhyThereIsNoExactAreaForPid) {
   const auto r = RunCli("basin --k3 0.05 --grid 4x4 --tau 5 --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -1,5 +1,6 @@
 #include "wip/ensemble.h"
 
+#include <cctype>
 #include <cmath>
 #include <random>
 
@@ -45,29 +46,49 @@ void ExpectSameResults(const std::vector<FateResult>& a, const std::vector<FateR
   }
 }
 
+// The cases the tests run both engines on: W1 (caught and fell), a horizon of tau 3 (most cells
+// undecided, the last step clipped to the end), an incline, PID, and a stiff law whose steps
+// shrink to the underflow rule.
+struct Case {
+  Model model;
+  Controller controller;
+  FateOptions fate;
+};
+std::vector<Case> Cases() {
+  const Model flat(kParams, Preset::kPaper), incline(kParams, Preset::kPaper, Incline{0.2});
+  FateOptions short_horizon = W1Fate();
+  short_horizon.tau_end = 3.0;
+  FateOptions tight = W1Fate();
+  tight.rtol = 1e-15;
+  tight.atol = 1e-300;
+  tight.tau_end = 5.0;
+  return {{flat, Pd(1.5, 0.05), W1Fate()},       {flat, Pid(1.5, 0.2, 0.05), W1Fate()},
+          {flat, Pd(1.5, 0.05), short_horizon},  {incline, Pd(1.5, 0.05), W1Fate()},
+          {flat, Pd(-1e4, -100.0), tight}};
+}
+
 TEST(Ensemble, OnLibmTheMaskedLoopDecidesExactlyAsTheScalarEngine) {
   // The ensemble loop on double is detail::Integrate's loop (adaptive.h) under masks: every cell
   // has the fate, decision time, steps and evaluations of ClassifyInitialState, to the last bit.
-  const Model m(kParams, Preset::kPaper);
-  for (const Controller& c : {Pd(1.5, 0.05), Pid(1.5, 0.2, 0.05)}) {
-    const std::vector<std::array<double, 2>> cells = Cells(40);
+  const std::vector<std::array<double, 2>> cells = Cells(30);
+  std::array<long, 3> fates{};
+  for (const Case& k : Cases()) {
     std::vector<FateResult> scalar;
-    for (const auto& x : cells) scalar.push_back(ClassifyInitialState(m, c, x[0], x[1], W1Fate()));
-    ExpectSameResults(ClassifyEnsemble(m, c, cells, W1Fate(), Engine::kScalar), scalar);
+    for (const auto& x : cells) scalar.push_back(ClassifyInitialState(k.model, k.controller, x[0], x[1], k.fate));
+    ExpectSameResults(ClassifyEnsemble(k.model, k.controller, cells, k.fate, Engine::kScalar), scalar);
+    for (const FateResult& r : scalar) ++fates[static_cast<int>(r.fate)];
   }
+  for (long f : fates) EXPECT_GT(f, 100);  // caught, fell and undecided cells all compared
 }
 
 TEST(Ensemble, ALaneOfAFullBatchIsBitIdenticalToAOneLaneBatch) {
   // Lanes do not see each other: a trajectory batched with others (and refilled lanes beside it)
   // takes the very steps it takes alone in a one-lane batch of the same vector math.
-  const Model m(kParams, Preset::kPaper);
-  const Model incline(kParams, Preset::kPaper, Incline{0.2});
-  for (const auto& [model, c] : {std::pair{m, Pd(1.5, 0.05)}, std::pair{m, Pid(1.5, 0.2, 0.05)},
-                                 std::pair{incline, Pd(1.5, 0.05)}}) {
-    const std::vector<std::array<double, 2>> cells = Cells(30);
+  for (const Case& k : Cases()) {
+    const std::vector<std::array<double, 2>> cells = Cells(20);
     std::vector<StepRecord> batched, alone;
-    const auto a = detail::ClassifyEnsembleTraced(model, c, cells, W1Fate(), detail::Batching::kLanes, &batched);
-    const auto b = detail::ClassifyEnsembleTraced(model, c, cells, W1Fate(), detail::Batching::kOneLane, &alone);
+    const auto a = detail::ClassifyEnsembleTraced(k.model, k.controller, cells, k.fate, detail::Batching::kLanes, &batched);
+    const auto b = detail::ClassifyEnsembleTraced(k.model, k.controller, cells, k.fate, detail::Batching::kOneLane, &alone);
     ExpectSameResults(a, b);
     ASSERT_EQ(batched.size(), alone.size());
     for (size_t i = 0; i < batched.size(); ++i) {
@@ -78,7 +99,14 @@ TEST(Ensemble, ALaneOfAFullBatchIsBitIdenticalToAOneLaneBatch) {
   }
 }
 
-TEST(Ensemble, AgainstLibmALaneTakesTheSameStepsWithSizesWithin1e7) {
+TEST(Ensemble, AnEmptyEnsembleHasNoFates) {
+  const Model m(kParams, Preset::kPaper);
+  for (auto batching : {detail::Batching::kLanes, detail::Batching::kOneLane, detail::Batching::kLibm}) {
+    EXPECT_TRUE(detail::ClassifyEnsembleTraced(m, Pd(1.5, 0.05), {}, W1Fate(), batching, nullptr).empty());
+  }
+}
+
+TEST(Ensemble, AgainstLibmALaneTakesTheSameStepsWithSizesWithinTenToTheMinusSeven) {
   // The vector sin, cos, exp and log differ from libm's in the last bits. The step sequence of a
   // trajectory (accepted and rejected) is the same; the sizes are not equal to 1e-12 (issue 14's
   // figure): the error estimate dt sum (b_i - b*_i) k_i cancels its terms to ~1e-8 of their size,
@@ -124,7 +152,6 @@ TEST(Ensemble, W1IsClassifiedAsByTheScalarEngineExceptAtTheBoundary) {
   long differ = 0;
   for (size_t i = 0; i < simd.fates.size(); ++i) differ += simd.fates[i] != scalar.fates[i];
   EXPECT_LE(differ, static_cast<long>(simd.fates.size() / 1000)) << "cells classified differently";
-  EXPECT_NEAR(simd.caught_fraction, scalar.caught_fraction, 1e-3);
   EXPECT_GT(simd.caught, 0);
   EXPECT_GT(simd.fell, 0);
 }
@@ -144,6 +171,11 @@ TEST(Ensemble, EveryInstructionSetOfTheMachineClassifiesAlike) {
       continue;  // not on this machine
     }
     ++tried;
+    std::string upper(target);
+    for (char& ch : upper) ch = static_cast<char>(std::toupper(ch));
+    EXPECT_EQ(EnsembleTarget(), upper == "AVX512" ? "AVX3" : upper);  // the restriction took effect
+    EXPECT_THROW(detail::SetEnsembleTarget("neon"), invalid_argument);
+    EXPECT_EQ(EnsembleTarget(), upper == "AVX512" ? "AVX3" : upper);  // and a refusal kept it
     const auto lanes = ClassifyEnsemble(m, c, cells, W1Fate(), Engine::kSimd);
     long differ = 0;
     for (size_t i = 0; i < cells.size(); ++i) differ += lanes[i].fate != scalar[i].fate;

@@ -256,9 +256,11 @@ TEST(DistributedFor, ANestedLoopRunsOnItsRankAlone) {
 }
 
 TEST(DistributedFor, ABasinOnThreeRanksIsTheSingleProcessBasin) {
+  // 40 rows: blocks on every rank (the blocks are sized by ranks x threads), each placed back at
+  // its rows' offset in every rank's grid.
   BasinOptions o;
-  o.alpha_points = 12;
-  o.alpha_dot_points = 10;
+  o.alpha_points = 40;
+  o.alpha_dot_points = 40;
   o.threads = 1;
   const Controller c = ControllerWith({1.5, 0.05, 0.0, 0.0});
   const BasinSummary one = Basin(kModel, c, o);

@@ -393,12 +393,22 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   const size_t nx = s.alphas.size(), ny = s.alpha_dots.size();
   s.fates.assign(nx * ny, Fate::kUndecided);
   // Blocks of whole rows through the ensemble engine's lanes: a lane idles only at a block's end,
-  // waiting for the block's slowest trajectory (rows of 200 cells left a quarter of 32 lanes idle),
-  // and eight blocks a thread balance the threads. A cell's fate does not depend on its block.
-  const int threads = options.threads > 0 ? options.threads : HardwareThreads();
+  // waiting for the block's slowest trajectory (rows of 200 cells left a quarter of 32 lanes idle).
+  // The blocks shrink towards the end (guided scheduling: a block is at most an eighth of a
+  // thread's share, and at most half a thread's share of the rows left), so that the threads
+  // finish together. A cell's fate does not depend on its block.
+  // Every rank of a distribution (DistributedFor) takes its share of the blocks.
+  const int ranks = CurrentDistribution() != nullptr ? CurrentDistribution()->size() : 1;
+  const int threads = (options.threads > 0 ? options.threads : HardwareThreads()) * ranks;
   const size_t block_cells = std::clamp<size_t>(nx * ny / (8 * threads), 256, 4096);
   const size_t rows_per_block = std::max<size_t>(1, block_cells / nx);
-  const size_t blocks = (ny + rows_per_block - 1) / rows_per_block;
+  std::vector<size_t> block_start{0};
+  while (block_start.back() < ny) {
+    const size_t left = ny - block_start.back();
+    block_start.push_back(block_start.back() +
+                          std::clamp<size_t>(left / (2 * threads), 1, rows_per_block));
+  }
+  const size_t blocks = block_start.size() - 1;
   // The separatrix and the exact boundary are single curves: with more than one thread, traced
   // beside the grid on a thread of their own rather than after it (they were an eighth of W1's
   // time on two threads); on one thread, after it.
@@ -417,7 +427,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   DistributedFor(
       blocks, options.threads,
       [&](size_t block) {
-        const size_t row0 = block * rows_per_block, row1 = std::min(ny, row0 + rows_per_block);
+        const size_t row0 = block_start[block], row1 = block_start[block + 1];
         std::vector<std::array<double, 2>> cells;
         for (size_t row = row0; row < row1; ++row)
           for (size_t col = 0; col < nx; ++col) cells.push_back({s.alphas[col], s.alpha_dots[row]});
@@ -428,13 +438,11 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
         }
       },
       [&](size_t block, Archive& ar) {  // a block: its rows' fates and its evaluation count
-        const size_t row0 = block * rows_per_block, row1 = std::min(ny, row0 + rows_per_block);
+        const size_t row0 = block_start[block], row1 = block_start[block + 1];
         ar.Array(&s.fates[row0 * nx], (row1 - row0) * nx);
         ar(evaluations[block]);
       },
-      progress ? ProgressCallback([&](size_t done, size_t) {
-        progress(std::min(done * rows_per_block, ny) * nx, ny * nx);
-      })
+      progress ? ProgressCallback([&](size_t done, size_t) { progress(block_start[done] * nx, ny * nx); })
                : ProgressCallback());
   for (Fate f : s.fates) {
     if (f == Fate::kCaught) ++s.caught;

@@ -34,8 +34,8 @@ std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& c
                                          const std::vector<std::array<double, 2>>& initial,
                                          const FateOptions& options, Engine engine = Engine::kSimd);
 
-// The instruction set the SIMD engine runs on here ("AVX3" is AVX-512, "AVX2", "SSE4", "EMU128"
-// for portable C++), and its lanes of double.
+// The instruction set the SIMD engine runs on here ("AVX3" is AVX-512, "AVX2", "SSE4", "SSSE3",
+// "SCALAR" for Highway's portable fallback), and its lanes of double.
 std::string EnsembleTarget();
 int EnsembleLanes();
 
@@ -57,10 +57,11 @@ std::vector<FateResult> ClassifyEnsembleTraced(const Model& model, const Control
 // alpha'' of the reduced flow at each (alpha, alpha', A) evaluated on the SIMD lanes.
 std::vector<double> EnsembleAlphaDdot(const Model& model, const Controller& controller,
                                       const std::vector<std::array<double, 3>>& states);
-// Restricts the SIMD engine to one instruction set ("avx512", "avx2", "sse4", "ssse3", "emu128",
-// "scalar": Highway's one-lane fallback)
-// or lifts the restriction (""): for benchmarks and tests on one machine. Refuses (invalid_argument
-// "simd") a name that is unknown or not supported here.
+// Restricts the SIMD engine to one instruction set ("avx512", "avx2", "sse4", "ssse3", or a
+// portable fallback, "emu128" or "scalar": GCC 12 builds "scalar") or lifts the restriction (""):
+// for benchmarks and tests on one machine. Refuses (invalid_argument "simd") a name that is unknown
+// or not supported here, keeping the restriction in force. Process-wide and not thread-safe: not
+// while an ensemble runs.
 void SetEnsembleTarget(const std::string& name);
 }  // namespace detail
 

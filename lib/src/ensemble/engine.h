@@ -57,6 +57,7 @@ struct EnsembleSystem {
 template <typename L, int N>
 void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<double, 2>* cells,
                    size_t n, FateResult* out, std::vector<StepRecord>* trace) {
+  if (n == 0) return;  // every lane would idle, and no lane would ever be decided
   constexpr int W = LaneTraits<L>::kWidth;
   using T = LaneTraits<L>;
   using V = std::array<L, N>;
@@ -135,7 +136,7 @@ void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<doub
   derive_fresh();
   load();
   const double r2 = o.caught_radius * o.caught_radius;
-  const double end = o.tau_end * (1 - 1e-15);
+  const double end = EndThreshold(o.tau_end);
   while (true) {
     // One attempt on every lane: Integrate's loop body (adaptive.h) under masks.
     const L h = MinOf(dt, L(o.tau_end) - t);
@@ -169,7 +170,7 @@ void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<doub
     const auto fell = Or(And(advanced, Not(Abs(x[0]) < o.fall_angle)), And(accepted, Not(finite)));
     const auto caught = And(advanced, da * da + x[1] * x[1] < r2);
     const auto ended = And(advanced, Not(t < end));
-    const auto underflow = And(rejected, dt < 1e-14 * MaxOf(L(1.0), Abs(t_prev)));
+    const auto underflow = And(rejected, StepUnderflows(dt, t_prev));
     const auto decided = And(is_active, Or(Or(fell, caught), Or(ended, underflow)));
     if (trace == nullptr && !AnyTrue(decided)) continue;
     // A lane decided (or a trace is kept): per lane, its result and a new cell.

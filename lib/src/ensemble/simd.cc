@@ -158,8 +158,10 @@ inline Pack<D, K> Saturate(const Pack<D, K>& h, double limit) {
   });
 }
 
-// Four vectors a pack: W1 (200 x 200, one thread, AVX-512) took 190 ms with two, 180 ms with four.
-constexpr int kInterleave = 4;
+// Vectors a pack: four with AVX-512's 32 registers, two elsewhere. W1 (200 x 200, one thread)
+// took 177-197 ms with two and 167-175 ms with four on AVX-512; 286-301 ms with two and 500-548 ms
+// with four on AVX2, whose 16 registers do not hold four packs of the stages (spills).
+constexpr int kInterleave = (HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL) ? 4 : 2;
 using Full = Pack<hn::ScalableTag<double>, kInterleave>;
 using One = Pack<hn::CappedTag<double, 1>, 1>;
 
@@ -269,17 +271,21 @@ void SetEnsembleTarget(const std::string& name) {
   static constexpr std::pair<const char*, int64_t> kTargets[] = {
       {"avx512", HWY_AVX3}, {"avx2", HWY_AVX2}, {"sse4", HWY_SSE4}, {"ssse3", HWY_SSSE3},
       {"emu128", HWY_EMU128}, {"scalar", HWY_SCALAR}};
-  hwy::SetSupportedTargetsForTest(0);  // 0: the machine's own, before judging the name
-  if (name.empty()) return;
-  for (const auto& [n, target] : kTargets) {
-    if (name != n) continue;
-    if (!(hwy::SupportedTargets() & HWY_TARGETS & target)) {
-      throw invalid_argument("simd", "instruction set " + name + " is not supported on this machine or build");
-    }
-    hwy::SetSupportedTargetsForTest(target);
-    return;
+  static int64_t restriction = 0;  // the one in force (0: none)
+  int64_t target = 0;
+  for (const auto& [n, t] : kTargets) {
+    if (name == n) target = t;
   }
-  throw invalid_argument("simd", "unknown instruction set '" + name + "': allowed avx512, avx2, sse4, ssse3, emu128, scalar");
+  if (!name.empty() && target == 0) {
+    throw invalid_argument("simd", "unknown instruction set '" + name + "': allowed avx512, avx2, sse4, ssse3, emu128, scalar");
+  }
+  hwy::SetSupportedTargetsForTest(0);  // the machine's own, to judge the name against
+  if (target != 0 && !(hwy::SupportedTargets() & HWY_TARGETS & target)) {
+    hwy::SetSupportedTargetsForTest(restriction);
+    throw invalid_argument("simd", "instruction set " + name + " is not supported on this machine or build");
+  }
+  restriction = target;
+  hwy::SetSupportedTargetsForTest(restriction);
 }
 
 }  // namespace detail

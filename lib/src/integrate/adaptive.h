@@ -45,9 +45,6 @@ enum class Stop {
   kNonFinite,  // a step produced a non-finite state
 };
 
-// The one step-size underflow rule: a step below 1e-14 max(1, |t|) cannot advance t meaningfully
-// (50 ulp of t).
-inline bool StepUnderflows(double dt, double t) { return dt < 1e-14 * std::max(1.0, std::fabs(t)); }
 
 // The step state that persists across calls (a soft-ground run's phases share one step size) and
 // the counters of the run.
@@ -151,7 +148,7 @@ WIP_FLATTEN Stop Integrate(Stepper& stepper, const System& sys, double& t, V& x,
   stepper.Start(sys, x, t);
   auto interpolate = [&stepper](double at, V& out) { stepper.Interpolate(at, out); };
   while (true) {
-    if (t >= t_end * (1 - 1e-15)) {  // within rounding of the end: there (a caller's loop on
+    if (t >= EndThreshold(t_end)) {  // within rounding of the end: there (a caller's loop on
       t = std::max(t, t_end);        // t < t_end must see it reached)
       return Stop::kEnd;
     }
@@ -169,7 +166,7 @@ WIP_FLATTEN Stop Integrate(Stepper& stepper, const System& sys, double& t, V& x,
     if (!AllFinite(x_new)) return Stop::kNonFinite;
     ++st.steps;
     if (!clipped) st.dt = dt;  // keep the controller's proposal unless the end shortened the step
-    if (t_new >= t_end * (1 - 1e-15)) t_new = t_end;
+    if (t_new >= EndThreshold(t_end)) t_new = t_end;
     stepper.Accept(t, x, t_new, x_new);
     const bool stop = observer(t, x, t_new, x_new, interpolate);
     t = t_new;

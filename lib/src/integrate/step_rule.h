@@ -5,9 +5,10 @@
 // order, so that the scalar engine takes exactly the steps Odeint's controller took; Odeint's
 // controller itself cannot be used on lanes (it branches on one error for the whole state).
 //
-// A lane type L provides arithmetic with doubles, comparisons giving a mask type, and the free
-// functions below: Abs, IfThenElse, Pow (and IsFinite, AllTrue/AnyTrue for the engines). For double
-// they are defined here; a SIMD pack defines its own beside it, found by argument-dependent lookup.
+// A lane type L provides arithmetic with doubles, comparisons < and > giving a mask type, and the
+// free functions Abs, IfThenElse, Pow, And, Or, Not and AnyTrue; for double (mask bool) they are
+// defined here; a SIMD pack defines its own beside it, found by argument-dependent lookup. MaxOf,
+// MinOf, the step rule and the underflow rule are written on them.
 #pragma once
 
 #include <array>
@@ -55,6 +56,13 @@ L NextStepSize(const L& dt, const L& error, int error_order, int stepper_order) 
   const L factor = 9.0 / 10.0 * Pow(base, exponent);
   return IfThenElse(rejected, dt * MaxOf(factor, L(1.0 / 5.0)), IfThenElse(error < 0.5, dt * factor, dt));
 }
+
+// The one step-size underflow rule: a step below 1e-14 max(1, |t|) cannot advance t meaningfully
+// (50 ulp of t).
+template <typename L>
+auto StepUnderflows(const L& dt, const L& t) { return dt < 1e-14 * MaxOf(L(1.0), Abs(t)); }
+// Within rounding of the interval's end: a t at or past this is at t_end.
+inline double EndThreshold(double t_end) { return t_end * (1 - 1e-15); }
 
 // Mask operations on lanes; for double the mask is a bool.
 inline bool And(bool a, bool b) { return a && b; }

@@ -39,6 +39,7 @@ void MeasureNoise(const Model& model, const Controller& controller, const State&
       [&](size_t i) {
         SoftOptions ns = o.soft;
         ns.dt_out = 0.0;
+        ns.on_sample = nullptr;
         ns.tau_end = o.noise_horizon;
         Kicks kick;
         kick.amplitude = o.noise;
@@ -145,6 +146,7 @@ CycleSummary AnalyseCycle(const Model& model, const Controller& controller, cons
     // |f| < nu: an unambiguous initial mode) and samples finely.
     const Event* start = entries[entries.size() >= 3 ? entries.size() - 3 : 0];
     SoftOptions sample = so;
+    sample.on_sample = nullptr;  // its samples are this function's, not the caller's sink's
     sample.tau_end = r.period;
     sample.dt_out = 0.01;
     const SoftSummary cyc = SimulateSoft(model, controller, start->state, sample);
