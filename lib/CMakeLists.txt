@@ -101,7 +101,9 @@ target_link_libraries(wip
 # Under the sanitizers nothing is flattened, and GCC 12 cannot pass another instruction set's
 # vectors through the generic (uninstrumented-target) Odeint templates (an internal compiler error):
 # that build has the baseline target only.
-set(WIP_SIMD_OPTIONS -ffp-contract=off -Wno-psabi)
+# -falign-functions=64: the engine's hot loops sit at the same offsets whatever the link puts before
+# them (measured on W1, AVX-512: 270-280 ms or 165-210 ms by the link's layout at 16-byte alignment).
+set(WIP_SIMD_OPTIONS -ffp-contract=off -Wno-psabi -falign-functions=64)
 if(WIP_SANITIZE)
   list(APPEND WIP_SIMD_OPTIONS -DHWY_COMPILE_ONLY_STATIC=1)
 endif()
