@@ -123,11 +123,16 @@ BasinOptions W1Grid(int n) {
   return o;
 }
 
-TEST(ExactBasin, GridsOf100To400CellsAgreeWithTheExactAreaWithinLTimesH) {
-  // |A_grid - A_exact| <= L h (issue 14 item 3); 1000^2 cells take about a minute: not here.
+TEST(ExactBasin, GridsOf100To1000CellsAgreeWithTheExactAreaWithinLTimesH) {
+  // |A_grid - A_exact| <= L h (issue 14 item 3); 1000^2 cells take 3 s on the ensemble engine's
+  // lanes, too long for the instrumented engine of the sanitizer build.
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
+#if defined(__SANITIZE_ADDRESS__)
   for (int n : {100, 200, 400}) {
+#else
+  for (int n : {100, 200, 400, 1000}) {
+#endif
     const BasinSummary s = Basin(m, c, W1Grid(n));
     ASSERT_TRUE(s.exact) << s.exact_message;
     EXPECT_GT(s.boundary_length, 1.0);
