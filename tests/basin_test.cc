@@ -125,11 +125,11 @@ BasinOptions W1Grid(int n) {
 
 TEST(ExactBasin, GridsOf100To1000CellsAgreeWithTheExactAreaWithinLTimesH) {
   // |A_grid - A_exact| <= L h (issue 14 item 3); 1000^2 cells take 3 s on the ensemble engine's
-  // lanes, too long for the instrumented engine of the sanitizer build.
+  // lanes; the sanitizer build, whose engine is neither vectorised nor inlined, stops at 200^2.
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
 #if defined(__SANITIZE_ADDRESS__)
-  for (int n : {100, 200, 400}) {
+  for (int n : {100, 200}) {
 #else
   for (int n : {100, 200, 400, 1000}) {
 #endif

@@ -82,9 +82,9 @@ TEST(StabilityMap, OnFlatGroundWithPdTheBasinAreaIsTheExactBasinsWithinLTimesHOf
   // Issue 14: 20 map points over (k1, k2), each against a 200 x 200 grid of W1's fate (tau 200,
   // rtol 1e-8) on the ensemble engine: the grid's caught area is within L h of the exact one.
 #if defined(__SANITIZE_ADDRESS__)
-  const int n = 100;  // the instrumented engine is slow
+  const int n = 100, stride = 4;  // the instrumented engine is slow: 5 points of 100 x 100
 #else
-  const int n = 200;
+  const int n = 200, stride = 1;
 #endif
   MapOptions o;
   o.x = {Parameter::kK1, 1.3, 3.0, 5};
@@ -92,7 +92,7 @@ TEST(StabilityMap, OnFlatGroundWithPdTheBasinAreaIsTheExactBasinsWithinLTimesHOf
   o.metric = MapMetric::kBasinArea;
   const MapSummary s = StabilityMap(m, pd, o);
   EXPECT_EQ(s.basin_exact_points, 20);
-  for (size_t k = 0; k < 20; ++k) {
+  for (size_t k = 0; k < 20; k += stride) {
     Controller c = pd;
     c.gains.k1 = s.xs[k % 5];
     c.gains.k2 = s.ys[k / 5];
