@@ -26,6 +26,8 @@ add_library(wip
   src/routh_hurwitz.cc
   src/stability_map.cc
   src/tuning.cc
+  src/identify/log.cc
+  src/identify/fit.cc
   src/ensemble/simd.cc
   src/soft/model.cc
   src/soft/integrators.cc

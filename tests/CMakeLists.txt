@@ -25,6 +25,7 @@ set(WIP_TESTS
   separatrix_test
   basin_test
   ensemble_test
+  identify_test
   sweep_test
   uneven_test
   routh_hurwitz_test

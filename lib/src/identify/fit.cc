@@ -1,0 +1,751 @@
+// `wip identify` (identify.h): multiple shooting with Ceres over the full equations, then a single
+// shooting polish from the converged first nodes, whose Jacobian gives the covariance.
+//
+// Each log is cut into segments; a segment's initial state (its node) is a parameter block, and
+// its residuals are the samples' model - data, divided by the signal's sigma, plus the continuity
+// defect to the next node (weighted kContinuityWeight). The integrator is Odeint's Runge-Kutta 4
+// on Jets, so the Jacobian is the exact derivative of the discrete flow. On soft ground the
+// stick-slip law (SOFT.md section 1) switches mode at events located on the double part and
+// timed on the Jet part by the implicit function theorem (dt_e/dp = -g_p / g'), so the residual
+// is continuous and differentiable in nu wherever the mode sequence is kept.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "soft/soft_internal.h"
+#include "wip/dynamics.h"
+#include "wip/error.h"
+#include "wip/identify.h"
+
+namespace wip {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+
+constexpr int kStride = 16;                 // Jet width of the dynamic autodiff
+constexpr double kContinuityWeight = 1e4;   // a defect's weight, per unit of state
+constexpr double kHuberScale = 1.345, kCauchyScale = 2.385;  // 95% efficiency at Gaussian noise
+constexpr int kMaxEventsPerStep = 8;
+
+double Val(double x) { return x; }
+template <int N>
+double Val(const ceres::Jet<double, N>& x) { return x.a; }
+
+template <typename T>
+using Vec = std::array<T, kFullDim>;
+
+// What the fit holds fixed and where the estimates sit in the parameter block theta.
+struct Layout {
+  std::vector<FitParameter> physical;  // the fit list without initial_state, table order
+  Preset preset = Preset::kPhysical;
+  bool soft = false;
+  double eps = 0.0;
+  double zeta = 0.0, rho = 0.0, nu = 0.0, k1 = 0.0, k2 = 0.0, k3 = 0.0, h0 = 0.0;
+  bool saturated = false;
+  double torque_limit = 0.0;
+  bool replay = false;     // the logs give the torque: the control law is not used
+  bool integral = false;   // A enters the dynamics (k3 fitted or nonzero, no replay)
+  int theta_size() const { return std::max<int>(1, static_cast<int>(physical.size())); }
+};
+
+template <typename T>
+struct Values {
+  T zeta, rho, nu, kappa, k1, k2, k3, h0;
+};
+
+template <typename T>
+Values<T> Unpack(const Layout& L, const T* theta) {
+  Values<T> v{T(L.zeta), T(L.rho), T(L.nu), T(1.0), T(L.k1), T(L.k2), T(L.k3), T(L.h0)};
+  for (size_t i = 0; i < L.physical.size(); ++i) {
+    const T& x = theta[i];
+    switch (L.physical[i]) {
+      case FitParameter::kZeta: v.zeta = x; break;
+      case FitParameter::kRho: v.rho = x; break;
+      case FitParameter::kNu: v.nu = x; break;
+      case FitParameter::kMotorGain: v.kappa = x; break;
+      case FitParameter::kK1: v.k1 = x; break;
+      case FitParameter::kK2: v.k2 = x; break;
+      case FitParameter::kK3: v.k3 = x; break;
+      case FitParameter::kH0: v.h0 = x; break;
+      case FitParameter::kInitialState: break;
+    }
+  }
+  return v;
+}
+
+// The logs' data and the weights of the current solve.
+struct LogData {
+  RunLog log;  // dimensionless
+  std::vector<double> weight;  // the robust loss's per-sample weight
+};
+struct Data {
+  Layout layout;
+  std::vector<LogData> logs;
+  double step = 0.02;
+  // sigma of alpha, beta, alpha_dot, beta_dot (the residuals are divided by them)
+  std::array<double, 4> sigma{1.0, 1.0, 1.0, 1.0};
+};
+
+// The right-hand side of one mode: slip (+1, -1) or stick (0) on soft ground, the smooth full
+// equations elsewhere (mode +1, no friction); the applied torque kappa h, or kappa (u(tau) + h0)
+// from a torque log, linear between samples.
+template <typename T>
+struct Dynamics {
+  BasicFlow<T> flow;
+  T nu;
+  bool soft = false, replay = false;
+  int mode = 1;
+  T kappa, h0;
+  double t0 = 0.0, t1 = 1.0, u0 = 0.0, u1 = 0.0;
+
+  BasicFlow<T> FlowAt(double t) const {
+    if (!replay) return flow;
+    BasicFlow<T> f = flow;
+    const double s = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+    f.h0 = kappa * (T(u0 + s * (u1 - u0)) + h0);
+    return f;
+  }
+  void operator()(const Vec<T>& y, Vec<T>& dydt, const T& t) const {
+    const BasicFlow<T> f = FlowAt(Val(t));
+    if (soft && mode == 0) {  // stick: beta frozen, alpha'' = g_a (SOFT.md section 1)
+      dydt[kAlpha] = y[kAlphaDot];
+      dydt[kAlphaDot] = StickAlphaDdot(f, y[kAlpha], Torque(f, y[kAlpha], y[kAlphaDot], y[kIntegral]));
+      dydt[kBeta] = T(0.0);
+      dydt[kBetaDot] = T(0.0);
+      dydt[kIntegral] = y[kAlpha];
+      return;
+    }
+    const T phi = soft ? T(-static_cast<double>(mode)) * nu : T(0.0);
+    FullRhs(f, y.data(), dydt.data(), phi);
+  }
+  // Positive inside the mode, negative past its event: s beta' in slip, nu - |f| in stick.
+  T Guard(const Vec<T>& y, double t) const {
+    if (mode != 0) return T(static_cast<double>(mode)) * y[kBetaDot];
+    using std::abs;
+    return nu - abs(soft_detail::Friction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral]));
+  }
+  // The mode entered at a state with beta' = 0: stick while |f| <= nu, else slip along f.
+  int ModeAtRest(const Vec<T>& y, double t) const {
+    const double f = Val(soft_detail::Friction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral]));
+    if (std::fabs(f) <= Val(nu)) return 0;
+    return f > 0 ? 1 : -1;
+  }
+};
+
+template <typename T>
+Dynamics<T> MakeDynamics(const Layout& L, const Values<T>& v) {
+  Dynamics<T> d;
+  const T zero(0.0);
+  d.flow = L.replay ? FlowOf<T>(L.preset, v.zeta, v.rho, T(L.eps), zero, zero, zero, zero)
+                    : FlowOf<T>(L.preset, v.zeta, v.rho, T(L.eps), v.kappa * v.h0, v.kappa * v.k1,
+                                v.kappa * v.k2, v.kappa * v.k3);
+  d.flow.saturated = L.saturated;
+  d.flow.torque_limit = T(L.torque_limit);
+  d.nu = v.nu;
+  d.soft = L.soft;
+  d.replay = L.replay;
+  d.kappa = v.kappa;
+  d.h0 = v.h0;
+  return d;
+}
+
+template <typename T>
+Dynamics<double> ValueDynamics(const Layout& L, const Dynamics<T>& d, const Values<T>& v) {
+  const Values<double> w{Val(v.zeta), Val(v.rho), Val(v.nu), Val(v.kappa),
+                         Val(v.k1),   Val(v.k2),  Val(v.k3), Val(v.h0)};
+  Dynamics<double> e = MakeDynamics(L, w);
+  e.mode = d.mode;
+  e.t0 = d.t0;
+  e.t1 = d.t1;
+  e.u0 = d.u0;
+  e.u1 = d.u1;
+  return e;
+}
+
+template <typename T>
+Vec<double> ValueOf(const Vec<T>& y) {
+  Vec<double> x;
+  for (int k = 0; k < kFullDim; ++k) x[k] = Val(y[k]);
+  return x;
+}
+
+// One Runge-Kutta 4 step of Odeint on the state's scalar, time and step of that scalar.
+template <typename T>
+void Rk4Step(const Dynamics<T>& d, Vec<T>* y, const T& t, const T& dt) {
+  odeint::runge_kutta4<Vec<T>, double, Vec<T>, T> stepper;  // coefficients double, time T
+  stepper.do_step(std::cref(d), *y, t, dt);
+}
+
+// Advances y from t to t + h in d's mode, switching mode at the stick-slip events.
+template <typename T>
+void Advance(Dynamics<T>* d, const Values<T>& v, const Layout& L, Vec<T>* y, double t, double h) {
+  T t_now(t);
+  const double t_end = t + h;
+  for (int events = 0;; ++events) {
+    const double remaining = t_end - Val(t_now);
+    Vec<T> trial = *y;
+    Rk4Step(*d, &trial, t_now, T(t_end) - t_now);
+    if (!d->soft || events >= kMaxEventsPerStep || Val(d->Guard(trial, t_end)) >= 0.0) {
+      *y = trial;
+      return;
+    }
+    // The event on the double part: bisection of the guard along the step.
+    Dynamics<double> dv = ValueDynamics(L, *d, v);
+    const Vec<double> y0 = ValueOf(*y);
+    const double tv = Val(t_now);
+    const auto guard_at = [&](double dt) {
+      Vec<double> x = y0;
+      Rk4Step(dv, &x, tv, dt);
+      return dv.Guard(x, tv + dt);
+    };
+    double lo = 0.0, hi = remaining;
+    for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, std::fabs(t_end)); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (guard_at(mid) >= 0.0 ? lo : hi) = mid;
+    }
+    const double t_event = tv + hi;
+    Vec<T> at = *y;
+    Rk4Step(*d, &at, t_now, T(t_event) - t_now);
+    // The event time as a function of the parameters: g(y(t_e)) = 0, dt_e = -g_p / g'.
+    const double delta = 1e-6 * std::max(1e-3, hi);
+    const double rate = (guard_at(hi + delta) - guard_at(hi - delta)) / (2.0 * delta);
+    T te(t_event);
+    if (std::fabs(rate) > 1e-300) te = T(t_event) - (d->Guard(at, t_event) - T(Val(d->Guard(at, t_event)))) / rate;
+    Vec<T> slope;
+    (*d)(at, slope, T(t_event));
+    for (int k = 0; k < kFullDim; ++k) at[k] += Val(slope[k]) * (te - T(t_event));
+    // The new mode.
+    if (d->mode != 0) {
+      at[kBetaDot] = T(0.0);
+      d->mode = d->ModeAtRest(at, t_event);
+    } else {
+      at[kBetaDot] = T(0.0);
+      const double f = Val(soft_detail::Friction(d->FlowAt(t_event), at[kAlpha], at[kAlphaDot], at[kIntegral]));
+      d->mode = f > 0 ? 1 : -1;
+    }
+    *y = at;
+    t_now = te;
+  }
+}
+
+// Propagates y from sample i to sample i + 1 of a log in steps of at most `step`.
+template <typename T>
+void Propagate(Dynamics<T>* d, const Values<T>& v, const Layout& L, const RunLog& log, size_t i,
+               double step, Vec<T>* y) {
+  const double t0 = log.time[i], t1 = log.time[i + 1];
+  d->t0 = t0;
+  d->t1 = t1;
+  if (L.replay) {
+    d->u0 = log.torque[i];
+    d->u1 = log.torque[i + 1];
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / step - 1e-9)));
+  const double h = (t1 - t0) / n;
+  for (int k = 0; k < n; ++k) Advance(d, v, L, y, t0 + k * h, h);
+}
+
+// The mode a node starts in: from the sign of beta', or the rest rule at beta' = 0.
+template <typename T>
+int InitialMode(const Dynamics<T>& d, const Vec<T>& y, double t) {
+  if (!d.soft) return 1;
+  const double bd = Val(y[kBetaDot]);
+  if (bd > 0) return 1;
+  if (bd < 0) return -1;
+  return d.ModeAtRest(y, t);
+}
+
+int SignalCount(const RunLog& log) {
+  return 2 + (log.alpha_dot.empty() ? 0 : 1) + (log.beta_dot.empty() ? 0 : 1);
+}
+
+// The residuals of one segment: samples [begin, end) of log `index` from its node, and where
+// `defect` the continuity defect between the state reached at sample `end` and the next node.
+struct SegmentCost {
+  const Data* data;
+  size_t index, begin, end;
+  bool defect;
+
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const Layout& L = data->layout;
+    const LogData& ld = data->logs[index];
+    const RunLog& log = ld.log;
+    const Values<T> v = Unpack(L, p[0]);
+    Dynamics<T> d = MakeDynamics(L, v);
+    Vec<T> y;
+    for (int k = 0; k < kFullDim; ++k) y[k] = p[1][k];
+    if (!L.integral) y[kIntegral] = T(0.0);
+    d.t0 = log.time[begin];
+    d.t1 = begin + 1 < log.size() ? log.time[begin + 1] : log.time[begin];
+    if (L.replay) d.u0 = d.u1 = log.torque[begin];
+    d.mode = InitialMode(d, y, log.time[begin]);
+    if (d.mode == 0) y[kBetaDot] = T(0.0);
+    const std::array<double, 4>& s = data->sigma;
+    int out = 0;
+    for (size_t i = begin; i < end; ++i) {
+      const double w = ld.weight[i];
+      r[out++] = (y[kAlpha] - log.alpha[i]) * (w / s[0]);
+      r[out++] = (y[kBeta] - log.beta[i]) * (w / s[1]);
+      if (!log.alpha_dot.empty()) r[out++] = (y[kAlphaDot] - log.alpha_dot[i]) * (w / s[2]);
+      if (!log.beta_dot.empty()) r[out++] = (y[kBetaDot] - log.beta_dot[i]) * (w / s[3]);
+      if (i + 1 < end || defect) Propagate(&d, v, L, log, i, data->step, &y);
+    }
+    if (defect) {
+      for (int k = 0; k < kFullDim; ++k) {
+        r[out++] = (k == kIntegral && !L.integral) ? T(0.0) : (y[k] - p[2][k]) * kContinuityWeight;
+      }
+    }
+    for (int k = 0; k < out; ++k) {
+      if (!std::isfinite(Val(r[k]))) return false;
+    }
+    return true;
+  }
+};
+
+// A first guess of each node: the data's alpha and beta, rates from the columns or central
+// differences, A from the trapezoidal integral of alpha.
+Vec<double> NodeGuess(const RunLog& log, size_t i, const std::vector<double>& integral) {
+  const size_t n = log.size();
+  const size_t a = i == 0 ? 0 : i - 1, b = i + 1 < n ? i + 1 : n - 1;
+  const double dt = log.time[b] - log.time[a];
+  Vec<double> y{};
+  y[kAlpha] = log.alpha[i];
+  y[kBeta] = log.beta[i];
+  y[kAlphaDot] = log.alpha_dot.empty() ? (log.alpha[b] - log.alpha[a]) / dt : log.alpha_dot[i];
+  y[kBetaDot] = log.beta_dot.empty() ? (log.beta[b] - log.beta[a]) / dt : log.beta_dot[i];
+  y[kIntegral] = integral[i];
+  return y;
+}
+
+// The noise of a signal seen in its second differences (white noise of sigma gives 6 sigma^2).
+double RoughSigma(const std::vector<const std::vector<double>*>& signals) {
+  double sum = 0.0;
+  size_t count = 0;
+  for (const std::vector<double>* x : signals) {
+    for (size_t i = 1; i + 1 < x->size(); ++i) {
+      const double d2 = (*x)[i + 1] - 2.0 * (*x)[i] + (*x)[i - 1];
+      sum += d2 * d2;
+      ++count;
+    }
+  }
+  const double s = count == 0 ? 0.0 : std::sqrt(sum / (6.0 * static_cast<double>(count)));
+  return std::max(s, 1e-9);
+}
+
+struct Shooting {
+  std::vector<std::vector<size_t>> starts;  // per log, the segments' first samples
+  std::vector<std::vector<Vec<double>>> nodes;
+};
+
+struct Solved {
+  ceres::Solver::Summary summary;
+};
+
+// Builds the problem over `nodes` and solves it; theta and nodes are updated in place.
+void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_iterations,
+           int threads, ceres::Solver::Summary* summary, std::unique_ptr<ceres::Problem>* kept) {
+  ceres::Problem::Options po;
+  auto problem = std::make_unique<ceres::Problem>(po);
+  const Layout& L = data.layout;
+  problem->AddParameterBlock(theta->data(), L.theta_size());
+  if (L.physical.empty()) problem->SetParameterBlockConstant(theta->data());
+  for (size_t i = 0; i < L.physical.size(); ++i) {
+    const FitParameter p = L.physical[i];
+    if (p == FitParameter::kZeta || p == FitParameter::kRho || p == FitParameter::kNu ||
+        p == FitParameter::kMotorGain) {
+      problem->SetParameterLowerBound(theta->data(), static_cast<int>(i), 1e-9);
+    }
+  }
+  for (size_t li = 0; li < data.logs.size(); ++li) {
+    const RunLog& log = data.logs[li].log;
+    std::vector<Vec<double>>& nodes = s->nodes[li];
+    const std::vector<size_t>& starts = s->starts[li];
+    for (Vec<double>& node : nodes) {
+      problem->AddParameterBlock(node.data(), kFullDim);
+      if (!L.integral) {
+        problem->SetManifold(node.data(), new ceres::SubsetManifold(kFullDim, {kIntegral}));
+      }
+    }
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const bool last = k + 1 == starts.size();
+      const size_t end = last ? log.size() : starts[k + 1];
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentCost, kStride>(
+          new SegmentCost{&data, li, starts[k], end, !last});
+      cost->AddParameterBlock(L.theta_size());
+      cost->AddParameterBlock(kFullDim);
+      std::vector<double*> blocks{theta->data(), nodes[k].data()};
+      if (!last) {
+        cost->AddParameterBlock(kFullDim);
+        blocks.push_back(nodes[k + 1].data());
+      }
+      cost->SetNumResiduals(static_cast<int>((end - starts[k]) * SignalCount(log)) +
+                            (last ? 0 : kFullDim));
+      problem->AddResidualBlock(cost, nullptr, blocks);
+    }
+  }
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = max_iterations;
+  o.num_threads = threads;
+  o.function_tolerance = 1e-12;
+  o.gradient_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-12;
+  o.logging_type = ceres::SILENT;
+  ceres::Solve(o, problem.get(), summary);
+  *kept = std::move(problem);
+}
+
+// The model - data of every sample at the current estimates, by single shooting from each log's
+// first node: rows (alpha, beta) and, where the log has them, the rates.
+struct Residuals {
+  std::vector<ResidualRow> rows;
+  std::vector<std::array<double, 4>> all;  // alpha, beta, alpha_dot, beta_dot (NaN: none)
+};
+Residuals Evaluate(const Data& data, const std::vector<double>& theta, const Shooting& s) {
+  Residuals out;
+  const Layout& L = data.layout;
+  const Values<double> v = Unpack(L, theta.data());
+  for (size_t li = 0; li < data.logs.size(); ++li) {
+    const RunLog& log = data.logs[li].log;
+    Dynamics<double> d = MakeDynamics(L, v);
+    Vec<double> y = s.nodes[li][0];
+    if (!L.integral) y[kIntegral] = 0.0;
+    d.t0 = log.time[0];
+    d.t1 = log.time[1];
+    if (L.replay) d.u0 = d.u1 = log.torque[0];
+    d.mode = InitialMode(d, y, log.time[0]);
+    if (d.mode == 0) y[kBetaDot] = 0.0;
+    for (size_t i = 0; i < log.size(); ++i) {
+      const double nan = std::nan("");
+      out.all.push_back({y[kAlpha] - log.alpha[i], y[kBeta] - log.beta[i],
+                         log.alpha_dot.empty() ? nan : y[kAlphaDot] - log.alpha_dot[i],
+                         log.beta_dot.empty() ? nan : y[kBetaDot] - log.beta_dot[i]});
+      out.rows.push_back({static_cast<int>(li), log.time[i], y[kAlpha] - log.alpha[i],
+                          y[kBeta] - log.beta[i], data.logs[li].weight[i]});
+      if (i + 1 < log.size()) Propagate(&d, v, L, log, i, data.step, &y);
+    }
+  }
+  return out;
+}
+
+// sigma of each signal from the residuals (count - unknowns degrees of freedom overall).
+std::array<double, 4> SigmaOf(const Residuals& r, const std::array<double, 4>& previous) {
+  std::array<double, 4> sigma = previous;
+  for (int k = 0; k < 4; ++k) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (const auto& row : r.all) {
+      if (std::isnan(row[k])) continue;
+      sum += row[k] * row[k];
+      ++n;
+    }
+    if (n > 1) sigma[k] = std::max(std::sqrt(sum / static_cast<double>(n)), 1e-12);
+  }
+  return sigma;
+}
+
+// Ljung-Box Q = n (n + 2) sum_k r_k^2 / (n - k) of a residual series, and its chi^2(lags) p-value.
+std::pair<double, double> LjungBox(const std::vector<double>& x, int lags) {
+  const size_t n = x.size();
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  double c0 = 0.0;
+  for (double v : x) c0 += (v - mean) * (v - mean);
+  double q = 0.0;
+  for (int k = 1; k <= lags; ++k) {
+    double ck = 0.0;
+    for (size_t i = static_cast<size_t>(k); i < n; ++i) ck += (x[i] - mean) * (x[i - k] - mean);
+    const double rk = c0 > 0 ? ck / c0 : 0.0;
+    q += rk * rk / static_cast<double>(n - static_cast<size_t>(k));
+  }
+  q *= static_cast<double>(n) * static_cast<double>(n + 2);
+  const boost::math::chi_squared chi2(lags);
+  return {q, boost::math::cdf(boost::math::complement(chi2, q))};
+}
+
+std::string StateName(int k) {
+  static const char* const names[] = {"alpha0", "alpha_dot0", "beta0", "beta_dot0", "A0"};
+  return names[k];
+}
+
+}  // namespace
+
+void IdentifyOptions::Validate() const {
+  if (fit.empty()) throw invalid_argument("fit", "fit is empty: allowed a list of " + AllowedNames(kFitParameterNames));
+  if (segments != 0) RequireInRange("segments", segments, 1, 100000, true, true);
+  RequireInRange("step", step, 0.0, 1.0, false, true);
+  RequireInRange("max_iterations", max_iterations, 1, 10000, true, true);
+  RequireInRange("significance", significance, 0.0, 0.5, false, false);
+  RequireInRange("lags", lags, 1, 200, true, true);
+}
+
+IdentifyResult Identify(const Model& model, const Controller& controller,
+                        const std::vector<RunLog>& logs, const IdentifyOptions& options) {
+  options.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  if (logs.empty()) throw invalid_argument("data", "no log given: allowed one or more --data LOG.csv");
+  if (model.curve() != nullptr) {
+    throw invalid_argument("surface", "surface = 'curve' is not identifiable: allowed flat, incline or soft");
+  }
+  const auto fits = [&](FitParameter p) {
+    return std::find(options.fit.begin(), options.fit.end(), p) != options.fit.end();
+  };
+  Data data;
+  Layout& L = data.layout;
+  for (FitParameter p : options.fit) {
+    if (p != FitParameter::kInitialState) L.physical.push_back(p);
+  }
+  L.preset = model.preset();
+  L.soft = model.is_soft();
+  L.eps = model.eps();
+  L.zeta = model.zeta();
+  L.rho = model.rho();
+  L.nu = model.nu();
+  L.k1 = controller.gains.k1;
+  L.k2 = controller.gains.k2;
+  L.k3 = controller.gains.k3;
+  L.h0 = controller.gains.h0;
+  L.saturated = controller.torque_limit.has_value();
+  L.torque_limit = controller.torque_limit.value_or(0.0);
+  if (fits(FitParameter::kNu) && !L.soft) {
+    throw invalid_argument("fit", "fit names nu but surface is not 'soft': allowed nu only with --surface soft");
+  }
+  const bool replay = !logs.front().torque.empty();
+  for (const RunLog& log : logs) {
+    if (!log.dimensionless) throw std::logic_error("Identify: a log not in tau (ToDimensionless)");
+    if (log.torque.empty() != replay) continue;  // like the first
+    throw invalid_argument("data", fmt::format("{}:{}: this log {} a torque column and the first "
+                                               "does{}: allowed all logs with one or none",
+                                               log.source, log.line.front(),
+                                               replay ? "has no" : "has", replay ? "" : " not"));
+  }
+  L.replay = replay;
+  if (replay) {
+    for (FitParameter g : {FitParameter::kK1, FitParameter::kK2, FitParameter::kK3}) {
+      if (fits(g)) {
+        throw invalid_argument("fit", fmt::format("fit names {} but the logs give the torque, so the "
+                                                  "control law is not used: allowed zeta, rho, nu, "
+                                                  "motor_gain, h0, initial_state", ToString(g)));
+      }
+    }
+  }
+  L.integral = !replay && (fits(FitParameter::kK3) || L.k3 != 0.0);
+  data.step = options.step;
+
+  // Unknowns against data, before any work.
+  size_t residuals = 0;
+  const size_t unknowns = L.physical.size() + logs.size() * (L.integral ? 5 : 4);
+  for (const RunLog& log : logs) residuals += log.size() * static_cast<size_t>(SignalCount(log));
+  if (residuals <= unknowns) {
+    const RunLog& log = logs.back();
+    throw invalid_argument("data", fmt::format("{}:{}: {} samples give {} residuals, too few for the "
+                                               "{} unknowns asked: allowed more samples than that",
+                                               log.source, log.line.back(), residuals / 2, residuals,
+                                               unknowns));
+  }
+
+  Shooting s;
+  for (const RunLog& log : logs) {
+    data.logs.push_back({log, std::vector<double>(log.size(), 1.0)});
+    const size_t n = log.size();
+    size_t segments = options.segments > 0 ? static_cast<size_t>(options.segments)
+                                           : std::clamp<size_t>(n / 50, 1, 32);
+    segments = std::min(segments, std::max<size_t>(1, n / 4));
+    std::vector<double> integral(n, 0.0);
+    for (size_t i = 1; i < n; ++i) {
+      integral[i] = integral[i - 1] + 0.5 * (log.alpha[i] + log.alpha[i - 1]) * (log.time[i] - log.time[i - 1]);
+    }
+    std::vector<size_t> starts;
+    std::vector<Vec<double>> nodes;
+    for (size_t k = 0; k < segments; ++k) {
+      starts.push_back(k * n / segments);
+      nodes.push_back(NodeGuess(log, starts.back(), integral));
+    }
+    s.starts.push_back(starts);
+    s.nodes.push_back(nodes);
+  }
+  {
+    std::vector<const std::vector<double>*> a, b, ad, bd;
+    for (const RunLog& log : logs) {
+      a.push_back(&log.alpha);
+      b.push_back(&log.beta);
+      if (!log.alpha_dot.empty()) ad.push_back(&log.alpha_dot);
+      if (!log.beta_dot.empty()) bd.push_back(&log.beta_dot);
+    }
+    data.sigma = {RoughSigma(a), RoughSigma(b), RoughSigma(ad), RoughSigma(bd)};
+  }
+  std::vector<double> theta(static_cast<size_t>(L.theta_size()), 0.0);
+  {
+    const double v[] = {L.zeta, L.rho, L.nu, 1.0, L.k1, L.k2, L.k3, L.h0};
+    for (size_t i = 0; i < L.physical.size(); ++i) theta[i] = v[static_cast<int>(L.physical[i])];
+  }
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  IdentifyResult result;
+  std::unique_ptr<ceres::Problem> problem;
+  ceres::Solver::Summary summary;
+  // 1. Multiple shooting from the data's nodes.
+  Solve(data, &theta, &s, options.max_iterations, threads, &summary, &problem);
+  result.iterations += static_cast<int>(summary.iterations.size());
+  // 2. Single shooting from the first nodes; sigma from the residuals, the loss's weights by
+  // iteratively reweighted least squares (Ceres's loss, rho'(s) at s = (r/sigma)^2).
+  Shooting single;
+  for (size_t li = 0; li < logs.size(); ++li) {
+    single.starts.push_back({0});
+    single.nodes.push_back({s.nodes[li][0]});
+  }
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.loss == FitLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(kHuberScale);
+  if (options.loss == FitLoss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(kCauchyScale);
+  const int rounds = loss ? 6 : 2;
+  Residuals r = Evaluate(data, theta, single);
+  for (int round = 0; round < rounds; ++round) {
+    data.sigma = SigmaOf(r, data.sigma);
+    if (loss) {
+      size_t row = 0;
+      for (LogData& ld : data.logs) {
+        for (size_t i = 0; i < ld.log.size(); ++i, ++row) {
+          double worst = 0.0;
+          for (int k = 0; k < 4; ++k) {
+            if (!std::isnan(r.all[row][k])) worst = std::max(worst, std::fabs(r.all[row][k]) / data.sigma[k]);
+          }
+          double rho[3];
+          loss->Evaluate(worst * worst, rho);
+          ld.weight[i] = std::sqrt(rho[1]);
+        }
+      }
+    }
+    Solve(data, &theta, &single, options.max_iterations, threads, &summary, &problem);
+    result.iterations += static_cast<int>(summary.iterations.size());
+    r = Evaluate(data, theta, single);
+  }
+  result.termination = ceres::TerminationTypeToString(summary.termination_type);
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.segments = static_cast<int>(s.starts.front().size());
+
+  // 3. The estimates and their covariance.
+  std::vector<std::pair<const double*, int>> entries;  // (block, index) of each estimate
+  for (size_t i = 0; i < L.physical.size(); ++i) {
+    result.estimates.push_back({std::string(ToString(L.physical[i])), theta[i], std::nullopt});
+    entries.push_back({theta.data(), static_cast<int>(i)});
+  }
+  if (fits(FitParameter::kInitialState)) {
+    for (size_t li = 0; li < logs.size(); ++li) {
+      for (int k = 0; k < kFullDim; ++k) {
+        if (k == kIntegral && !L.integral) continue;
+        const std::string suffix = li == 0 ? "" : fmt::format("_{}", li + 1);
+        result.estimates.push_back({StateName(k) + suffix, single.nodes[li][0][k], std::nullopt});
+        entries.push_back({single.nodes[li][0].data(), k});
+      }
+    }
+  }
+  {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.num_threads = threads;
+    ceres::Covariance covariance(co);
+    std::vector<const double*> blocks{theta.data()};
+    for (const auto& nodes : single.nodes) blocks.push_back(nodes[0].data());
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      for (size_t j = i; j < blocks.size(); ++j) pairs.push_back({blocks[i], blocks[j]});
+    }
+    if (!L.physical.empty() || fits(FitParameter::kInitialState)) {
+      if (covariance.Compute(pairs, problem.get())) {
+        const size_t m = entries.size();
+        std::vector<std::vector<double>> c(m, std::vector<double>(m, 0.0));
+        const auto size_of = [&](const double* b) { return b == theta.data() ? L.theta_size() : kFullDim; };
+        for (size_t i = 0; i < m; ++i) {
+          for (size_t j = 0; j < m; ++j) {
+            const double* bi = entries[i].first;
+            const double* bj = entries[j].first;
+            const int ni = size_of(bi), nj = size_of(bj);
+            std::vector<double> block(static_cast<size_t>(ni * nj));
+            covariance.GetCovarianceBlock(bi, bj, block.data());
+            c[i][j] = block[static_cast<size_t>(entries[i].second * nj + entries[j].second)];
+          }
+        }
+        result.correlation.assign(m, std::vector<double>(m, 0.0));
+        for (size_t i = 0; i < m; ++i) {
+          result.estimates[i].std = std::sqrt(std::max(0.0, c[i][i]));
+          for (size_t j = 0; j < m; ++j) {
+            const double d = std::sqrt(c[i][i] * c[j][j]);
+            result.correlation[i][j] = d > 0 ? c[i][j] / d : (i == j ? 1.0 : 0.0);
+          }
+        }
+      } else {
+        result.warnings.push_back("the covariance is rank-deficient: the data do not determine every "
+                                  "estimate (no standard deviations)");
+      }
+    }
+  }
+
+  // 4. Residual RMS per signal and the whiteness test.
+  static const char* const signal_names[] = {"alpha", "beta", "alpha_dot", "beta_dot"};
+  for (int k = 0; k < 4; ++k) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (const auto& row : r.all) {
+      if (std::isnan(row[k])) continue;
+      sum += row[k] * row[k];
+      ++n;
+    }
+    if (n > 0) result.residual_rms.push_back({signal_names[k], std::sqrt(sum / static_cast<double>(n))});
+  }
+  {
+    int tests = 0;
+    double worst_p = 2.0;
+    size_t row = 0;
+    for (size_t li = 0; li < logs.size(); ++li) {
+      const size_t n = logs[li].size();
+      const int lags = std::min<int>(options.lags, std::max<int>(1, static_cast<int>(n / 5)));
+      for (int k = 0; k < 2; ++k) {
+        std::vector<double> x(n);
+        for (size_t i = 0; i < n; ++i) x[i] = r.all[row + i][k];
+        const auto [q, p] = LjungBox(x, lags);
+        ++tests;
+        if (p < worst_p) {
+          worst_p = p;
+          result.whiteness.statistic = q;
+          result.whiteness.lags = lags;
+          result.whiteness.worst = logs.size() == 1 ? signal_names[k] : fmt::format("{}_{}", signal_names[k], li + 1);
+        }
+      }
+      row += n;
+    }
+    result.whiteness.p_value = std::min(1.0, worst_p * tests);
+    result.whiteness.passed = result.whiteness.p_value >= options.significance;
+    if (!result.whiteness.passed) {
+      result.warnings.push_back(fmt::format(
+          "the residuals of {} are not white (Ljung-Box Q = {:.4g} over {} lags, p = {:.3g}): the "
+          "model does not explain the data", result.whiteness.worst, result.whiteness.statistic,
+          result.whiteness.lags, result.whiteness.p_value));
+    }
+  }
+  if (!result.converged) {
+    result.warnings.push_back(fmt::format("Ceres stopped without convergence: {}", summary.message));
+  }
+
+  // 5. The model with the estimates in place.
+  const Values<double> v = Unpack(L, theta.data());
+  Surface surface = model.surface();
+  if (L.soft) surface = Soft{v.nu};
+  result.model = Model(Params(v.zeta, v.rho), model.preset(), surface);
+  result.controller = controller;
+  result.controller.gains = {v.k1, v.k2, v.k3, v.h0};
+  result.residuals = std::move(r.rows);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace wip
