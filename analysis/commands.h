@@ -15,9 +15,9 @@ using Runner = std::function<int()>;
 using Registration = void(CLI::App& app, Runner* runner);
 
 // wip simulate, uneven, equilibria, separatrix, basin, sweep, rh, map, tune, cycle, continue,
-// report and derive, in the order of the help text; each defined in commands/<name>.cc.
+// identify, report and derive, in the order of the help text; each defined in commands/<name>.cc.
 Registration RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix, RegisterBasin,
-    RegisterSweep, RegisterRh, RegisterMap, RegisterTune, RegisterCycle, RegisterContinue, RegisterReport,
+    RegisterSweep, RegisterRh, RegisterMap, RegisterTune, RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport,
     RegisterDerive;
 
 }  // namespace wip::cli

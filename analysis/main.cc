@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   // The order of the help text and of "allowed ..." in the refusals below.
   for (auto* add : {RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix,
                     RegisterBasin, RegisterSweep, RegisterRh, RegisterMap, RegisterTune,
-                    RegisterCycle, RegisterContinue, RegisterReport, RegisterDerive}) {
+                    RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
     add(app, &runner);
   }
   // An unknown or missing subcommand is named, with the ones there are.

@@ -580,4 +580,45 @@ json ToJson(const Branch& b) {
   return j;
 }
 
+json ToJson(const IdentifyResult& r) {
+  json estimates = json::object();
+  for (const Estimate& e : r.estimates) {
+    estimates[e.name] = {{"value", e.value}, {"std", e.std ? json(*e.std) : json(nullptr)}};
+  }
+  json rms = json::object();
+  for (const SignalRms& s : r.residual_rms) rms[s.signal] = s.rms;
+  return {{"estimates", estimates},
+          {"correlation", r.correlation},
+          {"residual_rms", rms},
+          {"whiteness", {{"passed", r.whiteness.passed}, {"statistic", r.whiteness.statistic},
+                         {"p_value", r.whiteness.p_value}, {"lags", r.whiteness.lags},
+                         {"worst", r.whiteness.worst}}},
+          {"iterations", r.iterations},
+          {"termination", r.termination},
+          {"converged", r.converged},
+          {"segments", r.segments},
+          {"seconds", r.seconds},
+          {"warnings", r.warnings}};
+}
+
+// Each estimate with a unit, in SI: {value, std} under the unit's name (si.h).
+json SiJson(const SiUnits& si, const IdentifyResult& r) {
+  json j = json::object();
+  const auto put = [&j](const std::string& name, const Estimate& e, double scale) {
+    j[name] = {{"value", scale * e.value}, {"std", e.std ? json(scale * *e.std) : json(nullptr)}};
+  };
+  const double T = si.time_scale(), U = si.torque_unit();
+  for (const Estimate& e : r.estimates) {
+    if (e.name == "nu") put("nu_N_m", e, si.RollingResistance(1.0));
+    if (e.name == "k1") put("kp_N_m_per_rad", e, U);
+    if (e.name == "k2") put("kd_N_m_s_per_rad", e, U * T);
+    if (e.name == "k3") put("ki_N_m_per_rad_s", e, U / T);
+    if (e.name == "h0") put("h0_N_m", e, U);
+    if (e.name.rfind("alpha_dot0", 0) == 0) put("alpha_dot0_rad_per_s" + e.name.substr(10), e, 1.0 / T);
+    if (e.name.rfind("beta_dot0", 0) == 0) put("beta_dot0_rad_per_s" + e.name.substr(9), e, 1.0 / T);
+    if (e.name.rfind("A0", 0) == 0) put("integral0_rad_s" + e.name.substr(2), e, T);
+  }
+  return j;
+}
+
 }  // namespace wip::cli

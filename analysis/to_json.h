@@ -13,6 +13,7 @@
 #include "wip/continuation.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
+#include "wip/identify.h"
 #include "wip/linearize.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
@@ -64,6 +65,7 @@ json SiJson(const SiUnits& si, const Branch& b);             // each point's per
 // the rows' thresholds as Kp.
 json SiJson(const SiUnits& si, const SweepSummary& s, Parameter parameter, SweepQuantity quantity);
 json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
+json SiJson(const SiUnits& si, const IdentifyResult& r);     // nu in N m, the estimates' SI values
 
 // ---- elements ------------------------------------------------------------------------------
 json ToJson(const std::complex<double>& z);  // {"re", "im"}
@@ -91,6 +93,9 @@ json ToJson(const Derivation& d);
 // ---- summaries -----------------------------------------------------------------------------
 json ToJson(const SimulateSummary& s);  // final (mode 1), events, counters, termination
 json ToJson(const SoftSummary& s);      // final with its mode, events, switches, counters
+// CLI.md: estimates {name: {value, std}}, correlation, residual_rms, whiteness, iterations,
+// termination, and converged, segments, seconds, warnings.
+json ToJson(const IdentifyResult& r);
 json ToJson(const EquilibriaSummary& s, bool pid);
 json ToJson(const SeparatrixSummary& s);
 json ToJson(const BasinSummary& s);

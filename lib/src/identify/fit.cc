@@ -542,14 +542,18 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   data.step = options.step;
 
   // Unknowns against data, before any work.
-  size_t residuals = 0;
+  size_t residuals = 0, samples = 0;
   const size_t unknowns = L.physical.size() + logs.size() * (L.integral ? 5 : 4);
-  for (const RunLog& log : logs) residuals += log.size() * static_cast<size_t>(SignalCount(log));
+  for (const RunLog& log : logs) {
+    samples += log.size();
+    residuals += log.size() * static_cast<size_t>(SignalCount(log));
+  }
   if (residuals <= unknowns) {
     const RunLog& log = logs.back();
     throw invalid_argument("data", fmt::format("{}:{}: {} samples give {} residuals, too few for the "
-                                               "{} unknowns asked: allowed more samples than that",
-                                               log.source, log.line.back(), residuals / 2, residuals,
+                                               "{} unknowns asked (the estimates and each log's "
+                                               "initial state): allowed more residuals than unknowns",
+                                               log.source, log.line.back(), samples, residuals,
                                                unknowns));
   }
 

@@ -1,0 +1,120 @@
+// `wip identify`: the model fitted to a robot's logged runs (CLI.md; identify.h).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "to_json.h"
+#include "wip/error.h"
+#include "wip/identify.h"
+#include "wip/io.h"
+
+namespace wip::cli {
+namespace {
+
+struct IdentifyArgs {
+  ModelOptions model;
+  std::vector<std::string> data;
+  std::string fit;
+  std::string loss = "squared";
+  IdentifyOptions options;
+};
+
+// The residual table: the log (1, 2, ...), its own time (t in s or tau), model - data of alpha and
+// beta in rad, and the robust loss's weight of the sample.
+void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<RunLog>& raw,
+                    const IdentifyResult& result) {
+  const bool seconds = !raw.front().dimensionless;
+  CsvTable t({"log", seconds ? "t" : "tau", "alpha_residual", "beta_residual", "weight"},
+             {CommandProvenance(r, "identify") + fmt::format(" fit {} loss {}", a.fit, a.loss)});
+  for (const ResidualRow& row : result.residuals) {
+    const RunLog& log = raw[static_cast<size_t>(row.log)];
+    const double time = log.dimensionless || !r.si ? row.time : r.si->Seconds(row.time);
+    t.AddRow({static_cast<double>(row.log + 1), time, row.alpha, row.beta, row.weight});
+  }
+  t.Write(a.model.out);
+}
+
+int RunIdentify(IdentifyArgs a) {
+  const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
+  a.options.fit = ParseFitList(a.fit);
+  a.options.loss = ParseFitLoss(a.loss);
+  a.options.Validate();
+  // Every log is read and checked before any work.
+  std::vector<RunLog> raw, logs;
+  for (const std::string& path : a.data) {
+    raw.push_back(ReadRunLog(path));
+    logs.push_back(ToDimensionless(raw.back(), r.si ? &*r.si : nullptr));
+  }
+  const IdentifyResult result = Identify(r.model, r.controller, logs, a.options);
+  if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
+  const ModelAndController fitted{*result.model, result.controller, r.si};
+  if (a.model.json) {
+    json j = Envelope(fitted, ToJson(result));
+    if (r.si) j["si"]["estimates"] = SiJson(*r.si, result);
+    j["fit"] = a.fit;
+    j["loss"] = a.loss;
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("wip identify: model %s on %s ground, %zu log(s), fit %s, loss %s\n",
+              std::string(ToString(r.model.preset())).c_str(),
+              std::string(SurfaceName(r.model.surface())).c_str(), logs.size(), a.fit.c_str(),
+              a.loss.c_str());
+  std::printf("  %s after %d iterations (%d segment(s) per log, %.3f s)\n",
+              result.termination.c_str(), result.iterations, result.segments, result.seconds);
+  const json si = r.si ? SiJson(*r.si, result) : json::object();
+  for (const Estimate& e : result.estimates) {
+    if (e.std) {
+      std::printf("  %-14s = %.10g +- %.3g\n", e.name.c_str(), e.value, *e.std);
+    } else {
+      std::printf("  %-14s = %.10g (no std)\n", e.name.c_str(), e.value);
+    }
+  }
+  for (const auto& [name, v] : si.items()) {
+    std::printf("  SI %-22s = %.6g +- %s\n", name.c_str(), v["value"].get<double>(),
+                v["std"].is_null() ? "?" : fmt::format("{:.3g}", v["std"].get<double>()).c_str());
+  }
+  for (const SignalRms& s : result.residual_rms) {
+    std::printf("  residual rms %-9s = %.4g\n", s.signal.c_str(), s.rms);
+  }
+  std::printf("  whiteness: %s (Ljung-Box Q = %.4g over %d lags, p = %.3g, worst %s)\n",
+              result.whiteness.passed ? "passed" : "FAILED", result.whiteness.statistic,
+              result.whiteness.lags, result.whiteness.p_value, result.whiteness.worst.c_str());
+  if (r.si) PrintSi(fitted);
+  for (const std::string& w : result.warnings) std::printf("  warning: %s\n", w.c_str());
+  if (!a.model.out.empty()) std::printf("  residuals: %s\n", a.model.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void RegisterIdentify(CLI::App& app, Runner* runner) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* sub = AddModelCommand(
+      app, "identify", "fit the model to logged runs (Ceres multiple shooting, covariance, whiteness)",
+      &args->model);
+  sub->add_option("--data", args->data,
+                  "a CSV log: t (s) or tau, alpha, beta (rad), optional alpha_dot, beta_dot, torque; "
+                  "repeat for several")
+      ->required();
+  sub->add_option("--fit", args->fit,
+                  "what to estimate, comma-separated: zeta, rho, nu, motor_gain, k1, k2, k3, h0, "
+                  "initial_state")
+      ->required();
+  sub->add_option("--loss", args->loss, "squared, huber or cauchy (robust, in sigma units)");
+  sub->add_option("--segments", args->options.segments,
+                  "shooting segments per log (0: one per 50 samples, at most 32)");
+  sub->add_option("--step", args->options.step, "largest Runge-Kutta 4 step in tau, (0, 1]");
+  sub->add_option("--max-iterations", args->options.max_iterations, "per Ceres solve, [1, 10000]");
+  sub->add_option("--significance", args->options.significance, "of the whiteness test, (0, 0.5)");
+  sub->add_option("--lags", args->options.lags, "autocorrelation lags of the whiteness test, [1, 200]");
+  sub->callback([runner, args] { *runner = [args] { return RunIdentify(*args); }; });
+}
+
+}  // namespace wip::cli
