@@ -216,3 +216,160 @@ TEST(Identify, APaperLogFittedWithThePhysicalModelFailsTheWhitenessTest) {
 
 }  // namespace
 }  // namespace wip
+
+namespace wip {
+namespace {
+
+// A motor delivering kappa = 0.8 of the commanded torque: the truth runs under the applied gains
+// (6.4, 1.6), the log records the firmware's command u = 8 alpha + 2 alpha' at each sample (tau
+// 0..20 every 0.02, sigma 1e-3). Replayed through the motor factor, the fit finds kappa.
+TEST(Identify, ATorqueColumnIsReplayedAndGivesTheMotorFactor) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  SimulateOptions so;
+  so.tau_end = 20.0;
+  so.dt_out = 0.02;
+  so.rtol = 1e-12;
+  so.atol = 1e-14;
+  const SimulateSummary s = Simulate(truth, ControllerWith({6.4, 1.6, 0.0, 0.0}), {0.3, 0.0, 0.0, 0.0, 0.0}, so);
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  RunLog log;
+  log.source = "replay";
+  log.dimensionless = true;
+  for (const Sample& p : s.trajectory) {
+    log.time.push_back(p.tau);
+    log.alpha.push_back(p.state.alpha + noise(rng));
+    log.beta.push_back(p.state.beta + noise(rng));
+    log.torque.push_back(8.0 * p.state.alpha + 2.0 * p.state.alpha_dot);
+    log.line.push_back(static_cast<int>(log.line.size()) + 2);
+  }
+  IdentifyOptions o;
+  o.fit = ParseFitList("motor_gain,zeta");
+  // The gains given are not used (the torque is the log's); k1 among the fit is refused.
+  const IdentifyResult r = Identify(Model(Params(8.0, kRho), Preset::kPhysical),
+                                    ControllerWith({1.0, 0.0, 0.0, 0.0}), {log}, o);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(Value(r, "motor_gain"), 0.8, 4 * Std(r, "motor_gain"));
+  EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
+  EXPECT_LT(Std(r, "motor_gain"), 0.01);
+  o.fit = ParseFitList("k1");
+  EXPECT_THROW(Identify(truth, PdController(), {log}, o), invalid_argument);
+}
+
+// Five samples of alpha off by 0.05 rad (50 sigma) in the smooth log: the Huber loss keeps the
+// estimates near the truth and gives those samples small weights; the squared loss is pulled away.
+TEST(Identify, TheHuberLossResistsOutliers) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 9);
+  for (size_t i : {40u, 90u, 150u, 230u, 330u}) log.alpha[i] += 0.05;
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta,rho,motor_gain");
+  const Model start(Params(8.0, 0.25), Preset::kPhysical);
+  const IdentifyResult squared = Identify(start, PdController(), {log}, o);
+  o.loss = FitLoss::kHuber;
+  const IdentifyResult huber = Identify(start, PdController(), {log}, o);
+  EXPECT_NEAR(Value(huber, "zeta"), kZeta, 4 * Std(huber, "zeta"));
+  EXPECT_NEAR(Value(huber, "rho"), kRho, 4 * Std(huber, "rho"));
+  EXPECT_LT(std::fabs(Value(huber, "zeta") - kZeta), std::fabs(Value(squared, "zeta") - kZeta));
+  int outliers = 0;
+  for (const ResidualRow& row : huber.residuals) {
+    if (std::fabs(row.alpha) > 0.02) {
+      ++outliers;
+      EXPECT_LT(row.weight, 0.1) << row.time;
+    } else {
+      EXPECT_GT(row.weight, 0.3) << row.time;
+    }
+  }
+  EXPECT_EQ(outliers, 5);
+}
+
+// Two logs of one robot from different initial states, with the initial states estimated: each
+// log's own alpha0 (0.3 and -0.2) is found, and the second is named alpha0_2.
+TEST(Identify, SeveralLogsShareTheParametersAndKeepTheirOwnInitialStates) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const RunLog a = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 10.0, 0.05, 1e-3, 31);
+  const RunLog b = SyntheticLog(truth, PdController(), {-0.2, 0.1, 0.5, 0.0, 0.0}, 10.0, 0.05, 1e-3, 32);
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta,rho,initial_state");
+  const IdentifyResult r = Identify(Model(Params(8.0, 0.25), Preset::kPhysical), PdController(), {a, b}, o);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
+  EXPECT_NEAR(Value(r, "alpha0"), 0.3, 4 * Std(r, "alpha0"));
+  EXPECT_NEAR(Value(r, "alpha0_2"), -0.2, 4 * Std(r, "alpha0_2"));
+  EXPECT_NEAR(Value(r, "alpha_dot0_2"), 0.1, 4 * Std(r, "alpha_dot0_2"));
+  EXPECT_NEAR(Value(r, "beta0_2"), 0.5, 4 * Std(r, "beta0_2"));
+  ASSERT_EQ(r.correlation.size(), r.estimates.size());
+  for (size_t i = 0; i < r.correlation.size(); ++i) {
+    EXPECT_NEAR(r.correlation[i][i], 1.0, 1e-9);
+    for (size_t j = 0; j < r.correlation.size(); ++j) {
+      EXPECT_NEAR(r.correlation[i][j], r.correlation[j][i], 1e-9);
+      EXPECT_LE(std::fabs(r.correlation[i][j]), 1.0 + 1e-9);
+    }
+  }
+}
+
+// PID (k3 = 0.5): the integral enters, so A0 is an unknown of each log; k3 and A0 are found.
+TEST(Identify, UnderPidTheIntegralGainAndTheInitialIntegralAreFound) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const Controller pid = ControllerWith({8.0, 2.0, 0.5, 0.0});
+  const RunLog log = SyntheticLog(truth, pid, {0.3, 0.0, 0.0, 0.0, 0.2}, 30.0, 0.05, 1e-3, 41);
+  IdentifyOptions o;
+  o.fit = ParseFitList("k3,initial_state");
+  const IdentifyResult r = Identify(truth, ControllerWith({8.0, 2.0, 0.3, 0.0}), {log}, o);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(Value(r, "k3"), 0.5, 4 * Std(r, "k3"));
+  EXPECT_NEAR(Value(r, "A0"), 0.2, 4 * Std(r, "A0"));
+  EXPECT_LT(Std(r, "k3"), 0.05);
+}
+
+TEST(IdentifyLog, TheParserReadsTheColumnsByNameAndSkipsComments) {
+  const RunLog log = ParseRunLog("# robot 7\n t , beta,alpha,torque,extra\n0,1,0.1,0.5,9\n# gap\n0.01,2,0.2,0.6,9\n", "x.csv");
+  EXPECT_FALSE(log.dimensionless);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log.alpha[1], 0.2);
+  EXPECT_EQ(log.beta[1], 2.0);
+  EXPECT_EQ(log.torque[0], 0.5);
+  EXPECT_TRUE(log.alpha_dot.empty());
+  EXPECT_EQ(log.line[1], 5);
+}
+
+TEST(IdentifyLog, ALogInSecondsIsConvertedByTheRobotsUnits) {
+  // The hand robot of si_test: T = 0.2 s, U = 0.8 N m.
+  PhysicalRobot robot;
+  robot.pendulum_mass = 5.0;
+  robot.wheel_mass = 0.5;
+  robot.wheel_radius = 0.08;
+  robot.pendulum_length = 0.4;
+  robot.gravity = 10.0;
+  const SiUnits si(robot, Preset::kPhysical);
+  const RunLog log = ParseRunLog("t,alpha,beta,alpha_dot,beta_dot,torque\n0,0,0,0,0,0\n0.4,0.1,1,2,3,0.4\n", "s.csv");
+  const RunLog d = ToDimensionless(log, &si);
+  EXPECT_TRUE(d.dimensionless);
+  EXPECT_DOUBLE_EQ(d.time[1], 2.0);        // tau = t / T
+  EXPECT_DOUBLE_EQ(d.alpha_dot[1], 0.4);   // per tau = per s * T
+  EXPECT_DOUBLE_EQ(d.beta_dot[1], 0.6);
+  EXPECT_DOUBLE_EQ(d.torque[1], 0.5);      // h = mu / U
+  EXPECT_DOUBLE_EQ(d.alpha[1], 0.1);
+  EXPECT_THROW(ToDimensionless(log, nullptr), invalid_argument);
+}
+
+TEST(IdentifyLog, OptionsOutOfRangeAreRefusedNamingTheField) {
+  IdentifyOptions o;
+  o.fit = {FitParameter::kZeta};
+  o.step = 0.0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const invalid_argument& e) {
+    EXPECT_EQ(e.field(), "step");
+  }
+  o.step = 0.02;
+  o.lags = 0;
+  EXPECT_THROW(o.Validate(), invalid_argument);
+  o.lags = 20;
+  o.fit.clear();
+  EXPECT_THROW(o.Validate(), invalid_argument);
+}
+
+}  // namespace
+}  // namespace wip

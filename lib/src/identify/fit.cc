@@ -1,9 +1,11 @@
-// `wip identify` (identify.h): multiple shooting with Ceres over the full equations, then a single
-// shooting polish from the converged first nodes, whose Jacobian gives the covariance.
+// `wip identify` (identify.h): multiple shooting with Ceres over the full equations.
 //
 // Each log is cut into segments; a segment's initial state (its node) is a parameter block, and
 // its residuals are the samples' model - data, divided by the signal's sigma, plus the continuity
-// defect to the next node (weighted kContinuityWeight). The integrator is Odeint's Runge-Kutta 4
+// defect to the next node, weighted kContinuityRatio times the heaviest signal's 1/sigma so that at
+// the solution the defects are a thousandth of the noise: the estimates and their covariance are
+// those of the continuous trajectory (the constrained problem) to that order, and an open-loop
+// unstable run (a replayed torque log) never has to be integrated from its first sample to its last. The integrator is Odeint's Runge-Kutta 4
 // on Jets, so the Jacobian is the exact derivative of the discrete flow. On soft ground the
 // stick-slip law (SOFT.md section 1) switches mode at events located on the double part and
 // timed on the Jet part by the implicit function theorem (dt_e/dp = -g_p / g'), so the residual
@@ -31,7 +33,7 @@ namespace {
 namespace odeint = boost::numeric::odeint;
 
 constexpr int kStride = 16;                 // Jet width of the dynamic autodiff
-constexpr double kContinuityWeight = 1e4;   // a defect's weight, per unit of state
+constexpr double kContinuityRatio = 1e3;    // a defect's weight over the heaviest 1/sigma
 constexpr double kHuberScale = 1.345, kCauchyScale = 2.385;  // 95% efficiency at Gaussian noise
 constexpr int kMaxEventsPerStep = 8;
 
@@ -92,6 +94,7 @@ struct Data {
   double step = 0.02;
   // sigma of alpha, beta, alpha_dot, beta_dot (the residuals are divided by them)
   std::array<double, 4> sigma{1.0, 1.0, 1.0, 1.0};
+  double continuity_weight = 1.0;  // of a defect, per unit of state
 };
 
 // The right-hand side of one mode: slip (+1, -1) or stick (0) on soft ground, the smooth full
@@ -291,7 +294,7 @@ struct SegmentCost {
     const std::array<double, 4>& s = data->sigma;
     int out = 0;
     for (size_t i = begin; i < end; ++i) {
-      const double w = ld.weight[i];
+      const double w = std::sqrt(ld.weight[i]);  // the loss's weight multiplies the square
       r[out++] = (y[kAlpha] - log.alpha[i]) * (w / s[0]);
       r[out++] = (y[kBeta] - log.beta[i]) * (w / s[1]);
       if (!log.alpha_dot.empty()) r[out++] = (y[kAlphaDot] - log.alpha_dot[i]) * (w / s[2]);
@@ -300,7 +303,7 @@ struct SegmentCost {
     }
     if (defect) {
       for (int k = 0; k < kFullDim; ++k) {
-        r[out++] = (k == kIntegral && !L.integral) ? T(0.0) : (y[k] - p[2][k]) * kContinuityWeight;
+        r[out++] = (k == kIntegral && !L.integral) ? T(0.0) : (y[k] - p[2][k]) * data->continuity_weight;
       }
     }
     for (int k = 0; k < out; ++k) {
@@ -336,8 +339,16 @@ double RoughSigma(const std::vector<const std::vector<double>*>& signals) {
       ++count;
     }
   }
-  const double s = count == 0 ? 0.0 : std::sqrt(sum / (6.0 * static_cast<double>(count)));
-  return std::max(s, 1e-9);
+  if (count == 0) return 1.0;  // no such signal: its sigma is never used
+  return std::max(std::sqrt(sum / (6.0 * static_cast<double>(count))), 1e-9);
+}
+
+// A defect's weight: kContinuityRatio over the smallest sigma of the signals the logs have.
+double ContinuityWeight(const std::array<double, 4>& sigma, bool alpha_dot, bool beta_dot) {
+  double smallest = std::min(sigma[0], sigma[1]);
+  if (alpha_dot) smallest = std::min(smallest, sigma[2]);
+  if (beta_dot) smallest = std::min(smallest, sigma[3]);
+  return kContinuityRatio / smallest;
 }
 
 struct Shooting {
@@ -403,8 +414,8 @@ void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_it
   *kept = std::move(problem);
 }
 
-// The model - data of every sample at the current estimates, by single shooting from each log's
-// first node: rows (alpha, beta) and, where the log has them, the rates.
+// The model - data of every sample at the current estimates, each segment from its own node:
+// rows (alpha, beta) and, where the log has them, the rates.
 struct Residuals {
   std::vector<ResidualRow> rows;
   std::vector<std::array<double, 4>> all;  // alpha, beta, alpha_dot, beta_dot (NaN: none)
@@ -415,39 +426,51 @@ Residuals Evaluate(const Data& data, const std::vector<double>& theta, const Sho
   const Values<double> v = Unpack(L, theta.data());
   for (size_t li = 0; li < data.logs.size(); ++li) {
     const RunLog& log = data.logs[li].log;
-    Dynamics<double> d = MakeDynamics(L, v);
-    Vec<double> y = s.nodes[li][0];
-    if (!L.integral) y[kIntegral] = 0.0;
-    d.t0 = log.time[0];
-    d.t1 = log.time[1];
-    if (L.replay) d.u0 = d.u1 = log.torque[0];
-    d.mode = InitialMode(d, y, log.time[0]);
-    if (d.mode == 0) y[kBetaDot] = 0.0;
-    for (size_t i = 0; i < log.size(); ++i) {
-      const double nan = std::nan("");
-      out.all.push_back({y[kAlpha] - log.alpha[i], y[kBeta] - log.beta[i],
-                         log.alpha_dot.empty() ? nan : y[kAlphaDot] - log.alpha_dot[i],
-                         log.beta_dot.empty() ? nan : y[kBetaDot] - log.beta_dot[i]});
-      out.rows.push_back({static_cast<int>(li), log.time[i], y[kAlpha] - log.alpha[i],
-                          y[kBeta] - log.beta[i], data.logs[li].weight[i]});
-      if (i + 1 < log.size()) Propagate(&d, v, L, log, i, data.step, &y);
+    const std::vector<size_t>& starts = s.starts[li];
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const size_t begin = starts[k], end = k + 1 < starts.size() ? starts[k + 1] : log.size();
+      Dynamics<double> d = MakeDynamics(L, v);
+      Vec<double> y = s.nodes[li][k];
+      if (!L.integral) y[kIntegral] = 0.0;
+      d.t0 = log.time[begin];
+      d.t1 = begin + 1 < log.size() ? log.time[begin + 1] : log.time[begin];
+      if (L.replay) d.u0 = d.u1 = log.torque[begin];
+      d.mode = InitialMode(d, y, log.time[begin]);
+      if (d.mode == 0) y[kBetaDot] = 0.0;
+      for (size_t i = begin; i < end; ++i) {
+        const double nan = std::nan("");
+        out.all.push_back({y[kAlpha] - log.alpha[i], y[kBeta] - log.beta[i],
+                           log.alpha_dot.empty() ? nan : y[kAlphaDot] - log.alpha_dot[i],
+                           log.beta_dot.empty() ? nan : y[kBetaDot] - log.beta_dot[i]});
+        out.rows.push_back({static_cast<int>(li), log.time[i], y[kAlpha] - log.alpha[i],
+                            y[kBeta] - log.beta[i], data.logs[li].weight[i]});
+        if (i + 1 < end) Propagate(&d, v, L, log, i, data.step, &y);
+      }
     }
   }
   return out;
 }
 
-// sigma of each signal from the residuals (count - unknowns degrees of freedom overall).
-std::array<double, 4> SigmaOf(const Residuals& r, const std::array<double, 4>& previous) {
+// sigma of each signal from the residuals: their rms, or under a robust loss 1.4826 times their
+// median absolute value (the Gaussian sigma that outliers do not inflate).
+std::array<double, 4> SigmaOf(const Residuals& r, const std::array<double, 4>& previous, bool robust) {
   std::array<double, 4> sigma = previous;
   for (int k = 0; k < 4; ++k) {
-    double sum = 0.0;
-    size_t n = 0;
+    std::vector<double> x;
     for (const auto& row : r.all) {
-      if (std::isnan(row[k])) continue;
-      sum += row[k] * row[k];
-      ++n;
+      if (!std::isnan(row[k])) x.push_back(row[k]);
     }
-    if (n > 1) sigma[k] = std::max(std::sqrt(sum / static_cast<double>(n)), 1e-12);
+    if (x.size() < 2) continue;
+    double s = 0.0;
+    if (robust) {
+      for (double& v : x) v = std::fabs(v);
+      std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+      s = 1.4826 * x[x.size() / 2];
+    } else {
+      for (double v : x) s += v * v;
+      s = std::sqrt(s / static_cast<double>(x.size()));
+    }
+    sigma[k] = std::max(s, 1e-12);
   }
   return sigma;
 }
@@ -586,6 +609,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
       if (!log.beta_dot.empty()) bd.push_back(&log.beta_dot);
     }
     data.sigma = {RoughSigma(a), RoughSigma(b), RoughSigma(ad), RoughSigma(bd)};
+    data.continuity_weight = ContinuityWeight(data.sigma, !ad.empty(), !bd.empty());
   }
   std::vector<double> theta(static_cast<size_t>(L.theta_size()), 0.0);
   {
@@ -600,20 +624,21 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   // 1. Multiple shooting from the data's nodes.
   Solve(data, &theta, &s, options.max_iterations, threads, &summary, &problem);
   result.iterations += static_cast<int>(summary.iterations.size());
-  // 2. Single shooting from the first nodes; sigma from the residuals, the loss's weights by
-  // iteratively reweighted least squares (Ceres's loss, rho'(s) at s = (r/sigma)^2).
-  Shooting single;
-  for (size_t li = 0; li < logs.size(); ++li) {
-    single.starts.push_back({0});
-    single.nodes.push_back({s.nodes[li][0]});
-  }
+  // 2. sigma from the residuals, the loss's weights by iteratively reweighted least squares
+  // (Ceres's loss: the weight rho'(s) at s = (r/sigma)^2), and the solve again.
   std::unique_ptr<ceres::LossFunction> loss;
   if (options.loss == FitLoss::kHuber) loss = std::make_unique<ceres::HuberLoss>(kHuberScale);
   if (options.loss == FitLoss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(kCauchyScale);
   const int rounds = loss ? 6 : 2;
-  Residuals r = Evaluate(data, theta, single);
+  bool has_alpha_dot = false, has_beta_dot = false;
+  for (const RunLog& log : logs) {
+    has_alpha_dot = has_alpha_dot || !log.alpha_dot.empty();
+    has_beta_dot = has_beta_dot || !log.beta_dot.empty();
+  }
+  Residuals r = Evaluate(data, theta, s);
   for (int round = 0; round < rounds; ++round) {
-    data.sigma = SigmaOf(r, data.sigma);
+    data.sigma = SigmaOf(r, data.sigma, loss != nullptr);
+    data.continuity_weight = ContinuityWeight(data.sigma, has_alpha_dot, has_beta_dot);
     if (loss) {
       size_t row = 0;
       for (LogData& ld : data.logs) {
@@ -624,13 +649,13 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
           }
           double rho[3];
           loss->Evaluate(worst * worst, rho);
-          ld.weight[i] = std::sqrt(rho[1]);
+          ld.weight[i] = rho[1];
         }
       }
     }
-    Solve(data, &theta, &single, options.max_iterations, threads, &summary, &problem);
+    Solve(data, &theta, &s, options.max_iterations, threads, &summary, &problem);
     result.iterations += static_cast<int>(summary.iterations.size());
-    r = Evaluate(data, theta, single);
+    r = Evaluate(data, theta, s);
   }
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   result.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -647,8 +672,8 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
       for (int k = 0; k < kFullDim; ++k) {
         if (k == kIntegral && !L.integral) continue;
         const std::string suffix = li == 0 ? "" : fmt::format("_{}", li + 1);
-        result.estimates.push_back({StateName(k) + suffix, single.nodes[li][0][k], std::nullopt});
-        entries.push_back({single.nodes[li][0].data(), k});
+        result.estimates.push_back({StateName(k) + suffix, s.nodes[li][0][k], std::nullopt});
+        entries.push_back({s.nodes[li][0].data(), k});
       }
     }
   }
@@ -659,7 +684,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
     co.num_threads = threads;
     ceres::Covariance covariance(co);
     std::vector<const double*> blocks{theta.data()};
-    for (const auto& nodes : single.nodes) blocks.push_back(nodes[0].data());
+    for (const auto& nodes : s.nodes) blocks.push_back(nodes[0].data());
     std::vector<std::pair<const double*, const double*>> pairs;
     for (size_t i = 0; i < blocks.size(); ++i) {
       for (size_t j = i; j < blocks.size(); ++j) pairs.push_back({blocks[i], blocks[j]});
