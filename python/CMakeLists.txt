@@ -26,6 +26,7 @@ pybind11_add_module(_wip MODULE NO_EXTRAS
   src/phase.cc
   src/pid.cc
   src/continuation.cc
+  src/identify.cc
 )
 target_link_libraries(_wip PRIVATE wip::wip Python::NumPy)
 target_compile_definitions(_wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")

@@ -161,6 +161,30 @@ TEST(IdentifySoft, ASoftLogFittedWithoutNuFailsTheWhitenessTest) {
   ASSERT_FALSE(r.warnings.empty());
 }
 
+// Multiple shooting is a way to the answer, not part of it: with the continuity constraints met,
+// the estimates and their covariance are those of the one continuous trajectory whatever the number
+// of segments (the constrained covariance Z (Z^T D^T D Z)^-1 Z^T). The residual weights are
+// re-estimated per fit, which leaves differences of order 1e-6 relative.
+TEST(Identify, TheEstimatesAndTheirCovarianceDoNotDependOnTheSegments) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 2);
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta,rho,motor_gain");
+  const Model start(Params(8.0, 0.25), Preset::kPhysical);
+  o.segments = 1;
+  const IdentifyResult one = Identify(start, PdController(), {log}, o);
+  for (int segments : {4, 16}) {
+    o.segments = segments;
+    const IdentifyResult many = Identify(start, PdController(), {log}, o);
+    EXPECT_EQ(many.segments, segments);
+    for (const char* name : {"zeta", "rho", "motor_gain"}) {
+      EXPECT_NEAR(Value(many, name), Value(one, name), 1e-3 * Std(one, name)) << name << " " << segments;
+      EXPECT_NEAR(Std(many, name), Std(one, name), 1e-3 * Std(one, name)) << name << " " << segments;
+    }
+    EXPECT_NEAR(many.correlation[0][1], one.correlation[0][1], 1e-3);
+  }
+}
+
 // The calibration of the intervals: 50 seeds of the smooth log above (tau 0..20 every 0.05,
 // sigma 1e-3 rad), each fitted for zeta, rho and the motor factor from (8, 0.25, 0.8). For each
 // quantity the 95% interval value +- 1.96 std must hold the truth in 88-100% of the seeds.

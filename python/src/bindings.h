@@ -31,6 +31,7 @@ void BindSimulate(py::module_& m);
 void BindPhase(py::module_& m);
 void BindPid(py::module_& m);
 void BindContinuation(py::module_& m);
+void BindIdentify(py::module_& m);
 
 // [{"re": .., "im": ..}, ...], as the CLI's JSON writes eigenvalues and roots.
 py::list ComplexList(const std::vector<std::complex<double>>& values);

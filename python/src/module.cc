@@ -131,4 +131,5 @@ PYBIND11_MODULE(_wip, m) {
   wip::python::BindPhase(m);
   wip::python::BindPid(m);
   wip::python::BindContinuation(m);
+  wip::python::BindIdentify(m);
 }

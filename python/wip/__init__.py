@@ -36,8 +36,8 @@ from typing import Any, Callable, Optional, Sequence, Tuple, Union
 from . import _wip
 from ._kwargs import SEED_RANGE, Record, _resolve, _unused, enum_of, pair, refuse, whole
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
-                         RhSummary, SeparatrixSummary, SimulateSummary, Surface, SweepSummary,
-                         TuneSummary)
+                         IdentifySummary, RhSummary, SeparatrixSummary, SimulateSummary, Surface,
+                         SweepSummary, TuneSummary)
 from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, EventKind, Fate,
                    InvalidArgument,
                    MapMetric, Method, Model, Parameter, Preset, SeparatrixKind, SoftMethod,
@@ -46,7 +46,7 @@ from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, Ev
 __version__ = _wip.__version__
 __all__ = [
     "simulate", "equilibria", "separatrix", "basin", "sweep", "rh", "stability_map", "tune",
-    "cycle", "continue_branch", "ContinuationStart", "Model", "Controller", "Surface", "Preset", "Method", "SoftMethod", "Equations",
+    "cycle", "continue_branch", "identify", "ContinuationStart", "Model", "Controller", "Surface", "Preset", "Method", "SoftMethod", "Equations",
     "EventKind", "Termination", "Fate", "EquilibriumType", "SeparatrixKind", "SweepQuantity",
     "MapMetric", "TuneObjective", "Parameter", "InvalidArgument", "Record",
 ]
@@ -403,3 +403,27 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     if rtol is not None:
         o.rtol = rtol
     return BranchSummary(_wip.continue_branch(m, c, o))
+
+
+# ---- identification ---------------------------------------------------------------------------
+def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
+             zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
+             surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
+             nu: Optional[float] = None, k1: Optional[float] = None, k2: Optional[float] = None,
+             k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+             torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
+             controller: Optional[Controller] = None, loss: str = "squared", segments: int = 0,
+             step: float = 0.02, max_iterations: int = 200, significance: float = 0.01,
+             lags: int = 20) -> IdentifySummary:
+    """Fit the model to logged runs (``wip identify``): ``data`` one CSV log or several (t in s
+    with ``params``, or tau), ``fit`` 'zeta,rho,...' or a list of names; the known values and the
+    starting point are the model options. Ceres multiple shooting, the covariance of the
+    estimates and a Ljung-Box whiteness test of the residuals."""
+    curve = None  # a curved path is not identifiable; the keyword set is the CLI's
+    m, c = _resolve(locals(), "phase_plane")
+    logs = [data] if isinstance(data, str) else list(data)
+    names = fit if isinstance(fit, str) else ",".join(fit)
+    return IdentifySummary(_wip.identify(m, c, [str(p) for p in logs], names, loss,
+                                         whole("segments", segments), step,
+                                         whole("max_iterations", max_iterations), significance,
+                                         whole("lags", lags), params))

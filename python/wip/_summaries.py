@@ -212,3 +212,23 @@ class BranchSummary(Record):
     message: str
     parameter_values: np.ndarray
     alpha_values: np.ndarray
+
+
+class IdentifySummary(Record):
+    """The model fitted to logged runs (``wip identify``): ``estimates`` {name: {value, std}} (std
+    None where the covariance is rank-deficient), ``correlation`` in the estimates' order,
+    ``residual_rms`` per signal, ``whiteness`` (passed, statistic, p_value, lags, worst), and
+    ``residuals`` {log, tau, alpha, beta, weight} (n,) float64 arrays (the CLI's --out table)."""
+    estimates: Record
+    correlation: List[List[float]]
+    residual_rms: Record
+    whiteness: Record
+    iterations: int
+    termination: str
+    converged: bool
+    segments: int
+    seconds: float
+    warnings: List[str]
+    fit: str
+    loss: str
+    residuals: Record

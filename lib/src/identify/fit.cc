@@ -15,10 +15,12 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+#include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
@@ -343,12 +345,13 @@ double RoughSigma(const std::vector<const std::vector<double>*>& signals) {
   return std::max(std::sqrt(sum / (6.0 * static_cast<double>(count))), 1e-9);
 }
 
-// A defect's weight: kContinuityRatio over the smallest sigma of the signals the logs have.
-double ContinuityWeight(const std::array<double, 4>& sigma, bool alpha_dot, bool beta_dot) {
+// A defect's weight: `ratio` over the smallest sigma of the signals the logs have.
+double ContinuityWeight(const std::array<double, 4>& sigma, bool alpha_dot, bool beta_dot,
+                        double ratio) {
   double smallest = std::min(sigma[0], sigma[1]);
   if (alpha_dot) smallest = std::min(smallest, sigma[2]);
   if (beta_dot) smallest = std::min(smallest, sigma[3]);
-  return kContinuityRatio / smallest;
+  return ratio / smallest;
 }
 
 struct Shooting {
@@ -500,6 +503,113 @@ std::string StateName(int k) {
   return names[k];
 }
 
+// The problem linearised at its current point: the data rows (residuals r, Jacobian D) and the
+// defect rows (c, C) of the Jacobian Ceres evaluates. Columns: theta (where anything physical is
+// fitted), then each log's nodes in order, in their tangent space (4 per node where A is held).
+struct Linearised {
+  Eigen::MatrixXd D, C;
+  Eigen::VectorXd r, c;
+};
+std::optional<Linearised> Linearise(ceres::Problem* problem, const Data& data,
+                                    std::vector<double>* theta, Shooting* s) {
+  ceres::Problem::EvaluateOptions eo;
+  if (!data.layout.physical.empty()) eo.parameter_blocks.push_back(theta->data());
+  std::vector<bool> defect_rows;
+  for (size_t li = 0; li < s->nodes.size(); ++li) {
+    for (Vec<double>& node : s->nodes[li]) eo.parameter_blocks.push_back(node.data());
+    const RunLog& log = data.logs[li].log;
+    const std::vector<size_t>& starts = s->starts[li];
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const bool last = k + 1 == starts.size();
+      const size_t end = last ? log.size() : starts[k + 1];
+      defect_rows.insert(defect_rows.end(), (end - starts[k]) * static_cast<size_t>(SignalCount(log)), false);
+      if (!last) defect_rows.insert(defect_rows.end(), kFullDim, true);
+    }
+  }
+  ceres::CRSMatrix crs;
+  std::vector<double> residuals;
+  double cost = 0.0;
+  if (!problem->Evaluate(eo, &cost, &residuals, nullptr, &crs)) return std::nullopt;
+  if (static_cast<size_t>(crs.num_rows) != defect_rows.size()) {
+    throw std::logic_error("identify: the Jacobian's rows are not the segments' residuals");
+  }
+  long defects = 0;
+  for (bool d : defect_rows) defects += d;
+  Linearised l;
+  l.D = Eigen::MatrixXd::Zero(crs.num_rows - defects, crs.num_cols);
+  l.C = Eigen::MatrixXd::Zero(defects, crs.num_cols);
+  l.r.resize(crs.num_rows - defects);
+  l.c.resize(defects);
+  for (int row = 0, d = 0, r = 0; row < crs.num_rows; ++row) {
+    const bool defect = defect_rows[static_cast<size_t>(row)];
+    Eigen::MatrixXd& target = defect ? l.C : l.D;
+    const int at = defect ? d++ : r++;
+    (defect ? l.c : l.r)(at) = residuals[static_cast<size_t>(row)];
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) target(at, crs.cols[k]) = crs.values[k];
+  }
+  return l;
+}
+
+// A basis Z of C's null space and the least-norm solution p of C p = -c (QR of C^T).
+std::pair<Eigen::MatrixXd, Eigen::VectorXd> NullSpace(const Linearised& l) {
+  const long n = l.D.cols();
+  if (l.C.rows() == 0) return {Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n)};
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(l.C.transpose());
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  const long rank = qr.rank();
+  // C^T P = Q R: C = P R^T Q^T, so C p = -c with p = Q_1 y, R_1^T y = -(P^T c)_1.
+  const Eigen::VectorXd pc = qr.colsPermutation().transpose() * (-l.c);
+  const Eigen::MatrixXd R1 = qr.matrixR().topLeftCorner(rank, rank).template triangularView<Eigen::Upper>();
+  const Eigen::VectorXd y = R1.transpose().triangularView<Eigen::Lower>().solve(pc.head(rank));
+  return {Q.rightCols(n - rank), Q.leftCols(rank) * y};
+}
+
+// Gauss-Newton steps of the constrained problem (min |r + D d|^2 with c + C d = 0), from the
+// solution of the penalised one: they remove what the defects' finite weight left, so that the
+// estimates are those of the continuous trajectory however many segments. Bounds are not active
+// there (the estimates are far inside them).
+void ConstrainedGaussNewton(ceres::Problem* problem, const Data& data, std::vector<double>* theta,
+                            Shooting* s, int steps) {
+  for (int step = 0; step < steps; ++step) {
+    const std::optional<Linearised> l = Linearise(problem, data, theta, s);
+    if (!l) return;
+    const auto [Z, p] = NullSpace(*l);
+    const Eigen::MatrixXd DZ = l->D * Z;
+    const Eigen::VectorXd y = DZ.colPivHouseholderQr().solve(-(l->r + l->D * p));
+    const Eigen::VectorXd d = p + Z * y;
+    if (!d.allFinite()) return;
+    long at = 0;
+    if (!data.layout.physical.empty()) {
+      for (int i = 0; i < data.layout.theta_size(); ++i) (*theta)[static_cast<size_t>(i)] += d(at++);
+    }
+    const int tangent = data.layout.integral ? kFullDim : kFullDim - 1;
+    for (auto& nodes : s->nodes) {
+      for (Vec<double>& node : nodes) {
+        for (int k = 0; k < tangent; ++k) node[static_cast<size_t>(k)] += d(at++);
+      }
+    }
+    if (d.norm() < 1e-14 * (1.0 + Eigen::Map<const Eigen::VectorXd>(theta->data(), static_cast<long>(theta->size())).norm())) return;
+  }
+}
+
+// The covariance of the estimates under the continuity constraints: Cov = Z (Z^T D^T D Z)^-1 Z^T
+// (the Gauss-Newton covariance of the constrained least squares problem, as in Bock's multiple
+// shooting). The defects' own weight does not enter, so the covariance is that of the continuous
+// trajectory however many segments; one segment gives (D^T D)^-1. None when Z^T D^T D Z is
+// singular to working precision.
+std::optional<Eigen::MatrixXd> ConstrainedCovariance(ceres::Problem* problem, const Data& data,
+                                                     std::vector<double>* theta, Shooting* s) {
+  const std::optional<Linearised> l = Linearise(problem, data, theta, s);
+  if (!l) return std::nullopt;
+  const Eigen::MatrixXd Z = NullSpace(*l).first;
+  const Eigen::MatrixXd DZ = l->D * Z;
+  const Eigen::MatrixXd M = DZ.transpose() * DZ;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-14 * sv(0))) return std::nullopt;
+  return Eigen::MatrixXd(Z * svd.solve(Eigen::MatrixXd::Identity(M.rows(), M.cols())) * Z.transpose());
+}
+
 }  // namespace
 
 void IdentifyOptions::Validate() const {
@@ -609,7 +719,9 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
       if (!log.beta_dot.empty()) bd.push_back(&log.beta_dot);
     }
     data.sigma = {RoughSigma(a), RoughSigma(b), RoughSigma(ad), RoughSigma(bd)};
-    data.continuity_weight = ContinuityWeight(data.sigma, !ad.empty(), !bd.empty());
+    // The first solve from the data's nodes weights a defect as a sample: the nodes move freely
+    // towards the trajectory; the later ones hold them to it (kContinuityRatio).
+    data.continuity_weight = ContinuityWeight(data.sigma, !ad.empty(), !bd.empty(), 1.0);
   }
   std::vector<double> theta(static_cast<size_t>(L.theta_size()), 0.0);
   {
@@ -638,7 +750,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   Residuals r = Evaluate(data, theta, s);
   for (int round = 0; round < rounds; ++round) {
     data.sigma = SigmaOf(r, data.sigma, loss != nullptr);
-    data.continuity_weight = ContinuityWeight(data.sigma, has_alpha_dot, has_beta_dot);
+    data.continuity_weight = ContinuityWeight(data.sigma, has_alpha_dot, has_beta_dot, kContinuityRatio);
     if (loss) {
       size_t row = 0;
       for (LogData& ld : data.logs) {
@@ -657,69 +769,53 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
     result.iterations += static_cast<int>(summary.iterations.size());
     r = Evaluate(data, theta, s);
   }
+  // 3. The constrained problem's own solution, from the penalised one's.
+  ConstrainedGaussNewton(problem.get(), data, &theta, &s, 10);
+  r = Evaluate(data, theta, s);
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.segments = static_cast<int>(s.starts.front().size());
 
-  // 3. The estimates and their covariance.
-  std::vector<std::pair<const double*, int>> entries;  // (block, index) of each estimate
+  // 4. The estimates and their covariance: that of the constrained problem (the defects zero),
+  // from the Jacobian Ceres evaluates at the solution (ConstrainedCovariance).
+  std::vector<int> columns;  // the Jacobian column of each estimate
+  const int theta_columns = L.physical.empty() ? 0 : L.theta_size();
+  const int node_columns = L.integral ? kFullDim : kFullDim - 1;
   for (size_t i = 0; i < L.physical.size(); ++i) {
     result.estimates.push_back({std::string(ToString(L.physical[i])), theta[i], std::nullopt});
-    entries.push_back({theta.data(), static_cast<int>(i)});
+    columns.push_back(static_cast<int>(i));
   }
   if (fits(FitParameter::kInitialState)) {
+    int offset = theta_columns;
     for (size_t li = 0; li < logs.size(); ++li) {
-      for (int k = 0; k < kFullDim; ++k) {
-        if (k == kIntegral && !L.integral) continue;
+      for (int k = 0; k < node_columns; ++k) {
         const std::string suffix = li == 0 ? "" : fmt::format("_{}", li + 1);
         result.estimates.push_back({StateName(k) + suffix, s.nodes[li][0][k], std::nullopt});
-        entries.push_back({s.nodes[li][0].data(), k});
+        columns.push_back(offset + k);
       }
+      offset += node_columns * static_cast<int>(s.nodes[li].size());
     }
   }
-  {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    co.num_threads = threads;
-    ceres::Covariance covariance(co);
-    std::vector<const double*> blocks{theta.data()};
-    for (const auto& nodes : s.nodes) blocks.push_back(nodes[0].data());
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (size_t i = 0; i < blocks.size(); ++i) {
-      for (size_t j = i; j < blocks.size(); ++j) pairs.push_back({blocks[i], blocks[j]});
-    }
-    if (!L.physical.empty() || fits(FitParameter::kInitialState)) {
-      if (covariance.Compute(pairs, problem.get())) {
-        const size_t m = entries.size();
-        std::vector<std::vector<double>> c(m, std::vector<double>(m, 0.0));
-        const auto size_of = [&](const double* b) { return b == theta.data() ? L.theta_size() : kFullDim; };
-        for (size_t i = 0; i < m; ++i) {
-          for (size_t j = 0; j < m; ++j) {
-            const double* bi = entries[i].first;
-            const double* bj = entries[j].first;
-            const int ni = size_of(bi), nj = size_of(bj);
-            std::vector<double> block(static_cast<size_t>(ni * nj));
-            covariance.GetCovarianceBlock(bi, bj, block.data());
-            c[i][j] = block[static_cast<size_t>(entries[i].second * nj + entries[j].second)];
-          }
+  if (!columns.empty()) {
+    const std::optional<Eigen::MatrixXd> c = ConstrainedCovariance(problem.get(), data, &theta, &s);
+    if (c) {
+      const size_t m = columns.size();
+      result.correlation.assign(m, std::vector<double>(m, 0.0));
+      for (size_t i = 0; i < m; ++i) {
+        const double vi = (*c)(columns[i], columns[i]);
+        result.estimates[i].std = std::sqrt(std::max(0.0, vi));
+        for (size_t j = 0; j < m; ++j) {
+          const double d = std::sqrt(vi * (*c)(columns[j], columns[j]));
+          result.correlation[i][j] = d > 0 ? (*c)(columns[i], columns[j]) / d : (i == j ? 1.0 : 0.0);
         }
-        result.correlation.assign(m, std::vector<double>(m, 0.0));
-        for (size_t i = 0; i < m; ++i) {
-          result.estimates[i].std = std::sqrt(std::max(0.0, c[i][i]));
-          for (size_t j = 0; j < m; ++j) {
-            const double d = std::sqrt(c[i][i] * c[j][j]);
-            result.correlation[i][j] = d > 0 ? c[i][j] / d : (i == j ? 1.0 : 0.0);
-          }
-        }
-      } else {
-        result.warnings.push_back("the covariance is rank-deficient: the data do not determine every "
-                                  "estimate (no standard deviations)");
       }
+    } else {
+      result.warnings.push_back("the covariance is rank-deficient: the data do not determine every "
+                                "estimate (no standard deviations)");
     }
   }
 
-  // 4. Residual RMS per signal and the whiteness test.
+  // 5. Residual RMS per signal and the whiteness test.
   static const char* const signal_names[] = {"alpha", "beta", "alpha_dot", "beta_dot"};
   for (int k = 0; k < 4; ++k) {
     double sum = 0.0;
@@ -765,7 +861,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
     result.warnings.push_back(fmt::format("Ceres stopped without convergence: {}", summary.message));
   }
 
-  // 5. The model with the estimates in place.
+  // 6. The model with the estimates in place.
   const Values<double> v = Unpack(L, theta.data());
   Surface surface = model.surface();
   if (L.soft) surface = Soft{v.nu};

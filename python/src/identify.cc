@@ -1,0 +1,82 @@
+// identify (Identify, identify.h): the CLI's JSON fields of `wip identify`, the residuals as NumPy
+// arrays; logs in seconds are converted with the robot file's units, as the CLI does.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "wip/identify.h"
+#include "wip/robot_file.h"
+#include "wip/si.h"
+
+namespace wip::python {
+namespace {
+
+py::dict EstimateDict(double value, const std::optional<double>& std) {
+  return py::dict(py::arg("value") = value,
+                  py::arg("std") = std ? py::object(py::float_(*std)) : py::object(py::none()));
+}
+
+py::dict RunIdentify(const Model& model, const Controller& controller,
+                     const std::vector<std::string>& data, const std::string& fit,
+                     const std::string& loss, int segments, double step, int max_iterations,
+                     double significance, int lags, const std::optional<std::string>& params) {
+  IdentifyOptions o;
+  o.fit = ParseFitList(fit);
+  o.loss = ParseFitLoss(loss);
+  o.segments = segments;
+  o.step = step;
+  o.max_iterations = max_iterations;
+  o.significance = significance;
+  o.lags = lags;
+  o.Validate();
+  std::optional<SiUnits> si;
+  if (params) si.emplace(LoadRobot(*params), model.preset());
+  const IdentifyResult r = Released([&] {
+    std::vector<RunLog> logs;
+    for (const std::string& path : data) logs.push_back(ToDimensionless(ReadRunLog(path), si ? &*si : nullptr));
+    return Identify(model, controller, logs, o);
+  });
+  py::dict estimates;
+  for (const Estimate& e : r.estimates) estimates[py::str(e.name)] = EstimateDict(e.value, e.std);
+  py::dict rms;
+  for (const SignalRms& s : r.residual_rms) rms[py::str(s.signal)] = s.rms;
+  py::dict d;
+  d["estimates"] = estimates;
+  d["correlation"] = r.correlation;
+  d["residual_rms"] = rms;
+  d["whiteness"] = py::dict(py::arg("passed") = r.whiteness.passed,
+                            py::arg("statistic") = r.whiteness.statistic,
+                            py::arg("p_value") = r.whiteness.p_value, py::arg("lags") = r.whiteness.lags,
+                            py::arg("worst") = r.whiteness.worst);
+  d["iterations"] = r.iterations;
+  d["termination"] = r.termination;
+  d["converged"] = r.converged;
+  d["segments"] = r.segments;
+  d["seconds"] = r.seconds;
+  d["warnings"] = r.warnings;
+  d["fit"] = fit;
+  d["loss"] = loss;
+  std::vector<double> log, time, alpha, beta, weight;
+  for (const ResidualRow& row : r.residuals) {
+    log.push_back(row.log + 1);
+    time.push_back(row.time);
+    alpha.push_back(row.alpha);
+    beta.push_back(row.beta);
+    weight.push_back(row.weight);
+  }
+  d["residuals"] = py::dict(py::arg("log") = Array(log), py::arg("tau") = Array(time),
+                            py::arg("alpha") = Array(alpha), py::arg("beta") = Array(beta),
+                            py::arg("weight") = Array(weight));
+  return d;
+}
+
+}  // namespace
+
+void BindIdentify(py::module_& m) {
+  m.def("identify", &RunIdentify, py::arg("model"), py::arg("controller"), py::arg("data"),
+        py::arg("fit"), py::arg("loss"), py::arg("segments"), py::arg("step"),
+        py::arg("max_iterations"), py::arg("significance"), py::arg("lags"), py::arg("params"));
+}
+
+}  // namespace wip::python
