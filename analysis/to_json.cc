@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <string>
 
-#include "common.h"
 
 namespace wip::cli {
 
@@ -26,7 +25,7 @@ json ModelJson(const Model& m, const Controller& c) {
 
 // {"wip_version", "model"}: the head of every model-based document.
 json Envelope(const Model& m, const Controller& c) {
-  return {{"wip_version", Version()}, {"model", ModelJson(m, c)}};
+  return {{"wip_version", WIP_VERSION}, {"model", ModelJson(m, c)}};
 }
 
 // The head of a document and the summary's fields beside it.
@@ -617,6 +616,31 @@ json SiJson(const SiUnits& si, const IdentifyResult& r) {
     if (e.name.rfind("alpha_dot0", 0) == 0) put("alpha_dot0_rad_per_s" + e.name.substr(10), e, 1.0 / T);
     if (e.name.rfind("beta_dot0", 0) == 0) put("beta_dot0_rad_per_s" + e.name.substr(9), e, 1.0 / T);
     if (e.name.rfind("A0", 0) == 0) put("integral0_rad_s" + e.name.substr(2), e, T);
+  }
+  return j;
+}
+
+json TuneSiBlock(const SiUnits& si, const Model& m, const Controller& start, const TuneSummary& s) {
+  json j = SiJson(si, m, start);
+  j["start"] = SiGainsJson(si, start.gains);
+  j.update(SiJson(si, s));
+  return j;
+}
+
+json IdentifySiBlock(const SiUnits& si, const Model& fitted, const Controller& c,
+                     const IdentifyResult& r) {
+  json j = SiJson(si, fitted, c);
+  j["estimates"] = SiJson(si, r);
+  return j;
+}
+
+json EquilibriaSiBlock(const SiUnits& si, const Model& m, const Controller& c, double k1_threshold,
+                       const ThresholdFolds* folds) {
+  json j = SiJson(si, m, c);
+  j["kp_threshold_N_m_per_rad"] = si.Kp(k1_threshold);
+  if (folds != nullptr) {
+    j["kp_folds_N_m_per_rad"] = json::array();
+    for (const Fold& f : folds->k1) j["kp_folds_N_m_per_rad"].push_back(si.Kp(f.parameter));
   }
   return j;
 }

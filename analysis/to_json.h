@@ -67,6 +67,24 @@ json SiJson(const SiUnits& si, const SweepSummary& s, Parameter parameter, Sweep
 json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
 json SiJson(const SiUnits& si, const IdentifyResult& r);     // nu in N m, the estimates' SI values
 
+// The whole "si" block of a subcommand's document, shared by the CLI and the Python module: the
+// units, gains and limits (SiJson of the model and controller), then the summary's own quantities.
+template <typename... Summary>
+json SiBlock(const SiUnits& si, const Model& m, const Controller& c, const Summary&... summary) {
+  json j = SiJson(si, m, c);
+  if constexpr (sizeof...(Summary) > 0) j.update(SiJson(si, summary...));
+  return j;
+}
+// wip tune: the tuned gains, and under "start" the gains the tuning started from.
+json TuneSiBlock(const SiUnits& si, const Model& m, const Controller& start, const TuneSummary& s);
+// wip identify (at the fitted model): the estimates with units under "estimates".
+json IdentifySiBlock(const SiUnits& si, const Model& fitted, const Controller& c,
+                     const IdentifyResult& r);
+// wip equilibria: the threshold k1* as Kp and, where given, the k1 folds as Kp (the eps folds
+// are angles, rad).
+json EquilibriaSiBlock(const SiUnits& si, const Model& m, const Controller& c, double k1_threshold,
+                       const ThresholdFolds* folds);
+
 // ---- elements ------------------------------------------------------------------------------
 json ToJson(const std::complex<double>& z);  // {"re", "im"}
 json ToJson(const Enclosure& e);             // [lo, hi]

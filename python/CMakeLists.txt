@@ -27,8 +27,12 @@ pybind11_add_module(_wip MODULE NO_EXTRAS
   src/pid.cc
   src/continuation.cc
   src/identify.cc
+  # The CLI's JSON documents (the si blocks), so that to_dict() equals `wip CMD --json` there too.
+  ${PROJECT_SOURCE_DIR}/analysis/to_json.cc
 )
-target_link_libraries(_wip PRIVATE wip::wip Python::NumPy)
+find_package(nlohmann_json REQUIRED)
+target_include_directories(_wip PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
+target_link_libraries(_wip PRIVATE wip::wip Python::NumPy nlohmann_json::nlohmann_json)
 target_compile_definitions(_wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 # The build tree's package: build/python/wip/ holds the extension beside the Python files, so
 # PYTHONPATH=build/python imports it without an install.

@@ -56,7 +56,7 @@ int RunBasin(const BasinArgs& a) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s, o));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o);
     PrintJson(j);
     return 0;
   }

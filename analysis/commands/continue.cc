@@ -63,7 +63,7 @@ int Run(const ContinueArgs& a, const CLI::App* sub) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(b));
-    if (r.si) j["si"].update(SiJson(*r.si, b));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, b);
     PrintJson(j);
     return 0;
   }

@@ -44,7 +44,7 @@ int RunCycle(const CycleArgs& a) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
     j["noise"]["amplitude"] = o.noise;
     PrintJson(j);
     return 0;

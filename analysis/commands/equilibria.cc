@@ -48,7 +48,7 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
   j["branch_fixed_point"] = ToJson(ic);
   j["k1_threshold"] = K1Threshold(r.model);
-  if (r.si) j["si"]["kp_threshold_N_m_per_rad"] = r.si->Kp(K1Threshold(r.model));
+  if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, K1Threshold(r.model), nullptr);
   j["folds"] = json::array();
   j["certified"] = certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
@@ -124,11 +124,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
     j["k1_threshold"] = k1_star;
     j["folds"] = ToJson(thresholds);
     j["range"] = {o.lo, o.hi};
-    if (r.si) {  // the thresholds as Kp; the k1 folds as Kp (the eps folds are angles, rad)
-      j["si"]["kp_threshold_N_m_per_rad"] = r.si->Kp(k1_star);
-      j["si"]["kp_folds_N_m_per_rad"] = json::array();
-      for (const Fold& f : thresholds.k1) j["si"]["kp_folds_N_m_per_rad"].push_back(r.si->Kp(f.parameter));
-    }
+    if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, k1_star, &thresholds);
     PrintJson(j);
     return 0;
   }

@@ -56,7 +56,7 @@ int RunIdentify(IdentifyArgs a) {
   const ModelAndController fitted{*result.model, result.controller, r.si};
   if (a.model.json) {
     json j = Envelope(fitted, ToJson(result));
-    if (r.si) j["si"]["estimates"] = SiJson(*r.si, result);
+    if (r.si) j["si"] = IdentifySiBlock(*r.si, fitted.model, fitted.controller, result);
     j["fit"] = a.fit;
     j["loss"] = a.loss;
     PrintJson(j);

@@ -44,7 +44,7 @@ int RunRh(const RhArgs& a) {
     j.update(ToJson(routh));
     j.update(ToJson(pc));
     j["conditions"]["closed_form_applies"] = closed_form_applies;
-    if (r.si) j["si"].update(SiJson(*r.si, l, pc));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, l, pc);
     PrintJson(j);
     return 0;
   }

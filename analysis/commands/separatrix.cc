@@ -31,7 +31,7 @@ int RunSeparatrix(const SeparatrixArgs& a) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
     j["note"] = "separatrices of the conservative flow (k2 = 0); k2 is ignored";
     PrintJson(j);
     return 0;

@@ -88,7 +88,7 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
   if (table) table->Commit();
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
     j["method"] = ToString(o.method);
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
@@ -146,7 +146,7 @@ int Run(const SimulateArgs& a) {
   if (table) table->Commit();
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
     j["method"] = a.method;
     j["equations"] = a.equations;
     std::printf("%s\n", j.dump(1).c_str());

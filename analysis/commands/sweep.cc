@@ -71,7 +71,7 @@ int RunSweep(const SweepArgs& a) {
     json j = Envelope(r, ToJson(s, o.quantity));
     j["param"] = p;
     j["quantity"] = a.quantity;
-    if (r.si) j["si"].update(SiJson(*r.si, s, o.parameter, o.quantity));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o.parameter, o.quantity);
     PrintJson(j);
     return 0;
   }

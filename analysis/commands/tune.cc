@@ -59,10 +59,7 @@ int RunTune(const TuneArgs& a) {
   WriteFilesAtomically(outputs);
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) {  // the tuned gains in SI; the gains the tuning started from beside them
-      j["si"]["start"] = SiGainsJson(*r.si, r.controller.gains);
-      j["si"].update(SiJson(*r.si, s));
-    }
+    if (r.si) j["si"] = TuneSiBlock(*r.si, r.model, r.controller, s);
     j["objective_name"] = a.objective;
     j["history_csv"] = a.history;
     j["seed"] = o.seed;

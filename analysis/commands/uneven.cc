@@ -43,7 +43,7 @@ int RunUneven(const UnevenArgs& a) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
-    if (r.si) j["si"].update(SiJson(*r.si, s));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
     PrintJson(j);
     return 0;
   }

@@ -18,8 +18,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "wip/certify.h"
 #include "wip/parallel.h"
+#include "wip/si.h"
 
 namespace wip::python {
 
@@ -32,6 +35,9 @@ void BindPhase(py::module_& m);
 void BindPid(py::module_& m);
 void BindContinuation(py::module_& m);
 void BindIdentify(py::module_& m);
+
+// A JSON document (the CLI's, to_json.h) as Python objects: dicts, lists, numbers, None for null.
+py::object JsonObject(const nlohmann::json& j);
 
 // [{"re": .., "im": ..}, ...], as the CLI's JSON writes eigenvalues and roots.
 py::list ComplexList(const std::vector<std::complex<double>>& values);

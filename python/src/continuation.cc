@@ -3,6 +3,7 @@
 #include <string>
 
 #include "bindings.h"
+#include "to_json.h"
 #include "wip/continuation.h"
 #include "wip/parameter.h"
 
@@ -46,7 +47,8 @@ py::dict SpecialDict(const Branch& b, const SpecialPoint& s) {
 }
 
 py::dict RunContinue(const Model& model, const Controller& controller,
-                     const ContinuationOptions& options) {
+                     const ContinuationOptions& options,
+    const std::optional<SiUnits>& si) {
   const Branch b = Released([&] { return Continue(model, controller.gains, options); });
   py::dict d;
   d["curve"] = std::string(ToString(b.curve));
@@ -68,6 +70,7 @@ py::dict RunContinue(const Model& model, const Controller& controller,
   d["parameter_values"] = Array(parameter);
   if (b.parameter2) d["parameter2_values"] = Array(parameter2);
   d["alpha_values"] = Array(alpha);
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, b));
   return d;
 }
 
@@ -89,7 +92,7 @@ void BindContinuation(py::module_& m) {
       .def_readwrite("max_points", &ContinuationOptions::max_points)
       .def_readwrite("rtol", &ContinuationOptions::rtol);
   m.def("continue_branch", &RunContinue, py::arg("model"), py::arg("controller"),
-        py::arg("options"));
+        py::arg("options"), py::arg("si") = py::none());
 }
 
 }  // namespace wip::python

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "bindings.h"
+#include "to_json.h"
 #include "wip/identify.h"
-#include "wip/robot_file.h"
 #include "wip/si.h"
 
 namespace wip::python {
@@ -20,7 +20,7 @@ py::dict EstimateDict(double value, const std::optional<double>& std) {
 py::dict RunIdentify(const Model& model, const Controller& controller,
                      const std::vector<std::string>& data, const std::string& fit,
                      const std::string& loss, int segments, double step, int max_iterations,
-                     double significance, int lags, const std::optional<std::string>& params) {
+                     double significance, int lags, const std::optional<SiUnits>& si) {
   IdentifyOptions o;
   o.fit = ParseFitList(fit);
   o.loss = ParseFitLoss(loss);
@@ -30,8 +30,6 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
   o.significance = significance;
   o.lags = lags;
   o.Validate();
-  std::optional<SiUnits> si;
-  if (params) si.emplace(LoadRobot(*params), model.preset());
   const IdentifyResult r = Released([&] {
     std::vector<RunLog> logs;
     for (const std::string& path : data) logs.push_back(ToDimensionless(ReadRunLog(path), si ? &*si : nullptr));
@@ -65,6 +63,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
     beta.push_back(row.beta);
     weight.push_back(row.weight);
   }
+  if (si) d["si"] = JsonObject(cli::IdentifySiBlock(*si, *r.model, r.controller, r));
   d["residuals"] = py::dict(py::arg("log") = Array(log), py::arg("tau") = Array(time),
                             py::arg("alpha") = Array(alpha), py::arg("beta") = Array(beta),
                             py::arg("weight") = Array(weight));
@@ -76,7 +75,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
 void BindIdentify(py::module_& m) {
   m.def("identify", &RunIdentify, py::arg("model"), py::arg("controller"), py::arg("data"),
         py::arg("fit"), py::arg("loss"), py::arg("segments"), py::arg("step"),
-        py::arg("max_iterations"), py::arg("significance"), py::arg("lags"), py::arg("params"));
+        py::arg("max_iterations"), py::arg("significance"), py::arg("lags"), py::arg("si") = py::none());
 }
 
 }  // namespace wip::python

@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include "bindings.h"
+
+#include <nlohmann/json.hpp>
+
+#include "wip/robot_file.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
@@ -12,6 +16,10 @@
 #include "wip/robot_file.h"
 
 namespace wip::python {
+
+py::object JsonObject(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
 namespace {
 
 // The library's model options (model_choice.h) from the keywords; `model` a name or a wip.Preset.
@@ -157,6 +165,19 @@ void BindModel(py::module_& m) {
                            c.gains.k3, c.gains.h0);
       });
 
+  py::class_<SiUnits>(m, "SiUnits",
+                      "the SI units of a robot file under a preset (si.h): time_scale T = sqrt(l/g) "
+                      "in s, torque_unit U in N m")
+      .def_property_readonly("time_scale", &SiUnits::time_scale)
+      .def_property_readonly("torque_unit", &SiUnits::torque_unit)
+      .def_property_readonly("physical", &SiUnits::physical);
+  m.def("si_units",
+        [](const std::optional<std::string>& params, const Model& model) -> std::optional<SiUnits> {
+          if (!params) return std::nullopt;
+          return SiUnits(LoadRobot(*params), model.preset());
+        },
+        py::arg("params"), py::arg("model"),
+        "the robot file's units under the model's preset (the CLI's si block), None without one");
   m.def("resolve", &ResolvePair, py::kw_only(), py::arg("zeta"), py::arg("rho"), py::arg("model"),
         py::arg("surface"), py::arg("eps"), py::arg("nu"), py::arg("curve"), py::arg("k1"),
         py::arg("k2"), py::arg("k3"), py::arg("h0"), py::arg("params"), py::arg("torque_limit"),

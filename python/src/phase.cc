@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "bindings.h"
+#include "to_json.h"
 #include "wip/basin.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
@@ -93,12 +94,17 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
 }
 
 py::dict RunEquilibria(const Model& model, const Controller& controller,
-                       const EquilibriaOptions& o, int branch) {
+                       const EquilibriaOptions& o, int branch,
+    const std::optional<SiUnits>& si) {
   if (branch < -1 || branch > 1) {
     throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
                                                  "none: both)", branch));
   }
-  if (model.is_soft()) return SoftEquilibria(model, controller, branch);
+  if (model.is_soft()) {
+    py::dict d = SoftEquilibria(model, controller, branch);
+    if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
+    return d;
+  }
   if (branch != 0) {
     throw invalid_argument("branch", fmt::format("branch is given but surface = '{}' does not use "
                                                  "it: allowed only with surface = 'soft'",
@@ -124,10 +130,12 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
   d["range"] = py::make_tuple(o.lo, o.hi);
   d["function_evaluations"] = s.function_evaluations;
   d["message"] = s.message;
+  if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
   return d;
 }
 
-py::dict RunSeparatrix(const Model& model, const Controller& controller, const SeparatrixOptions& o) {
+py::dict RunSeparatrix(const Model& model, const Controller& controller, const SeparatrixOptions& o,
+    const std::optional<SiUnits>& si) {
   const SeparatrixSummary s = Released([&] { return TraceSeparatrix(model, controller.gains, o); });
   py::dict d;
   d["kind"] = std::string(ToString(s.kind));
@@ -158,11 +166,13 @@ py::dict RunSeparatrix(const Model& model, const Controller& controller, const S
   d["message"] = s.message;
   d["curve"] = Points(s.curve);
   d["trajectory"] = Points(s.trajectory);
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s));
   return d;
 }
 
 py::dict RunBasin(const Model& model, const Controller& controller, const BasinOptions& o,
-                  const py::object& progress) {
+                  const py::object& progress,
+    const std::optional<SiUnits>& si) {
   const BasinSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Basin(model, controller, o, p);
   });
@@ -191,6 +201,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   // fates[row, column]: row = alpha' index, column = alpha index; values wip.Fate's (caught 0,
   // fell 1, undecided 2).
   d["fates"] = Grid<std::int8_t>(s.fates, s.alpha_dots.size(), s.alphas.size());
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s, o));
   return d;
 }
 
@@ -222,7 +233,8 @@ py::dict SweepRowDict(const SweepRow& row, SweepQuantity q) {
 }
 
 py::dict RunSweep(const Model& model, const Controller& controller, const SweepOptions& o,
-                  const py::object& progress) {
+                  const py::object& progress,
+    const std::optional<SiUnits>& si) {
   const SweepSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Sweep(model, controller, o, p);
   });
@@ -240,6 +252,7 @@ py::dict RunSweep(const Model& model, const Controller& controller, const SweepO
   d["folds"] = folds;
   d["values"] = Array(values);
   d["message"] = s.message;
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s, o.parameter, o.quantity));
   return d;
 }
 
@@ -293,12 +306,12 @@ void BindPhase(py::module_& m) {
       .def_readwrite("quantity", &SweepOptions::quantity)
       .def_readwrite("threads", &SweepOptions::threads);
   m.def("equilibria", &RunEquilibria, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("branch"));
-  m.def("separatrix", &RunSeparatrix, py::arg("model"), py::arg("controller"), py::arg("options"));
+        py::arg("branch"), py::arg("si") = py::none());
+  m.def("separatrix", &RunSeparatrix, py::arg("model"), py::arg("controller"), py::arg("options"), py::arg("si") = py::none());
   m.def("basin", &RunBasin, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("si") = py::none());
   m.def("sweep", &RunSweep, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("si") = py::none());
 }
 
 }  // namespace wip::python

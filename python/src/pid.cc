@@ -1,6 +1,7 @@
 // rh (Linearize, RouthHurwitz, PidStabilityConditions: what `wip rh` reports), stability_map
 // (StabilityMap) and tune (Tune): the CLI's JSON fields, the map's grids as NumPy arrays.
 #include "bindings.h"
+#include "to_json.h"
 #include "wip/error.h"
 #include "wip/linearize.h"
 #include "wip/parse.h"
@@ -16,7 +17,8 @@ py::dict GainsDict(const Gains& g) {
                   py::arg("h0") = g.h0);
 }
 
-py::dict RunRh(const Model& model, const Controller& controller) {
+py::dict RunRh(const Model& model, const Controller& controller,
+    const std::optional<SiUnits>& si) {
   Linearization l;
   RouthResult routh;
   PidConditions pc;
@@ -60,6 +62,7 @@ py::dict RunRh(const Model& model, const Controller& controller) {
                                   py::arg("statement") = "s k1 > zeta/2 + 1 and 0 < k3 < k2 s");
   d["wheel_holding"] = py::dict(py::arg("torque") = l.holding_torque,
                                 py::arg("alpha") = l.holding_alpha, py::arg("h0") = l.holding_h0);
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, l, pc));
   return d;
 }
 
@@ -69,7 +72,8 @@ py::dict AxisDict(const MapAxis& a) {
 }
 
 py::dict RunMap(const Model& model, const Controller& controller, const MapOptions& o,
-                const py::object& progress) {
+                const py::object& progress,
+    const std::optional<SiUnits>& si) {
   const MapSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return StabilityMap(model, controller, o, p);
   });
@@ -91,11 +95,13 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
   d["hurwitz"] = Grid<bool>(s.hurwitz, ny, nx);
   d["basin_area"] = s.basin_area.empty() ? py::object(py::none())
                                          : py::object(Grid<double>(s.basin_area, ny, nx));
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller));
   return d;
 }
 
 py::dict RunTune(const Model& model, const Controller& controller, const TuneOptions& o,
-                 const py::object& progress) {
+                 const py::object& progress,
+    const std::optional<SiUnits>& si) {
   const TuneSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Tune(model, controller, o, p);
   });
@@ -126,6 +132,7 @@ py::dict RunTune(const Model& model, const Controller& controller, const TuneOpt
     history.append(h);
   }
   d["history"] = history;
+  if (si) d["si"] = JsonObject(cli::TuneSiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -170,11 +177,11 @@ void BindPid(py::module_& m) {
       .def_readwrite("rho_spread", &TuneOptions::rho_spread)
       .def_readwrite("eps_max", &TuneOptions::eps_max)
       .def_readwrite("robust_ise", &TuneOptions::robust_ise);
-  m.def("rh", &RunRh, py::arg("model"), py::arg("controller"));
+  m.def("rh", &RunRh, py::arg("model"), py::arg("controller"), py::arg("si") = py::none());
   m.def("stability_map", &RunMap, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("si") = py::none());
   m.def("tune", &RunTune, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"));
+        py::arg("progress"), py::arg("si") = py::none());
   m.def("parse_parameter", &ParseParameter, py::arg("field"), py::arg("name"));
   m.def("parse_range", &ParseRange, py::arg("field"), py::arg("text"));
   m.def("parse_grid", &ParseGrid, py::arg("field"), py::arg("text"), py::arg("max_side"));

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bindings.h"
+#include "to_json.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/parse.h"
@@ -59,7 +60,8 @@ void AddTrajectory(const std::vector<Sample>& samples, py::dict* d) {
 
 py::dict RunSimulate(const Model& model, const Controller& controller,
                      const std::array<double, 5>& initial, SimulateOptions o,
-                     const std::optional<std::string>& threshold) {
+                     const std::optional<std::string>& threshold,
+    const std::optional<SiUnits>& si) {
   if (threshold) o.thresholds.push_back(ParseThreshold(*threshold));
   const SimulateSummary s = Released([&] { return Simulate(model, controller, StateOf(initial), o); });
   py::dict d;
@@ -76,11 +78,13 @@ py::dict RunSimulate(const Model& model, const Controller& controller,
   d["equations"] = std::string(ToString(o.equations));
   d["message"] = s.BriefReport();
   AddTrajectory(s.trajectory, &d);
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s));
   return d;
 }
 
 py::dict RunSimulateSoft(const Model& model, const Controller& controller,
-                         const std::array<double, 5>& initial, const SoftOptions& o) {
+                         const std::array<double, 5>& initial, const SoftOptions& o,
+    const std::optional<SiUnits>& si) {
   const SoftSummary s = Released([&] { return SimulateSoft(model, controller, StateOf(initial), o); });
   py::dict d;
   py::dict final = StateDict(s.final);
@@ -104,6 +108,7 @@ py::dict RunSimulateSoft(const Model& model, const Controller& controller,
   py::array_t<int> modes(static_cast<py::ssize_t>(s.trajectory_modes.size()));
   std::copy(s.trajectory_modes.begin(), s.trajectory_modes.end(), modes.mutable_data());
   d["modes"] = modes;
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -116,7 +121,8 @@ py::list Range(const CycleSummary::Range& r) {
 
 py::dict RunCycle(const Model& model, const Controller& controller,
                   const std::array<double, 5>& initial, const CycleOptions& o,
-                  const py::object& progress) {
+                  const py::object& progress,
+    const std::optional<SiUnits>& si) {
   const CycleSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return AnalyseCycle(model, controller, StateOf(initial), o, p);
   });
@@ -146,6 +152,7 @@ py::dict RunCycle(const Model& model, const Controller& controller,
   noise["status"] = s.noise_status;
   d["noise"] = noise;
   d["message"] = s.message;
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -203,11 +210,11 @@ void BindSimulate(py::module_& m) {
       .def_readwrite("noise_horizon", &CycleOptions::noise_horizon)
       .def_readwrite("threads", &CycleOptions::threads);
   m.def("simulate", &RunSimulate, py::arg("model"), py::arg("controller"), py::arg("initial"),
-        py::arg("options"), py::arg("threshold"));
+        py::arg("options"), py::arg("threshold"), py::arg("si") = py::none());
   m.def("simulate_soft", &RunSimulateSoft, py::arg("model"), py::arg("controller"),
-        py::arg("initial"), py::arg("options"));
+        py::arg("initial"), py::arg("options"), py::arg("si") = py::none());
   m.def("cycle", &RunCycle, py::arg("model"), py::arg("controller"), py::arg("initial"),
-        py::arg("options"), py::arg("progress"));
+        py::arg("options"), py::arg("progress"), py::arg("si") = py::none());
 }
 
 }  // namespace wip::python

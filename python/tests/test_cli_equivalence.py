@@ -113,3 +113,75 @@ def test_simulate_out_npy_is_read_by_numpy_and_equals_the_csv_and_the_python_tra
     py = wip.simulate(alpha0=0.3, tau=20.0, dt_out=0.05)
     assert np.array_equal(a["tau"], py.tau)
     assert np.array_equal(a["alpha"], py.states[:, 0])
+
+
+# A robot file (the C++ tests' hand robot: T = 0.2 s, U = 0.8 N m) with PD firmware gains
+# Kp = 6.4 N m/rad, Kd = 0.32 N m s/rad (k1 = 8, k2 = 2 under the default physical preset).
+ROBOT = """[robot]
+pendulum_mass = 5
+wheel_mass = 0.5
+wheel_radius = 0.08
+pendulum_length = 0.4
+gravity = 10
+torque_limit = 100
+wheel_speed_limit = 400
+[controller]
+kp = 6.4
+kd = 0.32
+"""
+
+SI_CASES = [
+    (["rh"], "rh", {}),
+    (["simulate", "--tau", "3"], "simulate", dict(tau=3.0)),
+    (["simulate", "--surface", "soft", "--tau", "5"], "simulate", dict(surface="soft", tau=5.0)),
+    (["equilibria"], "equilibria", {}),
+    (["equilibria", "--surface", "soft"], "equilibria", dict(surface="soft")),
+    (["separatrix"], "separatrix", {}),
+    (["basin", "--grid", "8x8", "--tau", "30"], "basin", dict(grid=(8, 8), tau=30.0)),
+    (["sweep", "--param", "k1", "--from", "6", "--to", "9", "--steps", "3"], "sweep",
+     dict(param="k1", from_=6.0, to=9.0, steps=3)),
+    (["map", "--x", "k2:0.5:2:4", "--y", "k3:0:1:3"], "stability_map",
+     dict(x="k2:0.5:2:4", y="k3:0:1:3")),
+    (["tune", "--bound", "k1:5:12", "--bound", "k2:0.5:4", "--global-evaluations", "40",
+      "--local-evaluations", "20", "--history", ""], "tune",
+     dict(bound=["k1:5:12", "k2:0.5:4"], global_evaluations=40, local_evaluations=20)),
+    (["continue", "--param", "k3", "--from", "0.05", "--to", "1"], "continue_branch",
+     dict(param="k3", from_=0.05, to=1.0)),
+]
+
+
+@pytest.mark.parametrize("args, function, kwargs", SI_CASES, ids=[" ".join(c[0]) for c in SI_CASES])
+def test_python_equals_cli_with_a_robot_file_si_block_included(tmp_path, args, function, kwargs):
+    robot = tmp_path / "robot.toml"
+    robot.write_text(ROBOT)
+    cli = run_cli(*args, "--params", str(robot))
+    result = getattr(wip, function)(params=str(robot), **kwargs).to_dict()
+    assert "si" in cli and "si" in result
+    for key in ("model", "wip_version", "history_csv"):
+        cli.pop(key, None)
+    assert_same(cli, result)
+
+
+def test_identify_equals_the_cli_and_finds_the_robot(tmp_path):
+    """`wip identify` and wip.identify on the same tau log: the same estimates, covariance and
+    verdicts (all but the fit's wall time)."""
+    import subprocess
+
+    from conftest import cli_path
+
+    log = tmp_path / "run.csv"
+    subprocess.run([cli_path(), "simulate", "--model", "physical", "--k1", "8", "--k2", "2",
+                    "--alpha0", "0.3", "--tau", "10", "--dt-out", "0.05", "--out", str(log)],
+                   check=True, capture_output=True)
+    args = ["--model", "physical", "--k1", "8", "--k2", "2", "--zeta", "9", "--rho", "0.22"]
+    cli = run_cli("identify", *args, "--data", str(log), "--fit", "zeta,rho")
+    result = wip.identify(model="physical", k1=8.0, k2=2.0, zeta=9.0, rho=0.22, data=str(log),
+                          fit=["zeta", "rho"]).to_dict()
+    for doc in (cli, result):
+        doc.pop("seconds")
+    for key in ("model", "wip_version"):
+        cli.pop(key)
+    assert_same(cli, result)
+    assert abs(result["estimates"]["zeta"]["value"] - 10.0) < 1e-6
+    assert abs(result["estimates"]["rho"]["value"] - 0.2) < 1e-7
+    assert len(result["residuals"]["alpha"]) == 201

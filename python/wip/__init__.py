@@ -115,7 +115,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
         elif seed is not None:
             raise refuse("seed", "seed is given but has no effect here: allowed only with "
                                  "surface = 'soft' and noise > 0")
-        return SimulateSummary(_wip.simulate_soft(m, c, initial, o))
+        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=_wip.si_units(params, m)))
     for f, v in (("delta", delta), ("noise", noise), ("seed", seed), ("hysteresis", hysteresis),
                  ("zeno_switches", zeno_switches), ("zeno_window", zeno_window)):
         _unused(f, v, m.surface, "soft")
@@ -130,7 +130,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
                  ("max_steps", max_steps)):
         if v is not None:
             setattr(o, f, v)
-    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold))
+    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=_wip.si_units(params, m)))
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------
@@ -151,7 +151,8 @@ def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     o = _wip.EquilibriaOptions()
     o.lo, o.hi = pair("range", range, _wip.parse_range)
     o.initial_grid, o.min_cell, o.max_cells, o.phi = initial_grid, min_cell, max_cells, phi
-    return EquilibriaSummary(_wip.equilibria(m, c, o, 0 if branch is None else whole("branch", branch)))
+    return EquilibriaSummary(_wip.equilibria(m, c, o, 0 if branch is None else whole("branch", branch),
+                                             si=_wip.si_units(params, m)))
 
 
 def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -172,7 +173,7 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     o.lo, o.hi = pair("range", range, _wip.parse_range)
     o.rtol, o.atol, o.search_limit, o.curve_points = rtol, atol, search_limit, curve_points
     o.manifold_offset, o.sample_spacing = manifold_offset, sample_spacing
-    return SeparatrixSummary(_wip.separatrix(m, c, o))
+    return SeparatrixSummary(_wip.separatrix(m, c, o, si=_wip.si_units(params, m)))
 
 
 def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -200,7 +201,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     f.tau_end, f.rtol, f.atol, f.caught_radius, f.fall_angle = tau, rtol, atol, caught_radius, fall_angle
     o.threads = whole("threads", threads)
     o.engine = _wip.Engine.from_name(engine)
-    return BasinSummary(_wip.basin(m, c, o, progress))
+    return BasinSummary(_wip.basin(m, c, o, progress, si=_wip.si_units(params, m)))
 
 
 def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -220,7 +221,7 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.quantity = enum_of(SweepQuantity, quantity)
     o.from_, o.to = from_, to
     o.steps, o.threads = whole("steps", steps), whole("threads", threads)
-    return SweepSummary(_wip.sweep(m, c, o, progress))
+    return SweepSummary(_wip.sweep(m, c, o, progress, si=_wip.si_units(params, m)))
 
 
 # ---- PID: rh, stability_map, tune; soft ground: cycle ---------------------------------------
@@ -234,7 +235,7 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
     """The linearisation about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
     test, and the exact and the paper's PID conditions (``wip rh``)."""
     m, c = _resolve(locals(), "pid")
-    return RhSummary(_wip.rh(m, c))
+    return RhSummary(_wip.rh(m, c, si=_wip.si_units(params, m)))
 
 
 def _axis(field: str, value: Any) -> Any:
@@ -286,7 +287,7 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
     o.threads, o.trace_boundary = whole("threads", threads), trace_boundary
     o.basin.alpha_points, o.basin.alpha_dot_points = _grid("basin_grid", basin_grid)
     o.basin.fate.tau_end = basin_tau
-    return MapSummary(_wip.stability_map(m, c, o, progress))
+    return MapSummary(_wip.stability_map(m, c, o, progress, si=_wip.si_units(params, m)))
 
 
 def _bound(value: Any) -> Any:
@@ -323,7 +324,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
     o.damping_floor, o.hurwitz_margin, o.initial_tilts = damping_floor, hurwitz_margin, list(initial_tilts)
     o.ise_tau, o.zeta_spread, o.rho_spread, o.eps_max = ise_tau, zeta_spread, rho_spread, eps_max
     o.robust_ise = robust_ise
-    return TuneSummary(_wip.tune(m, c, o, progress))
+    return TuneSummary(_wip.tune(m, c, o, progress, si=_wip.si_units(params, m)))
 
 
 def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -357,7 +358,8 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.cycles, o.noise, o.noise_runs = whole("cycles", cycles), noise, whole("runs", runs)
     o.seed, o.threads = whole("seed", seed, SEED_RANGE), whole("threads", threads)
     o.noise_start, o.noise_horizon = noise_start, noise_horizon
-    return CycleSummary(_wip.cycle(m, c, (alpha0, alpha_dot0, beta0, beta_dot0, A0), o, progress))
+    return CycleSummary(_wip.cycle(m, c, (alpha0, alpha_dot0, beta0, beta_dot0, A0), o, progress,
+                                   si=_wip.si_units(params, m)))
 
 
 # ---- continuation ----------------------------------------------------------------------------
@@ -402,7 +404,7 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
         o.max_step = max_step
     if rtol is not None:
         o.rtol = rtol
-    return BranchSummary(_wip.continue_branch(m, c, o))
+    return BranchSummary(_wip.continue_branch(m, c, o, si=_wip.si_units(params, m)))
 
 
 # ---- identification ---------------------------------------------------------------------------
@@ -426,4 +428,5 @@ def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
     return IdentifySummary(_wip.identify(m, c, [str(p) for p in logs], names, loss,
                                          whole("segments", segments), step,
                                          whole("max_iterations", max_iterations), significance,
-                                         whole("lags", lags), params))
+                                         whole("lags", lags),
+                                         si=_wip.si_units(params, m)))
