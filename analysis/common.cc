@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include <tuple>
+
 #include <fmt/format.h>
 
 #include "wip/error.h"
@@ -20,9 +22,11 @@ const char* Version() { return WIP_VERSION; }
 
 void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--zeta", o->zeta, "zeta = m/M, pendulum mass over wheel-rim mass, > 0")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->zeta_given = true; });
   app->add_option("--rho", o->rho, "rho = r/l, wheel radius over pendulum length, > 0")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->rho_given = true; });
   app->add_option("--model", o->model,
                   "paper (model P, the paper's system) | physical (model A, mu = 2Mrgh) | "
                   "physical-l (model B, mu = 2Mlgh); default physical with --params, else paper");
@@ -36,7 +40,7 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--k3", o->k3, "integral gain");
   app->add_option("--h0", o->h0, "constant torque added to h")->capture_default_str();
   app->add_option("--params", o->params_file, "physical robot (TOML, SI: [robot], optional [controller] kp, kd, ki); "
-                  "overrides zeta, rho; adds the SI quantities to the output");
+                  "sets zeta, rho (not with --zeta, --rho); adds the SI quantities to the output");
   app->add_option("--torque-limit", o->torque_limit, "saturation |h| <= LIMIT (dimensionless)");
   app->add_option("--wheel-speed-limit", o->wheel_speed_limit,
                   "|beta'| limit (dimensionless); a run ends with a motor_limit event");
@@ -77,6 +81,15 @@ CLI::Validator SeedRange(unsigned long long max) {
 }
 
 Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
+  // A robot file sets zeta = m/M and rho = r/l: a --zeta or --rho beside it is refused, not ignored.
+  for (const auto& [given, field, mass] : {std::tuple{o.zeta_given, "zeta", "pendulum_mass = zeta M"},
+                                           std::tuple{o.rho_given, "rho", "wheel_radius = rho l"}}) {
+    if (given && !o.params_file.empty()) {
+      throw invalid_argument(field, fmt::format("{0} is given but --params sets {0} from the robot "
+                                                "file: allowed one of them (an identified {0}: set the "
+                                                "file's {1})", field, mass));
+    }
+  }
   if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
   return wip::Resolve(o, gain_case);  // the library's rules (model_choice.h)
 }

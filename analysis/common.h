@@ -24,6 +24,7 @@ namespace wip::cli {
 // The library's model options (model_choice.h), bound to --zeta, --rho, --model, ..., and the two
 // output options every command has.
 struct ModelOptions : ModelChoice {
+  bool zeta_given = false, rho_given = false;  // on the command line (refused with --params)
   bool json = false;
   std::string out;
 };

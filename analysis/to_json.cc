@@ -1,5 +1,6 @@
 #include "to_json.h"
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -600,22 +601,32 @@ json ToJson(const IdentifyResult& r) {
           {"warnings", r.warnings}};
 }
 
-// Each estimate with a unit, in SI: {value, std} under the unit's name (si.h).
+// Each estimate with a unit, in SI: {value, std} under the unit's name (si.h); zeta and rho also
+// as the pendulum mass m = zeta M and the wheel radius r = rho l they imply for the file's wheel
+// mass M and length l, the values a robot file would need to hold the identified model (M stays:
+// it sets the torque unit U = 2 M r g, so that motor_gain is the motor's factor on that unit).
 json SiJson(const SiUnits& si, const IdentifyResult& r) {
   json j = json::object();
-  const auto put = [&j](const std::string& name, const Estimate& e, double scale) {
-    j[name] = {{"value", scale * e.value}, {"std", e.std ? json(scale * *e.std) : json(nullptr)}};
+  const auto put = [&j](const std::string& name, double value, const std::optional<double>& std) {
+    j[name] = {{"value", value}, {"std", std ? json(*std) : json(nullptr)}};
   };
-  const double T = si.time_scale(), U = si.torque_unit();
+  const auto scaled = [](const std::optional<double>& std, double scale) {
+    return std ? std::optional<double>(std::fabs(scale) * *std) : std::nullopt;
+  };
+  const double T = si.time_scale();
+  const double M = si.robot().wheel_mass, l = si.robot().pendulum_length;
   for (const Estimate& e : r.estimates) {
-    if (e.name == "nu") put("nu_N_m", e, si.RollingResistance(1.0));
-    if (e.name == "k1") put("kp_N_m_per_rad", e, U);
-    if (e.name == "k2") put("kd_N_m_s_per_rad", e, U * T);
-    if (e.name == "k3") put("ki_N_m_per_rad_s", e, U / T);
-    if (e.name == "h0") put("h0_N_m", e, U);
-    if (e.name.rfind("alpha_dot0", 0) == 0) put("alpha_dot0_rad_per_s" + e.name.substr(10), e, 1.0 / T);
-    if (e.name.rfind("beta_dot0", 0) == 0) put("beta_dot0_rad_per_s" + e.name.substr(9), e, 1.0 / T);
-    if (e.name.rfind("A0", 0) == 0) put("integral0_rad_s" + e.name.substr(2), e, T);
+    const std::string& n = e.name;
+    if (n == "zeta") put("pendulum_mass_kg", e.value * M, scaled(e.std, M));
+    if (n == "rho") put("wheel_radius_m", e.value * l, scaled(e.std, l));
+    if (n == "nu") put("nu_N_m", si.RollingResistance(e.value), scaled(e.std, si.RollingResistance(1.0)));
+    if (n == "k1") put("kp_N_m_per_rad", si.Kp(e.value), scaled(e.std, si.Kp(1.0)));
+    if (n == "k2") put("kd_N_m_s_per_rad", si.Kd(e.value), scaled(e.std, si.Kd(1.0)));
+    if (n == "k3") put("ki_N_m_per_rad_s", si.Ki(e.value), scaled(e.std, si.Ki(1.0)));
+    if (n == "h0") put("h0_N_m", si.Torque(e.value), scaled(e.std, si.Torque(1.0)));
+    if (n.rfind("alpha_dot0", 0) == 0) put("alpha_dot0_rad_per_s" + n.substr(10), e.value / T, scaled(e.std, 1.0 / T));
+    if (n.rfind("beta_dot0", 0) == 0) put("beta_dot0_rad_per_s" + n.substr(9), e.value / T, scaled(e.std, 1.0 / T));
+    if (n.rfind("A0", 0) == 0) put("integral0_rad_s" + n.substr(2), e.value * T, scaled(e.std, T));
   }
   return j;
 }

@@ -898,6 +898,15 @@ TEST(CliContinuation, BadInputExitsWith2NamingTheOptionAndWritesNothing) {
   EXPECT_THAT(sweep_nu.err, HasSubstr("param = nu enters only the soft ground"));
 }
 
+TEST(CliSi, ZetaOrRhoBesideARobotFileIsRefusedNotIgnored) {
+  const fs::path toml = HandRobotFile("zeta_beside.toml", "");
+  for (const char* option : {"--zeta 8", "--rho 0.3"}) {
+    const auto r = RunCli(std::string("rh --params ") + toml.string() + " " + option);
+    EXPECT_EQ(r.status, 2) << option;
+    EXPECT_THAT(r.err, HasSubstr("is given but --params sets")) << option;
+  }
+}
+
 // wip identify. The robot of CliSi (T = 0.2 s, U = 0.8 N m, zeta = 10, rho = 0.2) under PD firmware
 // gains Kp = 6.4 N m/rad and Kd = 0.32 N m s/rad (k1 = 6.4/0.8 = 8, k2 = 0.32/(0.8 * 0.2) = 2); its
 // log is the simulator's tau 0..20 every 0.05 (401 samples) written in seconds (t = 0.2 tau) with
@@ -1000,6 +1009,26 @@ TEST(CliIdentify, ALogInSecondsWithoutARobotFileIsRefused) {
   const auto j = nlohmann::json::parse(ok.out);
   EXPECT_NEAR(j.at("estimates").at("zeta").at("value").get<double>(), 10.0,
               4 * j.at("estimates").at("zeta").at("std").get<double>());
+}
+
+// The README's worked example: the log of a robot whose body is 4 kg, not the file's 5 (zeta 8, not
+// 10), and whose motor gives 85% of its command (examples/make_robot_log.py), with 2 mrad of IMU
+// noise and 1 mrad on the encoder. The README's command finds both, and white residuals.
+TEST(CliIdentify, TheReadmesWorkedExampleFindsTheRobotAsItIs) {
+  const std::string examples = std::string(WIP_TEST_DATA_DIR) + "/../../examples/";
+  const auto r = RunCli("identify --params " + examples + "robot.toml --data " + examples +
+                        "robot_log.csv --fit zeta,motor_gain --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& e = j.at("estimates");
+  EXPECT_NEAR(e.at("zeta").at("value").get<double>(), 8.0, 4 * e.at("zeta").at("std").get<double>());
+  EXPECT_NEAR(e.at("motor_gain").at("value").get<double>(), 0.85,
+              4 * e.at("motor_gain").at("std").get<double>());
+  const auto& m = j.at("si").at("estimates").at("pendulum_mass_kg");  // zeta M, M = 0.5 kg
+  EXPECT_NEAR(m.at("value").get<double>(), 4.0, 4 * m.at("std").get<double>());
+  EXPECT_NEAR(j.at("residual_rms").at("alpha").get<double>(), 2e-3, 2e-4);
+  EXPECT_NEAR(j.at("residual_rms").at("beta").get<double>(), 1e-3, 1e-4);
+  EXPECT_TRUE(j.at("whiteness").at("passed").get<bool>());
 }
 
 // Every bad log exits 2 with one line naming FILE:LINE, and writes no residual file.
