@@ -1,5 +1,6 @@
 #include "to_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -175,30 +176,55 @@ json SiJson(const SiUnits& si, const Branch& b) {
   return {{"branch", points}};
 }
 
+namespace {
+// A parameter's SI name and its unit per dimensionless unit (si.h; each conversion is linear):
+// the gains as Kp, Kd, Ki, h0 and nu in N m, eps in rad; none for zeta and rho.
+struct SiParameter {
+  const char* name = nullptr;
+  double scale = 0.0;
+  json operator()(double v) const { return name ? json(scale * v) : json(nullptr); }
+};
+SiParameter SiParameterOf(const SiUnits& si, Parameter p) {
+  switch (p) {
+    case Parameter::kK1: return {"kp_N_m_per_rad", si.Kp(1.0)};
+    case Parameter::kK2: return {"kd_N_m_s_per_rad", si.Kd(1.0)};
+    case Parameter::kK3: return {"ki_N_m_per_rad_s", si.Ki(1.0)};
+    case Parameter::kH0: return {"h0_N_m", si.Torque(1.0)};
+    case Parameter::kEps: return {"eps_rad", 1.0};
+    case Parameter::kNu: return {"nu_N_m", si.RollingResistance(1.0)};
+    case Parameter::kZeta:
+    case Parameter::kRho: return {};
+  }
+  return {};
+}
+}  // namespace
+
 json SiJson(const SiUnits& si, const SweepSummary& s, Parameter p, SweepQuantity quantity) {
-  const char* name = p == Parameter::kK1 ? "kp_N_m_per_rad" : p == Parameter::kK2 ? "kd_N_m_s_per_rad"
-                   : p == Parameter::kK3 ? "ki_N_m_per_rad_s" : p == Parameter::kH0 ? "h0_N_m"
-                   : p == Parameter::kEps ? "eps_rad" : nullptr;
-  auto value = [&](double v) -> json {
-    switch (p) {
-      case Parameter::kK1: return si.Kp(v);
-      case Parameter::kK2: return si.Kd(v);
-      case Parameter::kK3: return si.Ki(v);
-      case Parameter::kH0: return si.Torque(v);
-      case Parameter::kEps: return v;
-      default: return nullptr;
-    }
-  };
+  const SiParameter value = SiParameterOf(si, p);
   json values = json::array(), folds = json::array(), thresholds = json::array();
   for (const SweepRow& row : s.rows) {
     values.push_back(value(row.value));
     thresholds.push_back(si.Kp(row.k1_threshold));
   }
   for (const Fold& f : s.folds) folds.push_back(value(f.parameter));
-  json j = {{"sweep", {{"param", name ? json(name) : json(nullptr)}, {"values", values},
+  json j = {{"sweep", {{"param", value.name ? json(value.name) : json(nullptr)}, {"values", values},
                        {"folds", folds}}}};
   if (quantity == SweepQuantity::kThreshold) j["sweep"]["kp_threshold_N_m_per_rad"] = thresholds;
   return j;
+}
+
+json SiJson(const SiUnits& si, const MapSummary& s, const MapOptions& o) {
+  const SiParameter x = SiParameterOf(si, o.x.parameter), y = SiParameterOf(si, o.y.parameter);
+  const auto axis = [](const SiParameter& p, const MapAxis& a) -> json {
+    return {{"param", p.name ? json(p.name) : json(nullptr)}, {"lo", p(a.lo)}, {"hi", p(a.hi)}};
+  };
+  json boundary = json::array();
+  for (const auto& point : s.boundary) boundary.push_back({x(point[0]), y(point[1])});
+  double abscissa_max = -HUGE_VAL;
+  for (double v : s.spectral_abscissa) abscissa_max = std::max(abscissa_max, v);
+  return {{"map", {{"x", axis(x, o.x)}, {"y", axis(y, o.y)}, {"boundary", boundary},
+                   {"spectral_abscissa_max_per_s",
+                    s.spectral_abscissa.empty() ? json(nullptr) : json(si.RatePerSecond(abscissa_max))}}}};
 }
 
 json SiJson(const SiUnits& si, const UnevenSummary& s) {

@@ -65,6 +65,8 @@ json SiJson(const SiUnits& si, const Branch& b);             // each point's per
 // the rows' thresholds as Kp.
 json SiJson(const SiUnits& si, const SweepSummary& s, Parameter parameter, SweepQuantity quantity);
 json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
+// the axes and the boundary in SI (gains as Kp, Kd, Ki; nu in N m; null for zeta, rho)
+json SiJson(const SiUnits& si, const MapSummary& s, const MapOptions& o);
 json SiJson(const SiUnits& si, const IdentifyResult& r);     // nu in N m, the estimates' SI values
 
 // The whole "si" block of a subcommand's document, shared by the CLI and the Python module: the

@@ -898,6 +898,26 @@ TEST(CliContinuation, BadInputExitsWith2NamingTheOptionAndWritesNothing) {
   EXPECT_THAT(sweep_nu.err, HasSubstr("param = nu enters only the soft ground"));
 }
 
+TEST(CliSi, MapAxesAndBoundaryComeOutInSi) {
+  // The hand robot (U = 0.8 N m, T = 0.2 s): k2 in [0.5, 2] is Kd = U T k2 in [0.08, 0.32]
+  // N m s/rad, k3 in [0, 1] is Ki = U k3 / T in [0, 4] N m/(rad s).
+  const fs::path toml = HandRobotFile("map_si.toml", "[controller]\nkp = 6.4\n");
+  const auto r = RunCli("map --params " + toml.string() + " --x k2:0.5:2:6 --y k3:0:1:5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& m = j.at("si").at("map");
+  EXPECT_EQ(m["x"]["param"], "kd_N_m_s_per_rad");
+  EXPECT_NEAR(m["x"]["lo"].get<double>(), 0.08, kSiTol);
+  EXPECT_NEAR(m["x"]["hi"].get<double>(), 0.32, kSiTol);
+  EXPECT_EQ(m["y"]["param"], "ki_N_m_per_rad_s");
+  EXPECT_NEAR(m["y"]["hi"].get<double>(), 4.0, kSiTol);
+  ASSERT_EQ(m["boundary"].size(), j["boundary"].size());
+  for (size_t i = 0; i < m["boundary"].size(); ++i) {
+    EXPECT_NEAR(m["boundary"][i][0].get<double>(), 0.16 * j["boundary"][i][0].get<double>(), kSiTol);
+    EXPECT_NEAR(m["boundary"][i][1].get<double>(), 4.0 * j["boundary"][i][1].get<double>(), kSiTol);
+  }
+}
+
 TEST(CliSi, ZetaOrRhoBesideARobotFileIsRefusedNotIgnored) {
   const fs::path toml = HandRobotFile("zeta_beside.toml", "");
   for (const char* option : {"--zeta 8", "--rho 0.3"}) {

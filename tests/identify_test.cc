@@ -189,6 +189,9 @@ TEST(Identify, TheEstimatesAndTheirCovarianceDoNotDependOnTheSegments) {
 // sigma 1e-3 rad), each fitted for zeta, rho and the motor factor from (8, 0.25, 0.8). For each
 // quantity the 95% interval value +- 1.96 std must hold the truth in 88-100% of the seeds.
 TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "50 fits: run in the Release pass (12 s there), not under the sanitizers";
+#endif
   const Model truth(Params(kZeta, kRho), Preset::kPhysical);
   const Model start(Params(8.0, 0.25), Preset::kPhysical);
   IdentifyOptions o;

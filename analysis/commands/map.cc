@@ -71,11 +71,21 @@ int RunMap(const MapArgs& a) {
     j["x"] = ToJson(o.x);
     j["y"] = ToJson(o.y);
     j["metric"] = a.metric;
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o);
     PrintJson(j);
     return 0;
   }
   std::printf("wip map: %s\n", s.message.c_str());
   PrintSi(r);
+  if (r.si) {  // the axes in SI where they have a unit
+    const json m = SiJson(*r.si, s, o)["map"];
+    for (const char* axis : {"x", "y"}) {
+      const json& a = m[axis];
+      if (a["param"].is_null()) continue;
+      std::printf("  SI %s: %s from %.6g to %.6g\n", axis, a["param"].get<std::string>().c_str(),
+                  a["lo"].get<double>(), a["hi"].get<double>());
+    }
+  }
   return 0;
 }
 

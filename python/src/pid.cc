@@ -95,7 +95,7 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
   d["hurwitz"] = Grid<bool>(s.hurwitz, ny, nx);
   d["basin_area"] = s.basin_area.empty() ? py::object(py::none())
                                          : py::object(Grid<double>(s.basin_area, ny, nx));
-  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller));
+  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s, o));
   return d;
 }
 
