@@ -45,6 +45,7 @@ add_library(wip
   src/report/compute_control.cc
   src/report/compute_continuation.cc
   src/report/compute_soft.cc
+  src/report/compute_robot.cc
   src/report/compute_study.cc
   src/report/render_csv.cc
   src/report/render_latex.cc
@@ -71,7 +72,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equati
 # The report's LaTeX templates (reports/templates/*.tex, text_template.h) are compiled in the same
 # way: nothing is read from the source tree at run time.
 set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning continuation
-    errata claims derivation)
+    errata claims derivation robot)
 set(WIP_REPORT_TEMPLATES "")
 foreach(name IN LISTS WIP_REPORT_TEMPLATE_FILES)
   set(template ${PROJECT_SOURCE_DIR}/reports/templates/${name}.tex)

@@ -601,6 +601,30 @@ TEST(CliReport, MalformedStudyExitsWith2AndLeavesNothingInDir) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Issue 16 item 3: a robot study's floor in N m is judged with the robot, before any work. The
+// robot: M g r = 0.5 kg * 10 m/s^2 * 0.08 m = 0.4 N m, so nu_N_m in [0, 100 * 0.4] = [0, 40].
+TEST(CliReport, ARobotStudysBadFloorExitsWith2NamingTheFieldAndItsRange) {
+  const fs::path study = TempPath("bad-floor.toml");
+  const fs::path dir = TempPath("report-floor-never");
+  for (const char* nu : {"-0.5", "40.5", "nan"}) {
+    {
+      std::ofstream f(study);
+      f << "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\npendulum_length = 0.4\n"
+           "gravity = 10\n[controller]\nkp = 6\nkd = 0.16\n[soft]\nnu_N_m = " << nu << "\n";
+    }
+    fs::remove_all(dir);
+    const auto r = RunCli("report --out " + dir.string() + " --study " + study.string());
+    EXPECT_EQ(r.status, 2) << nu;
+    EXPECT_THAT(r.err, HasSubstr("--study")) << nu;
+    EXPECT_THAT(r.err, HasSubstr(":11: soft.nu_N_m")) << nu;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << nu;
+    if (std::string(nu) != "nan") {
+      EXPECT_THAT(r.err, HasSubstr("[0, 40] N m")) << nu;
+    }
+  }
+}
+
 TEST(CliReport, SmallStudyListsItsFiles) {
   const fs::path study = TempPath("small-study.toml");
   {

@@ -11,12 +11,19 @@
 #include "wip/error.h"
 #include "wip/io.h"
 #include "wip/limits.h"
+#include "wip/si.h"
 
 namespace wip {
 
 Study PaperStudy() { return Study{}; }
 
 double GainScale(Preset p, double rho) { return p == Preset::kPhysical ? 1.0 / rho : 1.0; }
+
+std::string_view ToString(GainSource source) { return NameIn(kGainSourceNames, source); }
+
+Preset Study::RobotPreset() const {
+  return key_lines.count("model.presets") ? presets.front() : Preset::kPhysical;
+}
 
 std::string Study::Where(const std::string& key) const {
   const auto at = key_lines.find(key);
@@ -86,6 +93,29 @@ void ReadSection(const detail::TomlReader& r, const std::string& section, const 
     if (leaf == "pid_gains") s->soft_pid_gains = r.Gains(name, value);
     if (leaf == "tau") s->soft_tau = r.Number(name, value, 10.0, 1e5);
     if (leaf == "noise_runs") s->noise_runs = static_cast<int>(r.Integer(name, value, 1, 1000));
+    // The robot's floor in N m: a finite number here, judged with the robot (nu = nu_N_m / (M g r)
+    // in [0, 100]) by ValidateStudy, whose message gives the range in N m.
+    if (leaf == "nu_N_m") {
+      const auto v = value.is_number() ? value.value<double>() : std::nullopt;
+      if (!v || !std::isfinite(*v)) {
+        r.Fail(name, value, "is not a finite number: allowed a rolling resistance in N m, in [0, 100 "
+                            "M g r] (nu in [0, 100])");
+      }
+      r.Record(name, value);
+      s->nu_N_m = *v;
+    }
+  } else if (section == "controller") {
+    // SI gains as a robot file's [controller] reads them, or the dimensionless gains; the
+    // dimensionless gains the SI ones give are judged with the robot (ValidateStudy).
+    StudyController& c = *s->controller;
+    const bool si = leaf == "kp" || leaf == "kd" || leaf == "ki";
+    const double v = si ? r.Number(name, value, -1e12, 1e12) : r.Number(name, value, -kG, kG);
+    (leaf == "kp"   ? c.kp
+     : leaf == "kd" ? c.kd
+     : leaf == "ki" ? c.ki
+     : leaf == "k1" ? c.k1
+     : leaf == "k2" ? c.k2
+                    : c.k3) = v;
   } else if (section == "pid") {
     if (leaf == "gains") s->pid_gains = r.Gains(name, value);
     if (leaf == "map_points") s->map_points = static_cast<int>(r.Integer(name, value, 2, 400));
@@ -117,7 +147,9 @@ Study ParseStudy(const std::string& text, const std::string& source) {
       {"robot", {}},  // the keys of a robot file (robot_file.h)
       {"phase_plane", {"k1", "k2", "portrait_tilts", "tau"}},
       {"incline", {"eps", "k1_graphical", "eps_table", "caught_tau"}},
-      {"soft", {"nu_branches", "nu_pd", "nu_pid", "pd_gains", "pid_gains", "tau", "noise_runs"}},
+      {"soft", {"nu_branches", "nu_pd", "nu_pid", "pd_gains", "pid_gains", "tau", "noise_runs",
+                "nu_N_m"}},
+      {"controller", {"kp", "kd", "ki", "k1", "k2", "k3"}},
       {"pid", {"gains", "map_points", "map_k2_max", "map_k3_max", "k3_rows", "run_tau"}},
       {"tuning", {"enabled", "evaluations", "seed", "k1_range", "k2_range", "k3_range",
                   "torque_limit", "wheel_speed_limit"}},
@@ -128,10 +160,14 @@ Study ParseStudy(const std::string& text, const std::string& source) {
       s.title = r.String(k, node);
       continue;
     }
+    if (k == "paper_claims") {
+      s.paper_claims = r.Bool(k, node);
+      continue;
+    }
     const auto schema = kSchema.find(k);
     if (schema == kSchema.end()) {
-      r.Fail(k, node, "is an unknown key: allowed title, [model], [robot], [phase_plane], [incline], "
-                      "[soft], [pid], [tuning]");
+      r.Fail(k, node, "is an unknown key: allowed title, paper_claims, [model], [robot], [controller], "
+                      "[phase_plane], [incline], [soft], [pid], [tuning]");
     }
     const toml::table* table = node.as_table();
     if (table == nullptr) r.Fail(k, node, "is not a table: allowed a [" + k + "] section");
@@ -139,6 +175,10 @@ Study ParseStudy(const std::string& text, const std::string& source) {
       s.robot = detail::ReadRobotTable(r, *table, "robot.");
       r.Record("robot", node);
       continue;
+    }
+    if (k == "controller") {
+      s.controller = StudyController{};  // an empty [controller]: every gain 0
+      r.Record("controller", node);
     }
     for (auto&& [sub, value] : *table) {
       const std::string leaf(sub.str()), name = k + "." + leaf;
@@ -152,7 +192,67 @@ Study ParseStudy(const std::string& text, const std::string& source) {
   return s;
 }
 
+namespace {
+
+// A robot study's own keys: they need the [robot]; a gain is given in one form; the gains the SI
+// ones give and the floor's nu lie in their domains; without a [controller] the gains are tuned.
+void ValidateRobotKeys(const Study& s) {
+  if (!s.robot) {
+    for (const char* key : {"controller", "soft.nu_N_m", "paper_claims"}) {
+      if (key == std::string("controller") ? s.controller.has_value()
+          : key == std::string("soft.nu_N_m") ? s.nu_N_m.has_value()
+                                              : s.paper_claims.has_value()) {
+        throw invalid_argument("study", fmt::format("{}: {} is a robot study's key: allowed only with "
+                                                    "a [robot] section", s.Where(key), key));
+      }
+    }
+    return;
+  }
+  const SiUnits si(*s.robot, s.RobotPreset());
+  if (s.controller) {
+    const StudyController& c = *s.controller;
+    const std::pair<const std::optional<double>*, const std::optional<double>*> forms[] = {
+        {&c.kp, &c.k1}, {&c.kd, &c.k2}, {&c.ki, &c.k3}};
+    const char* names[][2] = {{"kp", "k1"}, {"kd", "k2"}, {"ki", "k3"}};
+    for (int i = 0; i < 3; ++i) {
+      const std::string key = std::string("controller.") + names[i][0];
+      if (forms[i].first->has_value() && forms[i].second->has_value()) {
+        throw invalid_argument("study", fmt::format("{}: {} and controller.{} give the same gain: "
+                                                    "allowed one of them", s.Where(key), key,
+                                                    names[i][1]));
+      }
+      if (!forms[i].first->has_value()) continue;
+      const double v = **forms[i].first;
+      const double k = i == 0 ? si.K1(v) : i == 1 ? si.K2(v) : si.K3(v);
+      if (!(std::fabs(k) <= kG)) {
+        throw invalid_argument(
+            "study", fmt::format("{}: {} = {:g} gives the gain k{} = {:g} for preset {}: allowed "
+                                 "|k{}| <= {:g}, so |{}| <= {:g}",
+                                 s.Where(key), key, v, i + 1, k, ToString(s.RobotPreset()), i + 1,
+                                 kG, names[i][0],
+                                 kG * std::fabs(v / k)));
+      }
+    }
+  } else if (!s.tuning) {
+    throw invalid_argument("study", fmt::format("{}: tuning.enabled = false leaves a robot study "
+                                                "without gains: allowed a [controller] section, or "
+                                                "tuning enabled", s.Where("tuning.enabled")));
+  }
+  if (s.nu_N_m) {
+    const double unit = si.RollingResistance(1.0), nu = *s.nu_N_m / unit;
+    if (!(nu >= 0.0 && nu <= limits::kMaxNu)) {
+      throw invalid_argument("study", fmt::format("{}: soft.nu_N_m = {:g} gives nu = {:g} (M g r = {:g} "
+                                                  "N m): allowed soft.nu_N_m in [0, {:g}] N m",
+                                                  s.Where("soft.nu_N_m"), *s.nu_N_m, nu, unit,
+                                                  limits::kMaxNu * unit));
+    }
+  }
+}
+
+}  // namespace
+
 void ValidateStudy(const Study& s) {
+  ValidateRobotKeys(s);
   const Params params = s.params();
   // Each preset's gains are the study's gains times the preset's scale (1/rho for physical): the
   // scaled gain must lie in the controller's domain, and the message names the key that set it.

@@ -44,6 +44,10 @@ class SiUnits {
   double RollingResistance(double nu) const {
     return nu * robot_.wheel_mass * robot_.gravity * robot_.wheel_radius;
   }
+  // And back: a rolling resistance in N m as nu, nu_N_m / (M g r).
+  double Nu(double rolling_resistance) const {
+    return rolling_resistance / (robot_.wheel_mass * robot_.gravity * robot_.wheel_radius);
+  }
 
   // h = k1 alpha + k2 alpha' + k3 A + h0 with alpha' = T d alpha/dt and A = (1/T) integral of alpha dt,
   // times U: Kp = U k1, Kd = U T k2, Ki = U k3 / T, mu0 = U h0.

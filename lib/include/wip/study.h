@@ -10,10 +10,27 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/enum_names.h"
 #include "wip/model.h"
 #include "wip/params.h"
 
 namespace wip {
+
+// A robot study's [controller]: the gains of its report, each in SI (kp N m/rad, kd N m s/rad,
+// ki N m/(rad s), si.h) or dimensionless (k1, k2, k3), one form a gain; a gain not named is 0.
+struct StudyController {
+  std::optional<double> kp, kd, ki;
+  std::optional<double> k1, k2, k3;
+};
+
+// Where a robot report's gains came from.
+enum class GainSource { kControllerSi, kControllerDimensionless, kTuned };
+inline constexpr EnumName<GainSource> kGainSourceNames[] = {
+    {GainSource::kControllerSi, "the study's [controller] in SI"},
+    {GainSource::kControllerDimensionless, "the study's [controller] dimensionless"},
+    {GainSource::kTuned, "tuned"},
+};
+std::string_view ToString(GainSource source);
 
 struct Study {
   std::string title = "The wheeled inverted pendulum, recomputed";
@@ -55,9 +72,20 @@ struct Study {
   double tuning_torque_limit = 2.0;        // torque_limit: |h| <= this in the ise runs
   double tuning_wheel_speed_limit = 10.0;  // wheel_speed_limit: |beta'| <= this
 
+  // A robot study's own keys (study.h's robot report; none of them without a [robot]):
+  std::optional<StudyController> controller;  // [controller]; none: the report tunes the gains
+  std::optional<double> nu_N_m;               // [soft] nu_N_m: the floor's rolling resistance, N m
+  std::optional<bool> paper_claims;           // paper_claims: the paper's sections and claims
+
   std::map<std::string, int> key_lines;  // line of each key read from the file (messages)
 
   Params params() const { return robot ? robot->ToParams() : Params(zeta, rho); }
+  // The paper's sections (flat, incline, PID, soft, presets, tuning, continuation, errata, claims):
+  // a study without a [robot] is the paper's; a robot study has them only with paper_claims = true.
+  bool PaperSections() const { return paper_claims.value_or(!robot.has_value()); }
+  // The preset of a robot study's own section: the first of [model] presets where the file names
+  // them, else physical (a robot's torque is one motor's, mu = 2 M r g h).
+  Preset RobotPreset() const;
   // "FILE:LINE" of a key read from the file, else the source name.
   std::string Where(const std::string& key) const;
 };

@@ -18,7 +18,9 @@
 #include "wip/linearize.h"
 #include "wip/model.h"
 #include "wip/parallel.h"
+#include "wip/basin.h"
 #include "wip/routh_hurwitz.h"
+#include "wip/si.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
@@ -188,13 +190,40 @@ struct ErrataSection {
   int flagged = 0;  // verdicts other than "agrees"
 };
 
+// ---- a robot study: the robot's own report (study.h), SI throughout (si.h) ----
+// The soft floor of the study's [soft] nu_N_m, at the robot's gains.
+struct RobotSoft {
+  double nu_N_m = 0.0, nu = 0.0;  // the floor's rolling resistance, N m and in units of M g r
+  SoftSummary run;                // from the soft-ground start (the paper's IC1), soft.tau long
+  CycleSummary cycle;             // the stick-slip cycle, where the run has one (noise: none)
+};
+struct RobotSection {
+  PhysicalRobot robot;
+  Preset preset = Preset::kPhysical;
+  double zeta = 0.0, rho = 0.0;
+  double time_scale = 0.0, torque_unit = 0.0;  // T s, U N m (SiUnits)
+  double k1_threshold = 0.0;                   // flat PD: the upright is stable iff k1 > k1*
+  GainSource source = GainSource::kTuned;
+  Gains gains;                      // dimensionless, as run
+  SiGains si;                       // the same in SI
+  std::optional<TuneSummary> tuned;  // kTuned: the decay tuning that gave them
+  std::array<double, 2> tune_k1{};   // kTuned: the box of k1 (the study's, or [k1*, 4 k1*])
+  Linearization linearization;      // flat, at the gains (PD or PID)
+  PidConditions conditions;         // Routh-Hurwitz at the gains
+  bool stable = false;              // the linearisation's spectral abscissa < 0
+  BasinSummary basin;               // flat, at the gains, in the report's window
+  MapSummary map;                   // (k2, k3) at the gains' k1
+  std::optional<RobotSoft> soft;    // where the study gives soft.nu_N_m
+};
+
 struct StudyResults {
   Study study;  // as run
+  std::optional<RobotSection> robot;  // a robot study's own section
   ModelSection model;
   FlatSection flat;
   InclineSection incline;
   PidSection pid;
-  std::optional<SoftSection> soft;  // always computed by ComputeStudy
+  std::optional<SoftSection> soft;  // computed by ComputeStudy with the paper's sections
   ComparedSection compared;
   std::optional<TuningSection> tuning;  // when the study's [tuning] is enabled
   ContinuationSection continuation;

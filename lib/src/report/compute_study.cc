@@ -72,7 +72,10 @@ StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallbac
   ValidateStudy(study);
   StudyResults r;
   r.study = study;
-  const std::vector<std::function<void()>> sections = {
+  // A robot study: the robot's section, then the paper's sections where the study asks for them.
+  std::vector<std::function<void()>> sections;
+  if (study.robot) sections.push_back([&] { r.robot = report::ComputeRobot(study, threads); });
+  const std::vector<std::function<void()>> paper = {
       [&] { r.model = ComputeModelSection(study); },
       [&] { r.flat = report::ComputeFlat(study); },
       [&] { r.incline = report::ComputeIncline(study); },
@@ -83,6 +86,7 @@ StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallbac
       [&] { r.continuation = report::ComputeContinuation(study); },
       [&] { r.errata = report::ComputeErrata(); },
       [&] { r.claims = EvaluateClaims(r); }};
+  if (study.PaperSections()) sections.insert(sections.end(), paper.begin(), paper.end());
   for (size_t i = 0; i < sections.size(); ++i) {
     sections[i]();
     if (progress) progress(i + 1, sections.size());

@@ -36,6 +36,105 @@ std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& s
           {"noise_switch_time_std", c.switch_time_std}};
 }
 
+std::vector<RobotQuantity> RobotParameters(const RobotSection& s) {
+  const PhysicalRobot& b = s.robot;
+  const SiUnits si(b, s.preset);
+  std::vector<RobotQuantity> q = {{"pendulum_mass", b.pendulum_mass, "kg"},
+                                  {"wheel_mass", b.wheel_mass, "kg"},
+                                  {"wheel_radius", b.wheel_radius, "m"},
+                                  {"pendulum_length", b.pendulum_length, "m"},
+                                  {"gravity", b.gravity, "m/s^2"}};
+  if (b.torque_limit) q.push_back({"torque_limit", *b.torque_limit, "N m"});
+  if (b.wheel_speed_limit) q.push_back({"wheel_speed_limit", *b.wheel_speed_limit, "rad/s"});
+  q.push_back({"zeta", s.zeta, "1"});
+  q.push_back({"rho", s.rho, "1"});
+  q.push_back({"time_scale", si.time_scale(), "s"});
+  q.push_back({"torque_unit", si.torque_unit(), "N m"});
+  q.push_back({"k1_threshold", s.k1_threshold, "1"});
+  q.push_back({"kp_threshold", si.Kp(s.k1_threshold), "N m/rad"});
+  return q;
+}
+
+std::vector<RobotQuantity> RobotStability(const RobotSection& s) {
+  const SiUnits si(s.robot, s.preset);
+  const Linearization& l = s.linearization;
+  std::vector<RobotQuantity> q = {
+      {"stable", s.stable ? 1.0 : 0.0, "1"},
+      {"routh_hurwitz", s.conditions.hurwitz ? 1.0 : 0.0, "1"},
+      {"spectral_abscissa", l.spectral_abscissa, "1"},
+      {"spectral_abscissa_per_s", si.RatePerSecond(l.spectral_abscissa), "1/s"},
+      {"damping_ratio", l.damping_ratio, "1"},
+      {"k3_max", s.conditions.k3_max, "1"},
+      {"ki_max", si.Ki(s.conditions.k3_max), "N m/(rad s)"},
+      {"basin_cells", static_cast<double>(s.basin.fates.size()), "1"},
+      {"basin_caught_cells", static_cast<double>(s.basin.caught), "1"},
+      {"basin_caught_area", si.RatePerSecond(s.basin.caught_area), "rad^2/s"}};
+  if (s.basin.exact) q.push_back({"basin_exact_area", si.RatePerSecond(s.basin.exact_area), "rad^2/s"});
+  q.push_back({"map_stable_fraction", s.map.stable_fraction, "1"});
+  return q;
+}
+
+std::vector<RobotQuantity> RobotSoftQuantities(const RobotSection& s) {
+  if (!s.soft) return {};
+  const SiUnits si(s.robot, s.preset);
+  const RobotSoft& f = *s.soft;
+  const CycleSummary& c = f.cycle;
+  std::vector<RobotQuantity> q = {
+      {"nu_N_m", f.nu_N_m, "N m"},
+      {"nu", f.nu, "1"},
+      {"fell", f.run.termination == Termination::kFell ? 1.0 : 0.0, "1"},
+      {"t_end", si.Seconds(f.run.tau_final), "s"},
+      {"final_alpha", f.run.final.alpha, "rad"},
+      {"final_beta_dot", si.RatePerSecond(f.run.final.beta_dot), "rad/s"},
+      {"final_mode", static_cast<double>(f.run.final_mode), "1"},
+      {"periodic", c.periodic ? 1.0 : 0.0, "1"}};
+  if (c.periodic) {
+    q.push_back({"period", si.Seconds(c.period), "s"});
+    q.push_back({"stick_dwell", si.Seconds(c.stick_dwell), "s"});
+    q.push_back({"first_switch", si.Seconds(c.first_switch), "s"});
+    q.push_back({"alpha_min", c.alpha.lo, "rad"});
+    q.push_back({"alpha_max", c.alpha.hi, "rad"});
+  }
+  return q;
+}
+
+std::string RobotCommand(const RobotSection& s, const std::string& sub, bool limits,
+                         const std::string& extra) {
+  std::string c = fmt::format("wip {} --zeta {} --rho {} --model {} --k1 {} --k2 {} --k3 {}", sub,
+                              FormatNumber(s.zeta), FormatNumber(s.rho), ToString(s.preset),
+                              FormatNumber(s.gains.k1), FormatNumber(s.gains.k2),
+                              FormatNumber(s.gains.k3));
+  if (limits) {
+    if (const auto h = s.robot.DimensionlessTorqueLimit(TorqueScaleOf(s.preset))) {
+      c += " --torque-limit " + FormatNumber(*h);
+    }
+    if (const auto w = s.robot.DimensionlessWheelSpeedLimit()) {
+      c += " --wheel-speed-limit " + FormatNumber(*w);
+    }
+  }
+  return c + extra;
+}
+
+std::string RobotBasinCommand(const RobotSection& s) {
+  return RobotCommand(s, "basin", true, fmt::format(" --grid {0}x{0}", kRobotBasinPoints));
+}
+
+std::string RobotMapCommand(const RobotSection& s) {
+  const MapSummary& ms = s.map;
+  return RobotCommand(s, "map", false,
+                      fmt::format(" --x k2:0:{1}:{0} --y k3:0:{2}:{0}", ms.xs.size(),
+                                  FormatNumber(ms.xs.back()), FormatNumber(ms.ys.back())));
+}
+
+std::string RobotSoftCommand(const RobotSection& s, const Study& study) {
+  return RobotCommand(s, "simulate", true,
+                      fmt::format(" --surface soft --nu {} --alpha0 {} --alpha-dot0 {} --tau {}",
+                                  FormatNumber(s.soft ? s.soft->nu : 0.0),
+                                  FormatNumber(SoftPidStart().alpha),
+                                  FormatNumber(SoftPidStart().alpha_dot),
+                                  FormatNumber(study.soft_tau)));
+}
+
 std::string Provenance(const Study& study, const std::string& what) {
   const Params params = study.params();
   return fmt::format("wip {} report: study {}; zeta {:g}, rho {:g}; {}", LibraryVersion(),
@@ -376,16 +475,118 @@ void ErrataAndClaims(const StudyResults& r, Tables* out) {
 
 }  // namespace
 
+void RobotTables(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  const RobotSection& s = *r.robot;
+  const SiUnits si(s.robot, s.preset);
+  const auto quantities = [&](const std::string& file, const std::vector<RobotQuantity>& rows,
+                              const std::string& what) {
+    CsvTable t({"quantity", "value", "unit"}, {Provenance(st, what)});
+    for (const RobotQuantity& q : rows) t.AddTextRow({q.name, FormatNumber(q.value), q.unit});
+    out->push_back({file, t});
+  };
+  quantities("robot.csv", RobotParameters(s),
+             fmt::format("the robot, preset {}, and its flat PD threshold (SiUnits)", ToString(s.preset)));
+  CsvTable g({"gain", "value", "si_gain", "si_value", "si_unit", "source"},
+             {Provenance(st, fmt::format("the robot's gains ({})", ToString(s.source)))});
+  const std::string source(ToString(s.source));
+  g.AddTextRow({"k1", FormatNumber(s.gains.k1), "kp", FormatNumber(s.si.kp), "N m/rad", source});
+  g.AddTextRow({"k2", FormatNumber(s.gains.k2), "kd", FormatNumber(s.si.kd), "N m s/rad", source});
+  g.AddTextRow({"k3", FormatNumber(s.gains.k3), "ki", FormatNumber(s.si.ki), "N m/(rad s)", source});
+  out->push_back({"robot-gains.csv", g});
+  quantities("robot-stability.csv", RobotStability(s),
+             "the robot's gains on rigid ground: linearisation, Routh-Hurwitz, basin, map");
+  CsvTable b({"alpha_rad", "alpha_dot_rad_per_s", "caught", "fate"},
+             {Provenance(st, RobotBasinCommand(s)),
+              s.basin.fates.empty() ? "no basin: " + s.basin.message : "caught 1 where caught else 0"});
+  for (size_t row = 0; row < s.basin.alpha_dots.size(); ++row) {
+    for (size_t col = 0; col < s.basin.alphas.size(); ++col) {
+      const Fate fate = s.basin.at(static_cast<int>(row), static_cast<int>(col));
+      b.AddTextRow({FormatNumber(s.basin.alphas[col]),
+                    FormatNumber(si.RatePerSecond(s.basin.alpha_dots[row])),
+                    fate == Fate::kCaught ? "1" : "0", std::string(ToString(fate))});
+    }
+  }
+  out->push_back({"robot-basin.csv", b});
+  const MapSummary& ms = s.map;
+  CsvTable map({"kd_N_m_s_per_rad", "ki_N_m_per_rad_s", "k2", "k3", "spectral_abscissa_per_s",
+                "hurwitz"},
+               {Provenance(st, RobotMapCommand(s)),
+                fmt::format("spectral abscissa capped at {:g} per unit tau", kMapCap)});
+  for (size_t iy = 0; iy < ms.ys.size(); ++iy) {
+    for (size_t ix = 0; ix < ms.xs.size(); ++ix) {
+      const size_t i = iy * ms.xs.size() + ix;
+      const double a = ms.spectral_abscissa[i];
+      map.AddRow({si.Kd(ms.xs[ix]), si.Ki(ms.ys[iy]), ms.xs[ix], ms.ys[iy],
+                  si.RatePerSecond(std::isfinite(a) ? std::min(a, kMapCap) : kMapCap),
+                  static_cast<double>(ms.hurwitz[i])});
+    }
+  }
+  out->push_back({"robot-map.csv", map});
+  if (!s.soft) return;
+  const RobotSoft& f = *s.soft;
+  CsvTable t({"t_s", "alpha_rad", "alpha_dot_rad_per_s", "beta_dot_rad_per_s", "mode"},
+             {Provenance(st, RobotSoftCommand(s, st))});
+  for (size_t i = 0; i < f.run.trajectory.size(); ++i) {
+    const Sample& q = f.run.trajectory[i];
+    t.AddRow({si.Seconds(q.tau), q.state.alpha, si.RatePerSecond(q.state.alpha_dot),
+              si.RatePerSecond(q.state.beta_dot), static_cast<double>(f.run.trajectory_modes[i])});
+  }
+  out->push_back({"robot-soft.csv", t});
+  quantities("robot-soft-summary.csv", RobotSoftQuantities(s),
+             fmt::format("the robot on a soft floor of {:g} N m (nu = {:g}); the run ends {}",
+                         f.nu_N_m, f.nu, ToString(f.run.termination)));
+}
+
+namespace {
+
+// A unit as a name's suffix: "N m/(rad s)" -> "_N_m_per_rad_s", "1/s" -> "_per_s", "1" -> "".
+std::string UnitSuffix(const std::string& unit) {
+  if (unit == "1") return "";
+  std::string out = "_";
+  for (size_t i = unit.rfind("1/", 0) == 0 ? 1 : 0; i < unit.size(); ++i) {
+    const char ch = unit[i];
+    if (ch == ' ') out += '_';
+    else if (ch == '/') out += out.size() > 1 ? "_per_" : "per_";
+    else if (ch != '(' && ch != ')' && ch != '^') out += ch;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& s) {
+  std::vector<std::pair<std::string, double>> k;
+  const auto add = [&](const std::vector<RobotQuantity>& rows, std::initializer_list<const char*> names) {
+    for (const RobotQuantity& q : rows) {
+      for (const char* n : names) {
+        if (q.name == n) k.push_back({"robot_" + q.name + UnitSuffix(q.unit), q.value});
+      }
+    }
+  };
+  add(RobotParameters(s), {"time_scale", "torque_unit", "k1_threshold", "kp_threshold"});
+  k.push_back({"robot_kp_N_m_per_rad", s.si.kp});
+  k.push_back({"robot_kd_N_m_s_per_rad", s.si.kd});
+  k.push_back({"robot_ki_N_m_per_rad_s", s.si.ki});
+  add(RobotStability(s), {"stable", "spectral_abscissa_per_s", "ki_max", "basin_caught_cells",
+                          "basin_caught_area", "basin_exact_area", "map_stable_fraction"});
+  add(RobotSoftQuantities(s), {"nu", "fell", "periodic", "period"});
+  return k;
+}
+
 std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& r) {
   Tables out;
-  ModelAndFlat(r, &out);
-  Incline(r, &out);
-  Pid(r, &out);
-  SoftBranchesAndPd(r.study, r.soft.value(), &out);
-  SoftPid(r.study, r.soft.value(), &out);
-  ComparedAndTuning(r, &out);
-  Continuation(r, &out);
-  ErrataAndClaims(r, &out);
+  if (r.robot) RobotTables(r, &out);
+  if (r.study.PaperSections()) {
+    ModelAndFlat(r, &out);
+    Incline(r, &out);
+    Pid(r, &out);
+    SoftBranchesAndPd(r.study, r.soft.value(), &out);
+    SoftPid(r.study, r.soft.value(), &out);
+    ComparedAndTuning(r, &out);
+    Continuation(r, &out);
+    ErrataAndClaims(r, &out);
+  }
   CsvTable keys({"name", "value"}, {Provenance(r.study, "key numbers of the report")});
   for (const auto& [k, v] : KeyNumbers(r)) keys.AddTextRow({k, FormatNumber(v)});
   out.push_back({"key-numbers.csv", keys});
@@ -396,6 +597,8 @@ std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& r
 
 std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
   std::vector<std::pair<std::string, double>> k;
+  if (r.robot) k = report::RobotKeyNumbers(*r.robot);
+  if (!r.study.PaperSections()) return k;
   for (const PresetCoefficients& row : r.model.presets) {
     k.push_back({fmt::format("k1_threshold_{}", ToString(row.preset)), row.k1_threshold});
   }

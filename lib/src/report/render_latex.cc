@@ -1,6 +1,7 @@
 // report.tex, rendered from StudyResults into the templates of reports/templates/: the numbers
 // are formatted here, every word and command of LaTeX is in the templates.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -440,13 +441,148 @@ std::string ClaimsLatex(const StudyResults& r) {
   return T("section", {{"rows", rows}});
 }
 
+// A quantity's unit in text ("1": none).
+std::string UnitText(const std::string& unit) { return unit == "1" ? "" : Text(unit); }
+
+std::string RobotBasinLatex(const RobotSection& s, const SiUnits& si) {
+  const auto T = [](std::string_view block, const TemplateValues& v = {}) {
+    return ReportTemplate("robot", block, v);
+  };
+  const BasinSummary& b = s.basin;
+  if (b.fates.empty()) return T("no_basin");
+  const BasinOptions window;  // the window ComputeRobot's grid covers
+  return T("basin",
+           {{"alpha_lo", G(window.alpha_lo)},
+            {"alpha_hi", G(window.alpha_hi)},
+            {"rate_lo", G(si.RatePerSecond(window.alpha_dot_lo))},
+            {"rate_hi", G(si.RatePerSecond(window.alpha_dot_hi))},
+            {"points", std::to_string(b.alphas.size())},
+            {"command", Text(RobotBasinCommand(s))},
+            {"caught", std::to_string(b.caught)},
+            {"cells", std::to_string(b.fates.size())},
+            {"area", N(si.RatePerSecond(b.caught_area), 6)},
+            {"exact", b.exact ? T("exact_area", {{"area", N(si.RatePerSecond(b.exact_area), 6)}})
+                              : ""}});
+}
+
+std::string RobotSoftLatex(const Study& st, const RobotSection& s, const SiUnits& si) {
+  const auto T = [](std::string_view block, const TemplateValues& v = {}) {
+    return ReportTemplate("robot", block, v);
+  };
+  if (!s.soft) return T("no_soft");
+  const RobotSoft& f = *s.soft;
+  const CycleSummary& c = f.cycle;
+  std::string outcome;
+  if (f.run.termination == Termination::kFell) {
+    outcome = T("soft_fell", {{"t", M(si.Seconds(f.run.tau_final), 6)}});
+  } else if (c.periodic) {
+    outcome = T("soft_cycle", {{"period", N(si.Seconds(c.period), 8)},
+                               {"dwell", N(si.Seconds(c.stick_dwell), 6)},
+                               {"first_switch", M(si.Seconds(c.first_switch), 8)},
+                               {"alpha_lo", M(c.alpha.lo, 6)},
+                               {"alpha_hi", M(c.alpha.hi, 6)}});
+  } else {
+    outcome = T("soft_no_cycle", {{"termination", Text(ToString(f.run.termination))},
+                                  {"t", M(si.Seconds(f.run.tau_final), 6)},
+                                  {"alpha", M(f.run.final.alpha, 6)},
+                                  {"rate", M(si.RatePerSecond(f.run.final.beta_dot), 6)}});
+  }
+  return T("soft", {{"nu_N_m", M(f.nu_N_m)},
+                    {"nu", M(f.nu)},
+                    {"alpha0", M(SoftPidStart().alpha)},
+                    {"rate0", M(si.RatePerSecond(SoftPidStart().alpha_dot), 6)},
+                    {"outcome", outcome},
+                    {"command", Text(RobotSoftCommand(s, st))}});
+}
+
 }  // namespace
 
+std::string RobotLatex(const StudyResults& r) {
+  const auto T = [](std::string_view block, const TemplateValues& v = {}) {
+    return ReportTemplate("robot", block, v);
+  };
+  const RobotSection& s = *r.robot;
+  const SiUnits si(s.robot, s.preset);
+  std::string parameter_rows;
+  for (const RobotQuantity& q : RobotParameters(s)) {
+    parameter_rows += T("parameter_row", {{"quantity", Text(q.name)},
+                                          {"value", N(q.value, 8)},
+                                          {"unit", UnitText(q.unit)}});
+  }
+  std::string gain_rows;
+  const std::array<std::array<std::string, 3>, 3> names = {
+      {{"k_1", "K_p", "N m/rad"}, {"k_2", "K_d", "N m s/rad"}, {"k_3", "K_i", "N m/(rad s)"}}};
+  const std::array<double, 3> k = {s.gains.k1, s.gains.k2, s.gains.k3};
+  const std::array<double, 3> si_k = {s.si.kp, s.si.kd, s.si.ki};
+  for (size_t i = 0; i < 3; ++i) {
+    gain_rows += T("gain_row", {{"gain", names[i][0]},
+                                {"value", N(k[i], 8)},
+                                {"si_gain", names[i][1]},
+                                {"si_value", N(si_k[i], 8)},
+                                {"unit", Text(names[i][2])}});
+  }
+  std::string gains_sentence = T("gains_given");
+  if (s.tuned) {
+    const TuneOptions defaults;
+    const Study& st = r.study;
+    gains_sentence = T("gains_tuned", {{"damping_floor", G(defaults.damping_floor)},
+                                       {"seed", std::to_string(st.tuning_seed)},
+                                       {"k1_lo", M(s.tune_k1[0], 6)},
+                                       {"k1_hi", M(s.tune_k1[1], 6)},
+                                       {"k2_lo", M(st.tuning_k2[0])},
+                                       {"k2_hi", M(st.tuning_k2[1])},
+                                       {"k3_lo", M(st.tuning_k3[0])},
+                                       {"k3_hi", M(st.tuning_k3[1])},
+                                       {"status", Text(ToString(s.tuned->status))},
+                                       {"evaluations", std::to_string(s.tuned->evaluations)}});
+  }
+  const Linearization& l = s.linearization;
+  const MapSummary& ms = s.map;
+  return T("section",
+           {{"preset", Text(ToString(s.preset))},
+            {"zeta", M(s.zeta)},
+            {"rho", M(s.rho)},
+            {"time_scale", M(si.time_scale(), 8)},
+            {"torque_unit", M(si.torque_unit(), 8)},
+            {"parameter_rows", parameter_rows},
+            {"rh_command", Text(RobotCommand(s, "rh", false, ""))},
+            {"kp_threshold", M(si.Kp(s.k1_threshold), 8)},
+            {"gains_sentence", gains_sentence},
+            {"gain_rows", gain_rows},
+            {"source", Text(ToString(s.source))},
+            {"verdict", T(s.stable ? "stable" : "unstable")},
+            {"abscissa_per_s", N(si.RatePerSecond(l.spectral_abscissa), 6)},
+            {"abscissa", N(l.spectral_abscissa, 6)},
+            {"damping_ratio", N(l.damping_ratio, 4)},
+            {"hurwitz", Text(StabilityLabel(s.conditions.hurwitz))},
+            {"ki_max", M(si.Ki(s.conditions.k3_max), 6)},
+            {"k3_max", M(s.conditions.k3_max, 6)},
+            {"basin", RobotBasinLatex(s, si)},
+            {"kd_max", G(si.Kd(ms.xs.back()))},
+            {"ki_max_map", G(si.Ki(ms.ys.back()))},
+            {"points", std::to_string(ms.xs.size())},
+            {"kd", fmt::format("{:.10g}", s.si.kd)},
+            {"ki", fmt::format("{:.10g}", s.si.ki)},
+            {"kp", M(s.si.kp, 6)},
+            {"cap", G(si.RatePerSecond(kMapCap))},
+            {"map_command", Text(RobotMapCommand(s))},
+            {"stable_fraction", N(ms.stable_fraction, 4)},
+            {"soft", RobotSoftLatex(r.study, s, si)}});
+}
+
 std::string ReportLatex(const StudyResults& r) {
-  const std::string sections = ModelLatex(r) + FlatLatex(r) + InclineLatex(r) + PidLatex(r) +
-                               SoftLatex(r) + ComparedLatex(r) + TuningLatex(r) +
-                               ContinuationLatex(r) + ErrataLatex(r) +
-                               ClaimsLatex(r);
+  // A robot study's section first; the paper's sections where the study has them.
+  const bool paper = r.study.PaperSections();
+  const std::string sections =
+      (r.robot ? RobotLatex(r) : "") +
+      (paper ? ModelLatex(r) + FlatLatex(r) + InclineLatex(r) + PidLatex(r) + SoftLatex(r) +
+                   ComparedLatex(r) + TuningLatex(r) + ContinuationLatex(r) + ErrataLatex(r) +
+                   ClaimsLatex(r)
+             : "");
+  const std::string abstract =
+      r.robot ? ReportTemplate("document", "robot_abstract",
+                               {{"paper", paper ? ReportTemplate("document", "robot_with_paper") : ""}})
+              : ReportTemplate("document", "paper_abstract");
   return ReportTemplate(
       "document", "document",
       {{"provenance", Provenance(r.study, "report.tex")},
@@ -454,6 +590,7 @@ std::string ReportLatex(const StudyResults& r) {
        {"title", r.study.title},
        {"version", LibraryVersion()},
        {"study_file", Text(std::filesystem::path(r.study.source).filename().string())},
+       {"abstract", abstract},
        {"sections", sections}});
 }
 

@@ -53,6 +53,10 @@ inline constexpr double kK1To = 1.0 / 3.0;
 // pgfplots holds in TeX's memory with the rest of the report.
 inline constexpr double kContinuationStep = 0.1;
 inline constexpr double kStickSlipStep = 0.02;  // the stick-slip period changes slowly with nu
+// A robot study's section: the basin grid's points a side (pgfplots holds them in TeX's memory)
+// and, when it tunes without a tuning.k1_range, the k1 box [k1*, kRobotTuneK1Span k1*].
+inline constexpr int kRobotBasinPoints = 61;
+inline constexpr double kRobotTuneK1Span = 4.0;
 inline constexpr int kContinuationPoints = 400;  // a branch that crawls (a period growing without
                                                   // bound) stops here
 
@@ -81,12 +85,32 @@ ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const
 std::optional<TuningSection> ComputeTuning(const Study& study);
 ContinuationSection ComputeContinuation(const Study& study);
 ErrataSection ComputeErrata();
+RobotSection ComputeRobot(const Study& study, int threads);
 
 // Labels that a CSV and the LaTeX share.
 std::string_view StabilityLabel(bool stable);  // stable, unstable
 std::string_view FateLabel(Termination fate);  // converges, diverges (falls), undecided
 // The table of the PID cycle on soft ground (soft-cycle-summary.csv and its LaTeX table).
 std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& soft);
+
+// A robot study's tables (render_csv.cc), which its CSVs and its LaTeX share: a quantity, its value
+// and its unit ("1": dimensionless), converted by SiUnits.
+struct RobotQuantity {
+  std::string name;
+  double value = 0.0;
+  std::string unit;
+};
+std::vector<RobotQuantity> RobotParameters(const RobotSection& robot);  // robot.csv
+std::vector<RobotQuantity> RobotStability(const RobotSection& robot);   // robot-stability.csv
+std::vector<RobotQuantity> RobotSoftQuantities(const RobotSection& robot);  // robot-soft-summary.csv
+// The command line that computes a part of the robot's section: `wip SUB` with the robot's model
+// and gains (and its limits where `limits`), then `extra`.
+std::string RobotCommand(const RobotSection& robot, const std::string& sub, bool limits,
+                         const std::string& extra);
+// Those of its basin, its (k2, k3) map and its run on the soft floor.
+std::string RobotBasinCommand(const RobotSection& robot);
+std::string RobotMapCommand(const RobotSection& robot);
+std::string RobotSoftCommand(const RobotSection& robot, const Study& study);
 
 // "wip VERSION report: study FILE; zeta Z, rho R; WHAT": the first line of every file.
 std::string Provenance(const Study& study, const std::string& what);
@@ -95,6 +119,12 @@ std::string Provenance(const Study& study, const std::string& what);
 // report.tex.
 std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& results);
 std::string ReportLatex(const StudyResults& results);
+// A robot study's section (render_robot.cc): its CSVs, appended to `tables`, and its LaTeX.
+void RobotTables(const StudyResults& results,
+                 std::vector<std::pair<std::string, CsvTable>>* tables);
+std::string RobotLatex(const StudyResults& results);
+// The robot's key numbers, SI (their names carry the unit), first in key-numbers.csv.
+std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& robot);
 
 // The report's directory (files.cc): absolute, a symlink followed; refuses the current
 // directory, one holding it, and the root.
