@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "test_utilities/golden.h"
@@ -13,6 +14,7 @@
 #include "test_utilities/reference.h"
 #include "wip/io.h"
 #include "wip/separatrix.h"
+#include "wip/simulate.h"
 #include "wip/study.h"
 
 namespace wip {
@@ -474,6 +476,65 @@ TEST(RobotReport, PaperClaimsOnlyWhereTheStudyAsksAndTheSameBytesTwice) {
   const std::string tex = Read(c / "report.tex");
   EXPECT_LT(tex.find("\\section{The robot}"), tex.find("The paper's claims"));
   EXPECT_NE(tex.find("The paper's claims"), std::string::npos);
+}
+
+// [identify]: a log of a heavier robot (m = 6 kg, so zeta = 12; the study says 5 kg, zeta = 10)
+// under the study's PD (Kp = 6, Kd = 0.16: k1 = 7.5, k2 = 1 as U = 0.8 N m is the wheel's alone),
+// tau 0..20 every 0.05 from alpha = 0.3, noise 1e-3 rad: the fit of zeta finds 12.
+TEST(RobotReport, IdentifiesTheRobotFromItsLogs) {
+  const fs::path logs = Dir("robot_logs");
+  fs::create_directories(logs);
+  SimulateOptions so;
+  so.tau_end = 20.0;
+  so.dt_out = 0.05;
+  so.rtol = 1e-12;
+  so.atol = 1e-14;
+  Controller pd;
+  pd.gains = {7.5, 1.0, 0.0, 0.0};
+  const SimulateSummary run =
+      Simulate(Model(Params(12.0, 0.2), Preset::kPhysical), pd, {0.3, 0.0, 0.0, 0.0, 0.0}, so);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  {
+    std::ofstream f(logs / "run.csv");
+    f << "tau,alpha,beta\n";
+    for (const Sample& q : run.trajectory) {
+      f << FormatNumber(q.tau) << "," << FormatNumber(q.state.alpha + noise(rng)) << ","
+        << FormatNumber(q.state.beta + noise(rng)) << "\n";
+    }
+  }
+  const fs::path dir = Dir("robot_identify");
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  const std::string toml = HandRobotStudy("[controller]\nkp = 6\nkd = 0.16\n[identify]\n"
+                                          "data = [\"run.csv\"]\nfit = \"zeta\"\n");
+  const ReportSummary s = WriteReport(ParseStudy(toml, (logs / "robot.toml").string()), o);
+  ASSERT_TRUE(Lists(s, "robot-identify.csv"));
+  const auto cells = GainRow(dir / "robot-identify.csv", "zeta");  // estimate,value,std,...
+  ASSERT_GE(cells.size(), 3u);
+  const double zeta = std::stod(cells[1]), sd = std::stod(cells[2]);
+  EXPECT_NEAR(zeta, 12.0, 4 * sd);
+  EXPECT_LT(sd, 0.5);
+  const auto fit = Quantities(dir / "robot-identify-fit.csv");
+  EXPECT_LT(fit.at("rms_alpha"), 3e-3);  // the noise, 1e-3 rad
+  EXPECT_EQ(fit.at("converged"), 1.0);
+  const std::string tex = Read(dir / "report.tex");
+  EXPECT_NE(tex.find("identified from its logs"), std::string::npos);
+  EXPECT_NE(tex.find("\\texttt{run.csv}"), std::string::npos);
+  EXPECT_EQ(KeyNumbers(s).at("robot_identified_zeta"), zeta);
+  // A log that is not there is the study's error, naming the key.
+  EXPECT_INVALID_ARGUMENT(
+      WriteReport(ParseStudy(HandRobotStudy("[controller]\nkp = 6\nkd = 0.16\n[identify]\n"
+                                            "data = [\"none.csv\"]\nfit = \"zeta\"\n"),
+                             (logs / "robot.toml").string()),
+                  o),
+      "study", "identify.data = \"none.csv\"");
+  EXPECT_INVALID_ARGUMENT(ParseStudy(HandRobotStudy("[controller]\nkp = 6\n[identify]\ndata = [\"a.csv\"]\n"
+                                                    "fit = \"zeta,bogus\"\n"), "s.toml"),
+                          "study", "identify.fit");
+  EXPECT_INVALID_ARGUMENT(ParseStudy(HandRobotStudy("[identify]\ndata = [\"a.csv\"]\nfit = \"zeta\"\n"),
+                                     "s.toml"), "study", "identify", "[controller]");
 }
 
 TEST(RobotReport, BadRobotKeysAreRefusedNamingTheFieldAndItsRange) {

@@ -10,6 +10,7 @@
 #include "wip/control.h"
 #include "wip/error.h"
 #include "wip/io.h"
+#include "wip/identify.h"
 #include "wip/limits.h"
 #include "wip/si.h"
 
@@ -116,6 +117,26 @@ void ReadSection(const detail::TomlReader& r, const std::string& section, const 
      : leaf == "k1" ? c.k1
      : leaf == "k2" ? c.k2
                     : c.k3) = v;
+  } else if (section == "identify") {
+    if (!s->identify) s->identify = StudyIdentify{};
+    if (leaf == "data") {
+      const toml::array* a = value.as_array();
+      if (a == nullptr || a->empty() || a->size() > kMaxList) {
+        r.Fail(name, value, fmt::format("is not an array of 1 to {} log file names: allowed "
+                                        "[\"run.csv\", ...]", kMaxList));
+      }
+      s->identify->data.clear();
+      for (const toml::node& item : *a) s->identify->data.push_back(r.String(name, item));
+      r.Record(name, value);
+    }
+    if (leaf == "fit") {
+      s->identify->fit = r.String(name, value);
+      try {
+        ParseFitList(s->identify->fit);
+      } catch (const invalid_argument& e) {
+        r.Fail(name, value, e.what());
+      }
+    }
   } else if (section == "pid") {
     if (leaf == "gains") s->pid_gains = r.Gains(name, value);
     if (leaf == "map_points") s->map_points = static_cast<int>(r.Integer(name, value, 2, 400));
@@ -150,6 +171,7 @@ Study ParseStudy(const std::string& text, const std::string& source) {
       {"soft", {"nu_branches", "nu_pd", "nu_pid", "pd_gains", "pid_gains", "tau", "noise_runs",
                 "nu_N_m"}},
       {"controller", {"kp", "kd", "ki", "k1", "k2", "k3"}},
+      {"identify", {"data", "fit"}},
       {"pid", {"gains", "map_points", "map_k2_max", "map_k3_max", "k3_rows", "run_tau"}},
       {"tuning", {"enabled", "evaluations", "seed", "k1_range", "k2_range", "k3_range",
                   "torque_limit", "wheel_speed_limit"}},
@@ -167,7 +189,7 @@ Study ParseStudy(const std::string& text, const std::string& source) {
     const auto schema = kSchema.find(k);
     if (schema == kSchema.end()) {
       r.Fail(k, node, "is an unknown key: allowed title, paper_claims, [model], [robot], [controller], "
-                      "[phase_plane], [incline], [soft], [pid], [tuning]");
+                      "[identify], [phase_plane], [incline], [soft], [pid], [tuning]");
     }
     const toml::table* table = node.as_table();
     if (table == nullptr) r.Fail(k, node, "is not a table: allowed a [" + k + "] section");
@@ -179,6 +201,10 @@ Study ParseStudy(const std::string& text, const std::string& source) {
     if (k == "controller") {
       s.controller = StudyController{};  // an empty [controller]: every gain 0
       r.Record("controller", node);
+    }
+    if (k == "identify") {
+      s.identify = StudyIdentify{};
+      r.Record("identify", node);
     }
     for (auto&& [sub, value] : *table) {
       const std::string leaf(sub.str()), name = k + "." + leaf;
@@ -198,10 +224,12 @@ namespace {
 // ones give and the floor's nu lie in their domains; without a [controller] the gains are tuned.
 void ValidateRobotKeys(const Study& s) {
   if (!s.robot) {
-    for (const char* key : {"controller", "soft.nu_N_m", "paper_claims"}) {
-      if (key == std::string("controller") ? s.controller.has_value()
-          : key == std::string("soft.nu_N_m") ? s.nu_N_m.has_value()
-                                              : s.paper_claims.has_value()) {
+    for (const char* key : {"controller", "soft.nu_N_m", "paper_claims", "identify"}) {
+      const std::string k = key;
+      if (k == "controller"    ? s.controller.has_value()
+          : k == "soft.nu_N_m" ? s.nu_N_m.has_value()
+          : k == "identify"    ? s.identify.has_value()
+                               : s.paper_claims.has_value()) {
         throw invalid_argument("study", fmt::format("{}: {} is a robot study's key: allowed only with "
                                                     "a [robot] section", s.Where(key), key));
       }
@@ -209,6 +237,17 @@ void ValidateRobotKeys(const Study& s) {
     return;
   }
   const SiUnits si(*s.robot, s.RobotPreset());
+  if (s.identify && (s.identify->data.empty() || s.identify->fit.empty())) {
+    throw invalid_argument("study", fmt::format("{}: [identify] needs data and fit: allowed data = "
+                                                "[\"log.csv\", ...] and fit = \"zeta,rho\" (of {})",
+                                                s.Where("identify"), AllowedNames(kFitParameterNames)));
+  }
+  if (s.identify && !s.controller) {
+    throw invalid_argument("study", fmt::format("{}: [identify] fits the model to runs under the "
+                                                "study's controller: allowed with a [controller] "
+                                                "section (the gains of the logged runs)",
+                                                s.Where("identify")));
+  }
   if (s.controller) {
     const StudyController& c = *s.controller;
     const std::pair<const std::optional<double>*, const std::optional<double>*> forms[] = {

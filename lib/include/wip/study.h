@@ -23,6 +23,13 @@ struct StudyController {
   std::optional<double> k1, k2, k3;
 };
 
+// A robot study's [identify]: its logged runs (CSV, identify.h; a relative path is the study
+// file's directory's) and what to fit to them.
+struct StudyIdentify {
+  std::vector<std::string> data;  // data: the logs' paths, as written
+  std::string fit;                // fit: "zeta,rho", ParseFitList's form
+};
+
 // Where a robot report's gains came from.
 enum class GainSource { kControllerSi, kControllerDimensionless, kTuned };
 inline constexpr EnumName<GainSource> kGainSourceNames[] = {
@@ -76,6 +83,7 @@ struct Study {
   std::optional<StudyController> controller;  // [controller]; none: the report tunes the gains
   std::optional<double> nu_N_m;               // [soft] nu_N_m: the floor's rolling resistance, N m
   std::optional<bool> paper_claims;           // paper_claims: the paper's sections and claims
+  std::optional<StudyIdentify> identify;      // [identify]: fit the robot to its logs
 
   std::map<std::string, int> key_lines;  // line of each key read from the file (messages)
 

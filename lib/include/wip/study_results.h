@@ -15,6 +15,7 @@
 #include "wip/claims.h"
 #include "wip/continuation.h"
 #include "wip/equilibria.h"
+#include "wip/identify.h"
 #include "wip/linearize.h"
 #include "wip/model.h"
 #include "wip/parallel.h"
@@ -214,6 +215,10 @@ struct RobotSection {
   BasinSummary basin;               // flat, at the gains, in the report's window
   MapSummary map;                   // (k2, k3) at the gains' k1
   std::optional<RobotSoft> soft;    // where the study gives soft.nu_N_m
+  // [identify]: the fit of the model (preset, the floor where given) at the study's [controller]
+  // to the logs (their file names, as the study gives them).
+  std::vector<std::string> identify_logs;
+  std::optional<IdentifyResult> identified;
 };
 
 struct StudyResults {

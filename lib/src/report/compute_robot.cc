@@ -3,9 +3,13 @@
 // floor. Computation only, in the dimensionless model; the renderers convert with SiUnits.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
 
 #include "report_internal.h"
 #include "wip/equilibria.h"
+#include "wip/error.h"
 
 namespace wip::report {
 
@@ -28,6 +32,35 @@ Controller RobotController(const PhysicalRobot& robot, Preset preset, const Gain
   return c;
 }
 
+// The logs of [identify], read and converted first (a bad log is the study's error, naming the key
+// and the log's own line), then the fit at the study's controller.
+void IdentifyRobot(const Study& study, const SiUnits& si, const Model& model, const Gains& gains,
+                   RobotSection* s) {
+  namespace fs = std::filesystem;
+  const StudyIdentify& id = *study.identify;
+  std::vector<RunLog> logs;
+  for (const std::string& name : id.data) {
+    const fs::path path = fs::path(name).is_absolute()
+                              ? fs::path(name)
+                              : fs::path(study.source).parent_path() / name;
+    try {
+      logs.push_back(ToDimensionless(ReadRunLog(path.string()), &si));
+    } catch (const invalid_argument& e) {
+      throw invalid_argument("study", fmt::format("{}: identify.data = \"{}\": {}",
+                                                  study.Where("identify.data"), name, e.what()));
+    }
+    s->identify_logs.push_back(name);
+  }
+  IdentifyOptions o;
+  o.fit = ParseFitList(id.fit);
+  try {
+    s->identified = Identify(model, Pd(gains.k1, gains.k2, gains.k3), logs, o);
+  } catch (const invalid_argument& e) {
+    throw invalid_argument("study", fmt::format("{}: identify.fit = \"{}\": {}",
+                                                study.Where("identify.fit"), id.fit, e.what()));
+  }
+}
+
 }  // namespace
 
 RobotSection ComputeRobot(const Study& study, int threads) {
@@ -46,6 +79,10 @@ RobotSection ComputeRobot(const Study& study, int threads) {
     const StudyController& c = *study.controller;
     s.source = c.kp || c.kd || c.ki ? GainSource::kControllerSi : GainSource::kControllerDimensionless;
     s.gains = ControllerGains(c, si);
+    if (study.identify) {
+      const Model floor = study.nu_N_m ? Model(params, s.preset, Soft{si.Nu(*study.nu_N_m)}) : m;
+      IdentifyRobot(study, si, floor, s.gains, &s);
+    }
   } else {
     // The fastest decay within the study's box; k1 from the threshold up unless the study sets it.
     s.source = GainSource::kTuned;

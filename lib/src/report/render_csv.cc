@@ -98,6 +98,46 @@ std::vector<RobotQuantity> RobotSoftQuantities(const RobotSection& s) {
   return q;
 }
 
+std::vector<RobotEstimate> RobotEstimates(const RobotSection& s) {
+  if (!s.identified) return {};
+  const SiUnits si(s.robot, s.preset);
+  std::vector<RobotEstimate> out;
+  for (const Estimate& e : s.identified->estimates) {
+    RobotEstimate r{e.name, e.value, e.std, std::nullopt, std::nullopt, ""};
+    // The factor of each estimate with a unit: linear maps, so the std scales alike.
+    const std::pair<const char*, std::pair<double, const char*>> units[] = {
+        {"nu", {si.RollingResistance(1.0), "N m"}}, {"k1", {si.Kp(1.0), "N m/rad"}},
+        {"k2", {si.Kd(1.0), "N m s/rad"}},          {"k3", {si.Ki(1.0), "N m/(rad s)"}},
+        {"h0", {si.Torque(1.0), "N m"}}};
+    for (const auto& [name, unit] : units) {
+      if (e.name != name) continue;
+      r.in_si = unit.first * e.value;
+      if (e.std) r.in_si_std = unit.first * *e.std;
+      r.si_unit = unit.second;
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& s) {
+  if (!s.identified) return {};
+  const SiUnits si(s.robot, s.preset);
+  const IdentifyResult& f = *s.identified;
+  std::vector<RobotQuantity> q;
+  for (const SignalRms& r : f.residual_rms) {
+    const bool rate = r.signal.find("_dot") != std::string::npos;  // the logs are in tau's units
+    q.push_back({"rms_" + r.signal, rate ? si.RatePerSecond(r.rms) : r.rms, rate ? "rad/s" : "rad"});
+  }
+  q.push_back({"white", f.whiteness.passed ? 1.0 : 0.0, "1"});
+  q.push_back({"ljung_box_q", f.whiteness.statistic, "1"});
+  q.push_back({"ljung_box_p", f.whiteness.p_value, "1"});
+  q.push_back({"ljung_box_lags", static_cast<double>(f.whiteness.lags), "1"});
+  q.push_back({"converged", f.converged ? 1.0 : 0.0, "1"});
+  q.push_back({"iterations", static_cast<double>(f.iterations), "1"});
+  return q;
+}
+
 std::string RobotCommand(const RobotSection& s, const std::string& sub, bool limits,
                          const std::string& extra) {
   std::string c = fmt::format("wip {} --zeta {} --rho {} --model {} --k1 {} --k2 {} --k3 {}", sub,
@@ -523,6 +563,20 @@ void RobotTables(const StudyResults& r, Tables* out) {
     }
   }
   out->push_back({"robot-map.csv", map});
+  if (s.identified) {
+    CsvTable e({"estimate", "value", "std", "si_value", "si_std", "si_unit"},
+               {Provenance(st, fmt::format("[identify] fit {} to {} (identify.h)", st.identify->fit,
+                                           fmt::join(s.identify_logs, " ")))});
+    const auto cell = [](const std::optional<double>& v) { return v ? FormatNumber(*v) : kNone; };
+    for (const RobotEstimate& q : RobotEstimates(s)) {
+      e.AddTextRow({q.name, FormatNumber(q.value), cell(q.std), cell(q.in_si), cell(q.in_si_std),
+                    q.si_unit.empty() ? "1" : q.si_unit});
+    }
+    out->push_back({"robot-identify.csv", e});
+    quantities("robot-identify-fit.csv", RobotFitQuantities(s),
+               fmt::format("[identify] residual RMS and Ljung-Box whiteness ({}; worst signal {})",
+                           s.identified->termination, s.identified->whiteness.worst));
+  }
   if (!s.soft) return;
   const RobotSoft& f = *s.soft;
   CsvTable t({"t_s", "alpha_rad", "alpha_dot_rad_per_s", "beta_dot_rad_per_s", "mode"},
@@ -571,6 +625,8 @@ std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& 
   add(RobotStability(s), {"stable", "spectral_abscissa_per_s", "ki_max", "basin_caught_cells",
                           "basin_caught_area", "basin_exact_area", "map_stable_fraction"});
   add(RobotSoftQuantities(s), {"nu", "fell", "periodic", "period"});
+  for (const RobotEstimate& e : RobotEstimates(s)) k.push_back({"robot_identified_" + e.name, e.value});
+  add(RobotFitQuantities(s), {"white"});
   return k;
 }
 

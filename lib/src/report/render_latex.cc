@@ -495,6 +495,50 @@ std::string RobotSoftLatex(const Study& st, const RobotSection& s, const SiUnits
                     {"command", Text(RobotSoftCommand(s, st))}});
 }
 
+std::string RobotIdentifyLatex(const RobotSection& s) {
+  const auto T = [](std::string_view block, const TemplateValues& v = {}) {
+    return ReportTemplate("robot", block, v);
+  };
+  if (!s.identified) return "";
+  const IdentifyResult& f = *s.identified;
+  const auto value = [&](double v, const std::optional<double>& sd) {
+    return N(v, 8) + (sd ? Number("inline_math", {{"math", "\\pm " + M(*sd, 3)}}) : "");
+  };
+  std::string rows;
+  for (const RobotEstimate& e : RobotEstimates(s)) {
+    rows += T("identify_row", {{"name", Text(e.name)},
+                               {"value", N(e.value, 8)},
+                               {"std", e.std ? N(*e.std, 3) : T("no_std")},
+                               {"si_value", e.in_si ? value(*e.in_si, e.in_si_std) : ""},
+                               {"unit", Text(e.si_unit)}});
+  }
+  std::string rms;
+  for (const RobotQuantity& q : RobotFitQuantities(s)) {
+    if (q.name.rfind("rms_", 0) != 0) continue;
+    if (!rms.empty()) rms += T("identify_separator");
+    rms += T("identify_rms", {{"signal", Text(q.name.substr(4))}, {"rms", N(q.value, 4)},
+                              {"unit", Text(q.unit)}});
+  }
+  std::string logs;
+  for (const std::string& name : s.identify_logs) {
+    if (!logs.empty()) logs += T("identify_separator");
+    logs += T("identify_log", {{"name", Text(name)}});
+  }
+  return T("identify", {{"preset", Text(ToString(s.preset))},
+                        {"logs", logs},
+                        {"segments", std::to_string(f.segments)},
+                        {"iterations", std::to_string(f.iterations)},
+                        {"termination", Text(f.termination)},
+                        {"rows", rows},
+                        {"rms", rms},
+                        {"lags", std::to_string(f.whiteness.lags)},
+                        {"verdict", T(f.whiteness.passed ? "white" : "not_white")},
+                        {"significance", G(IdentifyOptions{}.significance)},
+                        {"worst", Text(f.whiteness.worst)},
+                        {"q", M(f.whiteness.statistic, 6)},
+                        {"p", M(f.whiteness.p_value, 4)}});
+}
+
 }  // namespace
 
 std::string RobotLatex(const StudyResults& r) {
@@ -567,7 +611,8 @@ std::string RobotLatex(const StudyResults& r) {
             {"cap", G(si.RatePerSecond(kMapCap))},
             {"map_command", Text(RobotMapCommand(s))},
             {"stable_fraction", N(ms.stable_fraction, 4)},
-            {"soft", RobotSoftLatex(r.study, s, si)}});
+            {"soft", RobotSoftLatex(r.study, s, si)},
+            {"identify", RobotIdentifyLatex(s)}});
 }
 
 std::string ReportLatex(const StudyResults& r) {

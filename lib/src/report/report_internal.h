@@ -103,6 +103,17 @@ struct RobotQuantity {
 std::vector<RobotQuantity> RobotParameters(const RobotSection& robot);  // robot.csv
 std::vector<RobotQuantity> RobotStability(const RobotSection& robot);   // robot-stability.csv
 std::vector<RobotQuantity> RobotSoftQuantities(const RobotSection& robot);  // robot-soft-summary.csv
+// [identify]'s estimates (robot-identify.csv): in the model's units, and in SI where the estimate
+// has a unit (nu, the gains, h0); and the fit's residual RMS and whiteness (robot-identify-fit.csv).
+struct RobotEstimate {
+  std::string name;
+  double value = 0.0;
+  std::optional<double> std;
+  std::optional<double> in_si, in_si_std;  // (si_value is a macro of signal.h)
+  std::string si_unit;
+};
+std::vector<RobotEstimate> RobotEstimates(const RobotSection& robot);
+std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& robot);
 // The command line that computes a part of the robot's section: `wip SUB` with the robot's model
 // and gains (and its limits where `limits`), then `extra`.
 std::string RobotCommand(const RobotSection& robot, const std::string& sub, bool limits,
