@@ -457,7 +457,7 @@ std::string RobotBasinLatex(const RobotSection& s, const SiUnits& si) {
             {"rate_lo", G(si.RatePerSecond(window.alpha_dot_lo))},
             {"rate_hi", G(si.RatePerSecond(window.alpha_dot_hi))},
             {"points", std::to_string(b.alphas.size())},
-            {"command", Text(RobotBasinCommand(s))},
+            {"command", T("command", {{"text", Text(RobotBasinCommand(s))}})},
             {"caught", std::to_string(b.caught)},
             {"cells", std::to_string(b.fates.size())},
             {"area", N(si.RatePerSecond(b.caught_area), 6)},
@@ -488,11 +488,11 @@ std::string RobotSoftLatex(const Study& st, const RobotSection& s, const SiUnits
                                   {"rate", M(si.RatePerSecond(f.run.final.beta_dot), 6)}});
   }
   return T("soft", {{"nu_N_m", M(f.nu_N_m)},
-                    {"nu", M(f.nu)},
+                    {"nu", M(f.nu, 6)},
                     {"alpha0", M(SoftPidStart().alpha)},
                     {"rate0", M(si.RatePerSecond(SoftPidStart().alpha_dot), 6)},
                     {"outcome", outcome},
-                    {"command", Text(RobotSoftCommand(s, st))}});
+                    {"command", T("command", {{"text", Text(RobotSoftCommand(s, st))}})}});
 }
 
 std::string RobotIdentifyLatex(const RobotSection& s) {
@@ -582,6 +582,14 @@ std::string RobotLatex(const StudyResults& r) {
   }
   const Linearization& l = s.linearization;
   const MapSummary& ms = s.map;
+  // The colour scale: from the map's least spectral abscissa to the cap (1/s), never empty (a map
+  // unstable throughout is the cap everywhere).
+  const double meta_max = si.RatePerSecond(kMapCap);
+  double meta_min = meta_max;
+  for (double a : ms.spectral_abscissa) {
+    if (std::isfinite(a)) meta_min = std::min(meta_min, si.RatePerSecond(std::min(a, kMapCap)));
+  }
+  if (!(meta_min < meta_max)) meta_min = meta_max - 1.0;
   return T("section",
            {{"preset", Text(ToString(s.preset))},
             {"zeta", M(s.zeta)},
@@ -589,7 +597,7 @@ std::string RobotLatex(const StudyResults& r) {
             {"time_scale", M(si.time_scale(), 8)},
             {"torque_unit", M(si.torque_unit(), 8)},
             {"parameter_rows", parameter_rows},
-            {"rh_command", Text(RobotCommand(s, "rh", false, ""))},
+            {"rh_command", T("command", {{"text", Text(RobotCommand(s, "rh", false, ""))}})},
             {"kp_threshold", M(si.Kp(s.k1_threshold), 8)},
             {"gains_sentence", gains_sentence},
             {"gain_rows", gain_rows},
@@ -608,8 +616,10 @@ std::string RobotLatex(const StudyResults& r) {
             {"kd", fmt::format("{:.10g}", s.si.kd)},
             {"ki", fmt::format("{:.10g}", s.si.ki)},
             {"kp", M(s.si.kp, 6)},
-            {"cap", G(si.RatePerSecond(kMapCap))},
-            {"map_command", Text(RobotMapCommand(s))},
+            {"cap", G(meta_max)},
+            {"meta_min", fmt::format("{:.10g}", meta_min)},
+            {"meta_max", fmt::format("{:.10g}", meta_max)},
+            {"map_command", T("command", {{"text", Text(RobotMapCommand(s))}})},
             {"stable_fraction", N(ms.stable_fraction, 4)},
             {"soft", RobotSoftLatex(r.study, s, si)},
             {"identify", RobotIdentifyLatex(s)}});
