@@ -80,6 +80,31 @@ TEST(ReportPdf, DefaultReportHasNoOverfullBoxAndIsByteIdenticalUnderSourceDateEp
   EXPECT_TRUE(pdf[0] == pdf[1]) << "two PDF builds under SOURCE_DATE_EPOCH differ";
 }
 
+// A robot study's report typesets cleanly too: a robot whose gains are tuned, with a soft floor,
+// and one whose [controller] does not stabilise it (no basin; a map unstable throughout).
+TEST(ReportPdf, RobotReportsHaveNoOverfullBox) {
+  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
+  const std::string robot =
+      "[robot]\npendulum_mass = 2.0\nwheel_mass = 0.2\nwheel_radius = 0.05\npendulum_length = 0.25\n"
+      "torque_limit = 1.5\nwheel_speed_limit = 40\n[pid]\nmap_points = 21\n[soft]\ntau = 1000\n";
+  const std::pair<const char*, std::string> studies[] = {
+      {"tuned", robot + "nu_N_m = 0.01\n[tuning]\nevaluations = 60\n"},
+      {"unstable", robot + "[controller]\nkp = 0.5\nkd = 0.01\n"}};
+  for (const auto& [name, toml] : studies) {
+    const fs::path dir = fs::temp_directory_path() /
+                         fmt::format("wip_report_pdf_{}_{}", static_cast<long>(::getpid()), name);
+    fs::remove_all(dir);
+    ReportOptions o;
+    o.out_dir = dir.string();
+    o.pdf = true;
+    const ReportSummary r = WriteReport(ParseStudy(toml, std::string(name) + ".toml"), o);
+    ASSERT_EQ(r.pdf, PdfStatus::kBuilt) << name << ": " << ToString(r.pdf) << ": " << r.pdf_message;
+    EXPECT_EQ(r.overfull_boxes, 0) << name;
+    EXPECT_EQ(r.undefined_references, 0) << name;
+    fs::remove_all(dir);
+  }
+}
+
 TEST(DerivationPdf, DeriveAllLatexDocumentHasNoOverfullBox) {
   if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
   const fs::path dir =
