@@ -72,6 +72,8 @@ TEST(SiUnits, TimesWheelSpeedsTorquesAndRollingResistanceAreTheHandWorkedOnes) {
   const SiUnits si_l(HandRobot(), Preset::kPhysicalL);
   EXPECT_NEAR(si_l.Torque(0.5), 2.0, kTol);            // mu = 2 M l g h = 4 * 0.5 N m
   EXPECT_NEAR(si_l.RollingResistance(0.1), 0.04, kTol);  // the ground's unit is M g r for any preset
+  EXPECT_NEAR(si.Nu(0.04), 0.1, kTol);                 // and back: 0.04 N m / 0.4 N m
+  EXPECT_NEAR(si_l.Nu(2.0), 5.0, kTol);
 }
 
 TEST(SiUnits, TheRobotsLimitsAgreeWithTheConversionBothWays) {
