@@ -630,7 +630,8 @@ json ToJson(const IdentifyResult& r) {
 // Each estimate with a unit, in SI: {value, std} under the unit's name (si.h); zeta and rho also
 // as the pendulum mass m = zeta M and the wheel radius r = rho l they imply for the file's wheel
 // mass M and length l, the values a robot file would need to hold the identified model (M stays:
-// it sets the torque unit U = 2 M r g, so that motor_gain is the motor's factor on that unit).
+// it sets the torque unit U = 2 M r g, so that motor_gain is the motor's factor on that unit; rho
+// is fitted with a robot file only under physical-l, whose unit 2 M l g does not hold r).
 json SiJson(const SiUnits& si, const IdentifyResult& r) {
   json j = json::object();
   const auto put = [&j](const std::string& name, double value, const std::optional<double>& std) {
@@ -641,11 +642,17 @@ json SiJson(const SiUnits& si, const IdentifyResult& r) {
   };
   const double T = si.time_scale();
   const double M = si.robot().wheel_mass, l = si.robot().pendulum_length;
+  // nu is in units of M g r: of the fitted r = rho l where rho is fitted (physical-l only, whose
+  // torque unit 2 M l g does not hold r), else of the file's.
+  double nu_unit = si.RollingResistance(1.0);
+  for (const Estimate& e : r.estimates) {
+    if (e.name == "rho") nu_unit = M * si.robot().gravity * e.value * l;
+  }
   for (const Estimate& e : r.estimates) {
     const std::string& n = e.name;
     if (n == "zeta") put("pendulum_mass_kg", e.value * M, scaled(e.std, M));
     if (n == "rho") put("wheel_radius_m", e.value * l, scaled(e.std, l));
-    if (n == "nu") put("nu_N_m", si.RollingResistance(e.value), scaled(e.std, si.RollingResistance(1.0)));
+    if (n == "nu") put("nu_N_m", nu_unit * e.value, scaled(e.std, nu_unit));
     if (n == "k1") put("kp_N_m_per_rad", si.Kp(e.value), scaled(e.std, si.Kp(1.0)));
     if (n == "k2") put("kd_N_m_s_per_rad", si.Kd(e.value), scaled(e.std, si.Kd(1.0)));
     if (n == "k3") put("ki_N_m_per_rad_s", si.Ki(e.value), scaled(e.std, si.Ki(1.0)));

@@ -986,21 +986,27 @@ TEST(CliIdentify, AnSiLogAndARobotFileGiveTheRobotsParametersWithTheirStandardDe
   const fs::path log = RobotLog(robot, "identify_si.csv", 1e-3);
   const fs::path residuals = TempPath("identify_residuals.csv");
   fs::remove(residuals);
+  // rho would also move the torque unit U = 2 M r g the file's gains were converted with: refused.
+  const auto rho = RunCli("identify --params " + robot.string() + " --data " + log.string() +
+                          " --fit zeta,rho --out " + residuals.string());
+  EXPECT_EQ(rho.status, 2);
+  EXPECT_THAT(rho.err, HasSubstr("fit names rho, but the robot file's r and l also set the torque unit"));
+  EXPECT_FALSE(fs::exists(residuals));
   const auto r = RunCli("identify --params " + robot.string() + " --data " + log.string() +
-                        " --fit zeta,rho,motor_gain --json --out " + residuals.string());
+                        " --fit zeta,motor_gain --json --out " + residuals.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& e = j.at("estimates");
-  const double truth[] = {10.0, 0.2, 1.0};
+  const double truth[] = {10.0, 1.0};
   int k = 0;
-  for (const char* name : {"zeta", "rho", "motor_gain"}) {
+  for (const char* name : {"zeta", "motor_gain"}) {
     const double value = e.at(name).at("value").get<double>(), std = e.at(name).at("std").get<double>();
     EXPECT_GT(std, 0.0) << name;
     EXPECT_LT(std, 0.02 * truth[k]) << name;
     EXPECT_NEAR(value, truth[k], 4 * std) << name;
     ++k;
   }
-  EXPECT_EQ(j.at("correlation").size(), 3u);
+  EXPECT_EQ(j.at("correlation").size(), 2u);
   EXPECT_NEAR(j.at("correlation")[0][0].get<double>(), 1.0, 1e-12);
   // The residuals are the noise: rms near sigma = 1e-3 rad.
   EXPECT_NEAR(j.at("residual_rms").at("alpha").get<double>(), 1e-3, 2e-4);
@@ -1126,13 +1132,21 @@ TEST(CliIdentify, AFitListThatCannotBeFittedIsRefusedBeforeAnyWork) {
     std::ofstream f(log);
     f << "tau,alpha,beta\n" << GoodRows(40);
   }
+  const fs::path seconds = TempPath("fit_list_seconds.csv");
+  {
+    std::ofstream f(seconds);
+    f << "t,alpha,beta\n" << GoodRows(40);
+  }
   struct Case { std::string args, message; };
   for (const Case& c : {Case{"--fit motor_gain,k1", "fit names motor_gain and k1, which enter only as their product"},
                         Case{"--fit nu", "fit names nu but surface is not 'soft'"},
                         Case{"--fit zeta,mass", "fit = 'mass' is unknown: allowed zeta, rho, nu"},
                         Case{"--fit zeta,zeta", "fit names 'zeta' twice"},
                         Case{"--fit zeta --loss l1", "loss = 'l1' is unknown: allowed squared, huber, cauchy"},
-                        Case{"--fit zeta --step 2", "step"}}) {
+                        Case{"--fit zeta --step 2", "step"},
+                        Case{"--fit zeta --segments 11", "segments = 11 is out of range for " +
+                                                             log.string() + " (40 samples): allowed [1, 10]"},
+                        Case{"--fit zeta --data " + seconds.string(), "this log's time is t in s and the first"}}) {
     const auto r = RunCli("identify --model physical --k1 8 --k2 2 --data " + log.string() + " " + c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;

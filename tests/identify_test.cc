@@ -150,6 +150,45 @@ TEST(IdentifySoft, RecoversNuFromAPdRunThatSticks) {
   EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value;
 }
 
+// The Jacobian the fit uses, across the stick-slip events of the sticking run, against central
+// differences of the residuals (h = 1e-6): in nu, the motor factor and every component of the
+// initial state. An event time without its implicit-function-theorem derivative (dt_e/dp =
+// -g_p / g') leaves the columns wrong after the first event by O(1).
+TEST(IdentifySoft, TheJacobianAcrossStickSlipEventsIsTheDerivativeOfTheResiduals) {
+  SoftSummary s;
+  RunLog log = StickingLog(&s);
+  ASSERT_GE(s.events.size(), 2u);
+  IdentifyOptions o;
+  o.fit = ParseFitList("nu,motor_gain");
+  const Model model(Params(kZeta, kRho), Preset::kPhysical, Soft{0.3});
+  const std::vector<double> theta = {0.3, 1.0};
+  const std::array<double, 5> node = {-0.2, 0.0, 0.0, 1.0, 0.0};
+  const detail::Shot shot = detail::ShootLog(model, PdController(), log, o, theta, node);
+  ASSERT_EQ(shot.residuals.size(), 2 * log.size());
+  constexpr double h = 1e-6;
+  for (size_t k = 0; k < 2 + 4; ++k) {  // nu, kappa, alpha0, alpha'0, beta0, beta'0
+    std::vector<double> tp = theta, tm = theta;
+    std::array<double, 5> np = node, nm = node;
+    if (k < 2) {
+      tp[k] += h;
+      tm[k] -= h;
+    } else {
+      np[k - 2] += h;
+      nm[k - 2] -= h;
+    }
+    const detail::Shot plus = detail::ShootLog(model, PdController(), log, o, tp, np);
+    const detail::Shot minus = detail::ShootLog(model, PdController(), log, o, tm, nm);
+    double scale = 0.0, worst = 0.0;
+    for (size_t r = 0; r < shot.residuals.size(); ++r) {
+      const double fd = (plus.residuals[r] - minus.residuals[r]) / (2 * h);
+      scale = std::max(scale, std::fabs(fd));
+      worst = std::max(worst, std::fabs(fd - shot.jacobian[r][k]));
+    }
+    EXPECT_GT(scale, 1e-3) << "column " << k;
+    EXPECT_LT(worst, 1e-5 * scale) << "column " << k;
+  }
+}
+
 TEST(IdentifySoft, ASoftLogFittedWithoutNuFailsTheWhitenessTest) {
   SoftSummary s;
   const RunLog log = StickingLog(&s);

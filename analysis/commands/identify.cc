@@ -32,10 +32,8 @@ void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<
   const bool seconds = !raw.front().dimensionless;
   CsvTable t({"log", seconds ? "t" : "tau", "alpha_residual", "beta_residual", "weight"},
              {CommandProvenance(r, "identify") + fmt::format(" fit {} loss {}", a.fit, a.loss)});
-  for (const ResidualRow& row : result.residuals) {
-    const RunLog& log = raw[static_cast<size_t>(row.log)];
-    const double time = log.dimensionless || !r.si ? row.time : r.si->Seconds(row.time);
-    t.AddRow({static_cast<double>(row.log + 1), time, row.alpha, row.beta, row.weight});
+  for (const ResidualRow& row : result.residuals) {  // the time in the logs' own units (InLogUnits)
+    t.AddRow({static_cast<double>(row.log + 1), row.time, row.alpha, row.beta, row.weight});
   }
   t.Write(a.model.out);
 }
@@ -45,13 +43,14 @@ int RunIdentify(IdentifyArgs a) {
   a.options.fit = ParseFitList(a.fit);
   a.options.loss = ParseFitLoss(a.loss);
   a.options.Validate();
+  if (r.si) UseRobotUnits(*r.si, &a.options);
   // Every log is read and checked before any work.
-  std::vector<RunLog> raw, logs;
-  for (const std::string& path : a.data) {
-    raw.push_back(ReadRunLog(path));
-    logs.push_back(ToDimensionless(raw.back(), r.si ? &*r.si : nullptr));
-  }
-  const IdentifyResult result = Identify(r.model, r.controller, logs, a.options);
+  std::vector<RunLog> raw;
+  for (const std::string& path : a.data) raw.push_back(ReadRunLog(path));
+  const SiUnits* units = r.si ? &*r.si : nullptr;
+  const std::vector<RunLog> logs = ToDimensionless(raw, units);
+  const IdentifyResult result =
+      InLogUnits(Identify(r.model, r.controller, logs, a.options), units, !raw.front().dimensionless);
   if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
   const ModelAndController fitted{*result.model, result.controller, r.si};
   if (a.model.json) {

@@ -30,10 +30,13 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
   o.significance = significance;
   o.lags = lags;
   o.Validate();
+  if (si) UseRobotUnits(*si, &o);
   const IdentifyResult r = Released([&] {
-    std::vector<RunLog> logs;
-    for (const std::string& path : data) logs.push_back(ToDimensionless(ReadRunLog(path), si ? &*si : nullptr));
-    return Identify(model, controller, logs, o);
+    std::vector<RunLog> raw;
+    for (const std::string& path : data) raw.push_back(ReadRunLog(path));
+    const SiUnits* units = si ? &*si : nullptr;
+    return InLogUnits(Identify(model, controller, ToDimensionless(raw, units), o), units,
+                      !raw.empty() && !raw.front().dimensionless);
   });
   py::dict estimates;
   for (const Estimate& e : r.estimates) estimates[py::str(e.name)] = EstimateDict(e.value, e.std);
@@ -64,7 +67,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
     weight.push_back(row.weight);
   }
   if (si) d["si"] = JsonObject(cli::IdentifySiBlock(*si, *r.model, r.controller, r));
-  d["residuals"] = py::dict(py::arg("log") = Array(log), py::arg("tau") = Array(time),
+  d["residuals"] = py::dict(py::arg("log") = Array(log), py::arg("time") = Array(time),
                             py::arg("alpha") = Array(alpha), py::arg("beta") = Array(beta),
                             py::arg("weight") = Array(weight));
   return d;

@@ -90,6 +90,15 @@ def _unused(field: str, value: Any, surface: str, needs: str) -> None:
 
 
 def _resolve(kw: dict, gain_case: str):
+    # A robot file sets zeta and rho: a value beside it other than the default is refused, as
+    # the CLI refuses --zeta and --rho with --params.
+    if kw.get("params") is not None:
+        for field, default, where in (("zeta", 10.0, "pendulum_mass = zeta M"),
+                                      ("rho", 0.2, "wheel_radius = rho l")):
+            if kw.get(field, default) != default:
+                raise refuse(field, f"{field} is given but params sets {field} from the robot "
+                                    f"file: allowed one of them (an identified {field}: set the "
+                                    f"file's {where})")
     surface = kw.get("surface", "flat")
     kw = dict(kw, surface=getattr(surface, "value", surface))
     return resolve(kw, gain_case)

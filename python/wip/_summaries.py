@@ -218,7 +218,8 @@ class IdentifySummary(Record):
     """The model fitted to logged runs (``wip identify``): ``estimates`` {name: {value, std}} (std
     None where the covariance is rank-deficient), ``correlation`` in the estimates' order,
     ``residual_rms`` per signal, ``whiteness`` (passed, statistic, p_value, lags, worst), and
-    ``residuals`` {log, tau, alpha, beta, weight} (n,) float64 arrays (the CLI's --out table)."""
+    ``residuals`` {log, time, alpha, beta, weight} (n,) float64 arrays (the CLI's --out table; time
+    in the logs' own units, t in s or tau)."""
     estimates: Record
     correlation: List[List[float]]
     residual_rms: Record

@@ -1,9 +1,11 @@
 // Identification of a robot's model from its own logged runs (CLI.md `wip identify`): nonlinear
 // least squares with Ceres by multiple shooting over the full 2-DOF equations (dynamics.h FullRhs,
 // SOFT.md's stick-slip law on soft ground), exact derivatives by Jets through the integrator, the
-// covariance of the estimates (ceres::Covariance) and a whiteness test of the residuals.
+// covariance of the estimates under the continuity constraints (from the Jacobian Ceres
+// evaluates) and a whiteness test of the residuals.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,6 +42,9 @@ RunLog ParseRunLog(std::string_view text, const std::string& source);
 // The log in the model's units (tau, per tau, h): unchanged if it is dimensionless; else `si`
 // converts it, and without units a log in seconds is refused (wip::invalid_argument "data").
 RunLog ToDimensionless(const RunLog& log, const SiUnits* si);
+// The same for several logs, which must be of one kind: all in seconds or all in tau (a mix is
+// refused naming the first log of the other kind).
+std::vector<RunLog> ToDimensionless(const std::vector<RunLog>& logs, const SiUnits* si);
 
 // The quantities a fit may estimate. The motor factor kappa scales the applied torque
 // (h_applied = kappa h), so kappa and a gain enter only as their product: asking for both is refused.
@@ -69,13 +74,22 @@ FitLoss ParseFitLoss(std::string_view name);  // throws wip::invalid_argument("l
 struct IdentifyOptions {
   std::vector<FitParameter> fit;  // what to estimate; the model's values hold the rest
   FitLoss loss = FitLoss::kSquared;
-  int segments = 0;       // shooting segments per log, [1, samples/4]; 0: one per 50 samples, 1..32
+  // Shooting segments per log, at most samples/4 of every log (refused beyond); 0: one per 50
+  // samples (at most 32), or with a torque column one per unit of tau (at most 256), since the
+  // replayed flow is open-loop unstable.
+  int segments = 0;
   double step = 0.02;     // the largest Runge-Kutta 4 step in tau, (0, 1]
   int max_iterations = 200;   // per Ceres solve, [1, 10000]
   double significance = 0.01;  // of the whiteness test, (0, 0.5)
   int lags = 20;          // autocorrelation lags of the whiteness test, [1, 200]
+  // Whether the gains and the logged torques were made dimensionless with U = 2 M r g of a robot
+  // file (UseRobotUnits): rho = r/l then also sets that unit, and fitting it is refused.
+  bool rho_sets_torque_unit = false;
   void Validate() const;  // throws wip::invalid_argument naming the field and its range
 };
+// Marks the options for gains and logs converted with the robot's units (si.h): under a preset
+// whose torque unit is 2 M r g (paper, physical), rho_sets_torque_unit.
+void UseRobotUnits(const SiUnits& si, IdentifyOptions* options);
 
 struct Estimate {
   std::string name;  // zeta, rho, nu, motor_gain, k1, ..., alpha0 (log i > 1: alpha0_i), ...
@@ -95,12 +109,12 @@ struct Whiteness {
 
 struct SignalRms {
   std::string signal;  // alpha, beta, alpha_dot, beta_dot
-  double rms = 0.0;    // of model - data, in the log's units (rad, rad/s; per tau if dimensionless)
+  double rms = 0.0;    // of model - data: rad, and rates per tau (InLogUnits: rad/s for a log in s)
 };
 
 struct ResidualRow {
   int log = 0;       // index of the log
-  double time = 0.0;  // the log's own time (t or tau)
+  double time = 0.0;  // tau (InLogUnits: t in s for a log in seconds)
   double alpha = 0.0, beta = 0.0;  // model - data
   double weight = 1.0;  // the robust loss's weight of the sample (1 under squared loss)
 };
@@ -127,5 +141,23 @@ struct IdentifyResult {
 // before any work, throwing wip::invalid_argument naming the field.
 IdentifyResult Identify(const Model& model, const Controller& controller,
                         const std::vector<RunLog>& logs, const IdentifyOptions& options);
+// The result's residual times and rate RMS in the units of logs in seconds (t, rad/s), as read
+// (`seconds`: the logs had a column t); unchanged otherwise.
+IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds);
+
+namespace detail {
+// The residuals (model - data of alpha and beta at each sample, unweighted) of `log` shot in one
+// segment from `node` with the estimates `theta` (options.fit's entries other than
+// initial_state, in the table's order), and their Jacobian, row-major, in (theta, node): the Jets
+// the fit differentiates with, across the stick-slip events, for the tests to check against
+// finite differences.
+struct Shot {
+  std::vector<double> residuals;
+  std::vector<std::vector<double>> jacobian;  // [residual][theta..., alpha, alpha', beta, beta', A]
+};
+Shot ShootLog(const Model& model, const Controller& controller, const RunLog& log,
+              const IdentifyOptions& options, const std::vector<double>& theta,
+              const std::array<double, 5>& node);
+}  // namespace detail
 
 }  // namespace wip

@@ -22,12 +22,14 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 #include <fmt/format.h>
 
 #include "soft/soft_internal.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/identify.h"
+#include "wip/limits.h"
 
 namespace wip {
 namespace {
@@ -345,6 +347,29 @@ double RoughSigma(const std::vector<const std::vector<double>*>& signals) {
   return std::max(std::sqrt(sum / (6.0 * static_cast<double>(count))), 1e-9);
 }
 
+// The domain an estimate is held to (limits.h): zeta and rho in [kMinRatio, kMaxRatio], nu in
+// [0, kMaxNu], the motor factor in (0, 1e3], the gains and h0 in [-kMaxGain, kMaxGain].
+std::pair<double, double> DomainOf(FitParameter p) {
+  switch (p) {
+    case FitParameter::kZeta:
+    case FitParameter::kRho: return {limits::kMinRatio, limits::kMaxRatio};
+    case FitParameter::kNu: return {0.0, limits::kMaxNu};
+    case FitParameter::kMotorGain: return {1e-9, 1e3};
+    default: return {-limits::kMaxGain, limits::kMaxGain};
+  }
+}
+
+// Ceres reports each residual block that fails to evaluate (a trial step whose trajectory left
+// the finite numbers) as a glog warning on stderr; such steps are rejected and the fit goes on,
+// so the command's stderr keeps to its one-line errors: glog's threshold raised to ERROR.
+void QuietCeres() {
+  static const bool quiet = [] {
+    FLAGS_minloglevel = std::max(FLAGS_minloglevel, 2);
+    return true;
+  }();
+  (void)quiet;
+}
+
 // A defect's weight: `ratio` over the smallest sigma of the signals the logs have.
 double ContinuityWeight(const std::array<double, 4>& sigma, bool alpha_dot, bool beta_dot,
                         double ratio) {
@@ -371,12 +396,10 @@ void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_it
   const Layout& L = data.layout;
   problem->AddParameterBlock(theta->data(), L.theta_size());
   if (L.physical.empty()) problem->SetParameterBlockConstant(theta->data());
-  for (size_t i = 0; i < L.physical.size(); ++i) {
-    const FitParameter p = L.physical[i];
-    if (p == FitParameter::kZeta || p == FitParameter::kRho || p == FitParameter::kNu ||
-        p == FitParameter::kMotorGain) {
-      problem->SetParameterLowerBound(theta->data(), static_cast<int>(i), 1e-9);
-    }
+  for (size_t i = 0; i < L.physical.size(); ++i) {  // the model's domains (limits.h)
+    const auto [lo, hi] = DomainOf(L.physical[i]);
+    problem->SetParameterLowerBound(theta->data(), static_cast<int>(i), lo);
+    problem->SetParameterUpperBound(theta->data(), static_cast<int>(i), hi);
   }
   for (size_t li = 0; li < data.logs.size(); ++li) {
     const RunLog& log = data.logs[li].log;
@@ -406,7 +429,18 @@ void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_it
     }
   }
   ceres::Solver::Options o;
+  // Dense QR for the usual few dozen unknowns; a long replayed log's hundreds of nodes, each tied
+  // to its neighbours only, by sparse Cholesky where Ceres has a sparse library.
   o.linear_solver_type = ceres::DENSE_QR;
+  if (problem->NumParameters() > 300) {
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      o.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    }
+  }
   o.max_num_iterations = max_iterations;
   o.num_threads = threads;
   o.function_tolerance = 1e-12;
@@ -509,6 +543,7 @@ std::string StateName(int k) {
 struct Linearised {
   Eigen::MatrixXd D, C;
   Eigen::VectorXd r, c;
+  double cost = 0.0;  // Ceres's, of the penalised problem
 };
 std::optional<Linearised> Linearise(ceres::Problem* problem, const Data& data,
                                     std::vector<double>* theta, Shooting* s) {
@@ -536,6 +571,7 @@ std::optional<Linearised> Linearise(ceres::Problem* problem, const Data& data,
   long defects = 0;
   for (bool d : defect_rows) defects += d;
   Linearised l;
+  l.cost = cost;
   l.D = Eigen::MatrixXd::Zero(crs.num_rows - defects, crs.num_cols);
   l.C = Eigen::MatrixXd::Zero(defects, crs.num_cols);
   l.r.resize(crs.num_rows - defects);
@@ -570,14 +606,33 @@ std::pair<Eigen::MatrixXd, Eigen::VectorXd> NullSpace(const Linearised& l) {
 // there (the estimates are far inside them).
 void ConstrainedGaussNewton(ceres::Problem* problem, const Data& data, std::vector<double>* theta,
                             Shooting* s, int steps) {
-  for (int step = 0; step < steps; ++step) {
-    const std::optional<Linearised> l = Linearise(problem, data, theta, s);
-    if (!l) return;
+  // A step moves from the penalised optimum to the constrained one, so the penalised cost may
+  // rise; a step is kept where the residuals stay finite and the data's cost |r|^2 does not grow
+  // by more than 1% (a diverging step does); otherwise it is undone and the polish stops.
+  std::vector<double> theta_before;
+  std::vector<std::vector<Vec<double>>> nodes_before;
+  double data_cost_before = HUGE_VAL;
+  for (int step = 0; step <= steps; ++step) {
+    std::optional<Linearised> l = Linearise(problem, data, theta, s);
+    const double data_cost = l ? l->r.squaredNorm() : HUGE_VAL;
+    const bool better = l && std::isfinite(data_cost) && l->c.allFinite() &&
+                        data_cost <= 1.01 * data_cost_before;
+    if (!better) {
+      if (step > 0) {
+        *theta = theta_before;
+        s->nodes = nodes_before;
+      }
+      return;
+    }
+    if (step == steps) return;
     const auto [Z, p] = NullSpace(*l);
     const Eigen::MatrixXd DZ = l->D * Z;
     const Eigen::VectorXd y = DZ.colPivHouseholderQr().solve(-(l->r + l->D * p));
     const Eigen::VectorXd d = p + Z * y;
     if (!d.allFinite()) return;
+    theta_before = *theta;
+    nodes_before = s->nodes;
+    data_cost_before = data_cost;
     long at = 0;
     if (!data.layout.physical.empty()) {
       for (int i = 0; i < data.layout.theta_size(); ++i) (*theta)[static_cast<size_t>(i)] += d(at++);
@@ -588,7 +643,13 @@ void ConstrainedGaussNewton(ceres::Problem* problem, const Data& data, std::vect
         for (int k = 0; k < tangent; ++k) node[static_cast<size_t>(k)] += d(at++);
       }
     }
-    if (d.norm() < 1e-14 * (1.0 + Eigen::Map<const Eigen::VectorXd>(theta->data(), static_cast<long>(theta->size())).norm())) return;
+    // The estimates stay in their domains (a step outside is undone at the next evaluation).
+    for (size_t i = 0; i < data.layout.physical.size(); ++i) {
+      const auto [lo, hi] = DomainOf(data.layout.physical[i]);
+      (*theta)[i] = std::clamp((*theta)[i], lo, hi);
+    }
+    const double scale = 1.0 + Eigen::Map<const Eigen::VectorXd>(theta->data(), static_cast<long>(theta->size())).norm();
+    if (d.norm() < 1e-14 * scale) return;
   }
 }
 
@@ -621,19 +682,34 @@ void IdentifyOptions::Validate() const {
   RequireInRange("lags", lags, 1, 200, true, true);
 }
 
-IdentifyResult Identify(const Model& model, const Controller& controller,
-                        const std::vector<RunLog>& logs, const IdentifyOptions& options) {
+// The layout of a fit: what it holds fixed and what it estimates, every refusal of the options
+// against the model and the logs made here, before any work.
+Layout BuildLayout(const Model& model, const Controller& controller, const std::vector<RunLog>& logs,
+                   const IdentifyOptions& options) {
   options.Validate();
-  const auto start = std::chrono::steady_clock::now();
   if (logs.empty()) throw invalid_argument("data", "no log given: allowed one or more --data LOG.csv");
   if (model.curve() != nullptr) {
     throw invalid_argument("surface", "surface = 'curve' is not identifiable: allowed flat, incline or soft");
   }
+  for (const RunLog& log : logs) {  // a log built in code is held to what ReadRunLog checks
+    const size_t n = log.size();
+    const bool sizes = log.alpha.size() == n && log.beta.size() == n && log.line.size() == n &&
+                       (log.alpha_dot.empty() || log.alpha_dot.size() == n) &&
+                       (log.beta_dot.empty() || log.beta_dot.size() == n) &&
+                       (log.torque.empty() || log.torque.size() == n);
+    bool increasing = n >= 2;
+    for (size_t i = 1; i < n; ++i) increasing = increasing && log.time[i] > log.time[i - 1];
+    if (!sizes || !increasing) {
+      throw invalid_argument("data", fmt::format("{}: a log needs at least two samples, columns of "
+                                                 "one length and strictly increasing time",
+                                                 log.source));
+    }
+    if (!log.dimensionless) throw std::logic_error("Identify: a log not in tau (ToDimensionless)");
+  }
   const auto fits = [&](FitParameter p) {
     return std::find(options.fit.begin(), options.fit.end(), p) != options.fit.end();
   };
-  Data data;
-  Layout& L = data.layout;
+  Layout L;
   for (FitParameter p : options.fit) {
     if (p != FitParameter::kInitialState) L.physical.push_back(p);
   }
@@ -652,14 +728,19 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   if (fits(FitParameter::kNu) && !L.soft) {
     throw invalid_argument("fit", "fit names nu but surface is not 'soft': allowed nu only with --surface soft");
   }
+  if (fits(FitParameter::kRho) && options.rho_sets_torque_unit) {
+    throw invalid_argument("fit", "fit names rho, but the robot file's r and l also set the torque "
+                                  "unit U = 2 M r g of its gains and logged torques: allowed rho with "
+                                  "--model physical-l (U = 2 M l g), or without a robot file");
+  }
   const bool replay = !logs.front().torque.empty();
   for (const RunLog& log : logs) {
-    if (!log.dimensionless) throw std::logic_error("Identify: a log not in tau (ToDimensionless)");
     if (log.torque.empty() != replay) continue;  // like the first
     throw invalid_argument("data", fmt::format("{}:{}: this log {} a torque column and the first "
-                                               "does{}: allowed all logs with one or none",
+                                               "({}) {}: allowed all logs with one or none",
                                                log.source, log.line.front(),
-                                               replay ? "has no" : "has", replay ? "" : " not"));
+                                               replay ? "has no" : "has", logs.front().source,
+                                               replay ? "has" : "has none"));
   }
   L.replay = replay;
   if (replay) {
@@ -672,7 +753,38 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
     }
   }
   L.integral = !replay && (fits(FitParameter::kK3) || L.k3 != 0.0);
+  return L;
+}
+
+// The segments of a log: options.segments, or one per 50 samples (at most 32), or with a replayed
+// torque one per unit of tau (at most 256); more than a quarter of the samples is refused.
+size_t SegmentsOf(const RunLog& log, const Layout& L, const IdentifyOptions& options) {
+  const size_t n = log.size();
+  const size_t most = std::max<size_t>(1, n / 4);
+  if (options.segments > 0) {
+    if (static_cast<size_t>(options.segments) > most) {
+      throw invalid_argument("segments", fmt::format("segments = {} is out of range for {} ({} samples): "
+                                                     "allowed [1, {}], a quarter of the samples",
+                                                     options.segments, log.source, n, most));
+    }
+    return static_cast<size_t>(options.segments);
+  }
+  const double duration = log.time.back() - log.time.front();
+  const size_t wanted = L.replay ? static_cast<size_t>(std::ceil(duration)) : n / 50;
+  return std::min(std::clamp<size_t>(wanted, 1, L.replay ? 256 : 32), most);
+}
+
+IdentifyResult Identify(const Model& model, const Controller& controller,
+                        const std::vector<RunLog>& logs, const IdentifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto fits = [&](FitParameter p) {
+    return std::find(options.fit.begin(), options.fit.end(), p) != options.fit.end();
+  };
+  Data data;
+  data.layout = BuildLayout(model, controller, logs, options);
+  Layout& L = data.layout;
   data.step = options.step;
+  QuietCeres();
 
   // Unknowns against data, before any work.
   size_t residuals = 0, samples = 0;
@@ -694,9 +806,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   for (const RunLog& log : logs) {
     data.logs.push_back({log, std::vector<double>(log.size(), 1.0)});
     const size_t n = log.size();
-    size_t segments = options.segments > 0 ? static_cast<size_t>(options.segments)
-                                           : std::clamp<size_t>(n / 50, 1, 32);
-    segments = std::min(segments, std::max<size_t>(1, n / 4));
+    const size_t segments = SegmentsOf(log, L, options);
     std::vector<double> integral(n, 0.0);
     for (size_t i = 1; i < n; ++i) {
       integral[i] = integral[i - 1] + 0.5 * (log.alpha[i] + log.alpha[i - 1]) * (log.time[i] - log.time[i - 1]);
@@ -837,7 +947,8 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
       for (int k = 0; k < 2; ++k) {
         std::vector<double> x(n);
         for (size_t i = 0; i < n; ++i) x[i] = r.all[row + i][k];
-        const auto [q, p] = LjungBox(x, lags);
+        auto [q, p] = LjungBox(x, lags);
+        if (!std::isfinite(q) || !std::isfinite(p)) p = 0.0;  // non-finite residuals: not white
         ++tests;
         if (p < worst_p) {
           worst_p = p;
@@ -865,12 +976,70 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   const Values<double> v = Unpack(L, theta.data());
   Surface surface = model.surface();
   if (L.soft) surface = Soft{v.nu};
-  result.model = Model(Params(v.zeta, v.rho), model.preset(), surface);
+  try {
+    result.model = Model(Params(v.zeta, v.rho), model.preset(), surface);
+  } catch (const invalid_argument& e) {  // the estimates are held to the domains; a last guard
+    result.model = model;
+    result.converged = false;
+    result.warnings.push_back(std::string("the estimates left the model's domain: ") + e.what());
+  }
   result.controller = controller;
   result.controller.gains = {v.k1, v.k2, v.k3, v.h0};
   result.residuals = std::move(r.rows);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
+
+IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds) {
+  if (!seconds || si == nullptr) return result;
+  for (SignalRms& s : result.residual_rms) {
+    if (s.signal == "alpha_dot" || s.signal == "beta_dot") s.rms = si->RatePerSecond(s.rms);
+  }
+  for (ResidualRow& row : result.residuals) row.time = si->Seconds(row.time);
+  return result;
+}
+
+namespace detail {
+
+Shot ShootLog(const Model& model, const Controller& controller, const RunLog& log,
+              const IdentifyOptions& options, const std::vector<double>& theta,
+              const std::array<double, 5>& node) {
+  Data data;
+  data.layout = BuildLayout(model, controller, {log}, options);
+  const Layout& L = data.layout;
+  if (theta.size() != L.physical.size()) {
+    throw std::invalid_argument("ShootLog: theta has one value per fitted parameter");
+  }
+  data.step = options.step;
+  data.logs.push_back({log, std::vector<double>(log.size(), 1.0)});
+  data.sigma = {1.0, 1.0, 1.0, 1.0};
+  std::vector<double> t = theta;
+  t.resize(static_cast<size_t>(L.theta_size()), 0.0);
+  std::array<double, 5> y = node;
+  ceres::DynamicAutoDiffCostFunction<SegmentCost, kStride> cost(
+      new SegmentCost{&data, 0, 0, log.size(), false});
+  cost.AddParameterBlock(L.theta_size());
+  cost.AddParameterBlock(kFullDim);
+  const int n = static_cast<int>(log.size()) * SignalCount(log);
+  cost.SetNumResiduals(n);
+  std::vector<double> residuals(static_cast<size_t>(n));
+  std::vector<double> jt(static_cast<size_t>(n * L.theta_size())), jn(static_cast<size_t>(n * kFullDim));
+  const double* parameters[] = {t.data(), y.data()};
+  double* jacobians[] = {jt.data(), jn.data()};
+  if (!cost.Evaluate(parameters, residuals.data(), jacobians)) {
+    throw std::runtime_error("ShootLog: the trajectory left the finite numbers");
+  }
+  Shot shot;
+  shot.residuals = residuals;
+  for (int r = 0; r < n; ++r) {
+    std::vector<double> row;
+    for (size_t k = 0; k < L.physical.size(); ++k) row.push_back(jt[static_cast<size_t>(r * L.theta_size()) + k]);
+    for (int k = 0; k < kFullDim; ++k) row.push_back(jn[static_cast<size_t>(r * kFullDim + k)]);
+    shot.jacobian.push_back(row);
+  }
+  return shot;
+}
+
+}  // namespace detail
 
 }  // namespace wip

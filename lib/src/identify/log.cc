@@ -158,6 +158,25 @@ RunLog ToDimensionless(const RunLog& log, const SiUnits* si) {
   return d;
 }
 
+std::vector<RunLog> ToDimensionless(const std::vector<RunLog>& logs, const SiUnits* si) {
+  std::vector<RunLog> out;
+  for (const RunLog& log : logs) {
+    if (log.dimensionless != logs.front().dimensionless) {
+      throw invalid_argument(
+          "data", fmt::format("{}:{}: this log's time is {} and the first log's ({}) is {}: allowed "
+                              "logs of one kind", log.source, log.line.empty() ? 1 : log.line.front(),
+                              log.dimensionless ? "tau" : "t in s", logs.front().source,
+                              logs.front().dimensionless ? "tau" : "t in s"));
+    }
+    out.push_back(ToDimensionless(log, si));
+  }
+  return out;
+}
+
+void UseRobotUnits(const SiUnits& si, IdentifyOptions* options) {
+  options->rho_sets_torque_unit = TorqueScaleOf(si.preset()) == TorqueScale::kWheelRadius;
+}
+
 std::string_view ToString(FitParameter p) { return NameIn(kFitParameterNames, p); }
 std::string_view ToString(FitLoss loss) { return NameIn(kFitLossNames, loss); }
 FitLoss ParseFitLoss(std::string_view name) { return ValueIn(kFitLossNames, "loss", name); }

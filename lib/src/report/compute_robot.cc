@@ -53,6 +53,7 @@ void IdentifyRobot(const Study& study, const SiUnits& si, const Model& model, co
   }
   IdentifyOptions o;
   o.fit = ParseFitList(id.fit);
+  UseRobotUnits(si, &o);
   try {
     s->identified = Identify(model, Pd(gains.k1, gains.k2, gains.k3), logs, o);
   } catch (const invalid_argument& e) {
