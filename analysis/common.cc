@@ -81,7 +81,9 @@ CLI::Validator SeedRange(unsigned long long max) {
 }
 
 Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
-  // A robot file sets zeta = m/M and rho = r/l: a --zeta or --rho beside it is refused, not ignored.
+  if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
+  Resolved r = wip::Resolve(o, gain_case);  // the library's rules (model_choice.h); the robot file judged
+  // A robot file (judged above) sets zeta = m/M and rho = r/l: a --zeta or --rho beside it is refused, not ignored.
   for (const auto& [given, field, mass] : {std::tuple{o.zeta_given, "zeta", "pendulum_mass = zeta M"},
                                            std::tuple{o.rho_given, "rho", "wheel_radius = rho l"}}) {
     if (given && !o.params_file.empty()) {
@@ -90,8 +92,7 @@ Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
                                                 "file's {1})", field, mass));
     }
   }
-  if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
-  return wip::Resolve(o, gain_case);  // the library's rules (model_choice.h)
+  return r;
 }
 
 std::string CommandProvenance(const Resolved& r, const std::string& command) {
