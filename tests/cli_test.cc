@@ -1028,7 +1028,7 @@ TEST(CliIdentify, AnSiLogAndARobotFileGiveTheRobotsParametersWithTheirStandardDe
   fs::remove(residuals);
 }
 
-TEST(CliIdentify, FirmwareGainsAndNuComeOutInSi) {
+TEST(CliIdentify, FittedFirmwareGainsComeOutInSi) {
   // k1 and k2 fitted from the SI log: the si block gives them as Kp and Kd (6.4, 0.32).
   const fs::path robot = HandRobotFile("identify_gains.toml", "[controller]\nkp = 6.4\nkd = 0.32\n");
   const fs::path log = RobotLog(robot, "identify_gains.csv", 1e-3);
