@@ -955,11 +955,10 @@ TEST(CliSi, ZetaOrRhoBesideARobotFileIsRefusedNotIgnored) {
 // gains Kp = 6.4 N m/rad and Kd = 0.32 N m s/rad (k1 = 6.4/0.8 = 8, k2 = 0.32/(0.8 * 0.2) = 2); its
 // log is the simulator's tau 0..20 every 0.05 (401 samples) written in seconds (t = 0.2 tau) with
 // Gaussian noise of sigma 1e-3 rad on alpha and beta.
-fs::path RobotLog(const fs::path& robot, const std::string& name, double sigma, bool seconds = true) {
+fs::path RobotLog(const fs::path& robot, const std::string& name, double sigma, bool seconds = true,
+                  const std::string& run = "--alpha0 0.3 --tau 20 --dt-out 0.05 --rtol 1e-12 --atol 1e-14") {
   const fs::path sim = TempPath(name + ".sim.csv");
-  const auto r = RunCli("simulate --params " + robot.string() +
-                        " --alpha0 0.3 --tau 20 --dt-out 0.05 --rtol 1e-12 --atol 1e-14 --out " +
-                        sim.string());
+  const auto r = RunCli("simulate --params " + robot.string() + " " + run + " --out " + sim.string());
   EXPECT_EQ(r.status, 0) << r.err;
   std::istringstream in(testing::ReadFile(sim));
   const fs::path log = TempPath(name);
@@ -1042,6 +1041,24 @@ TEST(CliIdentify, FittedFirmwareGainsComeOutInSi) {
   EXPECT_NEAR(kd.at("value").get<double>(), 0.32, 4 * kd.at("std").get<double>());
   // The model block holds the estimates: k1 = Kp / U.
   EXPECT_NEAR(j.at("model").at("gains").at("k1").get<double>(), kp.at("value").get<double>() / 0.8, 1e-9);
+}
+
+// nu from an SI log on soft ground: the sticking PD run of identify_test (nu = 0.3, alpha0 = -0.2,
+// beta'0 = 1) of the hand robot, whose M g r = 0.5 * 10 * 0.08 = 0.4 N m: nu_N_m = 0.12 N m.
+TEST(CliIdentify, NuComesOutInNewtonMetres) {
+  const fs::path robot = HandRobotFile("identify_nu.toml", "[controller]\nkp = 6.4\nkd = 0.32\n");
+  const fs::path log = RobotLog(robot, "identify_nu.csv", 1e-3, true,
+                                "--surface soft --nu 0.3 --alpha0 -0.2 --beta-dot0 1 --tau 20 --dt-out 0.05");
+  const auto r = RunCli("identify --params " + robot.string() + " --surface soft --nu 0.2 --data " +
+                        log.string() + " --fit nu --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double nu = j.at("estimates").at("nu").at("value").get<double>();
+  const double std = j.at("estimates").at("nu").at("std").get<double>();
+  EXPECT_NEAR(nu, 0.3, 4 * std);
+  const auto& si = j.at("si").at("estimates").at("nu_N_m");
+  EXPECT_NEAR(si.at("value").get<double>(), 0.4 * nu, 1e-12);
+  EXPECT_NEAR(si.at("std").get<double>(), 0.4 * std, 1e-12);
 }
 
 TEST(CliIdentify, ALogInSecondsWithoutARobotFileIsRefused) {
