@@ -49,6 +49,19 @@ PidSection ComputePid(const Study& study, int threads) {
 }
 
 // Gains tuned for each objective within the study's bounds and limits (NLopt, tuning.h).
+TuneOptions StudyTuneOptions(const Study& study, TuneObjective objective,
+                             const std::array<double, 2>& k1_box) {
+  TuneOptions o;
+  o.objective = objective;
+  o.bounds = {{Parameter::kK1, k1_box[0], k1_box[1]},
+              {Parameter::kK2, study.tuning_k2[0], study.tuning_k2[1]},
+              {Parameter::kK3, study.tuning_k3[0], study.tuning_k3[1]}};
+  o.seed = study.tuning_seed;
+  o.global_evaluations = study.tuning_evaluations * 2 / 3;
+  o.local_evaluations = study.tuning_evaluations / 3;
+  return o;
+}
+
 std::optional<TuningSection> ComputeTuning(const Study& study) {
   if (!study.tuning) return std::nullopt;
   const Model m(study.params(), study.presets.front());
@@ -58,14 +71,7 @@ std::optional<TuningSection> ComputeTuning(const Study& study) {
   c.wheel_speed_limit = study.tuning_wheel_speed_limit;
   TuningSection s;
   for (TuneObjective objective : {TuneObjective::kDecay, TuneObjective::kIse}) {
-    TuneOptions o;
-    o.objective = objective;
-    o.bounds = {{Parameter::kK1, study.tuning_k1[0], study.tuning_k1[1]},
-                {Parameter::kK2, study.tuning_k2[0], study.tuning_k2[1]},
-                {Parameter::kK3, study.tuning_k3[0], study.tuning_k3[1]}};
-    o.seed = study.tuning_seed;
-    o.global_evaluations = study.tuning_evaluations * 2 / 3;
-    o.local_evaluations = study.tuning_evaluations / 3;
+    const TuneOptions o = StudyTuneOptions(study, objective, study.tuning_k1);
     s.rows.push_back({o, Tune(m, c, o)});
   }
   return s;

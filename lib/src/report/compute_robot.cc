@@ -90,14 +90,7 @@ RobotSection ComputeRobot(const Study& study, int threads) {
     s.tune_k1 = study.key_lines.count("tuning.k1_range")
                     ? study.tuning_k1
                     : std::array<double, 2>{s.k1_threshold, kRobotTuneK1Span * s.k1_threshold};
-    TuneOptions o;
-    o.objective = TuneObjective::kDecay;
-    o.bounds = {{Parameter::kK1, s.tune_k1[0], s.tune_k1[1]},
-                {Parameter::kK2, study.tuning_k2[0], study.tuning_k2[1]},
-                {Parameter::kK3, study.tuning_k3[0], study.tuning_k3[1]}};
-    o.seed = study.tuning_seed;
-    o.global_evaluations = study.tuning_evaluations * 2 / 3;
-    o.local_evaluations = study.tuning_evaluations / 3;
+    const TuneOptions o = StudyTuneOptions(study, TuneObjective::kDecay, s.tune_k1);
     s.tuned = Tune(m, Pd(s.tune_k1[0], study.tuning_k2[0], study.tuning_k3[0]), o);
     s.gains = s.tuned->gains;
     s.gains.h0 = 0.0;

@@ -83,6 +83,9 @@ SoftSection ComputeSoft(const Study& study, int threads);
 ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,
                                 int threads);
 std::optional<TuningSection> ComputeTuning(const Study& study);
+// The study's tuning (its seed, evaluations and k2, k3 boxes) for `objective`, k1 in `k1_box`.
+TuneOptions StudyTuneOptions(const Study& study, TuneObjective objective,
+                             const std::array<double, 2>& k1_box);
 ContinuationSection ComputeContinuation(const Study& study);
 ErrataSection ComputeErrata();
 RobotSection ComputeRobot(const Study& study, int threads);
