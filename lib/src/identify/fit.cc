@@ -384,10 +384,6 @@ struct Shooting {
   std::vector<std::vector<Vec<double>>> nodes;
 };
 
-struct Solved {
-  ceres::Solver::Summary summary;
-};
-
 // Builds the problem over `nodes` and solves it; theta and nodes are updated in place.
 void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_iterations,
            int threads, ceres::Solver::Summary* summary, std::unique_ptr<ceres::Problem>* kept) {
