@@ -20,6 +20,16 @@ option(WIP_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 # sanitizers: an ASan-instrumented extension cannot be imported into the distribution's python3.
 option(WIP_PYTHON "Build the wip Python module (pybind11)" ${WIP_IS_TOP_LEVEL})
 
+# ccache (Debian ccache) when installed: a rebuild of unchanged sources, a second build tree (the
+# sanitizer pass, a worktree) and CI's next run cost a cache look-up each, not a compile.
+find_program(WIP_CCACHE ccache)
+if(WIP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  # Paths under the source tree hashed relative to the build tree, and the build tree's own path
+  # left out, so that a fresh clone elsewhere (CI) finds what this one compiled.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_NOHASHDIR=1 ${WIP_CCACHE})
+endif()
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
