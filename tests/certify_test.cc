@@ -2,6 +2,7 @@
 #include "wip/certify.h"
 
 #include <cmath>
+#include <vector>
 
 #include "test_utilities/controllers.h"
 #include "test_utilities/golden.h"
@@ -9,6 +10,7 @@
 #include "test_utilities/reference.h"
 #include "wip/equilibria.h"
 #include "wip/interval.h"
+#include "wip/soft.h"
 
 namespace wip {
 namespace {
@@ -129,6 +131,178 @@ TEST(CertifyRoots, BadOptionsNameTheField) {
   EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), -1, 1, o), "min_cell", "allowed");
   EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), 1, -1), "range", "LO < HI");
   EXPECT_INVALID_ARGUMENT(CertifyRoots(TwoRoots(0, 1), -1e308, 1e308), "range", "finite width");
+}
+
+// ---- pitchforks and thresholds (issue 30 item 1) ----------------------------------------------
+
+// sin and cos of an interval are tight relative to the value: near 0, sin [x, x] is a few ulps of
+// x wide (Boost's, as cos(x - pi/2), was 6.7e-15 wide for every x), and every enclosure holds the
+// exact value (sin x = x - x^3/6 + ... to the precision that matters at these x).
+TEST(IntervalTrigonometry, SinNearZeroIsTightRelativeToTheValueAndHoldsIt) {
+  for (double x : {1e-300, 3e-12, 2.5e-5, 1e-3}) {
+    const Interval s = sin(Interval(x));
+    const double exact = x - x * x * x / 6.0 + x * x * x * x * x / 120.0;  // next term 2e-22 x
+    EXPECT_LE(s.lower(), exact) << x;
+    EXPECT_GE(s.upper(), exact) << x;
+    EXPECT_LE(boost::numeric::width(s), 1e-15 * x) << x;
+    const Interval minus = sin(Interval(-x));
+    EXPECT_EQ(minus.lower(), -s.upper());
+  }
+  // An interval over an extremum reaches it; over a zero of cos the value changes sign.
+  EXPECT_EQ(sin(Interval(1.5, 1.6)).upper(), 1.0);
+  EXPECT_EQ(cos(Interval(3.0, 3.3)).lower(), -1.0);
+  const Interval c = cos(Interval(M_PI / 2 - 1e-9, M_PI / 2 + 1e-9));
+  EXPECT_LT(c.lower(), 0.0);
+  EXPECT_GT(c.upper(), 0.0);
+  EXPECT_LE(c.upper(), 1.1e-9);
+  EXPECT_EQ(sin(Interval(-1.0, 10.0)).lower(), -1.0);
+}
+
+// f(x) = x^3 - d x: odd, roots 0 and +-sqrt(d).
+EnclosedFunction OddCubic(double d) {
+  return [d](const Enclosure& e) {
+    const Interval x = ToInterval(e);
+    return TaylorEnclosure{ToEnclosure(x * x * x - d * x), ToEnclosure(3.0 * x * x - d),
+                           ToEnclosure(6.0 * x)};
+  };
+}
+
+TEST(CertifyRoots, AnOddFunctionKeepsItsExactRootZeroBesideTwoRootsAHundredThousandthAway) {
+  CertifyOptions o;
+  o.odd = true;
+  const RootCertificate c = CertifyRoots(OddCubic(1e-10), -1.0, 1.0, o);
+  EXPECT_TRUE(c.certified());
+  ASSERT_EQ(c.roots.size(), 3u);
+  EXPECT_TRUE(c.roots[0].enclosure.contains(-1e-5));
+  EXPECT_EQ(c.roots[1].value, 0.0);
+  EXPECT_TRUE(c.roots[1].isolated);
+  EXPECT_TRUE(c.roots[2].enclosure.contains(1e-5));
+  for (const CertifiedRoot& r : c.roots) EXPECT_LT(r.enclosure.width(), 1e-15);
+}
+
+// x^3 has a triple root at 0: no enclosure proves it isolated; it is listed, not lost, inside one
+// small undecided cell, with nothing else listed.
+TEST(CertifyRoots, ATripleRootOfAnOddFunctionIsListedAndNotIsolated) {
+  CertifyOptions o;
+  o.odd = true;
+  const RootCertificate c = CertifyRoots(OddCubic(0.0), -3.0, 2.0, o);
+  EXPECT_FALSE(c.certified());
+  ASSERT_EQ(c.roots.size(), 1u);
+  EXPECT_EQ(c.roots[0].value, 0.0);
+  EXPECT_FALSE(c.roots[0].isolated);
+  ASSERT_EQ(c.undecided.size(), 1u);
+  EXPECT_TRUE(c.undecided[0].contains(0.0));
+  EXPECT_LT(c.undecided[0].width(), 1e-4);
+  EXPECT_LT(c.evaluations, 20000);
+}
+
+// The same triple root without the symmetry: bisection stops where f's enclosure hides f's change
+// (not at min_cell, depth first, until max_cells runs out), and the rest of the range is decided.
+TEST(CertifyRoots, BisectionStopsAtTheWidthWhereTheEnclosureHidesTheFunction) {
+  const EnclosedFunction f = [](const Enclosure& e) {
+    const Interval x = ToInterval(e) - 0.25;  // a triple root at 0.25, not at a cell boundary
+    return TaylorEnclosure{ToEnclosure(x * x * x + 1e-18 * (x - x)), ToEnclosure(3.0 * x * x),
+                           ToEnclosure(6.0 * x)};
+  };
+  const RootCertificate c = CertifyRoots(f, -1.0, 1.0);
+  EXPECT_FALSE(c.certified());
+  ASSERT_EQ(c.undecided.size(), 1u);
+  EXPECT_TRUE(c.undecided[0].contains(0.25));
+  EXPECT_LT(c.evaluations, 100000);
+}
+
+// A cell that could swallow the search gets only its share of max_cells: the other cells of the
+// first partition are still decided.
+TEST(CertifyRoots, OneCellCannotSwallowTheWholeBudget) {
+  const EnclosedFunction f = [](const Enclosure& e) {  // roots at every multiple of 1e-9 near 0.5
+    const Interval x = ToInterval(e);
+    return TaylorEnclosure{ToEnclosure(x - 2.0), ToEnclosure(Interval(1.0)), {0.0, 0.0}};
+  };
+  const EnclosedFunction dense = [&f](const Enclosure& e) {
+    if (e.hi < 0.4 || e.lo > 0.6) return f(e);
+    return TaylorEnclosure{{-1.0, 1.0}, {-1.0, 1.0}, {-1.0, 1.0}};  // open wherever it is asked
+  };
+  CertifyOptions o;
+  o.initial_grid = 10;
+  o.max_cells = 1000;
+  const RootCertificate c = CertifyRoots(dense, 0.0, 3.0, o);
+  ASSERT_EQ(c.roots.size(), 1u);
+  EXPECT_TRUE(c.roots[0].enclosure.contains(2.0));
+  ASSERT_FALSE(c.undecided.empty());
+  for (const Enclosure& u : c.undecided) EXPECT_TRUE(u.lo >= 0.29 && u.hi <= 0.71) << u.lo;
+}
+
+// Paper preset, zeta 10, rho 0.2, PD with k2 = 0: the flat threshold k1* = 1.1450381679389312 is
+// a pitchfork. Reference: tests/data/reference/scripts/certify/pitchfork_roots.py (mpmath at 50
+// digits on G with the library's double coefficients): at k1* and k1*(1 - 3e-10) the only root
+// near 0 is 0; at k1*(1 + 3e-10) the roots are 0 and +-3.1086864659621804007e-5.
+// The work is bounded by evaluations, not timed (the old search took 25-115 s and millions of
+// evaluations here; a bounded one takes a few thousand).
+struct NearZero {
+  std::vector<Equilibrium> roots;
+  long evaluations;
+};
+NearZero EquilibriaNearZero(const Model& m, double k1) {
+  const EquilibriaSummary s = FindEquilibria(m, Pd(k1, 0.0));
+  NearZero out{{}, s.function_evaluations};
+  for (const Equilibrium& e : s.equilibria) {
+    if (std::fabs(e.alpha) < 0.1) out.roots.push_back(e);
+  }
+  return out;
+}
+
+TEST(CertifiedEquilibria, AtTheFlatPitchforkTheUprightIsListedAndNothingThatIsNotARoot) {
+  const Model m(Params(10.0, 0.2), Preset::kPaper);
+  ASSERT_EQ(K1Threshold(m), 1.1450381679389312);
+  for (double k1 : {1.1450381679389312, 1.1450381675954198}) {
+    SCOPED_TRACE(k1);
+    const NearZero z = EquilibriaNearZero(m, k1);
+    ASSERT_EQ(z.roots.size(), 1u);
+    EXPECT_EQ(z.roots[0].alpha, 0.0);
+    EXPECT_LT(z.evaluations, 100000);
+  }
+  // At k1* itself G'(0) = 9.8e-16 is below its enclosure's width: listed, marked undecided.
+  const NearZero at = EquilibriaNearZero(m, 1.1450381679389312);
+  EXPECT_FALSE(at.roots[0].certified);
+  EXPECT_EQ(at.roots[0].type, EquilibriumType::kNonHyperbolic);
+  EXPECT_TRUE(at.roots[0].enclosure.contains(0.0));
+  EXPECT_LT(at.roots[0].enclosure.width(), 1e-4);
+  // Below it 0 is a simple root, proved.
+  EXPECT_TRUE(EquilibriaNearZero(m, 1.1450381675954198).roots[0].certified);
+}
+
+TEST(CertifiedEquilibria, JustPastTheFlatPitchforkItsThreeRootsAreCertifiedApart) {
+  const Model m(Params(10.0, 0.2), Preset::kPaper);
+  const NearZero z = EquilibriaNearZero(m, 1.1450381682824426);
+  EXPECT_LT(z.evaluations, 100000);
+  ASSERT_EQ(z.roots.size(), 3u);
+  const double branch = 3.1086864659621804007e-5;
+  EXPECT_TRUE(z.roots[0].enclosure.contains(-branch));
+  EXPECT_EQ(z.roots[1].alpha, 0.0);
+  EXPECT_TRUE(z.roots[2].enclosure.contains(branch));
+  // |G'| = 7.2e-9 there and G's double rounding is about 1e-19, so no double-precision answer is
+  // better than about 1.4e-11: the enclosures hold the reference, are 1e-9 wide at most (the three
+  // roots 3.1e-5 apart), and the polished root is within that bound.
+  for (const Equilibrium& e : z.roots) {
+    EXPECT_TRUE(e.certified);
+    EXPECT_LT(e.enclosure.width(), 1e-9);
+    EXPECT_TRUE(e.enclosure.contains(e.alpha));
+  }
+  EXPECT_NEAR(z.roots[2].alpha, branch, 1.4e-11);
+  EXPECT_NEAR(z.roots[0].alpha, -branch, 1.4e-11);
+}
+
+// Soft ground, k1 = zeta / (2 rho) = 25: the blocked wheel's g = sin a - c_a k1 a with
+// c_a k1 = 1 + 2.1e-17 (pitchfork_roots.py), whose only root is 0 (sin a < a for a > 0).
+TEST(CertifiedEquilibria, AtTheBlockedWheelThresholdTheOnlyRootIsTheUpright) {
+  const Model m(Params(10.0, 0.2), Preset::kPaper, Soft{0.1});
+  const std::vector<BlockedEquilibrium> blocked = BlockedWheelEquilibria(m, Pd(25.0, 0.5));
+  std::vector<double> near_zero;
+  for (const BlockedEquilibrium& b : blocked) {
+    if (std::fabs(b.alpha) < 0.1) near_zero.push_back(b.alpha);
+  }
+  ASSERT_EQ(near_zero.size(), 1u);
+  EXPECT_EQ(near_zero[0], 0.0);
 }
 
 // Issue 11 (a): the incline fold (golden_smooth.json inclined_PD.P.k1_saddle_node.k1 =

@@ -15,68 +15,117 @@ namespace {
 
 using boost::numeric::empty;
 using boost::numeric::intersect;
+using boost::numeric::norm;
 using boost::numeric::overlap;
+using boost::numeric::width;
 using boost::numeric::zero_in;
 
 // kOpenInNoise: open, and f at the cell's midpoint cannot be told from zero in double precision
 // (the neighbourhood of a double root): bisecting further down to min_cell would not decide it.
+// kOpenAtNoiseWidth: open, and narrower than f's own enclosure over its slope bound: f changes
+// over the cell by less than its evaluation hides, so no bisection can decide it.
 // kUnevaluable: f overflowed or gave NaN on the cell: undecided at once (bisecting would not help).
-enum class Outcome { kRootFree, kOneRoot, kOpen, kOpenInNoise, kUnevaluable };
+enum class Outcome { kRootFree, kOneRoot, kOpen, kOpenInNoise, kOpenAtNoiseWidth, kUnevaluable };
+
+// A cell of the search; `central` is [0, b] of an odd f, which holds the exact root 0.
+struct Cell {
+  Enclosure x;
+  bool central = false;
+};
 
 class Certifier {
  public:
   Certifier(const EnclosedFunction& f, const CertifyOptions& o) : f_(f), o_(o) {}
 
   RootCertificate Run(double lo, double hi) {
-    // A root exactly at an end is moved inside by starting a hair beyond it.
-    const double margin = 1e-9 * std::max(1.0, std::max(std::fabs(lo), std::fabs(hi)));
-    const double a = MayVanishAt(lo) ? lo - margin : lo;
-    const double b = MayVanishAt(hi) ? hi + margin : hi;
-    std::vector<double> points = {a};
-    const double w0 = (b - a) / o_.initial_grid;
-    for (int i = 1; i < o_.initial_grid; ++i) points.push_back(PartitionPoint(a + i * w0, w0));
-    points.push_back(b);
-    std::vector<Enclosure> stack;
-    for (size_t i = points.size() - 1; i > 0; --i) stack.push_back({points[i - 1], points[i]});
-    long examined = 0;
-    while (!stack.empty()) {
-      const Enclosure cell = stack.back();
-      stack.pop_back();
-      if (++examined > o_.max_cells) {
-        Undecided(cell);
-        continue;
-      }
-      CertifiedRoot root;
-      const Outcome outcome = Decide(cell, &root);
-      switch (outcome) {
-        case Outcome::kRootFree: ++out_.root_free_cells; break;
-        case Outcome::kOneRoot:
-          ++out_.root_cells;
-          if (root.enclosure.hi >= lo && root.enclosure.lo <= hi) out_.roots.push_back(root);
-          break;
-        case Outcome::kUnevaluable: Undecided(cell); break;
-        case Outcome::kOpen:
-        case Outcome::kOpenInNoise:
-          if (cell.width() < o_.min_cell ||
-              (outcome == Outcome::kOpenInNoise && cell.width() < o_.noise_cell)) {
-            Undecided(cell);
-            break;
-          }
-          const double m = PartitionPoint(cell.mid(), cell.width());
-          if (!(m > cell.lo && m < cell.hi)) {  // a cell of a few ulps: it cannot be split
-            Undecided(cell);
-            break;
-          }
-          stack.push_back({m, cell.hi});
-          stack.push_back({cell.lo, m});
-          break;
-      }
+    if (o_.odd && lo < 0.0 && 0.0 < hi) {
+      RunOdd(lo, hi);
+    } else {
+      // A root exactly at an end is moved inside by starting a hair beyond it.
+      Search(BeyondIfRoot(lo, -1.0, lo, hi), BeyondIfRoot(hi, 1.0, lo, hi), false);
     }
     Finish(lo, hi);
     return out_;
   }
 
  private:
+  double BeyondIfRoot(double end, double direction, double lo, double hi) {
+    const double margin = 1e-9 * std::max(1.0, std::max(std::fabs(lo), std::fabs(hi)));
+    return MayVanishAt(end) ? end + direction * margin : end;
+  }
+
+  // An odd f: [0, R] searched, 0 decided by its own rule, every other result mirrored to [-R, 0].
+  void RunOdd(double lo, double hi) {
+    const double r = std::max(-lo, hi);
+    Search(0.0, BeyondIfRoot(r, 1.0, -r, r), true);
+    const size_t roots = out_.roots.size(), undecided = out_.undecided.size();
+    for (size_t i = 0; i < roots; ++i) {
+      const CertifiedRoot& root = out_.roots[i];
+      if (root.value == 0.0) continue;  // the exact root 0, listed once
+      out_.roots.push_back({-root.value, {-root.enclosure.hi, -root.enclosure.lo}, root.isolated});
+    }
+    for (size_t i = 0; i < undecided; ++i) {
+      const Enclosure& u = out_.undecided[i];
+      if (u.lo < 0.0) continue;  // the central cell, already [-b, b]
+      out_.undecided.push_back({-u.hi, -u.lo});
+      ++out_.undecided_cells;
+    }
+  }
+
+  // The cells of [a, b] (the first one central where `odd`), each with its share of max_cells.
+  void Search(double a, double b, bool odd) {
+    std::vector<double> points = {a};
+    const double w0 = (b - a) / o_.initial_grid;
+    for (int i = 1; i < o_.initial_grid; ++i) points.push_back(PartitionPoint(a + i * w0, w0));
+    points.push_back(b);
+    const long share = std::max(1L, o_.max_cells / o_.initial_grid);
+    for (size_t i = 1; i < points.size(); ++i) {
+      Refine({{points[i - 1], points[i]}, odd && i == 1}, share);
+    }
+  }
+
+  // Depth-first bisection of one cell of the first partition within its budget.
+  void Refine(const Cell& first, long budget) {
+    std::vector<Cell> stack = {first};
+    long examined = 0;
+    while (!stack.empty()) {
+      const Cell cell = stack.back();
+      stack.pop_back();
+      if (++examined > budget || ++examined_ > o_.max_cells) {
+        Undecided(cell);
+        continue;
+      }
+      CertifiedRoot root;
+      const Outcome outcome = cell.central ? DecideCentral(cell.x) : Decide(cell.x, &root);
+      switch (outcome) {
+        case Outcome::kRootFree: ++out_.root_free_cells; break;
+        case Outcome::kOneRoot:
+          ++out_.root_cells;
+          out_.roots.push_back(cell.central ? CertifiedRoot{0.0, {0.0, 0.0}, true} : root);
+          break;
+        case Outcome::kUnevaluable:
+        case Outcome::kOpenAtNoiseWidth: Undecided(cell); break;
+        case Outcome::kOpen:
+        case Outcome::kOpenInNoise: Split(cell, outcome, &stack); break;
+      }
+    }
+  }
+
+  void Split(const Cell& cell, Outcome outcome, std::vector<Cell>* stack) {
+    const Enclosure& x = cell.x;
+    if (x.width() < o_.min_cell || (outcome == Outcome::kOpenInNoise && x.width() < o_.noise_cell)) {
+      Undecided(cell);
+      return;
+    }
+    const double m = PartitionPoint(x.mid(), x.width());
+    if (!(m > x.lo && m < x.hi)) {  // a cell of a few ulps: it cannot be split
+      Undecided(cell);
+      return;
+    }
+    stack->push_back({{m, x.hi}, false});
+    stack->push_back({{x.lo, m}, cell.central});
+  }
+
   TaylorEnclosure Eval(const Interval& x) {
     ++out_.evaluations;
     return f_(ToEnclosure(x));
@@ -100,6 +149,23 @@ class Certifier {
     return p;
   }
 
+  // The cell [0, b] of an odd f. f(0) = 0 exactly, and by the mean value theorem
+  // f(x) = f'(0) x + f''(xi) x^2 / 2 with xi in [0, x]: f(x) / x lies in f'(0) + f''(X) X / 2, and
+  // where that excludes 0 the only root of [0, b] is 0, a simple one. Where it holds 0 only because
+  // f'(0)'s own enclosure does (a pitchfork, f'(0) = 0 to rounding), no narrower cell decides.
+  Outcome DecideCentral(const Enclosure& cell) {
+    const Interval X = ToInterval(cell);
+    const TaylorEnclosure tx = Eval(X), t0 = Eval(Interval(0.0));
+    if (!Finite(tx) || !Finite(t0)) return Outcome::kUnevaluable;
+    const Interval curvature = 0.5 * ToInterval(tx.ddf) * X;
+    const Interval quotient = ToInterval(t0.df) + curvature;
+    if (!zero_in(quotient)) return Outcome::kOneRoot;
+    if (zero_in(ToInterval(t0.df)) && norm(curvature) <= width(ToInterval(t0.df))) {
+      return Outcome::kOpenAtNoiseWidth;
+    }
+    return Outcome::kOpen;
+  }
+
   Outcome Decide(const Enclosure& cell, CertifiedRoot* root) {
     const Interval X = ToInterval(cell);
     const double m = cell.mid();
@@ -111,7 +177,11 @@ class Certifier {
     if (!zero_in(value)) return Outcome::kRootFree;
     const Interval slope =
         intersect(ToInterval(tx.df), ToInterval(tm.df) + ToInterval(tx.ddf) * (X - m));
-    if (zero_in(slope)) return zero_in(ToInterval(tm.f)) ? Outcome::kOpenInNoise : Outcome::kOpen;
+    if (zero_in(slope)) {
+      // f changes over the cell by at most width |f'|: below f(m)'s own width nothing can decide.
+      if (cell.width() * norm(slope) <= width(ToInterval(tm.f))) return Outcome::kOpenAtNoiseWidth;
+      return zero_in(ToInterval(tm.f)) ? Outcome::kOpenInNoise : Outcome::kOpen;
+    }
     // f is strictly monotone on X: the Newton operator holds every root of X.
     const Interval newton = m - ToInterval(tm.f) / slope;
     if (!overlap(newton, X)) return Outcome::kRootFree;
@@ -144,6 +214,12 @@ class Certifier {
     return {boost::numeric::median(y), ToEnclosure(y)};
   }
 
+  // An undecided central cell [0, b] is [-b, b] around the exact root 0, which is listed.
+  void Undecided(const Cell& cell) {
+    if (!cell.central) return Undecided(cell.x);
+    Undecided(Enclosure{-cell.x.hi, cell.x.hi});
+    out_.roots.push_back({0.0, {0.0, 0.0}, false});
+  }
   void Undecided(const Enclosure& cell) {
     ++out_.undecided_cells;
     out_.undecided.push_back(cell);
@@ -156,7 +232,13 @@ class Certifier {
     return false;
   }
 
+  // The roots whose enclosure meets [lo, hi] (the search reached a hair beyond it), sorted.
   void Finish(double lo, double hi) {
+    out_.roots.erase(std::remove_if(out_.roots.begin(), out_.roots.end(),
+                                    [&](const CertifiedRoot& r) {
+                                      return r.enclosure.hi < lo || r.enclosure.lo > hi;
+                                    }),
+                     out_.roots.end());
     std::sort(out_.roots.begin(), out_.roots.end(),
               [](const CertifiedRoot& x, const CertifiedRoot& y) { return x.value < y.value; });
     std::sort(out_.undecided.begin(), out_.undecided.end(),
@@ -179,6 +261,7 @@ class Certifier {
   const EnclosedFunction& f_;
   const CertifyOptions& o_;
   RootCertificate out_;
+  long examined_ = 0;
 };
 
 }  // namespace
@@ -200,6 +283,18 @@ void CertifyOptions::Validate() const {
     throw invalid_argument("max_cells", fmt::format("max_cells = {} is out of range: allowed >= 1",
                                                     max_cells));
   }
+}
+
+Enclosure UndecidedCellAround(const RootCertificate& c, double x) {
+  for (const Enclosure& u : c.undecided) {
+    if (u.contains(x)) return u;
+  }
+  return {x, x};
+}
+
+bool HoldsARoot(const RootCertificate& c, const Enclosure& cell) {
+  return std::any_of(c.roots.begin(), c.roots.end(),
+                     [&](const CertifiedRoot& r) { return cell.contains(r.value); });
 }
 
 double Polish(const Enclosure& enclosure, double start,

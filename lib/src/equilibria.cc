@@ -139,8 +139,10 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
 
   Scalar G{flow, phi, &summary.function_evaluations};
   const EnclosedFunction enclosed = EnclosedStationary(flow, phi);
-  const RootCertificate proof =
-      CertifyRoots(enclosed, options.lo, options.hi, options.Certification());
+  CertifyOptions certification = options.Certification();
+  // G is odd in alpha on flat ground with h0 = 0 and no rolling resistance: N odd, f even in alpha.
+  certification.odd = flow.eps == 0.0 && flow.h0 == 0.0 && phi == 0.0;
+  const RootCertificate proof = CertifyRoots(enclosed, options.lo, options.hi, certification);
   summary.function_evaluations += proof.evaluations;
   summary.cells = proof.root_free_cells + proof.root_cells + proof.undecided_cells;
   summary.root_free_cells = proof.root_free_cells;
@@ -157,11 +159,17 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
     return std::make_pair(t.value, t.first);
   };
   for (const CertifiedRoot& r : proof.roots) {
+    if (!r.isolated) {  // alpha = 0 of an odd G, a root whose multiplicity is undecided
+      roots.push_back({0.0, UndecidedCellAround(proof, 0.0), false});
+      continue;
+    }
     roots.push_back({Polish(r.enclosure, r.value, value_and_slope), r.enclosure, true});
   }
   // An undecided cell where G may vanish at its extremum is kept as a candidate double root there:
   // flagged (tangent, not certified), never lost. Every undecided cell is in summary.undecided.
+  // A cell around an exact root already listed (a pitchfork's alpha = 0) adds no candidate.
   for (const Enclosure& u : proof.undecided) {
+    if (HoldsARoot(proof, u)) continue;
     const SecondOrder<double> ta = G(u.lo), tb = G(u.hi);
     if (!std::isfinite(ta.first) || !std::isfinite(tb.first)) continue;  // G overflows: listed only
     const double x = ExtremumOf(G, u.lo, u.hi, ta, tb);
@@ -195,7 +203,9 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   }
   summary.message = fmt::format(
       "{} equilibria in [{:.6g}, {:.6g}]: {} certified, {} undecided cell{}; {} cells, {} "
-      "evaluations", summary.equilibria.size(), options.lo, options.hi, proof.roots.size(),
+      "evaluations", summary.equilibria.size(), options.lo, options.hi,
+      std::count_if(proof.roots.begin(), proof.roots.end(),
+                    [](const CertifiedRoot& r) { return r.isolated; }),
       proof.undecided.size(), proof.undecided.size() == 1 ? "" : "s", summary.cells,
       summary.function_evaluations);
   return summary;

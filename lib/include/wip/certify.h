@@ -31,12 +31,20 @@ struct CertifyOptions {
   double min_cell = 1e-12;     // a cell narrower than this that is still open is undecided
   double noise_cell = 1e-6;    // ... and one narrower than this where f(mid) may be zero
   long max_cells = 2000000;    // cells examined at most; the rest are reported undecided
+  // f(-x) = -f(x) exactly (G on flat ground with h0 = 0; the blocked wheel with h0 = 0): 0 is an
+  // exact root, whatever the enclosures say. The search then covers [0, max(-lo, hi)] and mirrors
+  // it, and decides 0's isolation from f'(0) and f'' near 0 (a pitchfork's triple root is listed,
+  // not lost in the enclosures' width).
+  bool odd = false;
   void Validate() const;       // throws wip::invalid_argument naming the field
 };
 
 struct CertifiedRoot {
   double value = 0.0;      // the enclosure's midpoint (Polish gives the double-precision root)
   Enclosure enclosure;     // exactly one root of f lies in it
+  // false only for the exact root 0 of an odd f whose neighbourhood stayed undecided (f'(0) may
+  // vanish: a triple root at a pitchfork); that neighbourhood is in RootCertificate::undecided.
+  bool isolated = true;
 };
 
 struct RootCertificate {
@@ -51,9 +59,16 @@ struct RootCertificate {
 
 // All roots of f in [lo, hi], each proved unique in its enclosure, and the cells where no proof was
 // found. A root exactly at lo or hi is found (the search starts a hair outside the range and keeps
-// the roots whose enclosure meets it).
+// the roots whose enclosure meets it). A cell is not bisected below the width at which f's own
+// enclosure, over its slope bound, hides any change of f (it is undecided there), and each cell of
+// the first partition has its share of max_cells, so one cell cannot swallow the range.
 RootCertificate CertifyRoots(const EnclosedFunction& f, double lo, double hi,
                              const CertifyOptions& options = {});
+
+// The undecided cell of c that holds x (the neighbourhood of a non-isolated root), or [x, x].
+Enclosure UndecidedCellAround(const RootCertificate& c, double x);
+// Whether `cell` holds one of c's roots (an undecided cell around the exact root 0 of an odd f).
+bool HoldsARoot(const RootCertificate& c, const Enclosure& cell);
 
 // The double-precision root in a certified enclosure: Newton on the function's double evaluation
 // (value, slope) from `start`, kept inside the enclosure, the iterate of smallest |f| returned.

@@ -59,7 +59,9 @@ std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
     const SecondOrder<Interval> t = BlockedWheelTaylor(f, ToInterval(e));
     return TaylorEnclosure{ToEnclosure(t.value), ToEnclosure(t.first), ToEnclosure(t.second)};
   };
-  const RootCertificate proof = CertifyRoots(g, -M_PI, M_PI);
+  CertifyOptions certification;
+  certification.odd = f.h0 == 0.0;  // sin a - c_a k1 a is odd: a = 0 is an exact root
+  const RootCertificate proof = CertifyRoots(g, -M_PI, M_PI, certification);
   std::vector<BlockedEquilibrium> out;
   auto add = [&](double root, const Enclosure& enclosure, bool certified) {
     BlockedEquilibrium b;
@@ -75,8 +77,15 @@ std::vector<BlockedEquilibrium> BlockedWheelEquilibria(const Model& model,
     const SecondOrder<double> t = BlockedWheelTaylor(f, a);
     return std::make_pair(t.value, t.first);
   };
-  for (const CertifiedRoot& r : proof.roots) add(Polish(r.enclosure, r.value, point), r.enclosure, true);
+  for (const CertifiedRoot& r : proof.roots) {
+    if (!r.isolated) {  // a = 0 where g'(0) may vanish (k1 = 1/c_a): listed, not certified
+      add(0.0, UndecidedCellAround(proof, 0.0), false);
+      continue;
+    }
+    add(Polish(r.enclosure, r.value, point), r.enclosure, true);
+  }
   for (const Enclosure& u : proof.undecided) {  // a double root where g may vanish: kept, flagged
+    if (HoldsARoot(proof, u)) continue;  // the cell around a listed a = 0
     const Enclosure gm = g({u.mid(), u.mid()}).f;
     if (gm.lo <= 0.0 && 0.0 <= gm.hi) add(u.mid(), u, false);
   }
