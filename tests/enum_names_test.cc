@@ -10,6 +10,7 @@
 #include "test_utilities/matchers.h"
 #include "wip/claims.h"
 #include "wip/continuation.h"
+#include "wip/ensemble.h"
 #include "wip/classify.h"
 #include "wip/model.h"
 #include "wip/parameter.h"
@@ -31,7 +32,7 @@ void ExpectRoundTrip(const EnumName<E> (&table)[N]) {
   for (const EnumName<E>& e : table) {
     EXPECT_TRUE(names.insert(e.name).second) << "duplicate name " << e.name;
     EXPECT_EQ(ValueIn(table, "field", e.name), e.value) << e.name;
-    EXPECT_EQ(ToString(e.value), e.name);
+    EXPECT_EQ(ToString(e.value), NameIn(table, e.value));  // the first name; later ones alias it
     EXPECT_NE(NameIn(table, e.value), "?");
   }
   EXPECT_INVALID_ARGUMENT(ValueIn(table, "field", "no-such-name"), "field",
@@ -65,6 +66,16 @@ TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
   ExpectRoundTrip(kContinuationStartNames);
   ExpectRoundTrip(kSpecialKindNames);
   ExpectRoundTrip(kCurveKindNames);
+}
+
+// CLI.md names the lanes "ensemble"; the output keeps printing "simd" (issue 30, fuzz: basin).
+TEST(EnumNames, TheContractsEngineNameIsAcceptedBesideTheOnePrinted) {
+  ExpectRoundTrip(kEngineNames);
+  EXPECT_EQ(ValueIn(kEngineNames, "engine", "ensemble"), Engine::kSimd);
+  EXPECT_EQ(ValueIn(kEngineNames, "engine", "simd"), Engine::kSimd);
+  EXPECT_EQ(ToString(Engine::kSimd), "simd");
+  EXPECT_INVALID_ARGUMENT(ValueIn(kEngineNames, "engine", "gpu"), "engine",
+                          "allowed simd, scalar, ensemble");
 }
 
 TEST(EnumNames, ASurfaceIsNamedByTheKindOfItsVariantAlternative) {

@@ -191,7 +191,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     """Caught / fell / undecided on a grid of initial states (alpha, alpha') (``wip basin``):
     ``grid`` (alpha points, alpha' points) or 'NxM', ``alpha`` and ``alpha_dot`` (lo, hi) or
     'LO:HI', ``tau`` the integration time per state, ``threads`` 0 for all cores, ``engine``
-    'simd' (one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
+    'simd' or 'ensemble' (one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)

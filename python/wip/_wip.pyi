@@ -80,6 +80,7 @@ class Fate(_Enum):
 class Engine(_Enum):
     simd: Engine
     scalar: Engine
+    ensemble: Engine  # CLI.md's name, an alias of simd
     @staticmethod
     def from_name(name: str) -> Engine: ...
 

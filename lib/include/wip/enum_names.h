@@ -16,6 +16,9 @@ struct EnumName {
   std::string_view name;
 };
 
+// A table may name a value twice: the first name is the one printed, a later one an alias that
+// is accepted (ValueIn) and listed as allowed.
+
 // The name of `value` in the table ("?" for a value the table lacks, which a test rules out).
 template <typename E, std::size_t N>
 constexpr std::string_view NameIn(const EnumName<E> (&table)[N], E value) {
