@@ -40,4 +40,14 @@ TEST(Limits, ARunThatWouldExceedMemoryIsRefusedWithTheEstimate) {
 }
 
 }  // namespace
+// A window whose cells coincide (subnormal, or an ulp wide) is refused; a narrow real one is not.
+TEST(Limits, AnAxisTheGridCannotTellApartIsRefusedWithTheSmallestWidth) {
+  EXPECT_INVALID_ARGUMENT(limits::RequireAxis("alpha_dot", "alpha-dot", 1e-320, 2e-320, 200),
+                          "alpha_dot", "too narrow for 200 cells", "allowed HI - LO >= 2e-10");
+  EXPECT_INVALID_ARGUMENT(limits::RequireAxis("alpha", "alpha", 1.0, std::nextafter(1.0, 2.0), 1),
+                          "alpha", "too narrow");
+  EXPECT_INVALID_ARGUMENT(limits::RequireAxis("x", "x axis", 1.0, 1.0, 5), "x", "is empty");
+  EXPECT_NO_THROW(limits::RequireAxis("alpha", "alpha", 1e-3, 2e-3, 1000));
+}
+
 }  // namespace wip

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "test_utilities/run_cli.h"
 
@@ -131,6 +132,26 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"report_without_out", V{"report"}, "--out", {"missing"}, false},
         Refusal{"study_is_a_directory", V{"report", "--study", "/", "--out", "r"}, "--study", {"is a directory"}, false}),
     Name);
+
+// Issue 30, the second fuzz campaign: windows whose cells would coincide were accepted (exit 0).
+INSTANTIATE_TEST_SUITE_P(
+    SecondCampaign, ListedFailure,
+    ::testing::Values(
+        Refusal{"basin_subnormal_window", V{"basin", "--alpha-dot", "1e-320:2e-320"}, "--alpha-dot", {"too narrow", "HI - LO >="}},
+        Refusal{"basin_ulp_wide_window", V{"basin", "--alpha", "1:1.0000000000000002"}, "--alpha", {"too narrow"}},
+        Refusal{"map_subnormal_axis", V{"map", "--x", "k2:1e-320:2e-320:5"}, "--x", {"too narrow"}}),
+    Name);
+
+// CLI.md's engine name `ensemble` was refused (allowed simd, scalar): it is the lanes, as simd.
+TEST(ContractNames, BasinTakesTheContractsEngineNameForTheLanes) {
+  const auto named = wip::testing::RunCli("basin --grid 8x8 --tau 20 --engine ensemble --json");
+  const auto simd = wip::testing::RunCli("basin --grid 8x8 --tau 20 --engine simd --json");
+  ASSERT_EQ(named.status, 0) << named.err;
+  ASSERT_EQ(simd.status, 0) << simd.err;
+  const auto a = nlohmann::json::parse(named.out), b = nlohmann::json::parse(simd.out);
+  EXPECT_EQ(a["engine"], "simd");
+  EXPECT_EQ(a["caught_area"], b["caught_area"]);
+}
 
 INSTANTIATE_TEST_SUITE_P(
     NanPrinted, ListedFailure,

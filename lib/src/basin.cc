@@ -27,10 +27,8 @@ void BasinOptions::Validate() const {
   RequireMagnitude("alpha", alpha_hi, limits::kMaxAngle);
   RequireMagnitude("alpha_dot", alpha_dot_lo, limits::kMaxAngle);
   RequireMagnitude("alpha_dot", alpha_dot_hi, limits::kMaxAngle);
-  if (!(alpha_lo < alpha_hi)) throw invalid_argument("alpha", "alpha range is empty: allowed LO:HI with LO < HI");
-  if (!(alpha_dot_lo < alpha_dot_hi)) {
-    throw invalid_argument("alpha_dot", "alpha-dot range is empty: allowed LO:HI with LO < HI");
-  }
+  limits::RequireAxis("alpha", "alpha", alpha_lo, alpha_hi, alpha_points);
+  limits::RequireAxis("alpha_dot", "alpha-dot", alpha_dot_lo, alpha_dot_hi, alpha_dot_points);
   ValidateThreads(threads);
   fate.Validate();
 }

@@ -53,10 +53,7 @@ void MapOptions::Validate() const {
     RequireSmoothParameter(field, axis->parameter);
     RequireParameterValue(axis->parameter, field, axis->lo);
     RequireParameterValue(axis->parameter, field, axis->hi);
-    if (!(axis->lo < axis->hi)) {
-      throw invalid_argument(field, fmt::format("{} axis = {:g}:{:g} is empty: allowed LO < HI", field,
-                                                axis->lo, axis->hi));
-    }
+    limits::RequireAxis(field, fmt::format("{} axis", field), axis->lo, axis->hi, axis->points);
   }
   limits::RequireCount("x", static_cast<long>(x.points) * y.points, 4, limits::kMaxCells);
   limits::RequireMemory("x", static_cast<double>(x.points) * y.points * limits::kBytesPerRow);

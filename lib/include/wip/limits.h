@@ -33,6 +33,13 @@ void RequireCount(const std::string& field, long value, long lo, long hi);
 // half the memory available now, giving the estimate and the available memory in the message.
 void RequireMemory(const std::string& field, double bytes);
 
+// An axis of `points` cells (or points) on [lo, hi] that the grid can tell apart: lo < hi, and
+// (hi - lo) / points at least kMinAxisStep max(1, |lo|, |hi|); a subnormal or ulp-wide window whose
+// cells would coincide is refused. `name` is the axis as the message names it ("alpha", "x axis").
+inline constexpr double kMinAxisStep = 1e-12;
+void RequireAxis(const std::string& field, const std::string& name, double lo, double hi,
+                 long points);
+
 // Run length tau_end in [kMinTau, kMaxTau]; trajectory spacing dt_out either 0 (none) or at least
 // tau_end / kMaxRows, so that no run records more than kMaxRows samples.
 void RequireRunLength(const std::string& field, double tau_end);
