@@ -148,6 +148,10 @@ struct CycleOptions {
 };
 
 struct CycleSummary {
+  // The deterministic run's fate: a fall (or another early end) leaves no cycle, and the fields
+  // below that describe one keep their defaults.
+  Termination termination = Termination::kReachedEnd;
+  double tau_final = 0.0;
   bool periodic = false;
   double period = 0.0;              // between stick exits two apart
   double half_period = 0.0;
@@ -159,7 +163,7 @@ struct CycleSummary {
   struct Range {
     double lo = 0.0, hi = 0.0;
   };
-  Range alpha, alpha_dot, A, beta_dot, beta;  // over the last measured cycle
+  Range alpha, alpha_dot, A, beta_dot, beta;  // over the last measured cycle (periodic only)
   double contraction = 0.0;         // |y(entry k+2) - y(entry k)| over the last pair
   // noise
   int noise_runs = 0;

@@ -126,12 +126,15 @@ CycleSummary AnalyseCycle(const Model& model, const Controller& controller, cons
     if (static_cast<int>(exits.size()) >= 2 * o.cycles + 1 || run.termination != Termination::kReachedEnd) break;
     horizon *= 2;
   }
+  r.termination = run.termination;
+  r.tau_final = run.tau_final;
   if (!entries.empty()) r.first_stick_entry = entries.front()->tau;
   if (!exits.empty()) r.first_switch = exits.front()->tau;
   for (const Event* e : exits) r.switch_times.push_back(e->tau);
   for (const Event* e : entries) r.stick_entries.push_back(e->tau);
   const size_t k = exits.size();
-  if (k >= 3) {
+  // A run that falls (or ends early otherwise) after some stick exits has no limit cycle.
+  if (k >= 3 && run.termination == Termination::kReachedEnd) {
     r.periodic = true;
     r.period = exits[k - 1]->tau - exits[k - 3]->tau;
     r.half_period = exits[k - 1]->tau - exits[k - 2]->tau;
@@ -174,6 +177,9 @@ CycleSummary AnalyseCycle(const Model& model, const Controller& controller, cons
   r.message = r.periodic
                   ? fmt::format("stick-slip limit cycle: period {:.10g}, stick dwell {:.10g}, first "
                                 "switch {:.10g}", r.period, r.stick_dwell, r.first_switch)
+              : r.termination != Termination::kReachedEnd
+                  ? fmt::format("no cycle: the run ends at tau = {:.10g} ({})", r.tau_final,
+                                ToString(r.termination))
                   : "no periodic stick-slip cycle found";
   return r;
 }
