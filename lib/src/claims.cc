@@ -36,6 +36,31 @@ const SoftSection* SoftRuns(const StudyResults& r, Claim* c) {
   return r.soft ? &*r.soft : nullptr;
 }
 
+// The premise of a claim about what a soft-ground run does: that the run lasted. Where it ended
+// early (a fall, above all) the claim's reason says how and when, its evidence is that time, and
+// the answer is true: the caller gives the verdict the fall calls for (it refutes a claim that the
+// robot is stabilised and supports one that it is not); any other early end decides nothing.
+bool EndedEarly(const char* run, Termination end, double tau, Claim* c) {
+  if (end == Termination::kReachedEnd) return false;
+  if (end == Termination::kFell) {
+    c->reason = fmt::format("the {} run falls at $\\tau={:.4g}$", run, tau);
+    c->evidence = {{"tau_fall", "\\tau_{\\mathrm{fall}}", tau}};
+  } else {
+    std::string why(ToString(end));
+    std::replace(why.begin(), why.end(), '_', ' ');  // "motor limit"
+    c->reason = fmt::format("the {} run ends at $\\tau={:.4g}$ ({})", run, tau, why);
+    c->evidence = {{"tau_end", "\\tau_{\\mathrm{end}}", tau}};
+  }
+  return true;
+}
+
+// The PID run's fate on soft ground: the report's run where it ended early, else that of the
+// (longer) run its cycle was measured on.
+std::pair<Termination, double> PidFate(const SoftSection& s) {
+  if (s.pid.termination != Termination::kReachedEnd) return {s.pid.termination, s.pid.tau_final};
+  return {s.cycle.termination, s.cycle.tau_final};
+}
+
 // Two computed numbers agree: relative 1e-9 (every quantity compared is a root or a closed form
 // computed to near machine precision).
 bool Agree(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
@@ -241,6 +266,14 @@ Claim SoftPdSettles(const StudyResults& r) {
   const SoftSection* soft = SoftRuns(r, &c);
   if (soft == nullptr) return c;
   const SoftSummary& pd = soft->pd;
+  if (EndedEarly("PD", pd.termination, pd.tau_final, &c)) {  // a fall: alpha does not settle
+    if (pd.termination == Termination::kFell) {
+      c.verdict = ClaimVerdict::kWrong;
+      c.qualifier = "falls";
+      c.reason += ": $\\alpha$ does not settle";
+    }
+    return c;
+  }
   // beta'' on the slip branch the run ends on; 0 in stick, where the wheel is held.
   const double beta_ddot = pd.final_mode != 0 ? soft->pd_beta_ddot : 0.0;
   c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", pd.final.alpha_dot},
@@ -275,11 +308,17 @@ std::pair<double, double> FitMisfits(const std::vector<std::pair<double, double>
 
 Claim BetaIsLinear(const StudyResults& r) {
   Claim c = NewClaim("beta_linear", "$\\beta(\\tau)$ is linear for large $\\tau$ (caption)");
-  if (!r.soft || r.soft->pd_beta_window.size() < 4) {
+  const SoftSection* soft = SoftRuns(r, &c);
+  if (soft == nullptr) return c;
+  if (EndedEarly("PD", soft->pd.termination, soft->pd.tau_final, &c)) {
+    c.reason += ": no large-$\\tau$ motion to fit";
+    return c;
+  }
+  if (soft->pd_beta_window.size() < 4) {
     c.reason = "too few samples on the window";
     return c;
   }
-  const auto& window = r.soft->pd_beta_window;
+  const auto& window = soft->pd_beta_window;
   const auto [linear, quadratic] = FitMisfits(window);
   c.evidence = {{"line_misfit", "\\max|\\beta-\\text{line}|", linear},
                 {"parabola_misfit", "\\max|\\beta-\\text{parabola}|", quadratic}};
@@ -372,11 +411,22 @@ Claim BranchPointIsStationary(const StudyResults& r) {
 
 Claim SwitchingIsRounding(const StudyResults& r) {
   Claim c = NewClaim("switching_random", "switching comes from rounding errors; the period is random");
-  const CycleSummary cy = r.soft ? r.soft->cycle : CycleSummary{};
-  c.evidence = {{"period", "T", cy.period}, {"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std}};
-  if (!r.soft || cy.switch_times.empty()) {
-    c.reason = r.soft ? "the exact solution never switches" : "no run on soft ground in this study";
+  const SoftSection* soft = SoftRuns(r, &c);
+  if (soft == nullptr) return c;
+  const CycleSummary& cy = soft->cycle;
+  const auto [end, tau] = PidFate(*soft);
+  if (EndedEarly("PID", end, tau, &c)) {  // the claim explains a cycle: a run that falls has none
+    c.reason += ": no stick--slip cycle whose switching the claim explains";
     return c;
+  }
+  if (cy.switch_times.empty()) {
+    c.reason = "the exact solution never switches";
+    return c;
+  }
+  // Only what was measured: the period of a cycle found, the spread of noisy runs that switched.
+  if (cy.periodic) c.evidence.push_back({"period", "T", cy.period});
+  if (cy.noise_runs > 0 && std::isfinite(cy.switch_time_std)) {
+    c.evidence.push_back({"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std});
   }
   c.verdict = ClaimVerdict::kWrong;
   c.reason = cy.periodic ? "the exact event-driven solution switches, periodically"
@@ -384,21 +434,43 @@ Claim SwitchingIsRounding(const StudyResults& r) {
   return c;
 }
 
+// Stabilised means coming to rest at the upright. A fall is the plainest failure; a stick-slip
+// cycle that persists is one too (the wheel is never regulated: SOFT.md section 5).
 Claim PidCannotStabiliseSoft(const StudyResults& r) {
   Claim c = NewClaim("pid_soft", "the PID cannot stabilise the WIP on soft ground");
   const SoftSection* soft = SoftRuns(r, &c);
   if (soft == nullptr) return c;
   const CycleSummary& cy = soft->cycle;
-  c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
-  // Stabilised means coming to rest at the upright: the wheel still turning over the last cycle
-  // (or a cycle that never closes) means it does not.
-  const bool never_rests = cy.periodic || cy.beta_dot.hi > 1e-9;
-  c.verdict = never_rests ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
-  if (never_rests && cy.periodic) {
-    c.qualifier = fmt::format("in substance: a stick-slip cycle with |alpha| <= {:.3g}", cy.alpha.hi);
+  const auto [end, tau] = PidFate(*soft);
+  if (EndedEarly("PID", end, tau, &c)) {
+    if (end == Termination::kFell) {
+      c.verdict = ClaimVerdict::kCorrect;
+      c.qualifier = "falls";
+      c.reason += ": the PID does not hold the robot up";
+    }
+    return c;
   }
-  c.reason = never_rests ? "a stick--slip cycle persists: the robot never comes to rest"
-                         : "the motion does not settle into a cycle";
+  if (cy.periodic) {  // the cycle's ranges exist only where it has one
+    c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
+    c.verdict = ClaimVerdict::kCorrect;
+    c.qualifier = fmt::format("in substance: a stick-slip cycle with |alpha| <= {:.3g}", cy.alpha.hi);
+    c.reason = "a stick--slip cycle persists: the robot never comes to rest";
+    return c;
+  }
+  // No fall and no cycle: stabilised where the run ends at rest, stuck at the upright.
+  const State& f = soft->pid.final;
+  c.evidence = {{"final_alpha", "\\alpha(\\tau_{\\mathrm{end}})", f.alpha},
+                {"final_alpha_dot", "\\dot\\alpha(\\tau_{\\mathrm{end}})", f.alpha_dot},
+                {"final_A", "A(\\tau_{\\mathrm{end}})", f.A},
+                {"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(soft->pid.final_mode)}};
+  const bool at_rest = soft->pid.final_mode == 0 && std::fabs(f.alpha) < 1e-6 &&
+                       std::fabs(f.alpha_dot) < 1e-6 && std::fabs(f.A) < 1e-6;
+  if (at_rest) {
+    c.verdict = ClaimVerdict::kWrong;
+    c.reason = "the run comes to rest at the upright with the wheel stuck";
+  } else {
+    c.reason = "the run neither falls, nor settles into a cycle, nor comes to rest";
+  }
   return c;
 }
 
