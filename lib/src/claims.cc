@@ -175,13 +175,23 @@ Claim WheelAtRestOnIncline(const StudyResults& r) {
   return c;
 }
 
-// Inside the loop a damped trajectory is caught; just outside, the conservative one falls.
+// Inside the loop a damped trajectory is caught; just outside, the conservative one falls. The
+// claim's premises: a homoclinic loop (the incline's; the flat loop is the heteroclinic pair) and
+// k2 > 0 (without damping nothing is caught).
 Claim LoopBoundsCaughtRegion(const StudyResults& r) {
   const Study& in = r.study;
   Claim c = NewClaim("loop_bounds_caught", "the smaller homoclinic loop bounds the caught region");
   const SeparatrixSummary& sep = r.incline.paper_loop;
-  if (!sep.found()) {
-    c.reason = "no homoclinic loop at these gains";
+  std::vector<std::string> failed;
+  if (sep.kind != SeparatrixKind::kHomoclinic) {
+    failed.push_back(!sep.found() ? std::string("there is no loop at these gains")
+                                  : fmt::format("at $\\varepsilon={:g}$ the loop is the heteroclinic one "
+                                                "(flat ground), no homoclinic loop", in.eps));
+  }
+  if (!(in.k2 > 0.0)) failed.push_back("$k_2=0$: without damping nothing is caught");
+  if (!failed.empty()) {
+    c.reason = failed.size() == 1 ? failed[0] : failed[0] + "; " + failed[1];
+    c.evidence = {{"eps", "\\varepsilon", in.eps}, {"k2", "k_2", in.k2}};
     return c;
   }
   const Model m(in.params(), Preset::kPaper, Incline{in.eps});
@@ -200,14 +210,12 @@ Claim LoopBoundsCaughtRegion(const StudyResults& r) {
     s0.alpha_dot = scale * sep.alpha_dot_max;
     return Simulate(m, Gained(in.k1, k2), s0, so).termination;
   };
-  const bool inside_kept = in.k2 > 0.0 ? run(in.k2, 0.95) == Termination::kCaught
-                                        : run(0.0, 0.95) == Termination::kReachedEnd;
+  const bool inside_caught = run(in.k2, 0.95) == Termination::kCaught;
   const bool outside_falls = run(0.0, 1.05) == Termination::kFell;
-  c.verdict = inside_kept && outside_falls ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.verdict = inside_caught && outside_falls ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = fmt::format("from $0.95\\,\\dot\\alpha_{{\\max}}$ inside the trajectory is {}; from "
                          "$1.05\\,\\dot\\alpha_{{\\max}}$ outside the $k_2=0$ one {}",
-                         inside_kept ? (in.k2 > 0 ? "caught" : "bounded") : "lost",
-                         outside_falls ? "falls" : "does not fall");
+                         inside_caught ? "caught" : "lost", outside_falls ? "falls" : "does not fall");
   c.evidence = {{"area", "\\text{area}", sep.area}, {"alpha_dot_max", "\\dot\\alpha_{\\max}", sep.alpha_dot_max}};
   return c;
 }
