@@ -374,21 +374,24 @@ Claim BlockedWheelThreshold(const StudyResults& r) {
   return c;
 }
 
-// A^+ from the paper's formula nu / (2 k3 (p + q)) against the zero of the slip branch's alpha''
-// at (0, 0, A), found from the library's right-hand side (alpha'' is affine in A).
+// A^+ as the paper prints it (ERRATA.md row 45), zeta nu rho / ((2 k3 zeta + 4 k3) rho^2 +
+// 2 k3 zeta) at the gain k3 of the study's soft-ground model, against that model's own A^+: the
+// zero of the slip branch's alpha'' at (0, 0, A), from the library's right-hand side (alpha'' is
+// affine in A). The printed formula is the paper preset's; another preset has its own A^+.
 Claim BranchIntegralState(const StudyResults& r) {
   Claim c = NewClaim("a_plus", "$A^\\pm$ formula");
   const auto& g = r.study.soft_pid_gains;
   const double nu = r.study.nu_pid;
-  const InclusionCheck inclusion = r.soft ? r.soft->inclusion : InclusionCheck{};
-  c.evidence = {{"A_plus_formula", "A^+", inclusion.A_branch}};
   if (!r.soft || !(g[2] != 0.0) || !(nu > 0.0)) {
     c.reason = "needs the PID run on soft ground, $k_3\\neq0$ and $\\nu>0$";
     return c;
   }
-  const double s = r.soft->gain_scale;
-  const Model m(r.study.params(), r.soft->preset, Soft{nu});
-  const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
+  const double s = r.soft->gain_scale, k3 = g[2] * s;
+  const Params params = r.study.params();
+  const double zeta = params.zeta(), rho = params.rho();
+  const double printed = zeta * nu * rho / ((2 * k3 * zeta + 4 * k3) * rho * rho + 2 * k3 * zeta);
+  const Model m(params, r.soft->preset, Soft{nu});
+  const Controller pid = Gained(g[0] * s, g[1] * s, k3);
   auto alpha_ddot = [&](double A) {
     const double y[kReducedDim] = {0.0, 0.0, A};
     double f[kReducedDim];
@@ -397,9 +400,11 @@ Claim BranchIntegralState(const StudyResults& r) {
   };
   const double f0 = alpha_ddot(0.0), f1 = alpha_ddot(1.0);
   const double root = -f0 / (f1 - f0);
-  c.evidence.push_back({"A_plus_root", "A:\\ddot\\alpha=0", root});
-  c.reason = "the zero of the slip branch's $\\ddot\\alpha(0,0,A)$ from the right-hand side";
-  c.verdict = Agree(inclusion.A_branch, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.evidence = {{"A_plus_printed", "A^+_{\\mathrm{paper}}", printed}, {"A_plus_root", "A:\\ddot\\alpha=0", root}};
+  c.reason = fmt::format("the printed formula at $k_3={:g}$ against the zero of the slip branch's "
+                         "$\\ddot\\alpha(0,0,A)$ of \\texttt{{{}}}", k3, ToString(r.soft->preset));
+  c.verdict = Agree(printed, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  if (c.verdict == ClaimVerdict::kWrong && r.soft->preset != Preset::kPaper) c.qualifier = "for the physics";
   return c;
 }
 
