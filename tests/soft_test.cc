@@ -120,6 +120,19 @@ TEST(SoftPid, CycleAnalysisFindsTheDeterministicLimitCycle) {
   EXPECT_LT(c.contraction, 1e-10);  // super-stable: successive entries agree to round-off
 }
 
+// rho = 1.5: k1 S - zeta/2 - 1 = 1.5 (1/1.5 + 1.8) - 6 < 0 (ERRATA.md row 51) and the blocked
+// wheel needs k1 > zeta/(2 rho) = 10/3 (SOFT.md D3): the PID holds the robot neither slipping nor
+// stuck, and it falls. The summary says so and finds no cycle.
+TEST(SoftPid, ACycleAnalysisOfARunThatFallsSaysSoAndFindsNoCycle) {
+  const Model m(Params(reference::kZeta, 1.5), Preset::kPaper, wip::Soft{0.1});
+  const CycleSummary c = AnalyseCycle(m, testing::Pid(1.5, 0.2, 0.05), kPidIc1, CycleOptions{});
+  EXPECT_EQ(c.termination, Termination::kFell);
+  EXPECT_GT(c.tau_final, 0.0);
+  EXPECT_LT(c.tau_final, 1000.0);  // the first horizon: no run past the fall
+  EXPECT_FALSE(c.periodic);
+  EXPECT_NE(c.message.find("fell"), std::string::npos) << c.message;
+}
+
 TEST(SoftPid, ReferenceTrajectoryCsvIsReproduced) {
   std::ifstream in(std::string(WIP_TEST_DATA_DIR) + "/reference/ref_traj_pid_IC1.csv");
   std::string line;
