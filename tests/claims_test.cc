@@ -248,6 +248,10 @@ TEST(Claims, AtRhoOneAndAHalfTheSoftRunsFallAndTheClaimsOnThemSaySo) {
   EXPECT_EQ(c.at("blocked_wheel_threshold").verdict, "wrong");
   EXPECT_EQ(c.at("blocked_wheel_threshold").qualifier, "factor 2");
   EXPECT_NEAR(c.at("blocked_wheel_threshold").numbers.at("threshold"), 10.0 / 3.0, 1e-9);
+  // The flat upright at k2 = 0: 2 alpha'' = ((zeta + 2) - 2 k1 S) alpha, 12 - 3 * 37/15 > 0 (ERRATA
+  // row 24 linearised): a saddle, no centre for the claim to be about.
+  EXPECT_EQ(c.at("center_for_k2").verdict, "does not apply");
+  EXPECT_EQ(c.at("center_for_k2").qualifier, "");
   // Physical k1* = 12 / (2 (1 + 1.8)) = 15/7 > 1.5: the gain does not stabilise it.
   EXPECT_EQ(c.at("k1_stabilises_physical").verdict, "wrong");
   EXPECT_NEAR(c.at("k1_stabilises_physical").numbers.at("k1_threshold_physical"), 15.0 / 7.0, 1e-12);

@@ -78,10 +78,12 @@ double MaxRealPart(const std::vector<std::complex<double>>& roots) {
 }
 
 // The flat-ground equilibria of a preset under PD (k1, k2): the flat section's where it has them
-// at these gains, else searched.
+// at these gains (its damped ones, or its conservative ones for k2 = 0), else searched.
 std::vector<Equilibrium> FlatEquilibria(const StudyResults& r, Preset preset, double k1, double k2) {
   for (const FlatPreset& f : r.flat.presets) {
-    if (f.preset == preset && f.k1 == k1 && f.k2 == k2) return f.damped;
+    if (f.preset != preset || f.k1 != k1) continue;
+    if (f.k2 == k2) return f.damped;
+    if (k2 == 0.0) return f.conservative;
   }
   return FindEquilibria(Model(r.study.params(), preset), Gained(k1, k2)).equilibria;
 }
@@ -120,6 +122,17 @@ Claim UprightIsACenter(const StudyResults& r) {
   c.evidence = {{"k2", "k_2", in.k2}};
   if (!(in.k2 > 0.0)) {
     c.reason = "the study's $k_2$ is not positive";
+    return c;
+  }
+  // The premise: alpha_0 is the centre of the undamped flow (k1 above the flat threshold); where
+  // the upright is a saddle at k2 = 0 the claim is about no centre at all.
+  const auto conservative = FlatEquilibria(r, Preset::kPaper, in.k1, 0.0);
+  const Equilibrium* undamped = Upright(conservative);
+  if (undamped == nullptr || undamped->type != EquilibriumType::kCenter) {
+    std::string type(undamped ? ToString(undamped->type) : "");
+    std::replace(type.begin(), type.end(), '_', ' ');
+    c.reason = undamped ? fmt::format("at $k_2=0$ the upright is a {}, no centre", type)
+                        : std::string("no equilibrium at $\\alpha=0$ for $k_2=0$");
     return c;
   }
   const auto all = FlatEquilibria(r, Preset::kPaper, in.k1, in.k2);
