@@ -33,14 +33,15 @@ struct Claim {
   ClaimVerdict verdict = ClaimVerdict::kDoesNotApply;
   std::string qualifier;     // a computed refinement: "sign", "factor 2", "for the physics", ...
   std::string reason;        // the comparison that decided it, LaTeX text
-  std::vector<ClaimNumber> evidence;
+  std::vector<ClaimNumber> evidence;  // only numbers computed for this study, never a default
 };
 
 struct StudyResults;  // study_results.h
 
 // The claims of the paper, each from the study's parameters (results.study) and what the report's
 // sections computed: the model's thresholds, the paper's incline loop, the soft-ground runs (a
-// soft claim does not apply without results.soft), and the flat equilibria and PID conditions
+// soft claim does not apply without results.soft; a run that falls gives the verdict the fall
+// calls for, or none, and only its fall time as evidence), and the flat equilibria and PID conditions
 // where a section has them at the claim's preset and gains (else the claim computes them). A
 // renamed result is a compile error here, never a silent NaN.
 std::vector<Claim> EvaluateClaims(const StudyResults& results);
