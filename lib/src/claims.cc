@@ -36,6 +36,31 @@ const SoftSection* SoftRuns(const StudyResults& r, Claim* c) {
   return r.soft ? &*r.soft : nullptr;
 }
 
+// The premise of a claim about what a soft-ground run does: that the run lasted. Where it ended
+// early (a fall, above all) the claim's reason says how and when, its evidence is that time, and
+// the answer is true: the caller gives the verdict the fall calls for (it refutes a claim that the
+// robot is stabilised and supports one that it is not); any other early end decides nothing.
+bool EndedEarly(const char* run, Termination end, double tau, Claim* c) {
+  if (end == Termination::kReachedEnd) return false;
+  if (end == Termination::kFell) {
+    c->reason = fmt::format("the {} run falls at $\\tau={:.4g}$", run, tau);
+    c->evidence = {{"tau_fall", "\\tau_{\\mathrm{fall}}", tau}};
+  } else {
+    std::string why(ToString(end));
+    std::replace(why.begin(), why.end(), '_', ' ');  // "motor limit"
+    c->reason = fmt::format("the {} run ends at $\\tau={:.4g}$ ({})", run, tau, why);
+    c->evidence = {{"tau_end", "\\tau_{\\mathrm{end}}", tau}};
+  }
+  return true;
+}
+
+// The PID run's fate on soft ground: the report's run where it ended early, else that of the
+// (longer) run its cycle was measured on.
+std::pair<Termination, double> PidFate(const SoftSection& s) {
+  if (s.pid.termination != Termination::kReachedEnd) return {s.pid.termination, s.pid.tau_final};
+  return {s.cycle.termination, s.cycle.tau_final};
+}
+
 // Two computed numbers agree: relative 1e-9 (every quantity compared is a root or a closed form
 // computed to near machine precision).
 bool Agree(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
@@ -53,10 +78,12 @@ double MaxRealPart(const std::vector<std::complex<double>>& roots) {
 }
 
 // The flat-ground equilibria of a preset under PD (k1, k2): the flat section's where it has them
-// at these gains, else searched.
+// at these gains (its damped ones, or its conservative ones for k2 = 0), else searched.
 std::vector<Equilibrium> FlatEquilibria(const StudyResults& r, Preset preset, double k1, double k2) {
   for (const FlatPreset& f : r.flat.presets) {
-    if (f.preset == preset && f.k1 == k1 && f.k2 == k2) return f.damped;
+    if (f.preset != preset || f.k1 != k1) continue;
+    if (f.k2 == k2) return f.damped;
+    if (k2 == 0.0) return f.conservative;
   }
   return FindEquilibria(Model(r.study.params(), preset), Gained(k1, k2)).equilibria;
 }
@@ -95,6 +122,17 @@ Claim UprightIsACenter(const StudyResults& r) {
   c.evidence = {{"k2", "k_2", in.k2}};
   if (!(in.k2 > 0.0)) {
     c.reason = "the study's $k_2$ is not positive";
+    return c;
+  }
+  // The premise: alpha_0 is the centre of the undamped flow (k1 above the flat threshold); where
+  // the upright is a saddle at k2 = 0 the claim is about no centre at all.
+  const auto conservative = FlatEquilibria(r, Preset::kPaper, in.k1, 0.0);
+  const Equilibrium* undamped = Upright(conservative);
+  if (undamped == nullptr || undamped->type != EquilibriumType::kCenter) {
+    std::string type(undamped ? ToString(undamped->type) : "");
+    std::replace(type.begin(), type.end(), '_', ' ');
+    c.reason = undamped ? fmt::format("at $k_2=0$ the upright is a {}, no centre", type)
+                        : std::string("no equilibrium at $\\alpha=0$ for $k_2=0$");
     return c;
   }
   const auto all = FlatEquilibria(r, Preset::kPaper, in.k1, in.k2);
@@ -150,13 +188,23 @@ Claim WheelAtRestOnIncline(const StudyResults& r) {
   return c;
 }
 
-// Inside the loop a damped trajectory is caught; just outside, the conservative one falls.
+// Inside the loop a damped trajectory is caught; just outside, the conservative one falls. The
+// claim's premises: a homoclinic loop (the incline's; the flat loop is the heteroclinic pair) and
+// k2 > 0 (without damping nothing is caught).
 Claim LoopBoundsCaughtRegion(const StudyResults& r) {
   const Study& in = r.study;
   Claim c = NewClaim("loop_bounds_caught", "the smaller homoclinic loop bounds the caught region");
   const SeparatrixSummary& sep = r.incline.paper_loop;
-  if (!sep.found()) {
-    c.reason = "no homoclinic loop at these gains";
+  std::vector<std::string> failed;
+  if (sep.kind != SeparatrixKind::kHomoclinic) {
+    failed.push_back(!sep.found() ? std::string("there is no loop at these gains")
+                                  : fmt::format("at $\\varepsilon={:g}$ the loop is the heteroclinic one "
+                                                "(flat ground), no homoclinic loop", in.eps));
+  }
+  if (!(in.k2 > 0.0)) failed.push_back("$k_2=0$: without damping nothing is caught");
+  if (!failed.empty()) {
+    c.reason = failed.size() == 1 ? failed[0] : failed[0] + "; " + failed[1];
+    c.evidence = {{"eps", "\\varepsilon", in.eps}, {"k2", "k_2", in.k2}};
     return c;
   }
   const Model m(in.params(), Preset::kPaper, Incline{in.eps});
@@ -175,14 +223,12 @@ Claim LoopBoundsCaughtRegion(const StudyResults& r) {
     s0.alpha_dot = scale * sep.alpha_dot_max;
     return Simulate(m, Gained(in.k1, k2), s0, so).termination;
   };
-  const bool inside_kept = in.k2 > 0.0 ? run(in.k2, 0.95) == Termination::kCaught
-                                        : run(0.0, 0.95) == Termination::kReachedEnd;
+  const bool inside_caught = run(in.k2, 0.95) == Termination::kCaught;
   const bool outside_falls = run(0.0, 1.05) == Termination::kFell;
-  c.verdict = inside_kept && outside_falls ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.verdict = inside_caught && outside_falls ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
   c.reason = fmt::format("from $0.95\\,\\dot\\alpha_{{\\max}}$ inside the trajectory is {}; from "
                          "$1.05\\,\\dot\\alpha_{{\\max}}$ outside the $k_2=0$ one {}",
-                         inside_kept ? (in.k2 > 0 ? "caught" : "bounded") : "lost",
-                         outside_falls ? "falls" : "does not fall");
+                         inside_caught ? "caught" : "lost", outside_falls ? "falls" : "does not fall");
   c.evidence = {{"area", "\\text{area}", sep.area}, {"alpha_dot_max", "\\dot\\alpha_{\\max}", sep.alpha_dot_max}};
   return c;
 }
@@ -241,6 +287,14 @@ Claim SoftPdSettles(const StudyResults& r) {
   const SoftSection* soft = SoftRuns(r, &c);
   if (soft == nullptr) return c;
   const SoftSummary& pd = soft->pd;
+  if (EndedEarly("PD", pd.termination, pd.tau_final, &c)) {  // a fall: alpha does not settle
+    if (pd.termination == Termination::kFell) {
+      c.verdict = ClaimVerdict::kWrong;
+      c.qualifier = "falls";
+      c.reason += ": $\\alpha$ does not settle";
+    }
+    return c;
+  }
   // beta'' on the slip branch the run ends on; 0 in stick, where the wheel is held.
   const double beta_ddot = pd.final_mode != 0 ? soft->pd_beta_ddot : 0.0;
   c.evidence = {{"alpha_dot_final", "\\dot\\alpha(\\tau_{\\mathrm{end}})", pd.final.alpha_dot},
@@ -275,11 +329,17 @@ std::pair<double, double> FitMisfits(const std::vector<std::pair<double, double>
 
 Claim BetaIsLinear(const StudyResults& r) {
   Claim c = NewClaim("beta_linear", "$\\beta(\\tau)$ is linear for large $\\tau$ (caption)");
-  if (!r.soft || r.soft->pd_beta_window.size() < 4) {
+  const SoftSection* soft = SoftRuns(r, &c);
+  if (soft == nullptr) return c;
+  if (EndedEarly("PD", soft->pd.termination, soft->pd.tau_final, &c)) {
+    c.reason += ": no large-$\\tau$ motion to fit";
+    return c;
+  }
+  if (soft->pd_beta_window.size() < 4) {
     c.reason = "too few samples on the window";
     return c;
   }
-  const auto& window = r.soft->pd_beta_window;
+  const auto& window = soft->pd_beta_window;
   const auto [linear, quadratic] = FitMisfits(window);
   c.evidence = {{"line_misfit", "\\max|\\beta-\\text{line}|", linear},
                 {"parabola_misfit", "\\max|\\beta-\\text{parabola}|", quadratic}};
@@ -327,21 +387,24 @@ Claim BlockedWheelThreshold(const StudyResults& r) {
   return c;
 }
 
-// A^+ from the paper's formula nu / (2 k3 (p + q)) against the zero of the slip branch's alpha''
-// at (0, 0, A), found from the library's right-hand side (alpha'' is affine in A).
+// A^+ as the paper prints it (ERRATA.md row 45), zeta nu rho / ((2 k3 zeta + 4 k3) rho^2 +
+// 2 k3 zeta) at the gain k3 of the study's soft-ground model, against that model's own A^+: the
+// zero of the slip branch's alpha'' at (0, 0, A), from the library's right-hand side (alpha'' is
+// affine in A). The printed formula is the paper preset's; another preset has its own A^+.
 Claim BranchIntegralState(const StudyResults& r) {
   Claim c = NewClaim("a_plus", "$A^\\pm$ formula");
   const auto& g = r.study.soft_pid_gains;
   const double nu = r.study.nu_pid;
-  const InclusionCheck inclusion = r.soft ? r.soft->inclusion : InclusionCheck{};
-  c.evidence = {{"A_plus_formula", "A^+", inclusion.A_branch}};
   if (!r.soft || !(g[2] != 0.0) || !(nu > 0.0)) {
     c.reason = "needs the PID run on soft ground, $k_3\\neq0$ and $\\nu>0$";
     return c;
   }
-  const double s = r.soft->gain_scale;
-  const Model m(r.study.params(), r.soft->preset, Soft{nu});
-  const Controller pid = Gained(g[0] * s, g[1] * s, g[2] * s);
+  const double s = r.soft->gain_scale, k3 = g[2] * s;
+  const Params params = r.study.params();
+  const double zeta = params.zeta(), rho = params.rho();
+  const double printed = zeta * nu * rho / ((2 * k3 * zeta + 4 * k3) * rho * rho + 2 * k3 * zeta);
+  const Model m(params, r.soft->preset, Soft{nu});
+  const Controller pid = Gained(g[0] * s, g[1] * s, k3);
   auto alpha_ddot = [&](double A) {
     const double y[kReducedDim] = {0.0, 0.0, A};
     double f[kReducedDim];
@@ -350,9 +413,11 @@ Claim BranchIntegralState(const StudyResults& r) {
   };
   const double f0 = alpha_ddot(0.0), f1 = alpha_ddot(1.0);
   const double root = -f0 / (f1 - f0);
-  c.evidence.push_back({"A_plus_root", "A:\\ddot\\alpha=0", root});
-  c.reason = "the zero of the slip branch's $\\ddot\\alpha(0,0,A)$ from the right-hand side";
-  c.verdict = Agree(inclusion.A_branch, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  c.evidence = {{"A_plus_printed", "A^+_{\\mathrm{paper}}", printed}, {"A_plus_root", "A:\\ddot\\alpha=0", root}};
+  c.reason = fmt::format("the printed formula at $k_3={:g}$ against the zero of the slip branch's "
+                         "$\\ddot\\alpha(0,0,A)$ of \\texttt{{{}}}", k3, ToString(r.soft->preset));
+  c.verdict = Agree(printed, root) ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
+  if (c.verdict == ClaimVerdict::kWrong && r.soft->preset != Preset::kPaper) c.qualifier = "for the physics";
   return c;
 }
 
@@ -372,11 +437,22 @@ Claim BranchPointIsStationary(const StudyResults& r) {
 
 Claim SwitchingIsRounding(const StudyResults& r) {
   Claim c = NewClaim("switching_random", "switching comes from rounding errors; the period is random");
-  const CycleSummary cy = r.soft ? r.soft->cycle : CycleSummary{};
-  c.evidence = {{"period", "T", cy.period}, {"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std}};
-  if (!r.soft || cy.switch_times.empty()) {
-    c.reason = r.soft ? "the exact solution never switches" : "no run on soft ground in this study";
+  const SoftSection* soft = SoftRuns(r, &c);
+  if (soft == nullptr) return c;
+  const CycleSummary& cy = soft->cycle;
+  const auto [end, tau] = PidFate(*soft);
+  if (EndedEarly("PID", end, tau, &c)) {  // the claim explains a cycle: a run that falls has none
+    c.reason += ": no stick--slip cycle whose switching the claim explains";
     return c;
+  }
+  if (cy.switch_times.empty()) {
+    c.reason = "the exact solution never switches";
+    return c;
+  }
+  // Only what was measured: the period of a cycle found, the spread of noisy runs that switched.
+  if (cy.periodic) c.evidence.push_back({"period", "T", cy.period});
+  if (cy.noise_runs > 0 && std::isfinite(cy.switch_time_std)) {
+    c.evidence.push_back({"noise_switch_time_std", "\\sigma_{\\mathrm{switch}}", cy.switch_time_std});
   }
   c.verdict = ClaimVerdict::kWrong;
   c.reason = cy.periodic ? "the exact event-driven solution switches, periodically"
@@ -384,21 +460,43 @@ Claim SwitchingIsRounding(const StudyResults& r) {
   return c;
 }
 
+// Stabilised means coming to rest at the upright. A fall is the plainest failure; a stick-slip
+// cycle that persists is one too (the wheel is never regulated: SOFT.md section 5).
 Claim PidCannotStabiliseSoft(const StudyResults& r) {
   Claim c = NewClaim("pid_soft", "the PID cannot stabilise the WIP on soft ground");
   const SoftSection* soft = SoftRuns(r, &c);
   if (soft == nullptr) return c;
   const CycleSummary& cy = soft->cycle;
-  c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
-  // Stabilised means coming to rest at the upright: the wheel still turning over the last cycle
-  // (or a cycle that never closes) means it does not.
-  const bool never_rests = cy.periodic || cy.beta_dot.hi > 1e-9;
-  c.verdict = never_rests ? ClaimVerdict::kCorrect : ClaimVerdict::kWrong;
-  if (never_rests && cy.periodic) {
-    c.qualifier = fmt::format("in substance: a stick-slip cycle with |alpha| <= {:.3g}", cy.alpha.hi);
+  const auto [end, tau] = PidFate(*soft);
+  if (EndedEarly("PID", end, tau, &c)) {
+    if (end == Termination::kFell) {
+      c.verdict = ClaimVerdict::kCorrect;
+      c.qualifier = "falls";
+      c.reason += ": the PID does not hold the robot up";
+    }
+    return c;
   }
-  c.reason = never_rests ? "a stick--slip cycle persists: the robot never comes to rest"
-                         : "the motion does not settle into a cycle";
+  if (cy.periodic) {  // the cycle's ranges exist only where it has one
+    c.evidence = {{"alpha_max", "\\max|\\alpha|", cy.alpha.hi}, {"beta_dot_max", "\\max|\\dot\\beta|", cy.beta_dot.hi}};
+    c.verdict = ClaimVerdict::kCorrect;
+    c.qualifier = fmt::format("in substance: a stick-slip cycle with |alpha| <= {:.3g}", cy.alpha.hi);
+    c.reason = "a stick--slip cycle persists: the robot never comes to rest";
+    return c;
+  }
+  // No fall and no cycle: stabilised where the run ends at rest, stuck at the upright.
+  const State& f = soft->pid.final;
+  c.evidence = {{"final_alpha", "\\alpha(\\tau_{\\mathrm{end}})", f.alpha},
+                {"final_alpha_dot", "\\dot\\alpha(\\tau_{\\mathrm{end}})", f.alpha_dot},
+                {"final_A", "A(\\tau_{\\mathrm{end}})", f.A},
+                {"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(soft->pid.final_mode)}};
+  const bool at_rest = soft->pid.final_mode == 0 && std::fabs(f.alpha) < 1e-6 &&
+                       std::fabs(f.alpha_dot) < 1e-6 && std::fabs(f.A) < 1e-6;
+  if (at_rest) {
+    c.verdict = ClaimVerdict::kWrong;
+    c.reason = "the run comes to rest at the upright with the wheel stuck";
+  } else {
+    c.reason = "the run neither falls, nor settles into a cycle, nor comes to rest";
+  }
   return c;
 }
 
