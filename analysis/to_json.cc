@@ -453,15 +453,15 @@ json ToJson(const SeparatrixSummary& s) {
 }
 
 // `wip basin --json`: the fates counted, the caught fraction and area, the separatrix area, and the
-// exact basin's area with its boundary length and the grid's bound L h (null where it does not
-// apply; exact_message says why).
+// exact basin's area, its error estimate, boundary length and the grid's bound L h (null where it
+// does not apply; exact_message says why).
 json ToJson(const BasinSummary& s) {
   auto exact = [&](double v) { return s.exact ? json(v) : json(nullptr); };
   return {{"trajectories", s.fates.size()}, {"caught", s.caught}, {"fell", s.fell},
           {"undecided", s.undecided}, {"caught_fraction", s.caught_fraction},
           {"caught_area", s.caught_area}, {"separatrix_area", s.separatrix_area},
           {"exact", s.exact}, {"exact_area", exact(s.exact_area)},
-          {"boundary_length", exact(s.boundary_length)},
+          {"exact_area_error", exact(s.exact_area_error)}, {"boundary_length", exact(s.boundary_length)},
           {"grid_error_bound", exact(s.grid_error_bound)}, {"exact_message", s.exact_message},
           {"target_alpha", s.target_alpha}, {"rhs_evaluations", s.rhs_evaluations},
           {"engine", ToString(s.engine)},

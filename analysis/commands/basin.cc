@@ -71,8 +71,8 @@ int RunBasin(const BasinArgs& a) {
                 r.si->Seconds(o.fate.tau_end), r.si->RatePerSecond(s.caught_area));
   }
   if (s.exact) {
-    std::printf("  exact basin area %.6f (grid differs by %.6f; bound L h = %.6f, boundary length "
-                "L %.6f in the window)\n", s.exact_area, s.caught_area - s.exact_area,
+    std::printf("  exact basin area %s (grid differs by %.6f; bound L h = %.6f, boundary length "
+                "L %.6f in the window)\n", s.exact_area_text.c_str(), s.caught_area - s.exact_area,
                 s.grid_error_bound, s.boundary_length);
   } else {
     std::printf("  no exact basin area: %s\n", s.exact_message.c_str());

@@ -13,6 +13,7 @@
 #include "wip/invariants.h"
 #include "wip/limits.h"
 #include "wip/parallel.h"
+#include "wip/parse.h"
 #include "wip/separatrix.h"
 
 namespace wip {
@@ -85,23 +86,42 @@ bool ClipSegment(const Point& p, const Point& q, const Window& w, double* t0, do
   return *t0 <= *t1;
 }
 
+// A curve with the Green integral along it: green[j] - green[i] is 1/2 int (x dy - y dx) from
+// point i to point j along the curve.
+struct GreenCurve {
+  Polyline points;
+  std::vector<double> green;
+};
+
+// A piece of a curve inside the window and its Green integral.
+struct Arc {
+  Polyline points;
+  double green = 0.0;
+};
+
 // The pieces of a curve inside the window, each from where it enters to where it leaves; a piece
-// of zero length (the curve touching an edge) is dropped.
-std::vector<Polyline> ClipToWindow(const Polyline& curve, const Window& w) {
-  std::vector<Polyline> arcs;
-  Polyline arc;
+// of zero length (the curve touching an edge) is dropped. A segment wholly inside adds its
+// integrated Green term; one the window cuts (a crossing that has no sample of its own on the
+// edge) the chord's, good to the chord's sagitta times its length.
+std::vector<Arc> ClipToWindow(const GreenCurve& curve, const Window& w) {
+  std::vector<Arc> arcs;
+  Arc arc;
   auto close = [&] {
-    if (arc.size() >= 2 && Length(arc) > 0.0) arcs.push_back(arc);
-    arc.clear();
+    if (arc.points.size() >= 2 && Length(arc.points) > 0.0) arcs.push_back(arc);
+    arc = Arc{};
   };
-  for (size_t i = 0; i + 1 < curve.size(); ++i) {
-    const Point& p = curve[i];
-    const Point& q = curve[i + 1];
+  const Polyline& c = curve.points;
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    const Point& p = c[i];
+    const Point& q = c[i + 1];
     double t0, t1;
     if (!ClipSegment(p, q, w, &t0, &t1)) continue;
     auto at = [&](double t) { return Point{p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])}; };
-    if (arc.empty()) arc.push_back(at(t0));
-    arc.push_back(at(t1));
+    const Point a = at(t0), b = at(t1);
+    if (arc.points.empty()) arc.points.push_back(a);
+    if (b != arc.points.back()) arc.points.push_back(b);
+    arc.green += t0 == 0.0 && t1 == 1.0 ? curve.green[i + 1] - curve.green[i]
+                                        : 0.5 * (a[0] * b[1] - b[0] * a[1]);
     if (t1 < 1.0) close();
   }
   close();
@@ -182,33 +202,42 @@ Fate InwardBranchFate(const Model& m, const Controller& c, double saddle, double
   return ClassifyInitialState(m, c, saddle + sign * offset, sign * offset * lambda_u, o).fate;
 }
 
+// The manifolds' tolerance: a hundredth of the grid's (--rtol), at most 1e-10 (the area is then
+// good to about 1e-10, measured against tests/data/reference/exact_basin_area.py).
+double ManifoldRtol(const FateOptions& fate) { return std::clamp(1e-2 * fate.rtol, 1e-14, 1e-10); }
+
 // The stable manifold of a saddle as one curve through it, oriented so that the basin is on its
 // left: the unstable branch into the basin, u, points to the left of the curve's tangent t at the
-// saddle (t x u > 0): t = sign (1, lambda_s) / |.|.
+// saddle (t x u > 0): t = sign (1, lambda_s) / |.|. Sampled every 1e-3 in tau (the boundary's
+// arcs and length) and where it crosses the window's edge lines (the area's cuts).
 bool StableCurve(const Model& m, const Controller& c, double saddle, double target,
-                 const std::array<double, 2>& escape, double tau_max, Polyline* curve) {
+                 const std::array<double, 2>& escape, double tau_max, const Window& w, double rtol,
+                 GreenCurve* curve) {
   const double lambda_s = SaddleEigenvalues(m, c, saddle)[0];
   const double sign = target > saddle ? 1.0 : -1.0;
   const double norm = std::hypot(1.0, lambda_s);
   const Point t{sign / norm, sign * lambda_s / norm};
-  // rtol 1e-10 moves the area by < 1e-8; the chords between samples cut off ~ L kappa ds^2 / 12,
-  // 1e-6 at the samples' default spacing 2e-3, 3e-7 at 1e-3 (measured: quadratic in the spacing;
-  // 5e-4 costs a 10 x 10 map 3x more).
   SeparatrixOptions so;
-  so.rtol = 1e-10;
-  so.atol = 1e-12;
+  so.rtol = rtol;
+  so.atol = 1e-2 * rtol;
   so.sample_spacing = 1e-3;
+  so.sample_alpha = {w.lo[0], w.hi[0]};
+  so.sample_alpha_dot = {w.lo[1], w.hi[1]};
   const StableBranch ahead = TraceStableBranch(m, c, saddle, t, escape, tau_max, so);
   const StableBranch behind = TraceStableBranch(m, c, saddle, {-t[0], -t[1]}, escape, tau_max, so);
   if (!ahead.escaped || !behind.escaped) return false;
-  curve->assign(behind.points.rbegin(), behind.points.rend());
-  curve->insert(curve->end(), ahead.points.begin() + 1, ahead.points.end());
+  // Along the curve (behind's far end, the saddle, ahead's far end) the integral from u to v is
+  // C(v) - C(u), C the outward Green integral of the point's own branch from the saddle.
+  curve->points.assign(behind.points.rbegin(), behind.points.rend());
+  curve->green.assign(behind.green.rbegin(), behind.green.rend());
+  curve->points.insert(curve->points.end(), ahead.points.begin() + 1, ahead.points.end());
+  curve->green.insert(curve->green.end(), ahead.green.begin() + 1, ahead.green.end());
   return true;
 }
 
 // The basin inside the window from its boundary arcs (basin on their left): round each arc, then
 // from where it leaves counter-clockwise along the edge to where the next arc enters.
-bool CloseRegion(const std::vector<Polyline>& arcs, const Window& w, double* area, std::string* why) {
+bool CloseRegion(const std::vector<Arc>& arcs, const Window& w, double* area, std::string* why) {
   struct End {
     double position;
     bool leaves;
@@ -216,15 +245,16 @@ bool CloseRegion(const std::vector<Polyline>& arcs, const Window& w, double* are
   };
   std::vector<End> ends;
   *area = 0.0;
-  for (const Polyline& arc : arcs) {
+  for (const Arc& arc : arcs) {
     const double tol = 1e-9 * std::max(w.width(0), w.width(1));
-    if (EdgeDistance(arc.front(), w) > tol || EdgeDistance(arc.back(), w) > tol) {
+    const Point &front = arc.points.front(), &back = arc.points.back();
+    if (EdgeDistance(front, w) > tol || EdgeDistance(back, w) > tol) {
       *why = "a boundary arc ends inside the window";
       return false;
     }
-    ends.push_back({EdgePosition(arc.front(), w), false, arc.front()});
-    ends.push_back({EdgePosition(arc.back(), w), true, arc.back()});
-    *area += GreenIntegral(arc);
+    ends.push_back({EdgePosition(front, w), false, front});
+    ends.push_back({EdgePosition(back, w), true, back});
+    *area += arc.green;
   }
   std::sort(ends.begin(), ends.end(), [](const End& x, const End& y) { return x.position < y.position; });
   for (size_t i = 0; i < ends.size(); ++i) {
@@ -241,6 +271,40 @@ bool CloseRegion(const std::vector<Polyline>& arcs, const Window& w, double* are
     *why = fmt::format("the closed region's area {:.6g} lies outside [0, {:.6g}]", *area, w.area());
     return false;
   }
+  return true;
+}
+
+// The region bounded by the stable manifolds of s->saddles traced at rtol and the window: its
+// area, arcs and length in *s; false where it does not close (s->message says why).
+bool BoundedArea(const Model& model, const Controller& controller, const Window& w, double target,
+                 const std::array<double, 2>& escape, const FateOptions& fo, double rtol,
+                 ExactBasinSummary* s) {
+  const double tau_max = 2000.0;
+  std::vector<Arc> arcs;
+  for (double saddle : s->saddles) {
+    GreenCurve curve;
+    if (!StableCurve(model, controller, saddle, target, escape, tau_max, w, rtol, &curve)) {
+      s->message = fmt::format("a stable manifold of the saddle at alpha = {:.6g} did not leave the "
+                               "window in tau = {:g}", saddle, tau_max);
+      return false;
+    }
+    for (Arc& arc : ClipToWindow(curve, w)) arcs.push_back(std::move(arc));
+  }
+  s->arcs.clear();
+  s->length = 0.0;
+  for (const Arc& arc : arcs) {
+    s->arcs.push_back(arc.points);
+    s->length += Length(arc.points);
+  }
+  if (!arcs.empty()) return CloseRegion(arcs, w, &s->area, &s->message);
+  // The window lies inside the basin or outside it: its centre says which.
+  const Fate f = ClassifyInitialState(model, controller, 0.5 * (w.lo[0] + w.hi[0]),
+                                      0.5 * (w.lo[1] + w.hi[1]), fo).fate;
+  if (f == Fate::kUndecided) {
+    s->message = "no boundary crosses the window and its centre is undecided";
+    return false;
+  }
+  s->area = f == Fate::kCaught ? w.area() : 0.0;
   return true;
 }
 
@@ -334,32 +398,21 @@ ExactBasinSummary TracedExactBasin(const Model& model, const Controller& control
     }
     if (f == Fate::kCaught) s.saddles.push_back(saddle);
   }
-  const double tau_max = 2000.0;
-  for (double saddle : s.saddles) {
-    Polyline curve;
-    if (!StableCurve(model, controller, saddle, target, escape, tau_max, &curve)) {
-      s.message = fmt::format("a stable manifold of the saddle at alpha = {:.6g} did not leave the "
-                              "window in tau = {:g}", saddle, tau_max);
-      return s;
-    }
-    for (Polyline& arc : ClipToWindow(curve, w)) s.arcs.push_back(std::move(arc));
-  }
-  for (const Polyline& arc : s.arcs) s.length += Length(arc);
-  if (s.arcs.empty()) {  // the window lies inside the basin or outside it: its centre says which
-    const Fate f = ClassifyInitialState(model, controller, 0.5 * (w.lo[0] + w.hi[0]),
-                                        0.5 * (w.lo[1] + w.hi[1]), fo).fate;
-    if (f == Fate::kUndecided) {
-      s.message = "no boundary crosses the window and its centre is undecided";
-      return s;
-    }
-    s.area = f == Fate::kCaught ? w.area() : 0.0;
-  } else if (!CloseRegion(s.arcs, w, &s.area, &s.message)) {
+  // The area at the manifolds' tolerance, and at ten times it for the error estimate: the
+  // error falls with the tolerance, so the difference bounds the finer area's error.
+  const double rtol = ManifoldRtol(options.fate);
+  if (options.exact_error) {
+    ExactBasinSummary loose = s;
+    if (!BoundedArea(model, controller, w, target, escape, fo, 10.0 * rtol, &loose)) return loose;
+    if (!BoundedArea(model, controller, w, target, escape, fo, rtol, &s)) return s;
+    s.area_error = std::max(std::fabs(s.area - loose.area), 1e-14 * w.area());
+  } else if (!BoundedArea(model, controller, w, target, escape, fo, rtol, &s)) {
     return s;
   }
   s.closed = true;
-  s.message = fmt::format("exact basin: area {:.9g} inside the window, bounded by the stable manifolds of "
-                          "{} saddle(s), boundary length {:.6g} in the window",
-                          s.area, s.saddles.size(), s.length);
+  s.message = fmt::format("exact basin: area {} inside the window, bounded by the stable manifolds of "
+                          "{} saddle(s), boundary length {:.6g} in the window", ExactAreaText(s),
+                          s.saddles.size(), s.length);
   return s;
 }
 
@@ -378,6 +431,11 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
     e.message = fmt::format("the exact basin failed: {}", x.what());
     return e;
   }
+}
+
+std::string ExactAreaText(const ExactBasinSummary& e) {
+  return e.area_error > 0.0 ? fmt::format("{} +- {:.1g}", FormatWithError(e.area, e.area_error), e.area_error)
+                            : fmt::format("{:.6f}", e.area);
 }
 
 BasinSummary Basin(const Model& model, const Controller& controller, const BasinOptions& options,
@@ -461,6 +519,8 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
     s.exact_message = e.message;
     if (e.closed) {
       s.exact_area = e.area;
+      s.exact_area_error = e.area_error;
+      s.exact_area_text = ExactAreaText(e);
       s.boundary_length = e.length;
       s.grid_error_bound = e.length * std::hypot((options.alpha_hi - options.alpha_lo) / nx,
                                                  (options.alpha_dot_hi - options.alpha_dot_lo) / ny);

@@ -1,6 +1,7 @@
 #include "wip/parse.h"
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -79,6 +80,15 @@ std::pair<int, int> ParseGrid(const std::string& field, const std::string& text,
   }
   if (n < 1 || m < 1 || n > max_side || m > max_side) throw fail();
   return {static_cast<int>(n), static_cast<int>(m)};
+}
+
+std::string FormatWithError(double value, double error) {
+  if (!std::isfinite(value) || !std::isfinite(error) || !(error > 0.0)) return fmt::format("{}", value);
+  const int integer_digits =
+      value == 0.0 ? 1 : std::max(1, 1 + static_cast<int>(std::floor(std::log10(std::fabs(value)))));
+  const int decimals = std::clamp(static_cast<int>(std::floor(-std::log10(2.0 * error))), 0,
+                                  std::max(0, 15 - integer_digits));
+  return fmt::format("{:.{}f}", value, decimals);
 }
 
 }  // namespace wip

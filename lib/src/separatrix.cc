@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/minima.hpp>
 
+#include "integrate/adaptive.h"
 #include "roots.h"
 #include <fmt/format.h>
 
@@ -30,6 +33,8 @@ void SeparatrixOptions::Validate() const {
   RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
   RequireInRange("atol", atol, 1e-300, 1.0, true, true);
   RequirePositive("sample_spacing", sample_spacing);
+  for (double v : sample_alpha) RequireFinite("sample_alpha", v);
+  for (double v : sample_alpha_dot) RequireFinite("sample_alpha_dot", v);
 }
 
 namespace {
@@ -115,41 +120,142 @@ double LevelSetSpeed(const Model& model, const Gains& gains, double level, doubl
   return w < 0 ? -1.0 : std::sqrt(w);
 }
 
+namespace {
+
+// The reduced PD flow backward in time with the Green integral as a third state. x(tau) =
+// alpha(-tau) solves the reduced equation with k2 -> -k2, because the equation is even in alpha'
+// but for the k2 alpha' of h (ERRATA.md 2.3); its x' = -alpha'. In the original plane the point
+// is (x, -x'), and G = 1/2 int (alpha dalpha' - alpha' dalpha) outward along the branch has
+// G' = -1/2 (x x'' - x'^2): the integrand of the area, integrated with the state by the same
+// steps and tolerances, so that the area is as accurate as the curve.
+using GreenState = std::array<double, 3>;
+struct GreenSystem {
+  Flow flow;  // of the reversed controller
+  WIP_ALWAYS_INLINE void operator()(const GreenState& y, GreenState& dydt, double /*tau*/) const {
+    dydt[0] = y[1];
+    dydt[1] = ReducedAlphaDdot(flow, y[0], y[1], 0.0);
+    dydt[2] = -0.5 * (y[0] * dydt[1] - y[1] * y[1]);
+  }
+};
+
+// A line x[index] = value that a branch gets a sample on, and whether the branch stops there
+// (direction: +1 rising through it, -1 falling, 0 either).
+struct Line {
+  int index;
+  double value;
+  int direction;
+  bool stop;
+};
+
+// The branch's samples: every spacing in tau (at most kMaxSamples of them, the spacing doubled as
+// often as needed) and one on each line it crosses, at the crossing located on the interpolant.
+class BranchSampler {
+ public:
+  BranchSampler(double spacing, std::vector<Line> lines, StableBranch* b)
+      : spacing_(spacing), lines_(std::move(lines)), b_(b) {}
+
+  // Samples from the saddle: the saddle and the start are no regular samples.
+  void Add(const std::array<double, 2>& point, double green) { Add({point[0], -point[1], green}, -1); }
+
+  template <typename Interpolate>
+  bool AfterStep(double t0, const GreenState& x0, double t1, const GreenState& x1,
+                 Interpolate&& interpolate) {
+    std::vector<std::pair<double, GreenState>> found;  // crossings in this step, by time
+    double t_stop = t1;
+    for (const Line& l : lines_) {
+      const double g0 = x0[l.index] - l.value, g1 = x1[l.index] - l.value;
+      const bool up = g0 < 0.0 && g1 >= 0.0, down = g0 > 0.0 && g1 <= 0.0;
+      if (!(l.direction >= 0 && up) && !(l.direction <= 0 && down)) continue;
+      const double t = detail::LocateEvent<GreenState>(
+          [&l](const GreenState& y) { return y[l.index] - l.value; }, t0, t1, g0, g1, interpolate);
+      GreenState y;
+      interpolate(t, y);
+      y[l.index] = l.value;  // on the line exactly: a window's clipping then cuts at this sample
+      if (l.stop && t <= t_stop) {
+        t_stop = t;
+        b_->escaped = true;
+      }
+      found.push_back({t, y});
+    }
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
+    auto next = found.begin();
+    for (double t = next_ * spacing_; t <= t_stop; t = ++next_ * spacing_) {
+      for (; next != found.end() && next->first < t; ++next) Add(next->second, -1);
+      GreenState y;
+      interpolate(t, y);
+      Add(y, next_);
+    }
+    for (; next != found.end() && next->first <= t_stop; ++next) Add(next->second, -1);
+    b_->tau = t_stop;
+    return b_->escaped;
+  }
+
+ private:
+  static constexpr long kMaxSamples = 200000;
+  // index: the regular sample's multiple of the spacing, -1 for the others.
+  void Add(const GreenState& y, long index) {
+    b_->points.push_back({y[0], -y[1]});
+    b_->green.push_back(y[2]);
+    index_.push_back(index);
+    if (index >= 0 && ++count_ > kMaxSamples) Thin();
+  }
+  // Drops the regular samples at odd multiples of the spacing and doubles it (right after the
+  // regular sample next_ was added: the next one is then next_ / 2 + 1 of the new spacing).
+  void Thin() {
+    size_t kept = 0;
+    count_ = 0;
+    for (size_t i = 0; i < index_.size(); ++i) {
+      const long k = index_[i];
+      if (k >= 0 && k % 2 != 0) continue;
+      b_->points[kept] = b_->points[i];
+      b_->green[kept] = b_->green[i];
+      index_[kept++] = k < 0 ? -1 : k / 2;
+      if (k >= 0) ++count_;
+    }
+    b_->points.resize(kept);
+    b_->green.resize(kept);
+    index_.resize(kept);
+    spacing_ *= 2.0;
+    next_ /= 2;
+  }
+  double spacing_;
+  std::vector<Line> lines_;
+  StableBranch* b_;
+  long next_ = 1;  // the next regular sample is at next_ * spacing_
+  long count_ = 0;
+  std::vector<long> index_;
+};
+
+}  // namespace
+
 StableBranch TraceStableBranch(const Model& model, const Controller& controller, double saddle,
                                const std::array<double, 2>& direction,
                                const std::array<double, 2>& escape, double tau_max,
                                const SeparatrixOptions& o) {
   o.Validate();
-  // Backward in time: x(tau) = alpha(-tau) solves the reduced equation with k2 -> -k2, because the
-  // equation is even in alpha' but for the k2 alpha' of h (ERRATA.md 2.3); its x' = -alpha'.
   Controller reversed = controller;
   reversed.gains.k2 = -controller.gains.k2;
-  reversed.wheel_speed_limit.reset();
-  State start;
-  start.alpha = saddle + o.manifold_offset * direction[0];
-  start.alpha_dot = -o.manifold_offset * direction[1];
-  SimulateOptions so;
-  so.method = Method::kDopri5;  // dense output: the samples cost no extra steps
-  so.equations = Equations::kReduced;
-  so.rtol = o.rtol;
-  so.atol = o.atol;
-  so.detect_fall = false;  // the escape interval's ends stop it instead
-  so.thresholds = {{kAlpha, escape[0], -1, true}, {kAlpha, escape[1], +1, true}};
-  so.tau_end = tau_max;
-  so.target_alpha = saddle;
-  so.caught_radius = 1e-300;
-  // Traced once for the escape time, then sampled on a grid that ends there (bounded memory).
-  const SimulateSummary first = Simulate(model, reversed, start, so);
+  const GreenSystem system{Flow::Of(model, reversed)};
+  // From the saddle to the start, the chord: its Green term 1/2 (alpha_s b0 - a0 0) is the arc's
+  // to O(offset^3).
+  const double b0 = o.manifold_offset * direction[1];
+  GreenState x{saddle + o.manifold_offset * direction[0], -b0, 0.5 * saddle * b0};
   StableBranch b;
-  b.escaped = first.termination == Termination::kThreshold;
-  b.tau = first.tau_final;
-  so.tau_end = std::max(first.tau_final, 1e-3);
-  // At most 2e5 samples (a long trace on a side without a saddle is sampled more coarsely).
-  so.dt_out = std::max(std::min(o.sample_spacing, so.tau_end / 4), so.tau_end / 2e5);
-  const SimulateSummary traced = Simulate(model, reversed, start, so);
-  b.points.push_back({saddle, 0.0});
-  for (const Sample& p : traced.trajectory) b.points.push_back({p.state.alpha, -p.state.alpha_dot});
-  b.points.push_back({traced.final.alpha, -traced.final.alpha_dot});
+  std::vector<Line> lines{{0, escape[0], -1, true}, {0, escape[1], +1, true}};
+  for (double v : o.sample_alpha) lines.push_back({0, v, 0, false});
+  for (double v : o.sample_alpha_dot) lines.push_back({1, -v, 0, false});  // x' = -alpha'
+  BranchSampler sampler(o.sample_spacing, std::move(lines), &b);
+  sampler.Add({saddle, 0.0}, 0.0);
+  sampler.Add({x[0], b0}, x[2]);
+  detail::Dopri5<GreenState> stepper(o.atol, o.rtol);
+  detail::StepState st;
+  st.dt = 1e-3;
+  st.max_steps = 50'000'000;
+  double t = 0.0;
+  detail::Integrate(stepper, system, t, x, tau_max, st,
+                    [&sampler](double t0, const GreenState& x0, double t1, const GreenState& x1,
+                               auto&& interpolate) { return sampler.AfterStep(t0, x0, t1, x1, interpolate); });
+  if (!b.escaped) b.tau = t;
   return b;
 }
 

@@ -125,6 +125,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
             BasinOptions bo = o.basin;
             bo.threads = 1;  // the map is already parallel
             bo.exact = false;
+            bo.exact_error = false;  // the area alone: its error estimate would trace it twice
             // The exact basin where it applies (PD, k2 > 0, straight rigid ground), else the grid.
             const ExactBasinSummary e = ExactBasin(m, c, bo);
             if (e.closed) {

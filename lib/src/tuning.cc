@@ -143,7 +143,9 @@ std::array<double, 2> Basin(const Model& m, const Controller& c, const TuneOptio
   const Linearization l = Linearize(m, c);
   const double constraint = l.found ? l.spectral_abscissa + o.hurwitz_margin : kInfeasible;
   if (!c.is_pid() && c.gains.k2 > 0.0) {
-    const ExactBasinSummary e = ExactBasin(m, c, BasinOptions{});
+    BasinOptions bo;
+    bo.exact_error = false;  // the area alone: its error estimate would trace it twice
+    const ExactBasinSummary e = ExactBasin(m, c, bo);
     if (e.closed) return {-e.area, constraint};
   }
   if (c.is_pid() && c.gains.k2 > 0.0 && m.is_straight()) {

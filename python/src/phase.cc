@@ -187,6 +187,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   // The exact basin (NaN, the CLI's null, where it does not apply; exact_message says why).
   d["exact"] = s.exact;
   d["exact_area"] = s.exact ? s.exact_area : NAN;
+  d["exact_area_error"] = s.exact ? s.exact_area_error : NAN;
   d["boundary_length"] = s.exact ? s.boundary_length : NAN;
   d["grid_error_bound"] = s.exact ? s.grid_error_bound : NAN;
   d["exact_message"] = s.exact_message;

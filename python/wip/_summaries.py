@@ -92,6 +92,7 @@ class BasinSummary(Record):
     separatrix_area: float
     exact: bool               # the exact basin (stable manifolds, Green's theorem) applies
     exact_area: float         # NaN where it does not (exact_message says why)
+    exact_area_error: float   # estimate of |exact_area - the true area| (manifolds at two tolerances)
     boundary_length: float    # L inside the window; NaN where not exact
     grid_error_bound: float   # L h, h the cell diagonal: bounds |caught_area - exact_area|
     exact_message: str

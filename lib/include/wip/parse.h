@@ -20,4 +20,10 @@ std::pair<int, int> ParseGrid(const std::string& field, const std::string& text,
 // Splits at every `separator` (empty pieces kept).
 std::vector<std::string> SplitAt(const std::string& text, char separator);
 
+// The value to the decimals its error leaves correct: the most decimals d (at most 15 significant
+// digits) with error <= half a unit of the last, 10^-d / 2, the value rounded there (2.10567112
+// for 2.105671124 with error 3e-9). A non-finite or non-positive error gives the shortest
+// round-trip form.
+std::string FormatWithError(double value, double error);
+
 }  // namespace wip

@@ -45,6 +45,9 @@ struct SeparatrixOptions {
   double rtol = 1e-12;
   double atol = 1e-14;
   double sample_spacing = 2e-3;  // spacing in tau of the traced manifold samples
+  // Lines alpha = value and alpha' = value on which a traced stable branch gets a sample of its
+  // own where it crosses them (a window's edges: the area inside is then cut at a sample).
+  std::vector<double> sample_alpha, sample_alpha_dot;
   void Validate() const;
 };
 
@@ -74,10 +77,16 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains,
                                   const SeparatrixOptions& options = {});
 
 // A branch of the stable manifold of a saddle (alpha_s, 0) of the damped PD flow (k3 = 0), traced
-// backward in time from alpha_s + offset * direction (direction: a unit stable eigenvector, either
-// sign) until alpha leaves the interval (escape[0], escape[1]) or tau_max has passed.
+// backward in time (Dormand-Prince 5(4) at options.rtol, atol) from alpha_s + offset * direction
+// (direction: a unit stable eigenvector, either sign) until alpha leaves the interval
+// (escape[0], escape[1]) or tau_max has passed. Sampled every sample_spacing in tau (coarser
+// where that would pass 2e5 samples) and on every crossing of the sample lines.
 struct StableBranch {
   std::vector<std::array<double, 2>> points;  // (alpha, alpha') from the saddle outward
+  // At each point, G = 1/2 int (alpha dalpha' - alpha' dalpha) along the branch from the saddle:
+  // the chord to the start, then integrated with the state (the area's Green integral, as
+  // accurate as the curve; the chords between the samples are not used).
+  std::vector<double> green;
   bool escaped = false;                       // alpha left the escape interval
   double tau = 0.0;                           // the backward time traced
 };
