@@ -1,6 +1,8 @@
 #include "wip/basin.h"
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
@@ -142,6 +144,57 @@ TEST(ExactBasin, GridsOf100To1000CellsAgreeWithTheExactAreaWithinLTimesH) {
   }
 }
 
+struct ExactCase {
+  const char* name;
+  Model model;
+  Controller controller;
+  std::array<double, 4> window;  // alpha lo, hi, alpha' lo, hi
+  double reference;
+};
+
+std::vector<ExactCase> ExactCases() {
+  return {{"W1", Model(kParams, Preset::kPaper), Pd(1.5, 0.05), {-1.5, 1.5, -1.5, 1.5},
+           reference::kExactAreaW1},
+          {"k1 2.5, k2 0.3", Model(kParams, Preset::kPaper), Pd(2.5, 0.3), {-1.5, 1.5, -1.5, 1.5},
+           reference::kExactAreaK1_2p5K2_0p3},
+          {"incline 0.2", Model(kParams, Preset::kPaper, Incline{0.2}), Pd(1.5, 0.05),
+           {-1.5, 1.5, -1.5, 1.5}, reference::kExactAreaIncline0p2},
+          {"physical-l", Model(kParams, Preset::kPhysicalL), Pd(1.5, 0.1), {-1.2, 1.4, -2.0, 1.0},
+           reference::kExactAreaPhysicalLAsym}};
+}
+
+BasinOptions CaseWindow(const ExactCase& c, double rtol) {
+  BasinOptions o = W1Grid(10);
+  o.alpha_lo = c.window[0];
+  o.alpha_hi = c.window[1];
+  o.alpha_dot_lo = c.window[2];
+  o.alpha_dot_hi = c.window[3];
+  o.fate.rtol = rtol;
+  return o;
+}
+
+TEST(ExactBasin, AreaAgreesWithTheIndependentReferenceTo1e9AndItsErrorEstimateBoundsTheError) {
+  // Issue 30: the chords' shoelace was off by 2e-7 to 7e-7 on these four; the Green integral
+  // carried with the manifolds is within 1e-10 at the default rtol 1e-8 (manifolds at 1e-10).
+  for (const ExactCase& c : ExactCases()) {
+    const ExactBasinSummary e = ExactBasin(c.model, c.controller, CaseWindow(c, 1e-8));
+    ASSERT_TRUE(e.closed) << c.name << ": " << e.message;
+    EXPECT_NEAR(e.area, c.reference, 1e-9) << c.name;
+    EXPECT_GE(e.area_error, std::fabs(e.area - c.reference)) << c.name;
+    EXPECT_LT(e.area_error, 1e-8) << c.name;
+  }
+}
+
+TEST(ExactBasin, AreaTightensWithTheGridsRtol) {
+  // --rtol 1e-10 traces the manifolds at 1e-12: the area is within 1e-11 (measured <= 1.4e-12).
+  for (const ExactCase& c : ExactCases()) {
+    const ExactBasinSummary e = ExactBasin(c.model, c.controller, CaseWindow(c, 1e-10));
+    ASSERT_TRUE(e.closed) << c.name << ": " << e.message;
+    EXPECT_NEAR(e.area, c.reference, 1e-11) << c.name;
+    EXPECT_GE(e.area_error, std::fabs(e.area - c.reference)) << c.name;
+  }
+}
+
 TEST(ExactBasin, ContainsTheSeparatrixRegionAndLiesInTheWindow) {
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
@@ -166,8 +219,9 @@ TEST(ExactBasin, OnFlatGroundTheHalvesAlphaBelowAndAboveZeroAreEqual) {
   const ExactBasinSummary right = ExactBasin(m, c, o);
   ASSERT_TRUE(whole.closed && left.closed && right.closed)
       << whole.message << " / " << left.message << " / " << right.message;
-  EXPECT_NEAR(left.area, right.area, 1e-6);
-  EXPECT_NEAR(left.area + right.area, whole.area, 1e-6);
+  EXPECT_NEAR(left.area, right.area, 1e-9);
+  EXPECT_NEAR(left.area + right.area, whole.area, 1e-9);
+  EXPECT_NEAR(whole.area, reference::kExactAreaW1, 1e-9);
 }
 
 TEST(ExactBasin, OnAnInclineOnlyTheLowerSaddleBoundsAndTheGridAgreesWithinLTimesH) {

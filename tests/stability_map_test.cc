@@ -107,6 +107,22 @@ TEST(StabilityMap, OnFlatGroundWithPdTheBasinAreaIsTheExactBasinsWithinLTimesHOf
   }
 }
 
+TEST(StabilityMap, TheExactBasinAreaAtAMapPointAgreesWithTheIndependentReferenceTo1e9) {
+  // Issue 30: the map's exact areas are the Green integral carried with the manifolds, within
+  // 1e-10 of tests/data/reference/exact_basin_area.py (the chords' shoelace was off by 2e-7, 5e-7).
+  const Model m(kParams, Preset::kPaper);
+  Controller pd;
+  pd.gains = {1.5, 0.05, 0.0, 0.0};
+  MapOptions o;
+  o.x = {Parameter::kK1, 1.5, 2.5, 2};
+  o.y = {Parameter::kK2, 0.05, 0.3, 2};
+  o.metric = MapMetric::kBasinArea;
+  const MapSummary s = StabilityMap(m, pd, o);
+  ASSERT_EQ(s.basin_exact_points, 4);
+  EXPECT_NEAR(s.basin_area[0], reference::kExactAreaW1, 1e-9);             // k1 1.5, k2 0.05
+  EXPECT_NEAR(s.basin_area[3], reference::kExactAreaK1_2p5K2_0p3, 1e-9);  // k1 2.5, k2 0.3
+}
+
 TEST(StabilityMap, AxisSpecsAreValidated) {
   const MapAxis a = ParseMapAxis("x", "k1:0.5:3:11");
   EXPECT_EQ(a.parameter, Parameter::kK1);

@@ -40,4 +40,16 @@ inline constexpr TrajectoryFinal kSimPaperFlat{0.04019972361511474, 0.0154818692
                                                26.336671196938482, 0.9408058237229617,
                                                0.17616851530416916};
 
+// tests/data/reference/exact_basin_area.json: cases[i].area, the exact basin's area (stable
+// manifolds closed with the window, Green's theorem) from an independent scipy DOP853 integration at
+// rtol 1e-12 / atol 1e-14 with the Green integral as a state; spread against rtol 1e-13 and a
+// tenfold smaller offset <= 4.6e-12. Made by
+//   /usr/bin/python3 tests/data/reference/exact_basin_area.py > tests/data/reference/exact_basin_area.json
+// Paper preset, zeta 10, rho 0.2, window |alpha|, |alpha'| <= 1.5 unless said.
+inline constexpr double kExactAreaW1 = 2.1056710773282474;  // "W1": flat, k1 1.5, k2 0.05
+inline constexpr double kExactAreaK1_2p5K2_0p3 = 6.874769026556745;  // flat, k1 2.5, k2 0.3
+inline constexpr double kExactAreaIncline0p2 = 1.4340040831305048;   // eps 0.2, k1 1.5, k2 0.05
+// physical-l, flat, k1 1.5, k2 0.1, window alpha in [-1.2, 1.4], alpha' in [-2, 1]
+inline constexpr double kExactAreaPhysicalLAsym = 4.400070170676637;
+
 }  // namespace wip::reference
