@@ -402,12 +402,23 @@ TEST(CliBasin, JsonReportsTheCaughtFraction) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["trajectories"].get<int>(), 120);
   for (const char* key : {"caught_fraction", "caught_area", "separatrix_area", "rhs_evaluations",
-                          "exact", "exact_area", "boundary_length", "grid_error_bound"}) {
+                          "exact", "exact_area", "exact_area_error", "boundary_length",
+                          "grid_error_bound"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_GT(j["caught_fraction"].get<double>(), 0.0);
   ASSERT_TRUE(j["exact"].get<bool>()) << j["exact_message"];
   EXPECT_GT(j["exact_area"].get<double>(), j["separatrix_area"].get<double>());
+  EXPECT_GT(j["exact_area_error"].get<double>(), 0.0);
+  EXPECT_LT(j["exact_area_error"].get<double>(), 1e-8);
+}
+
+TEST(CliBasin, TextPrintsTheExactAreaToTheDigitsItsErrorEstimateLeavesCorrect) {
+  // Issue 30: W1's area 2.1056710773 (tests/data/reference/exact_basin_area.py) with an estimate
+  // of about 1e-10 is printed to 9 decimals, not to a fixed 6 or the 9 digits that were wrong.
+  const auto r = RunCli("basin --grid 2x2 --k1 1.5 --k2 0.05");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("exact basin area 2.105671077 +- "));
 }
 
 TEST(CliBasin, TheEnginesAreNamedInJsonAndWriteTheSameCsvOnW1Cells) {
