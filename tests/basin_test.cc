@@ -8,6 +8,7 @@
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
+#include "wip/parse.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
 
@@ -193,6 +194,21 @@ TEST(ExactBasin, AreaTightensWithTheGridsRtol) {
     EXPECT_NEAR(e.area, c.reference, 1e-11) << c.name;
     EXPECT_GE(e.area_error, std::fabs(e.area - c.reference)) << c.name;
   }
+}
+
+TEST(ExactBasin, TheAreaIsPrintedToTheDigitsItsErrorLeavesCorrect) {
+  // The last decimal d is the finest with error <= 10^-d / 2.
+  EXPECT_EQ(FormatWithError(2.105671124, 3e-9), "2.10567112");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 1.1e-10), "2.105671077");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 4e-10), "2.105671077");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 6e-10), "2.10567108");
+  EXPECT_EQ(FormatWithError(6.87, 0.3), "7");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 1e-30), "2.10567107731826");  // 15 digits at most
+  EXPECT_EQ(FormatWithError(0.25, 0.0), "0.25");  // no estimate: the round-trip form
+  ExactBasinSummary e;
+  e.area = 2.1056710773182594;
+  e.area_error = 1.1e-10;
+  EXPECT_EQ(ExactAreaText(e), "2.105671077 +- 1e-10");
 }
 
 TEST(ExactBasin, ContainsTheSeparatrixRegionAndLiesInTheWindow) {
