@@ -1,5 +1,6 @@
 #include "wip/separatrix.h"
 
+#include <array>
 #include <cmath>
 
 #include "test_utilities/golden.h"
@@ -103,6 +104,32 @@ TEST(Separatrix, NoneBelowTheThreshold) {
   EXPECT_EQ(s.kind, SeparatrixKind::kNone);
   const SeparatrixSummary a = TraceSeparatrix(Model(kParams, Preset::kPhysical), P(1.5));
   EXPECT_FALSE(a.found());  // physical needs k1 > 4.84
+}
+
+TEST(StableBranch, ManySamplesAreThinnedAndTheGreenIntegralDoesNotDependOnThem) {
+  // The Green integral is a state of the integration: sampled every 1e-5 (thinned to at most 2e5
+  // samples, the spacing doubled) or every 1e-2, the branch takes the same steps and ends with
+  // the same integral at the same escape.
+  const Model m(kParams, Preset::kPaper);
+  Controller c;
+  c.gains = {1.5, 0.05, 0.0, 0.0};
+  const double saddle = 0.8516558178612158;  // ERRATA.md 2.3: the paper's saddle at k1 = 1.5
+  const std::array<double, 2> direction{-M_SQRT1_2, M_SQRT1_2};
+  SeparatrixOptions fine, coarse;
+  fine.sample_spacing = 1e-5;
+  coarse.sample_spacing = 1e-2;
+  const StableBranch a = TraceStableBranch(m, c, saddle, direction, {-1.6, 1.6}, 200.0, fine);
+  const StableBranch b = TraceStableBranch(m, c, saddle, direction, {-1.6, 1.6}, 200.0, coarse);
+  ASSERT_TRUE(a.escaped && b.escaped);
+  EXPECT_GT(a.tau, 2.0);  // 2e5 samples of 1e-5
+  EXPECT_EQ(a.tau, b.tau);
+  EXPECT_EQ(a.green.back(), b.green.back());
+  EXPECT_EQ(a.points.back(), b.points.back());
+  EXPECT_LE(a.points.size(), 200003u);
+  EXPECT_EQ(a.points.size(), a.green.size());
+  for (size_t i = 1; i < a.points.size(); ++i) {
+    ASSERT_LT(std::hypot(a.points[i][0] - a.points[i - 1][0], a.points[i][1] - a.points[i - 1][1]), 0.05) << i;
+  }
 }
 
 }  // namespace
