@@ -1,11 +1,14 @@
 #include "wip/basin.h"
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "test_utilities/controllers.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
+#include "wip/parse.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
 
@@ -142,6 +145,72 @@ TEST(ExactBasin, GridsOf100To1000CellsAgreeWithTheExactAreaWithinLTimesH) {
   }
 }
 
+struct ExactCase {
+  const char* name;
+  Model model;
+  Controller controller;
+  std::array<double, 4> window;  // alpha lo, hi, alpha' lo, hi
+  double reference;
+};
+
+std::vector<ExactCase> ExactCases() {
+  return {{"W1", Model(kParams, Preset::kPaper), Pd(1.5, 0.05), {-1.5, 1.5, -1.5, 1.5},
+           reference::kExactAreaW1},
+          {"k1 2.5, k2 0.3", Model(kParams, Preset::kPaper), Pd(2.5, 0.3), {-1.5, 1.5, -1.5, 1.5},
+           reference::kExactAreaK1_2p5K2_0p3},
+          {"incline 0.2", Model(kParams, Preset::kPaper, Incline{0.2}), Pd(1.5, 0.05),
+           {-1.5, 1.5, -1.5, 1.5}, reference::kExactAreaIncline0p2},
+          {"physical-l", Model(kParams, Preset::kPhysicalL), Pd(1.5, 0.1), {-1.2, 1.4, -2.0, 1.0},
+           reference::kExactAreaPhysicalLAsym}};
+}
+
+BasinOptions CaseWindow(const ExactCase& c, double rtol) {
+  BasinOptions o = W1Grid(10);
+  o.alpha_lo = c.window[0];
+  o.alpha_hi = c.window[1];
+  o.alpha_dot_lo = c.window[2];
+  o.alpha_dot_hi = c.window[3];
+  o.fate.rtol = rtol;
+  return o;
+}
+
+TEST(ExactBasin, AreaAgreesWithTheIndependentReferenceTo1e9AndItsErrorEstimateBoundsTheError) {
+  // Issue 30: the chords' shoelace was off by 2e-7 to 7e-7 on these four; the Green integral
+  // carried with the manifolds is within 1e-10 at the default rtol 1e-8 (manifolds at 1e-10).
+  for (const ExactCase& c : ExactCases()) {
+    const ExactBasinSummary e = ExactBasin(c.model, c.controller, CaseWindow(c, 1e-8));
+    ASSERT_TRUE(e.closed) << c.name << ": " << e.message;
+    EXPECT_NEAR(e.area, c.reference, 1e-9) << c.name;
+    EXPECT_GE(e.area_error, std::fabs(e.area - c.reference)) << c.name;
+    EXPECT_LT(e.area_error, 1e-8) << c.name;
+  }
+}
+
+TEST(ExactBasin, AreaTightensWithTheGridsRtol) {
+  // --rtol 1e-10 traces the manifolds at 1e-12: the area is within 1e-11 (measured <= 1.4e-12).
+  for (const ExactCase& c : ExactCases()) {
+    const ExactBasinSummary e = ExactBasin(c.model, c.controller, CaseWindow(c, 1e-10));
+    ASSERT_TRUE(e.closed) << c.name << ": " << e.message;
+    EXPECT_NEAR(e.area, c.reference, 1e-11) << c.name;
+    EXPECT_GE(e.area_error, std::fabs(e.area - c.reference)) << c.name;
+  }
+}
+
+TEST(ExactBasin, TheAreaIsPrintedToTheDigitsItsErrorLeavesCorrect) {
+  // The last decimal d is the finest with error <= 10^-d / 2.
+  EXPECT_EQ(FormatWithError(2.105671124, 3e-9), "2.10567112");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 1.1e-10), "2.105671077");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 4e-10), "2.105671077");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 6e-10), "2.10567108");
+  EXPECT_EQ(FormatWithError(6.87, 0.3), "7");
+  EXPECT_EQ(FormatWithError(2.1056710773182594, 1e-30), "2.10567107731826");  // 15 digits at most
+  EXPECT_EQ(FormatWithError(0.25, 0.0), "0.25");  // no estimate: the round-trip form
+  ExactBasinSummary e;
+  e.area = 2.1056710773182594;
+  e.area_error = 1.1e-10;
+  EXPECT_EQ(ExactAreaText(e), "2.105671077 +- 1e-10");
+}
+
 TEST(ExactBasin, ContainsTheSeparatrixRegionAndLiesInTheWindow) {
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
@@ -166,8 +235,9 @@ TEST(ExactBasin, OnFlatGroundTheHalvesAlphaBelowAndAboveZeroAreEqual) {
   const ExactBasinSummary right = ExactBasin(m, c, o);
   ASSERT_TRUE(whole.closed && left.closed && right.closed)
       << whole.message << " / " << left.message << " / " << right.message;
-  EXPECT_NEAR(left.area, right.area, 1e-6);
-  EXPECT_NEAR(left.area + right.area, whole.area, 1e-6);
+  EXPECT_NEAR(left.area, right.area, 1e-9);
+  EXPECT_NEAR(left.area + right.area, whole.area, 1e-9);
+  EXPECT_NEAR(whole.area, reference::kExactAreaW1, 1e-9);
 }
 
 TEST(ExactBasin, OnAnInclineOnlyTheLowerSaddleBoundsAndTheGridAgreesWithinLTimesH) {
