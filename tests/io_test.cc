@@ -12,6 +12,8 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 
 #include "test_utilities/matchers.h"
@@ -131,6 +133,57 @@ TEST(WriteFileAtomically, LeavesNoTemporaryBehind) {
   EXPECT_EQ(files, 1);
   EXPECT_THROW(WriteFileAtomically((dir / "missing" / "b.csv").string(), "x"), std::runtime_error);
   fs::remove_all(dir);
+}
+
+// Whether `tex` is plain text for LaTeX's text mode: every backslash starts one of TexText's
+// escapes, no other special of TeX is bare, and every byte is printable ASCII or a T1 letter in
+// UTF-8 (U+00C0 to U+00FF less the signs U+00D7 and U+00F7).
+::testing::AssertionResult IsPlainTex(const std::string& tex) {
+  static const char* kEscapes[] = {"\\_", "\\&", "\\%", "\\#", "\\$", "\\{", "\\}",
+                                   "\\textasciicircum{}", "\\textasciitilde{}", "\\textbackslash{}"};
+  for (size_t i = 0; i < tex.size();) {
+    const auto byte = static_cast<unsigned char>(tex[i]);
+    if (tex[i] == '\\') {
+      size_t n = 0;
+      for (const char* e : kEscapes) {
+        if (tex.compare(i, std::strlen(e), e) == 0) n = std::strlen(e);
+      }
+      if (n == 0) return ::testing::AssertionFailure() << "a command at " << i << " of '" << tex << "'";
+      i += n;
+    } else if (std::strchr("_&%#${}^~", tex[i]) != nullptr) {
+      return ::testing::AssertionFailure() << "a bare '" << tex[i] << "' at " << i << " of '" << tex << "'";
+    } else if (byte >= 0x20 && byte < 0x7f) {
+      ++i;
+    } else if (byte == 0xC3 && i + 1 < tex.size() && static_cast<unsigned char>(tex[i + 1]) >= 0x80 &&
+               static_cast<unsigned char>(tex[i + 1]) <= 0xBF && tex[i + 1] != '\x97' &&
+               tex[i + 1] != '\xB7') {
+      i += 2;
+    } else {
+      return ::testing::AssertionFailure() << "byte " << static_cast<int>(byte) << " at " << i;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Issue 30: a study's title reached LaTeX as it was (\input{/etc/hostname} read that file into the
+// PDF, \loop\iftrue\repeat hung pdflatex, a newline or a stray byte made it fail). Whatever the
+// string, TexText gives plain text: the fuzz campaign's strings, and random bytes.
+TEST(TexText, AnyStringComesOutAsPlainTextThatRunsNoTexCode) {
+  EXPECT_EQ(TexText("\\input{/etc/hostname}"), "\\textbackslash{}input\\{/etc/hostname\\}");
+  EXPECT_EQ(TexText("\\loop\\iftrue\\repeat"),
+            "\\textbackslash{}loop\\textbackslash{}iftrue\\textbackslash{}repeat");
+  EXPECT_EQ(TexText("% & # $ _ } ~ ^ \\"),
+            "\\% \\& \\# \\$ \\_ \\} \\textasciitilde{} \\textasciicircum{} \\textbackslash{}");
+  EXPECT_EQ(TexText("a\nb\tc\rd"), "a b c d");  // a newline would end a % comment or a paragraph
+  EXPECT_EQ(TexText("M\xC3\xBCller \xC3\x97 \xE2\x82\xAC \xFF"), "M\xC3\xBCller ? ? ?");
+  EXPECT_EQ(TexText("<a|b>"), "<a|b>");
+  std::mt19937 rng(30);
+  std::uniform_int_distribution<int> byte(0, 255), length(0, 40);
+  for (int i = 0; i < 5000; ++i) {
+    std::string s(static_cast<size_t>(length(rng)), '\0');
+    for (char& ch : s) ch = static_cast<char>(byte(rng));
+    ASSERT_TRUE(IsPlainTex(TexText(s)));
+  }
 }
 
 }  // namespace

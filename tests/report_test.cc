@@ -438,6 +438,36 @@ TEST(RobotReport, GainsBelowTheThresholdAreReportedUnstableWithNoBasin) {
   EXPECT_NE(tex.find("no floor"), std::string::npos);  // no soft.nu_N_m
 }
 
+// Issue 30: the study's title went into \title{} as it was (\input{/etc/hostname} read that file
+// into report.pdf, \loop\iftrue\repeat hung pdflatex, a special or an unbalanced brace made it
+// fail), and the study file's name into a % comment (a newline in it ended the comment) and the
+// manifest. Both are plain text now, escaped by TexText, the one escaping of the report.
+TEST(RobotReport, TheTitleAndTheStudyFileNameReachLatexAsPlainText) {
+  std::string toml = HandRobotStudy("[controller]\nk1 = 2\nk2 = 0.5\n");  // no basin: quick
+  toml.replace(0, toml.find('\n'),
+               R"(title = "\\input{/etc/hostname}\\loop\\iftrue\\repeat {open % & # $ _ ~ ^ \\\nM\u00fcller")");
+  const Study study = ParseStudy(toml, "evil\n\\input{/etc/passwd}%.toml");
+  ASSERT_EQ(study.title,
+            "\\input{/etc/hostname}\\loop\\iftrue\\repeat {open % & # $ _ ~ ^ \\\nM\xC3\xBCller");
+  const fs::path dir = Dir("hostile_title");
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = false;
+  WriteReport(study, o);
+  const std::string tex = Read(dir / "report.tex");
+  EXPECT_NE(tex.find("\\title{" + TexText(study.title) + "}\n"), std::string::npos);
+  EXPECT_NE(tex.find("\\textbf{not stable}"), std::string::npos);  // the report is all there
+  for (const char* command : {"\\input", "\\loop", "\\iftrue", "\\repeat"}) {
+    EXPECT_EQ(tex.find(command), std::string::npos) << command << " reached report.tex";
+  }
+  EXPECT_EQ(tex.substr(tex.find('\n') + 1, 14), "\\documentclass") << "the provenance is one line";
+  std::istringstream manifest(Read(dir / kReportManifest));
+  std::string line;
+  std::getline(manifest, line);  // its comment
+  while (std::getline(manifest, line)) EXPECT_TRUE(fs::exists(dir / line)) << line;
+  fs::remove_all(dir);
+}
+
 TEST(RobotReport, WithoutAControllerTheGainsAreTunedAndSaySo) {
   fs::path dir;
   const ReportSummary s =

@@ -178,9 +178,24 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
   }
 }
 
+namespace {
+
+// The length of the UTF-8 sequence at s[i] when it encodes a letter that T1's utf8 input defines
+// (U+00C0 to U+00FF less the signs U+00D7 and U+00F7: two bytes, C3 80 to C3 BF); 0 otherwise.
+size_t T1Letter(const std::string& s, size_t i) {
+  if (i + 1 >= s.size() || static_cast<unsigned char>(s[i]) != 0xC3) return 0;
+  const auto next = static_cast<unsigned char>(s[i + 1]);
+  if (next < 0x80 || next > 0xBF || next == 0x97 || next == 0xB7) return 0;
+  return 2;
+}
+
+}  // namespace
+
 std::string TexText(const std::string& s) {
   std::string out;
-  for (char ch : s) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char ch = s[i];
+    const auto byte = static_cast<unsigned char>(ch);
     if (ch == '_' || ch == '&' || ch == '%' || ch == '#' || ch == '$' || ch == '{' || ch == '}') {
       out += '\\';
       out += ch;
@@ -190,6 +205,20 @@ std::string TexText(const std::string& s) {
       out += "\\textasciitilde{}";
     } else if (ch == '\\') {
       out += "\\textbackslash{}";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      out += ' ';  // a newline would end a comment line or a paragraph; TeX refuses the others
+    } else if (byte >= 0x80) {
+      const size_t n = T1Letter(s, i);
+      if (n > 0) {
+        out.append(s, i, n);
+        i += n - 1;
+        continue;
+      }
+      out += '?';  // a character pdflatex has no glyph for (one '?' for its bytes), invalid UTF-8
+      while (byte >= 0xC0 && i + 1 < s.size() &&
+             (static_cast<unsigned char>(s[i + 1]) & 0xC0) == 0x80) {
+        ++i;
+      }
     } else {
       out += ch;
     }

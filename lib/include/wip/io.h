@@ -17,7 +17,11 @@ void WriteFileAtomically(const std::string& path, const std::string& content);
 // are renamed; a failure before the renames leaves none of them.
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
-// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves), specials escaped.
+// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves): the one escaping
+// of every user string that reaches LaTeX (titles, file names, messages). TeX's specials print as
+// themselves (\input{x} is text, never a command), a control character (a newline) becomes a space,
+// and a non-ASCII character '?' unless it is a letter T1 has (U+00C0 to U+00FF, UTF-8), so no
+// string can run TeX code, read a file, or make pdflatex fail.
 std::string TexText(const std::string& text);
 
 // Judges an output file before any work: refuses (wip::invalid_argument naming `field`, e.g. "out")

@@ -70,11 +70,19 @@ void RequireOnlyReportFiles(const fs::path& dir, const std::string& out_dir) {
   }
 }
 
+std::string StudyFileName(const Study& study) {
+  std::string name = fs::path(study.source).filename().string();
+  for (char& ch : name) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  }
+  return name;
+}
+
 void WriteManifest(const fs::path& dir, const Study& study, std::vector<std::string>* files) {
   std::string manifest = fmt::format(
       "# wip {} report of {}: the files of this report. wip report --out "
       "replaces this directory only while it holds nothing else.\n",
-      LibraryVersion(), fs::path(study.source).filename().string());
+      LibraryVersion(), StudyFileName(study));
   files->push_back(kReportManifest);
   for (const std::string& f : *files) manifest += f + "\n";
   WriteFileAtomically((dir / kReportManifest).string(), manifest);

@@ -178,8 +178,7 @@ std::string RobotSoftCommand(const RobotSection& s, const Study& study) {
 std::string Provenance(const Study& study, const std::string& what) {
   const Params params = study.params();
   return fmt::format("wip {} report: study {}; zeta {:g}, rho {:g}; {}", LibraryVersion(),
-                     std::filesystem::path(study.source).filename().string(), params.zeta(),
-                     params.rho(), what);
+                     StudyFileName(study), params.zeta(), params.rho(), what);
 }
 
 namespace {

@@ -640,11 +640,11 @@ std::string ReportLatex(const StudyResults& r) {
               : ReportTemplate("document", "paper_abstract");
   return ReportTemplate(
       "document", "document",
-      {{"provenance", Provenance(r.study, "report.tex")},
+      {{"provenance", Text(Provenance(r.study, "report.tex"))},  // a comment: one line
        {"common_preamble", ReportTemplate("document", "common_preamble")},
-       {"title", r.study.title},
+       {"title", Text(r.study.title)},
        {"version", LibraryVersion()},
-       {"study_file", Text(std::filesystem::path(r.study.source).filename().string())},
+       {"study_file", Text(StudyFileName(r.study))},
        {"abstract", abstract},
        {"sections", sections}});
 }

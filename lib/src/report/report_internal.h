@@ -126,6 +126,9 @@ std::string RobotBasinCommand(const RobotSection& robot);
 std::string RobotMapCommand(const RobotSection& robot);
 std::string RobotSoftCommand(const RobotSection& robot, const Study& study);
 
+// The study file's name, as the report's files print it: one line (a control character, which a
+// file name may hold, is '?'), so no name can add a line to a CSV, a comment or the manifest.
+std::string StudyFileName(const Study& study);
 // "wip VERSION report: study FILE; zeta Z, rho R; WHAT": the first line of every file.
 std::string Provenance(const Study& study, const std::string& what);
 
