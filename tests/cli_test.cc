@@ -663,7 +663,7 @@ TEST(CliReport, PdfExitStatusFollowsThePdfStatus) {
   EXPECT_EQ(none.status, 0) << none.err;
   EXPECT_THAT(none.err, HasSubstr("pdflatex not found"));
   EXPECT_FALSE(fs::exists(dir / "report.pdf"));
-  // A pdflatex that fails: exit 1, its log kept as report.latex.log.
+  // A pdflatex that fails: exit 1, its last word in the one line, nothing written (issue 30).
   const fs::path tex = bin / "pdflatex";
   std::ofstream(tex) << "#!/bin/sh\necho 'stand-in pdflatex fails'\nexit 1\n";
   fs::permissions(tex, fs::perms::owner_all);
@@ -671,7 +671,8 @@ TEST(CliReport, PdfExitStatusFollowsThePdfStatus) {
   ::setenv("PATH", old_path.c_str(), 1);
   EXPECT_EQ(failed.status, 1) << failed.err;
   EXPECT_THAT(failed.err, HasSubstr("pdflatex failed"));
-  EXPECT_THAT(testing::ReadFile(dir / "report.latex.log"), HasSubstr("stand-in pdflatex fails"));
+  EXPECT_THAT(failed.err, HasSubstr("stand-in pdflatex fails"));
+  EXPECT_FALSE(fs::exists(dir / "report.latex.log"));
   fs::remove_all(dir);
   fs::remove_all(bin);
 }

@@ -8,9 +8,13 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -38,6 +42,52 @@ std::vector<std::string> Entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// A tiny study: a robot whose gains do not stabilise it (no basin, no floor, an 11-point map), the
+// least computation a report has, so that a test of how a report is written measures no speed.
+constexpr const char* kTinyStudy =
+    "title = \"tiny\"\n[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+    "pendulum_length = 0.4\ngravity = 10\n[pid]\nmap_points = 11\n[soft]\ntau = 400\n"
+    "[controller]\nk1 = 2\nk2 = 0.5\n";
+// A watchdog's limit: generous, a guard against a hang on a busy machine, never a timing.
+constexpr double kNoHang = 600.0;
+
+// The tiny study, written beside `dir` (so that `dir` holds only what the command writes).
+std::string TinyStudy(const fs::path& dir) {
+  const fs::path study = dir.string() + ".study.toml";
+  std::ofstream(study) << kTinyStudy;
+  return study.string();
+}
+
+// Every file under `dir` with its bytes: a report as it stands.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    files[e.path().lexically_relative(dir).string()] = wip::testing::ReadFile(e.path());
+  }
+  return files;
+}
+
+// PATH for the scope: a directory of stand-ins first.
+class ScopedPath {
+ public:
+  explicit ScopedPath(const std::string& path) : old_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", path.c_str(), 1);
+  }
+  ~ScopedPath() { ::setenv("PATH", old_.c_str(), 1); }
+  ScopedPath(const ScopedPath&) = delete;
+  ScopedPath& operator=(const ScopedPath&) = delete;
+
+ private:
+  std::string old_;
+};
+
+// A stand-in pdflatex in `bin` running `script` (sh).
+void StandInTex(const fs::path& bin, const std::string& script) {
+  fs::create_directories(bin);
+  std::ofstream(bin / "pdflatex") << "#!/bin/sh\n" << script;
+  fs::permissions(bin / "pdflatex", fs::perms::owner_all);
 }
 
 struct Refusal {
@@ -303,6 +353,90 @@ TEST(ReportOut, EdgesOfTheOutputDirectory) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out:"));
   fs::remove_all(dir);
+}
+
+// Issue 30: a failed PDF moved the new report in without its PDF (and with its log), replacing the
+// previous one. All or nothing, as every output: one line with pdflatex's last word, status 1,
+// and the previous report exactly as it was, with nothing beside it.
+TEST(PdfFailure, LeavesThePreviousReportAsItWasAndSaysWhyInOneLine) {
+  const fs::path dir = FreshDir("pdf_failure");
+  const std::string study = TinyStudy(dir);
+  auto r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto before = Snapshot(dir);
+  const fs::path bin = dir.string() + ".bin";
+  StandInTex(bin, "echo 'stand-in pdflatex fails'\nexit 1\n");
+  {
+    const ScopedPath path(bin.string());
+    r = SpawnCli({"report", "--pdf", "--study", study, "--out", "r"}, dir, kNoHang);
+  }
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("wip: error: pdflatex failed on report.tex: stand-in pdflatex fails"));
+  EXPECT_THAT(r.err, HasSubstr("nothing written"));
+  EXPECT_TRUE(Snapshot(dir) == before) << "the previous report changed";
+  fs::remove_all(dir);
+  fs::remove_all(bin);
+  fs::remove(study);
+}
+
+// Whether process `pid` still runs (a zombie, dead but not yet reaped by its new parent, does not).
+bool Running(pid_t pid) {
+  const std::string stat = wip::testing::ReadFile(fmt::format("/proc/{}/stat", static_cast<long>(pid)));
+  return !stat.empty() && stat.find(") Z") == std::string::npos;
+}
+
+// Issue 30: SIGINT or SIGTERM during the TeX phase ended wip, and pdflatex ran on. The signal ends
+// pdflatex too (its whole process group), and the interrupted report leaves nothing.
+TEST(Interrupt, ASignalDuringTheTexPhaseEndsPdflatexTooAndLeavesNothing) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(fmt::format("signal {}", sig));
+    const fs::path dir = FreshDir(fmt::format("tex_signal_{}", sig));
+    const std::string study = TinyStudy(dir);
+    const fs::path bin = dir.string() + ".bin", tex_pid = dir.string() + ".tex.pid";
+    StandInTex(bin, fmt::format("echo $$ >{0}.part && /bin/mv {0}.part {0}\nexec /bin/sleep 300\n",
+                                tex_pid.string()));
+    const ScopedPath path(bin.string());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::chdir(dir.c_str());
+      ::freopen("/dev/null", "w", stdout);
+      ::freopen("/dev/null", "w", stderr);
+      ::execl(WIP_CLI_PATH, WIP_CLI_PATH, "report", "--pdf", "--study", study.c_str(), "--out", "r",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ASSERT_GT(pid, 0) << "fork failed";  // never kill(-1, ...): that signals every process
+    const auto start = std::chrono::steady_clock::now();
+    const auto waited = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    int raw = 0;
+    bool exited = false;
+    while (!fs::exists(tex_pid) && waited() < kNoHang && !exited) {
+      exited = ::waitpid(pid, &raw, WNOHANG) == pid;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!exited) {
+      ::kill(pid, sig);
+      ::waitpid(pid, &raw, 0);
+    }
+    ASSERT_TRUE(fs::exists(tex_pid)) << "the stand-in pdflatex never ran";
+    const pid_t tex = std::stoi(wip::testing::ReadFile(tex_pid));
+    ASSERT_GT(tex, 1);
+    EXPECT_TRUE(WIFSIGNALED(raw) && WTERMSIG(raw) == sig);
+    const auto signalled = std::chrono::steady_clock::now();
+    while (Running(tex) && std::chrono::steady_clock::now() - signalled < std::chrono::seconds(30)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_FALSE(Running(tex)) << "pdflatex outlived wip report";
+    if (Running(tex)) ::kill(tex, SIGKILL);  // the stand-in's own pid, read from its file
+    EXPECT_THAT(Entries(dir), ::testing::IsEmpty()) << "an interrupted report leaves nothing";
+    fs::remove_all(dir);
+    fs::remove_all(bin);
+    fs::remove(tex_pid);
+    fs::remove(study);
+  }
 }
 
 // A signal the caller ignores (nohup, a background job) stays ignored.

@@ -4,12 +4,14 @@
 // byte-identical across builds (issue 11 items 3 and 4).
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -103,6 +105,54 @@ TEST(ReportPdf, RobotReportsHaveNoOverfullBox) {
     EXPECT_EQ(r.undefined_references, 0) << name;
     fs::remove_all(dir);
   }
+}
+
+// A tiny study (a robot its gains do not stabilise: no basin, no floor, an 11-point map) titled
+// with what the fuzz campaign of issue 30 found: \input{/etc/hostname} read that file into the
+// PDF, \loop\iftrue\repeat hung pdflatex, TeX's specials and an unbalanced brace made it fail.
+Study HostileTitleStudy() {
+  return ParseStudy(
+      R"(title = "\\input{/etc/hostname} \\loop\\iftrue\\repeat {open % & # $ _ } ~ ^ \\ M\u00fcller \u20ac")"
+      "\n[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\npendulum_length = 0.4\n"
+      "gravity = 10\n[pid]\nmap_points = 11\n[soft]\ntau = 400\n[controller]\nk1 = 2\nk2 = 0.5\n",
+      "tiny {study} 100% #1.toml");
+}
+
+// Builds the tiny study's PDF into a fresh directory and returns its bytes ("" on failure).
+std::string TinyPdf(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       fmt::format("wip_report_pdf_{}_{}", static_cast<long>(::getpid()), name);
+  fs::remove_all(dir);
+  ReportOptions o;
+  o.out_dir = dir.string();
+  o.pdf = true;
+  o.pdflatex_seconds = 300;  // a guard against a hang: far above the few seconds it takes
+  const ReportSummary r = WriteReport(HostileTitleStudy(), o);
+  EXPECT_EQ(r.pdf, PdfStatus::kBuilt) << ToString(r.pdf) << ": " << r.pdf_message;
+  const std::string pdf = ReadBytes(dir / "report.pdf");
+  fs::remove_all(dir);
+  return pdf;
+}
+
+// Issue 30: the title is set as text, and the PDF builds.
+TEST(ReportPdf, AHostileTitleIsTypesetAsTextAndThePdfBuilds) {
+  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
+  EXPECT_GT(TinyPdf("hostile").size(), 10000u);
+}
+
+// Issue 30: report.pdf differed between two runs unless the user set SOURCE_DATE_EPOCH (its
+// creation date was the clock's). Without it the PDF has a fixed date: the same bytes twice.
+TEST(ReportPdf, TwoBuildsAreByteIdenticalWithoutSourceDateEpoch) {
+  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
+  const char* old = std::getenv("SOURCE_DATE_EPOCH");
+  const std::optional<std::string> kept = old ? std::optional<std::string>(old) : std::nullopt;
+  ::unsetenv("SOURCE_DATE_EPOCH");
+  const std::string first = TinyPdf("first");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // the clock's date would differ
+  const std::string second = TinyPdf("second");
+  if (kept) ::setenv("SOURCE_DATE_EPOCH", kept->c_str(), 1);
+  ASSERT_FALSE(first.empty());
+  EXPECT_TRUE(first == second) << "two PDF builds without SOURCE_DATE_EPOCH differ";
 }
 
 TEST(DerivationPdf, DeriveAllLatexDocumentHasNoOverfullBox) {

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "test_utilities/golden.h"
 #include "test_utilities/matchers.h"
@@ -158,31 +160,104 @@ TEST(Report, CsvsAreByteIdenticalForOneAndTwoThreads) {
   for (const std::string& f : sa.files) EXPECT_EQ(Read(a / f), Read(b / f)) << f;
 }
 
-// pdflatex runs from an argument vector in the job's directory, with FORCE_SOURCE_DATE=1, twice
-// (no rerun asked): a stand-in on PATH records each call. Its status is an enum, not a string.
+// pdflatex runs from an argument vector in the job's directory, twice (no rerun asked), without
+// shell escape, with paranoid file access (issue 30: a title could \input any file), and with
+// FORCE_SOURCE_DATE=1 and a fixed SOURCE_DATE_EPOCH unless the user set one (issue 30: two runs
+// gave two PDFs): a stand-in on PATH records each call. Its status is an enum, not a string.
 TEST(RunPdflatex, RunsTheArgumentVectorInTheDirectoryAndReturnsItsStatus) {
   const fs::path bin = Dir("fake-bin"), job = Dir("job");
   fs::create_directories(bin);
   fs::create_directories(job);
   const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  const char* old_epoch = std::getenv("SOURCE_DATE_EPOCH");
+  const std::string kept_epoch = old_epoch ? old_epoch : "";
+  ::unsetenv("SOURCE_DATE_EPOCH");
+  ::setenv("openin_any", "a", 1);  // the user's own setting does not open the files up
   ::setenv("PATH", bin.c_str(), 1);
   EXPECT_FALSE(TexAvailable());
   EXPECT_EQ(RunPdflatex(job, "doc"), PdfStatus::kNoTex);
   const fs::path tex = bin / "pdflatex";
-  std::ofstream(tex) << "#!/bin/sh\necho \"$(pwd)|$*|$FORCE_SOURCE_DATE\" >>calls.txt\necho run\n";
+  std::ofstream(tex) << "#!/bin/sh\necho \"$(pwd)|$*|$FORCE_SOURCE_DATE|$openin_any|$openout_any|"
+                        "$SOURCE_DATE_EPOCH\" >>calls.txt\necho run\n";
   fs::permissions(tex, fs::perms::owner_all);
   EXPECT_TRUE(TexAvailable());
   const PdfStatus built = RunPdflatex(job, "doc");
+  ::setenv("SOURCE_DATE_EPOCH", "1234", 1);
+  const PdfStatus with_epoch = RunPdflatex(job, "doc");
   std::ofstream(tex) << "#!/bin/sh\nexit 3\n";
   const PdfStatus failed = RunPdflatex(job, "doc");
   ::setenv("PATH", old_path.c_str(), 1);
+  ::unsetenv("openin_any");
+  if (old_epoch) {
+    ::setenv("SOURCE_DATE_EPOCH", kept_epoch.c_str(), 1);
+  } else {
+    ::unsetenv("SOURCE_DATE_EPOCH");
+  }
   EXPECT_EQ(built, PdfStatus::kBuilt);
+  EXPECT_EQ(with_epoch, PdfStatus::kBuilt);
   EXPECT_EQ(failed, PdfStatus::kFailed);
-  const std::string call = fs::canonical(job).string() + "|-interaction=nonstopmode -halt-on-error doc.tex|1\n";
-  EXPECT_EQ(Read(job / "calls.txt"), call + call);
+  const std::string call = fs::canonical(job).string() +
+                           "|-no-shell-escape -interaction=nonstopmode -halt-on-error doc.tex|1|p|p|";
+  EXPECT_EQ(Read(job / "calls.txt"),
+            call + kTexSourceDateEpoch + "\n" + call + kTexSourceDateEpoch + "\n" + call + "1234\n" +
+                call + "1234\n");
   EXPECT_EQ(ToString(PdfStatus::kNoTex), "no TeX");
   fs::remove_all(bin);
   fs::remove_all(job);
+}
+
+// Issue 30: \loop\iftrue\repeat hung pdflatex for ever. A run past its limit is killed with every
+// process it started (its process group), and says so: a stand-in that starts a child and waits.
+TEST(RunPdflatex, ARunPastItsLimitIsKilledWithTheProcessesItStarted) {
+  const fs::path bin = Dir("hang-bin"), job = Dir("hang-job");
+  fs::create_directories(bin);
+  fs::create_directories(job);
+  std::ofstream(bin / "pdflatex") << "#!/bin/sh\n/bin/sleep 300 &\necho $! >child.pid\nwait\n";
+  fs::permissions(bin / "pdflatex", fs::perms::owner_all);
+  const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", bin.c_str(), 1);
+  const auto start = std::chrono::steady_clock::now();
+  const PdfStatus status = RunPdflatex(job, "doc", 1.0);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ::setenv("PATH", old_path.c_str(), 1);
+  EXPECT_EQ(status, PdfStatus::kTimedOut);
+  EXPECT_LT(seconds, 100.0) << "killed at its 1 s limit, not after the 300 s sleep";
+  const std::string child = Read(job / "child.pid");
+  ASSERT_FALSE(child.empty());
+  // Gone, or a zombie that its new parent has not reaped yet: no longer running (SIGKILL is
+  // delivered a moment after kill() returns; 10 s is a guard, not a timing).
+  const fs::path stat = "/proc/" + child.substr(0, child.find('\n')) + "/stat";
+  const auto running = [&] {
+    const std::string s = Read(stat);
+    return !s.empty() && s.find(") Z") == std::string::npos;
+  };
+  for (int i = 0; i < 1000 && running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_FALSE(running()) << Read(stat);
+  EXPECT_EQ(ToString(PdfStatus::kTimedOut), "timed out");
+  fs::remove_all(bin);
+  fs::remove_all(job);
+}
+
+// Issue 30: pdflatex read any file a document named (openin_any=a): \input{/etc/hostname} put the
+// machine's name into the PDF. With paranoid access an absolute path or ".." is refused.
+TEST(RunPdflatex, ADocumentCannotReadAFileByAnAbsolutePathOrFromAbove) {
+  if (!TexAvailable()) GTEST_SKIP() << "pdflatex is not installed";
+  const fs::path job = Dir("paranoid");
+  fs::create_directories(job);
+  std::ofstream(job.parent_path() / "secret.tex") << "secret\n";
+  for (const std::string& name : {std::string("/etc/hostname"), std::string("../secret.tex")}) {
+    std::ofstream(job / "doc.tex") << "\\documentclass{article}\\begin{document}\\input{" << name
+                                   << "}\\end{document}\n";
+    EXPECT_EQ(RunPdflatex(job, "doc", 120.0), PdfStatus::kFailed) << name;
+    EXPECT_FALSE(fs::exists(job / "doc.pdf")) << name;
+  }
+  std::ofstream(job / "doc.tex") << "\\documentclass{article}\\begin{document}x\\end{document}\n";
+  EXPECT_EQ(RunPdflatex(job, "doc", 120.0), PdfStatus::kBuilt) << "see " << job / "latex.log";
+  fs::remove_all(job);
+  fs::remove(job.parent_path() / "secret.tex");
 }
 
 TEST(Study, MalformedStudyNamesTheKeyAndLine) {

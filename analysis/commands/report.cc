@@ -44,7 +44,7 @@ int RunReport(const ReportArgs& a) {
     PrintJson(j);
   } else {
     for (const std::string& f : s.files) std::printf("%s/%s\n", a.out.c_str(), f.c_str());
-    if (s.pdf == PdfStatus::kNoTex || s.pdf == PdfStatus::kFailed) {
+    if (s.pdf == PdfStatus::kNoTex) {
       std::fprintf(stderr, "wip report: %s\n", s.pdf_message.c_str());
     }
     if (s.pdf == PdfStatus::kBuilt) {
@@ -53,8 +53,9 @@ int RunReport(const ReportArgs& a) {
     }
     std::fprintf(stderr, "wip report: %zu files in %.1f s\n", s.files.size(), seconds);
   }
-  // A missing TeX is no error (the .tex and CSVs are the report); a failed typesetting is.
-  return s.pdf == PdfStatus::kFailed ? 1 : 0;
+  // A missing TeX is no error (the .tex and CSVs are the report); a failed typesetting is, and
+  // WriteReport throws it (exit 1, nothing written).
+  return 0;
 }
 
 }  // namespace

@@ -5,9 +5,11 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -27,6 +29,9 @@ struct Slot {
 };
 Slot g_slots[kSlots];
 std::mutex g_register;
+// The process groups of the children that die with the run (ChildGuard): a leader's pid, or 0.
+constexpr int kChildSlots = 16;
+std::atomic<int> g_children[kChildSlots];
 
 struct LinuxDirent64 {
   ino64_t d_ino;
@@ -75,6 +80,12 @@ void RemovePathFromHandler(const char* path) {
 }
 
 void OnInterrupt(int sig) {
+  for (std::atomic<int>& child : g_children) {  // first: a child may still write a temporary
+    const int pid = child.load(std::memory_order_acquire);
+    if (pid <= 0) continue;
+    ::kill(-pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
   for (Slot& s : g_slots) {
     if (!s.used.load(std::memory_order_acquire)) continue;
     if (s.restore_to[0] != '\0') {
@@ -144,6 +155,33 @@ RestoreGuard::~RestoreGuard() {
 
 void RestoreGuard::Release() {
   Unregister(slot_);
+  slot_ = -1;
+}
+
+ChildGuard::ChildGuard(int pid) : pid_(pid) {
+  for (int i = 0; i < kChildSlots; ++i) {
+    int empty = 0;
+    if (g_children[i].compare_exchange_strong(empty, pid, std::memory_order_acq_rel)) {
+      slot_ = i;
+      return;
+    }
+  }
+  ::kill(-pid, SIGKILL);  // no slot: a child no signal could stop is not run
+  ::waitpid(pid, nullptr, 0);
+  throw std::runtime_error("more than 16 child processes at once");
+}
+
+ChildGuard::~ChildGuard() {
+  if (slot_ < 0) return;
+  ::kill(-pid_, SIGKILL);
+  int raw = 0;
+  while (::waitpid(pid_, &raw, 0) < 0 && errno == EINTR) {
+  }
+  Release();
+}
+
+void ChildGuard::Release() {
+  if (slot_ >= 0) g_children[slot_].store(0, std::memory_order_release);
   slot_ = -1;
 }
 

@@ -43,4 +43,20 @@ class RestoreGuard {
   int slot_ = -1;
 };
 
+// A child process that leads its own process group (pdflatex and whatever it starts): on
+// destruction, or on SIGINT, SIGTERM or SIGHUP before the temporaries are removed, the group is
+// killed (SIGKILL) and the child reaped, so no child outlives the run. Release() once it is reaped.
+class ChildGuard {
+ public:
+  explicit ChildGuard(int pid);
+  ~ChildGuard();
+  ChildGuard(const ChildGuard&) = delete;
+  ChildGuard& operator=(const ChildGuard&) = delete;
+  void Release();
+
+ private:
+  int pid_ = -1;
+  int slot_ = -1;
+};
+
 }  // namespace wip

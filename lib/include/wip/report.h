@@ -16,10 +16,16 @@
 
 namespace wip {
 
+// The longest pdflatex may run, all its passes together, before it is stopped (with the processes
+// it started) and the report fails: a guard against a hang, far above a typesetting's time (the
+// paper's report takes about 30 s of TeX on 2 cores).
+inline constexpr double kPdflatexSeconds = 900.0;
+
 struct ReportOptions {
   std::string out_dir;
   bool pdf = true;   // build report.pdf when pdflatex is available
   int threads = 0;   // 0 = all cores; results do not depend on it
+  double pdflatex_seconds = kPdflatexSeconds;  // pdflatex's time limit; change it only in tests
 };
 
 // What became of report.pdf.
@@ -27,13 +33,15 @@ enum class PdfStatus {
   kBuilt,         // typeset and moved into out_dir
   kNotRequested,  // ReportOptions::pdf was false
   kNoTex,         // pdflatex is not on PATH: the .tex and CSVs are written, no PDF
-  kFailed,        // pdflatex failed: its log is out_dir/report.latex.log
+  kFailed,        // pdflatex failed (RunPdflatex; WriteReport throws, writing nothing)
+  kTimedOut,      // pdflatex ran past its time limit and was killed (likewise)
 };
 inline constexpr EnumName<PdfStatus> kPdfStatusNames[] = {
     {PdfStatus::kBuilt, "built"},
     {PdfStatus::kNotRequested, "not requested"},
     {PdfStatus::kNoTex, "no TeX"},
     {PdfStatus::kFailed, "failed"},
+    {PdfStatus::kTimedOut, "timed out"},
 };
 std::string_view ToString(PdfStatus status);
 
@@ -51,7 +59,9 @@ struct ReportSummary {
 inline constexpr const char* kReportManifest = "wip-manifest.txt";
 
 // Builds the report in a temporary directory beside out_dir and moves it into place; throws
-// wip::invalid_argument("out") before any work when out_dir holds files of the user's.
+// wip::invalid_argument("out") before any work when out_dir holds files of the user's, and
+// std::runtime_error (one line: pdflatex's error) when the PDF was asked for and pdflatex failed
+// or timed out; then nothing is written and a previous report is left as it was.
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress = {});
 // The check WriteReport makes first: out_dir is new, empty, or a previous report.
@@ -68,12 +78,19 @@ std::string DerivationDocument(const std::vector<Derivation>& derivations,
 // pdflatex is on PATH (searched as execvp does).
 bool TexAvailable();
 
-// Runs pdflatex -interaction=nonstopmode -halt-on-error job.tex in dir, from an argument vector
-// (no shell), twice and then while it asks for a rerun (at most four passes), with
-// FORCE_SOURCE_DATE=1 so that under SOURCE_DATE_EPOCH the PDF is byte-identical across runs; the
-// output goes to dir/latex.log. kBuilt when every pass succeeded, kNoTex when pdflatex is not on
-// PATH, else kFailed.
-PdfStatus RunPdflatex(const std::filesystem::path& dir, const std::string& job);
+// Runs pdflatex -no-shell-escape -interaction=nonstopmode -halt-on-error job.tex in dir, from an
+// argument vector (no shell), twice and then while it asks for a rerun (at most four passes). Its
+// environment is the caller's with paranoid file access (openin_any=p, openout_any=p: no file is
+// read or written by an absolute path or through ".."), FORCE_SOURCE_DATE=1, and
+// SOURCE_DATE_EPOCH=kTexSourceDateEpoch unless the caller set one, so the PDF is byte-identical
+// across runs. It runs in its own process group, killed with it after `seconds` (all passes) or
+// when a signal ends the caller (cleanup.h). The output goes to dir/latex.log. kBuilt when every
+// pass succeeded, kNoTex when pdflatex is not on PATH, kTimedOut, else kFailed.
+inline constexpr const char* kTexSourceDateEpoch = "946684800";  // 2000-01-01 00:00:00 UTC
+PdfStatus RunPdflatex(const std::filesystem::path& dir, const std::string& job,
+                      double seconds = kPdflatexSeconds);
+// pdflatex's first error in a job's log ("! Undefined control sequence. (l.12)"), "" when none.
+std::string LatexError(const std::filesystem::path& log);
 
 // What a pdflatex log (job.log, the last pass) says about the typesetting.
 struct LatexLog {

@@ -1,20 +1,24 @@
 // pdflatex (report.h): run from an argument vector (no shell), its log read, and the report's PDF
 // built in a private directory and moved in whole.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "report_internal.h"
+#include "wip/cleanup.h"
 
 namespace wip {
 
@@ -41,22 +45,61 @@ std::string FindOnPath(const std::string& program) {
   return "";
 }
 
-// Runs `program` with `args` in `dir`, the environment plus FORCE_SOURCE_DATE=1, stdin from
-// /dev/null, stdout and stderr appended to `log`. Returns its exit status; -1 when it could not be
-// started or was killed. Not std::system: that ignores SIGINT in the caller, so Ctrl-C would not
-// reach the cleanup.
-int Spawn(const std::string& program, const std::vector<std::string>& args, const fs::path& dir,
-          const fs::path& log) {
-  std::vector<char*> argv;
+using Clock = std::chrono::steady_clock;
+constexpr int kTimedOut = -2;  // Spawn's status for a child killed at its deadline
+
+// The environment of pdflatex (report.h, RunPdflatex): the caller's, less what it must not
+// choose, plus paranoid file access, FORCE_SOURCE_DATE=1 and a SOURCE_DATE_EPOCH.
+std::vector<std::string> TexEnvironment() {
+  std::vector<std::string> env;
+  bool epoch = false;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view v(*e);
+    const auto is = [&](std::string_view name) { return v.rfind(name, 0) == 0; };
+    if (is("FORCE_SOURCE_DATE=") || is("openin_any=") || is("openout_any=")) continue;
+    if (is("SOURCE_DATE_EPOCH=")) {
+      if (v.size() == 18) continue;  // set but empty: the default
+      epoch = true;
+    }
+    env.emplace_back(v);
+  }
+  env.emplace_back("openin_any=p");
+  env.emplace_back("openout_any=p");
+  env.emplace_back("FORCE_SOURCE_DATE=1");  // the PDF's dates are SOURCE_DATE_EPOCH's
+  if (!epoch) env.emplace_back(std::string("SOURCE_DATE_EPOCH=") + kTexSourceDateEpoch);
+  return env;
+}
+
+// Waits for `pid` until `deadline`, then kills its process group. Its exit status, -1 when it was
+// killed by a signal, kTimedOut past the deadline.
+int WaitUntil(pid_t pid, Clock::time_point deadline) {
+  int raw = 0;
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &raw, WNOHANG);
+    if (done == pid) return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    if (done < 0 && errno != EINTR) return -1;
+    if (Clock::now() >= deadline) {
+      ::kill(-pid, SIGKILL);
+      while (::waitpid(pid, &raw, 0) < 0 && errno == EINTR) {
+      }
+      return kTimedOut;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+// Runs `program` with `args` in `dir` in a process group of its own, the environment `env`, stdin
+// from /dev/null, stdout and stderr appended to `log`, killed (with its group) at `deadline` or
+// when a signal ends this process (ChildGuard). Returns its exit status; -1 when it could not be
+// started or was killed, kTimedOut at the deadline. Not std::system: that ignores SIGINT in the
+// caller, so Ctrl-C would not reach the cleanup.
+int Spawn(const std::string& program, const std::vector<std::string>& args,
+          const std::vector<std::string>& env, const fs::path& dir, const fs::path& log,
+          Clock::time_point deadline) {
+  std::vector<char*> argv, envp;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  // FORCE_SOURCE_DATE=1: under SOURCE_DATE_EPOCH the PDF's dates are that time (reproducible).
-  std::string force = "FORCE_SOURCE_DATE=1";
-  std::vector<char*> envp;
-  for (char** e = environ; *e != nullptr; ++e) {
-    if (std::strncmp(*e, "FORCE_SOURCE_DATE=", 18) != 0) envp.push_back(*e);
-  }
-  envp.push_back(force.data());
+  for (const std::string& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   ::posix_spawn_file_actions_init(&actions);
@@ -64,16 +107,30 @@ int Spawn(const std::string& program, const std::vector<std::string>& args, cons
   ::posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   ::posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   ::posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // The child leads a group of its own (so the group can be killed whole) with no signal
+  // blocked; ours are blocked until its guard is registered, so no signal falls in between.
+  posix_spawnattr_t attributes;
+  ::posix_spawnattr_init(&attributes);
+  sigset_t none, interrupts, old;
+  sigemptyset(&none);
+  sigemptyset(&interrupts);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&interrupts, sig);
+  ::posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+  ::posix_spawnattr_setpgroup(&attributes, 0);
+  ::posix_spawnattr_setsigmask(&attributes, &none);
+  ::pthread_sigmask(SIG_BLOCK, &interrupts, &old);
   pid_t pid = -1;
   const int started =
-      ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
+      ::posix_spawn(&pid, program.c_str(), &actions, &attributes, argv.data(), envp.data());
   ::posix_spawn_file_actions_destroy(&actions);
+  ::posix_spawnattr_destroy(&attributes);
+  std::optional<ChildGuard> guard;
+  if (started == 0) guard.emplace(pid);
+  ::pthread_sigmask(SIG_SETMASK, &old, nullptr);
   if (started != 0) return -1;
-  int raw = 0;
-  while (::waitpid(pid, &raw, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  const int status = WaitUntil(pid, deadline);
+  guard->Release();  // reaped
+  return status;
 }
 
 // The pass's log asks for another (references, longtable widths).
@@ -89,23 +146,51 @@ bool AsksForRerun(const fs::path& log) {
   return false;
 }
 
+// The last line of a file that is not blank ("" when none), at most 200 bytes of it.
+std::string LastLine(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  return last.substr(0, 200);
+}
+
 }  // namespace
 
 bool TexAvailable() { return !FindOnPath("pdflatex").empty(); }
 
-PdfStatus RunPdflatex(const fs::path& dir, const std::string& job) {
+PdfStatus RunPdflatex(const fs::path& dir, const std::string& job, double seconds) {
   const std::string pdflatex = FindOnPath("pdflatex");
   if (pdflatex.empty()) return PdfStatus::kNoTex;
   const fs::path log = fs::absolute(dir / "latex.log");
   std::ofstream(log, std::ios::trunc).close();
-  const std::vector<std::string> args = {"pdflatex", "-interaction=nonstopmode", "-halt-on-error",
-                                         job + ".tex"};
+  const std::vector<std::string> args = {"pdflatex", "-no-shell-escape", "-interaction=nonstopmode",
+                                         "-halt-on-error", job + ".tex"};
+  const std::vector<std::string> env = TexEnvironment();
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   // Two passes, then more while LaTeX asks for a rerun, four at most.
   for (int pass = 1; pass <= 4; ++pass) {
     if (pass > 2 && !AsksForRerun(dir / (job + ".log"))) break;
-    if (Spawn(pdflatex, args, dir, log) != 0) return PdfStatus::kFailed;
+    const int status = Spawn(pdflatex, args, env, dir, log, deadline);
+    if (status == kTimedOut) return PdfStatus::kTimedOut;
+    if (status != 0) return PdfStatus::kFailed;
   }
   return PdfStatus::kBuilt;
+}
+
+std::string LatexError(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, error;
+  while (std::getline(in, line)) {
+    if (error.empty() && line.rfind("! ", 0) == 0) {
+      error = line;
+    } else if (!error.empty() && line.rfind("l.", 0) == 0) {
+      return error + " (" + line.substr(0, line.find(' ')) + ")";  // the line's number only
+    }
+  }
+  return error;
 }
 
 LatexLog ReadLatexLog(const fs::path& log) {
@@ -125,7 +210,7 @@ LatexLog ReadLatexLog(const fs::path& log) {
 
 namespace report {
 
-PdfBuild BuildReportPdf(const fs::path& dir, std::vector<std::string>* files) {
+PdfBuild BuildReportPdf(const fs::path& dir, std::vector<std::string>* files, double seconds) {
   PdfBuild b;
   if (!TexAvailable()) {
     b.status = PdfStatus::kNoTex;
@@ -138,20 +223,19 @@ PdfBuild BuildReportPdf(const fs::path& dir, std::vector<std::string>* files) {
   for (const std::string& f : *files) {
     fs::copy_file(dir / f, build / f, fs::copy_options::overwrite_existing);
   }
-  b.status = RunPdflatex(build, "report");
+  b.status = RunPdflatex(build, "report", seconds);
   if (b.status == PdfStatus::kBuilt && fs::exists(build / "report.pdf")) {
     b.log = ReadLatexLog(build / "report.log");
     fs::rename(build / "report.pdf", dir / "report.pdf");
     files->push_back("report.pdf");
+  } else if (b.status == PdfStatus::kTimedOut) {
+    b.message = fmt::format("pdflatex ran past its limit of {:g} s on report.tex and was stopped",
+                            seconds);
   } else {
-    // Keep the log for the user.
-    if (fs::exists(build / "latex.log")) {
-      fs::copy_file(build / "latex.log", dir / "report.latex.log",
-                    fs::copy_options::overwrite_existing);
-      files->push_back("report.latex.log");  // in the manifest, so a rerun may replace it
-    }
     b.status = PdfStatus::kFailed;
-    b.message = "pdflatex failed: see report.latex.log";
+    std::string error = LatexError(build / "report.log");
+    if (error.empty()) error = LastLine(build / "latex.log");  // no TeX error: what it said last
+    b.message = "pdflatex failed on report.tex" + (error.empty() ? "" : ": " + error);
   }
   fs::remove_all(build);
   return b;

@@ -2,6 +2,8 @@
 // directory beside the target, typeset, and move the whole report into place.
 #include <unistd.h>
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "report_internal.h"
@@ -22,6 +24,7 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "out is missing: allowed --out DIR");
   ValidateThreads(options.threads);
+  RequirePositive("pdflatex_seconds", options.pdflatex_seconds);
   ValidateStudy(study);  // the study as a whole, before anything is written
   RequireReplaceableReport(options.out_dir);
   // Built in a guarded directory beside the target, then moved into place: an error or a signal
@@ -47,7 +50,12 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   summary.files.push_back("report.tex");
   summary.key_numbers = KeyNumbers(results);
   if (options.pdf) {
-    const report::PdfBuild pdf = report::BuildReportPdf(dir, &summary.files);
+    const report::PdfBuild pdf =
+        report::BuildReportPdf(dir, &summary.files, options.pdflatex_seconds);
+    if (pdf.status == PdfStatus::kFailed || pdf.status == PdfStatus::kTimedOut) {
+      // All or nothing, as every output: the staging directory goes, a previous report stays.
+      throw std::runtime_error(pdf.message + "; nothing written (a previous report is as it was)");
+    }
     summary.pdf = pdf.status;
     summary.pdf_message = pdf.message;
     summary.overfull_boxes = pdf.log.overfull_boxes;

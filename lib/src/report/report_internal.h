@@ -156,13 +156,14 @@ void WriteManifest(const std::filesystem::path& dir, const Study& study,
 void MoveReportIntoPlace(const std::filesystem::path& staged, const std::filesystem::path& target,
                          const std::string& out_dir);
 
-// pdflatex on dir/report.tex (pdflatex.cc) in a private build directory; on success report.pdf
-// moves into dir, on failure the log does (its name appended to files either way).
+// pdflatex on dir/report.tex (pdflatex.cc) in a private build directory, for `seconds` at most;
+// on success report.pdf moves into dir (its name appended to files).
 struct PdfBuild {
-  PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex or kFailed once run
-  std::string message;                          // why no PDF
+  PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex, kFailed or kTimedOut once run
+  std::string message;  // why no PDF: one line, pdflatex's first error where it gave one
   LatexLog log;
 };
-PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files);
+PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files,
+                        double seconds);
 
 }  // namespace wip::report
