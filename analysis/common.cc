@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include <tuple>
 
@@ -153,6 +155,16 @@ void PrintError(const std::string& message) {
     if (ch == '\n') ch = ' ';
   }
   std::fprintf(stderr, "wip: error: %s\n", line.c_str());
+}
+
+int FlushedStatus(int status) {
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && !std::ferror(stdout)) return status;
+  PrintError(std::string("cannot write the standard output") +
+             (error != 0 ? std::string(": ") + std::strerror(error) : std::string()));
+  return status == 0 ? 1 : status;
 }
 
 namespace {

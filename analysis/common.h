@@ -64,6 +64,9 @@ void SetOutputRank(bool output);
 
 // Prints `message` as one line on stderr, prefixed "wip: error: " (on the output rank only).
 void PrintError(const std::string& message);
+// A command's exit status once its standard output is flushed: a write that failed (a full disk,
+// `> /dev/full`) is an error like any other output's, one line and status 1, never a silent 0.
+int FlushedStatus(int status);
 
 // Whether stderr is a terminal (progress bars are shown only then); on rank 0 under an MPI
 // launcher, whose stderr is a pipe to it, whether the launcher's is (SetLauncherTerminal).

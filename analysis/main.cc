@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   }
 #endif
   try {
-    return runner ? runner() : 2;
+    return FlushedStatus(runner ? runner() : 2);
   } catch (const wip::invalid_argument& e) {
     PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
     return 2;

@@ -186,5 +186,25 @@ TEST(TexText, AnyStringComesOutAsPlainTextThatRunsNoTexCode) {
   }
 }
 
+// Issue 30: a 5000-byte name, or a /proc path (a directory that passes the access check, a file
+// that looks regular), failed only when written (exit 1). They are bad input, refused up front
+// naming the field.
+TEST(RequireWritableFile, ATooLongOrUncreatablePathIsRefusedNamingTheField) {
+  namespace fs = std::filesystem;
+  EXPECT_INVALID_ARGUMENT(RequireWritableFile("out", std::string(5000, 'a') + ".csv"), "out",
+                          "too long", "5004 bytes", "allowed");
+  EXPECT_INVALID_ARGUMENT(RequireWritableFile("latex", "/tmp/" + std::string(300, 'b')), "latex",
+                          "too long");
+  // (As root /proc passes the access check and the probe refuses it; as a user, the check does.)
+  EXPECT_INVALID_ARGUMENT(RequireWritableFile("out", "/proc/version"), "out", "allowed");
+  EXPECT_INVALID_ARGUMENT(RequireWritableFile("history", "/proc/wip-history.csv"), "history",
+                          "allowed");
+  const fs::path dir = fs::temp_directory_path() / ("wip_io_probe_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  RequireWritableFile("out", (dir / "x.csv").string());  // a good path passes, and leaves nothing
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace wip

@@ -201,6 +201,23 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"cli11_conversion", V{"basin", "--threads", "two"}, "--threads", {"'two'"}}),
     Name);
 
+// Issue 30: a 5000-byte name, or a /proc path (which passes the access checks as root), exited 1
+// when it was written; a bad output path is bad input: status 2, one line naming the option.
+const std::string kLongName(5000, 'a');
+
+INSTANTIATE_TEST_SUITE_P(
+    BadOutputPaths, ListedFailure,
+    ::testing::Values(
+        Refusal{"equilibria_out_5000_bytes", V{"equilibria", "--out", kLongName + ".csv"}, "--out", {"too long", "5004 bytes"}, false},
+        Refusal{"simulate_out_name_300_bytes", V{"simulate", "--out", "d/" + std::string(300, 'b') + ".csv"}, "--out", {"too long"}, false},
+        Refusal{"derive_latex_5000_bytes", V{"derive", "--latex", kLongName}, "--latex", {"too long"}, false},
+        Refusal{"tune_history_5000_bytes", V{"tune", "--bound", "k1:1:2", "--history", kLongName}, "--history", {"too long"}, false},
+        Refusal{"report_out_5000_bytes", V{"report", "--out", kLongName}, "--out", {"too long"}, false},
+        Refusal{"equilibria_out_proc_file", V{"equilibria", "--out", "/proc/version"}, "--out", {}, false},
+        Refusal{"derive_latex_in_proc", V{"derive", "--latex", "/proc/wip-derive.tex"}, "--latex", {}, false},
+        Refusal{"report_out_in_proc", V{"report", "--out", "/proc/wip-report"}, "--out", {}, false}),
+    Name);
+
 // A file-borne failure: the study or robot text, the option, and what the line must say.
 struct FileRefusal {
   std::string name;
@@ -437,6 +454,81 @@ TEST(Interrupt, ASignalDuringTheTexPhaseEndsPdflatexTooAndLeavesNothing) {
     fs::remove(tex_pid);
     fs::remove(study);
   }
+}
+
+// Runs wip with `args` in `dir`, its stdout to `out`, every file it writes limited to
+// `max_file_bytes` (RLIMIT_FSIZE with SIGXFSZ ignored: a write past it fails, as on a full disk).
+wip::testing::SpawnResult RunLimited(const std::vector<std::string>& args, const fs::path& dir,
+                                     const char* out, rlim_t max_file_bytes) {
+  const fs::path err = dir.string() + ".stderr";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::chdir(dir.c_str());
+    ::freopen(out, "w", stdout);
+    ::freopen(err.c_str(), "w", stderr);
+    const struct rlimit limit = {max_file_bytes, max_file_bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    ::signal(SIGXFSZ, SIG_IGN);
+    std::vector<std::string> text = {WIP_CLI_PATH};
+    text.insert(text.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(WIP_CLI_PATH, argv.data());
+    ::_exit(127);
+  }
+  wip::testing::SpawnResult r;
+  if (pid < 0) return r;
+  const auto start = std::chrono::steady_clock::now();
+  int raw = 0;
+  while (::waitpid(pid, &raw, WNOHANG) != pid) {
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (r.seconds > kNoHang) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &raw, 0);
+      r.timed_out = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!r.timed_out && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
+  r.err = wip::testing::ReadFile(err);
+  fs::remove(err);
+  return r;
+}
+
+// Issue 30: `wip derive --latex FILE` with its standard output on a full disk exited 0. Every
+// output's write is checked: the standard output too (one line, status 1).
+TEST(Outputs, AStandardOutputThatCannotBeWrittenIsAnErrorNotASilentZero) {
+  const fs::path dir = FreshDir("stdout_full");
+  const auto r = RunLimited({"derive", "--latex", "d.tex"}, dir, "/dev/full", RLIM_INFINITY);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("wip: error: cannot write the standard output"));
+  fs::remove_all(dir);
+}
+
+// A file that cannot be written whole (a full disk, a quota: here a file-size limit) fails with
+// one line naming it and the reason, status 1, and leaves neither the file nor a temporary: the
+// atomic writer (derive --latex), the streamed table (simulate --out) and the report.
+TEST(Outputs, AFileThatCannotBeWrittenWholeFailsInOneLineAndLeavesNoFile) {
+  const fs::path dir = FreshDir("file_full");
+  const std::string study = TinyStudy(dir);
+  const std::vector<std::vector<std::string>> commands = {
+      {"derive", "--latex", "d.tex"},
+      {"simulate", "--tau", "200", "--out", "t.csv"},
+      {"report", "--study", study, "--out", "r"}};
+  for (const auto& command : commands) {
+    SCOPED_TRACE(command.front());
+    const auto r = RunLimited(command, dir, "/dev/null", 1000);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_THAT(r.err, StartsWith("wip: error: cannot write ")) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("File too large")) << r.err;
+    EXPECT_THAT(Entries(dir), ::testing::IsEmpty());
+  }
+  fs::remove_all(dir);
+  fs::remove(study);
 }
 
 // A signal the caller ignores (nohup, a background job) stays ignored.

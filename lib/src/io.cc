@@ -1,6 +1,11 @@
 #include "wip/io.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cmath>
 #include <cstdint>
@@ -57,7 +62,67 @@ void RequireWritableParent(const std::string& field, const std::string& path) {
   }
 }
 
+// A path as a message echoes it: whole when short, else its start, its end and its length.
+std::string Shown(const std::string& path) {
+  if (path.size() <= 80) return path;
+  return fmt::format("{}...{} ({} bytes)", path.substr(0, 40), path.substr(path.size() - 20),
+                     path.size());
+}
+
+// "cannot write PATH: REASON" from errno.
+std::runtime_error CannotWrite(const std::string& path, int error) {
+  return std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(error)));
+}
+
+// Writes `content` whole to `file` (for `target`), every write and the close checked: a full disk
+// or a quota fails here, never as a short file.
+void WriteWhole(const std::string& file, const std::string& content, const std::string& target) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw CannotWrite(target, errno);
+  for (size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw CannotWrite(target, error);
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) throw CannotWrite(target, errno);
+}
+
 }  // namespace
+
+void RequirePathLength(const std::string& field, const std::string& path) {
+  const bool long_path = path.size() > kMaxPathBytes;
+  bool long_name = false;
+  for (const fs::path& part : fs::path(path)) {
+    long_name = long_name || part.native().size() > kMaxNameBytes;
+  }
+  if (long_path || long_name) {
+    throw invalid_argument(field, fmt::format("{} = '{}' is too long: allowed a path of at most {} "
+                                              "bytes, each name in it at most {}",
+                                              field, Shown(path), kMaxPathBytes, kMaxNameBytes));
+  }
+}
+
+void RequireCreatable(const std::string& field, const std::string& path, const std::string& probe,
+                      bool directory) {
+  TemporaryGuard guard(probe);  // removed at once, or by a signal
+  const int made = directory ? ::mkdir(probe.c_str(), 0700)
+                             : ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  const int error = errno;
+  if (made >= 0 && !directory) ::close(made);
+  if (made < 0 && error != EEXIST) {
+    guard.Release();  // nothing was made: nothing of anyone's is removed
+    throw invalid_argument(field, fmt::format("{} = '{}': {} cannot be created there ({}): allowed "
+                                              "a path where files can be created",
+                                              field, Shown(path), directory ? "a directory" : "a file",
+                                              std::strerror(error)));
+  }
+  if (made < 0) guard.Release();  // someone else's
+}
 
 std::string FinalTarget(const std::string& path) { return Target(path); }
 
@@ -106,6 +171,7 @@ void RequireWritableFile(const std::string& field, const std::string& path) {
   if (path.empty()) {
     throw invalid_argument(field, fmt::format("{} = '' is empty: allowed a file path", field));
   }
+  RequirePathLength(field, path);
   std::string target;
   try {
     target = Target(path);
@@ -126,6 +192,10 @@ void RequireWritableFile(const std::string& field, const std::string& path) {
     }
   }
   RequireWritableParent(field, target);
+  RequirePathLength(field, target);
+  // What WriteFileAtomically and TableWriter create (a /proc path passes every check above).
+  RequireCreatable(field, path, fmt::format("{}.tmp.{}", target, static_cast<long>(::getpid())),
+                   false);
 }
 
 void RequireWritableDirectory(const std::string& field, const std::string& given) {
@@ -163,11 +233,7 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
     temporaries.push_back(std::make_unique<TemporaryGuard>(
         fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()))));
     targets.push_back(path);
-    std::ofstream out(temporaries.back()->path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", path));
+    WriteWhole(temporaries.back()->path(), content, path);
   }
   for (size_t i = 0; i < targets.size(); ++i) {
     const std::string& tmp = temporaries[i]->path();
@@ -276,9 +342,7 @@ struct TableWriter::Impl {
     if (file) std::fclose(file);
   }
   void Write(const void* data, size_t n) {
-    if (std::fwrite(data, 1, n, file) != n) {
-      throw std::runtime_error(fmt::format("cannot write {}", target));
-    }
+    if (std::fwrite(data, 1, n, file) != n) throw CannotWrite(target, errno);
   }
 };
 
@@ -319,7 +383,7 @@ TableWriter::TableWriter(const std::string& path, std::vector<std::string> colum
     : columns_(std::move(columns)) {
   impl_ = std::make_unique<Impl>(FormatOf(path), Target(path));
   impl_->file = std::fopen(impl_->temporary.path().c_str(), "wb");
-  if (!impl_->file) throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+  if (!impl_->file) throw CannotWrite(impl_->target, errno);
   std::setvbuf(impl_->file, impl_->buffer.data(), _IOFBF, impl_->buffer.size());
   if (impl_->format == Format::kNpy) {
     const std::string header = NpyHeader(columns_, 0);
@@ -375,13 +439,13 @@ void TableWriter::Commit() {
     const std::string header = NpyHeader(columns_, rows_);
     if (static_cast<long>(header.size()) != impl_->header_bytes || std::fflush(impl_->file) != 0 ||
         std::fseek(impl_->file, 0, SEEK_SET) != 0) {
-      throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+      throw CannotWrite(impl_->target, errno);
     }
     impl_->Write(header.data(), header.size());
   }
   const int closed = std::fclose(impl_->file);
   impl_->file = nullptr;
-  if (closed != 0) throw std::runtime_error(fmt::format("cannot write {}", impl_->target));
+  if (closed != 0) throw CannotWrite(impl_->target, errno);
   const std::string& tmp = impl_->temporary.path();
   if (std::rename(tmp.c_str(), impl_->target.c_str()) != 0) {
     throw std::runtime_error(fmt::format("cannot rename {} to {}", tmp, impl_->target));

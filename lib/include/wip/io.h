@@ -32,6 +32,18 @@ void RequireWritableFile(const std::string& field, const std::string& path);
 // The same for an output directory (a report): it may exist as a directory, or be creatable.
 void RequireWritableDirectory(const std::string& field, const std::string& path);
 
+// The longest output path and name wip accepts: the system's (PATH_MAX 4096, NAME_MAX 255) less
+// the room of the suffix its temporaries add (".tmp.PID", ".NAME.wip-new.PID").
+inline constexpr size_t kMaxPathBytes = 4096 - 32;
+inline constexpr size_t kMaxNameBytes = 255 - 32;
+// Refuses (naming `field`) a path over kMaxPathBytes, or one with a name over kMaxNameBytes.
+void RequirePathLength(const std::string& field, const std::string& path);
+// Refuses (naming `field`, echoing `path`) an output whose temporary `probe` (a file, or a
+// directory where `directory`) cannot be created: a /proc or read-only path that every other check
+// passes. The probe is removed at once (a signal removes it too); an existing one is left alone.
+void RequireCreatable(const std::string& field, const std::string& path, const std::string& probe,
+                      bool directory);
+
 // The file a path names: a symlink's final target, followed hop by hop (a dangling link names the
 // file it would create).
 std::string FinalTarget(const std::string& path);

@@ -23,9 +23,14 @@ namespace report {
 fs::path ReportTarget(const std::string& out_dir) {
   std::string given = out_dir;
   while (given.size() > 1 && given.back() == '/') given.pop_back();
-  fs::path target = fs::weakly_canonical(fs::absolute(FinalTarget(given)));
-  if (target.filename().empty()) target = target.parent_path();
   std::error_code ec;
+  fs::path target = fs::weakly_canonical(fs::absolute(FinalTarget(given)), ec);
+  if (ec) {
+    throw invalid_argument("out", fmt::format("out = '{}' cannot be resolved ({}): allowed a "
+                                              "directory path that can be created",
+                                              out_dir, ec.message()));
+  }
+  if (target.filename().empty()) target = target.parent_path();
   const fs::path cwd = fs::weakly_canonical(fs::current_path(ec));
   const auto [end, unused] = std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end());
   if (target.filename().empty() || target == target.root_path() || end == target.end()) {
@@ -35,6 +40,11 @@ fs::path ReportTarget(const std::string& out_dir) {
                                               out_dir));
   }
   return target;
+}
+
+fs::path StagingDirectory(const fs::path& target) {
+  return target.parent_path() / fmt::format(".{}.wip-new.{}", target.filename().string(),
+                                            static_cast<long>(::getpid()));
 }
 
 namespace {
@@ -114,13 +124,19 @@ void MoveReportIntoPlace(const fs::path& staged, const fs::path& target,
 
 void RequireReplaceableReport(const std::string& out_dir) {
   if (out_dir.empty()) throw invalid_argument("out", "out = '' is empty: allowed a directory path");
+  RequirePathLength("out", out_dir);
   const fs::path target = report::ReportTarget(out_dir);
+  RequirePathLength("out", target.string());
+  // The staging directory WriteReport builds the report in, beside the target (a /proc or
+  // read-only path passes every other check).
+  const fs::path staging = report::StagingDirectory(target);
   std::error_code ec;
   if (fs::exists(target, ec)) {
     RequireWritableDirectory("out", target.string());
     RequireWritableDirectory("out",
                              target.parent_path().string());  // the new one is built beside it
     report::RequireOnlyReportFiles(target, out_dir);
+    RequireCreatable("out", out_dir, staging.string(), true);
     return;
   }
   // A new report directory: its parent must exist and be writable, as for every output file.
@@ -131,6 +147,7 @@ void RequireReplaceableReport(const std::string& out_dir) {
                                        out_dir, target.parent_path().string()));
   }
   RequireWritableDirectory("out", target.parent_path().string());
+  RequireCreatable("out", out_dir, staging.string(), true);
 }
 
 }  // namespace wip

@@ -30,9 +30,7 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   // Built in a guarded directory beside the target, then moved into place: an error or a signal
   // leaves no part of a report, and a previous report is replaced only once the new one is whole.
   const fs::path target = report::ReportTarget(options.out_dir);
-  const std::string pid = std::to_string(static_cast<long>(::getpid()));
-  TemporaryGuard staging(
-      (target.parent_path() / ("." + target.filename().string() + ".wip-new." + pid)).string());
+  TemporaryGuard staging(report::StagingDirectory(target).string());
   fs::create_directory(staging.path());
   const fs::path dir = staging.path();
   // The computation's sections, then one step for the files.

@@ -146,6 +146,8 @@ std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& 
 // The report's directory (files.cc): absolute, a symlink followed; refuses the current
 // directory, one holding it, and the root.
 std::filesystem::path ReportTarget(const std::string& out_dir);
+// The hidden directory beside `target` that a report is built in: .NAME.wip-new.PID.
+std::filesystem::path StagingDirectory(const std::filesystem::path& target);
 // Throws unless `dir` holds only regular files its manifest lists (and the manifest).
 void RequireOnlyReportFiles(const std::filesystem::path& dir, const std::string& out_dir);
 // Writes the manifest of `files` (itself appended) into dir.
