@@ -322,23 +322,25 @@ TEST(ReportOut, AUsersDirectoryIsRefusedAndAPreviousReportIsReplaced) {
   const fs::path dir = FreshDir("replace");
   fs::create_directories(dir / "mine");
   std::ofstream(dir / "mine" / "notes.txt") << "my notes";
-  auto r = SpawnCli({"report", "--out", "mine"}, dir, 60);
+  const std::string study = TinyStudy(dir);  // issue 26: the output's handling, not a computation
+  auto r = SpawnCli({"report", "--study", study, "--out", "mine"}, dir, kNoHang);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out: "));
   EXPECT_THAT(r.err, HasSubstr("notes.txt"));
   EXPECT_THAT(Entries(dir / "mine"), ::testing::ElementsAre("notes.txt"));
-  r = SpawnCli({"report", "--out", "r"}, dir, 120);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ofstream(dir / "r" / "report.tex", std::ios::app) << "% edited\n";  // a file the manifest lists
-  r = SpawnCli({"report", "--out", "r"}, dir, 120);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(wip::testing::ReadFile(dir / "r" / "report.tex"), ::testing::Not(HasSubstr("% edited")));
   EXPECT_THAT(Entries(dir), ::testing::ElementsAre("mine", "r"));  // nothing beside it
   std::ofstream(dir / "r" / "extra.txt") << "x";
-  r = SpawnCli({"report", "--out", "r"}, dir, 60);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("extra.txt"));
   fs::remove_all(dir);
+  fs::remove(study);
 }
 
 // --out: a directory named like the manifest is the user's; a trailing slash, a dangling symlink
@@ -346,30 +348,35 @@ TEST(ReportOut, AUsersDirectoryIsRefusedAndAPreviousReportIsReplaced) {
 // refused.
 TEST(ReportOut, EdgesOfTheOutputDirectory) {
   const fs::path dir = FreshDir("edges");
+  const std::string study = TinyStudy(dir);  // issue 26: the output's handling, not a computation
+  const auto report = [&](const std::string& out) {
+    return SpawnCli({"report", "--study", study, "--out", out}, dir, kNoHang);
+  };
   fs::create_directories(dir / "m" / "wip-manifest.txt");
   std::ofstream(dir / "m" / "wip-manifest.txt" / "thesis.tex") << "mine";
-  auto r = SpawnCli({"report", "--out", "m"}, dir, 60);
+  auto r = report("m");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(fs::exists(dir / "m" / "wip-manifest.txt" / "thesis.tex"));
-  r = SpawnCli({"report", "--out", "."}, dir, 60);
+  r = report(".");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("current directory"));
-  r = SpawnCli({"report", "--out", "new/"}, dir, 120);
+  r = report("new/");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "new" / "wip-manifest.txt"));
   fs::create_symlink("target", dir / "link");  // dangling
-  r = SpawnCli({"report", "--out", "link"}, dir, 120);
+  r = report("link");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link")));
   EXPECT_TRUE(fs::exists(dir / "target" / "wip-manifest.txt"));
-  r = SpawnCli({"report", "--out", "a/b/c"}, dir, 60);  // the parent must exist, as for files
+  r = report("a/b/c");  // the parent must exist, as for files
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("does not exist"));
   std::ofstream(dir / "file") << "x";
-  r = SpawnCli({"report", "--out", "file/x"}, dir, 60);  // an ancestor that is a file
+  r = report("file/x");  // an ancestor that is a file
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out:"));
   fs::remove_all(dir);
+  fs::remove(study);
 }
 
 // Issue 30: a failed PDF moved the new report in without its PDF (and with its log), replacing the
