@@ -8,9 +8,13 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,6 +43,52 @@ std::vector<std::string> Entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// A tiny study: a robot whose gains do not stabilise it (no basin, no floor, an 11-point map), the
+// least computation a report has, so that a test of how a report is written measures no speed.
+constexpr const char* kTinyStudy =
+    "title = \"tiny\"\n[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+    "pendulum_length = 0.4\ngravity = 10\n[pid]\nmap_points = 11\n[soft]\ntau = 400\n"
+    "[controller]\nk1 = 2\nk2 = 0.5\n";
+// A watchdog's limit: generous, a guard against a hang on a busy machine, never a timing.
+constexpr double kNoHang = 600.0;
+
+// The tiny study, written beside `dir` (so that `dir` holds only what the command writes).
+std::string TinyStudy(const fs::path& dir) {
+  const fs::path study = dir.string() + ".study.toml";
+  std::ofstream(study) << kTinyStudy;
+  return study.string();
+}
+
+// Every file under `dir` with its bytes: a report as it stands.
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    files[e.path().lexically_relative(dir).string()] = wip::testing::ReadFile(e.path());
+  }
+  return files;
+}
+
+// PATH for the scope: a directory of stand-ins first.
+class ScopedPath {
+ public:
+  explicit ScopedPath(const std::string& path) : old_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+    ::setenv("PATH", path.c_str(), 1);
+  }
+  ~ScopedPath() { ::setenv("PATH", old_.c_str(), 1); }
+  ScopedPath(const ScopedPath&) = delete;
+  ScopedPath& operator=(const ScopedPath&) = delete;
+
+ private:
+  std::string old_;
+};
+
+// A stand-in pdflatex in `bin` running `script` (sh).
+void StandInTex(const fs::path& bin, const std::string& script) {
+  fs::create_directories(bin);
+  std::ofstream(bin / "pdflatex") << "#!/bin/sh\n" << script;
+  fs::permissions(bin / "pdflatex", fs::perms::owner_all);
 }
 
 struct Refusal {
@@ -172,6 +222,23 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"cli11_conversion", V{"basin", "--threads", "two"}, "--threads", {"'two'"}}),
     Name);
 
+// Issue 30: a 5000-byte name, or a /proc path (which passes the access checks as root), exited 1
+// when it was written; a bad output path is bad input: status 2, one line naming the option.
+const std::string kLongName(5000, 'a');
+
+INSTANTIATE_TEST_SUITE_P(
+    BadOutputPaths, ListedFailure,
+    ::testing::Values(
+        Refusal{"equilibria_out_5000_bytes", V{"equilibria", "--out", kLongName + ".csv"}, "--out", {"too long", "5004 bytes"}, false},
+        Refusal{"simulate_out_name_300_bytes", V{"simulate", "--out", "d/" + std::string(300, 'b') + ".csv"}, "--out", {"too long"}, false},
+        Refusal{"derive_latex_5000_bytes", V{"derive", "--latex", kLongName}, "--latex", {"too long"}, false},
+        Refusal{"tune_history_5000_bytes", V{"tune", "--bound", "k1:1:2", "--history", kLongName}, "--history", {"too long"}, false},
+        Refusal{"report_out_5000_bytes", V{"report", "--out", kLongName}, "--out", {"too long"}, false},
+        Refusal{"equilibria_out_proc_file", V{"equilibria", "--out", "/proc/version"}, "--out", {}, false},
+        Refusal{"derive_latex_in_proc", V{"derive", "--latex", "/proc/wip-derive.tex"}, "--latex", {}, false},
+        Refusal{"report_out_in_proc", V{"report", "--out", "/proc/wip-report"}, "--out", {}, false}),
+    Name);
+
 // A file-borne failure: the study or robot text, the option, and what the line must say.
 struct FileRefusal {
   std::string name;
@@ -276,23 +343,25 @@ TEST(ReportOut, AUsersDirectoryIsRefusedAndAPreviousReportIsReplaced) {
   const fs::path dir = FreshDir("replace");
   fs::create_directories(dir / "mine");
   std::ofstream(dir / "mine" / "notes.txt") << "my notes";
-  auto r = SpawnCli({"report", "--out", "mine"}, dir, 60);
+  const std::string study = TinyStudy(dir);  // issue 26: the output's handling, not a computation
+  auto r = SpawnCli({"report", "--study", study, "--out", "mine"}, dir, kNoHang);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out: "));
   EXPECT_THAT(r.err, HasSubstr("notes.txt"));
   EXPECT_THAT(Entries(dir / "mine"), ::testing::ElementsAre("notes.txt"));
-  r = SpawnCli({"report", "--out", "r"}, dir, 120);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ofstream(dir / "r" / "report.tex", std::ios::app) << "% edited\n";  // a file the manifest lists
-  r = SpawnCli({"report", "--out", "r"}, dir, 120);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(wip::testing::ReadFile(dir / "r" / "report.tex"), ::testing::Not(HasSubstr("% edited")));
   EXPECT_THAT(Entries(dir), ::testing::ElementsAre("mine", "r"));  // nothing beside it
   std::ofstream(dir / "r" / "extra.txt") << "x";
-  r = SpawnCli({"report", "--out", "r"}, dir, 60);
+  r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("extra.txt"));
   fs::remove_all(dir);
+  fs::remove(study);
 }
 
 // --out: a directory named like the manifest is the user's; a trailing slash, a dangling symlink
@@ -300,30 +369,194 @@ TEST(ReportOut, AUsersDirectoryIsRefusedAndAPreviousReportIsReplaced) {
 // refused.
 TEST(ReportOut, EdgesOfTheOutputDirectory) {
   const fs::path dir = FreshDir("edges");
+  const std::string study = TinyStudy(dir);  // issue 26: the output's handling, not a computation
+  const auto report = [&](const std::string& out) {
+    return SpawnCli({"report", "--study", study, "--out", out}, dir, kNoHang);
+  };
   fs::create_directories(dir / "m" / "wip-manifest.txt");
   std::ofstream(dir / "m" / "wip-manifest.txt" / "thesis.tex") << "mine";
-  auto r = SpawnCli({"report", "--out", "m"}, dir, 60);
+  auto r = report("m");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(fs::exists(dir / "m" / "wip-manifest.txt" / "thesis.tex"));
-  r = SpawnCli({"report", "--out", "."}, dir, 60);
+  r = report(".");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("current directory"));
-  r = SpawnCli({"report", "--out", "new/"}, dir, 120);
+  r = report("new/");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "new" / "wip-manifest.txt"));
   fs::create_symlink("target", dir / "link");  // dangling
-  r = SpawnCli({"report", "--out", "link"}, dir, 120);
+  r = report("link");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link")));
   EXPECT_TRUE(fs::exists(dir / "target" / "wip-manifest.txt"));
-  r = SpawnCli({"report", "--out", "a/b/c"}, dir, 60);  // the parent must exist, as for files
+  r = report("a/b/c");  // the parent must exist, as for files
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("does not exist"));
   std::ofstream(dir / "file") << "x";
-  r = SpawnCli({"report", "--out", "file/x"}, dir, 60);  // an ancestor that is a file
+  r = report("file/x");  // an ancestor that is a file
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, StartsWith("wip: error: --out:"));
   fs::remove_all(dir);
+  fs::remove(study);
+}
+
+// Issue 30: a failed PDF moved the new report in without its PDF (and with its log), replacing the
+// previous one. All or nothing, as every output: one line with pdflatex's last word, status 1,
+// and the previous report exactly as it was, with nothing beside it.
+TEST(PdfFailure, LeavesThePreviousReportAsItWasAndSaysWhyInOneLine) {
+  const fs::path dir = FreshDir("pdf_failure");
+  const std::string study = TinyStudy(dir);
+  auto r = SpawnCli({"report", "--study", study, "--out", "r"}, dir, kNoHang);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto before = Snapshot(dir);
+  const fs::path bin = dir.string() + ".bin";
+  StandInTex(bin, "echo 'stand-in pdflatex fails'\nexit 1\n");
+  {
+    const ScopedPath path(bin.string());
+    r = SpawnCli({"report", "--pdf", "--study", study, "--out", "r"}, dir, kNoHang);
+  }
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("wip: error: pdflatex failed on report.tex: stand-in pdflatex fails"));
+  EXPECT_THAT(r.err, HasSubstr("nothing written"));
+  EXPECT_TRUE(Snapshot(dir) == before) << "the previous report changed";
+  fs::remove_all(dir);
+  fs::remove_all(bin);
+  fs::remove(study);
+}
+
+// Whether process `pid` still runs (a zombie, dead but not yet reaped by its new parent, does not).
+bool Running(pid_t pid) {
+  const std::string stat = wip::testing::ReadFile(fmt::format("/proc/{}/stat", static_cast<long>(pid)));
+  return !stat.empty() && stat.find(") Z") == std::string::npos;
+}
+
+// Issue 30: SIGINT or SIGTERM during the TeX phase ended wip, and pdflatex ran on. The signal ends
+// pdflatex too (its whole process group), and the interrupted report leaves nothing.
+TEST(Interrupt, ASignalDuringTheTexPhaseEndsPdflatexTooAndLeavesNothing) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(fmt::format("signal {}", sig));
+    const fs::path dir = FreshDir(fmt::format("tex_signal_{}", sig));
+    const std::string study = TinyStudy(dir);
+    const fs::path bin = dir.string() + ".bin", tex_pid = dir.string() + ".tex.pid";
+    StandInTex(bin, fmt::format("echo $$ >{0}.part && /bin/mv {0}.part {0}\nexec /bin/sleep 300\n",
+                                tex_pid.string()));
+    const ScopedPath path(bin.string());
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::chdir(dir.c_str());
+      ::freopen("/dev/null", "w", stdout);
+      ::freopen("/dev/null", "w", stderr);
+      ::execl(WIP_CLI_PATH, WIP_CLI_PATH, "report", "--pdf", "--study", study.c_str(), "--out", "r",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ASSERT_GT(pid, 0) << "fork failed";  // never kill(-1, ...): that signals every process
+    const auto start = std::chrono::steady_clock::now();
+    const auto waited = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    int raw = 0;
+    bool exited = false;
+    while (!fs::exists(tex_pid) && waited() < kNoHang && !exited) {
+      exited = ::waitpid(pid, &raw, WNOHANG) == pid;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!exited) {
+      ::kill(pid, sig);
+      ::waitpid(pid, &raw, 0);
+    }
+    ASSERT_TRUE(fs::exists(tex_pid)) << "the stand-in pdflatex never ran";
+    const pid_t tex = std::stoi(wip::testing::ReadFile(tex_pid));
+    ASSERT_GT(tex, 1);
+    EXPECT_TRUE(WIFSIGNALED(raw) && WTERMSIG(raw) == sig);
+    const auto signalled = std::chrono::steady_clock::now();
+    while (Running(tex) && std::chrono::steady_clock::now() - signalled < std::chrono::seconds(30)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_FALSE(Running(tex)) << "pdflatex outlived wip report";
+    if (Running(tex)) ::kill(tex, SIGKILL);  // the stand-in's own pid, read from its file
+    EXPECT_THAT(Entries(dir), ::testing::IsEmpty()) << "an interrupted report leaves nothing";
+    fs::remove_all(dir);
+    fs::remove_all(bin);
+    fs::remove(tex_pid);
+    fs::remove(study);
+  }
+}
+
+// Runs wip with `args` in `dir`, its stdout to `out`, every file it writes limited to
+// `max_file_bytes` (RLIMIT_FSIZE with SIGXFSZ ignored: a write past it fails, as on a full disk).
+wip::testing::SpawnResult RunLimited(const std::vector<std::string>& args, const fs::path& dir,
+                                     const char* out, rlim_t max_file_bytes) {
+  const fs::path err = dir.string() + ".stderr";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::chdir(dir.c_str());
+    ::freopen(out, "w", stdout);
+    ::freopen(err.c_str(), "w", stderr);
+    const struct rlimit limit = {max_file_bytes, max_file_bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    ::signal(SIGXFSZ, SIG_IGN);
+    std::vector<std::string> text = {WIP_CLI_PATH};
+    text.insert(text.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(WIP_CLI_PATH, argv.data());
+    ::_exit(127);
+  }
+  wip::testing::SpawnResult r;
+  if (pid < 0) return r;
+  const auto start = std::chrono::steady_clock::now();
+  int raw = 0;
+  while (::waitpid(pid, &raw, WNOHANG) != pid) {
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (r.seconds > kNoHang) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &raw, 0);
+      r.timed_out = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!r.timed_out && WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
+  r.err = wip::testing::ReadFile(err);
+  fs::remove(err);
+  return r;
+}
+
+// Issue 30: `wip derive --latex FILE` with its standard output on a full disk exited 0. Every
+// output's write is checked: the standard output too (one line, status 1).
+TEST(Outputs, AStandardOutputThatCannotBeWrittenIsAnErrorNotASilentZero) {
+  const fs::path dir = FreshDir("stdout_full");
+  const auto r = RunLimited({"derive", "--latex", "d.tex"}, dir, "/dev/full", RLIM_INFINITY);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THAT(r.err, StartsWith("wip: error: cannot write the standard output"));
+  fs::remove_all(dir);
+}
+
+// A file that cannot be written whole (a full disk, a quota: here a file-size limit) fails with
+// one line naming it and the reason, status 1, and leaves neither the file nor a temporary: the
+// atomic writer (derive --latex), the streamed table (simulate --out) and the report.
+TEST(Outputs, AFileThatCannotBeWrittenWholeFailsInOneLineAndLeavesNoFile) {
+  const fs::path dir = FreshDir("file_full");
+  const std::string study = TinyStudy(dir);
+  const std::vector<std::vector<std::string>> commands = {
+      {"derive", "--latex", "d.tex"},
+      {"simulate", "--tau", "200", "--out", "t.csv"},
+      {"report", "--study", study, "--out", "r"}};
+  for (const auto& command : commands) {
+    SCOPED_TRACE(command.front());
+    const auto r = RunLimited(command, dir, "/dev/null", 1000);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_THAT(r.err, StartsWith("wip: error: cannot write ")) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("File too large")) << r.err;
+    EXPECT_THAT(Entries(dir), ::testing::IsEmpty());
+  }
+  fs::remove_all(dir);
+  fs::remove(study);
 }
 
 // A signal the caller ignores (nohup, a background job) stays ignored.

@@ -17,7 +17,11 @@ void WriteFileAtomically(const std::string& path, const std::string& content);
 // are renamed; a failure before the renames leaves none of them.
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
-// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves), specials escaped.
+// Plain text for LaTeX's text mode (T1 encoding: <, >, | print as themselves): the one escaping
+// of every user string that reaches LaTeX (titles, file names, messages). TeX's specials print as
+// themselves (\input{x} is text, never a command), a control character (a newline) becomes a space,
+// and a non-ASCII character '?' unless it is a letter T1 has (U+00C0 to U+00FF, UTF-8), so no
+// string can run TeX code, read a file, or make pdflatex fail.
 std::string TexText(const std::string& text);
 
 // Judges an output file before any work: refuses (wip::invalid_argument naming `field`, e.g. "out")
@@ -27,6 +31,18 @@ std::string TexText(const std::string& text);
 void RequireWritableFile(const std::string& field, const std::string& path);
 // The same for an output directory (a report): it may exist as a directory, or be creatable.
 void RequireWritableDirectory(const std::string& field, const std::string& path);
+
+// The longest output path and name wip accepts: the system's (PATH_MAX 4096, NAME_MAX 255) less
+// the room of the suffix its temporaries add (".tmp.PID", ".NAME.wip-new.PID").
+inline constexpr size_t kMaxPathBytes = 4096 - 32;
+inline constexpr size_t kMaxNameBytes = 255 - 32;
+// Refuses (naming `field`) a path over kMaxPathBytes, or one with a name over kMaxNameBytes.
+void RequirePathLength(const std::string& field, const std::string& path);
+// Refuses (naming `field`, echoing `path`) an output whose temporary `probe` (a file, or a
+// directory where `directory`) cannot be created: a /proc or read-only path that every other check
+// passes. The probe is removed at once (a signal removes it too); an existing one is left alone.
+void RequireCreatable(const std::string& field, const std::string& path, const std::string& probe,
+                      bool directory);
 
 // The file a path names: a symlink's final target, followed hop by hop (a dangling link names the
 // file it would create).

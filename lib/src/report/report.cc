@@ -2,6 +2,8 @@
 // directory beside the target, typeset, and move the whole report into place.
 #include <unistd.h>
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 
 #include "report_internal.h"
@@ -22,14 +24,13 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "out is missing: allowed --out DIR");
   ValidateThreads(options.threads);
+  RequirePositive("pdflatex_seconds", options.pdflatex_seconds);
   ValidateStudy(study);  // the study as a whole, before anything is written
   RequireReplaceableReport(options.out_dir);
   // Built in a guarded directory beside the target, then moved into place: an error or a signal
   // leaves no part of a report, and a previous report is replaced only once the new one is whole.
   const fs::path target = report::ReportTarget(options.out_dir);
-  const std::string pid = std::to_string(static_cast<long>(::getpid()));
-  TemporaryGuard staging(
-      (target.parent_path() / ("." + target.filename().string() + ".wip-new." + pid)).string());
+  TemporaryGuard staging(report::StagingDirectory(target).string());
   fs::create_directory(staging.path());
   const fs::path dir = staging.path();
   // The computation's sections, then one step for the files.
@@ -47,7 +48,12 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
   summary.files.push_back("report.tex");
   summary.key_numbers = KeyNumbers(results);
   if (options.pdf) {
-    const report::PdfBuild pdf = report::BuildReportPdf(dir, &summary.files);
+    const report::PdfBuild pdf =
+        report::BuildReportPdf(dir, &summary.files, options.pdflatex_seconds);
+    if (pdf.status == PdfStatus::kFailed || pdf.status == PdfStatus::kTimedOut) {
+      // All or nothing, as every output: the staging directory goes, a previous report stays.
+      throw std::runtime_error(pdf.message + "; nothing written (a previous report is as it was)");
+    }
     summary.pdf = pdf.status;
     summary.pdf_message = pdf.message;
     summary.overfull_boxes = pdf.log.overfull_boxes;

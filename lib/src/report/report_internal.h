@@ -126,6 +126,9 @@ std::string RobotBasinCommand(const RobotSection& robot);
 std::string RobotMapCommand(const RobotSection& robot);
 std::string RobotSoftCommand(const RobotSection& robot, const Study& study);
 
+// The study file's name, as the report's files print it: one line (a control character, which a
+// file name may hold, is '?'), so no name can add a line to a CSV, a comment or the manifest.
+std::string StudyFileName(const Study& study);
 // "wip VERSION report: study FILE; zeta Z, rho R; WHAT": the first line of every file.
 std::string Provenance(const Study& study, const std::string& what);
 
@@ -143,6 +146,8 @@ std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& 
 // The report's directory (files.cc): absolute, a symlink followed; refuses the current
 // directory, one holding it, and the root.
 std::filesystem::path ReportTarget(const std::string& out_dir);
+// The hidden directory beside `target` that a report is built in: .NAME.wip-new.PID.
+std::filesystem::path StagingDirectory(const std::filesystem::path& target);
 // Throws unless `dir` holds only regular files its manifest lists (and the manifest).
 void RequireOnlyReportFiles(const std::filesystem::path& dir, const std::string& out_dir);
 // Writes the manifest of `files` (itself appended) into dir.
@@ -153,13 +158,14 @@ void WriteManifest(const std::filesystem::path& dir, const Study& study,
 void MoveReportIntoPlace(const std::filesystem::path& staged, const std::filesystem::path& target,
                          const std::string& out_dir);
 
-// pdflatex on dir/report.tex (pdflatex.cc) in a private build directory; on success report.pdf
-// moves into dir, on failure the log does (its name appended to files either way).
+// pdflatex on dir/report.tex (pdflatex.cc) in a private build directory, for `seconds` at most;
+// on success report.pdf moves into dir (its name appended to files).
 struct PdfBuild {
-  PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex or kFailed once run
-  std::string message;                          // why no PDF
+  PdfStatus status = PdfStatus::kNotRequested;  // kBuilt, kNoTex, kFailed or kTimedOut once run
+  std::string message;  // why no PDF: one line, pdflatex's first error where it gave one
   LatexLog log;
 };
-PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files);
+PdfBuild BuildReportPdf(const std::filesystem::path& dir, std::vector<std::string>* files,
+                        double seconds);
 
 }  // namespace wip::report
