@@ -25,6 +25,15 @@ inline constexpr long kMaxCells = 10'000'000;   // cells of a map or a basin gri
 inline constexpr long kMaxRuns = 100'000;       // noisy runs of a cycle analysis
 inline constexpr long kMaxEvaluations = 1'000'000;  // objective evaluations of a tuning phase
 inline constexpr long kMaxCycles = 10'000;
+// wip identify: the estimated work of a fit (identify/work.cc: all Ceres iterations allowed times
+// one evaluation's Runge-Kutta 4 steps on Jets, 17 units each, and its linear algebra, plus the
+// covariance's, in units of one RK4 step in doubles, about 1 us), and the values a log may hold
+// (rates per s or per tau).
+inline constexpr double kMaxIdentifyWork = 1e8;
+inline constexpr double kMaxLogTime = 1e9;    // |t| (s) or |tau|
+inline constexpr double kMaxLogBeta = 1e9;    // |beta|, rad (as --beta0)
+inline constexpr double kMaxLogRate = 1e6;    // |alpha_dot|, |beta_dot|
+inline constexpr double kMaxLogTorque = 1e9;  // |torque|, N m or h
 
 // Throws wip::invalid_argument(field) unless lo <= value <= hi, with the range in the message.
 void RequireCount(const std::string& field, long value, long lo, long hi);

@@ -10,6 +10,7 @@
 #include "wip/error.h"
 #include "wip/identify.h"
 #include "wip/io.h"
+#include "wip/limits.h"
 
 namespace wip {
 namespace {
@@ -46,10 +47,10 @@ Columns ReadHeader(const std::vector<std::string_view>& names, const std::string
   std::set<std::string_view> seen;
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string_view n = names[i];
-    if (!n.empty() && !seen.insert(n).second) Bad(source, line, fmt::format("column '{}' appears twice", n));
+    if (!n.empty() && !seen.insert(n).second) Bad(source, line, fmt::format("column '{}' appears twice: allowed each column once", n));
     const int k = static_cast<int>(i);
     if (n == "t" || n == "tau") {
-      if (c.time >= 0) Bad(source, line, "columns 't' and 'tau' both given: a log has one time column");
+      if (c.time >= 0) Bad(source, line, "columns 't' and 'tau' both given: allowed one time column, 't' (s) or 'tau'");
       c.time = k;
       c.dimensionless = n == "tau";
     } else if (n == "alpha") {
@@ -64,20 +65,41 @@ Columns ReadHeader(const std::vector<std::string_view>& names, const std::string
       c.torque = k;
     }
   }
-  if (c.time < 0) Bad(source, line, "the header has no time column: needed 't' (s) or 'tau'");
-  if (c.alpha < 0) Bad(source, line, "the header has no column 'alpha' (rad)");
-  if (c.beta < 0) Bad(source, line, "the header has no column 'beta' (rad)");
+  if (c.time < 0) Bad(source, line, "the header has no time column: allowed a header with 't' (s) or 'tau'");
+  if (c.alpha < 0) Bad(source, line, "the header has no column 'alpha' (rad): allowed a header with t or tau, alpha, beta");
+  if (c.beta < 0) Bad(source, line, "the header has no column 'beta' (rad): allowed a header with t or tau, alpha, beta");
   return c;
+}
+
+// The bound on a column's magnitude (limits.h) and its unit, as the messages give them.
+struct Bound {
+  double max;
+  const char* text;  // "|beta| <= 1e9 rad"
+};
+Bound BoundOf(std::string_view column) {
+  if (column == "t" || column == "tau") return {limits::kMaxLogTime, "1e9"};
+  if (column == "alpha") return {M_PI, "pi rad"};
+  if (column == "beta") return {limits::kMaxLogBeta, "1e9 rad"};
+  if (column == "torque") return {limits::kMaxLogTorque, "1e9"};
+  return {limits::kMaxLogRate, "1e6"};  // the rates
 }
 
 double ReadNumber(std::string_view field, std::string_view column, const std::string& source,
                   int line) {
+  const Bound bound = BoundOf(column);
+  const std::string allowed = fmt::format("allowed a finite number with |{}| <= {}", column, bound.text);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-  if (field.empty() || ec != std::errc() || end != field.data() + field.size()) {
-    Bad(source, line, fmt::format("{} = '{}' is not a number", column, field));
+  if (field.empty() || (ec != std::errc() && ec != std::errc::result_out_of_range) ||
+      end != field.data() + field.size()) {
+    Bad(source, line, fmt::format("{} = '{}' is not a number: {}", column, field, allowed));
   }
-  if (!std::isfinite(v)) Bad(source, line, fmt::format("{} = {} is not finite", column, field));
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+    Bad(source, line, fmt::format("{} = {} is not finite: {}", column, field, allowed));
+  }
+  if (column != "alpha" && std::fabs(v) > bound.max) {
+    Bad(source, line, fmt::format("{} = {} is out of range: {}", column, field, allowed));
+  }
   return v;
 }
 
@@ -107,7 +129,8 @@ RunLog ParseRunLog(std::string_view text, const std::string& source) {
       continue;
     }
     if (fields.size() != width) {
-      Bad(source, line_number, fmt::format("{} fields where the header has {}", fields.size(), width));
+      Bad(source, line_number, fmt::format("{} fields where the header has {}: allowed {} fields a row",
+                                           fields.size(), width, width));
     }
     const auto number = [&](int column, std::string_view name) {
       return ReadNumber(fields[static_cast<size_t>(column)], name, source, line_number);
@@ -132,9 +155,9 @@ RunLog ParseRunLog(std::string_view text, const std::string& source) {
     if (c.torque >= 0) log.torque.push_back(number(c.torque, "torque"));
     log.line.push_back(line_number);
   }
-  if (!have_header) Bad(source, line_number, "the log is empty: needed a header and samples");
+  if (!have_header) Bad(source, line_number, "the log is empty: allowed a header and at least two samples");
   if (log.size() < 2) {
-    Bad(source, line_number, fmt::format("{} sample(s): a log needs at least two", log.size()));
+    Bad(source, line_number, fmt::format("{} sample(s): allowed at least two samples", log.size()));
   }
   return log;
 }
@@ -145,8 +168,8 @@ RunLog ToDimensionless(const RunLog& log, const SiUnits* si) {
   if (log.dimensionless) return log;
   if (si == nullptr) {
     throw invalid_argument(
-        "data", fmt::format("{}:{}: a log in seconds (column 't') needs the robot's units: give "
-                            "--params robot.toml, or a log in tau", log.source,
+        "data", fmt::format("{}:{}: a log in seconds (column 't') needs the robot's units: allowed "
+                            "with --params robot.toml, or a log in tau", log.source,
                             log.line.empty() ? 1 : log.line.front()));
   }
   RunLog d = log;
@@ -179,6 +202,7 @@ void UseRobotUnits(const SiUnits& si, IdentifyOptions* options) {
 
 std::string_view ToString(FitParameter p) { return NameIn(kFitParameterNames, p); }
 std::string_view ToString(FitLoss loss) { return NameIn(kFitLossNames, loss); }
+std::string_view ToString(FitTermination t) { return NameIn(kFitTerminationNames, t); }
 FitLoss ParseFitLoss(std::string_view name) { return ValueIn(kFitLossNames, "loss", name); }
 
 std::vector<FitParameter> ParseFitList(std::string_view list) {
