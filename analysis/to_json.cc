@@ -612,15 +612,18 @@ json ToJson(const IdentifyResult& r) {
     estimates[e.name] = {{"value", e.value}, {"std", e.std ? json(*e.std) : json(nullptr)}};
   }
   json rms = json::object();
-  for (const SignalRms& s : r.residual_rms) rms[s.signal] = s.rms;
+  const auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  for (const SignalRms& s : r.residual_rms) rms[s.signal] = or_null(s.rms);
+  const bool tested = r.whiteness.p_value.has_value();  // no test of residuals that are not finite
   return {{"estimates", estimates},
           {"correlation", r.correlation},
           {"residual_rms", rms},
-          {"whiteness", {{"passed", r.whiteness.passed}, {"statistic", r.whiteness.statistic},
-                         {"p_value", r.whiteness.p_value}, {"lags", r.whiteness.lags},
+          {"whiteness", {{"passed", tested ? json(r.whiteness.passed) : json(nullptr)},
+                         {"statistic", or_null(r.whiteness.statistic)},
+                         {"p_value", or_null(r.whiteness.p_value)}, {"lags", r.whiteness.lags},
                          {"worst", r.whiteness.worst}}},
           {"iterations", r.iterations},
-          {"termination", r.termination},
+          {"termination", ToString(r.termination)},
           {"converged", r.converged},
           {"segments", r.segments},
           {"seconds", r.seconds},

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "wip/error.h"
+#include "wip/parallel.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
 
@@ -70,7 +71,7 @@ TEST(Identify, RecoversZetaRhoAndMotorGainFromANoisySmoothLog) {
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
   const IdentifyResult r = Identify(start, PdController(), {log}, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_NEAR(Value(r, "rho"), kRho, 4 * Std(r, "rho"));
   EXPECT_NEAR(Value(r, "motor_gain"), 1.0, 4 * Std(r, "motor_gain"));
@@ -120,10 +121,10 @@ TEST(IdentifySoft, RecoversNuFromThePapersPidRun) {
   o.fit = ParseFitList("nu");
   const IdentifyResult r = Identify(truth.WithSurface(Soft{0.15}), pid, {log}, o);
   EXPECT_EQ(sticks, 0);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "nu"), 0.1, 4 * Std(r, "nu"));
   EXPECT_LT(Std(r, "nu"), 0.01);
-  EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value;
+  EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value.value_or(-1.0);
 }
 
 // A PD run of the physical robot on soft ground that sticks and slips again: nu 0.3, alpha0 -0.2,
@@ -143,11 +144,11 @@ TEST(IdentifySoft, RecoversNuFromAPdRunThatSticks) {
   o.fit = ParseFitList("nu,motor_gain");
   const Model start(Params(kZeta, kRho), Preset::kPhysical, Soft{0.2});
   const IdentifyResult r = Identify(start, PdController(), {log}, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "nu"), 0.3, 4 * Std(r, "nu"));
   EXPECT_NEAR(Value(r, "motor_gain"), 1.0, 4 * Std(r, "motor_gain"));
   EXPECT_LT(Std(r, "nu"), 0.03);
-  EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value;
+  EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value.value_or(-1.0);
 }
 
 // The Jacobian the fit uses, across the stick-slip events of the sticking run, against central
@@ -195,8 +196,8 @@ TEST(IdentifySoft, ASoftLogFittedWithoutNuFailsTheWhitenessTest) {
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
   const IdentifyResult r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
-  EXPECT_FALSE(r.whiteness.passed) << r.whiteness.p_value;
-  EXPECT_LT(r.whiteness.p_value, 1e-6);
+  EXPECT_FALSE(r.whiteness.passed) << r.whiteness.p_value.value_or(-1.0);
+  EXPECT_LT(r.whiteness.p_value.value_or(1.0), 1e-6);
   ASSERT_FALSE(r.warnings.empty());
 }
 
@@ -244,7 +245,7 @@ TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
     const RunLog log =
         SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 100 + seed);
     const IdentifyResult r = Identify(start, PdController(), {log}, o);
-    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << r.termination;
+    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << ToString(r.termination);
     for (int k = 0; k < 3; ++k) {
       covered[k] += std::fabs(Value(r, names[k]) - exact[k]) <= 1.96 * Std(r, names[k]);
     }
@@ -274,10 +275,10 @@ TEST(Identify, APaperLogFittedWithThePhysicalModelFailsTheWhitenessTest) {
   o.fit = ParseFitList("zeta,rho");
   const IdentifyResult r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
   EXPECT_FALSE(r.whiteness.passed);
-  EXPECT_LT(r.whiteness.p_value, 1e-6);
+  EXPECT_LT(r.whiteness.p_value.value_or(1.0), 1e-6);
   // The same log fitted with its own model is white.
   const IdentifyResult own = Identify(paper, PdController(), {log}, o);
-  EXPECT_TRUE(own.whiteness.passed) << own.whiteness.p_value;
+  EXPECT_TRUE(own.whiteness.passed) << own.whiteness.p_value.value_or(-1.0);
 }
 
 }  // namespace
@@ -314,7 +315,7 @@ TEST(Identify, ATorqueColumnIsReplayedAndGivesTheMotorFactor) {
   // The gains given are not used (the torque is the log's); k1 among the fit is refused.
   const IdentifyResult r = Identify(Model(Params(8.0, kRho), Preset::kPhysical),
                                     ControllerWith({1.0, 0.0, 0.0, 0.0}), {log}, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "motor_gain"), 0.8, 4 * Std(r, "motor_gain"));
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_LT(Std(r, "motor_gain"), 0.01);
@@ -358,7 +359,7 @@ TEST(Identify, SeveralLogsShareTheParametersAndKeepTheirOwnInitialStates) {
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,initial_state");
   const IdentifyResult r = Identify(Model(Params(8.0, 0.25), Preset::kPhysical), PdController(), {a, b}, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_NEAR(Value(r, "alpha0"), 0.3, 4 * Std(r, "alpha0"));
   EXPECT_NEAR(Value(r, "alpha0_2"), -0.2, 4 * Std(r, "alpha0_2"));
@@ -382,7 +383,7 @@ TEST(Identify, UnderPidTheIntegralGainAndTheInitialIntegralAreFound) {
   IdentifyOptions o;
   o.fit = ParseFitList("k3,initial_state");
   const IdentifyResult r = Identify(truth, ControllerWith({8.0, 2.0, 0.3, 0.0}), {log}, o);
-  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.converged) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "k3"), 0.5, 4 * Std(r, "k3"));
   EXPECT_NEAR(Value(r, "A0"), 0.2, 4 * Std(r, "A0"));
   EXPECT_LT(Std(r, "k3"), 0.05);
@@ -435,6 +436,89 @@ TEST(IdentifyLog, OptionsOutOfRangeAreRefusedNamingTheField) {
   o.lags = 20;
   o.fit.clear();
   EXPECT_THROW(o.Validate(), invalid_argument);
+}
+
+// Issue 30.5: a fit whose residuals cannot be evaluated (alpha_dot = 1e300: Ceres ends in FAILURE)
+// was reported with residual_rms 0 and whiteness passed (Q = 0, p = 1). It says it failed and
+// reports no statistic it did not compute.
+TEST(IdentifyStatus, AFailedFitSaysSoAndReportsNoStatistics) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 5.0, 0.05, 1e-3, 7);
+  log.alpha_dot.assign(log.size(), 1e300);  // a log built in code: ReadRunLog would refuse it
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta");
+  const IdentifyResult r = Identify(truth, PdController(), {log}, o);
+  EXPECT_EQ(r.termination, FitTermination::kFailure);
+  EXPECT_FALSE(r.converged);
+  for (const SignalRms& s : r.residual_rms) EXPECT_FALSE(s.rms.has_value()) << s.signal;
+  EXPECT_FALSE(r.whiteness.passed);
+  EXPECT_FALSE(r.whiteness.statistic.has_value());
+  EXPECT_FALSE(r.whiteness.p_value.has_value());
+}
+
+// Issue 30.1 and 30.3: --step 1e-300 (inside (0, 1]) overflowed a double-to-int cast in the
+// integration (undefined behaviour) and returned a coarse fit; it is refused before any work,
+// with the estimate, as is a step that would take hours.
+TEST(IdentifyWork, AStepTooSmallForTheLogIsRefusedWithTheEstimateBeforeAnyWork) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 8);
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta");
+  for (double step : {1e-300, 1e-7}) {
+    o.step = step;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      Identify(truth, PdController(), {log}, o);
+      ADD_FAILURE() << "step " << step << " was not refused";
+    } catch (const invalid_argument& e) {
+      EXPECT_EQ(e.field(), "step");
+      EXPECT_NE(std::string(e.what()).find("the fit's work is estimated at"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("allowed at most 1e+08 units"), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.5);
+  }
+}
+
+// Issue 30.2: the dense Jacobian of many logs grew without bound (300 logs: std::bad_alloc); it is
+// refused before any work with its estimate.
+TEST(IdentifyWork, ManyLogsAreRefusedForTheirMemoryBeforeAnyWork) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 40.0, 0.05, 1e-3, 9);
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta");
+  const std::vector<RunLog> logs(300, log);
+  try {
+    Identify(truth, PdController(), logs, o);
+    ADD_FAILURE() << "300 logs were not refused";
+  } catch (const invalid_argument& e) {
+    EXPECT_EQ(e.field(), "data");
+    EXPECT_NE(std::string(e.what()).find("dense matrices would hold about"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 30.7: Ctrl-C took 11.7 s to stop a fit. A cancellation requested by the progress callback
+// (Python's Ctrl-C, parallel.h) stops it within one segment's integration.
+TEST(IdentifyCancel, ACancellationStopsTheFitPromptly) {
+  const Model truth(Params(kZeta, kRho), Preset::kPhysical);
+  const RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 40.0, 0.05, 1e-3, 10);
+  IdentifyOptions o;
+  o.fit = ParseFitList("zeta,rho,motor_gain");
+  o.step = 0.005;  // four times the work of the default, within the bound: a fit of seconds
+  o.segments = 1;
+  int calls = 0;
+  std::chrono::steady_clock::time_point requested;
+  const ProgressCallback progress = [&](size_t, size_t) {
+    if (++calls == 2) {
+      requested = std::chrono::steady_clock::now();
+      RequestCancel();
+    }
+  };
+  EXPECT_THROW(Identify(Model(Params(8.0, 0.25), Preset::kPhysical), PdController(), {log}, o, progress),
+               cancelled);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - requested).count();
+  EXPECT_GE(calls, 2);
+  EXPECT_LT(seconds, 0.5);
+  EXPECT_FALSE(CancelRequested());  // cleared
 }
 
 }  // namespace

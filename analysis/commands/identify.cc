@@ -1,7 +1,11 @@
 // `wip identify`: the model fitted to a robot's logged runs (CLI.md; identify.h).
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -22,8 +26,62 @@ struct IdentifyArgs {
   std::vector<std::string> data;
   std::string fit;
   std::string loss = "squared";
+  // As typed, so that a refusal of any form states the range (CLI11's would not).
+  std::string segments = "0", step = "0.02", max_iterations = "200", lags = "20";
   IdentifyOptions options;
 };
+
+// CLI.md's exit statuses: 2 for bad input; a fit that did not converge (its iteration budget spent,
+// or its residuals not evaluable) prints its result, JSON included, and exits 3.
+constexpr int kNotConverged = 3;
+
+// `text` as an integer in [lo, hi]; a refusal, of a non-integer too, states `allowed`.
+int WholeIn(const std::string& field, const std::string& text, long lo, long hi, const std::string& allowed) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  const bool integer = !text.empty() && end == text.c_str() + text.size() && errno != ERANGE;
+  if (!integer || v < lo || v > hi) {
+    throw invalid_argument(field, fmt::format("{} = '{}' is {}: allowed {}", field, text,
+                                              integer ? "out of range" : "not an integer", allowed));
+  }
+  return static_cast<int>(v);
+}
+
+// --step as a real number in (0, 1] (IdentifyOptions::Validate judges the value).
+double StepOf(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+    throw invalid_argument("step", fmt::format("step = '{}' is not a finite number: allowed (0, 1]", text));
+  }
+  return v;
+}
+
+// The options as typed into IdentifyOptions, their ranges in every refusal.
+void ReadCounts(IdentifyArgs* a) {
+  a->options.segments = WholeIn("segments", a->segments, 0, 100000,
+                                "0 (one per 50 samples, at most 32) or an integer in [1, 100000]");
+  a->options.step = StepOf(a->step);
+  a->options.max_iterations = WholeIn("max_iterations", a->max_iterations, 1, 10000, "an integer in [1, 10000]");
+  a->options.lags = WholeIn("lags", a->lags, 1, 200, "an integer in [1, 200]");
+}
+
+// An output that is also an input (the same file, however named: links, ./, ..) is refused, so
+// that --out never overwrites a log or the robot file.
+void RefuseOutputOverInput(const IdentifyArgs& a) {
+  if (a.model.out.empty()) return;
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (const std::string& d : a.data) inputs.push_back({"--data", d});
+  if (!a.model.params_file.empty()) inputs.push_back({"--params", a.model.params_file});
+  for (const auto& [option, path] : inputs) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(a.model.out, path, ec) && !ec) {
+      throw invalid_argument("out", fmt::format("out = {} is the same file as {} {}: allowed an output "
+                                                "that is not an input", a.model.out, option, path));
+    }
+  }
+}
 
 // The residual table: the log (1, 2, ...), its own time (t in s or tau), model - data of alpha and
 // beta in rad, and the robust loss's weight of the sample.
@@ -39,7 +97,9 @@ void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<
 }
 
 int RunIdentify(IdentifyArgs a) {
+  RefuseOutputOverInput(a);
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
+  ReadCounts(&a);
   a.options.fit = ParseFitList(a.fit);
   a.options.loss = ParseFitLoss(a.loss);
   a.options.Validate();
@@ -59,14 +119,15 @@ int RunIdentify(IdentifyArgs a) {
     j["fit"] = a.fit;
     j["loss"] = a.loss;
     PrintJson(j);
-    return 0;
+    return result.converged ? 0 : kNotConverged;
   }
   std::printf("wip identify: model %s on %s ground, %zu log(s), fit %s, loss %s\n",
               std::string(ToString(r.model.preset())).c_str(),
               std::string(SurfaceName(r.model.surface())).c_str(), logs.size(), a.fit.c_str(),
               a.loss.c_str());
   std::printf("  %s after %d iterations (%d segment(s) per log, %.3f s)\n",
-              result.termination.c_str(), result.iterations, result.segments, result.seconds);
+              std::string(ToString(result.termination)).c_str(), result.iterations, result.segments,
+              result.seconds);
   const json si = r.si ? SiJson(*r.si, result) : json::object();
   for (const Estimate& e : result.estimates) {
     if (e.std) {
@@ -80,15 +141,20 @@ int RunIdentify(IdentifyArgs a) {
                 v["std"].is_null() ? "?" : fmt::format("{:.3g}", v["std"].get<double>()).c_str());
   }
   for (const SignalRms& s : result.residual_rms) {
-    std::printf("  residual rms %-9s = %.4g\n", s.signal.c_str(), s.rms);
+    const std::string rms = s.rms ? fmt::format("{:.4g}", *s.rms) : "none (not finite)";
+    std::printf("  residual rms %-9s = %s\n", s.signal.c_str(), rms.c_str());
   }
-  std::printf("  whiteness: %s (Ljung-Box Q = %.4g over %d lags, p = %.3g, worst %s)\n",
-              result.whiteness.passed ? "passed" : "FAILED", result.whiteness.statistic,
-              result.whiteness.lags, result.whiteness.p_value, result.whiteness.worst.c_str());
+  const Whiteness& w = result.whiteness;
+  if (w.p_value && w.statistic) {
+    std::printf("  whiteness: %s (Ljung-Box Q = %.4g over %d lags, p = %.3g, worst %s)\n",
+                w.passed ? "passed" : "FAILED", *w.statistic, w.lags, *w.p_value, w.worst.c_str());
+  } else {
+    std::printf("  whiteness: not tested (the residuals are not finite)\n");
+  }
   if (r.si) PrintSi(fitted);
   for (const std::string& w : result.warnings) std::printf("  warning: %s\n", w.c_str());
   if (!a.model.out.empty()) std::printf("  residuals: %s\n", a.model.out.c_str());
-  return 0;
+  return result.converged ? 0 : kNotConverged;
 }
 
 }  // namespace
@@ -107,12 +173,12 @@ void RegisterIdentify(CLI::App& app, Runner* runner) {
                   "initial_state")
       ->required();
   sub->add_option("--loss", args->loss, "squared, huber or cauchy (robust, in sigma units)");
-  sub->add_option("--segments", args->options.segments,
-                  "shooting segments per log (0: one per 50 samples, at most 32)");
-  sub->add_option("--step", args->options.step, "largest Runge-Kutta 4 step in tau, (0, 1]");
-  sub->add_option("--max-iterations", args->options.max_iterations, "per Ceres solve, [1, 10000]");
+  sub->add_option("--segments", args->segments,
+                  "shooting segments per log (0: one per 50 samples, at most 32), [0, 100000]");
+  sub->add_option("--step", args->step, "largest Runge-Kutta 4 step in tau, (0, 1]");
+  sub->add_option("--max-iterations", args->max_iterations, "per Ceres solve, [1, 10000]");
   sub->add_option("--significance", args->options.significance, "of the whiteness test, (0, 0.5)");
-  sub->add_option("--lags", args->options.lags, "autocorrelation lags of the whiteness test, [1, 200]");
+  sub->add_option("--lags", args->lags, "autocorrelation lags of the whiteness test, [1, 200]");
   sub->callback([runner, args] { *runner = [args] { return RunIdentify(*args); }; });
 }
 

@@ -31,27 +31,33 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
   o.lags = lags;
   o.Validate();
   if (si) UseRobotUnits(*si, &o);
-  const IdentifyResult r = Released([&] {
+  // Ctrl-C is seen at each Ceres iteration and about ten times a second during an evaluation
+  // (Identify's progress): KeyboardInterrupt once the fit has stopped.
+  const IdentifyResult r = Compute(py::none(), [&](const ProgressCallback& progress) {
     std::vector<RunLog> raw;
     for (const std::string& path : data) raw.push_back(ReadRunLog(path));
     const SiUnits* units = si ? &*si : nullptr;
-    return InLogUnits(Identify(model, controller, ToDimensionless(raw, units), o), units,
+    return InLogUnits(Identify(model, controller, ToDimensionless(raw, units), o, progress), units,
                       !raw.empty() && !raw.front().dimensionless);
   });
   py::dict estimates;
   for (const Estimate& e : r.estimates) estimates[py::str(e.name)] = EstimateDict(e.value, e.std);
   py::dict rms;
-  for (const SignalRms& s : r.residual_rms) rms[py::str(s.signal)] = s.rms;
+  const auto or_none = [](const std::optional<double>& v) {  // not computed: None, as JSON's null
+    return v ? py::object(py::float_(*v)) : py::object(py::none());
+  };
+  for (const SignalRms& s : r.residual_rms) rms[py::str(s.signal)] = or_none(s.rms);
+  const bool tested = r.whiteness.p_value.has_value();
   py::dict d;
   d["estimates"] = estimates;
   d["correlation"] = r.correlation;
   d["residual_rms"] = rms;
-  d["whiteness"] = py::dict(py::arg("passed") = r.whiteness.passed,
-                            py::arg("statistic") = r.whiteness.statistic,
-                            py::arg("p_value") = r.whiteness.p_value, py::arg("lags") = r.whiteness.lags,
+  d["whiteness"] = py::dict(py::arg("passed") = tested ? py::object(py::bool_(r.whiteness.passed)) : py::object(py::none()),
+                            py::arg("statistic") = or_none(r.whiteness.statistic),
+                            py::arg("p_value") = or_none(r.whiteness.p_value), py::arg("lags") = r.whiteness.lags,
                             py::arg("worst") = r.whiteness.worst);
   d["iterations"] = r.iterations;
-  d["termination"] = r.termination;
+  d["termination"] = std::string(ToString(r.termination));
   d["converged"] = r.converged;
   d["segments"] = r.segments;
   d["seconds"] = r.seconds;

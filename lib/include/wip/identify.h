@@ -14,6 +14,7 @@
 #include "wip/control.h"
 #include "wip/enum_names.h"
 #include "wip/model.h"
+#include "wip/parallel.h"
 #include "wip/si.h"
 
 namespace wip {
@@ -35,8 +36,10 @@ struct RunLog {
 
 // Reads a CSV log: '#' lines are comments, the first other line the header (t or tau, alpha, beta,
 // optional alpha_dot, beta_dot, torque; other columns are ignored). Every bad log throws
-// wip::invalid_argument("data", "FILE:LINE: ...") naming what is wrong: a missing column, a field
-// that is no finite number, time not increasing, |alpha| > pi, fewer than two samples.
+// wip::invalid_argument("data", "FILE:LINE: ...") naming what is wrong and what is allowed: a
+// missing column, a field that is no finite number or beyond its bound (limits.h: |t| <=
+// kMaxLogTime, |alpha| <= pi, |beta| <= kMaxLogBeta, rates within kMaxLogRate, |torque| <=
+// kMaxLogTorque), time not increasing, fewer than two samples.
 RunLog ReadRunLog(const std::string& path);
 RunLog ParseRunLog(std::string_view text, const std::string& source);
 // The log in the model's units (tau, per tau, h): unchanged if it is dimensionless; else `si`
@@ -71,6 +74,16 @@ inline constexpr EnumName<FitLoss> kFitLossNames[] = {
 std::string_view ToString(FitLoss loss);
 FitLoss ParseFitLoss(std::string_view name);  // throws wip::invalid_argument("loss")
 
+// How the last Ceres solve of a fit ended: converged, stopped at its iteration budget, or failed
+// (the residuals could not be evaluated at the start, or the fit's residuals are not finite); a fit
+// that did not converge reports no statistics it could not compute.
+enum class FitTermination { kConvergence, kNoConvergence, kFailure };
+inline constexpr EnumName<FitTermination> kFitTerminationNames[] = {
+    {FitTermination::kConvergence, "CONVERGENCE"},
+    {FitTermination::kNoConvergence, "NO_CONVERGENCE"},
+    {FitTermination::kFailure, "FAILURE"}};
+std::string_view ToString(FitTermination t);
+
 struct IdentifyOptions {
   std::vector<FitParameter> fit;  // what to estimate; the model's values hold the rest
   FitLoss loss = FitLoss::kSquared;
@@ -99,17 +112,20 @@ struct Estimate {
 
 // The Ljung-Box test of each signal's standardised residuals in each log, over `lags` lags; the
 // worst one, its p-value Bonferroni-corrected for the number of tests, decides.
+// statistic and p_value are none (and passed false) where the residuals are not finite: a failed fit.
 struct Whiteness {
-  bool passed = true;
-  double statistic = 0.0;  // Ljung-Box Q of the worst signal
-  double p_value = 1.0;    // corrected, in [0, 1]
+  bool passed = false;
+  std::optional<double> statistic;  // Ljung-Box Q of the worst signal
+  std::optional<double> p_value;    // corrected, in [0, 1]
   int lags = 0;
   std::string worst;       // "alpha" or "beta" (with the log's index when there are several)
 };
 
 struct SignalRms {
   std::string signal;  // alpha, beta, alpha_dot, beta_dot
-  double rms = 0.0;    // of model - data: rad, and rates per tau (InLogUnits: rad/s for a log in s)
+  // of model - data: rad, and rates per tau (InLogUnits: rad/s for a log in s); none where the
+  // residuals are not finite (a failed fit)
+  std::optional<double> rms;
 };
 
 struct ResidualRow {
@@ -125,8 +141,8 @@ struct IdentifyResult {
   std::vector<SignalRms> residual_rms;
   Whiteness whiteness;
   int iterations = 0;      // Ceres iterations, all solves together
-  std::string termination;  // Ceres's termination of the last solve
-  bool converged = false;
+  FitTermination termination = FitTermination::kFailure;  // of the last solve
+  bool converged = false;   // termination == kConvergence
   int segments = 0;         // shooting segments per log used
   double seconds = 0.0;     // wall time of the fit
   std::optional<Model> model;  // the model and controller with the estimates in place
@@ -138,9 +154,15 @@ struct IdentifyResult {
 // Fits `model` and `controller` (the known values and the starting point of the estimates) to the
 // logs, given in the model's units (ToDimensionless). Validates the options against the model
 // (nu only on soft ground, gains not with a torque column, at least as many samples as unknowns)
-// before any work, throwing wip::invalid_argument naming the field.
+// before any work, throwing wip::invalid_argument naming the field. The work is bounded before it
+// starts (README "Limits"): a fit over limits::kMaxIdentifyWork, or whose dense matrices would
+// not fit in memory, is refused with the estimate. `progress` (parallel.h) is called on the
+// calling thread at each Ceres iteration and about ten times a second during an evaluation; a
+// cancellation it requests stops the fit within one integration segment and throws wip::cancelled.
 IdentifyResult Identify(const Model& model, const Controller& controller,
-                        const std::vector<RunLog>& logs, const IdentifyOptions& options);
+                        const std::vector<RunLog>& logs, const IdentifyOptions& options,
+                        const ProgressCallback& progress = {});
+
 // The result's residual times and rate RMS in the units of logs in seconds (t, rad/s), as read
 // (`seconds`: the logs had a column t); unchanged otherwise.
 IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds);

@@ -12,19 +12,20 @@
 // is continuous and differentiable in nu wherever the mode sequence is kept.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <thread>
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 #include <fmt/format.h>
 
+#include "identify/identify_internal.h"
 #include "soft/soft_internal.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
@@ -99,6 +100,7 @@ struct Data {
   // sigma of alpha, beta, alpha_dot, beta_dot (the residuals are divided by them)
   std::array<double, 4> sigma{1.0, 1.0, 1.0, 1.0};
   double continuity_weight = 1.0;  // of a defect, per unit of state
+  const identify_detail::Cancel* cancel = nullptr;  // none: not cancellable (ShootLog)
 };
 
 // The right-hand side of one mode: slip (+1, -1) or stick (0) on soft ground, the smooth full
@@ -254,9 +256,12 @@ void Propagate(Dynamics<T>* d, const Values<T>& v, const Layout& L, const RunLog
     d->u0 = log.torque[i];
     d->u1 = log.torque[i + 1];
   }
-  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / step - 1e-9)));
-  const double h = (t1 - t0) / n;
-  for (int k = 0; k < n; ++k) Advance(d, v, L, y, t0 + k * h, h);
+  // Bounded before any work (identify_internal.h's RequireWork): never cast an unbounded count.
+  const double steps = identify_detail::StepsBetween(t1 - t0, step);
+  if (!(steps <= 1e12)) throw std::logic_error("identify: a sample interval's steps were not bounded");
+  const long n = static_cast<long>(steps);
+  const double h = (t1 - t0) / static_cast<double>(n);
+  for (long k = 0; k < n; ++k) Advance(d, v, L, y, t0 + static_cast<double>(k) * h, h);
 }
 
 // The mode a node starts in: from the sign of beta', or the rest rule at beta' = 0.
@@ -298,6 +303,7 @@ struct SegmentCost {
     const std::array<double, 4>& s = data->sigma;
     int out = 0;
     for (size_t i = begin; i < end; ++i) {
+      if (data->cancel != nullptr && data->cancel->Stopped()) return false;
       const double w = std::sqrt(ld.weight[i]);  // the loss's weight multiplies the square
       r[out++] = (y[kAlpha] - log.alpha[i]) * (w / s[0]);
       r[out++] = (y[kBeta] - log.beta[i]) * (w / s[1]);
@@ -361,10 +367,11 @@ std::pair<double, double> DomainOf(FitParameter p) {
 
 // Ceres reports each residual block that fails to evaluate (a trial step whose trajectory left
 // the finite numbers) as a glog warning on stderr; such steps are rejected and the fit goes on,
-// so the command's stderr keeps to its one-line errors: glog's threshold raised to ERROR.
+// and Ceres logs a failed evaluation as an ERROR, so the command's stderr keeps to its one-line
+// errors: glog's threshold raised to FATAL (which aborts in any case).
 void QuietCeres() {
   static const bool quiet = [] {
-    FLAGS_minloglevel = std::max(FLAGS_minloglevel, 2);
+    FLAGS_minloglevel = std::max(FLAGS_minloglevel, 3);
     return true;
   }();
   (void)quiet;
@@ -384,7 +391,8 @@ struct Shooting {
   std::vector<std::vector<Vec<double>>> nodes;
 };
 
-// Builds the problem over `nodes` and solves it; theta and nodes are updated in place.
+// Builds the problem over `nodes` and solves it; theta and nodes are updated in place. A
+// cancellation throws wip::cancelled once Ceres has stopped.
 void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_iterations,
            int threads, ceres::Solver::Summary* summary, std::unique_ptr<ceres::Problem>* kept) {
   ceres::Problem::Options po;
@@ -443,8 +451,11 @@ void Solve(const Data& data, std::vector<double>* theta, Shooting* s, int max_it
   o.gradient_tolerance = 1e-14;
   o.parameter_tolerance = 1e-12;
   o.logging_type = ceres::SILENT;
+  identify_detail::CancelCallback callback(data.cancel);
+  o.callbacks.push_back(&callback);
   ceres::Solve(o, problem.get(), summary);
   *kept = std::move(problem);
+  if (data.cancel != nullptr) data.cancel->ThrowIfStopped();
 }
 
 // The model - data of every sample at the current estimates, each segment from its own node:
@@ -506,26 +517,6 @@ std::array<double, 4> SigmaOf(const Residuals& r, const std::array<double, 4>& p
     sigma[k] = std::max(s, 1e-12);
   }
   return sigma;
-}
-
-// Ljung-Box Q = n (n + 2) sum_k r_k^2 / (n - k) of a residual series, and its chi^2(lags) p-value.
-std::pair<double, double> LjungBox(const std::vector<double>& x, int lags) {
-  const size_t n = x.size();
-  double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(n);
-  double c0 = 0.0;
-  for (double v : x) c0 += (v - mean) * (v - mean);
-  double q = 0.0;
-  for (int k = 1; k <= lags; ++k) {
-    double ck = 0.0;
-    for (size_t i = static_cast<size_t>(k); i < n; ++i) ck += (x[i] - mean) * (x[i - k] - mean);
-    const double rk = c0 > 0 ? ck / c0 : 0.0;
-    q += rk * rk / static_cast<double>(n - static_cast<size_t>(k));
-  }
-  q *= static_cast<double>(n) * static_cast<double>(n + 2);
-  const boost::math::chi_squared chi2(lags);
-  return {q, boost::math::cdf(boost::math::complement(chi2, q))};
 }
 
 std::string StateName(int k) {
@@ -609,6 +600,7 @@ void ConstrainedGaussNewton(ceres::Problem* problem, const Data& data, std::vect
   std::vector<std::vector<Vec<double>>> nodes_before;
   double data_cost_before = HUGE_VAL;
   for (int step = 0; step <= steps; ++step) {
+    if (data.cancel != nullptr && data.cancel->Stopped()) return;
     std::optional<Linearised> l = Linearise(problem, data, theta, s);
     const double data_cost = l ? l->r.squaredNorm() : HUGE_VAL;
     const bool better = l && std::isfinite(data_cost) && l->c.allFinite() &&
@@ -671,7 +663,10 @@ std::optional<Eigen::MatrixXd> ConstrainedCovariance(ceres::Problem* problem, co
 
 void IdentifyOptions::Validate() const {
   if (fit.empty()) throw invalid_argument("fit", "fit is empty: allowed a list of " + AllowedNames(kFitParameterNames));
-  if (segments != 0) RequireInRange("segments", segments, 1, 100000, true, true);
+  if (segments < 0 || segments > 100000) {
+    throw invalid_argument("segments", fmt::format("segments = {} is out of range: allowed 0 (one per "
+                                                   "50 samples) or [1, 100000]", segments));
+  }
   RequireInRange("step", step, 0.0, 1.0, false, true);
   RequireInRange("max_iterations", max_iterations, 1, 10000, true, true);
   RequireInRange("significance", significance, 0.0, 0.5, false, false);
@@ -696,8 +691,10 @@ Layout BuildLayout(const Model& model, const Controller& controller, const std::
     bool increasing = n >= 2;
     for (size_t i = 1; i < n; ++i) increasing = increasing && log.time[i] > log.time[i - 1];
     if (!sizes || !increasing) {
-      throw invalid_argument("data", fmt::format("{}: a log needs at least two samples, columns of "
-                                                 "one length and strictly increasing time",
+      throw invalid_argument("data", fmt::format("{}: a log with too few samples, columns of "
+                                                 "unequal lengths or time not increasing: allowed "
+                                                 "at least two samples, columns of one length and "
+                                                 "strictly increasing time",
                                                  log.source));
     }
     if (!log.dimensionless) throw std::logic_error("Identify: a log not in tau (ToDimensionless)");
@@ -770,19 +767,10 @@ size_t SegmentsOf(const RunLog& log, const Layout& L, const IdentifyOptions& opt
   return std::min(std::clamp<size_t>(wanted, 1, L.replay ? 256 : 32), most);
 }
 
-IdentifyResult Identify(const Model& model, const Controller& controller,
-                        const std::vector<RunLog>& logs, const IdentifyOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto fits = [&](FitParameter p) {
-    return std::find(options.fit.begin(), options.fit.end(), p) != options.fit.end();
-  };
-  Data data;
-  data.layout = BuildLayout(model, controller, logs, options);
-  Layout& L = data.layout;
-  data.step = options.step;
-  QuietCeres();
-
-  // Unknowns against data, before any work.
+// Each log's segments, every bound on the work checked before any of it: the residuals against
+// the unknowns, then the work and memory the fit would take (identify_internal.h).
+std::vector<size_t> SegmentsBounded(const std::vector<RunLog>& logs, const Layout& L,
+                                    const IdentifyOptions& options) {
   size_t residuals = 0, samples = 0;
   const size_t unknowns = L.physical.size() + logs.size() * (L.integral ? 5 : 4);
   for (const RunLog& log : logs) {
@@ -797,20 +785,48 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
                                                log.source, log.line.back(), samples, residuals,
                                                unknowns));
   }
+  std::vector<size_t> segments;
+  for (const RunLog& log : logs) segments.push_back(SegmentsOf(log, L, options));
+  const int theta = L.physical.empty() ? 0 : L.theta_size();
+  identify_detail::RequireWork(
+      identify_detail::EstimateWork(logs, options, segments, theta, L.integral ? kFullDim : kFullDim - 1),
+      options);
+  return segments;
+}
+
+IdentifyResult Identify(const Model& model, const Controller& controller,
+                        const std::vector<RunLog>& logs, const IdentifyOptions& options,
+                        const ProgressCallback& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto fits = [&](FitParameter p) {
+    return std::find(options.fit.begin(), options.fit.end(), p) != options.fit.end();
+  };
+  Data data;
+  data.layout = BuildLayout(model, controller, logs, options);
+  Layout& L = data.layout;
+  data.step = options.step;
+  QuietCeres();
+
+  const std::vector<size_t> segments = SegmentsBounded(logs, L, options);
+  identify_detail::Cancel cancel;
+  cancel.progress = &progress;
+  cancel.total = static_cast<size_t>(options.max_iterations) * (options.loss == FitLoss::kSquared ? 3 : 7);
+  data.cancel = &cancel;
 
   Shooting s;
-  for (const RunLog& log : logs) {
+  for (size_t li = 0; li < logs.size(); ++li) {
+    const RunLog& log = logs[li];
     data.logs.push_back({log, std::vector<double>(log.size(), 1.0)});
     const size_t n = log.size();
-    const size_t segments = SegmentsOf(log, L, options);
+    const size_t segment_count = segments[li];
     std::vector<double> integral(n, 0.0);
     for (size_t i = 1; i < n; ++i) {
       integral[i] = integral[i - 1] + 0.5 * (log.alpha[i] + log.alpha[i - 1]) * (log.time[i] - log.time[i - 1]);
     }
     std::vector<size_t> starts;
     std::vector<Vec<double>> nodes;
-    for (size_t k = 0; k < segments; ++k) {
-      starts.push_back(k * n / segments);
+    for (size_t k = 0; k < segment_count; ++k) {
+      starts.push_back(k * n / segment_count);
       nodes.push_back(NodeGuess(log, starts.back(), integral));
     }
     s.starts.push_back(starts);
@@ -877,9 +893,10 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   }
   // 3. The constrained problem's own solution, from the penalised one's.
   ConstrainedGaussNewton(problem.get(), data, &theta, &s, 10);
+  cancel.ThrowIfStopped();
   r = Evaluate(data, theta, s);
-  result.termination = ceres::TerminationTypeToString(summary.termination_type);
-  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.termination = identify_detail::TerminationOf(summary.termination_type, r.all);
+  result.converged = result.termination == FitTermination::kConvergence;
   result.segments = static_cast<int>(s.starts.front().size());
 
   // 4. The estimates and their covariance: that of the constrained problem (the defects zero),
@@ -902,7 +919,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
       offset += node_columns * static_cast<int>(s.nodes[li].size());
     }
   }
-  if (!columns.empty()) {
+  if (!columns.empty() && result.termination != FitTermination::kFailure) {
     const std::optional<Eigen::MatrixXd> c = ConstrainedCovariance(problem.get(), data, &theta, &s);
     if (c) {
       const size_t m = columns.size();
@@ -916,56 +933,17 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
         }
       }
     } else {
+      cancel.ThrowIfStopped();
       result.warnings.push_back("the covariance is rank-deficient: the data do not determine every "
                                 "estimate (no standard deviations)");
     }
   }
 
-  // 5. Residual RMS per signal and the whiteness test.
-  static const char* const signal_names[] = {"alpha", "beta", "alpha_dot", "beta_dot"};
-  for (int k = 0; k < 4; ++k) {
-    double sum = 0.0;
-    size_t n = 0;
-    for (const auto& row : r.all) {
-      if (std::isnan(row[k])) continue;
-      sum += row[k] * row[k];
-      ++n;
-    }
-    if (n > 0) result.residual_rms.push_back({signal_names[k], std::sqrt(sum / static_cast<double>(n))});
-  }
-  {
-    int tests = 0;
-    double worst_p = 2.0;
-    size_t row = 0;
-    for (size_t li = 0; li < logs.size(); ++li) {
-      const size_t n = logs[li].size();
-      const int lags = std::min<int>(options.lags, std::max<int>(1, static_cast<int>(n / 5)));
-      for (int k = 0; k < 2; ++k) {
-        std::vector<double> x(n);
-        for (size_t i = 0; i < n; ++i) x[i] = r.all[row + i][k];
-        auto [q, p] = LjungBox(x, lags);
-        if (!std::isfinite(q) || !std::isfinite(p)) p = 0.0;  // non-finite residuals: not white
-        ++tests;
-        if (p < worst_p) {
-          worst_p = p;
-          result.whiteness.statistic = q;
-          result.whiteness.lags = lags;
-          result.whiteness.worst = logs.size() == 1 ? signal_names[k] : fmt::format("{}_{}", signal_names[k], li + 1);
-        }
-      }
-      row += n;
-    }
-    result.whiteness.p_value = std::min(1.0, worst_p * tests);
-    result.whiteness.passed = result.whiteness.p_value >= options.significance;
-    if (!result.whiteness.passed) {
-      result.warnings.push_back(fmt::format(
-          "the residuals of {} are not white (Ljung-Box Q = {:.4g} over {} lags, p = {:.3g}): the "
-          "model does not explain the data", result.whiteness.worst, result.whiteness.statistic,
-          result.whiteness.lags, result.whiteness.p_value));
-    }
-  }
+  // 5. Residual RMS per signal and the whiteness test (none of them where the fit failed).
+  identify_detail::ResidualStatistics(logs, r.all, options, &result);
   if (!result.converged) {
-    result.warnings.push_back(fmt::format("Ceres stopped without convergence: {}", summary.message));
+    result.warnings.push_back(fmt::format("the fit did not converge ({}): {}", ToString(result.termination),
+                                          summary.message));
   }
 
   // 6. The model with the estimates in place.
@@ -989,7 +967,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
 IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds) {
   if (!seconds || si == nullptr) return result;
   for (SignalRms& s : result.residual_rms) {
-    if (s.signal == "alpha_dot" || s.signal == "beta_dot") s.rms = si->RatePerSecond(s.rms);
+    if ((s.signal == "alpha_dot" || s.signal == "beta_dot") && s.rms) s.rms = si->RatePerSecond(*s.rms);
   }
   for (ResidualRow& row : result.residuals) row.time = si->Seconds(row.time);
   return result;

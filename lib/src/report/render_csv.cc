@@ -127,11 +127,12 @@ std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& s) {
   std::vector<RobotQuantity> q;
   for (const SignalRms& r : f.residual_rms) {
     const bool rate = r.signal.find("_dot") != std::string::npos;  // the logs are in tau's units
-    q.push_back({"rms_" + r.signal, rate ? si.RatePerSecond(r.rms) : r.rms, rate ? "rad/s" : "rad"});
+    const double rms = r.rms.value_or(std::nan(""));  // none: a failed fit
+    q.push_back({"rms_" + r.signal, rate ? si.RatePerSecond(rms) : rms, rate ? "rad/s" : "rad"});
   }
   q.push_back({"white", f.whiteness.passed ? 1.0 : 0.0, "1"});
-  q.push_back({"ljung_box_q", f.whiteness.statistic, "1"});
-  q.push_back({"ljung_box_p", f.whiteness.p_value, "1"});
+  q.push_back({"ljung_box_q", f.whiteness.statistic.value_or(std::nan("")), "1"});
+  q.push_back({"ljung_box_p", f.whiteness.p_value.value_or(std::nan("")), "1"});
   q.push_back({"ljung_box_lags", static_cast<double>(f.whiteness.lags), "1"});
   q.push_back({"converged", f.converged ? 1.0 : 0.0, "1"});
   q.push_back({"iterations", static_cast<double>(f.iterations), "1"});
@@ -575,7 +576,7 @@ void RobotTables(const StudyResults& r, Tables* out) {
     out->push_back({"robot-identify.csv", e});
     quantities("robot-identify-fit.csv", RobotFitQuantities(s),
                fmt::format("[identify] residual RMS and Ljung-Box whiteness ({}; worst signal {})",
-                           s.identified->termination, s.identified->whiteness.worst));
+                           ToString(s.identified->termination), s.identified->whiteness.worst));
   }
   if (!s.soft) return;
   const RobotSoft& f = *s.soft;

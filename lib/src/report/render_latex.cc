@@ -528,15 +528,15 @@ std::string RobotIdentifyLatex(const RobotSection& s) {
                         {"logs", logs},
                         {"segments", std::to_string(f.segments)},
                         {"iterations", std::to_string(f.iterations)},
-                        {"termination", Text(f.termination)},
+                        {"termination", Text(std::string(ToString(f.termination)))},
                         {"rows", rows},
                         {"rms", rms},
                         {"lags", std::to_string(f.whiteness.lags)},
                         {"verdict", T(f.whiteness.passed ? "white" : "not_white")},
                         {"significance", G(IdentifyOptions{}.significance)},
                         {"worst", Text(f.whiteness.worst)},
-                        {"q", M(f.whiteness.statistic, 6)},
-                        {"p", M(f.whiteness.p_value, 4)}});
+                        {"q", M(f.whiteness.statistic.value_or(std::nan("")), 6)},
+                        {"p", M(f.whiteness.p_value.value_or(std::nan("")), 4)}});
 }
 
 }  // namespace
