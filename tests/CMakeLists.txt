@@ -60,6 +60,14 @@ if(TARGET wip_cli)
   add_dependencies(cli_test wip_cli)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+  # Issue 30's `wip identify` failures, one regression test each (the CLI's side).
+  add_executable(identify_cli_test identify_cli_test.cc)
+  target_link_libraries(identify_cli_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+  target_compile_definitions(identify_cli_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
+                             WIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(identify_cli_test wip_cli)
+  gtest_discover_tests(identify_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
   # Issue 12's contract on seeded bad input (3400 cases; 300 under the sanitizers, which are slower).
   add_executable(fuzz_test fuzz_test.cc)
   target_link_libraries(fuzz_test PRIVATE wip_test_utilities)
