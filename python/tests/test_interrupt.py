@@ -82,3 +82,23 @@ def test_the_gil_is_released_while_a_basin_runs():
     worker.join()
     assert done, "the basin was not stopped by its callback"
     assert during > 50, f"only {during} ticks of another thread in 0.6 s while a basin ran"
+
+
+def test_ctrl_c_interrupts_a_long_identify(tmp_path):
+    """Issue 30.7: Ctrl-C took 11.7 s to stop wip.identify (the fit ran with the GIL released and
+    no signal check); it stops within one integration segment."""
+    import subprocess
+
+    from conftest import cli_path
+
+    log = tmp_path / "run.csv"
+    subprocess.run([cli_path(), "simulate", "--model", "physical", "--k1", "8", "--k2", "2",
+                    "--alpha0", "0.3", "--tau", "40", "--dt-out", "0.025", "--out", str(log)],
+                   check=True, capture_output=True)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        wip.identify(model="physical", k1=8.0, k2=2.0, zeta=8.0, rho=0.25, data=log,
+                     fit="zeta,rho,motor_gain", step=0.005, segments=1)
+    assert time.monotonic() - start < 2.0

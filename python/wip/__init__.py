@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import enum
 import math
+import os
 from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
@@ -408,7 +409,7 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
 
 
 # ---- identification ---------------------------------------------------------------------------
-def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
+def identify(*, data: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]], fit: Union[str, Sequence[str]],
              zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
              surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
              nu: Optional[float] = None, k1: Optional[float] = None, k2: Optional[float] = None,
@@ -423,9 +424,10 @@ def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
     estimates and a Ljung-Box whiteness test of the residuals."""
     curve = None  # a curved path is not identifiable; the keyword set is the CLI's
     m, c = _resolve(locals(), "phase_plane")
-    logs = [data] if isinstance(data, str) else list(data)
+    # one path (str or os.PathLike, e.g. pathlib.Path) or a sequence of them
+    logs = [data] if isinstance(data, (str, os.PathLike)) else list(data)
     names = fit if isinstance(fit, str) else ",".join(fit)
-    return IdentifySummary(_wip.identify(m, c, [str(p) for p in logs], names, loss,
+    return IdentifySummary(_wip.identify(m, c, [os.fspath(p) for p in logs], names, loss,
                                          whole("segments", segments), step,
                                          whole("max_iterations", max_iterations), significance,
                                          whole("lags", lags),
