@@ -115,6 +115,19 @@ TEST(CliIdentifyWork, ALongLogIsRefusedForItsLinearAlgebraWithTheEstimate) {
                 "9.316e+04 residual rows x 129 unknowns): allowed at most 1e+08 units");
 }
 
+// The bound refuses what would take hours, not an ordinary log: 40 tau at 40 samples per tau with
+// both rates (1601 samples, 32 segments) fits with the defaults.
+TEST(CliIdentifyWork, AnOrdinaryLogIsNotRefused) {
+  const fs::path log = TempPath("ordinary.csv");
+  const auto sim = RunCli("simulate --model physical --k1 8 --k2 2 --alpha0 0.3 --tau 40 --dt-out 0.025 --out " +
+                          log.string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto r = RunCli("identify --model physical --k1 8 --k2 2 --zeta 9 --fit zeta --json --data " + log.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("segments"), 32);
+}
+
 // Issue 30.2: 64 logs took 9 min and 4.2 GB; 300 ended in std::bad_alloc (exit 1).
 TEST(CliIdentifyWork, ManyLogsAreRefusedForTheirMemoryWithTheEstimate) {
   for (int logs : {64, 300}) {

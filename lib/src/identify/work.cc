@@ -15,9 +15,11 @@ namespace {
 
 // The unit of work: one Runge-Kutta 4 step in doubles (about 1 us here). A step on the fit's Jets
 // costs kJetLanes of them (the value and 16 derivatives; measured 17-22 us a Jet step on a loaded
-// 2-core machine), and kFlopsPerUnit flops of dense linear algebra one.
+// 2-core machine), and kFlopsPerUnit flops of dense linear algebra one (Eigen's blocked QR at a
+// few GFlop/s: a 1601-sample log of 4 signals in 32 segments, 6559 x 129, costs about what its
+// 3200 Jet steps do).
 constexpr double kJetLanes = 17.0;
-constexpr double kFlopsPerUnit = 1e3;
+constexpr double kFlopsPerUnit = 5e3;
 constexpr int kStateSize = 5;  // a defect's rows
 
 }  // namespace
