@@ -90,8 +90,11 @@ void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<
   const bool seconds = !raw.front().dimensionless;
   CsvTable t({"log", seconds ? "t" : "tau", "alpha_residual", "beta_residual", "weight"},
              {CommandProvenance(r, "identify") + fmt::format(" fit {} loss {}", a.fit, a.loss)});
+  // A residual that is not finite (a failed fit) is written as none (README "Limits"), not nan.
+  const auto cell = [](double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(kNone); };
   for (const ResidualRow& row : result.residuals) {  // the time in the logs' own units (InLogUnits)
-    t.AddRow({static_cast<double>(row.log + 1), row.time, row.alpha, row.beta, row.weight});
+    t.AddTextRow({FormatNumber(row.log + 1), FormatNumber(row.time), cell(row.alpha), cell(row.beta),
+                  cell(row.weight)});
   }
   t.Write(a.model.out);
 }
