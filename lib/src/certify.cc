@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/limits.h"
 #include "wip/interval.h"
 
 namespace wip {
@@ -196,10 +197,7 @@ void CertifyOptions::Validate() const {
     throw invalid_argument("noise_cell", fmt::format("noise_cell = {:g} is out of range: allowed "
                                                      "a finite number > 0", noise_cell));
   }
-  if (max_cells < 1) {
-    throw invalid_argument("max_cells", fmt::format("max_cells = {} is out of range: allowed >= 1",
-                                                    max_cells));
-  }
+  limits::RequireCount("max_cells", max_cells, 1, limits::kMaxRootCells);  // bounded work
 }
 
 double Polish(const Enclosure& enclosure, double start,

@@ -25,7 +25,7 @@ void SeparatrixOptions::Validate() const {
   RequireMagnitude("range", hi, limits::kMaxAngle);
   if (!(lo < hi)) throw invalid_argument("range", "range is empty: allowed LO < HI");
   RequirePositive("search_limit", search_limit);
-  if (curve_points < 4) throw invalid_argument("curve_points", "curve_points must be >= 4");
+  limits::RequireCount("curve_points", curve_points, 4, limits::kMaxCurvePoints);
   RequireInRange("manifold_offset", manifold_offset, 0.0, 1e-2, false, true);
   RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);
   RequireInRange("atol", atol, 1e-300, 1.0, true, true);

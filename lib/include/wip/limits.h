@@ -25,6 +25,9 @@ inline constexpr long kMaxCells = 10'000'000;   // cells of a map or a basin gri
 inline constexpr long kMaxRuns = 100'000;       // noisy runs of a cycle analysis
 inline constexpr long kMaxEvaluations = 1'000'000;  // objective evaluations of a tuning phase
 inline constexpr long kMaxCycles = 10'000;
+inline constexpr long kMaxCurvePoints = 1'000'000;  // level-set points per branch of a separatrix
+inline constexpr long kMaxRootCells = 10'000'000;  // cells a root certification examines at most
+inline constexpr long kMaxZenoSwitches = 1'000'000;  // switches of the Zeno detector's window
 
 // Throws wip::invalid_argument(field) unless lo <= value <= hi, with the range in the message.
 void RequireCount(const std::string& field, long value, long lo, long hi);

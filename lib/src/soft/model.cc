@@ -38,7 +38,7 @@ void SoftOptions::Validate() const {
   if (dt_out > 0.0) limits::RequireMemory("dt_out", (tau_end / dt_out + 1.0) * limits::kBytesPerRow);
   RequirePositive("fall_angle", fall_angle);
   RequirePositive("hysteresis", hysteresis);
-  if (zeno_switches < 2) throw invalid_argument("zeno_switches", "zeno_switches must be >= 2");
+  limits::RequireCount("zeno_switches", zeno_switches, 2, limits::kMaxZenoSwitches);
   RequirePositive("zeno_window", zeno_window);
   if (kicks) {
     RequireInRange("noise", kicks->amplitude, 0.0, 10.0, true, true);
