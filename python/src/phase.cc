@@ -184,11 +184,12 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   d["caught_fraction"] = s.caught_fraction;
   d["caught_area"] = s.caught_area;
   d["separatrix_area"] = s.separatrix_area;
-  // The exact basin (NaN, the CLI's null, where it does not apply; exact_message says why).
+  // The exact basin (None, the CLI's null, where it does not apply; exact_message says why).
+  auto exact = [&](double v) { return s.exact ? py::object(py::float_(v)) : py::none(); };
   d["exact"] = s.exact;
-  d["exact_area"] = s.exact ? s.exact_area : NAN;
-  d["boundary_length"] = s.exact ? s.boundary_length : NAN;
-  d["grid_error_bound"] = s.exact ? s.grid_error_bound : NAN;
+  d["exact_area"] = exact(s.exact_area);
+  d["boundary_length"] = exact(s.boundary_length);
+  d["grid_error_bound"] = exact(s.grid_error_bound);
   d["exact_message"] = s.exact_message;
   d["target_alpha"] = s.target_alpha;
   d["rhs_evaluations"] = s.rhs_evaluations;

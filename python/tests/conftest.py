@@ -21,23 +21,28 @@ def run_cli(*args):
     return json.loads(out.stdout)
 
 
-def assert_same(cli, py, path="", tol=0.0):
+def assert_same(cli, py, path="", tol=0.0, strict_null=False):
     """Every field of the CLI's document is in the Python result with the same value: numbers
-    exactly (or to `tol`, relative), NaN (null in JSON) for None; arrays compared as lists."""
+    exactly (or to `tol`, relative), NaN (null in JSON) for None (only None with `strict_null`,
+    as to_dict() gives); arrays compared as lists."""
     if hasattr(py, "tolist"):
         py = py.tolist()
     if isinstance(cli, dict):
         assert isinstance(py, dict), f"{path}: {py!r} is not a dict"
         for key, value in cli.items():
             assert key in py, f"{path}.{key} is missing from the Python result"
-            assert_same(value, py[key], f"{path}.{key}", tol)
+            assert_same(value, py[key], f"{path}.{key}", tol, strict_null)
     elif isinstance(cli, list):
         assert isinstance(py, (list, tuple)), f"{path}: {py!r} is not a list"
         assert len(cli) == len(py), f"{path}: {len(cli)} items in the CLI, {len(py)} in Python"
         for i, (a, b) in enumerate(zip(cli, py)):
-            assert_same(a, b, f"{path}[{i}]", tol)
+            assert_same(a, b, f"{path}[{i}]", tol, strict_null)
     elif cli is None:
-        assert py is None or (isinstance(py, float) and math.isnan(py)), f"{path}: {py!r} != null"
+        assert py is None or (not strict_null and isinstance(py, float) and math.isnan(py)), \
+            f"{path}: {py!r} != null"
+    elif strict_null:
+        assert py is not None, f"{path}: None where the CLI has {cli!r}"
+        assert_same(cli, py, path, tol)
     elif isinstance(cli, bool) or isinstance(cli, str):
         assert cli == py, f"{path}: CLI {cli!r}, Python {py!r}"
     else:

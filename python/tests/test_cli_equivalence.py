@@ -185,3 +185,27 @@ def test_identify_equals_the_cli_and_finds_the_robot(tmp_path):
     assert abs(result["estimates"]["zeta"]["value"] - 10.0) < 1e-6
     assert abs(result["estimates"]["rho"]["value"] - 0.2) < 1e-7
     assert len(result["residuals"]["alpha"]) == 201
+
+
+# Results whose CLI JSON holds null (the scalar engine's basin has no exact area; a sweep row with
+# no separatrix; soft ground's fields): to_dict() holds None exactly there, not NaN (issue 30).
+NULL_CASES = [
+    (["basin", "--grid", "6x5", "--tau", "30", "--engine", "scalar"], "basin",
+     dict(grid=(6, 5), tau=30.0, engine="scalar")),
+    (["basin", "--grid", "6x5", "--tau", "30", "--surface", "incline", "--eps", "0.1"], "basin",
+     dict(grid=(6, 5), tau=30.0, surface="incline", eps=0.1)),
+    (["sweep", "--param", "eps", "--from", "0", "--to", "0.3", "--steps", "7", "--quantity", "area"],
+     "sweep", dict(param="eps", from_=0.0, to=0.3, steps=7, quantity="area")),
+    (["simulate", "--surface", "soft", "--tau", "50"], "simulate", dict(surface="soft", tau=50.0)),
+    (["separatrix", "--surface", "incline", "--eps", "0.2"], "separatrix",
+     dict(surface="incline", eps=0.2)),
+    (["cycle", "--cycles", "1"], "cycle", dict(cycles=1)),
+]
+
+
+@pytest.mark.parametrize("args, function, kwargs", NULL_CASES, ids=[" ".join(c[0]) for c in NULL_CASES])
+def test_to_dict_holds_none_exactly_where_the_cli_json_has_null(args, function, kwargs):
+    cli = run_cli(*args)
+    for key in ("model", "wip_version"):
+        cli.pop(key)
+    assert_same(cli, getattr(wip, function)(**kwargs).to_dict(), strict_null=True)

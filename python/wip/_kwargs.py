@@ -115,7 +115,16 @@ def pair(field: str, value: Any, parse: Callable[[str, str], Tuple[float, float]
     return a, b
 
 
+def _finite_or_none(value: Any) -> Any:
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, list):
+        return [_finite_or_none(v) for v in value]
+    return value
+
+
 def _plain(value: Any) -> Any:
+    # NaN and infinities as None: the CLI's JSON writes them null.
     if isinstance(value, Record):
         return value.to_dict()
     if isinstance(value, dict):
@@ -123,8 +132,13 @@ def _plain(value: Any) -> Any:
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
     if hasattr(value, "tolist"):  # NumPy arrays and scalars
-        return value.tolist()
-    return value
+        import numpy as np
+        plain = value.tolist()
+        if np.issubdtype(getattr(value, "dtype", np.dtype(object)), np.floating) and \
+                not np.isfinite(value).all():
+            plain = _finite_or_none(plain)
+        return plain
+    return _finite_or_none(value)
 
 
 def _wrap(value: Any) -> Any:
@@ -137,7 +151,8 @@ def _wrap(value: Any) -> Any:
 
 class Record:
     """A result: its fields as attributes (the CLI's JSON names), `to_dict()` for the plain data
-    (NumPy arrays as lists, nested records as dicts; JSON-ready but for NaN)."""
+    (NumPy arrays as lists, nested records as dicts, NaN and infinities as None where the CLI's
+    JSON has null: JSON-ready)."""
 
     def __init__(self, data: Dict[str, Any]) -> None:
         object.__setattr__(self, "_fields", {k: _wrap(v) for k, v in data.items()})

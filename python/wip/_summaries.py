@@ -91,9 +91,10 @@ class BasinSummary(Record):
     caught_area: float
     separatrix_area: float
     exact: bool               # the exact basin (stable manifolds, Green's theorem) applies
-    exact_area: float         # NaN where it does not (exact_message says why)
-    boundary_length: float    # L inside the window; NaN where not exact
-    grid_error_bound: float   # L h, h the cell diagonal: bounds |caught_area - exact_area|
+    exact_area: Optional[float]        # None where it does not (exact_message says why)
+    boundary_length: Optional[float]   # L inside the window; None where not exact
+    grid_error_bound: Optional[float]  # L h, h the cell diagonal: bounds |caught_area -
+                                       # exact_area|; None where not exact
     exact_message: str
     target_alpha: float
     rhs_evaluations: int
