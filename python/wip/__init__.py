@@ -16,7 +16,13 @@ given start where the CLI's do: the paper's PD case (1.5, 0.05) for the phase-pl
 its PID case (1.5, 0.2, 0.05) for rh, stability_map, tune, cycle and on soft ground.
 
 A bad value raises :class:`InvalidArgument` (a ``ValueError``) with the library's one-line
-message; its ``field`` names the keyword. The long computations (basin, sweep, stability_map,
+message; its ``field`` names the keyword, as the message does (where the library's option is
+named otherwise, the keyword you typed: ``runs``, not ``noise_runs``). A keyword of the wrong type
+(a str for a number, a float for a count, a bool for a number, ...) raises the same
+:class:`InvalidArgument`, one line naming the keyword and what it allows, before any work:
+numbers are int, float or NumPy scalars (not bool), counts whole numbers (NumPy integers too),
+paths str or ``os.PathLike`` (``pathlib.Path``). Counts and sizes are bounded as the CLI bounds
+them (the library's limits). The long computations (basin, sweep, stability_map,
 tune, cycle) release the GIL, report ``progress(done, total)`` to a callable about ten times a
 second, and stop cleanly on Ctrl-C (``KeyboardInterrupt``) or when the callable raises.
 For a tqdm bar::
@@ -31,10 +37,13 @@ from __future__ import annotations
 
 import enum
 import math
+import os
 from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
-from ._kwargs import SEED_RANGE, Record, _resolve, _unused, enum_of, pair, refuse, whole
+from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, _unused, enum_of, flag,
+                      optional_whole, pair, path, real, reals, refuse, renamed, si_units, text,
+                      whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
                          IdentifySummary, RhSummary, SeparatrixSummary, SimulateSummary, Surface,
                          SweepSummary, TuneSummary)
@@ -88,7 +97,18 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     step (rk4, naive-sign, moreau-jean) or the first step of the adaptive methods.
     """
     m, c = _resolve(locals(), "phase_plane")
-    initial = (alpha0, alpha_dot0, beta0, beta_dot0, A0)
+    initial = tuple(real(f, v) for f, v in (("alpha0", alpha0), ("alpha_dot0", alpha_dot0),
+                                            ("beta0", beta0), ("beta_dot0", beta_dot0),
+                                            ("A0", A0)))
+    tau, dt_out, rtol, atol = real("tau", tau), real("dt_out", dt_out), real("rtol", rtol), real("atol", atol)
+    step, fall_angle, detect_fall = real("step", step), real("fall_angle", fall_angle), flag("detect_fall", detect_fall)
+    max_steps = optional_whole("max_steps", max_steps, LONG_RANGE)
+    fixed_step, stop_when_caught = flag("fixed_step", fixed_step, True), flag("stop_when_caught", stop_when_caught, True)
+    caught_radius, target_alpha = real("caught_radius", caught_radius, True), real("target_alpha", target_alpha, True)
+    delta, noise, hysteresis = real("delta", delta, True), real("noise", noise, True), real("hysteresis", hysteresis, True)
+    zeno_window, zeno_switches = real("zeno_window", zeno_window, True), optional_whole("zeno_switches", zeno_switches)
+    threshold = text("threshold", threshold, optional=True)
+    seed = optional_whole("seed", seed, SEED_RANGE)
     if m.surface == "soft":
         for f, v in (("equations", equations), ("fixed_step", fixed_step),
                      ("caught_radius", caught_radius), ("target_alpha", target_alpha),
@@ -97,7 +117,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
                 raise refuse(f, f"{f} is given but has no effect on soft ground: allowed only off "
                                 "surface = 'soft'")
         o = _wip.SoftOptions()
-        o.method = enum_of(SoftMethod, "filippov" if method is None else method)
+        o.method = enum_of(SoftMethod, "filippov" if method is None else method, "method")
         if delta is not None and o.method != SoftMethod.tanh:
             raise refuse("delta", "delta is given but has no effect here: allowed only with "
                                   "surface = 'soft' and method = 'tanh'")
@@ -110,19 +130,19 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
         if noise is not None and noise != 0.0:
             k = _wip.Kicks()
             k.amplitude = noise
-            k.seed = 0 if seed is None else whole("seed", seed, SEED_RANGE)
+            k.seed = 0 if seed is None else seed
             o.kicks = k
         elif seed is not None:
             raise refuse("seed", "seed is given but has no effect here: allowed only with "
                                  "surface = 'soft' and noise > 0")
-        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=_wip.si_units(params, m)))
+        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=si_units(params, m)))
     for f, v in (("delta", delta), ("noise", noise), ("seed", seed), ("hysteresis", hysteresis),
                  ("zeno_switches", zeno_switches), ("zeno_window", zeno_window)):
         _unused(f, v, m.surface, "soft")
     o = _wip.SimulateOptions()
-    o.method = enum_of(Method, "dopri5" if method is None else method)
+    o.method = enum_of(Method, "dopri5" if method is None else method, "method")
     if equations is not None:
-        o.equations = enum_of(Equations, equations)
+        o.equations = enum_of(Equations, equations, "equations")
     o.tau_end, o.rtol, o.atol, o.step, o.dt_out, o.fall_angle = tau, rtol, atol, step, dt_out, fall_angle
     o.detect_fall = detect_fall
     for f, v in (("fixed_step", fixed_step), ("caught_radius", caught_radius),
@@ -130,7 +150,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
                  ("max_steps", max_steps)):
         if v is not None:
             setattr(o, f, v)
-    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=_wip.si_units(params, m)))
+    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=si_units(params, m)))
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------
@@ -149,10 +169,11 @@ def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     (``branch`` +1 or -1, default both), the blocked wheel and the branch fixed point."""
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.EquilibriaOptions()
-    o.lo, o.hi = pair("range", range, _wip.parse_range)
-    o.initial_grid, o.min_cell, o.max_cells, o.phi = initial_grid, min_cell, max_cells, phi
+    o.lo, o.hi = _range("range", range)
+    o.initial_grid, o.min_cell = whole("initial_grid", initial_grid), real("min_cell", min_cell)
+    o.max_cells, o.phi = whole("max_cells", max_cells, LONG_RANGE), real("phi", phi)
     return EquilibriaSummary(_wip.equilibria(m, c, o, 0 if branch is None else whole("branch", branch),
-                                             si=_wip.si_units(params, m)))
+                                             si=si_units(params, m)))
 
 
 def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -170,10 +191,13 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     the caught region (``wip separatrix``): the level-set curve and the traced manifold."""
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.SeparatrixOptions()
-    o.lo, o.hi = pair("range", range, _wip.parse_range)
-    o.rtol, o.atol, o.search_limit, o.curve_points = rtol, atol, search_limit, curve_points
-    o.manifold_offset, o.sample_spacing = manifold_offset, sample_spacing
-    return SeparatrixSummary(_wip.separatrix(m, c, o, si=_wip.si_units(params, m)))
+    o.lo, o.hi = _range("range", range)
+    o.rtol, o.atol, o.search_limit = real("rtol", rtol), real("atol", atol), real("search_limit", search_limit)
+    o.curve_points = whole("curve_points", curve_points)
+    o.manifold_offset, o.sample_spacing = real("manifold_offset", manifold_offset), real("sample_spacing", sample_spacing)
+    # The traced manifold is a run whose dt_out is sample_spacing.
+    return SeparatrixSummary(renamed({"dt_out": "sample_spacing"}, _wip.separatrix, m, c, o,
+                                     si=si_units(params, m)))
 
 
 def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -195,13 +219,15 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)
-    o.alpha_lo, o.alpha_hi = pair("alpha", alpha, _wip.parse_range)
-    o.alpha_dot_lo, o.alpha_dot_hi = pair("alpha_dot", alpha_dot, _wip.parse_range)
+    o.alpha_lo, o.alpha_hi = _range("alpha", alpha)
+    o.alpha_dot_lo, o.alpha_dot_hi = _range("alpha_dot", alpha_dot)
     f = o.fate
-    f.tau_end, f.rtol, f.atol, f.caught_radius, f.fall_angle = tau, rtol, atol, caught_radius, fall_angle
+    f.tau_end, f.rtol, f.atol = real("tau", tau), real("rtol", rtol), real("atol", atol)
+    f.caught_radius, f.fall_angle = real("caught_radius", caught_radius), real("fall_angle", fall_angle)
     o.threads = whole("threads", threads)
-    o.engine = _wip.Engine.from_name(engine)
-    return BasinSummary(_wip.basin(m, c, o, progress, si=_wip.si_units(params, m)))
+    o.engine = enum_of(_wip.Engine, engine, "engine")
+    _progress(progress)
+    return BasinSummary(_wip.basin(m, c, o, progress, si=si_units(params, m)))
 
 
 def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -217,11 +243,13 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     ``steps`` values, ``quantity`` equilibria, area or threshold, with the exact folds."""
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.SweepOptions()
-    o.parameter = (param if isinstance(param, Parameter) else _wip.parse_parameter("param", param))
-    o.quantity = enum_of(SweepQuantity, quantity)
-    o.from_, o.to = from_, to
+    o.parameter = _parameter("param", param)
+    o.quantity = enum_of(SweepQuantity, quantity, "quantity")
+    o.from_, o.to = real("from_", from_), real("to", to)
     o.steps, o.threads = whole("steps", steps), whole("threads", threads)
-    return SweepSummary(_wip.sweep(m, c, o, progress, si=_wip.si_units(params, m)))
+    _progress(progress)
+    return SweepSummary(renamed({"from": "from_"}, _wip.sweep, m, c, o, progress,
+                                si=si_units(params, m)))
 
 
 # ---- PID: rh, stability_map, tune; soft ground: cycle ---------------------------------------
@@ -235,15 +263,41 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
     """The linearisation about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
     test, and the exact and the paper's PID conditions (``wip rh``)."""
     m, c = _resolve(locals(), "pid")
-    return RhSummary(_wip.rh(m, c, si=_wip.si_units(params, m)))
+    return RhSummary(_wip.rh(m, c, si=si_units(params, m)))
+
+
+def _parameter(field: str, value: Any) -> Any:
+    if isinstance(value, Parameter):
+        return value
+    if not isinstance(value, str):
+        raise refuse(field, f"{field} = {value!r} is not a parameter: allowed a wip.Parameter or "
+                            f"one of {', '.join(Parameter.names())}")
+    return _wip.parse_parameter(field, value)
+
+
+def _range(field: str, value: Any) -> Tuple[float, float]:
+    lo, hi = pair(field, value, _wip.parse_range)
+    return real(field, lo), real(field, hi)
+
+
+def _progress(value: Any) -> None:
+    if value is not None and not callable(value):
+        raise refuse("progress", f"progress = {value!r} is not callable: allowed a callable "
+                                 "(done, total) or None")
+
+
+def _tuple(field: str, value: Any, n: int, form: str) -> tuple:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != n:
+        raise refuse(field, f"{field} = {value!r} is malformed: allowed {form}")
+    return tuple(value)
 
 
 def _axis(field: str, value: Any) -> Any:
     if isinstance(value, str):
         return _wip.MapAxis.parse(field, value)
-    name, lo, hi, points = value
-    p = name if isinstance(name, Parameter) else _wip.parse_parameter(field, name)
-    return _wip.MapAxis(p, lo, hi, points)
+    name, lo, hi, points = _tuple(field, value, 4, "'NAME:LO:HI:N' or (name, lo, hi, n)")
+    return _wip.MapAxis(_parameter(field, name), real(field, lo), real(field, hi),
+                        whole(field, points))
 
 
 _MAP = _wip.MapOptions()  # the library's defaults of a map (stability_map.h)
@@ -283,19 +337,21 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
     m, c = _resolve(locals(), "pid")
     o = _wip.MapOptions()
     o.x, o.y = _axis("x", x), _axis("y", y)
-    o.metric = enum_of(MapMetric, metric)
-    o.threads, o.trace_boundary = whole("threads", threads), trace_boundary
+    o.metric = enum_of(MapMetric, metric, "metric")
+    o.threads, o.trace_boundary = whole("threads", threads), flag("trace_boundary", trace_boundary)
     o.basin.alpha_points, o.basin.alpha_dot_points = _grid("basin_grid", basin_grid)
-    o.basin.fate.tau_end = basin_tau
-    return MapSummary(_wip.stability_map(m, c, o, progress, si=_wip.si_units(params, m)))
+    o.basin.fate.tau_end = real("basin_tau", basin_tau)
+    _progress(progress)
+    # The basin at every point is a BasinOptions: its tau and grid are basin_tau and basin_grid.
+    return MapSummary(renamed({"tau": "basin_tau", "grid": "basin_grid"}, _wip.stability_map, m, c,
+                              o, progress, si=si_units(params, m)))
 
 
 def _bound(value: Any) -> Any:
     if isinstance(value, str):
         return _wip.GainBound.parse(value)
-    name, lo, hi = value
-    p = name if isinstance(name, Parameter) else _wip.parse_parameter("bound", name)
-    return _wip.GainBound(p, lo, hi)
+    name, lo, hi = _tuple("bound", value, 3, "'NAME:LO:HI' or (name, lo, hi)")
+    return _wip.GainBound(_parameter("bound", name), real("bound", lo), real("bound", hi))
 
 
 def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -316,15 +372,24 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
     for the objective's default; ``history`` in the result instead of --history's CSV."""
     m, c = _resolve(locals(), "pid")
     o = _wip.TuneOptions()
-    o.objective = enum_of(TuneObjective, objective)
+    o.objective = enum_of(TuneObjective, objective, "objective")
+    if isinstance(bound, str) or (isinstance(bound, tuple) and len(bound) == 3 and
+                                  not isinstance(bound[1], (str, tuple, list))):
+        bound = [bound]  # one bound given alone
+    if not hasattr(bound, "__iter__"):
+        raise refuse("bound", f"bound = {bound!r} is malformed: allowed a sequence of 'NAME:LO:HI' "
+                              "or (name, lo, hi)")
     o.bounds = [_bound(b) for b in bound]
     o.seed = whole("seed", seed, SEED_RANGE)
     o.global_evaluations = whole("global_evaluations", global_evaluations)
     o.local_evaluations = whole("local_evaluations", local_evaluations)
-    o.damping_floor, o.hurwitz_margin, o.initial_tilts = damping_floor, hurwitz_margin, list(initial_tilts)
-    o.ise_tau, o.zeta_spread, o.rho_spread, o.eps_max = ise_tau, zeta_spread, rho_spread, eps_max
-    o.robust_ise = robust_ise
-    return TuneSummary(_wip.tune(m, c, o, progress, si=_wip.si_units(params, m)))
+    o.damping_floor, o.hurwitz_margin = real("damping_floor", damping_floor), real("hurwitz_margin", hurwitz_margin)
+    o.initial_tilts = reals("initial_tilts", initial_tilts)
+    o.ise_tau, o.zeta_spread = real("ise_tau", ise_tau), real("zeta_spread", zeta_spread)
+    o.rho_spread, o.eps_max = real("rho_spread", rho_spread), real("eps_max", eps_max)
+    o.robust_ise = flag("robust_ise", robust_ise)
+    _progress(progress)
+    return TuneSummary(_wip.tune(m, c, o, progress, si=si_units(params, m)))
 
 
 def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -346,6 +411,13 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
             raise refuse("surface", f"cycle needs soft ground: the Model's surface is "
                                     f"'{model.surface}'")
     m, c = _resolve(kw, "pid")
+    initial = tuple(real(f, v) for f, v in (("alpha0", alpha0), ("alpha_dot0", alpha_dot0),
+                                            ("beta0", beta0), ("beta_dot0", beta_dot0),
+                                            ("A0", A0)))
+    noise, noise_start, noise_horizon = real("noise", noise), real("noise_start", noise_start), real("noise_horizon", noise_horizon)
+    rtol, atol = real("rtol", rtol), real("atol", atol)
+    seed, runs = whole("seed", seed, SEED_RANGE), whole("runs", runs)
+    _progress(progress)
     o = _wip.CycleOptions()
     if noise == 0.0:  # the noisy runs' options, as the CLI refuses them without --noise
         for f, v, default in (("seed", seed, o.seed), ("runs", runs, o.noise_runs),
@@ -355,11 +427,15 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
                 raise refuse(f, f"{f} is given but has no effect: allowed only with noise > 0 "
                                 "(the noisy runs)")
     o.soft.rtol, o.soft.atol = rtol, atol
-    o.cycles, o.noise, o.noise_runs = whole("cycles", cycles), noise, whole("runs", runs)
-    o.seed, o.threads = whole("seed", seed, SEED_RANGE), whole("threads", threads)
+    o.cycles, o.noise, o.noise_runs = whole("cycles", cycles), noise, runs
+    o.seed, o.threads = seed, whole("threads", threads)
     o.noise_start, o.noise_horizon = noise_start, noise_horizon
-    return CycleSummary(_wip.cycle(m, c, (alpha0, alpha_dot0, beta0, beta_dot0, A0), o, progress,
-                                   si=_wip.si_units(params, m)))
+    return CycleSummary(renamed(_CYCLE_FIELDS, _wip.cycle, m, c, initial, o, progress,
+                                si=si_units(params, m)))
+
+
+# cycle's library fields (CycleOptions, its SoftOptions) spelled otherwise as keywords.
+_CYCLE_FIELDS = {"noise_runs": "runs"}
 
 
 # ---- continuation ----------------------------------------------------------------------------
@@ -385,12 +461,13 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     (None). The control law is continued unsaturated: the controller's limits do not enter."""
     m, c = _resolve(locals(), "pid")
     o = _wip.ContinuationOptions()
-    o.parameter = param if isinstance(param, Parameter) else _wip.parse_parameter("param", param)
-    o.from_, o.to = from_, to
-    o.start = enum_of(ContinuationStart, start)
+    o.parameter = _parameter("param", param)
+    o.from_, o.to = real("from_", from_), real("to", to)
+    o.start = enum_of(ContinuationStart, start, "start")
+    from2, to2 = real("from2", from2, True), real("to2", to2, True)
+    alpha, max_step, rtol = real("alpha", alpha, True), real("max_step", max_step, True), real("rtol", rtol, True)
     if param2 is not None:
-        o.parameter2 = (param2 if isinstance(param2, Parameter)
-                        else _wip.parse_parameter("param2", param2))
+        o.parameter2 = _parameter("param2", param2)
         for field, value in (("from2", from2), ("to2", to2)):
             if value is None:
                 raise refuse(field, f"{field} is missing: allowed a value of param2 with param2")
@@ -401,10 +478,14 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     if alpha is not None:
         o.alpha = alpha
     if max_step is not None:
+        if 0.0 < max_step < o.min_step:  # the library names its min_step, not a keyword
+            raise refuse("max_step", f"max_step = {max_step:g} is out of range: allowed "
+                                     f"[{o.min_step:g}, 1] (the smallest step is {o.min_step:g})")
         o.max_step = max_step
     if rtol is not None:
         o.rtol = rtol
-    return BranchSummary(_wip.continue_branch(m, c, o, si=_wip.si_units(params, m)))
+    return BranchSummary(renamed({"from": "from_"}, _wip.continue_branch, m, c, o,
+                                 si=si_units(params, m)))
 
 
 # ---- identification ---------------------------------------------------------------------------
@@ -423,10 +504,12 @@ def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
     estimates and a Ljung-Box whiteness test of the residuals."""
     curve = None  # a curved path is not identifiable; the keyword set is the CLI's
     m, c = _resolve(locals(), "phase_plane")
-    logs = [data] if isinstance(data, str) else list(data)
-    names = fit if isinstance(fit, str) else ",".join(fit)
-    return IdentifySummary(_wip.identify(m, c, [str(p) for p in logs], names, loss,
-                                         whole("segments", segments), step,
-                                         whole("max_iterations", max_iterations), significance,
-                                         whole("lags", lags),
-                                         si=_wip.si_units(params, m)))
+    logs = [data] if isinstance(data, (str, os.PathLike)) or not hasattr(data, "__iter__") else list(data)
+    logs = [path("data", p, optional=False) for p in logs]
+    names = fit if isinstance(fit, str) else ",".join(
+        text("fit", f) for f in (fit if hasattr(fit, "__iter__") else [fit]))
+    return IdentifySummary(_wip.identify(m, c, logs, names, text("loss", loss),
+                                         whole("segments", segments), real("step", step),
+                                         whole("max_iterations", max_iterations),
+                                         real("significance", significance), whole("lags", lags),
+                                         si=si_units(params, m)))

@@ -24,26 +24,110 @@ def refuse(field: str, message: str) -> _wip.InvalidArgument:
 
 INT_RANGE = (-2**31, 2**31 - 1)   # a C++ int; the library then judges the option's own range
 SEED_RANGE = (0, 2**32 - 1)       # an unsigned seed, as the CLI's --seed
+LONG_RANGE = (-2**63, 2**63 - 1)  # a C++ long (max_steps, max_cells)
+
+
+def _number_kinds():
+    import numbers
+    return numbers.Integral, numbers.Real
 
 
 def whole(field: str, value: Any, bounds: Tuple[int, int] = INT_RANGE) -> int:
     """`value` as a whole number within `bounds`; InvalidArgument naming `field` otherwise (not
-    pybind11's TypeError)."""
-    import numbers
+    pybind11's TypeError). NumPy integers are whole numbers; bool is not."""
+    integral, _ = _number_kinds()
     lo, hi = bounds
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not lo <= value <= hi:
+    if isinstance(value, bool) or not isinstance(value, integral) or not lo <= value <= hi:
         raise refuse(field, f"{field} = {value!r} is out of range: allowed a whole number in "
                             f"[{lo}, {hi}]")
     return int(value)
 
 
-def enum_of(cls: Any, value: Any) -> Any:
-    """`value` as a member of the wip enum `cls`: the member itself or its CLI name."""
+def real(field: str, value: Any, optional: bool = False) -> Optional[float]:
+    """`value` as a float: an int, a float or a NumPy scalar (None too where `optional`);
+    InvalidArgument naming `field` for bool, str or anything else. The range is the library's."""
+    _, number = _number_kinds()
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, number):
+        allowed = "a number or None" if optional else "a number"
+        raise refuse(field, f"{field} = {value!r} is not a number: allowed {allowed}")
+    return float(value)
+
+
+def optional_whole(field: str, value: Any, bounds: Tuple[int, int] = INT_RANGE) -> Optional[int]:
+    return None if value is None else whole(field, value, bounds)
+
+
+def flag(field: str, value: Any, optional: bool = False) -> Optional[bool]:
+    """`value` as a bool (True, False or a NumPy bool; None too where `optional`)."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or type(value).__name__ == "bool_":
+        return bool(value)
+    allowed = "True, False or None" if optional else "True or False"
+    raise refuse(field, f"{field} = {value!r} is not a bool: allowed {allowed}")
+
+
+def text(field: str, value: Any, optional: bool = False) -> Optional[str]:
+    """`value` as a str (None too where `optional`)."""
+    if value is None and optional:
+        return None
+    if not isinstance(value, str):
+        allowed = "a string or None" if optional else "a string"
+        raise refuse(field, f"{field} = {value!r} is not a string: allowed {allowed}")
+    return value
+
+
+def path(field: str, value: Any, optional: bool = True) -> Optional[str]:
+    """A file name: a str or an os.PathLike (pathlib.Path) as a str; None where `optional`."""
+    import os
+    if value is None and optional:
+        return None
+    if isinstance(value, (str, os.PathLike)):
+        name = os.fspath(value)
+        if isinstance(name, str):
+            return name
+    allowed = "a str or os.PathLike path" + (" or None" if optional else "")
+    raise refuse(field, f"{field} = {value!r} is not a path: allowed {allowed}")
+
+
+def reals(field: str, value: Any) -> list:
+    """A sequence of numbers (a list, a tuple, a NumPy array) as a list of floats."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise refuse(field, f"{field} = {value!r} is not a sequence: allowed a sequence of numbers")
+    return [real(field, v) for v in value]
+
+
+def enum_of(cls: Any, value: Any, field: Optional[str] = None) -> Any:
+    """`value` as a member of the wip enum `cls`: the member itself or its CLI name;
+    InvalidArgument naming `field` for anything else."""
     if isinstance(value, cls):
         return value
     if isinstance(value, str):
         return cls.from_name(value)
-    raise TypeError(f"expected a {cls.__name__} or one of its names {cls.names()}, got {value!r}")
+    field = field or cls.__name__.lower()
+    raise refuse(field, f"{field} = {value!r} is not a {cls.__name__}: allowed a wip.{cls.__name__} "
+                        f"or one of {', '.join(cls.names())}")
+
+
+def renamed(names: Dict[str, str], call: Callable[..., Any], *args: Any, **kw: Any) -> Any:
+    """call(*args, **kw), an InvalidArgument whose field is a library field named otherwise in
+    Python (`names`: library field -> keyword) re-raised naming the keyword, message and field."""
+    import re
+    try:
+        return call(*args, **kw)
+    except _wip.InvalidArgument as e:
+        field = getattr(e, "field", None)
+        if field not in names:
+            raise
+        keyword = names[field]
+        # An identifier-like field (dt_out) wherever it stands; a plain word (from) only where it
+        # names the value ("from = ...", "equals from"), not in the prose.
+        pattern = (rf"\b{re.escape(field)}\b" if "_" in field
+                   else rf"^{re.escape(field)}\b|\b{re.escape(field)}(?= =)|(?<=equals ){re.escape(field)}\b")
+        message = re.sub(pattern, keyword, str(e))
+        raise refuse(keyword, message) from None
 
 
 def _given(options: Dict[str, Any], defaults: Dict[str, Any]) -> Optional[str]:
@@ -65,7 +149,8 @@ def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.C
     c = {k: options.get(k, v) for k, v in CONTROLLER_DEFAULTS.items()}
     if controller is not None:
         if not isinstance(controller, _wip.Controller):
-            raise TypeError(f"controller must be a wip.Controller, got {controller!r}")
+            raise refuse("controller", f"controller = {controller!r} is not a wip.Controller: "
+                                       "allowed a wip.Controller or None")
         field = _given(c, CONTROLLER_DEFAULTS)
         if field is not None:
             raise refuse(field, f"{field} is given with a wip.Controller: set it in the Controller")
@@ -78,7 +163,8 @@ def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.C
             return model, controller
         return model, _wip.resolve_controller(model=model, gain_case=gain_case, **c)
     if not isinstance(model, (str, _wip.Preset)):
-        raise TypeError(f"model must be a preset name, a wip.Preset or a wip.Model, got {model!r}")
+        raise refuse("model", f"model = {model!r} is not a model: allowed a preset name, a "
+                              "wip.Preset, a wip.Model or None")
     resolved = _wip.resolve(model=model, gain_case=gain_case, **m, **c)
     return resolved if controller is None else (resolved[0], controller)
 
@@ -89,7 +175,37 @@ def _unused(field: str, value: Any, surface: str, needs: str) -> None:
                             f"only with surface = '{needs}'")
 
 
+# The model and controller keywords' types (the library judges their ranges).
+_REALS = ("zeta", "rho", "h0")
+_OPTIONAL_REALS = ("eps", "nu", "k1", "k2", "k3", "torque_limit", "wheel_speed_limit")
+
+
+def _typed(kw: dict) -> dict:
+    kw = dict(kw)
+    for f in _REALS:
+        if f in kw:
+            kw[f] = real(f, kw[f])
+    for f in _OPTIONAL_REALS:
+        if f in kw:
+            kw[f] = real(f, kw[f], optional=True)
+    if "curve" in kw:
+        kw["curve"] = text("curve", kw["curve"], optional=True)
+    if "params" in kw:
+        kw["params"] = path("params", kw["params"])
+    surface = kw.get("surface", "flat")
+    if not isinstance(surface, str):  # wip.Surface is a str enum
+        raise refuse("surface", f"surface = {surface!r} is not a surface: allowed a wip.Surface or "
+                                f"one of {', '.join(_wip.SurfaceKind.names())}")
+    return kw
+
+
+def si_units(params: Any, model: _wip.Model) -> Any:
+    """The SI block's units of a robot file (`params`, a str or os.PathLike), None without one."""
+    return _wip.si_units(path("params", params), model)
+
+
 def _resolve(kw: dict, gain_case: str):
+    kw = _typed(kw)
     # A robot file sets zeta and rho: a value beside it other than the default is refused, as
     # the CLI refuses --zeta and --rho with --params.
     if kw.get("params") is not None:
