@@ -73,6 +73,8 @@ void TuneOptions::Validate() const {
   limits::RequireCount("local_evaluations", local_evaluations, 0, limits::kMaxEvaluations);
   RequireInRange("damping_floor", damping_floor, 0.0, 1.0, true, true);
   RequireNonNegative("hurwitz_margin", hurwitz_margin);
+  // Each tilt is a run per evaluation: at most 64, as a study's lists.
+  limits::RequireCount("initial_tilts", static_cast<long>(initial_tilts.size()), 1, 64);
   for (double t : initial_tilts) RequireInRange("initial_tilts", t, -M_PI / 2, M_PI / 2, false, false);
   RequirePositive("ise_tau", ise_tau);
   RequireInRange("zeta_spread", zeta_spread, 0.0, 1.0, true, false);

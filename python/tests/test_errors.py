@@ -157,3 +157,10 @@ def test_a_single_bound_may_be_given_alone():
     b = wip.tune(bound=("k1", 0.5, 5.0), global_evaluations=20, local_evaluations=10)
     c = wip.tune(bound=["k1:0.5:5"], global_evaluations=20, local_evaluations=10)
     assert a.to_dict() == b.to_dict() == c.to_dict()
+
+
+def test_initial_tilts_are_bounded():
+    for tilts in ([], [0.1] * 65):
+        with pytest.raises(wip.InvalidArgument) as e:
+            wip.tune(bound=["k1:0.5:5"], objective="ise", initial_tilts=tilts)
+        assert e.value.field == "initial_tilts"
