@@ -24,7 +24,8 @@ void SeparatrixOptions::Validate() const {
   RequireMagnitude("range", lo, limits::kMaxAngle);  // bounded work: the scan is linear in the width
   RequireMagnitude("range", hi, limits::kMaxAngle);
   if (!(lo < hi)) throw invalid_argument("range", "range is empty: allowed LO < HI");
-  RequirePositive("search_limit", search_limit);
+  // Bounded work: the turning point is sought in steps of 1e-2 up to search_limit.
+  RequireInRange("search_limit", search_limit, 0.0, limits::kMaxAngle, false, true);
   limits::RequireCount("curve_points", curve_points, 4, limits::kMaxCurvePoints);
   RequireInRange("manifold_offset", manifold_offset, 0.0, 1e-2, false, true);
   RequireInRange("rtol", rtol, 1e-15, 1.0, true, false);

@@ -112,6 +112,7 @@ def test_an_error_names_the_keyword_not_the_library_field(function, kwargs, fiel
 BOUNDED = [
     ("equilibria", dict(max_cells=10**12), "max_cells"),
     ("separatrix", dict(curve_points=10**9), "curve_points"),
+    ("separatrix", dict(search_limit=1e12), "search_limit"),
     ("simulate", dict(surface="soft", zeno_switches=10**9), "zeno_switches"),
     ("basin", dict(grid=(10**5, 2)), "grid"),
     ("sweep", dict(steps=10**7), "steps"),
