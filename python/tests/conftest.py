@@ -21,10 +21,10 @@ def run_cli(*args):
     return json.loads(out.stdout)
 
 
-def assert_same(cli, py, path="", tol=0.0, strict_null=False):
+def assert_same(cli, py, path="", tol=0.0, strict_null=True):
     """Every field of the CLI's document is in the Python result with the same value: numbers
-    exactly (or to `tol`, relative), NaN (null in JSON) for None (only None with `strict_null`,
-    as to_dict() gives); arrays compared as lists."""
+    exactly (or to `tol`, relative), None for null, as to_dict() gives (NaN too where not
+    `strict_null`: an attribute); arrays compared as lists."""
     if hasattr(py, "tolist"):
         py = py.tolist()
     if isinstance(cli, dict):
@@ -42,7 +42,7 @@ def assert_same(cli, py, path="", tol=0.0, strict_null=False):
             f"{path}: {py!r} != null"
     elif strict_null:
         assert py is not None, f"{path}: None where the CLI has {cli!r}"
-        assert_same(cli, py, path, tol)
+        assert_same(cli, py, path, tol, strict_null=False)
     elif isinstance(cli, bool) or isinstance(cli, str):
         assert cli == py, f"{path}: CLI {cli!r}, Python {py!r}"
     else:
