@@ -62,6 +62,7 @@ __all__ = [
 
 Progress = Optional[Callable[[int, int], Any]]
 ModelArg = Union[str, Preset, Model]
+PathArg = Union[str, "os.PathLike[str]"]  # a file name: str or pathlib.Path
 
 
 # ---- simulate -----------------------------------------------------------------------------
@@ -69,7 +70,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
              surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
              nu: Optional[float] = None, curve: Optional[str] = None,
              k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
-             h0: float = 0.0, params: Optional[str] = None, torque_limit: Optional[float] = None,
+             h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
              wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
              alpha0: float = 0.5, alpha_dot0: float = 0.0, beta0: float = 0.0,
              beta_dot0: float = 0.0, A0: float = 0.0, tau: float = 20.0, dt_out: float = 0.0,
@@ -158,7 +159,7 @@ def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
                surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                nu: Optional[float] = None, curve: Optional[str] = None,
                k1: Optional[float] = None, k2: Optional[float] = None,
-               k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+               k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
                torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
                controller: Optional[Controller] = None,
                range: Tuple[float, float] = (-math.pi, math.pi), branch: Optional[int] = None,
@@ -180,7 +181,7 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
                surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                nu: Optional[float] = None, curve: Optional[str] = None,
                k1: Optional[float] = None, k2: Optional[float] = None,
-               k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+               k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
                torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
                controller: Optional[Controller] = None,
                rtol: float = 1e-12, atol: float = 1e-14,
@@ -204,7 +205,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
           nu: Optional[float] = None, curve: Optional[str] = None,
           k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
-          h0: float = 0.0, params: Optional[str] = None, torque_limit: Optional[float] = None,
+          h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
           wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
           grid: Union[str, Tuple[int, int]] = (100, 100),
           alpha: Union[str, Tuple[float, float]] = (-1.5, 1.5),
@@ -234,7 +235,7 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
           nu: Optional[float] = None, curve: Optional[str] = None,
           k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
-          h0: float = 0.0, params: Optional[str] = None, torque_limit: Optional[float] = None,
+          h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
           wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
           param: Union[str, Parameter] = "k1", from_: float = 0.5, to: float = 3.0,
           steps: int = 50, quantity: Union[str, SweepQuantity] = "equilibria",
@@ -257,7 +258,7 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
        surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
        nu: Optional[float] = None, curve: Optional[str] = None,
        k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
-       h0: float = 0.0, params: Optional[str] = None, torque_limit: Optional[float] = None,
+       h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
        wheel_speed_limit: Optional[float] = None,
        controller: Optional[Controller] = None) -> RhSummary:
     """The linearisation about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
@@ -318,7 +319,7 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
                   surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                   nu: Optional[float] = None, curve: Optional[str] = None,
                   k1: Optional[float] = None, k2: Optional[float] = None,
-                  k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+                  k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
                   torque_limit: Optional[float] = None,
                   wheel_speed_limit: Optional[float] = None,
                   controller: Optional[Controller] = None,
@@ -358,7 +359,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
          surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
          nu: Optional[float] = None, curve: Optional[str] = None,
          k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
-         h0: float = 0.0, params: Optional[str] = None, torque_limit: Optional[float] = None,
+         h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
          wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
          objective: Union[str, TuneObjective] = "decay",
          bound: Sequence[Union[str, Tuple[Any, float, float]]] = (), seed: int = 1,
@@ -394,7 +395,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
 
 def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
           nu: Optional[float] = None, k1: Optional[float] = None, k2: Optional[float] = None,
-          k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+          k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
           torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
           controller: Optional[Controller] = None,
           alpha0: float = -0.1, alpha_dot0: float = -0.1, beta0: float = 0.0,
@@ -443,7 +444,7 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
                     surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
                     nu: Optional[float] = None,
                     k1: Optional[float] = None, k2: Optional[float] = None,
-                    k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+                    k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
                     controller: Optional[Controller] = None,
                     param: Union[str, Parameter], from_: float, to: float,
                     param2: Union[None, str, Parameter] = None, from2: Optional[float] = None,
@@ -489,11 +490,11 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
 
 
 # ---- identification ---------------------------------------------------------------------------
-def identify(*, data: Union[str, Sequence[str]], fit: Union[str, Sequence[str]],
+def identify(*, data: Union[PathArg, Sequence[PathArg]], fit: Union[str, Sequence[str]],
              zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
              surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
              nu: Optional[float] = None, k1: Optional[float] = None, k2: Optional[float] = None,
-             k3: Optional[float] = None, h0: float = 0.0, params: Optional[str] = None,
+             k3: Optional[float] = None, h0: float = 0.0, params: Optional[PathArg] = None,
              torque_limit: Optional[float] = None, wheel_speed_limit: Optional[float] = None,
              controller: Optional[Controller] = None, loss: str = "squared", segments: int = 0,
              step: float = 0.02, max_iterations: int = 200, significance: float = 0.01,
