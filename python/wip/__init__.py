@@ -41,7 +41,7 @@ import os
 from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
-from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, _unused, enum_of, flag,
+from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, _unused, each, enum_of, flag,
                       optional_whole, pair, path, real, reals, refuse, renamed, si_units, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
@@ -98,16 +98,18 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     step (rk4, naive-sign, moreau-jean) or the first step of the adaptive methods.
     """
     m, c = _resolve(locals(), "phase_plane")
-    initial = tuple(real(f, v) for f, v in (("alpha0", alpha0), ("alpha_dot0", alpha_dot0),
-                                            ("beta0", beta0), ("beta_dot0", beta_dot0),
-                                            ("A0", A0)))
-    tau, dt_out, rtol, atol = real("tau", tau), real("dt_out", dt_out), real("rtol", rtol), real("atol", atol)
-    step, fall_angle, detect_fall = real("step", step), real("fall_angle", fall_angle), flag("detect_fall", detect_fall)
+    initial = each(real, alpha0=alpha0, alpha_dot0=alpha_dot0, beta0=beta0, beta_dot0=beta_dot0,
+                   A0=A0)
+    tau, dt_out, rtol, atol, step, fall_angle = each(real, tau=tau, dt_out=dt_out, rtol=rtol,
+                                                     atol=atol, step=step, fall_angle=fall_angle)
+    caught_radius, target_alpha, delta, noise, hysteresis, zeno_window = each(
+        real, optional=True, caught_radius=caught_radius, target_alpha=target_alpha, delta=delta,
+        noise=noise, hysteresis=hysteresis, zeno_window=zeno_window)
+    detect_fall = flag("detect_fall", detect_fall)
+    fixed_step, stop_when_caught = each(flag, optional=True, fixed_step=fixed_step,
+                                        stop_when_caught=stop_when_caught)
     max_steps = optional_whole("max_steps", max_steps, LONG_RANGE)
-    fixed_step, stop_when_caught = flag("fixed_step", fixed_step, True), flag("stop_when_caught", stop_when_caught, True)
-    caught_radius, target_alpha = real("caught_radius", caught_radius, True), real("target_alpha", target_alpha, True)
-    delta, noise, hysteresis = real("delta", delta, True), real("noise", noise, True), real("hysteresis", hysteresis, True)
-    zeno_window, zeno_switches = real("zeno_window", zeno_window, True), optional_whole("zeno_switches", zeno_switches)
+    zeno_switches = optional_whole("zeno_switches", zeno_switches)
     threshold = text("threshold", threshold, optional=True)
     seed = optional_whole("seed", seed, SEED_RANGE)
     if m.surface == "soft":
@@ -193,9 +195,10 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.SeparatrixOptions()
     o.lo, o.hi = _range("range", range)
-    o.rtol, o.atol, o.search_limit = real("rtol", rtol), real("atol", atol), real("search_limit", search_limit)
+    o.rtol, o.atol, o.search_limit, o.manifold_offset, o.sample_spacing = each(
+        real, rtol=rtol, atol=atol, search_limit=search_limit, manifold_offset=manifold_offset,
+        sample_spacing=sample_spacing)
     o.curve_points = whole("curve_points", curve_points)
-    o.manifold_offset, o.sample_spacing = real("manifold_offset", manifold_offset), real("sample_spacing", sample_spacing)
     # The traced manifold is a run whose dt_out is sample_spacing.
     return SeparatrixSummary(renamed({"dt_out": "sample_spacing"}, _wip.separatrix, m, c, o,
                                      si=si_units(params, m)))
@@ -223,8 +226,8 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.alpha_lo, o.alpha_hi = _range("alpha", alpha)
     o.alpha_dot_lo, o.alpha_dot_hi = _range("alpha_dot", alpha_dot)
     f = o.fate
-    f.tau_end, f.rtol, f.atol = real("tau", tau), real("rtol", rtol), real("atol", atol)
-    f.caught_radius, f.fall_angle = real("caught_radius", caught_radius), real("fall_angle", fall_angle)
+    f.tau_end, f.rtol, f.atol, f.caught_radius, f.fall_angle = each(
+        real, tau=tau, rtol=rtol, atol=atol, caught_radius=caught_radius, fall_angle=fall_angle)
     o.threads = whole("threads", threads)
     o.engine = enum_of(_wip.Engine, engine, "engine")
     _progress(progress)
@@ -384,10 +387,10 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
     o.seed = whole("seed", seed, SEED_RANGE)
     o.global_evaluations = whole("global_evaluations", global_evaluations)
     o.local_evaluations = whole("local_evaluations", local_evaluations)
-    o.damping_floor, o.hurwitz_margin = real("damping_floor", damping_floor), real("hurwitz_margin", hurwitz_margin)
+    o.damping_floor, o.hurwitz_margin, o.ise_tau, o.zeta_spread, o.rho_spread, o.eps_max = each(
+        real, damping_floor=damping_floor, hurwitz_margin=hurwitz_margin, ise_tau=ise_tau,
+        zeta_spread=zeta_spread, rho_spread=rho_spread, eps_max=eps_max)
     o.initial_tilts = reals("initial_tilts", initial_tilts)
-    o.ise_tau, o.zeta_spread = real("ise_tau", ise_tau), real("zeta_spread", zeta_spread)
-    o.rho_spread, o.eps_max = real("rho_spread", rho_spread), real("eps_max", eps_max)
     o.robust_ise = flag("robust_ise", robust_ise)
     _progress(progress)
     return TuneSummary(_wip.tune(m, c, o, progress, si=si_units(params, m)))
@@ -412,11 +415,11 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
             raise refuse("surface", f"cycle needs soft ground: the Model's surface is "
                                     f"'{model.surface}'")
     m, c = _resolve(kw, "pid")
-    initial = tuple(real(f, v) for f, v in (("alpha0", alpha0), ("alpha_dot0", alpha_dot0),
-                                            ("beta0", beta0), ("beta_dot0", beta_dot0),
-                                            ("A0", A0)))
-    noise, noise_start, noise_horizon = real("noise", noise), real("noise_start", noise_start), real("noise_horizon", noise_horizon)
-    rtol, atol = real("rtol", rtol), real("atol", atol)
+    initial = each(real, alpha0=alpha0, alpha_dot0=alpha_dot0, beta0=beta0, beta_dot0=beta_dot0,
+                   A0=A0)
+    noise, noise_start, noise_horizon, rtol, atol = each(
+        real, noise=noise, noise_start=noise_start, noise_horizon=noise_horizon, rtol=rtol,
+        atol=atol)
     seed, runs = whole("seed", seed, SEED_RANGE), whole("runs", runs)
     _progress(progress)
     o = _wip.CycleOptions()
@@ -465,8 +468,8 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     o.parameter = _parameter("param", param)
     o.from_, o.to = real("from_", from_), real("to", to)
     o.start = enum_of(ContinuationStart, start, "start")
-    from2, to2 = real("from2", from2, True), real("to2", to2, True)
-    alpha, max_step, rtol = real("alpha", alpha, True), real("max_step", max_step, True), real("rtol", rtol, True)
+    from2, to2 = each(real, optional=True, from2=from2, to2=to2)
+    alpha, max_step, rtol = each(real, optional=True, alpha=alpha, max_step=max_step, rtol=rtol)
     if param2 is not None:
         o.parameter2 = _parameter("param2", param2)
         for field, value in (("from2", from2), ("to2", to2)):
@@ -505,7 +508,8 @@ def identify(*, data: Union[PathArg, Sequence[PathArg]], fit: Union[str, Sequenc
     estimates and a Ljung-Box whiteness test of the residuals."""
     curve = None  # a curved path is not identifiable; the keyword set is the CLI's
     m, c = _resolve(locals(), "phase_plane")
-    logs = [data] if isinstance(data, (str, os.PathLike)) or not hasattr(data, "__iter__") else list(data)
+    single = isinstance(data, (str, os.PathLike)) or not hasattr(data, "__iter__")
+    logs = [data] if single else list(data)
     logs = [path("data", p, optional=False) for p in logs]
     names = fit if isinstance(fit, str) else ",".join(
         text("fit", f) for f in (fit if hasattr(fit, "__iter__") else [fit]))

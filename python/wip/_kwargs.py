@@ -55,6 +55,12 @@ def real(field: str, value: Any, optional: bool = False) -> Optional[float]:
     return float(value)
 
 
+def each(check: Callable[..., Any], optional: bool = False, **values: Any) -> tuple:
+    """check(keyword, value, optional) of each keyword=value, in order: several keywords of one
+    kind (real, flag) checked in one line."""
+    return tuple(check(field, value, optional) for field, value in values.items())
+
+
 def optional_whole(field: str, value: Any, bounds: Tuple[int, int] = INT_RANGE) -> Optional[int]:
     return None if value is None else whole(field, value, bounds)
 
@@ -107,8 +113,8 @@ def enum_of(cls: Any, value: Any, field: Optional[str] = None) -> Any:
     if isinstance(value, str):
         return cls.from_name(value)
     field = field or cls.__name__.lower()
-    raise refuse(field, f"{field} = {value!r} is not a {cls.__name__}: allowed a wip.{cls.__name__} "
-                        f"or one of {', '.join(cls.names())}")
+    raise refuse(field, f"{field} = {value!r} is not a {cls.__name__}: allowed a "
+                        f"wip.{cls.__name__} or one of {', '.join(cls.names())}")
 
 
 def renamed(names: Dict[str, str], call: Callable[..., Any], *args: Any, **kw: Any) -> Any:
@@ -124,8 +130,9 @@ def renamed(names: Dict[str, str], call: Callable[..., Any], *args: Any, **kw: A
         keyword = names[field]
         # An identifier-like field (dt_out) wherever it stands; a plain word (from) only where it
         # names the value ("from = ...", "equals from"), not in the prose.
-        pattern = (rf"\b{re.escape(field)}\b" if "_" in field
-                   else rf"^{re.escape(field)}\b|\b{re.escape(field)}(?= =)|(?<=equals ){re.escape(field)}\b")
+        word = re.escape(field)
+        pattern = (rf"\b{word}\b" if "_" in field
+                   else rf"^{word}\b|\b{word}(?= =)|(?<=equals ){word}\b")
         message = re.sub(pattern, keyword, str(e))
         raise refuse(keyword, message) from None
 
