@@ -34,6 +34,9 @@ inline constexpr double kMaxLogTime = 1e9;    // |t| (s) or |tau|
 inline constexpr double kMaxLogBeta = 1e9;    // |beta|, rad (as --beta0)
 inline constexpr double kMaxLogRate = 1e6;    // |alpha_dot|, |beta_dot|
 inline constexpr double kMaxLogTorque = 1e9;  // |torque|, N m or h
+inline constexpr long kMaxCurvePoints = 1'000'000;  // level-set points per branch of a separatrix
+inline constexpr long kMaxRootCells = 10'000'000;  // cells a root certification examines at most
+inline constexpr long kMaxZenoSwitches = 1'000'000;  // switches of the Zeno detector's window
 
 // Throws wip::invalid_argument(field) unless lo <= value <= hi, with the range in the message.
 void RequireCount(const std::string& field, long value, long lo, long hi);
