@@ -135,8 +135,10 @@ TEST(Ensemble, AgainstLibmALaneTakesTheSameStepsWithSizesWithinTenToTheMinusSeve
 
 TEST(Ensemble, W1IsClassifiedAsByTheScalarEngineExceptAtTheBoundary) {
   // Issue 14: the 200 x 200 basin (tau 200, rtol 1e-8) through the SIMD lanes and the scalar
-  // engine: cells may differ only where the trajectory ends within the tolerance of the boundary,
-  // at most 0.1 % of cells, and the caught fractions agree within 1e-3.
+  // engine. A cell could differ only where its trajectory ends within the tolerance of the
+  // boundary; on this grid none does (measured: 0 of 40000 cells differ), so every cell's fate
+  // must be the scalar engine's and the counts with it. A tolerance here once allowed 40 cells,
+  // which hid any lane error that flips fewer.
   const Model m(kParams, Preset::kPaper);
   BasinOptions o;
 #if defined(__SANITIZE_ADDRESS__)
@@ -149,16 +151,23 @@ TEST(Ensemble, W1IsClassifiedAsByTheScalarEngineExceptAtTheBoundary) {
   const BasinSummary simd = Basin(m, Pd(1.5, 0.05), o);
   o.engine = Engine::kScalar;
   const BasinSummary scalar = Basin(m, Pd(1.5, 0.05), o);
+  ASSERT_EQ(simd.fates.size(), scalar.fates.size());
   long differ = 0;
-  for (size_t i = 0; i < simd.fates.size(); ++i) differ += simd.fates[i] != scalar.fates[i];
-  EXPECT_LE(differ, static_cast<long>(simd.fates.size() / 1000)) << "cells classified differently";
+  for (size_t i = 0; i < simd.fates.size(); ++i) {
+    if (simd.fates[i] != scalar.fates[i] && differ++ < 5) ADD_FAILURE() << "cell " << i << " differs";
+  }
+  EXPECT_EQ(differ, 0) << "cells classified differently";
+  EXPECT_EQ(simd.caught, scalar.caught);
+  EXPECT_EQ(simd.fell, scalar.fell);
   EXPECT_GT(simd.caught, 0);
   EXPECT_GT(simd.fell, 0);
 }
 
 TEST(Ensemble, EveryInstructionSetOfTheMachineClassifiesAlike) {
   // The default build dispatches at run time; each instruction set the machine has, forced in
-  // turn, classifies a 60 x 60 W1 grid as the scalar engine does (up to boundary cells).
+  // turn, classifies a 60 x 60 W1 grid exactly as the scalar engine does (no cell of it ends
+  // within the tolerance of the boundary: measured 0 differing cells on AVX3, AVX2, SSE4, SSSE3
+  // and the scalar target, where 4 were allowed).
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
   const std::vector<std::array<double, 2>> cells = Cells(60);
@@ -177,9 +186,10 @@ TEST(Ensemble, EveryInstructionSetOfTheMachineClassifiesAlike) {
     EXPECT_THROW(detail::SetEnsembleTarget("neon"), invalid_argument);
     EXPECT_EQ(EnsembleTarget(), upper == "AVX512" ? "AVX3" : upper);  // and a refusal kept it
     const auto lanes = ClassifyEnsemble(m, c, cells, W1Fate(), Engine::kSimd);
+    ASSERT_EQ(lanes.size(), scalar.size());
     long differ = 0;
     for (size_t i = 0; i < cells.size(); ++i) differ += lanes[i].fate != scalar[i].fate;
-    EXPECT_LE(differ, 4) << target << " (" << EnsembleTarget() << ", " << EnsembleLanes() << " lanes)";
+    EXPECT_EQ(differ, 0) << target << " (" << EnsembleTarget() << ", " << EnsembleLanes() << " lanes)";
   }
   detail::SetEnsembleTarget("");
 #if defined(__SANITIZE_ADDRESS__)
