@@ -198,12 +198,17 @@ struct HopfCase {
   Preset preset;
   double eps, k1, k2;
   double s;  // golden_smooth.json PID_linearised.<P|A|B>.s
+  // omega and l1 at the Hopf point (MATCONT's normalisation, <q, q> = <p, q> = 1), from an
+  // independent derivation: `python3 tests/data/reference/scripts/hopf_l1.py` (sympy's exact
+  // derivatives of the flow of ERRATA.md 2.3, mpmath at 50 digits, Kuznetsov's eq. 3.20).
+  double omega, l1;
 };
 
 TEST(ContinuationEquilibria, HopfPointsOfThePidLoopWithTheirLyapunovCoefficients) {
-  const HopfCase cases[] = {{Preset::kPaper, 0.0, 1.5, 0.2, 5.24},
-                            {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2},
-                            {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24}};
+  const HopfCase cases[] = {
+      {Preset::kPaper, 0.0, 1.5, 0.2, 5.24, 1.3638181696985856, 1.0263598579414915},
+      {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2, 1.816590212458495, 0.63224424207578829},
+      {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24, 1.2, 0.44790255139345118}};
   for (const HopfCase& c : cases) {
     const Branch b = Continue(Flat(c.preset), Gains{c.k1, c.k2, 0.05, 0.0},
                               Branch1(Parameter::kK3, 0.01, 2.0));
@@ -212,6 +217,9 @@ TEST(ContinuationEquilibria, HopfPointsOfThePidLoopWithTheirLyapunovCoefficients
     // ERRATA.md 2.5: k3 = k2 (k1 s - zeta/2 - 1).
     EXPECT_NEAR(hopf[0].point.parameter, c.k2 * (c.k1 * c.s - 6.0), 1e-10) << ToString(c.preset);
     ASSERT_TRUE(hopf[0].lyapunov_coefficient.has_value());
+    ASSERT_TRUE(hopf[0].frequency.has_value());
+    EXPECT_NEAR(*hopf[0].frequency, c.omega, 1e-9 * c.omega) << ToString(c.preset);
+    EXPECT_NEAR(*hopf[0].lyapunov_coefficient, c.l1, 1e-8 * c.l1) << ToString(c.preset);
     std::printf("%s: k3_H = %.12f  l1 = %.10f  omega = %.10f\n",
                 std::string(ToString(c.preset)).c_str(), hopf[0].point.parameter,
                 *hopf[0].lyapunov_coefficient, *hopf[0].frequency);
@@ -280,9 +288,10 @@ double LateAmplitude(const SimulateSummary& s, double window) {
 }
 
 TEST(ContinuationLyapunov, SubcriticalOnFlatGroundAsSimulationShows) {
-  const HopfCase cases[] = {{Preset::kPaper, 0.0, 1.5, 0.2, 5.24},
-                            {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2},
-                            {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24}};
+  const HopfCase cases[] = {
+      {Preset::kPaper, 0.0, 1.5, 0.2, 5.24, 1.3638181696985856, 1.0263598579414915},
+      {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2, 1.816590212458495, 0.63224424207578829},
+      {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24, 1.2, 0.44790255139345118}};
   for (const HopfCase& c : cases) {
     SCOPED_TRACE(std::string(ToString(c.preset)));
     const Model m = Flat(c.preset);
@@ -502,9 +511,10 @@ TEST(ContinuationCycles, ThePdFlowHasNoCycleToContinueWithoutAHopfPoint) {
 // ---- item 3: two-parameter curves -----------------------------------------------------------
 
 TEST(ContinuationCurves, HopfCurveInK2K3IsTheLinearBoundary) {
-  const HopfCase cases[] = {{Preset::kPaper, 0.0, 1.5, 0.2, 5.24},
-                            {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2},
-                            {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24}};
+  const HopfCase cases[] = {
+      {Preset::kPaper, 0.0, 1.5, 0.2, 5.24, 1.3638181696985856, 1.0263598579414915},
+      {Preset::kPhysicalL, 0.0, 1.5, 0.2, 6.2, 1.816590212458495, 0.63224424207578829},
+      {Preset::kPhysical, 0.0, 6.0, 0.2, 1.24, 1.2, 0.44790255139345118}};
   for (const HopfCase& c : cases) {
     const Branch b = Continue(Flat(c.preset), Gains{c.k1, c.k2, 0.05, 0.0},
                               Curve(ContinuationStart::kHopf, Parameter::kK3, 0.01, 5.0,
