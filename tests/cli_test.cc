@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "test_utilities/golden.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "test_utilities/run_cli.h"
@@ -351,6 +352,20 @@ TEST(CliEquilibria, JsonListsEquilibriaThresholdAndFolds) {
   for (const char* key : {"alpha", "type", "eigenvalues", "energy", "beta_ddot", "tangent", "enclosure", "certified"}) {
     EXPECT_TRUE(j["equilibria"][0].contains(key)) << key;
   }
+  // Each certified enclosure holds the reference root, not only the toolkit's own alpha, and is
+  // tight: golden_smooth.json inclined_PD.P.cases[1].equilibria[*].alpha (k1 = 1.5, eps = 0.2).
+  const auto& golden = testing::GoldenSmooth()["inclined_PD"]["P"]["cases"][1];
+  ASSERT_EQ(golden["k1"].get<double>(), 1.5);
+  ASSERT_EQ(golden["equilibria"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const double root = golden["equilibria"][i]["alpha"].get<double>();
+    const auto& e = j["equilibria"][i];
+    ASSERT_EQ(e["enclosure"].size(), 2u);
+    EXPECT_TRUE(e["certified"].get<bool>()) << i;
+    EXPECT_LE(e["enclosure"][0].get<double>(), root) << i;
+    EXPECT_GE(e["enclosure"][1].get<double>(), root) << i;
+    EXPECT_LT(e["enclosure"][1].get<double>() - e["enclosure"][0].get<double>(), 1e-8) << i;
+  }
   EXPECT_NEAR(j["k1_threshold"].get<double>(), reference::kPaperK1Threshold, 1e-12);
   ASSERT_GE(j["folds"].size(), 1u);
   EXPECT_NEAR(j["folds"][0]["value"].get<double>(), 1.1826397142731022, 1e-9);
@@ -364,13 +379,22 @@ TEST(CliEquilibria, JsonListsEachEnclosureAndTheCertificate) {
   EXPECT_TRUE(j["certified"].get<bool>());
   EXPECT_TRUE(j["undecided"].empty());
   ASSERT_EQ(j["equilibria"].size(), 3u);
-  for (const auto& e : j["equilibria"]) {
+  // The roots of G at this k1 from an independent computation (mpmath at 40 digits on ERRATA.md
+  // 2.3-2.4's G; `python3 tests/data/reference/scripts/incline_roots_near_fold.py`): the pair
+  // 1.3e-5 apart straddles golden_smooth.json inclined_PD.P.k1_saddle_node.alpha, and each
+  // enclosure holds its reference root and no other.
+  const double roots[] = {-0.25780340111274581902, 0.44154935892914274384, 0.44156273970723252015};
+  const double fold_alpha = testing::GoldenSmooth()["inclined_PD"]["P"]["k1_saddle_node"]["alpha"].get<double>();
+  for (size_t i = 0; i < 3; ++i) {
+    const auto& e = j["equilibria"][i];
     ASSERT_EQ(e["enclosure"].size(), 2u);
-    EXPECT_LE(e["enclosure"][0].get<double>(), e["alpha"].get<double>());
-    EXPECT_GE(e["enclosure"][1].get<double>(), e["alpha"].get<double>());
+    EXPECT_LE(e["enclosure"][0].get<double>(), roots[i]) << i;
+    EXPECT_GE(e["enclosure"][1].get<double>(), roots[i]) << i;
+    EXPECT_NEAR(e["alpha"].get<double>(), roots[i], 1e-9) << i;
     EXPECT_TRUE(e["certified"].get<bool>());
   }
-  EXPECT_LT(j["equilibria"][1]["enclosure"][1].get<double>(), j["equilibria"][2]["enclosure"][0].get<double>());
+  EXPECT_LT(j["equilibria"][1]["enclosure"][1].get<double>(), fold_alpha);
+  EXPECT_GT(j["equilibria"][2]["enclosure"][0].get<double>(), fold_alpha);
   // At the fold itself the double root is an undecided cell, and the search is not certified.
   const auto f = RunCli("equilibria --surface incline --eps 0.2 --k1 1.1826397142731022 --k2 0 --json");
   ASSERT_EQ(f.status, 0) << f.err;
