@@ -21,6 +21,8 @@ import wip  # noqa: E402
 
 
 def basin_figure(out):
+    """Draws basin.png; returns, per ground (flat, incline), the basin, separatrix and equilibria."""
+    drawn = []
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharey=True)
     fates = ListedColormap(["#9ecae1", "#fdd0a2", "#d9d9d9"])  # caught, fell, undecided
     for ax, ground in zip(axes, [dict(), dict(surface="incline", eps=0.2)]):
@@ -30,6 +32,7 @@ def basin_figure(out):
         if s.kind != "none":
             ax.plot(s.curve[:, 0], s.curve[:, 1], "k-", lw=1.2, label=f"separatrix ({s.kind})")
         eq = wip.equilibria(**ground)
+        drawn.append((b, s, eq))
         ax.plot([e.alpha for e in eq.equilibria], [0.0] * len(eq.equilibria), "k.", ms=6)
         title = "flat" if not ground else f"incline, eps = {ground['eps']}"
         ax.set_title(f"{title}: caught {b.caught_fraction:.0%}", fontsize=10)
@@ -40,9 +43,11 @@ def basin_figure(out):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "basin.png"), dpi=80)
     plt.close(fig)
+    return drawn
 
 
 def map_figure(out):
+    """Draws stability_map.png; returns the map and the closed forms drawn over it."""
     m = wip.stability_map(x="k2:0:1:60", y="k3:0:1:60")
     r = wip.rh(k2=1.0)  # the closed forms at k2 = 1: k3_max = k1 S - zeta/2 - 1 and S are slopes
     fig, ax = plt.subplots(figsize=(5.2, 4.2))
@@ -62,6 +67,7 @@ def map_figure(out):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability_map.png"), dpi=80)
     plt.close(fig)
+    return m, r
 
 
 def tuning_figure(out):
@@ -90,12 +96,15 @@ def tuning_figure(out):
 
 
 def main(out):
+    """Writes the three figures into out; returns what each shows (python/tests/test_example.py
+    checks it against the reference values)."""
     os.makedirs(out, exist_ok=True)
-    basin_figure(out)
-    map_figure(out)
+    basins = basin_figure(out)
+    stability_map, closed_forms = map_figure(out)
     t = tuning_figure(out)
     print(f"tuned gains {t.gains.to_dict()}, decay {t.objective:.4f} (paper {t.paper_objective:.4f})")
     print(f"figures in {out}")
+    return dict(basins=basins, stability_map=stability_map, closed_forms=closed_forms, tuning=t)
 
 
 if __name__ == "__main__":
