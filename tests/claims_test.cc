@@ -206,5 +206,35 @@ TEST(Claims, PremisesThatFailMakeTheClaimNotApply) {
   for (const auto& [id, claim] : c) EXPECT_FALSE(claim.reason.empty()) << id;
 }
 
+TEST(Claims, LargeValidPidGainsAreJudgedWithACounterexampleInTheGainsDomain) {
+  // pid.gains = [2000, 2000, 2000] is a valid study (|gain| <= 1e4), but the midpoint of the
+  // bounds, (k2 S + k2 (k1 S - 6)) / 2 = 1.04792e7, is not a gain: the report once refused the
+  // study with "k3 = 1.04792e+07", a value the user never wrote.
+  const auto claim_at = [](std::array<double, 3> gains) {
+    StudyResults in;
+    in.study.pid_gains = gains;
+    in.model = ComputeModelSection(in.study);
+    for (const Claim& x : EvaluateClaims(in)) {
+      if (x.id == "pid_condition") return x;
+    }
+    ADD_FAILURE() << "no pid_condition claim";
+    return Claim{};
+  };
+  const double S = PaperS(reference::kZeta, reference::kRho);
+  // Both bounds above 1e4 (k2 S = 10480): no counterexample is a gain, the claim is not decided.
+  const Claim big = claim_at({2000.0, 2000.0, 2000.0});
+  EXPECT_EQ(big.verdict, ClaimVerdict::kDoesNotApply);
+  EXPECT_NE(big.reason.find("domain"), std::string::npos) << big.reason;
+  // k2 S = 524 < 1e4 < k2 (k1 S - 6) = 15120: the counterexample lies between 524 and 1e4.
+  const Claim mid = claim_at({30.0, 100.0, 1.0});
+  EXPECT_EQ(mid.verdict, ClaimVerdict::kWrong);
+  double k3 = NAN;
+  for (const auto& e : mid.evidence) {
+    if (e.name == "k3_counterexample") k3 = e.value;
+  }
+  EXPECT_GT(k3, 100.0 * S);
+  EXPECT_LE(k3, 1e4);
+}
+
 }  // namespace
 }  // namespace wip

@@ -10,6 +10,7 @@
 
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
+#include "wip/limits.h"
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/simulate.h"
@@ -204,7 +205,15 @@ Claim PidCondition(const StudyResults& r) {
     c.reason = "the two bounds agree at these gains (or neither admits a $k_3>0$)";
     return c;
   }
-  const double k3 = 0.5 * (lo + hi);
+  // The counterexample is a gain of the controller's domain |k3| <= kMaxGain: with large study
+  // gains (pid.gains = [2000, 2000, 2000]: bounds 1.048e4 and 2.09e7) the midpoint of the bounds
+  // lies outside it, and Linearize would refuse a k3 the user never wrote.
+  if (!(lo < limits::kMaxGain)) {
+    c.reason = fmt::format("both bounds lie above the gains' domain $|k_3|\\le{:g}$ at these gains",
+                           limits::kMaxGain);
+    return c;
+  }
+  const double k3 = 0.5 * (lo + std::min(hi, limits::kMaxGain));
   const Linearization l = Linearize(m, Gained(g[0], g[1], k3));
   const bool stable = l.spectral_abscissa < 0.0;
   const bool paper_stable = k3 > 0.0 && k3 < pc.paper_k3_max;
