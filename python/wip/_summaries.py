@@ -92,7 +92,7 @@ class BasinSummary(Record):
     separatrix_area: float
     exact: bool               # the exact basin (stable manifolds, Green's theorem) applies
     exact_area: Optional[float]        # None where it does not (exact_message says why)
-    exact_area_error: Optional[float]  # estimate of |exact_area - the true area|; None where not
+    exact_area_error: Optional[float]  # estimate of |exact_area - true area|; None where not exact
     boundary_length: Optional[float]   # L inside the window; None where not exact
     grid_error_bound: Optional[float]  # L h, h the cell diagonal: bounds |caught_area -
                                        # exact_area|; None where not exact
