@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+# Only what the main job needs: the program and the Python module (not the tests and benchmarks).
+WIP_TARGETS="wip_cli _wip wip_python_files" bash scripts/build.sh
 # The Python module into the interpreter's site-packages (import wip).
 # (Debian's python3, its dist-packages: as root, or with sudo, like setup.sh; the module must have
 # been built, the set-up installs pybind11 and NumPy.)

@@ -3,8 +3,16 @@
 # then build and run it once more under AddressSanitizer and UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The time of each phase, printed at the end (and on failure, up to the phase that failed).
+phases=()
+phase_start=$SECONDS
+phase() { phases+=("$(printf '%-22s %5d s' "$1" $((SECONDS - phase_start)))"); phase_start=$SECONDS; }
+report() { printf 'test.sh phases:\n'; printf '  %s\n' "${phases[@]}"; printf '  %-22s %5d s\n' total "$SECONDS"; }
+trap report EXIT
 bash scripts/setup.sh
+phase set-up
 bash scripts/build.sh -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=ON
+phase "Release build"
 # The Python module into the interpreter's site-packages (import wip); its tests (label python)
 # run from the build tree in this Release pass only: the sanitizer build has no module.
 # (Debian's python3, its dist-packages: as root, or with sudo, like setup.sh; the module must have
@@ -16,8 +24,11 @@ fi
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO cmake --install build --component python >/dev/null
 (cd build && ctest --output-on-failure -j "$(nproc)")
+phase "Release tests"
 if [[ "${WIP_SKIP_SANITIZERS:-0}" != 1 ]]; then
   WIP_BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DWIP_SANITIZE=ON -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=OFF
+  phase "sanitizer build"
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$(nproc)" -LE "slow|mpi")
+  phase "sanitizer tests"
 fi
