@@ -227,7 +227,10 @@ TEST(Identify, TheEstimatesAndTheirCovarianceDoNotDependOnTheSegments) {
 
 // The calibration of the intervals: 50 seeds of the smooth log above (tau 0..20 every 0.05,
 // sigma 1e-3 rad), each fitted for zeta, rho and the motor factor from (8, 0.25, 0.8). For each
-// quantity the 95% interval value +- 1.96 std must hold the truth in 88-100% of the seeds.
+// quantity the 95% interval value +- 1.96 std must hold the truth in at least 88% of the seeds
+// (a std half the true one covers 68%), and the 68% interval value +- std in 45-86% of them: a
+// doubled std would cover 95% (above 86%), a halved one 38% (below 45%). With 50 seeds the
+// binomial spread of a 68% coverage is 6.6%; the bounds are 2.6 of those from 68%.
 TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "50 fits: run in the Release pass (12 s there), not under the sanitizers";
@@ -236,7 +239,7 @@ TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
   const Model start(Params(8.0, 0.25), Preset::kPhysical);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
-  int covered[3] = {0, 0, 0};
+  int covered[3] = {0, 0, 0}, covered_1sigma[3] = {0, 0, 0};
   const double exact[3] = {kZeta, kRho, 1.0};
   const char* const names[3] = {"zeta", "rho", "motor_gain"};
   constexpr int kSeeds = 50;
@@ -248,6 +251,7 @@ TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
     ASSERT_TRUE(r.converged) << "seed " << seed << ": " << ToString(r.termination);
     for (int k = 0; k < 3; ++k) {
       covered[k] += std::fabs(Value(r, names[k]) - exact[k]) <= 1.96 * Std(r, names[k]);
+      covered_1sigma[k] += std::fabs(Value(r, names[k]) - exact[k]) <= Std(r, names[k]);
     }
   }
   const double seconds =
@@ -257,8 +261,11 @@ TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
     const double coverage = static_cast<double>(covered[k]) / kSeeds;
     RecordProperty(names[k], fmt::format("{:.2f}", coverage));
     fmt::print("{}: coverage {:.2f}\n", names[k], coverage);
+    const double coverage_1sigma = static_cast<double>(covered_1sigma[k]) / kSeeds;
+    fmt::print("{}: 1-sigma coverage {:.2f}\n", names[k], coverage_1sigma);
     EXPECT_GE(coverage, 0.88) << names[k];
-    EXPECT_LE(coverage, 1.0) << names[k];
+    EXPECT_GE(coverage_1sigma, 0.45) << names[k];
+    EXPECT_LE(coverage_1sigma, 0.86) << names[k];
   }
   fmt::print("50 fits: {:.2f} s\n", seconds);
 }
