@@ -405,6 +405,20 @@ TEST(CliEquilibria, JsonListsEachEnclosureAndTheCertificate) {
   EXPECT_GE(k["undecided"][0][1].get<double>(), 0.4415560493);
 }
 
+// Issue 30 item 3: the text prints alpha only to the decimals its enclosure proves. Beside the
+// fold the enclosures are 6e-10 wide: the reference roots above, 0.441549358929 and 0.441562739707,
+// read 0.441549359 and 0.441562740; at the fold the undecided cell is 2e-7 wide; elsewhere 12.
+TEST(CliEquilibria, TextPrintsAlphaToTheDecimalsItsEnclosureProves) {
+  const auto r = RunCli("equilibria --surface incline --eps 0.2 --k1 1.1826397143 --k2 0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("alpha = -0.257803401113 "));
+  EXPECT_THAT(r.out, HasSubstr("alpha = +0.441549359 "));
+  EXPECT_THAT(r.out, HasSubstr("alpha = +0.441562740 "));
+  const auto f = RunCli("equilibria --surface incline --eps 0.2 --k1 1.1826397142731022 --k2 0");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_THAT(f.out, HasSubstr("alpha = +0.441556 "));
+}
+
 TEST(CliSeparatrix, JsonDescribesTheBoundingCurveAndWritesIt) {
   const fs::path csv = TempPath("curve.csv");
   const auto r = RunCli("separatrix --json --out " + csv.string());

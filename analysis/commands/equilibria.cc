@@ -1,5 +1,6 @@
 // `wip equilibria`: all equilibria, their types and folds; on soft ground the slip branches,
 // the blocked wheel and the inclusion check (CLI.md, paper section 3).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "wip/equilibria.h"
 #include "wip/error.h"
 #include "wip/io.h"
+#include "wip/parse.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
@@ -22,6 +24,13 @@ struct EquilibriaArgs {
   std::vector<double> range;
   int branch = 0;
 };
+
+// alpha to the decimals its enclosure proves, 12 at most (issue 30 item 3): beside a fold the
+// proved enclosure is 6e-10 wide and an undecided cell 2e-7, so their trailing digits are noise.
+std::string AlphaText(const Equilibrium& e) {
+  const double error = std::max({e.alpha - e.enclosure.lo, e.enclosure.hi - e.alpha, 5e-13});
+  return (std::signbit(e.alpha) ? "" : "+") + FormatWithError(e.alpha, error);
+}
 
 // Soft ground: the equilibria of the slip branch sgn beta' = branch, which of them are virtual,
 // the blocked-wheel equilibria and whether the branch fixed point is an equilibrium of the
@@ -136,7 +145,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
   std::printf("  %s\n  flat-ground threshold k1* = %.10g\n", s.message.c_str(), k1_star);
   if (r.si) std::printf("  SI threshold: Kp* = U k1* = %.6g N·m/rad\n", r.si->Kp(k1_star));
   for (const Equilibrium& e : s.equilibria) {
-    std::printf("  alpha = %+.12f  %-15s energy %.10g  beta'' %+.6g%s\n", e.alpha,
+    std::printf("  alpha = %-15s  %-15s energy %.10g  beta'' %+.6g%s\n", AlphaText(e).c_str(),
                 std::string(ToString(e.type)).c_str(), e.energy, e.beta_ddot,
                 e.tangent ? "  (tangent: undecided cell, not proved)" : "");
   }
