@@ -121,6 +121,7 @@ RobotSection ComputeRobot(const Study& study, int threads) {
     SoftOptions so;
     so.tau_end = study.soft_tau;
     so.dt_out = kSoftPidDt;
+    so.max_steps = kSoftRunMaxSteps;
     f.run = SimulateSoft(ms, c, SoftPidStart(), so);
     // The cycle where the run has one: three stick exits (AnalyseCycle's first horizon is the run's).
     long exits = 0;
@@ -132,6 +133,7 @@ RobotSection ComputeRobot(const Study& study, int threads) {
     if (exits >= 3 && f.run.termination == Termination::kReachedEnd) {
       CycleOptions co;
       co.soft.tau_end = study.soft_tau;
+      co.soft.max_steps = kSoftRunMaxSteps;
       co.threads = threads;
       f.cycle = AnalyseCycle(ms, c, SoftPidStart(), co);
     } else {

@@ -59,6 +59,7 @@ void PdRun(const Study& study, SoftSection* s) {
   SoftOptions so;
   so.tau_end = kSoftPdTau;
   so.dt_out = kSoftPdDt;
+  so.max_steps = kSoftRunMaxSteps;
   s->pd = SimulateSoft(m, pd, SoftPdStart(), so);
   s->pd_beta_ddot = SlipWheelAcceleration(m, pd, s->pd.final, s->pd.final_mode);
   for (const Sample& q : s->pd.trajectory) {
@@ -78,8 +79,10 @@ void PidRun(const Study& study, int threads, SoftSection* s) {
   SoftOptions so;
   so.tau_end = study.soft_tau;
   so.dt_out = kSoftPidDt;
+  so.max_steps = kSoftRunMaxSteps;
   s->pid = SimulateSoft(m, pid, ic, so);
   CycleOptions co;
+  co.soft.max_steps = kSoftRunMaxSteps;
   co.threads = threads;
   co.noise = study.noise;
   co.noise_runs = study.noise_runs;

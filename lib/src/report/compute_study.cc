@@ -34,6 +34,7 @@ ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const
     } else {
       CycleOptions co;
       co.threads = threads;
+      co.soft.max_steps = kSoftRunMaxSteps;
       const auto& sg = study.soft_pid_gains;
       c.cycle = AnalyseCycle(Model(params, p, Soft{study.nu_pid}),
                              Pd(sg[0] * g, sg[1] * g, sg[2] * g), SoftPidStart(), co);

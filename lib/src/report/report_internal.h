@@ -29,6 +29,11 @@ inline constexpr double kInsideLoop = 0.95;   // the caught run starts at 0.95 a
 inline constexpr double kPidTilt = 0.05;      // each Routh-Hurwitz row's nonlinear run starts here
 inline constexpr double kPidCaughtRadius = 1e-6;
 inline constexpr double kMapCap = 0.5;       // the map's spectral abscissa is plotted up to this
+// Steps of each soft-ground run at most: the paper study's longest (PID, tau 4000) takes 4400;
+// where the explicit engine's stability limit makes the flow stiff (zeta 1e-3 with rho 1e3:
+// 1.2e5 steps a unit of tau, c_a k2 = 4e5) a run stops here, in about a second, as max_steps, and
+// the claims on it say that it ended early (issue 30: the report ran past 240 s there).
+inline constexpr long kSoftRunMaxSteps = 2'000'000;
 inline constexpr double kSoftPdTau = 200.0;  // the PD run on soft ground
 inline constexpr double kSoftPdDt = 0.25;
 inline constexpr double kFitFrom = 100.0;    // beta is fitted on [kFitFrom, kSoftPdTau]
