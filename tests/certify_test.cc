@@ -158,6 +158,16 @@ TEST(IntervalTrigonometry, SinNearZeroIsTightRelativeToTheValueAndHoldsIt) {
   EXPECT_EQ(sin(Interval(-1.0, 10.0)).lower(), -1.0);
 }
 
+// At a large argument the extremum test's margin grows with the period count: the one-ulp
+// interval [6283185307181.157, 6283185307181.158] holds the maximum pi/2 + 2 pi 10^12 (mpmath),
+// which a fixed margin of 1e-9 periods missed (the period count's rounding is 5e-4 there).
+TEST(IntervalTrigonometry, AnExtremumIsNotMissedAtALargeArgument) {
+  const double lo = 6283185307181.157, hi = std::nextafter(lo, 1e13);
+  ASSERT_EQ(hi, 6283185307181.158);
+  EXPECT_EQ(sin(Interval(lo, hi)).upper(), 1.0);
+  EXPECT_TRUE(std::isnan(sin(Interval::empty()).lower()));
+}
+
 // f(x) = x^3 - d x: odd, roots 0 and +-sqrt(d).
 EnclosedFunction OddCubic(double d) {
   return [d](const Enclosure& e) {
@@ -214,7 +224,7 @@ TEST(CertifyRoots, BisectionStopsAtTheWidthWhereTheEnclosureHidesTheFunction) {
 // A cell that could swallow the search gets only its share of max_cells: the other cells of the
 // first partition are still decided.
 TEST(CertifyRoots, OneCellCannotSwallowTheWholeBudget) {
-  const EnclosedFunction f = [](const Enclosure& e) {  // roots at every multiple of 1e-9 near 0.5
+  const EnclosedFunction f = [](const Enclosure& e) {  // one root, at 2
     const Interval x = ToInterval(e);
     return TaylorEnclosure{ToEnclosure(x - 2.0), ToEnclosure(Interval(1.0)), {0.0, 0.0}};
   };
@@ -290,6 +300,43 @@ TEST(CertifiedEquilibria, JustPastTheFlatPitchforkItsThreeRootsAreCertifiedApart
   }
   EXPECT_NEAR(z.roots[2].alpha, branch, 1.4e-11);
   EXPECT_NEAR(z.roots[0].alpha, -branch, 1.4e-11);
+}
+
+// Closer to k1* the side roots +-sqrt(-G'(0)/c) are narrower than G's enclosures can resolve: they
+// lie in undecided cells and are listed there, uncertified, symmetric about 0 (pitchfork_roots.py's
+// method at these k1: +-1.017668314358739e-7 and +-1.5723859304909465e-7).
+TEST(CertifiedEquilibria, CloserToThePitchforkTheSideRootsAreListedSymmetricInTheirCells) {
+  const Model m(Params(10.0, 0.2), Preset::kPaper);
+  for (const auto& [k1, branch] : {std::pair{1.145038167938935, 1.017668314358739e-7},
+                                   std::pair{1.14503816793894, 1.5723859304909465e-7}}) {
+    SCOPED_TRACE(k1);
+    const NearZero z = EquilibriaNearZero(m, k1);
+    ASSERT_EQ(z.roots.size(), 3u);
+    EXPECT_EQ(z.roots[1].alpha, 0.0);
+    EXPECT_TRUE(z.roots[1].certified);
+    EXPECT_EQ(z.roots[0].alpha, -z.roots[2].alpha);
+    EXPECT_TRUE(z.roots[2].enclosure.contains(branch));
+    EXPECT_TRUE(z.roots[0].enclosure.contains(-branch));
+    EXPECT_FALSE(z.roots[2].certified);
+  }
+}
+
+// A range with 0 at one end: the exact root 0 is listed, and nothing outside the range.
+TEST(CertifiedEquilibria, AtThePitchforkARangeEndingAtZeroListsZeroAndNothingOutside) {
+  const Model m(Params(10.0, 0.2), Preset::kPaper);
+  EquilibriaOptions o;
+  o.lo = 0.0;
+  o.hi = 3.0;
+  const EquilibriaSummary s = FindEquilibria(m, Pd(1.1450381679389312, 0.0), o);
+  ASSERT_FALSE(s.equilibria.empty());
+  EXPECT_EQ(s.equilibria[0].alpha, 0.0);
+  for (const Equilibrium& e : s.equilibria) EXPECT_GE(e.alpha, 0.0);
+  o.lo = -3.0;
+  o.hi = 0.0;
+  const EquilibriaSummary left = FindEquilibria(m, Pd(1.1450381679389312, 0.0), o);
+  ASSERT_FALSE(left.equilibria.empty());
+  EXPECT_EQ(left.equilibria.back().alpha, 0.0);
+  for (const Equilibrium& e : left.equilibria) EXPECT_LE(e.alpha, 0.0);
 }
 
 // Soft ground, k1 = zeta / (2 rho) = 25: the blocked wheel's g = sin a - c_a k1 a with

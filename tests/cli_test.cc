@@ -460,7 +460,7 @@ TEST(CliBasin, TextPrintsTheExactAreaToTheDigitsItsErrorEstimateLeavesCorrect) {
 }
 
 TEST(CliBasin, TheEnginesAreNamedInJsonAndWriteTheSameCsvOnW1Cells) {
-  // --engine simd (the default) and scalar: JSON says which ran where; a 40 x 40 W1 grid is the
+  // --engine ensemble (the default; simd is its old name) and scalar: JSON says which ran where; a 40 x 40 W1 grid is the
   // same bytes from both (no cell of it ends within the tolerance of the boundary).
   const fs::path a = TempPath("basin_simd.csv"), b = TempPath("basin_scalar.csv");
   const auto simd = RunCli("basin --grid 40x40 --tau 200 --rtol 1e-8 --json --out " + a.string());
@@ -468,7 +468,7 @@ TEST(CliBasin, TheEnginesAreNamedInJsonAndWriteTheSameCsvOnW1Cells) {
   ASSERT_EQ(simd.status, 0) << simd.err;
   ASSERT_EQ(scalar.status, 0) << scalar.err;
   const auto js = nlohmann::json::parse(simd.out), jc = nlohmann::json::parse(scalar.out);
-  EXPECT_EQ(js["engine"], "simd");
+  EXPECT_EQ(js["engine"], "ensemble");
   EXPECT_FALSE(js["simd_target"].get<std::string>().empty());
   EXPECT_GE(js["lanes"].get<int>(), 2);
   EXPECT_EQ(jc["engine"], "scalar");
@@ -482,7 +482,7 @@ TEST(CliBasin, TheEnginesAreNamedInJsonAndWriteTheSameCsvOnW1Cells) {
   const auto bad = RunCli("basin --grid 4x4 --engine gpu");
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.err, HasSubstr("--engine"));
-  EXPECT_THAT(bad.err, HasSubstr("simd, scalar"));
+  EXPECT_THAT(bad.err, HasSubstr("ensemble, scalar, simd"));
 }
 
 TEST(CliSimulate, SoftGroundStreamsTheTrajectoryWithItsModes) {

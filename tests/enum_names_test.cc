@@ -68,14 +68,14 @@ TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
   ExpectRoundTrip(kCurveKindNames);
 }
 
-// CLI.md names the lanes "ensemble"; the output keeps printing "simd" (issue 30, fuzz: basin).
-TEST(EnumNames, TheContractsEngineNameIsAcceptedBesideTheOnePrinted) {
+// CLI.md names the lanes "ensemble" (issue 30, fuzz: basin refused it); "simd" is still accepted.
+TEST(EnumNames, TheContractsEngineNameIsPrintedAndTheOldOneAccepted) {
   ExpectRoundTrip(kEngineNames);
   EXPECT_EQ(ValueIn(kEngineNames, "engine", "ensemble"), Engine::kSimd);
   EXPECT_EQ(ValueIn(kEngineNames, "engine", "simd"), Engine::kSimd);
-  EXPECT_EQ(ToString(Engine::kSimd), "simd");
+  EXPECT_EQ(ToString(Engine::kSimd), "ensemble");
   EXPECT_INVALID_ARGUMENT(ValueIn(kEngineNames, "engine", "gpu"), "engine",
-                          "allowed simd, scalar, ensemble");
+                          "allowed ensemble, scalar, simd");
 }
 
 TEST(EnumNames, ASurfaceIsNamedByTheKindOfItsVariantAlternative) {

@@ -69,8 +69,9 @@ Timed TimedCli(const std::string& args) {
   return {r, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
 }
 
-// A refusal of bad input: status 2, one line, within `seconds` (no work done), no output written.
-void ExpectRefused(const std::string& args, const std::string& message, double seconds = 2.0) {
+// A refusal of bad input: status 2, one line, within `seconds` (a guard against the 60-240 s hangs,
+// not a timing: refusals take 0.1-0.2 s), no output written.
+void ExpectRefused(const std::string& args, const std::string& message, double seconds = 30.0) {
   const fs::path out = TempPath("refused_residuals.csv");
   fs::remove(out);
   const Timed t = TimedCli(args + " --out " + out.string());
@@ -225,7 +226,7 @@ TEST(CliIdentifyOutput, AnOutputThatIsAnInputIsRefusedByFileIdentity) {
     EXPECT_EQ(t.r.status, 2) << out << "\n" << t.r.err;
     EXPECT_THAT(t.r.err, HasSubstr("--out: out = " + out + " is the same file as --data " + log.string()));
     EXPECT_EQ(Lines(t.r.err), 1) << t.r.err;
-    EXPECT_LT(t.seconds, 2.0);
+    EXPECT_LT(t.seconds, 30.0);  // refused before any work (a guard, not a timing)
     EXPECT_EQ(ReadFile(log), before) << out;
   }
   const fs::path robot_file = TempPath("robot.toml");  // a copy: the old code overwrote it

@@ -199,7 +199,7 @@ TEST(ContractNames, BasinTakesTheContractsEngineNameForTheLanes) {
   ASSERT_EQ(named.status, 0) << named.err;
   ASSERT_EQ(simd.status, 0) << simd.err;
   const auto a = nlohmann::json::parse(named.out), b = nlohmann::json::parse(simd.out);
-  EXPECT_EQ(a["engine"], "simd");
+  EXPECT_EQ(a["engine"], "ensemble");
   EXPECT_EQ(a["caught_area"], b["caught_area"]);
 }
 

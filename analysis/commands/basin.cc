@@ -96,7 +96,7 @@ void RegisterBasin(CLI::App& app, Runner* runner) {
   sub->add_option("--fall-angle", fate.fall_angle)->capture_default_str();
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
   sub->add_option("--engine", args->engine,
-                  "simd or ensemble (one trajectory per SIMD lane) | scalar (the reference, on libm)")
+                  "ensemble or simd (one trajectory per SIMD lane) | scalar (the reference, on libm)")
       ->capture_default_str();
   sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
 }

@@ -23,8 +23,9 @@ using boost::numeric::zero_in;
 
 // kOpenInNoise: open, and f at the cell's midpoint cannot be told from zero in double precision
 // (the neighbourhood of a double root): bisecting further down to min_cell would not decide it.
-// kOpenAtNoiseWidth: open, and narrower than f's own enclosure over its slope bound: f changes
-// over the cell by less than its evaluation hides, so no bisection can decide it.
+// kOpenAtNoiseWidth: open, f(m)'s enclosure holds 0, and the cell is narrower than that
+// enclosure's width over the slope bound: f changes over it by less than its evaluation hides, so
+// bisection stops (a rule, not a proof: the cell is undecided).
 // kUnevaluable: f overflowed or gave NaN on the cell: undecided at once (bisecting would not help).
 enum class Outcome { kRootFree, kOneRoot, kOpen, kOpenInNoise, kOpenAtNoiseWidth, kUnevaluable };
 
@@ -39,7 +40,7 @@ class Certifier {
   Certifier(const EnclosedFunction& f, const CertifyOptions& o) : f_(f), o_(o) {}
 
   RootCertificate Run(double lo, double hi) {
-    if (o_.odd && lo < 0.0 && 0.0 < hi) {
+    if (o_.odd && lo <= 0.0 && 0.0 <= hi) {
       RunOdd(lo, hi);
     } else {
       // A root exactly at an end is moved inside by starting a hair beyond it.
@@ -55,8 +56,10 @@ class Certifier {
     return MayVanishAt(end) ? end + direction * margin : end;
   }
 
-  // An odd f: [0, R] searched, 0 decided by its own rule, every other result mirrored to [-R, 0].
+  // An odd f: [0, R] searched, 0 decided by its own rule, every other result mirrored to [-R, 0]
+  // (Finish keeps what meets [lo, hi]). The counts are those of the searched half.
   void RunOdd(double lo, double hi) {
+    t0_ = Eval(Interval(0.0));
     const double r = std::max(-lo, hi);
     Search(0.0, BeyondIfRoot(r, 1.0, -r, r), true);
     const size_t roots = out_.roots.size(), undecided = out_.undecided.size();
@@ -69,7 +72,6 @@ class Certifier {
       const Enclosure& u = out_.undecided[i];
       if (u.lo < 0.0) continue;  // the central cell, already [-b, b]
       out_.undecided.push_back({-u.hi, -u.lo});
-      ++out_.undecided_cells;
     }
   }
 
@@ -156,7 +158,7 @@ class Certifier {
   // f'(0)'s own enclosure does (a pitchfork, f'(0) = 0 to rounding), no narrower cell decides.
   Outcome DecideCentral(const Enclosure& cell) {
     const Interval X = ToInterval(cell);
-    const TaylorEnclosure tx = Eval(X), t0 = Eval(Interval(0.0));
+    const TaylorEnclosure tx = Eval(X), &t0 = t0_;
     if (!Finite(tx) || !Finite(t0)) return Outcome::kUnevaluable;
     const Interval curvature = 0.5 * ToInterval(tx.ddf) * X;
     const Interval quotient = ToInterval(t0.df) + curvature;
@@ -179,8 +181,11 @@ class Certifier {
     const Interval slope =
         intersect(ToInterval(tx.df), ToInterval(tm.df) + ToInterval(tx.ddf) * (X - m));
     if (zero_in(slope)) {
-      // f changes over the cell by at most width |f'|: below f(m)'s own width nothing can decide.
-      if (cell.width() * norm(slope) <= width(ToInterval(tm.f))) return Outcome::kOpenAtNoiseWidth;
+      // A stopping rule, not a proof: f changes over the cell by at most width |f'|, so where that
+      // is below the width of f(m)'s own enclosure, which holds 0, halves would not decide either.
+      if (zero_in(ToInterval(tm.f)) && cell.width() * norm(slope) <= width(ToInterval(tm.f))) {
+        return Outcome::kOpenAtNoiseWidth;
+      }
       return zero_in(ToInterval(tm.f)) ? Outcome::kOpenInNoise : Outcome::kOpen;
     }
     // f is strictly monotone on X: the Newton operator holds every root of X.
@@ -263,6 +268,7 @@ class Certifier {
   const CertifyOptions& o_;
   RootCertificate out_;
   long examined_ = 0;
+  TaylorEnclosure t0_;  // f at 0, for the central cells of an odd f
 };
 
 }  // namespace

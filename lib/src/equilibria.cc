@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Dense>
 #include "roots.h"
@@ -49,6 +50,24 @@ double ExtremumOf(const Scalar& G, double a, double b, const SecondOrder<double>
         .mid();
   }
   return std::fabs(ta.value) < std::fabs(tb.value) ? a : b;
+}
+
+// The candidate root of an undecided cell: where G changes sign strictly between its ends (an odd
+// number of roots inside), a bracketed one; else G's extremum there where G may vanish (a double
+// root); none where G overflows or is proved nonzero at the extremum.
+std::optional<double> CandidateIn(const Scalar& G, const EnclosedFunction& enclosed,
+                                  const Enclosure& u) {
+  const SecondOrder<double> ta = G(u.lo), tb = G(u.hi);
+  if (!std::isfinite(ta.first) || !std::isfinite(tb.first)) return std::nullopt;  // listed only
+  const Enclosure ga = enclosed({u.lo, u.lo}).f, gb = enclosed({u.hi, u.hi}).f;
+  if ((ga.hi < 0.0 && gb.lo > 0.0) || (ga.lo > 0.0 && gb.hi < 0.0)) {
+    return detail::BracketRoot([&](double x) { return G(x).value; }, u.lo, u.hi, ta.value, tb.value)
+        .mid();
+  }
+  const double x = ExtremumOf(G, u.lo, u.hi, ta, tb);
+  const Enclosure gx = enclosed({x, x}).f;
+  if (gx.lo <= 0.0 && 0.0 <= gx.hi) return x;
+  return std::nullopt;
 }
 
 std::vector<std::complex<double>> Eigenvalues(const std::vector<std::vector<double>>& j) {
@@ -168,13 +187,14 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   // An undecided cell where G may vanish at its extremum is kept as a candidate double root there:
   // flagged (tangent, not certified), never lost. Every undecided cell is in summary.undecided.
   // A cell around an exact root already listed (a pitchfork's alpha = 0) adds no candidate.
+  // With an odd G a cell left of 0 takes its mirror's candidate, so the list stays symmetric.
   for (const Enclosure& u : proof.undecided) {
     if (HoldsARoot(proof, u)) continue;
-    const SecondOrder<double> ta = G(u.lo), tb = G(u.hi);
-    if (!std::isfinite(ta.first) || !std::isfinite(tb.first)) continue;  // G overflows: listed only
-    const double x = ExtremumOf(G, u.lo, u.hi, ta, tb);
-    const Enclosure gx = enclosed({x, x}).f;
-    if (gx.lo <= 0.0 && 0.0 <= gx.hi) roots.push_back({x, u, false});
+    const bool mirrored = certification.odd && u.hi < 0.0;
+    const Enclosure v = mirrored ? Enclosure{-u.hi, -u.lo} : u;
+    if (const std::optional<double> x = CandidateIn(G, enclosed, v)) {
+      roots.push_back({mirrored ? -*x : *x, u, false});
+    }
   }
   std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.alpha < y.alpha; });
 

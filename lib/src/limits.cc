@@ -23,12 +23,12 @@ void RequireCount(const std::string& field, long value, long lo, long hi) {
 void RequireAxis(const std::string& field, const std::string& name, double lo, double hi,
                  long points) {
   if (!(lo < hi)) {
-    throw invalid_argument(field, fmt::format("{} range = {:g}:{:g} is empty: allowed LO:HI with LO "
+    throw invalid_argument(field, fmt::format("{} range = {}:{} is empty: allowed LO:HI with LO "
                                               "< HI", name, lo, hi));
   }
   const double floor = kMinAxisStep * std::max({1.0, std::fabs(lo), std::fabs(hi)});
   if (!((hi - lo) / static_cast<double>(points) >= floor)) {
-    throw invalid_argument(field, fmt::format("{} range = {:g}:{:g} is too narrow for {} cells: "
+    throw invalid_argument(field, fmt::format("{} range = {}:{} is too narrow for {} cells: "
                                               "allowed HI - LO >= {:g}", name, lo, hi, points,
                                               floor * static_cast<double>(points)));
   }

@@ -215,11 +215,11 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           alpha_dot: Union[str, Tuple[float, float]] = (-1.5, 1.5),
           tau: float = 200.0, rtol: float = 1e-8, atol: float = 1e-10,
           caught_radius: float = 1e-3, fall_angle: float = math.pi / 2, threads: int = 0,
-          engine: str = "simd", progress: Progress = None) -> BasinSummary:
+          engine: str = "ensemble", progress: Progress = None) -> BasinSummary:
     """Caught / fell / undecided on a grid of initial states (alpha, alpha') (``wip basin``):
     ``grid`` (alpha points, alpha' points) or 'NxM', ``alpha`` and ``alpha_dot`` (lo, hi) or
     'LO:HI', ``tau`` the integration time per state, ``threads`` 0 for all cores, ``engine``
-    'simd' or 'ensemble' (one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
+    'ensemble' (or 'simd': one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
     m, c = _resolve(locals(), "phase_plane")
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)

@@ -69,7 +69,7 @@ def flag(field: str, value: Any, optional: bool = False) -> Optional[bool]:
     """`value` as a bool (True, False or a NumPy bool; None too where `optional`)."""
     if value is None and optional:
         return None
-    if isinstance(value, bool) or type(value).__name__ == "bool_":
+    if isinstance(value, bool) or type(value).__name__ in ("bool_", "bool"):  # NumPy 1 and 2
         return bool(value)
     allowed = "True, False or None" if optional else "True or False"
     raise refuse(field, f"{field} = {value!r} is not a bool: allowed {allowed}")

@@ -99,7 +99,7 @@ class BasinSummary(Record):
     exact_message: str
     target_alpha: float
     rhs_evaluations: int
-    engine: str               # "simd" (one trajectory per SIMD lane) or "scalar" (libm)
+    engine: str               # "ensemble" (one trajectory per SIMD lane) or "scalar" (libm)
     simd_target: Optional[str]  # the instruction set the lanes ran on ("AVX3", "AVX2", ...); None
     lanes: int                # trajectories advanced at once (1 for the scalar engine)
     message: str

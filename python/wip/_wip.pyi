@@ -78,9 +78,9 @@ class Fate(_Enum):
     def from_name(name: str) -> Fate: ...
 
 class Engine(_Enum):
-    simd: Engine
+    ensemble: Engine
     scalar: Engine
-    ensemble: Engine  # CLI.md's name, an alias of simd
+    simd: Engine  # round 2's name, an alias of ensemble
     @staticmethod
     def from_name(name: str) -> Engine: ...
 

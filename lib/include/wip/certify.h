@@ -60,8 +60,9 @@ struct RootCertificate {
 // All roots of f in [lo, hi], each proved unique in its enclosure, and the cells where no proof was
 // found. A root exactly at lo or hi is found (the search starts a hair outside the range and keeps
 // the roots whose enclosure meets it). A cell is not bisected below the width at which f's own
-// enclosure, over its slope bound, hides any change of f (it is undecided there), and each cell of
-// the first partition has its share of max_cells, so one cell cannot swallow the range.
+// enclosure, over its slope bound, hides any change of f (a stopping rule: it is undecided there),
+// and each cell of the first partition has its share of max_cells, so one cell cannot swallow the
+// range. With `odd` the counts are those of the half searched.
 RootCertificate CertifyRoots(const EnclosedFunction& f, double lo, double hi,
                              const CertifyOptions& options = {});
 

@@ -21,11 +21,11 @@ namespace wip {
 // Which engine classifies an ensemble: the SIMD lanes, or the scalar engine on libm one trajectory
 // at a time (the reference; the same loop on double).
 enum class Engine { kSimd, kScalar };
-// "ensemble" is CLI.md's name for the lanes, accepted beside "simd" (the name the output prints).
+// "ensemble" is CLI.md's name for the lanes (the one printed); "simd", round 2's, is an alias.
 inline constexpr EnumName<Engine> kEngineNames[] = {
-    {Engine::kSimd, "simd"},
-    {Engine::kScalar, "scalar"},
     {Engine::kSimd, "ensemble"},
+    {Engine::kScalar, "scalar"},
+    {Engine::kSimd, "simd"},
 };
 std::string_view ToString(Engine engine);
 

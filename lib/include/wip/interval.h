@@ -54,19 +54,21 @@ namespace interval_detail {
 // argument-dependent lookup (OutwardRounding is a template argument of Interval) and preferred
 // over Boost's templates as non-templates.
 //
-// Whether a point c + k period lies in [lo, hi] is decided with a margin of 1e-9 period, so that an
-// extremum is never missed through the rounding of pi: near one the enclosure takes +-1 a little
+// Whether a point c + k period lies in [lo, hi] is decided with a margin of 1e-9 + 1e-13 |k|
+// periods, above the rounding of pi, of the subtraction and of the division (about 5e-16 |k|), so
+// that an extremum is never missed, at any argument: near one the enclosure takes +-1 a little
 // early, which is safe.
 inline bool MayHold(double lo, double hi, double c, double period) {
-  const double margin = 1e-9;
-  const double k_lo = std::ceil((lo - c) / period - margin);
-  const double k_hi = std::floor((hi - c) / period + margin);
-  return k_lo <= k_hi;
+  const double k_lo = (lo - c) / period, k_hi = (hi - c) / period;
+  const double margin = 1e-9 + 1e-13 * std::max(std::fabs(k_lo), std::fabs(k_hi));
+  return std::ceil(k_lo - margin) <= std::floor(k_hi + margin);
 }
 template <typename F>
 Interval TrigonometricEnclosure(const Interval& x, F f, double maximum_at, double minimum_at) {
   const double lo = x.lower(), hi = x.upper();
   const double two_pi = 2.0 * M_PI;
+  // An empty or NaN argument stays so (certify.h's Finite then calls the cell unevaluable).
+  if (std::isnan(lo) || std::isnan(hi)) return Interval::empty();
   if (!std::isfinite(lo) || !std::isfinite(hi) || hi - lo >= two_pi) return Interval(-1.0, 1.0);
   const double f_lo = f(lo), f_hi = f(hi);
   double down = Down(Down(std::min(f_lo, f_hi))), up = Up(Up(std::max(f_lo, f_hi)));

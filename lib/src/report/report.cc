@@ -24,7 +24,7 @@ ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) throw invalid_argument("out", "out is missing: allowed --out DIR");
   ValidateThreads(options.threads);
-  RequirePositive("pdflatex_seconds", options.pdflatex_seconds);
+  RequireInRange("pdflatex_seconds", options.pdflatex_seconds, 0.0, 1e6, false, true);  // (0, 11 days]
   ValidateStudy(study);  // the study as a whole, before anything is written
   RequireReplaceableReport(options.out_dir);
   // Built in a guarded directory beside the target, then moved into place: an error or a signal
