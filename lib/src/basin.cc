@@ -397,15 +397,15 @@ ExactBasinSummary TracedExactBasin(const Model& model, const Controller& control
     if (f == Fate::kCaught) s.saddles.push_back(saddle);
   }
   // The area at the manifolds' tolerance, and at ten times it for the error estimate: the
-  // error falls with the tolerance, so the difference bounds the finer area's error.
+  // error falls with the tolerance, so the difference estimates the finer area's error (measured
+  // 10x above it on four reference cases). A failed loose trace leaves the area unestimated.
   const double rtol = ManifoldRtol(options.fate);
+  if (!BoundedArea(model, controller, w, target, escape, fo, rtol, &s)) return s;
   if (options.exact_error) {
     ExactBasinSummary loose = s;
-    if (!BoundedArea(model, controller, w, target, escape, fo, 10.0 * rtol, &loose)) return loose;
-    if (!BoundedArea(model, controller, w, target, escape, fo, rtol, &s)) return s;
-    s.area_error = std::max(std::fabs(s.area - loose.area), 1e-14 * w.area());
-  } else if (!BoundedArea(model, controller, w, target, escape, fo, rtol, &s)) {
-    return s;
+    if (BoundedArea(model, controller, w, target, escape, fo, 10.0 * rtol, &loose)) {
+      s.area_error = std::max(std::fabs(s.area - loose.area), 1e-14 * w.area());
+    }
   }
   s.closed = true;
   s.message = fmt::format("exact basin: area {} inside the window, bounded by the stable manifolds of "

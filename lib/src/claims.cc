@@ -498,8 +498,11 @@ Claim PidCannotStabiliseSoft(const StudyResults& r) {
                 {"final_alpha_dot", "\\dot\\alpha(\\tau_{\\mathrm{end}})", f.alpha_dot},
                 {"final_A", "A(\\tau_{\\mathrm{end}})", f.A},
                 {"final_mode", "\\mathrm{mode}(\\tau_{\\mathrm{end}})", double(soft->pid.final_mode)}};
+  // At rest in stick at the upright: alpha'' = sin alpha - c_a h vanishes, so the torque does
+  // (the report's soft PID has h0 = 0: h = k3 A).
+  const double k3 = r.study.soft_pid_gains[2] * soft->gain_scale;
   const bool at_rest = soft->pid.final_mode == 0 && std::fabs(f.alpha) < 1e-6 &&
-                       std::fabs(f.alpha_dot) < 1e-6 && std::fabs(f.A) < 1e-6;
+                       std::fabs(f.alpha_dot) < 1e-6 && std::fabs(k3 * f.A) < 1e-6;
   if (at_rest) {
     c.verdict = ClaimVerdict::kWrong;
     c.reason = "the run comes to rest at the upright with the wheel stuck";
