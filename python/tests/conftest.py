@@ -8,6 +8,16 @@ import subprocess
 import pytest
 
 
+# The C++ tests' hand robot (T = 0.2 s, U = 0.8 N m): a robot file's [robot] section.
+HAND_ROBOT = """[robot]
+pendulum_mass = 5
+wheel_mass = 0.5
+wheel_radius = 0.08
+pendulum_length = 0.4
+gravity = 10
+"""
+
+
 def cli_path():
     path = os.environ.get("WIP_CLI", "")
     if not path or not os.access(path, os.X_OK):

@@ -6,7 +6,7 @@ import pytest
 import wip
 from wip._kwargs import _resolve
 
-from conftest import assert_same, run_cli
+from conftest import HAND_ROBOT, assert_same, run_cli
 
 # (CLI arguments, Python function, keywords, gain case of the subcommand)
 CASES = [
@@ -117,13 +117,7 @@ def test_simulate_out_npy_is_read_by_numpy_and_equals_the_csv_and_the_python_tra
 
 # A robot file (the C++ tests' hand robot: T = 0.2 s, U = 0.8 N m) with PD firmware gains
 # Kp = 6.4 N m/rad, Kd = 0.32 N m s/rad (k1 = 8, k2 = 2 under the default physical preset).
-ROBOT = """[robot]
-pendulum_mass = 5
-wheel_mass = 0.5
-wheel_radius = 0.08
-pendulum_length = 0.4
-gravity = 10
-torque_limit = 100
+ROBOT = HAND_ROBOT + """torque_limit = 100
 wheel_speed_limit = 400
 [controller]
 kp = 6.4

@@ -9,6 +9,8 @@ import pytest
 
 import wip
 
+from conftest import HAND_ROBOT
+
 # (function, keywords, the keyword named): each keyword of the wrong type.
 WRONG_TYPES = [
     ("simulate", dict(tau="5"), "tau"),
@@ -132,14 +134,7 @@ def test_counts_are_bounded_and_refused_at_once(function, kwargs, field):
     assert "allowed" in str(e.value) and "\n" not in str(e.value)
 
 
-# The C++ tests' hand robot (as test_cli_equivalence.py's).
-ROBOT = """[robot]
-pendulum_mass = 5
-wheel_mass = 0.5
-wheel_radius = 0.08
-pendulum_length = 0.4
-gravity = 10
-"""
+ROBOT = HAND_ROBOT
 
 
 def test_a_path_keyword_takes_a_pathlib_path(tmp_path):
