@@ -1,5 +1,4 @@
 // `wip identify`: the model fitted to a robot's logged runs (CLI.md; identify.h).
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "wip/error.h"
 #include "wip/identify.h"
 #include "wip/io.h"
+#include "wip/parse.h"
 
 namespace wip::cli {
 namespace {
@@ -27,7 +27,9 @@ struct IdentifyArgs {
   std::string fit;
   std::string loss = "squared";
   // As typed, so that a refusal of any form states the range (CLI11's would not).
-  std::string segments = "0", step = "0.02", max_iterations = "200", lags = "20";
+  std::string segments = "0", max_iterations = "200", lags = "20";
+  std::string step = fmt::format("{:g}", IdentifyOptions{}.step),
+              significance = fmt::format("{:g}", IdentifyOptions{}.significance);
   IdentifyOptions options;
 };
 
@@ -35,12 +37,18 @@ struct IdentifyArgs {
 // or its residuals not evaluable) prints its result, JSON included, and exits 3.
 constexpr int kNotConverged = 3;
 
-// `text` as an integer in [lo, hi]; a refusal, of a non-integer too, states `allowed`.
+// `text` as an integer in [lo, hi] (parse.h's form: no sign but '-', no blank); a refusal, of a
+// non-integer too, states `allowed`.
 int WholeIn(const std::string& field, const std::string& text, long lo, long hi, const std::string& allowed) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  const bool integer = !text.empty() && end == text.c_str() + text.size() && errno != ERANGE;
+  long v = 0;
+  bool integer = !text.empty() && text[0] != '+';
+  if (integer) {
+    try {
+      v = ParseInteger(field, text);
+    } catch (const invalid_argument&) {
+      integer = false;
+    }
+  }
   if (!integer || v < lo || v > hi) {
     throw invalid_argument(field, fmt::format("{} = '{}' is {}: allowed {}", field, text,
                                               integer ? "out of range" : "not an integer", allowed));
@@ -48,21 +56,23 @@ int WholeIn(const std::string& field, const std::string& text, long lo, long hi,
   return static_cast<int>(v);
 }
 
-// --step as a real number in (0, 1] (IdentifyOptions::Validate judges the value).
-double StepOf(const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
-    throw invalid_argument("step", fmt::format("step = '{}' is not a finite number: allowed (0, 1]", text));
+// A real option as typed (parse.h's form), refused with its range `allowed`; the value's domain is
+// judged by IdentifyOptions::Validate, which states the same range.
+double RealOf(const std::string& field, const std::string& text, const std::string& allowed) {
+  try {
+    const double v = ParseReal(field, text);
+    if (std::isfinite(v)) return v;
+  } catch (const invalid_argument&) {
   }
-  return v;
+  throw invalid_argument(field, fmt::format("{} = '{}' is not a finite number: allowed {}", field, text, allowed));
 }
 
 // The options as typed into IdentifyOptions, their ranges in every refusal.
 void ReadCounts(IdentifyArgs* a) {
   a->options.segments = WholeIn("segments", a->segments, 0, 100000,
                                 "0 (one per 50 samples, at most 32) or an integer in [1, 100000]");
-  a->options.step = StepOf(a->step);
+  a->options.step = RealOf("step", a->step, "(0, 1]");
+  a->options.significance = RealOf("significance", a->significance, "(0, 0.5)");
   a->options.max_iterations = WholeIn("max_iterations", a->max_iterations, 1, 10000, "an integer in [1, 10000]");
   a->options.lags = WholeIn("lags", a->lags, 1, 200, "an integer in [1, 200]");
 }
@@ -180,7 +190,7 @@ void RegisterIdentify(CLI::App& app, Runner* runner) {
                   "shooting segments per log (0: one per 50 samples, at most 32), [0, 100000]");
   sub->add_option("--step", args->step, "largest Runge-Kutta 4 step in tau, (0, 1]");
   sub->add_option("--max-iterations", args->max_iterations, "per Ceres solve, [1, 10000]");
-  sub->add_option("--significance", args->options.significance, "of the whiteness test, (0, 0.5)");
+  sub->add_option("--significance", args->significance, "of the whiteness test, (0, 0.5)");
   sub->add_option("--lags", args->lags, "autocorrelation lags of the whiteness test, [1, 200]");
   sub->callback([runner, args] { *runner = [args] { return RunIdentify(*args); }; });
 }
