@@ -407,6 +407,16 @@ TEST(IdentifyLog, TheParserReadsTheColumnsByNameAndSkipsComments) {
   EXPECT_EQ(log.line[1], 5);
 }
 
+// A value that underflows a double is a number (0 or subnormal), not "not finite" (issue 30 review).
+TEST(IdentifyLog, AnUnderflowingValueIsReadAsTheNearestDouble) {
+  const RunLog log = ParseRunLog("tau,alpha,beta\n0,1e-400,0\n0.1,4e-320,-1e-400\n", "u.csv");
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log.alpha[0], 0.0);
+  EXPECT_EQ(log.alpha[1], 4e-320);
+  EXPECT_EQ(log.beta[1], -0.0);
+  EXPECT_THROW(ParseRunLog("tau,alpha,beta\n0,0.1,1e400\n0.1,0,0\n", "o.csv"), invalid_argument);
+}
+
 TEST(IdentifyLog, ALogInSecondsIsConvertedByTheRobotsUnits) {
   // The hand robot of si_test: T = 0.2 s, U = 0.8 N m.
   PhysicalRobot robot;

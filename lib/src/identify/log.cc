@@ -2,6 +2,7 @@
 // file and line of the first bad sample, and the conversion to the model's units (si.h).
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <string>
 
@@ -94,7 +95,10 @@ double ReadNumber(std::string_view field, std::string_view column, const std::st
       end != field.data() + field.size()) {
     Bad(source, line, fmt::format("{} = '{}' is not a number: {}", column, field, allowed));
   }
-  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+  // Out of range is overflow or underflow: strtod tells them apart (inf, or 0 and the subnormals,
+  // which are numbers the log may hold).
+  if (ec == std::errc::result_out_of_range) v = std::strtod(std::string(field).c_str(), nullptr);
+  if (!std::isfinite(v)) {
     Bad(source, line, fmt::format("{} = {} is not finite: {}", column, field, allowed));
   }
   if (column != "alpha" && std::fabs(v) > bound.max) {
