@@ -119,14 +119,29 @@ int Spawn(const std::string& program, const std::vector<std::string>& args,
   ::posix_spawnattr_setpgroup(&attributes, 0);
   ::posix_spawnattr_setsigmask(&attributes, &none);
   ::pthread_sigmask(SIG_BLOCK, &interrupts, &old);
+  // The mask comes back however this block ends (a guard that cannot register throws).
+  struct Unblock {
+    const sigset_t* old;
+    ~Unblock() { ::pthread_sigmask(SIG_SETMASK, old, nullptr); }
+  };
   pid_t pid = -1;
-  const int started =
-      ::posix_spawn(&pid, program.c_str(), &actions, &attributes, argv.data(), envp.data());
-  ::posix_spawn_file_actions_destroy(&actions);
-  ::posix_spawnattr_destroy(&attributes);
   std::optional<ChildGuard> guard;
-  if (started == 0) guard.emplace(pid);
-  ::pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  int started = -1;
+  {
+    const Unblock unblock{&old};
+    started = ::posix_spawn(&pid, program.c_str(), &actions, &attributes, argv.data(), envp.data());
+    ::posix_spawn_file_actions_destroy(&actions);
+    ::posix_spawnattr_destroy(&attributes);
+    if (started == 0) {
+      try {
+        guard.emplace(pid);
+      } catch (...) {
+        ::kill(-pid, SIGKILL);  // unguarded, the child would outlive us
+        ::waitpid(pid, nullptr, 0);
+        throw;
+      }
+    }
+  }
   if (started != 0) return -1;
   const int status = WaitUntil(pid, deadline);
   guard->Release();  // reaped
