@@ -149,7 +149,8 @@ struct Line {
 };
 
 // The branch's samples: every spacing in tau (at most kMaxSamples of them, the spacing doubled as
-// often as needed) and one on each line it crosses, at the crossing located on the interpolant.
+// often as needed) and one on each line it crosses, at the crossing located on the interpolant
+// (at most kMaxSamples crossings).
 class BranchSampler {
  public:
   BranchSampler(double spacing, std::vector<Line> lines, StableBranch* b)
@@ -195,6 +196,9 @@ class BranchSampler {
   static constexpr long kMaxSamples = 200000;
   // index: the regular sample's multiple of the spacing, -1 for the others.
   void Add(const GreenState& y, long index) {
+    // Crossings are bounded too: a branch that winds many times through a sample line keeps its
+    // first kMaxSamples crossings, and the regular samples give the curve past them.
+    if (index < 0 && ++crossings_ > kMaxSamples) return;
     b_->points.push_back({y[0], -y[1]});
     b_->green.push_back(y[2]);
     index_.push_back(index);
@@ -224,6 +228,7 @@ class BranchSampler {
   StableBranch* b_;
   long next_ = 1;  // the next regular sample is at next_ * spacing_
   long count_ = 0;
+  long crossings_ = 0;
   std::vector<long> index_;
 };
 
