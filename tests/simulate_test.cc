@@ -11,6 +11,7 @@ namespace wip {
 namespace {
 
 using testing::Pd;
+using testing::Pid;
 
 const Params kParams(reference::kZeta, reference::kRho);
 
@@ -24,7 +25,7 @@ State Tilt(double alpha) {
 TEST(Simulate, FullModelReproducesTheReferenceTrajectory) {
   // trajectories.json case sim-paper-flat; the acceptance check at rtol 1e-12.
   const Model m(kParams, Preset::kPaper);
-  for (Method method : {Method::kDopri5, Method::kRk78}) {
+  for (Method method : {Method::kDopri5, Method::kRk78, Method::kRosenbrock4}) {
     SimulateOptions o;
     o.method = method;
     o.tau_end = 20.0;
@@ -64,6 +65,45 @@ TEST(Simulate, FullTwoDofModelReproducesTheReducedAlphaTrajectory) {
       }
     }
   }
+}
+
+// zeta = 1e-3, rho = 1e3 (the documented extremes): the reduced PID flow's linearisation has a
+// wheel mode at -4.0e6 beside modes near -0.2 and -2.3 (wip rh), so Dormand-Prince is held to
+// |lambda| dt < 3.3 and takes ~1.2e6 steps a unit of tau; the L-stable Rosenbrock method takes its
+// steps from the accuracy alone and lands on the same state, sampled output included.
+TEST(StiffFlow, RosenbrockAgreesWithDormandPrinceInAThousandthOfItsSteps) {
+  const Model m(Params(1e-3, 1e3), Preset::kPaper);
+  SimulateOptions o;
+  o.tau_end = 1.0;
+  o.rtol = 1e-11;
+  o.atol = 1e-13;
+  o.dt_out = 0.125;
+  o.max_steps = 50'000'000;
+  SimulateOptions stiff = o;
+  stiff.method = Method::kRosenbrock4;
+  const Controller c = Pid(5.0, 2.0, 1.0);
+  const SimulateSummary explicit_run = Simulate(m, c, Tilt(0.3), o);
+  const SimulateSummary rosenbrock = Simulate(m, c, Tilt(0.3), stiff);
+  ASSERT_EQ(explicit_run.termination, Termination::kReachedEnd);
+  ASSERT_EQ(rosenbrock.termination, Termination::kReachedEnd);
+  EXPECT_GT(explicit_run.steps, 500'000);
+  EXPECT_LT(rosenbrock.steps, explicit_run.steps / 1000);
+  ASSERT_EQ(explicit_run.trajectory.size(), rosenbrock.trajectory.size());
+  for (size_t i = 0; i < rosenbrock.trajectory.size(); ++i) {
+    const State& a = explicit_run.trajectory[i].state;
+    const State& b = rosenbrock.trajectory[i].state;
+    EXPECT_NEAR(b.alpha, a.alpha, 1e-9) << i;
+    EXPECT_NEAR(b.alpha_dot, a.alpha_dot, 1e-8) << i;
+    EXPECT_NEAR(b.beta, a.beta, 1e-12) << i;
+    EXPECT_NEAR(b.A, a.A, 1e-9) << i;
+  }
+}
+
+TEST(StiffFlow, RosenbrockHasNoFixedStepForm) {
+  SimulateOptions o;
+  o.method = Method::kRosenbrock4;
+  o.fixed_step = true;
+  EXPECT_THROW(o.Validate(), invalid_argument);
 }
 
 // Global error exponent from three fixed-step runs: log2 |x_h - x_h/2| / |x_h/2 - x_h/4|.

@@ -13,6 +13,7 @@ namespace wip {
 namespace {
 
 using testing::Pd;
+using testing::Pid;
 
 const Params kParams(reference::kZeta, reference::kRho);
 
@@ -129,6 +130,30 @@ TEST(Tune, IseWithinTorqueLimitsBeatsThePapersGains) {
   ASSERT_TRUE(s.feasible);
   EXPECT_TRUE(s.paper_feasible);
   EXPECT_LT(s.objective, s.paper_objective);
+}
+
+// Issue 30: a study at zeta = 1e-3, rho = 1e3 ran its ISE tuning for over 10 min: the wheel mode
+// near -4e6 held every Dormand-Prince run to ~3.6e7 steps (15 s). On the L-stable method each run
+// takes hundreds of steps, every evaluation is scored, and the torque limit is still judged.
+TEST(Tune, IseAtTheStiffExtremeScoresEveryEvaluation) {
+  const Model m(Params(1e-3, 1e3), Preset::kPaper);
+  Controller c = Pid(1.5, 0.2, 0.05);
+  c.torque_limit = 2.0;
+  c.wheel_speed_limit = 10.0;
+  TuneOptions o;
+  o.objective = TuneObjective::kIse;
+  o.bounds = {{Parameter::kK1, 0.5, 5.0}, {Parameter::kK2, 0.01, 2.0}, {Parameter::kK3, 0.0, 1.0}};
+  o.global_evaluations = 24;
+  o.local_evaluations = 8;
+  const TuneSummary s = Tune(m, c, o);
+  ASSERT_TRUE(s.feasible);
+  int scored = 0;
+  for (const TuneEvaluation& e : s.history) {
+    EXPECT_FALSE(e.failed) << e.index << " " << e.note;
+    if (e.objective < 1e9) ++scored;  // not the infeasible score of a run that did not finish
+  }
+  EXPECT_EQ(scored, static_cast<int>(s.history.size()));
+  EXPECT_LE(s.objective, s.paper_objective);
 }
 
 TEST(Tune, BadBoundsNameTheOption) {

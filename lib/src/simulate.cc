@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include <ceres/jet.h>
 #include <fmt/format.h>
 
 #include "integrate/adaptive.h"
@@ -88,6 +89,10 @@ void SimulateOptions::Validate() const {
     RequireFinite("threshold", t.value);
   }
   if (max_steps <= 0) throw invalid_argument("max_steps", "max_steps must be > 0");
+  if (fixed_step && method == Method::kRosenbrock4) {
+    throw invalid_argument("method", "method = rosenbrock4 has no fixed-step form: allowed fixed "
+                                     "steps with rk4, dopri5 or rk78");
+  }
 }
 
 std::string SimulateSummary::BriefReport() const {
@@ -119,13 +124,28 @@ using Vec = std::array<double, kFullDim>;
 State ToState(const Vec& y) { return {y[kAlpha], y[kAlphaDot], y[kBeta], y[kBetaDot], y[kIntegral]}; }
 Vec ToVec(const State& s) { return {s.alpha, s.alpha_dot, s.beta, s.beta_dot, s.A}; }
 
-// The right-hand side as Odeint sees it, counting its calls.
+// The right-hand side as Odeint sees it, counting its calls, and its exact Jacobian (for the
+// stiff method) by forward differentiation of the same right-hand side on Jets.
 struct System {
   Flow flow;  // by value: see Flow
   Equations equations;
   long* evaluations;
   WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& dydt, double /*tau*/) const {
     ++*evaluations;
+    Rhs(y, dydt);
+  }
+  template <typename Matrix>
+  void Jacobian(const Vec& y, Matrix& j) const {
+    using Jet = ceres::Jet<double, kFullDim>;
+    std::array<Jet, kFullDim> yj, dj;
+    for (int i = 0; i < kFullDim; ++i) yj[i] = Jet(y[i], i);
+    Rhs(yj, dj);
+    for (int r = 0; r < kFullDim; ++r) {
+      for (int c = 0; c < kFullDim; ++c) j(r, c) = dj[r].v[c];
+    }
+  }
+  template <typename T>
+  WIP_ALWAYS_INLINE void Rhs(const std::array<T, kFullDim>& y, std::array<T, kFullDim>& dydt) const {
     if (equations == Equations::kFull) {
       FullRhs(flow, y.data(), dydt.data());
     } else {
@@ -453,6 +473,9 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
     RunFixed<odeint::runge_kutta_fehlberg78<Vec>>(driver, options, &summary, x0);
   } else if (options.method == Method::kDopri5) {
     detail::Dopri5<Vec> stepper(options.atol, options.rtol);
+    RunAdaptive(driver, stepper, options, &summary, x0);
+  } else if (options.method == Method::kRosenbrock4) {
+    detail::Rosenbrock4<Vec, System> stepper(options.atol, options.rtol);
     RunAdaptive(driver, stepper, options, &summary, x0);
   } else {
     detail::Rk78<Vec, System> stepper(options.atol, options.rtol);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <utility>
 
@@ -95,11 +96,24 @@ std::array<double, 2> Decay(const Model& m, const Controller& c, const TuneOptio
   return {l.spectral_abscissa, std::max(margin, damping)};
 }
 
+// Whether the linearisation's fastest mode would bind an explicit method's step over a run of
+// length tau: Dormand-Prince is stable for |lambda| dt below about 3.3, so |lambda| tau > 1e5
+// means over 3e4 steps the accuracy does not ask for (a wheel mode at -4e6 with rho = 1e3 took
+// 3.6e7 steps and 15 s a run; Rosenbrock took 606 steps and 0.1 s, the states agreeing to 1e-9).
+constexpr double kStiffModeTimesTau = 1e5;
+bool IsStiff(const Linearization& l, double tau) {
+  double fastest = 0.0;
+  for (const std::complex<double>& r : l.roots) fastest = std::max(fastest, std::abs(r));
+  return fastest * tau > kStiffModeTimesTau;
+}
+
 // Integrated squared error of alpha from each initial tilt, with the torque and wheel-speed
-// limits as constraints (the runs are unsaturated: the limits bound what the gains may demand).
+// limits as constraints (the runs are unsaturated: the limits bound what the gains may demand);
+// a stiff flow runs on the L-stable method.
 std::array<double, 2> Ise(const Model& m, const Controller& c, const TuneOptions& o) {
   const Linearization l = Linearize(m, c);
   if (!l.found) return {kInfeasible, kInfeasible};
+  const Method method = IsStiff(l, o.ise_tau) ? Method::kRosenbrock4 : Method::kDopri5;
   double constraint = l.spectral_abscissa + o.hurwitz_margin;
   double total = 0.0;
   Controller free = c;
@@ -109,6 +123,7 @@ std::array<double, 2> Ise(const Model& m, const Controller& c, const TuneOptions
     SimulateOptions so;
     so.equations = m.is_straight() ? Equations::kReduced : Equations::kFull;
     so.tau_end = o.ise_tau;
+    so.method = method;
     so.rtol = 1e-8;
     so.atol = 1e-10;
     so.dt_out = 0.01;

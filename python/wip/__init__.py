@@ -87,7 +87,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
              zeno_window: Optional[float] = None) -> SimulateSummary:
     """One trajectory, its events and its cost (``wip simulate``).
 
-    Off soft ground ``wip::Simulate``; method dopri5 (default), rk4, rk78; ``equations``
+    Off soft ground ``wip::Simulate``; method dopri5 (default), rk4, rk78, rosenbrock4 (stiff flows); ``equations``
     (full, reduced), ``fixed_step``, ``caught_radius``, ``target_alpha`` (default: the
     equilibrium nearest 0), ``stop_when_caught``, ``threshold`` ('NAME:VALUE[:up|down]') apply
     there. On soft ground ``wip::SimulateSoft``; method filippov (default), naive-sign, tanh,

@@ -31,11 +31,13 @@ enum class Method {
   kDopri5,  // adaptive Dormand-Prince 5(4) with dense output (default)
   kRk4,     // classical fixed-step Runge-Kutta 4 (the paper's method)
   kRk78,    // adaptive Runge-Kutta-Fehlberg 7(8), the high-order reference
+  kRosenbrock4,  // adaptive Rosenbrock 4(3), L-stable: stiff flows (a fast wheel mode at large rho)
 };
 inline constexpr EnumName<Method> kMethodNames[] = {
     {Method::kDopri5, "dopri5"},
     {Method::kRk4, "rk4"},
     {Method::kRk78, "rk78"},
+    {Method::kRosenbrock4, "rosenbrock4"},
 };
 std::string_view ToString(Method method);
 Method ParseMethod(std::string_view name);  // throws wip::invalid_argument("method", ...)

@@ -138,6 +138,76 @@ class Rk78 {
   double t0_ = 0.0;
 };
 
+// Rosenbrock 4(3) (Odeint's rosenbrock4: Shampine's L-stable coefficients, an embedded
+// third-order error, a third-order dense output) for stiff flows, under the same step rule: each
+// attempt factors I/(gamma dt) - J once, with J exact from the system's Jacobian(y, J) (forward
+// differentiation, not differences: a Rosenbrock method's order needs the true J). Its steps are
+// not bound by the fast modes' stability limit, which takes an explicit method ~|lambda|/3 steps
+// per unit of tau.
+template <typename V, typename System>
+class Rosenbrock4 {
+ public:
+  using Stepper = odeint::rosenbrock4<double>;
+  using Vector = Stepper::state_type;
+  using Matrix = Stepper::matrix_type;
+  static constexpr size_t kN = std::tuple_size<V>::value;
+  Rosenbrock4(double atol, double rtol)
+      : atol_(atol), rtol_(rtol), x_(kN), x_new_(kN), x_err_(kN), x0_(kN), x1_(kN) {}
+
+  void Start(const System& sys, const V& x, double t) {
+    sys_ = &sys;
+    sys(x, dxdt_, t);
+  }
+  bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
+    auto rhs = [&sys](const Vector& y, Vector& dydt, double at) {
+      V a, d;
+      std::copy(y.begin(), y.end(), a.begin());
+      sys(a, d, at);
+      std::copy(d.begin(), d.end(), dydt.begin());
+    };
+    auto jacobian = [&sys](const Vector& y, Matrix& j, double, Vector& dfdt) {
+      V a;
+      std::copy(y.begin(), y.end(), a.begin());
+      sys.Jacobian(a, j);
+      std::fill(dfdt.begin(), dfdt.end(), 0.0);  // autonomous
+    };
+    std::copy(x.begin(), x.end(), x_.begin());
+    stepper_.do_step(std::make_pair(rhs, jacobian), x_, t, x_new_, dt, x_err_);
+    V err;
+    std::copy(x_err_.begin(), x_err_.end(), err.begin());
+    std::copy(x_new_.begin(), x_new_.end(), x_new.begin());
+    const double error = RelativeError(x, dxdt_, err, dt, atol_, rtol_);
+    const double tried = dt;
+    dt = NextStepSize(tried, error, Stepper::error_order, Stepper::stepper_order);
+    if (error > 1.0) return false;
+    t_new = t + tried;
+    return true;
+  }
+  // The accepted step's dense output (its stages are the last attempt's), and the derivative at
+  // the new start for the next attempt's error norm.
+  void Accept(double t0, const V& x0, double t1, const V& x1) {
+    stepper_.prepare_dense_output();
+    t0_ = t0;
+    t1_ = t1;
+    std::copy(x0.begin(), x0.end(), x0_.begin());
+    std::copy(x1.begin(), x1.end(), x1_.begin());
+    (*sys_)(x1, dxdt_, t1);
+  }
+  void Interpolate(double t, V& out) {
+    Vector y(kN);
+    stepper_.calc_state(t, y, x0_, t0_, x1_, t1_);
+    std::copy(y.begin(), y.end(), out.begin());
+  }
+
+ private:
+  Stepper stepper_;
+  double atol_, rtol_;
+  const System* sys_ = nullptr;  // the system Integrate runs (set by Start)
+  Vector x_, x_new_, x_err_, x0_, x1_;
+  V dxdt_{};
+  double t0_ = 0.0, t1_ = 0.0;
+};
+
 // Advances (t, x) towards t_end with the adaptive `stepper`. After every accepted step from
 // (t0, x0) to (t1, x1), `observer(t0, x0, t1, x1, interpolate)` runs (interpolate(t, out): the
 // state at t in [t0, t1]); it returns true to stop the run there (the observer keeps what it
