@@ -2,10 +2,12 @@
 #include "wip/certify.h"
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "test_utilities/controllers.h"
 #include "test_utilities/golden.h"
+#include "test_utilities/interval_trig_reference.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/equilibria.h"
@@ -166,6 +168,39 @@ TEST(IntervalTrigonometry, AnExtremumIsNotMissedAtALargeArgument) {
   ASSERT_EQ(hi, 6283185307181.158);
   EXPECT_EQ(sin(Interval(lo, hi)).upper(), 1.0);
   EXPECT_TRUE(std::isnan(sin(Interval::empty()).lower()));
+}
+
+// 400 seeded random intervals against mpmath's exact ranges (interval_trig_reference.h, made by
+// tests/data/reference/scripts/certify/interval_trig.py): each enclosure holds the range (its
+// lower end at most the largest double below the minimum, its upper end at least the smallest
+// above the maximum: exact, not within a tolerance), and is tight: within 4 ulps of either end,
+// but where the end is within the extremum test's margin of +-1 and the enclosure takes +-1.
+double UlpsOutside(double enclosure_end, double range_end, double toward) {
+  double d = range_end;
+  for (int i = 0; i < 4; ++i) d = std::nextafter(d, toward);
+  return (toward < 0 ? enclosure_end < d : enclosure_end > d) ? 1.0 : 0.0;
+}
+TEST(IntervalTrigonometry, RandomEnclosuresHoldMpmathsRangeAndAreTight) {
+  int near_extremum = 0;
+  for (const reference::TrigRange& r : reference::kIntervalTrig) {
+    const Interval x(r.lo, r.hi);
+    for (const auto& [e, lo, hi, name] :
+         {std::tuple{sin(x), r.sin_min, r.sin_max, "sin"}, std::tuple{cos(x), r.cos_min, r.cos_max, "cos"}}) {
+      SCOPED_TRACE(::testing::Message() << name << "[" << r.lo << ", " << r.hi << "]");
+      EXPECT_LE(e.lower(), lo);
+      EXPECT_GE(e.upper(), hi);
+      const bool lower_at_minus_one = e.lower() == -1.0 && lo < -1.0 + 1e-12;
+      const bool upper_at_one = e.upper() == 1.0 && hi > 1.0 - 1e-12;
+      near_extremum += lower_at_minus_one || upper_at_one;
+      if (!lower_at_minus_one) {
+        EXPECT_EQ(UlpsOutside(e.lower(), lo, -2.0), 0.0) << e.lower() << " " << lo;
+      }
+      if (!upper_at_one) {
+        EXPECT_EQ(UlpsOutside(e.upper(), hi, 2.0), 0.0) << e.upper() << " " << hi;
+      }
+    }
+  }
+  EXPECT_GT(near_extremum, 10);  // the cases beside multiples of pi/2 reach the extrema
 }
 
 // f(x) = x^3 - d x: odd, roots 0 and +-sqrt(d).
