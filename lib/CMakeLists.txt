@@ -51,6 +51,7 @@ add_library(wip
   src/report/compute_study.cc
   src/report/render_csv.cc
   src/report/render_latex.cc
+  src/report/shared.cc
   src/report/derivation_latex.cc
   src/report/text_template.cc
   src/report/files.cc

@@ -30,31 +30,7 @@ ModelSection ComputeModelSection(const Study& study) {
 
 namespace report {
 
-std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
-                                           Certification* certification) {
-  const EquilibriaSummary s = FindEquilibria(model, controller);
-  certification->certified_roots += std::count_if(
-      s.equilibria.begin(), s.equilibria.end(), [](const Equilibrium& e) { return e.certified; });
-  certification->undecided_cells += static_cast<long>(s.undecided.size());
-  return s.equilibria;
-}
-
 namespace {
-
-// The points of a curve on [lo, lo + width], kCurveIntervals intervals.
-double CurvePoint(double lo, double width, int i) { return lo + width * i / kCurveIntervals; }
-
-// A reduced-model rk78 run of a figure.
-SimulateOptions FigureRun(double tau_end) {
-  SimulateOptions so;
-  so.method = Method::kRk78;
-  so.rtol = kRtol;
-  so.atol = kAtol;
-  so.equations = Equations::kReduced;
-  so.tau_end = tau_end;
-  so.dt_out = kPlotDt;
-  return so;
-}
 
 // Same value and sign: the eps of the study is one of the eps table's.
 bool SameEps(double a, double b) { return a == b && std::signbit(a) == std::signbit(b); }

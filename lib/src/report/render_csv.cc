@@ -11,14 +11,6 @@ namespace wip {
 
 namespace report {
 
-std::string_view StabilityLabel(bool stable) { return stable ? "stable" : "unstable"; }
-
-std::string_view FateLabel(Termination fate) {
-  return fate == Termination::kCaught ? "converges"
-         : fate == Termination::kFell ? "diverges (falls)"
-                                      : "undecided";
-}
-
 std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& s) {
   const InclusionCheck& in = s.inclusion;
   const CycleSummary& c = s.cycle;
@@ -176,33 +168,9 @@ std::string RobotSoftCommand(const RobotSection& s, const Study& study) {
                                   FormatNumber(study.soft_tau)));
 }
 
-std::string Provenance(const Study& study, const std::string& what) {
-  const Params params = study.params();
-  return fmt::format("wip {} report: study {}; zeta {:g}, rho {:g}; {}", LibraryVersion(),
-                     StudyFileName(study), params.zeta(), params.rho(), what);
-}
-
 namespace {
 
 using Tables = std::vector<std::pair<std::string, CsvTable>>;
-
-// A number as provenance prints it: "%g" with the exponent's leading zero dropped (1e-5).
-std::string Short(double v) {
-  std::string s = fmt::format("{:g}", v);
-  const auto e = s.find("e-0");
-  if (e != std::string::npos) s.erase(e + 2, 1);
-  return s;
-}
-
-// CSV text: a comma would start a new cell.
-std::string Clean(std::string text) {
-  std::replace(text.begin(), text.end(), ',', ';');
-  return text;
-}
-
-void AddPhaseCurve(const SeparatrixSummary& s, CsvTable* t) {
-  for (const auto& q : s.curve) t->AddRow({q[0], q[1]});
-}
 
 void ModelAndFlat(const StudyResults& r, Tables* out) {
   const Study& st = r.study;

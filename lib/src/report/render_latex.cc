@@ -16,43 +16,6 @@ namespace wip::report {
 
 namespace {
 
-std::string Number(std::string_view block, const TemplateValues& values = {}) {
-  return ReportTemplate("document", block, values);
-}
-
-// A number for math mode with 10 (or `digits`) significant digits, an exponent as a power of ten.
-std::string M(double v, int digits = 10) {
-  if (std::isnan(v)) return Number("no_number");
-  if (std::isinf(v)) return Number(v > 0 ? "infinity" : "minus_infinity");
-  const std::string s = fmt::format("{:.{}g}", v, digits);
-  const auto e = s.find('e');
-  if (e == std::string::npos) return s;
-  return Number("power_of_ten", {{"mantissa", s.substr(0, e)},
-                                 {"exponent", std::to_string(std::stoi(s.substr(e + 1)))}});
-}
-
-// The same number in text: inline mathematics (NaN stays text).
-std::string N(double v, int digits = 10) {
-  return std::isnan(v) ? M(v) : Number("inline_math", {{"math", M(v, digits)}});
-}
-
-// A complex root: real, or a +- bi with 8 digits.
-std::string Complex(const std::complex<double>& z) {
-  if (std::fabs(z.imag()) < 1e-14) return N(z.real(), 8);
-  const std::string math = Number("complex", {{"re", fmt::format("{:.8g}", z.real())},
-                                              {"sign", z.imag() < 0 ? "-" : "+"},
-                                              {"im", fmt::format("{:.8g}", std::fabs(z.imag()))}});
-  return Number("inline_math", {{"math", math}});
-}
-
-std::string PresetTex(Preset p) {
-  return ReportTemplate("document", "preset", {{"name", std::string(ToString(p))}});
-}
-
-std::string Text(std::string_view s) { return TexText(std::string(s)); }
-
-std::string G(double v) { return fmt::format("{:g}", v); }
-
 std::string ModelLatex(const StudyResults& r) {
   std::string rows;
   for (const PresetCoefficients& row : r.model.presets) {
@@ -440,9 +403,6 @@ std::string ClaimsLatex(const StudyResults& r) {
   }
   return T("section", {{"rows", rows}});
 }
-
-// A quantity's unit in text ("1": none).
-std::string UnitText(const std::string& unit) { return unit == "1" ? "" : Text(unit); }
 
 std::string RobotBasinLatex(const RobotSection& s, const SiUnits& si) {
   const auto T = [](std::string_view block, const TemplateValues& v = {}) {

@@ -1,6 +1,7 @@
 // Private to lib/src/report/: what the report's computation, renderers and file handling share.
 #pragma once
 
+#include <complex>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include "wip/io.h"
 #include "wip/report.h"
 #include "wip/study_results.h"
+#include "wip/text_template.h"
 
 namespace wip::report {
 
@@ -76,9 +78,14 @@ inline Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
 inline State SoftPidStart() { return {-0.1, -0.1, 0.0, 0.0, 0.0}; }
 inline State SoftPdStart() { return {-0.1, -0.1, 0.0, 0.1, 0.0}; }
 
-// The equilibria of a search, its certified roots and undecided cells counted (certify.h).
+// Shared by the computations and the renderers (shared.cc). The equilibria of a search, its
+// certified roots and undecided cells counted (certify.h).
 std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
                                            Certification* certification);
+// The i-th point of a curve on [lo, lo + width], kCurveIntervals intervals.
+double CurvePoint(double lo, double width, int i);
+// A reduced-model rk78 run of a figure, to tau_end.
+SimulateOptions FigureRun(double tau_end);
 
 // The sections' computations (compute_*.cc), in the report's order.
 FlatSection ComputeFlat(const Study& study);
@@ -98,6 +105,18 @@ RobotSection ComputeRobot(const Study& study, int threads);
 // Labels that a CSV and the LaTeX share.
 std::string_view StabilityLabel(bool stable);  // stable, unstable
 std::string_view FateLabel(Termination fate);  // converges, diverges (falls), undecided
+std::string Short(double v);           // "%g" with the exponent's leading zero dropped (1e-5)
+std::string Clean(std::string text);   // CSV text: a comma as ';'
+void AddPhaseCurve(const SeparatrixSummary& s, CsvTable* t);  // rows (alpha, alpha')
+// The LaTeX's numbers (shared.cc); the words are in the templates.
+std::string Number(std::string_view block, const TemplateValues& values = {});  // document.tex's
+std::string M(double v, int digits = 10);  // math mode, 10 significant digits, 10^e exponents
+std::string N(double v, int digits = 10);  // the same in text: inline mathematics
+std::string Complex(const std::complex<double>& z);  // real, or a +- bi with 8 digits
+std::string PresetTex(Preset p);
+std::string Text(std::string_view s);      // TexText
+std::string G(double v);                   // "%g"
+std::string UnitText(const std::string& unit);  // a quantity's unit in text ("1": none)
 // The table of the PID cycle on soft ground (soft-cycle-summary.csv and its LaTeX table).
 std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& soft);
 
