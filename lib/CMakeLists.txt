@@ -43,14 +43,19 @@ add_library(wip
   src/continuation/table.cc
   src/study.cc
   src/toml_reader.cc
-  src/report/compute_ground.cc
-  src/report/compute_control.cc
-  src/report/compute_continuation.cc
-  src/report/compute_soft.cc
-  src/report/compute_robot.cc
-  src/report/compute_study.cc
-  src/report/render_csv.cc
-  src/report/render_latex.cc
+  src/report/sections/robot.cc
+  src/report/sections/robot_identify.cc
+  src/report/sections/robot_soft.cc
+  src/report/sections/model.cc
+  src/report/sections/flat.cc
+  src/report/sections/incline.cc
+  src/report/sections/pid.cc
+  src/report/sections/soft.cc
+  src/report/sections/compared.cc
+  src/report/sections/tuning.cc
+  src/report/sections/continuation.cc
+  src/report/sections/errata.cc
+  src/report/sections/claims.cc
   src/report/shared.cc
   src/report/derivation_latex.cc
   src/report/text_template.cc

@@ -1,14 +1,17 @@
-// WriteReport (report.h): judge the inputs, compute the study, render its files into a guarded
-// directory beside the target, typeset, and move the whole report into place.
+// The report as a loop over its sections (sections.h): ComputeStudy (study_results.h) computes
+// them in order, their CSVs and key numbers, and report.tex; WriteReport (report.h) judges the
+// inputs, computes the study, renders its files into a guarded directory beside the target,
+// typesets, and moves the whole report into place.
 #include <unistd.h>
 
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "report_internal.h"
+#include "sections.h"
 #include "wip/cleanup.h"
 #include "wip/error.h"
+#include "wip/text_template.h"
 
 #ifndef WIP_VERSION
 #define WIP_VERSION "0.0.0"
@@ -19,6 +22,91 @@ namespace wip {
 namespace fs = std::filesystem;
 
 const char* LibraryVersion() { return WIP_VERSION; }
+
+namespace report {
+
+// A robot study's section first; the paper's sections where the study has them. The presets
+// side by side read the PID and soft sections, the claims every section before them.
+const std::vector<const Section*>& ReportSections() {
+  static const std::vector<const Section*> sections = {
+      &kRobotSection,  &kModelSection,    &kFlatSection,         &kInclineSection,
+      &kPidSection,    &kSoftSection,     &kComparedSection,     &kTuningSection,
+      &kContinuationSection, &kErrataSection, &kClaimsSection};
+  return sections;
+}
+
+namespace {
+
+// Every CSV of the report in the order written, key-numbers.csv last.
+Tables ReportTables(const StudyResults& results) {
+  Tables out;
+  for (const Section* section : ReportSections()) {
+    if (section->included(results.study)) section->tables(results, &out);
+  }
+  CsvTable keys({"name", "value"}, {Provenance(results.study, "key numbers of the report")});
+  for (const auto& [k, v] : KeyNumbers(results)) keys.AddTextRow({k, FormatNumber(v)});
+  out.push_back({"key-numbers.csv", keys});
+  return out;
+}
+
+// report.tex: the document around its sections.
+std::string ReportLatex(const StudyResults& r) {
+  std::string sections;
+  for (const Section* section : ReportSections()) {
+    if (section->included(r.study)) sections += section->latex(r);
+  }
+  const bool paper = PaperStudy(r.study);
+  const std::string abstract =
+      r.robot ? ReportTemplate("document", "robot_abstract",
+                               {{"paper", paper ? ReportTemplate("document", "robot_with_paper") : ""}})
+              : ReportTemplate("document", "paper_abstract");
+  return ReportTemplate(
+      "document", "document",
+      {{"provenance", Text(Provenance(r.study, "report.tex"))},  // a comment: one line
+       {"common_preamble", ReportTemplate("document", "common_preamble")},
+       {"title", Text(r.study.title)},
+       {"version", LibraryVersion()},
+       {"study_file", Text(StudyFileName(r.study))},
+       {"abstract", abstract},
+       {"sections", sections}});
+}
+
+}  // namespace
+}  // namespace report
+
+StudyResults ComputeStudy(const Study& study, int threads, const ProgressCallback& progress) {
+  ValidateThreads(threads);
+  ValidateStudy(study);
+  StudyResults r;
+  r.study = study;
+  std::vector<const report::Section*> sections;
+  for (const report::Section* section : report::ReportSections()) {
+    if (section->included(study)) sections.push_back(section);
+  }
+  for (size_t i = 0; i < sections.size(); ++i) {
+    sections[i]->compute(&r, threads);
+    if (progress) progress(i + 1, sections.size());
+  }
+  return r;
+}
+
+std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
+  report::KeyNumberList k;
+  for (const report::Section* section : report::ReportSections()) {
+    if (section->included(r.study)) section->key_numbers(r, &k);
+  }
+  if (!report::PaperStudy(r.study)) return k;
+  // The equilibrium searches of the flat, incline and soft sections, certified or undecided.
+  Certification all;
+  for (const Certification* c :
+       {&r.flat.certification, &r.incline.certification, &r.soft.value().certification}) {
+    all.certified_roots += c->certified_roots;
+    all.undecided_cells += c->undecided_cells;
+  }
+  k.push_back({"equilibria_certified_roots", static_cast<double>(all.certified_roots)});
+  k.push_back({"equilibria_undecided_cells", static_cast<double>(all.undecided_cells)});
+  return k;
+}
 
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {

@@ -1,7 +1,7 @@
-// Private to lib/src/report/: what the report's computation, renderers and file handling share.
+// Private to lib/src/report/: what the report's sections (sections.h), its file handling and its
+// typesetting share: the numerical settings, the study file's name, the directory and pdflatex.
 #pragma once
 
-#include <complex>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,7 +12,6 @@
 #include "wip/io.h"
 #include "wip/report.h"
 #include "wip/study_results.h"
-#include "wip/text_template.h"
 
 namespace wip::report {
 
@@ -78,94 +77,9 @@ inline Controller Pd(double k1, double k2, double k3 = 0.0, double h0 = 0.0) {
 inline State SoftPidStart() { return {-0.1, -0.1, 0.0, 0.0, 0.0}; }
 inline State SoftPdStart() { return {-0.1, -0.1, 0.0, 0.1, 0.0}; }
 
-// Shared by the computations and the renderers (shared.cc). The equilibria of a search, its
-// certified roots and undecided cells counted (certify.h).
-std::vector<Equilibrium> CountedEquilibria(const Model& model, const Controller& controller,
-                                           Certification* certification);
-// The i-th point of a curve on [lo, lo + width], kCurveIntervals intervals.
-double CurvePoint(double lo, double width, int i);
-// A reduced-model rk78 run of a figure, to tau_end.
-SimulateOptions FigureRun(double tau_end);
-
-// The sections' computations (compute_*.cc), in the report's order.
-FlatSection ComputeFlat(const Study& study);
-InclineSection ComputeIncline(const Study& study);
-PidSection ComputePid(const Study& study, int threads);
-SoftSection ComputeSoft(const Study& study, int threads);
-ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,
-                                int threads);
-std::optional<TuningSection> ComputeTuning(const Study& study);
-// The study's tuning (its seed, evaluations and k2, k3 boxes) for `objective`, k1 in `k1_box`.
-TuneOptions StudyTuneOptions(const Study& study, TuneObjective objective,
-                             const std::array<double, 2>& k1_box);
-ContinuationSection ComputeContinuation(const Study& study);
-ErrataSection ComputeErrata();
-RobotSection ComputeRobot(const Study& study, int threads);
-
-// Labels that a CSV and the LaTeX share.
-std::string_view StabilityLabel(bool stable);  // stable, unstable
-std::string_view FateLabel(Termination fate);  // converges, diverges (falls), undecided
-std::string Short(double v);           // "%g" with the exponent's leading zero dropped (1e-5)
-std::string Clean(std::string text);   // CSV text: a comma as ';'
-void AddPhaseCurve(const SeparatrixSummary& s, CsvTable* t);  // rows (alpha, alpha')
-// The LaTeX's numbers (shared.cc); the words are in the templates.
-std::string Number(std::string_view block, const TemplateValues& values = {});  // document.tex's
-std::string M(double v, int digits = 10);  // math mode, 10 significant digits, 10^e exponents
-std::string N(double v, int digits = 10);  // the same in text: inline mathematics
-std::string Complex(const std::complex<double>& z);  // real, or a +- bi with 8 digits
-std::string PresetTex(Preset p);
-std::string Text(std::string_view s);      // TexText
-std::string G(double v);                   // "%g"
-std::string UnitText(const std::string& unit);  // a quantity's unit in text ("1": none)
-// The table of the PID cycle on soft ground (soft-cycle-summary.csv and its LaTeX table).
-std::vector<std::pair<std::string, double>> CycleQuantities(const SoftSection& soft);
-
-// A robot study's tables (render_csv.cc), which its CSVs and its LaTeX share: a quantity, its value
-// and its unit ("1": dimensionless), converted by SiUnits.
-struct RobotQuantity {
-  std::string name;
-  double value = 0.0;
-  std::string unit;
-};
-std::vector<RobotQuantity> RobotParameters(const RobotSection& robot);  // robot.csv
-std::vector<RobotQuantity> RobotStability(const RobotSection& robot);   // robot-stability.csv
-std::vector<RobotQuantity> RobotSoftQuantities(const RobotSection& robot);  // robot-soft-summary.csv
-// [identify]'s estimates (robot-identify.csv): in the model's units, and in SI where the estimate
-// has a unit (nu, the gains, h0); and the fit's residual RMS and whiteness (robot-identify-fit.csv).
-struct RobotEstimate {
-  std::string name;
-  double value = 0.0;
-  std::optional<double> std;
-  std::optional<double> in_si, in_si_std;  // (si_value is a macro of signal.h)
-  std::string si_unit;
-};
-std::vector<RobotEstimate> RobotEstimates(const RobotSection& robot);
-std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& robot);
-// The command line that computes a part of the robot's section: `wip SUB` with the robot's model
-// and gains (and its limits where `limits`), then `extra`.
-std::string RobotCommand(const RobotSection& robot, const std::string& sub, bool limits,
-                         const std::string& extra);
-// Those of its basin, its (k2, k3) map and its run on the soft floor.
-std::string RobotBasinCommand(const RobotSection& robot);
-std::string RobotMapCommand(const RobotSection& robot);
-std::string RobotSoftCommand(const RobotSection& robot, const Study& study);
-
 // The study file's name, as the report's files print it: one line (a control character, which a
 // file name may hold, is '?'), so no name can add a line to a CSV, a comment or the manifest.
 std::string StudyFileName(const Study& study);
-// "wip VERSION report: study FILE; zeta Z, rho R; WHAT": the first line of every file.
-std::string Provenance(const Study& study, const std::string& what);
-
-// The renderers: every CSV of the report in the order written, key-numbers.csv last, and
-// report.tex.
-std::vector<std::pair<std::string, CsvTable>> ReportTables(const StudyResults& results);
-std::string ReportLatex(const StudyResults& results);
-// A robot study's section (render_robot.cc): its CSVs, appended to `tables`, and its LaTeX.
-void RobotTables(const StudyResults& results,
-                 std::vector<std::pair<std::string, CsvTable>>* tables);
-std::string RobotLatex(const StudyResults& results);
-// The robot's key numbers, SI (their names carry the unit), first in key-numbers.csv.
-std::vector<std::pair<std::string, double>> RobotKeyNumbers(const RobotSection& robot);
 
 // The report's directory (files.cc): absolute, a symlink followed; refuses the current
 // directory, one holding it, and the root.

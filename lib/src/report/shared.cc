@@ -1,12 +1,12 @@
-// What the report's computation and its renderers share: the equilibrium searches and figure runs
-// of the computations, the labels and provenance of the CSVs, and the numbers of the LaTeX.
+// What the report's sections (sections/*.cc) share: the labels and provenance of their CSVs, the
+// numbers of their LaTeX, and the equilibrium searches and figure runs of their computations.
 #include <algorithm>
 #include <cmath>
 #include <complex>
 
 #include <fmt/format.h>
 
-#include "report_internal.h"
+#include "sections.h"
 #include "wip/text_template.h"
 
 namespace wip::report {
