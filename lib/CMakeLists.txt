@@ -17,6 +17,7 @@ add_library(wip
   src/cleanup.cc
   src/claims.cc
   src/equilibria.cc
+  src/folds.cc
   src/separatrix.cc
   src/parallel.cc
   src/basin.cc

@@ -12,6 +12,7 @@
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/folds.h"
 #include "wip/second_order.h"
 #include "wip/simulate.h"
 

@@ -4,6 +4,7 @@
 
 #include "wip/classify.h"
 #include "wip/dynamics.h"
+#include "wip/folds.h"
 #include "wip/soft.h"
 
 #include "test_utilities/golden.h"

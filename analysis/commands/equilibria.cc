@@ -12,6 +12,7 @@
 #include "to_json.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/folds.h"
 #include "wip/io.h"
 #include "wip/parse.h"
 #include "wip/soft.h"

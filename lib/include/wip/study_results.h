@@ -15,6 +15,7 @@
 #include "wip/claims.h"
 #include "wip/continuation.h"
 #include "wip/equilibria.h"
+#include "wip/folds.h"
 #include "wip/identify.h"
 #include "wip/linearize.h"
 #include "wip/model.h"

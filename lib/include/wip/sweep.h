@@ -9,6 +9,7 @@
 
 #include "wip/enum_names.h"
 #include "wip/equilibria.h"
+#include "wip/folds.h"
 #include "wip/parallel.h"
 #include "wip/parameter.h"
 #include "wip/separatrix.h"
