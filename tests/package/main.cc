@@ -1,4 +1,5 @@
-// Prints the paper preset's flat-ground threshold; the test compares it with the reference.
+// Prints the paper preset's flat-ground threshold; the test compares it with the reference. It
+// includes core headers only (equilibria.h), as it links wip::core alone.
 #include <cstdio>
 
 #include "wip/equilibria.h"
