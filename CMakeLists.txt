@@ -73,9 +73,13 @@ if(WIP_PYTHON AND WIP_SANITIZE)
   set(WIP_PYTHON OFF)
 endif()
 add_subdirectory(lib)
+if(WIP_BUILD_CLI OR WIP_PYTHON)
+  # front/: the JSON of every result, shared by the CLI and the Python module (nlohmann_json).
+  find_package(nlohmann_json REQUIRED)
+  add_subdirectory(front)
+endif()
 if(WIP_BUILD_CLI)
   find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json REQUIRED)
   # `mpirun -n N wip basin|map|sweep|cycle` over MPI ranks (analysis/mpi_session.h): on when MPI
   # (Open MPI, Debian libopenmpi-dev) is found. Only the CLI links MPI; the library has none.
   # FindMPI looks only for the enabled languages' bindings: the C API (which C++ calls) needs C.

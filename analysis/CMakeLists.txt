@@ -1,7 +1,6 @@
 add_executable(wip_cli
   main.cc
   common.cc
-  to_json.cc
   commands/simulate.cc
   commands/uneven.cc
   commands/equilibria.cc
@@ -23,8 +22,7 @@ if(WIP_SANITIZE)
   target_sources(wip_cli PRIVATE ${PROJECT_SOURCE_DIR}/cmake/lsan_suppressions.cc)
 endif()
 target_compile_definitions(wip_cli PRIVATE WIP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(wip_cli PRIVATE wip::wip fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json
-                      Threads::Threads)
+target_link_libraries(wip_cli PRIVATE wip::front wip::wip fmt::fmt CLI11::CLI11 Threads::Threads)
 install(TARGETS wip_cli RUNTIME DESTINATION bin)
 if(WIP_MPI)
   # mpirun -n N wip basin|map|sweep|cycle (mpi_session.h); MPI_Init only under a launcher.

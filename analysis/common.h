@@ -1,6 +1,6 @@
 // Wiring shared by every subcommand: the model options of CLI.md, their resolution into a
 // wip::Model and wip::Controller, CSV provenance, and the error channel (exit status 2); the JSON
-// is in to_json.h.
+// of the results is in front/ (wip/front/json.h).
 #pragma once
 
 #include <functional>

@@ -27,12 +27,10 @@ pybind11_add_module(_wip MODULE NO_EXTRAS
   src/pid.cc
   src/continuation.cc
   src/identify.cc
-  # The CLI's JSON documents (the si blocks), so that to_dict() equals `wip CMD --json` there too.
-  ${PROJECT_SOURCE_DIR}/analysis/to_json.cc
 )
-find_package(nlohmann_json REQUIRED)
-target_include_directories(_wip PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
-target_link_libraries(_wip PRIVATE wip::wip Python::NumPy nlohmann_json::nlohmann_json)
+# front/: the JSON documents the CLI prints (the si blocks), so that to_dict() equals
+# `wip CMD --json` there too; nlohmann_json with it.
+target_link_libraries(_wip PRIVATE wip::front wip::wip Python::NumPy)
 target_compile_definitions(_wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 # The build tree's package: build/python/wip/ holds the extension beside the Python files, so
 # PYTHONPATH=build/python imports it without an install.

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The architecture issue's size rule: no source file in lib/, analysis/ or python/src/ over 600 lines and no
-function over 120. Prints each violation and exits 1 if there is one.
+"""The architecture issue's size rule: no source file in lib/, front/, analysis/ or python/src/ over
+600 lines and no function over 120. Prints each violation and exits 1 if there is one.
 
 A function is a brace block opened at namespace or class level whose head (the text since the
 previous ';', '{' or '}' at that level) contains '(' and is not a namespace, class, struct, enum
@@ -56,8 +56,7 @@ def functions(text):
 
 def main():
     bad = 0
-    for path in sorted(list((ROOT / "lib").rglob("*.[ch]*")) + list((ROOT / "analysis").rglob("*.[ch]*")) +
-                       list((ROOT / "python" / "src").rglob("*.[ch]*"))):
+    for path in sorted(p for d in ("lib", "front", "analysis", "python/src") for p in (ROOT / d).rglob("*.[ch]*")):
         if path.suffix not in (".cc", ".h", ".in"):
             continue
         text = path.read_text()

@@ -7,14 +7,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/basin.h"
 #include "wip/ensemble.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct BasinArgs {

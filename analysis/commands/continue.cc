@@ -8,12 +8,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/continuation.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct ContinueArgs {

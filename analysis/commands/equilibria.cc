@@ -9,14 +9,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/parse.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct EquilibriaArgs {

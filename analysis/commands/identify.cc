@@ -13,12 +13,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/identify.h"
 #include "wip/io.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct IdentifyArgs {

@@ -7,13 +7,14 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct RhArgs {

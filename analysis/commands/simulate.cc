@@ -7,14 +7,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 // The trajectory spacing with --out when --dt-out is not given (CLI.md); without --out the

@@ -7,11 +7,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/sweep.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct SweepArgs {

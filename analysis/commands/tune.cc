@@ -7,12 +7,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/tuning.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct TuneArgs {

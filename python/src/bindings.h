@@ -36,7 +36,7 @@ void BindPid(py::module_& m);
 void BindContinuation(py::module_& m);
 void BindIdentify(py::module_& m);
 
-// A JSON document (the CLI's, to_json.h) as Python objects: dicts, lists, numbers, None for null.
+// A JSON document (wip/front/json.h) as Python objects: dicts, lists, numbers, None for null.
 py::object JsonObject(const nlohmann::json& j);
 
 // [{"re": .., "im": ..}, ...], as the CLI's JSON writes eigenvalues and roots.

@@ -3,8 +3,8 @@
 #include <string>
 
 #include "bindings.h"
-#include "to_json.h"
 #include "wip/continuation.h"
+#include "wip/front/json.h"
 #include "wip/parameter.h"
 
 namespace wip::python {
@@ -70,7 +70,7 @@ py::dict RunContinue(const Model& model, const Controller& controller,
   d["parameter_values"] = Array(parameter);
   if (b.parameter2) d["parameter2_values"] = Array(parameter2);
   d["alpha_values"] = Array(alpha);
-  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, b));
+  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, b));
   return d;
 }
 

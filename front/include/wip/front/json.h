@@ -1,6 +1,9 @@
-// The JSON of every result the CLI prints (CLI.md): one ToJson per library type, so that a type
-// reads the same wherever it appears. A command adds its context (the Envelope, the options it
-// echoes) next to ToJson(summary). nlohmann::json stays here, out of lib/.
+// The JSON of every result (CLI.md), written once for both faces: the CLI prints it (`--json`) and
+// the Python module returns it (to_dict(), the "si" blocks). One ToJson per library type, so that a
+// type reads the same wherever it appears; a command adds its context (the Envelope, the options it
+// echoes) next to ToJson(summary). nlohmann::json stays here, out of lib/. The definitions lie
+// in front/src/, one file per kind of result (model, simulate, phase, pid, continuation, identify,
+// report).
 #pragma once
 
 #include <complex>
@@ -28,7 +31,7 @@
 #include "wip/tuning.h"
 #include "wip/uneven.h"
 
-namespace wip::cli {
+namespace wip::front {
 
 using nlohmann::json;
 
@@ -69,7 +72,7 @@ json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torq
 json SiJson(const SiUnits& si, const MapSummary& s, const MapOptions& o);
 json SiJson(const SiUnits& si, const IdentifyResult& r);     // nu in N m, the estimates' SI values
 
-// The whole "si" block of a subcommand's document, shared by the CLI and the Python module: the
+// The whole "si" block of a subcommand's document, as the CLI and the Python module print it: the
 // units, gains and limits (SiJson of the model and controller), then the summary's own quantities.
 template <typename... Summary>
 json SiBlock(const SiUnits& si, const Model& m, const Controller& c, const Summary&... summary) {
@@ -138,4 +141,4 @@ json ToJson(const std::vector<T>& list) {
   return a;
 }
 
-}  // namespace wip::cli
+}  // namespace wip::front
