@@ -8,10 +8,15 @@
 
 namespace wip::cli {
 
-using Runner = std::function<int()>;
+// The chosen subcommand's work, and whether it shares its loops over the ranks of an MPI launcher
+// (mpi_session.h; wip::DistributedFor): where not, it runs on rank 0 alone and the others exit.
+struct Runner {
+  std::function<int()> run;
+  bool distributed = false;
+};
 
 // A subcommand's registration: adds it to `app` with its options; when it is the one chosen, its
-// work is left in `runner`.
+// work and its `distributed` flag are left in `runner`.
 using Registration = void(CLI::App& app, Runner* runner);
 
 // wip simulate, uneven, equilibria, separatrix, basin, sweep, rh, map, tune, cycle, continue,

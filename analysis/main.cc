@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -31,37 +32,12 @@ std::string GivenAs(int argc, char** argv, const std::string& option, const std:
   }
   return "";
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  using namespace wip::cli;
-  wip::InstallInterruptCleanup();  // SIGINT/SIGTERM/SIGHUP remove every temporary output
-#ifdef WIP_MPI
-  // Under an MPI launcher only (mpi_session.h); finalised when main returns, whatever its status.
-  // Every rank parses and validates alike, so bad input fails on all of them with the same status;
-  // the ranks other than 0 print nothing.
-  std::unique_ptr<MpiSession> mpi;
-  if (LaunchedByMpi()) {
-    mpi = std::make_unique<MpiSession>();
-    if (mpi->rank() != 0) {
-      SetOutputRank(false);
-      if (std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
-    } else {
-      SetLauncherTerminal(LauncherStderrIsTerminal());  // the progress bar, through the launcher
-    }
-  }
-#endif
-  CLI::App app{"wip: symbolic-numeric analysis of the wheeled inverted pendulum"};
-  app.set_version_flag("--version", Version());
-  app.require_subcommand(1);
-  Runner runner;
-  // The order of the help text and of "allowed ..." in the refusals below.
-  for (auto* add : {RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix,
-                    RegisterBasin, RegisterSweep, RegisterRh, RegisterMap, RegisterTune,
-                    RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
-    add(app, &runner);
-  }
-  // An unknown or missing subcommand is named, with the ones there are.
+// An unknown or missing subcommand is named, with the ones there are; an empty value is refused (it
+// would silently become the default), except where documented. The exit status 2 of a refusal, or
+// none.
+std::optional<int> RefusedArguments(CLI::App& app, int argc, char** argv) {
+  using wip::cli::PrintError;
   std::string names;
   bool known = argc < 2 || argv[1][0] == '-';
   for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
@@ -76,7 +52,6 @@ int main(int argc, char** argv) {
     PrintError("a subcommand is required: allowed " + names);
     return 2;
   }
-  // An empty value is refused (it would silently become the default), except where documented.
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
     std::string owner;  // the option an empty value belongs to (also the second of two values)
@@ -92,6 +67,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  return std::nullopt;
+}
+
+// Parses the command line into the chosen subcommand; CLI11's refusals reworded as every other
+// refusal is (the option first, then its value and what is allowed). The exit status of help,
+// version or a refusal, or none where the subcommand is to run.
+std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
+  using wip::cli::PrintError;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -140,23 +123,55 @@ int main(int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
+    PrintError(wip::cli::OptionName(e.field()) + ": " + e.what() +
+               GivenAs(argc, argv, wip::cli::OptionName(e.field()), e.what()));
     return 2;
   }
+  return std::nullopt;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace wip::cli;
+  wip::InstallInterruptCleanup();  // SIGINT/SIGTERM/SIGHUP remove every temporary output
 #ifdef WIP_MPI
-  if (mpi) {
-    // basin, map, sweep and cycle share their loops over the ranks; any other command runs on
-    // rank 0 alone.
-    const std::string command = argv[1];
-    if (command == "basin" || command == "map" || command == "sweep" || command == "cycle") {
-      wip::SetDistribution(mpi->distribution());
-    } else if (mpi->rank() != 0) {
-      return 0;
+  // Under an MPI launcher only (mpi_session.h); finalised when main returns, whatever its status.
+  // Every rank parses and validates alike, so bad input fails on all of them with the same status;
+  // the ranks other than 0 print nothing.
+  std::unique_ptr<MpiSession> mpi;
+  if (LaunchedByMpi()) {
+    mpi = std::make_unique<MpiSession>();
+    if (mpi->rank() != 0) {
+      SetOutputRank(false);
+      if (std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+    } else {
+      SetLauncherTerminal(LauncherStderrIsTerminal());  // the progress bar, through the launcher
     }
   }
 #endif
+  CLI::App app{"wip: symbolic-numeric analysis of the wheeled inverted pendulum"};
+  app.set_version_flag("--version", Version());
+  app.require_subcommand(1);
+  Runner runner;
+  // The order of the help text and of "allowed ..." in the refusals.
+  for (auto* add : {RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix,
+                    RegisterBasin, RegisterSweep, RegisterRh, RegisterMap, RegisterTune,
+                    RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
+    add(app, &runner);
+  }
+  if (const std::optional<int> refused = RefusedArguments(app, argc, argv)) return *refused;
+  if (const std::optional<int> status = Parse(app, argc, argv)) return *status;
+#ifdef WIP_MPI
+  // A distributed subcommand (its registration's flag) shares its loops over the ranks; any other
+  // runs on rank 0 alone.
+  if (mpi && runner.distributed) {
+    wip::SetDistribution(mpi->distribution());
+  } else if (mpi && mpi->rank() != 0) {
+    return 0;
+  }
+#endif
   try {
-    return FlushedStatus(runner ? runner() : 2);
+    return FlushedStatus(runner.run ? runner.run() : 2);
   } catch (const wip::invalid_argument& e) {
     PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
     return 2;

@@ -99,7 +99,9 @@ void RegisterBasin(CLI::App& app, Runner* runner) {
   sub->add_option("--engine", args->engine,
                   "ensemble or simd (one trajectory per SIMD lane) | scalar (the reference, on libm)")
       ->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunBasin(*args); }, /*distributed=*/true};
+  });
 }
 
 }  // namespace wip::cli

@@ -112,7 +112,9 @@ void RegisterContinue(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--rtol", args->options.rtol, "cycles: integration tolerance, [1e-13, 1e-6]")
       ->capture_default_str();
-  sub->callback([runner, args, sub] { *runner = [args, sub] { return Run(*args, sub); }; });
+  sub->callback([runner, args, sub] {
+    *runner = {[args, sub] { return Run(*args, sub); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -104,7 +104,7 @@ void RegisterCycle(CLI::App& app, Runner* runner) {
   sub->callback([runner, args, sub] {
     RequireUsed(sub, {"--seed", "--runs", "--noise-start", "--noise-horizon"}, args->options.noise != 0.0,
                 "with --noise > 0 (the noisy runs)");
-    *runner = [args] { return RunCycle(*args); };
+    *runner = {[args] { return RunCycle(*args); }, /*distributed=*/true};
   });
 }
 

@@ -99,7 +99,9 @@ void RegisterDerive(CLI::App& app, Runner* runner) {
       ->check(SeedRange(18446744073709551615ull))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON");
-  sub->callback([runner, args] { *runner = [args] { return RunDerive(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunDerive(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

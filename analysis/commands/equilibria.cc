@@ -167,7 +167,9 @@ void RegisterEquilibria(CLI::App& app, Runner* runner) {
   sub->add_option("--range", args->range, "search interval LO HI for alpha (default -pi pi)")
       ->expected(2);
   sub->add_option("--branch", args->branch, "soft ground: slip branch +1 or -1 (default both)");
-  sub->callback([runner, args] { *runner = [args] { return RunEquilibria(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunEquilibria(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -183,7 +183,9 @@ void RegisterIdentify(CLI::App& app, Runner* runner) {
   sub->add_option("--max-iterations", args->max_iterations, "per Ceres solve, [1, 10000]");
   sub->add_option("--significance", args->options.significance, "of the whiteness test, (0, 0.5)");
   sub->add_option("--lags", args->lags, "autocorrelation lags of the whiteness test, [1, 200]");
-  sub->callback([runner, args] { *runner = [args] { return RunIdentify(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunIdentify(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

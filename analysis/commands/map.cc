@@ -101,7 +101,9 @@ void RegisterMap(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
   sub->add_option("--boundary-out", args->boundary_out, "CSV of the traced stability boundary");
-  sub->callback([runner, args] { *runner = [args] { return RunMap(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunMap(*args); }, /*distributed=*/true};
+  });
 }
 
 }  // namespace wip::cli

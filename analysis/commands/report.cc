@@ -69,7 +69,9 @@ void RegisterReport(CLI::App& app, Runner* runner) {
   sub->add_flag("--pdf", args->pdf, "build report.pdf with pdflatex where TeX Live is installed");
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunReport(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunReport(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -76,7 +76,9 @@ void RegisterRh(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<RhArgs>();
   CLI::App* sub = AddModelCommand(app, "rh",
                                  "linearisation and the Routh-Hurwitz test", &args->model);
-  sub->callback([runner, args] { *runner = [args] { return RunRh(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunRh(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -68,7 +68,9 @@ void RegisterSeparatrix(CLI::App& app, Runner* runner) {
                                  "the curves that bound the caught region", &args->model);
   sub->add_option("--rtol", args->options.rtol, "tolerance of the manifold tracing")->capture_default_str();
   sub->add_option("--atol", args->options.atol)->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunSeparatrix(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunSeparatrix(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

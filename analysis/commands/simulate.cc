@@ -212,7 +212,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
     RequireUsed(sub, {"--delta"}, soft && args->method == "tanh", "with --surface soft --method tanh");
     RequireUsed(sub, {"--seed"}, soft && args->noise.value_or(0.0) != 0.0,
                 "with --surface soft and --noise > 0");
-    *runner = [args] { return Run(*args); };
+    *runner = {[args] { return Run(*args); }, /*distributed=*/false};
   });
 }
 

@@ -98,7 +98,9 @@ void RegisterSweep(CLI::App& app, Runner* runner) {
   sub->add_option("--quantity", args->quantity, AllowedNames(kSweepQuantityNames, " | "))
       ->capture_default_str();
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunSweep(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunSweep(*args); }, /*distributed=*/true};
+  });
 }
 
 }  // namespace wip::cli

@@ -97,7 +97,9 @@ void RegisterTune(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--history", args->history, "CSV of every evaluation ('' for none)")
       ->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunTune(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunTune(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -67,7 +67,9 @@ void RegisterUneven(CLI::App& app, Runner* runner) {
                                  "(--curve bumps:AMP,WAVENUMBER)", &args->model);
   sub->add_option("--beta", args->beta, "wheel positions LO:HI")->capture_default_str();
   sub->add_option("--tau", args->options.tau, "shortest confirming simulation")->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunUneven(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunUneven(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli
