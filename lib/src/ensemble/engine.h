@@ -51,27 +51,29 @@ struct EnsembleSystem {
   }
 };
 
-// The fates of cells[i], i < n, into out[i]; the attempted steps of cells[0] into *trace if given.
-// The lanes stay in registers from step to step; they are stored to doubles only when a lane is
-// decided (about once a trajectory), to write its result and refill it.
+// The lanes as doubles, between the decisions: state, derivative (first-same-as-last), t, the
+// step to try next, the counters; each lane's cell (< 0: idle, no work is left) and whether it
+// has just taken up a cell (its derivative is due); the work list cells[i], i < n, taken in order,
+// and its results out[i]. The attempt's outcome per lane, stored when a lane is decided (or a
+// trace is kept): fell, caught, ended, underflow, and t, h and rejected for the trace. (On L, not
+// only its width: each instruction set's engine has its own, as it has its own ClassifyCells.)
 template <typename L, int N>
-void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<double, 2>* cells,
-                   size_t n, FateResult* out, std::vector<StepRecord>* trace) {
-  if (n == 0) return;  // every lane would idle, and no lane would ever be decided
-  constexpr int W = LaneTraits<L>::kWidth;
-  using T = LaneTraits<L>;
-  using V = std::array<L, N>;
-  using Stepper = odeint::runge_kutta_dopri5<V, double, V, L, odeint::array_algebra>;
-  const EnsembleSystem<L, N> sys{flow};
-  Stepper stepper;
-  // The lanes as doubles, between the decisions: state, derivative (first-same-as-last), t, the
-  // step to try next, the counters; each lane's cell (< 0: idle, no work is left) and whether it
-  // has just taken up a cell (its derivative is due).
-  alignas(64) double xs[N][W], ds[N][W], ts[W], dts[W], steps[W], evaluations[W], fresh[W];
-  alignas(64) double active[W], t_old[W], h_[W], rejected_[W];
-  long cell[W];
+struct LaneCells {
+  static constexpr int W = LaneTraits<L>::kWidth;
+  const std::array<double, 2>* cells;
+  size_t n;
+  FateResult* out;
   size_t next = 0;
-  auto start = [&](int lane) {
+  alignas(64) double xs[N][W], ds[N][W], ts[W], dts[W], steps[W], evaluations[W], fresh[W];
+  alignas(64) double active[W], t_old[W], h[W], rejected[W];
+  alignas(64) double fell[W], caught[W], ended[W], underflow[W];
+  long cell[W];
+
+  LaneCells(const std::array<double, 2>* work, size_t count, FateResult* results)
+      : cells(work), n(count), out(results) {}
+
+  // Lane `lane` takes up the next cell at ClassifyInitialState's start, or idles if none is left.
+  void Start(int lane) {
     fresh[lane] = 0.0;
     for (int k = 0; k < N; ++k) xs[k][lane] = ds[k][lane] = 0.0;
     ts[lane] = steps[lane] = evaluations[lane] = 0.0;
@@ -87,52 +89,92 @@ void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<doub
     xs[1][lane] = cells[next][1];
     fresh[lane] = 1.0;
     ++next;
-  };
-  auto finish = [&](int lane, Fate fate, double tau) {
+  }
+
+  // Lane `lane`'s fate into out, and a new cell.
+  void Finish(int lane, Fate fate, double tau) {
     out[cell[lane]] = FateResult{fate, tau, static_cast<long>(steps[lane]),
                                  static_cast<long>(evaluations[lane])};
-    start(lane);
-  };
+    Start(lane);
+  }
+
+  // After the stored attempt: each lane's fate where it is decided (fell, caught, at the end, the
+  // step underflowed) and a new cell; the attempt of cells[0] into *trace if given. Whether a lane
+  // is still active.
+  bool Decide(double tau_end, std::vector<StepRecord>* trace) {
+    bool any_active = false;
+    for (int lane = 0; lane < W; ++lane) {
+      if (cell[lane] < 0) continue;
+      if (trace != nullptr && cell[lane] == 0) trace->push_back({t_old[lane], h[lane], rejected[lane] == 0.0});
+      if (fell[lane] != 0.0) {
+        Finish(lane, Fate::kFell, ts[lane]);  // t of the fall, or of the step before a non-finite one
+      } else if (caught[lane] != 0.0) {
+        Finish(lane, Fate::kCaught, ts[lane]);
+      } else if (ended[lane] != 0.0) {
+        Finish(lane, Fate::kUndecided, std::max(ts[lane], tau_end));
+      } else if (underflow[lane] != 0.0) {
+        Finish(lane, Fate::kUndecided, ts[lane]);
+      }
+      any_active |= cell[lane] >= 0;
+    }
+    return any_active;
+  }
+};
+
+// The fates of cells[i], i < n, into out[i]; the attempted steps of cells[0] into *trace if given.
+// The lanes stay in registers from step to step; they are stored to doubles only when a lane is
+// decided (about once a trajectory), to write its result and refill it.
+template <typename L, int N>
+void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<double, 2>* cells,
+                   size_t n, FateResult* out, std::vector<StepRecord>* trace) {
+  if (n == 0) return;  // every lane would idle, and no lane would ever be decided
+  constexpr int W = LaneTraits<L>::kWidth;
+  using T = LaneTraits<L>;
+  using V = std::array<L, N>;
+  using Stepper = odeint::runge_kutta_dopri5<V, double, V, L, odeint::array_algebra>;
+  const EnsembleSystem<L, N> sys{flow};
+  Stepper stepper;
+  LaneCells<L, N> lanes(cells, n, out);
   using M = decltype(std::declval<L>() > 0.5);  // a mask of lanes (bool for double)
   V x, dxdt;
   L t, dt, step_count, evaluation_count;
   M is_active;
   auto load = [&] {
-    is_active = T::Load(active) > 0.5;
+    is_active = T::Load(lanes.active) > 0.5;
     for (int k = 0; k < N; ++k) {
-      x[k] = T::Load(xs[k]);
-      dxdt[k] = T::Load(ds[k]);
+      x[k] = T::Load(lanes.xs[k]);
+      dxdt[k] = T::Load(lanes.ds[k]);
     }
-    t = T::Load(ts);
-    dt = T::Load(dts);
-    step_count = T::Load(steps);
-    evaluation_count = T::Load(evaluations);
+    t = T::Load(lanes.ts);
+    dt = T::Load(lanes.dts);
+    step_count = T::Load(lanes.steps);
+    evaluation_count = T::Load(lanes.evaluations);
   };
   auto store = [&] {
     for (int k = 0; k < N; ++k) {
-      T::Store(x[k], xs[k]);
-      T::Store(dxdt[k], ds[k]);
+      T::Store(x[k], lanes.xs[k]);
+      T::Store(dxdt[k], lanes.ds[k]);
     }
-    T::Store(t, ts);
-    T::Store(dt, dts);
-    T::Store(step_count, steps);
-    T::Store(evaluation_count, evaluations);
+    T::Store(t, lanes.ts);
+    T::Store(dt, lanes.dts);
+    T::Store(step_count, lanes.steps);
+    T::Store(evaluation_count, lanes.evaluations);
   };
   // The start derivative of the lanes that took up a cell, from one evaluation of the batch.
   auto derive_fresh = [&] {
     bool any = false;
-    for (int lane = 0; lane < W; ++lane) any |= fresh[lane] != 0.0;
+    for (int lane = 0; lane < W; ++lane) any |= lanes.fresh[lane] != 0.0;
     if (!any) return;
     load();
     V f;
     sys(x, f, L(0.0));
-    const auto is_fresh = T::Load(fresh) > 0.5;
+    const auto is_fresh = T::Load(lanes.fresh) > 0.5;
     for (int k = 0; k < N; ++k) dxdt[k] = IfThenElse(is_fresh, f[k], dxdt[k]);
     evaluation_count = evaluation_count + IfThenElse(is_fresh, L(1.0), L(0.0));
-    for (int lane = 0; lane < W; ++lane) fresh[lane] = 0.0;
+    for (int lane = 0; lane < W; ++lane) lanes.fresh[lane] = 0.0;
     store();
   };
-  for (int lane = 0; lane < W; ++lane) start(lane);
+  for (int lane = 0; lane < W; ++lane) lanes.Start(lane);
   derive_fresh();
   load();
   const double r2 = o.caught_radius * o.caught_radius;
@@ -152,9 +194,9 @@ void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<doub
     const auto advanced = And(accepted, finite);  // a non-finite step ends the lane (fell)
     const L t_prev = t;
     if (trace != nullptr) {  // the attempt, before the lanes move
-      T::Store(t, t_old);
-      T::Store(h, h_);
-      T::Store(IfThenElse(rejected, L(1.0), L(0.0)), rejected_);
+      T::Store(t, lanes.t_old);
+      T::Store(h, lanes.h);
+      T::Store(IfThenElse(rejected, L(1.0), L(0.0)), lanes.rejected);
     }
     evaluation_count = evaluation_count + 6.0;  // the five stages and the end derivative
     // rejected: the decreased step; accepted: the proposal unless the end shortened the step
@@ -174,28 +216,12 @@ void ClassifyCells(const Flow& flow, const FateOptions& o, const std::array<doub
     const auto decided = And(is_active, Or(Or(fell, caught), Or(ended, underflow)));
     if (trace == nullptr && !AnyTrue(decided)) continue;
     // A lane decided (or a trace is kept): per lane, its result and a new cell.
-    alignas(64) double fell_[W], caught_[W], ended_[W], underflow_[W];
-    T::Store(IfThenElse(fell, L(1.0), L(0.0)), fell_);
-    T::Store(IfThenElse(caught, L(1.0), L(0.0)), caught_);
-    T::Store(IfThenElse(ended, L(1.0), L(0.0)), ended_);
-    T::Store(IfThenElse(underflow, L(1.0), L(0.0)), underflow_);
+    T::Store(IfThenElse(fell, L(1.0), L(0.0)), lanes.fell);
+    T::Store(IfThenElse(caught, L(1.0), L(0.0)), lanes.caught);
+    T::Store(IfThenElse(ended, L(1.0), L(0.0)), lanes.ended);
+    T::Store(IfThenElse(underflow, L(1.0), L(0.0)), lanes.underflow);
     store();
-    bool any_active = false;
-    for (int lane = 0; lane < W; ++lane) {
-      if (cell[lane] < 0) continue;
-      if (trace != nullptr && cell[lane] == 0) trace->push_back({t_old[lane], h_[lane], rejected_[lane] == 0.0});
-      if (fell_[lane] != 0.0) {
-        finish(lane, Fate::kFell, ts[lane]);  // t of the fall, or of the step before a non-finite one
-      } else if (caught_[lane] != 0.0) {
-        finish(lane, Fate::kCaught, ts[lane]);
-      } else if (ended_[lane] != 0.0) {
-        finish(lane, Fate::kUndecided, std::max(ts[lane], o.tau_end));
-      } else if (underflow_[lane] != 0.0) {
-        finish(lane, Fate::kUndecided, ts[lane]);
-      }
-      any_active |= cell[lane] >= 0;
-    }
-    if (!any_active) return;
+    if (!lanes.Decide(o.tau_end, trace)) return;
     derive_fresh();
     load();
   }
