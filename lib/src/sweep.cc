@@ -34,6 +34,61 @@ bool IsPitchfork(const Model& m, const Controller& c) {
   return m.eps() == 0.0 && c.gains.h0 == 0.0;
 }
 
+// The folds along a sweep in a parameter of G: between two consecutive values whose numbers of
+// equilibria differ, on symmetric flat ground the pitchfork at alpha = 0 (G'(0; value) = 0,
+// bracketed), else the fold solved from the middle value and the closest pair of equilibria, kept
+// where it lies within a step of the two values.
+std::vector<Fold> FoldsBetweenRows(const Model& model, const Controller& controller,
+                                   const SweepOptions& o, const std::vector<Model>& models,
+                                   const std::vector<Controller>& controllers,
+                                   const std::vector<SweepRow>& rows) {
+  std::vector<Fold> folds;
+  for (int i = 1; i < o.steps; ++i) {
+    const auto& a = rows[i - 1].equilibria;
+    const auto& b = rows[i].equilibria;
+    if (a.size() == b.size()) continue;
+    const auto& more = a.size() > b.size() ? a : b;
+    double guess = more.empty() ? 0.0 : more.front().alpha, best = 1e300;
+    for (size_t j = 1; j < more.size(); ++j) {
+      if (more[j].alpha - more[j - 1].alpha < best) {
+        best = more[j].alpha - more[j - 1].alpha;
+        guess = 0.5 * (more[j].alpha + more[j - 1].alpha);
+      }
+    }
+    const double v0 = rows[i - 1].value, v1 = rows[i].value;
+    if (IsPitchfork(models[i - 1], controllers[i - 1]) && IsPitchfork(models[i], controllers[i])) {
+      // Symmetric flat ground: the pair is born at alpha = 0 where G'(0) = 0. The fold system
+      // is singular there (G'' = 0 too), so solve G'(0; value) = 0 in the parameter alone.
+      auto slope = [&](double v) {
+        Model m = model;
+        Controller c = controller;
+        Apply(o.parameter, v, &m, &c);
+        return StationaryTaylor(Flow::Of(m, c), 0.0).first;  // dynamics.h, ERRATA.md 2.4
+      };
+      const double s0 = slope(v0), s1 = slope(v1);
+      if ((s0 < 0) != (s1 < 0)) {
+        const detail::Bracket br = detail::BracketRoot(slope, v0, v1, s0, s1);
+        Fold f;
+        f.parameter = br.mid();
+        f.alpha = 0.0;
+        f.converged = true;
+        f.message = "pitchfork of the symmetric flat-ground flow";
+        folds.push_back(f);
+        continue;
+      }
+    }
+    Model m = models[i - 1];
+    Controller c = controllers[i - 1];
+    const Fold f = SolveFold(m, c.gains, o.parameter, 0.5 * (v0 + v1), guess);
+    const double span = std::fabs(v1 - v0);
+    if (f.converged && f.parameter >= std::min(v0, v1) - span &&
+        f.parameter <= std::max(v0, v1) + span && std::fabs(f.alpha) < M_PI) {
+      folds.push_back(f);
+    }
+  }
+  return folds;
+}
+
 }  // namespace
 
 SweepSummary Sweep(const Model& model, const Controller& controller, const SweepOptions& o,
@@ -109,49 +164,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
       },
       progress);
   if (EntersStationaryFunction(o.parameter)) {
-    for (int i = 1; i < o.steps; ++i) {
-      const auto& a = s.rows[i - 1].equilibria;
-      const auto& b = s.rows[i].equilibria;
-      if (a.size() == b.size()) continue;
-      const auto& more = a.size() > b.size() ? a : b;
-      double guess = more.empty() ? 0.0 : more.front().alpha, best = 1e300;
-      for (size_t j = 1; j < more.size(); ++j) {
-        if (more[j].alpha - more[j - 1].alpha < best) {
-          best = more[j].alpha - more[j - 1].alpha;
-          guess = 0.5 * (more[j].alpha + more[j - 1].alpha);
-        }
-      }
-      const double v0 = s.rows[i - 1].value, v1 = s.rows[i].value;
-      if (IsPitchfork(models[i - 1], controllers[i - 1]) && IsPitchfork(models[i], controllers[i])) {
-        // Symmetric flat ground: the pair is born at alpha = 0 where G'(0) = 0. The fold system
-        // is singular there (G'' = 0 too), so solve G'(0; value) = 0 in the parameter alone.
-        auto slope = [&](double v) {
-          Model m = model;
-          Controller c = controller;
-          Apply(o.parameter, v, &m, &c);
-          return StationaryTaylor(Flow::Of(m, c), 0.0).first;  // dynamics.h, ERRATA.md 2.4
-        };
-        const double s0 = slope(v0), s1 = slope(v1);
-        if ((s0 < 0) != (s1 < 0)) {
-          const detail::Bracket br = detail::BracketRoot(slope, v0, v1, s0, s1);
-          Fold f;
-          f.parameter = br.mid();
-          f.alpha = 0.0;
-          f.converged = true;
-          f.message = "pitchfork of the symmetric flat-ground flow";
-          s.folds.push_back(f);
-          continue;
-        }
-      }
-      Model m = models[i - 1];
-      Controller c = controllers[i - 1];
-      const Fold f = SolveFold(m, c.gains, o.parameter, 0.5 * (v0 + v1), guess);
-      const double span = std::fabs(v1 - v0);
-      if (f.converged && f.parameter >= std::min(v0, v1) - span &&
-          f.parameter <= std::max(v0, v1) + span && std::fabs(f.alpha) < M_PI) {
-        s.folds.push_back(f);
-      }
-    }
+    s.folds = FoldsBetweenRows(model, controller, o, models, controllers, s.rows);
   }
   s.message = fmt::format("{} values of {} from {:g} to {:g}, {} folds", o.steps,
                           ToString(o.parameter), o.from, o.to, s.folds.size());
