@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# Quick start, command 2: install what is missing, build with -Werror, run the whole test suite;
-# then build and run it once more under AddressSanitizer and UBSan.
+# Quick start, command 2: check the size rule, install what is missing, build with -Werror, run the
+# whole test suite; then build and run it once more under AddressSanitizer and UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The time of each phase, printed at the end (and on failure, up to the phase that failed).
 phases=()
 phase_start=$SECONDS
 phase() { phases+=("$(printf '%-22s %5d s' "$1" $((SECONDS - phase_start)))"); phase_start=$SECONDS; }
-report() { printf 'test.sh phases:\n'; printf '  %s\n' "${phases[@]}"; printf '  %-22s %5d s\n' total "$SECONDS"; }
+report() {
+  printf 'test.sh phases:\n'
+  if ((${#phases[@]})); then printf '  %s\n' "${phases[@]}"; fi
+  printf '  %-22s %5d s\n' total "$SECONDS"
+}
 trap report EXIT
+# The size rule first (scripts/check_sizes.py: 600 lines a file, 120 a function): it needs nothing
+# built and fails in a second, before the set-up and the build.
+python3 scripts/check_sizes.py
+phase "size check"
 bash scripts/setup.sh
 phase set-up
 bash scripts/build.sh -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=ON
