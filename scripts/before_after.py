@@ -183,6 +183,7 @@ def run_cli(binary, d, argv):
 def run_python(module_dir, d, cases):
     """The Python cases with the module at module_dir: d/CASE/_stdout holds a case's to_dict()
     (or the exception it raised, and _exit "raised")."""
+    os.makedirs(d, exist_ok=True)  # no CLI case may have made it (--only)
     if os.path.exists(os.path.join(module_dir, "__init__.py")):  # the package itself
         os.makedirs(os.path.join(d, "_path"), exist_ok=True)
         link = os.path.join(d, "_path", "wip")
