@@ -7,14 +7,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/basin.h"
 #include "wip/ensemble.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct BasinArgs {
@@ -98,7 +99,9 @@ void RegisterBasin(CLI::App& app, Runner* runner) {
   sub->add_option("--engine", args->engine,
                   "ensemble or simd (one trajectory per SIMD lane) | scalar (the reference, on libm)")
       ->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunBasin(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunBasin(*args); }, /*distributed=*/true};
+  });
 }
 
 }  // namespace wip::cli

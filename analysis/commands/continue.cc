@@ -8,12 +8,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/continuation.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct ContinueArgs {
@@ -111,7 +112,9 @@ void RegisterContinue(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--rtol", args->options.rtol, "cycles: integration tolerance, [1e-13, 1e-6]")
       ->capture_default_str();
-  sub->callback([runner, args, sub] { *runner = [args, sub] { return Run(*args, sub); }; });
+  sub->callback([runner, args, sub] {
+    *runner = {[args, sub] { return Run(*args, sub); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -9,14 +9,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/parse.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct EquilibriaArgs {
@@ -166,7 +167,9 @@ void RegisterEquilibria(CLI::App& app, Runner* runner) {
   sub->add_option("--range", args->range, "search interval LO HI for alpha (default -pi pi)")
       ->expected(2);
   sub->add_option("--branch", args->branch, "soft ground: slip branch +1 or -1 (default both)");
-  sub->callback([runner, args] { *runner = [args] { return RunEquilibria(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunEquilibria(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -7,11 +7,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/stability_map.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 // An axis as --x and --y spell it: NAME:LO:HI:N.
@@ -100,7 +101,9 @@ void RegisterMap(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
   sub->add_option("--boundary-out", args->boundary_out, "CSV of the traced stability boundary");
-  sub->callback([runner, args] { *runner = [args] { return RunMap(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunMap(*args); }, /*distributed=*/true};
+  });
 }
 
 }  // namespace wip::cli

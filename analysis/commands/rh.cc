@@ -7,13 +7,14 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct RhArgs {
@@ -75,7 +76,9 @@ void RegisterRh(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<RhArgs>();
   CLI::App* sub = AddModelCommand(app, "rh",
                                  "linearisation and the Routh-Hurwitz test", &args->model);
-  sub->callback([runner, args] { *runner = [args] { return RunRh(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunRh(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -7,11 +7,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/separatrix.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct SeparatrixArgs {
@@ -67,7 +68,9 @@ void RegisterSeparatrix(CLI::App& app, Runner* runner) {
                                  "the curves that bound the caught region", &args->model);
   sub->add_option("--rtol", args->options.rtol, "tolerance of the manifold tracing")->capture_default_str();
   sub->add_option("--atol", args->options.atol)->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunSeparatrix(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunSeparatrix(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

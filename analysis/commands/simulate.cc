@@ -7,14 +7,15 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 // The trajectory spacing with --out when --dt-out is not given (CLI.md); without --out the
@@ -211,7 +212,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
     RequireUsed(sub, {"--delta"}, soft && args->method == "tanh", "with --surface soft --method tanh");
     RequireUsed(sub, {"--seed"}, soft && args->noise.value_or(0.0) != 0.0,
                 "with --surface soft and --noise > 0");
-    *runner = [args] { return Run(*args); };
+    *runner = {[args] { return Run(*args); }, /*distributed=*/false};
   });
 }
 

@@ -7,12 +7,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/tuning.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct TuneArgs {
@@ -96,7 +97,9 @@ void RegisterTune(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--history", args->history, "CSV of every evaluation ('' for none)")
       ->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunTune(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunTune(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli
