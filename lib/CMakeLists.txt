@@ -28,6 +28,8 @@ add_library(wip
   src/tuning.cc
   src/identify/log.cc
   src/identify/fit.cc
+  src/identify/shooting.cc
+  src/identify/constrained.cc
   src/identify/statistics.cc
   src/identify/work.cc
   src/ensemble/simd.cc

@@ -1,6 +1,6 @@
 // The private parts of identification shared by its files (identify.h): the cancellation of a fit
-// (fit.cc), the work bound checked before it (work.cc) and the statistics of its residuals and its
-// termination (statistics.cc).
+// (fit.cc, shooting.cc), the work bound checked before it (work.cc) and the statistics of its
+// residuals and its termination (statistics.cc). The flow is flow.h, the shooting problem shooting.h.
 #pragma once
 
 #include <array>
@@ -10,9 +10,6 @@
 #include <thread>
 #include <vector>
 
-#include <ceres/iteration_callback.h>
-#include <ceres/types.h>
-
 #include "wip/identify.h"
 #include "wip/parallel.h"
 
@@ -21,7 +18,7 @@ namespace wip::identify_detail {
 // A cancellation of the fit (parallel.h): `progress` runs on the calling thread at each Ceres
 // iteration and, from the segments' integration there, about ten times a second; a cancellation it
 // requests sets `stop`, which every thread's integration reads at each sample (its residuals then
-// fail to evaluate) and the iteration callback turns into SOLVER_ABORT.
+// fail to evaluate) and the iteration callback (shooting.cc) turns into SOLVER_ABORT.
 struct Cancel {
   const ProgressCallback* progress = nullptr;
   std::thread::id caller = std::this_thread::get_id();
@@ -51,21 +48,6 @@ struct Cancel {
   }
 };
 
-// Reports each Ceres iteration to the progress callback and aborts the solve once cancelled.
-class CancelCallback : public ceres::IterationCallback {
- public:
-  explicit CancelCallback(const Cancel* cancel) : cancel_(cancel) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    if (cancel_ == nullptr) return ceres::SOLVER_CONTINUE;
-    ++cancel_->done;
-    cancel_->Report();
-    return cancel_->stop.load() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const Cancel* cancel_;
-};
-
 // The Runge-Kutta 4 steps between two samples dt apart with steps of at most `step`: ceil(dt /
 // step), at least 1, as a double (never cast before it is bounded: --step 1e-300 gives 1e298).
 double StepsBetween(double dt, double step);
@@ -82,7 +64,7 @@ struct Work {
 };
 // segments: per log; theta: the columns of the physical estimates (0 when none); node: the
 // columns of a node (4, or 5 where A is an unknown). Solves above kDenseUnknowns unknowns are
-// sparse (fit.cc's Solve).
+// sparse (shooting.cc's Solve).
 inline constexpr double kDenseUnknowns = 300;
 Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& options,
                   const std::vector<size_t>& segments, int theta, int node);
@@ -98,8 +80,19 @@ inline constexpr double kMaxIdentifyBytes = 2e9;
 void ResidualStatistics(const std::vector<RunLog>& logs, const std::vector<std::array<double, 4>>& all,
                         const IdentifyOptions& options, IdentifyResult* result);
 
-// A solve that ended in CONVERGENCE, NO_CONVERGENCE (its iteration budget) or failed; a fit whose
-// residuals (`all`, as ResidualStatistics) are not finite failed whatever Ceres said.
-FitTermination TerminationOf(ceres::TerminationType type, const std::vector<std::array<double, 4>>& all);
+// A solve that ended in CONVERGENCE, NO_CONVERGENCE (its iteration budget) or failed (`solver`,
+// as shooting.cc's Solve reads Ceres's); a fit whose residuals (`all`, as ResidualStatistics) are
+// not finite failed whatever Ceres said.
+FitTermination TerminationOf(FitTermination solver, const std::vector<std::array<double, 4>>& all);
+
+// The noise of a signal seen in its second differences (white noise of sigma gives 6 sigma^2):
+// the first sigma of a fit, before any residual.
+double RoughSigma(const std::vector<const std::vector<double>*>& signals);
+
+// sigma of each signal from the residuals (`all`, as ResidualStatistics): their rms, or under a
+// robust loss 1.4826 times their median absolute value (the Gaussian sigma that outliers do not
+// inflate); `previous` where a signal has fewer than two residuals.
+std::array<double, 4> SigmaOf(const std::vector<std::array<double, 4>>& all,
+                              const std::array<double, 4>& previous, bool robust);
 
 }  // namespace wip::identify_detail

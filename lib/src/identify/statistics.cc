@@ -1,5 +1,6 @@
 // The statistics of a fit's residuals (identify_internal.h): the RMS of each signal and the
-// Ljung-Box whiteness test, none of them where the residuals are not finite.
+// Ljung-Box whiteness test, none of them where the residuals are not finite; the termination they
+// allow; and the sigma of each signal the residuals are divided by.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -92,7 +93,7 @@ void ResidualStatistics(const std::vector<RunLog>& logs, const std::vector<std::
   Whiten(logs, all, options, result);
 }
 
-FitTermination TerminationOf(ceres::TerminationType type, const std::vector<std::array<double, 4>>& all) {
+FitTermination TerminationOf(FitTermination solver, const std::vector<std::array<double, 4>>& all) {
   std::array<double, 4> squares{};  // a signal's sum of squares overflows: its rms is no number
   for (const auto& row : all) {
     if (!std::isfinite(row[0]) || !std::isfinite(row[1])) return FitTermination::kFailure;
@@ -101,11 +102,44 @@ FitTermination TerminationOf(ceres::TerminationType type, const std::vector<std:
   for (double q : squares) {
     if (!std::isfinite(q)) return FitTermination::kFailure;
   }
-  switch (type) {
-    case ceres::CONVERGENCE: return FitTermination::kConvergence;
-    case ceres::NO_CONVERGENCE: return FitTermination::kNoConvergence;
-    default: return FitTermination::kFailure;
+  return solver;
+}
+
+double RoughSigma(const std::vector<const std::vector<double>*>& signals) {
+  double sum = 0.0;
+  size_t count = 0;
+  for (const std::vector<double>* x : signals) {
+    for (size_t i = 1; i + 1 < x->size(); ++i) {
+      const double d2 = (*x)[i + 1] - 2.0 * (*x)[i] + (*x)[i - 1];
+      sum += d2 * d2;
+      ++count;
+    }
   }
+  if (count == 0) return 1.0;  // no such signal: its sigma is never used
+  return std::max(std::sqrt(sum / (6.0 * static_cast<double>(count))), 1e-9);
+}
+
+std::array<double, 4> SigmaOf(const std::vector<std::array<double, 4>>& all,
+                              const std::array<double, 4>& previous, bool robust) {
+  std::array<double, 4> sigma = previous;
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> x;
+    for (const auto& row : all) {
+      if (!std::isnan(row[k])) x.push_back(row[k]);
+    }
+    if (x.size() < 2) continue;
+    double s = 0.0;
+    if (robust) {
+      for (double& v : x) v = std::fabs(v);
+      std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+      s = 1.4826 * x[x.size() / 2];
+    } else {
+      for (double v : x) s += v * v;
+      s = std::sqrt(s / static_cast<double>(x.size()));
+    }
+    sigma[k] = std::max(s, 1e-12);
+  }
+  return sigma;
 }
 
 }  // namespace wip::identify_detail
