@@ -42,6 +42,7 @@ add_library(wip
   src/continuation/continuation.cc
   src/continuation/cycles.cc
   src/continuation/stick_slip.cc
+  src/continuation/stick_slip_map.cc
   src/continuation/table.cc
   src/study.cc
   src/toml_reader.cc
