@@ -1,5 +1,5 @@
 // The soft ground's stick-slip cycle continued as a fixed point of its return map (continuation.h
-// start = stick-slip; lib/src/continuation/stick_slip.cc), checked against the simulation-based
+// start = stick-slip; lib/src/continuation/stick_slip*.cc), checked against the simulation-based
 // measurement (soft.h AnalyseCycle) and the reference numbers of the exact event-driven solution.
 #include <cmath>
 
@@ -166,7 +166,7 @@ TEST(StickSlipContinuation, LocatesTheStructureChangeWhereASlipPhaseGrazes) {
 }
 
 TEST(StickSlipContinuation, TheFieldIsContinuousAtTheStickExit) {
-  // stick_slip.cc applies the saltation matrix at every event; at a stick exit it must be the
+  // stick_slip_map.cc applies the saltation matrix at every event; at a stick exit it must be the
   // identity: there f = s nu, so the slip field's beta'' = (f - nu s)/D = 0 and its alpha'' is
   // the stick's g_a (SOFT.md section 1).
   const Model m = SoftGround(0.1);

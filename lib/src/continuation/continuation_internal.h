@@ -183,14 +183,14 @@ Branch CycleBranch(const Model& model, const Gains& gains, const ContinuationOpt
 // The soft ground's stick-slip cycle at o.from, continued in o.parameter (stick_slip.cc).
 Branch StickSlipBranch(const Model& model, const Gains& gains, const ContinuationOptions& o);
 
-// ---- the stick-slip return map (stick_slip.cc) -------------------------------------------
+// ---- the stick-slip return map (stick_slip_map.cc) ---------------------------------------
 
 // The return map of the soft ground's stick-slip cycle on the section "stick entry" (beta' = 0,
 // |f| <= nu): x = (alpha, alpha', A) -> the state at the stick_phases-th stick entry after x, for
 // s.p1 = p. `structure`: the modes of the phases in order (0 STICK, +-1 SLIP(+-1)), starting with
 // the stick phase at x; empty: the physical transitions decide (and are recorded). `events` >= 0
 // stops the map at that event instead (its derivative with the same event-time correction), for
-// tests. Derivatives from the variational equations and the saltation matrices (stick_slip.cc).
+// tests. Derivatives from the variational equations and the saltation matrices (stick_slip_map.cc).
 struct StickSlipReturn {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();   // the image, (alpha, alpha', A)
   Eigen::Matrix3d dx = Eigen::Matrix3d::Zero();  // dP/dx

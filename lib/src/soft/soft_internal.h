@@ -17,7 +17,7 @@ inline Vec ToVec(const State& s) { return {s.alpha, s.alpha_dot, s.beta, s.beta_
 inline int Sgn(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
 // f with beta'' = 0 (SOFT.md section 1), templated for exact df/dtau (and, on a flow of Jets, for
-// its derivative in a parameter: the stick-slip return map, continuation/stick_slip.cc).
+// its derivative in a parameter: the stick-slip return map, continuation/stick_slip_map.cc).
 template <typename T, typename S = double>
 T Friction(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const T& A) {
   using std::cos;
