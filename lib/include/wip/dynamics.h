@@ -283,6 +283,42 @@ WIP_ALWAYS_INLINE T StickAlphaDdot(const BasicFlow<S>& f, const T& alpha, const 
   return sin(alpha) - f.c_a * h;
 }
 
+// The stick-slip law on soft ground (SOFT.md section 1), written once for every soft-ground
+// integrator (the simulation, the variational return map, identification's Jet flow). f, the
+// friction torque that holds the wheel: beta'' = 0 in the full system, with alpha'' = g_a. The
+// wheel sticks while |f| <= nu and slips with phi = -nu s otherwise. Templated for exact df/dtau
+// (StickFrictionRate) and, on a flow of Jets, for its derivative in a parameter.
+template <typename T, typename S = double>
+T StickFriction(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const T& A) {
+  using std::cos;
+  using std::sin;
+  const T h = Torque(f, alpha, alpha_dot, A);
+  const T sa = sin(alpha), ca = cos(alpha);
+  const T g_a = StickAlphaDdot(f, alpha, h);
+  return f.zeta * alpha_dot * alpha_dot * sa + f.c_b * h - f.zeta * ca * g_a;
+}
+
+// df/dtau along the stick flow (alpha'' = g_a, A' = alpha), exact: f on a dual number `Dual`
+// (ceres::Jet<double, 1>; this header includes no Ceres) seeded with the flow's direction. A stick
+// exit at |f| = nu is taken where s f' > 0; a grazing touch stays stuck.
+template <typename Dual>
+double StickFrictionRate(const Flow& f, double alpha, double alpha_dot, double A) {
+  const double h = Torque(f, alpha, alpha_dot, A);
+  const double alpha_ddot = StickAlphaDdot(f, alpha, h);
+  Dual a(alpha, 0), ad(alpha_dot, 0), integral(A, 0);
+  a.v[0] = alpha_dot;
+  ad.v[0] = alpha_ddot;
+  integral.v[0] = alpha;
+  return StickFriction<Dual>(f, a, ad, integral).v[0];
+}
+
+// The rest rule: at beta' = 0 the wheel sticks (mode 0) while |f| <= nu, and otherwise slips
+// along f (mode sgn f; a friction that is no number gives 0).
+inline int ModeAtRest(double f, double nu) {
+  if (std::fabs(f) <= nu) return 0;
+  return f > 0 ? 1 : (f < 0 ? -1 : 0);
+}
+
 // The blocked wheel's rest function g(alpha) = alpha'' at alpha' = A = 0 under PD with h0,
 // sin a - c_a (h0 + k1 a) (SOFT.md D3): its zeros are the blocked-wheel equilibria and the tilts at
 // which a wheel held on a curved path balances the body (uneven.h). Written once, like G: its g'

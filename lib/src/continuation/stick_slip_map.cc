@@ -45,8 +45,8 @@
 #include <fmt/format.h>
 
 #include "../integrate/adaptive.h"
-#include "../soft/soft_internal.h"
 #include "continuation_internal.h"
+#include "wip/dynamics.h"
 
 namespace wip::detail {
 namespace {
@@ -152,10 +152,10 @@ struct EventGradient {
 };
 // Stick exit into SLIP(s): g = s f - nu (SOFT.md section 1).
 double ExitEvent(const Ground<double>& g, int s, const Aug& y) {
-  return s * soft_detail::Friction(g.flow, y[kY_Alpha], y[kY_AlphaDot], y[kY_A]) - g.nu;
+  return s * StickFriction(g.flow, y[kY_Alpha], y[kY_AlphaDot], y[kY_A]) - g.nu;
 }
 EventGradient ExitGradient(const Ground<Jet5>& g, int s, const Aug& y) {
-  const Jet5 e = double(s) * soft_detail::Friction(g.flow, Jet5(y[kY_Alpha], 0), Jet5(y[kY_AlphaDot], 1),
+  const Jet5 e = double(s) * StickFriction(g.flow, Jet5(y[kY_Alpha], 0), Jet5(y[kY_AlphaDot], 1),
                                            Jet5(y[kY_A], 2)) - g.nu;
   return {Vec4(e.v[0], e.v[1], e.v[2], 0.0), e.v[4]};
 }
@@ -203,10 +203,10 @@ PhaseEnd RunPhase(const Ground<double>& g, const Ground<Jet5>& gj, int mode, dou
   const auto beta_ddot = [&](const Aug& v) { return FieldAt(g, mode, v)[kY_BetaDot]; };
   const auto alpha_dot = [](const Aug& v) { return v[kY_AlphaDot]; };
   double bdd0 = mode != 0 ? beta_ddot(y) : 0.0;
-  // s f' along the stick flow (soft_internal.h FrictionRate), s the exit's sign.
+  // s f' along the stick flow (dynamics.h StickFrictionRate), s the exit's sign.
   const auto exit_rate = [&](const Aug& v) {
-    const soft_detail::Vec full{v[kY_Alpha], v[kY_AlphaDot], 0.0, 0.0, v[kY_A]};
-    return next_if_forced * soft_detail::FrictionRate(g.flow, full);
+    return next_if_forced *
+           StickFrictionRate<ceres::Jet<double, 1>>(g.flow, v[kY_Alpha], v[kY_AlphaDot], v[kY_A]);
   };
   double rate0 = mode == 0 && next_if_forced != 0 ? exit_rate(y) : 0.0;
   bool hit = false, fell = false;
@@ -235,7 +235,7 @@ PhaseEnd RunPhase(const Ground<double>& g, const Ground<Jet5>& gj, int mode, dou
       }
       bdd0 = bdd1;
     } else if (next_if_forced != 0) {
-      const double f = soft_detail::Friction(g.flow, y1[kY_Alpha], y1[kY_AlphaDot], y1[kY_A]);
+      const double f = StickFriction(g.flow, y1[kY_Alpha], y1[kY_AlphaDot], y1[kY_A]);
       watch->other_exit = std::min(watch->other_exit, (g.nu + next_if_forced * f) / g.nu);
       // An interior maximum of s f (s f' falling through 0) before the exit: where it touches nu
       // the exit time jumps.
@@ -349,12 +349,8 @@ Crossing CrossingAt(const Ground<double>& g, const Ground<Jet5>& gj, int mode, i
     return c;
   }
   c.eg = EntryGradient(mode);
-  const double f = soft_detail::Friction(g.flow, y[kY_Alpha], y[kY_AlphaDot], y[kY_A]);
-  if (forced) {
-    c.next = next_forced;
-  } else {
-    c.next = std::fabs(f) <= g.nu ? 0 : (f > 0 ? 1 : -1);
-  }
+  const double f = StickFriction(g.flow, y[kY_Alpha], y[kY_AlphaDot], y[kY_A]);
+  c.next = forced ? next_forced : ModeAtRest(f, g.nu);
   if (c.next == 0) {
     Tighten((g.nu - std::fabs(f)) / g.nu, "a stick phase shrinks to zero dwell (|f| = nu at "
                                           "the stick entry): it becomes a crossing", r);

@@ -18,7 +18,6 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
 #include "identify/identify_internal.h"
-#include "soft/soft_internal.h"
 #include "wip/dynamics.h"
 #include "wip/identify.h"
 
@@ -110,13 +109,11 @@ struct Dynamics {
   T Guard(const Vec<T>& y, double t) const {
     if (mode != 0) return T(static_cast<double>(mode)) * y[kBetaDot];
     using std::abs;
-    return nu - abs(soft_detail::Friction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral]));
+    return nu - abs(StickFriction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral]));
   }
-  // The mode entered at a state with beta' = 0: stick while |f| <= nu, else slip along f.
+  // The mode entered at a state with beta' = 0: the rest rule (dynamics.h ModeAtRest).
   int ModeAtRest(const Vec<T>& y, double t) const {
-    const double f = Val(soft_detail::Friction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral]));
-    if (std::fabs(f) <= Val(nu)) return 0;
-    return f > 0 ? 1 : -1;
+    return wip::ModeAtRest(Val(StickFriction(FlowAt(t), y[kAlpha], y[kAlphaDot], y[kIntegral])), Val(nu));
   }
 };
 
@@ -208,7 +205,7 @@ void Advance(Dynamics<T>* d, const Values<T>& v, const Layout& L, Vec<T>* y, dou
       d->mode = d->ModeAtRest(at, t_event);
     } else {
       at[kBetaDot] = T(0.0);
-      const double f = Val(soft_detail::Friction(d->FlowAt(t_event), at[kAlpha], at[kAlphaDot], at[kIntegral]));
+      const double f = Val(StickFriction(d->FlowAt(t_event), at[kAlpha], at[kAlphaDot], at[kIntegral]));
       d->mode = f > 0 ? 1 : -1;
     }
     *y = at;

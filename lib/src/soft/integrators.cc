@@ -279,14 +279,14 @@ class FilippovRun {
         ev.push_back({kHystDown, -1, [th](const Vec& v) { return v[kBetaDot] + th; }});
       }
     } else {
-      const double f_now = Friction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+      const double f_now = StickFriction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
       if (stick_exit_disarmed && std::fabs(f_now) < nu * (1 - 1e-9)) stick_exit_disarmed = false;
       if (!stick_exit_disarmed) {
         ev.push_back({kFrictionUp, +1, [flow = flow, nu = nu](const Vec& v) {
-                        return Friction(flow, v[kAlpha], v[kAlphaDot], v[kIntegral]) - nu;
+                        return StickFriction(flow, v[kAlpha], v[kAlphaDot], v[kIntegral]) - nu;
                       }});
         ev.push_back({kFrictionDown, -1, [flow = flow, nu = nu](const Vec& v) {
-                        return Friction(flow, v[kAlpha], v[kAlphaDot], v[kIntegral]) + nu;
+                        return StickFriction(flow, v[kAlpha], v[kAlphaDot], v[kIntegral]) + nu;
                       }});
       }
     }
@@ -328,13 +328,14 @@ class FilippovRun {
         break;
       case kBetaDotZero: {
         y[kBetaDot] = 0.0;  // exactly
-        const double f = Friction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
-        if (std::fabs(f) <= nu || Zeno()) {
+        // The rest rule (dynamics.h), or a stick where the switches come too fast (Zeno).
+        const int rest = ModeAtRest(StickFriction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]), nu);
+        if (rest == 0 || Zeno()) {
           if (Zeno()) ++s.zeno_fallbacks;
           mode = 0;
           Record(EventKind::kStick, 0);
         } else {
-          mode = Sgn(f);
+          mode = rest;
           Record(EventKind::kCross, mode);
         }
         break;
@@ -496,18 +497,13 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
     const double alpha = y[kAlpha];
     const double torque = Torque(flow, alpha, y[kAlphaDot], y[kIntegral]);
     const double g_a = StickAlphaDdot(flow, alpha, torque);
-    const double f = Friction(flow, alpha, y[kAlphaDot], y[kIntegral]);
+    const double f = StickFriction(flow, alpha, y[kAlphaDot], y[kIntegral]);
     const double d = SoftDeterminant(m, alpha);
     const double v_free = y[kBetaDot] + h * f / d;
-    double phi;
-    int mode;
-    if (std::fabs(v_free) <= h * nu / d) {
-      phi = -d * y[kBetaDot] / h - f;  // lands exactly on beta' = 0
-      mode = 0;
-    } else {
-      phi = -nu * Sgn(v_free);
-      mode = Sgn(v_free);
-    }
+    // The rest rule (dynamics.h) on the step's impulse: h f/D replaced by v*, nu by h nu/D.
+    const int mode = ModeAtRest(v_free, h * nu / d);
+    const double phi = mode == 0 ? -d * y[kBetaDot] / h - f  // lands exactly on beta' = 0
+                                 : -nu * mode;
     const double beta_ddot = (f + phi) / d;
     y[kBetaDot] = mode == 0 ? 0.0 : y[kBetaDot] + h * beta_ddot;
     y[kAlphaDot] += h * (g_a - flow.rho * std::cos(alpha) * beta_ddot);

@@ -1,4 +1,5 @@
-// The soft-ground model (soft.h): its methods and options, the friction law f, D, the initial mode.
+// The soft-ground model (soft.h): its methods and options, the friction f and D at a state (the
+// law is dynamics.h's), the initial mode.
 #include "soft_internal.h"
 
 #include <cmath>
@@ -49,16 +50,9 @@ void SoftOptions::Validate() const {
 
 namespace soft_detail {
 
-// df/dtau along the stick flow, exact through a Jet.
+// df/dtau along the stick flow, exact through a Jet (dynamics.h).
 double FrictionRate(const Flow& f, const Vec& y) {
-  using Jet = ceres::Jet<double, 1>;
-  const double h = Torque(f, y[kAlpha], y[kAlphaDot], y[kIntegral]);
-  const double alpha_ddot = StickAlphaDdot(f, y[kAlpha], h);
-  Jet a(y[kAlpha], 0), ad(y[kAlphaDot], 0), A(y[kIntegral], 0);
-  a.v[0] = y[kAlphaDot];
-  ad.v[0] = alpha_ddot;
-  A.v[0] = y[kAlpha];
-  return Friction<Jet>(f, a, ad, A).v[0];
+  return StickFrictionRate<ceres::Jet<double, 1>>(f, y[kAlpha], y[kAlphaDot], y[kIntegral]);
 }
 
 }  // namespace soft_detail
@@ -66,7 +60,7 @@ double FrictionRate(const Flow& f, const Vec& y) {
 using namespace soft_detail;  // the soft model's shared parts (soft_internal.h)
 
 double HoldingFriction(const Model& model, const Controller& controller, const State& st) {
-  return Friction(Flow::Of(model, controller), st.alpha, st.alpha_dot, st.A);
+  return StickFriction(Flow::Of(model, controller), st.alpha, st.alpha_dot, st.A);
 }
 
 double SoftDeterminant(const Model& model, double alpha) {
@@ -81,8 +75,7 @@ double SlipWheelAcceleration(const Model& model, const Controller& controller, c
 
 int InitialMode(const Model& model, const Controller& controller, const State& st) {
   if (st.beta_dot != 0.0) return Sgn(st.beta_dot);
-  const double f = HoldingFriction(model, controller, st);
-  return std::fabs(f) <= model.nu() ? 0 : Sgn(f);
+  return ModeAtRest(HoldingFriction(model, controller, st), model.nu());
 }
 
 }  // namespace wip
