@@ -28,6 +28,8 @@ add_library(wip
   src/tuning.cc
   src/identify/log.cc
   src/identify/fit.cc
+  src/identify/shooting.cc
+  src/identify/constrained.cc
   src/identify/statistics.cc
   src/identify/work.cc
   src/ensemble/simd.cc
@@ -40,6 +42,7 @@ add_library(wip
   src/continuation/continuation.cc
   src/continuation/cycles.cc
   src/continuation/stick_slip.cc
+  src/continuation/stick_slip_map.cc
   src/continuation/table.cc
   src/study.cc
   src/toml_reader.cc
