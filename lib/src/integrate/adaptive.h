@@ -60,6 +60,16 @@ bool AllFinite(const V& x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
 }
 
+// An attempt of step dt judged by its relative error: dt becomes the rule's next step size (shrunk
+// on a rejection), and on acceptance t_new = t + the step tried.
+inline bool Judge(double error, int error_order, int stepper_order, double t, double& t_new, double& dt) {
+  const double tried = dt;
+  dt = NextStepSize(tried, error, error_order, stepper_order);
+  if (error > 1.0) return false;
+  t_new = t + tried;
+  return true;
+}
+
 // Dormand-Prince 5(4) with first-same-as-last and its Hermite dense output: Odeint's tableau
 // (runge_kutta_dopri5) under the library's one step rule (step_rule.h), the rule the ensemble
 // engine applies lane by lane.
@@ -78,11 +88,7 @@ class Dopri5 {
   bool TryStep(const System& sys, const V& x, double t, double& t_new, V& x_new, double& dt) {
     stepper_.do_step(sys, x, dxdt_, t, x_new, dxdt_new_, dt, x_err_);
     const double error = RelativeError(x, dxdt_, x_err_, dt, atol_, rtol_);
-    const double tried = dt;
-    dt = NextStepSize(tried, error, Stepper::error_order_value, Stepper::stepper_order_value);
-    if (error > 1.0) return false;
-    t_new = t + tried;
-    return true;
+    return Judge(error, Stepper::error_order_value, Stepper::stepper_order_value, t, t_new, dt);
   }
 
   // After an accepted step: remembers its ends for the interpolant and moves the derivative on.
@@ -118,11 +124,7 @@ class Rk78 {
     sys(x, dxdt, t);
     stepper_.do_step(sys, x, dxdt, t, x_new, dt, x_err_);
     const double error = RelativeError(x, dxdt, x_err_, dt, atol_, rtol_);
-    const double tried = dt;
-    dt = NextStepSize(tried, error, Stepper::error_order_value, Stepper::stepper_order_value);
-    if (error > 1.0) return false;
-    t_new = t + tried;
-    return true;
+    return Judge(error, Stepper::error_order_value, Stepper::stepper_order_value, t, t_new, dt);
   }
   void Accept(double t0, const V& x0, double, const V&) {
     t0_ = t0;
@@ -177,11 +179,7 @@ class Rosenbrock4 {
     std::copy(x_err_.begin(), x_err_.end(), err.begin());
     std::copy(x_new_.begin(), x_new_.end(), x_new.begin());
     const double error = RelativeError(x, dxdt_, err, dt, atol_, rtol_);
-    const double tried = dt;
-    dt = NextStepSize(tried, error, Stepper::error_order, Stepper::stepper_order);
-    if (error > 1.0) return false;
-    t_new = t + tried;
-    return true;
+    return Judge(error, Stepper::error_order, Stepper::stepper_order, t, t_new, dt);
   }
   // The accepted step's dense output (its stages are the last attempt's), and the derivative at
   // the new start for the next attempt's error norm.
