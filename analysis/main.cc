@@ -159,8 +159,9 @@ int main(int argc, char** argv) {
                     RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
     add(app, &runner);
   }
-  if (const std::optional<int> refused = RefusedArguments(app, argc, argv)) return *refused;
-  if (const std::optional<int> status = Parse(app, argc, argv)) return *status;
+  // Every exit checks the standard output's flush: `wip --help > /dev/full` is a failed write too.
+  if (const std::optional<int> refused = RefusedArguments(app, argc, argv)) return FlushedStatus(*refused);
+  if (const std::optional<int> status = Parse(app, argc, argv)) return FlushedStatus(*status);
 #ifdef WIP_MPI
   // A distributed subcommand (its registration's flag) shares its loops over the ranks; any other
   // runs on rank 0 alone.
@@ -174,9 +175,9 @@ int main(int argc, char** argv) {
     return FlushedStatus(runner.run ? runner.run() : 2);
   } catch (const wip::invalid_argument& e) {
     PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
-    return 2;
+    return FlushedStatus(2);
   } catch (const std::exception& e) {
     PrintError(e.what());
-    return 1;
+    return FlushedStatus(1);
   }
 }

@@ -533,6 +533,14 @@ TEST(Outputs, AStandardOutputThatCannotBeWrittenIsAnErrorNotASilentZero) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_THAT(r.err, StartsWith("wip: error: cannot write the standard output"));
+  // The help and the version, which exit before any subcommand runs, are checked alike.
+  for (const std::vector<std::string>& early : {std::vector<std::string>{"--help"},
+                                                std::vector<std::string>{"--version"},
+                                                std::vector<std::string>{"simulate", "--help"}}) {
+    const auto h = RunLimited(early, dir, "/dev/full", RLIM_INFINITY);
+    EXPECT_EQ(h.status, 1) << early.back() << h.err;
+    EXPECT_THAT(h.err, StartsWith("wip: error: cannot write the standard output")) << early.back();
+  }
   fs::remove_all(dir);
 }
 
