@@ -37,6 +37,6 @@ if [[ "${WIP_SKIP_SANITIZERS:-0}" != 1 ]]; then
   WIP_BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DWIP_SANITIZE=ON -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=OFF
   phase "sanitizer build"
-  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$(nproc)" -LE "slow|mpi")
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$(nproc)" -LE "slow|mpi|rerun")
   phase "sanitizer tests"
 fi

@@ -83,12 +83,14 @@ if(TARGET wip_cli)
   add_dependencies(reliability_test wip_cli)
   gtest_discover_tests(reliability_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-  # The executable run twice in separate processes: byte-identical files (issue 11).
+  # The executable run twice in separate processes: byte-identical files (issue 11). Label rerun:
+  # each test is the same code path run twice (the report, derive --all), which the other tests
+  # run once, so the sanitizer pass leaves them out (scripts/test.sh; 228 s of its CPU time).
   add_executable(reproducible_test reproducible_test.cc)
   target_link_libraries(reproducible_test PRIVATE wip_test_utilities)
   target_compile_definitions(reproducible_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
   add_dependencies(reproducible_test wip_cli)
-  gtest_discover_tests(reproducible_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(reproducible_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS rerun)
 endif()
 
 # Packaging tested like code: install, find_package(wip) from a separate project, run it.

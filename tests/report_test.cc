@@ -147,6 +147,11 @@ TEST(Report, TheStudysRunSettingsReachTheReport) {
 }
 
 TEST(Report, CsvsAreByteIdenticalForOneAndTwoThreads) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The same report twice, its bytes compared: a rerun of a path the other tests run once under
+  // the sanitizers (119 s there); the Release pass checks the bytes.
+  GTEST_SKIP() << "a rerun, checked in the Release pass";
+#endif
   const fs::path a = Dir("threads1"), b = Dir("threads2");
   ReportOptions o;
   o.pdf = false;
