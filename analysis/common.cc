@@ -6,11 +6,10 @@
 #include <cstdio>
 #include <cstring>
 
-#include <tuple>
-
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/io.h"
 #include "wip/robot_file.h"
 
@@ -24,11 +23,9 @@ const char* Version() { return WIP_VERSION; }
 
 void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--zeta", o->zeta, "zeta = m/M, pendulum mass over wheel-rim mass, > 0")
-      ->capture_default_str()
-      ->each([o](const std::string&) { o->zeta_given = true; });
+      ->default_str(fmt::format("{:g}", kDefaultZeta));
   app->add_option("--rho", o->rho, "rho = r/l, wheel radius over pendulum length, > 0")
-      ->capture_default_str()
-      ->each([o](const std::string&) { o->rho_given = true; });
+      ->default_str(fmt::format("{:g}", kDefaultRho));
   app->add_option("--model", o->model,
                   "paper (model P, the paper's system) | physical (model A, mu = 2Mrgh) | "
                   "physical-l (model B, mu = 2Mlgh); default physical with --params, else paper");
@@ -84,17 +81,7 @@ CLI::Validator SeedRange(unsigned long long max) {
 
 Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
   if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
-  Resolved r = wip::Resolve(o, gain_case);  // the library's rules (model_choice.h); the robot file judged
-  // A robot file (judged above) sets zeta = m/M and rho = r/l: a --zeta or --rho beside it is refused, not ignored.
-  for (const auto& [given, field, mass] : {std::tuple{o.zeta_given, "zeta", "pendulum_mass = zeta M"},
-                                           std::tuple{o.rho_given, "rho", "wheel_radius = rho l"}}) {
-    if (given && !o.params_file.empty()) {
-      throw invalid_argument(field, fmt::format("{0} is given but --params sets {0} from the robot "
-                                                "file: allowed one of them (an identified {0}: set the "
-                                                "file's {1})", field, mass));
-    }
-  }
-  return r;
+  return wip::Resolve(o, gain_case);  // the library's rules (model_choice.h)
 }
 
 std::string CommandProvenance(const Resolved& r, const std::string& command) {
@@ -140,6 +127,8 @@ std::string OptionName(const std::string& field) {
   }
   return "--" + name;
 }
+
+std::string LibraryMessage(const invalid_argument& error) { return SpelledMessage(error, OptionName); }
 
 namespace {
 bool output_rank = true;

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "wip/control.h"
+#include "wip/error.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
 #include "wip/parameter.h"
@@ -24,7 +25,6 @@ namespace wip::cli {
 // The library's model options (model_choice.h), bound to --zeta, --rho, --model, ..., and the two
 // output options every command has.
 struct ModelOptions : ModelChoice {
-  bool zeta_given = false, rho_given = false;  // on the command line (refused with --params)
   bool json = false;
   std::string out;
 };
@@ -55,6 +55,10 @@ void PrintSi(const Resolved& r);
 
 // The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.
 std::string OptionName(const std::string& field);
+
+// A library refusal's message, the other fields it names (field_mention.h) spelled as options:
+// "allowed surface flat or incline" reads "allowed --surface flat or incline".
+std::string LibraryMessage(const invalid_argument& error);
 
 // Whether this process writes the output: true, except on the ranks other than 0 of a run under
 // an MPI launcher (mpi_session.h), which compute their share and write nothing (no files, no

@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
+    const std::string message = LibraryMessage(e);
+    PrintError(OptionName(e.field()) + ": " + message + GivenAs(argc, argv, OptionName(e.field()), message));
     return 2;
   }
 #ifdef WIP_MPI
@@ -158,7 +159,8 @@ int main(int argc, char** argv) {
   try {
     return FlushedStatus(runner ? runner() : 2);
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
+    const std::string message = LibraryMessage(e);
+    PrintError(OptionName(e.field()) + ": " + message + GivenAs(argc, argv, OptionName(e.field()), message));
     return 2;
   } catch (const std::exception& e) {
     PrintError(e.what());

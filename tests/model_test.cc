@@ -1,8 +1,11 @@
 #include "wip/model.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "test_utilities/matchers.h"
+#include "wip/field_mention.h"
 #include "wip/model_choice.h"
 #include "test_utilities/reference.h"
 
@@ -131,6 +134,41 @@ TEST(ModelChoice, AGroundParameterGivenOnAnotherGroundIsRefusedByName) {
   c = ModelChoice{};
   c.k1 = NAN;
   EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "k1", "k1");
+}
+
+// A robot file in the test's temporary directory (robot_file.h's keys).
+std::string RobotFileForTest() {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "wip_model_test_robot.toml";
+  std::ofstream(path) << "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+                         "pendulum_length = 0.4\n";
+  return path.string();
+}
+
+TEST(ModelChoice, ARobotFileSetsZetaAndRhoRefusesThemBesideItAndKeepsItsSiUnits) {
+  ModelChoice c;
+  c.params_file = RobotFileForTest();
+  const ModelAndController r = Resolve(c, GainCase::kPid);
+  EXPECT_DOUBLE_EQ(r.model.zeta(), 10.0);  // m/M = 5/0.5
+  EXPECT_DOUBLE_EQ(r.model.rho(), 0.2);    // r/l = 0.08/0.4
+  ASSERT_TRUE(r.si.has_value());
+  EXPECT_EQ(r.si->preset(), Preset::kPhysical);
+  c.zeta = 10.0;  // even the file's own value: given beside it
+  EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "zeta",
+                          "zeta is given but params sets zeta from the robot file",
+                          "pendulum_mass = zeta M");
+  c.zeta.reset();
+  c.rho = 0.3;
+  try {
+    Resolve(c, GainCase::kPid);
+    ADD_FAILURE() << "rho beside a robot file is refused";
+  } catch (const invalid_argument& e) {
+    EXPECT_EQ(e.field(), "rho");
+    // Each face spells the field it names: the CLI's --params.
+    EXPECT_EQ(SpelledMessage(e, [](const std::string& f) { return "--" + f; }),
+              "rho is given but --params sets rho from the robot file: allowed one of them (an "
+              "identified rho: set the file's wheel_radius = rho l)");
+  }
+  EXPECT_FALSE(Resolve(ModelChoice{}, GainCase::kPid).si.has_value());
 }
 
 }  // namespace

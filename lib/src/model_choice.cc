@@ -2,12 +2,14 @@
 #include "wip/model_choice.h"
 
 #include <cmath>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "wip/enum_names.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/params.h"
 #include "wip/robot_file.h"
@@ -65,6 +67,18 @@ double GainFromSi(const RobotFile& file, const char* key, double value, int line
   return k;
 }
 
+// A robot file sets zeta = m/M and rho = r/l: a zeta or rho given beside it is refused, not ignored.
+void RefuseBesideRobotFile(const ModelChoice& o) {
+  for (const auto& [given, field, mass] : {std::tuple{o.zeta.has_value(), "zeta", "pendulum_mass = zeta M"},
+                                           std::tuple{o.rho.has_value(), "rho", "wheel_radius = rho l"}}) {
+    if (given) {
+      throw invalid_choice(field, fmt::format("{0} is given but {2} sets {0} from the robot file: "
+                                              "allowed one of them (an identified {0}: set the "
+                                              "file's {1})", field, mass, FieldMention("params")));
+    }
+  }
+}
+
 }  // namespace
 
 Preset PresetOf(const ModelChoice& o) {
@@ -95,9 +109,10 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
     if (c.kd && !o.k2) o.k2 = GainFromSi(file, "kd", *c.kd, c.kd_line, si->Kd(1.0), "k2", "N m s/rad");
     if (c.ki && !o.k3) o.k3 = GainFromSi(file, "ki", *c.ki, c.ki_line, si->Ki(1.0), "k3", "N m/(rad s)");
   }
-  const Params params(o.zeta, o.rho);
+  const Params params(o.zeta.value_or(kDefaultZeta), o.rho.value_or(kDefaultRho));
   Surface surface = SurfaceOf(o);
   controller = WithGainsAndLimits(o, surface, gain_case, controller);
+  if (!choice.params_file.empty()) RefuseBesideRobotFile(choice);  // once the rest is judged
   return {Model(params, preset, std::move(surface)), controller, si};
 }
 

@@ -1,19 +1,19 @@
 // wip.Model, wip.Controller and the CLI's model options resolved into them by the library's one
 // Resolve (model_choice.h), with the options' names spelled '-' -> '_'.
+#include <tuple>
+
 #include <fmt/format.h>
 
 #include "bindings.h"
 
 #include <nlohmann/json.hpp>
 
-#include "wip/robot_file.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
 #include "wip/parameter.h"
-#include "wip/robot_file.h"
 
 namespace wip::python {
 
@@ -23,7 +23,7 @@ py::object JsonObject(const nlohmann::json& j) {
 namespace {
 
 // The library's model options (model_choice.h) from the keywords; `model` a name or a wip.Preset.
-ModelChoice ChoiceOf(double zeta, double rho, const py::handle& model, const std::string& surface,
+ModelChoice ChoiceOf(std::optional<double> zeta, std::optional<double> rho, const py::handle& model, const std::string& surface,
                      std::optional<double> eps, std::optional<double> nu,
                      std::optional<std::string> curve, std::optional<std::string> params) {
   ModelChoice c;
@@ -51,22 +51,21 @@ void SetControl(ModelChoice* c, std::optional<double> k1, std::optional<double> 
   c->wheel_speed_limit = wheel_speed_limit;
 }
 
-// (Model, Controller) from the CLI's model options; `gain_case` "phase_plane" or "pid" decides the
-// gains not given, as the CLI's subcommands do (simulate, equilibria, separatrix, basin, sweep:
-// phase_plane; rh, map, tune, cycle: pid). The library's Resolve, as the CLI's.
-std::pair<Model, Controller> ResolvePair(double zeta, double rho, const py::handle& model,
-                                         const std::string& surface, std::optional<double> eps,
-                                         std::optional<double> nu, std::optional<std::string> curve,
-                                         std::optional<double> k1, std::optional<double> k2,
-                                         std::optional<double> k3, double h0,
-                                         std::optional<std::string> params,
-                                         std::optional<double> torque_limit,
-                                         std::optional<double> wheel_speed_limit,
-                                         const std::string& gain_case) {
+// (Model, Controller, SiUnits or None) from the CLI's model options; `gain_case` "phase_plane" or
+// "pid" decides the gains not given, as the CLI's subcommands do (simulate, equilibria, separatrix,
+// basin, sweep: phase_plane; rh, map, tune, cycle: pid). The library's Resolve, as the CLI's; the
+// SI units are the robot file's, read once.
+std::tuple<Model, Controller, std::optional<SiUnits>> ResolveTriple(
+    std::optional<double> zeta, std::optional<double> rho, const py::handle& model,
+    const std::string& surface, std::optional<double> eps, std::optional<double> nu,
+    std::optional<std::string> curve, std::optional<double> k1, std::optional<double> k2,
+    std::optional<double> k3, double h0, std::optional<std::string> params,
+    std::optional<double> torque_limit, std::optional<double> wheel_speed_limit,
+    const std::string& gain_case) {
   ModelChoice c = ChoiceOf(zeta, rho, model, surface, eps, nu, std::move(curve), std::move(params));
   SetControl(&c, k1, k2, k3, h0, torque_limit, wheel_speed_limit);
   ModelAndController r = Resolve(c, ValueIn(kGainCaseNames, "gain_case", gain_case));
-  return {std::move(r.model), r.controller};
+  return {std::move(r.model), r.controller, r.si};
 }
 
 py::dict ModelDict(const Model& m) {
@@ -105,19 +104,20 @@ py::dict ControllerDict(const Controller& c) {
 
 void BindModel(py::module_& m) {
   py::class_<Model>(m, "Model", "The model: a preset on a ground with zeta = m/M and rho = r/l")
-      .def(py::init([](double zeta, double rho, const py::object& preset, const std::string& surface,
+      .def(py::init([](std::optional<double> zeta, std::optional<double> rho, const py::object& preset, const std::string& surface,
                        std::optional<double> eps, std::optional<double> nu,
                        std::optional<std::string> curve, std::optional<std::string> params) {
              return Resolve(ChoiceOf(zeta, rho, preset, surface, eps, nu, std::move(curve),
                                      std::move(params)), GainCase::kPhasePlane).model;
            }),
-           py::kw_only(), py::arg("zeta") = 10.0, py::arg("rho") = 0.2,
+           py::kw_only(), py::arg("zeta") = py::none(), py::arg("rho") = py::none(),
            py::arg("preset") = "paper", py::arg("surface") = "flat", py::arg("eps") = py::none(),
            py::arg("nu") = py::none(), py::arg("curve") = py::none(),
            py::arg("params") = py::none(),
-           "Model(*, zeta=10.0, rho=0.2, preset='paper', surface='flat', eps=None, nu=None, "
+           "Model(*, zeta=None, rho=None, preset='paper', surface='flat', eps=None, nu=None, "
            "curve=None, params=None): as the CLI's --zeta --rho --model --surface --eps --nu "
-           "--curve --params; ValueError naming the field for a bad value")
+           "--curve --params (zeta, rho: 10.0, 0.2, or the robot file's, refused beside it); "
+           "ValueError naming the field for a bad value")
       .def_property_readonly("zeta", &Model::zeta)
       .def_property_readonly("rho", &Model::rho)
       .def_property_readonly("preset", &Model::preset)
@@ -171,18 +171,12 @@ void BindModel(py::module_& m) {
       .def_property_readonly("time_scale", &SiUnits::time_scale)
       .def_property_readonly("torque_unit", &SiUnits::torque_unit)
       .def_property_readonly("physical", &SiUnits::physical);
-  m.def("si_units",
-        [](const std::optional<std::string>& params, const Model& model) -> std::optional<SiUnits> {
-          if (!params) return std::nullopt;
-          return SiUnits(LoadRobot(*params), model.preset());
-        },
-        py::arg("params"), py::arg("model"),
-        "the robot file's units under the model's preset (the CLI's si block), None without one");
-  m.def("resolve", &ResolvePair, py::kw_only(), py::arg("zeta"), py::arg("rho"), py::arg("model"),
+  m.def("resolve", &ResolveTriple, py::kw_only(), py::arg("zeta"), py::arg("rho"), py::arg("model"),
         py::arg("surface"), py::arg("eps"), py::arg("nu"), py::arg("curve"), py::arg("k1"),
         py::arg("k2"), py::arg("k3"), py::arg("h0"), py::arg("params"), py::arg("torque_limit"),
         py::arg("wheel_speed_limit"), py::arg("gain_case"),
-        "(Model, Controller) from the CLI's model options, its rules and its default gains");
+        "(Model, Controller, SiUnits or None) from the CLI's model options, its rules and its "
+        "default gains; zeta, rho None where not given");
   m.def("resolve_controller",
         [](const Model& model, std::optional<double> k1, std::optional<double> k2,
            std::optional<double> k3, double h0, std::optional<double> torque_limit,

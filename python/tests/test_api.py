@@ -178,9 +178,9 @@ def test_every_call_is_documented_and_the_stubs_name_every_extension_member():
 def test_a_model_passed_in_is_used_as_it_is_not_rebuilt_from_its_properties():
     from wip._kwargs import resolve
     curve = wip.Model(surface="curve", curve="bumps:0.1234567,2")
-    m, c = resolve(dict(model=curve, k1=6.0), "pid")
+    m, c, _ = resolve(dict(model=curve, k1=6.0), "pid")
     assert m is curve  # the description's 6 digits would round the amplitude to 0.123457
     assert (c.k1, c.k2, c.k3) == (6.0, 0.2, 0.05)  # the PID case's k2 and k3 on a curve
     soft = wip.Model(surface="soft", nu=0.3)
-    m, c = resolve(dict(model=soft), "phase_plane")
+    m, c, _ = resolve(dict(model=soft), "phase_plane")
     assert m is soft and (c.k1, c.k2, c.k3) == (1.5, 0.2, 0.05)  # soft ground: the PID gains

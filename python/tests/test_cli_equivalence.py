@@ -82,7 +82,7 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
     resolve_kwargs = dict(kwargs, model=kwargs.get("model", "paper"))
     if function == "cycle":
         resolve_kwargs["surface"] = "soft"
-    m, c = _resolve({k: v for k, v in resolve_kwargs.items()
+    m, c, _ = _resolve({k: v for k, v in resolve_kwargs.items()
                      if k in ("zeta", "rho", "model", "surface", "eps", "nu", "curve", "k1", "k2",
                               "k3", "h0", "params", "torque_limit", "wheel_speed_limit")},
                     gain_case)

@@ -42,7 +42,7 @@ from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
 from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, _unused, each, enum_of, flag,
-                      optional_whole, pair, path, real, reals, refuse, renamed, si_units, text,
+                      optional_whole, pair, path, real, reals, refuse, renamed, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
                          IdentifySummary, RhSummary, SeparatrixSummary, SimulateSummary, Surface,
@@ -97,7 +97,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     the spacing of the recorded trajectory (0: none, the library's default), ``step`` the fixed
     step (rk4, naive-sign, moreau-jean) or the first step of the adaptive methods.
     """
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     initial = each(real, alpha0=alpha0, alpha_dot0=alpha_dot0, beta0=beta0, beta_dot0=beta_dot0,
                    A0=A0)
     tau, dt_out, rtol, atol, step, fall_angle = each(real, tau=tau, dt_out=dt_out, rtol=rtol,
@@ -138,7 +138,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
         elif seed is not None:
             raise refuse("seed", "seed is given but has no effect here: allowed only with "
                                  "surface = 'soft' and noise > 0")
-        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=si_units(params, m)))
+        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=si))
     for f, v in (("delta", delta), ("noise", noise), ("seed", seed), ("hysteresis", hysteresis),
                  ("zeno_switches", zeno_switches), ("zeno_window", zeno_window)):
         _unused(f, v, m.surface, "soft")
@@ -153,7 +153,7 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
                  ("max_steps", max_steps)):
         if v is not None:
             setattr(o, f, v)
-    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=si_units(params, m)))
+    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=si))
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------
@@ -170,13 +170,13 @@ def equilibria(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     """All equilibria of the reduced flow in ``range``, certified, their types, and the folds
     that bound the thresholds (``wip equilibria``). On soft ground: the slip branches' equilibria
     (``branch`` +1 or -1, default both), the blocked wheel and the branch fixed point."""
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     o = _wip.EquilibriaOptions()
     o.lo, o.hi = _range("range", range)
     o.initial_grid, o.min_cell = whole("initial_grid", initial_grid), real("min_cell", min_cell)
     o.max_cells, o.phi = whole("max_cells", max_cells, LONG_RANGE), real("phi", phi)
     return EquilibriaSummary(_wip.equilibria(m, c, o, 0 if branch is None else whole("branch", branch),
-                                             si=si_units(params, m)))
+                                             si=si))
 
 
 def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -192,7 +192,7 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
                manifold_offset: float = 1e-7, sample_spacing: float = 2e-3) -> SeparatrixSummary:
     """The separatrices of the conservative flow (k2 = 0; the gains' k2 is ignored) that bound
     the caught region (``wip separatrix``): the level-set curve and the traced manifold."""
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     o = _wip.SeparatrixOptions()
     o.lo, o.hi = _range("range", range)
     o.rtol, o.atol, o.search_limit, o.manifold_offset, o.sample_spacing = each(
@@ -201,7 +201,7 @@ def separatrix(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg
     o.curve_points = whole("curve_points", curve_points)
     # The traced manifold is a run whose dt_out is sample_spacing.
     return SeparatrixSummary(renamed({"dt_out": "sample_spacing"}, _wip.separatrix, m, c, o,
-                                     si=si_units(params, m)))
+                                     si=si))
 
 
 def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -220,7 +220,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     ``grid`` (alpha points, alpha' points) or 'NxM', ``alpha`` and ``alpha_dot`` (lo, hi) or
     'LO:HI', ``tau`` the integration time per state, ``threads`` 0 for all cores, ``engine``
     'ensemble' (or 'simd': one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)
     o.alpha_lo, o.alpha_hi = _range("alpha", alpha)
@@ -231,7 +231,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.threads = whole("threads", threads)
     o.engine = enum_of(_wip.Engine, engine, "engine")
     _progress(progress)
-    return BasinSummary(_wip.basin(m, c, o, progress, si=si_units(params, m)))
+    return BasinSummary(_wip.basin(m, c, o, progress, si=si))
 
 
 def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -245,7 +245,7 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           threads: int = 0, progress: Progress = None) -> SweepSummary:
     """One-parameter continuation (``wip sweep``): ``param`` from ``from_`` to ``to`` in
     ``steps`` values, ``quantity`` equilibria, area or threshold, with the exact folds."""
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     o = _wip.SweepOptions()
     o.parameter = _parameter("param", param)
     o.quantity = enum_of(SweepQuantity, quantity, "quantity")
@@ -253,7 +253,7 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.steps, o.threads = whole("steps", steps), whole("threads", threads)
     _progress(progress)
     return SweepSummary(renamed({"from": "from_"}, _wip.sweep, m, c, o, progress,
-                                si=si_units(params, m)))
+                                si=si))
 
 
 # ---- PID: rh, stability_map, tune; soft ground: cycle ---------------------------------------
@@ -266,8 +266,8 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
        controller: Optional[Controller] = None) -> RhSummary:
     """The linearisation about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
     test, and the exact and the paper's PID conditions (``wip rh``)."""
-    m, c = _resolve(locals(), "pid")
-    return RhSummary(_wip.rh(m, c, si=si_units(params, m)))
+    m, c, si = _resolve(locals(), "pid")
+    return RhSummary(_wip.rh(m, c, si=si))
 
 
 def _parameter(field: str, value: Any) -> Any:
@@ -338,7 +338,7 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
     (name, lo, hi, n), ``metric`` spectral_abscissa, hurwitz or basin_area (a basin of
     ``basin_grid`` states over ``basin_tau`` at every point, the CLI's 24 x 24 and 100), and the
     boundary where the spectral abscissa is 0. The CLI's default axes k2:0:1:100, k3:0:1:100."""
-    m, c = _resolve(locals(), "pid")
+    m, c, si = _resolve(locals(), "pid")
     o = _wip.MapOptions()
     o.x, o.y = _axis("x", x), _axis("y", y)
     o.metric = enum_of(MapMetric, metric, "metric")
@@ -348,7 +348,7 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
     _progress(progress)
     # The basin at every point is a BasinOptions: its tau and grid are basin_tau and basin_grid.
     return MapSummary(renamed({"tau": "basin_tau", "grid": "basin_grid"}, _wip.stability_map, m, c,
-                              o, progress, si=si_units(params, m)))
+                              o, progress, si=si))
 
 
 def _bound(value: Any) -> Any:
@@ -374,7 +374,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
     """Optimise the gains with NLopt, ISRES then COBYLA (``wip tune``): ``bound`` the free gains,
     each 'NAME:LO:HI' or (name, lo, hi) (the CLI's repeated --bound); the evaluation budgets 0
     for the objective's default; ``history`` in the result instead of --history's CSV."""
-    m, c = _resolve(locals(), "pid")
+    m, c, si = _resolve(locals(), "pid")
     o = _wip.TuneOptions()
     o.objective = enum_of(TuneObjective, objective, "objective")
     if isinstance(bound, str) or (isinstance(bound, tuple) and len(bound) == 3 and
@@ -393,7 +393,7 @@ def tune(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = No
     o.initial_tilts = reals("initial_tilts", initial_tilts)
     o.robust_ise = flag("robust_ise", robust_ise)
     _progress(progress)
-    return TuneSummary(_wip.tune(m, c, o, progress, si=si_units(params, m)))
+    return TuneSummary(_wip.tune(m, c, o, progress, si=si))
 
 
 def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
@@ -414,7 +414,7 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
         if model.surface != "soft":
             raise refuse("surface", f"cycle needs soft ground: the Model's surface is "
                                     f"'{model.surface}'")
-    m, c = _resolve(kw, "pid")
+    m, c, si = _resolve(kw, "pid")
     initial = each(real, alpha0=alpha0, alpha_dot0=alpha_dot0, beta0=beta0, beta_dot0=beta_dot0,
                    A0=A0)
     noise, noise_start, noise_horizon, rtol, atol = each(
@@ -435,7 +435,7 @@ def cycle(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.seed, o.threads = seed, whole("threads", threads)
     o.noise_start, o.noise_horizon = noise_start, noise_horizon
     return CycleSummary(renamed(_CYCLE_FIELDS, _wip.cycle, m, c, initial, o, progress,
-                                si=si_units(params, m)))
+                                si=si))
 
 
 # cycle's library fields (CycleOptions, its SoftOptions) spelled otherwise as keywords.
@@ -463,7 +463,7 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     (``nu`` or a gain). Special points with their first Lyapunov coefficient. ``alpha``,
     ``max_step`` and ``rtol`` (the cycles' integration tolerance) default to the library's
     (None). The control law is continued unsaturated: the controller's limits do not enter."""
-    m, c = _resolve(locals(), "pid")
+    m, c, si = _resolve(locals(), "pid")
     o = _wip.ContinuationOptions()
     o.parameter = _parameter("param", param)
     o.from_, o.to = real("from_", from_), real("to", to)
@@ -489,7 +489,7 @@ def continue_branch(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Mod
     if rtol is not None:
         o.rtol = rtol
     return BranchSummary(renamed({"from": "from_"}, _wip.continue_branch, m, c, o,
-                                 si=si_units(params, m)))
+                                 si=si))
 
 
 # ---- identification ---------------------------------------------------------------------------
@@ -507,7 +507,7 @@ def identify(*, data: Union[PathArg, Sequence[PathArg]], fit: Union[str, Sequenc
     starting point are the model options. Ceres multiple shooting, the covariance of the
     estimates and a Ljung-Box whiteness test of the residuals."""
     curve = None  # a curved path is not identifiable; the keyword set is the CLI's
-    m, c = _resolve(locals(), "phase_plane")
+    m, c, si = _resolve(locals(), "phase_plane")
     single = isinstance(data, (str, os.PathLike)) or not hasattr(data, "__iter__")
     logs = [data] if single else list(data)
     logs = [path("data", p, optional=False) for p in logs]
@@ -517,4 +517,4 @@ def identify(*, data: Union[PathArg, Sequence[PathArg]], fit: Union[str, Sequenc
                                          whole("segments", segments), real("step", step),
                                          whole("max_iterations", max_iterations),
                                          real("significance", significance), whole("lags", lags),
-                                         si=si_units(params, m)))
+                                         si=si))

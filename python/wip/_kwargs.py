@@ -144,11 +144,11 @@ def _given(options: Dict[str, Any], defaults: Dict[str, Any]) -> Optional[str]:
     return None
 
 
-def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.Controller]:
-    """(Model, Controller) from a call's keywords, as the CLI resolves its options: `model` is a
-    preset (name or wip.Preset), None (physical with `params`, else paper) or a wip.Model (used
-    as it is); `controller` None or a
-    wip.Controller."""
+def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.Controller, Any]:
+    """(Model, Controller, SiUnits or None) from a call's keywords, as the CLI resolves its
+    options: `model` is a preset (name or wip.Preset), None (physical with `params`, else paper)
+    or a wip.Model (used as it is); `controller` None or a wip.Controller. The SI units are the
+    robot file's (`params`), None without one."""
     model, controller = options["model"], options.get("controller")
     if model is None:  # the CLI's default: physical with a robot file (params), else paper
         model = ""
@@ -167,13 +167,17 @@ def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.C
             raise refuse(field, f"{field} is given with a wip.Model: set it in the Model")
         # The Model as it is, not rebuilt from its properties (a curve keeps every digit).
         if controller is not None:
-            return model, controller
-        return model, _wip.resolve_controller(model=model, gain_case=gain_case, **c)
+            return model, controller, None
+        return model, _wip.resolve_controller(model=model, gain_case=gain_case, **c), None
     if not isinstance(model, (str, _wip.Preset)):
         raise refuse("model", f"model = {model!r} is not a model: allowed a preset name, a "
                               "wip.Preset, a wip.Model or None")
+    # zeta and rho at their defaults are not given (the library refuses them beside a robot file).
+    for field in ("zeta", "rho"):
+        if m[field] == MODEL_DEFAULTS[field]:
+            m[field] = None
     resolved = _wip.resolve(model=model, gain_case=gain_case, **m, **c)
-    return resolved if controller is None else (resolved[0], controller)
+    return resolved if controller is None else (resolved[0], controller, resolved[2])
 
 
 def _unused(field: str, value: Any, surface: str, needs: str) -> None:
@@ -206,22 +210,8 @@ def _typed(kw: dict) -> dict:
     return kw
 
 
-def si_units(params: Any, model: _wip.Model) -> Any:
-    """The SI block's units of a robot file (`params`, a str or os.PathLike), None without one."""
-    return _wip.si_units(path("params", params), model)
-
-
 def _resolve(kw: dict, gain_case: str):
     kw = _typed(kw)
-    # A robot file sets zeta and rho: a value beside it other than the default is refused, as
-    # the CLI refuses --zeta and --rho with --params.
-    if kw.get("params") is not None:
-        for field, default, where in (("zeta", 10.0, "pendulum_mass = zeta M"),
-                                      ("rho", 0.2, "wheel_radius = rho l")):
-            if kw.get(field, default) != default:
-                raise refuse(field, f"{field} is given but params sets {field} from the robot "
-                                    f"file: allowed one of them (an identified {field}: set the "
-                                    f"file's {where})")
     surface = kw.get("surface", "flat")
     kw = dict(kw, surface=getattr(surface, "value", surface))
     return resolve(kw, gain_case)

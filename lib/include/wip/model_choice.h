@@ -13,9 +13,13 @@
 
 namespace wip {
 
+// The zeta and rho of the paper's figures, where neither they nor a robot file is given.
+inline constexpr double kDefaultZeta = 10.0;
+inline constexpr double kDefaultRho = 0.2;
+
 struct ModelChoice {
-  double zeta = 10.0;
-  double rho = 0.2;
+  // kDefaultZeta, kDefaultRho where not given; a robot file sets them, and refuses them beside it.
+  std::optional<double> zeta, rho;
   // A preset name (kPresetNames); empty: "physical" with a robot file (params_file), else "paper".
   std::string model;
   std::string surface = "flat";     // a ground name (kSurfaceKindNames)
@@ -40,10 +44,13 @@ struct ModelAndController {
 // The preset `choice` names, or its default (ModelChoice::model).
 Preset PresetOf(const ModelChoice& choice);
 
-// The model and controller `choice` names. With a robot file, the gains its [controller] gives in
-// SI are converted with the preset's units (si.h) where --k1, --k2, --k3 are not given. An option the chosen ground does not use is refused
-// rather than ignored ("eps is given but surface = 'flat' does not use it: allowed only with
-// surface = 'incline'"); every value is validated by the library (wip::invalid_argument naming it).
+// The model and controller `choice` names, with the robot file's SI units (`si`) where one is given.
+// With a robot file, the gains its [controller] gives in SI are converted with the preset's units
+// (si.h) where k1, k2, k3 are not given, and a zeta or rho beside it is refused, not ignored ("zeta
+// is given but params sets zeta from the robot file: allowed one of them ..."). An option the chosen
+// ground does not use is refused rather than ignored ("eps is given but surface = 'flat' does not
+// use it: allowed only with surface = 'incline'"); every value is validated by the library
+// (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);
 
 // The controller `choice` names for a model already built (its ground decides the default gains):
