@@ -10,6 +10,7 @@
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
+#include "wip/soft_equilibria.h"
 
 namespace wip {
 namespace {
@@ -368,6 +369,25 @@ TEST(Soft, BadInputNamesTheField) {
                           "[1e-12, 1]");
   EXPECT_INVALID_ARGUMENT(ParseSoftMethod("euler"), "method", "filippov, naive-sign");
   EXPECT_INVALID_ARGUMENT(BranchEquilibria(Soft(0.1), testing::Pid(1.5, 0.2, 0.0), 0), "branch", "+1, -1");
+}
+
+TEST(SoftEquilibria, ComposesTheBranchesTheBlockedWheelAndTheInclusionCheck) {
+  const Model model = Soft(0.1);
+  const Controller pid = testing::Pid(1.5, 0.2, 0.05);
+  const SoftEquilibriaSummary both = SoftEquilibria(model, pid, 0);
+  const std::vector<BranchEquilibrium> plus = BranchEquilibria(model, pid, 1);
+  const std::vector<BranchEquilibrium> minus = BranchEquilibria(model, pid, -1);
+  ASSERT_EQ(both.branches.size(), plus.size() + minus.size());
+  for (size_t i = 0; i < both.branches.size(); ++i) {
+    const bool first = i < plus.size();
+    EXPECT_EQ(both.branches[i].first, first ? 1 : -1);
+    EXPECT_EQ(both.branches[i].second.equilibrium.alpha,
+              (first ? plus[i] : minus[i - plus.size()]).equilibrium.alpha);
+  }
+  EXPECT_EQ(both.blocked_wheel.size(), BlockedWheelEquilibria(model, pid).size());
+  EXPECT_EQ(both.branch_fixed_point.A_branch, CheckBranchFixedPoint(model, pid).A_branch);
+  EXPECT_EQ(SoftEquilibria(model, pid, -1).branches.size(), minus.size());
+  EXPECT_INVALID_ARGUMENT(SoftEquilibria(model, pid, 2), "branch", "branch = 2 is out of range");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "wip/io.h"
 #include "wip/parse.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 
 namespace wip::cli {
 namespace {
@@ -36,30 +37,21 @@ std::string AlphaText(const Equilibrium& e) {
 // the blocked-wheel equilibria and whether the branch fixed point is an equilibrium of the
 // inclusion (SOFT.md sections 2, D2-D4, D13).
 int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
-  const std::vector<int> branches = a.branch != 0 ? std::vector<int>{a.branch} : std::vector<int>{1, -1};
   const bool pid = r.controller.is_pid();
+  const SoftEquilibriaSummary s = SoftEquilibria(r.model, r.controller, a.branch);
   json j = Envelope(r, json::object());
   j["equilibria"] = json::array();
-  bool certified = true;
-  std::vector<std::pair<int, BranchEquilibrium>> branch_equilibria;
-  for (int b : branches) {
-    for (const BranchEquilibrium& e : BranchEquilibria(r.model, r.controller, b)) {
-      certified = certified && e.equilibrium.certified;
-      json q = ToJson(e, pid);
-      q["branch"] = b;
-      j["equilibria"].push_back(q);
-      branch_equilibria.emplace_back(b, e);
-    }
+  for (const auto& [b, e] : s.branches) {
+    json q = ToJson(e, pid);
+    q["branch"] = b;
+    j["equilibria"].push_back(q);
   }
-  const std::vector<BlockedEquilibrium> blocked = BlockedWheelEquilibria(r.model, r.controller);
-  for (const BlockedEquilibrium& e : blocked) certified = certified && e.certified;
-  j["blocked_wheel"] = ToJson(blocked);
-  const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
-  j["branch_fixed_point"] = ToJson(ic);
+  j["blocked_wheel"] = ToJson(s.blocked_wheel);
+  j["branch_fixed_point"] = ToJson(s.branch_fixed_point);
   j["k1_threshold"] = K1Threshold(r.model);
   if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, K1Threshold(r.model), nullptr);
   j["folds"] = json::array();
-  j["certified"] = certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
+  j["certified"] = s.certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
     PrintJson(j);
     return 0;
@@ -67,17 +59,18 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   std::printf("wip equilibria: soft ground, nu = %g, model %s\n", r.model.nu(),
               std::string(ToString(r.model.preset())).c_str());
   PrintSi(r);
-  for (const auto& [b, e] : branch_equilibria) {
+  for (const auto& [b, e] : s.branches) {
     std::printf("  branch %+d: alpha = %+.12f  %-15s beta'' %+.6g%s%s\n", b, e.equilibrium.alpha,
                 std::string(ToString(e.equilibrium.type)).c_str(), e.equilibrium.beta_ddot,
                 e.is_virtual ? "  (virtual)" : "",
                 e.equilibrium.certified ? "" : "  (undecided: not proved)");
   }
-  for (const BlockedEquilibrium& e : blocked) {
+  for (const BlockedEquilibrium& e : s.blocked_wheel) {
     std::printf("  blocked wheel: alpha = %+.10f, needs friction %.6g (%s)%s\n", e.alpha,
                 e.required_friction, e.sticks ? "sticks" : "slips",
                 e.certified ? "" : "  (undecided: not proved)");
   }
+  const InclusionCheck& ic = s.branch_fixed_point;
   std::printf("  branch fixed point A+ = %.10g: slip beta'' = %.6g, stick alpha'' = %.6g -> %s\n",
               ic.A_branch, ic.slip_beta_ddot, ic.stick_alpha_ddot,
               ic.equilibrium_of_inclusion ? "an equilibrium of the inclusion"

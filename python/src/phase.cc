@@ -10,6 +10,7 @@
 #include "wip/error.h"
 #include "wip/separatrix.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 #include "wip/sweep.h"
 
 namespace wip::python {
@@ -42,32 +43,24 @@ py::list FoldList(const ThresholdFolds& folds) {
 }
 
 // Soft ground: the slip branches' equilibria (both, or `branch`), the blocked wheel and whether the
-// branch fixed point is an equilibrium of the inclusion, as `wip equilibria --surface soft`.
-py::dict SoftEquilibria(const Model& model, const Controller& controller, int branch) {
+// branch fixed point is an equilibrium of the inclusion (the library's SoftEquilibria), as `wip
+// equilibria --surface soft`.
+py::dict SoftEquilibriaDict(const Model& model, const Controller& controller, int branch) {
   const bool pid = controller.is_pid();
-  std::vector<std::pair<int, BranchEquilibrium>> branches;
-  std::vector<BlockedEquilibrium> blocked;
-  InclusionCheck ic;
+  SoftEquilibriaSummary s;
   Released([&] {
-    for (int b : branch != 0 ? std::vector<int>{branch} : std::vector<int>{1, -1}) {
-      for (const BranchEquilibrium& e : BranchEquilibria(model, controller, b)) branches.emplace_back(b, e);
-    }
-    blocked = BlockedWheelEquilibria(model, controller);
-    ic = CheckBranchFixedPoint(model, controller);
+    s = SoftEquilibria(model, controller, branch);
     return 0;
   });
   py::dict d;
   py::list equilibria, wheel;
-  bool certified = true;
-  for (const auto& [b, e] : branches) {
-    certified = certified && e.equilibrium.certified;
+  for (const auto& [b, e] : s.branches) {
     py::dict q = EquilibriumDict(e.equilibrium, pid);
     q["branch"] = b;
     q["virtual"] = e.is_virtual;
     equilibria.append(q);
   }
-  for (const BlockedEquilibrium& e : blocked) {
-    certified = certified && e.certified;
+  for (const BlockedEquilibrium& e : s.blocked_wheel) {
     py::dict q;
     q["alpha"] = e.alpha;
     q["enclosure"] = EnclosurePair(e.enclosure);
@@ -79,6 +72,7 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
   }
   d["equilibria"] = equilibria;
   d["blocked_wheel"] = wheel;
+  const InclusionCheck& ic = s.branch_fixed_point;
   py::dict f;
   f["A_plus"] = ic.A_branch;
   f["slip_beta_ddot"] = ic.slip_beta_ddot;
@@ -89,7 +83,7 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
   d["branch_fixed_point"] = f;
   d["k1_threshold"] = K1Threshold(model);
   d["folds"] = py::list();
-  d["certified"] = certified;
+  d["certified"] = s.certified;
   return d;
 }
 
@@ -101,7 +95,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
                                                  "none: both)", branch));
   }
   if (model.is_soft()) {
-    py::dict d = SoftEquilibria(model, controller, branch);
+    py::dict d = SoftEquilibriaDict(model, controller, branch);
     if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
     return d;
   }

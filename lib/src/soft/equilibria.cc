@@ -15,6 +15,7 @@
 #include "wip/error.h"
 #include "wip/interval.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 
 namespace wip {
 
@@ -115,6 +116,24 @@ InclusionCheck CheckBranchFixedPoint(const Model& model, const Controller& contr
   std::sort(r.stick_roots.begin(), r.stick_roots.end(),
             [](const auto& a, const auto& b) { return a.real() > b.real(); });
   return r;
+}
+
+SoftEquilibriaSummary SoftEquilibria(const Model& model, const Controller& controller, int branch) {
+  if (branch < -1 || branch > 1) {
+    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
+                                                 "none: both)", branch));
+  }
+  SoftEquilibriaSummary s;
+  for (int b : branch != 0 ? std::vector<int>{branch} : std::vector<int>{1, -1}) {
+    for (const BranchEquilibrium& e : BranchEquilibria(model, controller, b)) {
+      s.certified = s.certified && e.equilibrium.certified;
+      s.branches.emplace_back(b, e);
+    }
+  }
+  s.blocked_wheel = BlockedWheelEquilibria(model, controller);
+  for (const BlockedEquilibrium& e : s.blocked_wheel) s.certified = s.certified && e.certified;
+  s.branch_fixed_point = CheckBranchFixedPoint(model, controller);
+  return s;
 }
 
 }  // namespace wip
