@@ -5,14 +5,12 @@
 #include <cstdio>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "commands.h"
 #include "common.h"
 #include "to_json.h"
 #include "wip/equilibria.h"
-#include "wip/error.h"
 #include "wip/io.h"
+#include "wip/model_choice.h"
 #include "wip/parse.h"
 #include "wip/soft.h"
 #include "wip/soft_equilibria.h"
@@ -82,20 +80,13 @@ int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
 // threshold k1*, the folds and the range searched) or the text summary.
 int RunEquilibria(const EquilibriaArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
-  if (a.branch < -1 || a.branch > 1) {
-    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
-                                                 "none: both)", a.branch));
-  }
+  RequireEquilibriaOptionsUsed(r.model, a.branch);
   EquilibriaOptions o;
   if (!a.range.empty()) {
     o.lo = a.range[0];
     o.hi = a.range[1];
   }
   if (r.model.is_soft()) return RunSoftEquilibria(a, r);
-  if (a.branch != 0) {
-    throw invalid_argument("branch", fmt::format("branch is given but --surface {} does not use it: "
-                                                 "allowed only with --surface soft", a.model.surface));
-  }
   const EquilibriaSummary s = FindEquilibria(r.model, r.controller, o);
   const double k1_star = K1Threshold(r.model);
   const ThresholdFolds thresholds = FindThresholdFolds(r.model, r.controller.gains);

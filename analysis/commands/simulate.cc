@@ -11,6 +11,7 @@
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/io.h"
+#include "wip/model_choice.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
 
@@ -34,6 +35,7 @@ struct SimulateArgs {
   std::optional<double> dt_out;
   std::string threshold;
   std::optional<double> noise;  // refused off soft ground, so "given" matters
+  std::vector<std::string> given;  // the ground-bound options given, by field (SimulateChoice)
 };
 
 // The --out table's columns: tau, the state and the mode (+1 off soft ground); its format follows
@@ -118,11 +120,8 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
 // text summary with every event; soft ground is RunSoft's.
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
+  RequireSimulateOptionsUsed(r.model, {a.method_given ? a.method : "", a.noise, a.given});
   if (r.model.is_soft()) return RunSoft(a, r);
-  if (a.noise) {
-    throw invalid_argument("noise", fmt::format("noise is given but --surface {} does not use it: "
-                                                "allowed only with --surface soft", a.model.surface));
-  }
   SimulateOptions o = a.options;
   o.method = ParseMethod(a.method);
   o.equations = ValueIn(kEquationsNames, "equations", a.equations);
@@ -207,10 +206,10 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
                                                       "every {:g} (soft)", args->kicks.interval));
   sub->add_option("--seed", args->kicks.seed, "seed of the kicks")->check(SeedRange(4294967295ull));
   sub->callback([runner, args, sub] {
-    const bool soft = args->model.surface == "soft";
-    RequireUsed(sub, {"--delta"}, soft && args->method == "tanh", "with --surface soft --method tanh");
-    RequireUsed(sub, {"--seed"}, soft && args->noise.value_or(0.0) != 0.0,
-                "with --surface soft and --noise > 0");
+    for (const char* field : {"delta", "seed", "equations", "caught_radius", "stop_when_caught",
+                              "threshold"}) {
+      if (sub->count(OptionName(field)) > 0) args->given.push_back(field);
+    }
     *runner = [args] { return Run(*args); };
   });
 }

@@ -9,6 +9,7 @@
 #include "wip/equilibria.h"
 #include "wip/error.h"
 #include "wip/separatrix.h"
+#include "wip/model_choice.h"
 #include "wip/soft.h"
 #include "wip/soft_equilibria.h"
 #include "wip/sweep.h"
@@ -90,19 +91,11 @@ py::dict SoftEquilibriaDict(const Model& model, const Controller& controller, in
 py::dict RunEquilibria(const Model& model, const Controller& controller,
                        const EquilibriaOptions& o, int branch,
     const std::optional<SiUnits>& si) {
-  if (branch < -1 || branch > 1) {
-    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
-                                                 "none: both)", branch));
-  }
+  RequireEquilibriaOptionsUsed(model, branch);
   if (model.is_soft()) {
     py::dict d = SoftEquilibriaDict(model, controller, branch);
     if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
     return d;
-  }
-  if (branch != 0) {
-    throw invalid_argument("branch", fmt::format("branch is given but surface = '{}' does not use "
-                                                 "it: allowed only with surface = 'soft'",
-                                                 SurfaceName(model.surface())));
   }
   EquilibriaSummary s;
   ThresholdFolds folds;

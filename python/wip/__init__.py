@@ -41,7 +41,7 @@ import os
 from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
-from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, _unused, each, enum_of, flag,
+from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, each, enum_of, flag,
                       optional_whole, pair, path, real, reals, refuse, renamed, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
@@ -112,18 +112,19 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     zeno_switches = optional_whole("zeno_switches", zeno_switches)
     threshold = text("threshold", threshold, optional=True)
     seed = optional_whole("seed", seed, SEED_RANGE)
-    if m.surface == "soft":
-        for f, v in (("equations", equations), ("fixed_step", fixed_step),
-                     ("caught_radius", caught_radius), ("target_alpha", target_alpha),
-                     ("stop_when_caught", stop_when_caught), ("threshold", threshold)):
-            if v is not None:
-                raise refuse(f, f"{f} is given but has no effect on soft ground: allowed only off "
-                                "surface = 'soft'")
+    # The options of one ground or method given elsewhere are refused (the library's rule).
+    ground_bound = dict(delta=delta, seed=seed, hysteresis=hysteresis, zeno_switches=zeno_switches,
+                        zeno_window=zeno_window, equations=equations, fixed_step=fixed_step,
+                        caught_radius=caught_radius, target_alpha=target_alpha,
+                        stop_when_caught=stop_when_caught, threshold=threshold)
+    soft = m.surface == "soft"
+    method = enum_of(SoftMethod if soft else Method,
+                     ("filippov" if soft else "dopri5") if method is None else method, "method")
+    _wip.require_simulate_options_used(m, method.cli_name, noise,
+                                       [f for f, v in ground_bound.items() if v is not None])
+    if soft:
         o = _wip.SoftOptions()
-        o.method = enum_of(SoftMethod, "filippov" if method is None else method, "method")
-        if delta is not None and o.method != SoftMethod.tanh:
-            raise refuse("delta", "delta is given but has no effect here: allowed only with "
-                                  "surface = 'soft' and method = 'tanh'")
+        o.method = method
         o.tau_end, o.rtol, o.atol, o.step, o.dt_out, o.fall_angle = tau, rtol, atol, step, dt_out, fall_angle
         o.detect_fall = detect_fall
         for f, v in (("delta", delta), ("max_steps", max_steps), ("hysteresis", hysteresis),
@@ -135,15 +136,9 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
             k.amplitude = noise
             k.seed = 0 if seed is None else seed
             o.kicks = k
-        elif seed is not None:
-            raise refuse("seed", "seed is given but has no effect here: allowed only with "
-                                 "surface = 'soft' and noise > 0")
         return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=si))
-    for f, v in (("delta", delta), ("noise", noise), ("seed", seed), ("hysteresis", hysteresis),
-                 ("zeno_switches", zeno_switches), ("zeno_window", zeno_window)):
-        _unused(f, v, m.surface, "soft")
     o = _wip.SimulateOptions()
-    o.method = enum_of(Method, "dopri5" if method is None else method, "method")
+    o.method = method
     if equations is not None:
         o.equations = enum_of(Equations, equations, "equations")
     o.tau_end, o.rtol, o.atol, o.step, o.dt_out, o.fall_angle = tau, rtol, atol, step, dt_out, fall_angle

@@ -180,12 +180,6 @@ def resolve(options: Dict[str, Any], gain_case: str) -> Tuple[_wip.Model, _wip.C
     return resolved if controller is None else (resolved[0], controller, resolved[2])
 
 
-def _unused(field: str, value: Any, surface: str, needs: str) -> None:
-    if value is not None:
-        raise refuse(field, f"{field} is given but surface = '{surface}' does not use it: allowed "
-                            f"only with surface = '{needs}'")
-
-
 # The model and controller keywords' types (the library judges their ranges).
 _REALS = ("zeta", "rho", "h0")
 _OPTIONAL_REALS = ("eps", "nu", "k1", "k2", "k3", "torque_limit", "wheel_speed_limit")
