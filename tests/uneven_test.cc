@@ -6,6 +6,7 @@
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/dynamics.h"
+#include "wip/field_mention.h"
 
 namespace wip {
 namespace {
@@ -106,7 +107,14 @@ TEST(UnevenGround, CurveConditionDerivativeMatchesFiniteDifferences) {
 
 TEST(UnevenGround, NeedsACurve) {
   EXPECT_INVALID_ARGUMENT(AnalyseUnevenGround(Model(kParams, Preset::kPaper), Pd(1.5, 0.05)),
-                          "surface", "--surface curve");
+                          "surface", "allowed surface curve curve bumps:AMP,WAVENUMBER");
+  // The fields it names, spelled by a face: the CLI's options.
+  try {
+    AnalyseUnevenGround(Model(kParams, Preset::kPaper), Pd(1.5, 0.05));
+  } catch (const invalid_argument& e) {
+    EXPECT_THAT(SpelledMessage(e, [](const std::string& f) { return "--" + f; }),
+                ::testing::HasSubstr("allowed --surface curve --curve bumps:AMP,WAVENUMBER"));
+  }
 }
 
 }  // namespace

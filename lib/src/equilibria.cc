@@ -14,6 +14,7 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/interval.h"
 #include "wip/invariants.h"
@@ -123,8 +124,9 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   options.Validate();
   controller.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "equilibria of the reduced flow need a straight path: allowed "
-                                      "--surface flat, incline or soft (on a curve: wip uneven)");
+    throw invalid_choice("surface", "equilibria of the reduced flow need a straight path: "
+                                    "allowed " + FieldMention("surface") + " flat, incline or soft "
+                                    "(on a curve: the uneven-ground analysis)");
   }
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;

@@ -88,6 +88,10 @@ std::string SpelledMessage(const invalid_argument& error,
   return choice != nullptr ? choice->Spelled(spell) : std::string(error.what());
 }
 
+std::string MarkedMessage(const invalid_argument& error) {
+  return SpelledMessage(error, AsMention);
+}
+
 void RequireFinite(const std::string& field, double value) {
   if (!std::isfinite(value)) {
     throw invalid_argument(field, fmt::format("{} = {} is not a finite number: allowed any finite "

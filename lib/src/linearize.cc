@@ -9,6 +9,7 @@
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 
 namespace wip {
 
@@ -39,7 +40,8 @@ std::vector<double> PidCharacteristicPolynomial(const Model& model, const Gains&
 Linearization Linearize(const Model& model, const Controller& controller) {
   controller.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "the linearisation needs a straight path: allowed --surface flat or incline");
+    throw invalid_choice("surface", "the linearisation needs a straight path: allowed " +
+                                    FieldMention("surface") + " flat or incline");
   }
   Linearization l;
   const Coefficients& k = model.coefficients();

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/field_mention.h"
 
 namespace wip {
 
@@ -132,7 +133,7 @@ struct Outcome {
     ar(message);
   }
   [[noreturn]] void Throw() const {
-    if (kind == 1) throw invalid_argument(field, message);
+    if (kind == 1) throw invalid_choice(field, message);
     if (kind == 2) throw cancelled();
     throw std::runtime_error(message);
   }
@@ -165,7 +166,7 @@ void DistributedFor(size_t n, int threads, const std::function<void(size_t)>& bo
                  : ProgressCallback());
     for (size_t k = 0; k < mine; ++k) transfer(rank + k * size, results);
   } catch (const invalid_argument& e) {
-    outcome = {1, e.field(), e.what()};
+    outcome = {1, e.field(), MarkedMessage(e)};  // the fields it names, for each face to spell
   } catch (const cancelled&) {
     outcome = {2, "", "cancelled"};
   } catch (const std::exception& e) {

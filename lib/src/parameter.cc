@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/model.h"
 
@@ -84,9 +85,9 @@ void RequireParameterValue(Parameter p, const std::string& field, double value) 
 
 void RequireSmoothParameter(const std::string& field, Parameter p) {
   if (p == Parameter::kNu) {
-    throw invalid_argument(field, field + " = nu enters only the soft ground's stick-slip (wip "
-                                          "continue --start stick-slip): allowed " +
-                                          AllowedNames(kSmoothParameterNames));
+    throw invalid_choice(field, field + " = nu enters only the soft ground's stick-slip (a "
+                                "continuation with " + FieldMention("start") + " stick-slip): "
+                                "allowed " + AllowedNames(kSmoothParameterNames));
   }
 }
 

@@ -15,6 +15,7 @@
 
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/invariants.h"
 #include "wip/simulate.h"
@@ -270,7 +271,8 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   o.Validate();
   gains_in.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "separatrices need a straight path: allowed --surface flat or incline");
+    throw invalid_choice("surface", "separatrices need a straight path: allowed " +
+                                    FieldMention("surface") + " flat or incline");
   }
   Gains gains = gains_in;
   gains.k2 = 0.0;

@@ -14,6 +14,7 @@
 
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
 
@@ -443,7 +444,8 @@ FateResult ClassifyInitialState(const Model& model, const Controller& controller
                                 double alpha_dot0, const FateOptions& options) {
   options.Validate();
   if (!model.is_straight()) {
-    throw invalid_argument("surface", "basin classification needs a straight path: allowed --surface flat or incline");
+    throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
+                                    FieldMention("surface") + " flat or incline");
   }
   return controller.is_pid() ? ClassifyReduced<3>(model, controller, alpha0, alpha_dot0, options)
                              : ClassifyReduced<2>(model, controller, alpha0, alpha_dot0, options);
@@ -455,8 +457,9 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   initial.Validate();
   options.Validate();
   if (model.is_soft()) {
-    throw invalid_argument("surface", "the soft surface is a differential inclusion: allowed "
-                                      "--surface flat, incline or curve here (soft ground: wip simulate, wip cycle)");
+    throw invalid_choice("surface", "the soft surface is a differential inclusion: allowed " +
+                                    FieldMention("surface") + " flat, incline or curve here (soft "
+                                    "ground: SimulateSoft, AnalyseCycle)");
   }
   if (options.equations == Equations::kReduced && !model.is_straight()) {
     throw invalid_argument("equations", "the reduced equation needs a straight path (flat or "

@@ -12,6 +12,7 @@
 
 #include "wip/basin.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
 #include "wip/linearize.h"
@@ -52,8 +53,8 @@ GainBound ParseGainBound(const std::string& spec) {
 
 void TuneOptions::Validate() const {
   if (bounds.empty()) {
-    throw invalid_argument("bound", "bound is missing: allowed one or more --bound NAME:LO:HI, "
-                                    "NAME in " + AllowedNames(kGainNames));
+    throw invalid_choice("bound", "bound is missing: allowed one or more " + FieldMention("bound") +
+                                  " NAME:LO:HI, NAME in " + AllowedNames(kGainNames));
   }
   for (size_t i = 0; i < bounds.size(); ++i) {
     RequireMagnitude("bound", bounds[i].lo, limits::kMaxGain);

@@ -12,6 +12,7 @@
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/interval.h"
 #include "wip/simulate.h"
@@ -87,7 +88,9 @@ Found Scanned(F f, double lo, double hi, int n) {
 CurveConditionValue CurveCondition(const Model& model, const Gains& gains, double alpha_s,
                                    double beta) {
   if (model.curve() == nullptr) {
-    throw invalid_argument("surface", "the curve condition needs a curve: allowed --surface curve --curve bumps:AMP,WAVENUMBER");
+    throw invalid_choice("surface", fmt::format("the curve condition needs a curve: allowed {} "
+                                                "curve {} bumps:AMP,WAVENUMBER",
+                                                FieldMention("surface"), FieldMention("curve")));
   }
   using Jet = ceres::Jet<double, 1>;
   const double h = gains.h0 + gains.k1 * alpha_s;
@@ -190,7 +193,9 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   o.Validate();
   controller.Validate();
   if (model.curve() == nullptr) {
-    throw invalid_argument("surface", "uneven-ground analysis needs a curve: allowed --surface curve --curve bumps:AMP,WAVENUMBER");
+    throw invalid_choice("surface", fmt::format("uneven-ground analysis needs a curve: allowed "
+                                                "{} curve {} bumps:AMP,WAVENUMBER",
+                                                FieldMention("surface"), FieldMention("curve")));
   }
   // Bounded work: every period holds rest points, each confirmed by a run.
   const double periods = std::fabs(model.curve()->wavenumber) * (o.beta_hi - o.beta_lo) / (2 * M_PI);

@@ -7,6 +7,7 @@
 #include "wip/continuation.h"
 #include "wip/enum_names.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/model.h"
 #include "wip/parameter.h"
 #include "wip/separatrix.h"
@@ -120,7 +121,10 @@ PYBIND11_MODULE(_wip, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const wip::invalid_argument& e) {
-      py::object error = py::handle(invalid.ptr())(e.what());  // an instance, to carry `field`
+      // The fields the message names spelled as keywords (from_), an instance to carry `field`.
+      py::object error = py::handle(invalid.ptr())(wip::SpelledMessage(e, [](const std::string& f) {
+        return f == "from" ? std::string("from_") : f;
+      }));
       error.attr("field") = e.field();
       PyErr_SetObject(invalid.ptr(), error.ptr());
     }

@@ -28,5 +28,8 @@ class invalid_choice : public invalid_argument {
 // The message of `error` with the fields it names spelled by `spell` (what() for one naming none).
 std::string SpelledMessage(const invalid_argument& error,
                            const std::function<std::string(const std::string&)>& spell);
+// The message of `error` with its mentions kept, to carry it elsewhere (an MPI rank's refusal to
+// every rank) and throw it again as an invalid_choice.
+std::string MarkedMessage(const invalid_argument& error);
 
 }  // namespace wip

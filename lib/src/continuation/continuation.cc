@@ -8,6 +8,7 @@
 #include "../roots.h"
 #include "continuation_internal.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 
 namespace wip {
@@ -54,9 +55,10 @@ void ContinuationOptions::Validate() const {
   if (parameter == Parameter::kK3) RequireK3Range("from", from, to);
   const bool curve = start == ContinuationStart::kFold || start == ContinuationStart::kHopf;
   if (parameter2.has_value() != curve) {
-    throw invalid_argument("param2", curve ? fmt::format("start = {} continues a curve in two "
-                                                         "parameters: allowed --param2 NAME2 "
-                                                         "--from2 X2 --to2 Y2", ToString(start))
+    throw invalid_choice("param2", curve ? fmt::format("start = {} continues a curve in two "
+                                                       "parameters: allowed {} NAME2 {} X2 {} Y2",
+                                                       ToString(start), FieldMention("param2"),
+                                                       FieldMention("from2"), FieldMention("to2"))
                                            : fmt::format("param2 is given with start = {}: "
                                                          "allowed only with start = fold or hopf",
                                                          ToString(start)));

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "wip/error.h"
+#include "wip/field_mention.h"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "ensemble/simd.cc"  // relative to lib/src, a private include directory
@@ -219,7 +220,8 @@ void RequireEnsemble(const Model& model, const Controller& controller, const Fat
   options.Validate();
   controller.Validate();
   if (!model.is_straight()) {  // ClassifyInitialState's refusal
-    throw invalid_argument("surface", "basin classification needs a straight path: allowed --surface flat or incline");
+    throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
+                                    FieldMention("surface") + " flat or incline");
   }
 }
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/identify.h"
 #include "wip/io.h"
 #include "wip/limits.h"
@@ -171,10 +172,10 @@ RunLog ReadRunLog(const std::string& path) { return ParseRunLog(ReadTextFile("da
 RunLog ToDimensionless(const RunLog& log, const SiUnits* si) {
   if (log.dimensionless) return log;
   if (si == nullptr) {
-    throw invalid_argument(
+    throw invalid_choice(
         "data", fmt::format("{}:{}: a log in seconds (column 't') needs the robot's units: allowed "
-                            "with --params robot.toml, or a log in tau", log.source,
-                            log.line.empty() ? 1 : log.line.front()));
+                            "with {} robot.toml, or a log in tau", log.source,
+                            log.line.empty() ? 1 : log.line.front(), FieldMention("params")));
   }
   RunLog d = log;
   d.dimensionless = true;

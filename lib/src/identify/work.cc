@@ -8,6 +8,7 @@
 
 #include "identify/identify_internal.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/limits.h"
 
 namespace wip::identify_detail {
@@ -60,23 +61,25 @@ Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& option
 
 void RequireWork(const Work& w, const IdentifyOptions& options) {
   if (w.bytes > kMaxIdentifyBytes) {
-    throw invalid_argument(
+    throw invalid_choice(
         "data", fmt::format("the fit's dense matrices would hold about {:.3g} GB ({:.4g} residual rows "
                             "x {:.4g} unknowns): allowed at most {:g} GB (fewer logs, samples or "
-                            "--segments)", w.bytes / 1e9, w.rows, w.unknowns, kMaxIdentifyBytes / 1e9));
+                            "{})", w.bytes / 1e9, w.rows, w.unknowns, kMaxIdentifyBytes / 1e9,
+                            FieldMention("segments")));
   }
   limits::RequireMemory("data", w.bytes);
   if (!(w.work <= limits::kMaxIdentifyWork)) {
     const bool integration = w.iterations * kJetLanes * w.steps >= w.iterations * w.solve + w.covariance;
-    throw invalid_argument(
+    throw invalid_choice(
         integration ? "step" : "data",
         fmt::format("the fit's work is estimated at {:.3g} units ({:.4g} Ceres iterations allowed x "
                     "({:.4g} RK4 steps at step = {:g}, {:g} units each, + {:.4g} of linear algebra) + "
                     "{:.4g} for the covariance; {:.4g} residual rows x {:.4g} unknowns): allowed at "
                     "most {:g} units, one RK4 step in doubles each (a "
-                    "larger --step, fewer --max-iterations or --segments, fewer or shorter logs)",
+                    "larger {}, fewer {} or {}, fewer or shorter logs)",
                     w.work, w.iterations, w.steps, options.step, kJetLanes, w.solve, w.covariance, w.rows,
-                    w.unknowns, limits::kMaxIdentifyWork));
+                    w.unknowns, limits::kMaxIdentifyWork, FieldMention("step"),
+                    FieldMention("max_iterations"), FieldMention("segments")));
   }
 }
 

@@ -11,6 +11,7 @@
 #include "sections.h"
 #include "wip/cleanup.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/text_template.h"
 
 #ifndef WIP_VERSION
@@ -110,7 +111,9 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
 
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
-  if (options.out_dir.empty()) throw invalid_argument("out", "out is missing: allowed --out DIR");
+  if (options.out_dir.empty()) {
+    throw invalid_choice("out", "out is missing: allowed " + FieldMention("out") + " DIR");
+  }
   ValidateThreads(options.threads);
   RequireInRange("pdflatex_seconds", options.pdflatex_seconds, 0.0, 1e6, false, true);  // (0, 11 days]
   ValidateStudy(study);  // the study as a whole, before anything is written

@@ -18,6 +18,7 @@
 
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;
@@ -528,7 +529,8 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
   controller.Validate();
   initial.Validate();
   if (!model.is_soft()) {
-    throw invalid_argument("surface", "the stick-slip integrator needs soft ground: allowed --surface soft");
+    throw invalid_choice("surface", "the stick-slip integrator needs soft ground: allowed " +
+                                    FieldMention("surface") + " soft");
   }
   SoftSummary s;
   switch (options.method) {
