@@ -123,8 +123,9 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(wip::cli::OptionName(e.field()) + ": " + e.what() +
-               GivenAs(argc, argv, wip::cli::OptionName(e.field()), e.what()));
+    const std::string message = LibraryMessage(e);
+    PrintError(wip::cli::OptionName(e.field()) + ": " + message +
+               GivenAs(argc, argv, wip::cli::OptionName(e.field()), message));
     return 2;
   }
   return std::nullopt;
@@ -174,7 +175,8 @@ int main(int argc, char** argv) {
   try {
     return FlushedStatus(runner.run ? runner.run() : 2);
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
+    const std::string message = LibraryMessage(e);
+    PrintError(OptionName(e.field()) + ": " + message + GivenAs(argc, argv, OptionName(e.field()), message));
     return FlushedStatus(2);
   } catch (const std::exception& e) {
     PrintError(e.what());
