@@ -82,10 +82,10 @@ configure_file(src/report/templates_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/repor
   @ONLY)
 wip_layer(core
   HEADERS
-    error.h limits.h parse.h enum_names.h io.h cleanup.h parallel.h
+    error.h field_mention.h limits.h parse.h enum_names.h io.h cleanup.h parallel.h
     certify.h interval.h
     params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
-    classify.h linearize.h equilibria.h uneven.h soft.h
+    classify.h linearize.h equilibria.h uneven.h soft.h soft_equilibria.h
     simulate.h
   SOURCES
     # base
@@ -137,6 +137,7 @@ wip_layer(analysis
     src/continuation/continuation.cc
     src/continuation/cycles.cc
     src/continuation/stick_slip.cc
+    src/continuation/stick_slip_map.cc
     src/continuation/table.cc
   LINKS core
 )
@@ -159,6 +160,8 @@ wip_layer(identify
   SOURCES
     src/identify/log.cc
     src/identify/fit.cc
+    src/identify/shooting.cc
+    src/identify/constrained.cc
     src/identify/statistics.cc
     src/identify/work.cc
   LINKS core

@@ -6,12 +6,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/soft.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct CycleArgs {
@@ -103,7 +104,7 @@ void RegisterCycle(CLI::App& app, Runner* runner) {
   sub->callback([runner, args, sub] {
     RequireUsed(sub, {"--seed", "--runs", "--noise-start", "--noise-horizon"}, args->options.noise != 0.0,
                 "with --noise > 0 (the noisy runs)");
-    *runner = [args] { return RunCycle(*args); };
+    *runner = {[args] { return RunCycle(*args); }, /*distributed=*/true};
   });
 }
 

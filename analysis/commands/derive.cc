@@ -5,12 +5,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/report.h"
 #include "wip/symbolic.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct DeriveArgs {
@@ -98,7 +99,9 @@ void RegisterDerive(CLI::App& app, Runner* runner) {
       ->check(SeedRange(18446744073709551615ull))
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON");
-  sub->callback([runner, args] { *runner = [args] { return RunDerive(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunDerive(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -12,13 +12,14 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/identify.h"
 #include "wip/io.h"
 #include "wip/parse.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct IdentifyArgs {
@@ -192,7 +193,9 @@ void RegisterIdentify(CLI::App& app, Runner* runner) {
   sub->add_option("--max-iterations", args->max_iterations, "per Ceres solve, [1, 10000]");
   sub->add_option("--significance", args->significance, "of the whiteness test, (0, 0.5)");
   sub->add_option("--lags", args->lags, "autocorrelation lags of the whiteness test, [1, 200]");
-  sub->callback([runner, args] { *runner = [args] { return RunIdentify(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunIdentify(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -5,12 +5,13 @@
 
 #include "commands.h"
 #include "common.h"
-#include "to_json.h"
+#include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/report.h"
 #include "wip/study.h"
 
 namespace wip::cli {
+using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
 struct ReportArgs {
@@ -68,7 +69,9 @@ void RegisterReport(CLI::App& app, Runner* runner) {
   sub->add_flag("--pdf", args->pdf, "build report.pdf with pdflatex where TeX Live is installed");
   sub->add_flag("--json", args->json, "print a JSON summary");
   sub->add_option("--threads", args->options.threads, "0 = all cores")->capture_default_str();
-  sub->callback([runner, args] { *runner = [args] { return RunReport(*args); }; });
+  sub->callback([runner, args] {
+    *runner = {[args] { return RunReport(*args); }, /*distributed=*/false};
+  });
 }
 
 }  // namespace wip::cli

@@ -4,12 +4,14 @@
 #include <fmt/format.h>
 
 #include "bindings.h"
-#include "to_json.h"
 #include "wip/basin.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/separatrix.h"
+#include "wip/model_choice.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 #include "wip/sweep.h"
 
 namespace wip::python {
@@ -42,32 +44,24 @@ py::list FoldList(const ThresholdFolds& folds) {
 }
 
 // Soft ground: the slip branches' equilibria (both, or `branch`), the blocked wheel and whether the
-// branch fixed point is an equilibrium of the inclusion, as `wip equilibria --surface soft`.
-py::dict SoftEquilibria(const Model& model, const Controller& controller, int branch) {
+// branch fixed point is an equilibrium of the inclusion (the library's SoftEquilibria), as `wip
+// equilibria --surface soft`.
+py::dict SoftEquilibriaDict(const Model& model, const Controller& controller, int branch) {
   const bool pid = controller.is_pid();
-  std::vector<std::pair<int, BranchEquilibrium>> branches;
-  std::vector<BlockedEquilibrium> blocked;
-  InclusionCheck ic;
+  SoftEquilibriaSummary s;
   Released([&] {
-    for (int b : branch != 0 ? std::vector<int>{branch} : std::vector<int>{1, -1}) {
-      for (const BranchEquilibrium& e : BranchEquilibria(model, controller, b)) branches.emplace_back(b, e);
-    }
-    blocked = BlockedWheelEquilibria(model, controller);
-    ic = CheckBranchFixedPoint(model, controller);
+    s = SoftEquilibria(model, controller, branch);
     return 0;
   });
   py::dict d;
   py::list equilibria, wheel;
-  bool certified = true;
-  for (const auto& [b, e] : branches) {
-    certified = certified && e.equilibrium.certified;
+  for (const auto& [b, e] : s.branches) {
     py::dict q = EquilibriumDict(e.equilibrium, pid);
     q["branch"] = b;
     q["virtual"] = e.is_virtual;
     equilibria.append(q);
   }
-  for (const BlockedEquilibrium& e : blocked) {
-    certified = certified && e.certified;
+  for (const BlockedEquilibrium& e : s.blocked_wheel) {
     py::dict q;
     q["alpha"] = e.alpha;
     q["enclosure"] = EnclosurePair(e.enclosure);
@@ -79,6 +73,7 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
   }
   d["equilibria"] = equilibria;
   d["blocked_wheel"] = wheel;
+  const InclusionCheck& ic = s.branch_fixed_point;
   py::dict f;
   f["A_plus"] = ic.A_branch;
   f["slip_beta_ddot"] = ic.slip_beta_ddot;
@@ -89,26 +84,18 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
   d["branch_fixed_point"] = f;
   d["k1_threshold"] = K1Threshold(model);
   d["folds"] = py::list();
-  d["certified"] = certified;
+  d["certified"] = s.certified;
   return d;
 }
 
 py::dict RunEquilibria(const Model& model, const Controller& controller,
                        const EquilibriaOptions& o, int branch,
     const std::optional<SiUnits>& si) {
-  if (branch < -1 || branch > 1) {
-    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
-                                                 "none: both)", branch));
-  }
+  RequireEquilibriaOptionsUsed(model, branch);
   if (model.is_soft()) {
-    py::dict d = SoftEquilibria(model, controller, branch);
-    if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
+    py::dict d = SoftEquilibriaDict(model, controller, branch);
+    if (si) d["si"] = JsonObject(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
     return d;
-  }
-  if (branch != 0) {
-    throw invalid_argument("branch", fmt::format("branch is given but surface = '{}' does not use "
-                                                 "it: allowed only with surface = 'soft'",
-                                                 SurfaceName(model.surface())));
   }
   EquilibriaSummary s;
   ThresholdFolds folds;
@@ -130,7 +117,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
   d["range"] = py::make_tuple(o.lo, o.hi);
   d["function_evaluations"] = s.function_evaluations;
   d["message"] = s.message;
-  if (si) d["si"] = JsonObject(cli::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
+  if (si) d["si"] = JsonObject(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
   return d;
 }
 
@@ -166,7 +153,7 @@ py::dict RunSeparatrix(const Model& model, const Controller& controller, const S
   d["message"] = s.message;
   d["curve"] = Points(s.curve);
   d["trajectory"] = Points(s.trajectory);
-  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -203,7 +190,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   // fates[row, column]: row = alpha' index, column = alpha index; values wip.Fate's (caught 0,
   // fell 1, undecided 2).
   d["fates"] = Grid<std::int8_t>(s.fates, s.alpha_dots.size(), s.alphas.size());
-  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s, o));
+  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s, o));
   return d;
 }
 
@@ -254,7 +241,7 @@ py::dict RunSweep(const Model& model, const Controller& controller, const SweepO
   d["folds"] = folds;
   d["values"] = Array(values);
   d["message"] = s.message;
-  if (si) d["si"] = JsonObject(cli::SiBlock(*si, model, controller, s, o.parameter, o.quantity));
+  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s, o.parameter, o.quantity));
   return d;
 }
 

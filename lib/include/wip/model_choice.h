@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wip/control.h"
 #include "wip/model.h"
@@ -13,9 +14,13 @@
 
 namespace wip {
 
+// The zeta and rho of the paper's figures, where neither they nor a robot file is given.
+inline constexpr double kDefaultZeta = 10.0;
+inline constexpr double kDefaultRho = 0.2;
+
 struct ModelChoice {
-  double zeta = 10.0;
-  double rho = 0.2;
+  // kDefaultZeta, kDefaultRho where not given; a robot file sets them, and refuses them beside it.
+  std::optional<double> zeta, rho;
   // A preset name (kPresetNames); empty: "physical" with a robot file (params_file), else "paper".
   std::string model;
   std::string surface = "flat";     // a ground name (kSurfaceKindNames)
@@ -40,14 +45,36 @@ struct ModelAndController {
 // The preset `choice` names, or its default (ModelChoice::model).
 Preset PresetOf(const ModelChoice& choice);
 
-// The model and controller `choice` names. With a robot file, the gains its [controller] gives in
-// SI are converted with the preset's units (si.h) where --k1, --k2, --k3 are not given. An option the chosen ground does not use is refused
-// rather than ignored ("eps is given but surface = 'flat' does not use it: allowed only with
-// surface = 'incline'"); every value is validated by the library (wip::invalid_argument naming it).
+// The model and controller `choice` names, with the robot file's SI units (`si`) where one is given.
+// With a robot file, the gains its [controller] gives in SI are converted with the preset's units
+// (si.h) where k1, k2, k3 are not given, and a zeta or rho beside it is refused, not ignored ("zeta
+// is given but params sets zeta from the robot file: allowed one of them ..."). An option the chosen
+// ground does not use is refused rather than ignored ("eps is given but surface = 'flat' does not
+// use it: allowed only with surface = 'incline'"); every value is validated by the library
+// (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);
 
 // The controller `choice` names for a model already built (its ground decides the default gains):
 // the gains and limits of `choice`; its model fields are not read.
 Controller ResolveController(const ModelChoice& choice, const Model& model, GainCase gain_case);
+
+// "Option X is used only on ground Y" (CLI.md), a function of the request: an analysis' option
+// given where the model's ground (or the request's method) does not use it is refused, naming it,
+// not ignored. The messages name the fields they mention (field_mention.h): each face spells its own.
+
+// Equilibria: `branch` (0: not given, both) is -1 or +1, and is used on soft ground only ("branch
+// is given but surface flat does not use it: allowed only with surface soft").
+void RequireEquilibriaOptionsUsed(const Model& model, int branch);
+
+// The simulate options whose use depends on the request's ground and method.
+struct SimulateChoice {
+  std::string method;           // as given; empty: the ground's default (dopri5, filippov)
+  std::optional<double> noise;  // the kicks' amplitude, where given (soft ground only)
+  // The other options given, by field: delta (soft ground, method tanh), seed (soft ground with
+  // noise > 0), hysteresis, zeno_switches, zeno_window (soft ground); equations, fixed_step,
+  // caught_radius, target_alpha, stop_when_caught, threshold (off soft ground).
+  std::vector<std::string> given;
+};
+void RequireSimulateOptionsUsed(const Model& model, const SimulateChoice& request);
 
 }  // namespace wip
