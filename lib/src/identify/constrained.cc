@@ -8,24 +8,43 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "identify/shooting.h"
 
 namespace wip::identify_detail {
 namespace {
 
-// A basis Z of C's null space and the least-norm solution p of C p = -c (QR of C^T).
-std::pair<Eigen::MatrixXd, Eigen::VectorXd> NullSpace(const Linearised& l) {
-  const long n = l.D.cols();
-  if (l.C.rows() == 0) return {Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n)};
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(l.C.transpose());
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
-  const long rank = qr.rank();
-  // C^T P = Q R: C = P R^T Q^T, so C p = -c with p = Q_1 y, R_1^T y = -(P^T c)_1.
-  const Eigen::VectorXd pc = qr.colsPermutation().transpose() * (-l.c);
-  const Eigen::MatrixXd R1 = qr.matrixR().topLeftCorner(rank, rank).template triangularView<Eigen::Upper>();
-  const Eigen::VectorXd y = R1.transpose().triangularView<Eigen::Lower>().solve(pc.head(rank));
-  return {Q.rightCols(n - rank), Q.leftCols(rank) * y};
+// The constraints c + C_F d_F + C_N d_N = 0 solved for the later nodes: d_N = -(X d_F + x) with
+// X = C_N^-1 C_F and x = C_N^-1 c (a sparse LU of C_N), so that a basis of C's null space is
+// Z = [I; -X]; and D Z = D_F - D_N X, sparse (a data row touches theta and one log's nodes).
+struct Reduced {
+  Eigen::SparseMatrix<double> X, DZ;
+  Eigen::VectorXd x;
+};
+std::optional<Reduced> Reduce(const Linearised& l) {
+  Reduced z;
+  if (l.CN.rows() == 0) {
+    z.X.resize(0, l.DF.cols());
+    z.x.resize(0);
+    z.DZ = l.DF;
+    return z;
+  }
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(l.CN);
+  if (lu.info() != Eigen::Success) return std::nullopt;
+  z.X = lu.solve(l.CF);
+  z.x = lu.solve(l.c);
+  if (lu.info() != Eigen::Success) return std::nullopt;
+  z.DZ = l.DF - l.DN * z.X;
+  return z;
+}
+
+// The reduced normal matrix M = Z^T D^T D Z = (D Z)^T (D Z), q x q.
+Eigen::MatrixXd NormalMatrix(const Reduced& z) {
+  const Eigen::SparseMatrix<double> DZt = z.DZ.transpose();
+  return Eigen::MatrixXd(DZt * z.DZ);
 }
 
 }  // namespace
@@ -56,10 +75,20 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
       return;
     }
     if (step == steps) return;
-    const auto [Z, p] = NullSpace(*l);
-    const Eigen::MatrixXd DZ = l->D * Z;
-    const Eigen::VectorXd y = DZ.colPivHouseholderQr().solve(-(l->r + l->D * p));
-    const Eigen::VectorXd d = p + Z * y;
+    const std::optional<Reduced> z = Reduce(*l);
+    if (!z) return;
+    // d_F = argmin |b + D Z d_F| with b = r - D_N x, by its normal equations M d_F = -(D Z)^T b
+    // (an LDLT of the q x q M) and one step of refinement; then d_N = -(X d_F + x).
+    const Eigen::VectorXd b = l->r - l->DN * z->x;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(NormalMatrix(*z));
+    Eigen::VectorXd dF = ldlt.solve(-(z->DZ.transpose() * b));
+    dF -= ldlt.solve(z->DZ.transpose() * (b + z->DZ * dF));
+    const Eigen::VectorXd dN = -(z->X * dF + z->x);
+    Eigen::VectorXd d(static_cast<long>(l->place.size()));
+    for (size_t i = 0; i < l->place.size(); ++i) {
+      const long at = l->place[i];
+      d(static_cast<long>(i)) = at < dF.size() ? dF(at) : dN(at - dF.size());
+    }
     if (!d.allFinite()) return;
     theta_before = *theta;
     nodes_before = s->nodes;
@@ -86,20 +115,28 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
 
 // The covariance of the estimates under the continuity constraints: Cov = Z (Z^T D^T D Z)^-1 Z^T
 // (the Gauss-Newton covariance of the constrained least squares problem, as in Bock's multiple
-// shooting). The defects' own weight does not enter, so the covariance is that of the continuous
-// trajectory however many segments; one segment gives (D^T D)^-1. None when Z^T D^T D Z is
-// singular to working precision.
+// shooting), which does not depend on the basis Z of C's null space. With Z = [I; -X] its block of
+// the free variables F is M^-1 exactly, M = (D Z)^T (D Z): only that block is formed (fit.cc reads
+// no other). The defects' own weight does not enter, so the covariance is that of the continuous
+// trajectory however many segments; one segment gives (D^T D)^-1. None when M is singular to
+// working precision, tested as with an orthonormal basis Z_o = Z T: the eigenvalues of Z_o^T D^T D
+// Z_o are those of M v = lambda (Z^T Z) v, Z^T Z = I + X^T X, and M^-1 = V diag(1/lambda) V^T.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s) {
   const std::optional<Linearised> l = Linearise(problem, data, theta, s);
   if (!l) return std::nullopt;
-  const Eigen::MatrixXd Z = NullSpace(*l).first;
-  const Eigen::MatrixXd DZ = l->D * Z;
-  const Eigen::MatrixXd M = DZ.transpose() * DZ;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-14 * sv(0))) return std::nullopt;
-  return Eigen::MatrixXd(Z * svd.solve(Eigen::MatrixXd::Identity(M.rows(), M.cols())) * Z.transpose());
+  const std::optional<Reduced> z = Reduce(*l);
+  if (!z) return std::nullopt;
+  const Eigen::MatrixXd M = NormalMatrix(*z);
+  const Eigen::SparseMatrix<double> Xt = z->X.transpose();
+  const Eigen::MatrixXd G = Eigen::MatrixXd(Xt * z->X) + Eigen::MatrixXd::Identity(M.rows(), M.cols());
+  if (M.size() == 0 || !M.allFinite() || !G.allFinite()) return std::nullopt;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(M, G);
+  if (es.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd& ev = es.eigenvalues();  // ascending
+  if (!(ev(0) > 1e-14 * ev(ev.size() - 1))) return std::nullopt;
+  const Eigen::MatrixXd& V = es.eigenvectors();
+  return Eigen::MatrixXd(V * ev.cwiseInverse().asDiagonal() * V.transpose());
 }
 
 }  // namespace wip::identify_detail

@@ -233,7 +233,7 @@ void Constrained(Fit* fit, IdentifyResult* result) {
 // and standard deviations where it is not singular, else a warning.
 void Estimates(const IdentifyOptions& options, Fit* fit, IdentifyResult* result) {
   const Layout& L = fit->data.layout;
-  std::vector<int> columns;  // the Jacobian column of each estimate
+  std::vector<int> columns;  // each estimate's index among the free variables (theta, first nodes)
   const int theta_columns = L.physical.empty() ? 0 : L.theta_size();
   const int node_columns = L.integral ? kFullDim : kFullDim - 1;
   for (size_t i = 0; i < L.physical.size(); ++i) {
@@ -248,7 +248,7 @@ void Estimates(const IdentifyOptions& options, Fit* fit, IdentifyResult* result)
         result->estimates.push_back({StateName(k) + suffix, fit->s.nodes[li][0][k], std::nullopt});
         columns.push_back(offset + k);
       }
-      offset += node_columns * static_cast<int>(fit->s.nodes[li].size());
+      offset += node_columns;
     }
   }
   if (columns.empty() || result->termination == FitTermination::kFailure) return;

@@ -214,42 +214,69 @@ void WeighByLoss(FitLoss kind, const std::vector<std::array<double, 4>>& all, Da
 
 std::optional<Linearised> Linearise(ShootingProblem* problem, const Data& data,
                                     std::vector<double>* theta, Shooting* s) {
+  const Layout& L = data.layout;
+  const int tangent = L.integral ? kFullDim : kFullDim - 1;
   ceres::Problem::EvaluateOptions eo;
-  if (!data.layout.physical.empty()) eo.parameter_blocks.push_back(theta->data());
-  std::vector<bool> defect_rows;
+  Linearised l;
+  if (!L.physical.empty()) {
+    eo.parameter_blocks.push_back(theta->data());
+    for (int i = 0; i < L.theta_size(); ++i) l.place.push_back(i);
+  }
+  // Each column's place in [F, N]; each row a data row (kData), a dropped row of A (kDropped) or
+  // the defect of N's column of that index (defect k's state component is node k+1's).
+  constexpr long kData = -1, kDropped = -2;
+  const long q = static_cast<long>(l.place.size() + s->nodes.size() * static_cast<size_t>(tangent));
+  long free_at = static_cast<long>(l.place.size()), later_at = q, defects = 0, data_rows = 0;
+  std::vector<long> row_kind;
   for (size_t li = 0; li < s->nodes.size(); ++li) {
-    for (Vec<double>& node : s->nodes[li]) eo.parameter_blocks.push_back(node.data());
+    for (size_t j = 0; j < s->nodes[li].size(); ++j) {
+      eo.parameter_blocks.push_back(s->nodes[li][j].data());
+      for (int k = 0; k < tangent; ++k) l.place.push_back(j == 0 ? free_at++ : later_at++);
+    }
     const RunLog& log = data.logs[li].log;
     const std::vector<size_t>& starts = s->starts[li];
     for (size_t k = 0; k < starts.size(); ++k) {
       const bool last = k + 1 == starts.size();
       const size_t end = last ? log.size() : starts[k + 1];
-      defect_rows.insert(defect_rows.end(), (end - starts[k]) * static_cast<size_t>(SignalCount(log)), false);
-      if (!last) defect_rows.insert(defect_rows.end(), kFullDim, true);
+      const size_t rows = (end - starts[k]) * static_cast<size_t>(SignalCount(log));
+      row_kind.insert(row_kind.end(), rows, kData);
+      data_rows += static_cast<long>(rows);
+      for (int c = 0; !last && c < kFullDim; ++c) row_kind.push_back(c == kIntegral && !L.integral ? kDropped : defects++);
     }
   }
+  const long later = later_at - q;
   ceres::CRSMatrix crs;
   std::vector<double> residuals;
-  double cost = 0.0;
-  if (!problem->problem->Evaluate(eo, &cost, &residuals, nullptr, &crs)) return std::nullopt;
-  if (static_cast<size_t>(crs.num_rows) != defect_rows.size()) {
+  if (!problem->problem->Evaluate(eo, &l.cost, &residuals, nullptr, &crs)) return std::nullopt;
+  if (static_cast<size_t>(crs.num_rows) != row_kind.size() || static_cast<size_t>(crs.num_cols) != l.place.size() ||
+      defects != later) {
     throw std::logic_error("identify: the Jacobian's rows are not the segments' residuals");
   }
-  long defects = 0;
-  for (bool d : defect_rows) defects += d;
-  Linearised l;
-  l.cost = cost;
-  l.D = Eigen::MatrixXd::Zero(crs.num_rows - defects, crs.num_cols);
-  l.C = Eigen::MatrixXd::Zero(defects, crs.num_cols);
-  l.r.resize(crs.num_rows - defects);
+  // The four blocks straight from Ceres's compressed rows: only the non-zeros are held.
+  std::vector<Eigen::Triplet<double>> df, dn, cf, cn;
+  l.r.resize(data_rows);
   l.c.resize(defects);
-  for (int row = 0, d = 0, r = 0; row < crs.num_rows; ++row) {
-    const bool defect = defect_rows[static_cast<size_t>(row)];
-    Eigen::MatrixXd& target = defect ? l.C : l.D;
-    const int at = defect ? d++ : r++;
-    (defect ? l.c : l.r)(at) = residuals[static_cast<size_t>(row)];
-    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) target(at, crs.cols[k]) = crs.values[k];
+  for (long row = 0, r = 0; row < crs.num_rows; ++row) {
+    const long kind = row_kind[static_cast<size_t>(row)];
+    if (kind == kDropped) continue;
+    const long at = kind == kData ? r++ : kind;
+    (kind == kData ? l.r : l.c)(at) = residuals[static_cast<size_t>(row)];
+    for (int k = crs.rows[static_cast<size_t>(row)]; k < crs.rows[static_cast<size_t>(row) + 1]; ++k) {
+      const long col = l.place[static_cast<size_t>(crs.cols[static_cast<size_t>(k)])];
+      const double v = crs.values[static_cast<size_t>(k)];
+      if (v == 0.0) continue;
+      auto& target = kind == kData ? (col < q ? df : dn) : (col < q ? cf : cn);
+      target.emplace_back(at, col < q ? col : col - q, v);
+    }
   }
+  const auto build = [](Eigen::SparseMatrix<double>* m, long rows, long cols, const std::vector<Eigen::Triplet<double>>& t) {
+    m->resize(rows, cols);
+    m->setFromTriplets(t.begin(), t.end());
+  };
+  build(&l.DF, data_rows, q, df);
+  build(&l.DN, data_rows, later, dn);
+  build(&l.CF, defects, q, cf);
+  build(&l.CN, defects, later, cn);
   return l;
 }
 

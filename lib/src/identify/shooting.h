@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "identify/flow.h"
 #include "identify/identify_internal.h"
@@ -76,12 +77,17 @@ SolveEnd Solve(const Data& data, std::vector<double>* theta, Shooting* s, int ma
 // the residuals of every sample (Residuals::all), the logs' in order.
 void WeighByLoss(FitLoss loss, const std::vector<std::array<double, 4>>& all, Data* data);
 
-// The problem linearised at its current point: the data rows (residuals r, Jacobian D) and the
-// defect rows (c, C) of the Jacobian Ceres evaluates. Columns: theta (where anything physical is
-// fitted), then each log's nodes in order, in their tangent space (4 per node where A is held).
+// The problem linearised at its current point: the data rows (residuals r, Jacobian [D_F D_N]) and
+// the defect rows (c, [C_F C_N]) of the Jacobian Ceres evaluates, sparse. Its columns (theta where
+// anything physical is fitted, then each log's nodes in order, in their tangent space: 4 per node
+// where A is held) are split into the free variables F (theta, then each log's first node) and the
+// later nodes N (each log's nodes 2.. in order); the defects' rows of A, identically zero where A is
+// held, are dropped. Defect k of a log is (minus) the identity in node k+1, so C_N is square, block
+// lower-bidiagonal and invertible: the constraints fix N given F.
 struct Linearised {
-  Eigen::MatrixXd D, C;
+  Eigen::SparseMatrix<double> DF, DN, CF, CN;
   Eigen::VectorXd r, c;
+  std::vector<long> place;  // each Jacobian column's index in [F, N]
   double cost = 0.0;  // Ceres's, of the penalised problem
 };
 // None where the residuals or the Jacobian fail to evaluate.
@@ -92,8 +98,8 @@ std::optional<Linearised> Linearise(ShootingProblem* problem, const Data& data,
 // solution of the penalised one (constrained.cc).
 void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vector<double>* theta,
                             Shooting* s, int steps);
-// The covariance of the estimates under the continuity constraints (constrained.cc); none when
-// it is singular to working precision.
+// The covariance of the free variables F (theta, then each log's first node, as Linearised's) under
+// the continuity constraints (constrained.cc); none when it is singular to working precision.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s);
 
