@@ -53,13 +53,14 @@ struct Cancel {
 double StepsBetween(double dt, double step);
 
 // The work of a fit, estimated from its inputs before any of it is done: the RK4 steps of one
-// evaluation of every residual, the Jacobian's rows and unknowns, the Ceres iterations allowed
-// (max_iterations per solve: 3 solves, 7 under a robust loss), each iteration's linear algebra and
-// the covariance's (with the constrained Gauss-Newton polish, 11 linearisations) in units of one
-// RK4 step in doubles (one on Jets is 17), and the bytes of the dense matrices. work = iterations
-// (17 steps + solve) + covariance.
+// evaluation of every residual, the Jacobian's rows, unknowns and non-zeros, the Ceres iterations
+// allowed (max_iterations per solve: 3 solves, 7 under a robust loss), each iteration's linear
+// algebra and the covariance's (with the constrained Gauss-Newton polish, 11 sparse linearisations
+// and the q x q reduced normal matrix, q the free variables) in units of one RK4 step in doubles
+// (one on Jets is 17), and the bytes of the matrices. work = iterations (17 steps + solve) +
+// covariance.
 struct Work {
-  double steps = 0.0, rows = 0.0, unknowns = 0.0, defects = 0.0, iterations = 0.0;
+  double steps = 0.0, rows = 0.0, unknowns = 0.0, defects = 0.0, nonzeros = 0.0, iterations = 0.0;
   double solve = 0.0, covariance = 0.0, work = 0.0, bytes = 0.0;
 };
 // segments: per log; theta: the columns of the physical estimates (0 when none); node: the
@@ -69,7 +70,7 @@ inline constexpr double kDenseUnknowns = 300;
 Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& options,
                   const std::vector<size_t>& segments, int theta, int node);
 // Throws wip::invalid_argument before any work when the estimate exceeds limits::kMaxIdentifyWork
-// ("step" where the integration dominates, else "data"), or the dense matrices more than
+// ("step" where the integration dominates, else "data"), or the matrices more than
 // kMaxIdentifyBytes or half the memory available, each message with the estimate.
 void RequireWork(const Work& w, const IdentifyOptions& options);
 inline constexpr double kMaxIdentifyBytes = 2e9;

@@ -1,6 +1,7 @@
 // The work of a fit bounded before it starts (identify_internal.h; README "Limits"): the
 // integration, the linear algebra of each Ceres iteration and of the covariance, and the memory
-// of the dense matrices, all estimated from the logs and the options alone.
+// of the matrices (the Jacobian's non-zeros, the q x q reduced normal matrix), all estimated from
+// the logs and the options alone.
 #include <algorithm>
 #include <cmath>
 
@@ -20,6 +21,8 @@ namespace {
 // 3200 Jet steps do).
 constexpr double kJetLanes = 17.0;
 constexpr double kFlopsPerUnit = 5e3;
+constexpr double kSparseFlopsPerUnit = 5e2;  // sparse products at about a tenth of that rate
+constexpr double kNonZeroBytes = 12.0;        // a value and its index
 constexpr int kStateSize = 5;  // a defect's rows
 
 }  // namespace
@@ -44,26 +47,42 @@ Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& option
   const double solves = options.loss == FitLoss::kSquared ? 3.0 : 7.0;
   w.iterations = solves * options.max_iterations;
   const double P = w.unknowns, R = w.rows, d = w.defects;
-  const double kept = std::max(1.0, P - d);  // the null space of the continuity constraints
+  // The later nodes N (one per defect, node columns each: the defects' rows of A are dropped
+  // where A is held) and the free variables F, q of them: theta and each log's first node.
+  const double later = d / kStateSize * node, q = std::max(1.0, P - later), data_rows = R - d;
   // Dense QR of the Jacobian (2 R P^2), or sparse normal Cholesky: each row touches theta and two
   // nodes, the nodes' blocks banded.
   const double row = theta + 2.0 * node;
   w.solve = (P <= kDenseUnknowns ? 2.0 * R * P * P : R * row * row + P * row * row) / kFlopsPerUnit;
-  // Each linearisation: QR of C^T and its Q (4 P^2 d), D Z and its QR (2 R P kept), the SVD of
-  // the reduced normal matrix (kept^3).
-  w.covariance = 11.0 * (4.0 * P * P * d + 2.0 * R * P * kept + 10.0 * kept * kept * kept) / kFlopsPerUnit;
+  // The non-zeros of the Jacobian (a data row: theta and its node; a defect: theta and two nodes),
+  // of X = C_N^-1 C_F (a later node's row: theta and its log's first node) and of D Z.
+  const double band = theta + node;
+  w.nonzeros = data_rows * band + d * row;
+  const double x = later * band, dz = data_rows * band;
+  // Each linearisation (the polish's 10 and the covariance's): the LU of C_N and its q solves
+  // (q later (4 node + 2)), D_N X (2 data_rows node band), M = (D Z)^T D Z and Z^T Z (2 (data_rows
+  // + later) band^2), sparse; M's LDLT (q^3 / 3), and once its generalised eigen-decomposition
+  // (about 9 q^3), dense.
+  const double sparse = q * later * (4.0 * node + 2.0) + 2.0 * data_rows * node * band +
+                        2.0 * (data_rows + later) * band * band;
+  w.covariance = 11.0 * sparse / kSparseFlopsPerUnit + (11.0 * q * q * q / 3.0 + 9.0 * q * q * q) / kFlopsPerUnit;
   w.work = w.iterations * (kJetLanes * w.steps + w.solve) + w.covariance;
-  // D and C (R P), Q and Z (2 P^2), D Z (R kept), Ceres's dense Jacobian (R P) where it is dense.
-  w.bytes = 8.0 * (R * P + 2.0 * P * P + R * kept + (P <= kDenseUnknowns ? R * P : 0.0));
+  // The Jacobian's non-zeros four times (Ceres's own, its CRS copy, the four blocks and their
+  // triplets), X and D Z with their transposes, the LU (about 4 node a later node), Ceres's
+  // normal matrix and its factor (2 P row), the q x q matrices (M, Z^T Z, the eigenvectors and
+  // the solver's work: 4 q^2), Ceres's dense Jacobian (R P) where it is dense.
+  w.bytes = kNonZeroBytes * (4.0 * w.nonzeros + 2.0 * (x + dz) + 4.0 * node * later + 2.0 * P * row) +
+            8.0 * (4.0 * q * q + (P <= kDenseUnknowns ? R * P : 0.0));
   return w;
 }
 
 void RequireWork(const Work& w, const IdentifyOptions& options) {
   if (w.bytes > kMaxIdentifyBytes) {
     throw invalid_argument(
-        "data", fmt::format("the fit's dense matrices would hold about {:.3g} GB ({:.4g} residual rows "
-                            "x {:.4g} unknowns): allowed at most {:g} GB (fewer logs, samples or "
-                            "--segments)", w.bytes / 1e9, w.rows, w.unknowns, kMaxIdentifyBytes / 1e9));
+        "data", fmt::format("the fit's matrices would hold about {:.3g} GB ({:.4g} residual rows x "
+                            "{:.4g} unknowns, {:.4g} non-zeros): allowed at most {:g} GB (fewer logs, "
+                            "samples or --segments)", w.bytes / 1e9, w.rows, w.unknowns, w.nonzeros,
+                            kMaxIdentifyBytes / 1e9));
   }
   limits::RequireMemory("data", w.bytes);
   if (!(w.work <= limits::kMaxIdentifyWork)) {
