@@ -130,9 +130,9 @@ TEST(CliIdentifyWork, AnOrdinaryLogIsNotRefused) {
 }
 
 // Issue 30.2: 64 logs took 9 min and 4.2 GB; 300 ended in std::bad_alloc (exit 1). The linear
-// algebra after the solve is sparse now, its memory the Jacobian's non-zeros and the q x q
-// reduced normal matrix (q: theta and each log's initial state): 64 and 300 logs of the example
-// are refused for the work of the iterations allowed, and 2500 tiny logs (q = 10001) for memory.
+// algebra after the solve is sparse now (memory with the Jacobian's non-zeros and the q x q
+// covariance, q: theta and each log's initial state): 64 and 300 logs of the example are refused
+// for the work of the iterations allowed (identify_test refuses 5000 short logs for memory).
 TEST(CliIdentifyWork, ManyLogsAreRefusedWithTheEstimate) {
   for (int logs : {64, 300}) {
     std::string args = "identify" + kRobot + " --fit zeta,motor_gain";
@@ -140,12 +140,6 @@ TEST(CliIdentifyWork, ManyLogsAreRefusedWithTheEstimate) {
     ExpectRefused(args, "--step: the fit's work is estimated at");
     ExpectRefused(args, "allowed at most 1e+08 units");
   }
-  const fs::path tiny = Write("t.csv", "tau,alpha,beta\n0,0.1,0\n0.1,0.1,0.01\n0.2,0.09,0.02\n");
-  std::string args = "identify --model physical --k1 8 --k2 2 --fit zeta";
-  for (int i = 0; i < 2500; ++i) args += " --data " + tiny.string();
-  ExpectRefused(args, "--data: the fit's matrices would hold about");
-  ExpectRefused(args, "x 1e+04 unknowns, ");
-  ExpectRefused(args, "allowed at most 2 GB");
 }
 
 // Issue 30.4: beta = 1e300 ended in Boost's "Chi Square parameter was -nan" (exit 1) after

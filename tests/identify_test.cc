@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -496,20 +497,26 @@ TEST(IdentifyWork, AStepTooSmallForTheLogIsRefusedWithTheEstimateBeforeAnyWork) 
   }
 }
 
-// Issue 30.2: the dense Jacobian of many logs grew without bound (300 logs: std::bad_alloc); it is
-// refused before any work with its estimate.
-TEST(IdentifyWork, ManyLogsAreRefusedForTheirMemoryBeforeAnyWork) {
+// Issue 30.2: the dense Jacobian of many logs grew without bound (300 logs: std::bad_alloc). The
+// linear algebra is sparse now: 300 logs are refused for the work of their iterations, 5000 short
+// ones for the memory of the q x q covariance (q = 20001), each before any work with its estimate.
+TEST(IdentifyWork, ManyLogsAreRefusedBeforeAnyWork) {
   const Model truth(Params(kZeta, kRho), Preset::kPhysical);
   const RunLog log = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 40.0, 0.05, 1e-3, 9);
+  const RunLog brief = SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 0.1, 0.05, 1e-3, 9);
+  ASSERT_EQ(brief.size(), 3u);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta");
-  const std::vector<RunLog> logs(300, log);
-  try {
-    Identify(truth, PdController(), logs, o);
-    ADD_FAILURE() << "300 logs were not refused";
-  } catch (const invalid_argument& e) {
-    EXPECT_EQ(e.field(), "data");
-    EXPECT_NE(std::string(e.what()).find("dense matrices would hold about"), std::string::npos) << e.what();
+  for (const auto& [logs, field, message] :
+       {std::tuple{std::vector<RunLog>(300, log), "step", "the fit's work is estimated at"},
+        std::tuple{std::vector<RunLog>(5000, brief), "data", "the fit's matrices would hold about"}}) {
+    try {
+      Identify(truth, PdController(), logs, o);
+      ADD_FAILURE() << logs.size() << " logs were not refused";
+    } catch (const invalid_argument& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -16,35 +16,59 @@
 namespace wip::identify_detail {
 namespace {
 
-// The constraints c + C_F d_F + C_N d_N = 0 solved for the later nodes: d_N = -(X d_F + x) with
-// X = C_N^-1 C_F and x = C_N^-1 c (a sparse LU of C_N), so that a basis of C's null space is
-// Z = [I; -X]; and D Z = D_F - D_N X, sparse (a data row touches theta and one log's nodes).
-struct Reduced {
-  Eigen::SparseMatrix<double> X, DZ;
-  Eigen::VectorXd x;
-};
-std::optional<Reduced> Reduce(const Linearised& l) {
-  Reduced z;
-  if (l.CN.rows() == 0) {
-    z.X.resize(0, l.DF.cols());
-    z.x.resize(0);
-    z.DZ = l.DF;
-    return z;
-  }
+// The constrained problem's KKT matrix K = [[D^T D, C^T], [C, 0]] over the columns [F, N] and the
+// defects, sparse (a data row touches theta and one node), and its sparse LU: K [d; mu] =
+// [-D^T r; -c] is the Gauss-Newton step, and the leading block of K^-1 is the covariance
+// Z (Z^T D^T D Z)^-1 Z^T of any basis Z of C's null space. (Eliminating the later nodes through
+// C_N instead, Z = [I; -C_N^-1 C_F], multiplies the flow's transition matrices along a log: an
+// open-loop unstable replay overflows.)
+struct Kkt {
+  Eigen::SparseMatrix<double> D;  // [D_F D_N]
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(l.CN);
-  if (lu.info() != Eigen::Success) return std::nullopt;
-  z.X = lu.solve(l.CF);
-  z.x = lu.solve(l.c);
-  if (lu.info() != Eigen::Success) return std::nullopt;
-  z.DZ = l.DF - l.DN * z.X;
-  return z;
+  long n = 0, m = 0;
+};
+bool Factor(const Linearised& l, Kkt* k) {
+  const long q = l.DF.cols();
+  k->n = q + l.DN.cols();
+  k->m = l.CN.rows();
+  std::vector<Eigen::Triplet<double>> t;
+  const auto add = [&t](const Eigen::SparseMatrix<double>& a, long row, long col, bool transposed) {
+    for (long j = 0; j < a.outerSize(); ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it) {
+        if (transposed) t.emplace_back(col + it.col(), row + it.row(), it.value());
+        else t.emplace_back(row + it.row(), col + it.col(), it.value());
+      }
+    }
+  };
+  add(l.DF, 0, 0, false);
+  add(l.DN, 0, q, false);
+  k->D.resize(l.DF.rows(), k->n);
+  k->D.setFromTriplets(t.begin(), t.end());
+  t.clear();
+  const Eigen::SparseMatrix<double> Dt = k->D.transpose();
+  add(Eigen::SparseMatrix<double>(Dt * k->D), 0, 0, false);
+  for (const auto& [C, col] : {std::pair{&l.CF, 0L}, std::pair{&l.CN, q}}) {
+    add(*C, k->n, col, false);
+    add(*C, k->n, col, true);
+  }
+  Eigen::SparseMatrix<double> K(k->n + k->m, k->n + k->m);
+  K.setFromTriplets(t.begin(), t.end());
+  k->lu.compute(K);
+  return k->lu.info() == Eigen::Success;
 }
 
-// The reduced normal matrix M = Z^T D^T D Z = (D Z)^T (D Z), q x q.
-Eigen::MatrixXd NormalMatrix(const Reduced& z) {
-  const Eigen::SparseMatrix<double> DZt = z.DZ.transpose();
-  return Eigen::MatrixXd(DZt * z.DZ);
+// The largest eigenvalue of a symmetric positive semi-definite operator by 50 power iterations.
+template <typename Apply>
+double LargestEigenvalue(long n, const Apply& apply) {
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0).normalized();
+  double lambda = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd w = apply(v);
+    lambda = w.norm();
+    if (!(lambda > 0.0) || !std::isfinite(lambda)) return lambda;
+    v = w / lambda;
+  }
+  return lambda;
 }
 
 }  // namespace
@@ -75,20 +99,13 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
       return;
     }
     if (step == steps) return;
-    const std::optional<Reduced> z = Reduce(*l);
-    if (!z) return;
-    // d_F = argmin |b + D Z d_F| with b = r - D_N x, by its normal equations M d_F = -(D Z)^T b
-    // (an LDLT of the q x q M) and one step of refinement; then d_N = -(X d_F + x).
-    const Eigen::VectorXd b = l->r - l->DN * z->x;
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(NormalMatrix(*z));
-    Eigen::VectorXd dF = ldlt.solve(-(z->DZ.transpose() * b));
-    dF -= ldlt.solve(z->DZ.transpose() * (b + z->DZ * dF));
-    const Eigen::VectorXd dN = -(z->X * dF + z->x);
+    Kkt k;
+    if (!Factor(*l, &k)) return;
+    Eigen::VectorXd rhs(k.n + k.m);
+    rhs << -(k.D.transpose() * l->r), -l->c;
+    const Eigen::VectorXd sol = k.lu.solve(rhs);
     Eigen::VectorXd d(static_cast<long>(l->place.size()));
-    for (size_t i = 0; i < l->place.size(); ++i) {
-      const long at = l->place[i];
-      d(static_cast<long>(i)) = at < dF.size() ? dF(at) : dN(at - dF.size());
-    }
+    for (size_t i = 0; i < l->place.size(); ++i) d(static_cast<long>(i)) = sol(l->place[i]);
     if (!d.allFinite()) return;
     theta_before = *theta;
     nodes_before = s->nodes;
@@ -115,28 +132,37 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
 
 // The covariance of the estimates under the continuity constraints: Cov = Z (Z^T D^T D Z)^-1 Z^T
 // (the Gauss-Newton covariance of the constrained least squares problem, as in Bock's multiple
-// shooting), which does not depend on the basis Z of C's null space. With Z = [I; -X] its block of
-// the free variables F is M^-1 exactly, M = (D Z)^T (D Z): only that block is formed (fit.cc reads
-// no other). The defects' own weight does not enter, so the covariance is that of the continuous
-// trajectory however many segments; one segment gives (D^T D)^-1. None when M is singular to
-// working precision, tested as with an orthonormal basis Z_o = Z T: the eigenvalues of Z_o^T D^T D
-// Z_o are those of M v = lambda (Z^T Z) v, Z^T Z = I + X^T X, and M^-1 = V diag(1/lambda) V^T.
+// shooting), the leading block of K^-1; only its block of the free variables F is formed (fit.cc
+// reads no other), by q solves with K's LU, 16 columns at a time. The defects' own weight does
+// not enter, so the covariance is that of the continuous trajectory however many segments; one
+// segment gives (D^T D)^-1. None when Z_o^T D^T D Z_o (Z_o orthonormal) is singular to working
+// precision: its smallest eigenvalue is 1/lambda_max(Cov), its largest at most lambda_max(D^T D),
+// both by power iteration.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s) {
   const std::optional<Linearised> l = Linearise(problem, data, theta, s);
   if (!l) return std::nullopt;
-  const std::optional<Reduced> z = Reduce(*l);
-  if (!z) return std::nullopt;
-  const Eigen::MatrixXd M = NormalMatrix(*z);
-  const Eigen::SparseMatrix<double> Xt = z->X.transpose();
-  const Eigen::MatrixXd G = Eigen::MatrixXd(Xt * z->X) + Eigen::MatrixXd::Identity(M.rows(), M.cols());
-  if (M.size() == 0 || !M.allFinite() || !G.allFinite()) return std::nullopt;
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(M, G);
-  if (es.info() != Eigen::Success) return std::nullopt;
-  const Eigen::VectorXd& ev = es.eigenvalues();  // ascending
-  if (!(ev(0) > 1e-14 * ev(ev.size() - 1))) return std::nullopt;
-  const Eigen::MatrixXd& V = es.eigenvectors();
-  return Eigen::MatrixXd(V * ev.cwiseInverse().asDiagonal() * V.transpose());
+  Kkt k;
+  if (!Factor(*l, &k)) return std::nullopt;
+  const long q = l->DF.cols(), size = k.n + k.m;
+  const double cov_max = LargestEigenvalue(k.n, [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+    rhs.head(k.n) = v;
+    return Eigen::VectorXd(k.lu.solve(rhs).head(k.n));
+  });
+  const double dtd_max = LargestEigenvalue(k.n, [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd(k.D.transpose() * (k.D * v));
+  });
+  if (!std::isfinite(cov_max) || !std::isfinite(dtd_max) || !(1.0 / cov_max > 1e-14 * dtd_max)) return std::nullopt;
+  Eigen::MatrixXd cov(q, q);
+  for (long j = 0; j < q; j += 16) {
+    const long cols = std::min<long>(16, q - j);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size, cols);
+    for (long i = 0; i < cols; ++i) rhs(j + i, i) = 1.0;
+    cov.middleCols(j, cols) = Eigen::MatrixXd(k.lu.solve(rhs)).topRows(q);
+  }
+  if (!cov.allFinite()) return std::nullopt;
+  return Eigen::MatrixXd(0.5 * (cov + cov.transpose()));
 }
 
 }  // namespace wip::identify_detail

@@ -83,7 +83,7 @@ void WeighByLoss(FitLoss loss, const std::vector<std::array<double, 4>>& all, Da
 // where A is held) are split into the free variables F (theta, then each log's first node) and the
 // later nodes N (each log's nodes 2.. in order); the defects' rows of A, identically zero where A is
 // held, are dropped. Defect k of a log is (minus) the identity in node k+1, so C_N is square, block
-// lower-bidiagonal and invertible: the constraints fix N given F.
+// lower-bidiagonal and invertible: the constraints fix N given F, and F's covariance is the fit's.
 struct Linearised {
   Eigen::SparseMatrix<double> DF, DN, CF, CN;
   Eigen::VectorXd r, c;

@@ -1,7 +1,7 @@
 // The work of a fit bounded before it starts (identify_internal.h; README "Limits"): the
 // integration, the linear algebra of each Ceres iteration and of the covariance, and the memory
-// of the matrices (the Jacobian's non-zeros, the q x q reduced normal matrix), all estimated from
-// the logs and the options alone.
+// of the matrices (the Jacobian's non-zeros, the sparse KKT matrix and its LU, the q x q
+// covariance of the free variables), all estimated from the logs and the options alone.
 #include <algorithm>
 #include <cmath>
 
@@ -47,32 +47,30 @@ Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& option
   const double solves = options.loss == FitLoss::kSquared ? 3.0 : 7.0;
   w.iterations = solves * options.max_iterations;
   const double P = w.unknowns, R = w.rows, d = w.defects;
-  // The later nodes N (one per defect, node columns each: the defects' rows of A are dropped
-  // where A is held) and the free variables F, q of them: theta and each log's first node.
-  const double later = d / kStateSize * node, q = std::max(1.0, P - later), data_rows = R - d;
+  // The free variables F, q of them (theta and each log's first node): the covariance's columns.
+  const double q = std::max(1.0, P - d / kStateSize * node), data_rows = R - d;
   // Dense QR of the Jacobian (2 R P^2), or sparse normal Cholesky: each row touches theta and two
   // nodes, the nodes' blocks banded.
   const double row = theta + 2.0 * node;
   w.solve = (P <= kDenseUnknowns ? 2.0 * R * P * P : R * row * row + P * row * row) / kFlopsPerUnit;
-  // The non-zeros of the Jacobian (a data row: theta and its node; a defect: theta and two nodes),
-  // of X = C_N^-1 C_F (a later node's row: theta and its log's first node) and of D Z.
+  // The non-zeros of the Jacobian (a data row: theta and its node; a defect: theta and two nodes)
+  // and of the KKT matrix [[D^T D, C^T], [C, 0]] (a node's rows: theta and three nodes) and its
+  // LU (about twice that, theta's columns last).
   const double band = theta + node;
   w.nonzeros = data_rows * band + d * row;
-  const double x = later * band, dz = data_rows * band;
-  // Each linearisation (the polish's 10 and the covariance's): the LU of C_N and its q solves
-  // (q later (4 node + 2)), D_N X (2 data_rows node band), M = (D Z)^T D Z and Z^T Z (2 (data_rows
-  // + later) band^2), sparse; M's LDLT (q^3 / 3), and once its generalised eigen-decomposition
-  // (about 9 q^3), dense.
-  const double sparse = q * later * (4.0 * node + 2.0) + 2.0 * data_rows * node * band +
-                        2.0 * (data_rows + later) * band * band;
-  w.covariance = 11.0 * sparse / kSparseFlopsPerUnit + (11.0 * q * q * q / 3.0 + 9.0 * q * q * q) / kFlopsPerUnit;
+  const double kkt = (P + d) * (theta + 3.0 * node), lu = 2.0 * kkt;
+  // Each linearisation (the polish's 10 and the covariance's): D^T D (2 data_rows band^2), the LU
+  // (about 2 (P + d) (theta + 3 node)^2), its solves (2 lu each: one for the step; the
+  // covariance's q and 100 power iterations), sparse.
+  const double once = 2.0 * data_rows * band * band + 2.0 * (P + d) * (theta + 3.0 * node) * (theta + 3.0 * node);
+  w.covariance = (11.0 * (once + 2.0 * lu) + (q + 100.0) * 2.0 * lu) / kSparseFlopsPerUnit;
   w.work = w.iterations * (kJetLanes * w.steps + w.solve) + w.covariance;
   // The Jacobian's non-zeros four times (Ceres's own, its CRS copy, the four blocks and their
-  // triplets), X and D Z with their transposes, the LU (about 4 node a later node), Ceres's
-  // normal matrix and its factor (2 P row), the q x q matrices (M, Z^T Z, the eigenvectors and
-  // the solver's work: 4 q^2), Ceres's dense Jacobian (R P) where it is dense.
-  w.bytes = kNonZeroBytes * (4.0 * w.nonzeros + 2.0 * (x + dz) + 4.0 * node * later + 2.0 * P * row) +
-            8.0 * (4.0 * q * q + (P <= kDenseUnknowns ? R * P : 0.0));
+  // triplets), D, D^T D and K with their triplets, the LU, Ceres's normal matrix and its factor
+  // (2 P row), the covariance (q^2) and its panels (16 (P + d)), Ceres's dense Jacobian (R P)
+  // where it is dense.
+  w.bytes = kNonZeroBytes * (4.0 * w.nonzeros + 2.0 * w.nonzeros + 4.0 * kkt + lu + 2.0 * P * row) +
+            8.0 * (q * q + 16.0 * (P + d) + (P <= kDenseUnknowns ? R * P : 0.0));
   return w;
 }
 
