@@ -123,7 +123,7 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    const std::string message = LibraryMessage(e);
+    const std::string message = wip::cli::LibraryMessage(e);
     PrintError(wip::cli::OptionName(e.field()) + ": " + message +
                GivenAs(argc, argv, wip::cli::OptionName(e.field()), message));
     return 2;
