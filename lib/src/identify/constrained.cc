@@ -8,24 +8,67 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "identify/shooting.h"
 
 namespace wip::identify_detail {
 namespace {
 
-// A basis Z of C's null space and the least-norm solution p of C p = -c (QR of C^T).
-std::pair<Eigen::MatrixXd, Eigen::VectorXd> NullSpace(const Linearised& l) {
-  const long n = l.D.cols();
-  if (l.C.rows() == 0) return {Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n)};
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(l.C.transpose());
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
-  const long rank = qr.rank();
-  // C^T P = Q R: C = P R^T Q^T, so C p = -c with p = Q_1 y, R_1^T y = -(P^T c)_1.
-  const Eigen::VectorXd pc = qr.colsPermutation().transpose() * (-l.c);
-  const Eigen::MatrixXd R1 = qr.matrixR().topLeftCorner(rank, rank).template triangularView<Eigen::Upper>();
-  const Eigen::VectorXd y = R1.transpose().triangularView<Eigen::Lower>().solve(pc.head(rank));
-  return {Q.rightCols(n - rank), Q.leftCols(rank) * y};
+// The constrained problem's KKT matrix K = [[D^T D, C^T], [C, 0]] over the columns [F, N] and the
+// defects, sparse (a data row touches theta and one node), and its sparse LU: K [d; mu] =
+// [-D^T r; -c] is the Gauss-Newton step, and the leading block of K^-1 is the covariance
+// Z (Z^T D^T D Z)^-1 Z^T of any basis Z of C's null space. (Eliminating the later nodes through
+// C_N instead, Z = [I; -C_N^-1 C_F], multiplies the flow's transition matrices along a log: an
+// open-loop unstable replay overflows.)
+struct Kkt {
+  Eigen::SparseMatrix<double> D;  // [D_F D_N]
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  long n = 0, m = 0;
+};
+bool Factor(const Linearised& l, Kkt* k) {
+  const long q = l.DF.cols();
+  k->n = q + l.DN.cols();
+  k->m = l.CN.rows();
+  std::vector<Eigen::Triplet<double>> t;
+  const auto add = [&t](const Eigen::SparseMatrix<double>& a, long row, long col, bool transposed) {
+    for (long j = 0; j < a.outerSize(); ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it) {
+        if (transposed) t.emplace_back(col + it.col(), row + it.row(), it.value());
+        else t.emplace_back(row + it.row(), col + it.col(), it.value());
+      }
+    }
+  };
+  add(l.DF, 0, 0, false);
+  add(l.DN, 0, q, false);
+  k->D.resize(l.DF.rows(), k->n);
+  k->D.setFromTriplets(t.begin(), t.end());
+  t.clear();
+  const Eigen::SparseMatrix<double> Dt = k->D.transpose();
+  add(Eigen::SparseMatrix<double>(Dt * k->D), 0, 0, false);
+  for (const auto& [C, col] : {std::pair{&l.CF, 0L}, std::pair{&l.CN, q}}) {
+    add(*C, k->n, col, false);
+    add(*C, k->n, col, true);
+  }
+  Eigen::SparseMatrix<double> K(k->n + k->m, k->n + k->m);
+  K.setFromTriplets(t.begin(), t.end());
+  k->lu.compute(K);
+  return k->lu.info() == Eigen::Success;
+}
+
+// The largest eigenvalue of a symmetric positive semi-definite operator by 50 power iterations.
+template <typename Apply>
+double LargestEigenvalue(long n, const Apply& apply) {
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0).normalized();
+  double lambda = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd w = apply(v);
+    lambda = w.norm();
+    if (!(lambda > 0.0) || !std::isfinite(lambda)) return lambda;
+    v = w / lambda;
+  }
+  return lambda;
 }
 
 }  // namespace
@@ -56,10 +99,13 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
       return;
     }
     if (step == steps) return;
-    const auto [Z, p] = NullSpace(*l);
-    const Eigen::MatrixXd DZ = l->D * Z;
-    const Eigen::VectorXd y = DZ.colPivHouseholderQr().solve(-(l->r + l->D * p));
-    const Eigen::VectorXd d = p + Z * y;
+    Kkt k;
+    if (!Factor(*l, &k)) return;
+    Eigen::VectorXd rhs(k.n + k.m);
+    rhs << -(k.D.transpose() * l->r), -l->c;
+    const Eigen::VectorXd sol = k.lu.solve(rhs);
+    Eigen::VectorXd d(static_cast<long>(l->place.size()));
+    for (size_t i = 0; i < l->place.size(); ++i) d(static_cast<long>(i)) = sol(l->place[i]);
     if (!d.allFinite()) return;
     theta_before = *theta;
     nodes_before = s->nodes;
@@ -86,20 +132,37 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
 
 // The covariance of the estimates under the continuity constraints: Cov = Z (Z^T D^T D Z)^-1 Z^T
 // (the Gauss-Newton covariance of the constrained least squares problem, as in Bock's multiple
-// shooting). The defects' own weight does not enter, so the covariance is that of the continuous
-// trajectory however many segments; one segment gives (D^T D)^-1. None when Z^T D^T D Z is
-// singular to working precision.
+// shooting), the leading block of K^-1; only its block of the free variables F is formed (fit.cc
+// reads no other), by q solves with K's LU, 16 columns at a time. The defects' own weight does
+// not enter, so the covariance is that of the continuous trajectory however many segments; one
+// segment gives (D^T D)^-1. None when Z_o^T D^T D Z_o (Z_o orthonormal) is singular to working
+// precision: its smallest eigenvalue is 1/lambda_max(Cov), its largest at most lambda_max(D^T D),
+// both by power iteration.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s) {
   const std::optional<Linearised> l = Linearise(problem, data, theta, s);
   if (!l) return std::nullopt;
-  const Eigen::MatrixXd Z = NullSpace(*l).first;
-  const Eigen::MatrixXd DZ = l->D * Z;
-  const Eigen::MatrixXd M = DZ.transpose() * DZ;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  if (sv.size() == 0 || !(sv(sv.size() - 1) > 1e-14 * sv(0))) return std::nullopt;
-  return Eigen::MatrixXd(Z * svd.solve(Eigen::MatrixXd::Identity(M.rows(), M.cols())) * Z.transpose());
+  Kkt k;
+  if (!Factor(*l, &k)) return std::nullopt;
+  const long q = l->DF.cols(), size = k.n + k.m;
+  const double cov_max = LargestEigenvalue(k.n, [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+    rhs.head(k.n) = v;
+    return Eigen::VectorXd(k.lu.solve(rhs).head(k.n));
+  });
+  const double dtd_max = LargestEigenvalue(k.n, [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd(k.D.transpose() * (k.D * v));
+  });
+  if (!std::isfinite(cov_max) || !std::isfinite(dtd_max) || !(1.0 / cov_max > 1e-14 * dtd_max)) return std::nullopt;
+  Eigen::MatrixXd cov(q, q);
+  for (long j = 0; j < q; j += 16) {
+    const long cols = std::min<long>(16, q - j);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size, cols);
+    for (long i = 0; i < cols; ++i) rhs(j + i, i) = 1.0;
+    cov.middleCols(j, cols) = Eigen::MatrixXd(k.lu.solve(rhs)).topRows(q);
+  }
+  if (!cov.allFinite()) return std::nullopt;
+  return Eigen::MatrixXd(0.5 * (cov + cov.transpose()));
 }
 
 }  // namespace wip::identify_detail

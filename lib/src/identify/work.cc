@@ -1,6 +1,7 @@
 // The work of a fit bounded before it starts (identify_internal.h; README "Limits"): the
 // integration, the linear algebra of each Ceres iteration and of the covariance, and the memory
-// of the dense matrices, all estimated from the logs and the options alone.
+// of the matrices (the Jacobian's non-zeros, the sparse KKT matrix and its LU, the q x q
+// covariance of the free variables), all estimated from the logs and the options alone.
 #include <algorithm>
 #include <cmath>
 
@@ -21,6 +22,8 @@ namespace {
 // 3200 Jet steps do).
 constexpr double kJetLanes = 17.0;
 constexpr double kFlopsPerUnit = 5e3;
+constexpr double kSparseFlopsPerUnit = 5e2;  // sparse products at about a tenth of that rate
+constexpr double kNonZeroBytes = 12.0;        // a value and its index
 constexpr int kStateSize = 5;  // a defect's rows
 
 }  // namespace
@@ -45,27 +48,40 @@ Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& option
   const double solves = options.loss == FitLoss::kSquared ? 3.0 : 7.0;
   w.iterations = solves * options.max_iterations;
   const double P = w.unknowns, R = w.rows, d = w.defects;
-  const double kept = std::max(1.0, P - d);  // the null space of the continuity constraints
+  // The free variables F, q of them (theta and each log's first node): the covariance's columns.
+  const double q = std::max(1.0, P - d / kStateSize * node), data_rows = R - d;
   // Dense QR of the Jacobian (2 R P^2), or sparse normal Cholesky: each row touches theta and two
   // nodes, the nodes' blocks banded.
   const double row = theta + 2.0 * node;
   w.solve = (P <= kDenseUnknowns ? 2.0 * R * P * P : R * row * row + P * row * row) / kFlopsPerUnit;
-  // Each linearisation: QR of C^T and its Q (4 P^2 d), D Z and its QR (2 R P kept), the SVD of
-  // the reduced normal matrix (kept^3).
-  w.covariance = 11.0 * (4.0 * P * P * d + 2.0 * R * P * kept + 10.0 * kept * kept * kept) / kFlopsPerUnit;
+  // The non-zeros of the Jacobian (a data row: theta and its node; a defect: theta and two nodes)
+  // and of the KKT matrix [[D^T D, C^T], [C, 0]] (a node's rows: theta and three nodes) and its
+  // LU (about twice that, theta's columns last).
+  const double band = theta + node;
+  w.nonzeros = data_rows * band + d * row;
+  const double kkt = (P + d) * (theta + 3.0 * node), lu = 2.0 * kkt;
+  // Each linearisation (the polish's 10 and the covariance's): D^T D (2 data_rows band^2), the LU
+  // (about 2 (P + d) (theta + 3 node)^2), its solves (2 lu each: one for the step; the
+  // covariance's q and 100 power iterations), sparse.
+  const double once = 2.0 * data_rows * band * band + 2.0 * (P + d) * (theta + 3.0 * node) * (theta + 3.0 * node);
+  w.covariance = (11.0 * (once + 2.0 * lu) + (q + 100.0) * 2.0 * lu) / kSparseFlopsPerUnit;
   w.work = w.iterations * (kJetLanes * w.steps + w.solve) + w.covariance;
-  // D and C (R P), Q and Z (2 P^2), D Z (R kept), Ceres's dense Jacobian (R P) where it is dense.
-  w.bytes = 8.0 * (R * P + 2.0 * P * P + R * kept + (P <= kDenseUnknowns ? R * P : 0.0));
+  // The Jacobian's non-zeros four times (Ceres's own, its CRS copy, the four blocks and their
+  // triplets), D, D^T D and K with their triplets, the LU, Ceres's normal matrix and its factor
+  // (2 P row), the covariance (q^2) and its panels (16 (P + d)), Ceres's dense Jacobian (R P)
+  // where it is dense.
+  w.bytes = kNonZeroBytes * (4.0 * w.nonzeros + 2.0 * w.nonzeros + 4.0 * kkt + lu + 2.0 * P * row) +
+            8.0 * (q * q + 16.0 * (P + d) + (P <= kDenseUnknowns ? R * P : 0.0));
   return w;
 }
 
 void RequireWork(const Work& w, const IdentifyOptions& options) {
   if (w.bytes > kMaxIdentifyBytes) {
     throw invalid_choice(
-        "data", fmt::format("the fit's dense matrices would hold about {:.3g} GB ({:.4g} residual rows "
-                            "x {:.4g} unknowns): allowed at most {:g} GB (fewer logs, samples or "
-                            "{})", w.bytes / 1e9, w.rows, w.unknowns, kMaxIdentifyBytes / 1e9,
-                            FieldMention("segments")));
+        "data", fmt::format("the fit's matrices would hold about {:.3g} GB ({:.4g} residual rows x "
+                            "{:.4g} unknowns, {:.4g} non-zeros): allowed at most {:g} GB (fewer logs, "
+                            "samples or {})", w.bytes / 1e9, w.rows, w.unknowns, w.nonzeros,
+                            kMaxIdentifyBytes / 1e9, FieldMention("segments")));
   }
   limits::RequireMemory("data", w.bytes);
   if (!(w.work <= limits::kMaxIdentifyWork)) {
