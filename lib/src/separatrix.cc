@@ -266,6 +266,21 @@ StableBranch TraceStableBranch(const Model& model, const Controller& controller,
   return b;
 }
 
+namespace {
+// The index of the center nearest upright among the equilibria (-1 when none): the one whose
+// neighbours, if saddles, bound the caught region.
+int CenterNearestUpright(const std::vector<Equilibrium>& eqs) {
+  int ci = -1;
+  for (int i = 0; i < static_cast<int>(eqs.size()); ++i) {
+    if (eqs[i].type == EquilibriumType::kCenter &&
+        (ci < 0 || std::fabs(eqs[i].alpha) < std::fabs(eqs[ci].alpha))) {
+      ci = i;
+    }
+  }
+  return ci;
+}
+}  // namespace
+
 SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
                                   const SeparatrixOptions& o) {
   o.Validate();
@@ -284,14 +299,7 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   eo.lo = o.lo;
   eo.hi = o.hi;
   const auto eqs = FindEquilibria(model, conservative, eo).equilibria;
-  // The center nearest upright, and the saddles on either side of it.
-  int ci = -1;
-  for (int i = 0; i < static_cast<int>(eqs.size()); ++i) {
-    if (eqs[i].type == EquilibriumType::kCenter &&
-        (ci < 0 || std::fabs(eqs[i].alpha) < std::fabs(eqs[ci].alpha))) {
-      ci = i;
-    }
-  }
+  const int ci = CenterNearestUpright(eqs);
   if (ci < 0 || ci == 0 || ci + 1 == static_cast<int>(eqs.size()) ||
       eqs[ci - 1].type != EquilibriumType::kSaddle || eqs[ci + 1].type != EquilibriumType::kSaddle) {
     s.message = "no center between two saddles: the controller catches no region (k1 below the "
