@@ -9,6 +9,7 @@ add_library(wip_front STATIC
   src/continuation.cc
   src/identify.cc
   src/report.cc
+  src/documents.cc
 )
 add_library(wip::front ALIAS wip_front)
 # The Python module links this static library into a shared object.

@@ -44,9 +44,8 @@ int RunCycle(const CycleArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, CycleJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["noise"]["amplitude"] = o.noise;
     PrintJson(j);
     return 0;
   }

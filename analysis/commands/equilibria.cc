@@ -38,29 +38,17 @@ std::string AlphaText(const Equilibrium& e) {
 // inclusion (SOFT.md sections 2, D2-D4, D13).
 int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
   const std::vector<int> branches = a.branch != 0 ? std::vector<int>{a.branch} : std::vector<int>{1, -1};
-  const bool pid = r.controller.is_pid();
-  json j = Envelope(r, json::object());
-  j["equilibria"] = json::array();
-  bool certified = true;
   std::vector<std::pair<int, BranchEquilibrium>> branch_equilibria;
   for (int b : branches) {
     for (const BranchEquilibrium& e : BranchEquilibria(r.model, r.controller, b)) {
-      certified = certified && e.equilibrium.certified;
-      json q = ToJson(e, pid);
-      q["branch"] = b;
-      j["equilibria"].push_back(q);
       branch_equilibria.emplace_back(b, e);
     }
   }
   const std::vector<BlockedEquilibrium> blocked = BlockedWheelEquilibria(r.model, r.controller);
-  for (const BlockedEquilibrium& e : blocked) certified = certified && e.certified;
-  j["blocked_wheel"] = ToJson(blocked);
   const InclusionCheck ic = CheckBranchFixedPoint(r.model, r.controller);
-  j["branch_fixed_point"] = ToJson(ic);
-  j["k1_threshold"] = K1Threshold(r.model);
+  json j = Envelope(r, SoftEquilibriaJson(branch_equilibria, blocked, ic, r.controller.is_pid(),
+                                          K1Threshold(r.model)));
   if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, K1Threshold(r.model), nullptr);
-  j["folds"] = json::array();
-  j["certified"] = certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
     PrintJson(j);
     return 0;
@@ -130,10 +118,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s, r.controller.is_pid()));
-    j["k1_threshold"] = k1_star;
-    j["folds"] = ToJson(thresholds);
-    j["range"] = {o.lo, o.hi};
+    json j = Envelope(r, EquilibriaJson(s, r.controller.is_pid(), k1_star, thresholds, o));
     if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, k1_star, &thresholds);
     PrintJson(j);
     return 0;

@@ -128,10 +128,8 @@ int RunIdentify(IdentifyArgs a) {
   if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
   const ModelAndController fitted{*result.model, result.controller, r.si};
   if (a.model.json) {
-    json j = Envelope(fitted, ToJson(result));
+    json j = Envelope(fitted, IdentifyJson(result, a.fit, a.loss));
     if (r.si) j["si"] = IdentifySiBlock(*r.si, fitted.model, fitted.controller, result);
-    j["fit"] = a.fit;
-    j["loss"] = a.loss;
     PrintJson(j);
     return result.converged ? 0 : kNotConverged;
   }

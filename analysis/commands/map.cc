@@ -68,10 +68,7 @@ int RunMap(const MapArgs& a) {
   }
   WriteFilesAtomically(outputs);
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
-    j["x"] = ToJson(o.x);
-    j["y"] = ToJson(o.y);
-    j["metric"] = a.metric;
+    json j = Envelope(r, MapJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o);
     PrintJson(j);
     return 0;

@@ -41,10 +41,7 @@ int RunRh(const RhArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(l));
-    j.update(ToJson(routh));
-    j.update(ToJson(pc));
-    j["conditions"]["closed_form_applies"] = closed_form_applies;
+    json j = Envelope(r, RhJson(l, routh, pc, closed_form_applies));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, l, pc);
     PrintJson(j);
     return 0;

@@ -31,9 +31,8 @@ int RunSeparatrix(const SeparatrixArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, SeparatrixJson(s));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["note"] = "separatrices of the conservative flow (k2 = 0); k2 is ignored";
     PrintJson(j);
     return 0;
   }

@@ -88,9 +88,8 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
   const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, SimulateJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["method"] = ToString(o.method);
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
   }
@@ -146,10 +145,8 @@ int Run(const SimulateArgs& a) {
   const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, SimulateJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["method"] = a.method;
-    j["equations"] = a.equations;
     std::printf("%s\n", j.dump(1).c_str());
   } else {
     std::printf("wip simulate: model %s on %s ground, k1 = %g, k2 = %g, k3 = %g, h0 = %g\n",

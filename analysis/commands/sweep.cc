@@ -69,9 +69,7 @@ int RunSweep(const SweepArgs& a) {
   const std::string p(ToString(o.parameter));
   if (!a.model.out.empty()) SweepTable(r, s, o, a.quantity).Write(a.model.out);
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s, o.quantity));
-    j["param"] = p;
-    j["quantity"] = a.quantity;
+    json j = Envelope(r, SweepJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o.parameter, o.quantity);
     PrintJson(j);
     return 0;

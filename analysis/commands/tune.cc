@@ -59,12 +59,9 @@ int RunTune(const TuneArgs& a) {
   }
   WriteFilesAtomically(outputs);
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, TuneJson(s, o));
     if (r.si) j["si"] = TuneSiBlock(*r.si, r.model, r.controller, s);
-    j["objective_name"] = a.objective;
-    j["history_csv"] = a.history;
-    j["seed"] = o.seed;
-    if (o.objective == TuneObjective::kBasin) j["basin_caught_area"] = s.basin_caught_area;
+    j["history_csv"] = a.history;  // the CLI's history file (Python returns the history itself)
     PrintJson(j);
     return 0;
   }

@@ -10,14 +10,29 @@ void PrintJson(const json& j) { std::printf("%s\n", j.dump(2).c_str()); }
 
 // The model echo (CLI.md "model"): what the run was computed for.
 json ModelJson(const Model& m, const Controller& c) {
+  json j = ToJson(m);
+  j["gains"] = ToJson(c.gains);
+  const json limits = ToJson(c);
+  for (const char* key : {"torque_limit", "wheel_speed_limit"}) j[key] = limits[key];
+  return j;
+}
+
+// The model: its preset and parameters, the equations' coefficients, the sign convention, the curve.
+json ToJson(const Model& m) {
   const Coefficients& k = m.coefficients();
   json j = {
       {"preset", ToString(m.preset())}, {"zeta", m.zeta()}, {"rho", m.rho()},
       {"surface", SurfaceName(m.surface())}, {"eps", m.eps()}, {"nu", m.nu()}, {"sigma", k.sigma},
       {"gamma", k.gamma}, {"c_a", k.c_a}, {"c_b", k.c_b}, {"p", k.p}, {"q", k.q},
-      {"gains", ToJson(c.gains)}, {"convention", SignConvention(m.preset())},
+      {"convention", SignConvention(m.preset())},
   };
   if (const Curve* curve = m.curve()) j["curve"] = curve->description;
+  return j;
+}
+
+// The controller: the gains, and the torque and wheel-speed limits (null where there is none).
+json ToJson(const Controller& c) {
+  json j = ToJson(c.gains);
   j["torque_limit"] = c.torque_limit ? json(*c.torque_limit) : json(nullptr);
   j["wheel_speed_limit"] = c.wheel_speed_limit ? json(*c.wheel_speed_limit) : json(nullptr);
   return j;

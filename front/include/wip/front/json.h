@@ -7,6 +7,8 @@
 #pragma once
 
 #include <complex>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -40,6 +42,10 @@ void PrintJson(const json& j);
 
 // The model echo of every command: preset, parameters, coefficients, gains, convention, limits.
 json ModelJson(const Model& model, const Controller& controller);
+// Its two halves (Python's Model.to_dict() and Controller.to_dict()): the model alone (preset,
+// parameters, coefficients, convention, curve), and the gains with the limits (null where none).
+json ToJson(const Model& model);
+json ToJson(const Controller& controller);
 // {"wip_version", "model"}: what every model-based command's document starts from.
 json Envelope(const Model& model, const Controller& controller);
 // The envelope with a summary's `fields` beside it: Envelope(m, c, ToJson(summary)).
@@ -132,6 +138,33 @@ json ToJson(const TuneSummary& s);     // the optimum, its objective, the paper'
 json ToJson(const CycleSummary& s);    // the cycle, its amplitudes and the noise statistics
 json ToJson(const Branch& b);          // curve, branch points, special points (continuation)
 json ToJson(const ReportSummary& s);   // files, the PDF's status, key numbers
+
+// ---- documents: a subcommand's fields, less the Envelope and "si" ------------------------------
+// What `wip CMD --json` holds beside the model echo: ToJson(summary) and the fields the command
+// adds (the options it echoes, the thresholds it computes), for the CLI to print in its Envelope
+// and the Python module to return (front/src/documents.cc). A command whose document is its
+// summary alone (basin, continue) uses ToJson(summary).
+json SimulateJson(const SimulateSummary& s, const SimulateOptions& o);  // "method", "equations"
+json SimulateJson(const SoftSummary& s, const SoftOptions& o);          // "method"
+json CycleJson(const CycleSummary& s, const CycleOptions& o);           // noise "amplitude"
+// Off soft ground: "k1_threshold", its "folds" and the "range" searched.
+json EquilibriaJson(const EquilibriaSummary& s, bool pid, double k1_threshold,
+                    const ThresholdFolds& folds, const EquilibriaOptions& o);
+// On soft ground: each slip branch's equilibria with its "branch", the blocked wheel, the branch
+// fixed point, "k1_threshold", no folds, and "certified": every root proved.
+json SoftEquilibriaJson(const std::vector<std::pair<int, BranchEquilibrium>>& branches,
+                        const std::vector<BlockedEquilibrium>& blocked, const InclusionCheck& ic,
+                        bool pid, double k1_threshold);
+json SeparatrixJson(const SeparatrixSummary& s);                         // "note"
+json SweepJson(const SweepSummary& s, const SweepOptions& o);            // "param", "quantity"
+// The linearisation, the Routh-Hurwitz test and the PID conditions, with "closed_form_applies".
+json RhJson(const Linearization& l, const RouthResult& r, const PidConditions& c,
+            bool closed_form_applies);
+json MapJson(const MapSummary& s, const MapOptions& o);     // the axes "x", "y" and "metric"
+// "objective_name", "seed" and, for the basin objective, "basin_caught_area".
+json TuneJson(const TuneSummary& s, const TuneOptions& o);
+// "fit" and "loss" as given (the names of the fitted parameters, the loss).
+json IdentifyJson(const IdentifyResult& r, const std::string& fit, const std::string& loss);
 
 // A list, element by element (declared last, so that it sees every overload above).
 template <typename T>
