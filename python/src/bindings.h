@@ -2,8 +2,9 @@
 // (module.cc: errors and enums; model.cc: Model, Controller and the CLI's model options;
 // simulate.cc; phase.cc: equilibria, separatrix, basin, sweep; pid.cc: rh, map, tune;
 // continuation.cc: continue_branch).
-// Results are returned as dicts with the CLI's JSON field names (python/wip/__init__.py wraps them
-// in summary objects) and NumPy arrays for the grids and trajectories.
+// A result is front's document of it (the CLI's `--json`, less the model echo) walked into a dict
+// (JsonDict), plus what is Python's alone: NumPy arrays for the grids and trajectories, the
+// message; python/wip/__init__.py wraps the dicts in summary objects.
 #pragma once
 
 #include <array>
@@ -36,8 +37,13 @@ void BindPid(py::module_& m);
 void BindContinuation(py::module_& m);
 void BindIdentify(py::module_& m);
 
-// A JSON document (wip/front/json.h) as Python objects: dicts, lists, numbers, None for null.
-py::object JsonObject(const nlohmann::json& j);
+// A JSON document of front/ (wip/front/json.h) walked into Python objects, not through text:
+// object -> dict (its keys in the document's order, alphabetical), array -> list, integer -> int,
+// number -> float, bool, string -> str, and null -> None, as are NaN and the infinities, which
+// the CLI's JSON writes null.
+py::object JsonTree(const nlohmann::json& j);
+// The walk of a document that is an object: a result's dict, to which a binding adds its extras.
+py::dict JsonDict(const nlohmann::json& j);
 
 // [{"re": .., "im": ..}, ...], as the CLI's JSON writes eigenvalues and roots.
 py::list ComplexList(const std::vector<std::complex<double>>& values);

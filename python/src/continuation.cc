@@ -70,7 +70,7 @@ py::dict RunContinue(const Model& model, const Controller& controller,
   d["parameter_values"] = Array(parameter);
   if (b.parameter2) d["parameter2_values"] = Array(parameter2);
   d["alpha_values"] = Array(alpha);
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, b));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, b));
   return d;
 }
 

@@ -72,7 +72,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
     beta.push_back(row.beta);
     weight.push_back(row.weight);
   }
-  if (si) d["si"] = JsonObject(front::IdentifySiBlock(*si, *r.model, r.controller, r));
+  if (si) d["si"] = JsonTree(front::IdentifySiBlock(*si, *r.model, r.controller, r));
   d["residuals"] = py::dict(py::arg("log") = Array(log), py::arg("time") = Array(time),
                             py::arg("alpha") = Array(alpha), py::arg("beta") = Array(beta),
                             py::arg("weight") = Array(weight));

@@ -4,8 +4,6 @@
 
 #include "bindings.h"
 
-#include <nlohmann/json.hpp>
-
 #include "wip/robot_file.h"
 #include "wip/control.h"
 #include "wip/equilibria.h"
@@ -17,9 +15,6 @@
 
 namespace wip::python {
 
-py::object JsonObject(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
 namespace {
 
 // The library's model options (model_choice.h) from the keywords; `model` a name or a wip.Preset.

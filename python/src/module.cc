@@ -1,6 +1,11 @@
 // PYBIND11_MODULE(_wip): the error channel (wip::invalid_argument -> wip.InvalidArgument, a
 // ValueError with the field), the library's enums from their names tables, and the shared helpers.
+#include <cmath>
+#include <cstdint>
+#include <string>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "bindings.h"
 #include "wip/classify.h"
@@ -21,6 +26,34 @@
 #endif
 
 namespace wip::python {
+
+// nlohmann's value types one by one; a number that is not finite is null, as json::dump writes it.
+py::object JsonTree(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = JsonTree(value);
+      return d;
+    }
+    case Type::array: {
+      py::list l(j.size());
+      for (size_t i = 0; i < j.size(); ++i) l[i] = JsonTree(j[i]);
+      return l;
+    }
+    case Type::string: return py::str(j.get_ref<const std::string&>());
+    case Type::boolean: return py::bool_(j.get<bool>());
+    case Type::number_integer: return py::int_(j.get<std::int64_t>());
+    case Type::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case Type::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    default: return py::none();  // null, and the binary and discarded values front never writes
+  }
+}
+
+py::dict JsonDict(const nlohmann::json& j) { return JsonTree(j).cast<py::dict>(); }
 
 py::list ComplexList(const std::vector<std::complex<double>>& values) {
   py::list out;

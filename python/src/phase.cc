@@ -102,7 +102,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
   }
   if (model.is_soft()) {
     py::dict d = SoftEquilibria(model, controller, branch);
-    if (si) d["si"] = JsonObject(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
+    if (si) d["si"] = JsonTree(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
     return d;
   }
   if (branch != 0) {
@@ -130,7 +130,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
   d["range"] = py::make_tuple(o.lo, o.hi);
   d["function_evaluations"] = s.function_evaluations;
   d["message"] = s.message;
-  if (si) d["si"] = JsonObject(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
+  if (si) d["si"] = JsonTree(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
   return d;
 }
 
@@ -166,7 +166,7 @@ py::dict RunSeparatrix(const Model& model, const Controller& controller, const S
   d["message"] = s.message;
   d["curve"] = Points(s.curve);
   d["trajectory"] = Points(s.trajectory);
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -203,7 +203,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   // fates[row, column]: row = alpha' index, column = alpha index; values wip.Fate's (caught 0,
   // fell 1, undecided 2).
   d["fates"] = Grid<std::int8_t>(s.fates, s.alpha_dots.size(), s.alphas.size());
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s, o));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s, o));
   return d;
 }
 
@@ -254,7 +254,7 @@ py::dict RunSweep(const Model& model, const Controller& controller, const SweepO
   d["folds"] = folds;
   d["values"] = Array(values);
   d["message"] = s.message;
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s, o.parameter, o.quantity));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s, o.parameter, o.quantity));
   return d;
 }
 

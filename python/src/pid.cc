@@ -62,7 +62,7 @@ py::dict RunRh(const Model& model, const Controller& controller,
                                   py::arg("statement") = "s k1 > zeta/2 + 1 and 0 < k3 < k2 s");
   d["wheel_holding"] = py::dict(py::arg("torque") = l.holding_torque,
                                 py::arg("alpha") = l.holding_alpha, py::arg("h0") = l.holding_h0);
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, l, pc));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, l, pc));
   return d;
 }
 
@@ -95,7 +95,7 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
   d["hurwitz"] = Grid<bool>(s.hurwitz, ny, nx);
   d["basin_area"] = s.basin_area.empty() ? py::object(py::none())
                                          : py::object(Grid<double>(s.basin_area, ny, nx));
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s, o));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s, o));
   return d;
 }
 
@@ -132,7 +132,7 @@ py::dict RunTune(const Model& model, const Controller& controller, const TuneOpt
     history.append(h);
   }
   d["history"] = history;
-  if (si) d["si"] = JsonObject(front::TuneSiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonTree(front::TuneSiBlock(*si, model, controller, s));
   return d;
 }
 

@@ -78,7 +78,7 @@ py::dict RunSimulate(const Model& model, const Controller& controller,
   d["equations"] = std::string(ToString(o.equations));
   d["message"] = s.BriefReport();
   AddTrajectory(s.trajectory, &d);
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -108,7 +108,7 @@ py::dict RunSimulateSoft(const Model& model, const Controller& controller,
   py::array_t<int> modes(static_cast<py::ssize_t>(s.trajectory_modes.size()));
   std::copy(s.trajectory_modes.begin(), s.trajectory_modes.end(), modes.mutable_data());
   d["modes"] = modes;
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -152,7 +152,7 @@ py::dict RunCycle(const Model& model, const Controller& controller,
   noise["status"] = s.noise_status;
   d["noise"] = noise;
   d["message"] = s.message;
-  if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
