@@ -1,6 +1,6 @@
 // simulate (Simulate, SimulateSoft on soft ground) and cycle (AnalyseCycle): their options as
-// classes whose fields keep the library's defaults, their results as the CLI's JSON fields plus
-// the trajectory as NumPy arrays.
+// classes whose fields keep the library's defaults, their results front's documents
+// (SimulateJson, CycleJson) walked into dicts, plus the trajectory as NumPy arrays.
 #include <cmath>
 
 #include "bindings.h"
@@ -15,29 +15,6 @@ namespace wip::python {
 namespace {
 
 State StateOf(const std::array<double, 5>& s) { return {s[0], s[1], s[2], s[3], s[4]}; }
-
-py::dict StateDict(const State& s) {
-  py::dict d;
-  d["alpha"] = s.alpha;
-  d["alpha_dot"] = s.alpha_dot;
-  d["beta"] = s.beta;
-  d["beta_dot"] = s.beta_dot;
-  d["A"] = s.A;
-  return d;
-}
-
-py::list EventList(const std::vector<Event>& events) {
-  py::list out;
-  for (const Event& e : events) {
-    py::dict d;
-    d["tau"] = e.tau;
-    d["kind"] = std::string(ToString(e.kind));
-    d["mode_after"] = e.mode_after;
-    d["state"] = StateDict(e.state);
-    out.append(d);
-  }
-  return out;
-}
 
 // The trajectory: tau (n,) and states (n, 5) in the order alpha, alpha', beta, beta', A.
 void AddTrajectory(const std::vector<Sample>& samples, py::dict* d) {
@@ -64,18 +41,7 @@ py::dict RunSimulate(const Model& model, const Controller& controller,
     const std::optional<SiUnits>& si) {
   if (threshold) o.thresholds.push_back(ParseThreshold(*threshold));
   const SimulateSummary s = Released([&] { return Simulate(model, controller, StateOf(initial), o); });
-  py::dict d;
-  py::dict final = StateDict(s.final);
-  final["tau"] = s.tau_final;
-  final["mode"] = 1;
-  d["final"] = final;
-  d["events"] = EventList(s.events);
-  d["steps"] = s.steps;
-  d["rejected"] = s.rejected;
-  d["rhs_evaluations"] = s.rhs_evaluations;
-  d["termination"] = std::string(ToString(s.termination));
-  d["method"] = std::string(ToString(o.method));
-  d["equations"] = std::string(ToString(o.equations));
+  py::dict d = JsonDict(front::SimulateJson(s, o));
   d["message"] = s.BriefReport();
   AddTrajectory(s.trajectory, &d);
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
@@ -86,23 +52,7 @@ py::dict RunSimulateSoft(const Model& model, const Controller& controller,
                          const std::array<double, 5>& initial, const SoftOptions& o,
     const std::optional<SiUnits>& si) {
   const SoftSummary s = Released([&] { return SimulateSoft(model, controller, StateOf(initial), o); });
-  py::dict d;
-  py::dict final = StateDict(s.final);
-  final["tau"] = s.tau_final;
-  final["mode"] = s.final_mode;
-  d["final"] = final;
-  d["events"] = EventList(s.events);
-  py::list switches;
-  for (const auto& [tau, dir] : s.switches) {
-    switches.append(py::dict(py::arg("tau") = tau, py::arg("direction") = dir));
-  }
-  d["switches"] = switches;
-  d["steps"] = s.steps;
-  d["rejected"] = s.rejected;
-  d["rhs_evaluations"] = s.rhs_evaluations;
-  d["zeno_fallbacks"] = s.zeno_fallbacks;
-  d["termination"] = std::string(ToString(s.termination));
-  d["method"] = std::string(ToString(o.method));
+  py::dict d = JsonDict(front::SimulateJson(s, o));
   d["message"] = s.message;
   AddTrajectory(s.trajectory, &d);
   py::array_t<int> modes(static_cast<py::ssize_t>(s.trajectory_modes.size()));
