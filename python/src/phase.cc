@@ -1,5 +1,6 @@
 // equilibria (FindEquilibria, and the slip branches and blocked wheel on soft ground), separatrix
-// (TraceSeparatrix), basin (Basin) and sweep (Sweep): the CLI's JSON fields, grids as NumPy arrays.
+// (TraceSeparatrix), basin (Basin) and sweep (Sweep): front's documents walked into dicts, grids as
+// NumPy arrays.
 #include <cmath>
 #include <fmt/format.h>
 
@@ -14,32 +15,6 @@
 
 namespace wip::python {
 namespace {
-
-py::dict EquilibriumDict(const Equilibrium& e, bool pid) {
-  py::dict d;
-  d["alpha"] = e.alpha;
-  d["type"] = std::string(ToString(e.type));
-  d["eigenvalues"] = ComplexList(e.eigenvalues);
-  d["energy"] = e.energy;
-  d["beta_ddot"] = e.beta_ddot;
-  d["stationary_slope"] = e.stationary_slope;
-  d["enclosure"] = EnclosurePair(e.enclosure);
-  d["certified"] = e.certified;
-  d["tangent"] = e.tangent;
-  if (pid) d["A"] = e.A;
-  return d;
-}
-
-py::list FoldList(const ThresholdFolds& folds) {
-  py::list out;
-  for (const auto& [name, list] : {std::pair{"k1", &folds.k1}, std::pair{"eps", &folds.eps}}) {
-    for (const Fold& f : *list) {
-      out.append(py::dict(py::arg("parameter") = name, py::arg("value") = f.parameter,
-                          py::arg("alpha") = f.alpha));
-    }
-  }
-  return out;
-}
 
 // Soft ground: the slip branches' equilibria (both, or `branch`), the blocked wheel and whether the
 // branch fixed point is an equilibrium of the inclusion, as `wip equilibria --surface soft`.
@@ -56,41 +31,7 @@ py::dict SoftEquilibria(const Model& model, const Controller& controller, int br
     ic = CheckBranchFixedPoint(model, controller);
     return 0;
   });
-  py::dict d;
-  py::list equilibria, wheel;
-  bool certified = true;
-  for (const auto& [b, e] : branches) {
-    certified = certified && e.equilibrium.certified;
-    py::dict q = EquilibriumDict(e.equilibrium, pid);
-    q["branch"] = b;
-    q["virtual"] = e.is_virtual;
-    equilibria.append(q);
-  }
-  for (const BlockedEquilibrium& e : blocked) {
-    certified = certified && e.certified;
-    py::dict q;
-    q["alpha"] = e.alpha;
-    q["enclosure"] = EnclosurePair(e.enclosure);
-    q["certified"] = e.certified;
-    q["required_friction"] = e.required_friction;
-    q["sticks"] = e.sticks;
-    q["eigenvalues"] = ComplexList(e.eigenvalues);
-    wheel.append(q);
-  }
-  d["equilibria"] = equilibria;
-  d["blocked_wheel"] = wheel;
-  py::dict f;
-  f["A_plus"] = ic.A_branch;
-  f["slip_beta_ddot"] = ic.slip_beta_ddot;
-  f["stick_alpha_ddot"] = ic.stick_alpha_ddot;
-  f["f_over_nu"] = ic.f_over_nu;
-  f["equilibrium_of_inclusion"] = ic.equilibrium_of_inclusion;
-  f["stick_roots"] = ComplexList(ic.stick_roots);
-  d["branch_fixed_point"] = f;
-  d["k1_threshold"] = K1Threshold(model);
-  d["folds"] = py::list();
-  d["certified"] = certified;
-  return d;
+  return JsonDict(front::SoftEquilibriaJson(branches, blocked, ic, pid, K1Threshold(model)));
 }
 
 py::dict RunEquilibria(const Model& model, const Controller& controller,
@@ -117,17 +58,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
     folds = FindThresholdFolds(model, controller.gains);
     return 0;
   });
-  py::dict d;
-  py::list equilibria;
-  for (const Equilibrium& e : s.equilibria) equilibria.append(EquilibriumDict(e, controller.is_pid()));
-  d["equilibria"] = equilibria;
-  d["k1_threshold"] = K1Threshold(model);
-  d["folds"] = FoldList(folds);
-  d["certified"] = s.certified;
-  d["undecided"] = EnclosureList(s.undecided);
-  d["cells"] = s.cells;
-  d["root_free_cells"] = s.root_free_cells;
-  d["range"] = py::make_tuple(o.lo, o.hi);
+  py::dict d = JsonDict(front::EquilibriaJson(s, controller.is_pid(), K1Threshold(model), folds, o));
   d["function_evaluations"] = s.function_evaluations;
   d["message"] = s.message;
   if (si) d["si"] = JsonTree(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), &folds));
@@ -137,33 +68,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
 py::dict RunSeparatrix(const Model& model, const Controller& controller, const SeparatrixOptions& o,
     const std::optional<SiUnits>& si) {
   const SeparatrixSummary s = Released([&] { return TraceSeparatrix(model, controller.gains, o); });
-  py::dict d;
-  d["kind"] = std::string(ToString(s.kind));
-  d["saddles"] = s.saddles;
-  d["center"] = s.center;
-  d["level"] = s.level;
-  d["area"] = s.area;
-  d["area_trajectory"] = s.area_trajectory;
-  d["alpha_dot_max"] = s.alpha_dot_max;
-  d["alpha_range"] = py::make_tuple(s.alpha_range[0], s.alpha_range[1]);
-  d["agreement"] = s.agreement;
-  d["level_drift"] = s.level_drift;
-  py::list loops;
-  for (const SeparatrixLoop& l : s.loops) {
-    py::dict q;
-    q["saddle"] = l.saddle;
-    q["level"] = l.level;
-    q["closes"] = l.closes;
-    q["turning_point"] = l.turning_point;
-    q["area"] = l.area;
-    q["alpha_dot_max"] = l.alpha_dot_max;
-    q["closes_in_range"] = l.closes_in_range;
-    q["bounds_region"] = l.bounds_region;
-    loops.append(q);
-  }
-  d["loops"] = loops;
-  d["note"] = "separatrices of the conservative flow (k2 = 0); k2 is ignored";
-  d["message"] = s.message;
+  py::dict d = JsonDict(front::SeparatrixJson(s));
   d["curve"] = Points(s.curve);
   d["trajectory"] = Points(s.trajectory);
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
@@ -176,27 +81,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   const BasinSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Basin(model, controller, o, p);
   });
-  py::dict d;
-  d["trajectories"] = s.fates.size();
-  d["caught"] = s.caught;
-  d["fell"] = s.fell;
-  d["undecided"] = s.undecided;
-  d["caught_fraction"] = s.caught_fraction;
-  d["caught_area"] = s.caught_area;
-  d["separatrix_area"] = s.separatrix_area;
-  // The exact basin (None, the CLI's null, where it does not apply; exact_message says why).
-  auto exact = [&](double v) { return s.exact ? py::object(py::float_(v)) : py::none(); };
-  d["exact"] = s.exact;
-  d["exact_area"] = exact(s.exact_area);
-  d["exact_area_error"] = exact(s.exact_area_error);
-  d["boundary_length"] = exact(s.boundary_length);
-  d["grid_error_bound"] = exact(s.grid_error_bound);
-  d["exact_message"] = s.exact_message;
-  d["target_alpha"] = s.target_alpha;
-  d["rhs_evaluations"] = s.rhs_evaluations;
-  d["engine"] = std::string(ToString(s.engine));
-  d["simd_target"] = s.engine == Engine::kSimd ? py::object(py::str(s.simd_target)) : py::none();
-  d["lanes"] = s.lanes;
+  py::dict d = JsonDict(front::ToJson(s));
   d["message"] = s.message;
   d["alphas"] = Array(s.alphas);
   d["alpha_dots"] = Array(s.alpha_dots);
@@ -207,51 +92,15 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   return d;
 }
 
-py::dict SweepRowDict(const SweepRow& row, SweepQuantity q) {
-  py::dict d;
-  d["value"] = row.value;
-  if (q == SweepQuantity::kEquilibria) {
-    py::list list;
-    for (const Equilibrium& e : row.equilibria) {
-      list.append(py::dict(py::arg("alpha") = e.alpha, py::arg("type") = std::string(ToString(e.type)),
-                           py::arg("energy") = e.energy, py::arg("beta_ddot") = e.beta_ddot,
-                           py::arg("tangent") = e.tangent));
-    }
-    d["equilibria"] = list;
-  } else if (q == SweepQuantity::kArea) {
-    const bool found = row.kind != SeparatrixKind::kNone;  // no separatrix: None, not zeros
-    auto value = [&](double v) { return found ? py::object(py::float_(v)) : py::none(); };
-    d["kind"] = std::string(ToString(row.kind));
-    d["area"] = value(row.area);
-    d["level"] = value(row.level);
-    d["alpha_dot_max"] = value(row.alpha_dot_max);
-    d["n_equilibria"] = row.equilibria.size();
-  } else {
-    d["k1_threshold"] = row.k1_threshold;
-    d["k1_fold"] = row.has_k1_fold ? py::object(py::float_(row.k1_fold)) : py::none();
-    d["eps_max"] = row.has_eps_max ? py::object(py::float_(row.eps_max)) : py::none();
-  }
-  return d;
-}
-
 py::dict RunSweep(const Model& model, const Controller& controller, const SweepOptions& o,
                   const py::object& progress,
     const std::optional<SiUnits>& si) {
   const SweepSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Sweep(model, controller, o, p);
   });
-  py::dict d;
-  d["param"] = std::string(ToString(o.parameter));
-  d["quantity"] = std::string(ToString(o.quantity));
-  py::list rows, folds;
-  std::vector<double> values;
-  for (const SweepRow& row : s.rows) {
-    rows.append(SweepRowDict(row, o.quantity));
-    values.push_back(row.value);
-  }
-  for (const Fold& f : s.folds) folds.append(py::dict(py::arg("value") = f.parameter, py::arg("alpha") = f.alpha));
-  d["rows"] = rows;
-  d["folds"] = folds;
+  py::dict d = JsonDict(front::SweepJson(s, o));
+  std::vector<double> values;  // the swept values as a NumPy array
+  for (const SweepRow& row : s.rows) values.push_back(row.value);
   d["values"] = Array(values);
   d["message"] = s.message;
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s, o.parameter, o.quantity));

@@ -53,7 +53,7 @@ class EquilibriaSummary(Record):
     cells: int
     root_free_cells: int
     function_evaluations: int
-    range: tuple
+    range: List[float]    # [lo, hi] searched
     message: str
     blocked_wheel: List[Record]
     branch_fixed_point: Record
@@ -69,7 +69,7 @@ class SeparatrixSummary(Record):
     area: float
     area_trajectory: float
     alpha_dot_max: float
-    alpha_range: tuple
+    alpha_range: List[float]
     agreement: float
     level_drift: float
     loops: List[Record]
