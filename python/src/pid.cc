@@ -1,5 +1,6 @@
 // rh (Linearize, RouthHurwitz, PidStabilityConditions: what `wip rh` reports), stability_map
-// (StabilityMap) and tune (Tune): the CLI's JSON fields, the map's grids as NumPy arrays.
+// (StabilityMap) and tune (Tune): front's documents walked into dicts, the map's grids as NumPy
+// arrays.
 #include "bindings.h"
 #include "wip/error.h"
 #include "wip/front/json.h"
@@ -11,11 +12,6 @@
 
 namespace wip::python {
 namespace {
-
-py::dict GainsDict(const Gains& g) {
-  return py::dict(py::arg("k1") = g.k1, py::arg("k2") = g.k2, py::arg("k3") = g.k3,
-                  py::arg("h0") = g.h0);
-}
 
 py::dict RunRh(const Model& model, const Controller& controller,
     const std::optional<SiUnits>& si) {
@@ -32,43 +28,12 @@ py::dict RunRh(const Model& model, const Controller& controller,
   if (!l.found) throw invalid_argument("k1", "no equilibrium to linearise about: " + l.message);
   const bool closed_form_applies = model.eps() == 0.0 && controller.is_pid() &&
                                    !controller.torque_limit;
-  py::dict d;
-  d["s"] = pc.s;
-  d["equilibrium"] = py::dict(py::arg("alpha") = l.alpha, py::arg("A") = l.A,
-                              py::arg("beta_ddot") = l.beta_ddot);
-  d["coefficients"] = Array(l.coefficients);
-  d["roots"] = ComplexList(l.roots);
-  d["spectral_abscissa"] = l.spectral_abscissa;
+  py::dict d = JsonDict(front::RhJson(l, routh, pc, closed_form_applies));
+  d["coefficients"] = Array(l.coefficients);  // as a NumPy array
   d["damping_ratio"] = l.damping_ratio;
   d["jacobian"] = l.jacobian;
-  d["hurwitz"] = routh.hurwitz;
-  d["routh_array"] = routh.array;
-  d["sign_changes"] = routh.sign_changes;
-  d["exceptional"] = py::dict(py::arg("zero_first_element") = routh.zero_first_element,
-                              py::arg("zero_row") = routh.zero_row, py::arg("note") = routh.note);
-  py::dict c;
-  c["k2_positive"] = pc.k2_positive;
-  c["k1_above_min"] = pc.k1_above_min;
-  c["k3_positive"] = pc.k3_positive;
-  c["k3_below_max"] = pc.k3_below_max;
-  c["closed_form_applies"] = closed_form_applies;
-  c["closed_form_hurwitz"] = pc.hurwitz;
-  d["conditions"] = c;
-  d["k1_min"] = pc.k1_min;
-  d["k3_max"] = pc.k3_max;
-  d["paper_condition"] = py::dict(py::arg("holds") = pc.paper_condition,
-                                  py::arg("k3_max") = pc.paper_k3_max,
-                                  py::arg("agrees_with_exact") = pc.paper_agrees,
-                                  py::arg("statement") = "s k1 > zeta/2 + 1 and 0 < k3 < k2 s");
-  d["wheel_holding"] = py::dict(py::arg("torque") = l.holding_torque,
-                                py::arg("alpha") = l.holding_alpha, py::arg("h0") = l.holding_h0);
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, l, pc));
   return d;
-}
-
-py::dict AxisDict(const MapAxis& a) {
-  return py::dict(py::arg("param") = std::string(ToString(a.parameter)), py::arg("lo") = a.lo,
-                  py::arg("hi") = a.hi, py::arg("n") = a.points);
 }
 
 py::dict RunMap(const Model& model, const Controller& controller, const MapOptions& o,
@@ -78,15 +43,8 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
     return StabilityMap(model, controller, o, p);
   });
   const size_t nx = s.xs.size(), ny = s.ys.size();
-  py::dict d;
-  d["points"] = s.spectral_abscissa.size();
-  d["stable_fraction"] = s.stable_fraction;
-  d["rhs_evaluations"] = s.rhs_evaluations;
-  d["basin_exact_points"] = s.basin_exact_points;
-  d["x"] = AxisDict(o.x);
-  d["y"] = AxisDict(o.y);
-  d["metric"] = std::string(ToString(o.metric));
-  d["boundary"] = Points(s.boundary);
+  py::dict d = JsonDict(front::MapJson(s, o));
+  d["boundary"] = Points(s.boundary);  // as a NumPy array
   d["message"] = s.message;
   d["xs"] = Array(s.xs);
   d["ys"] = Array(s.ys);
@@ -105,25 +63,14 @@ py::dict RunTune(const Model& model, const Controller& controller, const TuneOpt
   const TuneSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Tune(model, controller, o, p);
   });
-  py::dict d;
-  d["objective_name"] = std::string(ToString(o.objective));
-  d["gains"] = GainsDict(s.gains);
-  d["objective"] = s.objective;
-  d["paper_objective"] = s.paper_objective;
-  d["paper_feasible"] = s.paper_feasible;
-  d["feasible"] = s.feasible;
-  d["status"] = std::string(ToString(s.status));
-  d["evaluations"] = s.evaluations;
-  d["termination"] = std::string(ToString(s.termination));
-  d["seed"] = o.seed;
-  if (o.objective == TuneObjective::kBasin) d["basin_caught_area"] = s.basin_caught_area;
+  py::dict d = JsonDict(front::TuneJson(s, o));
   d["message"] = s.message;
-  py::list history;
+  py::list history;  // every evaluation (the CLI writes them to --history's CSV)
   for (const TuneEvaluation& e : s.history) {
     py::dict h;
     h["index"] = e.index;
     h["phase"] = std::string(ToString(e.phase));
-    h["gains"] = GainsDict(e.gains);
+    h["gains"] = JsonTree(front::ToJson(e.gains));
     h["objective"] = e.objective;
     h["constraint"] = e.constraint;
     h["feasible"] = e.feasible;
