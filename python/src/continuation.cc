@@ -1,5 +1,6 @@
 // continue_branch (Continue, continuation.h): a branch of equilibria, a fold or Hopf curve, or a
-// branch of cycles, with its special points, as `wip continue --json` prints them; the branch's columns also as NumPy arrays.
+// branch of cycles, with its special points: front's document of it (`wip continue --json`) walked
+// into a dict, the branch's columns also as NumPy arrays.
 #include <string>
 
 #include "bindings.h"
@@ -10,62 +11,17 @@
 namespace wip::python {
 namespace {
 
-// One point as the CLI's JSON writes it: the parameter(s) under their names, alpha, A, type,
-// eigenvalues, and the first Lyapunov coefficient where there is one.
-py::dict PointDict(const Branch& b, const ContinuationPoint& p) {
-  py::dict d;
-  d[py::str(std::string(ToString(b.parameter)))] = p.parameter;
-  if (b.parameter2) d[py::str(std::string(ToString(*b.parameter2)))] = *p.parameter2;
-  d["alpha"] = p.alpha;
-  d["A"] = p.A;
-  d["type"] = std::string(PointType(b, p));
-  d["eigenvalues"] = ComplexList(p.eigenvalues);
-  if (p.lyapunov_coefficient) d["lyapunov_coefficient"] = *p.lyapunov_coefficient;
-  if (p.period) d["period"] = *p.period;
-  if (p.dwell) d["dwell"] = *p.dwell;
-  if (p.amplitude) {
-    py::dict a;
-    a["alpha"] = p.amplitude->alpha;
-    a["beta_dot"] = p.amplitude->beta_dot;
-    d["amplitude"] = a;
-  }
-  if (b.curve == CurveKind::kCycles || b.curve == CurveKind::kStickSlip) {
-    d["multipliers"] = ComplexList(p.multipliers);
-    d["stable"] = p.stable;
-  }
-  return d;
-}
-
-py::dict SpecialDict(const Branch& b, const SpecialPoint& s) {
-  py::dict d = PointDict(b, s.point);
-  if (d.contains("lyapunov_coefficient")) PyDict_DelItemString(d.ptr(), "lyapunov_coefficient");
-  d["kind"] = std::string(ToString(s.kind));
-  if (s.lyapunov_coefficient) d["lyapunov_coefficient"] = *s.lyapunov_coefficient;
-  if (s.frequency) d["frequency"] = *s.frequency;
-  d["note"] = s.note;
-  return d;
-}
-
 py::dict RunContinue(const Model& model, const Controller& controller,
                      const ContinuationOptions& options,
     const std::optional<SiUnits>& si) {
   const Branch b = Released([&] { return Continue(model, controller.gains, options); });
-  py::dict d;
-  d["curve"] = std::string(ToString(b.curve));
-  py::list branch, special;
+  py::dict d = JsonDict(front::ToJson(b));
   std::vector<double> parameter, parameter2, alpha;
   for (const ContinuationPoint& p : b.points) {
-    branch.append(PointDict(b, p));
     parameter.push_back(p.parameter);
     if (p.parameter2) parameter2.push_back(*p.parameter2);
     alpha.push_back(p.alpha);
   }
-  for (const SpecialPoint& s : b.special_points) special.append(SpecialDict(b, s));
-  d["branch"] = branch;
-  d["special_points"] = special;
-  d["lyapunov_normalisation"] = std::string(kLyapunovNormalisation);
-  d["rejected_neutral_saddles"] = b.rejected_neutral_saddles;
-  d["message"] = b.message;
   // The columns for plotting (not in the CLI's JSON): the parameter(s) and alpha along the branch.
   d["parameter_values"] = Array(parameter);
   if (b.parameter2) d["parameter2_values"] = Array(parameter2);

@@ -62,13 +62,6 @@ py::dict RunSimulateSoft(const Model& model, const Controller& controller,
   return d;
 }
 
-py::list Range(const CycleSummary::Range& r) {
-  py::list out;
-  out.append(r.lo);
-  out.append(r.hi);
-  return out;
-}
-
 py::dict RunCycle(const Model& model, const Controller& controller,
                   const std::array<double, 5>& initial, const CycleOptions& o,
                   const py::object& progress,
@@ -76,31 +69,9 @@ py::dict RunCycle(const Model& model, const Controller& controller,
   const CycleSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return AnalyseCycle(model, controller, StateOf(initial), o, p);
   });
-  py::dict d;
-  d["periodic"] = s.periodic;
-  d["period"] = s.period;
-  d["half_period"] = s.half_period;
-  d["stick_dwell"] = s.stick_dwell;
-  d["first_stick_entry"] = s.first_stick_entry;
-  d["first_switch"] = s.first_switch;
-  d["switch_times"] = Array(s.switch_times);
+  py::dict d = JsonDict(front::CycleJson(s, o));
+  d["switch_times"] = Array(s.switch_times);  // as NumPy arrays
   d["stick_entries"] = Array(s.stick_entries);
-  d["amplitude"] = py::dict(py::arg("alpha") = Range(s.alpha), py::arg("alpha_dot") = Range(s.alpha_dot),
-                            py::arg("A") = Range(s.A), py::arg("beta_dot") = Range(s.beta_dot),
-                            py::arg("beta") = Range(s.beta));
-  d["contraction"] = s.contraction;
-  py::dict noise;
-  noise["amplitude"] = o.noise;
-  noise["runs"] = s.noise_runs;
-  noise["switch_time_mean"] = s.switch_time_mean;
-  noise["switch_time_std"] = s.switch_time_std;
-  noise["period_mean"] = s.period_mean;
-  noise["period_std"] = s.period_std;
-  noise["wrong_way_fraction"] = s.wrong_way_fraction;
-  noise["switching_runs"] = s.noise_switching_runs;
-  noise["half_periods"] = s.noise_half_periods;
-  noise["status"] = s.noise_status;
-  d["noise"] = noise;
   d["message"] = s.message;
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
