@@ -1,5 +1,5 @@
-// identify (Identify, identify.h): the CLI's JSON fields of `wip identify`, the residuals as NumPy
-// arrays; logs in seconds are converted with the robot file's units, as the CLI does.
+// identify (Identify, identify.h): front's document of `wip identify` walked into a dict, the
+// residuals as NumPy arrays; logs in seconds are converted with the robot file's units, as the CLI does.
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,11 +11,6 @@
 
 namespace wip::python {
 namespace {
-
-py::dict EstimateDict(double value, const std::optional<double>& std) {
-  return py::dict(py::arg("value") = value,
-                  py::arg("std") = std ? py::object(py::float_(*std)) : py::object(py::none()));
-}
 
 py::dict RunIdentify(const Model& model, const Controller& controller,
                      const std::vector<std::string>& data, const std::string& fit,
@@ -40,30 +35,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
     return InLogUnits(Identify(model, controller, ToDimensionless(raw, units), o, progress), units,
                       !raw.empty() && !raw.front().dimensionless);
   });
-  py::dict estimates;
-  for (const Estimate& e : r.estimates) estimates[py::str(e.name)] = EstimateDict(e.value, e.std);
-  py::dict rms;
-  const auto or_none = [](const std::optional<double>& v) {  // not computed: None, as JSON's null
-    return v ? py::object(py::float_(*v)) : py::object(py::none());
-  };
-  for (const SignalRms& s : r.residual_rms) rms[py::str(s.signal)] = or_none(s.rms);
-  const bool tested = r.whiteness.p_value.has_value();
-  py::dict d;
-  d["estimates"] = estimates;
-  d["correlation"] = r.correlation;
-  d["residual_rms"] = rms;
-  d["whiteness"] = py::dict(py::arg("passed") = tested ? py::object(py::bool_(r.whiteness.passed)) : py::object(py::none()),
-                            py::arg("statistic") = or_none(r.whiteness.statistic),
-                            py::arg("p_value") = or_none(r.whiteness.p_value), py::arg("lags") = r.whiteness.lags,
-                            py::arg("worst") = r.whiteness.worst);
-  d["iterations"] = r.iterations;
-  d["termination"] = std::string(ToString(r.termination));
-  d["converged"] = r.converged;
-  d["segments"] = r.segments;
-  d["seconds"] = r.seconds;
-  d["warnings"] = r.warnings;
-  d["fit"] = fit;
-  d["loss"] = loss;
+  py::dict d = JsonDict(front::IdentifyJson(r, fit, loss));
   std::vector<double> log, time, alpha, beta, weight;
   for (const ResidualRow& row : r.residuals) {
     log.push_back(row.log + 1);
