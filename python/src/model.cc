@@ -8,6 +8,7 @@
 #include "wip/control.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/front/json.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
 #include "wip/parameter.h"
@@ -64,37 +65,9 @@ std::pair<Model, Controller> ResolvePair(double zeta, double rho, const py::hand
   return {std::move(r.model), r.controller};
 }
 
-py::dict ModelDict(const Model& m) {
-  const Coefficients& k = m.coefficients();
-  py::dict d;
-  d["preset"] = std::string(ToString(m.preset()));
-  d["zeta"] = m.zeta();
-  d["rho"] = m.rho();
-  d["surface"] = std::string(SurfaceName(m.surface()));
-  d["eps"] = m.eps();
-  d["nu"] = m.nu();
-  d["sigma"] = k.sigma;
-  d["gamma"] = k.gamma;
-  d["c_a"] = k.c_a;
-  d["c_b"] = k.c_b;
-  d["p"] = k.p;
-  d["q"] = k.q;
-  d["convention"] = std::string(SignConvention(m.preset()));
-  if (const Curve* curve = m.curve()) d["curve"] = curve->description;
-  return d;
-}
-
-py::dict ControllerDict(const Controller& c) {
-  py::dict d;
-  d["k1"] = c.gains.k1;
-  d["k2"] = c.gains.k2;
-  d["k3"] = c.gains.k3;
-  d["h0"] = c.gains.h0;
-  d["torque_limit"] = c.torque_limit ? py::object(py::float_(*c.torque_limit)) : py::none();
-  d["wheel_speed_limit"] =
-      c.wheel_speed_limit ? py::object(py::float_(*c.wheel_speed_limit)) : py::none();
-  return d;
-}
+// The CLI's model echo without the gains, and the gains with the limits (front's two halves of it).
+py::dict ModelDict(const Model& m) { return JsonDict(front::ToJson(m)); }
+py::dict ControllerDict(const Controller& c) { return JsonDict(front::ToJson(c)); }
 
 }  // namespace
 
