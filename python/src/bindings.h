@@ -8,7 +8,6 @@
 #pragma once
 
 #include <array>
-#include <complex>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,7 +20,6 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "wip/certify.h"
 #include "wip/parallel.h"
 #include "wip/si.h"
 
@@ -44,11 +42,6 @@ void BindIdentify(py::module_& m);
 py::object JsonTree(const nlohmann::json& j);
 // The walk of a document that is an object: a result's dict, to which a binding adds its extras.
 py::dict JsonDict(const nlohmann::json& j);
-
-// [{"re": .., "im": ..}, ...], as the CLI's JSON writes eigenvalues and roots.
-py::list ComplexList(const std::vector<std::complex<double>>& values);
-py::list EnclosurePair(const Enclosure& e);  // [lo, hi]
-py::list EnclosureList(const std::vector<Enclosure>& list);
 // NumPy copies: a vector as shape (n,), (x, y) points as shape (n, 2), a row-major grid as (rows, cols).
 py::array_t<double> Array(const std::vector<double>& v);
 py::array_t<double> Points(const std::vector<std::array<double, 2>>& points);

@@ -55,25 +55,6 @@ py::object JsonTree(const nlohmann::json& j) {
 
 py::dict JsonDict(const nlohmann::json& j) { return JsonTree(j).cast<py::dict>(); }
 
-py::list ComplexList(const std::vector<std::complex<double>>& values) {
-  py::list out;
-  for (const auto& v : values) out.append(py::dict(py::arg("re") = v.real(), py::arg("im") = v.imag()));
-  return out;
-}
-
-py::list EnclosurePair(const Enclosure& e) {
-  py::list out;
-  out.append(e.lo);
-  out.append(e.hi);
-  return out;
-}
-
-py::list EnclosureList(const std::vector<Enclosure>& list) {
-  py::list out;
-  for (const Enclosure& e : list) out.append(EnclosurePair(e));
-  return out;
-}
-
 py::array_t<double> Array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
