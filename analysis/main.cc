@@ -123,8 +123,9 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
                    : what);
     return 2;
   } catch (const wip::invalid_argument& e) {
-    PrintError(wip::cli::OptionName(e.field()) + ": " + e.what() +
-               GivenAs(argc, argv, wip::cli::OptionName(e.field()), e.what()));
+    const std::string message = wip::cli::LibraryMessage(e);
+    PrintError(wip::cli::OptionName(e.field()) + ": " + message +
+               GivenAs(argc, argv, wip::cli::OptionName(e.field()), message));
     return 2;
   }
   return std::nullopt;
@@ -159,8 +160,9 @@ int main(int argc, char** argv) {
                     RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
     add(app, &runner);
   }
-  if (const std::optional<int> refused = RefusedArguments(app, argc, argv)) return *refused;
-  if (const std::optional<int> status = Parse(app, argc, argv)) return *status;
+  // Every exit checks the standard output's flush: `wip --help > /dev/full` is a failed write too.
+  if (const std::optional<int> refused = RefusedArguments(app, argc, argv)) return FlushedStatus(*refused);
+  if (const std::optional<int> status = Parse(app, argc, argv)) return FlushedStatus(*status);
 #ifdef WIP_MPI
   // A distributed subcommand (its registration's flag) shares its loops over the ranks; any other
   // runs on rank 0 alone.
@@ -173,10 +175,11 @@ int main(int argc, char** argv) {
   try {
     return FlushedStatus(runner.run ? runner.run() : 2);
   } catch (const wip::invalid_argument& e) {
-    PrintError(OptionName(e.field()) + ": " + e.what() + GivenAs(argc, argv, OptionName(e.field()), e.what()));
-    return 2;
+    const std::string message = LibraryMessage(e);
+    PrintError(OptionName(e.field()) + ": " + message + GivenAs(argc, argv, OptionName(e.field()), message));
+    return FlushedStatus(2);
   } catch (const std::exception& e) {
     PrintError(e.what());
-    return 1;
+    return FlushedStatus(1);
   }
 }

@@ -129,13 +129,16 @@ TEST(CliIdentifyWork, AnOrdinaryLogIsNotRefused) {
   EXPECT_EQ(nlohmann::json::parse(r.out).at("segments"), 32);
 }
 
-// Issue 30.2: 64 logs took 9 min and 4.2 GB; 300 ended in std::bad_alloc (exit 1).
-TEST(CliIdentifyWork, ManyLogsAreRefusedForTheirMemoryWithTheEstimate) {
+// Issue 30.2: 64 logs took 9 min and 4.2 GB; 300 ended in std::bad_alloc (exit 1). The linear
+// algebra after the solve is sparse now (memory with the Jacobian's non-zeros and the q x q
+// covariance, q: theta and each log's initial state): 64 and 300 logs of the example are refused
+// for the work of the iterations allowed (identify_test refuses 5000 short logs for memory).
+TEST(CliIdentifyWork, ManyLogsAreRefusedWithTheEstimate) {
   for (int logs : {64, 300}) {
     std::string args = "identify" + kRobot + " --fit zeta,motor_gain";
     for (int i = 0; i < logs; ++i) args += " --data " + kExamples + "robot_log.csv";
-    ExpectRefused(args, "--data: the fit's dense matrices would hold about");
-    ExpectRefused(args, "allowed at most 2 GB");
+    ExpectRefused(args, "--step: the fit's work is estimated at");
+    ExpectRefused(args, "allowed at most 1e+08 units");
   }
 }
 

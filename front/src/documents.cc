@@ -37,21 +37,16 @@ json EquilibriaJson(const EquilibriaSummary& s, bool pid, double k1_threshold,
 }
 
 // `wip equilibria --json` on soft ground (SOFT.md sections 2, D2-D4, D13).
-json SoftEquilibriaJson(const std::vector<std::pair<int, BranchEquilibrium>>& branches,
-                        const std::vector<BlockedEquilibrium>& blocked, const InclusionCheck& ic,
-                        bool pid, double k1_threshold) {
+json SoftEquilibriaJson(const SoftEquilibriaSummary& s, bool pid, double k1_threshold) {
   json equilibria = json::array();
-  bool certified = true;  // every branch and blocked-wheel root proved (undecided ones are listed)
-  for (const auto& [b, e] : branches) {
-    certified = certified && e.equilibrium.certified;
+  for (const auto& [b, e] : s.branches) {
     json q = ToJson(e, pid);
     q["branch"] = b;
     equilibria.push_back(q);
   }
-  for (const BlockedEquilibrium& e : blocked) certified = certified && e.certified;
-  return {{"equilibria", equilibria}, {"blocked_wheel", ToJson(blocked)},
-          {"branch_fixed_point", ToJson(ic)}, {"k1_threshold", k1_threshold},
-          {"folds", json::array()}, {"certified", certified}};
+  return {{"equilibria", equilibria}, {"blocked_wheel", ToJson(s.blocked_wheel)},
+          {"branch_fixed_point", ToJson(s.branch_fixed_point)}, {"k1_threshold", k1_threshold},
+          {"folds", json::array()}, {"certified", s.certified}};
 }
 
 // `wip separatrix --json`: the summary and what it ignores.

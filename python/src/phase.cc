@@ -10,46 +10,35 @@
 #include "wip/error.h"
 #include "wip/front/json.h"
 #include "wip/separatrix.h"
+#include "wip/model_choice.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 #include "wip/sweep.h"
 
 namespace wip::python {
 namespace {
 
 // Soft ground: the slip branches' equilibria (both, or `branch`), the blocked wheel and whether the
-// branch fixed point is an equilibrium of the inclusion, as `wip equilibria --surface soft`.
-py::dict SoftEquilibria(const Model& model, const Controller& controller, int branch) {
+// branch fixed point is an equilibrium of the inclusion (the library's SoftEquilibria), as `wip
+// equilibria --surface soft`.
+py::dict SoftEquilibriaDict(const Model& model, const Controller& controller, int branch) {
   const bool pid = controller.is_pid();
-  std::vector<std::pair<int, BranchEquilibrium>> branches;
-  std::vector<BlockedEquilibrium> blocked;
-  InclusionCheck ic;
+  SoftEquilibriaSummary s;
   Released([&] {
-    for (int b : branch != 0 ? std::vector<int>{branch} : std::vector<int>{1, -1}) {
-      for (const BranchEquilibrium& e : BranchEquilibria(model, controller, b)) branches.emplace_back(b, e);
-    }
-    blocked = BlockedWheelEquilibria(model, controller);
-    ic = CheckBranchFixedPoint(model, controller);
+    s = SoftEquilibria(model, controller, branch);
     return 0;
   });
-  return JsonDict(front::SoftEquilibriaJson(branches, blocked, ic, pid, K1Threshold(model)));
+  return JsonDict(front::SoftEquilibriaJson(s, pid, K1Threshold(model)));
 }
 
 py::dict RunEquilibria(const Model& model, const Controller& controller,
                        const EquilibriaOptions& o, int branch,
     const std::optional<SiUnits>& si) {
-  if (branch < -1 || branch > 1) {
-    throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
-                                                 "none: both)", branch));
-  }
+  RequireEquilibriaOptionsUsed(model, branch);
   if (model.is_soft()) {
-    py::dict d = SoftEquilibria(model, controller, branch);
+    py::dict d = SoftEquilibriaDict(model, controller, branch);
     if (si) d["si"] = JsonTree(front::EquilibriaSiBlock(*si, model, controller, K1Threshold(model), nullptr));
     return d;
-  }
-  if (branch != 0) {
-    throw invalid_argument("branch", fmt::format("branch is given but surface = '{}' does not use "
-                                                 "it: allowed only with surface = 'soft'",
-                                                 SurfaceName(model.surface())));
   }
   EquilibriaSummary s;
   ThresholdFolds folds;

@@ -27,6 +27,7 @@
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
 #include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 #include "wip/stability_map.h"
 #include "wip/sweep.h"
 #include "wip/symbolic.h"
@@ -150,11 +151,9 @@ json CycleJson(const CycleSummary& s, const CycleOptions& o);           // noise
 // Off soft ground: "k1_threshold", its "folds" and the "range" searched.
 json EquilibriaJson(const EquilibriaSummary& s, bool pid, double k1_threshold,
                     const ThresholdFolds& folds, const EquilibriaOptions& o);
-// On soft ground: each slip branch's equilibria with its "branch", the blocked wheel, the branch
-// fixed point, "k1_threshold", no folds, and "certified": every root proved.
-json SoftEquilibriaJson(const std::vector<std::pair<int, BranchEquilibrium>>& branches,
-                        const std::vector<BlockedEquilibrium>& blocked, const InclusionCheck& ic,
-                        bool pid, double k1_threshold);
+// On soft ground (SoftEquilibria): each slip branch's equilibria with its "branch", the blocked
+// wheel, the branch fixed point, "k1_threshold", no folds, and "certified": every root proved.
+json SoftEquilibriaJson(const SoftEquilibriaSummary& s, bool pid, double k1_threshold);
 json SeparatrixJson(const SeparatrixSummary& s);                         // "note"
 json SweepJson(const SweepSummary& s, const SweepOptions& o);            // "param", "quantity"
 // The linearisation, the Routh-Hurwitz test and the PID conditions, with "closed_form_applies".
