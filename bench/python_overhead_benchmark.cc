@@ -9,7 +9,7 @@
 
 namespace {
 
-// wip rh's work at the defaults (the paper's PID gains on flat ground): linearisation, Routh
+// wip rh's work at the defaults (the paper's PID gains on flat ground): linearization, Routh
 // array, closed-form conditions.
 void BM_Rh(benchmark::State& state) {
   const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);

@@ -211,7 +211,7 @@ TEST(Claims, WhereThePapersPidBoundEqualsTheExactOneTheClaimDoesNotApply) {
 // rho = 1.5: S = 1/1.5 + 12 * 1.5 / 10 = 37/15. The PD's k1 = 1.5 is below the flat threshold
 // (zeta + 2)/(2 S) = 90/37 = 2.43, and k1 S - zeta/2 - 1 = 3.7 - 6 < 0 leaves no stable k3 > 0
 // (ERRATA.md rows 25, 51: k3_max = 0.2 (3.7 - 6) = -0.46). The blocked wheel needs k1 > zeta/(2 rho)
-// = 10/3 (SOFT.md D3), and on a slip branch the linearisation is the flat one (SOFT.md: pid.analytic
+// = 10/3 (SOFT.md D3), and on a slip branch the linearization is the flat one (SOFT.md: pid.analytic
 // slip_char_roots are ERRATA row 50's roots): neither the PD nor the PID holds the robot up on
 // soft ground, and both runs fall.
 TEST(Claims, AtRhoOneAndAHalfTheSoftRunsFallAndTheClaimsOnThemSaySo) {
@@ -249,7 +249,7 @@ TEST(Claims, AtRhoOneAndAHalfTheSoftRunsFallAndTheClaimsOnThemSaySo) {
   EXPECT_EQ(c.at("blocked_wheel_threshold").qualifier, "factor 2");
   EXPECT_NEAR(c.at("blocked_wheel_threshold").numbers.at("threshold"), 10.0 / 3.0, 1e-9);
   // The flat upright at k2 = 0: 2 alpha'' = ((zeta + 2) - 2 k1 S) alpha, 12 - 3 * 37/15 > 0 (ERRATA
-  // row 24 linearised): a saddle, no centre for the claim to be about.
+  // row 24 linearized): a saddle, no centre for the claim to be about.
   EXPECT_EQ(c.at("center_for_k2").verdict, "does not apply");
   EXPECT_EQ(c.at("center_for_k2").qualifier, "");
   // Physical k1* = 12 / (2 (1 + 1.8)) = 15/7 > 1.5: the gain does not stabilise it.

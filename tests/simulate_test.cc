@@ -67,7 +67,7 @@ TEST(Simulate, FullTwoDofModelReproducesTheReducedAlphaTrajectory) {
   }
 }
 
-// zeta = 1e-3, rho = 1e3 (the documented extremes): the reduced PID flow's linearisation has a
+// zeta = 1e-3, rho = 1e3 (the documented extremes): the reduced PID flow's linearization has a
 // wheel mode at -4.0e6 beside modes near -0.2 and -2.3 (wip rh), so Dormand-Prince is held to
 // |lambda| dt < 3.3 and takes ~1.2e6 steps a unit of tau; the L-stable Rosenbrock method takes its
 // steps from the accuracy alone and lands on the same state, sampled output included.

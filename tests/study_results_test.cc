@@ -61,7 +61,7 @@ TEST(ComputeStudy, SectionsShareWhatAnotherComputed) {
     EXPECT_EQ(ip.at_eps.curve, ip.by_eps[1].curve);
   }
   // The claims' loop is the paper preset's; the compared table's cycle for the main preset is the
-  // soft section's, and its linearisation the PID section's (scale 1).
+  // soft section's, and its linearization the PID section's (scale 1).
   EXPECT_EQ(r.incline.paper_loop.curve, r.incline.presets[0].at_eps.curve);
   EXPECT_EQ(r.compared.presets[0].cycle.period, r.soft->cycle.period);
   EXPECT_EQ(r.compared.presets[0].cycle.switch_times, r.soft->cycle.switch_times);

@@ -1,4 +1,4 @@
-// `wip rh`: the linearisation and the Routh-Hurwitz test (CLI.md).
+// `wip rh`: the linearization and the Routh-Hurwitz test (CLI.md).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -21,8 +21,8 @@ struct RhArgs {
   ModelOptions model;
 };
 
-// The linearisation about the equilibrium near upright: the --out Routh array, the JSON document
-// (linearisation, Routh-Hurwitz, closed-form conditions and whether they apply) or the text.
+// The linearization about the equilibrium near upright: the --out Routh array, the JSON document
+// (linearization, Routh-Hurwitz, closed-form conditions and whether they apply) or the text.
 int RunRh(const RhArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const Linearization l = Linearize(r.model, r.controller);

@@ -17,7 +17,7 @@ json SiJson(const SiUnits& si, const Linearization& l, const PidConditions& c) {
           {"holding_mu0_N_m", si.Torque(l.holding_h0)}};
 }
 
-// `wip rh --json`, the linearisation: the equilibrium, the characteristic polynomial, its roots,
+// `wip rh --json`, the linearization: the equilibrium, the characteristic polynomial, its roots,
 // and how the wheel is held on a slope.
 json ToJson(const Linearization& l) {
   return {{"equilibrium", {{"alpha", l.alpha}, {"A", l.A}, {"beta_ddot", l.beta_ddot}}},

@@ -235,7 +235,7 @@ Claim LoopBoundsCaughtRegion(const StudyResults& r) {
 }
 
 // The exact bound and the paper's; where they differ, a k3 between them separates the verdicts,
-// decided by the eigenvalues of the linearisation (not by either bound).
+// decided by the eigenvalues of the linearization (not by either bound).
 Claim PidCondition(const StudyResults& r) {
   Claim c = NewClaim("pid_condition", "PID stable iff $0<k_3<k_2S$");
   const Model m(r.study.params(), Preset::kPaper);

@@ -101,7 +101,7 @@ CurveConditionValue CurveCondition(const Model& model, const Gains& gains, doubl
 
 namespace {
 
-// A rest point at the tilt alpha_s and wheel angle b: its linearisation in (alpha, alpha', beta,
+// A rest point at the tilt alpha_s and wheel angle b: its linearization in (alpha, alpha', beta,
 // beta') by Jets, and the full nonlinear model's run from a small offset that confirms it.
 RestPoint AnalyseRestPoint(const Model& model, const Controller& controller, double alpha_s,
                            double b, const Enclosure& enclosure, bool certified,
@@ -111,7 +111,7 @@ RestPoint AnalyseRestPoint(const Model& model, const Controller& controller, dou
   r.enclosure = enclosure;
   r.certified = certified;
   r.z = model.curve()->z(b);
-  // Linearisation of the full model in (alpha, alpha', beta, beta') at the rest point.
+  // Linearization of the full model in (alpha, alpha', beta, beta') at the rest point.
   using Jet = ceres::Jet<double, kFullDim>;
   Jet y[kFullDim] = {Jet(alpha_s, 0), Jet(0.0, 1), Jet(b, 2), Jet(0.0, 3), Jet(0.0, 4)};
   Jet f[kFullDim];

@@ -259,7 +259,7 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
        h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
        wheel_speed_limit: Optional[float] = None,
        controller: Optional[Controller] = None) -> RhSummary:
-    """The linearisation about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
+    """The linearization about the equilibrium, its characteristic polynomial, the Routh-Hurwitz
     test, and the exact and the paper's PID conditions (``wip rh``)."""
     m, c, si = _resolve(locals(), "pid")
     return RhSummary(_wip.rh(m, c, si=si))

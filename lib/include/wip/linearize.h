@@ -1,4 +1,4 @@
-// Linearisation of the closed loop about its equilibrium, from the exact (Jet) Jacobian of the
+// Linearization of the closed loop about its equilibrium, from the exact (Jet) Jacobian of the
 // reduced (alpha, alpha'[, A]) flow; beta and beta' are cyclic and drop out. The characteristic
 // polynomial and its roots (Eigen). On flat ground under PID the coefficients equal the closed
 // form lambda^3 + k2 S lambda^2 + (k1 S - zeta/2 - 1) lambda + k3 S (ERRATA rows 49-51).
@@ -14,7 +14,7 @@
 namespace wip {
 
 struct Linearization {
-  double alpha = 0.0;  // the equilibrium linearised about
+  double alpha = 0.0;  // the equilibrium linearized about
   double A = 0.0;      // its integral state (PID)
   std::vector<std::vector<double>> jacobian;    // 2x2 (PD) or 3x3 (PID)
   std::vector<double> coefficients;             // monic, highest degree first: [1, a_{n-1}, ..., a0]

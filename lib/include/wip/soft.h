@@ -115,7 +115,7 @@ struct BlockedEquilibrium {
   bool sticks = false;                 // required_friction <= nu
   std::vector<std::complex<double>> eigenvalues;  // of the blocked pendulum
 };
-// Eigenvalues of the blocked pendulum alpha'' = sin a - c_a (k1 a + k2 a') linearised at alpha.
+// Eigenvalues of the blocked pendulum alpha'' = sin a - c_a (k1 a + k2 a') linearized at alpha.
 std::vector<std::complex<double>> BlockedWheelEigenvalues(const Model& model,
                                                           const Controller& controller,
                                                           double alpha);

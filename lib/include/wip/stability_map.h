@@ -1,5 +1,5 @@
 // Gain-plane (or parameter-plane) stability maps: over any two of k1, k2, k3, h0, eps, zeta, rho,
-// the spectral abscissa of the linearised closed loop, its Routh-Hurwitz verdict, or the caught
+// the spectral abscissa of the linearized closed loop, its Routh-Hurwitz verdict, or the caught
 // area of a basin grid, in parallel; and the exact stability boundary, traced as points where the
 // spectral abscissa crosses zero (root-found along every grid row and column).
 #pragma once

@@ -94,7 +94,7 @@ struct InclineSection {
   Certification certification;
 };
 
-// ---- the PID: linearisation, Routh-Hurwitz, the (k2, k3) map ----
+// ---- the PID: linearization, Routh-Hurwitz, the (k2, k3) map ----
 struct PidRow {
   double k3 = 0.0;
   PidConditions conditions;
@@ -211,7 +211,7 @@ struct RobotSection {
   std::array<double, 2> tune_k1{};   // kTuned: the box of k1 (the study's, or [k1*, 4 k1*])
   Linearization linearization;      // flat, at the gains (PD or PID)
   PidConditions conditions;         // Routh-Hurwitz at the gains
-  bool stable = false;              // the linearisation's spectral abscissa < 0
+  bool stable = false;              // the linearization's spectral abscissa < 0
   BasinSummary basin;               // flat, at the gains, in the report's window
   MapSummary map;                   // (k2, k3) at the gains' k1
   std::optional<RobotSoft> soft;    // where the study gives soft.nu_N_m

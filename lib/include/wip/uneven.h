@@ -34,7 +34,7 @@ struct RestPoint {
   Enclosure enclosure;  // proved to hold exactly this root of sin z(beta) = c_b h_s / gamma
   bool certified = false;
   double z = 0.0;      // path slope there
-  std::vector<std::complex<double>> eigenvalues;  // of the full 2-DOF linearisation (4x4)
+  std::vector<std::complex<double>> eigenvalues;  // of the full 2-DOF linearization (4x4)
   bool stable = false;                            // all real parts < 0
   double simulated_deviation = 0.0;  // max |alpha - alpha_s| + |beta - beta*| of a perturbed run
   bool simulation_confirms = false;  // the perturbed run shrinks (stable) or grows (unstable)

@@ -1,6 +1,6 @@
 // The constrained problem of a fit (shooting.h): the continuity defects held to zero rather
 // than weighted, its Gauss-Newton polish from the penalised solution and its covariance, both on
-// the linearisation Ceres evaluates (shooting.cc's Linearise).
+// the linearization Ceres evaluates (shooting.cc's LinearizeProblem).
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -27,7 +27,7 @@ struct Kkt {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   long n = 0, m = 0;
 };
-bool Factor(const Linearised& l, Kkt* k) {
+bool Factor(const LinearizedProblem& l, Kkt* k) {
   const long q = l.DF.cols();
   k->n = q + l.DN.cols();
   k->m = l.CN.rows();
@@ -87,7 +87,7 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
   double data_cost_before = HUGE_VAL;
   for (int step = 0; step <= steps; ++step) {
     if (data.cancel != nullptr && data.cancel->Stopped()) return;
-    std::optional<Linearised> l = Linearise(problem, data, theta, s);
+    std::optional<LinearizedProblem> l = LinearizeProblem(problem, data, theta, s);
     const double data_cost = l ? l->r.squaredNorm() : HUGE_VAL;
     const bool better = l && std::isfinite(data_cost) && l->c.allFinite() &&
                         data_cost <= 1.01 * data_cost_before;
@@ -140,7 +140,7 @@ void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vec
 // both by power iteration.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s) {
-  const std::optional<Linearised> l = Linearise(problem, data, theta, s);
+  const std::optional<LinearizedProblem> l = LinearizeProblem(problem, data, theta, s);
   if (!l) return std::nullopt;
   Kkt k;
   if (!Factor(*l, &k)) return std::nullopt;

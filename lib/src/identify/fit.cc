@@ -141,7 +141,7 @@ std::vector<size_t> SegmentsBounded(const std::vector<RunLog>& logs, const Layou
 }
 
 // A fit between its steps: the problem's data and nodes, the estimates, the last solve (its
-// problem kept for the linearisations after it) and the residuals at the current estimates.
+// problem kept for the linearizations after it) and the residuals at the current estimates.
 struct Fit {
   Data data;
   Shooting s;

@@ -55,7 +55,7 @@ double StepsBetween(double dt, double step);
 // The work of a fit, estimated from its inputs before any of it is done: the RK4 steps of one
 // evaluation of every residual, the Jacobian's rows, unknowns and non-zeros, the Ceres iterations
 // allowed (max_iterations per solve: 3 solves, 7 under a robust loss), each iteration's linear
-// algebra and the covariance's (with the constrained Gauss-Newton polish, 11 sparse linearisations
+// algebra and the covariance's (with the constrained Gauss-Newton polish, 11 sparse linearizations
 // and KKT factorisations, and q solves for the covariance, q the free variables) in units of one RK4 step in doubles
 // (one on Jets is 17), and the bytes of the matrices. work = iterations (17 steps + solve) +
 // covariance.

@@ -1,6 +1,6 @@
 // The multiple-shooting problem of `wip identify` (shooting.h), the only file of identification
 // that calls Ceres: each segment's residuals as a cost on Jets of the flow (flow.h), the solve,
-// the robust loss's weights and the linearisation at the solution; and ShootLog, the residuals
+// the robust loss's weights and the linearization at the solution; and ShootLog, the residuals
 // and Jacobian of one segment for the tests.
 //
 // The integrator is Odeint's Runge-Kutta 4 on Jets, so the Jacobian is the exact derivative of
@@ -212,12 +212,12 @@ void WeighByLoss(FitLoss kind, const std::vector<std::array<double, 4>>& all, Da
   }
 }
 
-std::optional<Linearised> Linearise(ShootingProblem* problem, const Data& data,
-                                    std::vector<double>* theta, Shooting* s) {
+std::optional<LinearizedProblem> LinearizeProblem(ShootingProblem* problem, const Data& data,
+                                                  std::vector<double>* theta, Shooting* s) {
   const Layout& L = data.layout;
   const int tangent = L.integral ? kFullDim : kFullDim - 1;
   ceres::Problem::EvaluateOptions eo;
-  Linearised l;
+  LinearizedProblem l;
   if (!L.physical.empty()) {
     eo.parameter_blocks.push_back(theta->data());
     for (int i = 0; i < L.theta_size(); ++i) l.place.push_back(i);

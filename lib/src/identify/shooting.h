@@ -1,6 +1,6 @@
 // The multiple-shooting problem of a fit (shooting.cc, the only file that calls Ceres): its data,
-// its nodes, the solve and the linearisation at its solution, and the constrained problem's
-// Gauss-Newton polish and covariance built on that linearisation (constrained.cc).
+// its nodes, the solve and the linearization at its solution, and the constrained problem's
+// Gauss-Newton polish and covariance built on that linearization (constrained.cc).
 //
 // Each log is cut into segments; a segment's initial state (its node) is a parameter block, and
 // its residuals are the samples' model - data, divided by the signal's sigma, plus the continuity
@@ -52,7 +52,7 @@ struct Shooting {
 // [0, kMaxNu], the motor factor in (0, 1e3], the gains and h0 in [-kMaxGain, kMaxGain].
 std::pair<double, double> DomainOf(FitParameter p);
 
-// The Ceres problem of the last solve, kept for the linearisations after it.
+// The Ceres problem of the last solve, kept for the linearizations after it.
 struct ShootingProblem {
   ShootingProblem();
   ~ShootingProblem();
@@ -77,29 +77,30 @@ SolveEnd Solve(const Data& data, std::vector<double>* theta, Shooting* s, int ma
 // the residuals of every sample (Residuals::all), the logs' in order.
 void WeighByLoss(FitLoss loss, const std::vector<std::array<double, 4>>& all, Data* data);
 
-// The problem linearised at its current point: the data rows (residuals r, Jacobian [D_F D_N]) and
+// The problem linearized at its current point: the data rows (residuals r, Jacobian [D_F D_N]) and
 // the defect rows (c, [C_F C_N]) of the Jacobian Ceres evaluates, sparse. Its columns (theta where
 // anything physical is fitted, then each log's nodes in order, in their tangent space: 4 per node
 // where A is held) are split into the free variables F (theta, then each log's first node) and the
 // later nodes N (each log's nodes 2.. in order); the defects' rows of A, identically zero where A is
 // held, are dropped. Defect k of a log is (minus) the identity in node k+1, so C_N is square, block
 // lower-bidiagonal and invertible: the constraints fix N given F, and F's covariance is the fit's.
-struct Linearised {
+struct LinearizedProblem {
   Eigen::SparseMatrix<double> DF, DN, CF, CN;
   Eigen::VectorXd r, c;
   std::vector<long> place;  // each Jacobian column's index in [F, N]
   double cost = 0.0;  // Ceres's, of the penalised problem
 };
 // None where the residuals or the Jacobian fail to evaluate.
-std::optional<Linearised> Linearise(ShootingProblem* problem, const Data& data,
-                                    std::vector<double>* theta, Shooting* s);
+std::optional<LinearizedProblem> LinearizeProblem(ShootingProblem* problem, const Data& data,
+                                                  std::vector<double>* theta, Shooting* s);
 
 // Gauss-Newton steps of the constrained problem (min |r + D d|^2 with c + C d = 0), from the
 // solution of the penalised one (constrained.cc).
 void ConstrainedGaussNewton(ShootingProblem* problem, const Data& data, std::vector<double>* theta,
                             Shooting* s, int steps);
-// The covariance of the free variables F (theta, then each log's first node, as Linearised's) under
-// the continuity constraints (constrained.cc); none when it is singular to working precision.
+// The covariance of the free variables F (theta, then each log's first node, as
+// LinearizedProblem's) under the continuity constraints (constrained.cc); none when it is singular
+// to working precision.
 std::optional<Eigen::MatrixXd> ConstrainedCovariance(ShootingProblem* problem, const Data& data,
                                                      std::vector<double>* theta, Shooting* s);
 

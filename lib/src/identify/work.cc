@@ -60,7 +60,7 @@ Work EstimateWork(const std::vector<RunLog>& logs, const IdentifyOptions& option
   const double band = theta + node;
   w.nonzeros = data_rows * band + d * row;
   const double kkt = (P + d) * (theta + 3.0 * node), lu = 2.0 * kkt;
-  // Each linearisation (the polish's 10 and the covariance's): D^T D (2 data_rows band^2), the LU
+  // Each linearization (the polish's 10 and the covariance's): D^T D (2 data_rows band^2), the LU
   // (about 2 (P + d) (theta + 3 node)^2), its solves (2 lu each: one for the step; the
   // covariance's q and 100 power iterations), sparse.
   const double once = 2.0 * data_rows * band * band + 2.0 * (P + d) * (theta + 3.0 * node) * (theta + 3.0 * node);

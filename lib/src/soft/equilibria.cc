@@ -107,7 +107,7 @@ InclusionCheck CheckBranchFixedPoint(const Model& model, const Controller& contr
   const double h = Torque(f, 0.0, 0.0, r.A_branch);
   r.stick_alpha_ddot = StickAlphaDdot(f, 0.0, h);
   r.equilibrium_of_inclusion = std::fabs(r.slip_beta_ddot) < 1e-14 && std::fabs(r.stick_alpha_ddot) < 1e-14;
-  // Blocked-wheel dynamics (alpha, alpha', A) linearised at the upright.
+  // Blocked-wheel dynamics (alpha, alpha', A) linearized at the upright.
   const std::array<double, 3> row = BlockedWheelJacobianRow(f, 0.0);
   Eigen::Matrix3d J;
   J << 0, 1, 0, row[0], row[1], row[2], 1, 0, 0;

@@ -326,7 +326,7 @@ void CheckPid(Preset preset, const LagrangeSystem& L, std::uint64_t seed,
        fmt::format("PID cubic $\\det(\\lambda I - J) = \\lambda^3 + k_2 s\\lambda^2 + (k_1 s - "
                    "\\zeta/2 - 1)\\lambda + k_3 s$ ({})", ToString(preset))},
       cubic - closed));
-  // Against the closed form `wip rh` uses and the Jet linearisation, at random gains.
+  // Against the closed form `wip rh` uses and the Jet linearization, at random gains.
   std::mt19937_64 rng(seed + 7);
   double worst = 0.0;
   for (int i = 0; i < 50; ++i) {

@@ -181,7 +181,7 @@ struct Said {
 // The paper's printed equations (entries.cc) and their grounds (paper_checker.cc).
 
 // What an entry prints: an equation of motion, a conservation law, the PID characteristic
-// polynomial, a linearisation's row, a derived quantity, or the pair of torque terms of the rows.
+// polynomial, a linearization's row, a derived quantity, or the pair of torque terms of the rows.
 enum class EntryKind { kEquation, kLaw, kPolynomial, kLinearization, kQuantity, kTorquePair };
 inline constexpr EnumName<EntryKind> kEntryKindNames[] = {
     {EntryKind::kEquation, "equation"},

@@ -10,7 +10,7 @@ namespace wip::report {
 
 namespace {
 
-// Each preset at the study's gains times its scale: the flat PID linearisation (the PID section's
+// Each preset at the study's gains times its scale: the flat PID linearization (the PID section's
 // where it ran the same preset and gains) and the soft-ground PID cycle (the soft section's for
 // its own preset, whose deterministic cycle this is).
 ComparedSection ComputeCompared(const Study& study, const PidSection& pid, const SoftSection& soft,

@@ -1,5 +1,5 @@
 // The report's section on a robot study's robot: its thresholds, the gains it runs (the study's
-// [controller] or tuned), their linearisation, basin and (k2, k3) map on rigid ground, computed in
+// [controller] or tuned), their linearization, basin and (k2, k3) map on rigid ground, computed in
 // the dimensionless model and written in SI (SiUnits); [identify]'s fit and the soft floor are its
 // parts in robot_identify.cc and robot_soft.cc.
 #include <algorithm>
@@ -33,7 +33,7 @@ Controller RobotController(const PhysicalRobot& robot, Preset preset, const Gain
   return c;
 }
 
-// The robot's thresholds, the gains it runs, and their linearisation, basin and map on rigid
+// The robot's thresholds, the gains it runs, and their linearization, basin and map on rigid
 // ground; [identify]'s fit where the study has one, and its soft floor where it gives soft.nu_N_m.
 RobotSection ComputeRobot(const Study& study, int threads) {
   RobotSection s;
