@@ -53,7 +53,6 @@ TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
   ExpectRoundTrip(kEquilibriumTypeNames);
   ExpectRoundTrip(kSeparatrixKindNames);
   ExpectRoundTrip(kClaimVerdictNames);
-  ExpectRoundTrip(kSymbolicSurfaceNames);
   ExpectRoundTrip(kVerdictNames);
   ExpectRoundTrip(kParameterNames);
   ExpectRoundTrip(kSurfaceKindNames);

@@ -164,8 +164,8 @@ TEST(DerivationPdf, DeriveAllLatexDocumentHasNoOverfullBox) {
   // What `wip derive --all --check-paper --latex` writes (fewer random states: the same LaTeX).
   std::vector<Derivation> derivations;
   for (Preset preset : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
-    for (SymbolicSurface surface : {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
-                                    SymbolicSurface::kSoft, SymbolicSurface::kCurve}) {
+    for (SurfaceKind surface : {SurfaceKind::kFlat, SurfaceKind::kIncline,
+                                SurfaceKind::kSoft, SurfaceKind::kCurve}) {
       DeriveOptions o;
       o.preset = preset;
       o.surface = surface;

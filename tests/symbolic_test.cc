@@ -18,8 +18,8 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr Preset kPresets[] = {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL};
-constexpr SymbolicSurface kSurfaces[] = {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
-                                         SymbolicSurface::kSoft, SymbolicSurface::kCurve};
+constexpr SurfaceKind kSurfaces[] = {SurfaceKind::kFlat, SurfaceKind::kIncline,
+                                     SurfaceKind::kSoft, SurfaceKind::kCurve};
 
 // ERRATA.md 2.3, the generic reduced equation with the (sigma, gamma, p, q) of its table.
 struct Generic {
@@ -47,20 +47,20 @@ TEST(Derivation, ReducedInclineEquationsEqualErrataSection2_3ForEveryPreset) {
   for (Preset preset : kPresets) {
     const Generic g = GenericOf(preset);
     const std::string alpha_ddot = ReducedAlphaDdotOfErrata(g);
-    EXPECT_EQ(DerivedDifference(preset, SymbolicSurface::kIncline, "alpha_ddot", alpha_ddot), "0")
+    EXPECT_EQ(DerivedDifference(preset, SurfaceKind::kIncline, "alpha_ddot", alpha_ddot), "0")
         << ToString(preset);
     const std::string th = g.theta;
     const std::string beta_ddot = "(-" + std::string(g.gamma) + "*sin(eps) + 2*" + g.p +
                                   "*h - zeta*((" + alpha_ddot + ")*cos(" + th +
                                   ") - alpha_dot^2*sin(" + th + ")))/((zeta+2)*rho)";
-    EXPECT_EQ(DerivedDifference(preset, SymbolicSurface::kIncline, "beta_ddot", beta_ddot), "0")
+    EXPECT_EQ(DerivedDifference(preset, SurfaceKind::kIncline, "beta_ddot", beta_ddot), "0")
         << ToString(preset);
   }
 }
 
 TEST(Derivation, HorizontalEquationOfThePhysicalModelIsErrataSection2_3) {
   // "(2+zeta sin^2 a) a'' = (zeta+2) sin a - (zeta/2) a'^2 sin 2a - 2(cos a + rho(1+2/zeta)) h"
-  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kFlat, "alpha_ddot",
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SurfaceKind::kFlat, "alpha_ddot",
                               "((zeta+2)*sin(alpha) - zeta/2*alpha_dot^2*sin(2*alpha) - "
                               "2*(cos(alpha) + rho*(1+2/zeta))*h)/(2+zeta*sin(alpha)^2)"),
             "0");
@@ -71,11 +71,11 @@ TEST(Derivation, FullSystemOnACurveIsErrataSection2_2) {
   const std::string th = "(alpha+z)";
   const std::string r1 = "(sin(alpha) + rho*z1*sin" + th + "*beta_dot^2 - 2*rho/zeta*h)";
   const std::string r2 = "(-(1+zeta)*sin(z) + zeta*sin" + th + "*alpha_dot^2 + 2*h)";
-  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kCurve, "alpha_ddot",
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SurfaceKind::kCurve, "alpha_ddot",
                               "((zeta+2)*" + r1 + " - cos" + th + "*" + r2 + ")/(2+zeta*sin" + th +
                                   "^2)"),
             "0");
-  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SymbolicSurface::kCurve, "beta_ddot",
+  EXPECT_EQ(DerivedDifference(Preset::kPhysical, SurfaceKind::kCurve, "beta_ddot",
                               "(" + r2 + " - zeta*cos" + th + "*" + r1 + ")/(rho*(2+zeta*sin" + th +
                                   "^2))"),
             "0");
@@ -84,7 +84,7 @@ TEST(Derivation, FullSystemOnACurveIsErrataSection2_2) {
   const std::string pt = "(alpha-z)";
   const std::string p1 = "(sin(alpha) - rho*z1*sin" + pt + "*beta_dot^2 - 2*rho/zeta*h)";
   const std::string p2 = "(-sin(z) + zeta*alpha_dot^2*sin" + pt + " + 2/rho*h)";
-  EXPECT_EQ(DerivedDifference(Preset::kPaper, SymbolicSurface::kCurve, "alpha_ddot",
+  EXPECT_EQ(DerivedDifference(Preset::kPaper, SurfaceKind::kCurve, "alpha_ddot",
                               "((zeta+2)*" + p1 + " - cos" + pt + "*" + p2 + ")/(2+zeta*sin" + pt +
                                   "^2)"),
             "0");
@@ -97,12 +97,12 @@ TEST(Derivation, SoftBranchAddsMinusPhiCosAlphaToTheReducedEquation) {
   const std::string expected = "((zeta+2)*sin(alpha) - zeta/2*alpha_dot^2*sin(2*alpha) - "
                                "2*(1/rho*cos(alpha) + rho*(1+2/zeta))*h + nu*sgn*cos(alpha))/"
                                "(2+zeta*sin(alpha)^2)";
-  EXPECT_EQ(DerivedDifference(Preset::kPaper, SymbolicSurface::kSoft, "alpha_ddot", expected), "0");
+  EXPECT_EQ(DerivedDifference(Preset::kPaper, SurfaceKind::kSoft, "alpha_ddot", expected), "0");
 }
 
 TEST(Derivation, ADifferentEquationIsNotReportedEqual) {
   // The check can fail: the paper preset's incline equation is not the physical one.
-  EXPECT_NE(DerivedDifference(Preset::kPaper, SymbolicSurface::kIncline, "alpha_ddot",
+  EXPECT_NE(DerivedDifference(Preset::kPaper, SurfaceKind::kIncline, "alpha_ddot",
                               ReducedAlphaDdotOfErrata(GenericOf(Preset::kPhysical))),
             "0");
 }
@@ -118,16 +118,16 @@ TEST(Derivation, ConservationLawOfErrataSection2_4HasItsStatedRateForEveryPreset
                             th + ") + cos(" + th + ")) + " + q + "*alpha^2) + 2*h0*(" + p +
                             "*sin(" + th + ") + " + q + "*alpha)";
     const std::string rate = "-2*k2*(" + p + "*cos(" + th + ") + " + q + ")*alpha_dot^2";
-    EXPECT_EQ(ConservationLawDifference(preset, SymbolicSurface::kIncline, law, rate), "0")
+    EXPECT_EQ(ConservationLawDifference(preset, SurfaceKind::kIncline, law, rate), "0")
         << ToString(preset);
     // With the wrong sign of the slope term the law is not conserved.
     std::string wrong = law;
     wrong.replace(wrong.find(" - " + std::string(g.gamma)), 3, " + ");
-    EXPECT_NE(ConservationLawDifference(preset, SymbolicSurface::kIncline, wrong, rate), "0");
+    EXPECT_NE(ConservationLawDifference(preset, SurfaceKind::kIncline, wrong, rate), "0");
   }
   // Model A spelled out (ERRATA 2.4, third bullet).
   EXPECT_EQ(ConservationLawDifference(
-                Preset::kPhysical, SymbolicSurface::kIncline,
+                Preset::kPhysical, SurfaceKind::kIncline,
                 "(1+zeta/2*sin(alpha+eps)^2)*alpha_dot^2 + (zeta+2)*cos(alpha) - (1+zeta)*sin(eps)*"
                 "sin(alpha+eps) + k1*(2*(alpha*sin(alpha+eps) + cos(alpha+eps)) + rho*(1+2/zeta)*"
                 "alpha^2) + 2*h0*(sin(alpha+eps) + rho*(1+2/zeta)*alpha)",
@@ -150,7 +150,7 @@ TEST(Simplifier, TrigonometricIdentitiesSimplifyToZeroAndDistinctFunctionsDoNot)
 // Every right-hand side, law and polynomial of the library, for every preset and ground.
 TEST(LibraryProof, EveryRightHandSideLawAndPolynomialIsProvedForEveryPresetAndSurface) {
   for (Preset preset : kPresets) {
-    for (SymbolicSurface surface : kSurfaces) {
+    for (SurfaceKind surface : kSurfaces) {
       DeriveOptions o;
       o.preset = preset;
       o.surface = surface;
@@ -169,7 +169,7 @@ TEST(LibraryProof, EveryRightHandSideLawAndPolynomialIsProvedForEveryPresetAndSu
 
 TEST(LibraryProof, ConservationLawRatesAndMotorPowerAreAmongTheProofs) {
   DeriveOptions o;
-  o.surface = SymbolicSurface::kIncline;
+  o.surface = SurfaceKind::kIncline;
   o.random_states = 0;
   const Derivation d = Derive(o);
   std::map<std::string, bool> proved;
@@ -177,14 +177,14 @@ TEST(LibraryProof, ConservationLawRatesAndMotorPowerAreAmongTheProofs) {
   EXPECT_TRUE(proved.at("dE_eps/dtau = 0 uncontrolled (paper incline)"));
   EXPECT_TRUE(proved.at("dcalE_eps/dtau = ConservationLawRate, PD + h0 (paper incline)"));
   EXPECT_TRUE(proved.at("dH/dtau = MotorPower + rho phi beta' (paper incline)"));
-  o.surface = SymbolicSurface::kSoft;
+  o.surface = SurfaceKind::kSoft;
   proved.clear();
   for (const SymbolicCheck& c : Derive(o).checks) proved[c.name] = c.passed;
   EXPECT_TRUE(proved.at("dcalE_nu (branch sgn)/dtau = ConservationLawRate, PD + h0 (paper soft)"));
 }
 
 // Whether each exact check of the derivation of `preset` on `surface` passed, by name.
-std::map<std::string, bool> ExactChecksOf(Preset preset, SymbolicSurface surface) {
+std::map<std::string, bool> ExactChecksOf(Preset preset, SurfaceKind surface) {
   DeriveOptions o;
   o.preset = preset;
   o.surface = surface;
@@ -198,8 +198,8 @@ TEST(LibraryProof, StationaryFunctionAndItsTwoDerivativesAreProvedOnEveryStraigh
   // The G that equilibria, folds, the soft branches and the report call (dynamics.h), and the
   // G', G'' they take from StationaryTaylor: the proof instantiates these very templates.
   for (Preset preset : kPresets) {
-    for (SymbolicSurface surface :
-         {SymbolicSurface::kFlat, SymbolicSurface::kIncline, SymbolicSurface::kSoft}) {
+    for (SurfaceKind surface :
+         {SurfaceKind::kFlat, SurfaceKind::kIncline, SurfaceKind::kSoft}) {
       const std::map<std::string, bool> proved = ExactChecksOf(preset, surface);
       const std::string where = std::string(ToString(preset)) + " " + std::string(ToString(surface));
       EXPECT_TRUE(proved.at("StationaryFunction G = a alpha'' at alpha' = 0 (" + where + ")"));
@@ -213,7 +213,7 @@ TEST(LibraryProof, TheBlockedWheelAndItsRestFunctionAreProvedOnEveryGround) {
   // The stick mode's alpha'', the blocked-wheel equilibria's g and its g', g'' (dynamics.h), which
   // soft/ and uneven.cc call: the proof instantiates these very templates, curved paths included.
   for (Preset preset : kPresets) {
-    for (SymbolicSurface surface : kSurfaces) {
+    for (SurfaceKind surface : kSurfaces) {
       const std::map<std::string, bool> proved = ExactChecksOf(preset, surface);
       const std::string where = std::string(ToString(preset)) + " " + std::string(ToString(surface));
       EXPECT_TRUE(proved.at("StickAlphaDdot = alpha'' with beta' = beta'' = 0 (" + where + ")"));
@@ -226,7 +226,7 @@ TEST(LibraryProof, TheBlockedWheelAndItsRestFunctionAreProvedOnEveryGround) {
 
 TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPreset) {
   for (Preset preset : kPresets) {
-    for (SymbolicSurface surface : kSurfaces) {
+    for (SurfaceKind surface : kSurfaces) {
       DeriveOptions o;
       o.preset = preset;
       o.surface = surface;
@@ -240,7 +240,7 @@ TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPre
         EXPECT_LE(c.numeric_difference, 1e-13) << c.name;
         EXPECT_TRUE(c.passed) << c.name;
       }
-      EXPECT_EQ(numeric, surface == SymbolicSurface::kCurve ? 1 : 2);
+      EXPECT_EQ(numeric, surface == SurfaceKind::kCurve ? 1 : 2);
     }
   }
 }
@@ -384,7 +384,7 @@ TEST(PaperCheck, BadOptionsAreRejectedWithTheField) {
   DeriveOptions o;
   o.random_states = -1;
   EXPECT_INVALID_ARGUMENT(Derive(o), "states", "[0, 1e6]");
-  EXPECT_INVALID_ARGUMENT(ParseSymbolicSurface("ice"), "surface", "flat, incline, soft, curve");
+  EXPECT_INVALID_ARGUMENT(ParseSurfaceKind("ice"), "surface", "flat, incline, soft, curve");
 }
 
 }  // namespace

@@ -24,16 +24,16 @@ struct DeriveArgs {
 // --all, and "paper" with --check-paper) or the text: equations, properties, checks, verdicts.
 int RunDerive(const DeriveArgs& a) {
   if (!a.latex.empty()) RequireWritableFile("latex", a.latex);  // judged before any work
-  std::vector<std::pair<Preset, SymbolicSurface>> cases;
+  std::vector<std::pair<Preset, SurfaceKind>> cases;
   if (a.all) {
     for (Preset p : {Preset::kPaper, Preset::kPhysical, Preset::kPhysicalL}) {
-      for (SymbolicSurface s : {SymbolicSurface::kFlat, SymbolicSurface::kIncline,
-                                SymbolicSurface::kSoft, SymbolicSurface::kCurve}) {
+      for (SurfaceKind s : {SurfaceKind::kFlat, SurfaceKind::kIncline,
+                            SurfaceKind::kSoft, SurfaceKind::kCurve}) {
         cases.emplace_back(p, s);
       }
     }
   } else {
-    cases.emplace_back(ParsePreset(a.model), ParseSymbolicSurface(a.surface));
+    cases.emplace_back(ParsePreset(a.model), ParseSurfaceKind(a.surface));
   }
   std::vector<Derivation> derivations;
   for (size_t i = 0; i < cases.size(); ++i) {

@@ -99,6 +99,9 @@ inline constexpr EnumName<SurfaceKind> kSurfaceKindNames[] = {
     {SurfaceKind::kCurve, "curve"},
 };
 inline std::string_view ToString(SurfaceKind kind) { return NameIn(kSurfaceKindNames, kind); }
+inline SurfaceKind ParseSurfaceKind(std::string_view name) {  // throws invalid_argument("surface")
+  return ValueIn(kSurfaceKindNames, "surface", name);
+}
 inline SurfaceKind KindOf(const Surface& surface) { return static_cast<SurfaceKind>(surface.index()); }
 std::string_view SurfaceName(const Surface& surface);  // flat, incline, soft, curve
 // The sign convention of eps and z(beta) in the preset, in words (CLI.md, ERRATA.md 2.3).

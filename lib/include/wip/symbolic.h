@@ -26,17 +26,9 @@
 
 namespace wip {
 
-// The grounds a derivation covers: flat (z = 0), incline (z = eps), soft (flat with the rolling
-// resistance phi on the wheel, a slip branch phi = -nu sgn), curve (z = z(beta)).
-enum class SymbolicSurface { kFlat, kIncline, kSoft, kCurve };
-inline constexpr EnumName<SymbolicSurface> kSymbolicSurfaceNames[] = {
-    {SymbolicSurface::kFlat, "flat"},
-    {SymbolicSurface::kIncline, "incline"},
-    {SymbolicSurface::kSoft, "soft"},
-    {SymbolicSurface::kCurve, "curve"},
-};
-std::string_view ToString(SymbolicSurface surface);
-SymbolicSurface ParseSymbolicSurface(std::string_view name);  // throws invalid_argument("surface")
+// A derivation covers each ground of model.h's SurfaceKind: flat (z = 0), incline (z = eps), soft
+// (flat with the rolling resistance phi on the wheel, a slip branch phi = -nu sgn), curve
+// (z = z(beta)).
 
 struct DerivedEquation {
   std::string name;        // e.g. "alpha_ddot"
@@ -106,7 +98,7 @@ struct PaperVerdict {
 
 struct DeriveOptions {
   Preset preset = Preset::kPaper;
-  SymbolicSurface surface = SymbolicSurface::kFlat;
+  SurfaceKind surface = SurfaceKind::kFlat;
   int random_states = 1000;  // per right-hand side; [0, 1e6]
   std::uint64_t seed = 1;
   bool check_paper = false;
@@ -114,7 +106,7 @@ struct DeriveOptions {
 
 struct Derivation {
   Preset preset = Preset::kPaper;
-  SymbolicSurface surface = SymbolicSurface::kFlat;
+  SurfaceKind surface = SurfaceKind::kFlat;
   std::vector<DerivedEquation> equations;
   std::vector<SymbolicCheck> checks;      // the library proved against the derivation
   std::vector<SymbolicCheck> properties;  // facts of the preset's model (hold or not, no defect)
@@ -136,12 +128,12 @@ std::string_view PaperEquationsData();
 // beta_ddot of the preset's full system on the surface, with the torque h left symbolic. The
 // expected form is GiNaC text in the symbols alpha, alpha_dot, beta_dot, eps, z, z1 (= z'), zeta,
 // rho, h, nu, sgn (the slip branch, phi = -nu sgn). Tests compare it with ERRATA.md 2.2-2.4.
-std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::string_view quantity,
+std::string DerivedDifference(Preset preset, SurfaceKind surface, std::string_view quantity,
                               std::string_view expected);
 
 // dE/dtau of `law` along the derived reduced flow with h = h0 + k1 alpha + k2 alpha', minus `rate`,
 // simplified; "0" when the law has that rate. Tests check ERRATA.md 2.4 with it.
-std::string ConservationLawDifference(Preset preset, SymbolicSurface surface,
+std::string ConservationLawDifference(Preset preset, SurfaceKind surface,
                                       std::string_view law, std::string_view rate);
 
 // Simplified a - b for two expressions in the symbols above ("0" when equal): trigonometric

@@ -53,18 +53,18 @@ struct NumericCase {
   double amplitude = 0.0, wavenumber = 0.0;
 };
 
-Surface NumericGround(SymbolicSurface surface, double eps, double nu, double amplitude,
+Surface NumericGround(SurfaceKind surface, double eps, double nu, double amplitude,
                       double wave) {
   switch (surface) {
-    case SymbolicSurface::kIncline: return Incline{eps};
-    case SymbolicSurface::kSoft: return Soft{nu};
-    case SymbolicSurface::kCurve: return BumpsCurve(amplitude, wave);
-    case SymbolicSurface::kFlat: break;
+    case SurfaceKind::kIncline: return Incline{eps};
+    case SurfaceKind::kSoft: return Soft{nu};
+    case SurfaceKind::kCurve: return BumpsCurve(amplitude, wave);
+    case SurfaceKind::kFlat: break;
   }
   return Flat{};
 }
 
-NumericCase RandomCase(Preset preset, SymbolicSurface surface, std::mt19937_64& rng) {
+NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng) {
   const Symbols& s = Sym();
   auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -81,7 +81,7 @@ NumericCase RandomCase(Preset preset, SymbolicSurface surface, std::mt19937_64& 
 
 // Full and reduced right-hand sides: derived from the Lagrangian, and the library's templates
 // instantiated on expressions; both the simplified difference and random states.
-void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
+void CheckRightHandSides(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
                          int states, std::uint64_t seed, std::vector<SymbolicCheck>* checks) {
   const Symbols& s = Sym();
   const BasicFlow<ex> flow = SymbolicFlow(preset, surface, Control::kPdH0);
@@ -107,7 +107,7 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
                   fmt::format("\\texttt{{FullRhs}} $\\ddot\\beta$ = Lagrange ({})", where)},
                  derived_beta - library_beta));
   ex reduced_alpha, reduced_beta;
-  const bool straight = surface != SymbolicSurface::kCurve;
+  const bool straight = surface != SurfaceKind::kCurve;
   if (straight) {
     reduced_alpha = Exact(ReducedAlphaDdot(pid, ex(s.alpha), ex(s.alpha_dot), ex(s.A), phi));
     reduced_beta =
@@ -134,14 +134,14 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
     NumericCase nc = RandomCase(preset, surface, rng);
     exmap values = nc.values;
     ex alpha_expr = derived_alpha.subs(values), beta_expr = derived_beta.subs(values);
-    if (surface == SymbolicSurface::kCurve) {
+    if (surface == SurfaceKind::kCurve) {
       const ex zb = nc.amplitude * GiNaC::sin(nc.wavenumber * s.beta);
       const exmap path = {{path_z(s.beta), zb}, {path_z1(s.beta), zb.diff(s.beta)}};
       alpha_expr = alpha_expr.subs(path);
       beta_expr = beta_expr.subs(path);
     }
     const double nu = ToDouble(ex(s.nu).subs(values));
-    const double phi_value = surface == SymbolicSurface::kSoft ? -nu : 0.0;  // sgn = +1
+    const double phi_value = surface == SurfaceKind::kSoft ? -nu : 0.0;  // sgn = +1
     const Flow numeric_flow = Flow::Of(nc.model, nc.controller);
     const int per_case = states / kCases + (c < states % kCases ? 1 : 0);
     for (int i = 0; i < per_case; ++i) {
@@ -185,9 +185,9 @@ void CheckRightHandSides(Preset preset, SymbolicSurface surface, const LagrangeS
 // report call (dynamics.h StationaryFunction) is a(alpha) alpha'' at alpha' = 0 under PD with h0,
 // a = 2 + zeta sin^2 theta (ERRATA.md 2.4), and the G', G'' they use (StationaryTaylor, forward
 // differentiation) are its derivatives: all three exactly, on the Lagrangian's alpha''.
-void CheckStationaryFunction(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
+void CheckStationaryFunction(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
                              std::vector<SymbolicCheck>* checks) {
-  if (surface == SymbolicSurface::kCurve) return;  // G is the straight path's
+  if (surface == SurfaceKind::kCurve) return;  // G is the straight path's
   const Symbols& s = Sym();
   const BasicFlow<ex> flow = SymbolicFlow(preset, surface, Control::kPdH0);
   const ex phi = PhiOf(surface);
@@ -216,7 +216,7 @@ void CheckStationaryFunction(Preset preset, SymbolicSurface surface, const Lagra
 // The blocked wheel that the soft ground's stick mode, its blocked-wheel equilibria and the held
 // wheel on a curved path call (dynamics.h StickAlphaDdot, BlockedWheelFunction, BlockedWheelTaylor)
 // is the Lagrangian's first row with beta' = beta'' = 0 (SOFT.md section 1), on every ground.
-void CheckBlockedWheel(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
+void CheckBlockedWheel(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
                        std::vector<SymbolicCheck>* checks) {
   const Symbols& s = Sym();
   const BasicFlow<ex> flow = SymbolicFlow(preset, surface, Control::kPdH0);
@@ -246,17 +246,17 @@ void CheckBlockedWheel(Preset preset, SymbolicSurface surface, const LagrangeSys
       Exact(taylor.second) - g.diff(s.alpha, 2)));
 }
 
-void CheckLaws(Preset preset, SymbolicSurface surface, const LagrangeSystem& L,
+void CheckLaws(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
                std::vector<SymbolicCheck>* checks) {
   const Symbols& s = Sym();
   const std::string where = fmt::format("{} {}", ToString(preset), ToString(surface));
   const ex phi = PhiOf(surface);
-  if (surface != SymbolicSurface::kCurve) {
+  if (surface != SurfaceKind::kCurve) {
     // The uncontrolled law (E_0 flat, E_eps incline, calE_nu with k = 0 on soft ground).
     const BasicFlow<ex> none = SymbolicFlow(preset, surface, Control::kNone);
     const ex e_none = Exact(ConservationLaw(none, ex(s.alpha), ex(s.alpha_dot), phi));
-    const bool incline = surface == SymbolicSurface::kIncline;
-    const bool soft = surface == SymbolicSurface::kSoft;
+    const bool incline = surface == SurfaceKind::kIncline;
+    const bool soft = surface == SurfaceKind::kSoft;
     const std::string name0 = incline ? "E_eps" : soft ? "E_nu (k = 0)" : "E_0";
     const std::string tex0 = incline ? "dE_\\varepsilon/d\\tau = 0$"
                              : soft  ? "dE_\\nu/d\\tau = 0$ ($k = 0$)"
@@ -330,7 +330,7 @@ void CheckPid(Preset preset, const LagrangeSystem& L, std::uint64_t seed,
   std::mt19937_64 rng(seed + 7);
   double worst = 0.0;
   for (int i = 0; i < 50; ++i) {
-    NumericCase nc = RandomCase(preset, SymbolicSurface::kFlat, rng);
+    NumericCase nc = RandomCase(preset, SurfaceKind::kFlat, rng);
     nc.controller.gains.h0 = 0.0;
     const std::vector<double> closed_form = PidCharacteristicPolynomial(nc.model, nc.controller.gains);
     const Linearization lin = Linearize(nc.model, nc.controller);
@@ -400,13 +400,13 @@ Derivation Derive(const DeriveOptions& o) {
     add("alpha_ddot_library_form", Exact(dydt[kAlphaDot]));
     add("beta_ddot_library_form", Exact(dydt[kBetaDot]));
   }
-  if (o.surface != SymbolicSurface::kCurve) {
+  if (o.surface != SurfaceKind::kCurve) {
     const ex phi = PhiOf(o.surface);
     const BasicFlow<ex> pd = SymbolicFlow(o.preset, o.surface, Control::kPdH0);
     add("conservation_law", Exact(ConservationLaw(pd, ex(s.alpha), ex(s.alpha_dot), phi)));
     add("conservation_law_rate", Exact(ConservationLawRate(pd, ex(s.alpha), ex(s.alpha_dot))));
   }
-  if (o.surface == SymbolicSurface::kFlat) {
+  if (o.surface == SurfaceKind::kFlat) {
     add("pid_characteristic_polynomial", GiNaC::collect(PidPolynomial(L), s.lambda));
   }
 
@@ -429,7 +429,7 @@ Derivation Derive(const DeriveOptions& o) {
   CheckStationaryFunction(o.preset, o.surface, L, &d.checks);
   CheckBlockedWheel(o.preset, o.surface, L, &d.checks);
   CheckLaws(o.preset, o.surface, L, &d.checks);
-  if (o.surface == SymbolicSurface::kFlat) {
+  if (o.surface == SurfaceKind::kFlat) {
     // The pendulum limit zeta -> 0 (ERRATA row 8): alpha'' = sin alpha, E = alpha'^2/2 + cos alpha.
     const ex pendulum = PendulumLimit(L.alpha_ddot.subs(s.h == 0));
     d.checks.push_back(ExactCheck({"zeta -> 0: alpha'' = sin(alpha) (EqPendulum)",
@@ -450,7 +450,7 @@ std::string SimplifiedDifference(std::string_view a, std::string_view b) {
   return Text(canonical.Display(Parse(a, "a") - Parse(b, "b")));
 }
 
-std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::string_view quantity,
+std::string DerivedDifference(Preset preset, SurfaceKind surface, std::string_view quantity,
                               std::string_view expected) {
   const LagrangeSystem L = DeriveLagrange(CouplingOf(preset), surface);
   ex derived;
@@ -466,9 +466,9 @@ std::string DerivedDifference(Preset preset, SymbolicSurface surface, std::strin
   return Text(canonical.Display(derived - Parse(expected, "expected")));
 }
 
-std::string ConservationLawDifference(Preset preset, SymbolicSurface surface,
+std::string ConservationLawDifference(Preset preset, SurfaceKind surface,
                                       std::string_view law, std::string_view rate) {
-  if (surface == SymbolicSurface::kCurve) {
+  if (surface == SurfaceKind::kCurve) {
     throw invalid_argument("surface", "a conservation law of the reduced flow needs a straight "
                                       "path: allowed flat, incline, soft");
   }

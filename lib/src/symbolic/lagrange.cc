@@ -36,21 +36,21 @@ ex TimeDerivative(const ex& f) {
 
 // The rolling resistance torque of the ground: on a soft slip branch phi = -nu sgn(beta')
 // (SOFT.md section 1), elsewhere 0.
-ex PhiOf(SymbolicSurface surface) {
-  return surface == SymbolicSurface::kSoft ? ex(-Sym().nu * Sym().sgn) : ex(0);
+ex PhiOf(SurfaceKind surface) {
+  return surface == SurfaceKind::kSoft ? ex(-Sym().nu * Sym().sgn) : ex(0);
 }
 
 // z(beta) of the surface: the path function on a curve, eps on an incline, 0 on flat ground.
-ex Specialise(const ex& e, SymbolicSurface surface) {
+ex Specialise(const ex& e, SurfaceKind surface) {
   const Symbols& s = Sym();
-  if (surface == SymbolicSurface::kCurve) return e;
-  const ex eps = surface == SymbolicSurface::kIncline ? ex(s.eps) : ex(0);
+  if (surface == SurfaceKind::kCurve) return e;
+  const ex eps = surface == SurfaceKind::kIncline ? ex(s.eps) : ex(0);
   return e.subs(lst{path_z2(s.beta) == 0, path_z1(s.beta) == 0, path_z(s.beta) == eps,
                     path_height(s.beta) == s.rho * GiNaC::sin(eps) * s.beta},
                 GiNaC::subs_options::no_pattern);
 }
 
-LagrangeSystem DeriveLagrange(const Coupling& k, SymbolicSurface surface) {
+LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface) {
   const Symbols& s = Sym();
   const ex z = path_z(s.beta);
   // Kinematics of section 2 in units of l: x = u + sin a, y = v + cos a (ERRATA rows 1, 4, 5).
@@ -121,9 +121,9 @@ const Curve& SymbolicCurve() {
 
 // A BasicFlow of expressions: the library's right-hand sides and laws instantiated on it are the
 // library's own code, in symbols.
-BasicFlow<ex> SymbolicFlow(Preset preset, SymbolicSurface surface, Control control) {
+BasicFlow<ex> SymbolicFlow(Preset preset, SurfaceKind surface, Control control) {
   const Symbols& s = Sym();
-  const ex eps = surface == SymbolicSurface::kIncline ? ex(s.eps) : ex(0);
+  const ex eps = surface == SurfaceKind::kIncline ? ex(s.eps) : ex(0);
   const bool pid = control == Control::kPid;
   const bool none = control == Control::kNone;
   // dynamics.h FlowOf: the coefficients are model.h CoefficientsOf on symbols.
@@ -131,7 +131,7 @@ BasicFlow<ex> SymbolicFlow(Preset preset, SymbolicSurface surface, Control contr
                                control == Control::kPdH0 ? ex(s.h0) : ex(0),
                                none ? ex(0) : ex(s.k1), none ? ex(0) : ex(s.k2),
                                pid ? ex(s.k3) : ex(0));
-  f.curve = surface == SymbolicSurface::kCurve ? &SymbolicCurve() : nullptr;
+  f.curve = surface == SurfaceKind::kCurve ? &SymbolicCurve() : nullptr;
   return f;
 }
 
@@ -166,11 +166,6 @@ ex PidPolynomial(const LagrangeSystem& L) {
 
 namespace wip {
 
-std::string_view ToString(SymbolicSurface surface) { return NameIn(kSymbolicSurfaceNames, surface); }
 std::string_view ToString(PaperReference reference) { return NameIn(kPaperReferenceNames, reference); }
-
-SymbolicSurface ParseSymbolicSurface(std::string_view name) {
-  return ValueIn(kSymbolicSurfaceNames, "surface", name);
-}
 
 }  // namespace wip

@@ -18,10 +18,10 @@
 namespace wip::symbolic_detail {
 
 Ground ParseGround(const std::string& name, const std::string& where) {
-  if (name == "stick") return {SymbolicSurface::kSoft, true, false};
-  if (name == "pendulum") return {SymbolicSurface::kFlat, false, true};
+  if (name == "stick") return {SurfaceKind::kSoft, true, false};
+  if (name == "pendulum") return {SurfaceKind::kFlat, false, true};
   try {
-    return {ParseSymbolicSurface(name), false, false};
+    return {ParseSurfaceKind(name), false, false};
   } catch (const invalid_argument&) {
     throw invalid_argument("surface", fmt::format("{}: surface = '{}' is unknown: allowed flat, "
                                                   "incline, soft, curve, stick, pendulum",
@@ -47,7 +47,7 @@ exmap PaperPoint() {
 // The derived systems the paper is checked against, computed once per (reference, ground).
 class References {
  public:
-  const LagrangeSystem& Get(PaperReference reference, SymbolicSurface surface) {
+  const LagrangeSystem& Get(PaperReference reference, SurfaceKind surface) {
     const auto key = std::make_pair(reference, static_cast<int>(surface));
     auto it = cache_.find(key);
     if (it == cache_.end()) {
@@ -176,7 +176,7 @@ class PaperChecker {
                                         const std::pair<ex, ex>& acc) {
     const Symbols& s = Sym();
     if (e.kind == EntryKind::kPolynomial) {
-      const ex cubic = PidPolynomial(refs_.Get(reference, SymbolicSurface::kFlat));
+      const ex cubic = PidPolynomial(refs_.Get(reference, SurfaceKind::kFlat));
       return [cubic](const ex& printed) {
         const ex p = printed.expand();
         const int degree = p.degree(Sym().lambda);
@@ -184,7 +184,7 @@ class PaperChecker {
       };
     }
     if (e.kind == EntryKind::kLinearization) {
-      const auto [j10, j11, j12] = PidJacobianRow(refs_.Get(reference, SymbolicSurface::kFlat));
+      const auto [j10, j11, j12] = PidJacobianRow(refs_.Get(reference, SurfaceKind::kFlat));
       const ex linear = j10 * s.a + j11 * s.a_dot + j12 * s.I;
       return [linear](const ex& printed) { return printed.subs(Sym().a_ddot == linear); };
     }
@@ -358,7 +358,7 @@ class PaperChecker {
       const ex slope = GiNaC::normal(static_alpha.diff(s.alpha).subs(s.alpha == 0)).numer();
       compare(GiNaC::lsolve(slope == 0, s.k1));
     } else if (e.quantity == "k1_min_pid" || e.quantity == "k3_max") {
-      const ex cubic = PidPolynomial(refs_.Get(reference, SymbolicSurface::kFlat));
+      const ex cubic = PidPolynomial(refs_.Get(reference, SurfaceKind::kFlat));
       const ex a1 = cubic.coeff(s.lambda, 2), a2 = cubic.coeff(s.lambda, 1), a3 = cubic.coeff(s.lambda, 0);
       if (e.quantity == "k1_min_pid") {
         compare(GiNaC::lsolve(a2 == 0, s.k1));  // a2 > 0 <=> k1 > k1_min

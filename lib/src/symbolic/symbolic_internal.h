@@ -148,9 +148,9 @@ struct LagrangeSystem {
 };
 
 ex TimeDerivative(const ex& f);
-ex PhiOf(SymbolicSurface surface);
-ex Specialise(const ex& e, SymbolicSurface surface);
-LagrangeSystem DeriveLagrange(const Coupling& k, SymbolicSurface surface);
+ex PhiOf(SurfaceKind surface);
+ex Specialise(const ex& e, SurfaceKind surface);
+LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface);
 
 // The control laws of the paper: none, a free torque h, PD, PID (with h0 where it is kept).
 enum class Control { kNone, kTorque, kPd, kPid, kPdH0 };
@@ -162,7 +162,7 @@ Control ParseControl(const std::string& name, const std::string& where);
 ex TorqueOf(Control c);
 ex WithControl(const ex& e, Control c);
 ex PendulumLimit(const ex& alpha_ddot);
-BasicFlow<ex> SymbolicFlow(Preset preset, SymbolicSurface surface, Control control);
+BasicFlow<ex> SymbolicFlow(Preset preset, SurfaceKind surface, Control control);
 
 ex AlongFlow(const ex& law, const ex& alpha_ddot);
 std::array<ex, 3> PidJacobianRow(const LagrangeSystem& L);
@@ -208,7 +208,7 @@ std::vector<Entry> ParseEntries(std::string_view text, std::string_view source);
 // Ground of an entry: flat, incline, soft, curve; stick (soft ground, wheel held: beta' = beta'' =
 // 0) and pendulum (flat, zeta -> 0) are the paper's special cases.
 struct Ground {
-  SymbolicSurface surface = SymbolicSurface::kFlat;
+  SurfaceKind surface = SurfaceKind::kFlat;
   bool stick = false, pendulum = false;
 };
 Ground ParseGround(const std::string& name, const std::string& where);

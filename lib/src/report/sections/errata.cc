@@ -14,7 +14,7 @@ namespace {
 ErrataSection ComputeErrata() {
   ErrataSection s;
   for (Preset preset : {Preset::kPaper, Preset::kPhysical}) {
-    for (SymbolicSurface surface : {SymbolicSurface::kFlat, SymbolicSurface::kIncline}) {
+    for (SurfaceKind surface : {SurfaceKind::kFlat, SurfaceKind::kIncline}) {
       DeriveOptions o;
       o.preset = preset;
       o.surface = surface;
@@ -59,7 +59,7 @@ void WriteTables(const StudyResults& r, Tables* out) {
 std::string Latex(const StudyResults& r) {
   std::string derivations;
   for (const Derivation& d : r.errata.derivations) {
-    if (d.surface == SymbolicSurface::kIncline) derivations += DerivationLatex(d);
+    if (d.surface == SurfaceKind::kIncline) derivations += DerivationLatex(d);
   }
   return ReportTemplate("errata", "section",
                         {{"derivations", derivations},
