@@ -56,6 +56,7 @@ TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
   ExpectRoundTrip(kVerdictNames);
   ExpectRoundTrip(kParameterNames);
   ExpectRoundTrip(kSurfaceKindNames);
+  ExpectRoundTrip(kNoiseStatusNames);
   ExpectRoundTrip(kTunePhaseNames);
   ExpectRoundTrip(kTuneTerminationNames);
   ExpectRoundTrip(kTuneStatusNames);

@@ -64,13 +64,13 @@ int RunCycle(const CycleArgs& a) {
     std::printf("  |alpha| <= %.6g, |alpha'| <= %.6g, |A| <= %.6g, |beta'| <= %.6g\n", s.alpha.hi,
                 s.alpha_dot.hi, s.A.hi, s.beta_dot.hi);
   }
-  if (o.noise > 0 && s.noise_status == "measured") {
+  if (o.noise > 0 && s.noise_status == NoiseStatus::kMeasured) {
     std::printf("  noise %g (%d runs): first switch %.6f +- %.3g, period %.6f +- %.3g, wrong way "
                 "%.3f\n", o.noise, s.noise_runs, s.switch_time_mean, s.switch_time_std,
                 s.period_mean, s.period_std, s.wrong_way_fraction);
   } else if (o.noise > 0) {
     std::printf("  noise %g (%d runs): statistics not computed: %s (%d runs switched, %d half "
-                "periods)\n", o.noise, s.noise_runs, s.noise_status.c_str(),
+                "periods)\n", o.noise, s.noise_runs, std::string(ToString(s.noise_status)).c_str(),
                 s.noise_switching_runs, s.noise_half_periods);
   }
   return 0;

@@ -96,7 +96,8 @@ json ToJson(const CycleSummary& s) {
                      {"switch_time_std", s.switch_time_std}, {"period_mean", s.period_mean},
                      {"period_std", s.period_std}, {"wrong_way_fraction", s.wrong_way_fraction},
                      {"switching_runs", s.noise_switching_runs},
-                     {"half_periods", s.noise_half_periods}, {"status", s.noise_status}}}};
+                     {"half_periods", s.noise_half_periods},
+                     {"status", ToString(s.noise_status)}}}};
 }
 
 }  // namespace wip::front

@@ -149,7 +149,7 @@ py::dict RunCycle(const Model& model, const Controller& controller,
   noise["wrong_way_fraction"] = s.wrong_way_fraction;
   noise["switching_runs"] = s.noise_switching_runs;
   noise["half_periods"] = s.noise_half_periods;
-  noise["status"] = s.noise_status;
+  noise["status"] = std::string(ToString(s.noise_status));
   d["noise"] = noise;
   d["message"] = s.message;
   if (si) d["si"] = JsonObject(front::SiBlock(*si, model, controller, s));

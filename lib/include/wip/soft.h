@@ -147,6 +147,19 @@ struct CycleOptions {
   void Validate() const;
 };
 
+// What a cycle's noise statistics rest on (CycleSummary): runs with a switch after noise_start and
+// measured half periods. Where they are too few, the statistic is NaN internally and the status
+// says which is missing (JSON gives null, CSV "none", text the status's name).
+enum class NoiseStatus { kMeasured, kNoSwitch, kNoHalfPeriod, kOneSwitch, kOneHalfPeriod };
+inline constexpr EnumName<NoiseStatus> kNoiseStatusNames[] = {
+    {NoiseStatus::kMeasured, "measured"},
+    {NoiseStatus::kNoSwitch, "no switch after noise_start"},
+    {NoiseStatus::kNoHalfPeriod, "no half period after noise_start"},
+    {NoiseStatus::kOneSwitch, "one run switched: no spread"},
+    {NoiseStatus::kOneHalfPeriod, "one half period: no spread"},
+};
+inline std::string_view ToString(NoiseStatus status) { return NameIn(kNoiseStatusNames, status); }
+
 struct CycleSummary {
   // The deterministic run's fate: a fall (or another early end) leaves no cycle, and the fields
   // below that describe one keep their defaults.
@@ -170,12 +183,10 @@ struct CycleSummary {
   double switch_time_mean = 0.0, switch_time_std = 0.0;  // first hysteresis switch after start
   double period_mean = 0.0, period_std = 0.0;            // half periods (hysteresis), x 2
   double wrong_way_fraction = 0.0;
-  // What the noise statistics rest on: runs with a switch after noise_start and measured half
-  // periods. Where they are too few, the statistic is NaN internally and `noise_status` says why
-  // (JSON gives null, CSV "none", text the status): "measured", "no switch after noise_start",
-  // "one run switched: no spread", "no half period after noise_start".
+  // What the noise statistics rest on (NoiseStatus): runs with a switch after noise_start and
+  // measured half periods.
   int noise_switching_runs = 0, noise_half_periods = 0;
-  std::string noise_status = "measured";
+  NoiseStatus noise_status = NoiseStatus::kMeasured;
   std::string message;
 };
 

@@ -87,11 +87,11 @@ void MeasureNoise(const Model& model, const Controller& controller, const State&
   };
   r->noise_switching_runs = static_cast<int>(firsts.size());
   r->noise_half_periods = static_cast<int>(halves.size());
-  r->noise_status = firsts.empty()      ? "no switch after noise_start"
-                    : halves.empty()    ? "no half period after noise_start"
-                    : firsts.size() < 2 ? "one run switched: no spread"
-                    : halves.size() < 2 ? "one half period: no spread"
-                                        : "measured";
+  r->noise_status = firsts.empty()      ? NoiseStatus::kNoSwitch
+                    : halves.empty()    ? NoiseStatus::kNoHalfPeriod
+                    : firsts.size() < 2 ? NoiseStatus::kOneSwitch
+                    : halves.size() < 2 ? NoiseStatus::kOneHalfPeriod
+                                        : NoiseStatus::kMeasured;
   mean_std(firsts, &r->switch_time_mean, &r->switch_time_std);
   double half_mean = NAN, half_std = NAN;
   mean_std(halves, &half_mean, &half_std);
