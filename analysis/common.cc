@@ -13,13 +13,7 @@
 #include "wip/io.h"
 #include "wip/robot_file.h"
 
-#ifndef WIP_VERSION
-#define WIP_VERSION "0.0.0"
-#endif
-
 namespace wip::cli {
-
-const char* Version() { return WIP_VERSION; }
 
 void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--zeta", o->zeta, "zeta = m/M, pendulum mass over wheel-rim mass, > 0")
@@ -87,7 +81,8 @@ Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
 std::string CommandProvenance(const Resolved& r, const std::string& command) {
   const auto& g = r.controller.gains;
   return fmt::format("wip {} {}: model {}, surface {}, zeta {:g}, rho {:g}, eps {:g}, nu {:g}, k1 {:g}, "
-                     "k2 {:g}, k3 {:g}, h0 {:g}", Version(), command, ToString(r.model.preset()),
+                     "k2 {:g}, k3 {:g}, h0 {:g}", LibraryVersion(), command,
+                     ToString(r.model.preset()),
                      SurfaceName(r.model.surface()), r.model.zeta(), r.model.rho(), r.model.eps(),
                      r.model.nu(), g.k1, g.k2, g.k3, g.h0);
 }

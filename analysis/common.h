@@ -19,6 +19,7 @@
 #include "wip/parallel.h"
 #include "wip/params.h"
 #include "wip/parse.h"
+#include "wip/version.h"
 
 namespace wip::cli {
 
@@ -76,8 +77,6 @@ int FlushedStatus(int status);
 // launcher, whose stderr is a pipe to it, whether the launcher's is (SetLauncherTerminal).
 bool StderrIsTerminal();
 void SetLauncherTerminal(bool terminal);
-
-const char* Version();
 
 // A progress bar on stderr, shown only when stderr is a terminal ("label [#####     ] 45%").
 class ProgressBar {

@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   }
 #endif
   CLI::App app{"wip: symbolic-numeric analysis of the wheeled inverted pendulum"};
-  app.set_version_flag("--version", Version());
+  app.set_version_flag("--version", wip::LibraryVersion());
   app.require_subcommand(1);
   Runner runner;
   // The order of the help text and of "allowed ..." in the refusals.

@@ -1,4 +1,5 @@
 add_library(wip
+  src/version.cc
   src/error.cc
   src/limits.cc
   src/parse.cc

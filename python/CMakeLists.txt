@@ -31,7 +31,6 @@ pybind11_add_module(_wip MODULE NO_EXTRAS
 # front/: the JSON documents the CLI prints (the si blocks), so that to_dict() equals
 # `wip CMD --json` there too; nlohmann_json with it.
 target_link_libraries(_wip PRIVATE wip::front wip::wip Python::NumPy)
-target_compile_definitions(_wip PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 # The build tree's package: build/python/wip/ holds the extension beside the Python files, so
 # PYTHONPATH=build/python imports it without an install.
 set(WIP_PY_PACKAGE ${CMAKE_CURRENT_BINARY_DIR}/wip)

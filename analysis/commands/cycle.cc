@@ -36,7 +36,7 @@ int RunCycle(const CycleArgs& a) {
   if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   if (!a.model.out.empty()) {
     CsvTable t({"switch", "tau"}, {fmt::format("wip {} cycle: model {}, nu {:g}, k1 {:g}, k2 {:g}, "
-                                               "k3 {:g}, rtol {:g}", Version(),
+                                               "k3 {:g}, rtol {:g}", LibraryVersion(),
                                                ToString(r.model.preset()), r.model.nu(),
                                                r.controller.gains.k1, r.controller.gains.k2,
                                                r.controller.gains.k3, o.soft.rtol)});

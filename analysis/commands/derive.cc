@@ -51,7 +51,7 @@ int RunDerive(const DeriveArgs& a) {
     WriteFileAtomically(a.latex, tex);
   }
   if (a.json) {
-    json j = {{"wip_version", Version()}, {"all_passed", passed}};
+    json j = {{"wip_version", LibraryVersion()}, {"all_passed", passed}};
     if (a.all) {
       j["derivations"] = ToJson(derivations);
     } else {

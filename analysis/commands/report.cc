@@ -38,7 +38,7 @@ int RunReport(const ReportArgs& a) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (a.json) {
     json j = ToJson(s);
-    j["wip_version"] = Version();
+    j["wip_version"] = LibraryVersion();
     j["out"] = a.out;
     j["study"] = study.source;
     j["seconds"] = seconds;

@@ -82,8 +82,9 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
     table = std::make_unique<TableWriter>(
         a.model.out, kTrajectoryColumns,
         std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, "
-                                             "method {}, rtol {:g}, atol {:g}, step {:g}", Version(),
-                                             ToString(r.model.preset()), r.model.nu(),
+                                             "method {}, rtol {:g}, atol {:g}, step {:g}",
+                                             LibraryVersion(), ToString(r.model.preset()),
+                                             r.model.nu(),
                                              ToString(o.method), o.rtol, o.atol, o.step)});
     o.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
   }
@@ -136,7 +137,7 @@ int Run(const SimulateArgs& a) {
     table = std::make_unique<TableWriter>(
         a.model.out, kTrajectoryColumns,
         std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface {}, method {}, "
-                                             "rtol {:g}, atol {:g}", Version(),
+                                             "rtol {:g}, atol {:g}", LibraryVersion(),
                                              ToString(r.model.preset()),
                                              SurfaceName(r.model.surface()), a.method, o.rtol,
                                              o.atol)});

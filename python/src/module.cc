@@ -16,10 +16,7 @@
 #include "wip/stability_map.h"
 #include "wip/sweep.h"
 #include "wip/tuning.h"
-
-#ifndef WIP_VERSION
-#define WIP_VERSION "0.0.0"
-#endif
+#include "wip/version.h"
 
 namespace wip::python {
 
@@ -112,7 +109,7 @@ void BindEnums(py::module_& m) {
 PYBIND11_MODULE(_wip, m) {
   namespace py = pybind11;
   m.doc() = "C++ core of the wip package (import wip, not _wip)";
-  m.attr("__version__") = WIP_VERSION;
+  m.attr("__version__") = wip::LibraryVersion();
   // wip.InvalidArgument: a ValueError whose message is the library's one line and whose `field`
   // names the offending option (the CLI's name with '-' spelled '_').
   static py::exception<wip::invalid_argument> invalid(m, "InvalidArgument", PyExc_ValueError);

@@ -99,7 +99,4 @@ struct LatexLog {
 };
 LatexLog ReadLatexLog(const std::filesystem::path& log);
 
-// The library's version, as written into every file's provenance.
-const char* LibraryVersion();
-
 }  // namespace wip

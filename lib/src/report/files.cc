@@ -13,6 +13,7 @@
 #include "report_internal.h"
 #include "wip/cleanup.h"
 #include "wip/error.h"
+#include "wip/version.h"
 
 namespace wip {
 

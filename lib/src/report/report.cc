@@ -13,16 +13,11 @@
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/text_template.h"
-
-#ifndef WIP_VERSION
-#define WIP_VERSION "0.0.0"
-#endif
+#include "wip/version.h"
 
 namespace wip {
 
 namespace fs = std::filesystem;
-
-const char* LibraryVersion() { return WIP_VERSION; }
 
 namespace report {
 

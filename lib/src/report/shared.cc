@@ -8,6 +8,7 @@
 
 #include "sections.h"
 #include "wip/text_template.h"
+#include "wip/version.h"
 
 namespace wip::report {
 
