@@ -5,13 +5,13 @@
 #include <tuple>
 #include <vector>
 
+#include "../lib/src/interval.h"
 #include "test_utilities/controllers.h"
 #include "test_utilities/golden.h"
 #include "test_utilities/interval_trig_reference.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/equilibria.h"
-#include "wip/interval.h"
 #include "wip/soft.h"
 
 namespace wip {

@@ -7,9 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "interval.h"
 #include "wip/error.h"
 #include "wip/limits.h"
-#include "wip/interval.h"
 
 namespace wip {
 namespace {

@@ -11,12 +11,12 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "interval.h"
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/limits.h"
-#include "wip/interval.h"
 #include "wip/invariants.h"
 
 namespace wip {

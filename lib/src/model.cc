@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "interval.h"
 #include "wip/error.h"
-#include "wip/interval.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
 

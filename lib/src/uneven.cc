@@ -9,12 +9,12 @@
 #include <ceres/jet.h>
 #include <fmt/format.h>
 
+#include "interval.h"
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/limits.h"
-#include "wip/interval.h"
 #include "wip/simulate.h"
 
 namespace wip {

@@ -8,16 +8,9 @@
 #include <utility>
 #include <vector>
 
-namespace wip {
+#include "wip/enclosure.h"
 
-// A closed interval [lo, hi] of doubles.
-struct Enclosure {
-  double lo = 0.0;
-  double hi = 0.0;
-  double width() const { return hi - lo; }
-  double mid() const { return 0.5 * (lo + hi); }
-  bool contains(double x) const { return lo <= x && x <= hi; }
-};
+namespace wip {
 
 // Enclosures of f, f' and f'' over an interval x: the function a certification needs.
 struct TaylorEnclosure {

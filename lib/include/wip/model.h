@@ -8,8 +8,8 @@
 #include <string_view>
 #include <variant>
 
+#include "wip/enclosure.h"
 #include "wip/enum_names.h"
-#include "wip/certify.h"
 #include "wip/params.h"
 
 namespace wip {
@@ -80,7 +80,7 @@ struct Curve {
   std::function<double(double)> z_second;
   std::string description;
   double wavenumber = 0.0;  // periods per 2 pi of beta, where the curve is periodic (bumps); 0: not
-  // Enclosures of z, z', z'' over an interval of beta (certify.h), where the curve provides them
+  // Enclosures of z, z', z'' over an interval of beta (enclosure.h), where the curve provides them
   // (bumps does): its rest points are then certified; without them they are found, not proved.
   std::function<Enclosure(const Enclosure&)> z_enclosure, z_prime_enclosure, z_second_enclosure;
 };

@@ -9,11 +9,11 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "interval.h"
 #include "wip/certify.h"
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
-#include "wip/interval.h"
 #include "wip/soft.h"
 #include "wip/soft_equilibria.h"
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference enclosures for the interval sin and cos (lib/include/wip/interval.h), from mpmath at 60
+"""Reference enclosures for the interval sin and cos (lib/src/interval.h), from mpmath at 60
 digits, independent of the C++: for 400 seeded random intervals [lo, hi] of doubles (points near 0
 down to 1e-300, narrow intervals beside multiples of pi/2 up to |k| = 2e5, ordinary and wide
 intervals, arguments up to 1e6), the exact min and max of sin and cos over [lo, hi] (the ends and

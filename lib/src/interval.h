@@ -1,5 +1,5 @@
 // Outward-rounded interval arithmetic on doubles (Boost.Interval), for the certifying root
-// searches (certify.h). Internal to the library and its tests: it includes Boost.
+// searches (certify.h). A private header of the library and its tests: it includes Boost.
 //
 // Rounding: every operation is computed in the default round-to-nearest mode and its bounds are
 // moved one ulp outward, so no FPU mode is ever switched (nothing for the optimiser to reorder).
