@@ -95,7 +95,7 @@ void EquilibriaOptions::Validate() const {
     throw invalid_argument("range", fmt::format("range = [{:g}, {:g}] is empty: allowed LO < HI",
                                                 lo, hi));
   }
-  Certification().Validate();
+  certify.Validate();
   RequireFinite("phi", phi);
 }
 
@@ -160,7 +160,7 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
 
   Scalar G{flow, phi, &summary.function_evaluations};
   const EnclosedFunction enclosed = EnclosedStationary(flow, phi);
-  CertifyOptions certification = options.Certification();
+  CertifyOptions certification = options.certify;
   // G is odd in alpha on flat ground with h0 = 0 and no rolling resistance: N odd, f even in alpha.
   certification.odd = flow.eps == 0.0 && flow.h0 == 0.0 && phi == 0.0;
   const RootCertificate proof = CertifyRoots(enclosed, options.lo, options.hi, certification);

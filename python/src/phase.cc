@@ -252,9 +252,16 @@ void BindPhase(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("lo", &EquilibriaOptions::lo)
       .def_readwrite("hi", &EquilibriaOptions::hi)
-      .def_readwrite("initial_grid", &EquilibriaOptions::initial_grid)
-      .def_readwrite("min_cell", &EquilibriaOptions::min_cell)
-      .def_readwrite("max_cells", &EquilibriaOptions::max_cells)
+      // The embedded CertifyOptions' fields, under the keywords they always had.
+      .def_property(
+          "initial_grid", [](const EquilibriaOptions& o) { return o.certify.initial_grid; },
+          [](EquilibriaOptions& o, int v) { o.certify.initial_grid = v; })
+      .def_property(
+          "min_cell", [](const EquilibriaOptions& o) { return o.certify.min_cell; },
+          [](EquilibriaOptions& o, double v) { o.certify.min_cell = v; })
+      .def_property(
+          "max_cells", [](const EquilibriaOptions& o) { return o.certify.max_cells; },
+          [](EquilibriaOptions& o, long v) { o.certify.max_cells = v; })
       .def_readwrite("phi", &EquilibriaOptions::phi);
   py::class_<SeparatrixOptions>(m, "SeparatrixOptions", "wip::SeparatrixOptions, the library's defaults")
       .def(py::init<>())

@@ -35,19 +35,13 @@ struct Equilibrium {
 struct EquilibriaOptions {
   double lo = -M_PI;  // search interval for alpha, lo < hi
   double hi = M_PI;
-  int initial_grid = 64;          // cells of the first scan; refined until proved
-  double min_cell = 1e-12;        // an unproved cell narrower than this is undecided
-  long max_cells = 2000000;       // cells examined at most; the rest are undecided
+  // The certified search of G's roots (certify.h): its first scan, refined until proved, its
+  // smallest cell and its budget of cells. Its `odd` is the search's own (G is odd on flat ground
+  // with h0 = 0 and phi = 0) and is not read.
+  CertifyOptions certify{};
   // Rolling-resistance torque phi of a soft slip branch (SOFT.md), 0 elsewhere.
   double phi = 0.0;
   void Validate() const;
-  CertifyOptions Certification() const {
-    CertifyOptions c;
-    c.initial_grid = initial_grid;
-    c.min_cell = min_cell;
-    c.max_cells = max_cells;
-    return c;
-  }
 };
 
 struct EquilibriaSummary {
