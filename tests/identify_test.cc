@@ -49,14 +49,14 @@ RunLog SyntheticLog(const Model& model, const Controller& c, const State& x0, do
   return log;
 }
 
-double Value(const IdentifyResult& r, const std::string& name) {
+double Value(const IdentifySummary& r, const std::string& name) {
   for (const Estimate& e : r.estimates) {
     if (e.name == name) return e.value;
   }
   ADD_FAILURE() << "no estimate " << name;
   return std::nan("");
 }
-double Std(const IdentifyResult& r, const std::string& name) {
+double Std(const IdentifySummary& r, const std::string& name) {
   for (const Estimate& e : r.estimates) {
     if (e.name == name) return e.std.value_or(std::nan(""));
   }
@@ -71,8 +71,8 @@ TEST(Identify, RecoversZetaRhoAndMotorGainFromANoisySmoothLog) {
   const Model start(Params(8.0, 0.25), Preset::kPhysical);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
-  const IdentifyResult r = Identify(start, PdController(), {log}, o);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  const IdentifySummary r = Identify(start, PdController(), {log}, o);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_NEAR(Value(r, "rho"), kRho, 4 * Std(r, "rho"));
   EXPECT_NEAR(Value(r, "motor_gain"), 1.0, 4 * Std(r, "motor_gain"));
@@ -120,9 +120,9 @@ TEST(IdentifySoft, RecoversNuFromThePapersPidRun) {
   for (const Event& e : s.events) sticks += e.kind == EventKind::kStick;
   IdentifyOptions o;
   o.fit = ParseFitList("nu");
-  const IdentifyResult r = Identify(truth.WithSurface(Soft{0.15}), pid, {log}, o);
+  const IdentifySummary r = Identify(truth.WithSurface(Soft{0.15}), pid, {log}, o);
   EXPECT_EQ(sticks, 0);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "nu"), 0.1, 4 * Std(r, "nu"));
   EXPECT_LT(Std(r, "nu"), 0.01);
   EXPECT_TRUE(r.whiteness.passed) << r.whiteness.p_value.value_or(-1.0);
@@ -144,8 +144,8 @@ TEST(IdentifySoft, RecoversNuFromAPdRunThatSticks) {
   IdentifyOptions o;
   o.fit = ParseFitList("nu,motor_gain");
   const Model start(Params(kZeta, kRho), Preset::kPhysical, Soft{0.2});
-  const IdentifyResult r = Identify(start, PdController(), {log}, o);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  const IdentifySummary r = Identify(start, PdController(), {log}, o);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "nu"), 0.3, 4 * Std(r, "nu"));
   EXPECT_NEAR(Value(r, "motor_gain"), 1.0, 4 * Std(r, "motor_gain"));
   EXPECT_LT(Std(r, "nu"), 0.03);
@@ -196,7 +196,7 @@ TEST(IdentifySoft, ASoftLogFittedWithoutNuFailsTheWhitenessTest) {
   const RunLog log = StickingLog(&s);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
-  const IdentifyResult r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
+  const IdentifySummary r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
   EXPECT_FALSE(r.whiteness.passed) << r.whiteness.p_value.value_or(-1.0);
   EXPECT_LT(r.whiteness.p_value.value_or(1.0), 1e-6);
   ASSERT_FALSE(r.warnings.empty());
@@ -213,10 +213,10 @@ TEST(Identify, TheEstimatesAndTheirCovarianceDoNotDependOnTheSegments) {
   o.fit = ParseFitList("zeta,rho,motor_gain");
   const Model start(Params(8.0, 0.25), Preset::kPhysical);
   o.segments = 1;
-  const IdentifyResult one = Identify(start, PdController(), {log}, o);
+  const IdentifySummary one = Identify(start, PdController(), {log}, o);
   for (int segments : {4, 16}) {
     o.segments = segments;
-    const IdentifyResult many = Identify(start, PdController(), {log}, o);
+    const IdentifySummary many = Identify(start, PdController(), {log}, o);
     EXPECT_EQ(many.segments, segments);
     for (const char* name : {"zeta", "rho", "motor_gain"}) {
       EXPECT_NEAR(Value(many, name), Value(one, name), 1e-3 * Std(one, name)) << name << " " << segments;
@@ -248,8 +248,8 @@ TEST(Identify, NinetyFivePercentIntervalsCoverTheTruthOverFiftySeeds) {
   for (int seed = 0; seed < kSeeds; ++seed) {
     const RunLog log =
         SyntheticLog(truth, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 100 + seed);
-    const IdentifyResult r = Identify(start, PdController(), {log}, o);
-    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << ToString(r.termination);
+    const IdentifySummary r = Identify(start, PdController(), {log}, o);
+    ASSERT_TRUE(r.converged()) << "seed " << seed << ": " << ToString(r.termination);
     for (int k = 0; k < 3; ++k) {
       covered[k] += std::fabs(Value(r, names[k]) - exact[k]) <= 1.96 * Std(r, names[k]);
       covered_1sigma[k] += std::fabs(Value(r, names[k]) - exact[k]) <= Std(r, names[k]);
@@ -281,11 +281,11 @@ TEST(Identify, APaperLogFittedWithThePhysicalModelFailsTheWhitenessTest) {
   const RunLog log = SyntheticLog(paper, PdController(), {0.3, 0.0, 0.0, 0.0, 0.0}, 20.0, 0.05, 1e-3, 3);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho");
-  const IdentifyResult r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
+  const IdentifySummary r = Identify(Model(Params(kZeta, kRho), Preset::kPhysical), PdController(), {log}, o);
   EXPECT_FALSE(r.whiteness.passed);
   EXPECT_LT(r.whiteness.p_value.value_or(1.0), 1e-6);
   // The same log fitted with its own model is white.
-  const IdentifyResult own = Identify(paper, PdController(), {log}, o);
+  const IdentifySummary own = Identify(paper, PdController(), {log}, o);
   EXPECT_TRUE(own.whiteness.passed) << own.whiteness.p_value.value_or(-1.0);
 }
 
@@ -321,9 +321,9 @@ TEST(Identify, ATorqueColumnIsReplayedAndGivesTheMotorFactor) {
   IdentifyOptions o;
   o.fit = ParseFitList("motor_gain,zeta");
   // The gains given are not used (the torque is the log's); k1 among the fit is refused.
-  const IdentifyResult r = Identify(Model(Params(8.0, kRho), Preset::kPhysical),
-                                    ControllerWith({1.0, 0.0, 0.0, 0.0}), {log}, o);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  const IdentifySummary r = Identify(Model(Params(8.0, kRho), Preset::kPhysical),
+                                     ControllerWith({1.0, 0.0, 0.0, 0.0}), {log}, o);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "motor_gain"), 0.8, 4 * Std(r, "motor_gain"));
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_LT(Std(r, "motor_gain"), 0.01);
@@ -340,9 +340,9 @@ TEST(Identify, TheHuberLossResistsOutliers) {
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,motor_gain");
   const Model start(Params(8.0, 0.25), Preset::kPhysical);
-  const IdentifyResult squared = Identify(start, PdController(), {log}, o);
+  const IdentifySummary squared = Identify(start, PdController(), {log}, o);
   o.loss = FitLoss::kHuber;
-  const IdentifyResult huber = Identify(start, PdController(), {log}, o);
+  const IdentifySummary huber = Identify(start, PdController(), {log}, o);
   EXPECT_NEAR(Value(huber, "zeta"), kZeta, 4 * Std(huber, "zeta"));
   EXPECT_NEAR(Value(huber, "rho"), kRho, 4 * Std(huber, "rho"));
   EXPECT_LT(std::fabs(Value(huber, "zeta") - kZeta), std::fabs(Value(squared, "zeta") - kZeta));
@@ -366,8 +366,8 @@ TEST(Identify, SeveralLogsShareTheParametersAndKeepTheirOwnInitialStates) {
   const RunLog b = SyntheticLog(truth, PdController(), {-0.2, 0.1, 0.5, 0.0, 0.0}, 10.0, 0.05, 1e-3, 32);
   IdentifyOptions o;
   o.fit = ParseFitList("zeta,rho,initial_state");
-  const IdentifyResult r = Identify(Model(Params(8.0, 0.25), Preset::kPhysical), PdController(), {a, b}, o);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  const IdentifySummary r = Identify(Model(Params(8.0, 0.25), Preset::kPhysical), PdController(), {a, b}, o);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "zeta"), kZeta, 4 * Std(r, "zeta"));
   EXPECT_NEAR(Value(r, "alpha0"), 0.3, 4 * Std(r, "alpha0"));
   EXPECT_NEAR(Value(r, "alpha0_2"), -0.2, 4 * Std(r, "alpha0_2"));
@@ -390,8 +390,8 @@ TEST(Identify, UnderPidTheIntegralGainAndTheInitialIntegralAreFound) {
   const RunLog log = SyntheticLog(truth, pid, {0.3, 0.0, 0.0, 0.0, 0.2}, 30.0, 0.05, 1e-3, 41);
   IdentifyOptions o;
   o.fit = ParseFitList("k3,initial_state");
-  const IdentifyResult r = Identify(truth, ControllerWith({8.0, 2.0, 0.3, 0.0}), {log}, o);
-  EXPECT_TRUE(r.converged) << ToString(r.termination);
+  const IdentifySummary r = Identify(truth, ControllerWith({8.0, 2.0, 0.3, 0.0}), {log}, o);
+  EXPECT_TRUE(r.converged()) << ToString(r.termination);
   EXPECT_NEAR(Value(r, "k3"), 0.5, 4 * Std(r, "k3"));
   EXPECT_NEAR(Value(r, "A0"), 0.2, 4 * Std(r, "A0"));
   EXPECT_LT(Std(r, "k3"), 0.05);
@@ -465,9 +465,9 @@ TEST(IdentifyStatus, AFailedFitSaysSoAndReportsNoStatistics) {
   log.alpha_dot.assign(log.size(), 1e300);  // a log built in code: ReadRunLog would refuse it
   IdentifyOptions o;
   o.fit = ParseFitList("zeta");
-  const IdentifyResult r = Identify(truth, PdController(), {log}, o);
+  const IdentifySummary r = Identify(truth, PdController(), {log}, o);
   EXPECT_EQ(r.termination, FitTermination::kFailure);
-  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.converged());
   for (const SignalRms& s : r.residual_rms) EXPECT_FALSE(s.rms.has_value()) << s.signal;
   EXPECT_FALSE(r.whiteness.passed);
   EXPECT_FALSE(r.whiteness.statistic.has_value());

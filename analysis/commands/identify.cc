@@ -97,7 +97,7 @@ void RefuseOutputOverInput(const IdentifyArgs& a) {
 // The residual table: the log (1, 2, ...), its own time (t in s or tau), model - data of alpha and
 // beta in rad, and the robust loss's weight of the sample.
 void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<RunLog>& raw,
-                    const IdentifyResult& result) {
+                    const IdentifySummary& result) {
   const bool seconds = !raw.front().dimensionless;
   CsvTable t({"log", seconds ? "t" : "tau", "alpha_residual", "beta_residual", "weight"},
              {CommandProvenance(r, "identify") + fmt::format(" fit {} loss {}", a.fit, a.loss)});
@@ -123,7 +123,7 @@ int RunIdentify(IdentifyArgs a) {
   for (const std::string& path : a.data) raw.push_back(ReadRunLog(path));
   const SiUnits* units = r.si ? &*r.si : nullptr;
   const std::vector<RunLog> logs = ToDimensionless(raw, units);
-  const IdentifyResult result =
+  const IdentifySummary result =
       InLogUnits(Identify(r.model, r.controller, logs, a.options), units, !raw.front().dimensionless);
   if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
   const ModelAndController fitted{*result.model, result.controller, r.si};
@@ -133,7 +133,7 @@ int RunIdentify(IdentifyArgs a) {
     j["fit"] = a.fit;
     j["loss"] = a.loss;
     PrintJson(j);
-    return result.converged ? 0 : kNotConverged;
+    return result.converged() ? 0 : kNotConverged;
   }
   std::printf("wip identify: model %s on %s ground, %zu log(s), fit %s, loss %s\n",
               std::string(ToString(r.model.preset())).c_str(),
@@ -168,7 +168,7 @@ int RunIdentify(IdentifyArgs a) {
   if (r.si) PrintSi(fitted);
   for (const std::string& w : result.warnings) std::printf("  warning: %s\n", w.c_str());
   if (!a.model.out.empty()) std::printf("  residuals: %s\n", a.model.out.c_str());
-  return result.converged ? 0 : kNotConverged;
+  return result.converged() ? 0 : kNotConverged;
 }
 
 }  // namespace

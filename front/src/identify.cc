@@ -7,7 +7,7 @@
 
 namespace wip::front {
 
-json ToJson(const IdentifyResult& r) {
+json ToJson(const IdentifySummary& r) {
   json estimates = json::object();
   for (const Estimate& e : r.estimates) {
     estimates[e.name] = {{"value", e.value}, {"std", e.std ? json(*e.std) : json(nullptr)}};
@@ -25,7 +25,7 @@ json ToJson(const IdentifyResult& r) {
                          {"worst", r.whiteness.worst}}},
           {"iterations", r.iterations},
           {"termination", ToString(r.termination)},
-          {"converged", r.converged},
+          {"converged", r.converged()},
           {"segments", r.segments},
           {"seconds", r.seconds},
           {"warnings", r.warnings}};
@@ -36,7 +36,7 @@ json ToJson(const IdentifyResult& r) {
 // mass M and length l, the values a robot file would need to hold the identified model (M stays:
 // it sets the torque unit U = 2 M r g, so that motor_gain is the motor's factor on that unit; rho
 // is fitted with a robot file only under physical-l, whose unit 2 M l g does not hold r).
-json SiJson(const SiUnits& si, const IdentifyResult& r) {
+json SiJson(const SiUnits& si, const IdentifySummary& r) {
   json j = json::object();
   const auto put = [&j](const std::string& name, double value, const std::optional<double>& std) {
     j[name] = {{"value", value}, {"std", std ? json(*std) : json(nullptr)}};
@@ -69,7 +69,7 @@ json SiJson(const SiUnits& si, const IdentifyResult& r) {
 }
 
 json IdentifySiBlock(const SiUnits& si, const Model& fitted, const Controller& c,
-                     const IdentifyResult& r) {
+                     const IdentifySummary& r) {
   json j = SiJson(si, fitted, c);
   j["estimates"] = SiJson(si, r);
   return j;

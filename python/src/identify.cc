@@ -33,7 +33,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
   if (si) UseRobotUnits(*si, &o);
   // Ctrl-C is seen at each Ceres iteration and about ten times a second during an evaluation
   // (Identify's progress): KeyboardInterrupt once the fit has stopped.
-  const IdentifyResult r = Compute(py::none(), [&](const ProgressCallback& progress) {
+  const IdentifySummary r = Compute(py::none(), [&](const ProgressCallback& progress) {
     std::vector<RunLog> raw;
     for (const std::string& path : data) raw.push_back(ReadRunLog(path));
     const SiUnits* units = si ? &*si : nullptr;
@@ -58,7 +58,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
                             py::arg("worst") = r.whiteness.worst);
   d["iterations"] = r.iterations;
   d["termination"] = std::string(ToString(r.termination));
-  d["converged"] = r.converged;
+  d["converged"] = r.converged();
   d["segments"] = r.segments;
   d["seconds"] = r.seconds;
   d["warnings"] = r.warnings;

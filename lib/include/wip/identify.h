@@ -135,14 +135,14 @@ struct ResidualRow {
   double weight = 1.0;  // the robust loss's weight of the sample (1 under squared loss)
 };
 
-struct IdentifyResult {
+struct IdentifySummary {
   std::vector<Estimate> estimates;
   std::vector<std::vector<double>> correlation;  // of the estimates, in their order; empty: none
   std::vector<SignalRms> residual_rms;
   Whiteness whiteness;
   int iterations = 0;      // Ceres iterations, all solves together
   FitTermination termination = FitTermination::kFailure;  // of the last solve
-  bool converged = false;   // termination == kConvergence
+  bool converged() const { return termination == FitTermination::kConvergence; }
   int segments = 0;         // shooting segments per log used
   double seconds = 0.0;     // wall time of the fit
   std::optional<Model> model;  // the model and controller with the estimates in place
@@ -159,13 +159,13 @@ struct IdentifyResult {
 // not fit in memory, is refused with the estimate. `progress` (parallel.h) is called on the
 // calling thread at each Ceres iteration and about ten times a second during an evaluation; a
 // cancellation it requests stops the fit within one integration segment and throws wip::cancelled.
-IdentifyResult Identify(const Model& model, const Controller& controller,
-                        const std::vector<RunLog>& logs, const IdentifyOptions& options,
-                        const ProgressCallback& progress = {});
+IdentifySummary Identify(const Model& model, const Controller& controller,
+                         const std::vector<RunLog>& logs, const IdentifyOptions& options,
+                         const ProgressCallback& progress = {});
 
 // The result's residual times and rate RMS in the units of logs in seconds (t, rad/s), as read
 // (`seconds`: the logs had a column t); unchanged otherwise.
-IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds);
+IdentifySummary InLogUnits(IdentifySummary result, const SiUnits* si, bool seconds);
 
 namespace detail {
 // The residuals (model - data of alpha and beta at each sample, unweighted) of `log` shot in one

@@ -218,7 +218,7 @@ struct RobotSection {
   // [identify]: the fit of the model (preset, the floor where given) at the study's [controller]
   // to the logs (their file names, as the study gives them).
   std::vector<std::string> identify_logs;
-  std::optional<IdentifyResult> identified;
+  std::optional<IdentifySummary> identified;
 };
 
 struct StudyResults {

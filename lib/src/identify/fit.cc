@@ -190,7 +190,7 @@ void FirstGuess(const std::vector<RunLog>& logs, const std::vector<size_t>& segm
 }
 
 // One Ceres solve from the current nodes and estimates, its iterations counted in the result.
-void SolveFromNodes(const IdentifyOptions& options, Fit* fit, IdentifyResult* result) {
+void SolveFromNodes(const IdentifyOptions& options, Fit* fit, IdentifySummary* result) {
   fit->solved = Solve(fit->data, &fit->theta, &fit->s, options.max_iterations, &fit->problem);
   result->iterations += fit->solved.iterations;
 }
@@ -198,7 +198,7 @@ void SolveFromNodes(const IdentifyOptions& options, Fit* fit, IdentifyResult* re
 // Step 2: rounds (2, or 6 under a robust loss) of sigma from the residuals, the defects' weight
 // at kContinuityRatio, the loss's weights (iteratively reweighted least squares) and the solve
 // again; the residuals of the last solve in fit->r.
-void Reweighted(const IdentifyOptions& options, Fit* fit, IdentifyResult* result) {
+void Reweighted(const IdentifyOptions& options, Fit* fit, IdentifySummary* result) {
   const bool robust = options.loss != FitLoss::kSquared;
   const int rounds = robust ? 6 : 2;
   bool has_alpha_dot = false, has_beta_dot = false;
@@ -219,19 +219,18 @@ void Reweighted(const IdentifyOptions& options, Fit* fit, IdentifyResult* result
 
 // Step 3: the constrained problem's own solution from the penalised one's (constrained.cc), its
 // residuals and the fit's termination.
-void Constrained(Fit* fit, IdentifyResult* result) {
+void Constrained(Fit* fit, IdentifySummary* result) {
   ConstrainedGaussNewton(&fit->problem, fit->data, &fit->theta, &fit->s, 10);
   fit->data.cancel->ThrowIfStopped();
   fit->r = Evaluate(fit->data, fit->theta, fit->s);
   result->termination = TerminationOf(fit->solved.termination, fit->r.all);
-  result->converged = result->termination == FitTermination::kConvergence;
   result->segments = static_cast<int>(fit->s.starts.front().size());
 }
 
 // Step 4: the estimates and their covariance, that of the constrained problem (the defects zero)
 // from the Jacobian Ceres evaluates at the solution (ConstrainedCovariance); the correlations
 // and standard deviations where it is not singular, else a warning.
-void Estimates(const IdentifyOptions& options, Fit* fit, IdentifyResult* result) {
+void Estimates(const IdentifyOptions& options, Fit* fit, IdentifySummary* result) {
   const Layout& L = fit->data.layout;
   std::vector<int> columns;  // each estimate's index among the free variables (theta, first nodes)
   const int theta_columns = L.physical.empty() ? 0 : L.theta_size();
@@ -273,7 +272,7 @@ void Estimates(const IdentifyOptions& options, Fit* fit, IdentifyResult* result)
 
 // Step 6: the model and the controller with the estimates in place.
 void FittedModel(const Model& model, const Controller& controller, const Fit& fit,
-                 IdentifyResult* result) {
+                 IdentifySummary* result) {
   const Values<double> v = Unpack(fit.data.layout, fit.theta.data());
   Surface surface = model.surface();
   if (fit.data.layout.soft) surface = Soft{v.nu};
@@ -281,7 +280,7 @@ void FittedModel(const Model& model, const Controller& controller, const Fit& fi
     result->model = Model(Params(v.zeta, v.rho), model.preset(), surface);
   } catch (const invalid_argument& e) {  // the estimates are held to the domains; a last guard
     result->model = model;
-    result->converged = false;
+    result->termination = FitTermination::kFailure;
     result->warnings.push_back(std::string("the estimates left the model's domain: ") + e.what());
   }
   result->controller = controller;
@@ -369,9 +368,9 @@ Layout BuildLayout(const Model& model, const Controller& controller, const std::
 
 using namespace identify_detail;  // the flow, the shooting problem and the steps above
 
-IdentifyResult Identify(const Model& model, const Controller& controller,
-                        const std::vector<RunLog>& logs, const IdentifyOptions& options,
-                        const ProgressCallback& progress) {
+IdentifySummary Identify(const Model& model, const Controller& controller,
+                         const std::vector<RunLog>& logs, const IdentifyOptions& options,
+                         const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   Fit fit;
   fit.data.layout = BuildLayout(model, controller, logs, options);
@@ -383,7 +382,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   fit.data.cancel = &cancel;
   FirstGuess(logs, segments, &fit);
 
-  IdentifyResult result;
+  IdentifySummary result;
   // 1. Multiple shooting from the data's nodes.
   SolveFromNodes(options, &fit, &result);
   // 2. sigma from the residuals, the loss's weights by iteratively reweighted least squares
@@ -396,7 +395,7 @@ IdentifyResult Identify(const Model& model, const Controller& controller,
   Estimates(options, &fit, &result);
   // 5. Residual RMS per signal and the whiteness test (none of them where the fit failed).
   ResidualStatistics(logs, fit.r.all, options, &result);
-  if (!result.converged) {
+  if (!result.converged()) {
     result.warnings.push_back(fmt::format("the fit did not converge ({}): {}", ToString(result.termination),
                                           fit.solved.message));
   }
@@ -419,7 +418,7 @@ void IdentifyOptions::Validate() const {
   RequireInRange("lags", lags, 1, 200, true, true);
 }
 
-IdentifyResult InLogUnits(IdentifyResult result, const SiUnits* si, bool seconds) {
+IdentifySummary InLogUnits(IdentifySummary result, const SiUnits* si, bool seconds) {
   if (!seconds || si == nullptr) return result;
   for (SignalRms& s : result.residual_rms) {
     if ((s.signal == "alpha_dot" || s.signal == "beta_dot") && s.rms) s.rms = si->RatePerSecond(*s.rms);

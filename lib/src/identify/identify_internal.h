@@ -79,7 +79,7 @@ inline constexpr double kMaxIdentifyBytes = 2e9;
 // in each log (`all`: rows of alpha, beta, alpha_dot, beta_dot; NaN where a log has no such column),
 // none of them where the residuals are not finite. warnings gets the verdict where it fails.
 void ResidualStatistics(const std::vector<RunLog>& logs, const std::vector<std::array<double, 4>>& all,
-                        const IdentifyOptions& options, IdentifyResult* result);
+                        const IdentifyOptions& options, IdentifySummary* result);
 
 // A solve that ended in CONVERGENCE, NO_CONVERGENCE (its iteration budget) or failed (`solver`,
 // as shooting.cc's Solve reads Ceres's); a fit whose residuals (`all`, as ResidualStatistics) are

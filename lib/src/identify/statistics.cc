@@ -38,7 +38,7 @@ std::optional<std::pair<double, double>> LjungBox(const std::vector<double>& x, 
 }
 
 void Whiten(const std::vector<RunLog>& logs, const std::vector<std::array<double, 4>>& all,
-            const IdentifyOptions& options, IdentifyResult* result) {
+            const IdentifyOptions& options, IdentifySummary* result) {
   Whiteness& w = result->whiteness;
   int tests = 0;
   double worst_p = 2.0;
@@ -76,7 +76,7 @@ void Whiten(const std::vector<RunLog>& logs, const std::vector<std::array<double
 }  // namespace
 
 void ResidualStatistics(const std::vector<RunLog>& logs, const std::vector<std::array<double, 4>>& all,
-                        const IdentifyOptions& options, IdentifyResult* result) {
+                        const IdentifyOptions& options, IdentifySummary* result) {
   for (size_t k = 0; k < 4; ++k) {
     double sum = 0.0;
     size_t n = 0, row = 0;

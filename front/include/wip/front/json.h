@@ -70,7 +70,7 @@ json SiJson(const SiUnits& si, const SweepSummary& s, Parameter parameter, Sweep
 json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torque
 // the axes and the boundary in SI (gains as Kp, Kd, Ki; nu in N m; null for zeta, rho)
 json SiJson(const SiUnits& si, const MapSummary& s, const MapOptions& o);
-json SiJson(const SiUnits& si, const IdentifyResult& r);     // nu in N m, the estimates' SI values
+json SiJson(const SiUnits& si, const IdentifySummary& r);     // nu in N m, the estimates' SI values
 
 // The whole "si" block of a subcommand's document, as the CLI and the Python module print it: the
 // units, gains and limits (SiJson of the model and controller), then the summary's own quantities.
@@ -84,7 +84,7 @@ json SiBlock(const SiUnits& si, const Model& m, const Controller& c, const Summa
 json TuneSiBlock(const SiUnits& si, const Model& m, const Controller& start, const TuneSummary& s);
 // wip identify (at the fitted model): the estimates with units under "estimates".
 json IdentifySiBlock(const SiUnits& si, const Model& fitted, const Controller& c,
-                     const IdentifyResult& r);
+                     const IdentifySummary& r);
 // wip equilibria: the threshold k1* as Kp and, where given, the k1 folds as Kp (the eps folds
 // are angles, rad).
 json EquilibriaSiBlock(const SiUnits& si, const Model& m, const Controller& c, double k1_threshold,
@@ -118,7 +118,7 @@ json ToJson(const SimulateSummary& s);  // final (mode 1), events, counters, ter
 json ToJson(const SoftSummary& s);      // final with its mode, events, switches, counters
 // CLI.md: estimates {name: {value, std}}, correlation, residual_rms, whiteness, iterations,
 // termination, and converged, segments, seconds, warnings.
-json ToJson(const IdentifyResult& r);
+json ToJson(const IdentifySummary& r);
 json ToJson(const EquilibriaSummary& s, bool pid);
 json ToJson(const SeparatrixSummary& s);
 json ToJson(const BasinSummary& s);

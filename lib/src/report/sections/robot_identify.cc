@@ -66,7 +66,7 @@ std::vector<RobotEstimate> RobotEstimates(const RobotSection& s) {
 std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& s) {
   if (!s.identified) return {};
   const SiUnits si(s.robot, s.preset);
-  const IdentifyResult& f = *s.identified;
+  const IdentifySummary& f = *s.identified;
   std::vector<RobotQuantity> q;
   for (const SignalRms& r : f.residual_rms) {
     const bool rate = r.signal.find("_dot") != std::string::npos;  // the logs are in tau's units
@@ -77,7 +77,7 @@ std::vector<RobotQuantity> RobotFitQuantities(const RobotSection& s) {
   q.push_back({"ljung_box_q", f.whiteness.statistic.value_or(std::nan("")), "1"});
   q.push_back({"ljung_box_p", f.whiteness.p_value.value_or(std::nan("")), "1"});
   q.push_back({"ljung_box_lags", static_cast<double>(f.whiteness.lags), "1"});
-  q.push_back({"converged", f.converged ? 1.0 : 0.0, "1"});
+  q.push_back({"converged", f.converged() ? 1.0 : 0.0, "1"});
   q.push_back({"iterations", static_cast<double>(f.iterations), "1"});
   return q;
 }
@@ -108,7 +108,7 @@ std::string RobotIdentifyLatex(const RobotSection& s) {
     return ReportTemplate("robot", block, v);
   };
   if (!s.identified) return "";
-  const IdentifyResult& f = *s.identified;
+  const IdentifySummary& f = *s.identified;
   const auto value = [&](double v, const std::optional<double>& sd) {
     return N(v, 8) + (sd ? Number("inline_math", {{"math", "\\pm " + M(*sd, 3)}}) : "");
   };
