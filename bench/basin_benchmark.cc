@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "../lib/src/ensemble/ensemble_testing.h"
 #include "hand_loop.h"
 #include "wip/basin.h"
 #include "wip/ensemble.h"

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../lib/src/ensemble/ensemble_testing.h"
 #include "test_utilities/controllers.h"
 #include "test_utilities/reference.h"
 #include "wip/basin.h"

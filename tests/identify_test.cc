@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "../lib/src/identify/identify_testing.h"
 #include "wip/error.h"
 #include "wip/parallel.h"
 #include "wip/simulate.h"

@@ -5,7 +5,6 @@
 // evaluates) and a whiteness test of the residuals.
 #pragma once
 
-#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -166,20 +165,5 @@ IdentifySummary Identify(const Model& model, const Controller& controller,
 // The result's residual times and rate RMS in the units of logs in seconds (t, rad/s), as read
 // (`seconds`: the logs had a column t); unchanged otherwise.
 IdentifySummary InLogUnits(IdentifySummary result, const SiUnits* si, bool seconds);
-
-namespace detail {
-// The residuals (model - data of alpha and beta at each sample, unweighted) of `log` shot in one
-// segment from `node` with the estimates `theta` (options.fit's entries other than
-// initial_state, in the table's order), and their Jacobian, row-major, in (theta, node): the Jets
-// the fit differentiates with, across the stick-slip events, for the tests to check against
-// finite differences.
-struct Shot {
-  std::vector<double> residuals;
-  std::vector<std::vector<double>> jacobian;  // [residual][theta..., alpha, alpha', beta, beta', A]
-};
-Shot ShootLog(const Model& model, const Controller& controller, const RunLog& log,
-              const IdentifyOptions& options, const std::vector<double>& theta,
-              const std::array<double, 5>& node);
-}  // namespace detail
 
 }  // namespace wip

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../integrate/adaptive.h"
+#include "ensemble_testing.h"
 #include "wip/dynamics.h"
 #include "wip/ensemble.h"
 #include "wip/simulate.h"

@@ -23,6 +23,7 @@
 #include <hwy/contrib/math/math-inl.h>
 
 #include "engine.h"
+#include "ensemble_testing.h"
 
 #if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define WIP_ENSEMBLE_FLATTEN __attribute__((flatten))

@@ -13,6 +13,7 @@
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include "identify/identify_testing.h"
 #include "identify/shooting.h"
 #include "wip/limits.h"
 
