@@ -53,10 +53,10 @@ TEST(EnumNames, EveryTableRoundTripsAndRefusesAnUnknownNameWithItsAllowedList) {
   ExpectRoundTrip(kEquilibriumTypeNames);
   ExpectRoundTrip(kSeparatrixKindNames);
   ExpectRoundTrip(kClaimVerdictNames);
-  ExpectRoundTrip(kSymbolicSurfaceNames);
   ExpectRoundTrip(kVerdictNames);
   ExpectRoundTrip(kParameterNames);
   ExpectRoundTrip(kSurfaceKindNames);
+  ExpectRoundTrip(kNoiseStatusNames);
   ExpectRoundTrip(kTunePhaseNames);
   ExpectRoundTrip(kTuneTerminationNames);
   ExpectRoundTrip(kTuneStatusNames);

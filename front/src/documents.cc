@@ -93,7 +93,7 @@ json TuneJson(const TuneSummary& s, const TuneOptions& o) {
 }
 
 // `wip identify --json`: the result, and the fit and loss as given.
-json IdentifyJson(const IdentifyResult& r, const std::string& fit, const std::string& loss) {
+json IdentifyJson(const IdentifySummary& r, const std::string& fit, const std::string& loss) {
   json j = ToJson(r);
   j["fit"] = fit;
   j["loss"] = loss;

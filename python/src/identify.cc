@@ -28,7 +28,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
   if (si) UseRobotUnits(*si, &o);
   // Ctrl-C is seen at each Ceres iteration and about ten times a second during an evaluation
   // (Identify's progress): KeyboardInterrupt once the fit has stopped.
-  const IdentifyResult r = Compute(py::none(), [&](const ProgressCallback& progress) {
+  const IdentifySummary r = Compute(py::none(), [&](const ProgressCallback& progress) {
     std::vector<RunLog> raw;
     for (const std::string& path : data) raw.push_back(ReadRunLog(path));
     const SiUnits* units = si ? &*si : nullptr;
