@@ -1057,6 +1057,7 @@ TEST(CliIdentify, AnSiLogAndARobotFileGiveTheRobotsParametersWithTheirStandardDe
   }
   EXPECT_EQ(j.at("correlation").size(), 2u);
   EXPECT_NEAR(j.at("correlation")[0][0].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j.at("correlation_names"), nlohmann::json({"zeta", "motor_gain"}));  // the fit's order
   // The residuals are the noise: rms near sigma = 1e-3 rad.
   EXPECT_NEAR(j.at("residual_rms").at("alpha").get<double>(), 1e-3, 2e-4);
   EXPECT_NEAR(j.at("residual_rms").at("beta").get<double>(), 1e-3, 2e-4);

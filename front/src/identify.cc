@@ -8,9 +8,10 @@
 namespace wip::front {
 
 json ToJson(const IdentifySummary& r) {
-  json estimates = json::object();
+  json estimates = json::object(), order = json::array();
   for (const Estimate& e : r.estimates) {
     estimates[e.name] = {{"value", e.value}, {"std", e.std ? json(*e.std) : json(nullptr)}};
+    order.push_back(e.name);
   }
   json rms = json::object();
   const auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
@@ -18,6 +19,7 @@ json ToJson(const IdentifySummary& r) {
   const bool tested = r.whiteness.p_value.has_value();  // no test of residuals that are not finite
   return {{"estimates", estimates},
           {"correlation", r.correlation},
+          {"correlation_names", order},  // the rows' and columns' estimates (JSON objects are unordered)
           {"residual_rms", rms},
           {"whiteness", {{"passed", tested ? json(r.whiteness.passed) : json(nullptr)},
                          {"statistic", or_null(r.whiteness.statistic)},

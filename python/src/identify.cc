@@ -36,6 +36,11 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
                       !raw.empty() && !raw.front().dimensionless);
   });
   py::dict d = JsonDict(front::IdentifyJson(r, fit, loss));
+  // The estimates in the fit's order, the order of the correlation's rows (JSON's are sorted).
+  py::dict in_order;
+  const py::dict sorted = d["estimates"];
+  for (const Estimate& e : r.estimates) in_order[py::str(e.name)] = sorted[py::str(e.name)];
+  d["estimates"] = in_order;
   std::vector<double> log, time, alpha, beta, weight;
   for (const ResidualRow& row : r.residuals) {
     log.push_back(row.log + 1);

@@ -178,6 +178,9 @@ def test_identify_equals_the_cli_and_finds_the_robot(tmp_path):
     assert_same(cli, result)
     assert abs(result["estimates"]["zeta"]["value"] - 10.0) < 1e-6
     assert abs(result["estimates"]["rho"]["value"] - 0.2) < 1e-7
+    # The correlation's rows are the estimates in the fit's order, which the dict keeps (JSON's
+    # objects are sorted: its correlation_names say the order); a review found rho before zeta.
+    assert list(result["estimates"]) == ["zeta", "rho"] == cli["correlation_names"]
     assert len(result["residuals"]["alpha"]) == 201
 
 
