@@ -1,6 +1,8 @@
 // rh (Linearize, RouthHurwitz, PidStabilityConditions: what `wip rh` reports), stability_map
 // (StabilityMap) and tune (Tune): front's documents walked into dicts, the map's grids as NumPy
 // arrays.
+#include <cmath>
+
 #include "bindings.h"
 #include "wip/error.h"
 #include "wip/front/json.h"
@@ -71,8 +73,9 @@ py::dict RunTune(const Model& model, const Controller& controller, const TuneOpt
     h["index"] = e.index;
     h["phase"] = std::string(ToString(e.phase));
     h["gains"] = JsonTree(front::ToJson(e.gains));
-    h["objective"] = e.objective;
-    h["constraint"] = e.constraint;
+    // Not finite (an infeasible or failed evaluation): None, as the summary's objective.
+    h["objective"] = std::isfinite(e.objective) ? py::object(py::float_(e.objective)) : py::object(py::none());
+    h["constraint"] = std::isfinite(e.constraint) ? py::object(py::float_(e.constraint)) : py::object(py::none());
     h["feasible"] = e.feasible;
     h["failed"] = e.failed;
     h["note"] = e.note;

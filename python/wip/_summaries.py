@@ -161,7 +161,7 @@ class MapSummary(Record):
 
 
 class TuneSummary(Record):
-    """The tuned gains (k1, k2, k3, h0); ``objective`` NaN when infeasible; each history entry
+    """The tuned gains (k1, k2, k3, h0); ``objective`` None when infeasible (null in the CLI's JSON); each history entry
     index, phase, gains, objective, constraint, feasible, failed, note."""
     objective_name: str
     gains: Record
@@ -182,7 +182,7 @@ class CycleSummary(Record):
     """The stick-slip cycle: ``switch_times``, ``stick_entries`` float64 arrays; amplitude has
     alpha, alpha_dot, A, beta_dot, beta as [lo, hi]; noise amplitude, runs, switch_time_mean,
     switch_time_std, period_mean, period_std, wrong_way_fraction, switching_runs, half_periods,
-    status (NaN statistics where status says why)."""
+    status (None for the statistics status says were not measured)."""
     periodic: bool
     period: float
     half_period: float

@@ -30,6 +30,7 @@ class Method(_Enum):
     dopri5: Method
     rk4: Method
     rk78: Method
+    rosenbrock4: Method
     @staticmethod
     def from_name(name: str) -> Method: ...
 
