@@ -1,6 +1,7 @@
 // The model echo, the envelope of every document, the SI of the model (its units, gains and
 // limits) and the elements every result shares: numbers, gains, states, events.
 #include "wip/front/json.h"
+#include "wip/version.h"
 
 #include <cstdio>
 
@@ -40,7 +41,7 @@ json ToJson(const Controller& c) {
 
 // {"wip_version", "model"}: the head of every model-based document.
 json Envelope(const Model& m, const Controller& c) {
-  return {{"wip_version", WIP_VERSION}, {"model", ModelJson(m, c)}};
+  return {{"wip_version", LibraryVersion()}, {"model", ModelJson(m, c)}};
 }
 
 // The head of a document and the summary's fields beside it.
