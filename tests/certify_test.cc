@@ -170,7 +170,7 @@ TEST(IntervalTrigonometry, AnExtremumIsNotMissedAtALargeArgument) {
   EXPECT_TRUE(std::isnan(sin(Interval::empty()).lower()));
 }
 
-// 400 seeded random intervals against mpmath's exact ranges (interval_trig_reference.h, made by
+// 400 seeded random intervals against mpmath's exact ranges at 700 digits (interval_trig_reference.h, made by
 // tests/data/reference/scripts/certify/interval_trig.py): each enclosure holds the range (its
 // lower end at most the largest double below the minimum, its upper end at least the smallest
 // above the maximum: exact, not within a tolerance), and is tight: within 4 ulps of either end,
