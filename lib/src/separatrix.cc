@@ -1,6 +1,7 @@
 #include "wip/separatrix.h"
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -163,7 +164,7 @@ class BranchSampler {
   template <typename Interpolate>
   bool AfterStep(double t0, const GreenState& x0, double t1, const GreenState& x1,
                  Interpolate&& interpolate) {
-    std::vector<std::pair<double, GreenState>> found;  // crossings in this step, by time
+    std::vector<std::tuple<double, GreenState, bool>> found;  // crossings in this step: time, state, stop
     double t_stop = t1;
     for (const Line& l : lines_) {
       const double g0 = x0[l.index] - l.value, g1 = x1[l.index] - l.value;
@@ -178,17 +179,20 @@ class BranchSampler {
         t_stop = t;
         b_->escaped = true;
       }
-      found.push_back({t, y});
+      found.push_back({t, y, l.stop});
     }
-    std::sort(found.begin(), found.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
+    std::sort(found.begin(), found.end(),
+              [](const auto& a, const auto& c) { return std::get<0>(a) < std::get<0>(c); });
     auto next = found.begin();
     for (double t = next_ * spacing_; t <= t_stop; t = ++next_ * spacing_) {
-      for (; next != found.end() && next->first < t; ++next) Add(next->second, -1);
+      for (; next != found.end() && std::get<0>(*next) < t; ++next) Add(std::get<1>(*next), -1, std::get<2>(*next));
       GreenState y;
       interpolate(t, y);
       Add(y, next_);
     }
-    for (; next != found.end() && next->first <= t_stop; ++next) Add(next->second, -1);
+    for (; next != found.end() && std::get<0>(*next) <= t_stop; ++next) {
+      Add(std::get<1>(*next), -1, std::get<2>(*next));
+    }
     b_->tau = t_stop;
     return b_->escaped;
   }
@@ -196,10 +200,11 @@ class BranchSampler {
  private:
   static constexpr long kMaxSamples = 200000;
   // index: the regular sample's multiple of the spacing, -1 for the others.
-  void Add(const GreenState& y, long index) {
+  void Add(const GreenState& y, long index, bool stop = false) {
     // Crossings are bounded too: a branch that winds many times through a sample line keeps its
-    // first kMaxSamples crossings, and the regular samples give the curve past them.
-    if (index < 0 && ++crossings_ > kMaxSamples) return;
+    // first kMaxSamples crossings, and the regular samples give the curve past them; the crossing
+    // that ends the branch on a window line is always kept (the window's clipping cuts there).
+    if (index < 0 && !stop && ++crossings_ > kMaxSamples) return;
     b_->points.push_back({y[0], -y[1]});
     b_->green.push_back(y[2]);
     index_.push_back(index);
