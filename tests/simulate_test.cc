@@ -95,6 +95,7 @@ TEST(StiffFlow, RosenbrockAgreesWithDormandPrinceInAThousandthOfItsSteps) {
     EXPECT_NEAR(b.alpha, a.alpha, 1e-9) << i;
     EXPECT_NEAR(b.alpha_dot, a.alpha_dot, 1e-8) << i;
     EXPECT_NEAR(b.beta, a.beta, 1e-12) << i;
+    EXPECT_NEAR(b.beta_dot, a.beta_dot, 1e-10) << i;  // the stiff wheel's own speed
     EXPECT_NEAR(b.A, a.A, 1e-9) << i;
   }
 }

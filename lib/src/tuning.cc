@@ -97,14 +97,14 @@ std::array<double, 2> Decay(const Model& m, const Controller& c, const TuneOptio
   return {l.spectral_abscissa, std::max(margin, damping)};
 }
 
-// Whether the linearization's fastest mode would bind an explicit method's step over a run of
+// Whether the linearization's fastest decaying mode would bind an explicit method's step over a run of
 // length tau: Dormand-Prince is stable for |lambda| dt below about 3.3, so |lambda| tau > 1e5
 // means over 3e4 steps the accuracy does not ask for (a wheel mode at -4e6 with rho = 1e3 took
 // 3.6e7 steps and 15 s a run; Rosenbrock took 606 steps and 0.1 s, the states agreeing to 1e-9).
 constexpr double kStiffModeTimesTau = 1e5;
 bool IsStiff(const Linearization& l, double tau) {
   double fastest = 0.0;
-  for (const std::complex<double>& r : l.roots) fastest = std::max(fastest, std::abs(r));
+  for (const std::complex<double>& r : l.roots) fastest = std::max(fastest, -r.real());  // decaying
   return fastest * tau > kStiffModeTimesTau;
 }
 

@@ -1,5 +1,6 @@
 // Private to lib/: the library's one adaptive integration engine. Odeint's controlled steppers
-// (Dormand-Prince 5(4) with first-same-as-last and dense output, Fehlberg 7(8)) are driven through
+// (Dormand-Prince 5(4) with first-same-as-last and dense output, Fehlberg 7(8), and for stiff flows
+// the L-stable Rosenbrock 4(3) with its exact Jacobian) are driven through
 // one step loop with one rule for the end of the interval, the step-size underflow, the step
 // budget and non-finite states; the caller's observer sees every accepted step with an
 // interpolant of it, locates its events there (LocateEvent), samples output and says whether the
