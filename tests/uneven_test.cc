@@ -111,6 +111,7 @@ TEST(UnevenGround, NeedsACurve) {
   // The fields it names, spelled by a face: the CLI's options.
   try {
     AnalyseUnevenGround(Model(kParams, Preset::kPaper), Pd(1.5, 0.05));
+    ADD_FAILURE() << "a straight path was not refused";
   } catch (const invalid_argument& e) {
     EXPECT_THAT(SpelledMessage(e, [](const std::string& f) { return "--" + f; }),
                 ::testing::HasSubstr("allowed --surface curve --curve bumps:AMP,WAVENUMBER"));

@@ -126,7 +126,7 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   if (!model.is_straight()) {
     throw invalid_choice("surface", "equilibria of the reduced flow need a straight path: "
                                     "allowed " + FieldMention("surface") + " flat, incline or soft "
-                                    "(on a curve: the uneven-ground analysis)");
+                                    "(on a curve: uneven, the rest points of a bumpy path)");
   }
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;

@@ -459,7 +459,7 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   if (model.is_soft()) {
     throw invalid_choice("surface", "the soft surface is a differential inclusion: allowed " +
                                     FieldMention("surface") + " flat, incline or curve here (soft "
-                                    "ground has its own simulation, with stick-slip events)");
+                                    "ground: simulate with surface soft, its stick-slip events located exactly, or cycle)");
   }
   if (options.equations == Equations::kReduced && !model.is_straight()) {
     throw invalid_argument("equations", "the reduced equation needs a straight path (flat or "

@@ -22,6 +22,7 @@
 #include "identify/shooting.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/identify.h"
 
 namespace wip {
@@ -293,7 +294,7 @@ void FittedModel(const Model& model, const Controller& controller, const Fit& fi
 Layout BuildLayout(const Model& model, const Controller& controller, const std::vector<RunLog>& logs,
                    const IdentifyOptions& options) {
   options.Validate();
-  if (logs.empty()) throw invalid_argument("data", "no log given: allowed one or more --data LOG.csv");
+  if (logs.empty()) throw invalid_choice("data", "no log given: allowed one or more " + FieldMention("data") + " LOG.csv");
   if (model.curve() != nullptr) {
     throw invalid_argument("surface", "surface = 'curve' is not identifiable: allowed flat, incline or soft");
   }
@@ -334,12 +335,13 @@ Layout BuildLayout(const Model& model, const Controller& controller, const std::
   L.saturated = controller.torque_limit.has_value();
   L.torque_limit = controller.torque_limit.value_or(0.0);
   if (fits(FitParameter::kNu) && !L.soft) {
-    throw invalid_argument("fit", "fit names nu but surface is not 'soft': allowed nu only with --surface soft");
+    throw invalid_choice("fit", "fit names nu but surface is not 'soft': allowed nu only with " +
+                                   FieldMention("surface") + " soft");
   }
   if (fits(FitParameter::kRho) && options.rho_sets_torque_unit) {
-    throw invalid_argument("fit", "fit names rho, but the robot file's r and l also set the torque "
-                                  "unit U = 2 M r g of its gains and logged torques: allowed rho with "
-                                  "--model physical-l (U = 2 M l g), or without a robot file");
+    throw invalid_choice("fit", "fit names rho, but the robot file's r and l also set the torque "
+                                  "unit U = 2 M r g of its gains and logged torques: allowed rho with " +
+                                      FieldMention("model") + " physical-l (U = 2 M l g), or without a robot file");
   }
   const bool replay = !logs.front().torque.empty();
   for (const RunLog& log : logs) {
