@@ -190,7 +190,7 @@ TEST(CliIdentifyOptions, EveryRefusalStatesTheAllowedRange) {
            {"--step x", "--step: step = 'x' is not a finite number: allowed (0, 1]"},
            {"--step 0", "--step: step = 0 is out of range: allowed (0, 1]"},
            {"--step 2", "allowed (0, 1]"},
-           {"--segments +5", "segments = '+5' is not an integer: allowed 0"},
+           {"--segments +0.5", "segments = '+0.5' is not an integer: allowed 0"},
            {"--lags ' 5'", "lags = ' 5' is not an integer: allowed an integer in [1, 200]"},
            {"--step ' 0.01'", "step = ' 0.01' is not a finite number: allowed (0, 1]"},
            {"--significance x", "--significance: significance = 'x' is not a finite number: allowed (0, 0.5)"},

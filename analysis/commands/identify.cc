@@ -38,11 +38,11 @@ struct IdentifyArgs {
 // or its residuals not evaluable) prints its result, JSON included, and exits 3.
 constexpr int kNotConverged = 3;
 
-// `text` as an integer in [lo, hi] (parse.h's form: no sign but '-', no blank); a refusal, of a
+// `text` as an integer in [lo, hi] (parse.h's form: no blank); a refusal, of a
 // non-integer too, states `allowed`.
 int WholeIn(const std::string& field, const std::string& text, long lo, long hi, const std::string& allowed) {
   long v = 0;
-  bool integer = !text.empty() && text[0] != '+';
+  bool integer = !text.empty();
   if (integer) {
     try {
       v = ParseInteger(field, text);

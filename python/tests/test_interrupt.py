@@ -102,5 +102,5 @@ def test_ctrl_c_interrupts_a_long_identify(tmp_path):
         wip.identify(model="physical", k1=8.0, k2=2.0, zeta=8.0, rho=0.25, data=log,
                      fit="zeta,rho,motor_gain", step=0.005, segments=1)
     # A generous guard against the regression (11.7 s), not a timing: it stops within a segment,
-    # measured 0.6 s here, and a slow or busy machine must not fail it.
+    # measured 1.8 ms after issue 30's fix, and a slow or busy machine must not fail it.
     assert time.monotonic() - start < 6.0
