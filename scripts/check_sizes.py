@@ -69,7 +69,9 @@ def main():
             if last - first + 1 > MAX_FUNCTION:
                 print(f"{rel}:{first}: {name} is {last - first + 1} lines (at most {MAX_FUNCTION})")
                 bad += 1
-    print(f"{bad} violation(s) of {MAX_FILE} lines a file, {MAX_FUNCTION} a function")
+    # One verdict line: a reader or a harness that greps the output sees "passed" or "FAILED".
+    verdict = "passed" if bad == 0 else "FAILED"
+    print(f"size rule {verdict}: {bad} violation(s) of {MAX_FILE} lines a file, {MAX_FUNCTION} a function")
     return 1 if bad else 0
 
 
