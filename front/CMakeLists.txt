@@ -9,6 +9,7 @@ add_library(wip_front STATIC
   src/continuation.cc
   src/identify.cc
   src/report.cc
+  src/documents.cc
 )
 add_library(wip::front ALIAS wip_front)
 # The Python module links this static library into a shared object.
@@ -16,5 +17,4 @@ if(WIP_PYTHON)
   set_target_properties(wip_front PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 target_include_directories(wip_front PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(wip_front PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip_front PUBLIC wip::wip nlohmann_json::nlohmann_json)

@@ -83,12 +83,13 @@ configure_file(src/report/templates_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/repor
 wip_layer(core
   HEADERS
     error.h field_mention.h limits.h parse.h enum_names.h io.h cleanup.h parallel.h
-    certify.h interval.h
+    enclosure.h certify.h version.h
     params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
     classify.h linearize.h equilibria.h uneven.h soft.h soft_equilibria.h
     simulate.h
   SOURCES
     # base
+    src/version.cc
     src/error.cc
     src/limits.cc
     src/parse.cc
@@ -118,6 +119,7 @@ wip_layer(core
 # Ceres' include directory for ceres/jet.h alone (header only, on Eigen): the core links no Ceres.
 target_include_directories(wip_core SYSTEM PRIVATE
   $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+set_source_files_properties(src/version.cc PROPERTIES COMPILE_DEFINITIONS WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threads::Threads)
 
 wip_layer(analysis
@@ -219,7 +221,6 @@ wip_layer(report
     ${CMAKE_CURRENT_BINARY_DIR}/report_templates_data.cc
   LINKS analysis files identify tuning symbolic
 )
-target_compile_definitions(wip_report PRIVATE WIP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wip_report PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
                       Threads::Threads)
 

@@ -5,13 +5,13 @@
 #include <tuple>
 #include <vector>
 
+#include "../lib/src/interval.h"
 #include "test_utilities/controllers.h"
 #include "test_utilities/golden.h"
 #include "test_utilities/interval_trig_reference.h"
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/equilibria.h"
-#include "wip/interval.h"
 #include "wip/soft.h"
 
 namespace wip {
@@ -170,7 +170,7 @@ TEST(IntervalTrigonometry, AnExtremumIsNotMissedAtALargeArgument) {
   EXPECT_TRUE(std::isnan(sin(Interval::empty()).lower()));
 }
 
-// 400 seeded random intervals against mpmath's exact ranges (interval_trig_reference.h, made by
+// 400 seeded random intervals against mpmath's exact ranges at 700 digits (interval_trig_reference.h, made by
 // tests/data/reference/scripts/certify/interval_trig.py): each enclosure holds the range (its
 // lower end at most the largest double below the minimum, its upper end at least the smallest
 // above the maximum: exact, not within a tolerance), and is tight: within 4 ulps of either end,

@@ -67,7 +67,7 @@ TEST(Simulate, FullTwoDofModelReproducesTheReducedAlphaTrajectory) {
   }
 }
 
-// zeta = 1e-3, rho = 1e3 (the documented extremes): the reduced PID flow's linearisation has a
+// zeta = 1e-3, rho = 1e3 (the documented extremes): the reduced PID flow's linearization has a
 // wheel mode at -4.0e6 beside modes near -0.2 and -2.3 (wip rh), so Dormand-Prince is held to
 // |lambda| dt < 3.3 and takes ~1.2e6 steps a unit of tau; the L-stable Rosenbrock method takes its
 // steps from the accuracy alone and lands on the same state, sampled output included.
@@ -95,6 +95,7 @@ TEST(StiffFlow, RosenbrockAgreesWithDormandPrinceInAThousandthOfItsSteps) {
     EXPECT_NEAR(b.alpha, a.alpha, 1e-9) << i;
     EXPECT_NEAR(b.alpha_dot, a.alpha_dot, 1e-8) << i;
     EXPECT_NEAR(b.beta, a.beta, 1e-12) << i;
+    EXPECT_NEAR(b.beta_dot, a.beta_dot, 1e-10) << i;  // the stiff wheel's own speed
     EXPECT_NEAR(b.A, a.A, 1e-9) << i;
   }
 }

@@ -38,21 +38,9 @@ std::string AlphaText(const Equilibrium& e) {
 // the blocked-wheel equilibria and whether the branch fixed point is an equilibrium of the
 // inclusion (SOFT.md sections 2, D2-D4, D13).
 int RunSoftEquilibria(const EquilibriaArgs& a, const Resolved& r) {
-  const bool pid = r.controller.is_pid();
   const SoftEquilibriaSummary s = SoftEquilibria(r.model, r.controller, a.branch);
-  json j = Envelope(r, json::object());
-  j["equilibria"] = json::array();
-  for (const auto& [b, e] : s.branches) {
-    json q = ToJson(e, pid);
-    q["branch"] = b;
-    j["equilibria"].push_back(q);
-  }
-  j["blocked_wheel"] = ToJson(s.blocked_wheel);
-  j["branch_fixed_point"] = ToJson(s.branch_fixed_point);
-  j["k1_threshold"] = K1Threshold(r.model);
+  json j = Envelope(r, SoftEquilibriaJson(s, r.controller.is_pid(), K1Threshold(r.model)));
   if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, K1Threshold(r.model), nullptr);
-  j["folds"] = json::array();
-  j["certified"] = s.certified;  // every branch and blocked-wheel root proved (undecided ones are listed)
   if (a.model.json) {
     PrintJson(j);
     return 0;
@@ -116,10 +104,7 @@ int RunEquilibria(const EquilibriaArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s, r.controller.is_pid()));
-    j["k1_threshold"] = k1_star;
-    j["folds"] = ToJson(thresholds);
-    j["range"] = {o.lo, o.hi};
+    json j = Envelope(r, EquilibriaJson(s, r.controller.is_pid(), k1_star, thresholds, o));
     if (r.si) j["si"] = EquilibriaSiBlock(*r.si, r.model, r.controller, k1_star, &thresholds);
     PrintJson(j);
     return 0;

@@ -38,11 +38,11 @@ struct IdentifyArgs {
 // or its residuals not evaluable) prints its result, JSON included, and exits 3.
 constexpr int kNotConverged = 3;
 
-// `text` as an integer in [lo, hi] (parse.h's form: no sign but '-', no blank); a refusal, of a
+// `text` as an integer in [lo, hi] (parse.h's form: no blank); a refusal, of a
 // non-integer too, states `allowed`.
 int WholeIn(const std::string& field, const std::string& text, long lo, long hi, const std::string& allowed) {
   long v = 0;
-  bool integer = !text.empty() && text[0] != '+';
+  bool integer = !text.empty();
   if (integer) {
     try {
       v = ParseInteger(field, text);
@@ -97,7 +97,7 @@ void RefuseOutputOverInput(const IdentifyArgs& a) {
 // The residual table: the log (1, 2, ...), its own time (t in s or tau), model - data of alpha and
 // beta in rad, and the robust loss's weight of the sample.
 void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<RunLog>& raw,
-                    const IdentifyResult& result) {
+                    const IdentifySummary& result) {
   const bool seconds = !raw.front().dimensionless;
   CsvTable t({"log", seconds ? "t" : "tau", "alpha_residual", "beta_residual", "weight"},
              {CommandProvenance(r, "identify") + fmt::format(" fit {} loss {}", a.fit, a.loss)});
@@ -123,17 +123,15 @@ int RunIdentify(IdentifyArgs a) {
   for (const std::string& path : a.data) raw.push_back(ReadRunLog(path));
   const SiUnits* units = r.si ? &*r.si : nullptr;
   const std::vector<RunLog> logs = ToDimensionless(raw, units);
-  const IdentifyResult result =
+  const IdentifySummary result =
       InLogUnits(Identify(r.model, r.controller, logs, a.options), units, !raw.front().dimensionless);
   if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
   const ModelAndController fitted{*result.model, result.controller, r.si};
   if (a.model.json) {
-    json j = Envelope(fitted, ToJson(result));
+    json j = Envelope(fitted, IdentifyJson(result, a.fit, a.loss));
     if (r.si) j["si"] = IdentifySiBlock(*r.si, fitted.model, fitted.controller, result);
-    j["fit"] = a.fit;
-    j["loss"] = a.loss;
     PrintJson(j);
-    return result.converged ? 0 : kNotConverged;
+    return result.converged() ? 0 : kNotConverged;
   }
   std::printf("wip identify: model %s on %s ground, %zu log(s), fit %s, loss %s\n",
               std::string(ToString(r.model.preset())).c_str(),
@@ -168,7 +166,7 @@ int RunIdentify(IdentifyArgs a) {
   if (r.si) PrintSi(fitted);
   for (const std::string& w : result.warnings) std::printf("  warning: %s\n", w.c_str());
   if (!a.model.out.empty()) std::printf("  residuals: %s\n", a.model.out.c_str());
-  return result.converged ? 0 : kNotConverged;
+  return result.converged() ? 0 : kNotConverged;
 }
 
 }  // namespace

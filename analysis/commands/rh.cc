@@ -1,4 +1,4 @@
-// `wip rh`: the linearisation and the Routh-Hurwitz test (CLI.md).
+// `wip rh`: the linearization and the Routh-Hurwitz test (CLI.md).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -21,8 +21,8 @@ struct RhArgs {
   ModelOptions model;
 };
 
-// The linearisation about the equilibrium near upright: the --out Routh array, the JSON document
-// (linearisation, Routh-Hurwitz, closed-form conditions and whether they apply) or the text.
+// The linearization about the equilibrium near upright: the --out Routh array, the JSON document
+// (linearization, Routh-Hurwitz, closed-form conditions and whether they apply) or the text.
 int RunRh(const RhArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const Linearization l = Linearize(r.model, r.controller);
@@ -41,10 +41,7 @@ int RunRh(const RhArgs& a) {
     t.Write(a.model.out);
   }
   if (a.model.json) {
-    json j = Envelope(r, ToJson(l));
-    j.update(ToJson(routh));
-    j.update(ToJson(pc));
-    j["conditions"]["closed_form_applies"] = closed_form_applies;
+    json j = Envelope(r, RhJson(l, routh, pc, closed_form_applies));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, l, pc);
     PrintJson(j);
     return 0;

@@ -82,17 +82,17 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
     table = std::make_unique<TableWriter>(
         a.model.out, kTrajectoryColumns,
         std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, "
-                                             "method {}, rtol {:g}, atol {:g}, step {:g}", Version(),
-                                             ToString(r.model.preset()), r.model.nu(),
+                                             "method {}, rtol {:g}, atol {:g}, step {:g}",
+                                             LibraryVersion(), ToString(r.model.preset()),
+                                             r.model.nu(),
                                              ToString(o.method), o.rtol, o.atol, o.step)});
     o.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
   }
   const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, SimulateJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["method"] = ToString(o.method);
     std::printf("%s\n", j.dump(1).c_str());
     return 0;
   }
@@ -136,7 +136,7 @@ int Run(const SimulateArgs& a) {
     table = std::make_unique<TableWriter>(
         a.model.out, kTrajectoryColumns,
         std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface {}, method {}, "
-                                             "rtol {:g}, atol {:g}", Version(),
+                                             "rtol {:g}, atol {:g}", LibraryVersion(),
                                              ToString(r.model.preset()),
                                              SurfaceName(r.model.surface()), a.method, o.rtol,
                                              o.atol)});
@@ -145,10 +145,8 @@ int Run(const SimulateArgs& a) {
   const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, ToJson(s));
+    json j = Envelope(r, SimulateJson(s, o));
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    j["method"] = a.method;
-    j["equations"] = a.equations;
     std::printf("%s\n", j.dump(1).c_str());
   } else {
     std::printf("wip simulate: model %s on %s ground, k1 = %g, k2 = %g, k3 = %g, h0 = %g\n",

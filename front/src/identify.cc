@@ -7,10 +7,11 @@
 
 namespace wip::front {
 
-json ToJson(const IdentifyResult& r) {
-  json estimates = json::object();
+json ToJson(const IdentifySummary& r) {
+  json estimates = json::object(), order = json::array();
   for (const Estimate& e : r.estimates) {
     estimates[e.name] = {{"value", e.value}, {"std", e.std ? json(*e.std) : json(nullptr)}};
+    order.push_back(e.name);
   }
   json rms = json::object();
   const auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
@@ -18,6 +19,7 @@ json ToJson(const IdentifyResult& r) {
   const bool tested = r.whiteness.p_value.has_value();  // no test of residuals that are not finite
   return {{"estimates", estimates},
           {"correlation", r.correlation},
+          {"correlation_names", order},  // the rows' and columns' estimates (JSON objects are unordered)
           {"residual_rms", rms},
           {"whiteness", {{"passed", tested ? json(r.whiteness.passed) : json(nullptr)},
                          {"statistic", or_null(r.whiteness.statistic)},
@@ -25,7 +27,7 @@ json ToJson(const IdentifyResult& r) {
                          {"worst", r.whiteness.worst}}},
           {"iterations", r.iterations},
           {"termination", ToString(r.termination)},
-          {"converged", r.converged},
+          {"converged", r.converged()},
           {"segments", r.segments},
           {"seconds", r.seconds},
           {"warnings", r.warnings}};
@@ -36,7 +38,7 @@ json ToJson(const IdentifyResult& r) {
 // mass M and length l, the values a robot file would need to hold the identified model (M stays:
 // it sets the torque unit U = 2 M r g, so that motor_gain is the motor's factor on that unit; rho
 // is fitted with a robot file only under physical-l, whose unit 2 M l g does not hold r).
-json SiJson(const SiUnits& si, const IdentifyResult& r) {
+json SiJson(const SiUnits& si, const IdentifySummary& r) {
   json j = json::object();
   const auto put = [&j](const std::string& name, double value, const std::optional<double>& std) {
     j[name] = {{"value", value}, {"std", std ? json(*std) : json(nullptr)}};
@@ -69,7 +71,7 @@ json SiJson(const SiUnits& si, const IdentifyResult& r) {
 }
 
 json IdentifySiBlock(const SiUnits& si, const Model& fitted, const Controller& c,
-                     const IdentifyResult& r) {
+                     const IdentifySummary& r) {
   json j = SiJson(si, fitted, c);
   j["estimates"] = SiJson(si, r);
   return j;

@@ -1,6 +1,11 @@
 // PYBIND11_MODULE(_wip): the error channel (wip::invalid_argument -> wip.InvalidArgument, a
 // ValueError with the field), the library's enums from their names tables, and the shared helpers.
+#include <cmath>
+#include <cstdint>
+#include <string>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "bindings.h"
 #include "wip/classify.h"
@@ -16,31 +21,37 @@
 #include "wip/stability_map.h"
 #include "wip/sweep.h"
 #include "wip/tuning.h"
-
-#ifndef WIP_VERSION
-#define WIP_VERSION "0.0.0"
-#endif
+#include "wip/version.h"
 
 namespace wip::python {
 
-py::list ComplexList(const std::vector<std::complex<double>>& values) {
-  py::list out;
-  for (const auto& v : values) out.append(py::dict(py::arg("re") = v.real(), py::arg("im") = v.imag()));
-  return out;
+// nlohmann's value types one by one; a number that is not finite is null, as json::dump writes it.
+py::object JsonTree(const nlohmann::json& j) {
+  using Type = nlohmann::json::value_t;
+  switch (j.type()) {
+    case Type::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = JsonTree(value);
+      return d;
+    }
+    case Type::array: {
+      py::list l(j.size());
+      for (size_t i = 0; i < j.size(); ++i) l[i] = JsonTree(j[i]);
+      return l;
+    }
+    case Type::string: return py::str(j.get_ref<const std::string&>());
+    case Type::boolean: return py::bool_(j.get<bool>());
+    case Type::number_integer: return py::int_(j.get<std::int64_t>());
+    case Type::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case Type::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    default: return py::none();  // null, and the binary and discarded values front never writes
+  }
 }
 
-py::list EnclosurePair(const Enclosure& e) {
-  py::list out;
-  out.append(e.lo);
-  out.append(e.hi);
-  return out;
-}
-
-py::list EnclosureList(const std::vector<Enclosure>& list) {
-  py::list out;
-  for (const Enclosure& e : list) out.append(EnclosurePair(e));
-  return out;
-}
+py::dict JsonDict(const nlohmann::json& j) { return JsonTree(j).cast<py::dict>(); }
 
 py::array_t<double> Array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
@@ -112,7 +123,7 @@ void BindEnums(py::module_& m) {
 PYBIND11_MODULE(_wip, m) {
   namespace py = pybind11;
   m.doc() = "C++ core of the wip package (import wip, not _wip)";
-  m.attr("__version__") = WIP_VERSION;
+  m.attr("__version__") = wip::LibraryVersion();
   // wip.InvalidArgument: a ValueError whose message is the library's one line and whose `field`
   // names the offending option (the CLI's name with '-' spelled '_').
   static py::exception<wip::invalid_argument> invalid(m, "InvalidArgument", PyExc_ValueError);

@@ -55,7 +55,7 @@ double StepsBetween(double dt, double step);
 // The work of a fit, estimated from its inputs before any of it is done: the RK4 steps of one
 // evaluation of every residual, the Jacobian's rows, unknowns and non-zeros, the Ceres iterations
 // allowed (max_iterations per solve: 3 solves, 7 under a robust loss), each iteration's linear
-// algebra and the covariance's (with the constrained Gauss-Newton polish, 11 sparse linearisations
+// algebra and the covariance's (with the constrained Gauss-Newton polish, 11 sparse linearizations
 // and KKT factorisations, and q solves for the covariance, q the free variables) in units of one RK4 step in doubles
 // (one on Jets is 17), and the bytes of the matrices. work = iterations (17 steps + solve) +
 // covariance.
@@ -79,7 +79,7 @@ inline constexpr double kMaxIdentifyBytes = 2e9;
 // in each log (`all`: rows of alpha, beta, alpha_dot, beta_dot; NaN where a log has no such column),
 // none of them where the residuals are not finite. warnings gets the verdict where it fails.
 void ResidualStatistics(const std::vector<RunLog>& logs, const std::vector<std::array<double, 4>>& all,
-                        const IdentifyOptions& options, IdentifyResult* result);
+                        const IdentifyOptions& options, IdentifySummary* result);
 
 // A solve that ended in CONVERGENCE, NO_CONVERGENCE (its iteration budget) or failed (`solver`,
 // as shooting.cc's Solve reads Ceres's); a fit whose residuals (`all`, as ResidualStatistics) are
