@@ -56,6 +56,14 @@ json ToJson(const TuneSummary& s) {
           {"termination", ToString(s.termination)}};
 }
 
+// One evaluation of the tuning (Python's `history`; the CLI writes them as --history's CSV): an
+// objective or constraint that is not finite (an infeasible or failed evaluation) is null.
+json ToJson(const TuneEvaluation& e) {
+  return {{"index", e.index},         {"phase", ToString(e.phase)}, {"gains", ToJson(e.gains)},
+          {"objective", e.objective}, {"constraint", e.constraint}, {"feasible", e.feasible},
+          {"failed", e.failed},       {"note", e.note}};
+}
+
 json TuneSiBlock(const SiUnits& si, const Model& m, const Controller& start, const TuneSummary& s) {
   json j = SiJson(si, m, start);
   j["start"] = SiGainsJson(si, start.gains);

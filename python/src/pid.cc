@@ -68,19 +68,7 @@ py::dict RunTune(const Model& model, const Controller& controller, const TuneOpt
   py::dict d = JsonDict(front::TuneJson(s, o));
   d["message"] = s.message;
   py::list history;  // every evaluation (the CLI writes them to --history's CSV)
-  for (const TuneEvaluation& e : s.history) {
-    py::dict h;
-    h["index"] = e.index;
-    h["phase"] = std::string(ToString(e.phase));
-    h["gains"] = JsonTree(front::ToJson(e.gains));
-    // Not finite (an infeasible or failed evaluation): None, as the summary's objective.
-    h["objective"] = std::isfinite(e.objective) ? py::object(py::float_(e.objective)) : py::object(py::none());
-    h["constraint"] = std::isfinite(e.constraint) ? py::object(py::float_(e.constraint)) : py::object(py::none());
-    h["feasible"] = e.feasible;
-    h["failed"] = e.failed;
-    h["note"] = e.note;
-    history.append(h);
-  }
+  for (const TuneEvaluation& e : s.history) history.append(JsonTree(front::ToJson(e)));
   d["history"] = history;
   if (si) d["si"] = JsonTree(front::TuneSiBlock(*si, model, controller, s));
   return d;

@@ -136,6 +136,7 @@ json ToJson(const RouthResult& r);     // verdict, array, sign changes, exceptio
 json ToJson(const PidConditions& c);   // s, closed-form conditions, k1_min, k3_max, the paper's
 json ToJson(const MapSummary& s);
 json ToJson(const TuneSummary& s);     // the optimum, its objective, the paper's, the status
+json ToJson(const TuneEvaluation& e);  // one evaluation: index, phase, gains, objective, ...
 json ToJson(const CycleSummary& s);    // the cycle, its amplitudes and the noise statistics
 json ToJson(const Branch& b);          // curve, branch points, special points (continuation)
 json ToJson(const ReportSummary& s);   // files, the PDF's status, key numbers
