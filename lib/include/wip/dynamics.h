@@ -300,11 +300,13 @@ T StickFriction(const BasicFlow<S>& f, const T& alpha, const T& alpha_dot, const
 
 // df/dtau along the stick flow (alpha'' = g_a, A' = alpha), exact: f on a dual number `Dual`
 // (ceres::Jet<double, 1>; this header includes no Ceres) seeded with the flow's direction. A stick
-// exit at |f| = nu is taken where s f' > 0; a grazing touch stays stuck.
-template <typename Dual>
-double StickFrictionRate(const Flow& f, double alpha, double alpha_dot, double A) {
-  const double h = Torque(f, alpha, alpha_dot, A);
-  const double alpha_ddot = StickAlphaDdot(f, alpha, h);
+// exit at |f| = nu is taken where s f' > 0; a grazing touch stays stuck. S is the flow's scalar
+// (double; a GiNaC expression with a dual of expressions in `wip derive`'s proof).
+template <typename Dual, typename S>
+S StickFrictionRate(const BasicFlow<S>& f, const detail::Param<S>& alpha,
+                    const detail::Param<S>& alpha_dot, const detail::Param<S>& A) {
+  const S h = Torque(f, alpha, alpha_dot, A);
+  const S alpha_ddot = StickAlphaDdot(f, alpha, h);
   Dual a(alpha, 0), ad(alpha_dot, 0), integral(A, 0);
   a.v[0] = alpha_dot;
   ad.v[0] = alpha_ddot;
