@@ -18,7 +18,6 @@
 #include "wip/linearize.h"
 
 namespace wip::symbolic_detail {
-namespace {
 
 // A comparison at `states` random points: passes when the worst difference is within tolerance.
 SymbolicCheck NumericCheck(Said name, double worst, int states, double tolerance) {
@@ -45,13 +44,7 @@ SymbolicCheck ExactCheck(Said name, const ex& difference) {
   return c;
 }
 
-// Random states and parameters; the symbolic expression against the library's double code.
-struct NumericCase {
-  Model model;
-  Controller controller;
-  exmap values;  // parameter symbols to the model's values
-  double amplitude = 0.0, wavenumber = 0.0;
-};
+namespace {
 
 Surface NumericGround(SurfaceKind surface, double eps, double nu, double amplitude,
                       double wave) {
@@ -64,6 +57,9 @@ Surface NumericGround(SurfaceKind surface, double eps, double nu, double amplitu
   return Flat{};
 }
 
+}  // namespace
+
+// Random states and parameters; the symbolic expression against the library's double code.
 NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng) {
   const Symbols& s = Sym();
   auto uniform = [&](double lo, double hi) {
@@ -78,6 +74,8 @@ NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng)
               {s.k2, g.k2}, {s.k3, g.k3}, {s.h0, g.h0}};
   return c;
 }
+
+namespace {
 
 // Full and reduced right-hand sides: derived from the Lagrangian, and the library's templates
 // instantiated on expressions; both the simplified difference and random states.

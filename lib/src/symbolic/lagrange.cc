@@ -51,6 +51,10 @@ ex Specialise(const ex& e, SurfaceKind surface) {
 }
 
 LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface) {
+  return DeriveLagrange(k, surface, PhiOf(surface));
+}
+
+LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface, const ex& phi) {
   const Symbols& s = Sym();
   const ex z = path_z(s.beta);
   // Kinematics of section 2 in units of l: x = u + sin a, y = v + cos a (ERRATA rows 1, 4, 5).
@@ -64,7 +68,6 @@ LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface) {
         (s.rho * s.rho * s.beta_dot * s.beta_dot + u_dot * u_dot + v_dot * v_dot) / 2;
   // Pi = g v M + g m y: zeta cos a for the pendulum, gamma Y(beta) for the path.
   L.Pi = s.zeta * GiNaC::cos(s.alpha) + k.gamma * path_height(s.beta);
-  const ex phi = PhiOf(surface);
   L.Q_alpha = -s.zeta * k.c_a * s.h;
   L.Q_beta = s.rho * (k.c_b * s.h + phi);
   const ex lagrangian = L.T - L.Pi;

@@ -4,7 +4,9 @@
 #include <ginac/ginac.h>
 
 #include <array>
+#include <cstdint>
 #include <map>
+#include <random>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -59,6 +61,9 @@ struct Symbols {
   symbol z{"z", "z"}, z1{"z1", "z'"};
   symbol a{"a", "a"}, a_dot{"a_dot", "\\dot a"}, a_ddot{"a_ddot", "\\ddot a"},
       I{"int_a", "\\textstyle\\int a"};
+  // The ground's friction torque on the wheel left unknown (stick.cc solves for the one that holds
+  // it); not a name of the printed equations, so not in Table().
+  symbol phi{"phi", "\\varphi"};
 
   GiNaC::symtab Table() const {
     GiNaC::symtab t;
@@ -151,6 +156,9 @@ ex TimeDerivative(const ex& f);
 ex PhiOf(SurfaceKind surface);
 ex Specialise(const ex& e, SurfaceKind surface);
 LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface);
+// The same with the friction torque phi of the wheel's generalised force Q_beta = rho (c_b h + phi)
+// given (PhiOf(surface) above).
+LagrangeSystem DeriveLagrange(const Coupling& k, SurfaceKind surface, const ex& phi);
 
 // The control laws of the paper: none, a free torque h, PD, PID (with h0 where it is kept).
 enum class Control { kNone, kTorque, kPd, kPid, kPdH0 };
@@ -176,6 +184,23 @@ struct Said {
   std::string text, latex;
   bool empty() const { return text.empty(); }
 };
+
+// ---------------------------------------------------------------------------------------------
+// The proofs (derive.cc): an exact check passes when the difference simplifies to 0, a numeric one
+// when the worst difference at `states` random states is within tolerance.
+
+SymbolicCheck ExactCheck(Said name, const ex& difference);
+SymbolicCheck NumericCheck(Said name, double worst, int states, double tolerance);
+
+// Random parameters and gains for a preset on a ground: the model, the controller and the
+// parameter symbols' values (derive.cc).
+struct NumericCase {
+  Model model;
+  Controller controller;
+  exmap values;  // parameter symbols to the model's values
+  double amplitude = 0.0, wavenumber = 0.0;
+};
+NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng);
 
 // ---------------------------------------------------------------------------------------------
 // The paper's printed equations (entries.cc) and their grounds (paper_checker.cc).
