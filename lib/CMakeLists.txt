@@ -185,6 +185,7 @@ wip_layer(symbolic
     src/symbolic/printer.cc
     src/symbolic/lagrange.cc
     src/symbolic/derive.cc
+    src/symbolic/stick.cc
     src/symbolic/paper_checker.cc
     src/symbolic/entries.cc
     ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -135,6 +136,64 @@ TEST(Derivation, ConservationLawOfErrataSection2_4HasItsStatedRateForEveryPreset
             "0");
 }
 
+// SOFT.md section 1's torque coefficients (c_a, c_b) of each preset.
+std::pair<std::string, std::string> SoftCoefficientsOf(Preset preset) {
+  switch (preset) {
+    case Preset::kPaper: return {"(2*rho/zeta)", "(2/rho)"};
+    case Preset::kPhysical: return {"(2*rho/zeta)", "2"};
+    case Preset::kPhysicalL: return {"(2/zeta)", "(2/rho)"};
+  }
+  return {};
+}
+
+TEST(Derivation, HoldingFrictionIsSoftSection1AndAFlippedSignIsNot) {
+  // SOFT.md section 1: f = zeta sin a (a'^2 - cos a) + h (c_b + zeta c_a cos a), and unexpanded
+  // f = zeta a'^2 sin a + c_b h - zeta cos a g_a, g_a = sin a - c_a h.
+  for (Preset preset : kPresets) {
+    const auto [ca, cb] = SoftCoefficientsOf(preset);
+    for (SurfaceKind surface : {SurfaceKind::kFlat, SurfaceKind::kSoft}) {
+      EXPECT_EQ(HoldingFrictionDifference(preset, surface,
+                                          "zeta*sin(alpha)*(alpha_dot^2 - cos(alpha)) + h*(" + cb +
+                                              " + zeta*" + ca + "*cos(alpha))"),
+                "0")
+          << ToString(preset) << " " << ToString(surface);
+      const std::string g_a = "(sin(alpha) - " + ca + "*h)";
+      EXPECT_EQ(HoldingFrictionDifference(preset, surface, "zeta*alpha_dot^2*sin(alpha) + " + cb +
+                                                               "*h - zeta*cos(alpha)*" + g_a),
+                "0");
+      // The proof fails for a wrong friction: the body's reaction with its sign flipped.
+      EXPECT_NE(HoldingFrictionDifference(preset, surface, "zeta*alpha_dot^2*sin(alpha) + " + cb +
+                                                               "*h + zeta*cos(alpha)*" + g_a),
+                "0");
+    }
+  }
+  // StickFriction has no slope term: it is the friction of a path z = 0 only.
+  EXPECT_INVALID_ARGUMENT(HoldingFrictionDifference(Preset::kPaper, SurfaceKind::kIncline, "0"),
+                          "surface", "allowed flat, soft");
+}
+
+TEST(Derivation, FrictionRateIsDfDtauAlongTheStickFlowAndWithoutTheIntegralsRateIsNot) {
+  // f' with a'' = g_a = sin a - c_a h, beta' = 0, A' = alpha: h' = k1 a' + k2 g_a + k3 alpha.
+  const std::string h = "(h0 + k1*alpha + k2*alpha_dot + k3*A)";
+  for (Preset preset : kPresets) {
+    const auto [ca, cb] = SoftCoefficientsOf(preset);
+    const std::string g_a = "(sin(alpha) - " + ca + "*" + h + ")";
+    auto rate = [&](const std::string& h_dot) {
+      return "zeta*cos(alpha)*alpha_dot^3 + 2*zeta*sin(alpha)*alpha_dot*" + g_a +
+             " - zeta*(cos(alpha)^2 - sin(alpha)^2)*alpha_dot + " + h_dot + "*(" + cb + " + zeta*" +
+             ca + "*cos(alpha)) - " + h + "*zeta*" + ca + "*sin(alpha)*alpha_dot";
+    };
+    EXPECT_EQ(StickFrictionRateDifference(preset, SurfaceKind::kSoft,
+                                          rate("(k1*alpha_dot + k2*" + g_a + " + k3*alpha)")),
+              "0")
+        << ToString(preset);
+    // Forgetting A' = alpha (the integral's torque k3 alpha) fails.
+    EXPECT_NE(StickFrictionRateDifference(preset, SurfaceKind::kSoft,
+                                          rate("(k1*alpha_dot + k2*" + g_a + ")")),
+              "0");
+  }
+}
+
 TEST(Simplifier, TrigonometricIdentitiesSimplifyToZeroAndDistinctFunctionsDoNot) {
   EXPECT_EQ(SimplifiedDifference("sin(2*alpha)", "2*sin(alpha)*cos(alpha)"), "0");
   EXPECT_EQ(SimplifiedDifference("cos(eps-alpha)", "cos(alpha-eps)"), "0");
@@ -224,6 +283,32 @@ TEST(LibraryProof, TheBlockedWheelAndItsRestFunctionAreProvedOnEveryGround) {
   }
 }
 
+TEST(LibraryProof, TheStickSlipLawIsProvedOnFlatAndSoftGround) {
+  // dynamics.h StickFriction, StickFrictionRate (the library's code on a dual of expressions) and,
+  // on soft ground, the rest rule: the sgn that holds the wheel is f/nu, and each slip branch at
+  // rest has s beta'' = (s f - nu)/D.
+  for (Preset preset : kPresets) {
+    for (SurfaceKind surface : kSurfaces) {
+      const std::map<std::string, bool> proved = ExactChecksOf(preset, surface);
+      const std::string where = std::string(ToString(preset)) + " " + std::string(ToString(surface));
+      const bool flat_path = surface == SurfaceKind::kFlat || surface == SurfaceKind::kSoft;
+      const std::string friction = "StickFriction f = -phi holding beta' = beta'' = 0 (" + where + ")";
+      ASSERT_EQ(proved.count(friction), flat_path ? 1u : 0u) << friction;
+      if (!flat_path) continue;
+      EXPECT_TRUE(proved.at(friction));
+      EXPECT_TRUE(proved.at("StickFrictionRate = df/dtau along the stick flow (" + where + ")"));
+      if (surface != SurfaceKind::kSoft) continue;
+      EXPECT_TRUE(proved.at("rest: the sgn in Sgn(0) that holds the wheel = StickFriction/nu, so "
+                            "stick iff |f| <= nu (" + where + ")"));
+      for (const char* s : {"+", "-"}) {
+        EXPECT_TRUE(proved.at(std::string("SLIP(") + s + "1) at rest: " + s + "beta'' = (" + s +
+                              "f - nu)/D, D = rho(2 + zeta sin^2 alpha) > 0: starts on side " + s +
+                              " iff " + s + "f > nu (" + where + ")"));
+      }
+    }
+  }
+}
+
 TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPreset) {
   for (Preset preset : kPresets) {
     for (SurfaceKind surface : kSurfaces) {
@@ -240,7 +325,9 @@ TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPre
         EXPECT_LE(c.numeric_difference, 1e-13) << c.name;
         EXPECT_TRUE(c.passed) << c.name;
       }
-      EXPECT_EQ(numeric, surface == SurfaceKind::kCurve ? 1 : 2);
+      // FullRhs, the reduced flow off a curve, and ModeAtRest on soft ground.
+      EXPECT_EQ(numeric,
+                surface == SurfaceKind::kCurve ? 1 : surface == SurfaceKind::kSoft ? 3 : 2);
     }
   }
 }

@@ -136,6 +136,20 @@ std::string DerivedDifference(Preset preset, SurfaceKind surface, std::string_vi
 std::string ConservationLawDifference(Preset preset, SurfaceKind surface,
                                       std::string_view law, std::string_view rate);
 
+// The holding friction f of the stick mode (SOFT.md section 1: the friction torque the ground must
+// supply, phi = -f, to keep beta' = beta'' = 0), derived from the Lagrange equations of the preset
+// on flat or soft ground (a path z = 0; another surface throws invalid_argument), minus `friction`,
+// simplified; "0" when equal. `friction` is GiNaC text in alpha, alpha_dot, zeta, rho and the
+// torque h. Tests check SOFT.md's f with it; `wip derive` proves dynamics.h StickFriction so.
+std::string HoldingFrictionDifference(Preset preset, SurfaceKind surface,
+                                      std::string_view friction);
+
+// df/dtau of that f along the derived stick flow (the held body's alpha'', beta' = 0, A' = alpha)
+// under h = h0 + k1 alpha + k2 alpha' + k3 A, minus `rate` (GiNaC text in alpha, alpha_dot, A,
+// zeta, rho, h0, k1, k2, k3), simplified; "0" when equal.
+std::string StickFrictionRateDifference(Preset preset, SurfaceKind surface,
+                                        std::string_view rate);
+
 // Simplified a - b for two expressions in the symbols above ("0" when equal): trigonometric
 // functions of sums and multiples are expanded and sin^2 + cos^2 = 1 applied.
 std::string SimplifiedDifference(std::string_view a, std::string_view b);

@@ -202,6 +202,11 @@ struct NumericCase {
 };
 NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng);
 
+// The stick-slip law of dynamics.h (StickFriction, StickFrictionRate, ModeAtRest) proved against
+// the Lagrangian on the grounds of a path z = 0, flat and soft (stick.cc).
+void CheckStickSlip(Preset preset, SurfaceKind surface, const LagrangeSystem& L, int states,
+                    std::uint64_t seed, std::vector<SymbolicCheck>* checks);
+
 // ---------------------------------------------------------------------------------------------
 // The paper's printed equations (entries.cc) and their grounds (paper_checker.cc).
 
