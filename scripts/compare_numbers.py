@@ -101,13 +101,16 @@ CAUSES = [
     (r"^derive/",
      "EXPLAINED: proofs added: on every straight ground StationaryFunction G = a alpha'' with "
      "StationaryTaylor G' and G''; on every ground the blocked wheel (StickAlphaDdot, "
-     "BlockedWheelFunction g with BlockedWheelTaylor g', g''); the checks after them move "
-     "(arrays compare by index)"),
+     "BlockedWheelFunction g with BlockedWheelTaylor g', g''); on flat and soft ground the "
+     "stick-slip law (StickFriction, StickFrictionRate; on soft ground the rest rule: the holding "
+     "sgn = f/nu, s beta'' = (s f - nu)/D on each slip branch, ModeAtRest at random states); the "
+     "checks after them move (arrays compare by index)"),
     (r"^report:(rep/derivation-checks\.csv|stdout:key_numbers\.symbolic_checks|"
      r"rep/key-numbers\.csv:value\[symbolic_checks|rep/report\.tex:L\d+[+-]? .*(Stationary|StickAlphaDdot|"
-     r"BlockedWheel|checks))",
+     r"BlockedWheel|StickFriction|checks))",
      "EXPLAINED: the report's derivation section lists the new proofs of the stationary "
-     "function and of the blocked wheel per preset and ground, and counts them"),
+     "function, of the blocked wheel and (flat ground) of the stick friction and its rate per "
+     "preset and ground, and counts them"),
     (r"^equilibria/[^:]*/soft:stdout:blocked_wheel\[\d+\]\.required_friction",
      "the blocked wheel's friction is |c_b (h0 + k1 alpha)|, the rest torque of the proved "
      "BlockedWheelFunction: the same value to an ulp"),
