@@ -16,7 +16,8 @@
 #   files     the robot file (TOML) and the model it chooses                      core, toml++
 #   identify  identification from logs (identify/)                               core, Ceres
 #   tuning    gain tuning                                                         analysis, NLopt
-#   symbolic  the derivation, its proofs and the paper check (symbolic/)          core, GiNaC, toml++
+#   symbolic  the derivation, its proofs and the paper check (symbolic/)          core, GiNaC, toml++,
+#                                                                                 Ceres' Jets (header)
 #   report    the study, its results, the claims and the report (report/)         all of the above
 #   wip       all of them: what the CLI, the Python module and the tests link (INTERFACE)
 #
@@ -191,8 +192,12 @@ wip_layer(symbolic
     ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc
   LINKS core
 )
-# GiNaC (Debian libginac-dev) only here.
-target_link_libraries(wip_symbolic PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::GINAC)
+# GiNaC (Debian libginac-dev) only here. Ceres' Jets (header only, on Eigen) for the stick friction's
+# rate as the integrators instantiate it (symbolic/stick.cc); nothing of Ceres is linked.
+target_link_libraries(wip_symbolic PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::GINAC
+                      Eigen3::Eigen)
+target_include_directories(wip_symbolic SYSTEM PRIVATE
+  $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 
 wip_layer(report
   HEADERS study.h study_results.h claims.h text_template.h report.h

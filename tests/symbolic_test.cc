@@ -325,9 +325,13 @@ TEST(LibraryProof, SymbolicAndNumericRightHandSidesAgreeAt1000RandomStatesPerPre
         EXPECT_LE(c.numeric_difference, 1e-13) << c.name;
         EXPECT_TRUE(c.passed) << c.name;
       }
-      // FullRhs, the reduced flow off a curve, and ModeAtRest on soft ground.
-      EXPECT_EQ(numeric,
-                surface == SurfaceKind::kCurve ? 1 : surface == SurfaceKind::kSoft ? 3 : 2);
+      // FullRhs; the reduced flow off a curve; StickFrictionRate on Jets on flat and soft ground;
+      // ModeAtRest on soft ground.
+      const std::map<SurfaceKind, int> expected = {{SurfaceKind::kFlat, 3},
+                                                   {SurfaceKind::kIncline, 2},
+                                                   {SurfaceKind::kSoft, 4},
+                                                   {SurfaceKind::kCurve, 1}};
+      EXPECT_EQ(numeric, expected.at(surface)) << ToString(preset) << " " << ToString(surface);
     }
   }
 }

@@ -3,6 +3,7 @@
 // along the stick flow, and the rest rule's choice of mode.
 #include "symbolic_internal.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include <ceres/jet.h>
 #include <fmt/format.h>
 
 #include "wip/dynamics.h"
@@ -93,6 +95,36 @@ ex DerivedFrictionRate(const HeldWheel& held) {
                                     s.beta_ddot == 0, s.beta_dot == 0});
 }
 
+// The largest relative difference between StickFrictionRate on ceres::Jet<double, 1>, as the
+// soft-ground integrators and the stick-slip return map call it, and the derived rate (30 digits)
+// at `states` random states.
+double JetRateWorst(Preset preset, SurfaceKind surface, const ex& rate, int states,
+                    std::uint64_t seed) {
+  const Symbols& s = Sym();
+  std::mt19937_64 rng(seed + 13);
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const ScopedDigits digits(30);
+  constexpr int kCases = 10;  // parameter sets; the states are spread over them
+  double worst = 0.0;
+  for (int c = 0; c < kCases; ++c) {
+    const NumericCase nc = RandomCase(preset, surface, rng);
+    const ex derived = rate.subs(nc.values);
+    const Flow flow = Flow::Of(nc.model, nc.controller);
+    const int per_case = states / kCases + (c < states % kCases ? 1 : 0);
+    for (int i = 0; i < per_case; ++i) {
+      const double alpha = uniform(-3.0, 3.0), alpha_dot = uniform(-3.0, 3.0),
+                   A = uniform(-2.0, 2.0);
+      const double library = StickFrictionRate<ceres::Jet<double, 1>>(flow, alpha, alpha_dot, A);
+      const double d =
+          ToDouble(derived.subs(exmap{{s.alpha, alpha}, {s.alpha_dot, alpha_dot}, {s.A, A}}));
+      worst = std::max(worst, std::fabs(d - library) / (1 + std::fabs(d)));
+    }
+  }
+  return worst;
+}
+
 // The rest rule at `states` random states with beta' = 0: ModeAtRest(f, nu) with the library's f
 // against the branch that the derived accelerations make consistent. SLIP(s) is consistent where
 // s beta''(SLIP s) > 0 (the wheel leaves beta' = 0 on side s); where neither is, the wheel sticks
@@ -162,6 +194,14 @@ void CheckStickSlip(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
       {fmt::format("StickFrictionRate = df/dtau along the stick flow ({})", where),
        fmt::format("\\texttt{{StickFrictionRate}} $= df/d\\tau$ along the stick flow ({})", where)},
       DerivedFrictionRate(held) - rate));
+  if (states > 0) {
+    checks->push_back(NumericCheck(
+        {fmt::format("StickFrictionRate on ceres::Jet at {} random states ({}), relative 1e-13",
+                     states, where),
+         fmt::format("\\texttt{{StickFrictionRate}} on \\texttt{{ceres::Jet}} at {} random states "
+                     "({}), relative $10^{{-13}}$", states, where)},
+        JetRateWorst(preset, surface, DerivedFrictionRate(held), states, seed), states, 1e-13));
+  }
   if (surface != SurfaceKind::kSoft) return;
 
   const lst at_rest{s.beta_ddot == 0, s.beta_dot == 0};
