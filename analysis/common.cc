@@ -123,7 +123,13 @@ std::string OptionName(const std::string& field) {
   return "--" + name;
 }
 
-std::string LibraryMessage(const invalid_argument& error) { return SpelledMessage(error, OptionName); }
+std::string MentionText(const Mention& mention) {
+  if (mention.kind == Mention::Kind::kAnalysis) return "wip " + mention.name;
+  if (mention.kind == Mention::Kind::kJoin) return " ";  // options given together
+  return AsFlagText(OptionName(mention.name), mention);
+}
+
+std::string LibraryMessage(const invalid_argument& error) { return SpelledMessage(error, MentionText); }
 
 namespace {
 bool output_rank = true;

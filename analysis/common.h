@@ -13,6 +13,7 @@
 
 #include "wip/control.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
 #include "wip/parameter.h"
@@ -57,8 +58,11 @@ void PrintSi(const Resolved& r);
 // The option that names a library field: zeta -> --zeta, alpha_dot0 -> --alpha-dot0.
 std::string OptionName(const std::string& field);
 
-// A library refusal's message, the other fields it names (field_mention.h) spelled as options:
-// "allowed surface flat or incline" reads "allowed --surface flat or incline".
+// A mention in a library message (field_mention.h) spelled for the command line: a field as its
+// option and values ("surface = flat or incline" reads "--surface flat or incline"), an analysis as
+// its subcommand ("wip uneven").
+std::string MentionText(const Mention& mention);
+// A library refusal's message, the mentions it holds spelled by MentionText.
 std::string LibraryMessage(const invalid_argument& error);
 
 // Whether this process writes the output: true, except on the ranks other than 0 of a run under

@@ -123,11 +123,12 @@ TEST(ModelChoice, TheGainsNotGivenAreTheAnalysisDefaultsOnItsGround) {
 TEST(ModelChoice, AGroundParameterGivenOnAnotherGroundIsRefusedByName) {
   ModelChoice c;
   c.eps = 0.1;
-  EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "eps", "surface = 'flat' does not use it",
-                          "surface = 'incline'");
+  EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "eps", "surface = flat does not use it",
+                          "allowed only with surface = incline");
   c = ModelChoice{};
   c.surface = "curve";
-  EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "curve", "curve is missing", "bumps:AMP,WAVENUMBER");
+  EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "curve",
+                          "curve is missing: surface = curve needs curve = bumps:AMP,WAVENUMBER");
   c.surface = "moon";
   EXPECT_INVALID_ARGUMENT(Resolve(c, GainCase::kPid), "surface", "'moon' is unknown",
                           "flat, incline, soft, curve");
@@ -164,7 +165,7 @@ TEST(ModelChoice, ARobotFileSetsZetaAndRhoRefusesThemBesideItAndKeepsItsSiUnits)
   } catch (const invalid_argument& e) {
     EXPECT_EQ(e.field(), "rho");
     // Each face spells the field it names: the CLI's --params.
-    EXPECT_EQ(SpelledMessage(e, [](const std::string& f) { return "--" + f; }),
+    EXPECT_EQ(SpelledMessage(e, [](const Mention& m) { return AsFlagText("--" + m.name, m); }),
               "rho is given but --params sets rho from the robot file: allowed one of them (an "
               "identified rho: set the file's wheel_radius = rho l)");
   }
@@ -177,21 +178,21 @@ TEST(ModelChoice, AnOptionOfAnotherGroundIsRefusedByTheRequestsRule) {
   c.surface = "soft";
   const Model soft = Resolve(c, GainCase::kPhasePlane).model;
   EXPECT_INVALID_ARGUMENT(RequireEquilibriaOptionsUsed(flat, 1), "branch",
-                          "branch is given but surface flat does not use it: allowed only with "
-                          "surface soft");
+                          "branch is given but surface = flat does not use it: allowed only with "
+                          "surface = soft");
   EXPECT_INVALID_ARGUMENT(RequireEquilibriaOptionsUsed(soft, 2), "branch", "branch = 2 is out of range");
   RequireEquilibriaOptionsUsed(soft, -1);
   RequireEquilibriaOptionsUsed(flat, 0);
   EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(flat, {"", 0.1, {}}), "noise",
-                          "noise is given but surface flat does not use it");
+                          "noise is given but surface = flat does not use it");
   EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"filippov", std::nullopt, {"delta"}}),
-                          "delta", "allowed only with surface soft method tanh");
+                          "delta", "allowed only with surface = soft, method = tanh");
   EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"tanh", 0.0, {"seed"}}), "seed",
-                          "allowed only with surface soft and noise > 0");
+                          "allowed only with surface = soft and noise > 0");
   EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"", std::nullopt, {"threshold"}}),
                           "threshold", "has no effect on soft ground");
   EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(flat, {"", std::nullopt, {"hysteresis"}}),
-                          "hysteresis", "surface flat does not use it");
+                          "hysteresis", "surface = flat does not use it");
   RequireSimulateOptionsUsed(soft, {"tanh", 0.1, {"delta", "seed", "hysteresis"}});
   RequireSimulateOptionsUsed(flat, {"rk4", std::nullopt, {"equations", "threshold"}});
 }

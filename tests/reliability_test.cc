@@ -160,9 +160,9 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     BadValuesAccepted, ListedFailure,
     ::testing::Values(
-        Refusal{"eps_nan_on_flat_ground", V{"equilibria", "--eps", "nan"}, "--eps", {"surface = 'incline'"}},
-        Refusal{"eps_on_flat_ground", V{"equilibria", "--eps", "0.1"}, "--eps", {"surface = 'incline'"}},
-        Refusal{"nu_minus_one_on_flat_ground", V{"equilibria", "--nu", "-1"}, "--nu", {"surface = 'soft'"}},
+        Refusal{"eps_nan_on_flat_ground", V{"equilibria", "--eps", "nan"}, "--eps", {"allowed only with --surface incline"}},
+        Refusal{"eps_on_flat_ground", V{"equilibria", "--eps", "0.1"}, "--eps", {"allowed only with --surface incline"}},
+        Refusal{"nu_minus_one_on_flat_ground", V{"equilibria", "--nu", "-1"}, "--nu", {"allowed only with --surface soft"}},
         Refusal{"soft_noise_nan", V{"simulate", "--surface", "soft", "--noise", "nan"}, "--noise", {"[0, 10]"}},
         Refusal{"dt_out_nan", V{"simulate", "--dt-out", "nan"}, "--dt-out", {}},
         Refusal{"dt_out_minus_one", V{"simulate", "--dt-out", "-1"}, "--dt-out", {}},

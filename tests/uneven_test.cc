@@ -107,13 +107,16 @@ TEST(UnevenGround, CurveConditionDerivativeMatchesFiniteDifferences) {
 
 TEST(UnevenGround, NeedsACurve) {
   EXPECT_INVALID_ARGUMENT(AnalyseUnevenGround(Model(kParams, Preset::kPaper), Pd(1.5, 0.05)),
-                          "surface", "allowed surface curve curve bumps:AMP,WAVENUMBER");
+                          "surface", "allowed surface = curve, curve = bumps:AMP,WAVENUMBER");
   // The fields it names, spelled by a face: the CLI's options.
   try {
     AnalyseUnevenGround(Model(kParams, Preset::kPaper), Pd(1.5, 0.05));
     ADD_FAILURE() << "a straight path was not refused";
   } catch (const invalid_argument& e) {
-    EXPECT_THAT(SpelledMessage(e, [](const std::string& f) { return "--" + f; }),
+    const auto flags = [](const Mention& m) {
+      return m.kind == Mention::Kind::kJoin ? std::string(" ") : AsFlagText("--" + m.name, m);
+    };
+    EXPECT_THAT(SpelledMessage(e, flags),
                 ::testing::HasSubstr("allowed --surface curve --curve bumps:AMP,WAVENUMBER"));
   }
 }

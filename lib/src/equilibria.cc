@@ -125,8 +125,9 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
   controller.Validate();
   if (!model.is_straight()) {
     throw invalid_choice("surface", "equilibria of the reduced flow need a straight path: "
-                                    "allowed " + FieldMention("surface") + " flat, incline or soft "
-                                    "(on a curve: uneven, the rest points of a bumpy path)");
+                                    "allowed " + FieldMention("surface", {"flat", "incline", "soft"}) +
+                                    " (on a curve: " + AnalysisMention("uneven") +
+                                    ", the rest points of a bumpy path)");
   }
   EquilibriaSummary summary;
   const Gains& gains = controller.gains;

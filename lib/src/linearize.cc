@@ -41,7 +41,7 @@ Linearization Linearize(const Model& model, const Controller& controller) {
   controller.Validate();
   if (!model.is_straight()) {
     throw invalid_choice("surface", "the linearisation needs a straight path: allowed " +
-                                    FieldMention("surface") + " flat or incline");
+                                    FieldMention("surface", {"flat", "incline"}));
   }
   Linearization l;
   const Coefficients& k = model.coefficients();

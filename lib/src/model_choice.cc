@@ -23,9 +23,9 @@ Surface SurfaceOf(const ModelChoice& o) {
   const SurfaceKind kind = ValueIn(kSurfaceKindNames, "surface", o.surface);
   auto refuse_unless = [&](bool given, const char* field, SurfaceKind needs) {
     if (!given || kind == needs) return;
-    throw invalid_argument(field, fmt::format("{} is given but surface = '{}' does not use it: "
-                                              "allowed only with surface = '{}'", field, o.surface,
-                                              ToString(needs)));
+    throw invalid_choice(field, fmt::format("{} is given but {} does not use it: allowed only with {}",
+                                            field, FieldMention("surface", {ToString(kind)}),
+                                            FieldMention("surface", {ToString(needs)})));
   };
   refuse_unless(o.eps.has_value(), "eps", SurfaceKind::kIncline);
   refuse_unless(o.nu.has_value(), "nu", SurfaceKind::kSoft);
@@ -37,8 +37,8 @@ Surface SurfaceOf(const ModelChoice& o) {
     case SurfaceKind::kCurve: break;
   }
   if (o.curve.empty()) {
-    throw invalid_argument("curve", "curve is missing: surface = 'curve' needs curve = "
-                                    "'bumps:AMP,WAVENUMBER'");
+    throw invalid_choice("curve", "curve is missing: " + FieldMention("surface", {"curve"}) + " needs " +
+                                      FieldMention("curve", {"bumps:AMP,WAVENUMBER"}));
   }
   return ParseCurve(o.curve);
 }
@@ -119,13 +119,12 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
 
 namespace {
 
-// "FIELD is given but surface NAME does not use it: allowed only with surface soft".
+// "FIELD is given but surface = NAME does not use it: allowed only with surface = soft".
 void RequireSoftGround(const Model& model, const std::string& field) {
   if (model.is_soft()) return;
-  const std::string surface = FieldMention("surface");
-  throw invalid_choice(field, fmt::format("{} is given but {} {} does not use it: allowed only with "
-                                          "{} soft", field, surface, SurfaceName(model.surface()),
-                                          surface));
+  throw invalid_choice(field, fmt::format("{} is given but {} does not use it: allowed only with {}",
+                                          field, FieldMention("surface", {SurfaceName(model.surface())}),
+                                          FieldMention("surface", {"soft"})));
 }
 
 bool Given(const SimulateChoice& request, const std::string& field) {
@@ -143,22 +142,23 @@ void RequireEquilibriaOptionsUsed(const Model& model, int branch) {
 }
 
 void RequireSimulateOptionsUsed(const Model& model, const SimulateChoice& request) {
-  const std::string surface = FieldMention("surface");
+  const std::string soft_ground = FieldMention("surface", {"soft"});
   const bool soft = model.is_soft();
   if (Given(request, "delta") && !(soft && request.method == "tanh")) {
-    throw invalid_choice("delta", fmt::format("delta is given but has no effect here: allowed only "
-                                              "with {} soft {} tanh", surface, FieldMention("method")));
+    throw invalid_choice("delta", "delta is given but has no effect here: allowed only with " +
+                                      Together({FieldMention("surface", {"soft"}),
+                                                FieldMention("method", {"tanh"})}));
   }
   if (Given(request, "seed") && !(soft && request.noise.value_or(0.0) != 0.0)) {
     throw invalid_choice("seed", fmt::format("seed is given but has no effect here: allowed only "
-                                             "with {} soft and {} > 0", surface, FieldMention("noise")));
+                                             "with {} and {} > 0", soft_ground, FieldMention("noise")));
   }
   if (soft) {
     for (const char* field : {"equations", "fixed_step", "caught_radius", "target_alpha",
                               "stop_when_caught", "threshold"}) {
       if (Given(request, field)) {
         throw invalid_choice(field, fmt::format("{} is given but has no effect on soft ground: "
-                                                "allowed only off {} soft", field, surface));
+                                                "allowed only off {}", field, soft_ground));
       }
     }
     return;

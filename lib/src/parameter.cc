@@ -86,7 +86,7 @@ void RequireParameterValue(Parameter p, const std::string& field, double value) 
 void RequireSmoothParameter(const std::string& field, Parameter p) {
   if (p == Parameter::kNu) {
     throw invalid_choice(field, field + " = nu enters only the soft ground's stick-slip (a "
-                                "continuation with " + FieldMention("start") + " stick-slip): "
+                                "continuation with " + FieldMention("start", {"stick-slip"}) + "): "
                                 "allowed " + AllowedNames(kSmoothParameterNames));
   }
 }

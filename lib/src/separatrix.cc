@@ -292,7 +292,7 @@ SeparatrixSummary TraceSeparatrix(const Model& model, const Gains& gains_in,
   gains_in.Validate();
   if (!model.is_straight()) {
     throw invalid_choice("surface", "separatrices need a straight path: allowed " +
-                                    FieldMention("surface") + " flat or incline");
+                                    FieldMention("surface", {"flat", "incline"}));
   }
   Gains gains = gains_in;
   gains.k2 = 0.0;

@@ -445,7 +445,7 @@ FateResult ClassifyInitialState(const Model& model, const Controller& controller
   options.Validate();
   if (!model.is_straight()) {
     throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
-                                    FieldMention("surface") + " flat or incline");
+                                    FieldMention("surface", {"flat", "incline"}));
   }
   return controller.is_pid() ? ClassifyReduced<3>(model, controller, alpha0, alpha_dot0, options)
                              : ClassifyReduced<2>(model, controller, alpha0, alpha_dot0, options);
@@ -458,12 +458,14 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
   options.Validate();
   if (model.is_soft()) {
     throw invalid_choice("surface", "the soft surface is a differential inclusion: allowed " +
-                                    FieldMention("surface") + " flat, incline or curve here (soft "
-                                    "ground: simulate with surface soft, its stick-slip events located exactly, or cycle)");
+                                    FieldMention("surface", {"flat", "incline", "curve"}) +
+                                    " here (soft ground: " + AnalysisMention("simulate") + " with " +
+                                    FieldMention("surface", {"soft"}) + ", its stick-slip events "
+                                    "located exactly, or " + AnalysisMention("cycle") + ")");
   }
   if (options.equations == Equations::kReduced && !model.is_straight()) {
-    throw invalid_argument("equations", "the reduced equation needs a straight path (flat or "
-                                        "incline); use the full model on a curve");
+    throw invalid_choice("equations", "the reduced equation needs a straight path (flat or incline): "
+                                      "allowed " + FieldMention("equations", {"full"}) + " on a curve");
   }
   SimulateSummary summary;
   Driver driver(model, controller, options, &summary);

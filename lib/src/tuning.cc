@@ -53,8 +53,8 @@ GainBound ParseGainBound(const std::string& spec) {
 
 void TuneOptions::Validate() const {
   if (bounds.empty()) {
-    throw invalid_choice("bound", "bound is missing: allowed one or more " + FieldMention("bound") +
-                                  " NAME:LO:HI, NAME in " + AllowedNames(kGainNames));
+    throw invalid_choice("bound", "bound is missing: allowed one or more " +
+                                  FieldMention("bound", {"NAME:LO:HI"}) + ", NAME in " + AllowedNames(kGainNames));
   }
   for (size_t i = 0; i < bounds.size(); ++i) {
     RequireMagnitude("bound", bounds[i].lo, limits::kMaxGain);

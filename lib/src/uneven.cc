@@ -29,6 +29,10 @@ void UnevenOptions::Validate() const {
 }
 
 namespace {
+// What a refusal for want of a curve allows: the curve ground and its path, given together.
+std::string CurveMention() {
+  return Together({FieldMention("surface", {"curve"}), FieldMention("curve", {"bumps:AMP,WAVENUMBER"})});
+}
 
 template <typename T>
 void Demands(const Flow& f, double alpha_s, double h, const T& beta, T* B, T* W) {
@@ -88,9 +92,7 @@ Found Scanned(F f, double lo, double hi, int n) {
 CurveConditionValue CurveCondition(const Model& model, const Gains& gains, double alpha_s,
                                    double beta) {
   if (model.curve() == nullptr) {
-    throw invalid_choice("surface", fmt::format("the curve condition needs a curve: allowed {} "
-                                                "curve {} bumps:AMP,WAVENUMBER",
-                                                FieldMention("surface"), FieldMention("curve")));
+    throw invalid_choice("surface", "the curve condition needs a curve: allowed " + CurveMention());
   }
   using Jet = ceres::Jet<double, 1>;
   const double h = gains.h0 + gains.k1 * alpha_s;
@@ -193,9 +195,7 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
   o.Validate();
   controller.Validate();
   if (model.curve() == nullptr) {
-    throw invalid_choice("surface", fmt::format("uneven-ground analysis needs a curve: allowed "
-                                                "{} curve {} bumps:AMP,WAVENUMBER",
-                                                FieldMention("surface"), FieldMention("curve")));
+    throw invalid_choice("surface", "uneven-ground analysis needs a curve: allowed " + CurveMention());
   }
   // Bounded work: every period holds rest points, each confirmed by a run.
   const double periods = std::fabs(model.curve()->wavenumber) * (o.beta_hi - o.beta_lo) / (2 * M_PI);

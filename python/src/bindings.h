@@ -23,6 +23,8 @@
 #include "wip/parallel.h"
 #include "wip/si.h"
 
+#include "wip/field_mention.h"
+
 namespace wip::python {
 
 namespace py = pybind11;
@@ -39,6 +41,11 @@ void BindIdentify(py::module_& m);
 // object -> dict (its keys in the document's order, alphabetical), array -> list, integer -> int,
 // number -> float, bool, string -> str, and null -> None, as are NaN and the infinities, which
 // the CLI's JSON writes null.
+// A mention in a library message (field_mention.h) spelled for Python: a field as its keyword
+// assigned its value ("surface='flat' or 'incline'", from_=X), an analysis as the module's call
+// ("wip.cycle()"; one the module lacks as the CLI's subcommand).
+std::string MentionText(const Mention& mention);
+
 py::object JsonTree(const nlohmann::json& j);
 // The walk of a document that is an object: a result's dict, to which a binding adds its extras.
 py::dict JsonDict(const nlohmann::json& j);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,27 @@
 #include "wip/version.h"
 
 namespace wip::python {
+
+std::string MentionText(const Mention& mention) {
+  if (mention.kind == Mention::Kind::kAnalysis) {
+    // The module's functions: the subcommands' names, map and continue spelled otherwise.
+    static const std::pair<std::string_view, std::string_view> kCalls[] = {
+        {"simulate", "simulate"}, {"equilibria", "equilibria"}, {"separatrix", "separatrix"},
+        {"basin", "basin"},       {"sweep", "sweep"},           {"rh", "rh"},
+        {"map", "stability_map"}, {"tune", "tune"},             {"cycle", "cycle"},
+        {"continue", "continue_branch"}, {"identify", "identify"}};
+    for (const auto& [command, function] : kCalls) {
+      if (mention.name == command) return "wip." + std::string(function) + "()";
+    }
+    return "the CLI's wip " + mention.name;
+  }
+  if (mention.kind == Mention::Kind::kJoin) return ", ";  // keywords of one call
+  // The library's fields whose keyword is spelled otherwise (from, a Python keyword; cycle's runs).
+  std::string keyword = mention.name;
+  if (keyword == "from") keyword = "from_";
+  if (keyword == "noise_runs") keyword = "runs";
+  return AsKeywordText(keyword, mention);
+}
 
 // nlohmann's value types one by one; a number that is not finite is null, as json::dump writes it.
 py::object JsonTree(const nlohmann::json& j) {
@@ -132,10 +154,8 @@ PYBIND11_MODULE(_wip, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const wip::invalid_argument& e) {
-      // The fields the message names spelled as keywords (from_), an instance to carry `field`.
-      py::object error = py::handle(invalid.ptr())(wip::SpelledMessage(e, [](const std::string& f) {
-        return f == "from" ? std::string("from_") : f;
-      }));
+      // The mentions the message holds spelled as keywords (from_), an instance to carry `field`.
+      py::object error = py::handle(invalid.ptr())(wip::SpelledMessage(e, wip::python::MentionText));
       error.attr("field") = e.field();
       PyErr_SetObject(invalid.ptr(), error.ptr());
     }

@@ -67,7 +67,7 @@ def test_summaries_have_attributes_and_to_dict():
     (lambda: wip.basin(grid=(0, 10)), "grid", "grid = 0"),
     (lambda: wip.basin(alpha="x:1"), "alpha", "alpha"),
     (lambda: wip.rh(model="nonsense"), "model", "allowed paper, physical, physical-l"),
-    (lambda: wip.equilibria(eps=0.1), "eps", "surface = 'flat'"),
+    (lambda: wip.equilibria(eps=0.1), "eps", "surface='flat' does not use it"),
     (lambda: wip.simulate(method="euler"), "method", "allowed dopri5, rk4, rk78"),
     (lambda: wip.sweep(param="mass"), "param", "mass"),
     (lambda: wip.stability_map(x="k2:0:1:1"), "x", "x"),

@@ -38,10 +38,10 @@ void RequireK3Range(const std::string& field, double lo, double hi) {
 
 void ContinuationOptions::Validate() const {
   if (parameter == Parameter::kNu && start != ContinuationStart::kStickSlip) {
-    throw invalid_argument("param", fmt::format("param = nu with start = {}: nu enters only the "
-                                                "soft ground's stick-slip: allowed start = "
-                                                "stick-slip, or param one of {}", ToString(start),
-                                                AllowedNames(kSmoothParameterNames)));
+    throw invalid_choice("param", fmt::format("param = nu with start = {}: nu enters only the "
+                                              "soft ground's stick-slip: allowed {}, or {} one of {}",
+                                              ToString(start), FieldMention("start", {"stick-slip"}),
+                                              FieldMention("param"), AllowedNames(kSmoothParameterNames)));
   }
   if (parameter == Parameter::kEps && start == ContinuationStart::kStickSlip) {
     throw invalid_argument("param", "param = eps with start = stick-slip: soft ground is flat: "
@@ -56,12 +56,13 @@ void ContinuationOptions::Validate() const {
   const bool curve = start == ContinuationStart::kFold || start == ContinuationStart::kHopf;
   if (parameter2.has_value() != curve) {
     throw invalid_choice("param2", curve ? fmt::format("start = {} continues a curve in two "
-                                                       "parameters: allowed {} NAME2 {} X2 {} Y2",
-                                                       ToString(start), FieldMention("param2"),
-                                                       FieldMention("from2"), FieldMention("to2"))
+                                                       "parameters: allowed {}", ToString(start),
+                                                       Together({FieldMention("param2", {"NAME2"}),
+                                                                 NumberMention("from2", "X2"),
+                                                                 NumberMention("to2", "Y2")}))
                                            : fmt::format("param2 is given with start = {}: "
-                                                         "allowed only with start = fold or hopf",
-                                                         ToString(start)));
+                                                         "allowed only with {}", ToString(start),
+                                                         FieldMention("start", {"fold", "hopf"})));
   }
   if (parameter == Parameter::kNu && (!(from > 0.0) || !(to > 0.0))) {
     throw invalid_argument(from > 0.0 ? "to" : "from",

@@ -222,7 +222,7 @@ void RequireEnsemble(const Model& model, const Controller& controller, const Fat
   controller.Validate();
   if (!model.is_straight()) {  // ClassifyInitialState's refusal
     throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
-                                    FieldMention("surface") + " flat or incline");
+                                    FieldMention("surface", {"flat", "incline"}));
   }
 }
 

@@ -294,7 +294,7 @@ void FittedModel(const Model& model, const Controller& controller, const Fit& fi
 Layout BuildLayout(const Model& model, const Controller& controller, const std::vector<RunLog>& logs,
                    const IdentifyOptions& options) {
   options.Validate();
-  if (logs.empty()) throw invalid_choice("data", "no log given: allowed one or more " + FieldMention("data") + " LOG.csv");
+  if (logs.empty()) throw invalid_choice("data", "no log given: allowed one or more " + FieldMention("data", {"LOG.csv"}));
   if (model.curve() != nullptr) {
     throw invalid_argument("surface", "surface = 'curve' is not identifiable: allowed flat, incline or soft");
   }
@@ -336,12 +336,12 @@ Layout BuildLayout(const Model& model, const Controller& controller, const std::
   L.torque_limit = controller.torque_limit.value_or(0.0);
   if (fits(FitParameter::kNu) && !L.soft) {
     throw invalid_choice("fit", "fit names nu but surface is not 'soft': allowed nu only with " +
-                                   FieldMention("surface") + " soft");
+                                   FieldMention("surface", {"soft"}));
   }
   if (fits(FitParameter::kRho) && options.rho_sets_torque_unit) {
     throw invalid_choice("fit", "fit names rho, but the robot file's r and l also set the torque "
                                   "unit U = 2 M r g of its gains and logged torques: allowed rho with " +
-                                      FieldMention("model") + " physical-l (U = 2 M l g), or without a robot file");
+                                      FieldMention("model", {"physical-l"}) + " (U = 2 M l g), or without a robot file");
   }
   const bool replay = !logs.front().torque.empty();
   for (const RunLog& log : logs) {

@@ -174,8 +174,8 @@ RunLog ToDimensionless(const RunLog& log, const SiUnits* si) {
   if (si == nullptr) {
     throw invalid_choice(
         "data", fmt::format("{}:{}: a log in seconds (column 't') needs the robot's units: allowed "
-                            "with {} robot.toml, or a log in tau", log.source,
-                            log.line.empty() ? 1 : log.line.front(), FieldMention("params")));
+                            "with {}, or a log in tau", log.source,
+                            log.line.empty() ? 1 : log.line.front(), FieldMention("params", {"robot.toml"})));
   }
   RunLog d = log;
   d.dimensionless = true;

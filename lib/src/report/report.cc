@@ -107,7 +107,7 @@ std::vector<std::pair<std::string, double>> KeyNumbers(const StudyResults& r) {
 ReportSummary WriteReport(const Study& study, const ReportOptions& options,
                           const ProgressCallback& progress) {
   if (options.out_dir.empty()) {
-    throw invalid_choice("out", "out is missing: allowed " + FieldMention("out") + " DIR");
+    throw invalid_choice("out", "out is missing: allowed " + FieldMention("out", {"DIR"}));
   }
   ValidateThreads(options.threads);
   RequireInRange("pdflatex_seconds", options.pdflatex_seconds, 0.0, 1e6, false, true);  // (0, 11 days]

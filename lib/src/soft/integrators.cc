@@ -526,7 +526,7 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
   initial.Validate();
   if (!model.is_soft()) {
     throw invalid_choice("surface", "the stick-slip integrator needs soft ground: allowed " +
-                                    FieldMention("surface") + " soft");
+                                    FieldMention("surface", {"soft"}));
   }
   SoftSummary s;
   switch (options.method) {
