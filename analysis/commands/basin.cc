@@ -9,6 +9,7 @@
 #include "common.h"
 #include "wip/basin.h"
 #include "wip/ensemble.h"
+#include "wip/field_mention.h"
 #include "wip/front/json.h"
 #include "wip/io.h"
 #include "wip/limits.h"
@@ -41,6 +42,7 @@ int RunBasin(const BasinArgs& a) {
     ProgressBar bar("basin");
     s = Basin(r.model, r.controller, o, bar.callback());
   }
+  s.exact_message = SpelledText(s.exact_message, MentionText);  // the fields it names, as options
   if (!IsOutputRank()) return 0;  // under MPI, rank 0 alone writes
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "alpha_dot", "fate"},

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include "wip/field_mention.h"
+
 namespace wip::front {
 
 namespace {
@@ -211,7 +213,7 @@ json ToJson(const BasinSummary& s) {
           {"caught_area", s.caught_area}, {"separatrix_area", s.separatrix_area},
           {"exact", s.exact}, {"exact_area", exact(s.exact_area)},
           {"exact_area_error", exact(s.exact_area_error)}, {"boundary_length", exact(s.boundary_length)},
-          {"grid_error_bound", exact(s.grid_error_bound)}, {"exact_message", s.exact_message},
+          {"grid_error_bound", exact(s.grid_error_bound)}, {"exact_message", PlainText(s.exact_message)},
           {"target_alpha", s.target_alpha}, {"rhs_evaluations", s.rhs_evaluations},
           {"engine", ToString(s.engine)},
           {"simd_target", s.engine == Engine::kSimd ? json(s.simd_target) : json(nullptr)},

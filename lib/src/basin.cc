@@ -10,6 +10,7 @@
 
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/invariants.h"
 #include "wip/limits.h"
 #include "wip/parallel.h"
@@ -168,7 +169,8 @@ std::string WhyNotPlanar(const Model& m, const Controller& c) {
   }
   if (c.torque_limit) return "a torque limit saturates h: the saddles of the saturated flow are not located";
   if (!m.is_straight() || m.is_soft()) {
-    return "the planar reduced flow needs a straight rigid path: allowed --surface flat or incline";
+    return "the planar reduced flow needs a straight rigid path: allowed " +
+           FieldMention("surface", {"flat", "incline"});
   }
   return {};
 }

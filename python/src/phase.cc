@@ -8,6 +8,7 @@
 #include "wip/basin.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/front/json.h"
 #include "wip/separatrix.h"
 #include "wip/model_choice.h"
@@ -72,6 +73,7 @@ py::dict RunBasin(const Model& model, const Controller& controller, const BasinO
   });
   py::dict d = JsonDict(front::ToJson(s));
   d["message"] = s.message;
+  d["exact_message"] = SpelledText(s.exact_message, MentionText);  // the fields it names, as keywords
   d["alphas"] = Array(s.alphas);
   d["alpha_dots"] = Array(s.alpha_dots);
   // fates[row, column]: row = alpha' index, column = alpha index; values wip.Fate's (caught 0,

@@ -37,7 +37,8 @@ struct BasinSummary {
   double separatrix_area = 0.0;    // area inside the k2 = 0 separatrix (0 when there is none)
   // The exact basin in the window (ExactBasin) where it applies: its area, the length L of its
   // boundary inside the window and the grid's resolution L h (h the cell diagonal), which bounds
-  // |caught_area - exact_area|; exact_message says why not where it does not apply.
+  // |caught_area - exact_area|; exact_message says why not where it does not apply (the fields it
+  // names kept as mentions, field_mention.h: SpelledText for a face, PlainText for the plain text).
   bool exact = false;
   double exact_area = 0.0;
   double exact_area_error = 0.0;  // ExactBasinSummary::area_error
@@ -71,7 +72,7 @@ struct ExactBasinSummary {
   double length = 0.0;      // of the manifold arcs inside the window
   std::vector<double> saddles;
   std::vector<std::vector<std::array<double, 2>>> arcs;  // inside the window, basin on the left
-  std::string message;
+  std::string message;  // may name fields (field_mention.h: SpelledText, PlainText)
 };
 // Never throws: a failure of the tracing is an unclosed region whose message says what failed.
 ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
