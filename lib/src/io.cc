@@ -20,6 +20,7 @@
 
 #include "wip/cleanup.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 
 namespace wip {
 
@@ -134,10 +135,10 @@ void RequireDistinctOutputs(const std::vector<std::pair<std::string, std::string
       const fs::path a = fs::weakly_canonical(fs::absolute(Target(outputs[i].second)), ec);
       const fs::path b = fs::weakly_canonical(fs::absolute(Target(outputs[j].second)), ec);
       if (a == b) {
-        throw invalid_argument(outputs[i].first,
-                               fmt::format("{} = '{}' is the file --{} writes too: allowed a path of "
-                                           "its own", outputs[i].first, outputs[i].second,
-                                           outputs[j].first));
+        throw invalid_choice(outputs[i].first,
+                             fmt::format("{} = '{}' is the file {} writes too: allowed a path of "
+                                         "its own", outputs[i].first, outputs[i].second,
+                                         FieldMention(outputs[j].first)));
       }
     }
   }

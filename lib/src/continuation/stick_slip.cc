@@ -19,6 +19,7 @@
 
 #include "continuation_internal.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/soft.h"
 
 namespace wip::detail {
@@ -55,10 +56,10 @@ Entry SimulatedEntry(const Model& model, const Controller& controller, const Con
       return {Eigen::Vector3d(e.alpha, e.alpha_dot, e.A), q};
     }
   }
-  throw invalid_argument("from", fmt::format("no periodic stick-slip cycle (at most 3 stick phases "
-                                             "per period) from alpha = alpha' = -0.1 at {} = {:g}: "
-                                             "allowed a value where `wip cycle` finds one",
-                                             ToString(o.parameter), o.from));
+  throw invalid_choice("from", fmt::format("no periodic stick-slip cycle (at most 3 stick phases "
+                                           "per period) from alpha = alpha' = -0.1 at {} = {:g}: "
+                                           "allowed a value where {} finds one",
+                                           ToString(o.parameter), o.from, AnalysisMention("cycle")));
 }
 
 // A margin below this is no continuous change of structure (which passes through 0) but a jump of
@@ -133,9 +134,10 @@ Vec StartingPoint(Problem* pr, const Entry& e, double p) {
   for (int it = 0; it < 30; ++it) {
     const StickSlipReturn r = StickSlipMap(pr->s, x, p, pr->structure, pr->stick_phases, pr->rtol);
     if (!r.failure.empty()) {
-      throw invalid_argument("from", fmt::format("the stick-slip return map fails at {} = {:g}: "
-                                                 "{}: allowed a value where `wip cycle` finds a "
-                                                 "cycle", ToString(pr->s.p1), p, r.failure));
+      throw invalid_choice("from", fmt::format("the stick-slip return map fails at {} = {:g}: "
+                                               "{}: allowed a value where {} finds a cycle",
+                                               ToString(pr->s.p1), p, r.failure,
+                                               AnalysisMention("cycle")));
     }
     if (pr->structure.empty()) pr->structure = r.modes;
     const Eigen::Vector3d dx = (r.dx - Eigen::Matrix3d::Identity()).fullPivLu().solve(-(r.x - x));

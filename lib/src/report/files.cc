@@ -13,6 +13,7 @@
 #include "report_internal.h"
 #include "wip/cleanup.h"
 #include "wip/error.h"
+#include "wip/field_mention.h"
 #include "wip/version.h"
 
 namespace wip {
@@ -71,12 +72,12 @@ void RequireOnlyReportFiles(const fs::path& dir, const std::string& out_dir) {
     const std::string name = e.path().filename().string();
     const bool regular = fs::is_regular_file(e.symlink_status());
     if (!regular || !(name == kReportManifest || listed.count(name))) {
-      throw invalid_argument("out",
-                             fmt::format("out = '{}' holds '{}', which no previous report's "
-                                         "{} lists as a file: allowed a new or empty "
-                                         "directory, or a previous wip report (your files are "
-                                         "never deleted)",
-                                         out_dir, name, kReportManifest));
+      throw invalid_choice("out",
+                           fmt::format("out = '{}' holds '{}', which no previous report's "
+                                       "{} lists as a file: allowed a new or empty "
+                                       "directory, or a previous {} (your files are "
+                                       "never deleted)",
+                                       out_dir, name, kReportManifest, AnalysisMention("report")));
     }
   }
 }
