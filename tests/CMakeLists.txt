@@ -39,6 +39,7 @@ set(WIP_TESTS
   symbolic_test
   continuation_test
   stick_slip_continuation_test
+  field_mention_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

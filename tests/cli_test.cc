@@ -1096,6 +1096,64 @@ TEST(CliIdentify, FittedFirmwareGainsComeOutInSi) {
 
 // nu from an SI log on soft ground: the sticking PD run of identify_test (nu = 0.3, alpha0 = -0.2,
 // beta'0 = 1) of the hand robot, whose M g r = 0.5 * 10 * 0.08 = 0.4 N m: nu_N_m = 0.12 N m.
+// Issue 26: the library's messages name the fields and analyses they point to, and the CLI spells
+// each as its option and value (--surface soft) or its subcommand (wip uneven), never a Python
+// keyword (surface='soft'); python/tests/test_messages.py asserts the same messages in Python's.
+struct Spelled {
+  std::string args;
+  std::string line;  // stderr, exactly
+};
+class CliMessage : public ::testing::TestWithParam<Spelled> {};
+
+TEST_P(CliMessage, NamesOptionsAsTheCommandLineSpellsThem) {
+  const auto r = RunCli(GetParam().args);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "wip: error: " + GetParam().line + "\n");
+  EXPECT_EQ(r.err.find("='"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("()"), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    LibraryMentions, CliMessage,
+    ::testing::Values(
+        Spelled{"simulate --eps 0.1",
+                "--eps: eps is given but --surface flat does not use it: allowed only with "
+                "--surface incline (given as '0.1')"},
+        Spelled{"simulate --surface curve",
+                "--curve: curve is missing: --surface curve needs --curve bumps:AMP,WAVENUMBER"},
+        Spelled{"equilibria --surface curve --curve bumps:0.05,0.3",
+                "--surface: equilibria of the reduced flow need a straight path: allowed --surface "
+                "flat, incline or soft (on a curve: wip uneven, the rest points of a bumpy path)"},
+        Spelled{"uneven",
+                "--surface: uneven-ground analysis needs a curve: allowed --surface curve --curve "
+                "bumps:AMP,WAVENUMBER"},
+        Spelled{"simulate --surface soft --delta 1e-3",
+                "--delta: delta is given but has no effect here: allowed only with --surface soft "
+                "--method tanh (given as '1e-3')"},
+        Spelled{"simulate --surface soft --seed 1",
+                "--seed: seed is given but has no effect here: allowed only with --surface soft and "
+                "--noise > 0 (given as '1')"},
+        Spelled{"continue --param k3 --from 0.05 --to 1 --start fold",
+                "--param2: start = fold continues a curve in two parameters: allowed --param2 NAME2 "
+                "--from2 X2 --to2 Y2"},
+        Spelled{"continue --param k3 --from 0.05 --to 1 --param2 eps --from2 0 --to2 0.1",
+                "--param2: param2 is given with start = equilibrium: allowed only with --start fold "
+                "or hopf (given as 'eps')"},
+        Spelled{"map --x k2:0:1:5 --y k3:0:1:5 --out same.csv --boundary-out same.csv",
+                "--boundary-out: boundary_out = 'same.csv' is the file --out writes too: allowed a "
+                "path of its own"},
+        Spelled{"basin --surface soft --k3 0 --grid 2x2 --tau 1",
+                "--surface: the soft surface is a differential inclusion: allowed --surface flat, "
+                "incline or curve here (soft ground: wip simulate with --surface soft, its "
+                "stick-slip events located exactly, or wip cycle)"},
+        Spelled{"tune", "--bound: bound is missing: allowed one or more --bound NAME:LO:HI, NAME in "
+                        "k1, k2, k3, h0"},
+        Spelled{"continue --param nu --from 0.1 --to 0.5",
+                "--param: param = nu with start = equilibrium: nu enters only the soft ground's "
+                "stick-slip: allowed --start stick-slip, or --param one of k1, k2, k3, h0, eps, "
+                "zeta, rho"}),
+    [](const ::testing::TestParamInfo<Spelled>& info) { return "Case" + std::to_string(info.index); });
+
 TEST(CliIdentify, NuComesOutInNewtonMetres) {
   const fs::path robot = HandRobotFile("identify_nu.toml", "[controller]\nkp = 6.4\nkd = 0.32\n");
   const fs::path log = RobotLog(robot, "identify_nu.csv", 1e-3, true,
