@@ -17,7 +17,9 @@ its PID case (1.5, 0.2, 0.05) for rh, stability_map, tune, cycle and on soft gro
 
 A bad value raises :class:`InvalidArgument` (a ``ValueError``) with the library's one-line
 message; its ``field`` names the keyword, as the message does (where the library's option is
-named otherwise, the keyword you typed: ``runs``, not ``noise_runs``). A keyword of the wrong type
+named otherwise, the keyword you typed: ``runs``, not ``noise_runs``), and the options it points
+to as keywords with their values (``allowed surface='flat' or 'incline'``), never the CLI's flags.
+A keyword of the wrong type
 (a str for a number, a float for a count, a bool for a number, ...) raises the same
 :class:`InvalidArgument`, one line naming the keyword and what it allows, before any work:
 numbers are int, float or NumPy scalars (not bool), counts whole numbers (NumPy integers too),
