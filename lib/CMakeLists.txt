@@ -9,10 +9,11 @@
 #
 #   core      base (errors, limits, parsing, files, threads), roots and their     Eigen, Boost, fmt,
 #             certificates, the physics (parameters, model, control, dynamics,    Threads; Ceres' Jets
-#             invariants, SI units, linearisation, equilibria, uneven and soft     (ceres/jet.h, header
-#             ground) and the integration (simulate)                              only, nothing linked)
+#             invariants, SI units, linearisation, equilibria, uneven ground,     (ceres/jet.h, header
+#             soft ground's law) and the integration (simulate, soft_simulate)   only, nothing linked)
 #   analysis  folds, separatrix, basins and the SIMD ensemble, sweeps, stability   core, Ceres (folds),
-#             maps, Routh-Hurwitz, continuation                                   Highway (ensemble)
+#             maps, Routh-Hurwitz, continuation, soft ground's equilibria and     Highway (ensemble)
+#             cycle
 #   files     the robot file (TOML) and the model it chooses                      core, toml++
 #   identify  identification from logs (identify/)                               core, Ceres
 #   tuning    gain tuning                                                         analysis, NLopt
@@ -20,8 +21,9 @@
 #   report    the study, its results, the claims and the report (report/)         all of the above
 #   wip       all of them: what the CLI, the Python module and the tests link (INTERFACE)
 #
-# soft.h is one header for soft ground's law, integrators and analyses (equilibria, cycle), so the
-# whole of soft/ is in the core until that header is split by floor (issue 26 item 3).
+# Soft ground is split by floor (issue 26 item 3): its law (soft.h, soft/model.cc) and integrators
+# (soft_simulate.h, soft/options.cc and soft/integrators.cc) are in the core, its analyses (the
+# equilibria, soft_equilibria.h, and the stick-slip cycle, soft_cycle.h) in the analysis layer.
 
 # The Python module (python/) links these static libraries into a shared object.
 if(WIP_PYTHON)
@@ -85,8 +87,8 @@ wip_layer(core
     error.h field_mention.h limits.h parse.h enum_names.h io.h cleanup.h parallel.h
     enclosure.h certify.h version.h
     params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
-    classify.h linearize.h equilibria.h uneven.h soft.h soft_equilibria.h
-    simulate.h
+    classify.h linearize.h equilibria.h uneven.h soft.h
+    simulate.h soft_simulate.h
   SOURCES
     # base
     src/version.cc
@@ -110,11 +112,10 @@ wip_layer(core
     src/equilibria.cc
     src/uneven.cc
     src/soft/model.cc
-    src/soft/integrators.cc
-    src/soft/equilibria.cc
-    src/soft/cycle.cc
     # integration (integrate/, private)
     src/simulate.cc
+    src/soft/options.cc
+    src/soft/integrators.cc
 )
 # Ceres' include directory for ceres/jet.h alone (header only, on Eigen): the core links no Ceres.
 target_include_directories(wip_core SYSTEM PRIVATE
@@ -125,7 +126,11 @@ target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threa
 wip_layer(analysis
   HEADERS
     folds.h separatrix.h ensemble.h basin.h sweep.h stability_map.h routh_hurwitz.h continuation.h
+    soft_equilibria.h soft_cycle.h
   SOURCES
+    # soft ground's analyses (soft/, on the core's law and integrators)
+    src/soft/equilibria.cc
+    src/soft/cycle.cc
     src/folds.cc
     src/separatrix.cc
     src/ensemble/simd.cc

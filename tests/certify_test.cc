@@ -12,7 +12,7 @@
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/equilibria.h"
-#include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 
 namespace wip {
 namespace {

@@ -5,7 +5,7 @@
 #include "wip/classify.h"
 #include "wip/dynamics.h"
 #include "wip/folds.h"
-#include "wip/soft.h"
+#include "wip/soft_equilibria.h"
 
 #include "test_utilities/golden.h"
 #include "test_utilities/controllers.h"

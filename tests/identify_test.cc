@@ -17,7 +17,7 @@
 #include "wip/error.h"
 #include "wip/parallel.h"
 #include "wip/simulate.h"
-#include "wip/soft.h"
+#include "wip/soft_simulate.h"
 
 namespace wip {
 namespace {

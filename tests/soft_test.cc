@@ -1,4 +1,3 @@
-#include "wip/soft.h"
 
 #include <cmath>
 #include <fstream>
@@ -10,7 +9,10 @@
 #include "test_utilities/matchers.h"
 #include "test_utilities/reference.h"
 #include "wip/invariants.h"
+#include "wip/soft.h"
+#include "wip/soft_cycle.h"
 #include "wip/soft_equilibria.h"
+#include "wip/soft_simulate.h"
 
 namespace wip {
 namespace {

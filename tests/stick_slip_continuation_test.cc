@@ -9,7 +9,8 @@
 #include "../lib/src/continuation/continuation_internal.h"
 #include "wip/continuation.h"
 #include "wip/dynamics.h"
-#include "wip/soft.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_simulate.h"
 
 namespace wip {
 namespace {

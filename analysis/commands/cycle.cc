@@ -9,7 +9,8 @@
 #include "wip/error.h"
 #include "wip/front/json.h"
 #include "wip/io.h"
-#include "wip/soft.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)

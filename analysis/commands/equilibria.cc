@@ -14,7 +14,6 @@
 #include "wip/io.h"
 #include "wip/model_choice.h"
 #include "wip/parse.h"
-#include "wip/soft.h"
 #include "wip/soft_equilibria.h"
 
 namespace wip::cli {

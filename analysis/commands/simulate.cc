@@ -13,7 +13,7 @@
 #include "wip/io.h"
 #include "wip/model_choice.h"
 #include "wip/simulate.h"
-#include "wip/soft.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)

@@ -14,6 +14,7 @@
 #include "wip/linearize.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/simulate.h"
+#include "wip/soft_equilibria.h"
 #include "wip/study_results.h"
 
 namespace wip {

@@ -17,7 +17,7 @@
 #include "wip/parameter.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
-#include "wip/soft.h"
+#include "wip/soft_simulate.h"
 #include "wip/stability_map.h"
 #include "wip/sweep.h"
 #include "wip/tuning.h"

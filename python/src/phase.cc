@@ -11,7 +11,6 @@
 #include "wip/front/json.h"
 #include "wip/separatrix.h"
 #include "wip/model_choice.h"
-#include "wip/soft.h"
 #include "wip/soft_equilibria.h"
 #include "wip/sweep.h"
 

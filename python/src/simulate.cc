@@ -9,7 +9,8 @@
 #include "wip/front/json.h"
 #include "wip/parse.h"
 #include "wip/simulate.h"
-#include "wip/soft.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::python {
 namespace {

@@ -19,7 +19,7 @@
 
 #include "continuation_internal.h"
 #include "wip/error.h"
-#include "wip/soft.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::detail {
 namespace {

@@ -1,4 +1,4 @@
-// The stick-slip limit cycle (soft.h AnalyseCycle): its period, dwell and ranges, and under noise.
+// The stick-slip limit cycle (soft_cycle.h AnalyseCycle): its period, dwell and ranges, and under noise.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -9,7 +9,9 @@
 #include "wip/error.h"
 #include "wip/limits.h"
 #include "wip/parallel.h"
-#include "wip/soft.h"
+#include "wip/simulate.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_simulate.h"
 
 namespace wip {
 

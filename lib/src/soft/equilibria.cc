@@ -1,4 +1,4 @@
-// Fixed points of the soft model (soft.h): branch and blocked-wheel equilibria, the inclusion check.
+// Fixed points of the soft model (soft_equilibria.h): branch and blocked-wheel equilibria, the inclusion check.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +14,7 @@
 #include "wip/dynamics.h"
 #include "wip/equilibria.h"
 #include "wip/error.h"
+#include "wip/simulate.h"
 #include "wip/soft.h"
 #include "wip/soft_equilibria.h"
 

@@ -1,4 +1,4 @@
-// The soft-ground integrators (soft.h SimulateSoft): Filippov, naive sign, tanh, Moreau-Jean.
+// The soft-ground integrators (soft_simulate.h SimulateSoft): Filippov, naive sign, tanh, Moreau-Jean.
 // The event-driven (Filippov) integrator drives Odeint's Dormand-Prince stepper phase by phase,
 // each phase in one mode, and finds every mode switch by root finding on the dense output.
 #include "soft_internal.h"
@@ -19,6 +19,9 @@
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
+#include "wip/simulate.h"
+#include "wip/soft.h"
+#include "wip/soft_simulate.h"
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;

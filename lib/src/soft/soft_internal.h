@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "wip/dynamics.h"
-#include "wip/soft.h"
+#include "wip/simulate.h"
 
 namespace wip::soft_detail {
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "report/sections.h"
+#include "wip/soft_cycle.h"
 
 namespace wip::report {
 

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include "report/sections.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::report {
 

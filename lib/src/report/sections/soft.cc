@@ -8,6 +8,10 @@
 
 #include "report/sections.h"
 #include "wip/dynamics.h"
+#include "wip/soft.h"
+#include "wip/soft_cycle.h"
+#include "wip/soft_equilibria.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::report {
 
