@@ -10,7 +10,8 @@
 #   core      base (errors, limits, parsing, files, threads), roots and their     Eigen, Boost, fmt,
 #             certificates, the physics (parameters, model, control, dynamics,    Threads; Ceres' Jets
 #             invariants, SI units, linearisation, equilibria, uneven ground,     (ceres/jet.h, header
-#             soft ground's law) and the integration (simulate, soft_simulate)   only, nothing linked)
+#             soft ground's law) and the integration (simulate, soft_simulate,    only, nothing linked)
+#             and simulation, which chooses between them by the ground)
 #   analysis  folds, separatrix, basins and the SIMD ensemble, sweeps, stability   core, Ceres (folds),
 #             maps, Routh-Hurwitz, continuation, soft ground's equilibria and     Highway (ensemble)
 #             cycle
@@ -88,7 +89,7 @@ wip_layer(core
     enclosure.h certify.h version.h
     params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
     classify.h linearize.h equilibria.h uneven.h soft.h
-    simulate.h soft_simulate.h
+    simulate.h soft_simulate.h simulation.h
   SOURCES
     # base
     src/version.cc
@@ -116,6 +117,7 @@ wip_layer(core
     src/simulate.cc
     src/soft/options.cc
     src/soft/integrators.cc
+    src/simulation.cc
 )
 # Ceres' include directory for ceres/jet.h alone (header only, on Eigen): the core links no Ceres.
 target_include_directories(wip_core SYSTEM PRIVATE

@@ -17,6 +17,7 @@ set(WIP_TESTS
   dynamics_test
   invariants_test
   simulate_test
+  simulation_test
   io_test
   certify_test
   claims_test

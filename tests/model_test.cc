@@ -182,18 +182,6 @@ TEST(ModelChoice, AnOptionOfAnotherGroundIsRefusedByTheRequestsRule) {
   EXPECT_INVALID_ARGUMENT(RequireEquilibriaOptionsUsed(soft, 2), "branch", "branch = 2 is out of range");
   RequireEquilibriaOptionsUsed(soft, -1);
   RequireEquilibriaOptionsUsed(flat, 0);
-  EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(flat, {"", 0.1, {}}), "noise",
-                          "noise is given but surface flat does not use it");
-  EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"filippov", std::nullopt, {"delta"}}),
-                          "delta", "allowed only with surface soft method tanh");
-  EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"tanh", 0.0, {"seed"}}), "seed",
-                          "allowed only with surface soft and noise > 0");
-  EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(soft, {"", std::nullopt, {"threshold"}}),
-                          "threshold", "has no effect on soft ground");
-  EXPECT_INVALID_ARGUMENT(RequireSimulateOptionsUsed(flat, {"", std::nullopt, {"hysteresis"}}),
-                          "hysteresis", "surface flat does not use it");
-  RequireSimulateOptionsUsed(soft, {"tanh", 0.1, {"delta", "seed", "hysteresis"}});
-  RequireSimulateOptionsUsed(flat, {"rk4", std::nullopt, {"equations", "threshold"}});
 }
 
 }  // namespace

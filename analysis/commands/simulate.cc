@@ -13,29 +13,26 @@
 #include "wip/io.h"
 #include "wip/model_choice.h"
 #include "wip/simulate.h"
+#include "wip/simulation.h"
 #include "wip/soft_simulate.h"
 
 namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
-// The trajectory spacing with --out when --dt-out is not given (CLI.md); without --out the
-// library's default, which records no trajectory.
+// Each option set's trajectory spacing with --out when --dt-out is not given (CLI.md); without
+// --out the library's default, which records no trajectory.
 constexpr double kOutSpacing = 0.01, kSoftOutSpacing = 0.1;
 
 struct SimulateArgs {
   ModelOptions model;
   State initial{0.5, 0.0, 0.0, 0.0, 0.0};
-  // The library's defaults; --tau, --rtol, --atol, --step and --fall-angle bind here and serve on
-  // soft ground too, whose own fields (--delta, the kicks' seed) bind into `soft` and `kicks`.
-  SimulateOptions options;
-  SoftOptions soft;
-  Kicks kicks;
-  std::string method{ToString(options.method)}, equations{ToString(options.equations)};
-  bool method_given = false;  // else soft ground takes its own default method
+  // The library's request (simulation.h) with its defaults: the options bind here, and the
+  // library chooses the integrator, the method and what the ground uses.
+  SimulationRequest request;
+  std::string method{ToString(request.rigid.method)}, equations{ToString(request.rigid.equations)};
+  bool method_given = false;  // else the ground's default method (the library's)
   std::optional<double> dt_out;
-  std::string threshold;
-  std::optional<double> noise;  // refused off soft ground, so "given" matters
   std::vector<std::string> given;  // the ground-bound options given, by field (SimulateChoice)
 };
 
@@ -50,8 +47,6 @@ void AddSample(TableWriter* table, const Sample& p, int mode) {
   table->AddRow(row);
 }
 
-// A run on soft ground: the --out table, the JSON document (its summary and "method") or the
-// text summary with at most 12 events.
 // With a robot file, the SI lines of the text summary: the units and gains, the final state.
 void PrintSiFinal(const Resolved& r, double tau, const State& x) {
   if (!r.si) return;
@@ -62,40 +57,21 @@ void PrintSiFinal(const Resolved& r, double tau, const State& x) {
               si.RatePerSecond(x.alpha_dot), si.RatePerSecond(x.beta_dot), si.GroundSpeed(x.beta_dot));
 }
 
-int RunSoft(const SimulateArgs& a, const Resolved& r) {
-  SoftOptions o = a.soft;
-  if (a.method_given) o.method = ParseSoftMethod(a.method);
-  o.tau_end = a.options.tau_end;
-  o.rtol = a.options.rtol;
-  o.atol = a.options.atol;
-  o.step = a.options.step;
-  o.fall_angle = a.options.fall_angle;
-  o.dt_out = a.dt_out.value_or(a.model.out.empty() ? a.soft.dt_out : kSoftOutSpacing);
-  if (a.noise && *a.noise != 0.0) {  // NaN and negative amplitudes reach Validate
-    o.kicks = a.kicks;
-    o.kicks->amplitude = *a.noise;
+// The --out table's header: the run's model, ground, method and tolerances.
+std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
+  if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
+    return fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, rtol {:g}, "
+                       "atol {:g}, step {:g}", LibraryVersion(), ToString(r.model.preset()),
+                       r.model.nu(), ToString(o->method), o->rtol, o->atol, o->step);
   }
-  o.Validate();  // before the output file is opened
-  // Streamed, as on rigid ground: each sample to the file's temporary as it is produced.
-  std::unique_ptr<TableWriter> table;
-  if (!a.model.out.empty()) {
-    table = std::make_unique<TableWriter>(
-        a.model.out, kTrajectoryColumns,
-        std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, "
-                                             "method {}, rtol {:g}, atol {:g}, step {:g}",
-                                             LibraryVersion(), ToString(r.model.preset()),
-                                             r.model.nu(),
-                                             ToString(o.method), o.rtol, o.atol, o.step)});
-    o.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
-  }
-  const SoftSummary s = SimulateSoft(r.model, r.controller, a.initial, o);
-  if (table) table->Commit();
-  if (a.model.json) {
-    json j = Envelope(r, SimulateJson(s, o));
-    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
-    std::printf("%s\n", j.dump(1).c_str());
-    return 0;
-  }
+  const SimulateOptions& o = std::get<SimulateOptions>(plan.options);
+  return fmt::format("wip {} simulate: model {}, surface {}, method {}, rtol {:g}, atol {:g}",
+                     LibraryVersion(), ToString(r.model.preset()), SurfaceName(r.model.surface()),
+                     ToString(o.method), o.rtol, o.atol);
+}
+
+// The text summary of a run on soft ground, with at most 12 events.
+void PrintSoft(const Resolved& r, const SoftOptions& o, const SoftSummary& s) {
   std::printf("wip simulate: model %s on soft ground (nu = %g), method %s, k1 = %g, k2 = %g, k3 = %g\n",
               std::string(ToString(r.model.preset())).c_str(), r.model.nu(),
               std::string(ToString(o.method)).c_str(), r.controller.gains.k1, r.controller.gains.k2,
@@ -114,55 +90,57 @@ int RunSoft(const SimulateArgs& a, const Resolved& r) {
     std::printf("  event %-6s at tau = %.10f -> mode %+d\n", std::string(ToString(e.kind)).c_str(),
                 e.tau, e.mode_after);
   }
-  return 0;
 }
 
-// One run: the --out table, the JSON document (its summary, "method" and "equations") or the
-// text summary with every event; soft ground is RunSoft's.
+// The text summary of a run off soft ground, with every event.
+void PrintRigid(const Resolved& r, const std::string& out, const SimulateSummary& s) {
+  std::printf("wip simulate: model %s on %s ground, k1 = %g, k2 = %g, k3 = %g, h0 = %g\n",
+              std::string(ToString(r.model.preset())).c_str(),
+              std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
+              r.controller.gains.k2, r.controller.gains.k3, r.controller.gains.h0);
+  std::printf("  %s\n", s.BriefReport().c_str());
+  std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
+              "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
+              s.final.beta, s.final.beta_dot, s.final.A);
+  PrintSiFinal(r, s.tau_final, s.final);
+  for (const Event& e : s.events) {
+    std::printf("  event %-11s at tau = %.10g  alpha = %.8g  alpha' = %.8g\n",
+                std::string(ToString(e.kind)).c_str(), e.tau, e.state.alpha, e.state.alpha_dot);
+  }
+  if (!out.empty()) std::printf("  trajectory: %s\n", out.c_str());
+}
+
+// One run: the options bound into the library's request, which plans it (the integrator of the
+// model's ground, validated before the output file is opened) and runs it; then the --out table,
+// the JSON document or the text summary.
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
-  RequireSimulateOptionsUsed(r.model, {a.method_given ? a.method : "", a.noise, a.given});
-  if (r.model.is_soft()) return RunSoft(a, r);
-  SimulateOptions o = a.options;
-  o.method = ParseMethod(a.method);
-  o.equations = ValueIn(kEquationsNames, "equations", a.equations);
-  o.dt_out = a.dt_out.value_or(a.model.out.empty() ? a.options.dt_out : kOutSpacing);
-  if (!a.threshold.empty()) o.thresholds.push_back(ParseThreshold(a.threshold));
-  o.Validate();  // before the output file is opened
+  SimulationRequest q = a.request;
+  if (a.method_given) q.method = a.method;
+  q.equations = a.equations;
+  q.given = a.given;
+  const bool out = !a.model.out.empty();
+  q.rigid.dt_out = a.dt_out.value_or(out ? kOutSpacing : q.rigid.dt_out);
+  q.soft.dt_out = a.dt_out.value_or(out ? kSoftOutSpacing : q.soft.dt_out);
   // The trajectory streams to the file's temporary as it is produced (constant memory); the file
   // appears, by rename, only once the run is whole.
   std::unique_ptr<TableWriter> table;
-  if (!a.model.out.empty()) {
-    table = std::make_unique<TableWriter>(
-        a.model.out, kTrajectoryColumns,
-        std::vector<std::string>{fmt::format("wip {} simulate: model {}, surface {}, method {}, "
-                                             "rtol {:g}, atol {:g}", LibraryVersion(),
-                                             ToString(r.model.preset()),
-                                             SurfaceName(r.model.surface()), a.method, o.rtol,
-                                             o.atol)});
-    o.on_sample = [&table](const Sample& p) { AddSample(table.get(), p, 1); };
+  if (out) q.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
+  const SimulationPlan plan = PlanSimulation(r.model, q);
+  if (out) {
+    table = std::make_unique<TableWriter>(a.model.out, kTrajectoryColumns,
+                                          std::vector<std::string>{OutHeader(r, plan)});
   }
-  const SimulateSummary s = Simulate(r.model, r.controller, a.initial, o);
+  const SimulationResult result = RunSimulation(r.model, r.controller, a.initial, plan);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, SimulateJson(s, o));
-    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s);
+    json j = Envelope(r, SimulateJson(result, plan));
+    if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, result);
     std::printf("%s\n", j.dump(1).c_str());
+  } else if (const auto* s = std::get_if<SoftSummary>(&result.summary)) {
+    PrintSoft(r, std::get<SoftOptions>(plan.options), *s);
   } else {
-    std::printf("wip simulate: model %s on %s ground, k1 = %g, k2 = %g, k3 = %g, h0 = %g\n",
-                std::string(ToString(r.model.preset())).c_str(),
-                std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
-                r.controller.gains.k2, r.controller.gains.k3, r.controller.gains.h0);
-    std::printf("  %s\n", s.BriefReport().c_str());
-    std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
-                "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
-                s.final.beta, s.final.beta_dot, s.final.A);
-    PrintSiFinal(r, s.tau_final, s.final);
-    for (const Event& e : s.events) {
-      std::printf("  event %-11s at tau = %.10g  alpha = %.8g  alpha' = %.8g\n",
-                  std::string(ToString(e.kind)).c_str(), e.tau, e.state.alpha, e.state.alpha_dot);
-    }
-    if (!a.model.out.empty()) std::printf("  trajectory: %s\n", a.model.out.c_str());
+    PrintRigid(r, a.model.out, std::get<SimulateSummary>(result.summary));
   }
   return 0;
 }
@@ -178,7 +156,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--beta0", args->initial.beta, "initial wheel angle beta");
   sub->add_option("--beta-dot0", args->initial.beta_dot, "initial beta'");
   sub->add_option("--A0", args->initial.A, "initial integral state A");
-  SimulateOptions& o = args->options;
+  SimulationRequest& o = args->request;
   sub->add_option("--tau", o.tau_end, "end time in tau = sqrt(g/l) t")->capture_default_str();
   sub->add_option("--dt-out", args->dt_out,
                   fmt::format("trajectory spacing (default {:g} with --out)", kOutSpacing));
@@ -195,15 +173,15 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--fall-angle", o.fall_angle, "the run ends when |alpha| reaches it")
       ->capture_default_str();
-  sub->add_option("--caught-radius", o.caught_radius, "radius of the catch ball")
+  sub->add_option("--caught-radius", o.rigid.caught_radius, "radius of the catch ball")
       ->capture_default_str();
-  sub->add_flag("--stop-when-caught", o.stop_when_caught, "end the run when caught");
-  sub->add_option("--threshold", args->threshold, "NAME:VALUE[:up|down]: stop when crossed");
-  sub->add_option("--delta", args->soft.delta, "tanh regularisation width (soft)")
+  sub->add_flag("--stop-when-caught", o.rigid.stop_when_caught, "end the run when caught");
+  sub->add_option("--threshold", o.threshold, "NAME:VALUE[:up|down]: stop when crossed");
+  sub->add_option("--delta", o.soft.delta, "tanh regularisation width (soft)")
       ->capture_default_str();
-  sub->add_option("--noise", args->noise, fmt::format("kicks noise*U(-1,1) on alpha' and beta' "
-                                                      "every {:g} (soft)", args->kicks.interval));
-  sub->add_option("--seed", args->kicks.seed, "seed of the kicks")->check(SeedRange(4294967295ull));
+  sub->add_option("--noise", o.noise, fmt::format("kicks noise*U(-1,1) on alpha' and beta' "
+                                                  "every {:g} (soft)", Kicks{}.interval));
+  sub->add_option("--seed", o.seed, "seed of the kicks")->check(SeedRange(4294967295ull));
   sub->callback([runner, args, sub] {
     for (const char* field : {"delta", "seed", "equations", "caught_radius", "stop_when_caught",
                               "threshold"}) {

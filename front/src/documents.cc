@@ -2,6 +2,8 @@
 // written here once for `wip CMD --json` and the Python module's results.
 #include "wip/front/json.h"
 
+#include <variant>
+
 namespace wip::front {
 
 // `wip simulate --json` off soft ground: the summary, the method and the equations integrated.
@@ -17,6 +19,14 @@ json SimulateJson(const SoftSummary& s, const SoftOptions& o) {
   json j = ToJson(s);
   j["method"] = ToString(o.method);
   return j;
+}
+
+// `wip simulate --json` on any ground: the document of the summary the plan's integrator made.
+json SimulateJson(const SimulationResult& r, const SimulationPlan& p) {
+  if (const auto* s = std::get_if<SoftSummary>(&r.summary)) {
+    return SimulateJson(*s, std::get<SoftOptions>(p.options));
+  }
+  return SimulateJson(std::get<SimulateSummary>(r.summary), std::get<SimulateOptions>(p.options));
 }
 
 // `wip cycle --json`: the summary, and under "noise" the amplitude asked for.

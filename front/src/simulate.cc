@@ -1,6 +1,8 @@
 // The JSON of a run: wip simulate (off and on soft ground) and wip cycle, with their SI.
 #include "wip/front/json.h"
 
+#include <variant>
+
 namespace wip::front {
 
 namespace {
@@ -28,6 +30,10 @@ json SiJson(const SiUnits& si, const SoftSummary& s) {
   json final = SiJson(si, s.final);
   final["t_s"] = si.Seconds(s.tau_final);
   return {{"final", final}, {"events", events}, {"switch_times_s", switches}};
+}
+
+json SiJson(const SiUnits& si, const SimulationResult& r) {
+  return std::visit([&si](const auto& s) { return SiJson(si, s); }, r.summary);
 }
 
 json SiJson(const SiUnits& si, const CycleSummary& s) {

@@ -1,7 +1,6 @@
 // The model options resolved into a Model and a Controller (model_choice.h).
 #include "wip/model_choice.h"
 
-#include <algorithm>
 #include <cmath>
 #include <tuple>
 #include <utility>
@@ -14,6 +13,7 @@
 #include "wip/limits.h"
 #include "wip/params.h"
 #include "wip/robot_file.h"
+#include "wip/simulation.h"
 
 namespace wip {
 namespace {
@@ -117,56 +117,12 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
   return {Model(params, preset, std::move(surface)), controller, si};
 }
 
-namespace {
-
-// "FIELD is given but surface NAME does not use it: allowed only with surface soft".
-void RequireSoftGround(const Model& model, const std::string& field) {
-  if (model.is_soft()) return;
-  const std::string surface = FieldMention("surface");
-  throw invalid_choice(field, fmt::format("{} is given but {} {} does not use it: allowed only with "
-                                          "{} soft", field, surface, SurfaceName(model.surface()),
-                                          surface));
-}
-
-bool Given(const SimulateChoice& request, const std::string& field) {
-  return std::find(request.given.begin(), request.given.end(), field) != request.given.end();
-}
-
-}  // namespace
-
 void RequireEquilibriaOptionsUsed(const Model& model, int branch) {
   if (branch < -1 || branch > 1) {
     throw invalid_argument("branch", fmt::format("branch = {} is out of range: allowed -1 or +1 (0 or "
                                                  "none: both)", branch));
   }
   if (branch != 0) RequireSoftGround(model, "branch");
-}
-
-void RequireSimulateOptionsUsed(const Model& model, const SimulateChoice& request) {
-  const std::string surface = FieldMention("surface");
-  const bool soft = model.is_soft();
-  if (Given(request, "delta") && !(soft && request.method == "tanh")) {
-    throw invalid_choice("delta", fmt::format("delta is given but has no effect here: allowed only "
-                                              "with {} soft {} tanh", surface, FieldMention("method")));
-  }
-  if (Given(request, "seed") && !(soft && request.noise.value_or(0.0) != 0.0)) {
-    throw invalid_choice("seed", fmt::format("seed is given but has no effect here: allowed only "
-                                             "with {} soft and {} > 0", surface, FieldMention("noise")));
-  }
-  if (soft) {
-    for (const char* field : {"equations", "fixed_step", "caught_radius", "target_alpha",
-                              "stop_when_caught", "threshold"}) {
-      if (Given(request, field)) {
-        throw invalid_choice(field, fmt::format("{} is given but has no effect on soft ground: "
-                                                "allowed only off {} soft", field, surface));
-      }
-    }
-    return;
-  }
-  if (request.noise) RequireSoftGround(model, "noise");
-  for (const char* field : {"hysteresis", "zeno_switches", "zeno_window"}) {
-    if (Given(request, field)) RequireSoftGround(model, field);
-  }
 }
 
 }  // namespace wip

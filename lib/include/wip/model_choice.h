@@ -5,7 +5,6 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "wip/control.h"
 #include "wip/model.h"
@@ -59,22 +58,12 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);
 Controller ResolveController(const ModelChoice& choice, const Model& model, GainCase gain_case);
 
 // "Option X is used only on ground Y" (CLI.md), a function of the request: an analysis' option
-// given where the model's ground (or the request's method) does not use it is refused, naming it,
-// not ignored. The messages name the fields they mention (field_mention.h): each face spells its own.
+// given where the model's ground does not use it is refused, naming it, not ignored. The messages
+// name the fields they mention (field_mention.h): each face spells its own. (Simulate's are
+// simulation.h's RequireSimulateOptionsUsed, beside RequireSoftGround.)
 
 // Equilibria: `branch` (0: not given, both) is -1 or +1, and is used on soft ground only ("branch
 // is given but surface flat does not use it: allowed only with surface soft").
 void RequireEquilibriaOptionsUsed(const Model& model, int branch);
-
-// The simulate options whose use depends on the request's ground and method.
-struct SimulateChoice {
-  std::string method;           // as given; empty: the ground's default (dopri5, filippov)
-  std::optional<double> noise;  // the kicks' amplitude, where given (soft ground only)
-  // The other options given, by field: delta (soft ground, method tanh), seed (soft ground with
-  // noise > 0), hysteresis, zeno_switches, zeno_window (soft ground); equations, fixed_step,
-  // caught_radius, target_alpha, stop_when_caught, threshold (off soft ground).
-  std::vector<std::string> given;
-};
-void RequireSimulateOptionsUsed(const Model& model, const SimulateChoice& request);
 
 }  // namespace wip

@@ -26,6 +26,7 @@
 #include "wip/routh_hurwitz.h"
 #include "wip/separatrix.h"
 #include "wip/simulate.h"
+#include "wip/simulation.h"
 #include "wip/soft_cycle.h"
 #include "wip/soft_equilibria.h"
 #include "wip/soft_simulate.h"
@@ -66,6 +67,7 @@ json SecondsJson(const SiUnits& si, const json& tau);
 json SiJson(const SiUnits& si, const State& s);           // alpha_rad, rates in rad/s, ground speed
 json SiJson(const SiUnits& si, const SimulateSummary& s);  // final time and state, event times
 json SiJson(const SiUnits& si, const SoftSummary& s);      // as above, and the switch times
+json SiJson(const SiUnits& si, const SimulationResult& r);  // its summary's, of either ground
 json SiJson(const SiUnits& si, const CycleSummary& s);     // period, dwell, switch times, amplitudes
 json SiJson(const SiUnits& si, const BasinSummary& s, const BasinOptions& o);  // windows, areas
 json SiJson(const SiUnits& si, const TuneSummary& s);      // the tuned gains (firmware-ready)
@@ -148,6 +150,7 @@ json ToJson(const ReportSummary& s);   // files, the PDF's status, key numbers
 // summary alone (basin, continue) uses ToJson(summary).
 json SimulateJson(const SimulateSummary& s, const SimulateOptions& o);  // "method", "equations"
 json SimulateJson(const SoftSummary& s, const SoftOptions& o);          // "method"
+json SimulateJson(const SimulationResult& r, const SimulationPlan& p);  // either of the above
 json CycleJson(const CycleSummary& s, const CycleOptions& o);           // noise "amplitude"
 // Off soft ground: "k1_threshold", its "folds" and the "range" searched.
 json EquilibriaJson(const EquilibriaSummary& s, bool pid, double k1_threshold,

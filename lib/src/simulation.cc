@@ -1,0 +1,159 @@
+// One simulation on any ground (simulation.h): the options used by the request's ground, the
+// integrator and method chosen from the model's surface, the run.
+#include "wip/simulation.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "wip/enum_names.h"
+#include "wip/error.h"
+#include "wip/field_mention.h"
+
+namespace wip {
+
+namespace {
+
+bool Given(const SimulateChoice& request, const std::string& field) {
+  return std::find(request.given.begin(), request.given.end(), field) != request.given.end();
+}
+
+// The method's name as given (empty where none is): what RequireSimulateOptionsUsed judges.
+std::string MethodName(const SimulationMethod& method) {
+  if (const auto* name = std::get_if<std::string>(&method)) return *name;
+  if (const auto* m = std::get_if<Method>(&method)) return std::string(ToString(*m));
+  if (const auto* m = std::get_if<SoftMethod>(&method)) return std::string(ToString(*m));
+  return "";
+}
+
+// Off soft ground: the method (dopri5 where none is given; a soft ground's by its name, which
+// kMethodNames lacks), the equations and threshold, the fields both grounds have.
+SimulateOptions RigidOptions(const SimulationRequest& r) {
+  SimulateOptions o = r.rigid;
+  if (const auto* m = std::get_if<Method>(&r.method)) {
+    o.method = *m;
+  } else if (!std::holds_alternative<std::monostate>(r.method)) {
+    o.method = ParseMethod(MethodName(r.method));
+  } else {
+    o.method = SimulateOptions{}.method;
+  }
+  if (!r.equations.empty()) o.equations = ValueIn(kEquationsNames, "equations", r.equations);
+  if (!r.threshold.empty()) o.thresholds.push_back(ParseThreshold(r.threshold));
+  o.tau_end = r.tau_end;
+  o.rtol = r.rtol;
+  o.atol = r.atol;
+  o.step = r.step;
+  o.fall_angle = r.fall_angle;
+  o.detect_fall = r.detect_fall;
+  if (r.max_steps) o.max_steps = *r.max_steps;
+  if (r.on_sample) o.on_sample = [f = r.on_sample](const Sample& p) { f(p, 1); };
+  return o;
+}
+
+// On soft ground: the method (filippov where none is given; a rigid ground's by its name, which
+// kSoftMethodNames lacks), the kicks, the fields both grounds have.
+SoftOptions SoftGroundOptions(const SimulationRequest& r) {
+  SoftOptions o = r.soft;
+  if (const auto* m = std::get_if<SoftMethod>(&r.method)) {
+    o.method = *m;
+  } else if (!std::holds_alternative<std::monostate>(r.method)) {
+    o.method = ParseSoftMethod(MethodName(r.method));
+  } else {
+    o.method = SoftOptions{}.method;
+  }
+  o.tau_end = r.tau_end;
+  o.rtol = r.rtol;
+  o.atol = r.atol;
+  o.step = r.step;
+  o.fall_angle = r.fall_angle;
+  o.detect_fall = r.detect_fall;
+  if (r.max_steps) o.max_steps = *r.max_steps;
+  if (r.noise && *r.noise != 0.0) {  // NaN and negative amplitudes reach Validate
+    Kicks k;
+    k.amplitude = *r.noise;
+    k.seed = r.seed;
+    o.kicks = k;
+  }
+  if (r.on_sample) o.on_sample = r.on_sample;
+  return o;
+}
+
+}  // namespace
+
+void RequireSoftGround(const Model& model, const std::string& field) {
+  if (model.is_soft()) return;
+  const std::string surface = FieldMention("surface");
+  throw invalid_choice(field, fmt::format("{} is given but {} {} does not use it: allowed only with "
+                                          "{} soft", field, surface, SurfaceName(model.surface()),
+                                          surface));
+}
+
+void RequireSimulateOptionsUsed(const Model& model, const SimulateChoice& request) {
+  const std::string surface = FieldMention("surface");
+  const bool soft = model.is_soft();
+  if (Given(request, "delta") && !(soft && request.method == "tanh")) {
+    throw invalid_choice("delta", fmt::format("delta is given but has no effect here: allowed only "
+                                              "with {} soft {} tanh", surface, FieldMention("method")));
+  }
+  if (Given(request, "seed") && !(soft && request.noise.value_or(0.0) != 0.0)) {
+    throw invalid_choice("seed", fmt::format("seed is given but has no effect here: allowed only "
+                                             "with {} soft and {} > 0", surface, FieldMention("noise")));
+  }
+  if (soft) {
+    for (const char* field : {"equations", "fixed_step", "caught_radius", "target_alpha",
+                              "stop_when_caught", "threshold"}) {
+      if (Given(request, field)) {
+        throw invalid_choice(field, fmt::format("{} is given but has no effect on soft ground: "
+                                                "allowed only off {} soft", field, surface));
+      }
+    }
+    return;
+  }
+  if (request.noise) RequireSoftGround(model, "noise");
+  for (const char* field : {"hysteresis", "zeno_switches", "zeno_window"}) {
+    if (Given(request, field)) RequireSoftGround(model, field);
+  }
+}
+
+std::string_view SimulationPlan::method() const {
+  if (const auto* o = std::get_if<SoftOptions>(&options)) return ToString(o->method);
+  return ToString(std::get<SimulateOptions>(options).method);
+}
+
+SimulationPlan PlanSimulation(const Model& model, const SimulationRequest& request) {
+  SimulateChoice choice{MethodName(request.method), request.noise, request.given};
+  // A threshold given is given, whether or not its field is listed.
+  if (!request.threshold.empty() && !Given(choice, "threshold")) choice.given.push_back("threshold");
+  RequireSimulateOptionsUsed(model, choice);
+  if (model.is_soft()) {
+    SoftOptions o = SoftGroundOptions(request);
+    o.Validate();
+    return {std::move(o)};
+  }
+  SimulateOptions o = RigidOptions(request);
+  o.Validate();
+  return {std::move(o)};
+}
+
+SimulationResult RunSimulation(const Model& model, const Controller& controller,
+                               const State& initial, const SimulationPlan& plan) {
+  if (plan.soft() != model.is_soft()) {
+    throw invalid_argument("surface", fmt::format("the plan is for {} ground but surface is {}: "
+                                                  "allowed a plan made for this model "
+                                                  "(PlanSimulation)", plan.soft() ? "soft" : "rigid",
+                                                  SurfaceName(model.surface())));
+  }
+  if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
+    return {SimulateSoft(model, controller, initial, *o)};
+  }
+  return {Simulate(model, controller, initial, std::get<SimulateOptions>(plan.options))};
+}
+
+SimulationResult RunSimulation(const Model& model, const Controller& controller,
+                               const State& initial, const SimulationRequest& request) {
+  return RunSimulation(model, controller, initial, PlanSimulation(model, request));
+}
+
+}  // namespace wip
