@@ -146,14 +146,6 @@ void BindModel(py::module_& m) {
         py::arg("wheel_speed_limit"), py::arg("gain_case"),
         "(Model, Controller, SiUnits or None) from the CLI's model options, its rules and its "
         "default gains; zeta, rho None where not given");
-  m.def("require_simulate_options_used",
-        [](const Model& model, const std::string& method, std::optional<double> noise,
-           const std::vector<std::string>& given) {
-          RequireSimulateOptionsUsed(model, {method, noise, given});
-        },
-        py::arg("model"), py::arg("method"), py::arg("noise"), py::arg("given"),
-        "refuses an option of one ground or method given where the model's ground does not use it "
-        "(the library's rule, as the CLI's)");
   m.def("resolve_controller",
         [](const Model& model, std::optional<double> k1, std::optional<double> k2,
            std::optional<double> k3, double h0, std::optional<double> torque_limit,

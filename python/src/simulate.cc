@@ -1,7 +1,10 @@
-// simulate (Simulate, SimulateSoft on soft ground) and cycle (AnalyseCycle): their options as
-// classes whose fields keep the library's defaults, their results front's documents
-// (SimulateJson, CycleJson) walked into dicts, plus the trajectory as NumPy arrays.
+// simulate (simulation.h's request: Simulate, or SimulateSoft on soft ground, as the library
+// chooses) and cycle (AnalyseCycle): their options as classes whose fields keep the library's
+// defaults, their results front's documents (SimulateJson, CycleJson) walked into dicts, plus the
+// trajectory as NumPy arrays.
+#include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "bindings.h"
 #include "wip/dynamics.h"
@@ -9,6 +12,7 @@
 #include "wip/front/json.h"
 #include "wip/parse.h"
 #include "wip/simulate.h"
+#include "wip/simulation.h"
 #include "wip/soft_cycle.h"
 #include "wip/soft_simulate.h"
 
@@ -36,31 +40,32 @@ void AddTrajectory(const std::vector<Sample>& samples, py::dict* d) {
   (*d)["states"] = states;
 }
 
-py::dict RunSimulate(const Model& model, const Controller& controller,
-                     const std::array<double, 5>& initial, SimulateOptions o,
-                     const std::optional<std::string>& threshold,
-    const std::optional<SiUnits>& si) {
-  if (threshold) o.thresholds.push_back(ParseThreshold(*threshold));
-  const SimulateSummary s = Released([&] { return Simulate(model, controller, StateOf(initial), o); });
-  py::dict d = JsonDict(front::SimulateJson(s, o));
-  d["message"] = s.BriefReport();
-  AddTrajectory(s.trajectory, &d);
-  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
+// The run's dict: the document, the message and the trajectory, and on soft ground its modes.
+py::dict SimulationDict(const SimulationResult& r, const SimulationPlan& plan, const Model& model,
+                        const Controller& controller, const std::optional<SiUnits>& si) {
+  py::dict d = JsonDict(front::SimulateJson(r, plan));
+  if (const auto* s = std::get_if<SoftSummary>(&r.summary)) {
+    d["message"] = s->message;
+    AddTrajectory(s->trajectory, &d);
+    py::array_t<int> modes(static_cast<py::ssize_t>(s->trajectory_modes.size()));
+    std::copy(s->trajectory_modes.begin(), s->trajectory_modes.end(), modes.mutable_data());
+    d["modes"] = modes;
+  } else {
+    const SimulateSummary& rigid = std::get<SimulateSummary>(r.summary);
+    d["message"] = rigid.BriefReport();
+    AddTrajectory(rigid.trajectory, &d);
+  }
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, r));
   return d;
 }
 
-py::dict RunSimulateSoft(const Model& model, const Controller& controller,
-                         const std::array<double, 5>& initial, const SoftOptions& o,
-    const std::optional<SiUnits>& si) {
-  const SoftSummary s = Released([&] { return SimulateSoft(model, controller, StateOf(initial), o); });
-  py::dict d = JsonDict(front::SimulateJson(s, o));
-  d["message"] = s.message;
-  AddTrajectory(s.trajectory, &d);
-  py::array_t<int> modes(static_cast<py::ssize_t>(s.trajectory_modes.size()));
-  std::copy(s.trajectory_modes.begin(), s.trajectory_modes.end(), modes.mutable_data());
-  d["modes"] = modes;
-  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
-  return d;
+py::dict RunSimulate(const Model& model, const Controller& controller,
+                     const std::array<double, 5>& initial, const SimulationRequest& request,
+                     const std::optional<SiUnits>& si) {
+  const SimulationPlan plan = PlanSimulation(model, request);
+  const SimulationResult r =
+      Released([&] { return wip::RunSimulation(model, controller, StateOf(initial), plan); });
+  return SimulationDict(r, plan, model, controller, si);
 }
 
 py::dict RunCycle(const Model& model, const Controller& controller,
@@ -121,6 +126,25 @@ void BindSimulate(py::module_& m) {
       .def_readwrite("zeno_window", &SoftOptions::zeno_window)
       .def_readwrite("kicks", &SoftOptions::kicks)
       .def_readwrite("max_steps", &SoftOptions::max_steps);
+  py::class_<SimulationRequest>(m, "SimulationRequest",
+                                "wip::SimulationRequest: the method (None, a name, a Method or a "
+                                "SoftMethod) and both grounds' options; the library's defaults")
+      .def(py::init<>())
+      .def_readwrite("method", &SimulationRequest::method)
+      .def_readwrite("tau_end", &SimulationRequest::tau_end)
+      .def_readwrite("rtol", &SimulationRequest::rtol)
+      .def_readwrite("atol", &SimulationRequest::atol)
+      .def_readwrite("step", &SimulationRequest::step)
+      .def_readwrite("fall_angle", &SimulationRequest::fall_angle)
+      .def_readwrite("detect_fall", &SimulationRequest::detect_fall)
+      .def_readwrite("max_steps", &SimulationRequest::max_steps)
+      .def_readwrite("rigid", &SimulationRequest::rigid)
+      .def_readwrite("soft", &SimulationRequest::soft)
+      .def_readwrite("equations", &SimulationRequest::equations)
+      .def_readwrite("threshold", &SimulationRequest::threshold)
+      .def_readwrite("noise", &SimulationRequest::noise)
+      .def_readwrite("seed", &SimulationRequest::seed)
+      .def_readwrite("given", &SimulationRequest::given);
   py::class_<CycleOptions>(m, "CycleOptions", "wip::CycleOptions, the library's defaults")
       .def(py::init<>())
       .def_readwrite("soft", &CycleOptions::soft)
@@ -132,9 +156,9 @@ void BindSimulate(py::module_& m) {
       .def_readwrite("noise_horizon", &CycleOptions::noise_horizon)
       .def_readwrite("threads", &CycleOptions::threads);
   m.def("simulate", &RunSimulate, py::arg("model"), py::arg("controller"), py::arg("initial"),
-        py::arg("options"), py::arg("threshold"), py::arg("si") = py::none());
-  m.def("simulate_soft", &RunSimulateSoft, py::arg("model"), py::arg("controller"),
-        py::arg("initial"), py::arg("options"), py::arg("si") = py::none());
+        py::arg("request"), py::arg("si") = py::none(),
+        "the run of the request on the model's ground (simulation.h: the library chooses the "
+        "integrator and the method, and refuses an option that ground does not use)");
   m.def("cycle", &RunCycle, py::arg("model"), py::arg("controller"), py::arg("initial"),
         py::arg("options"), py::arg("progress"), py::arg("si") = py::none());
 }

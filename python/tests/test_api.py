@@ -102,11 +102,12 @@ def test_bad_values_raise_value_error_naming_the_field(call, field, text):
 
 def test_the_keywords_default_to_the_librarys_options():
     sig = {f: inspect.signature(getattr(wip, f)).parameters for f in PUBLIC}
-    lib = _wip.SimulateOptions()
+    lib = _wip.SimulationRequest()  # the one request of either ground (simulation.h)
     for name, field in [("tau", "tau_end"), ("rtol", "rtol"), ("atol", "atol"), ("step", "step"),
-                        ("dt_out", "dt_out"), ("fall_angle", "fall_angle"),
-                        ("detect_fall", "detect_fall")]:
+                        ("fall_angle", "fall_angle"), ("detect_fall", "detect_fall")]:
         assert sig["simulate"][name].default == getattr(lib, field), name
+    assert sig["simulate"]["dt_out"].default == lib.rigid.dt_out == lib.soft.dt_out
+    assert lib.tau_end == _wip.SimulateOptions().tau_end and lib.step == _wip.SimulateOptions().step
     b = _wip.BasinOptions()
     assert sig["basin"]["grid"].default == (b.alpha_points, b.alpha_dot_points)
     assert sig["basin"]["alpha"].default == (b.alpha_lo, b.alpha_hi)

@@ -87,7 +87,8 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
              zeno_window: Optional[float] = None) -> SimulateSummary:
     """One trajectory, its events and its cost (``wip simulate``).
 
-    Off soft ground ``wip::Simulate``; method dopri5 (default), rk4, rk78, rosenbrock4 (stiff flows); ``equations``
+    The library chooses the integrator from the model's ground (``wip::RunSimulation``): off
+    soft ground ``wip::Simulate``; method dopri5 (default), rk4, rk78, rosenbrock4 (stiff flows); ``equations``
     (full, reduced), ``fixed_step``, ``caught_radius``, ``target_alpha`` (default: the
     equilibrium nearest 0), ``stop_when_caught``, ``threshold`` ('NAME:VALUE[:up|down]') apply
     there. On soft ground ``wip::SimulateSoft``; method filippov (default), naive-sign, tanh,
@@ -112,43 +113,36 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     zeno_switches = optional_whole("zeno_switches", zeno_switches)
     threshold = text("threshold", threshold, optional=True)
     seed = optional_whole("seed", seed, SEED_RANGE)
-    # The options of one ground or method given elsewhere are refused (the library's rule).
+    if not (method is None or isinstance(method, (str, Method, SoftMethod))):
+        raise refuse("method", f"method = {method!r} is not a method: allowed a wip.Method, a "
+                               f"wip.SoftMethod or one of {', '.join(Method.names())}, "
+                               f"{', '.join(SoftMethod.names())}")
+    if equations is not None and not isinstance(equations, str):
+        equations = enum_of(Equations, equations, "equations").cli_name
+    # The library's request (simulation.h): it chooses the integrator and the method from the
+    # model's ground and refuses an option of one ground or method given elsewhere.
+    q = _wip.SimulationRequest()
+    q.method = method
+    q.tau_end, q.rtol, q.atol, q.step, q.fall_angle = tau, rtol, atol, step, fall_angle
+    q.detect_fall, q.max_steps = detect_fall, max_steps
+    q.rigid.dt_out = q.soft.dt_out = dt_out
+    for f, v in (("fixed_step", fixed_step), ("caught_radius", caught_radius),
+                 ("target_alpha", target_alpha), ("stop_when_caught", stop_when_caught)):
+        if v is not None:
+            setattr(q.rigid, f, v)
+    for f, v in (("delta", delta), ("hysteresis", hysteresis), ("zeno_switches", zeno_switches),
+                 ("zeno_window", zeno_window)):
+        if v is not None:
+            setattr(q.soft, f, v)
+    q.equations = "" if equations is None else equations
+    q.threshold = "" if threshold is None else threshold
+    q.noise, q.seed = noise, 0 if seed is None else seed
     ground_bound = dict(delta=delta, seed=seed, hysteresis=hysteresis, zeno_switches=zeno_switches,
                         zeno_window=zeno_window, equations=equations, fixed_step=fixed_step,
                         caught_radius=caught_radius, target_alpha=target_alpha,
                         stop_when_caught=stop_when_caught, threshold=threshold)
-    soft = m.surface == "soft"
-    method = enum_of(SoftMethod if soft else Method,
-                     ("filippov" if soft else "dopri5") if method is None else method, "method")
-    _wip.require_simulate_options_used(m, method.cli_name, noise,
-                                       [f for f, v in ground_bound.items() if v is not None])
-    if soft:
-        o = _wip.SoftOptions()
-        o.method = method
-        o.tau_end, o.rtol, o.atol, o.step, o.dt_out, o.fall_angle = tau, rtol, atol, step, dt_out, fall_angle
-        o.detect_fall = detect_fall
-        for f, v in (("delta", delta), ("max_steps", max_steps), ("hysteresis", hysteresis),
-                     ("zeno_switches", zeno_switches), ("zeno_window", zeno_window)):
-            if v is not None:
-                setattr(o, f, v)
-        if noise is not None and noise != 0.0:
-            k = _wip.Kicks()
-            k.amplitude = noise
-            k.seed = 0 if seed is None else seed
-            o.kicks = k
-        return SimulateSummary(_wip.simulate_soft(m, c, initial, o, si=si))
-    o = _wip.SimulateOptions()
-    o.method = method
-    if equations is not None:
-        o.equations = enum_of(Equations, equations, "equations")
-    o.tau_end, o.rtol, o.atol, o.step, o.dt_out, o.fall_angle = tau, rtol, atol, step, dt_out, fall_angle
-    o.detect_fall = detect_fall
-    for f, v in (("fixed_step", fixed_step), ("caught_radius", caught_radius),
-                 ("target_alpha", target_alpha), ("stop_when_caught", stop_when_caught),
-                 ("max_steps", max_steps)):
-        if v is not None:
-            setattr(o, f, v)
-    return SimulateSummary(_wip.simulate(m, c, initial, o, threshold, si=si))
+    q.given = [f for f, v in ground_bound.items() if v is not None]
+    return SimulateSummary(_wip.simulate(m, c, initial, q, si=si))
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------

@@ -1,7 +1,7 @@
 # Type stubs of the C++ extension wip._wip (python/src/*.cc). The public API is the package `wip`
 # (python/wip/__init__.py, annotated in place); these are its building blocks: the model, the
 # controller, the library's enums and its Options structs with their fields.
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 __version__: str
 
@@ -237,6 +237,23 @@ class SoftOptions:
     kicks: Optional[Kicks]
     max_steps: int
 
+class SimulationRequest:
+    method: Union[None, str, Method, SoftMethod]
+    tau_end: float
+    rtol: float
+    atol: float
+    step: float
+    fall_angle: float
+    detect_fall: bool
+    max_steps: Optional[int]
+    rigid: SimulateOptions
+    soft: SoftOptions
+    equations: str
+    threshold: str
+    noise: Optional[float]
+    seed: int
+    given: List[str]
+
 class CycleOptions:
     soft: SoftOptions
     cycles: int
@@ -362,15 +379,11 @@ def resolve(*, zeta: Optional[float], rho: Optional[float], model: Any, surface:
             nu: Optional[float], curve: Optional[str], k1: Optional[float], k2: Optional[float],
             k3: Optional[float], h0: float, params: Optional[str], torque_limit: Optional[float],
             wheel_speed_limit: Optional[float], gain_case: str) -> Tuple[Model, Controller, Optional[SiUnits]]: ...
-def require_simulate_options_used(model: Model, method: str, noise: Optional[float],
-                                  given: List[str]) -> None: ...
 def resolve_controller(*, model: Model, k1: Optional[float], k2: Optional[float],
                        k3: Optional[float], h0: float, torque_limit: Optional[float],
                        wheel_speed_limit: Optional[float], gain_case: str) -> Controller: ...
-def simulate(model: Model, controller: Controller, initial: _State, options: SimulateOptions,
-             threshold: Optional[str], si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
-def simulate_soft(model: Model, controller: Controller, initial: _State,
-                  options: SoftOptions, si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
+def simulate(model: Model, controller: Controller, initial: _State, request: SimulationRequest,
+             si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
 def cycle(model: Model, controller: Controller, initial: _State, options: CycleOptions,
           progress: _Progress, si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
 def equilibria(model: Model, controller: Controller, options: EquilibriaOptions,
