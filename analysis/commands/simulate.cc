@@ -1,20 +1,23 @@
 // `wip simulate`: one trajectory, its events and its cost (CLI.md).
-#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.h"
 #include "common.h"
-#include "wip/dynamics.h"
-#include "wip/error.h"
+#include "wip/enum_names.h"
 #include "wip/front/json.h"
 #include "wip/io.h"
-#include "wip/model_choice.h"
+#include "wip/model.h"
 #include "wip/simulate.h"
 #include "wip/simulation.h"
 #include "wip/soft_simulate.h"
+#include "wip/version.h"
 
 namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)
