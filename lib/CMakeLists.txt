@@ -125,6 +125,7 @@ target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threa
 wip_layer(analysis
   HEADERS
     folds.h separatrix.h ensemble.h basin.h sweep.h stability_map.h routh_hurwitz.h continuation.h
+    digital.h
   SOURCES
     src/folds.cc
     src/separatrix.cc
@@ -133,6 +134,12 @@ wip_layer(analysis
     src/sweep.cc
     src/routh_hurwitz.cc
     src/stability_map.cc
+    # digital/: the sampled, delayed loop (private digital_internal.h; loop.cc alone includes
+    # Eigen's MatrixFunctions)
+    src/digital/controller.cc
+    src/digital/loop.cc
+    src/digital/jury.cc
+    src/digital/margins.cc
     # continuation/ (private continuation_internal.h)
     src/continuation/engine.cc
     src/continuation/normal_form.cc

@@ -29,6 +29,7 @@ set(WIP_TESTS
   sweep_test
   uneven_test
   routh_hurwitz_test
+  digital_test
   parallel_test
   stability_map_test
   tuning_test

@@ -37,6 +37,13 @@ inline constexpr double kMaxLogTorque = 1e9;  // |torque|, N m or h
 inline constexpr long kMaxCurvePoints = 1'000'000;  // level-set points per branch of a separatrix
 inline constexpr long kMaxRootCells = 10'000'000;  // cells a root certification examines at most
 inline constexpr long kMaxZenoSwitches = 1'000'000;  // switches of the Zeno detector's window
+// The digital controller (digital.h): a sample period and a derivative filter's time constant in
+// [0, kMaxSamplePeriod] tau, a delay in [0, kMaxDelay] tau and at most kMaxDelaySamples sample
+// periods (the commands in flight are states of the loop: its matrix has about that many rows,
+// and the scans of the largest period and delay evaluate its eigenvalues hundreds of times).
+inline constexpr double kMaxSamplePeriod = 100.0;
+inline constexpr double kMaxDelay = 100.0;
+inline constexpr double kMaxDelaySamples = 256.0;
 
 // Throws wip::invalid_argument(field) unless lo <= value <= hi, with the range in the message.
 void RequireCount(const std::string& field, long value, long lo, long hi);
