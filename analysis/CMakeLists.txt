@@ -8,6 +8,7 @@ add_executable(wip_cli
   commands/basin.cc
   commands/sweep.cc
   commands/rh.cc
+  commands/digital.cc
   commands/map.cc
   commands/tune.cc
   commands/cycle.cc

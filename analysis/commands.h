@@ -19,10 +19,10 @@ struct Runner {
 // work and its `distributed` flag are left in `runner`.
 using Registration = void(CLI::App& app, Runner* runner);
 
-// wip simulate, uneven, equilibria, separatrix, basin, sweep, rh, map, tune, cycle, continue,
+// wip simulate, uneven, equilibria, separatrix, basin, sweep, rh, digital, map, tune, cycle, continue,
 // identify, report and derive, in the order of the help text; each defined in commands/<name>.cc.
 Registration RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix, RegisterBasin,
-    RegisterSweep, RegisterRh, RegisterMap, RegisterTune, RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport,
+    RegisterSweep, RegisterRh, RegisterDigital, RegisterMap, RegisterTune, RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport,
     RegisterDerive;
 
 }  // namespace wip::cli

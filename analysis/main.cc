@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   Runner runner;
   // The order of the help text and of "allowed ..." in the refusals.
   for (auto* add : {RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix,
-                    RegisterBasin, RegisterSweep, RegisterRh, RegisterMap, RegisterTune,
+                    RegisterBasin, RegisterSweep, RegisterRh, RegisterDigital, RegisterMap, RegisterTune,
                     RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
     add(app, &runner);
   }

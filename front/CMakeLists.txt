@@ -10,6 +10,7 @@ add_library(wip_front STATIC
   src/identify.cc
   src/report.cc
   src/documents.cc
+  src/digital.cc
 )
 add_library(wip::front ALIAS wip_front)
 # The Python module links this static library into a shared object.

@@ -1223,3 +1223,76 @@ TEST(CliIdentify, AFitListThatCannotBeFittedIsRefusedBeforeAnyWork) {
 
 }  // namespace
 }  // namespace wip
+
+namespace wip {
+namespace {
+
+// `wip digital` (CLI.md's third round): the fields of its JSON, the model echo's controller.
+TEST(CliDigital, JsonHasTheContractsFieldsAndTheControllerEcho) {
+  const auto r = RunCli("digital --model physical --zeta 8 --k1 8.21 --k2 3 --k3 0 "
+                        "--sample-period 0.31 --delay-fraction 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"multipliers", "spectral_radius", "stable", "jury", "sample_period_max",
+                          "delay_max", "continuous_delay_margin"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_FALSE(j["stable"]);  // one period of delay at T = 0.31 > T_max(R = 1) = 0.179
+  EXPECT_GT(j["spectral_radius"].get<double>(), 1.0);
+  EXPECT_GE(j["jury"]["outside_unit_circle"].get<int>(), 1);
+  EXPECT_FALSE(j["jury"]["singular"]);
+  // digital_reference.py: T_max(R = 1) = 0.1794345741527375332632737 (README robot)
+  EXPECT_NEAR(j["sample_period_max"]["value"].get<double>(), 0.1794345741527375, 1e-10);
+  EXPECT_TRUE(j["sample_period_max"]["crossing"].is_string());
+  EXPECT_NEAR(j["continuous_delay_margin"]["value"].get<double>(), 0.2644354280153065, 1e-10);
+  EXPECT_EQ(j["excluded_multipliers"][0]["state"], "A");
+  const auto& c = j["model"]["controller"];
+  EXPECT_EQ(c["sample_period"], 0.31);
+  EXPECT_TRUE(c["delay"].is_null());
+  EXPECT_EQ(c["delay_fraction"], 1.0);
+  EXPECT_EQ(c["derivative"], "gyro");
+  EXPECT_EQ(c["anti_windup"], "none");
+}
+
+TEST(CliDigital, TextSummaryNamesTheVerdictAndTheBounds) {
+  const auto r = RunCli("digital --sample-period 0.1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("spectral radius"));
+  EXPECT_THAT(r.out, HasSubstr("T_max = "));
+  EXPECT_THAT(r.out, HasSubstr("continuous delay margin"));
+}
+
+struct DigitalBadInput {
+  std::string args;
+  std::vector<std::string> message_parts;
+};
+
+class CliDigitalBadInput : public ::testing::TestWithParam<DigitalBadInput> {};
+
+TEST_P(CliDigitalBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndItsRange) {
+  const auto r = RunCli("digital " + GetParam().args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("wip: error: "));
+  for (const auto& part : GetParam().message_parts) EXPECT_THAT(r.err, HasSubstr(part));
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ErrorPaths, CliDigitalBadInput,
+    ::testing::Values(
+        DigitalBadInput{"--sample-period -0.1", {"--sample-period", "-0.1", "[0, 100]"}},
+        DigitalBadInput{"--sample-period nan", {"--sample-period", "not a finite number"}},
+        DigitalBadInput{"--sample-period 0.1 --delay 30", {"--delay", "30", "[0, 25.6]"}},
+        DigitalBadInput{"--delay 101", {"--delay", "[0, 100]"}},
+        DigitalBadInput{"--sample-period 0.1 --delay 0.1 --delay-fraction 1",
+                        {"--delay-fraction", "--delay", "one of them"}},
+        DigitalBadInput{"--sample-period 0.1 --k2 0 --derivative-filter 0.1",
+                        {"--derivative-filter", "--k2", "allowed 0"}},
+        DigitalBadInput{"--derivative imu", {"--derivative", "imu", "gyro, difference"}},
+        DigitalBadInput{"--anti-windup soft", {"--anti-windup", "none, clamp"}},
+        DigitalBadInput{"--derivative-filter -1", {"--derivative-filter", "[0, 100]"}},
+        DigitalBadInput{"--surface soft --sample-period 0.1", {"--surface", "flat or incline"}}));
+
+}  // namespace
+}  // namespace wip

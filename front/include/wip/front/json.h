@@ -17,6 +17,7 @@
 #include "wip/certify.h"
 #include "wip/continuation.h"
 #include "wip/control.h"
+#include "wip/digital.h"
 #include "wip/equilibria.h"
 #include "wip/identify.h"
 #include "wip/linearize.h"
@@ -78,6 +79,8 @@ json SiJson(const SiUnits& si, const UnevenSummary& s);      // the holding torq
 // the axes and the boundary in SI (gains as Kp, Kd, Ki; nu in N m; null for zeta, rho)
 json SiJson(const SiUnits& si, const MapSummary& s, const MapOptions& o);
 json SiJson(const SiUnits& si, const IdentifySummary& r);     // nu in N m, the estimates' SI values
+// the controller's times and the bounds in milliseconds (sample_period_ms, delay_max_ms, ...)
+json SiJson(const SiUnits& si, const DigitalSummary& s);
 
 // The whole "si" block of a subcommand's document, as the CLI and the Python module print it: the
 // units, gains and limits (SiJson of the model and controller), then the summary's own quantities.
@@ -139,6 +142,12 @@ json ToJson(const TuneSummary& s);     // the optimum, its objective, the paper'
 json ToJson(const CycleSummary& s);    // the cycle, its amplitudes and the noise statistics
 json ToJson(const Branch& b);          // curve, branch points, special points (continuation)
 json ToJson(const ReportSummary& s);   // files, the PDF's status, key numbers
+// The digital loop (digital.h): the controller's echo, the Jury test, a bound (T_max, D_max) and
+// the continuous delay margin.
+json ToJson(const DigitalController& c);
+json ToJson(const JuryResult& r);
+json ToJson(const StabilityBound& b);
+json ToJson(const DelayMargin& m);
 
 // ---- documents: a subcommand's fields, less the Envelope and "si" ------------------------------
 // What `wip CMD --json` holds beside the model echo: ToJson(summary) and the fields the command
@@ -162,6 +171,12 @@ json RhJson(const Linearization& l, const RouthResult& r, const PidConditions& c
 json MapJson(const MapSummary& s, const MapOptions& o);     // the axes "x", "y" and "metric"
 // "objective_name", "seed" and, for the basin objective, "basin_caught_area".
 json TuneJson(const TuneSummary& s, const TuneOptions& o);
+// wip digital (CLI.md's third round): multipliers, spectral_radius, stable, jury,
+// sample_period_max, delay_max, continuous_delay_margin, and the equilibrium, the plant, the
+// states, the excluded multipliers and the characteristic polynomial.
+json DigitalJson(const DigitalSummary& s);
+// The whole document: the envelope, the model echo's "controller" and, with a robot file, "si".
+json DigitalDocument(const ModelAndController& r, const DigitalSummary& s);
 // "fit" and "loss" as given (the names of the fitted parameters, the loss).
 json IdentifyJson(const IdentifySummary& r, const std::string& fit, const std::string& loss);
 
