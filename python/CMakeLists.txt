@@ -73,7 +73,7 @@ if(WIP_BUILD_TESTS)
     if(TARGET wip_cli)  # the comparisons with the CLI's JSON (skipped without it)
       list(APPEND WIP_PY_TEST_ENV "WIP_CLI=$<TARGET_FILE:wip_cli>")
     endif()
-    foreach(t api cli_equivalence errors interrupt example)
+    foreach(t api cli_equivalence errors interrupt example digital)
       add_test(NAME python.${t}
                COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                        ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py

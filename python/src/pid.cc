@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "bindings.h"
+#include "wip/digital.h"
+#include "wip/enum_names.h"
 #include "wip/error.h"
 #include "wip/front/json.h"
 #include "wip/linearize.h"
@@ -35,6 +37,25 @@ py::dict RunRh(const Model& model, const Controller& controller,
   d["damping_ratio"] = l.damping_ratio;
   d["jacobian"] = l.jacobian;
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, l, pc));
+  return d;
+}
+
+// digital (AnalyseDigital: what `wip digital` reports), the controller options by name as the CLI's.
+py::dict RunDigital(const Model& model, const Controller& controller, double sample_period,
+                    std::optional<double> delay, std::optional<double> delay_fraction,
+                    const std::string& derivative, double derivative_filter,
+                    const std::string& anti_windup, const std::optional<SiUnits>& si) {
+  DigitalController digital;
+  digital.sample_period = sample_period;
+  digital.delay = delay;
+  digital.delay_fraction = delay_fraction;
+  digital.derivative = ValueIn(kDerivativeSourceNames, "derivative", derivative);
+  digital.derivative_filter = derivative_filter;
+  digital.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", anti_windup);
+  digital.Validate();
+  const DigitalSummary s = Released([&] { return AnalyseDigital(model, controller, digital); });
+  py::dict d = JsonDict(front::DigitalJson(s));
+  if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
   return d;
 }
 
@@ -128,6 +149,9 @@ void BindPid(py::module_& m) {
       .def_readwrite("eps_max", &TuneOptions::eps_max)
       .def_readwrite("robust_ise", &TuneOptions::robust_ise);
   m.def("rh", &RunRh, py::arg("model"), py::arg("controller"), py::arg("si") = py::none());
+  m.def("digital", &RunDigital, py::arg("model"), py::arg("controller"), py::arg("sample_period"),
+        py::arg("delay"), py::arg("delay_fraction"), py::arg("derivative"),
+        py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("si") = py::none());
   m.def("stability_map", &RunMap, py::arg("model"), py::arg("controller"), py::arg("options"),
         py::arg("progress"), py::arg("si") = py::none());
   m.def("tune", &RunTune, py::arg("model"), py::arg("controller"), py::arg("options"),

@@ -1,7 +1,7 @@
 """wip: the wheeled inverted pendulum under PD/PID control (the C++ library, from Python).
 
 Every analysis is one function named as the CLI's subcommand (``simulate``, ``equilibria``,
-``separatrix``, ``basin``, ``sweep``, ``rh``, ``stability_map`` for ``wip map``, ``tune``,
+``separatrix``, ``basin``, ``sweep``, ``rh``, ``digital``, ``stability_map`` for ``wip map``, ``tune``,
 ``cycle``, ``continue_branch`` for ``wip continue``, ``continue`` being a Python keyword). Each
 takes the CLI's options as keywords, ``-`` spelled ``_`` (``--alpha-dot0`` is
 ``alpha_dot0``, ``--from`` is ``from_``), with the library's defaults, and returns a summary
@@ -45,7 +45,7 @@ from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, each, enum_of, f
                       optional_whole, pair, path, real, reals, refuse, renamed, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
-                         IdentifySummary, RhSummary, SeparatrixSummary, SimulateSummary, Surface,
+                         IdentifySummary, RhSummary, DigitalSummary, SeparatrixSummary, SimulateSummary, Surface,
                          SweepSummary, TuneSummary)
 from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, EventKind, Fate,
                    InvalidArgument,
@@ -54,7 +54,7 @@ from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, Ev
 
 __version__ = _wip.__version__
 __all__ = [
-    "simulate", "equilibria", "separatrix", "basin", "sweep", "rh", "stability_map", "tune",
+    "simulate", "equilibria", "separatrix", "basin", "sweep", "rh", "digital", "stability_map", "tune",
     "cycle", "continue_branch", "identify", "ContinuationStart", "Model", "Controller", "Surface", "Preset", "Method", "SoftMethod", "Equations",
     "EventKind", "Termination", "Fate", "EquilibriumType", "SeparatrixKind", "SweepQuantity",
     "MapMetric", "TuneObjective", "Parameter", "InvalidArgument", "Record",
@@ -263,6 +263,25 @@ def rh(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None
     test, and the exact and the paper's PID conditions (``wip rh``)."""
     m, c, si = _resolve(locals(), "pid")
     return RhSummary(_wip.rh(m, c, si=si))
+
+
+def digital(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
+            surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
+            nu: Optional[float] = None, curve: Optional[str] = None,
+            k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
+            h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
+            wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
+            sample_period: float = 0.0, delay: Optional[float] = None,
+            delay_fraction: Optional[float] = None, derivative: str = "gyro",
+            derivative_filter: float = 0.0, anti_windup: str = "none") -> DigitalSummary:
+    """The sampled, delayed loop at the equilibrium near upright (``wip digital``): its
+    multipliers, spectral radius and verdict, the Jury test, the longest sample period and the
+    largest delay, and the continuous loop's delay margin."""
+    m, c, si = _resolve(locals(), "pid")
+    T, TF = each(real, sample_period=sample_period, derivative_filter=derivative_filter)
+    D, R = each(real, True, delay=delay, delay_fraction=delay_fraction)
+    return DigitalSummary(_wip.digital(m, c, T, D, R, text("derivative", derivative),
+                                       TF, text("anti_windup", anti_windup), si=si))
 
 
 def _parameter(field: str, value: Any) -> Any:

@@ -120,6 +120,26 @@ class SweepSummary(Record):
     message: str
 
 
+class DigitalSummary(Record):
+    """What ``wip digital`` reports: the multipliers ({re, im}, largest modulus first), the
+    spectral radius (None for a continuous loop), the verdict, the Jury test, the bounds
+    sample_period_max and delay_max ({value, crossing, argument?, frequency?}) and the continuous
+    delay margin."""
+    multipliers: List[Record]
+    spectral_radius: Optional[float]
+    stable: bool
+    jury: Optional[Record]
+    sample_period_max: Record
+    delay_max: Record
+    continuous_delay_margin: Record
+    equilibrium: Record
+    plant: Record
+    states: List[str]
+    excluded_multipliers: List[Record]
+    characteristic_polynomial: List[float]
+    message: str
+
+
 class RhSummary(Record):
     """What ``wip rh`` reports: ``coefficients`` (n + 1,) float64, monic, highest degree first."""
     s: float
