@@ -3,7 +3,10 @@
 #include <cmath>
 #include <random>
 
+#include <ceres/jet.h>
+
 #include "test_utilities/matchers.h"
+#include "wip/dynamics.h"
 #include "wip/limits.h"
 #include "wip/linearize.h"
 
@@ -161,6 +164,49 @@ TEST(DigitalLoop, PlantIsTheLinearisedReducedEquationOfTheErrata) {
     EXPECT_NEAR(p.a21, c.a21, 1e-13) << c.name;
     EXPECT_NEAR(p.a22, 0.0, 1e-13) << c.name;
     EXPECT_NEAR(p.b, c.b, 1e-13) << c.name;
+  }
+}
+
+// The plant closed by the continuous law is the linearisation of linearize.h (the torque split off
+// as an input and fed back again gives the same Jacobian), on flat ground and on the incline, PD and
+// PID: [[0, 1, 0], [a21 + b k1, a22 + b k2, b k3], [1, 0, 0]].
+TEST(DigitalLoop, PlantClosedByTheContinuousLawIsLinearizesJacobian) {
+  const Model flat(Params(10, 0.2), Preset::kPaper);
+  const Model incline(Params(10, 0.2), Preset::kPhysical, Incline{0.1});
+  for (const Model* m : {&flat, &incline}) {
+    for (const Gains& g : {Gains{6.0, 0.3, 0.0, 0.1}, Gains{6.0, 0.4, 0.2, 0.0}}) {
+      const Controller c = ControllerWith(g);
+      const LinearPlant p = LinearisePlant(*m, c);
+      const auto J = Linearize(*m, c).jacobian;
+      EXPECT_NEAR(J[1][0], p.a21 + p.b * g.k1, 1e-12);
+      EXPECT_NEAR(J[1][1], p.a22 + p.b * g.k2, 1e-12);
+      if (g.k3 != 0.0) {
+        EXPECT_NEAR(J[1][2], p.b * g.k3, 1e-12);
+      }
+      EXPECT_NEAR(p.torque, g.h0 + g.k1 * p.alpha + g.k3 * p.A, 1e-15);
+    }
+  }
+}
+
+// The full 2-DOF equations linearised in (alpha, alpha', beta, beta') and u: the wheel is cyclic
+// (no column of beta or beta' in alpha''), and alpha'' is the reduced plant's row. So the full
+// loop's one-period map is block triangular: the reduced multipliers and two multipliers 1 (beta,
+// beta' not fed back), which decide nothing; the reduced loop is the whole verdict.
+TEST(DigitalLoop, FullEquationsAddOnlyTheCyclicWheelsMultipliers) {
+  for (const Case& c : kCases) {
+    const LinearPlant p = PlantOf(c);
+    using Jet = ceres::Jet<double, 5>;
+    BasicFlow<Jet> f =
+        FlowCast<Jet>(Flow::Of(ModelOf(c), ControllerWith(Gains{0.0, 0.0, 0.0, 0.0})));
+    f.h0 = Jet(p.torque, 4);
+    const Jet y[kFullDim] = {Jet(p.alpha, 0), Jet(0.0, 1), Jet(0.0, 2), Jet(0.0, 3), Jet(0.0)};
+    Jet dy[kFullDim];
+    FullRhs(f, y, dy);
+    EXPECT_NEAR(dy[kAlphaDot].v[0], p.a21, 1e-12) << c.name;
+    EXPECT_NEAR(dy[kAlphaDot].v[1], p.a22, 1e-12) << c.name;
+    EXPECT_EQ(dy[kAlphaDot].v[2], 0.0) << c.name;
+    EXPECT_EQ(dy[kAlphaDot].v[3], 0.0) << c.name;
+    EXPECT_NEAR(dy[kAlphaDot].v[4], p.b, 1e-12) << c.name;
   }
 }
 
