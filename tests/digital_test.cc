@@ -1,5 +1,6 @@
 #include "wip/digital.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -228,6 +229,25 @@ TEST(DigitalLoop, SpectralRadiusAndBoundsAgreeWithTheMpmathReference) {
     ASSERT_TRUE(m.value) << c.name;
     EXPECT_LT(Relative(*m.value, c.margin), kReferenceTol) << c.name;
     EXPECT_LT(Relative(m.frequency, c.margin_frequency), kReferenceTol) << c.name;
+  }
+}
+
+// digital_reference.py's last line of each case: the difference derivative, its low-pass with
+// TF = T / 2 (the filter and the previous sample as states) and a delay of 1.4 T (m = 1, delta > 0).
+TEST(DigitalLoop, FilteredDifferenceWithAFractionalDelayAgreesWithTheMpmathReference) {
+  const struct {
+    double T, radius;
+  } kFiltered[] = {{0.017, 0.9999352875021678291502557},
+                   {0.06, 1.000098385932935741703721},
+                   {0.15, 1.145943775613842982864543}};
+  for (int i = 0; i < 3; ++i) {
+    DigitalController d = Sampled(kFiltered[i].T, 1.4);
+    d.derivative = DerivativeSource::kDifference;
+    d.derivative_filter = kFiltered[i].T / 2;
+    const DigitalLoop loop = DiscretiseLoop(PlantOf(kCases[i]), GainsOf(kCases[i]), d);
+    EXPECT_LT(Relative(loop.spectral_radius, kFiltered[i].radius), 1e-12) << kCases[i].name;
+    const std::vector<std::string> tail = {"filter", "alpha_previous", "u[k-1]", "u[k-2]"};
+    EXPECT_TRUE(std::equal(tail.rbegin(), tail.rend(), loop.states.rbegin())) << kCases[i].name;
   }
 }
 

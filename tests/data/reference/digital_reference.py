@@ -19,8 +19,11 @@ docs/ERRATA.md 2.3 (not by calling wip), in mpmath at 40 digits:
 
 Prints, for each case, T_max for R = 0 and R = 1 (the smallest T at which max|mu| reaches 1, a scan
 then bisection to 1e-30), and at T = T_max(R = 0) / 2 to two digits the spectral radius (R = 0, 1)
-and D_max, and
-the continuous delay margin (the crossing frequencies of |p(iw)| = |q(iw)|).
+and D_max,
+the continuous delay margin (the crossing frequencies of |p(iw)| = |q(iw)|), and at
+T = T_max(R = 0) / 4 the spectral radius with the difference derivative (alpha_k - alpha_{k-1}) / T,
+its backward-Euler low-pass TF = T / 2 (D_k = (TF D_{k-1} + T d_k) / (TF + T), a state, as are
+alpha_{k-1}) and a delay of 1.4 T.
 Run: /usr/bin/python3 tests/data/reference/digital_reference.py   (mpmath only; about a minute)
 """
 import mpmath as mp
@@ -58,7 +61,7 @@ def check_hold(a21, b, t):
     assert err < mp.mpf(10) ** -30, err
 
 
-def loop(case, T, D):
+def loop(case, T, D, difference=False, tf=0):
     _, model, zeta, rho, k1, k2, k3 = case
     a21, b = plant(model, zeta, rho)
     pid = k3 != 0
@@ -66,19 +69,31 @@ def loop(case, T, D):
     m = int(mp.floor(r))
     delta = (r - m) * T
     L = m + (1 if delta > 0 else 0)
-    nx = 3 if pid else 2
-    n = nx + L
-    K = [mp.mpf(0)] * n  # u_k on the state
-    K[0], K[1] = k1, k2
-    if pid:
-        K[2] = k3
+    # State: alpha, alpha', [A], [F = D_{k-1}, the filter], [P = alpha_{k-1}], u_{k-1} ... u_{k-L}.
+    names = ["alpha", "alpha_dot"] + (["A"] if pid else []) + (["F"] if tf else []) + \
+        (["P"] if difference else []) + [f"u{i}" for i in range(1, L + 1)]
+    at = {name: i for i, name in enumerate(names)}
+    n = len(names)
+
+    def unit(name):
+        row = [mp.mpf(0)] * n
+        row[at[name]] = mp.mpf(1)
+        return row
+
+    def plus(*terms):  # sum of (weight, row)
+        out = [mp.mpf(0)] * n
+        for w, row in terms:
+            out = [x + w * y for x, y in zip(out, row)]
+        return out
+
+    # The raw derivative d_k, its backward-Euler low-pass D_k = (TF D_{k-1} + T d_k) / (TF + T),
+    # and the command u_k = k1 alpha_k + k2 D_k + k3 A_k.
+    raw = plus((1 / T, unit("alpha")), (-1 / T, unit("P"))) if difference else unit("alpha_dot")
+    est = plus((tf / (tf + T), unit("F")), (T / (tf + T), raw)) if tf else raw
+    K = plus((k1, unit("alpha")), (k2, est), *([(k3, unit("A"))] if pid else []))
 
     def command(j):  # u_{k-j} as a row on the state
-        if j == 0:
-            return K
-        row = [mp.mpf(0)] * n
-        row[nx + j - 1] = mp.mpf(1)
-        return row
+        return K if j == 0 else unit(f"u{j}")
 
     M = mp.zeros(n, n)
     phi, _ = hold(a21, b, T)
@@ -96,19 +111,25 @@ def loop(case, T, D):
         for i in range(2):
             for j in range(n):
                 M[i, j] += carried[i] * row[j]
+    rows = {}
     if pid:
-        M[2, 2] = 1
-        M[2, 0] = T
+        rows["A"] = plus((1, unit("A")), (T, unit("alpha")))
+    if tf:
+        rows["F"] = est
+    if difference:
+        rows["P"] = unit("alpha")
     if L > 0:
+        rows["u1"] = K
+        for i in range(2, L + 1):
+            rows[f"u{i}"] = unit(f"u{i - 1}")
+    for name, row in rows.items():
         for j in range(n):
-            M[nx, j] = K[j]
-        for i in range(1, L):
-            M[nx + i, nx + i - 1] = 1
+            M[at[name], j] = row[j]
     return M
 
 
-def radius(case, T, D):
-    ev = mp.eig(loop(case, T, D), left=False, right=False)
+def radius(case, T, D, **options):
+    ev = mp.eig(loop(case, T, D, **options), left=False, right=False)
     return max(abs(z) for z in ev)
 
 
@@ -206,6 +227,10 @@ def main():
         margin = delay_margin(case)
         print("  continuous_delay_margin =", mp.nstr(margin[0], 25), " frequency =",
               mp.nstr(margin[1], 25))
+        # The other derivative and the filter, with a delay of 1.4 periods.
+        T = mp.mpf("%.2g" % float(tmax[0] / 4))
+        print(f"  spectral_radius(T={mp.nstr(T, 5)}, R=1.4, difference, TF=T/2) =",
+              mp.nstr(radius(case, T, mp.mpf("1.4") * T, difference=True, tf=T / 2), 25))
 
 
 if __name__ == "__main__":
