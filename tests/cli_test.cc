@@ -1262,6 +1262,18 @@ TEST(CliDigital, TextSummaryNamesTheVerdictAndTheBounds) {
   EXPECT_THAT(r.out, HasSubstr("continuous delay margin"));
 }
 
+TEST(CliDigital, OutWritesTheMultipliersTheExcludedOneLast) {
+  const fs::path csv = TempPath("digital.csv");
+  const auto r = RunCli("digital --k3 0 --sample-period 0.1 --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(csv);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_THAT(text.str(), HasSubstr("re,im,modulus,deciding\n"));
+  EXPECT_THAT(text.str(), HasSubstr("\n1,0,1,0\n"));  // the integral's multiplier, not deciding
+  fs::remove(csv);
+}
+
 struct DigitalBadInput {
   std::string args;
   std::vector<std::string> message_parts;

@@ -1,5 +1,6 @@
 // `wip digital`: the exact linear stability of the sampled, delayed loop, its longest sample
 // period and largest delay, and the continuous loop's delay margin (CLI.md's third round).
+#include <complex>
 #include <cstdio>
 #include <memory>
 
@@ -10,6 +11,7 @@
 #include "wip/digital.h"
 #include "wip/enum_names.h"
 #include "wip/front/json.h"
+#include "wip/io.h"
 
 namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)
@@ -87,12 +89,28 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
   }
 }
 
+// --out: the multipliers, the deciding ones (largest modulus first) then the excluded ones.
+void WriteMultipliers(const Resolved& r, const DigitalSummary& s, const std::string& path) {
+  CsvTable t({"re", "im", "modulus", "deciding"},
+             {CommandProvenance(r, "digital") +
+              fmt::format(", sample period {:g}, delay {:g}", s.controller.sample_period,
+                          s.controller.Delay())});
+  if (s.loop) {
+    for (const auto& z : s.loop->multipliers) t.AddRow({z.real(), z.imag(), std::abs(z), 1.0});
+    for (const auto& z : s.loop->excluded_multipliers) {
+      t.AddRow({z.real(), z.imag(), std::abs(z), 0.0});
+    }
+  }
+  t.Write(path);
+}
+
 int RunDigital(DigitalArgs a) {
   a.controller.derivative = ValueIn(kDerivativeSourceNames, "derivative", a.derivative);
   a.controller.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", a.anti_windup);
   a.controller.Validate();  // before the model: a bad controller value is named first
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const DigitalSummary s = AnalyseDigital(r.model, r.controller, a.controller);
+  if (!a.model.out.empty()) WriteMultipliers(r, s, a.model.out);
   if (a.model.json) {
     PrintJson(DigitalDocument(r, s));
     return 0;
