@@ -72,6 +72,7 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
               Bound(s.sample_period_max, "T_max").c_str());
   std::printf("  largest delay at T = %g: %s\n", c.sample_period,
               Bound(s.delay_max, "D_max").c_str());
+  if (s.saturated_at_equilibrium) std::printf("  warning: %s\n", s.message.c_str());
   const DelayMargin& m = s.continuous_delay_margin;
   if (m.value) {
     std::printf("  continuous delay margin %.12g at frequency %.10g\n", *m.value, m.frequency);

@@ -75,6 +75,7 @@ json DigitalJson(const DigitalSummary& s) {
   j["sample_period_max"] = ToJson(s.sample_period_max);
   j["delay_max"] = ToJson(s.delay_max);
   j["continuous_delay_margin"] = ToJson(s.continuous_delay_margin);
+  j["saturated_at_equilibrium"] = s.saturated_at_equilibrium;
   j["message"] = s.message;
   return j;
 }

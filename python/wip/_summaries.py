@@ -137,6 +137,7 @@ class DigitalSummary(Record):
     states: List[str]
     excluded_multipliers: List[Record]
     characteristic_polynomial: List[float]
+    saturated_at_equilibrium: bool
     message: str
 
 

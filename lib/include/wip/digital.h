@@ -190,6 +190,8 @@ struct DigitalSummary {
   bool stable = false;
   StabilityBound sample_period_max, delay_max;
   DelayMargin continuous_delay_margin;
+  // |h| at the equilibrium reaches the torque limit: the verdict is the unsaturated law's.
+  bool saturated_at_equilibrium = false;
   std::string message;
 };
 DigitalSummary AnalyseDigital(const Model& model, const Controller& controller,

@@ -253,6 +253,13 @@ DigitalSummary AnalyseDigital(const Model& model, const Controller& controller,
   s.message = s.loop ? fmt::format("spectral radius {:.10g}: {}", s.loop->spectral_radius,
                                    s.stable ? "stable" : "unstable")
                      : std::string(s.stable ? "continuous loop: stable" : "continuous loop: unstable");
+  s.saturated_at_equilibrium =
+      controller.torque_limit && std::fabs(s.plant.torque) >= *controller.torque_limit;
+  if (s.saturated_at_equilibrium) {
+    s.message += fmt::format("; the torque {:.6g} at the equilibrium is saturated (limit {:.6g}): "
+                             "the linear verdict is that of the unsaturated law",
+                             s.plant.torque, *controller.torque_limit);
+  }
   return s;
 }
 
