@@ -140,7 +140,7 @@ inline constexpr EnumName<StabilityLoss> kStabilityLossNames[] = {
 };
 std::string_view ToString(StabilityLoss c);
 struct StabilityBound {
-  std::optional<double> value;  // none: stable over the whole scan, or unstable at its start
+  std::optional<double> value;  // none: stable over the whole scan; 0: unstable where it starts
   StabilityLoss crossing = StabilityLoss::kNone;
   double argument = 0.0;   // |arg mu| of the crossing multiplier (complex)
   double frequency = 0.0;  // argument / T (digital) or omega (continuous), rad per tau
@@ -150,12 +150,14 @@ struct StabilityBound {
 
 // The smallest T at which the loop loses stability, at the controller's fixed delay D (its
 // `delay`, 0 where neither is given) or fixed fraction R (its `delay_fraction`): a geometric scan
-// of max|mu| - 1 from T_lo (1e-3 of the loop's time scale, or D / kMaxDelaySamples) to
-// kMaxSamplePeriod, then TOMS 748 on the first sign change (to full double precision).
+// of max|mu| - 1 (600 points) from T_lo (1e-3 of the loop's time scale 1 / max(|roots|,
+// sqrt|a21|), or 2 D / kMaxDelaySamples if larger) to kMaxSamplePeriod, then TOMS 748 on the first
+// sign change (to full double precision).
 StabilityBound SamplePeriodMax(const LinearPlant& plant, const Gains& gains,
                                const DigitalController& digital);
-// The largest delay D at the controller's T (> 0): a scan of D from 0, then TOMS 748. With T = 0,
-// the continuous delay margin.
+// The largest delay D at the controller's T (> 0): a scan of D from 0 in steps of T / 8 (200 to 400
+// of them) up to twice the continuous margin and 4 T (at most kMaxDelay and kMaxDelaySamples T),
+// then TOMS 748. With T = 0, the continuous delay margin.
 StabilityBound DelayMax(const LinearPlant& plant, const Gains& gains,
                         const DigitalController& digital);
 
@@ -168,7 +170,7 @@ struct DelayCrossing {
   double delay = 0.0;
 };
 struct DelayMargin {
-  std::optional<double> value;  // none: no crossing (stable for every delay) or unstable at D = 0
+  std::optional<double> value;  // none: no crossing (stable for every delay); 0: unstable at D = 0
   double frequency = 0.0;       // of the crossing that sets it
   std::vector<DelayCrossing> crossings;
   std::vector<double> p, q;     // highest degree first
