@@ -1295,6 +1295,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         DigitalBadInput{"--sample-period -0.1", {"--sample-period", "-0.1", "[0, 100]"}},
         DigitalBadInput{"--sample-period nan", {"--sample-period", "not a finite number"}},
+        DigitalBadInput{"--sample-period 1e-300", {"--sample-period", "0 (continuous) or [1e-06"}},
         DigitalBadInput{"--sample-period 0.1 --delay 30", {"--delay", "30", "[0, 25.6]"}},
         DigitalBadInput{"--delay 101", {"--delay", "[0, 100]"}},
         DigitalBadInput{"--sample-period 0.1 --delay 0.1 --delay-fraction 1",

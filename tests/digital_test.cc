@@ -64,6 +64,8 @@ TEST(DigitalController, RefusesEachBadValueNamingTheFieldAndTheRange) {
   EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "sample_period = -0.1", "[0, 100]");
   d.sample_period = NAN;
   EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "not a finite number");
+  d.sample_period = 1e-300;  // every multiplier would round to 1
+  EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "allowed 0 (continuous) or [1e-06, 100]");
   d.sample_period = 0.1;
   d.delay = 30.0;  // 300 sample periods in flight
   EXPECT_INVALID_ARGUMENT(d.Validate(), "delay", "delay = 30", "[0, 25.6]", "256 sample periods");

@@ -74,7 +74,9 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
               Bound(s.delay_max, "D_max").c_str());
   if (s.saturated_at_equilibrium) std::printf("  warning: %s\n", s.message.c_str());
   const DelayMargin& m = s.continuous_delay_margin;
-  if (m.value) {
+  if (!m.stable_without_delay) {
+    std::printf("  continuous delay margin 0 (%s)\n", m.note.c_str());
+  } else if (m.value) {
     std::printf("  continuous delay margin %.12g at frequency %.10g\n", *m.value, m.frequency);
   } else {
     std::printf("  continuous delay margin: none (%s)\n", m.note.c_str());

@@ -57,7 +57,7 @@ std::string_view ToString(AntiWindup anti_windup);
 // wip::invalid_argument naming the field and its range (limits.h kMaxSamplePeriod, kMaxDelay,
 // kMaxDelaySamples).
 struct DigitalController {
-  double sample_period = 0.0;             // T, tau units, [0, kMaxSamplePeriod]; 0: continuous
+  double sample_period = 0.0;  // T, tau units, 0 (continuous) or [kMinSamplePeriod, kMaxSamplePeriod]
   std::optional<double> delay;            // D >= 0, <= kMaxDelay and <= kMaxDelaySamples T
   std::optional<double> delay_fraction;   // R, D = R T, [0, kMaxDelaySamples]; not with delay
   DerivativeSource derivative = DerivativeSource::kGyro;

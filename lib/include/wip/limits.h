@@ -42,6 +42,9 @@ inline constexpr long kMaxZenoSwitches = 1'000'000;  // switches of the Zeno det
 // periods (the commands in flight are states of the loop: its matrix has about that many rows,
 // and the scans of the largest period and delay evaluate its eigenvalues hundreds of times).
 inline constexpr double kMaxSamplePeriod = 100.0;
+// A sample period is 0 (continuous) or at least kMinSamplePeriod: a multiplier e^{lambda T} =
+// 1 + lambda T must differ from 1 in doubles (at T = 1e-300 every multiplier is 1.0).
+inline constexpr double kMinSamplePeriod = 1e-6;
 inline constexpr double kMaxDelay = 100.0;
 inline constexpr double kMaxDelaySamples = 256.0;
 

@@ -21,6 +21,11 @@ std::string_view ToString(StabilityLoss c) { return NameIn(kStabilityLossNames, 
 
 void DigitalController::Validate() const {
   RequireInRange("sample_period", sample_period, 0.0, limits::kMaxSamplePeriod, true, true);
+  if (sample_period > 0.0 && sample_period < limits::kMinSamplePeriod) {
+    throw invalid_argument("sample_period", fmt::format(
+        "sample_period = {:g} is out of range: allowed 0 (continuous) or [{:g}, {:g}]",
+        sample_period, limits::kMinSamplePeriod, limits::kMaxSamplePeriod));
+  }
   RequireInRange("derivative_filter", derivative_filter, 0.0, limits::kMaxSamplePeriod, true, true);
   if (delay && delay_fraction) {
     throw invalid_choice("delay_fraction", fmt::format(
