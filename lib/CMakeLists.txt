@@ -129,7 +129,7 @@ target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threa
 wip_layer(analysis
   HEADERS
     folds.h separatrix.h ensemble.h basin.h sweep.h stability_map.h routh_hurwitz.h continuation.h
-    soft_equilibria.h soft_cycle.h
+    soft_equilibria.h soft_cycle.h digital.h
   SOURCES
     # soft ground's analyses (soft/, on the core's law and integrators)
     src/soft/equilibria.cc
@@ -141,6 +141,12 @@ wip_layer(analysis
     src/sweep.cc
     src/routh_hurwitz.cc
     src/stability_map.cc
+    # digital/: the sampled, delayed loop (private digital_internal.h; loop.cc alone includes
+    # Eigen's MatrixFunctions)
+    src/digital/controller.cc
+    src/digital/loop.cc
+    src/digital/jury.cc
+    src/digital/margins.cc
     # continuation/ (private continuation_internal.h)
     src/continuation/engine.cc
     src/continuation/normal_form.cc
