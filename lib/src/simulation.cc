@@ -28,48 +28,45 @@ std::string MethodName(const SimulationMethod& method) {
   return "";
 }
 
-// Off soft ground: the method (dopri5 where none is given; a soft ground's by its name, which
-// kMethodNames lacks), the equations and threshold, the fields both grounds have.
+// The method of the ground whose enum is E: the one given as E, else the name given parsed against
+// that ground's table (a name of the other ground's is refused there), else the ground's default.
+template <typename E>
+E ChosenMethod(const SimulationRequest& r, E (*parse)(std::string_view), E default_method) {
+  if (const auto* m = std::get_if<E>(&r.method)) return *m;
+  if (std::holds_alternative<std::monostate>(r.method)) return default_method;
+  return parse(MethodName(r.method));
+}
+
+// The fields both grounds' options have, set once on the request.
+template <typename Options>
+void SetSharedFields(const SimulationRequest& r, Options* o) {
+  o->tau_end = r.tau_end;
+  o->rtol = r.rtol;
+  o->atol = r.atol;
+  o->step = r.step;
+  o->fall_angle = r.fall_angle;
+  o->detect_fall = r.detect_fall;
+  if (r.max_steps) o->max_steps = *r.max_steps;
+}
+
+// Off soft ground: the method (dopri5 where none is given), the equations and threshold, the
+// fields both grounds have.
 SimulateOptions RigidOptions(const SimulationRequest& r) {
   SimulateOptions o = r.rigid;
-  if (const auto* m = std::get_if<Method>(&r.method)) {
-    o.method = *m;
-  } else if (!std::holds_alternative<std::monostate>(r.method)) {
-    o.method = ParseMethod(MethodName(r.method));
-  } else {
-    o.method = SimulateOptions{}.method;
-  }
+  o.method = ChosenMethod<Method>(r, ParseMethod, SimulateOptions{}.method);
   if (!r.equations.empty()) o.equations = ValueIn(kEquationsNames, "equations", r.equations);
   if (!r.threshold.empty()) o.thresholds.push_back(ParseThreshold(r.threshold));
-  o.tau_end = r.tau_end;
-  o.rtol = r.rtol;
-  o.atol = r.atol;
-  o.step = r.step;
-  o.fall_angle = r.fall_angle;
-  o.detect_fall = r.detect_fall;
-  if (r.max_steps) o.max_steps = *r.max_steps;
+  SetSharedFields(r, &o);
   if (r.on_sample) o.on_sample = [f = r.on_sample](const Sample& p) { f(p, 1); };
   return o;
 }
 
-// On soft ground: the method (filippov where none is given; a rigid ground's by its name, which
-// kSoftMethodNames lacks), the kicks, the fields both grounds have.
+// On soft ground: the method (filippov where none is given), the kicks, the fields both grounds
+// have.
 SoftOptions SoftGroundOptions(const SimulationRequest& r) {
   SoftOptions o = r.soft;
-  if (const auto* m = std::get_if<SoftMethod>(&r.method)) {
-    o.method = *m;
-  } else if (!std::holds_alternative<std::monostate>(r.method)) {
-    o.method = ParseSoftMethod(MethodName(r.method));
-  } else {
-    o.method = SoftOptions{}.method;
-  }
-  o.tau_end = r.tau_end;
-  o.rtol = r.rtol;
-  o.atol = r.atol;
-  o.step = r.step;
-  o.fall_angle = r.fall_angle;
-  o.detect_fall = r.detect_fall;
-  if (r.max_steps) o.max_steps = *r.max_steps;
+  o.method = ChosenMethod<SoftMethod>(r, ParseSoftMethod, SoftOptions{}.method);
+  SetSharedFields(r, &o);
   if (r.noise && *r.noise != 0.0) {  // NaN and negative amplitudes reach Validate
     Kicks k;
     k.amplitude = *r.noise;
