@@ -55,6 +55,22 @@ TEST(SimulationRequest, TheModelsGroundChoosesTheIntegratorAndItsDefaultMethod) 
   EXPECT_EQ(std::get<SimulateOptions>(flat.options).max_steps, SimulateOptions{}.max_steps);
 }
 
+TEST(SimulationRequest, AGroundsOwnCopyOfASharedFieldIsRefusedNotLost) {
+  SimulationRequest q;
+  q.soft.tau_end = 500.0;  // the request's tau_end is the one every ground uses
+  EXPECT_INVALID_ARGUMENT(PlanSimulation(kSoft, q), "tau_end",
+                          "tau_end is set on the request's soft options");
+  q = SimulationRequest{};
+  q.rigid.rtol = 1e-6;
+  EXPECT_INVALID_ARGUMENT(PlanSimulation(kFlat, q), "rtol",
+                          "rtol is set on the request's rigid options");
+  q = SimulationRequest{};
+  q.soft.max_steps = 10;  // no request budget: the ground's own is kept
+  EXPECT_EQ(std::get<SoftOptions>(PlanSimulation(kSoft, q).options).max_steps, 10);
+  q.max_steps = 20;
+  EXPECT_INVALID_ARGUMENT(PlanSimulation(kSoft, q), "max_steps", "set the request's own max_steps");
+}
+
 TEST(SimulationRequest, ARunIsTheGroundsIntegratorsRunExactly) {
   SimulationRequest q;
   q.tau_end = 5.0;

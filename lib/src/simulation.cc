@@ -37,16 +37,26 @@ E ChosenMethod(const SimulationRequest& r, E (*parse)(std::string_view), E defau
   return parse(MethodName(r.method));
 }
 
-// The fields both grounds' options have, set once on the request.
+// The fields both grounds' options have, set once on the request. A ground's own copy changed from
+// its default would be lost without a word: it is refused, naming where to set it instead.
 template <typename Options>
-void SetSharedFields(const SimulationRequest& r, Options* o) {
-  o->tau_end = r.tau_end;
-  o->rtol = r.rtol;
-  o->atol = r.atol;
-  o->step = r.step;
-  o->fall_angle = r.fall_angle;
-  o->detect_fall = r.detect_fall;
-  if (r.max_steps) o->max_steps = *r.max_steps;
+void SetSharedFields(const SimulationRequest& r, const char* ground, Options* o) {
+  const Options defaults;
+  auto take = [&](auto member, const auto& shared, const char* name) {
+    if (!(o->*member == defaults.*member)) {
+      throw invalid_argument(name, fmt::format("{} is set on the request's {} options: set the "
+                                               "request's own {}, which every ground uses", name,
+                                               ground, name));
+    }
+    o->*member = shared;
+  };
+  take(&Options::tau_end, r.tau_end, "tau_end");
+  take(&Options::rtol, r.rtol, "rtol");
+  take(&Options::atol, r.atol, "atol");
+  take(&Options::step, r.step, "step");
+  take(&Options::fall_angle, r.fall_angle, "fall_angle");
+  take(&Options::detect_fall, r.detect_fall, "detect_fall");
+  if (r.max_steps) take(&Options::max_steps, *r.max_steps, "max_steps");
 }
 
 // Off soft ground: the method (dopri5 where none is given), the equations and threshold, the
@@ -56,7 +66,7 @@ SimulateOptions RigidOptions(const SimulationRequest& r) {
   o.method = ChosenMethod<Method>(r, ParseMethod, SimulateOptions{}.method);
   if (!r.equations.empty()) o.equations = ValueIn(kEquationsNames, "equations", r.equations);
   if (!r.threshold.empty()) o.thresholds.push_back(ParseThreshold(r.threshold));
-  SetSharedFields(r, &o);
+  SetSharedFields(r, "rigid", &o);
   if (r.on_sample) o.on_sample = [f = r.on_sample](const Sample& p) { f(p, 1); };
   return o;
 }
@@ -66,7 +76,7 @@ SimulateOptions RigidOptions(const SimulationRequest& r) {
 SoftOptions SoftGroundOptions(const SimulationRequest& r) {
   SoftOptions o = r.soft;
   o.method = ChosenMethod<SoftMethod>(r, ParseSoftMethod, SoftOptions{}.method);
-  SetSharedFields(r, &o);
+  SetSharedFields(r, "soft", &o);
   if (r.noise && *r.noise != 0.0) {  // NaN and negative amplitudes reach Validate
     Kicks k;
     k.amplitude = *r.noise;

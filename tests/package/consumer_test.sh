@@ -18,7 +18,8 @@ if grep -oE 'libwip_[a-z]+\.a' <<<"$log" | grep -v '^libwip_core\.a$'; then
   echo "consumer linked a layer above the core: $log"
   exit 1
 fi
-if grep -oE 'lib(ceres|glog|nlopt|ginac|hwy|tomlplusplus)[^ ]*' <<<"$log"; then
+# By path (libceres.so) or by name (-lceres): GiNaC's CLN too.
+if grep -oE '(lib|-l)(ceres|glog|nlopt|ginac|cln|hwy|tomlplusplus)[^ ]*' <<<"$log"; then
   echo "consumer linked a library that only the layers above the core link: $log"
   exit 1
 fi

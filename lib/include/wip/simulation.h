@@ -51,8 +51,9 @@ using SimulationMethod = std::variant<std::monostate, std::string, Method, SoftM
 struct SimulationRequest {
   SimulationMethod method;
   // The fields both integrators have: the run's whichever ground it is on (they replace `rigid`'s
-  // and `soft`'s own, whose defaults differ). The defaults are Simulate's, as the CLI and Python
-  // give them on every ground.
+  // and `soft`'s own, whose defaults differ; a copy there changed from its default is refused by
+  // PlanSimulation, naming the field, rather than lost). The defaults are Simulate's, as the CLI
+  // and Python give them on every ground.
   double tau_end = 20.0;
   double rtol = 1e-10, atol = 1e-12;  // dopri5, rk78, rosenbrock4; filippov, tanh
   double step = 1e-3;                 // the fixed step (rk4, naive-sign, moreau-jean), else the first
