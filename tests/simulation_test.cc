@@ -125,7 +125,7 @@ TEST(SimulationRequest, OptionsTheGroundDoesNotUseAreRefusedBeforeTheMethodAndDo
   q = SimulationRequest{};
   q.given = {"delta"};
   q.method = std::string("filippov");
-  EXPECT_INVALID_ARGUMENT(PlanSimulation(kSoft, q), "delta", "method tanh");
+  EXPECT_INVALID_ARGUMENT(PlanSimulation(kSoft, q), "delta", "method = tanh");
   q = SimulationRequest{};
   q.equations = "half";
   EXPECT_INVALID_ARGUMENT(PlanSimulation(kFlat, q), "equations", "allowed full, reduced");
