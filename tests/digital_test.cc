@@ -334,6 +334,29 @@ TEST(DigitalLoop, ReadmeRobotLosesStabilityAt124And36MillisecondsWithGravity981)
   EXPECT_NE(b.crossing, StabilityLoss::kNone);
 }
 
+TEST(DigitalLoop, AVerySlowIntegralModeKeepsItsSignAndDoesNotMoveTheBounds) {
+  // k3 = 1e-13: a multiplier 1 - 1.4e-14 at T = 0.05, within rounding of 1 in M itself. Its
+  // distance from the circle comes from M = I + T Delta; the bounds are the k3 -> 0 limit
+  // (0.2768054002 at k3 = 1e-9, 0.2768047112 at 1e-6: linear in k3), not a spurious +1 crossing
+  // at T ~ 4.5e-4 from rounding.
+  Case c = kCases[1];
+  const double pd_t_max = 0.276805400188, pd_d_max = 0.106844516932;  // k3 -> 0, T = 0.05
+  for (double k3 : {1e-13, 1e-15}) {
+    c.k3 = k3;
+    const DigitalSummary s = AnalyseDigital(ModelOf(c), ControllerWith(GainsOf(c)), Sampled(0.05));
+    ASSERT_TRUE(s.loop) << k3;
+    EXPECT_TRUE(s.stable) << k3;
+    EXPECT_LT(s.loop->radius_excess, 0.0) << k3;
+    const double excess = -1.4086e-14 * (k3 / 1e-13);  // -1.4086e-10 at k3 = 1e-9
+    EXPECT_NEAR(s.loop->radius_excess, excess, 0.1 * std::fabs(excess)) << k3;
+    ASSERT_TRUE(s.sample_period_max.value) << k3;
+    EXPECT_NEAR(*s.sample_period_max.value, pd_t_max, 1e-9) << k3;
+    EXPECT_EQ(s.sample_period_max.crossing, StabilityLoss::kComplex) << k3;
+    ASSERT_TRUE(s.delay_max.value) << k3;
+    EXPECT_NEAR(*s.delay_max.value, pd_d_max, 1e-9) << k3;
+  }
+}
+
 TEST(DigitalLoop, TinyFilterAndDifferenceTendToTheGyroLoop) {
   const Case& c = kCases[1];
   const LinearPlant p = PlantOf(c);

@@ -59,8 +59,8 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
     for (const std::string& state : s.loop->excluded_states) {
       std::printf("  excluded: %s (not fed back, multiplier 1, decides nothing)\n", state.c_str());
     }
-    std::printf("  spectral radius %.12g: %s\n", s.loop->spectral_radius,
-                s.stable ? "stable" : "unstable");
+    std::printf("  spectral radius %.12g (max|mu| - 1 = %.6g): %s\n", s.loop->spectral_radius,
+                s.loop->radius_excess, s.stable ? "stable" : "unstable");
     std::printf("  Jury: %d root(s) outside the unit circle%s%s\n", s.jury->outside_unit_circle,
                 s.jury->singular ? "; singular: " : "", s.jury->note.c_str());
   } else {

@@ -53,6 +53,7 @@ json DigitalJson(const DigitalSummary& s) {
     const DigitalLoop& l = *s.loop;
     j["multipliers"] = ToJson(l.multipliers);
     j["spectral_radius"] = l.spectral_radius;
+    j["spectral_radius_excess"] = l.radius_excess;
     j["states"] = l.states;
     json excluded = json::array();
     for (size_t i = 0; i < l.excluded_states.size(); ++i) {
@@ -66,6 +67,7 @@ json DigitalJson(const DigitalSummary& s) {
   } else {
     j["multipliers"] = json::array();
     j["spectral_radius"] = nullptr;
+    j["spectral_radius_excess"] = nullptr;
     j["states"] = json::array();
     j["excluded_multipliers"] = json::array();
     j["characteristic_polynomial"] = json::array();

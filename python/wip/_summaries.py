@@ -122,11 +122,13 @@ class SweepSummary(Record):
 
 class DigitalSummary(Record):
     """What ``wip digital`` reports: the multipliers ({re, im}, largest modulus first), the
-    spectral radius (None for a continuous loop), the verdict, the Jury test, the bounds
+    spectral radius and max|mu| - 1 without cancellation, spectral_radius_excess (None for a
+    continuous loop), the verdict, the Jury test, the bounds
     sample_period_max and delay_max ({value, crossing, argument?, frequency?}) and the continuous
     delay margin."""
     multipliers: List[Record]
     spectral_radius: Optional[float]
+    spectral_radius_excess: Optional[float]
     stable: bool
     jury: Optional[Record]
     sample_period_max: Record

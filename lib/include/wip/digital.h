@@ -24,7 +24,9 @@
 // not built. Under PD (k3 = 0) the integral A is fed back nowhere: its column of the one-period map
 // is a unit vector, so it adds exactly the multiplier 1; that state is removed from the matrix whose
 // multipliers decide stability (and whose characteristic polynomial the Jury test reads) and is
-// reported in `excluded`. The derivative states exist only where k2 != 0.
+// reported in `excluded`. The multipliers are those of M = I + T Delta, Delta built without
+// cancellation (Phi(T) - I = Ac times the integral of e^{Ac s}), so that a very slow mode
+// (mu within rounding of 1) keeps its sign of |mu| - 1. The derivative states exist only where k2 != 0.
 #pragma once
 
 #include <complex>
@@ -92,6 +94,9 @@ struct DigitalLoop {
   std::vector<std::vector<double>> matrix;  // M on the deciding states
   std::vector<std::complex<double>> multipliers;  // eigenvalues of M, largest modulus first
   double spectral_radius = 0.0;                   // max |mu| over the deciding multipliers
+  // max |mu| - 1, computed without cancellation (M = I + T Delta, mu = 1 + T eig(Delta),
+  // |mu| - 1 = T (2 Re nu + T |nu|^2) / (|mu| + 1)): it decides stability where |mu| rounds to 1.
+  double radius_excess = -1.0;
   // The states the law does not feed back (A under PD) and the multiplier each adds (1).
   std::vector<std::string> excluded_states;
   std::vector<std::complex<double>> excluded_multipliers;

@@ -9,10 +9,16 @@
 
 namespace wip::detail {
 
-double SpectralRadiusUnchecked(const LinearPlant& plant, const Gains& gains,
-                               const DigitalController& digital);
+// A deciding multiplier and |mu| - 1, computed from M = I + T Delta without cancellation.
+struct Multiplier {
+  std::complex<double> mu;
+  double excess = 0.0;
+};
 // The deciding multipliers, largest modulus first.
-std::vector<std::complex<double>> MultipliersUnchecked(const LinearPlant& plant, const Gains& gains,
-                                                       const DigitalController& digital);
+std::vector<Multiplier> MultipliersUnchecked(const LinearPlant& plant, const Gains& gains,
+                                             const DigitalController& digital);
+// max |mu| - 1 (the scans' function; -1 where there is no deciding state).
+double RadiusExcessUnchecked(const LinearPlant& plant, const Gains& gains,
+                             const DigitalController& digital);
 
 }  // namespace wip::detail

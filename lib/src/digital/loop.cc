@@ -32,8 +32,26 @@ Hold HoldOver(const LinearPlant& p, double t) {
   return {e.topLeftCorner<2, 2>(), e.block<2, 1>(0, 2)};
 }
 
+// The integral of e^{Ac s} over [0, t], T phi_1(Ac t): the upper-right block of the exponential of
+// [[Ac, I], [0, 0]] t. Phi(t) - I = Ac times it, without the cancellation of subtracting I.
+Eigen::Matrix2d HoldIntegral(const LinearPlant& p, double t) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 1) = 1.0;
+  m(1, 0) = p.a21;
+  m(1, 1) = p.a22;
+  m(0, 2) = 1.0;
+  m(1, 3) = 1.0;
+  return (m * t).exp().topRightCorner<2, 2>();
+}
+
+// The one-period map M = I + T Delta: Delta built without cancellation, so that a multiplier
+// mu = 1 + T nu within rounding of 1 keeps its distance from the circle (nu = eig(Delta)).
+struct Map {
+  Eigen::MatrixXd M, delta;
+};
+
 // The map on every state, A included, and the states' names.
-Eigen::MatrixXd FullMap(const LinearPlant& plant, const Gains& g, const DigitalController& d,
+Map FullMap(const LinearPlant& plant, const Gains& g, const DigitalController& d,
                         std::vector<std::string>* names) {
   const double T = d.sample_period;
   const double r = d.delay_fraction ? *d.delay_fraction : d.Delay() / T;  // D / T
@@ -78,13 +96,19 @@ Eigen::MatrixXd FullMap(const LinearPlant& plant, const Gains& g, const DigitalC
   };
 
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
-  M.topLeftCorner<2, 2>() = HoldOver(plant, T).phi;
   const Hold late = HoldOver(plant, T - delta);  // u_{k-m} on [t_k + delta, t_{k+1})
   M.topRows<2>() += late.gamma * in_flight(m);
   if (delta > 0.0) {  // u_{k-m-1} on [t_k, t_k + delta), carried to t_{k+1}
     const Eigen::Vector2d early = late.phi * HoldOver(plant, delta).gamma;
     M.topRows<2>() += early * in_flight(m + 1);
   }
+  // The plant's own part, Phi(T) = I + Ac W: Delta's top rows are (Ac W + the inputs' part) / T.
+  Eigen::Matrix2d ac;
+  ac << 0.0, 1.0, plant.a21, plant.a22;
+  const Eigen::Matrix2d phi_minus_identity = ac * HoldIntegral(plant, T);
+  Eigen::MatrixXd top_delta = M.topRows<2>() / T;
+  top_delta.leftCols<2>() += phi_minus_identity / T;
+  M.topLeftCorner<2, 2>() += HoldOver(plant, T).phi;
   M(iA, iA) = 1.0;  // A_{k+1} = A_k + T alpha_k
   M(iA, 0) = T;
   if (filter) M.row(iF) = estimate;
@@ -93,36 +117,55 @@ Eigen::MatrixXd FullMap(const LinearPlant& plant, const Gains& g, const DigitalC
     M.row(iS) = command;
     for (int i = 1; i < L; ++i) M(iS + i, iS + i - 1) = 1.0;
   }
-  return M;
+  // The other rows are exact (the integral, the filter, the shift register): (M - I) / T, with
+  // the filter's diagonal tf / (tf + T) - 1 = -T / (tf + T) written out.
+  Eigen::MatrixXd delta_map = (M - Eigen::MatrixXd::Identity(n, n)) / T;
+  delta_map.topRows<2>() = top_delta;
+  if (filter) delta_map(iF, iF) = -1.0 / (d.derivative_filter + T);
+  return {M, delta_map};
 }
 
 // The deciding states: all but A under PD, whose column is the unit vector (it feeds nothing back).
-Eigen::MatrixXd DecidingMap(const LinearPlant& plant, const Gains& g, const DigitalController& d,
-                            std::vector<std::string>* names, bool* excluded_A) {
-  const Eigen::MatrixXd full = FullMap(plant, g, d, names);
-  *excluded_A = g.k3 == 0.0;
-  if (!*excluded_A) return full;
+Eigen::MatrixXd WithoutState(const Eigen::MatrixXd& full, int skip) {
   const int n = static_cast<int>(full.rows());
   std::vector<int> keep;
   for (int i = 0; i < n; ++i) {
-    if (i != 2) keep.push_back(i);
+    if (i != skip) keep.push_back(i);
   }
   Eigen::MatrixXd M(n - 1, n - 1);
   for (int r = 0; r < n - 1; ++r) {
     for (int c = 0; c < n - 1; ++c) M(r, c) = full(keep[r], keep[c]);
   }
-  names->erase(names->begin() + 2);
   return M;
 }
+Map DecidingMap(const LinearPlant& plant, const Gains& g, const DigitalController& d,
+                std::vector<std::string>* names, bool* excluded_A) {
+  const Map full = FullMap(plant, g, d, names);
+  *excluded_A = g.k3 == 0.0;
+  if (!*excluded_A) return full;
+  names->erase(names->begin() + 2);
+  return {WithoutState(full.M, 2), WithoutState(full.delta, 2)};
+}
 
-std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXd& M) {
-  std::vector<std::complex<double>> mu;
-  if (M.rows() == 0) return mu;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
-  for (int i = 0; i < M.rows(); ++i) mu.push_back(es.eigenvalues()[i]);
-  std::sort(mu.begin(), mu.end(), [](const auto& a, const auto& b) {
-    return std::abs(a) != std::abs(b) ? std::abs(a) > std::abs(b) : a.imag() > b.imag();
+// mu = 1 + T nu (nu = eig(Delta)) with |mu| - 1 = T (2 Re nu + T |nu|^2) / (|mu| + 1), free of
+// the cancellation of |mu| - 1; largest first.
+std::vector<detail::Multiplier> SortedMultipliers(const Eigen::MatrixXd& delta, double T) {
+  std::vector<detail::Multiplier> out;
+  if (delta.rows() == 0) return out;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(delta, false);
+  for (int i = 0; i < delta.rows(); ++i) {
+    const std::complex<double> nu = es.eigenvalues()[i];
+    const std::complex<double> mu = 1.0 + T * nu;
+    out.push_back({mu, T * (2.0 * nu.real() + T * std::norm(nu)) / (std::abs(mu) + 1.0)});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.excess != b.excess ? a.excess > b.excess : a.mu.imag() > b.mu.imag();
   });
+  return out;
+}
+std::vector<std::complex<double>> Values(const std::vector<detail::Multiplier>& m) {
+  std::vector<std::complex<double>> mu;
+  for (const auto& x : m) mu.push_back(x.mu);
   return mu;
 }
 
@@ -160,20 +203,19 @@ void RequireSampled(const DigitalController& d) {
 
 }  // namespace
 
-double detail::SpectralRadiusUnchecked(const LinearPlant& plant, const Gains& gains,
-                                       const DigitalController& digital) {
+std::vector<detail::Multiplier> detail::MultipliersUnchecked(const LinearPlant& plant,
+                                                            const Gains& gains,
+                                                            const DigitalController& digital) {
   std::vector<std::string> names;
   bool excluded = false;
-  const auto mu = SortedEigenvalues(DecidingMap(plant, gains, digital, &names, &excluded));
-  return mu.empty() ? 0.0 : std::abs(mu.front());
+  return SortedMultipliers(DecidingMap(plant, gains, digital, &names, &excluded).delta,
+                           digital.sample_period);
 }
 
-std::vector<std::complex<double>> detail::MultipliersUnchecked(const LinearPlant& plant,
-                                                               const Gains& gains,
-                                                               const DigitalController& digital) {
-  std::vector<std::string> names;
-  bool excluded = false;
-  return SortedEigenvalues(DecidingMap(plant, gains, digital, &names, &excluded));
+double detail::RadiusExcessUnchecked(const LinearPlant& plant, const Gains& gains,
+                                     const DigitalController& digital) {
+  const auto mu = MultipliersUnchecked(plant, gains, digital);
+  return mu.empty() ? -1.0 : mu.front().excess;
 }
 
 DigitalLoop DiscretiseLoop(const LinearPlant& plant, const Gains& gains,
@@ -182,7 +224,8 @@ DigitalLoop DiscretiseLoop(const LinearPlant& plant, const Gains& gains,
   RequireSampled(digital);
   DigitalLoop loop;
   bool excluded_A = false;
-  const Eigen::MatrixXd M = DecidingMap(plant, gains, digital, &loop.states, &excluded_A);
+  const Map map = DecidingMap(plant, gains, digital, &loop.states, &excluded_A);
+  const Eigen::MatrixXd& M = map.M;
   if (excluded_A) {
     loop.excluded_states = {"A"};
     loop.excluded_multipliers = {1.0};
@@ -191,8 +234,10 @@ DigitalLoop DiscretiseLoop(const LinearPlant& plant, const Gains& gains,
   for (int r = 0; r < M.rows(); ++r) {
     for (int c = 0; c < M.cols(); ++c) loop.matrix[r][c] = M(r, c);
   }
-  loop.multipliers = SortedEigenvalues(M);
-  loop.spectral_radius = loop.multipliers.empty() ? 0.0 : std::abs(loop.multipliers.front());
+  const auto mu = SortedMultipliers(map.delta, digital.sample_period);
+  loop.multipliers = Values(mu);
+  loop.spectral_radius = mu.empty() ? 0.0 : std::abs(mu.front().mu);
+  loop.radius_excess = mu.empty() ? -1.0 : mu.front().excess;
   loop.characteristic_polynomial = CharacteristicPolynomial(M);
   return loop;
 }
@@ -201,7 +246,8 @@ double SpectralRadius(const LinearPlant& plant, const Gains& gains,
                       const DigitalController& digital) {
   digital.ValidateWith(gains);
   RequireSampled(digital);
-  return detail::SpectralRadiusUnchecked(plant, gains, digital);
+  const auto mu = detail::MultipliersUnchecked(plant, gains, digital);
+  return mu.empty() ? 0.0 : std::abs(mu.front().mu);
 }
 
 }  // namespace wip

@@ -62,9 +62,9 @@ Poly SquaredModulus(const Poly& a) {
 }
 
 // The crossing multiplier's kind: the largest |mu| at the unstable end of the bracket.
-void Classify(const std::vector<std::complex<double>>& mu, double period, StabilityBound* b) {
+void Classify(const std::vector<detail::Multiplier>& mu, double period, StabilityBound* b) {
   if (mu.empty()) return;
-  const std::complex<double> z = mu.front();
+  const std::complex<double> z = mu.front().mu;
   if (std::fabs(z.imag()) <= 1e-7 * std::abs(z)) {
     b->crossing = z.real() > 0.0 ? StabilityLoss::kPlusOne : StabilityLoss::kMinusOne;
     b->argument = z.real() > 0.0 ? 0.0 : M_PI;
@@ -76,12 +76,11 @@ void Classify(const std::vector<std::complex<double>>& mu, double period, Stabil
 }
 
 // The first root of f = max|mu| - 1 on the increasing grid, f(grid[0]) < 0: value, crossing.
-template <class Radius, class Multipliers>
-StabilityBound FirstLoss(const std::vector<double>& grid, Radius&& radius, Multipliers&& multipliers,
+template <class Excess, class Multipliers>
+StabilityBound FirstLoss(const std::vector<double>& grid, Excess&& f, Multipliers&& multipliers,
                          const char* name) {
   StabilityBound b;
   b.scanned_to = grid.back();
-  const auto f = [&](double x) { return radius(x) - 1.0; };
   double x0 = grid.front(), f0 = f(x0);
   if (!(f0 < 0.0)) {
     b.value = 0.0;
@@ -188,7 +187,7 @@ StabilityBound SamplePeriodMax(const LinearPlant& plant, const Gains& g,
     return c;
   };
   return FirstLoss(
-      grid, [&](double T) { return detail::SpectralRadiusUnchecked(plant, g, at(T)); },
+      grid, [&](double T) { return detail::RadiusExcessUnchecked(plant, g, at(T)); },
       [&](double T, StabilityBound* b) {
         Classify(detail::MultipliersUnchecked(plant, g, at(T)), T, b);
       },
@@ -223,7 +222,7 @@ StabilityBound DelayMax(const LinearPlant& plant, const Gains& g, const DigitalC
     return c;
   };
   return FirstLoss(
-      grid, [&](double D) { return detail::SpectralRadiusUnchecked(plant, g, at(D)); },
+      grid, [&](double D) { return detail::RadiusExcessUnchecked(plant, g, at(D)); },
       [&](double D, StabilityBound* b) {
         Classify(detail::MultipliersUnchecked(plant, g, at(D)), T, b);
       },
@@ -243,14 +242,15 @@ DigitalSummary AnalyseDigital(const Model& model, const Controller& controller,
   if (!digital.continuous()) {
     s.loop = DiscretiseLoop(s.plant, g, digital);
     s.jury = Jury(s.loop->characteristic_polynomial);
-    s.stable = s.loop->spectral_radius < 1.0;
+    s.stable = s.loop->radius_excess < 0.0;
   } else {
     const DelayMargin& m = s.continuous_delay_margin;
     s.stable = m.stable_without_delay && (D == 0.0 || !m.value || D < *m.value);
   }
   s.sample_period_max = SamplePeriodMax(s.plant, g, digital);
   s.delay_max = DelayMax(s.plant, g, digital);
-  s.message = s.loop ? fmt::format("spectral radius {:.10g}: {}", s.loop->spectral_radius,
+  s.message = s.loop ? fmt::format("spectral radius {:.10g} (max|mu| - 1 = {:.6g}): {}",
+                                   s.loop->spectral_radius, s.loop->radius_excess,
                                    s.stable ? "stable" : "unstable")
                      : std::string(s.stable ? "continuous loop: stable" : "continuous loop: unstable");
   s.saturated_at_equilibrium =
