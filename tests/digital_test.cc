@@ -327,11 +327,17 @@ TEST(DigitalLoop, ReadmeRobotLosesStabilityAt124And36MillisecondsWithGravity981)
   // The numbers are for T = sqrt(l / g) with l = 0.4 m, g = 9.81 (0.2019 s); with
   // examples/robot.toml's g = 10, T = 0.2 s and they are 123 and 35.9 ms.
   const double time_scale = std::sqrt(0.4 / 9.81);
-  EXPECT_NEAR(1e3 * time_scale * kCases[2].t_max_r0, 124.0, 0.5);
-  EXPECT_NEAR(1e3 * time_scale * kCases[2].t_max_r1, 36.0, 0.5);
-  const LinearPlant p = PlantOf(kCases[2]);
-  const StabilityBound b = SamplePeriodMax(p, GainsOf(kCases[2]), Sampled(0.0, 0.0));
-  EXPECT_NE(b.crossing, StabilityLoss::kNone);
+  const Case& c = kCases[2];
+  const LinearPlant p = PlantOf(c);
+  const StabilityBound r0 = SamplePeriodMax(p, GainsOf(c), Sampled(0.0, 0.0));
+  const StabilityBound r1 = SamplePeriodMax(p, GainsOf(c), Sampled(0.0, 1.0));
+  ASSERT_TRUE(r0.value && r1.value);
+  EXPECT_LT(Relative(*r0.value, c.t_max_r0), kReferenceTol);
+  EXPECT_LT(Relative(*r1.value, c.t_max_r1), kReferenceTol);
+  EXPECT_NE(r0.crossing, StabilityLoss::kNone);
+  EXPECT_NE(r1.crossing, StabilityLoss::kNone);
+  EXPECT_NEAR(1e3 * time_scale * *r0.value, 124.0, 0.5);  // ms
+  EXPECT_NEAR(1e3 * time_scale * *r1.value, 36.0, 0.5);
 }
 
 TEST(DigitalLoop, AVerySlowIntegralModeKeepsItsSignAndDoesNotMoveTheBounds) {
