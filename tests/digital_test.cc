@@ -363,6 +363,15 @@ TEST(DigitalLoop, AVerySlowIntegralModeKeepsItsSignAndDoesNotMoveTheBounds) {
   }
 }
 
+TEST(DigitalLoop, AScanUnstableWhereItStartsStopsThere) {
+  const Case& c = kCases[0];  // T = 0.1 > T_max(R = 0) = 0.0668: unstable already at D = 0
+  const StabilityBound d = DelayMax(PlantOf(c), GainsOf(c), Sampled(0.1));
+  ASSERT_TRUE(d.value);
+  EXPECT_EQ(*d.value, 0.0);
+  EXPECT_EQ(d.scanned_to, 0.0);
+  EXPECT_EQ(d.crossing, StabilityLoss::kNone);
+}
+
 TEST(DigitalLoop, TinyFilterAndDifferenceTendToTheGyroLoop) {
   const Case& c = kCases[1];
   const LinearPlant p = PlantOf(c);

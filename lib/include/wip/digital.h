@@ -149,7 +149,7 @@ struct StabilityBound {
   StabilityLoss crossing = StabilityLoss::kNone;
   double argument = 0.0;   // |arg mu| of the crossing multiplier (complex)
   double frequency = 0.0;  // argument / T (digital) or omega (continuous), rad per tau
-  double scanned_to = 0.0;  // the end of the scan
+  double scanned_to = 0.0;  // where the scan stopped: its first point where that is unstable
   std::string note;
 };
 

@@ -84,6 +84,7 @@ StabilityBound FirstLoss(const std::vector<double>& grid, Excess&& f, Multiplier
   double x0 = grid.front(), f0 = f(x0);
   if (!(f0 < 0.0)) {
     b.value = 0.0;
+    b.scanned_to = x0;  // the scan stopped where it started
     b.note = fmt::format("unstable already at {} = {:.6g}, where the scan starts (max|mu| = {:.10g})",
                          name, x0, f0 + 1.0);
     return b;
