@@ -153,16 +153,19 @@ struct StabilityBound {
   std::string note;
 };
 
-// The smallest T at which the loop loses stability, at the controller's fixed delay D (its
-// `delay`, 0 where neither is given) or fixed fraction R (its `delay_fraction`): a geometric scan
-// of max|mu| - 1 (600 points) from T_lo (1e-3 of the loop's time scale 1 / max(|roots|,
+// The first T on the scan at which the loop loses stability, at the controller's fixed delay D
+// (its `delay`, 0 where neither is given) or fixed fraction R (its `delay_fraction`): a geometric
+// scan of max|mu| - 1 (600 points) from T_lo (1e-3 of the loop's time scale 1 / max(|roots|,
 // sqrt|a21|), or 2 D / kMaxDelaySamples if larger) to kMaxSamplePeriod, then TOMS 748 on the first
-// sign change (to full double precision).
+// sign change (to full double precision). The scan's resolution is its step, a factor
+// (kMaxSamplePeriod / T_lo)^(1/600) (about 2 % for a ratio 1e5): an unstable window of T narrower
+// than a step can lie between two stable samples and is then not seen.
 StabilityBound SamplePeriodMax(const LinearPlant& plant, const Gains& gains,
                                const DigitalController& digital);
-// The largest delay D at the controller's T (> 0): a scan of D from 0 in steps of T / 8 (200 to 400
-// of them) up to twice the continuous margin and 4 T (at most kMaxDelay and kMaxDelaySamples T),
-// then TOMS 748. With T = 0, the continuous delay margin.
+// The first delay D on the scan at which the loop at the controller's T (> 0) loses stability: a
+// scan of D from 0 in steps of T / 8 (200 to 400 of them) up to twice the continuous margin and
+// 4 T (at most kMaxDelay and kMaxDelaySamples T), then TOMS 748. The resolution is that step: an
+// unstable window of D narrower than a step can be missed. With T = 0, the continuous delay margin.
 StabilityBound DelayMax(const LinearPlant& plant, const Gains& gains,
                         const DigitalController& digital);
 
