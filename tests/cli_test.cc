@@ -1351,13 +1351,15 @@ TEST_P(CliDigitalBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndItsRange)
 INSTANTIATE_TEST_SUITE_P(
     ErrorPaths, CliDigitalBadInput,
     ::testing::Values(
-        DigitalBadInput{"--sample-period -0.1", {"--sample-period", "-0.1", "[0, 100]"}},
+        DigitalBadInput{"--sample-period -0.1",
+                        {"--sample-period", "-0.1", "allowed 0 (continuous) or [1e-06, 100]"}},
+        DigitalBadInput{"--sample-period 1000", {"--sample-period", "0 (continuous) or [1e-06, 100]"}},
         DigitalBadInput{"--sample-period nan", {"--sample-period", "not a finite number"}},
         DigitalBadInput{"--sample-period 1e-300", {"--sample-period", "0 (continuous) or [1e-06"}},
         DigitalBadInput{"--sample-period 0.1 --delay 30", {"--delay", "30", "[0, 25.6]"}},
         DigitalBadInput{"--delay 101", {"--delay", "[0, 100]"}},
         DigitalBadInput{"--sample-period 0.1 --delay 0.1 --delay-fraction 1",
-                        {"--delay-fraction", "--delay", "one of them"}},
+                        {"--delay-fraction", "given with --delay 0.1:", "one of them"}},
         DigitalBadInput{"--sample-period 0.1 --k2 0 --derivative-filter 0.1",
                         {"--derivative-filter", "--k2", "allowed 0"}},
         DigitalBadInput{"--derivative imu", {"--derivative", "imu", "gyro, difference"}},

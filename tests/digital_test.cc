@@ -61,7 +61,8 @@ double Relative(double got, double want) { return std::fabs(got - want) / std::f
 TEST(DigitalController, RefusesEachBadValueNamingTheFieldAndTheRange) {
   DigitalController d;
   d.sample_period = -0.1;
-  EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "sample_period = -0.1", "[0, 100]");
+  EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "sample_period = -0.1",
+                          "allowed 0 (continuous) or [1e-06, 100]");
   d.sample_period = NAN;
   EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "not a finite number");
   d.sample_period = 1e-300;  // every multiplier would round to 1

@@ -20,8 +20,9 @@ std::string_view ToString(JurySingularity s) { return NameIn(kJurySingularityNam
 std::string_view ToString(StabilityLoss c) { return NameIn(kStabilityLossNames, c); }
 
 void DigitalController::Validate() const {
-  RequireInRange("sample_period", sample_period, 0.0, limits::kMaxSamplePeriod, true, true);
-  if (sample_period > 0.0 && sample_period < limits::kMinSamplePeriod) {
+  RequireFinite("sample_period", sample_period);
+  if (sample_period != 0.0 &&
+      !(sample_period >= limits::kMinSamplePeriod && sample_period <= limits::kMaxSamplePeriod)) {
     throw invalid_argument("sample_period", fmt::format(
         "sample_period = {:g} is out of range: allowed 0 (continuous) or [{:g}, {:g}]",
         sample_period, limits::kMinSamplePeriod, limits::kMaxSamplePeriod));
@@ -29,8 +30,8 @@ void DigitalController::Validate() const {
   RequireInRange("derivative_filter", derivative_filter, 0.0, limits::kMaxSamplePeriod, true, true);
   if (delay && delay_fraction) {
     throw invalid_choice("delay_fraction", fmt::format(
-        "delay_fraction = {:g} is given with {} = {:g}: allowed one of them (D = R T)",
-        *delay_fraction, FieldMention("delay"), *delay));
+        "delay_fraction = {:g} is given with {}: allowed one of them (D = R T)",
+        *delay_fraction, NumberMention("delay", fmt::format("{:g}", *delay))));
   }
   if (delay_fraction) {
     RequireInRange("delay_fraction", *delay_fraction, 0.0, limits::kMaxDelaySamples, true, true);
