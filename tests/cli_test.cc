@@ -1332,6 +1332,16 @@ TEST(CliDigital, OutWritesTheMultipliersTheExcludedOneLast) {
   fs::remove(csv);
 }
 
+TEST(CliDigital, OutOfAContinuousLoopIsRefusedAndWritesNothing) {
+  const fs::path csv = TempPath("digital_continuous.csv");
+  fs::remove(csv);
+  const auto r = RunCli("digital --out " + csv.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--sample-period"));
+  EXPECT_FALSE(fs::exists(csv));
+}
+
 struct DigitalBadInput {
   std::string args;
   std::vector<std::string> message_parts;
@@ -1365,7 +1375,9 @@ INSTANTIATE_TEST_SUITE_P(
         DigitalBadInput{"--derivative imu", {"--derivative", "imu", "gyro, difference"}},
         DigitalBadInput{"--anti-windup soft", {"--anti-windup", "none, clamp"}},
         DigitalBadInput{"--derivative-filter -1", {"--derivative-filter", "[0, 100]"}},
-        DigitalBadInput{"--surface soft --sample-period 0.1", {"--surface", "flat or incline"}}));
+        DigitalBadInput{"--surface soft --sample-period 0.1", {"--surface", "flat or incline"}},
+        DigitalBadInput{"--out digital_continuous.csv", {"--out", "--sample-period", "> 0"}},
+        DigitalBadInput{"--delay-fraction 300", {"--delay-fraction", "300", "[0, 256]"}}));
 
 }  // namespace
 }  // namespace wip

@@ -111,6 +111,11 @@ int RunDigital(DigitalArgs a) {
   a.controller.derivative = ValueIn(kDerivativeSourceNames, "derivative", a.derivative);
   a.controller.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", a.anti_windup);
   a.controller.Validate();  // before the model: a bad controller value is named first
+  if (!a.model.out.empty() && a.controller.continuous()) {  // no multipliers to write
+    throw invalid_choice("out", fmt::format(
+        "out = {} writes the sampled loop's multipliers, but the loop is continuous: allowed with "
+        "{} > 0", a.model.out, FieldMention("sample_period")));
+  }
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const DigitalSummary s = AnalyseDigital(r.model, r.controller, a.controller);
   if (!a.model.out.empty()) WriteMultipliers(r, s, a.model.out);
