@@ -356,12 +356,28 @@ TEST(DigitalLoop, AVerySlowIntegralModeKeepsItsSignAndDoesNotMoveTheBounds) {
     EXPECT_LT(s.loop->radius_excess, 0.0) << k3;
     const double excess = -1.4086e-14 * (k3 / 1e-13);  // -1.4086e-10 at k3 = 1e-9
     EXPECT_NEAR(s.loop->radius_excess, excess, 0.1 * std::fabs(excess)) << k3;
+    ASSERT_TRUE(s.jury) << k3;
+    EXPECT_EQ(s.jury_agrees, s.jury->schur_stable == s.stable) << k3;
+    if (!s.jury_agrees) {
+      EXPECT_THAT(s.message, ::testing::HasSubstr("the Jury test disagrees"));
+    }
     ASSERT_TRUE(s.sample_period_max.value) << k3;
     EXPECT_NEAR(*s.sample_period_max.value, pd_t_max, 1e-9) << k3;
     EXPECT_EQ(s.sample_period_max.crossing, StabilityLoss::kComplex) << k3;
     ASSERT_TRUE(s.delay_max.value) << k3;
     EXPECT_NEAR(*s.delay_max.value, pd_d_max, 1e-9) << k3;
   }
+}
+
+TEST(Jury, ASingularTableOffTheCircleIsNotCalledAReciprocalPair) {
+  // (z - 4)(z - 1/2)^2: |a0| = |an| = 1 with no pair mu, 1/mu and no root on the circle.
+  const JuryResult j = Jury({1.0, -5.0, 4.25, -1.0});
+  EXPECT_TRUE(j.singular);
+  EXPECT_EQ(j.singularity, JurySingularity::kZeroLeadingEntry);
+  EXPECT_EQ(j.outside_unit_circle, 1);
+  EXPECT_FALSE(j.schur_stable);
+  EXPECT_THAT(j.note, ::testing::HasSubstr("product of that row's root moduli is 1"));
+  EXPECT_THAT(j.note, ::testing::Not(::testing::HasSubstr("1/mu")));
 }
 
 TEST(DigitalLoop, AScanUnstableWhereItStartsStopsThere) {

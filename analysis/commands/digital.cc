@@ -63,6 +63,10 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
                 s.loop->radius_excess, s.stable ? "stable" : "unstable");
     std::printf("  Jury: %d root(s) outside the unit circle%s%s\n", s.jury->outside_unit_circle,
                 s.jury->singular ? "; singular: " : "", s.jury->note.c_str());
+    if (!s.jury_agrees) {
+      std::printf("  the Jury verdict disagrees with the multipliers' (a multiplier within rounding "
+                  "of 1 in M): the multipliers decide\n");
+    }
   } else {
     std::printf("  continuous loop (T = 0): %s\n", s.stable ? "stable" : "unstable");
   }

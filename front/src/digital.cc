@@ -74,6 +74,7 @@ json DigitalJson(const DigitalSummary& s) {
   }
   j["jury"] = s.jury ? ToJson(*s.jury) : json(nullptr);
   j["stable"] = s.stable;
+  j["jury_agrees"] = s.jury_agrees;
   j["sample_period_max"] = ToJson(s.sample_period_max);
   j["delay_max"] = ToJson(s.delay_max);
   j["continuous_delay_margin"] = ToJson(s.continuous_delay_margin);

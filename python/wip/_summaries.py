@@ -131,6 +131,7 @@ class DigitalSummary(Record):
     spectral_radius_excess: Optional[float]
     stable: bool
     jury: Optional[Record]
+    jury_agrees: bool
     sample_period_max: Record
     delay_max: Record
     continuous_delay_margin: Record

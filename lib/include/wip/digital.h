@@ -113,8 +113,9 @@ double SpectralRadius(const LinearPlant& plant, const Gains& gains,
 //   p_{j+1}(z) = a_0 p_j(z) - a_n p_j*(z),  p*(z) = z^n p(1/z),  delta_j = a_0^2 - a_n^2,
 // where delta_j > 0 keeps the count of roots inside and delta_j < 0 replaces it by n_j minus it.
 // A delta_j that vanishes (|a_0| = |a_n| to 1e-12 of their size: Jury's zero leading entry of the
-// table, where a root lies on the circle or two lie at mu and 1/mu) makes the test singular; the
-// count is then taken from the roots (linearize.h PolynomialRoots) and `singular` says why.
+// table, where a root lies on the circle, or none does and the product of that row's root moduli
+// is 1, as for a pair mu, 1/mu or (z - 4)(z - 1/2)^2) makes the test singular; the count is then
+// taken from the roots (linearize.h PolynomialRoots) and `singular` says why.
 enum class JurySingularity { kNone, kRootOnCircle, kZeroLeadingEntry };
 inline constexpr EnumName<JurySingularity> kJurySingularityNames[] = {
     {JurySingularity::kNone, "none"},
@@ -198,6 +199,10 @@ struct DigitalSummary {
   // Digital: every deciding |mu| < 1. Continuous (T = 0): the roots of p + q in Re < 0 and the
   // delay below the continuous margin.
   bool stable = false;
+  // T > 0: the Jury test (of M's characteristic polynomial, whose roots near 1 are M's rounding)
+  // gives the same verdict as the multipliers; where it does not, `message` says so and the
+  // multipliers decide.
+  bool jury_agrees = true;
   StabilityBound sample_period_max, delay_max;
   DelayMargin continuous_delay_margin;
   // |h| at the equilibrium reaches the torque limit: the verdict is the unsaturated law's.

@@ -79,7 +79,8 @@ JuryResult Jury(const std::vector<double>& coefficients) {
   r.note = fmt::format("row {} of the table has a zero leading entry (|a0| = |an|): {}; the count "
                        "is taken from the computed roots", deltas.size() - 1,
                        on_circle ? "a root lies on the unit circle"
-                                 : "two roots lie at mu and 1/mu");
+                                 : "no root lies on the circle, the product of that row's "
+                                   "root moduli is 1");
   return r;
 }
 

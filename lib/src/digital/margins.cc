@@ -254,6 +254,17 @@ DigitalSummary AnalyseDigital(const Model& model, const Controller& controller,
                                    s.loop->spectral_radius, s.loop->radius_excess,
                                    s.stable ? "stable" : "unstable")
                      : std::string(s.stable ? "continuous loop: stable" : "continuous loop: unstable");
+  if (s.jury) {
+    s.jury_agrees = s.jury->schur_stable == s.stable;
+    if (!s.jury_agrees) {
+      s.message += fmt::format(
+          "; the Jury test disagrees ({} root(s) outside the unit circle{}{}): it reads M's "
+          "characteristic polynomial, where a multiplier within rounding of 1 is not resolved; "
+          "the multipliers, from M = I + T Delta, decide",
+          s.jury->outside_unit_circle, s.jury->singular ? ", singular: " : "",
+          s.jury->singular ? ToString(s.jury->singularity) : std::string_view());
+    }
+  }
   s.saturated_at_equilibrium =
       controller.torque_limit && std::fabs(s.plant.torque) >= *controller.torque_limit;
   if (s.saturated_at_equilibrium) {
