@@ -1332,6 +1332,16 @@ TEST(CliDigital, OutWritesTheMultipliersTheExcludedOneLast) {
   fs::remove(csv);
 }
 
+TEST(CliDigital, OutOfAContinuousLoopIsRefusedAndWritesNothing) {
+  const fs::path csv = TempPath("digital_continuous.csv");
+  fs::remove(csv);
+  const auto r = RunCli("digital --out " + csv.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--sample-period"));
+  EXPECT_FALSE(fs::exists(csv));
+}
+
 struct DigitalBadInput {
   std::string args;
   std::vector<std::string> message_parts;
@@ -1351,19 +1361,23 @@ TEST_P(CliDigitalBadInput, ExitsWithStatus2AndOneLineNamingTheOptionAndItsRange)
 INSTANTIATE_TEST_SUITE_P(
     ErrorPaths, CliDigitalBadInput,
     ::testing::Values(
-        DigitalBadInput{"--sample-period -0.1", {"--sample-period", "-0.1", "[0, 100]"}},
+        DigitalBadInput{"--sample-period -0.1",
+                        {"--sample-period", "-0.1", "allowed 0 (continuous) or [1e-06, 100]"}},
+        DigitalBadInput{"--sample-period 1000", {"--sample-period", "0 (continuous) or [1e-06, 100]"}},
         DigitalBadInput{"--sample-period nan", {"--sample-period", "not a finite number"}},
         DigitalBadInput{"--sample-period 1e-300", {"--sample-period", "0 (continuous) or [1e-06"}},
         DigitalBadInput{"--sample-period 0.1 --delay 30", {"--delay", "30", "[0, 25.6]"}},
         DigitalBadInput{"--delay 101", {"--delay", "[0, 100]"}},
         DigitalBadInput{"--sample-period 0.1 --delay 0.1 --delay-fraction 1",
-                        {"--delay-fraction", "--delay", "one of them"}},
+                        {"--delay-fraction", "given with --delay 0.1:", "one of them"}},
         DigitalBadInput{"--sample-period 0.1 --k2 0 --derivative-filter 0.1",
                         {"--derivative-filter", "--k2", "allowed 0"}},
         DigitalBadInput{"--derivative imu", {"--derivative", "imu", "gyro, difference"}},
         DigitalBadInput{"--anti-windup soft", {"--anti-windup", "none, clamp"}},
         DigitalBadInput{"--derivative-filter -1", {"--derivative-filter", "[0, 100]"}},
-        DigitalBadInput{"--surface soft --sample-period 0.1", {"--surface", "flat or incline"}}));
+        DigitalBadInput{"--surface soft --sample-period 0.1", {"--surface", "flat or incline"}},
+        DigitalBadInput{"--out digital_continuous.csv", {"--out", "--sample-period", "> 0"}},
+        DigitalBadInput{"--delay-fraction 300", {"--delay-fraction", "300", "[0, 256]"}}));
 
 }  // namespace
 }  // namespace wip

@@ -61,7 +61,8 @@ double Relative(double got, double want) { return std::fabs(got - want) / std::f
 TEST(DigitalController, RefusesEachBadValueNamingTheFieldAndTheRange) {
   DigitalController d;
   d.sample_period = -0.1;
-  EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "sample_period = -0.1", "[0, 100]");
+  EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "sample_period = -0.1",
+                          "allowed 0 (continuous) or [1e-06, 100]");
   d.sample_period = NAN;
   EXPECT_INVALID_ARGUMENT(d.Validate(), "sample_period", "not a finite number");
   d.sample_period = 1e-300;  // every multiplier would round to 1
@@ -327,11 +328,65 @@ TEST(DigitalLoop, ReadmeRobotLosesStabilityAt124And36MillisecondsWithGravity981)
   // The numbers are for T = sqrt(l / g) with l = 0.4 m, g = 9.81 (0.2019 s); with
   // examples/robot.toml's g = 10, T = 0.2 s and they are 123 and 35.9 ms.
   const double time_scale = std::sqrt(0.4 / 9.81);
-  EXPECT_NEAR(1e3 * time_scale * kCases[2].t_max_r0, 124.0, 0.5);
-  EXPECT_NEAR(1e3 * time_scale * kCases[2].t_max_r1, 36.0, 0.5);
-  const LinearPlant p = PlantOf(kCases[2]);
-  const StabilityBound b = SamplePeriodMax(p, GainsOf(kCases[2]), Sampled(0.0, 0.0));
-  EXPECT_NE(b.crossing, StabilityLoss::kNone);
+  const Case& c = kCases[2];
+  const LinearPlant p = PlantOf(c);
+  const StabilityBound r0 = SamplePeriodMax(p, GainsOf(c), Sampled(0.0, 0.0));
+  const StabilityBound r1 = SamplePeriodMax(p, GainsOf(c), Sampled(0.0, 1.0));
+  ASSERT_TRUE(r0.value && r1.value);
+  EXPECT_LT(Relative(*r0.value, c.t_max_r0), kReferenceTol);
+  EXPECT_LT(Relative(*r1.value, c.t_max_r1), kReferenceTol);
+  EXPECT_NE(r0.crossing, StabilityLoss::kNone);
+  EXPECT_NE(r1.crossing, StabilityLoss::kNone);
+  EXPECT_NEAR(1e3 * time_scale * *r0.value, 124.0, 0.5);  // ms
+  EXPECT_NEAR(1e3 * time_scale * *r1.value, 36.0, 0.5);
+}
+
+TEST(DigitalLoop, AVerySlowIntegralModeKeepsItsSignAndDoesNotMoveTheBounds) {
+  // k3 = 1e-13: a multiplier 1 - 1.4e-14 at T = 0.05, within rounding of 1 in M itself. Its
+  // distance from the circle comes from M = I + T Delta; the bounds are the k3 -> 0 limit
+  // (0.2768054002 at k3 = 1e-9, 0.2768047112 at 1e-6: linear in k3), not a spurious +1 crossing
+  // at T ~ 4.5e-4 from rounding.
+  Case c = kCases[1];
+  const double pd_t_max = 0.276805400188, pd_d_max = 0.106844516932;  // k3 -> 0, T = 0.05
+  for (double k3 : {1e-13, 1e-15}) {
+    c.k3 = k3;
+    const DigitalSummary s = AnalyseDigital(ModelOf(c), ControllerWith(GainsOf(c)), Sampled(0.05));
+    ASSERT_TRUE(s.loop) << k3;
+    EXPECT_TRUE(s.stable) << k3;
+    EXPECT_LT(s.loop->radius_excess, 0.0) << k3;
+    const double excess = -1.4086e-14 * (k3 / 1e-13);  // -1.4086e-10 at k3 = 1e-9
+    EXPECT_NEAR(s.loop->radius_excess, excess, 0.1 * std::fabs(excess)) << k3;
+    ASSERT_TRUE(s.jury) << k3;
+    EXPECT_EQ(s.jury_agrees, s.jury->schur_stable == s.stable) << k3;
+    if (!s.jury_agrees) {
+      EXPECT_THAT(s.message, ::testing::HasSubstr("the Jury test disagrees"));
+    }
+    ASSERT_TRUE(s.sample_period_max.value) << k3;
+    EXPECT_NEAR(*s.sample_period_max.value, pd_t_max, 1e-9) << k3;
+    EXPECT_EQ(s.sample_period_max.crossing, StabilityLoss::kComplex) << k3;
+    ASSERT_TRUE(s.delay_max.value) << k3;
+    EXPECT_NEAR(*s.delay_max.value, pd_d_max, 1e-9) << k3;
+  }
+}
+
+TEST(Jury, ASingularTableOffTheCircleIsNotCalledAReciprocalPair) {
+  // (z - 4)(z - 1/2)^2: |a0| = |an| = 1 with no pair mu, 1/mu and no root on the circle.
+  const JuryResult j = Jury({1.0, -5.0, 4.25, -1.0});
+  EXPECT_TRUE(j.singular);
+  EXPECT_EQ(j.singularity, JurySingularity::kZeroLeadingEntry);
+  EXPECT_EQ(j.outside_unit_circle, 1);
+  EXPECT_FALSE(j.schur_stable);
+  EXPECT_THAT(j.note, ::testing::HasSubstr("product of that row's root moduli is 1"));
+  EXPECT_THAT(j.note, ::testing::Not(::testing::HasSubstr("1/mu")));
+}
+
+TEST(DigitalLoop, AScanUnstableWhereItStartsStopsThere) {
+  const Case& c = kCases[0];  // T = 0.1 > T_max(R = 0) = 0.0668: unstable already at D = 0
+  const StabilityBound d = DelayMax(PlantOf(c), GainsOf(c), Sampled(0.1));
+  ASSERT_TRUE(d.value);
+  EXPECT_EQ(*d.value, 0.0);
+  EXPECT_EQ(d.scanned_to, 0.0);
+  EXPECT_EQ(d.crossing, StabilityLoss::kNone);
 }
 
 TEST(DigitalLoop, TinyFilterAndDifferenceTendToTheGyroLoop) {

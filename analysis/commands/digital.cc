@@ -59,10 +59,14 @@ void PrintText(const Resolved& r, const DigitalSummary& s) {
     for (const std::string& state : s.loop->excluded_states) {
       std::printf("  excluded: %s (not fed back, multiplier 1, decides nothing)\n", state.c_str());
     }
-    std::printf("  spectral radius %.12g: %s\n", s.loop->spectral_radius,
-                s.stable ? "stable" : "unstable");
+    std::printf("  spectral radius %.12g (max|mu| - 1 = %.6g): %s\n", s.loop->spectral_radius,
+                s.loop->radius_excess, s.stable ? "stable" : "unstable");
     std::printf("  Jury: %d root(s) outside the unit circle%s%s\n", s.jury->outside_unit_circle,
                 s.jury->singular ? "; singular: " : "", s.jury->note.c_str());
+    if (!s.jury_agrees) {
+      std::printf("  the Jury verdict disagrees with the multipliers' (a multiplier within rounding "
+                  "of 1 in M): the multipliers decide\n");
+    }
   } else {
     std::printf("  continuous loop (T = 0): %s\n", s.stable ? "stable" : "unstable");
   }
@@ -111,6 +115,11 @@ int RunDigital(DigitalArgs a) {
   a.controller.derivative = ValueIn(kDerivativeSourceNames, "derivative", a.derivative);
   a.controller.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", a.anti_windup);
   a.controller.Validate();  // before the model: a bad controller value is named first
+  if (!a.model.out.empty() && a.controller.continuous()) {  // no multipliers to write
+    throw invalid_choice("out", fmt::format(
+        "out = {} writes the sampled loop's multipliers, but the loop is continuous: allowed with "
+        "{} > 0", a.model.out, FieldMention("sample_period")));
+  }
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const DigitalSummary s = AnalyseDigital(r.model, r.controller, a.controller);
   if (!a.model.out.empty()) WriteMultipliers(r, s, a.model.out);

@@ -24,7 +24,9 @@
 // not built. Under PD (k3 = 0) the integral A is fed back nowhere: its column of the one-period map
 // is a unit vector, so it adds exactly the multiplier 1; that state is removed from the matrix whose
 // multipliers decide stability (and whose characteristic polynomial the Jury test reads) and is
-// reported in `excluded`. The derivative states exist only where k2 != 0.
+// reported in `excluded`. The multipliers are those of M = I + T Delta, Delta built without
+// cancellation (Phi(T) - I = Ac times the integral of e^{Ac s}), so that a very slow mode
+// (mu within rounding of 1) keeps its sign of |mu| - 1. The derivative states exist only where k2 != 0.
 #pragma once
 
 #include <complex>
@@ -92,6 +94,9 @@ struct DigitalLoop {
   std::vector<std::vector<double>> matrix;  // M on the deciding states
   std::vector<std::complex<double>> multipliers;  // eigenvalues of M, largest modulus first
   double spectral_radius = 0.0;                   // max |mu| over the deciding multipliers
+  // max |mu| - 1, computed without cancellation (M = I + T Delta, mu = 1 + T eig(Delta),
+  // |mu| - 1 = T (2 Re nu + T |nu|^2) / (|mu| + 1)): it decides stability where |mu| rounds to 1.
+  double radius_excess = -1.0;
   // The states the law does not feed back (A under PD) and the multiplier each adds (1).
   std::vector<std::string> excluded_states;
   std::vector<std::complex<double>> excluded_multipliers;
@@ -108,8 +113,9 @@ double SpectralRadius(const LinearPlant& plant, const Gains& gains,
 //   p_{j+1}(z) = a_0 p_j(z) - a_n p_j*(z),  p*(z) = z^n p(1/z),  delta_j = a_0^2 - a_n^2,
 // where delta_j > 0 keeps the count of roots inside and delta_j < 0 replaces it by n_j minus it.
 // A delta_j that vanishes (|a_0| = |a_n| to 1e-12 of their size: Jury's zero leading entry of the
-// table, where a root lies on the circle or two lie at mu and 1/mu) makes the test singular; the
-// count is then taken from the roots (linearize.h PolynomialRoots) and `singular` says why.
+// table, where a root lies on the circle, or none does and the product of that row's root moduli
+// is 1, as for a pair mu, 1/mu or (z - 4)(z - 1/2)^2) makes the test singular; the count is then
+// taken from the roots (linearize.h PolynomialRoots) and `singular` says why.
 enum class JurySingularity { kNone, kRootOnCircle, kZeroLeadingEntry };
 inline constexpr EnumName<JurySingularity> kJurySingularityNames[] = {
     {JurySingularity::kNone, "none"},
@@ -144,20 +150,23 @@ struct StabilityBound {
   StabilityLoss crossing = StabilityLoss::kNone;
   double argument = 0.0;   // |arg mu| of the crossing multiplier (complex)
   double frequency = 0.0;  // argument / T (digital) or omega (continuous), rad per tau
-  double scanned_to = 0.0;  // the end of the scan
+  double scanned_to = 0.0;  // where the scan stopped: its first point where that is unstable
   std::string note;
 };
 
-// The smallest T at which the loop loses stability, at the controller's fixed delay D (its
-// `delay`, 0 where neither is given) or fixed fraction R (its `delay_fraction`): a geometric scan
-// of max|mu| - 1 (600 points) from T_lo (1e-3 of the loop's time scale 1 / max(|roots|,
+// The first T on the scan at which the loop loses stability, at the controller's fixed delay D
+// (its `delay`, 0 where neither is given) or fixed fraction R (its `delay_fraction`): a geometric
+// scan of max|mu| - 1 (600 points) from T_lo (1e-3 of the loop's time scale 1 / max(|roots|,
 // sqrt|a21|), or 2 D / kMaxDelaySamples if larger) to kMaxSamplePeriod, then TOMS 748 on the first
-// sign change (to full double precision).
+// sign change (to full double precision). The scan's resolution is its step, a factor
+// (kMaxSamplePeriod / T_lo)^(1/600) (about 2 % for a ratio 1e5): an unstable window of T narrower
+// than a step can lie between two stable samples and is then not seen.
 StabilityBound SamplePeriodMax(const LinearPlant& plant, const Gains& gains,
                                const DigitalController& digital);
-// The largest delay D at the controller's T (> 0): a scan of D from 0 in steps of T / 8 (200 to 400
-// of them) up to twice the continuous margin and 4 T (at most kMaxDelay and kMaxDelaySamples T),
-// then TOMS 748. With T = 0, the continuous delay margin.
+// The first delay D on the scan at which the loop at the controller's T (> 0) loses stability: a
+// scan of D from 0 in steps of T / 8 (200 to 400 of them) up to twice the continuous margin and
+// 4 T (at most kMaxDelay and kMaxDelaySamples T), then TOMS 748. The resolution is that step: an
+// unstable window of D narrower than a step can be missed. With T = 0, the continuous delay margin.
 StabilityBound DelayMax(const LinearPlant& plant, const Gains& gains,
                         const DigitalController& digital);
 
@@ -190,6 +199,10 @@ struct DigitalSummary {
   // Digital: every deciding |mu| < 1. Continuous (T = 0): the roots of p + q in Re < 0 and the
   // delay below the continuous margin.
   bool stable = false;
+  // T > 0: the Jury test (of M's characteristic polynomial, whose roots near 1 are M's rounding)
+  // gives the same verdict as the multipliers; where it does not, `message` says so and the
+  // multipliers decide.
+  bool jury_agrees = true;
   StabilityBound sample_period_max, delay_max;
   DelayMargin continuous_delay_margin;
   // |h| at the equilibrium reaches the torque limit: the verdict is the unsaturated law's.
