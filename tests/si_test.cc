@@ -133,5 +133,35 @@ TEST(RobotFile, AnUnknownControllerKeyIsRefusedWithItsLine) {
       "params", "robot.toml:7:", "controller.kq", "allowed kp, kd, ki");
 }
 
+TEST(RobotFile, AControllerSectionGivesTheDigitalControllerInSeconds) {
+  const RobotFile file = ParseRobotFile(
+      "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\npendulum_length = 0.4\n"
+      "gravity = 10\n[controller]\nsample_period_s = 0.01\ndelay_fraction = 0.5\n"
+      "derivative = \"difference\"\nderivative_filter_s = 0.004\nanti_windup = \"clamp\"\n",
+      "robot.toml");
+  const SiController& c = file.controller;
+  EXPECT_EQ(c.sample_period_s, 0.01);
+  EXPECT_FALSE(c.delay_s);
+  EXPECT_EQ(c.delay_fraction, 0.5);
+  EXPECT_EQ(c.derivative, DerivativeSource::kDifference);
+  EXPECT_EQ(c.derivative_filter_s, 0.004);
+  EXPECT_EQ(c.anti_windup, AntiWindup::kClamp);
+  EXPECT_FALSE(c.kp);
+  // The round trip through the one conversion: T = 0.2 s, 10 ms = 0.05 tau and back.
+  const SiUnits si(file.robot, Preset::kPhysical);
+  EXPECT_NEAR(si.Tau(*c.sample_period_s), 0.05, 1e-15);
+  EXPECT_NEAR(si.Seconds(si.Tau(*c.sample_period_s)), 0.01, 1e-15);
+  EXPECT_NEAR(si.Seconds(si.Tau(*c.derivative_filter_s)), 0.004, 1e-15);
+}
+
+TEST(RobotFile, BothDelaysAreRefusedNamingTheLaterKey) {
+  EXPECT_INVALID_ARGUMENT(
+      ParseRobotFile("[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+                     "pendulum_length = 0.4\n[controller]\ndelay_s = 0.01\ndelay_fraction = 1\n",
+                     "robot.toml"),
+      "params", "robot.toml:8:", "controller.delay_fraction = 1", "controller.delay_s = 0.01",
+      "one of them");
+}
+
 }  // namespace
 }  // namespace wip

@@ -5,6 +5,9 @@
 
 namespace wip {
 
+std::string_view ToString(DerivativeSource source) { return NameIn(kDerivativeSourceNames, source); }
+std::string_view ToString(AntiWindup anti_windup) { return NameIn(kAntiWindupNames, anti_windup); }
+
 void Gains::Validate() const {
   RequireMagnitude("k1", k1, limits::kMaxGain);
   RequireMagnitude("k2", k2, limits::kMaxGain);

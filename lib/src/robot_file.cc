@@ -4,24 +4,80 @@
 
 #include "toml_reader.h"
 #include "wip/error.h"
+#include "wip/enum_names.h"
 #include "wip/io.h"
+#include "wip/limits.h"
+#include "wip/si.h"
 
 namespace wip {
 namespace {
 
+// A [controller] name in `table` (control.h's enums), refused naming the key and its line.
+template <typename E, std::size_t N>
+E NameFromFile(const detail::TomlReader& r, const std::string& name, const toml::node& node,
+               const EnumName<E> (&table)[N]) {
+  const std::string text = r.String(name, node);
+  try {
+    return ValueIn(table, name, text);
+  } catch (const invalid_argument& e) {
+    r.Fail(name, node, e.what());
+  }
+}
+
 // The [controller] table: kp, kd, ki in SI, any finite number (the dimensionless gains they give
-// are validated by the controller once the preset's torque unit is known).
-SiController ReadController(const detail::TomlReader& r, const toml::table& table) {
+// are validated by the controller once the preset's torque unit is known); the digital
+// controller's times in s within DigitalController's limits (limits.h, tau) at the robot's time
+// unit, which no preset changes (si.h: tau = t / sqrt(l/g)), and its names.
+SiController ReadController(const detail::TomlReader& r, const toml::table& table,
+                            const PhysicalRobot& robot) {
+  const SiUnits si(robot, Preset::kPhysical);  // its time unit alone is read
   SiController c;
+  const toml::node* delay_node = nullptr;
+  const toml::node* fraction_node = nullptr;
   for (auto&& [key, node] : table) {
     const std::string k(key.str()), name = "controller." + k;
-    if (k != "kp" && k != "kd" && k != "ki") {
-      r.Fail(name, node, "is an unknown key: allowed kp, kd, ki");
+    const bool gain = k == "kp" || k == "kd" || k == "ki";
+    if (gain) {
+      const double v = r.Number(name, node, -1e12, 1e12);
+      (k == "kp" ? c.kp : k == "kd" ? c.kd : c.ki) = v;
+      (k == "kp" ? c.kp_line : k == "kd" ? c.kd_line : c.ki_line) =
+          static_cast<int>(node.source().begin.line);
+    } else if (k == "sample_period_s") {
+      const double v = r.Number(name, node, 0.0, si.Seconds(limits::kMaxSamplePeriod));
+      if (v > 0.0 && v < si.Seconds(limits::kMinSamplePeriod)) {
+        r.Fail(name, node, fmt::format("{} = {:g} is out of range: allowed 0 (continuous) or [{:g}, "
+                                       "{:g}] s", name, v, si.Seconds(limits::kMinSamplePeriod),
+                                       si.Seconds(limits::kMaxSamplePeriod)));
+      }
+      c.sample_period_s = v;
+    } else if (k == "delay_s") {
+      c.delay_s = r.Number(name, node, 0.0, si.Seconds(limits::kMaxDelay));
+      delay_node = &node;
+    } else if (k == "delay_fraction") {
+      c.delay_fraction = r.Number(name, node, 0.0, limits::kMaxDelaySamples);
+      fraction_node = &node;
+    } else if (k == "derivative_filter_s") {
+      c.derivative_filter_s = r.Number(name, node, 0.0, si.Seconds(limits::kMaxSamplePeriod));
+    } else if (k == "derivative") {
+      c.derivative = NameFromFile(r, name, node, kDerivativeSourceNames);
+    } else if (k == "anti_windup") {
+      c.anti_windup = NameFromFile(r, name, node, kAntiWindupNames);
+    } else {
+      r.Fail(name, node, "is an unknown key: allowed kp, kd, ki, sample_period_s, delay_s, "
+                         "delay_fraction, derivative, derivative_filter_s, anti_windup");
     }
-    const double v = r.Number(name, node, -1e12, 1e12);
-    (k == "kp" ? c.kp : k == "kd" ? c.kd : c.ki) = v;
-    (k == "kp" ? c.kp_line : k == "kd" ? c.kd_line : c.ki_line) =
-        static_cast<int>(node.source().begin.line);
+  }
+  if (delay_node != nullptr && fraction_node != nullptr) {
+    r.Fail("controller.delay_fraction", *fraction_node, fmt::format(
+        "controller.delay_fraction = {:g} is given with controller.delay_s = {:g} (line {}): allowed "
+        "one of them (D = R T)", *c.delay_fraction, *c.delay_s, delay_node->source().begin.line));
+  }
+  if (c.sample_period_s && c.delay_s && *c.sample_period_s > 0.0 &&
+      *c.delay_s > limits::kMaxDelaySamples * *c.sample_period_s) {
+    r.Fail("controller.delay_s", *delay_node, fmt::format(
+        "controller.delay_s = {:g} is out of range: allowed [0, {:g}] s ({:g} sample periods of "
+        "{:g} s at most)", *c.delay_s, limits::kMaxDelaySamples * *c.sample_period_s,
+        limits::kMaxDelaySamples, *c.sample_period_s));
   }
   return c;
 }
@@ -46,7 +102,7 @@ RobotFile ParseRobotFile(const std::string& text, const std::string& source) {
   }
   RobotFile file{source, detail::ReadRobotTable(reader, *robot, "robot."), {}};
   if (const toml::table* controller = root["controller"].as_table()) {
-    file.controller = ReadController(reader, *controller);
+    file.controller = ReadController(reader, *controller, file.robot);
   }
   return file;
 }

@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <string_view>
+
+#include "wip/enum_names.h"
 
 namespace wip {
 
@@ -68,6 +71,31 @@ T Torque(const Controller& c, const T& alpha, const T& alpha_dot, const T& A) {
   return ControlLaw(g.h0, g.k1, g.k2, g.k3, c.torque_limit.has_value(), c.torque_limit.value_or(0.0),
                     alpha, alpha_dot, A);
 }
+
+// The digital law's options (digital.h's DigitalController; a robot file's [controller] names
+// them): where its derivative comes from, and whether the integral stops while saturated.
+enum class DerivativeSource { kGyro, kDifference };
+inline constexpr EnumName<DerivativeSource> kDerivativeSourceNames[] = {
+    {DerivativeSource::kGyro, "gyro"},
+    {DerivativeSource::kDifference, "difference"},
+};
+std::string_view ToString(DerivativeSource source);
+
+enum class AntiWindup { kNone, kClamp };
+inline constexpr EnumName<AntiWindup> kAntiWindupNames[] = {
+    {AntiWindup::kNone, "none"},
+    {AntiWindup::kClamp, "clamp"},
+};
+std::string_view ToString(AntiWindup anti_windup);
+
+// The digital controller's settings (digital.h's DigitalController::Of), each where given, in tau
+// units: the command line's, or a robot file's [controller] converted with its time unit (si.h,
+// model_choice.h's Resolve).
+struct DigitalChoice {
+  std::optional<double> sample_period, delay, delay_fraction, derivative_filter;
+  std::optional<DerivativeSource> derivative;
+  std::optional<AntiWindup> anti_windup;
+};
 
 // The paper's gains: the phase-plane case of sections 4-5 (k1, k2) = (1.5, 0.05), and the PID
 // case of section 6 (k1, k2, k3) = (1.5, 0.2, 0.05); the soft-ground PD case keeps its k1, k2.

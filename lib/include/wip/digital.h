@@ -39,19 +39,7 @@
 
 namespace wip {
 
-enum class DerivativeSource { kGyro, kDifference };
-inline constexpr EnumName<DerivativeSource> kDerivativeSourceNames[] = {
-    {DerivativeSource::kGyro, "gyro"},
-    {DerivativeSource::kDifference, "difference"},
-};
-std::string_view ToString(DerivativeSource source);
-
-enum class AntiWindup { kNone, kClamp };
-inline constexpr EnumName<AntiWindup> kAntiWindupNames[] = {
-    {AntiWindup::kNone, "none"},
-    {AntiWindup::kClamp, "clamp"},
-};
-std::string_view ToString(AntiWindup anti_windup);
+// DerivativeSource and AntiWindup, the law's options, are control.h's (a robot file names them).
 
 // The controller as data. Validate() (and ValidateWith, which also reads the gains) throw
 // wip::invalid_argument naming the field and its range (limits.h kMaxSamplePeriod, kMaxDelay,
@@ -66,6 +54,9 @@ struct DigitalController {
   // so the linear analysis (at an unsaturated equilibrium) does not depend on it.
   AntiWindup anti_windup = AntiWindup::kNone;
 
+  // The settings given (model_choice.h: the command line's over a robot file's), the defaults
+  // above elsewhere.
+  static DigitalController Of(const DigitalChoice& choice);
   void Validate() const;
   // Validate(), and a derivative filter needs a derivative gain: TF > 0 with k2 = 0 is refused.
   void ValidateWith(const Gains& gains) const;

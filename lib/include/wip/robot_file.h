@@ -11,12 +11,17 @@
 //   kp = 0.6                 # N m/rad     (k1 = kp / U)
 //   kd = 0.01                # N m s/rad   (k2 = kd / (U T))
 //   ki = 0.1                 # N m/(rad s) (k3 = ki T / U)
+//   sample_period_s = 0.01   # the digital controller (digital.h), each optional: T in s, 0 or
+//   delay_s = 0.005          #   absent continuous; D in s, or delay_fraction = R (D = R T), not
+//   derivative = "gyro"      #   both; "gyro" | "difference"; derivative_filter_s, TF in s;
+//   anti_windup = "none"     #   "none" | "clamp". The times become tau = t / sqrt(l/g) (si.h).
 // Unknown keys and bad values throw wip::invalid_argument naming the key and its line.
 #pragma once
 
 #include <optional>
 #include <string>
 
+#include "wip/control.h"
 #include "wip/params.h"
 
 namespace wip {
@@ -27,6 +32,12 @@ struct SiController {
   std::optional<double> kd;  // N m s/rad
   std::optional<double> ki;  // N m/(rad s)
   int kp_line = 0, kd_line = 0, ki_line = 0;  // where each was read, for messages
+  // The digital controller, each where given, times in s; checked against the limits of
+  // DigitalController (limits.h, in tau) at the file's time unit, and delay_s with
+  // delay_fraction refused, when the file is read.
+  std::optional<double> sample_period_s, delay_s, delay_fraction, derivative_filter_s;
+  std::optional<DerivativeSource> derivative;
+  std::optional<AntiWindup> anti_windup;
 };
 
 struct RobotFile {

@@ -14,10 +14,19 @@
 
 namespace wip {
 
-std::string_view ToString(DerivativeSource source) { return NameIn(kDerivativeSourceNames, source); }
-std::string_view ToString(AntiWindup anti_windup) { return NameIn(kAntiWindupNames, anti_windup); }
 std::string_view ToString(JurySingularity s) { return NameIn(kJurySingularityNames, s); }
 std::string_view ToString(StabilityLoss c) { return NameIn(kStabilityLossNames, c); }
+
+DigitalController DigitalController::Of(const DigitalChoice& choice) {
+  DigitalController c;
+  c.sample_period = choice.sample_period.value_or(0.0);
+  c.delay = choice.delay;
+  c.delay_fraction = choice.delay_fraction;
+  c.derivative = choice.derivative.value_or(DerivativeSource::kGyro);
+  c.derivative_filter = choice.derivative_filter.value_or(0.0);
+  c.anti_windup = choice.anti_windup.value_or(AntiWindup::kNone);
+  return c;
+}
 
 void DigitalController::Validate() const {
   RequireInRange("sample_period", sample_period, 0.0, limits::kMaxSamplePeriod, true, true);
