@@ -3,6 +3,8 @@
 #include <complex>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -17,11 +19,11 @@ namespace wip::cli {
 using namespace front;  // the JSON of every result (wip/front/json.h)
 namespace {
 
+// The controller options land in model.digital, each where given: Resolve puts them over a robot
+// file's [controller] (model_choice.h).
 struct DigitalArgs {
   ModelOptions model;
-  DigitalController controller;
-  std::string derivative = "gyro";
-  std::string anti_windup = "none";
+  std::optional<std::string> derivative, anti_windup;
 };
 
 std::string Bound(const StabilityBound& b, const char* unit_name) {
@@ -108,11 +110,16 @@ void WriteMultipliers(const Resolved& r, const DigitalSummary& s, const std::str
 }
 
 int RunDigital(DigitalArgs a) {
-  a.controller.derivative = ValueIn(kDerivativeSourceNames, "derivative", a.derivative);
-  a.controller.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", a.anti_windup);
-  a.controller.Validate();  // before the model: a bad controller value is named first
+  DigitalChoice& given = a.model.digital;
+  if (a.derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *a.derivative);
+  if (a.anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *a.anti_windup);
+  // Before the model: a bad controller value given is named first (the defaults, T = 0, refuse
+  // nothing that a robot file's T would allow).
+  DigitalController::Of(given).Validate();
   const Resolved r = Resolve(a.model, GainCase::kPid);
-  const DigitalSummary s = AnalyseDigital(r.model, r.controller, a.controller);
+  const DigitalController controller = DigitalController::Of(r.digital);
+  controller.Validate();  // the command line's beside the file's (a --delay over its T)
+  const DigitalSummary s = AnalyseDigital(r.model, r.controller, controller);
   if (!a.model.out.empty()) WriteMultipliers(r, s, a.model.out);
   if (a.model.json) {
     PrintJson(DigitalDocument(r, s));
@@ -129,18 +136,17 @@ void RegisterDigital(CLI::App& app, Runner* runner) {
   CLI::App* sub = AddModelCommand(app, "digital",
                                  "the sampled, delayed loop: multipliers, Jury, T_max, D_max, "
                                  "delay margin", &args->model);
-  DigitalController& c = args->controller;
+  DigitalChoice& c = args->model.digital;
   sub->add_option("--sample-period", c.sample_period,
-                  "sample period T (tau units), 0 = continuous")->capture_default_str();
+                  "sample period T (tau units), 0 = continuous (default: a robot file's, or 0)");
   sub->add_option("--delay", c.delay, "delay D >= 0 of each command (tau units), also > T");
   sub->add_option("--delay-fraction", c.delay_fraction, "the delay as a fraction R of T (D = R T)");
   sub->add_option("--derivative", args->derivative,
-                  AllowedNames(kDerivativeSourceNames, " | "))->capture_default_str();
+                  AllowedNames(kDerivativeSourceNames, " | ") + " (default: gyro)");
   sub->add_option("--derivative-filter", c.derivative_filter,
-                  "time constant TF >= 0 of the derivative's low-pass (tau units)")
-      ->capture_default_str();
-  sub->add_option("--anti-windup", args->anti_windup, AllowedNames(kAntiWindupNames, " | "))
-      ->capture_default_str();
+                  "time constant TF >= 0 of the derivative's low-pass (tau units; default 0)");
+  sub->add_option("--anti-windup", args->anti_windup,
+                  AllowedNames(kAntiWindupNames, " | ") + " (default: none)");
   sub->callback([runner, args] {
     *runner = {[args] { return RunDigital(*args); }, /*distributed=*/false};
   });

@@ -126,7 +126,7 @@ int RunIdentify(IdentifyArgs a) {
   const IdentifySummary result =
       InLogUnits(Identify(r.model, r.controller, logs, a.options), units, !raw.front().dimensionless);
   if (!a.model.out.empty()) WriteResiduals(a, r, raw, result);
-  const ModelAndController fitted{*result.model, result.controller, r.si};
+  const ModelAndController fitted{*result.model, result.controller, r.si, r.digital};
   if (a.model.json) {
     json j = Envelope(fitted, IdentifyJson(result, a.fit, a.loss));
     if (r.si) j["si"] = IdentifySiBlock(*r.si, fitted.model, fitted.controller, result);

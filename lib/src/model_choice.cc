@@ -80,6 +80,24 @@ void RefuseBesideRobotFile(const ModelChoice& o) {
   }
 }
 
+// The digital controller: what `o` gives, the robot file's (its times in tau, si.h) elsewhere; a
+// delay or delay fraction given replaces the file's delay, whichever of the two it gives.
+DigitalChoice DigitalOver(const DigitalChoice& o, const SiController& c, const SiUnits& si) {
+  const auto tau = [&](const std::optional<double>& s) {
+    return s ? std::optional<double>(si.Tau(*s)) : std::nullopt;
+  };
+  DigitalChoice d = o;
+  if (!d.sample_period) d.sample_period = tau(c.sample_period_s);
+  if (!d.delay && !d.delay_fraction) {
+    d.delay = tau(c.delay_s);
+    d.delay_fraction = c.delay_fraction;
+  }
+  if (!d.derivative_filter) d.derivative_filter = tau(c.derivative_filter_s);
+  if (!d.derivative) d.derivative = c.derivative;
+  if (!d.anti_windup) d.anti_windup = c.anti_windup;
+  return d;
+}
+
 }  // namespace
 
 Preset PresetOf(const ModelChoice& o) {
@@ -96,6 +114,7 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
   const Preset preset = PresetOf(o);
   Controller controller;
   std::optional<SiUnits> si;
+  DigitalChoice digital = o.digital;
   if (!o.params_file.empty()) {
     const RobotFile file = LoadRobotFile(o.params_file);
     const Params p = file.robot.ToParams();
@@ -109,12 +128,13 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
     if (c.kp && !o.k1) o.k1 = GainFromSi(file, "kp", *c.kp, c.kp_line, si->Kp(1.0), "k1", "N m/rad");
     if (c.kd && !o.k2) o.k2 = GainFromSi(file, "kd", *c.kd, c.kd_line, si->Kd(1.0), "k2", "N m s/rad");
     if (c.ki && !o.k3) o.k3 = GainFromSi(file, "ki", *c.ki, c.ki_line, si->Ki(1.0), "k3", "N m/(rad s)");
+    digital = DigitalOver(o.digital, c, *si);
   }
   const Params params(o.zeta.value_or(kDefaultZeta), o.rho.value_or(kDefaultRho));
   Surface surface = SurfaceOf(o);
   controller = WithGainsAndLimits(o, surface, gain_case, controller);
   if (!choice.params_file.empty()) RefuseBesideRobotFile(choice);  // once the rest is judged
-  return {Model(params, preset, std::move(surface)), controller, si};
+  return {Model(params, preset, std::move(surface)), controller, si, digital};
 }
 
 void RequireEquilibriaOptionsUsed(const Model& model, int branch) {

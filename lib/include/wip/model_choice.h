@@ -30,6 +30,7 @@ struct ModelChoice {
   double h0 = 0.0;
   std::string params_file;          // a robot file (robot_file.h): zeta, rho, limits and SI gains
   std::optional<double> torque_limit, wheel_speed_limit;  // over a robot file's
+  DigitalChoice digital;            // over a robot file's (Resolve says how); only wip digital reads it
 };
 
 // The rolling resistance of soft ground where none is given (the paper's nu, section 6).
@@ -39,6 +40,7 @@ struct ModelAndController {
   Model model;
   Controller controller;
   std::optional<SiUnits> si;  // the robot file's units under the model's preset, where one is given
+  DigitalChoice digital;      // choice.digital over the robot file's (Resolve)
 };
 
 // The preset `choice` names, or its default (ModelChoice::model).
@@ -47,10 +49,14 @@ Preset PresetOf(const ModelChoice& choice);
 // The model and controller `choice` names, with the robot file's SI units (`si`) where one is given.
 // With a robot file, the gains its [controller] gives in SI are converted with the preset's units
 // (si.h) where k1, k2, k3 are not given, and a zeta or rho beside it is refused, not ignored ("zeta
-// is given but params sets zeta from the robot file: allowed one of them ..."). An option the chosen
-// ground does not use is refused rather than ignored ("eps is given but surface = 'flat' does not
-// use it: allowed only with surface = 'incline'"); every value is validated by the library
-// (wip::invalid_argument naming it).
+// is given but params sets zeta from the robot file: allowed one of them ..."). The digital
+// controller follows the gains' rule: each setting given in `choice.digital` wins over the file's,
+// and the file's (its times converted with its time unit, tau = t / sqrt(l/g)) fill the rest; the
+// delay is one setting, so a delay or delay_fraction given replaces both of the file's delay_s and
+// delay_fraction. Only `wip digital` reads it: the other analyses run the continuous law and
+// ignore it. An option the chosen ground does not use is refused rather than ignored ("eps is
+// given but surface = 'flat' does not use it: allowed only with surface = 'incline'"); every value
+// is validated by the library (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);
 
 // The controller `choice` names for a model already built (its ground decides the default gains):
