@@ -105,6 +105,11 @@ Preset PresetOf(const ModelChoice& o) {
   return o.params_file.empty() ? Preset::kPaper : Preset::kPhysical;
 }
 
+DigitalChoice DigitalOverRobotFile(const DigitalChoice& given, const std::string& path) {
+  const RobotFile file = LoadRobotFile(path);
+  return DigitalOver(given, file.controller, SiUnits(file.robot, Preset::kPhysical));  // T alone
+}
+
 Controller ResolveController(const ModelChoice& choice, const Model& model, GainCase gain_case) {
   return WithGainsAndLimits(choice, model.surface(), gain_case, Controller{});
 }

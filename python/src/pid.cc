@@ -5,6 +5,7 @@
 
 #include "bindings.h"
 #include "wip/digital.h"
+#include "wip/model_choice.h"
 #include "wip/enum_names.h"
 #include "wip/error.h"
 #include "wip/front/json.h"
@@ -41,17 +42,21 @@ py::dict RunRh(const Model& model, const Controller& controller,
 }
 
 // digital (AnalyseDigital: what `wip digital` reports), the controller options by name as the CLI's.
-py::dict RunDigital(const Model& model, const Controller& controller, double sample_period,
-                    std::optional<double> delay, std::optional<double> delay_fraction,
-                    const std::string& derivative, double derivative_filter,
-                    const std::string& anti_windup, const std::optional<SiUnits>& si) {
-  DigitalController digital;
-  digital.sample_period = sample_period;
-  digital.delay = delay;
-  digital.delay_fraction = delay_fraction;
-  digital.derivative = ValueIn(kDerivativeSourceNames, "derivative", derivative);
-  digital.derivative_filter = derivative_filter;
-  digital.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", anti_windup);
+py::dict RunDigital(const Model& model, const Controller& controller,
+                    std::optional<double> sample_period, std::optional<double> delay,
+                    std::optional<double> delay_fraction, std::optional<std::string> derivative,
+                    std::optional<double> derivative_filter, std::optional<std::string> anti_windup,
+                    std::optional<std::string> params, const std::optional<SiUnits>& si) {
+  DigitalChoice given;  // the keywords given (None: not given), over the robot file's as the CLI
+  given.sample_period = sample_period;
+  given.delay = delay;
+  given.delay_fraction = delay_fraction;
+  if (derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *derivative);
+  given.derivative_filter = derivative_filter;
+  if (anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *anti_windup);
+  DigitalController::Of(given).Validate();
+  const DigitalController digital =
+      DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
   digital.Validate();
   const DigitalSummary s = Released([&] { return AnalyseDigital(model, controller, digital); });
   py::dict d = JsonDict(front::DigitalJson(s));
@@ -139,7 +144,8 @@ void BindPid(py::module_& m) {
   m.def("rh", &RunRh, py::arg("model"), py::arg("controller"), py::arg("si") = py::none());
   m.def("digital", &RunDigital, py::arg("model"), py::arg("controller"), py::arg("sample_period"),
         py::arg("delay"), py::arg("delay_fraction"), py::arg("derivative"),
-        py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("si") = py::none());
+        py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("params") = py::none(),
+        py::arg("si") = py::none());
   m.def("stability_map", &RunMap, py::arg("model"), py::arg("controller"), py::arg("options"),
         py::arg("progress"), py::arg("si") = py::none());
   m.def("tune", &RunTune, py::arg("model"), py::arg("controller"), py::arg("options"),

@@ -55,3 +55,29 @@ def test_digital_refuses_bad_values_naming_the_keyword(kwargs, field):
     with pytest.raises(wip.InvalidArgument) as e:
         wip.digital(**kwargs)
     assert e.value.field == field
+
+
+DIGITAL_KEYS = """[controller]
+kp = 6.4
+kd = 0.32
+sample_period_s = 0.01
+delay_s = 0.005
+derivative = "difference"
+"""
+
+
+def test_digital_reads_a_robot_files_controller_as_the_cli(tmp_path):
+    """The file's digital keys (T = 0.2 s: 10 ms = 0.05 tau), and a keyword given over them."""
+    robot = tmp_path / "robot.toml"
+    robot.write_text(HAND_ROBOT + DIGITAL_KEYS)
+    for args, kwargs in [([], {}), (["--delay-fraction", "0.5"], dict(delay_fraction=0.5))]:
+        cli = run_cli("digital", "--params", str(robot), *args)
+        controller = cli["model"].pop("controller")
+        cli.pop("model")
+        cli.pop("wip_version")
+        result = wip.digital(params=str(robot), **kwargs)
+        assert_same(cli, result.to_dict())
+        assert controller["sample_period"] == pytest.approx(0.05, rel=1e-12)
+        assert controller["derivative"] == "difference"
+    assert result.si.sample_period_ms == pytest.approx(10.0, rel=1e-12)
+    assert result.si.delay_ms == pytest.approx(5.0, rel=1e-12)  # 0.5 T

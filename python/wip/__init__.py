@@ -267,17 +267,23 @@ def digital(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] =
             k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
             h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
             wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
-            sample_period: float = 0.0, delay: Optional[float] = None,
-            delay_fraction: Optional[float] = None, derivative: str = "gyro",
-            derivative_filter: float = 0.0, anti_windup: str = "none") -> DigitalSummary:
+            sample_period: Optional[float] = None, delay: Optional[float] = None,
+            delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+            derivative_filter: Optional[float] = None,
+            anti_windup: Optional[str] = None) -> DigitalSummary:
     """The sampled, delayed loop at the equilibrium near upright (``wip digital``): its
     multipliers, spectral radius and verdict, the Jury test, the longest sample period and the
-    largest delay, and the continuous loop's delay margin."""
+    largest delay, and the continuous loop's delay margin. A controller keyword not given (None)
+    is the robot file's (``params``, its [controller] in SI), else the default: sample_period 0
+    (continuous), no delay, derivative 'gyro', derivative_filter 0, anti_windup 'none'; a delay
+    or delay_fraction given replaces the file's delay, as on the command line."""
     m, c, si = _resolve(locals(), "pid")
-    T, TF = each(real, sample_period=sample_period, derivative_filter=derivative_filter)
-    D, R = each(real, True, delay=delay, delay_fraction=delay_fraction)
-    return DigitalSummary(_wip.digital(m, c, T, D, R, text("derivative", derivative),
-                                       TF, text("anti_windup", anti_windup), si=si))
+    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
+                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
+    return DigitalSummary(_wip.digital(m, c, T, D, R, text("derivative", derivative, optional=True),
+                                       TF, text("anti_windup", anti_windup, optional=True),
+                                       params=None if params is None else os.fspath(params),
+                                       si=si))
 
 
 def _parameter(field: str, value: Any) -> Any:

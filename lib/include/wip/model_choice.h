@@ -53,11 +53,15 @@ Preset PresetOf(const ModelChoice& choice);
 // controller follows the gains' rule: each setting given in `choice.digital` wins over the file's,
 // and the file's (its times converted with its time unit, tau = t / sqrt(l/g)) fill the rest; the
 // delay is one setting, so a delay or delay_fraction given replaces both of the file's delay_s and
-// delay_fraction. Only `wip digital` reads it: the other analyses run the continuous law and
-// ignore it. An option the chosen ground does not use is refused rather than ignored ("eps is
+// delay_fraction. Only `wip digital` and wip.digital (DigitalOverRobotFile) read it: the other
+// analyses run the continuous law and ignore it. An option the chosen ground does not use is refused rather than ignored ("eps is
 // given but surface = 'flat' does not use it: allowed only with surface = 'incline'"); every value
 // is validated by the library (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);
+
+// Resolve's rule for the digital controller alone: `given` over the robot file's at `path` (its
+// times in tau with its time unit), for a face that resolves the model apart (wip.digital).
+DigitalChoice DigitalOverRobotFile(const DigitalChoice& given, const std::string& path);
 
 // The controller `choice` names for a model already built (its ground decides the default gains):
 // the gains and limits of `choice`; its model fields are not read.
