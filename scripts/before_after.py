@@ -199,7 +199,10 @@ def run_python(module_dir, d, cases):
         row = json.loads(line)
         case_dir = os.path.join(d, row["case"].replace("/", "_"))
         os.makedirs(case_dir, exist_ok=True)
-        for name, data in [("_exit", row["status"]), ("_stdout", json.dumps(row["result"], indent=1))]:
+        # Keys sorted: to_dict() is a dict, compared as the CLI's JSON object is, whatever the order
+        # its keys were inserted in.
+        text = json.dumps(row["result"], indent=1, sort_keys=True)
+        for name, data in [("_exit", row["status"]), ("_stdout", text)]:
             with open(os.path.join(case_dir, name), "w") as f:
                 f.write(data)
 
