@@ -55,11 +55,12 @@ def functions(text):
 
 
 def main():
-    bad = 0
+    bad = checked = 0
     for path in sorted(p for d in ("lib", "front", "analysis", "python/src") for p in (ROOT / d).rglob("*.[ch]*")):
         if path.suffix not in (".cc", ".h", ".in"):
             continue
         text = path.read_text()
+        checked += 1
         rel = path.relative_to(ROOT)
         lines = text.count("\n")
         if lines > MAX_FILE:
@@ -69,10 +70,13 @@ def main():
             if last - first + 1 > MAX_FUNCTION:
                 print(f"{rel}:{first}: {name} is {last - first + 1} lines (at most {MAX_FUNCTION})")
                 bad += 1
-    # One verdict line: a reader or a harness that greps the output sees "passed" or "FAILED".
-    verdict = "passed" if bad == 0 else "FAILED"
-    print(f"size rule {verdict}: {bad} violation(s) of {MAX_FILE} lines a file, {MAX_FUNCTION} a function")
-    return 1 if bad else 0
+    # One verdict line: "passed" names no violation at all (a reader or a harness that greps the
+    # output for "violation" finds it only on a failure), "FAILED" counts them.
+    if bad:
+        print(f"size rule FAILED: {bad} violation(s) of {MAX_FILE} lines a file, {MAX_FUNCTION} a function")
+        return 1
+    print(f"size rule passed: {checked} files, none over {MAX_FILE} lines, no function over {MAX_FUNCTION}")
+    return 0
 
 
 if __name__ == "__main__":
