@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "wip/digital.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/io.h"
@@ -74,9 +75,30 @@ CLI::Validator SeedRange(unsigned long long max) {
       "SEED");
 }
 
+void AddControllerOptions(CLI::App* sub, ModelOptions* model) {
+  DigitalChoice& c = model->digital;
+  sub->add_option("--sample-period", c.sample_period,
+                  "sample period T (tau units), 0 = continuous (default: a robot file's, or 0)");
+  sub->add_option("--delay", c.delay, "delay D >= 0 of each command (tau units), also > T");
+  sub->add_option("--delay-fraction", c.delay_fraction, "the delay as a fraction R of T (D = R T)");
+  sub->add_option("--derivative", model->derivative_name,
+                  AllowedNames(kDerivativeSourceNames, " | ") + " (default: gyro)");
+  sub->add_option("--derivative-filter", c.derivative_filter,
+                  "time constant TF >= 0 of the derivative's low-pass (tau units; default 0)");
+  sub->add_option("--anti-windup", model->anti_windup_name,
+                  AllowedNames(kAntiWindupNames, " | ") + " (default: none)");
+}
+
 Resolved Resolve(const ModelOptions& o, GainCase gain_case) {
+  ModelOptions given = o;
+  DigitalChoice& d = given.digital;
+  if (o.derivative_name) d.derivative = ValueIn(kDerivativeSourceNames, "derivative", *o.derivative_name);
+  if (o.anti_windup_name) d.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *o.anti_windup_name);
+  // Before the model: a bad controller value given is named first (the defaults, T = 0, refuse
+  // nothing that a robot file's T would allow).
+  DigitalController::Of(d).Validate();
   if (!o.out.empty()) RequireWritableFile("out", o.out);  // judged before any work
-  return wip::Resolve(o, gain_case);  // the library's rules (model_choice.h)
+  return wip::Resolve(given, gain_case);  // the library's rules (model_choice.h)
 }
 
 std::string CommandProvenance(const Resolved& r, const std::string& command) {

@@ -29,12 +29,19 @@ namespace wip::cli {
 struct ModelOptions : ModelChoice {
   bool json = false;
   std::string out;
+  // --derivative and --anti-windup by name (AddControllerOptions), parsed into `digital` by Resolve.
+  std::optional<std::string> derivative_name, anti_windup_name;
 };
 
 void AddModelOptions(CLI::App* app, ModelOptions* options);
 // A subcommand of `app` with the model options bound into `model`.
 CLI::App* AddModelCommand(CLI::App& app, const std::string& name, const std::string& help,
                           ModelOptions* model);
+
+// The digital controller's options (CLI.md's third round), bound into `model->digital`, on every
+// subcommand that runs the controller they describe: --sample-period, --delay, --delay-fraction,
+// --derivative, --derivative-filter, --anti-windup (digital.h's semantics; tau units).
+void AddControllerOptions(CLI::App* sub, ModelOptions* model);
 
 // Refuses (wip::invalid_argument naming the first given) any of `options` given on the command
 // line of `sub` when `used` is false: "OPTION is given but has no effect: allowed only WHEN".
@@ -46,7 +53,8 @@ void RequireUsed(const CLI::App* sub, const std::vector<std::string>& options, b
 CLI::Validator SeedRange(unsigned long long max);
 
 using Resolved = ModelAndController;
-// Builds the model and controller; the library validates (wip::invalid_argument).
+// Builds the model and controller; the library validates (wip::invalid_argument). The digital
+// controller's settings given are validated first (a bad value given is named before the model's).
 Resolved Resolve(const ModelOptions& options, GainCase gain_case);
 
 // The first line of every CSV a command writes: version, command and the options that change results.

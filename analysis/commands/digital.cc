@@ -23,7 +23,6 @@ namespace {
 // file's [controller] (model_choice.h).
 struct DigitalArgs {
   ModelOptions model;
-  std::optional<std::string> derivative, anti_windup;
 };
 
 std::string Bound(const StabilityBound& b, const char* unit_name) {
@@ -114,12 +113,6 @@ void WriteMultipliers(const Resolved& r, const DigitalSummary& s, const std::str
 }
 
 int RunDigital(DigitalArgs a) {
-  DigitalChoice& given = a.model.digital;
-  if (a.derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *a.derivative);
-  if (a.anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *a.anti_windup);
-  // Before the model: a bad controller value given is named first (the defaults, T = 0, refuse
-  // nothing that a robot file's T would allow).
-  DigitalController::Of(given).Validate();
   const Resolved r = Resolve(a.model, GainCase::kPid);
   const DigitalController controller = DigitalController::Of(r.digital);
   controller.Validate();  // the command line's beside the file's (a --delay over its T)
@@ -145,17 +138,7 @@ void RegisterDigital(CLI::App& app, Runner* runner) {
   CLI::App* sub = AddModelCommand(app, "digital",
                                  "the sampled, delayed loop: multipliers, Jury, T_max, D_max, "
                                  "delay margin", &args->model);
-  DigitalChoice& c = args->model.digital;
-  sub->add_option("--sample-period", c.sample_period,
-                  "sample period T (tau units), 0 = continuous (default: a robot file's, or 0)");
-  sub->add_option("--delay", c.delay, "delay D >= 0 of each command (tau units), also > T");
-  sub->add_option("--delay-fraction", c.delay_fraction, "the delay as a fraction R of T (D = R T)");
-  sub->add_option("--derivative", args->derivative,
-                  AllowedNames(kDerivativeSourceNames, " | ") + " (default: gyro)");
-  sub->add_option("--derivative-filter", c.derivative_filter,
-                  "time constant TF >= 0 of the derivative's low-pass (tau units; default 0)");
-  sub->add_option("--anti-windup", args->anti_windup,
-                  AllowedNames(kAntiWindupNames, " | ") + " (default: none)");
+  AddControllerOptions(sub, &args->model);
   sub->callback([runner, args] {
     *runner = {[args] { return RunDigital(*args); }, /*distributed=*/false};
   });
