@@ -56,12 +56,15 @@ target_link_libraries(report_pdf_test PRIVATE wip_test_utilities)
 gtest_discover_tests(report_pdf_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS slow)
 
 if(TARGET wip_cli)
-  add_executable(cli_test cli_test.cc)
-  target_link_libraries(cli_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
-                             WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  add_dependencies(cli_test wip_cli)
-  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The command line's contract, one program a group of subcommands (each under the size rule).
+  foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test)
+    add_executable(${t} ${t}.cc)
+    target_link_libraries(${t} PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+    target_compile_definitions(${t} PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
+                               WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    add_dependencies(${t} wip_cli)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
 
   # Issue 30's `wip identify` failures, one regression test each (the CLI's side).
   add_executable(identify_cli_test identify_cli_test.cc)
