@@ -36,6 +36,7 @@ set(WIP_TESTS
   tuning_test
   soft_test
   report_test
+  robot_report_test
   text_template_test
   study_results_test
   symbolic_test
