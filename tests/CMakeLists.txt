@@ -84,11 +84,13 @@ if(TARGET wip_cli)
   gtest_discover_tests(fuzz_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS fuzz)
 
   # Issue 12's listed failures, one regression case each.
-  add_executable(reliability_test reliability_test.cc)
-  target_link_libraries(reliability_test PRIVATE wip_test_utilities)
-  target_compile_definitions(reliability_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
-  add_dependencies(reliability_test wip_cli)
-  gtest_discover_tests(reliability_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  foreach(t reliability_test reliability_outputs_test)
+    add_executable(${t} ${t}.cc)
+    target_link_libraries(${t} PRIVATE wip_test_utilities)
+    target_compile_definitions(${t} PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+    add_dependencies(${t} wip_cli)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
 
   # The executable run twice in separate processes: byte-identical files (issue 11). Label rerun:
   # each test is the same code path run twice (the report, derive --all), which the other tests
