@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The architecture issue's size rule: no source file in lib/, front/, analysis/ or python/src/ over
+"""The architecture issue's size rule: no source file in lib/, front/, analysis/, python/src/, tests/, bench/ or fuzz/ over
 600 lines and no function over 120. Prints each violation and exits 1 if there is one.
 
 A function is a brace block opened at namespace or class level whose head (the text since the
@@ -9,6 +9,8 @@ string literals are blanked first, so braces inside them do not count."""
 import pathlib, re, sys
 
 MAX_FILE, MAX_FUNCTION = 600, 120
+# The sources, and the tests, benchmarks and fuzz targets written in the same language by the same rule.
+DIRECTORIES = ("lib", "front", "analysis", "python/src", "tests", "bench", "fuzz")
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
@@ -56,7 +58,7 @@ def functions(text):
 
 def main():
     bad = checked = 0
-    for path in sorted(p for d in ("lib", "front", "analysis", "python/src") for p in (ROOT / d).rglob("*.[ch]*")):
+    for path in sorted(p for d in DIRECTORIES for p in (ROOT / d).rglob("*.[ch]*")):
         if path.suffix not in (".cc", ".h", ".in"):
             continue
         text = path.read_text()

@@ -132,10 +132,11 @@ TEST(ExactBasin, GridsOf100To1000CellsAgreeWithTheExactAreaWithinLTimesH) {
   const Model m(kParams, Preset::kPaper);
   const Controller c = Pd(1.5, 0.05);
 #if defined(__SANITIZE_ADDRESS__)
-  for (int n : {100, 200}) {
+  const std::vector<int> sizes = {100, 200};
 #else
-  for (int n : {100, 200, 400, 1000}) {
+  const std::vector<int> sizes = {100, 200, 400, 1000};
 #endif
+  for (int n : sizes) {
     const BasinSummary s = Basin(m, c, W1Grid(n));
     ASSERT_TRUE(s.exact) << s.exact_message;
     EXPECT_GT(s.boundary_length, 1.0);

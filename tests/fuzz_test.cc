@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include "test_utilities/run_cli.h"
+#include "wip/limits.h"
 
 namespace {
 
@@ -106,126 +107,168 @@ std::vector<std::string> CommandBase(const std::string& command) {
   return {};
 }
 
-std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
+// The cases of a group of commands, collected with the domains' bad values drawn from `rng`.
+struct CaseList {
+  std::mt19937_64& rng;
   std::vector<OptionCase> cases;
-  auto numeric = [&](const std::string& command, const std::string& option, const Domain& d,
-                     std::vector<std::string> base = {}) {
+  void numeric(const std::string& command, const std::string& option, const Domain& d,
+               std::vector<std::string> base = {}) {
     std::vector<std::string> b = CommandBase(command);
     b.insert(b.end(), base.begin(), base.end());
     cases.push_back({command, b, option, BadNumbers(d, rng)});
-  };
-  auto texts = [&](const std::string& command, const std::string& option,
-                   std::vector<std::string> bad, std::vector<std::string> base = {}) {
+  }
+  void texts(const std::string& command, const std::string& option, std::vector<std::string> bad,
+             std::vector<std::string> base = {}) {
     std::vector<std::string> b = CommandBase(command);
     b.insert(b.end(), base.begin(), base.end());
     cases.push_back({command, b, option, std::move(bad)});
-  };
-  const std::vector<std::string> bad_names = {"", "bogus", "PAPER", "paper ", "k9", "1", "nan"};
-  for (const std::string& c : kModelCommands) {
-    numeric(c, "--zeta", kRatio);
-    numeric(c, "--rho", kRatio);
-    for (const char* k : {"--k1", "--k2", "--k3", "--h0"}) numeric(c, k, kGain);
-    if (c != "cycle" && c != "uneven") {
-      numeric(c, "--eps", kEps, {"--surface", "incline"});
-      texts(c, "--eps", {"0.1", "0"});  // given where the surface does not use it
-      texts(c, "--nu", {"0.1", "0"});
-      texts(c, "--surface", {"", "ice", "FLAT", "soft2"});
-    }
-    texts(c, "--model", bad_names);
-    numeric(c, "--torque-limit", kPositive);
-    numeric(c, "--wheel-speed-limit", kPositive);
-    texts(c, "--out", {"/nonexistent/dir/x.csv", "/", ".", "/dev/null"});
-    texts(c, "--params", {"/nonexistent.toml", "/", "/dev/null"});
-    texts(c, "--no-such-option", {"1"});
   }
-  numeric("simulate", "--nu", kNu, {"--surface", "soft"});
-  numeric("equilibria", "--nu", kNu, {"--surface", "soft"});
+};
+
+const std::vector<std::string> kBadNames = {"", "bogus", "PAPER", "paper ", "k9", "1", "nan"};
+double MaxThreads() { return 4.0 * std::max(1u, std::thread::hardware_concurrency()); }
+
+// The model options, on every command that takes them.
+void ModelOptionCases(CaseList& l) {
+  for (const std::string& c : kModelCommands) {
+    l.numeric(c, "--zeta", kRatio);
+    l.numeric(c, "--rho", kRatio);
+    for (const char* k : {"--k1", "--k2", "--k3", "--h0"}) l.numeric(c, k, kGain);
+    if (c != "cycle" && c != "uneven") {
+      l.numeric(c, "--eps", kEps, {"--surface", "incline"});
+      l.texts(c, "--eps", {"0.1", "0"});  // given where the surface does not use it
+      l.texts(c, "--nu", {"0.1", "0"});
+      l.texts(c, "--surface", {"", "ice", "FLAT", "soft2"});
+    }
+    l.texts(c, "--model", kBadNames);
+    l.numeric(c, "--torque-limit", kPositive);
+    l.numeric(c, "--wheel-speed-limit", kPositive);
+    l.texts(c, "--out", {"/nonexistent/dir/x.csv", "/", ".", "/dev/null"});
+    l.texts(c, "--params", {"/nonexistent.toml", "/", "/dev/null"});
+    l.texts(c, "--no-such-option", {"1"});
+  }
+}
+
+// The digital controller's options (CLI.md's third round), on the commands that run that controller.
+void ControllerOptionCases(CaseList& l) {
+  for (const char* c : {"digital"}) {
+    l.numeric(c, "--sample-period", Domain{wip::limits::kMinSamplePeriod, wip::limits::kMaxSamplePeriod});
+    auto& t_bad = l.cases.back().bad;  // 0: the continuous loop, which is allowed
+    t_bad.erase(std::remove(t_bad.begin(), t_bad.end(), "0"), t_bad.end());
+    l.numeric(c, "--delay-fraction", Domain{0, wip::limits::kMaxDelaySamples}, {"--sample-period", "0.05"});
+    l.numeric(c, "--delay", Domain{0, wip::limits::kMaxDelay}, {"--sample-period", "0.05"});
+    l.numeric(c, "--derivative-filter", Domain{0, wip::limits::kMaxSamplePeriod}, {"--sample-period", "0.05"});
+    l.texts(c, "--derivative", {"", "gyroscope", "GYRO", "diff"});
+    l.texts(c, "--anti-windup", {"", "clip", "Clamp"});
+  }
+}
+
+// simulate, equilibria, cycle, basin and uneven's own options.
+void PhaseCommandCases(CaseList& l) {
+  l.numeric("simulate", "--nu", kNu, {"--surface", "soft"});
+  l.numeric("equilibria", "--nu", kNu, {"--surface", "soft"});
   for (const char* o : {"--alpha0", "--alpha-dot0"}) {
-    numeric("simulate", o, kAngle);
-    numeric("cycle", o, kAngle);
+    l.numeric("simulate", o, kAngle);
+    l.numeric("cycle", o, kAngle);
   }
   for (const char* c : {"simulate", "cycle"}) {
-    numeric(c, "--beta0", Domain{-1e9, 1e9});
-    numeric(c, "--A0", Domain{-1e9, 1e9});
-    numeric(c, "--beta-dot0", Domain{-1e6, 1e6});
+    l.numeric(c, "--beta0", Domain{-1e9, 1e9});
+    l.numeric(c, "--A0", Domain{-1e9, 1e9});
+    l.numeric(c, "--beta-dot0", Domain{-1e6, 1e6});
   }
-  texts("equilibria", "--range", {"x", "1", "nan"});  // one value of two, or not a number
-  numeric("simulate", "--tau", kTau);
-  numeric("simulate", "--rtol", kTol);
-  numeric("simulate", "--atol", kAtol);
-  numeric("simulate", "--step", Domain{20e-12, 20});  // [tau 1e-12, tau] at tau = 20
-  numeric("simulate", "--dt-out", Domain{2e-6, INFINITY, false, true});  // 0 or >= tau / 1e7
-  auto& dt_bad = cases.back().bad;  // 0: no trajectory, which is allowed
+  l.texts("equilibria", "--range", {"x", "1", "nan"});  // one value of two, or not a number
+  l.numeric("simulate", "--tau", kTau);
+  l.numeric("simulate", "--rtol", kTol);
+  l.numeric("simulate", "--atol", kAtol);
+  l.numeric("simulate", "--step", Domain{20e-12, 20});  // [tau 1e-12, tau] at tau = 20
+  l.numeric("simulate", "--dt-out", Domain{2e-6, INFINITY, false, true});  // 0 or >= tau / 1e7
+  auto& dt_bad = l.cases.back().bad;  // 0: no trajectory, which is allowed
   dt_bad.erase(std::remove(dt_bad.begin(), dt_bad.end(), "0"), dt_bad.end());
-  numeric("simulate", "--fall-angle", kPositive);
-  numeric("simulate", "--caught-radius", kPositive);
-  numeric("simulate", "--noise", kNoise, {"--surface", "soft"});
-  numeric("simulate", "--delta", Domain{1e-12, 1}, {"--surface", "soft", "--method", "tanh"});
-  texts("simulate", "--noise", {"0.1"});  // given on flat ground
-  texts("simulate", "--method", {"", "euler", "DOPRI5"});
-  texts("simulate", "--equations", {"", "half", "Full"});
-  texts("simulate", "--threshold", {"", "gamma:1", "alpha", "alpha:x", "alpha:1:sideways", "alpha:nan"});
-  texts("simulate", "--seed", {"-1", "4294967296", "1.5", "x", ""}, {"--surface", "soft", "--noise", "0.01"});
-  texts("simulate", "--seed", {"3"});  // without noise
-  texts("simulate", "--delta", {"1e-3"}, {"--surface", "soft"});  // not the tanh method
-  texts("equilibria", "--branch", {"2", "-2", "x", "1"});  // 1 on flat ground: unused
-  texts("basin", "--grid", {"", "0x10", "10x0", "100000x100000", "10", "axb", "10x10x10", "-1x5", "10001x2"});
-  texts("basin", "--engine", {"", "gpu", "SIMD", "simd ", "avx2"});
-  texts("basin", "--alpha", {"", "1", "2:1", "nan:1", "-1e308:1e308", "a:b", "1:1", "-101:0"});
-  texts("basin", "--alpha-dot", {"", "0:0", "inf:1", "-1e308:1e308"});
-  numeric("basin", "--tau", kTau);
-  numeric("basin", "--rtol", kTol);
-  const double max_threads = 4.0 * std::max(1u, std::thread::hardware_concurrency());
-  numeric("basin", "--threads", Domain{0, max_threads, false, false, true});  // 4 x cores
-  texts("sweep", "--param", {"", "k9", "K1", "gamma"});
-  numeric("sweep", "--from", kGain);
-  numeric("sweep", "--to", kGain);
-  numeric("sweep", "--from", kRatio, {"--param", "rho"});
-  numeric("sweep", "--steps", Domain{2, 1e6, false, false, true});
-  texts("sweep", "--quantity", {"", "speed", "AREA"});
-  texts("uneven", "--curve", {"", "garbage", "bumps:1.57", "bumps:2,1", "bumps:0.1,1000", "bumps:x,1", "sine:1,2"});
-  texts("uneven", "--beta", {"", "1:0", "-1e308:1e308", "x"});
-  numeric("uneven", "--tau", kTau);
-  texts("map", "--x", {"", "k9:0:1:5", "k1:0:1", "k1:0:1:1", "k1:0:1:100000", "k1:1:0:5", "zeta:0:1:5", "k1:nan:1:5"});
-  texts("map", "--y", {"k3:0:1e308:5", "k3:0:1:x"});
-  texts("map", "--metric", {"", "speed"});
-  texts("map", "--boundary-out", {"/nonexistent/b.csv", "/", "/dev/null"});
-  texts("tune", "--bound", {"", "k9:0:1", "k1:1", "k1:2:1", "k1:-1e308:1e308", "k1:nan:1"});
-  texts("tune", "--objective", {"", "speed"});
-  texts("tune", "--algorithm", {"", "simplex"});
-  numeric("tune", "--global-evaluations", Domain{0, 1e6, false, false, true});
-  numeric("tune", "--local-evaluations", Domain{0, 1e6, false, false, true});
-  numeric("tune", "--damping-floor", Domain{0, 1});
-  texts("tune", "--history", {"/nonexistent/h.csv", "/", "/dev/null"});
-  texts("tune", "--seed", {"-1", "4294967296"});
-  numeric("cycle", "--nu", kNu);
-  numeric("cycle", "--noise", kNoise);
-  numeric("cycle", "--cycles", Domain{1, 1e4, false, false, true});
-  numeric("cycle", "--runs", Domain{1, 1e5, false, false, true}, {"--noise", "0.01"});
-  numeric("cycle", "--noise-start", Domain{0, 1e6}, {"--noise", "0.01"});
-  numeric("cycle", "--noise-horizon", kTau, {"--noise", "0.01"});
-  texts("cycle", "--runs", {"2"});  // without --noise: no noisy runs to count
-  numeric("cycle", "--rtol", kTol);
-  numeric("continue", "--max-step", Domain{0, 1, true, false});
-  numeric("continue", "--rtol", Domain{1e-13, 1e-6}, {"--start", "cycle"});
-  numeric("continue", "--alpha", Domain{-M_PI, M_PI}, {"--k3", "0"});
-  texts("continue", "--start", {"", "cycles", "Hopf", "stick_slip"});
-  texts("continue", "--param", {"", "k9", "NU", "nu"});  // nu: only with start stick-slip
-  texts("continue", "--param2", {"k3", "bogus"}, {"--start", "hopf", "--from2", "0.1", "--to2", "1"});
-  texts("continue", "--from2", {"0.1"});  // without --param2
-  texts("derive", "--model", bad_names);
-  texts("derive", "--surface", {"", "ice"});
-  texts("derive", "--latex", {"/nonexistent/x.tex", "/", "/dev/null"});
-  numeric("derive", "--states", Domain{0, 1e6, false, false, true});
-  texts("derive", "--seed", {"-1", "x", "18446744073709551616"});
-  texts("report", "--study", {"/nonexistent.toml", "/", "/dev/null"});
-  numeric("report", "--threads", Domain{0, max_threads, false, false, true});
-  texts("report", "--no-such-option", {"1"});
-  texts("report", "--out", {"/nonexistent/r", "/", ".", "/dev/null"});
-  for (OptionCase& c : cases) {  // drop texts that are inside the domain after all
+  l.numeric("simulate", "--fall-angle", kPositive);
+  l.numeric("simulate", "--caught-radius", kPositive);
+  l.numeric("simulate", "--noise", kNoise, {"--surface", "soft"});
+  l.numeric("simulate", "--delta", Domain{1e-12, 1}, {"--surface", "soft", "--method", "tanh"});
+  l.texts("simulate", "--noise", {"0.1"});  // given on flat ground
+  l.texts("simulate", "--method", {"", "euler", "DOPRI5"});
+  l.texts("simulate", "--equations", {"", "half", "Full"});
+  l.texts("simulate", "--threshold", {"", "gamma:1", "alpha", "alpha:x", "alpha:1:sideways", "alpha:nan"});
+  l.texts("simulate", "--seed", {"-1", "4294967296", "1.5", "x", ""}, {"--surface", "soft", "--noise", "0.01"});
+  l.texts("simulate", "--seed", {"3"});  // without noise
+  l.texts("simulate", "--delta", {"1e-3"}, {"--surface", "soft"});  // not the tanh method
+  l.texts("equilibria", "--branch", {"2", "-2", "x", "1"});  // 1 on flat ground: unused
+  l.texts("basin", "--grid", {"", "0x10", "10x0", "100000x100000", "10", "axb", "10x10x10", "-1x5", "10001x2"});
+  l.texts("basin", "--engine", {"", "gpu", "SIMD", "simd ", "avx2"});
+  l.texts("basin", "--alpha", {"", "1", "2:1", "nan:1", "-1e308:1e308", "a:b", "1:1", "-101:0"});
+  l.texts("basin", "--alpha-dot", {"", "0:0", "inf:1", "-1e308:1e308"});
+  l.numeric("basin", "--tau", kTau);
+  l.numeric("basin", "--rtol", kTol);
+    l.numeric("basin", "--threads", Domain{0, MaxThreads(), false, false, true});  // 4 x cores
+  l.numeric("cycle", "--nu", kNu);
+  l.numeric("cycle", "--noise", kNoise);
+  l.numeric("cycle", "--cycles", Domain{1, 1e4, false, false, true});
+  l.numeric("cycle", "--runs", Domain{1, 1e5, false, false, true}, {"--noise", "0.01"});
+  l.numeric("cycle", "--noise-start", Domain{0, 1e6}, {"--noise", "0.01"});
+  l.numeric("cycle", "--noise-horizon", kTau, {"--noise", "0.01"});
+  l.texts("cycle", "--runs", {"2"});  // without --noise: no noisy runs to count
+  l.numeric("cycle", "--rtol", kTol);
+  l.numeric("continue", "--max-step", Domain{0, 1, true, false});
+  l.numeric("continue", "--rtol", Domain{1e-13, 1e-6}, {"--start", "cycle"});
+  l.numeric("continue", "--alpha", Domain{-M_PI, M_PI}, {"--k3", "0"});
+}
+
+// sweep, map, tune and continue's own options.
+void PidCommandCases(CaseList& l) {
+  l.texts("sweep", "--param", {"", "k9", "K1", "gamma"});
+  l.numeric("sweep", "--from", kGain);
+  l.numeric("sweep", "--to", kGain);
+  l.numeric("sweep", "--from", kRatio, {"--param", "rho"});
+  l.numeric("sweep", "--steps", Domain{2, 1e6, false, false, true});
+  l.texts("sweep", "--quantity", {"", "speed", "AREA"});
+  l.texts("uneven", "--curve", {"", "garbage", "bumps:1.57", "bumps:2,1", "bumps:0.1,1000", "bumps:x,1", "sine:1,2"});
+  l.texts("uneven", "--beta", {"", "1:0", "-1e308:1e308", "x"});
+  l.numeric("uneven", "--tau", kTau);
+  l.texts("map", "--x", {"", "k9:0:1:5", "k1:0:1", "k1:0:1:1", "k1:0:1:100000", "k1:1:0:5", "zeta:0:1:5", "k1:nan:1:5"});
+  l.texts("map", "--y", {"k3:0:1e308:5", "k3:0:1:x"});
+  l.texts("map", "--metric", {"", "speed"});
+  l.texts("map", "--boundary-out", {"/nonexistent/b.csv", "/", "/dev/null"});
+  l.texts("tune", "--bound", {"", "k9:0:1", "k1:1", "k1:2:1", "k1:-1e308:1e308", "k1:nan:1"});
+  l.texts("tune", "--objective", {"", "speed"});
+  l.texts("tune", "--algorithm", {"", "simplex"});
+  l.numeric("tune", "--global-evaluations", Domain{0, 1e6, false, false, true});
+  l.numeric("tune", "--local-evaluations", Domain{0, 1e6, false, false, true});
+  l.numeric("tune", "--damping-floor", Domain{0, 1});
+  l.texts("tune", "--history", {"/nonexistent/h.csv", "/", "/dev/null"});
+  l.texts("tune", "--seed", {"-1", "4294967296"});
+  l.texts("continue", "--start", {"", "cycles", "Hopf", "stick_slip"});
+  l.texts("continue", "--param", {"", "k9", "NU", "nu"});  // nu: only with start stick-slip
+  l.texts("continue", "--param2", {"k3", "bogus"}, {"--start", "hopf", "--from2", "0.1", "--to2", "1"});
+  l.texts("continue", "--from2", {"0.1"});  // without --param2
+}
+
+// derive and report's own options.
+void DocumentCommandCases(CaseList& l) {
+  l.texts("derive", "--model", kBadNames);
+  l.texts("derive", "--surface", {"", "ice"});
+  l.texts("derive", "--latex", {"/nonexistent/x.tex", "/", "/dev/null"});
+  l.numeric("derive", "--states", Domain{0, 1e6, false, false, true});
+  l.texts("derive", "--seed", {"-1", "x", "18446744073709551616"});
+  l.texts("report", "--study", {"/nonexistent.toml", "/", "/dev/null"});
+  l.numeric("report", "--threads", Domain{0, MaxThreads(), false, false, true});
+  l.texts("report", "--no-such-option", {"1"});
+  l.texts("report", "--out", {"/nonexistent/r", "/", ".", "/dev/null"});
+}
+
+std::vector<OptionCase> OptionCases(std::mt19937_64& rng) {
+  CaseList l{rng, {}};
+  ModelOptionCases(l);
+  ControllerOptionCases(l);
+  PhaseCommandCases(l);
+  PidCommandCases(l);
+  DocumentCommandCases(l);
+  for (OptionCase& c : l.cases) {  // drop texts that are inside the domain after all
     if (c.bad.empty()) throw std::logic_error("no bad value for " + c.command + " " + c.option);
   }
-  return cases;
+  return l.cases;
 }
 
 // The kind of an option, for the counts the suite prints.
