@@ -83,3 +83,42 @@ if(WIP_BUILD_TESTS)
     endforeach()
   endif()
 endif()
+
+# The package as users install it (tests/python_package/install_test.py): pip into a fresh virtual
+# environment from the source tree (package_venv) and from the wheel `pip wheel` builds
+# (package_wheel), both reusing this build tree (WIP_BUILD_DIR), so nothing is compiled twice; and
+# the tutorial notebook, executed (its copy with figures under notebook/). Label package or
+# notebook beside python: the Release pass of scripts/test.sh only (`-LE` in the sanitizer pass).
+# The build tree is locked while they run: each one runs `cmake --build` in it.
+if(WIP_BUILD_TESTS)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import venv, ensurepip, pip"
+                  RESULT_VARIABLE WIP_NO_VENV OUTPUT_QUIET ERROR_QUIET)
+  if(WIP_NO_VENV)
+    message(STATUS "wip: venv or pip missing for ${Python_EXECUTABLE} (Debian: python3-venv "
+                   "python3-pip); the package tests are not registered")
+  else()
+    foreach(mode venv wheel)
+      add_test(NAME python.package_${mode}
+               COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python_package/install_test.py
+                       ${mode} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                       ${CMAKE_CURRENT_BINARY_DIR}/package ${PROJECT_VERSION})
+      set_tests_properties(python.package_${mode} PROPERTIES LABELS "python;package" TIMEOUT 600
+                           RESOURCE_LOCK wip_build_tree)
+    endforeach()
+  endif()
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import nbconvert, ipykernel, matplotlib"
+                  RESULT_VARIABLE WIP_NO_NBCONVERT OUTPUT_QUIET ERROR_QUIET)
+  if(WIP_NO_NBCONVERT)
+    message(STATUS "wip: nbconvert, ipykernel or matplotlib missing for ${Python_EXECUTABLE} "
+                   "(Debian: python3-nbconvert python3-ipykernel); the notebook is not run")
+  else()
+    # A cell that raises fails nbconvert, and so the test.
+    add_test(NAME python.tutorial_notebook
+             COMMAND ${Python_EXECUTABLE} -m nbconvert --to notebook --execute
+                     --ExecutePreprocessor.timeout=300 --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook
+                     --output tutorial.ipynb ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples)
+    set_tests_properties(python.tutorial_notebook PROPERTIES LABELS "python;notebook" TIMEOUT 600
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg")
+  endif()
+endif()
