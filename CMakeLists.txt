@@ -108,3 +108,5 @@ if(WIP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+# The reference documentation, target docs (docs/CMakeLists.txt: Doxygen and Sphinx; WIP_DOCS).
+add_subdirectory(docs)

@@ -55,7 +55,9 @@ def run(*command, cwd=None):
 def fresh_venv(name):
     path = os.path.join(work, name)
     shutil.rmtree(path, ignore_errors=True)
-    run(sys.executable, "-m", "venv", "--system-site-packages", path)
+    # Debian's pip, from the system site-packages the environment sees, installs into it as its
+    # own would (sys.prefix); --without-pip saves ensurepip's 5 s of copying pip in.
+    run(sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", path)
     return os.path.join(path, "bin", "python")
 
 
