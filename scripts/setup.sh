@@ -11,6 +11,12 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
+# The test command's set-up (WIP_SETUP_DOCS=1, scripts/test.sh): the reference documentation
+# (Doxygen, Sphinx), the tutorial notebook's Jupyter, and the package tests' venv, pip and build.
+if [[ "${WIP_SETUP_DOCS:-0}" == 1 ]]; then
+  packages+=(doxygen python3-sphinx python3-nbconvert python3-ipykernel python3-build python3-venv
+             python3-pip)
+fi
 # The report's PDF: pdflatex with pgfplots, latexmk, and Latin Modern (T1-encoded Type 1 fonts).
 if [[ "${WIP_NO_TEX:-0}" != 1 ]]; then
   packages+=(texlive-latex-base texlive-latex-recommended texlive-pictures texlive-latex-extra latexmk

@@ -17,26 +17,26 @@ trap report EXIT
 # built and fails in a second, before the set-up and the build.
 python3 scripts/check_sizes.py
 phase "size check"
-bash scripts/setup.sh
+# The test command's set-up adds the documentation and Jupyter tools (the docs, notebook and
+# package tests); the run command's does not.
+WIP_SETUP_DOCS=1 bash scripts/setup.sh
 phase set-up
 bash scripts/build.sh -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=ON
 phase "Release build"
-# The Python module into the interpreter's site-packages (import wip); its tests (label python)
-# run from the build tree in this Release pass only: the sanitizer build has no module.
-# (Debian's python3, its dist-packages: as root, or with sudo, like setup.sh; the module must have
-# been built, the set-up installs pybind11 and NumPy.)
+# The Python module into $WIP_PYTHON (default: the python3 on the PATH) with pip, as run.sh does;
+# its tests (label python; package, notebook and docs beside it) run from the build tree in this
+# Release pass only: the sanitizer build has no module.
 if ! compgen -G "build/python/wip/_wip*.so" >/dev/null; then
   echo "the Python module was not built (pybind11 or NumPy missing?)" >&2
   exit 1
 fi
-if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
-$SUDO cmake --install build --component python >/dev/null
+bash scripts/install_python.sh
 (cd build && ctest --output-on-failure -j "$(nproc)")
 phase "Release tests"
 if [[ "${WIP_SKIP_SANITIZERS:-0}" != 1 ]]; then
   WIP_BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DWIP_SANITIZE=ON -DWIP_WERROR=ON -DWIP_BUILD_TESTS=ON -DWIP_BUILD_BENCH=OFF
   phase "sanitizer build"
-  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$(nproc)" -LE "slow|mpi|rerun")
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j "$(nproc)" -LE "slow|mpi|rerun|package|notebook|docs")
   phase "sanitizer tests"
 fi
