@@ -7,7 +7,8 @@
 # the target where Doxygen, Sphinx, nbconvert and the Python module are found, ON requires them,
 # OFF leaves it out. The test docs.reference_covers_api builds it and checks that every public
 # function of lib/include/wip and every public name of the module is in it (label docs: the
-# Release pass of scripts/test.sh only, as the sanitizer build has no module).
+# Release pass of scripts/test.sh only, as the sanitizer build has no module); it runs after the
+# notebook's test and takes the notebook it executed.
 set(WIP_DOCS AUTO CACHE STRING "Build the reference documentation (target docs): AUTO, ON or OFF")
 set_property(CACHE WIP_DOCS PROPERTY STRINGS AUTO ON OFF)
 if(WIP_DOCS STREQUAL "OFF")
@@ -56,21 +57,23 @@ file(GLOB WIP_DOCS_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/include/w
 set(WIP_DOCS_ENV ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python MPLBACKEND=Agg
     PYDEVD_DISABLE_FILE_VALIDATION=1)
 # The module as built (its Python files and the extension): autodoc and the notebook read it.
-set(WIP_DOCS_MODULE _wip wip_python_files ${PROJECT_SOURCE_DIR}/python/wip/__init__.py
+set(WIP_DOCS_PY_FILES ${PROJECT_SOURCE_DIR}/python/wip/__init__.py
     ${PROJECT_SOURCE_DIR}/python/wip/_kwargs.py ${PROJECT_SOURCE_DIR}/python/wip/_summaries.py)
+set(WIP_DOCS_MODULE _wip wip_python_files ${WIP_DOCS_PY_FILES})
 
 add_custom_command(OUTPUT ${WIP_DOCS_OUT}/cpp/xml/index.xml
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${WIP_DOCS_OUT}/cpp
   COMMAND ${DOXYGEN_EXECUTABLE} ${WIP_DOCS_OUT}/Doxyfile
   DEPENDS ${WIP_DOCS_HEADERS} ${WIP_DOCS_OUT}/Doxyfile reference/doxygen_filter.py
   COMMENT "Doxygen: the C++ API into ${WIP_DOCS_OUT}/cpp/html" VERBATIM)
+set(WIP_DOCS_NOTEBOOK_RUN ${PROJECT_BINARY_DIR}/python/notebook/tutorial.ipynb)
 add_custom_command(OUTPUT ${WIP_DOCS_OUT}/tutorial.ipynb
-  COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON} -m nbconvert --to notebook --execute --log-level=WARN
-          --ExecutePreprocessor.timeout=300 --output-dir ${WIP_DOCS_OUT} --output tutorial.ipynb
-          ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples
+  COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference/execute_notebook.py
+          ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb ${WIP_DOCS_OUT}/tutorial.ipynb
+          ${WIP_DOCS_NOTEBOOK_RUN} $<TARGET_FILE:_wip> ${WIP_DOCS_PY_FILES}
   DEPENDS ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb ${WIP_DOCS_MODULE}
-  COMMENT "nbconvert: examples/tutorial.ipynb executed for the docs" VERBATIM)
+          reference/execute_notebook.py
+  COMMENT "examples/tutorial.ipynb executed for the docs" VERBATIM)
 add_custom_command(OUTPUT ${WIP_DOCS_OUT}/html/objects.inv
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${WIP_DOCS_OUT}/sphinx ${WIP_DOCS_OUT}/html
   COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference/make_pages.py
@@ -91,4 +94,6 @@ if(WIP_BUILD_TESTS)
   set_tests_properties(docs.reference_covers_api PROPERTIES LABELS docs TIMEOUT 600
                        RESOURCE_LOCK wip_build_tree
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  # After the notebook's test, whose executed copy the docs then take (execute_notebook.py).
+  set_tests_properties(docs.reference_covers_api PROPERTIES FIXTURES_REQUIRED wip_tutorial)
 endif()

@@ -119,6 +119,7 @@ if(WIP_BUILD_TESTS)
                      --output tutorial.ipynb ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples)
     set_tests_properties(python.tutorial_notebook PROPERTIES LABELS "python;notebook" TIMEOUT 600
+                         FIXTURES_SETUP wip_tutorial
                          ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
   endif()
 endif()

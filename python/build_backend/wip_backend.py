@@ -13,9 +13,9 @@ Which build tree (no second compile from nothing):
     (extension suffix) as this one, else the build stops with one line saying so;
   - else build/, when it is configured with the Python module for an interpreter of this ABI
     (what scripts/build.sh leaves);
-  - else its own tree build/python-TAG/ (TAG the wheel's, e.g. cp311-cp311-linux_x86_64),
-    configured for this interpreter with the library only (no tests, CLI or benchmarks); ccache,
-    where installed, makes its compile of the library mostly cache hits (CMakeLists.txt).
+  - else its own tree build-python-TAG/ (TAG the wheel's, e.g. cp311-cp311-linux_x86_64), beside
+    build/, configured for this interpreter with the library only (no tests, CLI or benchmarks);
+    ccache, where installed, makes its compile of the library mostly cache hits (CMakeLists.txt).
 Only the targets `_wip` and `wip_python_files` are built, with CMake's default parallelism
 (CMAKE_BUILD_PARALLEL_LEVEL sets it).
 """
@@ -171,7 +171,9 @@ def _build_tree():
     default = os.path.join(_ROOT, "build")
     if not _reusable(default):
         return default
-    build_dir = os.path.join(_ROOT, "build", "python-" + "-".join(_tag()))
+    # Beside build/, not inside it: at the same depth the compile commands' relative paths are
+    # build/'s, so ccache (CCACHE_BASEDIR, CMakeLists.txt) finds the library build/ compiled.
+    build_dir = os.path.join(_ROOT, "build-python-" + "-".join(_tag()))
     if not _cache(build_dir):
         generator = ["-G", "Ninja"] if shutil.which("ninja") else []
         _run(["cmake", "-S", _ROOT, "-B", build_dir, *generator, "-DCMAKE_BUILD_TYPE=Release",
