@@ -56,9 +56,10 @@ configure_file(reference/Doxyfile.in ${WIP_DOCS_OUT}/Doxyfile @ONLY)
 file(GLOB WIP_DOCS_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/include/wip/*.h)
 set(WIP_DOCS_ENV ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python MPLBACKEND=Agg
     PYDEVD_DISABLE_FILE_VALIDATION=1)
-# The module as built (its Python files and the extension): autodoc and the notebook read it.
-set(WIP_DOCS_PY_FILES ${PROJECT_SOURCE_DIR}/python/wip/__init__.py
-    ${PROJECT_SOURCE_DIR}/python/wip/_kwargs.py ${PROJECT_SOURCE_DIR}/python/wip/_summaries.py)
+# The module as built (its Python files, python/CMakeLists.txt's list, and the extension):
+# autodoc and the notebook read it.
+get_directory_property(WIP_DOCS_PY_FILES DIRECTORY ${PROJECT_SOURCE_DIR}/python
+                       DEFINITION WIP_PY_FILES)
 set(WIP_DOCS_MODULE _wip wip_python_files ${WIP_DOCS_PY_FILES})
 
 add_custom_command(OUTPUT ${WIP_DOCS_OUT}/cpp/xml/index.xml
