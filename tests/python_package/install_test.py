@@ -1,10 +1,11 @@
 """The package installed as a user installs it (CTest python.package_venv, python.package_wheel):
 into a fresh virtual environment (--system-site-packages, for NumPy), `pip install
---no-build-isolation --no-index` of the source tree (venv) or of the wheel `pip wheel` built
-(wheel), reusing the build tree through WIP_BUILD_DIR so that nothing is compiled a second time;
-then `import wip` from a directory outside the source and build trees, with no PYTHONPATH, must
-find the installed package (not build/python, not a system-wide copy) with its stubs and
-py.typed, and a few calls must give the closed forms of docs/ERRATA.md.
+--no-build-isolation --no-index` of the source tree (venv) or of the wheel (wheel: built by
+`python -m build --no-isolation --wheel` and by `pip wheel`, which must give the same bytes),
+reusing the build tree through WIP_BUILD_DIR so that nothing is compiled a second time; then
+`import wip` from a directory outside the source and build trees, with no PYTHONPATH, must find
+the installed package (not build/python, not a system-wide copy) with its stubs and py.typed,
+and a few calls must give the closed forms of docs/ERRATA.md.
 
     python3 install_test.py venv|wheel SOURCE_DIR BUILD_DIR WORK_DIR VERSION
 """
@@ -73,12 +74,20 @@ if mode == "venv":
     run(python, *PIP, *INSTALL, source)
     print(f"pip install . took {time.monotonic() - start:.1f} s (venv included)")
 elif mode == "wheel":
-    dist = os.path.join(work, "dist")
-    shutil.rmtree(dist, ignore_errors=True)
-    run(python, *PIP, "wheel", "--no-build-isolation", "--no-index", "--no-deps", "-w", dist, source)
+    # The wheel by `python -m build` and by `pip wheel`: the same bytes (the backend writes the
+    # members in one order with one date), so either frontend hands on the same file.
+    dist, dist_pip = os.path.join(work, "dist"), os.path.join(work, "dist-pip")
+    for d in (dist, dist_pip):
+        shutil.rmtree(d, ignore_errors=True)
+    run(python, "-m", "build", "--no-isolation", "--wheel", "--outdir", dist, source)
+    run(python, *PIP, "wheel", "--no-build-isolation", "--no-index", "--no-deps", "-w", dist_pip,
+        source)
     wheels = os.listdir(dist)
     assert len(wheels) == 1 and wheels[0].startswith(f"wip-{version}-"), wheels
+    assert os.listdir(dist_pip) == wheels, (os.listdir(dist_pip), wheels)
     wheel = os.path.join(dist, wheels[0])
+    with open(wheel, "rb") as a, open(os.path.join(dist_pip, wheels[0]), "rb") as b:
+        assert a.read() == b.read(), "python -m build and pip wheel gave different wheels"
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
     for name in ("wip/__init__.py", "wip/_wip.pyi", "wip/py.typed", f"wip-{version}.dist-info/RECORD"):
