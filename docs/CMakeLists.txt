@@ -1,6 +1,6 @@
 # The reference documentation, one target: `cmake --build build --target docs` writes
-#   build/docs/cpp/html/  the C++ API from lib/include/wip's comments (Doxygen; reference/Doxyfile.in,
-#                         the `//` comments made Doxygen's by reference/doxygen_filter.py)
+#   build/docs/cpp/html/  the C++ API from lib/include/wip's comments (Doxygen: reference/
+#                         Doxyfile.in, the `//` comments made Doxygen's by doxygen_filter.py)
 #   build/docs/html/      the Python API from the built module's docstrings (Sphinx autodoc), the
 #                         tutorial notebook executed, and the README's sections as pages
 # Warnings are errors in both (WARN_AS_ERROR, sphinx-build -W). WIP_DOCS: AUTO (the default) builds
@@ -36,7 +36,8 @@ else()
   execute_process(COMMAND ${WIP_DOCS_PYTHON} -c "import sphinx, nbconvert, ipykernel, matplotlib"
                   RESULT_VARIABLE WIP_DOCS_NO_MODULES OUTPUT_QUIET ERROR_QUIET)
   if(WIP_DOCS_NO_MODULES)
-    list(APPEND WIP_DOCS_MISSING "sphinx, nbconvert, ipykernel or matplotlib for ${WIP_DOCS_PYTHON}")
+    list(APPEND WIP_DOCS_MISSING
+         "sphinx, nbconvert, ipykernel or matplotlib for ${WIP_DOCS_PYTHON}")
   endif()
 endif()
 if(WIP_DOCS_MISSING)
@@ -69,7 +70,8 @@ add_custom_command(OUTPUT ${WIP_DOCS_OUT}/cpp/xml/index.xml
   COMMENT "Doxygen: the C++ API into ${WIP_DOCS_OUT}/cpp/html" VERBATIM)
 set(WIP_DOCS_NOTEBOOK_RUN ${PROJECT_BINARY_DIR}/python/notebook/tutorial.ipynb)
 add_custom_command(OUTPUT ${WIP_DOCS_OUT}/tutorial.ipynb
-  COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference/execute_notebook.py
+  COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON}
+          ${CMAKE_CURRENT_SOURCE_DIR}/reference/execute_notebook.py
           ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb ${WIP_DOCS_OUT}/tutorial.ipynb
           ${WIP_DOCS_NOTEBOOK_RUN} $<TARGET_FILE:_wip> ${WIP_DOCS_PY_FILES}
   DEPENDS ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb ${WIP_DOCS_MODULE}
@@ -80,7 +82,8 @@ add_custom_command(OUTPUT ${WIP_DOCS_OUT}/html/objects.inv
   COMMAND ${WIP_DOCS_ENV} ${WIP_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reference/make_pages.py
           ${PROJECT_SOURCE_DIR} ${WIP_DOCS_OUT}/sphinx ${WIP_DOCS_OUT}/tutorial.ipynb
   COMMAND ${WIP_DOCS_ENV} ${WIP_SPHINX_BUILD} -W --keep-going -q -b html
-          -c ${CMAKE_CURRENT_SOURCE_DIR}/reference/sphinx ${WIP_DOCS_OUT}/sphinx ${WIP_DOCS_OUT}/html
+          -c ${CMAKE_CURRENT_SOURCE_DIR}/reference/sphinx
+          ${WIP_DOCS_OUT}/sphinx ${WIP_DOCS_OUT}/html
   DEPENDS ${WIP_DOCS_OUT}/tutorial.ipynb ${PROJECT_SOURCE_DIR}/README.md ${WIP_DOCS_MODULE}
           reference/make_pages.py reference/sphinx/conf.py
   COMMENT "Sphinx: the Python API, the tutorial and the README into ${WIP_DOCS_OUT}/html" VERBATIM)

@@ -99,7 +99,8 @@ if(WIP_BUILD_TESTS)
   else()
     foreach(mode venv wheel)
       add_test(NAME python.package_${mode}
-               COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python_package/install_test.py
+               COMMAND ${Python_EXECUTABLE}
+                       ${PROJECT_SOURCE_DIR}/tests/python_package/install_test.py
                        ${mode} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                        ${CMAKE_CURRENT_BINARY_DIR}/package ${PROJECT_VERSION})
       set_tests_properties(python.package_${mode} PROPERTIES LABELS "python;package" TIMEOUT 600
@@ -115,11 +116,13 @@ if(WIP_BUILD_TESTS)
     # A cell that raises fails nbconvert, and so the test.
     add_test(NAME python.tutorial_notebook
              COMMAND ${Python_EXECUTABLE} -m nbconvert --to notebook --execute
-                     --ExecutePreprocessor.timeout=300 --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook
+                     --ExecutePreprocessor.timeout=300
+                     --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook
                      --output tutorial.ipynb ${PROJECT_SOURCE_DIR}/examples/tutorial.ipynb
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/examples)
     set_tests_properties(python.tutorial_notebook PROPERTIES LABELS "python;notebook" TIMEOUT 600
                          FIXTURES_SETUP wip_tutorial
-                         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg;\
+PYDEVD_DISABLE_FILE_VALIDATION=1")
   endif()
 endif()

@@ -67,7 +67,8 @@ def function_names(statement):
             if depth == 0 and s[j - 1] == ">":
                 break
         s = s[j:].strip()
-    if not s or re.match(r"(using|typedef|struct|class|union|enum|friend|extern \"\"|namespace)\b", s):
+    declares_no_function = r"(using|typedef|struct|class|union|enum|friend|extern \"\"|namespace)\b"
+    if not s or re.match(declares_no_function, s):
         return set()
     m = re.search(r"(?<![\w:~])([A-Za-z_]\w*)\s*\(", s)
     if not m or m.group(1) in KEYWORDS or "=" in s[:m.start()] or "operator" in s[:m.end()]:
@@ -102,7 +103,8 @@ def sphinx_objects(html_dir):
     from sphinx.util.inventory import InventoryFile
     with open(os.path.join(html_dir, "objects.inv"), "rb") as f:
         inventory = InventoryFile.load(f, "", os.path.join)
-    return {name for kind, entries in inventory.items() if kind.startswith("py:") for name in entries}
+    return {name for kind, entries in inventory.items() if kind.startswith("py:")
+            for name in entries}
 
 
 def main(source, docs):

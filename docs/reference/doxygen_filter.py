@@ -58,7 +58,8 @@ def filter_lines(lines, path):
             indent = line[: len(line) - len(stripped)]
             text = escape(stripped[2:])
             name = os.path.basename(path)
-            out.append(f"{indent}/// \\file {name}{text}" if opening and n == 0 else f"{indent}///{text}")
+            first = opening and n == 0
+            out.append(f"{indent}/// \\file {name}{text}" if first else f"{indent}///{text}")
         else:
             at = comment_start(line)
             if at > 0 and line[:at].strip():

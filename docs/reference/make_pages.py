@@ -18,7 +18,8 @@ import wip
 
 
 def raw_html(html):
-    return ".. raw:: html\n\n" + "".join(f"   {line}\n" if line else "\n" for line in html.split("\n"))
+    lines = html.split("\n")
+    return ".. raw:: html\n\n" + "".join(f"   {line}\n" if line else "\n" for line in lines)
 
 
 def title(text, underline="="):

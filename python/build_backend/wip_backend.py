@@ -289,7 +289,8 @@ def build_sdist(sdist_directory, config_settings=None):
     base = f"{_project()['name']}-{_version()}"
     name = f"{base}.tar.gz"
     os.makedirs(sdist_directory, exist_ok=True)
-    with tarfile.open(os.path.join(sdist_directory, name), "w:gz", format=tarfile.PAX_FORMAT) as tar:
+    path = os.path.join(sdist_directory, name)
+    with tarfile.open(path, "w:gz", format=tarfile.PAX_FORMAT) as tar:
         for rel in _source_files():
             tar.add(os.path.join(_ROOT, rel), arcname=f"{base}/{rel}", recursive=False)
         info = tarfile.TarInfo(f"{base}/PKG-INFO")

@@ -90,7 +90,8 @@ elif mode == "wheel":
         assert a.read() == b.read(), "python -m build and pip wheel gave different wheels"
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
-    for name in ("wip/__init__.py", "wip/_wip.pyi", "wip/py.typed", f"wip-{version}.dist-info/RECORD"):
+    for name in ("wip/__init__.py", "wip/_wip.pyi", "wip/py.typed",
+                 f"wip-{version}.dist-info/RECORD"):
         assert name in names, (name, sorted(names))
     assert any(n.startswith("wip/_wip.") and n.endswith(".so") for n in names), sorted(names)
     print(f"wheel {wheels[0]}: {os.path.getsize(wheel) / 1e6:.1f} MB, built in "
