@@ -86,7 +86,8 @@ endif()
 
 # The package as users install it (tests/python_package/install_test.py): pip into a fresh virtual
 # environment from the source tree (package_venv) and from the wheel `pip wheel` builds
-# (package_wheel), both reusing this build tree (WIP_BUILD_DIR), so nothing is compiled twice; and
+# (package_wheel), both reusing this build tree (WIP_BUILD_DIR), so nothing is compiled twice, and
+# the refusals when it cannot (package_refusals); and
 # the tutorial notebook, executed (its copy with figures under notebook/). Label package or
 # notebook beside python: the Release pass of scripts/test.sh only (`-LE` in the sanitizer pass).
 # The build tree is locked while they run: each one runs `cmake --build` in it.
@@ -106,6 +107,12 @@ if(WIP_BUILD_TESTS)
       set_tests_properties(python.package_${mode} PROPERTIES LABELS "python;package" TIMEOUT 600
                            RESOURCE_LOCK wip_build_tree)
     endforeach()
+    # The one-line refusals: an interpreter without NumPy, a WIP_BUILD_DIR that is no build tree.
+    add_test(NAME python.package_refusals
+             COMMAND ${Python_EXECUTABLE}
+                     ${PROJECT_SOURCE_DIR}/tests/python_package/refusals_test.py
+                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package-refusals)
+    set_tests_properties(python.package_refusals PROPERTIES LABELS "python;package" TIMEOUT 300)
   endif()
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import nbconvert, ipykernel, matplotlib"
                   RESULT_VARIABLE WIP_NO_NBCONVERT OUTPUT_QUIET ERROR_QUIET)

@@ -51,7 +51,8 @@ if [[ "$problem" == externally-managed ]]; then
   echo "wip: $exe is the distribution's python3 (externally managed, pip refuses it)" >&2
   fallback
 elif [[ -n "$problem" ]]; then
-  echo "wip: $py ($exe) $problem: install it there and rerun," \
+  if [[ "$py" != "$exe" ]]; then py="$py ($exe)"; fi
+  echo "wip: $py $problem: install it there and rerun," \
        "or name another interpreter with WIP_PYTHON=/path/to/python3" >&2
   fallback strict
 else
