@@ -84,13 +84,13 @@ if(WIP_BUILD_TESTS)
   endif()
 endif()
 
-# The package as users install it (tests/python_package/install_test.py): pip into a fresh virtual
-# environment from the source tree (package_venv) and from the wheel `pip wheel` builds
-# (package_wheel), both reusing this build tree (WIP_BUILD_DIR), so nothing is compiled twice, and
-# the refusals when it cannot (package_refusals); and
-# the tutorial notebook, executed (its copy with figures under notebook/). Label package or
-# notebook beside python: the Release pass of scripts/test.sh only (`-LE` in the sanitizer pass).
-# The build tree is locked while they run: each one runs `cmake --build` in it.
+# The package as users install it (tests/python_package/): pip into a fresh virtual environment
+# from the source tree (package_venv) and from the wheel python -m build and pip wheel build
+# (package_wheel), both reusing this build tree (WIP_BUILD_DIR), so nothing is compiled twice; the
+# one-line refusals where it cannot (package_refusals); and the tutorial notebook, executed (its
+# copy with figures under notebook/). Label package or notebook beside python: the Release pass
+# of scripts/test.sh only (`-LE` in the sanitizer pass). The build tree is locked while the two
+# installs run: each one runs `cmake --build` in it.
 if(WIP_BUILD_TESTS)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import venv, ensurepip, pip"
                   RESULT_VARIABLE WIP_NO_VENV OUTPUT_QUIET ERROR_QUIET)
