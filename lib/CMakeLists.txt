@@ -90,7 +90,7 @@ wip_layer(core
     enclosure.h certify.h version.h
     params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
     classify.h linearize.h equilibria.h uneven.h soft.h
-    simulate.h soft_simulate.h simulation.h
+    simulate.h soft_simulate.h simulation.h digital_controller.h
   SOURCES
     # base
     src/version.cc
@@ -114,6 +114,7 @@ wip_layer(core
     src/equilibria.cc
     src/uneven.cc
     src/soft/model.cc
+    src/digital_controller.cc
     # integration (integrate/, private)
     src/simulate.cc
     src/soft/options.cc

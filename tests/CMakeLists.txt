@@ -42,6 +42,7 @@ set(WIP_TESTS
   continuation_test
   stick_slip_continuation_test
   field_mention_test
+  hybrid_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
@@ -62,6 +63,13 @@ if(TARGET wip_cli)
                              WIP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(cli_test wip_cli)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  # Issue 27's hybrid loop on the command line (the sampled controller's options on simulate).
+  add_executable(cli_hybrid_test cli_hybrid_test.cc)
+  target_link_libraries(cli_hybrid_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_hybrid_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+  add_dependencies(cli_hybrid_test wip_cli)
+  gtest_discover_tests(cli_hybrid_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   # Issue 30's `wip identify` failures, one regression test each (the CLI's side).
   add_executable(identify_cli_test identify_cli_test.cc)

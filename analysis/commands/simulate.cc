@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "common.h"
 #include "wip/enum_names.h"
 #include "wip/front/json.h"
+#include "wip/digital_controller.h"
 #include "wip/io.h"
 #include "wip/model.h"
 #include "wip/simulate.h"
@@ -39,15 +41,20 @@ struct SimulateArgs {
   std::vector<std::string> given;  // the ground-bound options given, by field (SimulateChoice)
 };
 
-// The --out table's columns: tau, the state and the mode (+1 off soft ground); its format follows
-// the file's extension (io.h TableWriter: .npy, else CSV).
-const std::vector<std::string> kTrajectoryColumns = {"tau",      "alpha", "alpha_dot", "beta",
-                                                     "beta_dot", "A",     "mode"};
+// The --out table's columns: tau, the state and the mode (+1 off soft ground), and under the
+// sampled loop (T > 0) the held command; its format follows the file's extension (io.h
+// TableWriter: .npy, else CSV). A is the plant's integral of alpha (simulation.h SimulateSampled).
+std::vector<std::string> TrajectoryColumns(bool sampled) {
+  std::vector<std::string> c = {"tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode"};
+  if (sampled) c.push_back("command");
+  return c;
+}
 
-void AddSample(TableWriter* table, const Sample& p, int mode) {
+void AddSample(TableWriter* table, const Sample& p, int mode, const double* command = nullptr) {
   const double row[] = {p.tau,        p.state.alpha, p.state.alpha_dot,       p.state.beta,
-                        p.state.beta_dot, p.state.A, static_cast<double>(mode)};
-  table->AddRow(row);
+                        p.state.beta_dot, p.state.A, static_cast<double>(mode),
+                        command ? *command : 0.0};
+  table->AddRow(row);  // the table's columns: the first 7 without a command
 }
 
 // With a robot file, the SI lines of the text summary: the units and gains, the final state.
@@ -119,6 +126,8 @@ void PrintRigid(const Resolved& r, const std::string& out, const SimulateSummary
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   SimulationRequest q = a.request;
+  q.digital = DigitalController::Of(r.digital);
+  const bool sampled = !q.digital.continuous();
   if (a.method_given) q.method = a.method;
   q.equations = a.equations;
   q.given = a.given;
@@ -128,16 +137,22 @@ int Run(const SimulateArgs& a) {
   // The trajectory streams to the file's temporary as it is produced (constant memory); the file
   // appears, by rename, only once the run is whole.
   std::unique_ptr<TableWriter> table;
-  if (out) q.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
+  std::pair<Sample, int> pending{};  // a sample waiting for its held command (sampled loop)
+  if (out && sampled) {
+    q.on_sample = [&pending](const Sample& p, int mode) { pending = {p, mode}; };
+    q.on_command = [&](double u) { AddSample(table.get(), pending.first, pending.second, &u); };
+  } else if (out) {
+    q.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
+  }
   const SimulationPlan plan = PlanSimulation(r.model, q);
   if (out) {
-    table = std::make_unique<TableWriter>(a.model.out, kTrajectoryColumns,
+    table = std::make_unique<TableWriter>(a.model.out, TrajectoryColumns(sampled),
                                           std::vector<std::string>{OutHeader(r, plan)});
   }
   const SimulationResult result = RunSimulation(r.model, r.controller, a.initial, plan);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, SimulateJson(result, plan));
+    json j = SimulateDocument(r, result, plan);
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, result);
     std::printf("%s\n", j.dump(1).c_str());
   } else if (const auto* s = std::get_if<SoftSummary>(&result.summary)) {
@@ -159,6 +174,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--beta0", args->initial.beta, "initial wheel angle beta");
   sub->add_option("--beta-dot0", args->initial.beta_dot, "initial beta'");
   sub->add_option("--A0", args->initial.A, "initial integral state A");
+  AddControllerOptions(sub, &args->model);
   SimulationRequest& o = args->request;
   sub->add_option("--tau", o.tau_end, "end time in tau = sqrt(g/l) t")->capture_default_str();
   sub->add_option("--dt-out", args->dt_out,

@@ -57,6 +57,13 @@ json SiJson(const SiUnits& si, const CycleSummary& s) {
                      {"period_std_s", si.Seconds(s.period_std)}}}};
 }
 
+json SimulateDocument(const ModelAndController& r, const SimulationResult& result,
+                      const SimulationPlan& plan) {
+  json j = Envelope(r, SimulateJson(result, plan));
+  j["model"]["controller"] = ToJson(plan.digital);
+  return j;
+}
+
 // A range over the measured cycle: [lo, hi].
 json ToJson(const CycleSummary::Range& r) { return {r.lo, r.hi}; }
 

@@ -12,11 +12,13 @@
 #include "integrate/adaptive.h"
 #include "roots.h"
 
+#include "wip/digital_controller.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/limits.h"
 #include "wip/parse.h"
+#include "wip/simulation.h"
 
 namespace wip {
 namespace odeint = boost::numeric::odeint;
@@ -199,10 +201,20 @@ bool Crossed(const EventFunction& e, double g0, double g1) {
 // Drives any Odeint stepper through [0, tau_end] with event location on an interpolant.
 class Driver {
  public:
-  Driver(const Model& m, const Controller& c, const SimulateOptions& o, SimulateSummary* s)
+  Driver(const Model& m, const Controller& c, const SimulateOptions& o, SimulateSummary* s,
+         const CommandSink* on_command = nullptr)
       : model_(m), controller_(c), options_(o), summary_(s),
-        system_{Flow::Of(m, c), o.equations, &s->rhs_evaluations} {
+        system_{Flow::Of(m, c), o.equations, &s->rhs_evaluations}, on_command_(on_command) {
     BuildEvents();
+  }
+
+  // The sampled loop's held command u from now on: the flow's torque is u, a law with
+  // k1 = k2 = k3 = 0 and h0 = u, unsaturated (u is). The events keep the controller's own target.
+  void Hold(double u) {
+    Flow& f = system_.flow;
+    f.k1 = f.k2 = f.k3 = 0.0;
+    f.h0 = u;
+    f.saturated = false;
   }
 
   // interpolate(t, x): the state at t inside the last accepted step.
@@ -269,6 +281,7 @@ class Driver {
     } else {
       summary_->trajectory.push_back(p);
     }
+    if (on_command_ && *on_command_) (*on_command_)(system_.flow.h0);
   }
 
   const System& system() const { return system_; }
@@ -318,21 +331,36 @@ class Driver {
   double next_out_ = 0.0;
   long out_index_ = 0;
   double last_sample_ = NAN;  // tau of the last trajectory sample recorded (none: NaN)
+  const CommandSink* on_command_;  // the sampled loop's: each sample's held command
 };
+
+// The next interval's end: the horizon, or under the sampled loop its next instant (a sample or
+// a landing, SampledLaw::Next), where the law acts first (At) and the held command changes.
+double IntervalEnd(Driver& driver, SampledLaw* law, double t, const Vec& x, double tau_end) {
+  if (!law) return tau_end;
+  law->At(t, x[kAlpha], x[kAlphaDot]);
+  driver.Hold(law->held());
+  return std::min(law->Next(), tau_end);
+}
 
 // An adaptive method on the engine; the driver locates events and samples output after each step.
 template <typename Stepper>
 void RunAdaptive(Driver& driver, Stepper& stepper, const SimulateOptions& o, SimulateSummary* s,
-                 const Vec& x0) {
+                 const Vec& x0, SampledLaw* law) {
   detail::StepState st{std::min(o.step, o.tau_end)};
   st.max_steps = o.max_steps;
   double t = 0.0;
   Vec x = x0;
-  const Stop stop = detail::Integrate(
-      stepper, driver.system(), t, x, o.tau_end, st,
-      [&driver](double t0, const Vec& xa, double t1, const Vec& xb, auto& interpolate) {
-        return driver.AfterStep(t0, xa, t1, xb, interpolate);
-      });
+  Stop stop = Stop::kEnd;
+  for (double t_end = 0.0; t_end < o.tau_end;) {  // one interval (the continuous run: one)
+    t_end = IntervalEnd(driver, law, t, x, o.tau_end);
+    stop = detail::Integrate(
+        stepper, driver.system(), t, x, t_end, st,
+        [&driver](double t0, const Vec& xa, double t1, const Vec& xb, auto& interpolate) {
+          return driver.AfterStep(t0, xa, t1, xb, interpolate);
+        });
+    if (stop != Stop::kEnd) break;
+  }
   s->steps = st.steps;
   s->rejected = st.rejected;
   switch (stop) {
@@ -348,28 +376,35 @@ void RunAdaptive(Driver& driver, Stepper& stepper, const SimulateOptions& o, Sim
 // Dormand-Prince and Fehlberg with fixed steps serve the convergence-order tests). Events and
 // output points are located on a re-step of the needed length from the step's start.
 template <typename Stepper>
-WIP_FLATTEN void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0) {
+WIP_FLATTEN void RunFixed(Driver& driver, const SimulateOptions& o, SimulateSummary* s, const Vec& x0,
+                          SampledLaw* law) {
   Stepper stepper;
   const System& sys = driver.system();
   Vec x = x0;
-  const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
   double t = 0.0;
-  for (long i = 0; i < n; ++i) {
-    if (s->steps >= o.max_steps) return driver.Finish(t, x, Termination::kMaxSteps);
-    const double t_new = (i + 1 == n) ? o.tau_end : (i + 1) * o.step;
-    Vec x_new;
-    stepper.do_step(sys, x, t, x_new, t_new - t);
-    if (!detail::AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
-    ++s->steps;
-    const Vec xa = x;
-    const double ta = t;
-    auto interpolate = [&](double tt, Vec& out) {
-      Stepper fresh;  // a re-step must not disturb the FSAL state of the main stepper
-      fresh.do_step(sys, xa, ta, out, tt - ta);
-    };
-    if (driver.AfterStep(t, x, t_new, x_new, interpolate)) return;
-    t = t_new;
-    x = x_new;
+  // Each interval [a, b] (the continuous run: one) in steps of `step`, its last shortened to b.
+  for (double b = 0.0; b < o.tau_end; t = b) {
+    const double a = t;
+    b = IntervalEnd(driver, law, t, x, o.tau_end);
+    if (law) stepper = Stepper();  // a first-same-as-last derivative is stale past an instant
+    const long n = static_cast<long>(std::ceil((b - a) / o.step - 1e-9));
+    for (long i = 0; i < n; ++i) {
+      if (s->steps >= o.max_steps) return driver.Finish(t, x, Termination::kMaxSteps);
+      const double t_new = (i + 1 == n) ? b : a + (i + 1) * o.step;
+      Vec x_new;
+      stepper.do_step(sys, x, t, x_new, t_new - t);
+      if (!detail::AllFinite(x_new)) return driver.Finish(t, x, Termination::kNonFinite);
+      ++s->steps;
+      const Vec xa = x;
+      const double ta = t;
+      auto interpolate = [&](double tt, Vec& out) {
+        Stepper fresh;  // a re-step must not disturb the FSAL state of the main stepper
+        fresh.do_step(sys, xa, ta, out, tt - ta);
+      };
+      if (driver.AfterStep(t, x, t_new, x_new, interpolate)) return;
+      t = t_new;
+      x = x_new;
+    }
   }
   driver.Finish(t, x, Termination::kReachedEnd);
 }
@@ -451,8 +486,11 @@ FateResult ClassifyInitialState(const Model& model, const Controller& controller
                              : ClassifyReduced<2>(model, controller, alpha0, alpha_dot0, options);
 }
 
-SimulateSummary Simulate(const Model& model, const Controller& controller, const State& initial,
-                         const SimulateOptions& options) {
+namespace {
+
+// Simulate, and under a sampled law (not null) its hybrid loop.
+SimulateSummary Run(const Model& model, const Controller& controller, const State& initial,
+                    const SimulateOptions& options, SampledLaw* law, const CommandSink* on_command) {
   controller.Validate();
   initial.Validate();
   options.Validate();
@@ -468,26 +506,43 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
                                       "allowed " + FieldMention("equations", {"full"}) + " on a curve");
   }
   SimulateSummary summary;
-  Driver driver(model, controller, options, &summary);
+  Driver driver(model, controller, options, &summary, on_command);
   const Vec x0 = ToVec(initial);
   if (options.method == Method::kRk4) {
-    RunFixed<odeint::runge_kutta4<Vec>>(driver, options, &summary, x0);
+    RunFixed<odeint::runge_kutta4<Vec>>(driver, options, &summary, x0, law);
   } else if (options.fixed_step && options.method == Method::kDopri5) {
-    RunFixed<odeint::runge_kutta_dopri5<Vec>>(driver, options, &summary, x0);
+    RunFixed<odeint::runge_kutta_dopri5<Vec>>(driver, options, &summary, x0, law);
   } else if (options.fixed_step) {
-    RunFixed<odeint::runge_kutta_fehlberg78<Vec>>(driver, options, &summary, x0);
+    RunFixed<odeint::runge_kutta_fehlberg78<Vec>>(driver, options, &summary, x0, law);
   } else if (options.method == Method::kDopri5) {
     detail::Dopri5<Vec> stepper(options.atol, options.rtol);
-    RunAdaptive(driver, stepper, options, &summary, x0);
+    RunAdaptive(driver, stepper, options, &summary, x0, law);
   } else if (options.method == Method::kRosenbrock4) {
     detail::Rosenbrock4<Vec, System> stepper(options.atol, options.rtol);
-    RunAdaptive(driver, stepper, options, &summary, x0);
+    RunAdaptive(driver, stepper, options, &summary, x0, law);
   } else {
     detail::Rk78<Vec, System> stepper(options.atol, options.rtol);
-    RunAdaptive(driver, stepper, options, &summary, x0);
+    RunAdaptive(driver, stepper, options, &summary, x0, law);
   }
   summary.message = summary.BriefReport();
   return summary;
+}
+
+}  // namespace
+
+SimulateSummary Simulate(const Model& model, const Controller& controller, const State& initial,
+                         const SimulateOptions& options) {
+  return Run(model, controller, initial, options, nullptr, nullptr);
+}
+
+SimulateSummary SimulateSampled(const Model& model, const Controller& controller,
+                                const DigitalController& digital, const State& initial,
+                                const SimulateOptions& options, const CommandSink& on_command) {
+  digital.ValidateWith(controller.gains);
+  if (digital.continuous()) return Simulate(model, controller, initial, options);
+  initial.Validate();
+  SampledLaw law(controller, digital, initial.alpha, initial.alpha_dot, initial.A);
+  return Run(model, controller, initial, options, &law, &on_command);
 }
 
 }  // namespace wip

@@ -87,6 +87,23 @@ SoftOptions SoftGroundOptions(const SimulationRequest& r) {
   return o;
 }
 
+// The continuous run (T = 0) integrates the continuous law: a delay or a derivative filter, which
+// it would not apply, is refused rather than ignored.
+void RequireSampledWhereDelayed(const DigitalController& d) {
+  if (!d.continuous()) return;
+  const std::string sampled = FieldMention("sample_period") + " > 0";
+  if (d.delay && *d.delay > 0.0) {
+    throw invalid_choice("delay", fmt::format("delay = {:g} is given but {} runs the continuous "
+                                              "law without delay: allowed only with {}", *d.delay,
+                                              NumberMention("sample_period", "0"), sampled));
+  }
+  if (d.derivative_filter > 0.0) {
+    throw invalid_choice("derivative_filter", fmt::format(
+        "derivative_filter = {:g} is given but {} runs the continuous law without a filter: "
+        "allowed only with {}", d.derivative_filter, NumberMention("sample_period", "0"), sampled));
+  }
+}
+
 }  // namespace
 
 // "FIELD is given but surface = NAME does not use it: allowed only with surface = soft".
@@ -135,14 +152,17 @@ SimulationPlan PlanSimulation(const Model& model, const SimulationRequest& reque
   // A threshold given is given, whether or not its field is listed.
   if (!request.threshold.empty() && !Given(choice, "threshold")) choice.given.push_back("threshold");
   RequireSimulateOptionsUsed(model, choice);
+  request.digital.Validate();
+  RequireSampledWhereDelayed(request.digital);
   if (model.is_soft()) {
     SoftOptions o = SoftGroundOptions(request);
     o.Validate();
-    return {std::move(o)};
+    if (!request.digital.continuous()) RequireSampledSoftMethod(o.method);
+    return {std::move(o), request.digital, request.on_command};
   }
   SimulateOptions o = RigidOptions(request);
   o.Validate();
-  return {std::move(o)};
+  return {std::move(o), request.digital, request.on_command};
 }
 
 SimulationResult RunSimulation(const Model& model, const Controller& controller,
@@ -153,10 +173,24 @@ SimulationResult RunSimulation(const Model& model, const Controller& controller,
                                                   "(PlanSimulation)", plan.soft() ? "soft" : "rigid",
                                                   SurfaceName(model.surface())));
   }
-  if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
-    return {SimulateSoft(model, controller, initial, *o)};
+  if (plan.digital.continuous()) {
+    plan.digital.ValidateWith(controller.gains);
+    if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
+      return {SimulateSoft(model, controller, initial, *o), {}};
+    }
+    return {Simulate(model, controller, initial, std::get<SimulateOptions>(plan.options)), {}};
   }
-  return {Simulate(model, controller, initial, std::get<SimulateOptions>(plan.options))};
+  // The sampled loop: each sample's held command to the plan's sink, else into the result.
+  SimulationResult result;
+  const CommandSink sink = plan.on_command ? plan.on_command
+                                           : [&result](double u) { result.commands.push_back(u); };
+  if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
+    result.summary = SimulateSoftSampled(model, controller, plan.digital, initial, *o, sink);
+  } else {
+    result.summary = SimulateSampled(model, controller, plan.digital, initial,
+                                     std::get<SimulateOptions>(plan.options), sink);
+  }
+  return result;
 }
 
 SimulationResult RunSimulation(const Model& model, const Controller& controller,

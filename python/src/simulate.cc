@@ -8,7 +8,9 @@
 
 #include "bindings.h"
 #include "wip/dynamics.h"
+#include "wip/digital_controller.h"
 #include "wip/error.h"
+#include "wip/model_choice.h"
 #include "wip/front/json.h"
 #include "wip/parse.h"
 #include "wip/simulate.h"
@@ -55,13 +57,40 @@ py::dict SimulationDict(const SimulationResult& r, const SimulationPlan& plan, c
     d["message"] = rigid.BriefReport();
     AddTrajectory(rigid.trajectory, &d);
   }
+  if (!plan.digital.continuous()) d["commands"] = Array(r.commands);  // the held command, (n,)
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, r));
   return d;
 }
 
+// The digital controller's keywords by name, as the CLI's options (None: not given), over a robot
+// file's [controller] where `params` names one.
+DigitalController DigitalOf(const py::dict& kw, const std::optional<std::string>& params) {
+  auto real = [&kw](const char* k) {
+    return kw.contains(k) && !kw[k].is_none() ? std::optional<double>(kw[k].cast<double>())
+                                              : std::nullopt;
+  };
+  auto name = [&kw](const char* k) {
+    return kw.contains(k) && !kw[k].is_none() ? std::optional<std::string>(kw[k].cast<std::string>())
+                                              : std::nullopt;
+  };
+  DigitalChoice given;
+  given.sample_period = real("sample_period");
+  given.delay = real("delay");
+  given.delay_fraction = real("delay_fraction");
+  given.derivative_filter = real("derivative_filter");
+  if (const auto d = name("derivative")) {
+    given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *d);
+  }
+  if (const auto a = name("anti_windup")) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *a);
+  DigitalController::Of(given).Validate();
+  return DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
+}
+
 py::dict RunSimulate(const Model& model, const Controller& controller,
-                     const std::array<double, 5>& initial, const SimulationRequest& request,
-                     const std::optional<SiUnits>& si) {
+                     const std::array<double, 5>& initial, SimulationRequest request,
+                     const std::optional<SiUnits>& si, const py::dict& digital,
+                     const std::optional<std::string>& params) {
+  request.digital = DigitalOf(digital, params);
   const SimulationPlan plan = PlanSimulation(model, request);
   const SimulationResult r =
       Released([&] { return wip::RunSimulation(model, controller, StateOf(initial), plan); });
@@ -156,7 +185,8 @@ void BindSimulate(py::module_& m) {
       .def_readwrite("noise_horizon", &CycleOptions::noise_horizon)
       .def_readwrite("threads", &CycleOptions::threads);
   m.def("simulate", &RunSimulate, py::arg("model"), py::arg("controller"), py::arg("initial"),
-        py::arg("request"), py::arg("si") = py::none(),
+        py::arg("request"), py::arg("si") = py::none(), py::arg("digital") = py::dict(),
+        py::arg("params") = py::none(),
         "the run of the request on the model's ground (simulation.h: the library chooses the "
         "integrator and the method, and refuses an option that ground does not use)");
   m.def("cycle", &RunCycle, py::arg("model"), py::arg("controller"), py::arg("initial"),

@@ -51,6 +51,14 @@ CASES = [
      dict(method="rk4", tau=5.0, threshold="alpha:0.2:down"), "phase_plane"),
     (["simulate", "--surface", "soft", "--alpha0", "-0.1", "--alpha-dot0", "-0.1", "--tau", "200"],
      "simulate", dict(surface="soft", alpha0=-0.1, alpha_dot0=-0.1, tau=200.0), "phase_plane"),
+    # The hybrid loop (issue 27): sampled, delayed, on flat and on soft ground.
+    (["simulate", "--sample-period", "0.02", "--delay-fraction", "0.5", "--derivative",
+      "difference", "--tau", "5"], "simulate",
+     dict(sample_period=0.02, delay_fraction=0.5, derivative="difference", tau=5.0), "phase_plane"),
+    (["simulate", "--surface", "soft", "--alpha0", "-0.1", "--alpha-dot0", "-0.1", "--tau", "20",
+      "--sample-period", "0.05", "--delay", "0.02"], "simulate",
+     dict(surface="soft", alpha0=-0.1, alpha_dot0=-0.1, tau=20.0, sample_period=0.05, delay=0.02),
+     "phase_plane"),
     (["cycle", "--cycles", "1"], "cycle", dict(cycles=1), "pid"),
     (["continue", "--param", "k3", "--from", "0.05", "--to", "1"], "continue_branch",
      dict(param="k3", from_=0.05, to=1.0), "pid"),
@@ -75,6 +83,7 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
     cli = run_cli(*args)
     result = getattr(wip, function)(**kwargs)
     model_echo = cli.pop("model")
+    model_echo.pop("controller", None)  # the digital controller's echo (simulate, digital)
     cli.pop("wip_version")
     cli.pop("history_csv", None)  # tune's history file; Python returns the history itself
     assert_same(cli, result.to_dict())

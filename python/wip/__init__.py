@@ -43,7 +43,7 @@ import os
 from typing import Any, Callable, Optional, Sequence, Tuple, Union
 
 from . import _wip
-from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, each, enum_of, flag,
+from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, digital_keywords, each, enum_of, flag,
                       optional_whole, pair, path, real, reals, refuse, renamed, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
@@ -86,7 +86,11 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
              delta: Optional[float] = None, noise: Optional[float] = None,
              seed: Optional[int] = None, hysteresis: Optional[float] = None,
              zeno_switches: Optional[int] = None,
-             zeno_window: Optional[float] = None) -> SimulateSummary:
+             zeno_window: Optional[float] = None,
+             sample_period: Optional[float] = None, delay: Optional[float] = None,
+             delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+             derivative_filter: Optional[float] = None,
+             anti_windup: Optional[str] = None) -> SimulateSummary:
     """One trajectory, its events and its cost (``wip simulate``).
 
     The library chooses the integrator from the model's ground (``wip::RunSimulation``): off
@@ -99,7 +103,14 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
     ground is refused; None means the library's default. ``tau`` is the end time, ``dt_out``
     the spacing of the recorded trajectory (0: none, the library's default), ``step`` the fixed
     step (rk4, naive-sign, moreau-jean) or the first step of the adaptive methods.
+    ``sample_period`` > 0 runs the hybrid loop (the controller sampled every T, its command
+    landing a delay later and held; ``delay``, ``delay_fraction``, ``derivative``,
+    ``derivative_filter``, ``anti_windup`` as in ``wip.digital``, None: the robot file's
+    [controller], else the continuous law); ``commands`` (n,) is then the held command at each
+    trajectory sample.
     """
+    digital_kw = digital_keywords(sample_period, delay, delay_fraction, derivative,
+                                  derivative_filter, anti_windup)
     m, c, si = _resolve(locals(), "phase_plane")
     initial = each(real, alpha0=alpha0, alpha_dot0=alpha_dot0, beta0=beta0, beta_dot0=beta_dot0,
                    A0=A0)
@@ -144,7 +155,8 @@ def simulate(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] 
                         caught_radius=caught_radius, target_alpha=target_alpha,
                         stop_when_caught=stop_when_caught, threshold=threshold)
     q.given = [f for f, v in ground_bound.items() if v is not None]
-    return SimulateSummary(_wip.simulate(m, c, initial, q, si=si))
+    return SimulateSummary(_wip.simulate(m, c, initial, q, si=si, digital=digital_kw,
+                                         params=None if params is None else os.fspath(params)))
 
 
 # ---- the phase plane: equilibria, separatrix, basin, sweep ----------------------------------

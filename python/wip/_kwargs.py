@@ -204,6 +204,18 @@ def _typed(kw: dict) -> dict:
     return kw
 
 
+def digital_keywords(sample_period: Any, delay: Any, delay_fraction: Any, derivative: Any,
+                     derivative_filter: Any, anti_windup: Any) -> Dict[str, Any]:
+    """The digital controller's keywords typed (None: not given, the robot file's or the
+    library's default), as the CLI's --sample-period ... --anti-windup."""
+    kw = dict(zip(("sample_period", "delay", "delay_fraction", "derivative_filter"),
+                  each(real, True, sample_period=sample_period, delay=delay,
+                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)))
+    kw["derivative"] = text("derivative", derivative, optional=True)
+    kw["anti_windup"] = text("anti_windup", anti_windup, optional=True)
+    return kw
+
+
 def _resolve(kw: dict, gain_case: str):
     kw = _typed(kw)
     surface = kw.get("surface", "flat")

@@ -38,6 +38,7 @@ class SimulateSummary(Record):
     modes: np.ndarray
     switches: List[Record]
     zeno_fallbacks: int
+    commands: np.ndarray  # the held command at each sample, where sample_period > 0
 
 
 class EquilibriaSummary(Record):

@@ -36,36 +36,14 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/digital_controller.h"
 #include "wip/enum_names.h"
 #include "wip/model.h"
 
 namespace wip {
 
-// DerivativeSource and AntiWindup, the law's options, are control.h's (a robot file names them).
-
-// The controller as data. Validate() (and ValidateWith, which also reads the gains) throw
-// wip::invalid_argument naming the field and its range (limits.h kMaxSamplePeriod, kMaxDelay,
-// kMaxDelaySamples).
-struct DigitalController {
-  double sample_period = 0.0;  // T, tau units, 0 (continuous) or [kMinSamplePeriod, kMaxSamplePeriod]
-  std::optional<double> delay;            // D >= 0, <= kMaxDelay and <= kMaxDelaySamples T
-  std::optional<double> delay_fraction;   // R, D = R T, [0, kMaxDelaySamples]; not with delay
-  DerivativeSource derivative = DerivativeSource::kGyro;
-  double derivative_filter = 0.0;         // TF, tau units, [0, kMaxSamplePeriod]; 0: none
-  // Clamp: the integral stops while the command is saturated. It acts only on a saturated loop,
-  // so the linear analysis (at an unsaturated equilibrium) does not depend on it.
-  AntiWindup anti_windup = AntiWindup::kNone;
-
-  // The settings given (model_choice.h: the command line's over a robot file's), the defaults
-  // above elsewhere.
-  static DigitalController Of(const DigitalChoice& choice);
-  void Validate() const;
-  // Validate(), and a derivative filter needs a derivative gain: TF > 0 with k2 = 0 is refused.
-  void ValidateWith(const Gains& gains) const;
-  // D: the delay given, or R T, or 0.
-  double Delay() const;
-  bool continuous() const { return sample_period == 0.0; }
-};
+// DigitalController, the controller as data, is digital_controller.h's (the core's: the hybrid
+// simulation reads it).
 
 // The open loop linearised at the equilibrium near upright, in the state and in the torque:
 // alpha'' = a21 alpha + a22 alpha' + b u (u the torque's deviation from `torque`).

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/digital_controller.h"
 #include "wip/model.h"
 #include "wip/simulate.h"
 #include "wip/soft_simulate.h"
@@ -27,6 +28,29 @@ namespace wip {
 // does not use it: allowed only with surface soft" (field_mention.h's invalid_choice, naming FIELD);
 // simulate's options here, equilibria's branch (model_choice.h).
 void RequireSoftGround(const Model& model, const std::string& field);
+
+// The sampled loop's held command at each trajectory sample, called right after the sample is
+// recorded (to the options' on_sample or into the summary's trajectory), in the same order: the
+// command acting over the step the sample lies in (at a landing instant, the one before it lands).
+using CommandSink = std::function<void(double command)>;
+
+// The hybrid loop (digital_controller.h's semantics) on each ground: the plant integrated under
+// the held command, the integrator stopped at every sampling instant t_k = k T and every landing
+// instant t_k + D (SampledLaw::Next; never stepped across), the events inside an interval located
+// as in the continuous run. The held command is a flow with k1 = k2 = k3 = 0 and h0 = u
+// (unsaturated: u is saturated already). The state's A is the plant's integral of alpha (the
+// continuous one); the law's A_k (A_{k+1} = A_k + T alpha_k) is the law's own. With T = 0 these are
+// Simulate and SimulateSoft exactly. The digital controller is validated with the gains
+// (DigitalController::ValidateWith); on soft ground the sampled loop runs with filippov and tanh
+// (RequireSampledSoftMethod refuses naive-sign and moreau-jean, whose fixed steps do not stop
+// at the instants).
+SimulateSummary SimulateSampled(const Model& model, const Controller& controller,
+                                const DigitalController& digital, const State& initial,
+                                const SimulateOptions& options, const CommandSink& on_command);
+SoftSummary SimulateSoftSampled(const Model& model, const Controller& controller,
+                                const DigitalController& digital, const State& initial,
+                                const SoftOptions& options, const CommandSink& on_command);
+void RequireSampledSoftMethod(SoftMethod method);  // invalid_choice "method"
 
 // The simulate options whose use depends on the request's ground and method.
 struct SimulateChoice {
@@ -77,11 +101,18 @@ struct SimulationRequest {
   // Where set, each trajectory sample goes here with its mode (+1 off soft ground) as it is
   // produced, and none is kept in the summary (SimulateOptions::on_sample, SoftOptions::on_sample).
   std::function<void(const Sample&, int mode)> on_sample;
+  // The controller's sampling (T = 0, the default: the continuous law); validated with the gains by
+  // RunSimulation. Where T > 0 and on_command is set, each sample's held command goes there (after
+  // on_sample's call for it), else into SimulationResult::commands.
+  DigitalController digital;
+  CommandSink on_command;
 };
 
 // The run a request makes on a model's ground: the integrator's options, whole and validated.
 struct SimulationPlan {
   std::variant<SimulateOptions, SoftOptions> options;
+  DigitalController digital;  // the request's, validated (its gains are validated on the run)
+  CommandSink on_command;
   bool soft() const { return std::holds_alternative<SoftOptions>(options); }
   std::string_view method() const;  // its method's name
 };
@@ -89,17 +120,23 @@ struct SimulationPlan {
 // Chooses and validates the run of `request` on `model`'s ground (wip::invalid_argument naming the
 // field): first the options the ground does not use (RequireSimulateOptionsUsed), then the method
 // against the ground's table, the equations and threshold (off soft ground), then the options'
-// domains (SimulateOptions::Validate, SoftOptions::Validate). Nothing is integrated.
+// domains (SimulateOptions::Validate, SoftOptions::Validate) and the digital controller's
+// (DigitalController::Validate). Nothing is integrated.
 SimulationPlan PlanSimulation(const Model& model, const SimulationRequest& request);
 
 // The summary of one run: Simulate's off soft ground, SimulateSoft's on it.
 struct SimulationResult {
   std::variant<SimulateSummary, SoftSummary> summary;
+  // Under the sampled loop (T > 0) without an on_command sink: the held command at each of the
+  // summary's trajectory samples, in order; empty otherwise.
+  std::vector<double> commands;
   bool soft() const { return std::holds_alternative<SoftSummary>(summary); }
 };
 
-// Runs the plan from `initial` (validated) with the integrator it chose; a plan made for another
-// ground is refused (invalid_argument "surface").
+// Runs the plan from `initial` (validated) with the integrator it chose (under the plan's sampled
+// loop where T > 0: SimulateSampled, SimulateSoftSampled); a plan made for another ground is
+// refused (invalid_argument "surface"), a digital controller that the gains cannot run
+// (ValidateWith) too.
 SimulationResult RunSimulation(const Model& model, const Controller& controller,
                                const State& initial, const SimulationPlan& plan);
 // PlanSimulation, then RunSimulation.

@@ -16,10 +16,12 @@
 
 #include "../integrate/adaptive.h"
 
+#include "wip/digital_controller.h"
 #include "wip/dynamics.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/simulate.h"
+#include "wip/simulation.h"
 #include "wip/soft.h"
 #include "wip/soft_simulate.h"
 
@@ -155,11 +157,16 @@ class PhaseRunner {
   void Emit(const wip::Sample& p, int mode) {
     if (o_.on_sample) {
       o_.on_sample(p, mode);
-      return;
+    } else {
+      s_->trajectory.push_back(p);
+      s_->trajectory_modes.push_back(mode);
     }
-    s_->trajectory.push_back(p);
-    s_->trajectory_modes.push_back(mode);
+    if (on_command) (*on_command)(held);
   }
+
+  // The sampled loop's: where each sample's held command goes, and the command now held.
+  const CommandSink* on_command = nullptr;
+  double held = 0.0;
 
  private:
   const SoftOptions& o_;
@@ -167,48 +174,6 @@ class PhaseRunner {
   detail::StepState st_{1e-3};
   double next_out_ = 0.0;
   long out_index_ = 0;
-};
-
-// Hysteresis switches: beta' crossing +-theta in a new direction.
-struct Hysteresis {
-  double theta;
-  int direction = 0;
-  // The direction beta' already has at the start, if it is past the threshold.
-  static Hysteresis From(double theta, double beta_dot0) {
-    return {theta, std::fabs(beta_dot0) > theta ? (beta_dot0 > 0 ? 1 : -1) : 0};
-  }
-  void Update(double t, double beta_dot, std::vector<std::pair<double, int>>* out) {
-    if (beta_dot > theta && direction != 1) {
-      direction = 1;
-      out->push_back({t, 1});
-    } else if (beta_dot < -theta && direction != -1) {
-      direction = -1;
-      out->push_back({t, -1});
-    }
-  }
-};
-
-class KickSource {
- public:
-  explicit KickSource(const std::optional<Kicks>& k)
-      : kicks_(k), rng_(k ? k->seed : 0), next_(k ? k->start : std::numeric_limits<double>::infinity()) {
-    if (k && k->amplitude == 0.0) next_ = std::numeric_limits<double>::infinity();
-  }
-  double next() const { return next_; }
-  void Apply(Vec* y) {
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const double a = u(rng_), b = u(rng_);
-    if (kicks_->on_alpha_dot) (*y)[kAlphaDot] += kicks_->amplitude * a;
-    if (kicks_->on_beta_dot) (*y)[kBetaDot] += kicks_->amplitude * b;
-    ++count_;
-    next_ = kicks_->start + count_ * kicks_->interval;
-  }
-
- private:
-  std::optional<Kicks> kicks_;
-  std::mt19937_64 rng_;
-  double next_;
-  long count_ = 0;
 };
 
 enum EventId { kPhaseEnd = -1, kBetaDotZero = 0, kFrictionUp, kFrictionDown, kFallUp, kFallDown, kHystUp, kHystDown, kSpeed };
@@ -219,18 +184,22 @@ enum EventId { kPhaseEnd = -1, kBetaDotZero = 0, kFrictionUp, kFrictionDown, kFa
 class FilippovRun {
  public:
   FilippovRun(const Model& model, const Controller& controller, const State& initial,
-              const SoftOptions& options)
+              const SoftOptions& options, SampledLaw* sampled = nullptr,
+              const CommandSink* on_command = nullptr)
       : c(controller), o(options), flow(Flow::Of(model, controller)), nu(model.nu()),
         runner(options, &s), y(ToVec(initial)), mode(InitialMode(model, controller, initial)),
-        hyst(Hysteresis::From(options.hysteresis, initial.beta_dot)), kicks(options.kicks) {
+        hyst(Hysteresis::From(options.hysteresis, initial.beta_dot)), kicks(options.kicks),
+        law(sampled) {
     if (mode == 0) y[kBetaDot] = 0.0;
+    runner.on_command = on_command;
   }
   FilippovRun(const FilippovRun&) = delete;
   FilippovRun& operator=(const FilippovRun&) = delete;
 
   SoftSummary Run() {
+    if (law) Sampled();
     while (t < o.tau_end) {
-      const double phase_end = std::min(o.tau_end, kicks.next());
+      const double phase_end = std::min({o.tau_end, kicks.next(), law ? law->Next() : o.tau_end});
       const std::vector<EventSpec> ev = PhaseEvents();
       PhaseEnd end;
       if (mode != 0) {
@@ -301,7 +270,8 @@ class FilippovRun {
   // hysteresis switch, or a mode change; false when the run ends there.
   bool OnEvent(int event) {
     switch (event) {
-      case kPhaseEnd:  // the horizon, or a kick
+      case kPhaseEnd:  // the horizon, a kick or an instant of the sampled loop
+        if (law && t >= law->Next() && t < o.tau_end) Sampled();
         if (t >= kicks.next() && t < o.tau_end) {
           kicks.Apply(&y);
           if (mode == 0 && y[kBetaDot] != 0.0) {
@@ -363,6 +333,24 @@ class FilippovRun {
     return true;
   }
 
+  // An instant of the sampled loop: the law samples and lands its commands (SampledLaw::At), the
+  // flow takes the held command (k1 = k2 = k3 = 0, h0 = u); a stuck wheel whose holding friction
+  // the new torque puts past nu slips there (the rest rule, dynamics.h ModeAtRest).
+  void Sampled() {
+    law->At(t, y[kAlpha], y[kAlphaDot]);
+    flow.k1 = flow.k2 = flow.k3 = 0.0;
+    flow.h0 = law->held();
+    flow.saturated = false;
+    runner.held = flow.h0;
+    if (mode != 0) return;
+    const int rest = ModeAtRest(StickFriction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]), nu);
+    if (rest != 0) {
+      mode = rest;
+      stick_exit_disarmed = false;
+      Record(EventKind::kSlip, mode);
+    }
+  }
+
   void Record(EventKind kind, int after) {
     s.events.push_back({t, kind, after, ToState(y)});
     recent_switches.push_back(t);
@@ -378,7 +366,7 @@ class FilippovRun {
   const Controller& c;
   const SoftOptions& o;
   SoftSummary s;
-  const Flow flow;
+  Flow flow;  // under the sampled loop, the held command's (Sampled)
   const double nu;
   PhaseRunner runner;  // writes to s
   Vec y;
@@ -388,11 +376,13 @@ class FilippovRun {
   KickSource kicks;
   std::vector<double> recent_switches;
   bool stick_exit_disarmed = false;  // a grazing touch of |f| = nu: wait until |f| < nu again
+  SampledLaw* law;  // the sampled loop's, or none
 };
 
 SoftSummary RunFilippov(const Model& m, const Controller& c, const State& initial,
-                        const SoftOptions& o) {
-  return FilippovRun(m, c, initial, o).Run();
+                        const SoftOptions& o, SampledLaw* law = nullptr,
+                        const CommandSink* on_command = nullptr) {
+  return FilippovRun(m, c, initial, o, law, on_command).Run();
 }
 
 // The one loop of the fixed-step methods: `step(t, h, y)` advances y by one step of size h and
@@ -447,12 +437,21 @@ SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, 
 }
 
 // tanh regularisation, adaptive Dormand-Prince (one smooth phase; hysteresis events recorded).
-SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, const SoftOptions& o) {
+SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, const SoftOptions& o,
+                    SampledLaw* law = nullptr, const CommandSink* on_command = nullptr) {
   SoftSummary s;
-  const Flow flow = Flow::Of(m, c);
+  Flow flow = Flow::Of(m, c);
   PhaseRunner runner(o, &s);
+  runner.on_command = on_command;
   Vec y = ToVec(initial);
   double t = 0.0;
+  auto sampled = [&] {  // an instant of the sampled loop: the flow takes the held command
+    law->At(t, y[kAlpha], y[kAlphaDot]);
+    flow.k1 = flow.k2 = flow.k3 = 0.0;
+    flow.h0 = runner.held = law->held();
+    flow.saturated = false;
+  };
+  if (law) sampled();
   Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
   const double fa = o.fall_angle, th = o.hysteresis;
@@ -465,7 +464,8 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
     if (hyst.direction != 1) ev.push_back({kHystUp, +1, [th](const Vec& v) { return v[kBetaDot] - th; }});
     if (hyst.direction != -1) ev.push_back({kHystDown, -1, [th](const Vec& v) { return v[kBetaDot] + th; }});
     const PhaseEnd end = runner.Run(SlipSystem{flow, m.nu(), 0, o.delta, &s.rhs_evaluations}, t, y,
-                                    std::min(o.tau_end, kicks.next()), ev, 0);
+                                    std::min({o.tau_end, kicks.next(), law ? law->Next() : o.tau_end}),
+                                    ev, 0);
     t = end.t;
     y = end.x;
     if (end.event == kFallUp || end.event == kFallDown) {
@@ -479,8 +479,9 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
     } else if (const std::optional<Termination> why = EngineFailure(end.stop)) {
       s.termination = *why;
       break;
-    } else if (end.stop == detail::Stop::kEnd && t >= kicks.next() && t < o.tau_end) {
-      kicks.Apply(&y);
+    } else if (end.stop == detail::Stop::kEnd && t < o.tau_end) {
+      if (law && t >= law->Next()) sampled();
+      if (t >= kicks.next()) kicks.Apply(&y);
     }
   }
   s.final = ToState(y);
@@ -522,8 +523,17 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
 
 }  // namespace
 
-SoftSummary SimulateSoft(const Model& model, const Controller& controller, const State& initial,
-                         const SoftOptions& options) {
+namespace {
+
+// The message of a soft-ground run.
+void Describe(SoftSummary* s) {
+  s->message = fmt::format("{} at tau = {:.6g}: {} steps, {} rejected, {} rhs evaluations, {} mode "
+                           "events, {} switches", ToString(s->termination), s->tau_final, s->steps,
+                           s->rejected, s->rhs_evaluations, s->events.size(), s->switches.size());
+}
+
+void RequireSoft(const Model& model, const SoftOptions& options, const Controller& controller,
+                 const State& initial) {
   options.Validate();
   controller.Validate();
   initial.Validate();
@@ -531,6 +541,13 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
     throw invalid_choice("surface", "the stick-slip integrator needs soft ground: allowed " +
                                     FieldMention("surface", {"soft"}));
   }
+}
+
+}  // namespace
+
+SoftSummary SimulateSoft(const Model& model, const Controller& controller, const State& initial,
+                         const SoftOptions& options) {
+  RequireSoft(model, options, controller, initial);
   SoftSummary s;
   switch (options.method) {
     case SoftMethod::kFilippov: s = RunFilippov(model, controller, initial, options); break;
@@ -538,10 +555,31 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
     case SoftMethod::kTanh: s = RunTanh(model, controller, initial, options); break;
     case SoftMethod::kMoreauJean: s = RunMoreauJean(model, controller, initial, options); break;
   }
-  s.message = fmt::format("{} at tau = {:.6g}: {} steps, {} rejected, {} rhs evaluations, {} mode "
-                          "events, {} switches", ToString(s.termination), s.tau_final, s.steps,
-                          s.rejected, s.rhs_evaluations, s.events.size(), s.switches.size());
+  Describe(&s);
   return s;
+}
+
+SoftSummary SimulateSoftSampled(const Model& model, const Controller& controller,
+                                const DigitalController& digital, const State& initial,
+                                const SoftOptions& options, const CommandSink& on_command) {
+  digital.ValidateWith(controller.gains);
+  if (digital.continuous()) return SimulateSoft(model, controller, initial, options);
+  RequireSoft(model, options, controller, initial);
+  RequireSampledSoftMethod(options.method);
+  SampledLaw law(controller, digital, initial.alpha, initial.alpha_dot, initial.A);
+  SoftSummary s = options.method == SoftMethod::kFilippov
+                      ? RunFilippov(model, controller, initial, options, &law, &on_command)
+                      : RunTanh(model, controller, initial, options, &law, &on_command);
+  Describe(&s);
+  return s;
+}
+
+void RequireSampledSoftMethod(SoftMethod method) {
+  if (method == SoftMethod::kFilippov || method == SoftMethod::kTanh) return;
+  throw invalid_choice("method", fmt::format(
+      "method = {} is given with {} > 0 but its fixed steps do not stop at the sampling instants: "
+      "allowed {} on soft ground", ToString(method), FieldMention("sample_period"),
+      FieldMention("method", {"filippov", "tanh"})));
 }
 
 }  // namespace wip

@@ -4,9 +4,15 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "wip/dynamics.h"
 #include "wip/simulate.h"
+#include "wip/soft_simulate.h"
 
 namespace wip::soft_detail {
 
@@ -19,5 +25,47 @@ inline int Sgn(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 
 // df/dtau along the stick flow at y (dynamics.h StickFrictionRate on a Jet; model.cc).
 double FrictionRate(const Flow& f, const Vec& y);
+
+// Hysteresis switches: beta' crossing +-theta in a new direction.
+struct Hysteresis {
+  double theta;
+  int direction = 0;
+  // The direction beta' already has at the start, if it is past the threshold.
+  static Hysteresis From(double theta, double beta_dot0) {
+    return {theta, std::fabs(beta_dot0) > theta ? (beta_dot0 > 0 ? 1 : -1) : 0};
+  }
+  void Update(double t, double beta_dot, std::vector<std::pair<double, int>>* out) {
+    if (beta_dot > theta && direction != 1) {
+      direction = 1;
+      out->push_back({t, 1});
+    } else if (beta_dot < -theta && direction != -1) {
+      direction = -1;
+      out->push_back({t, -1});
+    }
+  }
+};
+
+class KickSource {
+ public:
+  explicit KickSource(const std::optional<Kicks>& k)
+      : kicks_(k), rng_(k ? k->seed : 0), next_(k ? k->start : std::numeric_limits<double>::infinity()) {
+    if (k && k->amplitude == 0.0) next_ = std::numeric_limits<double>::infinity();
+  }
+  double next() const { return next_; }
+  void Apply(Vec* y) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double a = u(rng_), b = u(rng_);
+    if (kicks_->on_alpha_dot) (*y)[kAlphaDot] += kicks_->amplitude * a;
+    if (kicks_->on_beta_dot) (*y)[kBetaDot] += kicks_->amplitude * b;
+    ++count_;
+    next_ = kicks_->start + count_ * kicks_->interval;
+  }
+
+ private:
+  std::optional<Kicks> kicks_;
+  std::mt19937_64 rng_;
+  double next_;
+  long count_ = 0;
+};
 
 }  // namespace wip::soft_detail

@@ -182,6 +182,10 @@ json TuneJson(const TuneSummary& s, const TuneOptions& o);
 json DigitalJson(const DigitalSummary& s);
 // The whole document: the envelope, the model echo's "controller" and, with a robot file, "si".
 json DigitalDocument(const ModelAndController& r, const DigitalSummary& s);
+// `wip simulate --json`: the envelope, SimulateJson, and the model echo's "controller" (the
+// plan's digital controller, ToJson above).
+json SimulateDocument(const ModelAndController& r, const SimulationResult& result,
+                      const SimulationPlan& plan);
 // "fit" and "loss" as given (the names of the fitted parameters, the loss).
 json IdentifyJson(const IdentifySummary& r, const std::string& fit, const std::string& loss);
 
