@@ -121,6 +121,53 @@ TEST(HybridLoop, HoldsEachCommandFromItsLandingToTheNextAndStopsAtEveryInstant) 
   EXPECT_LT(free_run.steps, intervals / 2);  // so the stops are the instants' doing
 }
 
+// The law's memory (digital_controller.h): the difference derivative from alpha_{-1} = alpha_0 -
+// T alpha'_0, the backward-Euler filter from D_{-1} = d_0, the commands in flight for D > T, and
+// the clamp that stops the integral while the command saturates.
+TEST(SampledLaw, ComputesEachCommandFromTheSemanticsAndLandsItADelayLater) {
+  Controller c = ControllerWith(Gains{1.5, 0.2, 0.05, 0.0});
+  DigitalController d = Sampled(0.1, 0.25);  // D = 2.5 T: three commands in flight
+  d.derivative = DerivativeSource::kDifference;
+  d.derivative_filter = 0.3;
+  SampledLaw law(c, d, 0.2, 0.4, 0.01);
+  EXPECT_EQ(law.held(), Torque(c, 0.2, 0.4, 0.01));  // before the first command lands
+  const double alphas[] = {0.2, 0.25, 0.27, 0.26};
+  double A = 0.01, filtered = 0.0, previous = 0.2 - 0.1 * 0.4;
+  std::vector<double> commands;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_DOUBLE_EQ(law.Next(), k * 0.1);
+    law.At(k * 0.1, alphas[k], k == 0 ? 0.4 : 0.0);  // alpha' is read for alpha_{-1} alone
+    const double raw = (alphas[k] - previous) / 0.1;
+    filtered = k == 0 ? raw : (0.3 * filtered + 0.1 * raw) / 0.4;
+    commands.push_back(1.5 * alphas[k] + 0.2 * filtered + 0.05 * A);
+    A += 0.1 * alphas[k];
+    previous = alphas[k];
+    EXPECT_NEAR(law.integral(), A, 1e-15);
+    if (k < 3) {
+      EXPECT_EQ(law.held(), Torque(c, 0.2, 0.4, 0.01)) << k;  // none landed yet
+    }
+    if (k == 2) {
+      EXPECT_NEAR(law.Next(), 0.25, 1e-15);  // u_0 lands at 2.5 T
+      law.At(0.25, 0.0, 0.0);
+    }
+    if (k >= 2) {
+      EXPECT_NEAR(law.held(), commands[0], 1e-14) << k;
+    }
+  }
+  EXPECT_EQ(law.samples(), 4);
+  EXPECT_EQ(law.landings(), 1);
+  // Saturated: the clamp keeps A, `none` sums it.
+  c.torque_limit = 0.1;
+  for (AntiWindup aw : {AntiWindup::kClamp, AntiWindup::kNone}) {
+    DigitalController s = Sampled(0.1);
+    s.anti_windup = aw;
+    SampledLaw sat(c, s, 0.5, 0.0, 0.0);
+    sat.At(0.0, 0.5, 0.0);
+    EXPECT_EQ(sat.held(), 0.1);
+    EXPECT_EQ(sat.integral(), aw == AntiWindup::kClamp ? 0.0 : 0.05);
+  }
+}
+
 // The judgement of a run on its dense output (T / 16 apart, so that a period-2 orbit, zero at the
 // sampling instants, is seen between them): caught where it falls to a quarter of its start over
 // the run's last tenth, not caught where it fell or grew past its start.
@@ -293,9 +340,15 @@ TEST(HybridLoop, ARunOfTwentyTauAtAHundredthIsCheap) {
                                State{0.3, 0, 0, 0, 0}, Options(20.0, 0.01));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                               start).count();
+  const auto again = std::chrono::steady_clock::now();
+  const SimulateSummary c = Simulate(kFlat, ControllerWith(kPaperPdGains), State{0.3, 0, 0, 0, 0},
+                                     Options(20.0, 0.01));
+  const double continuous_ms = std::chrono::duration<double, std::milli>(
+      std::chrono::steady_clock::now() - again).count();
   RecordProperty("milliseconds", fmt::format("{:.2f}", ms));
-  std::printf("hybrid 20 tau at T = 0.01, D = 0.005: %.2f ms, %ld steps, %ld rhs\n", ms,
-              r.summary.steps, r.summary.rhs_evaluations);
+  std::printf("hybrid 20 tau at T = 0.01, D = 0.005: %.2f ms, %ld steps, %ld rhs (continuous "
+              "%.2f ms, %ld steps)\n", ms, r.summary.steps, r.summary.rhs_evaluations,
+              continuous_ms, c.steps);
   EXPECT_EQ(r.summary.termination, Termination::kReachedEnd);
   EXPECT_LT(ms, 2000.0);  // seconds would be a regression; under the sanitizers it is slower
 }

@@ -80,6 +80,15 @@ std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
                      ToString(o.method), o.rtol, o.atol);
 }
 
+// Under the sampled loop, its settings (the --json echo's "controller").
+void PrintSampled(const Resolved& r) {
+  const DigitalController d = DigitalController::Of(r.digital);
+  if (d.continuous()) return;
+  std::printf("  sampled loop: T = %g, D = %g, derivative %s, filter %g, anti-windup %s\n",
+              d.sample_period, d.Delay(), std::string(ToString(d.derivative)).c_str(),
+              d.derivative_filter, std::string(ToString(d.anti_windup)).c_str());
+}
+
 // The text summary of a run on soft ground, with at most 12 events.
 void PrintSoft(const Resolved& r, const SoftOptions& o, const SoftSummary& s) {
   std::printf("wip simulate: model %s on soft ground (nu = %g), method %s, k1 = %g, k2 = %g, k3 = %g\n",
@@ -87,6 +96,7 @@ void PrintSoft(const Resolved& r, const SoftOptions& o, const SoftSummary& s) {
               std::string(ToString(o.method)).c_str(), r.controller.gains.k1, r.controller.gains.k2,
               r.controller.gains.k3);
   std::printf("  %s\n", s.message.c_str());
+  PrintSampled(r);
   std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  beta' = %.12g  "
               "A = %.12g  mode %+d\n", s.tau_final, s.final.alpha, s.final.alpha_dot, s.final.beta,
               s.final.beta_dot, s.final.A, s.final_mode);
@@ -109,6 +119,7 @@ void PrintRigid(const Resolved& r, const std::string& out, const SimulateSummary
               std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
               r.controller.gains.k2, r.controller.gains.k3, r.controller.gains.h0);
   std::printf("  %s\n", s.BriefReport().c_str());
+  PrintSampled(r);
   std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
               "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
               s.final.beta, s.final.beta_dot, s.final.A);

@@ -124,6 +124,28 @@ def test_simulate_out_npy_is_read_by_numpy_and_equals_the_csv_and_the_python_tra
     assert np.array_equal(a["alpha"], py.states[:, 0])
 
 
+def test_simulate_sampled_commands_equal_the_cli_out_command_column(tmp_path):
+    """Under the sampled loop `--out` gains a `command` column (the held command at each
+    sample) and wip.simulate its `commands` array: the same values, bit for bit."""
+    import subprocess
+
+    import numpy as np
+
+    from conftest import cli_path
+
+    args = ["simulate", "--alpha0", "0.2", "--tau", "3", "--dt-out", "0.01", "--sample-period",
+            "0.02", "--delay", "0.03", "--derivative", "difference"]
+    npy = tmp_path / "sampled.npy"
+    subprocess.run([cli_path(), *args, "--out", str(npy)], check=True, capture_output=True)
+    a = np.load(npy)
+    assert a.dtype.names[-1] == "command"
+    py = wip.simulate(alpha0=0.2, tau=3.0, dt_out=0.01, sample_period=0.02, delay=0.03,
+                      derivative="difference")
+    assert np.array_equal(a["command"], py.commands)
+    assert np.array_equal(a["alpha"], py.states[:, 0])
+    assert len(set(py.commands[:6])) < 6  # held: constant between landings
+
+
 # A robot file (the C++ tests' hand robot: T = 0.2 s, U = 0.8 N m) with PD firmware gains
 # Kp = 6.4 N m/rad, Kd = 0.32 N m s/rad (k1 = 8, k2 = 2 under the default physical preset).
 ROBOT = HAND_ROBOT + """torque_limit = 100
