@@ -67,8 +67,8 @@ void PrintSiFinal(const Resolved& r, double tau, const State& x) {
               si.RatePerSecond(x.alpha_dot), si.RatePerSecond(x.beta_dot), si.GroundSpeed(x.beta_dot));
 }
 
-// The --out table's header: the run's model, ground, method and tolerances.
-std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
+// OutHeader's model, ground, method and tolerances.
+std::string OutHead(const Resolved& r, const SimulationPlan& plan) {
   if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
     return fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, rtol {:g}, "
                        "atol {:g}, step {:g}", LibraryVersion(), ToString(r.model.preset()),
@@ -78,6 +78,15 @@ std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
   return fmt::format("wip {} simulate: model {}, surface {}, method {}, rtol {:g}, atol {:g}",
                      LibraryVersion(), ToString(r.model.preset()), SurfaceName(r.model.surface()),
                      ToString(o.method), o.rtol, o.atol);
+}
+
+// The --out table's header: the run's model, ground, method and tolerances, and the sampled
+// loop's period and delay where T > 0.
+std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
+  const DigitalController& d = plan.digital;
+  const std::string sampled = d.continuous() ? "" : fmt::format(", sample period {:g}, delay {:g}",
+                                                                d.sample_period, d.Delay());
+  return OutHead(r, plan) + sampled;
 }
 
 // Under the sampled loop, its settings (the --json echo's "controller").
