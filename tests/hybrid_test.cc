@@ -289,6 +289,33 @@ TEST(HybridLoop, RunsOnEveryGround) {
                           "method", "allowed method = filippov or tanh");
 }
 
+// Every rigid method stops at the instants: fixed steps (rk4, and dopri5 without error control,
+// whose first-same-as-last derivative must not outlive an instant) shortened there, the
+// adaptive methods' intervals ending there; all agree with dopri5 at a tight tolerance.
+TEST(HybridLoop, EveryRigidMethodAgreesUnderTheSampledLoop) {
+  const Controller c = ControllerWith(kPaperPidGains);
+  const DigitalController d = Sampled(0.01, 0.004);
+  const State x0{0.2, 0.0, 0.0, 0.0, 0.0};
+  const SimulateSummary ref = RunRigid(kFlat, c, d, x0, Options(5.0, 0.0, 1e-12)).summary;
+  struct Way {
+    Method method;
+    bool fixed;
+    double tol;
+  };
+  for (const Way& w : {Way{Method::kRk4, false, 1e-8}, Way{Method::kDopri5, true, 1e-8},
+                       Way{Method::kRk78, true, 1e-8}, Way{Method::kRk78, false, 1e-8},
+                       Way{Method::kRosenbrock4, false, 1e-6}}) {
+    SimulateOptions o = Options(5.0, 0.0, 1e-10);
+    o.method = w.method;
+    o.fixed_step = w.fixed;
+    o.step = 0.003;  // not a divisor of T or D: the step before each instant is shortened
+    const SimulateSummary s = RunRigid(kFlat, c, d, x0, o).summary;
+    EXPECT_EQ(s.termination, Termination::kReachedEnd);
+    EXPECT_NEAR(s.final.alpha, ref.final.alpha, w.tol) << ToString(w.method) << w.fixed;
+    EXPECT_NEAR(s.final.alpha_dot, ref.final.alpha_dot, w.tol) << ToString(w.method) << w.fixed;
+  }
+}
+
 // (e) T = 0 is the continuous run, bit for bit, through the request too.
 TEST(HybridLoop, AZeroSamplePeriodIsTheContinuousRunExactly) {
   const Controller c = ControllerWith(kPaperPidGains);
