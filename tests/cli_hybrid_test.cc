@@ -71,7 +71,7 @@ TEST(CliHybrid, RefusesBadDigitalValuesWithTheFieldAndRangeAndWritesNothing) {
       {"--sample-period 0.1 --delay 30", "delay", "[0, 25.6]"},
       {"--k2 0 --sample-period 0.01 --derivative-filter 0.05", "derivative-filter", "k2 = 0"},
       {"--delay 0.1", "delay", "sample-period > 0"},
-      {"--surface soft --method moreau-jean --sample-period 0.05", "method", "filippov or tanh"},
+      {"--surface soft --method moreau-jean --sample-period 0.05 --delay 20", "delay", "[0, 12.8]"},
   };
   for (const Bad& b : cases) {
     const auto r = RunCli(std::string("simulate --tau 1 ") + b.args + " --out " + out.string());

@@ -260,11 +260,13 @@ TEST(HybridLoop, RunsOnEveryGround) {
   }
   const Model soft(Params(10, 0.2), Preset::kPaper, Soft{0.1});
   const Controller c = ControllerWith(kPaperPidGains);  // soft ground's default gains
-  for (SoftMethod method : {SoftMethod::kFilippov, SoftMethod::kTanh}) {
+  for (SoftMethod method : {SoftMethod::kFilippov, SoftMethod::kTanh, SoftMethod::kNaiveSign,
+                            SoftMethod::kMoreauJean}) {
     SoftOptions o;
     o.method = method;
     o.tau_end = 20.0;
     o.dt_out = 0.1;
+    o.step = 0.003;  // the fixed-step methods' (not a divisor of the instants' spacing)
     std::vector<double> commands;
     // Stuck near upright with the integral of a stick-slip cycle's stick (about 740 tau into the
     // run from alpha = alpha' = -0.1): the wheel slips about 5 tau later.
@@ -283,10 +285,6 @@ TEST(HybridLoop, RunsOnEveryGround) {
     EXPECT_GE(s.events.size(), 3u);
     EXPECT_GE(inside, 1) << "stick-slip events inside an interval: " << s.events.size();
   }
-  SoftOptions fixed;
-  fixed.method = SoftMethod::kMoreauJean;
-  EXPECT_INVALID_ARGUMENT(SimulateSoftSampled(soft, c, d, State{}, fixed, [](double) {}),
-                          "method", "allowed method = filippov or tanh");
 }
 
 // Every rigid method stops at the instants: fixed steps (rk4, and dopri5 without error control,

@@ -157,7 +157,6 @@ SimulationPlan PlanSimulation(const Model& model, const SimulationRequest& reque
   if (model.is_soft()) {
     SoftOptions o = SoftGroundOptions(request);
     o.Validate();
-    if (!request.digital.continuous()) RequireSampledSoftMethod(o.method);
     return {std::move(o), request.digital, request.on_command};
   }
   SimulateOptions o = RigidOptions(request);

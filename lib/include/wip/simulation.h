@@ -41,16 +41,15 @@ using CommandSink = std::function<void(double command)>;
 // (unsaturated: u is saturated already). The state's A is the plant's integral of alpha (the
 // continuous one); the law's A_k (A_{k+1} = A_k + T alpha_k) is the law's own. With T = 0 these are
 // Simulate and SimulateSoft exactly. The digital controller is validated with the gains
-// (DigitalController::ValidateWith); on soft ground the sampled loop runs with filippov and tanh
-// (RequireSampledSoftMethod refuses naive-sign and moreau-jean, whose fixed steps do not stop
-// at the instants).
+// (DigitalController::ValidateWith). The fixed-step methods (rk4, fixed_step; naive-sign,
+// moreau-jean) step `step` inside each interval, the last step before an instant shortened to end
+// there.
 SimulateSummary SimulateSampled(const Model& model, const Controller& controller,
                                 const DigitalController& digital, const State& initial,
                                 const SimulateOptions& options, const CommandSink& on_command);
 SoftSummary SimulateSoftSampled(const Model& model, const Controller& controller,
                                 const DigitalController& digital, const State& initial,
                                 const SoftOptions& options, const CommandSink& on_command);
-void RequireSampledSoftMethod(SoftMethod method);  // invalid_choice "method"
 
 // The simulate options whose use depends on the request's ground and method.
 struct SimulateChoice {

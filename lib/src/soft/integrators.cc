@@ -31,35 +31,6 @@ using namespace soft_detail;  // the soft model's shared parts (soft_internal.h)
 
 namespace {
 
-// The stick-mode flow: beta frozen, alpha'' = g_a.
-struct StickSystem {
-  Flow flow;
-  long* evaluations;
-  WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& d, double) const {
-    ++*evaluations;
-    const double h = Torque(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
-    d[kAlpha] = y[kAlphaDot];
-    d[kAlphaDot] = StickAlphaDdot(flow, y[kAlpha], h);
-    d[kBeta] = 0.0;
-    d[kBetaDot] = 0.0;
-    d[kIntegral] = y[kAlpha];
-  }
-};
-
-// A slip branch (phi = -nu s), or a smooth regularisation phi = -nu tanh(beta'/delta).
-struct SlipSystem {
-  Flow flow;
-  double nu;
-  int mode;        // +1 / -1; 0 selects the tanh regularisation
-  double delta;
-  long* evaluations;
-  WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& d, double) const {
-    ++*evaluations;
-    const double phi = mode != 0 ? -nu * mode : -nu * std::tanh(y[kBetaDot] / delta);
-    FullRhs(flow, y.data(), d.data(), phi);
-  }
-};
-
 struct EventSpec {
   int id;
   int direction;  // +1 rising, -1 falling
@@ -338,10 +309,7 @@ class FilippovRun {
   // the new torque puts past nu slips there (the rest rule, dynamics.h ModeAtRest).
   void Sampled() {
     law->At(t, y[kAlpha], y[kAlphaDot]);
-    flow.k1 = flow.k2 = flow.k3 = 0.0;
-    flow.h0 = law->held();
-    flow.saturated = false;
-    runner.held = flow.h0;
+    HoldCommand(&flow, runner.held = law->held());
     if (mode != 0) return;
     const int rest = ModeAtRest(StickFriction(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]), nu);
     if (rest != 0) {
@@ -387,31 +355,45 @@ SoftSummary RunFilippov(const Model& m, const Controller& c, const State& initia
 
 // The one loop of the fixed-step methods: `step(t, h, y)` advances y by one step of size h and
 // returns the mode it ends in; `mode_of(y, step_mode)` is the mode recorded after the step's kick.
-// Kicks, hysteresis switches, output samples and the fall check follow every step.
+// Kicks, hysteresis switches, output samples and the fall check follow every step. Under a
+// sampled law (not null) the steps of each interval between its instants end there (the last one
+// shortened), where the law acts and `flow`, the steps' flow, takes the held command.
 template <typename Step, typename ModeOf>
 SoftSummary RunFixedSteps(const SoftOptions& o, const State& initial, int mode, SoftSummary s,
-                          Step&& step, ModeOf&& mode_of) {
+                          Step&& step, ModeOf&& mode_of, SampledLaw* law = nullptr,
+                          Flow* flow = nullptr, const CommandSink* on_command = nullptr) {
   PhaseRunner sampler(o, &s);
+  sampler.on_command = on_command;
   Vec y = ToVec(initial);
   Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
   KickSource kicks(o.kicks);
-  const long n = static_cast<long>(std::ceil(o.tau_end / o.step - 1e-9));
   double t = 0.0;
+  auto interval_end = [&] {  // the horizon, or the law's next instant after it acts now
+    if (!law) return o.tau_end;
+    law->At(t, y[kAlpha], y[kAlphaDot]);
+    HoldCommand(flow, sampler.held = law->held());
+    return std::min(law->Next(), o.tau_end);
+  };
+  double b = interval_end();
   sampler.SampleAt(0.0, y, mode);
-  for (long i = 0; i < n; ++i) {
-    const double t_new = i + 1 == n ? o.tau_end : (i + 1) * o.step;
-    const int step_mode = step(t, t_new - t, y, s);
-    t = t_new;
-    ++s.steps;
-    if (t >= kicks.next()) kicks.Apply(&y);
-    mode = mode_of(y, step_mode);
-    hyst.Update(t, y[kBetaDot], &s.switches);
-    sampler.SampleAt(t, y, mode);
-    if (o.detect_fall && std::fabs(y[kAlpha]) >= o.fall_angle) {
-      s.termination = Termination::kFell;
-      s.events.push_back({t, EventKind::kFall, mode, ToState(y)});
-      break;
+  for (double a = 0.0;; a = t = b, b = interval_end()) {  // each interval (continuous: one)
+    const long n = static_cast<long>(std::ceil((b - a) / o.step - 1e-9));
+    for (long i = 0; i < n; ++i) {
+      const double t_new = i + 1 == n ? b : a + (i + 1) * o.step;
+      const int step_mode = step(t, t_new - t, y, s);
+      t = t_new;
+      ++s.steps;
+      if (t >= kicks.next()) kicks.Apply(&y);
+      mode = mode_of(y, step_mode);
+      hyst.Update(t, y[kBetaDot], &s.switches);
+      sampler.SampleAt(t, y, mode);
+      if (o.detect_fall && std::fabs(y[kAlpha]) >= o.fall_angle) {
+        s.termination = Termination::kFell;
+        s.events.push_back({t, EventKind::kFall, mode, ToState(y)});
+        break;
+      }
     }
+    if (s.termination == Termination::kFell || b >= o.tau_end) break;
   }
   s.final = ToState(y);
   s.final_mode = mode;
@@ -420,8 +402,9 @@ SoftSummary RunFixedSteps(const SoftOptions& o, const State& initial, int mode, 
 }
 
 // Fixed-step RK4 with phi = -nu sign(beta') (sign(0) = 0), the paper's integration.
-SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, const SoftOptions& o) {
-  const Flow flow = Flow::Of(m, c);
+SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, const SoftOptions& o,
+                     SampledLaw* law = nullptr, const CommandSink* on_command = nullptr) {
+  Flow flow = Flow::Of(m, c);  // under the sampled loop, the held command's
   const double nu = m.nu();
   odeint::runge_kutta4<Vec> rk4;
   auto step = [&](double t, double h, Vec& y, SoftSummary& s) {
@@ -433,7 +416,7 @@ SoftSummary RunNaive(const Model& m, const Controller& c, const State& initial, 
     return Sgn(y[kBetaDot]);
   };
   return RunFixedSteps(o, initial, Sgn(initial.beta_dot), SoftSummary{}, step,
-                       [](const Vec& y, int) { return Sgn(y[kBetaDot]); });
+                       [](const Vec& y, int) { return Sgn(y[kBetaDot]); }, law, &flow, on_command);
 }
 
 // tanh regularisation, adaptive Dormand-Prince (one smooth phase; hysteresis events recorded).
@@ -447,9 +430,7 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
   double t = 0.0;
   auto sampled = [&] {  // an instant of the sampled loop: the flow takes the held command
     law->At(t, y[kAlpha], y[kAlphaDot]);
-    flow.k1 = flow.k2 = flow.k3 = 0.0;
-    flow.h0 = runner.held = law->held();
-    flow.saturated = false;
+    HoldCommand(&flow, runner.held = law->held());
   };
   if (law) sampled();
   Hysteresis hyst = Hysteresis::From(o.hysteresis, initial.beta_dot);
@@ -494,8 +475,9 @@ SoftSummary RunTanh(const Model& m, const Controller& c, const State& initial, c
 // velocity v* = beta' + h f/D sticks (beta'_new = 0, |phi| <= nu) when |v*| <= h nu/D, and
 // otherwise slips with phi = -nu sgn(v*). Positions follow with the new velocities.
 SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& initial,
-                          const SoftOptions& o) {
-  const Flow flow = Flow::Of(m, c);
+                          const SoftOptions& o, SampledLaw* law = nullptr,
+                          const CommandSink* on_command = nullptr) {
+  Flow flow = Flow::Of(m, c);  // under the sampled loop, the held command's
   const double nu = m.nu();
   auto step = [&](double, double h, Vec& y, SoftSummary& s) {
     ++s.rhs_evaluations;
@@ -518,7 +500,7 @@ SoftSummary RunMoreauJean(const Model& m, const Controller& c, const State& init
     return mode;
   };
   return RunFixedSteps(o, initial, InitialMode(m, c, initial), SoftSummary{}, step,
-                       [](const Vec&, int step_mode) { return step_mode; });
+                       [](const Vec&, int step_mode) { return step_mode; }, law, &flow, on_command);
 }
 
 }  // namespace
@@ -565,21 +547,17 @@ SoftSummary SimulateSoftSampled(const Model& model, const Controller& controller
   digital.ValidateWith(controller.gains);
   if (digital.continuous()) return SimulateSoft(model, controller, initial, options);
   RequireSoft(model, options, controller, initial);
-  RequireSampledSoftMethod(options.method);
   SampledLaw law(controller, digital, initial.alpha, initial.alpha_dot, initial.A);
-  SoftSummary s = options.method == SoftMethod::kFilippov
-                      ? RunFilippov(model, controller, initial, options, &law, &on_command)
-                      : RunTanh(model, controller, initial, options, &law, &on_command);
+  SoftSummary s;
+  const Model& m = model;
+  switch (options.method) {
+    case SoftMethod::kFilippov: s = RunFilippov(m, controller, initial, options, &law, &on_command); break;
+    case SoftMethod::kNaiveSign: s = RunNaive(m, controller, initial, options, &law, &on_command); break;
+    case SoftMethod::kTanh: s = RunTanh(m, controller, initial, options, &law, &on_command); break;
+    case SoftMethod::kMoreauJean: s = RunMoreauJean(m, controller, initial, options, &law, &on_command); break;
+  }
   Describe(&s);
   return s;
-}
-
-void RequireSampledSoftMethod(SoftMethod method) {
-  if (method == SoftMethod::kFilippov || method == SoftMethod::kTanh) return;
-  throw invalid_choice("method", fmt::format(
-      "method = {} is given with {} > 0 but its fixed steps do not stop at the sampling instants: "
-      "allowed {} on soft ground", ToString(method), FieldMention("sample_period"),
-      FieldMention("method", {"filippov", "tanh"})));
 }
 
 }  // namespace wip

@@ -26,6 +26,43 @@ inline int Sgn(double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
 // df/dtau along the stick flow at y (dynamics.h StickFrictionRate on a Jet; model.cc).
 double FrictionRate(const Flow& f, const Vec& y);
 
+// The sampled loop's held command u (digital_controller.h): the flow's torque is u from now on,
+// a law with k1 = k2 = k3 = 0 and h0 = u, unsaturated (u is).
+inline void HoldCommand(Flow* f, double u) {
+  f->k1 = f->k2 = f->k3 = 0.0;
+  f->h0 = u;
+  f->saturated = false;
+}
+
+// The stick-mode flow: beta frozen, alpha'' = g_a.
+struct StickSystem {
+  Flow flow;
+  long* evaluations;
+  WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& d, double) const {
+    ++*evaluations;
+    const double h = Torque(flow, y[kAlpha], y[kAlphaDot], y[kIntegral]);
+    d[kAlpha] = y[kAlphaDot];
+    d[kAlphaDot] = StickAlphaDdot(flow, y[kAlpha], h);
+    d[kBeta] = 0.0;
+    d[kBetaDot] = 0.0;
+    d[kIntegral] = y[kAlpha];
+  }
+};
+
+// A slip branch (phi = -nu s), or a smooth regularisation phi = -nu tanh(beta'/delta).
+struct SlipSystem {
+  Flow flow;
+  double nu;
+  int mode;        // +1 / -1; 0 selects the tanh regularisation
+  double delta;
+  long* evaluations;
+  WIP_ALWAYS_INLINE void operator()(const Vec& y, Vec& d, double) const {
+    ++*evaluations;
+    const double phi = mode != 0 ? -nu * mode : -nu * std::tanh(y[kBetaDot] / delta);
+    FullRhs(flow, y.data(), d.data(), phi);
+  }
+};
+
 // Hysteresis switches: beta' crossing +-theta in a new direction.
 struct Hysteresis {
   double theta;
