@@ -58,6 +58,30 @@ TEST(CliHybrid, OutGainsTheHeldCommandColumnAndTheJsonEchoesTheController) {
   fs::remove(out);
 }
 
+// A robot file's [controller] sample_period_s and delay_s (in s; its time unit sqrt(l/g) = 0.2 s)
+// now apply to simulate as to wip digital, an option beside the file winning.
+TEST(CliHybrid, ARobotFilesSamplePeriodAppliesToSimulate) {
+  const fs::path toml = Scratch("sampled_robot.toml");
+  std::ofstream(toml) << "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+                         "pendulum_length = 0.4\ngravity = 10\n[controller]\nkp = 6.4\nkd = 0.32\n"
+                         "sample_period_s = 0.01\ndelay_s = 0.005\n";
+  const auto r = RunCli("simulate --params " + toml.string() + " --alpha0 0.1 --tau 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["model"]["controller"]["sample_period"].get<double>(), 0.05, 1e-12);
+  EXPECT_NEAR(j["model"]["controller"]["effective_delay"].get<double>(), 0.025, 1e-12);
+  const auto given = RunCli("simulate --params " + toml.string() +
+                            " --alpha0 0.1 --tau 3 --json --sample-period 0");
+  ASSERT_EQ(given.status, 2) << given.err;  // the file's delay without a sample period
+  const auto faster = RunCli("simulate --params " + toml.string() +
+                             " --alpha0 0.1 --tau 3 --json --sample-period 0.01 --delay 0");
+  ASSERT_EQ(faster.status, 0) << faster.err;
+  const nlohmann::json f = nlohmann::json::parse(faster.out);
+  EXPECT_EQ(f["model"]["controller"]["sample_period"], 0.01);
+  EXPECT_NE(f["final"]["alpha"], j["final"]["alpha"]);
+  fs::remove(toml);
+}
+
 TEST(CliHybrid, RefusesBadDigitalValuesWithTheFieldAndRangeAndWritesNothing) {
   const fs::path out = Scratch("refused.csv");
   struct Bad {
