@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "common.h"
 #include "wip/enum_names.h"
 #include "wip/front/json.h"
+#include "wip/digital_controller.h"
 #include "wip/io.h"
 #include "wip/model.h"
 #include "wip/simulate.h"
@@ -39,15 +41,20 @@ struct SimulateArgs {
   std::vector<std::string> given;  // the ground-bound options given, by field (SimulateChoice)
 };
 
-// The --out table's columns: tau, the state and the mode (+1 off soft ground); its format follows
-// the file's extension (io.h TableWriter: .npy, else CSV).
-const std::vector<std::string> kTrajectoryColumns = {"tau",      "alpha", "alpha_dot", "beta",
-                                                     "beta_dot", "A",     "mode"};
+// The --out table's columns: tau, the state and the mode (+1 off soft ground), and under the
+// sampled loop (T > 0) the held command; its format follows the file's extension (io.h
+// TableWriter: .npy, else CSV). A is the plant's integral of alpha (simulation.h SimulateSampled).
+std::vector<std::string> TrajectoryColumns(bool sampled) {
+  std::vector<std::string> c = {"tau", "alpha", "alpha_dot", "beta", "beta_dot", "A", "mode"};
+  if (sampled) c.push_back("command");
+  return c;
+}
 
-void AddSample(TableWriter* table, const Sample& p, int mode) {
+void AddSample(TableWriter* table, const Sample& p, int mode, const double* command = nullptr) {
   const double row[] = {p.tau,        p.state.alpha, p.state.alpha_dot,       p.state.beta,
-                        p.state.beta_dot, p.state.A, static_cast<double>(mode)};
-  table->AddRow(row);
+                        p.state.beta_dot, p.state.A, static_cast<double>(mode),
+                        command ? *command : 0.0};
+  table->AddRow(row);  // the table's columns: the first 7 without a command
 }
 
 // With a robot file, the SI lines of the text summary: the units and gains, the final state.
@@ -60,8 +67,8 @@ void PrintSiFinal(const Resolved& r, double tau, const State& x) {
               si.RatePerSecond(x.alpha_dot), si.RatePerSecond(x.beta_dot), si.GroundSpeed(x.beta_dot));
 }
 
-// The --out table's header: the run's model, ground, method and tolerances.
-std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
+// OutHeader's model, ground, method and tolerances.
+std::string OutHead(const Resolved& r, const SimulationPlan& plan) {
   if (const auto* o = std::get_if<SoftOptions>(&plan.options)) {
     return fmt::format("wip {} simulate: model {}, surface soft, nu {:g}, method {}, rtol {:g}, "
                        "atol {:g}, step {:g}", LibraryVersion(), ToString(r.model.preset()),
@@ -73,6 +80,24 @@ std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
                      ToString(o.method), o.rtol, o.atol);
 }
 
+// The --out table's header: the run's model, ground, method and tolerances, and the sampled
+// loop's period and delay where T > 0.
+std::string OutHeader(const Resolved& r, const SimulationPlan& plan) {
+  const DigitalController& d = plan.digital;
+  const std::string sampled = d.continuous() ? "" : fmt::format(", sample period {:g}, delay {:g}",
+                                                                d.sample_period, d.Delay());
+  return OutHead(r, plan) + sampled;
+}
+
+// Under the sampled loop, its settings (the --json echo's "controller").
+void PrintSampled(const Resolved& r) {
+  const DigitalController d = DigitalController::Of(r.digital);
+  if (d.continuous()) return;
+  std::printf("  sampled loop: T = %g, D = %g, derivative %s, filter %g, anti-windup %s\n",
+              d.sample_period, d.Delay(), std::string(ToString(d.derivative)).c_str(),
+              d.derivative_filter, std::string(ToString(d.anti_windup)).c_str());
+}
+
 // The text summary of a run on soft ground, with at most 12 events.
 void PrintSoft(const Resolved& r, const SoftOptions& o, const SoftSummary& s) {
   std::printf("wip simulate: model %s on soft ground (nu = %g), method %s, k1 = %g, k2 = %g, k3 = %g\n",
@@ -80,6 +105,7 @@ void PrintSoft(const Resolved& r, const SoftOptions& o, const SoftSummary& s) {
               std::string(ToString(o.method)).c_str(), r.controller.gains.k1, r.controller.gains.k2,
               r.controller.gains.k3);
   std::printf("  %s\n", s.message.c_str());
+  PrintSampled(r);
   std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  beta' = %.12g  "
               "A = %.12g  mode %+d\n", s.tau_final, s.final.alpha, s.final.alpha_dot, s.final.beta,
               s.final.beta_dot, s.final.A, s.final_mode);
@@ -102,6 +128,7 @@ void PrintRigid(const Resolved& r, const std::string& out, const SimulateSummary
               std::string(SurfaceName(r.model.surface())).c_str(), r.controller.gains.k1,
               r.controller.gains.k2, r.controller.gains.k3, r.controller.gains.h0);
   std::printf("  %s\n", s.BriefReport().c_str());
+  PrintSampled(r);
   std::printf("  final: tau = %.10g  alpha = %.12g  alpha' = %.12g  beta = %.12g  "
               "beta' = %.12g  A = %.12g\n", s.tau_final, s.final.alpha, s.final.alpha_dot,
               s.final.beta, s.final.beta_dot, s.final.A);
@@ -119,6 +146,8 @@ void PrintRigid(const Resolved& r, const std::string& out, const SimulateSummary
 int Run(const SimulateArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
   SimulationRequest q = a.request;
+  q.digital = DigitalController::Of(r.digital);
+  const bool sampled = !q.digital.continuous();
   if (a.method_given) q.method = a.method;
   q.equations = a.equations;
   q.given = a.given;
@@ -128,16 +157,22 @@ int Run(const SimulateArgs& a) {
   // The trajectory streams to the file's temporary as it is produced (constant memory); the file
   // appears, by rename, only once the run is whole.
   std::unique_ptr<TableWriter> table;
-  if (out) q.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
+  std::pair<Sample, int> pending{};  // a sample waiting for its held command (sampled loop)
+  if (out && sampled) {
+    q.on_sample = [&pending](const Sample& p, int mode) { pending = {p, mode}; };
+    q.on_command = [&](double u) { AddSample(table.get(), pending.first, pending.second, &u); };
+  } else if (out) {
+    q.on_sample = [&table](const Sample& p, int mode) { AddSample(table.get(), p, mode); };
+  }
   const SimulationPlan plan = PlanSimulation(r.model, q);
   if (out) {
-    table = std::make_unique<TableWriter>(a.model.out, kTrajectoryColumns,
+    table = std::make_unique<TableWriter>(a.model.out, TrajectoryColumns(sampled),
                                           std::vector<std::string>{OutHeader(r, plan)});
   }
   const SimulationResult result = RunSimulation(r.model, r.controller, a.initial, plan);
   if (table) table->Commit();
   if (a.model.json) {
-    json j = Envelope(r, SimulateJson(result, plan));
+    json j = SimulateDocument(r, result, plan);
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, result);
     std::printf("%s\n", j.dump(1).c_str());
   } else if (const auto* s = std::get_if<SoftSummary>(&result.summary)) {
@@ -159,6 +194,7 @@ void RegisterSimulate(CLI::App& app, Runner* runner) {
   sub->add_option("--beta0", args->initial.beta, "initial wheel angle beta");
   sub->add_option("--beta-dot0", args->initial.beta_dot, "initial beta'");
   sub->add_option("--A0", args->initial.A, "initial integral state A");
+  AddControllerOptions(sub, &args->model);
   SimulationRequest& o = args->request;
   sub->add_option("--tau", o.tau_end, "end time in tau = sqrt(g/l) t")->capture_default_str();
   sub->add_option("--dt-out", args->dt_out,

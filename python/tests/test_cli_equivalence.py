@@ -51,6 +51,14 @@ CASES = [
      dict(method="rk4", tau=5.0, threshold="alpha:0.2:down"), "phase_plane"),
     (["simulate", "--surface", "soft", "--alpha0", "-0.1", "--alpha-dot0", "-0.1", "--tau", "200"],
      "simulate", dict(surface="soft", alpha0=-0.1, alpha_dot0=-0.1, tau=200.0), "phase_plane"),
+    # The hybrid loop (issue 27): sampled, delayed, on flat and on soft ground.
+    (["simulate", "--sample-period", "0.02", "--delay-fraction", "0.5", "--derivative",
+      "difference", "--tau", "5"], "simulate",
+     dict(sample_period=0.02, delay_fraction=0.5, derivative="difference", tau=5.0), "phase_plane"),
+    (["simulate", "--surface", "soft", "--alpha0", "-0.1", "--alpha-dot0", "-0.1", "--tau", "20",
+      "--sample-period", "0.05", "--delay", "0.02"], "simulate",
+     dict(surface="soft", alpha0=-0.1, alpha_dot0=-0.1, tau=20.0, sample_period=0.05, delay=0.02),
+     "phase_plane"),
     (["cycle", "--cycles", "1"], "cycle", dict(cycles=1), "pid"),
     (["continue", "--param", "k3", "--from", "0.05", "--to", "1"], "continue_branch",
      dict(param="k3", from_=0.05, to=1.0), "pid"),
@@ -75,6 +83,7 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
     cli = run_cli(*args)
     result = getattr(wip, function)(**kwargs)
     model_echo = cli.pop("model")
+    model_echo.pop("controller", None)  # the digital controller's echo (simulate, digital)
     cli.pop("wip_version")
     cli.pop("history_csv", None)  # tune's history file; Python returns the history itself
     assert_same(cli, result.to_dict())
@@ -113,6 +122,28 @@ def test_simulate_out_npy_is_read_by_numpy_and_equals_the_csv_and_the_python_tra
     py = wip.simulate(alpha0=0.3, tau=20.0, dt_out=0.05)
     assert np.array_equal(a["tau"], py.tau)
     assert np.array_equal(a["alpha"], py.states[:, 0])
+
+
+def test_simulate_sampled_commands_equal_the_cli_out_command_column(tmp_path):
+    """Under the sampled loop `--out` gains a `command` column (the held command at each
+    sample) and wip.simulate its `commands` array: the same values, bit for bit."""
+    import subprocess
+
+    import numpy as np
+
+    from conftest import cli_path
+
+    args = ["simulate", "--alpha0", "0.2", "--tau", "3", "--dt-out", "0.01", "--sample-period",
+            "0.02", "--delay", "0.03", "--derivative", "difference"]
+    npy = tmp_path / "sampled.npy"
+    subprocess.run([cli_path(), *args, "--out", str(npy)], check=True, capture_output=True)
+    a = np.load(npy)
+    assert a.dtype.names[-1] == "command"
+    py = wip.simulate(alpha0=0.2, tau=3.0, dt_out=0.01, sample_period=0.02, delay=0.03,
+                      derivative="difference")
+    assert np.array_equal(a["command"], py.commands)
+    assert np.array_equal(a["alpha"], py.states[:, 0])
+    assert len(set(py.commands[:6])) < 6  # held: constant between landings
 
 
 # A robot file (the C++ tests' hand robot: T = 0.2 s, U = 0.8 N m) with PD firmware gains
