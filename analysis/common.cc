@@ -110,6 +110,13 @@ std::string CommandProvenance(const Resolved& r, const std::string& command) {
                      r.model.nu(), g.k1, g.k2, g.k3, g.h0);
 }
 
+std::string SampledProvenance(const DigitalController& d) {
+  if (d.continuous()) return {};
+  return fmt::format(", sample period {:g}, delay {:g}, derivative {}, derivative filter {:g}, "
+                     "anti-windup {}", d.sample_period, d.Delay(), ToString(d.derivative),
+                     d.derivative_filter, ToString(d.anti_windup));
+}
+
 void PrintSi(const Resolved& r) {
   if (!r.si || !IsOutputRank()) return;
   const SiUnits& si = *r.si;

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "wip/control.h"
+#include "wip/digital.h"
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/model.h"
@@ -59,6 +60,8 @@ Resolved Resolve(const ModelOptions& options, GainCase gain_case);
 
 // The first line of every CSV a command writes: version, command and the options that change results.
 std::string CommandProvenance(const Resolved& r, const std::string& command);
+// The sampled loop's part of it: ", sample period T, delay D, ..." (empty for the continuous loop).
+std::string SampledProvenance(const DigitalController& digital);
 
 // With a robot file, the SI lines of every text summary (si.h): the units, the gains and limits.
 void PrintSi(const Resolved& r);

@@ -26,6 +26,7 @@ set(WIP_TESTS
   separatrix_test
   basin_test
   ensemble_test
+  ensemble_sampled_test
   identify_test
   sweep_test
   uneven_test

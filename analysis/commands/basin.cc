@@ -37,6 +37,7 @@ int RunBasin(const BasinArgs& a) {
   std::tie(o.alpha_lo, o.alpha_hi) = ParseRange("alpha", a.alpha);
   std::tie(o.alpha_dot_lo, o.alpha_dot_hi) = ParseRange("alpha_dot", a.alpha_dot);
   o.engine = ValueIn(kEngineNames, "engine", a.engine);
+  o.digital = DigitalController::Of(r.digital);  // the options over a robot file's [controller]
   BasinSummary s;
   {
     ProgressBar bar("basin");
@@ -48,7 +49,8 @@ int RunBasin(const BasinArgs& a) {
     CsvTable t({"alpha", "alpha_dot", "fate"},
                {CommandProvenance(r, "basin") + fmt::format(", grid {}, tau {:g}, rtol {:g}, atol {:g}",
                                                      a.grid, o.fate.tau_end, o.fate.rtol,
-                                                     o.fate.atol)});
+                                                     o.fate.atol) +
+                    SampledProvenance(o.digital)});
     for (size_t row = 0; row < s.alpha_dots.size(); ++row) {
       for (size_t col = 0; col < s.alphas.size(); ++col) {
         t.AddTextRow({FormatNumber(s.alphas[col]), FormatNumber(s.alpha_dots[row]),
@@ -59,6 +61,7 @@ int RunBasin(const BasinArgs& a) {
   }
   if (a.model.json) {
     json j = Envelope(r, ToJson(s));
+    j["model"]["controller"] = ToJson(o.digital);
     if (r.si) j["si"] = SiBlock(*r.si, r.model, r.controller, s, o);
     PrintJson(j);
     return 0;
@@ -66,6 +69,12 @@ int RunBasin(const BasinArgs& a) {
   std::printf("wip basin: %s\n  caught fraction %.6f, caught area %.6f, separatrix area %.6f, "
               "%ld rhs evaluations\n", s.message.c_str(), s.caught_fraction, s.caught_area,
               s.separatrix_area, s.rhs_evaluations);
+  if (!o.digital.continuous()) {
+    std::printf("  sampled loop: T %g, D %g, derivative %s, filter %g, anti-windup %s (tau units)\n",
+                o.digital.sample_period, o.digital.Delay(),
+                std::string(ToString(o.digital.derivative)).c_str(), o.digital.derivative_filter,
+                std::string(ToString(o.digital.anti_windup)).c_str());
+  }
   PrintSi(r);
   if (r.si) {
     std::printf("  SI window: alpha in [%.6g, %.6g] rad, alpha' in [%.6g, %.6g] rad/s, %.6g s per "
@@ -88,6 +97,7 @@ int RunBasin(const BasinArgs& a) {
 void RegisterBasin(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<BasinArgs>();
   CLI::App* sub = AddModelCommand(app, "basin", "classify a grid of initial states", &args->model);
+  AddControllerOptions(sub, &args->model);
   sub->add_option("--grid", args->grid, "NxM: alpha points x alpha-dot points")->capture_default_str();
   sub->add_option("--alpha", args->alpha, "LO:HI")->capture_default_str();
   sub->add_option("--alpha-dot", args->alpha_dot, "LO:HI")->capture_default_str();

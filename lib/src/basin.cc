@@ -33,6 +33,7 @@ void BasinOptions::Validate() const {
   limits::RequireAxis("alpha_dot", "alpha-dot", alpha_dot_lo, alpha_dot_hi, alpha_dot_points);
   ValidateThreads(threads);
   fate.Validate();
+  digital.Validate();
 }
 
 namespace {
@@ -442,6 +443,9 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
                    const ProgressCallback& progress) {
   options.Validate();
   controller.Validate();
+  options.digital.ValidateWith(controller.gains);
+  const bool sampled = !options.digital.continuous();
+  const bool exact = options.exact && !sampled;  // the stable manifolds are the flow's
   BasinSummary s;
   s.alphas = Centres(options.alpha_lo, options.alpha_hi, options.alpha_points);
   s.alpha_dots = Centres(options.alpha_dot_lo, options.alpha_dot_hi, options.alpha_dot_points);
@@ -471,14 +475,14 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   // beside the grid on a thread of their own rather than after it (they were an eighth of W1's
   // time on two threads); on one thread, after it.
   std::future<std::pair<double, ExactBasinSummary>> curves = std::async(
-      threads > 1 ? std::launch::async : std::launch::deferred, [&model, &controller, &options] {
+      threads > 1 ? std::launch::async : std::launch::deferred, [&model, &controller, &options, exact] {
         double separatrix_area = 0.0;
         if (model.is_straight() && !controller.is_pid()) {
           const SeparatrixSummary sep = TraceSeparatrix(model, controller.gains);
           if (sep.found()) separatrix_area = sep.area;
         }
         ExactBasinSummary e;
-        if (options.exact) e = ExactBasin(model, controller, options);
+        if (exact) e = ExactBasin(model, controller, options);
         return std::pair{separatrix_area, e};
       });
   std::vector<long> evaluations(blocks, 0);
@@ -489,7 +493,8 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
         std::vector<std::array<double, 2>> cells;
         for (size_t row = row0; row < row1; ++row)
           for (size_t col = 0; col < nx; ++col) cells.push_back({s.alphas[col], s.alpha_dots[row]});
-        const std::vector<FateResult> r = ClassifyEnsemble(model, controller, cells, fo, options.engine);
+        const std::vector<FateResult> r =
+            ClassifyEnsemble(model, controller, options.digital, cells, fo, options.engine);
         for (size_t i = 0; i < r.size(); ++i) {
           s.fates[row0 * nx + i] = r[i].fate;
           evaluations[block] += r[i].rhs_evaluations;
@@ -514,7 +519,12 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   s.caught_area = cell * static_cast<double>(s.caught);
   const auto [separatrix_area, e] = curves.get();
   s.separatrix_area = separatrix_area;
-  if (options.exact) {
+  if (options.exact && sampled) {
+    s.exact_message = "a sample period: the exact boundary is the continuous flow's (its stable "
+                      "manifolds); the sampled loop's basin is the grid's (" +
+                      FieldMention("sample_period") + " = 0 for the exact area)";
+  }
+  if (exact) {
     s.exact = e.closed;
     s.exact_message = e.message;
     if (e.closed) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/digital.h"
 #include "wip/ensemble.h"
 #include "wip/model.h"
 #include "wip/parallel.h"
@@ -24,6 +25,9 @@ struct BasinOptions {
   bool exact = true;           // also trace the exact boundary (ExactBasin) where it applies
   bool exact_error = true;     // and estimate its area's error (the manifolds traced twice)
   Engine engine = Engine::kSimd;  // the ensemble engine's SIMD lanes, or the scalar reference
+  // T > 0: the grid classified under the digital controller (ensemble.h); no exact boundary then,
+  // which is the continuous flow's.
+  DigitalController digital;
   void Validate() const;
 };
 

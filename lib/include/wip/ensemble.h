@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "wip/control.h"
+#include "wip/digital.h"
 #include "wip/enum_names.h"
 #include "wip/model.h"
 #include "wip/simulate.h"
@@ -33,6 +34,16 @@ std::string_view ToString(Engine engine);
 // ClassifyInitialState (straight rigid path; options.target_alpha is the equilibrium that catches).
 // Runs on the calling thread; callers split larger ensembles over threads (ParallelFor).
 std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& controller,
+                                         const std::vector<std::array<double, 2>>& initial,
+                                         const FateOptions& options, Engine engine = Engine::kSimd);
+
+// The fates under the digital controller (digital.h's semantics; T = 0: the continuous law above):
+// every lane holds its command between instants and stops exactly at its sampling instants k T and
+// landing instants k T + D (each trajectory in its own time from 0), its reduced (alpha, alpha')
+// state integrated under the held torque, the integral, filter and previous angle being the
+// controller's (lib/src/ensemble/sampled.h). The digital controller is validated with the gains.
+std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& controller,
+                                         const DigitalController& digital,
                                          const std::vector<std::array<double, 2>>& initial,
                                          const FateOptions& options, Engine engine = Engine::kSimd);
 

@@ -24,6 +24,7 @@
 
 #include "engine.h"
 #include "ensemble_testing.h"
+#include "sampled.h"
 
 #if defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define WIP_ENSEMBLE_FLATTEN __attribute__((flatten))
@@ -188,6 +189,12 @@ WIP_ENSEMBLE_FLATTEN void ClassifyOne3(const Flow& f, const FateOptions& o,
                                        std::vector<StepRecord>* trace) {
   ClassifyCells<One, 3>(f, o, c, n, out, trace);
 }
+// The engine under the digital law (sampled.h), on full batches of lanes.
+WIP_ENSEMBLE_FLATTEN void ClassifySampledFull(const Flow& f, const SampledLaw& s,
+                                              const FateOptions& o, const std::array<double, 2>* c,
+                                              size_t n, FateResult* out) {
+  ClassifySampledCells<Full>(f, s, o, c, n, out);
+}
 WIP_ENSEMBLE_FLATTEN void AlphaDdotLanes(const Flow& f, const std::array<double, 3>* states,
                                          size_t n, double* out) {
   constexpr int W = Full::kWidth;
@@ -212,6 +219,7 @@ HWY_EXPORT(ClassifyFull2);
 HWY_EXPORT(ClassifyFull3);
 HWY_EXPORT(ClassifyOne2);
 HWY_EXPORT(ClassifyOne3);
+HWY_EXPORT(ClassifySampledFull);
 HWY_EXPORT(AlphaDdotLanes);
 HWY_EXPORT(LaneCount);
 
@@ -301,6 +309,26 @@ std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& c
   return detail::ClassifyEnsembleTraced(
       model, controller, initial, options,
       engine == Engine::kSimd ? detail::Batching::kLanes : detail::Batching::kLibm, nullptr);
+}
+
+std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& controller,
+                                         const DigitalController& digital,
+                                         const std::vector<std::array<double, 2>>& initial,
+                                         const FateOptions& options, Engine engine) {
+  if (digital.continuous()) return ClassifyEnsemble(model, controller, initial, options, engine);
+  detail::RequireEnsemble(model, controller, options);
+  digital.ValidateWith(controller.gains);
+  const Flow flow = Flow::Of(model, controller);
+  const detail::SampledLaw law = detail::SampledLaw::Of(controller, digital);
+  std::vector<FateResult> out(initial.size());
+  if (engine == Engine::kSimd) {
+    HWY_DYNAMIC_DISPATCH(detail::ClassifySampledFull)(flow, law, options, initial.data(),
+                                                      initial.size(), out.data());
+  } else {
+    detail::ClassifySampledCells<double>(flow, law, options, initial.data(), initial.size(),
+                                         out.data());
+  }
+  return out;
 }
 
 std::string EnsembleTarget() { return hwy::TargetName(detail::ChosenTarget()); }
