@@ -1,6 +1,7 @@
 // The basin workload of `wip basin --grid 200x200 --alpha -1.5:1.5 --alpha-dot -1.5:1.5 --tau 200`
 // at rtol 1e-8 (zeta = 10, rho = 0.2, k1 = 1.5, k2 = 0.05, flat ground): the library on 1 and 2
-// threads against a minimal hand-written Dormand-Prince loop for the same equations.
+// threads against a minimal hand-written Dormand-Prince loop for the same equations; and the same
+// grid under the digital controller (T = 0.05), the lanes against the scalar engine and a hand loop.
 // The grid side is the benchmark argument (200 for the issue's workload).
 #include <benchmark/benchmark.h>
 
@@ -125,6 +126,62 @@ void BM_HandLoopBasin(benchmark::State& state) {
 }
 BENCHMARK(BM_HandLoopBasin)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->Iterations(1);
+
+// Issue 27's sampled workload: W1 (200 x 200, tau 200, rtol 1e-8) under the digital PD law at
+// T = 0.05 with no delay, on one thread: the scalar engine (0) or the SIMD lanes (1).
+void BM_SampledBasin(benchmark::State& state) {
+  const wip::Model m(wip::Params(10.0, 0.2), wip::Preset::kPaper);
+  wip::Controller c;
+  c.gains = {1.5, 0.05, 0.0, 0.0};
+  auto o = Options(static_cast<int>(state.range(0)), 1);
+  o.digital.sample_period = 0.05;
+  o.engine = state.range(1) == 0 ? wip::Engine::kScalar : wip::Engine::kSimd;
+  long caught = 0;
+  for (auto _ : state) caught = wip::Basin(m, c, o).caught;
+  state.SetLabel(state.range(1) == 0 ? "scalar engine" : "simd");
+  state.counters["caught"] = static_cast<double>(caught);
+}
+BENCHMARK(BM_SampledBasin)->ArgsProduct({{50, 200}, {0, 1}})->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Iterations(1);
+
+// The same by hand: each trajectory integrated period by period under the command held from its
+// sample (the hand Dormand-Prince loop restarted at each instant), caught or fallen at step ends.
+void BM_HandLoopSampledBasin(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  volatile double v_zeta = 10.0, v_rho = 0.2, v_k1 = 1.5, v_k2 = 0.05, v_T = 0.05;
+  const double zeta = v_zeta, rho = v_rho, k1 = v_k1, k2 = v_k2, T = v_T;
+  long caught = 0;
+  for (auto _ : state) {
+    caught = 0;
+    for (int row = 0; row < n; ++row) {
+      for (int col = 0; col < n; ++col) {
+        std::array<double, 2> y = {-1.5 + 3.0 * (col + 0.5) / n, -1.5 + 3.0 * (row + 0.5) / n};
+        bool done = false;
+        for (int k = 0; k * T < 200.0 && !done; ++k) {
+          const double u = k1 * y[0] + k2 * y[1];  // the command of this sample, held
+          auto stop = [&](const std::array<double, 2>& x) {
+            if (!(std::fabs(x[0]) < M_PI / 2)) return done = true;
+            if (x[0] * x[0] + x[1] * x[1] < 1e-6) return done = true, caught += 1, true;
+            return false;
+          };
+          y = wip::bench::HandDopri5<2>(
+                  [&](const double* x, double* f) {
+                    const double s = std::sin(x[0]), co = std::cos(x[0]);
+                    const double fa = co / rho + rho * (1.0 + 2.0 / zeta);
+                    f[0] = x[1];
+                    f[1] = ((zeta + 2.0) * s - zeta * x[1] * x[1] * s * co - 2.0 * fa * u) /
+                           (2.0 + zeta * s * s);
+                  },
+                  y, T, 1e-8, 1e-10, T, stop)
+                  .y;
+        }
+      }
+    }
+  }
+  state.counters["caught"] = static_cast<double>(caught);
+}
+BENCHMARK(BM_HandLoopSampledBasin)->Arg(50)->Arg(200)->Unit(benchmark::kMillisecond)
+    ->UseRealTime()->Iterations(1);
 
 }  // namespace
 

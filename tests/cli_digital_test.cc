@@ -222,6 +222,48 @@ TEST(CliDigitalRobotFile, OtherSubcommandsIgnoreTheDigitalKeys) {
   fs::remove(TempPath("digital_rh.toml"));
 }
 
+// wip basin under the digital controller (issue 27 item 6): the lanes and the scalar engine write
+// the same fates, the echo names the controller, a robot file's keys reach the grid, and a bad
+// period is refused before any file.
+TEST(CliDigitalBasin, TheEnginesWriteTheSameFatesUnderAPeriodAndTheEchoNamesIt) {
+  const std::string args = "basin --k1 2.5 --k2 0.3 --grid 12x12 --tau 60 --sample-period 0.05 "
+                           "--delay-fraction 1 --threads 1 --json --out ";
+  const fs::path lanes = TempPath("sampled_lanes.csv"), scalar = TempPath("sampled_scalar.csv");
+  const auto a = RunCli(args + lanes.string() + " --engine ensemble");
+  const auto b = RunCli(args + scalar.string() + " --engine scalar");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto body = [](const fs::path& p) {  // the rows, without the provenance line
+    const std::string t = testing::ReadFile(p);
+    return t.substr(t.find('\n') + 1);
+  };
+  EXPECT_EQ(body(lanes), body(scalar));
+  EXPECT_THAT(testing::ReadFile(lanes), HasSubstr("sample period 0.05, delay 0.05"));
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["model"]["controller"]["sample_period"], 0.05);
+  EXPECT_EQ(j["exact"], false);
+  EXPECT_THAT(j["exact_message"].get<std::string>(), HasSubstr("sample period"));
+  EXPECT_GT(j["caught"].get<int>(), 0);
+  EXPECT_GT(j["fell"].get<int>(), 0);
+  fs::remove(lanes);
+  fs::remove(scalar);
+}
+
+TEST(CliDigitalBasin, ARobotFilesPeriodReachesTheGridAndABadOneIsRefusedWritingNothing) {
+  const fs::path robot = HandRobotFile("digital_basin.toml", std::string(kDigitalGains) + kDigitalKeys);
+  const auto j = DigitalJson("--params " + robot.string());  // wip digital: the file's T in tau
+  const auto r = RunCli("basin --params " + robot.string() + " --grid 4x4 --tau 5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["model"]["controller"], j["model"]["controller"]);
+  const fs::path out = TempPath("sampled_refused.csv");
+  const auto bad = RunCli("basin --grid 4x4 --sample-period -0.1 --out " + out.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("--sample-period"));
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(robot);
+}
+
 struct DigitalBadKey {
   std::string keys;  // after [controller], whose first key is line 10 of the file
   std::vector<std::string> message_parts;

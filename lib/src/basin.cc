@@ -521,8 +521,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
   s.separatrix_area = separatrix_area;
   if (options.exact && sampled) {
     s.exact_message = "a sample period: the exact boundary is the continuous flow's (its stable "
-                      "manifolds); the sampled loop's basin is the grid's (" +
-                      FieldMention("sample_period") + " = 0 for the exact area)";
+                      "manifolds); the sampled loop's basin is the grid's";
   }
   if (exact) {
     s.exact = e.closed;

@@ -20,6 +20,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "wip/digital.h"
 #include "wip/parallel.h"
 #include "wip/si.h"
 
@@ -45,6 +46,15 @@ void BindIdentify(py::module_& m);
 // assigned its value ("surface='flat' or 'incline'", from_=X), an analysis as the module's call
 // ("wip.cycle()"; one the module lacks as the CLI's subcommand).
 std::string MentionText(const Mention& mention);
+
+// The digital controller the keywords give (None: not given), over the robot file's at `params`
+// as the command line's options are over it (model_choice.h); validated.
+DigitalController DigitalFromKeywords(std::optional<double> sample_period, std::optional<double> delay,
+                                      std::optional<double> delay_fraction,
+                                      std::optional<std::string> derivative,
+                                      std::optional<double> derivative_filter,
+                                      std::optional<std::string> anti_windup,
+                                      const std::optional<std::string>& params);
 
 py::object JsonTree(const nlohmann::json& j);
 // The walk of a document that is an object: a result's dict, to which a binding adds its extras.

@@ -64,13 +64,19 @@ py::dict RunSeparatrix(const Model& model, const Controller& controller, const S
   return d;
 }
 
-py::dict RunBasin(const Model& model, const Controller& controller, const BasinOptions& o,
-                  const py::object& progress,
-    const std::optional<SiUnits>& si) {
+py::dict RunBasin(const Model& model, const Controller& controller, BasinOptions o,
+                  const py::object& progress, std::optional<double> sample_period,
+                  std::optional<double> delay, std::optional<double> delay_fraction,
+                  std::optional<std::string> derivative, std::optional<double> derivative_filter,
+                  std::optional<std::string> anti_windup, std::optional<std::string> params,
+                  const std::optional<SiUnits>& si) {
+  o.digital = DigitalFromKeywords(sample_period, delay, delay_fraction, derivative,
+                                  derivative_filter, anti_windup, params);
   const BasinSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Basin(model, controller, o, p);
   });
   py::dict d = JsonDict(front::ToJson(s));
+  d["controller"] = JsonTree(front::ToJson(o.digital));  // the CLI's model echo's "controller"
   d["message"] = s.message;
   d["exact_message"] = SpelledText(s.exact_message, MentionText);  // the fields it names, as keywords
   d["alphas"] = Array(s.alphas);
@@ -157,7 +163,10 @@ void BindPhase(py::module_& m) {
         py::arg("branch"), py::arg("si") = py::none());
   m.def("separatrix", &RunSeparatrix, py::arg("model"), py::arg("controller"), py::arg("options"), py::arg("si") = py::none());
   m.def("basin", &RunBasin, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"), py::arg("si") = py::none());
+        py::arg("progress"), py::arg("sample_period") = py::none(), py::arg("delay") = py::none(),
+        py::arg("delay_fraction") = py::none(), py::arg("derivative") = py::none(),
+        py::arg("derivative_filter") = py::none(), py::arg("anti_windup") = py::none(),
+        py::arg("params") = py::none(), py::arg("si") = py::none());
   m.def("sweep", &RunSweep, py::arg("model"), py::arg("controller"), py::arg("options"),
         py::arg("progress"), py::arg("si") = py::none());
 }

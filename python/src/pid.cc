@@ -16,6 +16,27 @@
 #include "wip/tuning.h"
 
 namespace wip::python {
+
+DigitalController DigitalFromKeywords(std::optional<double> sample_period, std::optional<double> delay,
+                                      std::optional<double> delay_fraction,
+                                      std::optional<std::string> derivative,
+                                      std::optional<double> derivative_filter,
+                                      std::optional<std::string> anti_windup,
+                                      const std::optional<std::string>& params) {
+  DigitalChoice given;
+  given.sample_period = sample_period;
+  given.delay = delay;
+  given.delay_fraction = delay_fraction;
+  if (derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *derivative);
+  given.derivative_filter = derivative_filter;
+  if (anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *anti_windup);
+  DigitalController::Of(given).Validate();  // a bad keyword is named before the file's values
+  const DigitalController digital =
+      DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
+  digital.Validate();
+  return digital;
+}
+
 namespace {
 
 py::dict RunRh(const Model& model, const Controller& controller,
@@ -47,17 +68,8 @@ py::dict RunDigital(const Model& model, const Controller& controller,
                     std::optional<double> delay_fraction, std::optional<std::string> derivative,
                     std::optional<double> derivative_filter, std::optional<std::string> anti_windup,
                     std::optional<std::string> params, const std::optional<SiUnits>& si) {
-  DigitalChoice given;  // the keywords given (None: not given), over the robot file's as the CLI
-  given.sample_period = sample_period;
-  given.delay = delay;
-  given.delay_fraction = delay_fraction;
-  if (derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *derivative);
-  given.derivative_filter = derivative_filter;
-  if (anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *anti_windup);
-  DigitalController::Of(given).Validate();
-  const DigitalController digital =
-      DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
-  digital.Validate();
+  const DigitalController digital = DigitalFromKeywords(
+      sample_period, delay, delay_fraction, derivative, derivative_filter, anti_windup, params);
   const DigitalSummary s = Released([&] { return AnalyseDigital(model, controller, digital); });
   py::dict d = JsonDict(front::DigitalJson(s));
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));

@@ -21,6 +21,10 @@ CASES = [
     (["separatrix", "--surface", "incline", "--eps", "0.2", "--model", "physical-l"], "separatrix",
      dict(surface=wip.Surface.incline, eps=0.2, model=wip.Preset.physical_l), "phase_plane"),
     (["basin", "--grid", "12x10", "--tau", "50"], "basin", dict(grid=(12, 10), tau=50.0), "phase_plane"),
+    (["basin", "--grid", "10x10", "--tau", "40", "--k1", "2.5", "--k2", "0.3", "--sample-period",
+      "0.05", "--delay-fraction", "0.5", "--derivative", "difference"], "basin",
+     dict(grid=(10, 10), tau=40.0, k1=2.5, k2=0.3, sample_period=0.05, delay_fraction=0.5,
+          derivative="difference"), "phase_plane"),
     (["basin", "--surface", "incline", "--eps", "0.1", "--grid", "8x8", "--alpha", "-1:1",
       "--threads", "1"], "basin",
      dict(surface="incline", eps=0.1, grid="8x8", alpha="-1:1", threads=1), "phase_plane"),
@@ -78,6 +82,10 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
     cli.pop("wip_version")
     cli.pop("history_csv", None)  # tune's history file; Python returns the history itself
     assert_same(cli, result.to_dict())
+    # The digital controller's echo (CLI.md's third round) is the Python result's "controller".
+    controller_echo = model_echo.pop("controller", None)
+    if controller_echo is not None:
+        assert_same(controller_echo, result.to_dict()["controller"])
     # The keywords resolve to the model and gains the CLI used.
     resolve_kwargs = dict(kwargs, model=kwargs.get("model", "paper"))
     if function == "cycle":

@@ -206,12 +206,19 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           alpha_dot: Union[str, Tuple[float, float]] = (-1.5, 1.5),
           tau: float = 200.0, rtol: float = 1e-8, atol: float = 1e-10,
           caught_radius: float = 1e-3, fall_angle: float = math.pi / 2, threads: int = 0,
-          engine: str = "ensemble", progress: Progress = None) -> BasinSummary:
+          engine: str = "ensemble", progress: Progress = None,
+          sample_period: Optional[float] = None, delay: Optional[float] = None,
+          delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+          derivative_filter: Optional[float] = None,
+          anti_windup: Optional[str] = None) -> BasinSummary:
     """Caught / fell / undecided on a grid of initial states (alpha, alpha') (``wip basin``):
     ``grid`` (alpha points, alpha' points) or 'NxM', ``alpha`` and ``alpha_dot`` (lo, hi) or
     'LO:HI', ``tau`` the integration time per state, ``threads`` 0 for all cores, ``engine``
-    'ensemble' (or 'simd': one trajectory per SIMD lane) or 'scalar' (the reference on libm)."""
+    'ensemble' (or 'simd': one trajectory per SIMD lane) or 'scalar' (the reference on libm).
+    The controller keywords (``wip.digital``'s) classify the grid under the sampled loop."""
     m, c, si = _resolve(locals(), "phase_plane")
+    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
+                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)
     o.alpha_lo, o.alpha_hi = _range("alpha", alpha)
@@ -222,7 +229,10 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.threads = whole("threads", threads)
     o.engine = enum_of(_wip.Engine, engine, "engine")
     _progress(progress)
-    return BasinSummary(_wip.basin(m, c, o, progress, si=si))
+    return BasinSummary(_wip.basin(m, c, o, progress, T, D, R,
+                                   text("derivative", derivative, optional=True), TF,
+                                   text("anti_windup", anti_windup, optional=True),
+                                   None if params is None else os.fspath(params), si=si))
 
 
 def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,

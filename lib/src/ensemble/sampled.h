@@ -104,6 +104,60 @@ struct SampledState {
   }
 };
 
+// The law's state on lanes, between the decisions (SampledState's, loaded and stored with it).
+template <typename L>
+struct LaneLaw {
+  using T = LaneTraits<L>;
+  L u, A, filtered, previous, sample, landing;
+  void Load(const SampledState<L>& d) {
+    u = T::Load(d.u);
+    A = T::Load(d.A);
+    filtered = T::Load(d.filtered);
+    previous = T::Load(d.previous);
+    sample = T::Load(d.sample);
+    landing = T::Load(d.landing);
+  }
+  void Store(SampledState<L>& d) const {
+    T::Store(u, d.u);
+    T::Store(A, d.A);
+    T::Store(filtered, d.filtered);
+    T::Store(previous, d.previous);
+    T::Store(sample, d.sample);
+    T::Store(landing, d.landing);
+  }
+  // The lanes `due` at `instant` (the earlier of sample_at, landing_at): the sample (u_k from
+  // alpha_k, D_k, A_k; then A_{k+1}, the filter, alpha_{k-1}), then the landing, both where the
+  // instant is both (digital.h's order: u_k is computed, then lands). The mask of the lanes whose
+  // torque changed.
+  template <typename M>
+  M Take(const SampledLaw& s, const M& due, const L& alpha, const L& alpha_dot, const L& instant,
+         const L& sample_at, const L& landing_at, SampledState<L>& digital) {
+    const auto sampling = And(due, Not(sample_at > instant));
+    const L d = s.gyro ? alpha_dot : (alpha - previous) / s.T;
+    const L dk = s.TF > 0.0 ? (s.TF * filtered + s.T * d) / (s.TF + s.T) : d;
+    const L raw = s.h0 + s.k1 * alpha + s.k2 * dk + s.k3 * A;
+    const L uk = s.saturated ? Saturate(raw, s.limit) : raw;
+    const L integrated = A + s.T * alpha;
+    const L next_A = (s.clamp && s.saturated) ? IfThenElse(Abs(raw) > s.limit, A, integrated)
+                                               : integrated;
+    // The commands in flight stay in memory (a lane type's vector on the heap is not aligned for
+    // its loads); m + 1 loads and stores an instant.
+    auto* q = digital.queue.data();
+    for (int i = s.m; i > 0; --i) {
+      T::Store(IfThenElse(sampling, T::Load(q[i - 1].lane), T::Load(q[i].lane)), q[i].lane);
+    }
+    T::Store(IfThenElse(sampling, uk, T::Load(q[0].lane)), q[0].lane);
+    A = IfThenElse(sampling, next_A, A);
+    filtered = IfThenElse(sampling, dk, filtered);
+    previous = IfThenElse(sampling, alpha, previous);
+    sample = sample + IfThenElse(sampling, L(1.0), L(0.0));
+    const auto landing_now = And(due, Not(landing_at > instant));
+    u = IfThenElse(landing_now, T::Load(q[s.m].lane), u);
+    landing = landing + IfThenElse(landing_now, L(1.0), L(0.0));
+    return landing_now;
+  }
+};
+
 // The fates of cells[i], i < n, into out[i] under the digital law `s` (T > 0).
 template <typename L>
 void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptions& o,
@@ -113,13 +167,13 @@ void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptio
   using T = LaneTraits<L>;
   using V = std::array<L, 2>;
   using Stepper = odeint::runge_kutta_dopri5<V, double, V, L, odeint::array_algebra>;
-  L u;  // the held command of each lane
-  const HeldTorqueSystem<L> sys{HeldTorqueFlow(flow), &u};
+  LaneLaw<L> law;  // law.u: the held command of each lane
+  const HeldTorqueSystem<L> sys{HeldTorqueFlow(flow), &law.u};
   Stepper stepper;
   LaneCells<L, 2> lanes(cells, n, out);
   SampledState<L> digital(s.m);
   V x, dxdt;
-  L t, dt, step_count, evaluation_count, A, filtered, previous, sample, landing;
+  L t, dt, step_count, evaluation_count;
   auto is_active = T::Load(lanes.active) > 0.5;
   auto load = [&] {
     is_active = T::Load(lanes.active) > 0.5;
@@ -131,12 +185,7 @@ void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptio
     dt = T::Load(lanes.dts);
     step_count = T::Load(lanes.steps);
     evaluation_count = T::Load(lanes.evaluations);
-    u = T::Load(digital.u);
-    A = T::Load(digital.A);
-    filtered = T::Load(digital.filtered);
-    previous = T::Load(digital.previous);
-    sample = T::Load(digital.sample);
-    landing = T::Load(digital.landing);
+    law.Load(digital);
   };
   auto store = [&] {
     for (int k = 0; k < 2; ++k) {
@@ -147,12 +196,7 @@ void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptio
     T::Store(dt, lanes.dts);
     T::Store(step_count, lanes.steps);
     T::Store(evaluation_count, lanes.evaluations);
-    T::Store(u, digital.u);
-    T::Store(A, digital.A);
-    T::Store(filtered, digital.filtered);
-    T::Store(previous, digital.previous);
-    T::Store(sample, digital.sample);
-    T::Store(landing, digital.landing);
+    law.Store(digital);
   };
   // The lanes that took up a cell: their sample 0, then their start derivative under u_0.
   auto start_fresh = [&] {
@@ -178,7 +222,7 @@ void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptio
   const double r2 = o.caught_radius * o.caught_radius;
   const double end = EndThreshold(o.tau_end);
   while (true) {
-    const L sample_at = sample * s.T, landing_at = landing * s.T + s.delta;
+    const L sample_at = law.sample * s.T, landing_at = law.landing * s.T + s.delta;
     const L instant = MinOf(sample_at, landing_at);
     // One attempt, clipped at the end and at the lane's next instant (engine.h's, plus the instant).
     const L to_instant = instant - t;
@@ -211,30 +255,8 @@ void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptio
     const auto decided = And(is_active, Or(Or(fell, caught), Or(ended, underflow)));
     const auto due = And(And(reached, is_active), Not(decided));
     if (AnyTrue(due)) {
-      // The sample (u_k from alpha_k, D_k, A_k; then A_{k+1}, the filter, alpha_{k-1}), then the
-      // landing: both where the instant is both (digital.h's order: u_k is computed, then lands).
-      const auto sampling = And(due, Not(sample_at > instant));
-      const L d = s.gyro ? x[1] : (x[0] - previous) / s.T;
-      const L dk = s.TF > 0.0 ? (s.TF * filtered + s.T * d) / (s.TF + s.T) : d;
-      const L raw = s.h0 + s.k1 * x[0] + s.k2 * dk + s.k3 * A;
-      const L uk = s.saturated ? Saturate(raw, s.limit) : raw;
-      const L integrated = A + s.T * x[0];
-      const L next_A = (s.clamp && s.saturated) ? IfThenElse(Abs(raw) > s.limit, A, integrated)
-                                                 : integrated;
-      // The commands in flight stay in memory (a lane type's vector on the heap is not aligned
-      // for its loads); m + 1 loads and stores an instant.
-      auto* q = digital.queue.data();
-      for (int i = s.m; i > 0; --i) {
-        T::Store(IfThenElse(sampling, T::Load(q[i - 1].lane), T::Load(q[i].lane)), q[i].lane);
-      }
-      T::Store(IfThenElse(sampling, uk, T::Load(q[0].lane)), q[0].lane);
-      A = IfThenElse(sampling, next_A, A);
-      filtered = IfThenElse(sampling, dk, filtered);
-      previous = IfThenElse(sampling, x[0], previous);
-      sample = sample + IfThenElse(sampling, L(1.0), L(0.0));
-      const auto landing_now = And(due, Not(landing_at > instant));
-      u = IfThenElse(landing_now, T::Load(q[s.m].lane), u);
-      landing = landing + IfThenElse(landing_now, L(1.0), L(0.0));
+      const auto landing_now =
+          law.Take(s, due, x[0], x[1], instant, sample_at, landing_at, digital);
       V f;  // the derivative under the new torque (the stored one is the old torque's)
       sys(x, f, L(0.0));
       for (int k = 0; k < 2; ++k) dxdt[k] = IfThenElse(landing_now, f[k], dxdt[k]);
