@@ -58,6 +58,7 @@ py::dict SimulationDict(const SimulationResult& r, const SimulationPlan& plan, c
     AddTrajectory(rigid.trajectory, &d);
   }
   if (!plan.digital.continuous()) d["commands"] = Array(r.commands);  // the held command, (n,)
+  d["controller"] = JsonTree(front::ToJson(plan.digital));  // the CLI's model echo's "controller"
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, r));
   return d;
 }
@@ -73,17 +74,9 @@ DigitalController DigitalOf(const py::dict& kw, const std::optional<std::string>
     return kw.contains(k) && !kw[k].is_none() ? std::optional<std::string>(kw[k].cast<std::string>())
                                               : std::nullopt;
   };
-  DigitalChoice given;
-  given.sample_period = real("sample_period");
-  given.delay = real("delay");
-  given.delay_fraction = real("delay_fraction");
-  given.derivative_filter = real("derivative_filter");
-  if (const auto d = name("derivative")) {
-    given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *d);
-  }
-  if (const auto a = name("anti_windup")) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *a);
-  DigitalController::Of(given).Validate();
-  return DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
+  return DigitalFromKeywords(real("sample_period"), real("delay"), real("delay_fraction"),
+                             name("derivative"), real("derivative_filter"), name("anti_windup"),
+                             params);
 }
 
 py::dict RunSimulate(const Model& model, const Controller& controller,

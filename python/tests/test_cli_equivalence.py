@@ -87,7 +87,6 @@ def test_python_equals_cli(args, function, kwargs, gain_case):
     cli = run_cli(*args)
     result = getattr(wip, function)(**kwargs)
     model_echo = cli.pop("model")
-    model_echo.pop("controller", None)  # the digital controller's echo (simulate, digital)
     cli.pop("wip_version")
     cli.pop("history_csv", None)  # tune's history file; Python returns the history itself
     assert_same(cli, result.to_dict())

@@ -10,7 +10,9 @@
 // The commands in flight are a shift register per lane: position 0 the newest; a sample shifts it,
 // and a landing at t_j + D (D = m T + delta, 0 <= delta < T) takes position m, which then holds
 // u_{j-m} whatever the lane's phase. Before the first landing each lane holds u_0, the command of
-// its initial state (digital.h: the torque computed from the initial state).
+// its initial state (digital.h: the torque computed from the initial state). The scalar hybrid
+// simulation runs the same law one trajectory at a time (digital_controller.h's SampledLaw, with
+// its commands in flight in a queue); tests/ensemble_sampled_test.cc checks that they agree.
 #pragma once
 
 #include <array>
@@ -24,7 +26,7 @@
 namespace wip::detail {
 
 // The digital law in plain values, for the lanes.
-struct SampledLaw {
+struct LaneDigitalLaw {
   double T = 0.0, delta = 0.0;  // the period, and the delay's part below a period
   int m = 0;                    // whole periods of delay: D = m T + delta
   bool gyro = true;             // the derivative measured (else the difference of angles)
@@ -33,8 +35,8 @@ struct SampledLaw {
   bool saturated = false, clamp = false;
   double limit = 0.0;
 
-  static SampledLaw Of(const Controller& c, const DigitalController& d) {
-    SampledLaw s;
+  static LaneDigitalLaw Of(const Controller& c, const DigitalController& d) {
+    LaneDigitalLaw s;
     s.T = d.sample_period;
     // D / T as the linear analysis splits it (lib/src/digital/loop.cc): a fraction R exactly.
     const double r = d.delay_fraction ? *d.delay_fraction : d.Delay() / s.T;
@@ -89,7 +91,7 @@ struct SampledState {
 
   // A lane that took up (alpha0, alpha0'): its sample 0 taken (digital.h: d_0 = alpha0' for both
   // derivatives, since alpha_{-1} = alpha_0 - T alpha0'), u_0 held and in every position.
-  void Start(const SampledLaw& s, int lane, double alpha0, double alpha_dot0) {
+  void Start(const LaneDigitalLaw& s, int lane, double alpha0, double alpha_dot0) {
     const double d0 = alpha_dot0;
     const double h = s.h0 + s.k1 * alpha0 + s.k2 * d0;
     const double u0 = s.saturated ? Saturate(h, s.limit) : h;
@@ -106,7 +108,7 @@ struct SampledState {
 
 // The law's state on lanes, between the decisions (SampledState's, loaded and stored with it).
 template <typename L>
-struct LaneLaw {
+struct LaneLawState {
   using T = LaneTraits<L>;
   L u, A, filtered, previous, sample, landing;
   void Load(const SampledState<L>& d) {
@@ -130,7 +132,7 @@ struct LaneLaw {
   // instant is both (digital.h's order: u_k is computed, then lands). The mask of the lanes whose
   // torque changed.
   template <typename M>
-  M Take(const SampledLaw& s, const M& due, const L& alpha, const L& alpha_dot, const L& instant,
+  M Take(const LaneDigitalLaw& s, const M& due, const L& alpha, const L& alpha_dot, const L& instant,
          const L& sample_at, const L& landing_at, SampledState<L>& digital) {
     const auto sampling = And(due, Not(sample_at > instant));
     const L d = s.gyro ? alpha_dot : (alpha - previous) / s.T;
@@ -160,14 +162,14 @@ struct LaneLaw {
 
 // The fates of cells[i], i < n, into out[i] under the digital law `s` (T > 0).
 template <typename L>
-void ClassifySampledCells(const Flow& flow, const SampledLaw& s, const FateOptions& o,
+void ClassifySampledCells(const Flow& flow, const LaneDigitalLaw& s, const FateOptions& o,
                           const std::array<double, 2>* cells, size_t n, FateResult* out) {
   if (n == 0) return;
   constexpr int W = LaneTraits<L>::kWidth;
   using T = LaneTraits<L>;
   using V = std::array<L, 2>;
   using Stepper = odeint::runge_kutta_dopri5<V, double, V, L, odeint::array_algebra>;
-  LaneLaw<L> law;  // law.u: the held command of each lane
+  LaneLawState<L> law;  // law.u: the held command of each lane
   const HeldTorqueSystem<L> sys{HeldTorqueFlow(flow), &law.u};
   Stepper stepper;
   LaneCells<L, 2> lanes(cells, n, out);

@@ -190,7 +190,7 @@ WIP_ENSEMBLE_FLATTEN void ClassifyOne3(const Flow& f, const FateOptions& o,
   ClassifyCells<One, 3>(f, o, c, n, out, trace);
 }
 // The engine under the digital law (sampled.h), on full batches of lanes.
-WIP_ENSEMBLE_FLATTEN void ClassifySampledFull(const Flow& f, const SampledLaw& s,
+WIP_ENSEMBLE_FLATTEN void ClassifySampledFull(const Flow& f, const LaneDigitalLaw& s,
                                               const FateOptions& o, const std::array<double, 2>* c,
                                               size_t n, FateResult* out) {
   ClassifySampledCells<Full>(f, s, o, c, n, out);
@@ -319,7 +319,7 @@ std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& c
   detail::RequireEnsemble(model, controller, options);
   digital.ValidateWith(controller.gains);
   const Flow flow = Flow::Of(model, controller);
-  const detail::SampledLaw law = detail::SampledLaw::Of(controller, digital);
+  const detail::LaneDigitalLaw law = detail::LaneDigitalLaw::Of(controller, digital);
   std::vector<FateResult> out(initial.size());
   if (engine == Engine::kSimd) {
     HWY_DYNAMIC_DISPATCH(detail::ClassifySampledFull)(flow, law, options, initial.data(),
