@@ -31,6 +31,7 @@ set(WIP_TESTS
   uneven_test
   routh_hurwitz_test
   digital_test
+  margins_test
   parallel_test
   stability_map_test
   tuning_test

@@ -21,4 +21,14 @@ std::vector<Multiplier> MultipliersUnchecked(const LinearPlant& plant, const Gai
 double RadiusExcessUnchecked(const LinearPlant& plant, const Gains& gains,
                              const DigitalController& digital);
 
+// The sampled plant over one period with the delay D = m T + delta (loop.cc, the matrices of the
+// one-period map): x_{k+1} = phi x_k + late u_{k-m} + early u_{k-m-1}, x = (alpha, alpha').
+struct SampledPlant {
+  double phi[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  double late[2] = {0.0, 0.0}, early[2] = {0.0, 0.0};
+  int m = 0;
+  double delta = 0.0;
+};
+SampledPlant SamplePlant(const LinearPlant& plant, const DigitalController& digital);
+
 }  // namespace wip::detail

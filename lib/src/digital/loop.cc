@@ -242,6 +242,25 @@ DigitalLoop DiscretiseLoop(const LinearPlant& plant, const Gains& gains,
   return loop;
 }
 
+detail::SampledPlant detail::SamplePlant(const LinearPlant& plant,
+                                         const DigitalController& d) {
+  const double T = d.sample_period;
+  const double r = d.delay_fraction ? *d.delay_fraction : d.Delay() / T;  // as FullMap
+  SampledPlant s;
+  s.m = static_cast<int>(std::floor(r));
+  s.delta = (r - s.m) * T;
+  const Hold late = HoldOver(plant, T - s.delta), whole = HoldOver(plant, T);
+  const Eigen::Vector2d early =
+      s.delta > 0.0 ? Eigen::Vector2d(late.phi * HoldOver(plant, s.delta).gamma)
+                    : Eigen::Vector2d::Zero();
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) s.phi[i][j] = whole.phi(i, j);
+    s.late[i] = late.gamma(i);
+    s.early[i] = early(i);
+  }
+  return s;
+}
+
 double SpectralRadius(const LinearPlant& plant, const Gains& gains,
                       const DigitalController& digital) {
   digital.ValidateWith(gains);
