@@ -16,6 +16,7 @@ add_executable(wip_cli
   commands/report.cc
   commands/derive.cc
   commands/identify.cc
+  commands/margins.cc
 )
 set_target_properties(wip_cli PROPERTIES OUTPUT_NAME wip)
 target_include_directories(wip_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

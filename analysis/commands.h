@@ -20,9 +20,10 @@ struct Runner {
 using Registration = void(CLI::App& app, Runner* runner);
 
 // wip simulate, uneven, equilibria, separatrix, basin, sweep, rh, digital, map, tune, cycle, continue,
-// identify, report and derive, in the order of the help text; each defined in commands/<name>.cc.
+// identify, report and derive, in the order of the help text, then margins; each defined in
+// commands/<name>.cc.
 Registration RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix, RegisterBasin,
     RegisterSweep, RegisterRh, RegisterDigital, RegisterMap, RegisterTune, RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport,
-    RegisterDerive;
+    RegisterDerive, RegisterMargins;
 
 }  // namespace wip::cli

@@ -157,7 +157,8 @@ int main(int argc, char** argv) {
   // The order of the help text and of "allowed ..." in the refusals.
   for (auto* add : {RegisterSimulate, RegisterUneven, RegisterEquilibria, RegisterSeparatrix,
                     RegisterBasin, RegisterSweep, RegisterRh, RegisterDigital, RegisterMap, RegisterTune,
-                    RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive}) {
+                    RegisterCycle, RegisterContinue, RegisterIdentify, RegisterReport, RegisterDerive,
+                    RegisterMargins}) {
     add(app, &runner);
   }
   // Every exit checks the standard output's flush: `wip --help > /dev/full` is a failed write too.

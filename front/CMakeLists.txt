@@ -11,6 +11,7 @@ add_library(wip_front STATIC
   src/report.cc
   src/documents.cc
   src/digital.cc
+  src/margins.cc
 )
 add_library(wip::front ALIAS wip_front)
 # The Python module links this static library into a shared object.

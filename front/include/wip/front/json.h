@@ -21,6 +21,7 @@
 #include "wip/equilibria.h"
 #include "wip/identify.h"
 #include "wip/linearize.h"
+#include "wip/margins.h"
 #include "wip/model.h"
 #include "wip/model_choice.h"
 #include "wip/report.h"
@@ -152,6 +153,12 @@ json ToJson(const DigitalController& c);
 json ToJson(const JuryResult& r);
 json ToJson(const StabilityBound& b);
 json ToJson(const DelayMargin& m);
+// The loop's margins (margins.h): a gain margin with its "direction", a phase margin, a peak
+// (frequency null at infinity), the Nyquist count.
+json ToJson(const GainMargin& g);
+json ToJson(const PhaseMargin& p);
+json ToJson(const Peak& p);
+json ToJson(const NyquistCount& n);
 
 // ---- documents: a subcommand's fields, less the Envelope and "si" ------------------------------
 // What `wip CMD --json` holds beside the model echo: ToJson(summary) and the fields the command
@@ -182,6 +189,12 @@ json TuneJson(const TuneSummary& s, const TuneOptions& o);
 json DigitalJson(const DigitalSummary& s);
 // The whole document: the envelope, the model echo's "controller" and, with a robot file, "si".
 json DigitalDocument(const ModelAndController& r, const DigitalSummary& s);
+// wip margins (CLI.md's third round): loop, open_loop_unstable_poles, gain_margins,
+// phase_margins, delay_margin, sensitivity_peak, complementary_peak, nyquist, and the
+// equilibrium, the plant, the transfer function, delay_margin_note and exact_delay_margin.
+json MarginsJson(const LoopMargins& m);
+// The whole document: the envelope (with "si" given a robot file) and the model echo's "controller".
+json MarginsDocument(const ModelAndController& r, const LoopMargins& m);
 // "fit" and "loss" as given (the names of the fitted parameters, the loss).
 json IdentifyJson(const IdentifySummary& r, const std::string& fit, const std::string& loss);
 
