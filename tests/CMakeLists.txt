@@ -72,6 +72,13 @@ if(TARGET wip_cli)
   add_dependencies(identify_cli_test wip_cli)
   gtest_discover_tests(identify_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+  # Issue 28's `wip margins` as a user runs it.
+  add_executable(cli_margins_test cli_margins_test.cc)
+  target_link_libraries(cli_margins_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_margins_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+  add_dependencies(cli_margins_test wip_cli)
+  gtest_discover_tests(cli_margins_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
   # Issue 12's contract on seeded bad input (3400 cases; 300 under the sanitizers, which are slower).
   add_executable(fuzz_test fuzz_test.cc)
   target_link_libraries(fuzz_test PRIVATE wip_test_utilities)
