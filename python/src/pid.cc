@@ -10,6 +10,7 @@
 #include "wip/error.h"
 #include "wip/front/json.h"
 #include "wip/linearize.h"
+#include "wip/margins.h"
 #include "wip/parse.h"
 #include "wip/routh_hurwitz.h"
 #include "wip/stability_map.h"
@@ -61,6 +62,44 @@ py::dict RunDigital(const Model& model, const Controller& controller,
   const DigitalSummary s = Released([&] { return AnalyseDigital(model, controller, digital); });
   py::dict d = JsonDict(front::DigitalJson(s));
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s));
+  return d;
+}
+
+// margins (AnalyseMargins: what `wip margins` reports), the controller keywords as digital's, and
+// the frequency response (the CLI's --out) as NumPy arrays under "response".
+py::dict RunMargins(const Model& model, const Controller& controller,
+                    std::optional<double> sample_period, std::optional<double> delay,
+                    std::optional<double> delay_fraction, std::optional<std::string> derivative,
+                    std::optional<double> derivative_filter, std::optional<std::string> anti_windup,
+                    std::optional<std::string> params, const std::optional<SiUnits>& si) {
+  DigitalChoice given;  // as RunDigital: the keywords over the robot file's
+  given.sample_period = sample_period;
+  given.delay = delay;
+  given.delay_fraction = delay_fraction;
+  if (derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *derivative);
+  given.derivative_filter = derivative_filter;
+  if (anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *anti_windup);
+  DigitalController::Of(given).Validate();
+  const DigitalController digital =
+      DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
+  digital.Validate();
+  std::vector<ResponsePoint> response;
+  const LoopMargins m = Released([&] {
+    LoopMargins r = AnalyseMargins(model, controller, digital);
+    response = FrequencyResponse(r);  // the CLI's --out rows
+    return r;
+  });
+  py::dict d = JsonDict(front::MarginsJson(m));
+  std::vector<double> cols[6];
+  for (const ResponsePoint& q : response) {
+    const double row[6] = {q.omega, q.magnitude, q.magnitude_db, q.phase_deg, q.re, q.im};
+    for (int i = 0; i < 6; ++i) cols[i].push_back(row[i]);
+  }
+  py::dict r;
+  const char* names[6] = {"omega", "magnitude", "magnitude_db", "phase_deg", "re", "im"};
+  for (int i = 0; i < 6; ++i) r[names[i]] = Array(cols[i]);
+  d["response"] = r;
+  if (si) d["si"] = JsonTree(front::SiJson(*si, model, controller));
   return d;
 }
 
@@ -143,6 +182,10 @@ void BindPid(py::module_& m) {
       .def_readwrite("robust_ise", &TuneOptions::robust_ise);
   m.def("rh", &RunRh, py::arg("model"), py::arg("controller"), py::arg("si") = py::none());
   m.def("digital", &RunDigital, py::arg("model"), py::arg("controller"), py::arg("sample_period"),
+        py::arg("delay"), py::arg("delay_fraction"), py::arg("derivative"),
+        py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("params") = py::none(),
+        py::arg("si") = py::none());
+  m.def("margins", &RunMargins, py::arg("model"), py::arg("controller"), py::arg("sample_period"),
         py::arg("delay"), py::arg("delay_fraction"), py::arg("derivative"),
         py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("params") = py::none(),
         py::arg("si") = py::none());

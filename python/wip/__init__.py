@@ -47,7 +47,7 @@ from ._kwargs import (LONG_RANGE, SEED_RANGE, Record, _resolve, each, enum_of, f
                       optional_whole, pair, path, real, reals, refuse, renamed, text,
                       whole)
 from ._summaries import (BasinSummary, BranchSummary, CycleSummary, EquilibriaSummary, MapSummary,
-                         IdentifySummary, RhSummary, DigitalSummary, SeparatrixSummary, SimulateSummary, Surface,
+                         IdentifySummary, RhSummary, DigitalSummary, MarginsSummary, SeparatrixSummary, SimulateSummary, Surface,
                          SweepSummary, TuneSummary)
 from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, EventKind, Fate,
                    InvalidArgument,
@@ -57,7 +57,7 @@ from ._wip import (ContinuationStart, Controller, Equations, EquilibriumType, Ev
 __version__ = _wip.__version__
 __all__ = [
     "simulate", "equilibria", "separatrix", "basin", "sweep", "rh", "digital", "stability_map", "tune",
-    "cycle", "continue_branch", "identify", "ContinuationStart", "Model", "Controller", "Surface", "Preset", "Method", "SoftMethod", "Equations",
+    "cycle", "continue_branch", "identify", "margins", "ContinuationStart", "Model", "Controller", "Surface", "Preset", "Method", "SoftMethod", "Equations",
     "EventKind", "Termination", "Fate", "EquilibriumType", "SeparatrixKind", "SweepQuantity",
     "MapMetric", "TuneObjective", "Parameter", "InvalidArgument", "Record",
 ]
@@ -281,6 +281,30 @@ def digital(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] =
     T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
                        delay_fraction=delay_fraction, derivative_filter=derivative_filter)
     return DigitalSummary(_wip.digital(m, c, T, D, R, text("derivative", derivative, optional=True),
+                                       TF, text("anti_windup", anti_windup, optional=True),
+                                       params=None if params is None else os.fspath(params),
+                                       si=si))
+
+
+def margins(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = None,
+            surface: Union[str, Surface] = "flat", eps: Optional[float] = None,
+            nu: Optional[float] = None, curve: Optional[str] = None,
+            k1: Optional[float] = None, k2: Optional[float] = None, k3: Optional[float] = None,
+            h0: float = 0.0, params: Optional[PathArg] = None, torque_limit: Optional[float] = None,
+            wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
+            sample_period: Optional[float] = None, delay: Optional[float] = None,
+            delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+            derivative_filter: Optional[float] = None,
+            anti_windup: Optional[str] = None) -> MarginsSummary:
+    """The margins of the loop broken at the torque (``wip margins``), continuous or digital as
+    the controller keywords say (those of ``digital``): every gain margin (factor, dB, frequency,
+    direction 'lower' or 'upper'), every phase margin with its delay margin, the delay margin,
+    the peaks Ms and Mt, the Nyquist count; and ``response``, the frequency response of the CLI's
+    --out as NumPy arrays (omega, magnitude, magnitude_db, phase_deg, re, im)."""
+    m, c, si = _resolve(locals(), "pid")
+    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
+                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
+    return MarginsSummary(_wip.margins(m, c, T, D, R, text("derivative", derivative, optional=True),
                                        TF, text("anti_windup", anti_windup, optional=True),
                                        params=None if params is None else os.fspath(params),
                                        si=si))

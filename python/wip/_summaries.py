@@ -259,3 +259,25 @@ class IdentifySummary(Record):
     fit: str
     loss: str
     residuals: Record
+
+
+class MarginsSummary(Record):
+    """What ``wip margins`` reports: the loop ('continuous' or 'digital'), the open-loop unstable
+    poles, gain_margins ({factor, db, frequency, direction}), phase_margins ({degrees, frequency,
+    delay_margin}), delay_margin (None: no gain crossover), its note and, digital, the exact
+    D_max - D, the peaks ({value, frequency}), the Nyquist count, and ``response``: the frequency
+    response as NumPy arrays (omega, magnitude, magnitude_db, phase_deg, re, im)."""
+    loop: str
+    open_loop_unstable_poles: int
+    gain_margins: List[Record]
+    phase_margins: List[Record]
+    delay_margin: Optional[float]
+    delay_margin_note: str
+    exact_delay_margin: Optional[float]
+    sensitivity_peak: Record
+    complementary_peak: Record
+    nyquist: Record
+    equilibrium: Record
+    plant: Record
+    transfer_function: Record
+    response: Record

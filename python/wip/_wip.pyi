@@ -398,6 +398,10 @@ def digital(model: Model, controller: Controller, sample_period: Optional[float]
             delay: Optional[float], delay_fraction: Optional[float], derivative: Optional[str],
             derivative_filter: Optional[float], anti_windup: Optional[str],
             params: Optional[str] = ..., si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
+def margins(model: Model, controller: Controller, sample_period: Optional[float],
+            delay: Optional[float], delay_fraction: Optional[float], derivative: Optional[str],
+            derivative_filter: Optional[float], anti_windup: Optional[str],
+            params: Optional[str] = ..., si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
 def stability_map(model: Model, controller: Controller, options: MapOptions,
                   progress: _Progress, si: Optional[SiUnits] = ...) -> Dict[str, Any]: ...
 def tune(model: Model, controller: Controller, options: TuneOptions,
