@@ -225,6 +225,40 @@ TEST(Margins, SampledLoopVanishesOnePlusLAtTheOnePeriodMapsMultipliers) {
   }
 }
 
+// A short period: L(z) is evaluated in the delta variable (z - 1) / T and the crossings are found
+// on a scan beside the polynomial's roots, so the sampled margins tend to the continuous ones as
+// T -> 0, by O(T) (the hold and the one-period delay: a lag of 1.5 T), and each gain margin still
+// closes the one-period map on the unit circle.
+TEST(Margins, ShortPeriodsMarginsTendToTheContinuousOnesAndStillCloseTheLoop) {
+  const Case& c = kCases[1];  // PID: the lower margin at a frequency > 0
+  const LinearPlant p = PlantOf(c);
+  const LoopMargins cont = MarginsOf(p, GainsOf(c), Continuous());
+  for (double T : {1e-3, 1e-4, 1e-5}) {
+    DigitalController d;
+    d.sample_period = T;
+    d.delay_fraction = 1.0;
+    const LoopMargins m = MarginsOf(p, GainsOf(c), d);
+    ASSERT_EQ(m.gain_margins.size(), 2u) << T;  // the lower one and an upper one ~ 1 / T
+    ASSERT_EQ(m.phase_margins.size(), 1u) << T;
+    const auto close = [&](double got, double want) { return std::fabs(got / want - 1.0) < 20.0 * T; };
+    EXPECT_TRUE(close(m.gain_margins[0].factor, cont.gain_margins[0].factor)) << T;
+    EXPECT_TRUE(close(m.gain_margins[0].frequency, cont.gain_margins[0].frequency)) << T;
+    EXPECT_TRUE(close(m.phase_margins[0].degrees, cont.phase_margins[0].degrees)) << T;
+    EXPECT_TRUE(close(m.phase_margins[0].frequency, cont.phase_margins[0].frequency)) << T;
+    EXPECT_TRUE(close(*m.delay_margin, *cont.delay_margin)) << T;
+    EXPECT_GT(m.gain_margins[1].factor, 0.1 / T) << T;
+    EXPECT_TRUE(m.nyquist.consistent) << T;
+    for (const GainMargin& gm : m.gain_margins) {
+      const DigitalLoop loop = DiscretiseLoop(p, Scaled(GainsOf(c), gm.factor), d);
+      double best = INFINITY;
+      for (const auto& mu : loop.multipliers) {
+        best = std::min(best, std::abs(mu - std::polar(1.0, gm.frequency * T)));
+      }
+      EXPECT_LT(best, 1e-8) << T << " factor " << gm.factor;
+    }
+  }
+}
+
 TEST(Margins, RefusesSoftGroundAndBadControllersNamingTheField) {
   const Model soft(Params(10, 0.2), Preset::kPaper, Soft{0.1});
   EXPECT_INVALID_ARGUMENT(AnalyseMargins(soft, ControllerWith(GainsOf(kCases[0])), Continuous()),

@@ -46,10 +46,15 @@ struct OpenLoop {
   bool digital = false;
   double sample_period = 0.0;  // T (digital)
   TransferFunction L;
-  // Poles on the stability boundary, known from the construction: at s = 0 (continuous) or z = 1
-  // (digital), of this order (the integrator's, k3 != 0); den = (s or z - 1)^order den_reduced.
+  // L in the variable it is evaluated in: v = s (continuous), or the delta variable v = (z - 1) / T
+  // (digital: z's coefficients lose their digits near z = 1 at a short period, v's do not).
+  TransferFunction L_v;
+  // Poles on the stability boundary, known from the construction: at v = 0 (s = 0, z = 1), of this
+  // order (the integrator's, k3 != 0); L_v.den = v^order den_reduced (highest first).
   int boundary_order = 0;
-  std::vector<double> den_reduced;  // highest first
+  std::vector<double> den_reduced;
+  // v at the frequency omega: i omega, or (e^{i omega T} - 1) / T.
+  std::complex<double> Variable(double omega) const;
   // L at the frequency omega: L(i omega), or L(e^{i omega T}).
   std::complex<double> At(double omega) const;
   // dL/d omega there.

@@ -22,9 +22,11 @@ double RadiusExcessUnchecked(const LinearPlant& plant, const Gains& gains,
                              const DigitalController& digital);
 
 // The sampled plant over one period with the delay D = m T + delta (loop.cc, the matrices of the
-// one-period map): x_{k+1} = phi x_k + late u_{k-m} + early u_{k-m-1}, x = (alpha, alpha').
+// one-period map): x_{k+1} = phi x_k + late u_{k-m} + early u_{k-m-1}, x = (alpha, alpha'), and
+// rate = (phi - I) / T computed without the cancellation of subtracting I (as the map's Delta).
 struct SampledPlant {
   double phi[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  double rate[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
   double late[2] = {0.0, 0.0}, early[2] = {0.0, 0.0};
   int m = 0;
   double delta = 0.0;

@@ -253,8 +253,14 @@ detail::SampledPlant detail::SamplePlant(const LinearPlant& plant,
   const Eigen::Vector2d early =
       s.delta > 0.0 ? Eigen::Vector2d(late.phi * HoldOver(plant, s.delta).gamma)
                     : Eigen::Vector2d::Zero();
+  Eigen::Matrix2d ac;
+  ac << 0.0, 1.0, plant.a21, plant.a22;
+  const Eigen::Matrix2d rate = ac * HoldIntegral(plant, T) / T;
   for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) s.phi[i][j] = whole.phi(i, j);
+    for (int j = 0; j < 2; ++j) {
+      s.phi[i][j] = whole.phi(i, j);
+      s.rate[i][j] = rate(i, j);
+    }
     s.late[i] = late.gamma(i);
     s.early[i] = early(i);
   }

@@ -1,8 +1,11 @@
 // The margins of the loop broken at the torque (margins.h). Every crossing is a root of a
 // polynomial in the axis variable x (x = omega^2, continuous; x = cos(omega T), digital: the
-// unit-circle variable, exact, no scan): |N|^2 - |D|^2 for the gain crossovers, Im(N conj D) /
-// w for the phase crossovers, the derivative's numerator of |D|^2 / |D + N|^2 (|N|^2 / |D + N|^2)
-// for the sensitivity peaks; each root is polished by Newton on L itself, in omega.
+// unit-circle variable): |N|^2 - |D|^2 for the gain crossovers, Im(N conj D) / w for the phase
+// crossovers, the derivative's numerator of |D|^2 / |D + N|^2 (|N|^2 / |D + N|^2) for the
+// sensitivity peaks; each root is polished by Newton on L itself, in omega. Because x = cos(omega
+// T) is ill-conditioned in omega where omega T is small (a short period), a fine scan of the same
+// conditions, evaluated on L directly, is run beside the roots, each sign change located by TOMS
+// 748 (Crossings): a root the polynomial's finder loses is still found.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -31,20 +34,19 @@ struct Axis {
   double Omega(double x) const {  // the frequency of an axis value x
     return digital() ? std::acos(std::clamp(x, -1.0, 1.0)) / loop.sample_period : std::sqrt(x);
   }
-  std::complex<double> Point(double omega) const {
-    return digital() ? std::polar(1.0, omega * loop.sample_period)
-                     : std::complex<double>(0.0, omega);
+  // 1 / (1 + L) = D / (D + N) and L / (1 + L) = N / (D + N), from the polynomials in v (finite at
+  // a pole).
+  std::pair<std::complex<double>, std::complex<double>> Values(double omega) const {
+    const auto v = loop.Variable(omega);
+    return {detail::Horner(Reversed(loop.L_v.num), v), detail::Horner(Reversed(loop.L_v.den), v)};
   }
-  // 1 / (1 + L) = D / (D + N) and L / (1 + L) = N / (D + N), from the polynomials (finite at a pole).
   std::complex<double> Sensitivity(double omega) const {
-    const auto s = Point(omega);
-    const auto dv = detail::Horner(d, s);
-    return dv / (dv + detail::Horner(n, s));
+    const auto [nv, dv] = Values(omega);
+    return dv / (dv + nv);
   }
   std::complex<double> Complementary(double omega) const {
-    const auto s = Point(omega);
-    const auto nv = detail::Horner(n, s);
-    return nv / (detail::Horner(d, s) + nv);
+    const auto [nv, dv] = Values(omega);
+    return nv / (dv + nv);
   }
 };
 
@@ -94,17 +96,67 @@ void Dedupe(std::vector<double>* w) {
            w->end());
 }
 
-// The gain crossovers |L| = 1 with their phase margins.
-std::vector<PhaseMargin> GainCrossovers(const Axis& a) {
+// The scan's frequencies: 600 geometric ones over the loop's range (continuous: 1e-5 to 1e5 times
+// the largest candidate or pole modulus; digital: 1e-6 pi / T to pi / T), and each candidate with
+// neighbours 1e-6 and 1e-3 apart, so that a feature narrower than the scan's step is bracketed.
+std::vector<double> FrequencyGrid(const Axis& a, const std::vector<double>& candidates) {
+  const double top = a.digital() ? a.loop.NyquistFrequency() : kInf;
+  double scale = 1e-3;
   std::vector<double> ws;
-  for (double w : AxisRoots(a, detail::Add(detail::ReConj(a.n, a.n, a.digital()),
-                                           detail::ReConj(a.d, a.d, a.digital()), -1.0))) {
-    ws.push_back(Polish(w, [&](double x) {  // log|L| and its slope Re(L' / L)
-      const auto l = a.loop.At(x);
-      return std::pair<double, double>(std::log(std::abs(l)), (a.loop.Slope(x) / l).real());
-    }));
+  for (double w : candidates) {
+    scale = std::max(scale, w);
+    for (double f : {1.0, 1.0 - 1e-3, 1.0 - 1e-6, 1.0 + 1e-6, 1.0 + 1e-3}) {
+      if (w * f < top) ws.push_back(w * f);
+    }
+  }
+  if (!a.digital()) {
+    for (const auto& z : PolynomialRoots(a.loop.L.den)) scale = std::max(scale, std::abs(z));
+    for (const auto& z : PolynomialRoots(a.loop.L.num)) scale = std::max(scale, std::abs(z));
+  }
+  const double lo = a.digital() ? 1e-6 * top : 1e-5 * scale;
+  const double hi = a.digital() ? top * (1.0 - 1e-9) : 1e5 * scale;
+  for (int i = 0; i <= 600; ++i) ws.push_back(lo * std::pow(hi / lo, i / 600.0));
+  std::sort(ws.begin(), ws.end());
+  return ws;
+}
+
+// The crossings f(omega) = 0: the polynomial's roots (`candidates`, exact in x but ill-conditioned
+// in omega where x = cos(omega T) is near 1) polished by Newton on (f, f'), and every sign change
+// of f on FrequencyGrid located by TOMS 748 to full precision (a root the polynomial's finder
+// misses is still found); a candidate or sign change where |f| is not small (a candidate the
+// polynomial's rounding moved off L's root, a jump of f) is no crossing.
+template <class F>
+std::vector<double> Crossings(const Axis& a, const std::vector<double>& candidates, F&& f) {
+  std::vector<double> ws;
+  const auto value = [&](double w) { return f(w).first; };
+  for (double w : candidates) {
+    const double polished = Polish(w, f);
+    if (std::fabs(value(polished)) < 1e-8) ws.push_back(polished);  // else not a root of L's
+  }
+  const std::vector<double> grid = FrequencyGrid(a, candidates);
+  double w0 = grid.front(), f0 = value(w0);
+  for (size_t i = 1; i < grid.size(); ++i) {
+    const double w1 = grid[i], f1 = value(w1);
+    if ((f0 < 0.0) != (f1 < 0.0) && std::isfinite(f0) && std::isfinite(f1)) {
+      const double w = detail::BracketRoot(value, w0, w1, f0, f1).mid();
+      if (std::fabs(value(w)) < 1e-8) ws.push_back(w);
+    }
+    w0 = w1;
+    f0 = f1;
   }
   Dedupe(&ws);
+  return ws;
+}
+
+// The gain crossovers |L| = 1 with their phase margins.
+std::vector<PhaseMargin> GainCrossovers(const Axis& a) {
+  const std::vector<double> ws = Crossings(
+      a, AxisRoots(a, detail::Add(detail::ReConj(a.n, a.n, a.digital()),
+                                  detail::ReConj(a.d, a.d, a.digital()), -1.0)),
+      [&](double x) {  // log|L| and its slope Re(L' / L)
+        const auto l = a.loop.At(x);
+        return std::pair<double, double>(std::log(std::abs(l)), (a.loop.Slope(x) / l).real());
+      });
   std::vector<PhaseMargin> out;
   for (double w : ws) {
     double pm = std::fmod(std::arg(a.loop.At(w)) + M_PI, 2.0 * M_PI);  // arg L + pi in (0, 2 pi]
@@ -127,15 +179,12 @@ struct RealCrossing {
   bool endpoint;
 };
 std::vector<RealCrossing> RealAxisCrossings(const Axis& a) {
-  std::vector<double> ws;
-  for (double w : AxisRoots(a, detail::ImConj(a.n, a.d, a.digital()))) {
-    ws.push_back(Polish(w, [&](double x) {
-      const auto l = a.loop.At(x);
-      return std::pair<double, double>(l.imag() / std::abs(l),
-                                       a.loop.Slope(x).imag() / std::abs(l));
-    }));
-  }
-  Dedupe(&ws);
+  const std::vector<double> ws = Crossings(
+      a, AxisRoots(a, detail::ImConj(a.n, a.d, a.digital())), [&](double x) {
+        const auto l = a.loop.At(x);  // Im L / |L| = sin(arg L), and its slope (|L| held)
+        return std::pair<double, double>(l.imag() / std::abs(l),
+                                         a.loop.Slope(x).imag() / std::abs(l));
+      });
   std::vector<RealCrossing> out;
   if (a.loop.boundary_order == 0) out.push_back({0.0, a.loop.At(0.0).real(), 0.0, true});
   for (double w : ws) out.push_back({w, a.loop.At(w).real(), 0.0, false});
@@ -149,30 +198,15 @@ std::vector<RealCrossing> RealAxisCrossings(const Axis& a) {
 
 // The sensitivity peaks. d|S|^2/d omega = -2 |S|^2 Re(S L') and d|T|^2/d omega = 2 |S|^2
 // Re(conj(L) S L'): each maximum is a sign change (+ to -) of g = -Re(S L') (Re(conj L S L')),
-// located by TOMS 748 to full precision on a scan of 400 geometric frequencies over the loop's
-// range, to which the roots of the critical polynomial A' B - A B' = 0 (|F|^2 = A / B in x; the
-// candidates, exact but ill-conditioned in omega where x = cos(omega T) is near 1) are added with
-// neighbours 1e-6 and 1e-3 apart, so that a peak narrower than the scan's step is bracketed; the
-// axis's ends (omega = 0, pi / T; the limit omega -> inf) are candidates too.
+// located by TOMS 748 to full precision on FrequencyGrid with the roots of the critical polynomial
+// A' B - A B' = 0 (|F|^2 = A / B in x) as its candidates; the axis's ends (omega = 0, pi / T; the
+// limit omega -> inf) are candidates too.
 Peak PeakOf(const Axis& a, const Poly& num, const Poly& den, bool sensitivity) {
   const Poly A = detail::ReConj(num, num, a.digital()), B = detail::ReConj(den, den, a.digital());
   const Poly crit = detail::Add(detail::Mul(detail::Derivative(A), B),
                                 detail::Mul(A, detail::Derivative(B)), -1.0);
   const double top = a.digital() ? a.loop.NyquistFrequency() : kInf;
-  std::vector<double> ws;
-  double scale = 0.0;
-  for (double w : AxisRoots(a, crit)) {
-    scale = std::max(scale, w);
-    for (double f : {1.0, 1.0 - 1e-3, 1.0 - 1e-6, 1.0 + 1e-6, 1.0 + 1e-3}) {
-      if (w * f < top) ws.push_back(w * f);
-    }
-  }
-  for (const auto& z : PolynomialRoots(a.loop.L.den)) scale = std::max(scale, std::abs(z));
-  if (a.digital()) scale = std::min(scale, 0.5 * top);
-  scale = std::max(scale, 1e-3);
-  const double lo = 1e-4 * scale, hi = a.digital() ? top * (1.0 - 1e-9) : 1e4 * scale;
-  for (int i = 0; i <= 400; ++i) ws.push_back(lo * std::pow(hi / lo, i / 400.0));
-  std::sort(ws.begin(), ws.end());
+  const std::vector<double> ws = FrequencyGrid(a, AxisRoots(a, crit));
   const auto g = [&](double w) {
     const std::complex<double> sw = a.Sensitivity(w), slope = a.loop.Slope(w);
     return sensitivity ? -(sw * slope).real() : (std::conj(a.loop.At(w)) * sw * slope).real();
@@ -215,8 +249,7 @@ void CountNyquist(const Axis& a, const std::vector<RealCrossing>& crossings, Nyq
   }
   const int r = a.loop.boundary_order;
   if (r > 0) {
-    const double at = a.digital() ? 1.0 : 0.0;
-    const double c = detail::Horner(a.n, at) / detail::Horner(Reversed(a.loop.den_reduced), at);
+    const double c = a.loop.L_v.num.back() / a.loop.den_reduced.back();  // at v = 0
     const double arg_c = c < 0.0 ? M_PI : 0.0;
     for (int k = -r - 1; k <= r + 1; ++k) {  // phi = (arg c - pi - 2 pi k) / r in (-pi/2, pi/2)
       const double phi = (arg_c - M_PI - 2.0 * M_PI * k) / r;
@@ -234,7 +267,8 @@ void CountNyquist(const Axis& a, const std::vector<RealCrossing>& crossings, Nyq
 int UnstablePoles(const OpenLoop& l) {
   int count = 0;
   for (const auto& z : PolynomialRoots(l.den_reduced)) {
-    if (l.digital ? std::abs(z) > 1.0 : z.real() > 0.0) ++count;
+    // |z| = |1 + T v| > 1: Re v + T |v|^2 / 2 > 0
+    if (l.digital ? z.real() + 0.5 * l.sample_period * std::norm(z) > 0.0 : z.real() > 0.0) ++count;
   }
   return count;
 }
@@ -291,6 +325,7 @@ LoopMargins MarginsOf(const LinearPlant& plant, const Gains& gains,
       m.delay_margin_note =
           "PM / omega_c is exact only for an extra delay of whole sample periods (L z^-k); for any "
           "extra delay the exact margin is exact_delay_margin = D_max - D of the one-period map";
+      if (!dmax.value) m.delay_margin_note += " (none here: " + dmax.note + ")";
     }
   }
   return m;

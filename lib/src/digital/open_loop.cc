@@ -99,58 +99,61 @@ Rational Plus(const Rational& a, const Rational& b) {
   return {Add(Mul(a.num, b.den), Mul(b.num, a.den)), Mul(a.den, b.den)};
 }
 
-// The common factor z^k (s^k) of num and den, removed: exact zeros, from a Gamma_early = 0.
-void RemoveCommonZeros(Poly* num, Poly* den, Poly* reduced) {
-  while (num->size() > 1 && den->size() > 1 && reduced->size() > 1 && num->front() == 0.0 &&
-         den->front() == 0.0 && reduced->front() == 0.0) {
-    num->erase(num->begin());
-    den->erase(den->begin());
-    reduced->erase(reduced->begin());
+// sum_k c_k ((z - 1) / T)^k: a polynomial in w = (z - 1) / T as one in z (lowest first).
+Poly InZ(const Poly& c, double T) {
+  Poly out = {0.0}, power = {1.0};
+  for (double ck : c) {
+    out = Add(out, power, ck);
+    power = Mul(power, Poly{-1.0 / T, 1.0 / T});
   }
+  return out;
 }
 
-// The sampled loop: L(z) = -(C_alpha(z) G_alpha(z) + C_d(z) G_d(z)), G = adj(z I - Phi) (Gamma_late z
-// + Gamma_early) / (det(z I - Phi) z^{m+1}), the law's C_alpha = k1 + k3 T / (z - 1) [+ the
-// difference k2 F (z - 1) / (T z)] and C_d = k2 F (gyro), F = T z / ((TF + T) z - TF) or 1.
+// The sampled loop, built in the delta variable w = (z - 1) / T (z = 1 + T w; Phi = I + T Rate with
+// Rate without cancellation), so that L keeps its digits near z = 1 at a short period:
+// L = -(C_alpha G_alpha + C_d G_d), G = adj(z I - Phi) (Gamma_late z + Gamma_early) / (det(z I -
+// Phi) z^{m+1}), the law's C_alpha = k1 + k3 T / (z - 1) [+ the difference k2 F (z - 1) / (T z)]
+// and C_d = k2 F (gyro), F = T z / ((TF + T) z - TF) or 1. In w: z I - Phi = T (w I - Rate),
+// z - 1 = T w, (TF + T) z - TF = T (1 + (TF + T) w). Without a fractional delay (Gamma_early = 0)
+// the factor z of Gamma_late z cancels one of z^{m+1}.
 OpenLoop DigitalLoopOf(const LinearPlant& plant, const Gains& g, const DigitalController& d) {
   const detail::SampledPlant sp = detail::SamplePlant(plant, d);
   const double T = d.sample_period, tf = d.derivative_filter;
-  const auto& p = sp.phi;
-  const Poly det = {p[0][0] * p[1][1] - p[0][1] * p[1][0], -(p[0][0] + p[1][1]), 1.0};
-  const Poly g1 = {sp.early[0], sp.late[0]}, g2 = {sp.early[1], sp.late[1]};
-  const Poly n_alpha = Add(Mul(Poly{-p[1][1], 1.0}, g1), g2, p[0][1]);
-  const Poly n_rate = Add(Mul(Poly{-p[0][0], 1.0}, g2), g1, p[1][0]);
-  Poly shift(sp.m + 2, 0.0);  // z^{m+1}
-  shift.back() = 1.0;
+  const auto& r = sp.rate;
+  const Poly one_plus_tw = {1.0, T};  // z
+  const Poly det = Scaled(Poly{r[0][0] * r[1][1] - r[0][1] * r[1][0], -(r[0][0] + r[1][1]), 1.0},
+                          T * T);
+  const bool fractional = sp.early[0] != 0.0 || sp.early[1] != 0.0;
+  const Poly g1 = fractional ? Add(Scaled(one_plus_tw, sp.late[0]), Poly{sp.early[0]})
+                             : Poly{sp.late[0]};
+  const Poly g2 = fractional ? Add(Scaled(one_plus_tw, sp.late[1]), Poly{sp.early[1]})
+                             : Poly{sp.late[1]};
+  const Poly n_alpha = Add(Mul(Poly{-T * r[1][1], T}, g1), g2, T * r[0][1]);
+  const Poly n_rate = Add(Mul(Poly{-T * r[0][0], T}, g2), g1, T * r[1][0]);
+  Poly shift = {1.0};  // z^{m+1}, or z^m
+  for (int i = 0; i < sp.m + (fractional ? 1 : 0); ++i) shift = Mul(shift, one_plus_tw);
 
   const bool derivative = g.k2 != 0.0, filter = derivative && tf > 0.0;
   const bool difference = derivative && d.derivative == DerivativeSource::kDifference;
-  const Poly filter_den = filter ? Poly{-tf, tf + T} : Poly{1.0};
-  const Poly filter_num = filter ? Poly{0.0, T} : Poly{1.0};  // F = filter_num / filter_den
+  const Poly filter_den = {1.0, filter ? tf + T : T};  // 1 + (TF + T) w, or z = 1 + T w
   Rational c_alpha{{g.k1}, {1.0}};
-  if (difference) {  // k2 F (z - 1) / (T z): with the filter, k2 (z - 1) / filter_den
-    const Rational term = filter ? Rational{Scaled(Poly{-1.0, 1.0}, g.k2), filter_den}
-                                 : Rational{Scaled(Poly{-1.0, 1.0}, g.k2 / T), Poly{0.0, 1.0}};
-    c_alpha = Plus(c_alpha, term);
-  }
-  const Poly c_alpha_den_reduced = c_alpha.den;  // before the integral's 1 / (z - 1)
-  if (g.k3 != 0.0) c_alpha = Plus(c_alpha, Rational{{g.k3 * T}, {-1.0, 1.0}});
-  const Rational c_rate = derivative && !difference
-                              ? Rational{Scaled(filter_num, g.k2), filter_den}
-                              : Rational{{0.0}, {1.0}};
+  if (difference) c_alpha = Plus(c_alpha, Rational{{0.0, g.k2}, filter_den});  // k2 w / (...)
+  const Poly c_alpha_den_reduced = c_alpha.den;  // before the integral's k3 / w
+  if (g.k3 != 0.0) c_alpha = Plus(c_alpha, Rational{{g.k3}, {0.0, 1.0}});
+  const Rational c_rate = !derivative || difference ? Rational{{0.0}, {1.0}}
+                          : filter ? Rational{Scaled(one_plus_tw, g.k2), filter_den}
+                                   : Rational{{g.k2}, {1.0}};
   OpenLoop out;
   out.digital = true;
   out.sample_period = T;
-  Poly num = Scaled(Add(Mul(Mul(c_alpha.num, c_rate.den), n_alpha),
-                        Mul(Mul(c_rate.num, c_alpha.den), n_rate)), -1.0);
+  const Poly num = Scaled(Add(Mul(Mul(c_alpha.num, c_rate.den), n_alpha),
+                              Mul(Mul(c_rate.num, c_alpha.den), n_rate)), -1.0);
   const Poly plant_den = Mul(det, shift);
-  Poly den = Mul(Mul(c_alpha.den, c_rate.den), plant_den);
-  // den = (z - 1) reduced under PID: Plus multiplies c_alpha's denominator by z - 1 exactly.
-  Poly reduced = Mul(Mul(c_alpha_den_reduced, c_rate.den), plant_den);
-  out.boundary_order = g.k3 != 0.0 ? 1 : 0;
-  RemoveCommonZeros(&num, &den, &reduced);
-  out.L = {Reversed(detail::Trimmed(num)), Reversed(den)};
-  out.den_reduced = Reversed(reduced);
+  const Poly den = Mul(Mul(c_alpha.den, c_rate.den), plant_den);
+  out.boundary_order = g.k3 != 0.0 ? 1 : 0;  // den = w den_reduced: Plus multiplied by w exactly
+  out.L_v = {Reversed(detail::Trimmed(num)), Reversed(den)};
+  out.den_reduced = Reversed(Mul(Mul(c_alpha_den_reduced, c_rate.den), plant_den));
+  out.L = {Reversed(detail::Trimmed(InZ(num, T))), Reversed(InZ(den, T))};
   return out;
 }
 
@@ -160,6 +163,7 @@ OpenLoop ContinuousLoopOf(const LinearPlant& plant, const Gains& g, const Digita
   const Poly num = Scaled(Mul(Reversed(P.num), Reversed(C.num)), -1.0);
   Poly den = Mul(Reversed(P.den), Reversed(C.den));
   out.L = {Reversed(detail::Trimmed(num)), Reversed(den)};
+  out.L_v = out.L;
   while (den.size() > 1 && den.front() == 0.0) {  // the poles at s = 0
     den.erase(den.begin());
     ++out.boundary_order;
@@ -189,27 +193,26 @@ OpenLoop BreakLoop(const LinearPlant& plant, const Gains& gains, const DigitalCo
                               : DigitalLoopOf(plant, gains, digital);
 }
 
-namespace {
-std::complex<double> Point(const OpenLoop& l, double omega) {
-  return l.digital ? std::polar(1.0, omega * l.sample_period) : std::complex<double>(0.0, omega);
+std::complex<double> OpenLoop::Variable(double omega) const {
+  if (!digital) return {0.0, omega};
+  const double theta = omega * sample_period, h = std::sin(0.5 * theta);
+  return std::complex<double>(-2.0 * h * h, std::sin(theta)) / sample_period;  // (e^{i theta} - 1) / T
 }
-}  // namespace
 
 std::complex<double> OpenLoop::At(double omega) const {
-  const std::complex<double> s = Point(*this, omega);
-  return detail::Horner(Reversed(L.num), s) / detail::Horner(Reversed(L.den), s);
+  const std::complex<double> v = Variable(omega);
+  return detail::Horner(Reversed(L_v.num), v) / detail::Horner(Reversed(L_v.den), v);
 }
 
 std::complex<double> OpenLoop::Slope(double omega) const {
-  const std::complex<double> s = Point(*this, omega);
-  const Poly n = Reversed(L.num), dd = Reversed(L.den);
-  const std::complex<double> nv = detail::Horner(n, s), dv = detail::Horner(dd, s);
+  const std::complex<double> v = Variable(omega);
+  const Poly n = Reversed(L_v.num), dd = Reversed(L_v.den);
+  const std::complex<double> nv = detail::Horner(n, v), dv = detail::Horner(dd, v);
   const std::complex<double> dl =
-      (detail::Horner(detail::Derivative(n), s) * dv - nv * detail::Horner(detail::Derivative(dd), s)) /
+      (detail::Horner(detail::Derivative(n), v) * dv - nv * detail::Horner(detail::Derivative(dd), v)) /
       (dv * dv);
-  const std::complex<double> ds = digital ? std::complex<double>(0.0, sample_period) * s
-                                          : std::complex<double>(0.0, 1.0);
-  return dl * ds;
+  const std::complex<double> i(0.0, 1.0);  // dv / d omega: i, or i e^{i omega T}
+  return dl * (digital ? i * std::polar(1.0, omega * sample_period) : i);
 }
 
 double OpenLoop::NyquistFrequency() const {
