@@ -157,6 +157,24 @@ TEST(Margins, DigitalDelayMarginIsReportedBesideTheExactOneFromTheOnePeriodMap) 
   }
 }
 
+// An extra delay of k whole periods multiplies the sampled L by z^-k exactly, so the closed loop
+// (the one-period map with the delay's commands in flight) is stable with floor(DM / T) extra
+// periods and unstable with one more.
+TEST(Margins, DigitalDelayMarginInWholePeriodsIsConfirmedByTheOnePeriodMap) {
+  for (const Case& c : kCases) {
+    const LinearPlant p = PlantOf(c);
+    const DigitalController d = OnePeriodLate();
+    const LoopMargins m = MarginsOf(p, GainsOf(c), d);
+    ASSERT_TRUE(m.delay_margin) << c.name;
+    const double periods = *m.delay_margin / d.sample_period;
+    DigitalController later = d;
+    later.delay_fraction = 1.0 + std::floor(periods);
+    EXPECT_LT(DiscretiseLoop(p, GainsOf(c), later).radius_excess, 0.0) << c.name;
+    later.delay_fraction = 1.0 + std::ceil(periods);
+    EXPECT_GT(DiscretiseLoop(p, GainsOf(c), later).radius_excess, 0.0) << c.name;
+  }
+}
+
 // PD on flat ground: at omega = 0 (z = 1) L = b k1 / a21, so the lower margin is k1* / k1 with
 // a21 + b k1* = 0, the k1 below which the pendulum falls.
 TEST(Margins, LowerGainMarginOfPdOnFlatGroundIsTheThresholdOverK1) {
