@@ -17,7 +17,10 @@
 // of DiscretiseLoop (the zero-order hold and the delay D = m T + delta, x_{k+1} = Phi x_k +
 // Gamma_late u_{k-m} + Gamma_early u_{k-m-1}), broken at the command u_k, times the discrete law
 // (digital.h's semantics: the rectangle integral T / (z - 1), the difference (1 - 1/z) / T, the
-// backward-Euler filter T z / ((TF + T) z - TF)).
+// backward-Euler filter T z / ((TF + T) z - TF)), built and evaluated in the delta variable
+// (z - 1) / T. The crossings and peaks: the roots of polynomials in omega^2 (continuous) or
+// cos(omega T) (digital), polished by Newton on L, with a scan of L itself beside them whose sign
+// changes TOMS 748 locates (the polynomial in cos(omega T) is ill-conditioned at a short period).
 #pragma once
 
 #include <complex>
