@@ -84,17 +84,8 @@ py::dict RunMargins(const Model& model, const Controller& controller,
                     std::optional<double> delay_fraction, std::optional<std::string> derivative,
                     std::optional<double> derivative_filter, std::optional<std::string> anti_windup,
                     std::optional<std::string> params, const std::optional<SiUnits>& si) {
-  DigitalChoice given;  // as RunDigital: the keywords over the robot file's
-  given.sample_period = sample_period;
-  given.delay = delay;
-  given.delay_fraction = delay_fraction;
-  if (derivative) given.derivative = ValueIn(kDerivativeSourceNames, "derivative", *derivative);
-  given.derivative_filter = derivative_filter;
-  if (anti_windup) given.anti_windup = ValueIn(kAntiWindupNames, "anti_windup", *anti_windup);
-  DigitalController::Of(given).Validate();
-  const DigitalController digital =
-      DigitalController::Of(params ? DigitalOverRobotFile(given, *params) : given);
-  digital.Validate();
+  const DigitalController digital = DigitalFromKeywords(
+      sample_period, delay, delay_fraction, derivative, derivative_filter, anti_windup, params);
   std::vector<ResponsePoint> response;
   const LoopMargins m = Released([&] {
     LoopMargins r = AnalyseMargins(model, controller, digital);
