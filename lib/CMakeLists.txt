@@ -129,7 +129,7 @@ target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threa
 wip_layer(analysis
   HEADERS
     folds.h separatrix.h ensemble.h basin.h sweep.h stability_map.h routh_hurwitz.h continuation.h
-    soft_equilibria.h soft_cycle.h digital.h
+    soft_equilibria.h soft_cycle.h digital.h digital_parameter.h
   SOURCES
     # soft ground's analyses (soft/, on the core's law and integrators)
     src/soft/equilibria.cc
@@ -147,6 +147,7 @@ wip_layer(analysis
     src/digital/loop.cc
     src/digital/jury.cc
     src/digital/margins.cc
+    src/digital/parameter.cc
     # continuation/ (private continuation_internal.h)
     src/continuation/engine.cc
     src/continuation/normal_form.cc

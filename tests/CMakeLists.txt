@@ -42,6 +42,7 @@ set(WIP_TESTS
   continuation_test
   stick_slip_continuation_test
   field_mention_test
+  digital_map_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
@@ -70,6 +71,13 @@ if(TARGET wip_cli)
                              WIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(identify_cli_test wip_cli)
   gtest_discover_tests(identify_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  # Issue 27 item 6: wip map and wip sweep over the digital loop's parameters (the CLI's side).
+  add_executable(cli_digital_map_test cli_digital_map_test.cc)
+  target_link_libraries(cli_digital_map_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_digital_map_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
+  add_dependencies(cli_digital_map_test wip_cli)
+  gtest_discover_tests(cli_digital_map_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   # Issue 12's contract on seeded bad input (3400 cases; 300 under the sanitizers, which are slower).
   add_executable(fuzz_test fuzz_test.cc)

@@ -10,6 +10,7 @@
 #include "test_utilities/matchers.h"
 #include "wip/claims.h"
 #include "wip/continuation.h"
+#include "wip/digital_parameter.h"
 #include "wip/ensemble.h"
 #include "wip/classify.h"
 #include "wip/model.h"
@@ -100,9 +101,11 @@ TEST(EnumNames, EveryParameterReadsBackTheValueApplied) {
   for (const auto& e : kParameterNames) {
     Model m(Params(10.0, 0.2), Preset::kPaper);
     Controller c;
+    DigitalController d;  // the digital loop's parameters live in it (digital_parameter.h)
+    d.sample_period = 0.9;
     const double value = e.value == Parameter::kEps ? 0.3 : 0.7;
-    Apply(e.value, value, &m, &c);
-    EXPECT_EQ(Get(e.value, m, c), value) << e.name;
+    Apply(e.value, value, &m, &c, &d);
+    EXPECT_EQ(Get(e.value, m, c, d), value) << e.name;
     RequireParameterValue(e.value, std::string(e.name), value);  // inside every domain
   }
 }

@@ -35,13 +35,17 @@ ContinuationOptions OptionsOf(const ContinueArgs& a) {
   o.start = ValueIn(kContinuationStartNames, "start", a.start);
   if (a.param.empty()) {
     throw invalid_argument("param", "param is missing: allowed one of " +
-                                        AllowedNames(kParameterNames));
+                                        AllowedNames(kModelParameterNames));
   }
   o.parameter = ParseParameter("param", a.param);
+  // The continuation follows the continuous law's equilibria and cycles: T, D and R are the
+  // digital loop's (wip map, wip sweep --quantity spectral_radius, wip digital).
+  RequireModelParameter("param", o.parameter, "wip continue (the continuous law's branches)");
   o.from = Required(a.from, "from", "--from X, the value the branch starts at");
   o.to = Required(a.to, "to", "--to Y, the value the branch heads for");
   if (!a.param2.empty()) {
     o.parameter2 = ParseParameter("param2", a.param2);
+    RequireModelParameter("param2", *o.parameter2, "wip continue (the continuous law's branches)");
     o.from2 = Required(a.from2, "from2", "--from2 X2, param2's value on the starting branch");
     o.to2 = Required(a.to2, "to2", "--to2 Y2, the other end of param2's range");
   } else if (a.from2 || a.to2) {
@@ -95,7 +99,7 @@ void RegisterContinue(CLI::App& app, Runner* runner) {
   CLI::App* sub = app.add_subcommand("continue", "pseudo-arclength continuation of equilibria, "
                                                  "folds, Hopf points and cycles");
   AddModelOptions(sub, &args->model);
-  sub->add_option("--param", args->param, AllowedNames(kParameterNames, " | "));
+  sub->add_option("--param", args->param, AllowedNames(kModelParameterNames, " | "));
   sub->add_option("--from", args->from, "the parameter's value where the branch starts");
   sub->add_option("--to", args->to, "the value it heads for (the other end of the range)");
   sub->add_option("--param2", args->param2, "second parameter (start fold | hopf)");

@@ -29,8 +29,11 @@ SiParameter SiParameterOf(const SiUnits& si, Parameter p) {
     case Parameter::kH0: return {"h0_N_m", si.Torque(1.0)};
     case Parameter::kEps: return {"eps_rad", 1.0};
     case Parameter::kNu: return {"nu_N_m", si.RollingResistance(1.0)};
+    case Parameter::kSamplePeriod: return {"sample_period_s", si.Seconds(1.0)};
+    case Parameter::kDelay: return {"delay_s", si.Seconds(1.0)};
     case Parameter::kZeta:
-    case Parameter::kRho: return {};
+    case Parameter::kRho:
+    case Parameter::kDelayFraction: return {};
   }
   return {};
 }
@@ -173,6 +176,11 @@ json ToJson(const SweepRow& row, SweepQuantity quantity) {
     j["level"] = value(row.level);
     j["alpha_dot_max"] = value(row.alpha_dot_max);
     j["n_equilibria"] = row.equilibria.size();
+  } else if (quantity == SweepQuantity::kSpectralRadius) {
+    const DigitalVerdict& l = row.loop;  // null where there is no equilibrium near upright
+    j["spectral_radius"] = l.classified ? json(l.spectral_radius) : json(nullptr);
+    j["radius_excess"] = l.classified ? json(l.radius_excess) : json(nullptr);
+    j["stable"] = l.classified ? json(l.stable) : json(nullptr);
   } else {
     j["k1_threshold"] = row.k1_threshold;
     j["k1_fold"] = row.has_k1_fold ? json(row.k1_fold) : json(nullptr);
@@ -240,9 +248,11 @@ json ToJson(const UnevenSummary& s) {
 
 // `wip map --json`: the points, the stable fraction and the traced boundary.
 json ToJson(const MapSummary& s) {
-  return {{"points", s.spectral_abscissa.size()}, {"stable_fraction", s.stable_fraction},
-          {"rhs_evaluations", s.rhs_evaluations}, {"basin_exact_points", s.basin_exact_points},
-          {"boundary", s.boundary}};
+  json j = {{"points", s.xs.size() * s.ys.size()}, {"stable_fraction", s.stable_fraction},
+             {"rhs_evaluations", s.rhs_evaluations}, {"basin_exact_points", s.basin_exact_points},
+             {"boundary", s.boundary}, {"digital", s.digital}};
+  if (s.digital) j["outside_domain_points"] = s.outside_domain_points;
+  return j;
 }
 
 json EquilibriaSiBlock(const SiUnits& si, const Model& m, const Controller& c, double k1_threshold,

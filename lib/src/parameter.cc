@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "wip/error.h"
 #include "wip/field_mention.h"
 #include "wip/limits.h"
@@ -19,6 +21,8 @@ Parameter ParseParameter(std::string_view field, std::string_view name) {
 bool IsGain(Parameter p) { return NameIn(kGainNames, p) != "?"; }
 
 bool EntersStationaryFunction(Parameter p) { return NameIn(kFoldParameterNames, p) != "?"; }
+
+bool IsDigital(Parameter p) { return NameIn(kDigitalParameterNames, p) != "?"; }
 
 namespace {
 void RequireGain(Parameter p) {
@@ -51,6 +55,9 @@ double Get(Parameter p, const Model& model, const Controller& controller) {
     case Parameter::kZeta: return model.zeta();
     case Parameter::kRho: return model.rho();
     case Parameter::kNu: return model.nu();
+    case Parameter::kSamplePeriod:
+    case Parameter::kDelay:
+    case Parameter::kDelayFraction: return 0.0;  // the continuous law
   }
   return 0.0;
 }
@@ -65,6 +72,12 @@ void Apply(Parameter p, double value, Model* model, Controller* controller) {
     case Parameter::kZeta: *model = model->WithParams(Params(value, model->rho())); break;
     case Parameter::kRho: *model = model->WithParams(Params(model->zeta(), value)); break;
     case Parameter::kNu: *model = model->WithSurface(Soft{value}); break;
+    case Parameter::kSamplePeriod:
+    case Parameter::kDelay:
+    case Parameter::kDelayFraction:
+      throw invalid_argument("parameter", "parameter = " + std::string(ToString(p)) +
+                                              " is a setting of the digital controller: it is "
+                                              "applied with one (digital.h)");
   }
 }
 
@@ -80,6 +93,27 @@ void RequireParameterValue(Parameter p, const std::string& field, double value) 
       RequireInRange(field, value, limits::kMinRatio, limits::kMaxRatio, true, true);
       break;
     case Parameter::kNu: RequireInRange(field, value, 0.0, limits::kMaxNu, true, true); break;
+    case Parameter::kSamplePeriod:
+      RequireFinite(field, value);
+      if (value != 0.0 && !(value >= limits::kMinSamplePeriod && value <= limits::kMaxSamplePeriod)) {
+        throw invalid_argument(field, fmt::format("{} = {:g} is out of range: allowed sample_period "
+                                                  "0 (continuous) or [{:g}, {:g}]", field, value,
+                                                  limits::kMinSamplePeriod,
+                                                  limits::kMaxSamplePeriod));
+      }
+      break;
+    case Parameter::kDelay: RequireInRange(field, value, 0.0, limits::kMaxDelay, true, true); break;
+    case Parameter::kDelayFraction:
+      RequireInRange(field, value, 0.0, limits::kMaxDelaySamples, true, true);
+      break;
+  }
+}
+
+void RequireModelParameter(const std::string& field, Parameter p, const std::string& what) {
+  if (IsDigital(p)) {
+    throw invalid_choice(field, fmt::format("{} = {} is a setting of the digital loop, which {} "
+                                            "does not vary: allowed {}", field, ToString(p), what,
+                                            AllowedNames(kModelParameterNames)));
   }
 }
 

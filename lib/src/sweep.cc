@@ -25,6 +25,27 @@ void SweepOptions::Validate() const {
   RequireParameterValue(parameter, "to", to);
   limits::RequireCount("steps", steps, 2, limits::kMaxSweepSteps);
   ValidateThreads(threads);
+  digital.Validate();
+  if (IsDigital(parameter) && quantity != SweepQuantity::kSpectralRadius) {
+    throw invalid_argument("quantity", fmt::format(
+        "quantity = {} with param = {}: the continuous law's equilibria, areas and thresholds do "
+        "not depend on the digital loop's settings: allowed quantity = spectral_radius",
+        ToString(quantity), ToString(parameter)));
+  }
+  if (quantity == SweepQuantity::kSpectralRadius && parameter != Parameter::kSamplePeriod &&
+      digital.continuous()) {
+    throw invalid_argument("quantity", fmt::format(
+        "quantity = spectral_radius with param = {} and no sample period: the spectral radius is "
+        "the sampled loop's: allowed with param = sample_period or a sample period T > 0",
+        ToString(parameter)));
+  }
+  if (parameter == Parameter::kSamplePeriod) {  // every value after T = 0 is a sample period
+    for (double v : {from, to}) {
+      if (v != 0.0) continue;
+      RequireParameterValue(parameter, v == from ? "from" : "to",
+                            std::fabs(to - from) / (steps - 1));
+    }
+  }
 }
 
 namespace {
@@ -100,14 +121,21 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
   // Validate every value before any work (a bad zeta or eps fails at once, with its name).
   std::vector<Model> models;
   std::vector<Controller> controllers;
+  std::vector<DigitalController> digitals;
   for (int i = 0; i < o.steps; ++i) {
     Model m = model;
     Controller c = controller;
+    DigitalController d = o.digital;
     const double v = o.from + (o.to - o.from) * i / (o.steps - 1);
-    Apply(o.parameter, v, &m, &c);
+    Apply(o.parameter, v, &m, &c, &d);
     c.Validate();
+    if (o.quantity == SweepQuantity::kSpectralRadius) {
+      d.ValidateWith(c.gains);
+      if (!m.is_straight() || m.is_soft()) LinearisePlant(m, c);  // its refusal, before any work
+    }
     models.push_back(m);
     controllers.push_back(c);
+    digitals.push_back(d);
     s.rows[i].value = v;
   }
   DistributedFor(
@@ -115,6 +143,10 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
       [&](size_t i) {
         SweepRow& row = s.rows[i];
         const Model& m = models[i];
+        if (o.quantity == SweepQuantity::kSpectralRadius) {  // the PID loop as given
+          row.loop = DigitalVerdictAt(m, controllers[i], digitals[i]);
+          return;
+        }
         Controller pd = controllers[i];
         pd.gains.k3 = 0.0;
         row.equilibria = FindEquilibria(m, pd).equilibria;
@@ -161,6 +193,12 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
         ar(row.k1_fold);
         ar(row.has_eps_max);
         ar(row.eps_max);
+        ar(row.loop.classified);
+        ar(row.loop.in_domain);
+        ar(row.loop.spectral_radius);
+        ar(row.loop.radius_excess);
+        ar(row.loop.growth_rate);
+        ar(row.loop.stable);
       },
       progress);
   if (EntersStationaryFunction(o.parameter)) {
@@ -168,6 +206,12 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
   }
   s.message = fmt::format("{} values of {} from {:g} to {:g}, {} folds", o.steps,
                           ToString(o.parameter), o.from, o.to, s.folds.size());
+  if (o.quantity == SweepQuantity::kSpectralRadius) {
+    int stable = 0;
+    for (const SweepRow& row : s.rows) stable += row.loop.stable ? 1 : 0;
+    s.message = fmt::format("{} values of {} from {:g} to {:g}: the digital loop stable at {}",
+                            o.steps, ToString(o.parameter), o.from, o.to, stable);
+  }
   return s;
 }
 

@@ -108,6 +108,7 @@ class SweepQuantity(_Enum):
     equilibria: SweepQuantity
     area: SweepQuantity
     threshold: SweepQuantity
+    spectral_radius: SweepQuantity
     @staticmethod
     def from_name(name: str) -> SweepQuantity: ...
 
@@ -115,6 +116,7 @@ class MapMetric(_Enum):
     spectral_abscissa: MapMetric
     hurwitz: MapMetric
     basin_area: MapMetric
+    spectral_radius: MapMetric
     @staticmethod
     def from_name(name: str) -> MapMetric: ...
 
@@ -135,6 +137,9 @@ class Parameter(_Enum):
     zeta: Parameter
     rho: Parameter
     nu: Parameter
+    sample_period: Parameter
+    delay: Parameter
+    delay_fraction: Parameter
     @staticmethod
     def from_name(name: str) -> Parameter: ...
 

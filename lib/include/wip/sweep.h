@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wip/digital_parameter.h"
 #include "wip/enum_names.h"
 #include "wip/equilibria.h"
 #include "wip/folds.h"
@@ -16,11 +17,14 @@
 
 namespace wip {
 
-enum class SweepQuantity { kEquilibria, kArea, kThreshold };
+// kSpectralRadius: the digital loop's spectral radius and verdict (digital_parameter.h
+// DigitalVerdictAt), the one quantity of a sweep in sample_period, delay or delay_fraction.
+enum class SweepQuantity { kEquilibria, kArea, kThreshold, kSpectralRadius };
 inline constexpr EnumName<SweepQuantity> kSweepQuantityNames[] = {
     {SweepQuantity::kEquilibria, "equilibria"},
     {SweepQuantity::kArea, "area"},
     {SweepQuantity::kThreshold, "threshold"},
+    {SweepQuantity::kSpectralRadius, "spectral_radius"},
 };
 std::string_view ToString(SweepQuantity q);
 SweepQuantity ParseSweepQuantity(std::string_view name);  // throws invalid_argument("quantity")
@@ -31,6 +35,11 @@ struct SweepOptions {
   int steps = 50;  // number of values, >= 2
   SweepQuantity quantity = SweepQuantity::kEquilibria;
   int threads = 0;
+  // The digital loop's settings (quantity spectral_radius): the parameter swept overrides its own.
+  DigitalController digital;
+  // Throws invalid_argument naming the field: a digital parameter with another quantity (which
+  // the continuous law's equilibria decide, T, D and R change nothing), or spectral_radius where
+  // the loop is not sampled (no sample period given, and the sweep is not in it).
   void Validate() const;
 };
 
@@ -46,6 +55,8 @@ struct SweepRow {
   double k1_fold = 0.0;
   bool has_eps_max = false;   // largest eps with three equilibria at the gains' k1
   double eps_max = 0.0;
+  // quantity spectral_radius: the digital loop at this value
+  DigitalVerdict loop;
 };
 
 struct SweepSummary {

@@ -43,6 +43,7 @@ void ContinuationOptions::Validate() const {
                                               ToString(start), FieldMention("start", {"stick-slip"}),
                                               FieldMention("param"), AllowedNames(kSmoothParameterNames)));
   }
+  RequireModelParameter("param", parameter, "a continuation (the continuous law's branches)");
   if (parameter == Parameter::kEps && start == ContinuationStart::kStickSlip) {
     throw invalid_argument("param", "param = eps with start = stick-slip: soft ground is flat: "
                                     "allowed nu, k1, k2, k3, h0, zeta, rho");
@@ -71,6 +72,7 @@ void ContinuationOptions::Validate() const {
                                        from, to));
   }
   if (parameter2) {
+    RequireModelParameter("param2", *parameter2, "a continuation (the continuous law's branches)");
     RequireSmoothParameter("param2", *parameter2);
     if (*parameter2 == parameter) {
       throw invalid_argument("param2", fmt::format("param2 = {} equals param: allowed another of "
