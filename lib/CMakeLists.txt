@@ -74,7 +74,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equati
 # The report's LaTeX templates (reports/templates/*.tex, text_template.h) are compiled in the same
 # way: nothing is read from the source tree at run time.
 set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning continuation
-    errata claims derivation robot)
+    errata claims derivation robot digital)
 set(WIP_REPORT_TEMPLATES "")
 foreach(name IN LISTS WIP_REPORT_TEMPLATE_FILES)
   set(template ${PROJECT_SOURCE_DIR}/reports/templates/${name}.tex)
@@ -226,6 +226,7 @@ wip_layer(report
     src/report/sections/flat.cc
     src/report/sections/incline.cc
     src/report/sections/pid.cc
+    src/report/sections/digital.cc
     src/report/sections/soft.cc
     src/report/sections/compared.cc
     src/report/sections/tuning.cc

@@ -43,6 +43,7 @@ set(WIP_TESTS
   stick_slip_continuation_test
   field_mention_test
   digital_map_test
+  report_digital_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)

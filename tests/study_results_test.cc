@@ -35,15 +35,16 @@ TEST(ComputeStudy, EverySectionIsFilledAndProgressCountsThem) {
   Study s = SmallStudy();
   s.presets = {Preset::kPaper};
   const StudyResults r = ComputeStudy(s, 1, [&](size_t d, size_t total) {
-    EXPECT_EQ(total, 10u);
+    EXPECT_EQ(total, 11u);
     done.push_back(d);
   });
-  EXPECT_EQ(done, (std::vector<size_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));
+  EXPECT_EQ(done, (std::vector<size_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
   EXPECT_EQ(r.model.presets.size(), 3u);
   EXPECT_EQ(r.flat.presets.size(), 1u);
   EXPECT_TRUE(r.soft.has_value());
   EXPECT_FALSE(r.tuning.has_value());  // [tuning] disabled
-  EXPECT_EQ(r.claims.size(), 14u);
+  EXPECT_EQ(r.claims.size(), 14u);  // the digital loop's section adds none (issue 27)
+  EXPECT_TRUE(r.digital.has_value());
   EXPECT_EQ(r.pid.rows.size(), 1 + s.pid_k3_rows.size());
   // The continuation section: every run found its start at the paper's parameters.
   for (const ContinuationRun* run :

@@ -144,6 +144,13 @@ void ReadSection(const detail::TomlReader& r, const std::string& section, const 
     if (leaf == "map_k3_max") s->map_k3_max = r.Number(name, value, 0.0, kG, true);
     if (leaf == "k3_rows") s->pid_k3_rows = r.Numbers(name, value, 0, kMaxList, -kG, kG);
     if (leaf == "run_tau") s->pid_run_tau = r.Number(name, value, 1.0, kMaxRunTau);
+  } else if (section == "digital") {
+    // tau, or s for a robot study (judged with the robot's time unit by ValidateStudy)
+    if (leaf == "sample_period") {
+      s->digital_sample_period =
+          r.Number(name, value, limits::kMinSamplePeriod, limits::kMaxSamplePeriod);
+    }
+    if (leaf == "sample_period_s") s->digital_sample_period_s = r.Number(name, value, 0.0, 1e3, true);
   } else if (section == "tuning") {
     if (leaf == "enabled") s->tuning = r.Bool(name, value);
     if (leaf == "evaluations") s->tuning_evaluations = static_cast<int>(r.Integer(name, value, 10, 100000));
@@ -175,6 +182,7 @@ Study ParseStudy(const std::string& text, const std::string& source) {
       {"pid", {"gains", "map_points", "map_k2_max", "map_k3_max", "k3_rows", "run_tau"}},
       {"tuning", {"enabled", "evaluations", "seed", "k1_range", "k2_range", "k3_range",
                   "torque_limit", "wheel_speed_limit"}},
+      {"digital", {"sample_period", "sample_period_s"}},
   };
   for (auto&& [key, node] : root) {
     const std::string k(key.str());
@@ -189,7 +197,7 @@ Study ParseStudy(const std::string& text, const std::string& source) {
     const auto schema = kSchema.find(k);
     if (schema == kSchema.end()) {
       r.Fail(k, node, "is an unknown key: allowed title, paper_claims, [model], [robot], [controller], "
-                      "[identify], [phase_plane], [incline], [soft], [pid], [tuning]");
+                      "[identify], [phase_plane], [incline], [soft], [pid], [tuning], [digital]");
     }
     const toml::table* table = node.as_table();
     if (table == nullptr) r.Fail(k, node, "is not a table: allowed a [" + k + "] section");
@@ -223,12 +231,20 @@ namespace {
 // A robot study's own keys: they need the [robot]; a gain is given in one form; the gains the SI
 // ones give and the floor's nu lie in their domains; without a [controller] the gains are tuned.
 void ValidateRobotKeys(const Study& s) {
+  if (s.digital_sample_period && s.digital_sample_period_s) {
+    throw invalid_argument("study", fmt::format("{}: digital.sample_period_s and "
+                                                "digital.sample_period give the same period: "
+                                                "allowed one of them",
+                                                s.Where("digital.sample_period_s")));
+  }
   if (!s.robot) {
-    for (const char* key : {"controller", "soft.nu_N_m", "paper_claims", "identify"}) {
+    for (const char* key : {"controller", "soft.nu_N_m", "paper_claims", "identify",
+                            "digital.sample_period_s"}) {
       const std::string k = key;
       if (k == "controller"    ? s.controller.has_value()
           : k == "soft.nu_N_m" ? s.nu_N_m.has_value()
           : k == "identify"    ? s.identify.has_value()
+          : k == "digital.sample_period_s" ? s.digital_sample_period_s.has_value()
                                : s.paper_claims.has_value()) {
         throw invalid_argument("study", fmt::format("{}: {} is a robot study's key: allowed only with "
                                                     "a [robot] section", s.Where(key), key));
@@ -276,6 +292,16 @@ void ValidateRobotKeys(const Study& s) {
     throw invalid_argument("study", fmt::format("{}: tuning.enabled = false leaves a robot study "
                                                 "without gains: allowed a [controller] section, or "
                                                 "tuning enabled", s.Where("tuning.enabled")));
+  }
+  if (s.digital_sample_period_s) {
+    const double tau = si.Tau(*s.digital_sample_period_s);
+    if (!(tau >= limits::kMinSamplePeriod && tau <= limits::kMaxSamplePeriod)) {
+      throw invalid_argument("study", fmt::format(
+          "{}: digital.sample_period_s = {:g} gives T = {:g} tau (time unit {:g} s): allowed "
+          "digital.sample_period_s in [{:g}, {:g}] s", s.Where("digital.sample_period_s"),
+          *s.digital_sample_period_s, tau, si.time_scale(),
+          si.Seconds(limits::kMinSamplePeriod), si.Seconds(limits::kMaxSamplePeriod)));
+    }
   }
   if (s.nu_N_m) {
     const double unit = si.RollingResistance(1.0), nu = *s.nu_N_m / unit;

@@ -78,6 +78,11 @@ struct Study {
   std::array<double, 2> tuning_k3 = {0.0, 1.0};   // k3_range
   double tuning_torque_limit = 2.0;        // torque_limit: |h| <= this in the ise runs
   double tuning_wheel_speed_limit = 10.0;  // wheel_speed_limit: |beta'| <= this
+  // [digital] (the digital loop's section, issue 27): the sample period at which it also gives
+  // the spectral radius and the largest delay; sample_period in tau, or sample_period_s in s (a
+  // robot study's, one of them). None: the paper's section gives T_max and the delay margin only,
+  // a robot's its largest delay at kDefaultRobotSamplePeriodS.
+  std::optional<double> digital_sample_period, digital_sample_period_s;
 
   // A robot study's own keys (study.h's robot report; none of them without a [robot]):
   std::optional<StudyController> controller;  // [controller]; none: the report tunes the gains
@@ -97,6 +102,10 @@ struct Study {
   // "FILE:LINE" of a key read from the file, else the source name.
   std::string Where(const std::string& key) const;
 };
+
+// A robot's loop period where its study names none: 10 ms, the 100 Hz loop of a hobby robot's
+// firmware (issue 27).
+inline constexpr double kDefaultRobotSamplePeriodS = 0.01;
 
 // The gain scale of a preset: physical (mu = 2 M r g h) needs the paper's gains divided by rho to
 // act like physical-l (mu = 2 M l g h) at the paper's gains (ERRATA.md, table of models).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wip/claims.h"
+#include "wip/digital.h"
 #include "wip/continuation.h"
 #include "wip/equilibria.h"
 #include "wip/folds.h"
@@ -224,6 +225,26 @@ struct RobotSection {
   std::optional<IdentifySummary> identified;
 };
 
+// ---- the digital loop (issue 27): the longest sample period and the largest delay ----
+// One gain set's sampled loop at the equilibrium near upright, flat ground (digital.h).
+struct DigitalCase {
+  std::string name;                 // "PD", "PID", or "robot"
+  Gains gains;                      // dimensionless, as run
+  StabilityBound t_max_r0, t_max_r1;  // SamplePeriodMax with R = 0 and R = 1
+  DelayMargin margin;               // the continuous loop's
+  // At the section's sample period (where it has one): the loop with no delay and D_max.
+  std::optional<DigitalLoop> loop;
+  std::optional<StabilityBound> d_max;
+};
+struct DigitalSection {
+  Preset preset = Preset::kPaper;
+  std::vector<DigitalCase> cases;        // paper: PD (phase_plane) and PID (pid.gains); robot: its own
+  std::optional<double> sample_period;   // tau: the study's [digital], or a robot's default
+  double time_scale = 0.0;               // a robot's s per tau; 0: the paper's, dimensionless
+  MapSummary map;                        // (T, D) of the first case
+  double map_t_hi = 0.0, map_d_hi = 0.0;  // its axes' upper ends, tau
+};
+
 struct StudyResults {
   Study study;  // as run
   std::optional<RobotSection> robot;  // a robot study's own section
@@ -231,6 +252,7 @@ struct StudyResults {
   FlatSection flat;
   InclineSection incline;
   PidSection pid;
+  std::optional<DigitalSection> digital;  // the digital loop's section (both kinds of study)
   std::optional<SoftSection> soft;  // computed by ComputeStudy with the paper's sections
   ComparedSection compared;
   std::optional<TuningSection> tuning;  // when the study's [tuning] is enabled

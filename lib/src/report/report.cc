@@ -26,7 +26,7 @@ namespace report {
 const std::vector<const Section*>& ReportSections() {
   static const std::vector<const Section*> sections = {
       &kRobotSection,  &kModelSection,    &kFlatSection,         &kInclineSection,
-      &kPidSection,    &kSoftSection,     &kComparedSection,     &kTuningSection,
+      &kPidSection,    &kDigitalSection, &kSoftSection,     &kComparedSection,     &kTuningSection,
       &kContinuationSection, &kErrataSection, &kClaimsSection};
   return sections;
 }

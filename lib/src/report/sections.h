@@ -37,6 +37,7 @@ extern const Section kModelSection;
 extern const Section kFlatSection;
 extern const Section kInclineSection;
 extern const Section kPidSection;
+extern const Section kDigitalSection;
 extern const Section kSoftSection;
 extern const Section kComparedSection;
 extern const Section kTuningSection;
