@@ -182,7 +182,7 @@ std::string Latex(const StudyResults& r) {
       "digital", "section",
       {{"unit", robot ? ReportTemplate("digital", "unit_ms", {{"time_scale", M(s.time_scale, 6)}})
                       : ReportTemplate("digital", "unit_tau")},
-       {"unit_label", robot ? "ms" : "\\tau"},
+       {"unit_label", robot ? "ms" : "units of $\\tau$"},
        {"rows", rows},
        {"sample_period", s.sample_period
                              ? ReportTemplate("digital", "sample_period",
