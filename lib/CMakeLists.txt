@@ -74,7 +74,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper_equati
 # The report's LaTeX templates (reports/templates/*.tex, text_template.h) are compiled in the same
 # way: nothing is read from the source tree at run time.
 set(WIP_REPORT_TEMPLATE_FILES document model flat incline pid soft physical tuning continuation
-    errata claims derivation robot)
+    errata claims derivation robot digital)
 set(WIP_REPORT_TEMPLATES "")
 foreach(name IN LISTS WIP_REPORT_TEMPLATE_FILES)
   set(template ${PROJECT_SOURCE_DIR}/reports/templates/${name}.tex)
@@ -130,7 +130,7 @@ target_link_libraries(wip_core PRIVATE Eigen3::Eigen Boost::boost fmt::fmt Threa
 wip_layer(analysis
   HEADERS
     folds.h separatrix.h ensemble.h basin.h sweep.h stability_map.h routh_hurwitz.h continuation.h
-    soft_equilibria.h soft_cycle.h digital.h margins.h
+    soft_equilibria.h soft_cycle.h digital.h margins.h digital_parameter.h
   SOURCES
     # soft ground's analyses (soft/, on the core's law and integrators)
     src/soft/equilibria.cc
@@ -151,6 +151,7 @@ wip_layer(analysis
     # the loop broken at the torque (margins.h; private polynomial_internal.h)
     src/digital/open_loop.cc
     src/digital/loop_margins.cc
+    src/digital/parameter.cc
     # continuation/ (private continuation_internal.h)
     src/continuation/engine.cc
     src/continuation/normal_form.cc
@@ -229,6 +230,7 @@ wip_layer(report
     src/report/sections/flat.cc
     src/report/sections/incline.cc
     src/report/sections/pid.cc
+    src/report/sections/digital.cc
     src/report/sections/soft.cc
     src/report/sections/compared.cc
     src/report/sections/tuning.cc

@@ -46,6 +46,8 @@ set(WIP_TESTS
   stick_slip_continuation_test
   field_mention_test
   hybrid_test
+  digital_map_test
+  report_digital_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
@@ -60,8 +62,11 @@ target_link_libraries(report_pdf_test PRIVATE wip_test_utilities)
 gtest_discover_tests(report_pdf_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS slow)
 
 if(TARGET wip_cli)
-  # The command line's contract, one program a group of subcommands (each under the size rule).
-  foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test)
+  # The command line's contract, one program a group of subcommands (each under the size rule):
+  # issue 27's hybrid loop on simulate and the digital parameters of map and sweep, issue 28's
+  # wip margins among them.
+  foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test cli_hybrid_test
+          cli_margins_test cli_digital_map_test)
     add_executable(${t} ${t}.cc)
     target_link_libraries(${t} PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
     target_compile_definitions(${t} PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"
@@ -70,13 +75,6 @@ if(TARGET wip_cli)
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 
-  # Issue 27's hybrid loop on the command line (the sampled controller's options on simulate).
-  add_executable(cli_hybrid_test cli_hybrid_test.cc)
-  target_link_libraries(cli_hybrid_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_hybrid_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
-  add_dependencies(cli_hybrid_test wip_cli)
-  gtest_discover_tests(cli_hybrid_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-
   # Issue 30's `wip identify` failures, one regression test each (the CLI's side).
   add_executable(identify_cli_test identify_cli_test.cc)
   target_link_libraries(identify_cli_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
@@ -84,13 +82,6 @@ if(TARGET wip_cli)
                              WIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(identify_cli_test wip_cli)
   gtest_discover_tests(identify_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-
-  # Issue 28's `wip margins` as a user runs it.
-  add_executable(cli_margins_test cli_margins_test.cc)
-  target_link_libraries(cli_margins_test PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_margins_test PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>")
-  add_dependencies(cli_margins_test wip_cli)
-  gtest_discover_tests(cli_margins_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   # Issue 12's contract on seeded bad input (3400 cases; 300 under the sanitizers, which are slower).
   add_executable(fuzz_test fuzz_test.cc)
