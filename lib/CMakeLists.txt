@@ -88,7 +88,7 @@ wip_layer(core
   HEADERS
     error.h field_mention.h limits.h parse.h enum_names.h io.h cleanup.h parallel.h
     enclosure.h certify.h version.h
-    params.h parameter.h model.h control.h second_order.h dynamics.h invariants.h si.h
+    params.h parameter.h model.h control.h motor.h second_order.h dynamics.h invariants.h si.h
     classify.h linearize.h equilibria.h uneven.h soft.h
     simulate.h soft_simulate.h simulation.h
   SOURCES
@@ -107,6 +107,7 @@ wip_layer(core
     src/parameter.cc
     src/model.cc
     src/control.cc
+    src/motor.cc
     src/invariants.cc
     src/si.cc
     src/classify.cc
@@ -200,6 +201,7 @@ wip_layer(symbolic
     src/symbolic/lagrange.cc
     src/symbolic/derive.cc
     src/symbolic/stick.cc
+    src/symbolic/motor.cc
     src/symbolic/paper_checker.cc
     src/symbolic/entries.cc
     ${CMAKE_CURRENT_BINARY_DIR}/paper_equations_data.cc

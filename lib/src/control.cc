@@ -1,5 +1,7 @@
 #include "wip/control.h"
 
+#include <fmt/format.h>
+
 #include "wip/error.h"
 #include "wip/limits.h"
 
@@ -19,6 +21,18 @@ void Controller::Validate() const {
   gains.Validate();
   if (torque_limit) RequirePositive("torque_limit", *torque_limit);
   if (wheel_speed_limit) RequirePositive("wheel_speed_limit", *wheel_speed_limit);
+  if (motor) {
+    motor->Validate();
+    // A torque limit above the stall torque is one the motor never delivers (its most, at rest and
+    // full voltage, is h_s): the two descriptions of the actuator contradict each other.
+    if (torque_limit && *torque_limit > motor->stall_torque) {
+      throw invalid_argument(
+          "torque_limit",
+          fmt::format("torque_limit = {:g} exceeds the motor's stall torque h_s = {:g}: allowed "
+                      "(0, {:g}] with a motor (the most it delivers, at rest and full voltage)",
+                      *torque_limit, motor->stall_torque, motor->stall_torque));
+    }
+  }
 }
 
 }  // namespace wip

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "wip/enum_names.h"
+#include "wip/motor.h"
 
 namespace wip {
 
@@ -27,6 +28,10 @@ struct Controller {
   Gains gains;
   std::optional<double> torque_limit;       // |h| max, (0, inf); saturates the control
   std::optional<double> wheel_speed_limit;  // |beta'| max, (0, inf); a run ends with motor_limit
+  // The DC motor that turns the law's torque into the wheel's (motor.h); none: an ideal source.
+  // The controller's, beside the limits: the hardware between the law and the plant, while the
+  // Model is the mechanics every analysis varies (WithParams, WithSurface) under one actuator.
+  std::optional<Motor> motor = std::nullopt;
   void Validate() const;
   bool is_pid() const { return gains.k3 != 0.0; }
 };
@@ -71,6 +76,11 @@ T Torque(const Controller& c, const T& alpha, const T& alpha_dot, const T& A) {
   return ControlLaw(g.h0, g.k1, g.k2, g.k3, c.torque_limit.has_value(), c.torque_limit.value_or(0.0),
                     alpha, alpha_dot, A);
 }
+
+// Refuses a controller with a motor for `analysis`, which reads the reduced flow (beta'
+// eliminated, and motor.h's torque reads beta') or assumes an ideal torque source:
+// wip::invalid_argument("motor", ...) naming what is allowed (wip simulate, full equations).
+void RequireIdealTorque(const Controller& c, std::string_view analysis);
 
 // The digital law's options (digital.h's DigitalController; a robot file's [controller] names
 // them): where its derivative comes from, and whether the integral stops while saturated.

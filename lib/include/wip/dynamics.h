@@ -33,12 +33,24 @@ struct BasicFlow {
   bool saturated;
   S torque_limit;
   const Curve* curve;  // null on straight paths
+  // The DC motor (motor.h), where `motorised`: FullRhs applies MotorTorque to the law's torque.
+  // Appended with defaults: a flow without one is brace-initialised as before.
+  bool motorised = false;
+  bool motor_compensated = false;
+  S motor_damping = S(0), stall_torque = S(0);  // c_m, h_s
 
   static BasicFlow Of(const Model& m, const Controller& c) {
     const Coefficients& k = m.coefficients();
-    return {m.zeta(), m.rho(), m.inv_rho(), k.sigma, k.gamma, k.c_a, k.c_b, k.p, k.q, m.eps(),
-            m.sin_eps(), c.gains.k1, c.gains.k2, c.gains.k3, c.gains.h0,
-            c.torque_limit.has_value(), c.torque_limit.value_or(0.0), m.curve()};
+    BasicFlow f{m.zeta(), m.rho(), m.inv_rho(), k.sigma, k.gamma, k.c_a, k.c_b, k.p, k.q, m.eps(),
+                m.sin_eps(), c.gains.k1, c.gains.k2, c.gains.k3, c.gains.h0,
+                c.torque_limit.has_value(), c.torque_limit.value_or(0.0), m.curve()};
+    if (c.motor.has_value()) {
+      f.motorised = true;
+      f.motor_compensated = c.motor->compensated;
+      f.motor_damping = c.motor->damping;
+      f.stall_torque = c.motor->stall_torque;
+    }
+    return f;
   }
 };
 // The flow of numeric work. The symbolic layer (symbolic.h) instantiates the same right-hand sides
@@ -93,7 +105,8 @@ template <typename S>
 BasicFlow<S> FlowCast(const Flow& f) {
   return {S(f.zeta), S(f.rho), S(f.inv_rho), S(f.sigma), S(f.gamma), S(f.c_a), S(f.c_b), S(f.p),
           S(f.q), S(f.eps), S(f.sin_eps), S(f.k1), S(f.k2), S(f.k3), S(f.h0), f.saturated,
-          S(f.torque_limit), f.curve};
+          S(f.torque_limit), f.curve, f.motorised, f.motor_compensated, S(f.motor_damping),
+          S(f.stall_torque)};
 }
 
 // The terms of the reduced equation on a straight path (ERRATA.md 2.3), from sin(alpha) and
@@ -129,7 +142,8 @@ void PathSlope(const Curve& curve, const T& beta, T* z, T* z_prime) {
 //   [ 1            rho cos th ] [alpha'']   [ sin a - sigma rho z' sin th beta'^2 - c_a h        ]
 //   [ zeta cos th  (zeta+2)rho] [beta'' ] = [ -gamma sin z + zeta sin th alpha'^2 + c_b h + phi ]
 // th = alpha - sigma z; det = rho (2 + zeta sin^2 th) > 0. phi is the rolling-resistance torque
-// (SOFT.md section 1, units M g r), zero off soft ground.
+// (SOFT.md section 1, units M g r), zero off soft ground. With a motor, h is motor.h's
+// MotorTorque of the law's torque (the reduced equations below cannot carry it: they have no beta').
 template <typename T, typename S>
 WIP_ALWAYS_INLINE void FullRhs(const BasicFlow<S>& f, const T* y, T* dydt, const T& phi = T(0.0)) {
   using std::cos;
@@ -158,7 +172,11 @@ WIP_ALWAYS_INLINE void FullRhs(const BasicFlow<S>& f, const T* y, T* dydt, const
     sin_z = T(f.sin_eps);
     z_prime = T(0.0);
   }
-  const T h = Torque(f, alpha, alpha_dot, y[kIntegral]);
+  const T h_c = Torque(f, alpha, alpha_dot, y[kIntegral]);
+  // With a motor the wheel gets motor.h's torque at the relative speed beta' - alpha'.
+  const T h = f.motorised ? MotorTorque(h_c, T(beta_dot - alpha_dot), f.motor_damping,
+                                        f.stall_torque, f.motor_compensated)
+                          : h_c;
   const T r1 = sin_alpha - f.sigma * f.rho * z_prime * s * beta_dot * beta_dot - f.c_a * h;
   const T r2 = -f.gamma * sin_z + f.zeta * s * alpha_dot * alpha_dot + f.c_b * h + phi;
   const T inv_a = 1.0 / (2.0 + f.zeta * s * s);  // rho / det: one division for both rows
