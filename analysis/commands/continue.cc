@@ -57,6 +57,7 @@ int Run(const ContinueArgs& a, const CLI::App* sub) {
   RequireUsed(sub, {"--torque-limit", "--wheel-speed-limit"}, false,
               "in simulations (continuation follows the unsaturated control law)");
   const Resolved r = Resolve(a.model, GainCase::kPid);
+  RequireIdealTorque(r.controller, "continue");  // the reduced flow: no motor
   const Branch b = Continue(r.model, r.controller.gains, o);
   if (!a.model.out.empty()) {
     BranchTable(b, {CommandProvenance(r, "continue") + fmt::format(", curve {}", ToString(b.curve))})

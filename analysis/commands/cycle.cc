@@ -28,6 +28,7 @@ int RunCycle(const CycleArgs& a) {
   ModelOptions mo = a.model;
   mo.surface = "soft";
   const Resolved r = Resolve(mo, GainCase::kPid);
+  RequireIdealTorque(r.controller, "cycle");  // the reduced flow: no motor
   const CycleOptions& o = a.options;
   CycleSummary s;
   {

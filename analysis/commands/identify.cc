@@ -113,6 +113,7 @@ void WriteResiduals(const IdentifyArgs& a, const Resolved& r, const std::vector<
 int RunIdentify(IdentifyArgs a) {
   RefuseOutputOverInput(a);
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
+  RequireIdealTorque(r.controller, "identify");  // its fits assume an ideal torque source
   ReadCounts(&a);
   a.options.fit = ParseFitList(a.fit);
   a.options.loss = ParseFitLoss(a.loss);

@@ -24,6 +24,7 @@ struct SeparatrixArgs {
 // summary and a note that k2 is ignored) or the text summary with every loop.
 int RunSeparatrix(const SeparatrixArgs& a) {
   const Resolved r = Resolve(a.model, GainCase::kPhasePlane);
+  RequireIdealTorque(r.controller, "separatrix");  // the reduced flow: no motor
   const SeparatrixSummary s = TraceSeparatrix(r.model, r.controller.gains, a.options);
   if (!a.model.out.empty()) {
     CsvTable t({"alpha", "alpha_dot"}, {CommandProvenance(r, "separatrix") + " (k2 = 0 flow)"});

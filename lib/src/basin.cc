@@ -424,6 +424,7 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
                              const BasinOptions& options) {
   options.Validate();  // bad input is refused, not folded into the message
   controller.Validate();
+  RequireIdealTorque(controller, "basin (exact)");  // the reduced flow: no motor
   try {
     return TracedExactBasin(model, controller, options);
   } catch (const std::exception& x) {
@@ -442,6 +443,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
                    const ProgressCallback& progress) {
   options.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "basin");  // the reduced flow: no motor
   BasinSummary s;
   s.alphas = Centres(options.alpha_lo, options.alpha_hi, options.alpha_points);
   s.alpha_dots = Centres(options.alpha_dot_lo, options.alpha_dot_hi, options.alpha_dot_points);

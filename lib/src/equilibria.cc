@@ -123,6 +123,7 @@ EquilibriaSummary FindEquilibria(const Model& model, const Controller& controlle
                                  const EquilibriaOptions& options) {
   options.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "equilibria");  // the reduced flow: no motor
   if (!model.is_straight()) {
     throw invalid_choice("surface", "equilibria of the reduced flow need a straight path: "
                                     "allowed " + FieldMention("surface", {"flat", "incline", "soft"}) +

@@ -39,6 +39,7 @@ std::vector<double> PidCharacteristicPolynomial(const Model& model, const Gains&
 
 Linearization Linearize(const Model& model, const Controller& controller) {
   controller.Validate();
+  RequireIdealTorque(controller, "the linearisation at an equilibrium");  // the reduced flow: no motor
   if (!model.is_straight()) {
     throw invalid_choice("surface", "the linearisation needs a straight path: allowed " +
                                     FieldMention("surface", {"flat", "incline"}));

@@ -442,6 +442,7 @@ FateResult ClassifyReduced(const Model& m, const Controller& c, double alpha0, d
 
 FateResult ClassifyInitialState(const Model& model, const Controller& controller, double alpha0,
                                 double alpha_dot0, const FateOptions& options) {
+  RequireIdealTorque(controller, "the fate classification");  // the reduced flow: no motor
   options.Validate();
   if (!model.is_straight()) {
     throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
@@ -462,6 +463,10 @@ SimulateSummary Simulate(const Model& model, const Controller& controller, const
                                     " here (soft ground: " + AnalysisMention("simulate") + " with " +
                                     FieldMention("surface", {"soft"}) + ", its stick-slip events "
                                     "located exactly, or " + AnalysisMention("cycle") + ")");
+  }
+  if (options.equations == Equations::kReduced && controller.motor.has_value()) {
+    throw invalid_argument("motor", "motor: the reduced equations eliminate beta', which the "
+                                    "motor's back-EMF reads: allowed equations full with a motor");
   }
   if (options.equations == Equations::kReduced && !model.is_straight()) {
     throw invalid_choice("equations", "the reduced equation needs a straight path (flat or incline): "

@@ -93,6 +93,7 @@ MapSummary StabilityMap(const Model& model, const Controller& controller, const 
                         const ProgressCallback& progress) {
   o.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "map");  // the reduced flow: no motor
   MapSummary s;
   for (int i = 0; i < o.x.points; ++i) s.xs.push_back(o.x.lo + (o.x.hi - o.x.lo) * i / (o.x.points - 1));
   for (int j = 0; j < o.y.points; ++j) s.ys.push_back(o.y.lo + (o.y.hi - o.y.lo) * j / (o.y.points - 1));

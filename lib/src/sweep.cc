@@ -95,6 +95,7 @@ SweepSummary Sweep(const Model& model, const Controller& controller, const Sweep
                    const ProgressCallback& progress) {
   o.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "sweep");  // the reduced flow: no motor
   SweepSummary s;
   s.rows.resize(o.steps);
   // Validate every value before any work (a bad zeta or eps fails at once, with its name).

@@ -353,6 +353,7 @@ TuneSummary Tune(const Model& model, const Controller& controller, const TuneOpt
                  const ProgressCallback& progress) {
   o.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "tune");  // the reduced flow: no motor
   for (const GainBound& b : o.bounds) {
     RequireFinite(std::string(ToString(b.gain)), b.lo);
     RequireFinite(std::string(ToString(b.gain)), b.hi);

@@ -194,6 +194,7 @@ UnevenSummary AnalyseUnevenGround(const Model& model, const Controller& controll
                                   const UnevenOptions& o) {
   o.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "uneven");  // the reduced flow: no motor
   if (model.curve() == nullptr) {
     throw invalid_choice("surface", "uneven-ground analysis needs a curve: allowed " + CurveMention());
   }

@@ -72,6 +72,8 @@ double DigitalController::Delay() const {
 }
 
 LinearPlant LinearisePlant(const Model& model, const Controller& controller) {
+  // The digital loop with a motor needs beta' as a third state: not built (issue 27 item 4).
+  RequireIdealTorque(controller, "the digital loop's linearisation");
   if (!model.is_straight() || model.is_soft()) {
     throw invalid_choice("surface", "the digital loop is linearised on a straight rigid path: "
                                     "allowed " + FieldMention("surface") + " flat or incline");

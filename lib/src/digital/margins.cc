@@ -233,6 +233,7 @@ StabilityBound DelayMax(const LinearPlant& plant, const Gains& g, const DigitalC
 DigitalSummary AnalyseDigital(const Model& model, const Controller& controller,
                               const DigitalController& digital) {
   controller.Validate();
+  RequireIdealTorque(controller, "digital");  // the reduced flow: no motor
   digital.ValidateWith(controller.gains);
   DigitalSummary s;
   s.controller = digital;

@@ -220,6 +220,7 @@ namespace {
 void RequireEnsemble(const Model& model, const Controller& controller, const FateOptions& options) {
   options.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "basin (ensemble)");  // the reduced flow: no motor
   if (!model.is_straight()) {  // ClassifyInitialState's refusal
     throw invalid_choice("surface", "basin classification needs a straight path: allowed " +
                                     FieldMention("surface", {"flat", "incline"}));

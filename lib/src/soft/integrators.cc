@@ -526,6 +526,10 @@ SoftSummary SimulateSoft(const Model& model, const Controller& controller, const
                          const SoftOptions& options) {
   options.Validate();
   controller.Validate();
+  if (controller.motor.has_value()) {
+    throw invalid_argument("motor", "motor: soft ground's stick mode does not carry the motor: "
+                                    "allowed surface flat, incline or curve with a motor");
+  }
   initial.Validate();
   if (!model.is_soft()) {
     throw invalid_choice("surface", "the stick-slip integrator needs soft ground: allowed " +
