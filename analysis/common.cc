@@ -134,11 +134,21 @@ void PrintSi(const Resolved& r) {
   if (std::holds_alternative<Soft>(r.model.surface())) {
     std::printf("  SI rolling resistance: nu M g r = %.6g N·m\n", si.RollingResistance(r.model.nu()));
   }
+  if (c.motor && c.motor->si) {
+    const SiMotor& m = *c.motor->si;
+    std::printf("  SI motor: kt = %.6g N·m/A, R = %.6g ohm, ke = %.6g V·s/rad, gear %.6g, supply "
+                "%.6g V, back-EMF compensation %s; stall torque %.6g N·m (h_s = %.6g), no-load "
+                "speed %.6g rad/s (c_m = %.6g)\n",
+                m.torque_constant, m.resistance, m.back_emf, m.gear_ratio, m.supply_voltage,
+                m.compensation ? "on" : "off", m.StallTorque(), c.motor->stall_torque,
+                m.NoLoadSpeed(), c.motor->damping);
+  }
 }
 
 std::string OptionName(const std::string& field) {
   // Library fields whose option is spelled otherwise.
   if (field == "noise_runs") return "--runs";
+  if (field == "motor") return "--params";  // a robot file's [motor]: no option of its own
   std::string name = field.substr(0, field.find(' '));
   for (char& ch : name) {
     if (ch == '_') ch = '-';

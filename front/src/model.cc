@@ -15,7 +15,28 @@ json ModelJson(const Model& m, const Controller& c) {
   j["gains"] = ToJson(c.gains);
   const json limits = ToJson(c);
   for (const char* key : {"torque_limit", "wheel_speed_limit"}) j[key] = limits[key];
+  if (c.motor) j["motor"] = MotorJson(*c.motor);  // only with a motor: the ideal echo unchanged
   return j;
+}
+
+// The motor (motor.h): the dimensionless c_m, h_s, and the robot file's six keys where it came
+// from one.
+json MotorJson(const Motor& m) {
+  json j = {{"c_m", m.damping}, {"h_s", m.stall_torque}, {"back_emf_compensation", m.compensated}};
+  if (m.si) j.update(SiMotorJson(*m.si));
+  return j;
+}
+
+json SiMotorJson(const SiMotor& m) {
+  return {{"torque_constant_N_m_per_A", m.torque_constant},
+          {"resistance_ohm", m.resistance},
+          {"back_emf_V_s_per_rad", m.back_emf},
+          {"gear_ratio", m.gear_ratio},
+          {"supply_voltage_V", m.supply_voltage},
+          {"back_emf_compensation", m.compensation},
+          {"stall_torque_N_m", m.StallTorque()},
+          {"no_load_speed_rad_per_s", m.NoLoadSpeed()},
+          {"damping_N_m_s_per_rad", m.Damping()}};
 }
 
 // The model: its preset and parameters, the equations' coefficients, the sign convention, the curve.
@@ -90,6 +111,7 @@ json SiJson(const SiUnits& si, const Model& m, const Controller& c) {
   j["wheel_speed_limit_m_per_s"] =
       c.wheel_speed_limit ? json(si.GroundSpeed(*c.wheel_speed_limit)) : json(nullptr);
   if (std::holds_alternative<Soft>(m.surface())) j["nu_N_m"] = si.RollingResistance(m.nu());
+  if (c.motor && c.motor->si) j["motor"] = SiMotorJson(*c.motor->si);
   return j;
 }
 

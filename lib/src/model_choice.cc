@@ -4,6 +4,7 @@
 #include <cmath>
 #include <tuple>
 #include <utility>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -98,6 +99,16 @@ DigitalChoice DigitalOver(const DigitalChoice& o, const SiController& c, const S
   return d;
 }
 
+// The motor's torque acts on the wheel and, reacting, on the body (Q_alpha = -mu, Q_beta = +mu):
+// the paper's torque terms are no such pair (ERRATA.md 0.1), so a motor needs a physical preset.
+void RequireMotorModel(const RobotFile& file, Preset preset) {
+  if (preset != Preset::kPaper) return;
+  throw invalid_argument("motor", fmt::format("{}:{}: [motor] is given with model = 'paper', whose "
+                                              "torque terms are no action-reaction pair: allowed "
+                                              "model physical or physical-l with a motor",
+                                              file.source, file.motor_line));
+}
+
 }  // namespace
 
 Preset PresetOf(const ModelChoice& o) {
@@ -134,9 +145,19 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
     if (c.kd && !o.k2) o.k2 = GainFromSi(file, "kd", *c.kd, c.kd_line, si->Kd(1.0), "k2", "N m s/rad");
     if (c.ki && !o.k3) o.k3 = GainFromSi(file, "ki", *c.ki, c.ki_line, si->Ki(1.0), "k3", "N m/(rad s)");
     digital = DigitalOver(o.digital, c, *si);
+    if (file.motor) {
+      RequireMotorModel(file, preset);
+      controller.motor = MotorOf(*file.motor, si->torque_unit(), si->time_scale());
+    }
   }
   const Params params(o.zeta.value_or(kDefaultZeta), o.rho.value_or(kDefaultRho));
   Surface surface = SurfaceOf(o);
+  if (controller.motor && std::holds_alternative<Soft>(surface)) {
+    throw invalid_argument("motor", fmt::format("motor: {}'s [motor] is given with surface = 'soft', "
+                                                "whose stick mode does not carry it: allowed "
+                                                "surface flat, incline or curve with a motor",
+                                                choice.params_file));
+  }
   controller = WithGainsAndLimits(o, surface, gain_case, controller);
   if (!choice.params_file.empty()) RefuseBesideRobotFile(choice);  // once the rest is judged
   return {Model(params, preset, std::move(surface)), controller, si, digital};

@@ -82,17 +82,63 @@ SiController ReadController(const detail::TomlReader& r, const toml::table& tabl
   return c;
 }
 
+// The [motor] table (motor.h SiMotor): the five numbers, each positive and finite (the gear ratio
+// in [kMinGearRatio, kMaxGearRatio]), needed; back_emf_compensation optional (false).
+SiMotor ReadMotor(const detail::TomlReader& r, const toml::table& table, int header_line) {
+  constexpr double kBig = 1e12;  // beyond any motor in SI: a bound that keeps the products finite
+  SiMotor m;
+  bool seen[5] = {false, false, false, false, false};
+  static const char* const kKeys[5] = {"torque_constant_N_m_per_A", "resistance_ohm",
+                                       "back_emf_V_s_per_rad", "gear_ratio", "supply_voltage_V"};
+  double* const values[5] = {&m.torque_constant, &m.resistance, &m.back_emf, &m.gear_ratio,
+                             &m.supply_voltage};
+  for (auto&& [key, node] : table) {
+    const std::string k(key.str()), name = "motor." + k;
+    int i = 0;
+    while (i < 5 && k != kKeys[i]) ++i;
+    if (i == 3) {
+      m.gear_ratio = r.Number(name, node, kMinGearRatio, kMaxGearRatio);
+    } else if (i < 5) {
+      *values[i] = r.Number(name, node, 0.0, kBig, true);
+    } else if (k == "back_emf_compensation") {
+      m.compensation = r.Bool(name, node);
+    } else {
+      r.Fail(name, node, "is an unknown key: allowed torque_constant_N_m_per_A, resistance_ohm, "
+                         "back_emf_V_s_per_rad, gear_ratio, supply_voltage_V, "
+                         "back_emf_compensation");
+    }
+    if (i < 5) seen[i] = true;
+  }
+  for (int i = 0; i < 5; ++i) {
+    if (!seen[i]) {
+      throw invalid_argument("motor." + std::string(kKeys[i]),
+                             fmt::format("{}:{}: [motor] has no {}: allowed a [motor] with all of "
+                                         "torque_constant_N_m_per_A, resistance_ohm, "
+                                         "back_emf_V_s_per_rad, gear_ratio, supply_voltage_V",
+                                         r.source, header_line, kKeys[i]));
+    }
+  }
+  try {
+    m.Validate();
+  } catch (const invalid_argument& e) {
+    throw invalid_argument(e.field(), fmt::format("{}:{}: {}", r.source, header_line, e.what()));
+  }
+  return m;
+}
+
 }  // namespace
 
 RobotFile ParseRobotFile(const std::string& text, const std::string& source) {
   const detail::TomlReader reader{source, "params"};
   const toml::table root = detail::ParseToml(reader, text);
   for (auto&& [key, node] : root) {
-    if (key.str() != "robot" && key.str() != "controller") {
-      reader.Fail(std::string(key.str()), node, "is an unknown key: allowed [robot], [controller]");
+    if (key.str() != "robot" && key.str() != "controller" && key.str() != "motor") {
+      reader.Fail(std::string(key.str()), node,
+                  "is an unknown key: allowed [robot], [controller], [motor]");
     }
     if (!node.is_table()) {
-      reader.Fail(std::string(key.str()), node, "is not a table: allowed [robot], [controller]");
+      reader.Fail(std::string(key.str()), node,
+                  "is not a table: allowed [robot], [controller], [motor]");
     }
   }
   const toml::table* robot = root["robot"].as_table();
@@ -100,9 +146,13 @@ RobotFile ParseRobotFile(const std::string& text, const std::string& source) {
     throw invalid_argument("params", fmt::format("{}:1: [robot] is missing: allowed a file with a "
                                                  "[robot] table", source));
   }
-  RobotFile file{source, detail::ReadRobotTable(reader, *robot, "robot."), {}};
+  RobotFile file{source, detail::ReadRobotTable(reader, *robot, "robot."), {}, {}, 0};
   if (const toml::table* controller = root["controller"].as_table()) {
     file.controller = ReadController(reader, *controller, file.robot);
+  }
+  if (const toml::table* motor = root["motor"].as_table()) {
+    file.motor_line = static_cast<int>(motor->source().begin.line);
+    file.motor = ReadMotor(reader, *motor, file.motor_line);
   }
   return file;
 }

@@ -15,6 +15,13 @@
 //   delay_s = 0.005          #   absent continuous; D in s, or delay_fraction = R (D = R T), not
 //   derivative = "gyro"      #   both; "gyro" | "difference"; derivative_filter_s, TF in s;
 //   anti_windup = "none"     #   "none" | "clamp". The times become tau = t / sqrt(l/g) (si.h).
+//   [motor]                  # optional: the DC motor (motor.h), all six keys
+//   torque_constant_N_m_per_A = 0.05   # kt, > 0
+//   resistance_ohm = 2.0               # R, > 0
+//   back_emf_V_s_per_rad = 0.05        # ke, > 0
+//   gear_ratio = 30                    # G, [1e-3, 1e4]
+//   supply_voltage_V = 12              # V_s, > 0
+//   back_emf_compensation = false      # the firmware adds G ke omega to the voltage
 // Unknown keys and bad values throw wip::invalid_argument naming the key and its line.
 #pragma once
 
@@ -22,6 +29,7 @@
 #include <string>
 
 #include "wip/control.h"
+#include "wip/motor.h"
 #include "wip/params.h"
 
 namespace wip {
@@ -44,6 +52,8 @@ struct RobotFile {
   std::string source;  // the file's name, for messages
   PhysicalRobot robot;
   SiController controller;
+  std::optional<SiMotor> motor;  // the [motor] table, validated (SiMotor::Validate), where given
+  int motor_line = 0;            // the [motor] header's line, for messages
 };
 
 RobotFile LoadRobotFile(const std::string& path);

@@ -50,6 +50,10 @@ json ModelJson(const Model& model, const Controller& controller);
 // parameters, coefficients, convention, curve), and the gains with the limits (null where none).
 json ToJson(const Model& model);
 json ToJson(const Controller& controller);
+// The motor (motor.h): {"c_m", "h_s", "back_emf_compensation"} and, where it came from a robot
+// file, its SI keys (SiMotorJson); the model echo and the si block carry it only with a motor.
+json MotorJson(const Motor& motor);
+json SiMotorJson(const SiMotor& motor);
 // {"wip_version", "model"}: what every model-based command's document starts from.
 json Envelope(const Model& model, const Controller& controller);
 // The envelope with a summary's `fields` beside it: Envelope(m, c, ToJson(summary)).
