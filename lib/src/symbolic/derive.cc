@@ -427,6 +427,7 @@ Derivation Derive(const DeriveOptions& o) {
   CheckStationaryFunction(o.preset, o.surface, L, &d.checks);
   CheckBlockedWheel(o.preset, o.surface, L, &d.checks);
   CheckStickSlip(o.preset, o.surface, L, o.random_states, o.seed, &d.checks);
+  CheckMotor(o.preset, o.surface, L, &d.checks);
   CheckLaws(o.preset, o.surface, L, &d.checks);
   if (o.surface == SurfaceKind::kFlat) {
     // The pendulum limit zeta -> 0 (ERRATA row 8): alpha'' = sin alpha, E = alpha'^2/2 + cos alpha.

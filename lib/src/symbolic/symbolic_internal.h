@@ -207,6 +207,11 @@ NumericCase RandomCase(Preset preset, SurfaceKind surface, std::mt19937_64& rng)
 void CheckStickSlip(Preset preset, SurfaceKind surface, const LagrangeSystem& L, int states,
                     std::uint64_t seed, std::vector<SymbolicCheck>* checks);
 
+// The DC motor (motor.h) proved against the Lagrangian with Q_alpha = -mu, Q_beta = +mu, and its
+// power, on the physical presets off soft ground (motor.cc).
+void CheckMotor(Preset preset, SurfaceKind surface, const LagrangeSystem& L,
+                std::vector<SymbolicCheck>* checks);
+
 // ---------------------------------------------------------------------------------------------
 // The paper's printed equations (entries.cc) and their grounds (paper_checker.cc).
 
