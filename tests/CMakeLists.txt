@@ -43,6 +43,7 @@ set(WIP_TESTS
   continuation_test
   stick_slip_continuation_test
   field_mention_test
+  motor_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
@@ -58,7 +59,7 @@ gtest_discover_tests(report_pdf_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
 
 if(TARGET wip_cli)
   # The command line's contract, one program a group of subcommands (each under the size rule).
-  foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test)
+  foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test cli_motor_test)
     add_executable(${t} ${t}.cc)
     target_link_libraries(${t} PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
     target_compile_definitions(${t} PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"

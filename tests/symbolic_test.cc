@@ -242,6 +242,30 @@ TEST(LibraryProof, ConservationLawRatesAndMotorPowerAreAmongTheProofs) {
   EXPECT_TRUE(proved.at("dcalE_nu (branch sgn)/dtau = ConservationLawRate, PD + h0 (paper soft)"));
 }
 
+// The DC motor (motor.h, symbolic/motor.cc): Q_alpha = -mu and Q_beta = +mu, FullRhs with a
+// symbolic motor (two rows) equal to the Euler-Lagrange equations with them, the compensation (two
+// rows) and the power (two): eight exact proofs on each rigid ground of the physical presets, none
+// for the paper's model (no action-reaction pair) or soft ground (refused with a motor).
+TEST(LibraryProof, TheMotorsForcesAndPowerAreProvedOnEveryRigidGroundOfThePhysicalPresets) {
+  for (Preset preset : kPresets) {
+    for (SurfaceKind surface : kSurfaces) {
+      DeriveOptions o;
+      o.preset = preset;
+      o.surface = surface;
+      o.random_states = 0;
+      int motor = 0;
+      for (const SymbolicCheck& c : Derive(o).checks) {
+        if (c.name.find("motor") == std::string::npos) continue;
+        ++motor;
+        EXPECT_TRUE(c.passed) << c.name << ": " << c.difference;
+        EXPECT_EQ(c.difference, "0") << c.name;
+      }
+      const bool carried = preset != Preset::kPaper && surface != SurfaceKind::kSoft;
+      EXPECT_EQ(motor, carried ? 8 : 0) << ToString(preset) << " " << ToString(surface);
+    }
+  }
+}
+
 // Whether each exact check of the derivation of `preset` on `surface` passed, by name.
 std::map<std::string, bool> ExactChecksOf(Preset preset, SurfaceKind surface) {
   DeriveOptions o;
