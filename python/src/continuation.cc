@@ -14,6 +14,7 @@ namespace {
 py::dict RunContinue(const Model& model, const Controller& controller,
                      const ContinuationOptions& options,
     const std::optional<SiUnits>& si) {
+  RequireIdealTorque(controller, "continue_branch");  // as the CLI: no motor here
   const Branch b = Released([&] { return Continue(model, controller.gains, options); });
   py::dict d = JsonDict(front::ToJson(b));
   std::vector<double> parameter, parameter2, alpha;

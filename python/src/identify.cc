@@ -16,6 +16,7 @@ py::dict RunIdentify(const Model& model, const Controller& controller,
                      const std::vector<std::string>& data, const std::string& fit,
                      const std::string& loss, int segments, double step, int max_iterations,
                      double significance, int lags, const std::optional<SiUnits>& si) {
+  RequireIdealTorque(controller, "identify");  // as the CLI: no motor here
   IdentifyOptions o;
   o.fit = ParseFitList(fit);
   o.loss = ParseFitLoss(loss);

@@ -56,6 +56,7 @@ py::dict RunEquilibria(const Model& model, const Controller& controller,
 
 py::dict RunSeparatrix(const Model& model, const Controller& controller, const SeparatrixOptions& o,
     const std::optional<SiUnits>& si) {
+  RequireIdealTorque(controller, "separatrix");  // as the CLI: no motor here
   const SeparatrixSummary s = Released([&] { return TraceSeparatrix(model, controller.gains, o); });
   py::dict d = JsonDict(front::SeparatrixJson(s));
   d["curve"] = Points(s.curve);
