@@ -127,6 +127,22 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"soft", MotorTable(), "simulate --surface soft", {"motor", "soft"}}),
     [](const ::testing::TestParamInfo<Refusal>& info) { return info.param.name; });
 
+// A torque limit above the stall torque (9 N m here) is one the motor never delivers: the two
+// descriptions of the actuator contradict each other, and the file is refused in its own units.
+TEST(CliMotor, ATorqueLimitAboveTheStallTorqueIsRefusedInSi) {
+  const fs::path toml = TempPath("motor_limit.toml");
+  {
+    std::ofstream f(toml);
+    f << "[robot]\npendulum_mass = 5\nwheel_mass = 0.5\nwheel_radius = 0.08\n"
+         "pendulum_length = 0.4\ngravity = 10\ntorque_limit = 20\n" << MotorTable();
+  }
+  const auto r = RunCli("simulate --params " + toml.string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(":8: robot.torque_limit = 20 N m exceeds"));
+  EXPECT_THAT(r.err, HasSubstr("G kt V_s / R = 9 N m"));
+}
+
 TEST(CliMotor, AnalysesOnTheReducedFlowRefuseTheMotor) {
   const fs::path toml = MotorRobot("motor_rh.toml", MotorTable());
   for (const std::string cmd : {"rh", "equilibria", "separatrix", "digital"}) {

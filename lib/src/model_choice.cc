@@ -109,6 +109,18 @@ void RequireMotorModel(const RobotFile& file, Preset preset) {
                                               file.source, file.motor_line));
 }
 
+// The file's torque limit in the file's own units, against the motor's stall torque: a limit the
+// motor never delivers (its most is at rest and full voltage) contradicts the [motor] beside it.
+void RequireReachableTorqueLimit(const RobotFile& file) {
+  const double stall = file.motor->StallTorque();
+  if (!file.robot.torque_limit || *file.robot.torque_limit <= stall) return;
+  throw invalid_argument("params", fmt::format("{}:{}: robot.torque_limit = {:g} N m exceeds the "
+                                               "[motor]'s stall torque G kt V_s / R = {:g} N m: "
+                                               "allowed robot.torque_limit in (0, {:g}] N m with "
+                                               "this motor", file.source, file.motor_line,
+                                               *file.robot.torque_limit, stall, stall));
+}
+
 }  // namespace
 
 Preset PresetOf(const ModelChoice& o) {
@@ -147,6 +159,7 @@ ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case) {
     digital = DigitalOver(o.digital, c, *si);
     if (file.motor) {
       RequireMotorModel(file, preset);
+      RequireReachableTorqueLimit(file);
       controller.motor = MotorOf(*file.motor, si->torque_unit(), si->time_scale());
     }
   }
