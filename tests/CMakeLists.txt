@@ -48,6 +48,7 @@ set(WIP_TESTS
   hybrid_test
   digital_map_test
   report_digital_test
+  motor_test
 )
 foreach(t IN LISTS WIP_TESTS)
   add_executable(${t} ${t}.cc)
@@ -63,10 +64,10 @@ gtest_discover_tests(report_pdf_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
 
 if(TARGET wip_cli)
   # The command line's contract, one program a group of subcommands (each under the size rule):
-  # issue 27's hybrid loop on simulate and the digital parameters of map and sweep, issue 28's
-  # wip margins among them.
+  # issue 27's hybrid loop on simulate, the digital parameters of map and sweep and the motor,
+  # issue 28's wip margins among them.
   foreach(t cli_test cli_commands_test cli_identify_si_test cli_digital_test cli_hybrid_test
-          cli_margins_test cli_digital_map_test)
+          cli_margins_test cli_digital_map_test cli_motor_test)
     add_executable(${t} ${t}.cc)
     target_link_libraries(${t} PRIVATE wip_test_utilities nlohmann_json::nlohmann_json)
     target_compile_definitions(${t} PRIVATE WIP_CLI_PATH="$<TARGET_FILE:wip_cli>"

@@ -425,6 +425,7 @@ ExactBasinSummary ExactBasin(const Model& model, const Controller& controller,
                              const BasinOptions& options) {
   options.Validate();  // bad input is refused, not folded into the message
   controller.Validate();
+  RequireIdealTorque(controller, "basin (exact)");  // the reduced flow: no motor
   try {
     return TracedExactBasin(model, controller, options);
   } catch (const std::exception& x) {
@@ -443,6 +444,7 @@ BasinSummary Basin(const Model& model, const Controller& controller, const Basin
                    const ProgressCallback& progress) {
   options.Validate();
   controller.Validate();
+  RequireIdealTorque(controller, "basin");  // the reduced flow: no motor
   options.digital.ValidateWith(controller.gains);
   const bool sampled = !options.digital.continuous();
   const bool exact = options.exact && !sampled;  // the stable manifolds are the flow's

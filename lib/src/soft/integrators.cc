@@ -518,6 +518,10 @@ void RequireSoft(const Model& model, const SoftOptions& options, const Controlle
                  const State& initial) {
   options.Validate();
   controller.Validate();
+  if (controller.motor.has_value()) {
+    throw invalid_argument("motor", "motor: soft ground's stick mode does not carry the motor: "
+                                    "allowed surface flat, incline or curve with a motor");
+  }
   initial.Validate();
   if (!model.is_soft()) {
     throw invalid_choice("surface", "the stick-slip integrator needs soft ground: allowed " +
