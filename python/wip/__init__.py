@@ -229,8 +229,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     'ensemble' (or 'simd': one trajectory per SIMD lane) or 'scalar' (the reference on libm).
     The controller keywords (``wip.digital``'s) classify the grid under the sampled loop."""
     m, c, si = _resolve(locals(), "phase_plane")
-    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
-                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
+    keywords = _digital_keywords(locals())
     o = _wip.BasinOptions()
     o.alpha_points, o.alpha_dot_points = _grid("grid", grid)
     o.alpha_lo, o.alpha_hi = _range("alpha", alpha)
@@ -241,9 +240,7 @@ def basin(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
     o.threads = whole("threads", threads)
     o.engine = enum_of(_wip.Engine, engine, "engine")
     _progress(progress)
-    return BasinSummary(_wip.basin(m, c, o, progress, T, D, R,
-                                   text("derivative", derivative, optional=True), TF,
-                                   text("anti_windup", anti_windup, optional=True),
+    return BasinSummary(_wip.basin(m, c, o, progress, *keywords,
                                    None if params is None else os.fspath(params), si=si))
 
 
@@ -300,10 +297,7 @@ def digital(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] =
     (continuous), no delay, derivative 'gyro', derivative_filter 0, anti_windup 'none'; a delay
     or delay_fraction given replaces the file's delay, as on the command line."""
     m, c, si = _resolve(locals(), "pid")
-    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
-                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
-    return DigitalSummary(_wip.digital(m, c, T, D, R, text("derivative", derivative, optional=True),
-                                       TF, text("anti_windup", anti_windup, optional=True),
+    return DigitalSummary(_wip.digital(m, c, *_digital_keywords(locals()),
                                        params=None if params is None else os.fspath(params),
                                        si=si))
 
@@ -324,12 +318,20 @@ def margins(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] =
     the peaks Ms and Mt, the Nyquist count; and ``response``, the frequency response of the CLI's
     --out as NumPy arrays (omega, magnitude, magnitude_db, phase_deg, re, im)."""
     m, c, si = _resolve(locals(), "pid")
-    T, D, R, TF = each(real, True, sample_period=sample_period, delay=delay,
-                       delay_fraction=delay_fraction, derivative_filter=derivative_filter)
-    return MarginsSummary(_wip.margins(m, c, T, D, R, text("derivative", derivative, optional=True),
-                                       TF, text("anti_windup", anti_windup, optional=True),
+    return MarginsSummary(_wip.margins(m, c, *_digital_keywords(locals()),
                                        params=None if params is None else os.fspath(params),
                                        si=si))
+
+
+def _digital_keywords(values: dict) -> tuple:
+    """The controller keywords of ``values`` (a call's locals) checked, in the order the module's
+    digital functions take them: sample_period, delay, delay_fraction, derivative,
+    derivative_filter, anti_windup (None: not given)."""
+    T, D, R, TF = each(real, True, sample_period=values["sample_period"], delay=values["delay"],
+                       delay_fraction=values["delay_fraction"],
+                       derivative_filter=values["derivative_filter"])
+    return (T, D, R, text("derivative", values["derivative"], optional=True), TF,
+            text("anti_windup", values["anti_windup"], optional=True))
 
 
 def _parameter(field: str, value: Any) -> Any:
