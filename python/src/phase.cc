@@ -89,9 +89,14 @@ py::dict RunBasin(const Model& model, const Controller& controller, BasinOptions
   return d;
 }
 
-py::dict RunSweep(const Model& model, const Controller& controller, const SweepOptions& o,
-                  const py::object& progress,
-    const std::optional<SiUnits>& si) {
+py::dict RunSweep(const Model& model, const Controller& controller, SweepOptions o,
+                  const py::object& progress, std::optional<double> sample_period,
+                  std::optional<double> delay, std::optional<double> delay_fraction,
+                  std::optional<std::string> derivative, std::optional<double> derivative_filter,
+                  std::optional<std::string> anti_windup, std::optional<std::string> params,
+                  const std::optional<SiUnits>& si) {
+  o.digital = DigitalFromKeywords(sample_period, delay, delay_fraction, derivative,
+                                  derivative_filter, anti_windup, params);
   const SweepSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return Sweep(model, controller, o, p);
   });
@@ -169,7 +174,10 @@ void BindPhase(py::module_& m) {
         py::arg("derivative_filter") = py::none(), py::arg("anti_windup") = py::none(),
         py::arg("params") = py::none(), py::arg("si") = py::none());
   m.def("sweep", &RunSweep, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"), py::arg("si") = py::none());
+        py::arg("progress"), py::arg("sample_period") = py::none(), py::arg("delay") = py::none(),
+        py::arg("delay_fraction") = py::none(), py::arg("derivative") = py::none(),
+        py::arg("derivative_filter") = py::none(), py::arg("anti_windup") = py::none(),
+        py::arg("params") = py::none(), py::arg("si") = py::none());
 }
 
 }  // namespace wip::python

@@ -106,9 +106,17 @@ py::dict RunMargins(const Model& model, const Controller& controller,
   return d;
 }
 
-py::dict RunMap(const Model& model, const Controller& controller, const MapOptions& o,
-                const py::object& progress,
-    const std::optional<SiUnits>& si) {
+// map, the controller keywords as digital's; where no metric is given, a digital loop's map has
+// the spectral radius (the CLI's rule).
+py::dict RunMap(const Model& model, const Controller& controller, MapOptions o,
+                const py::object& progress, bool metric_given, std::optional<double> sample_period,
+                std::optional<double> delay, std::optional<double> delay_fraction,
+                std::optional<std::string> derivative, std::optional<double> derivative_filter,
+                std::optional<std::string> anti_windup, std::optional<std::string> params,
+                const std::optional<SiUnits>& si) {
+  o.digital = DigitalFromKeywords(sample_period, delay, delay_fraction, derivative,
+                                  derivative_filter, anti_windup, params);
+  if (!metric_given && o.Digital()) o.metric = MapMetric::kSpectralRadius;
   const MapSummary s = Compute(progress, [&](const ProgressCallback& p) {
     return StabilityMap(model, controller, o, p);
   });
@@ -119,8 +127,17 @@ py::dict RunMap(const Model& model, const Controller& controller, const MapOptio
   d["xs"] = Array(s.xs);
   d["ys"] = Array(s.ys);
   // Grids indexed [iy, ix]: y down the rows, x along them (matplotlib's pcolormesh(xs, ys, grid)).
-  d["spectral_abscissa"] = Grid<double>(s.spectral_abscissa, ny, nx);
-  d["hurwitz"] = Grid<bool>(s.hurwitz, ny, nx);
+  if (s.digital) {  // the digital loop's grids; the continuous ones are empty then
+    d["spectral_radius"] = Grid<double>(s.spectral_radius, ny, nx);
+    d["radius_excess"] = Grid<double>(s.radius_excess, ny, nx);
+    d["growth_rate"] = Grid<double>(s.growth_rate, ny, nx);
+    d["schur"] = Grid<bool>(s.schur, ny, nx);
+    d["spectral_abscissa"] = py::none();
+    d["hurwitz"] = py::none();
+  } else {
+    d["spectral_abscissa"] = Grid<double>(s.spectral_abscissa, ny, nx);
+    d["hurwitz"] = Grid<bool>(s.hurwitz, ny, nx);
+  }
   d["basin_area"] = s.basin_area.empty() ? py::object(py::none())
                                          : py::object(Grid<double>(s.basin_area, ny, nx));
   if (si) d["si"] = JsonTree(front::SiBlock(*si, model, controller, s, o));
@@ -193,7 +210,10 @@ void BindPid(py::module_& m) {
         py::arg("derivative_filter"), py::arg("anti_windup"), py::arg("params") = py::none(),
         py::arg("si") = py::none());
   m.def("stability_map", &RunMap, py::arg("model"), py::arg("controller"), py::arg("options"),
-        py::arg("progress"), py::arg("si") = py::none());
+        py::arg("progress"), py::arg("metric_given") = true, py::arg("sample_period") = py::none(), py::arg("delay") = py::none(),
+        py::arg("delay_fraction") = py::none(), py::arg("derivative") = py::none(),
+        py::arg("derivative_filter") = py::none(), py::arg("anti_windup") = py::none(),
+        py::arg("params") = py::none(), py::arg("si") = py::none());
   m.def("tune", &RunTune, py::arg("model"), py::arg("controller"), py::arg("options"),
         py::arg("progress"), py::arg("si") = py::none());
   m.def("parse_parameter", &ParseParameter, py::arg("field"), py::arg("name"));

@@ -135,7 +135,12 @@ def test_the_keywords_default_to_the_librarys_options():
     assert sig["sweep"]["param"].default == _wip.SweepOptions().parameter.cli_name
     assert sig["sweep"]["quantity"].default == _wip.SweepOptions().quantity.cli_name
     assert sig["tune"]["objective"].default == _wip.TuneOptions().objective.cli_name
-    assert sig["stability_map"]["metric"].default == _wip.MapOptions().metric.cli_name
+    # None: the CLI's rule, the library's default metric, or spectral_radius on a digital map.
+    assert sig["stability_map"]["metric"].default is None
+    assert wip.stability_map(x="k2:0:1:2", y="k3:0:1:2").to_dict()["metric"] == \
+        _wip.MapOptions().metric.cli_name
+    assert wip.stability_map(x="k2:0:1:2", y="sample_period:0.01:0.1:2").to_dict()["metric"] == \
+        "spectral_radius"
     mo = _wip.MapOptions()
     for name, axis in (("x", mo.x), ("y", mo.y)):
         text = sig["stability_map"][name].default

@@ -252,18 +252,25 @@ def sweep(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[ModelArg] = N
           wheel_speed_limit: Optional[float] = None, controller: Optional[Controller] = None,
           param: Union[str, Parameter] = "k1", from_: float = 0.5, to: float = 3.0,
           steps: int = 50, quantity: Union[str, SweepQuantity] = "equilibria",
-          threads: int = 0, progress: Progress = None) -> SweepSummary:
+          threads: int = 0, progress: Progress = None,
+          sample_period: Optional[float] = None, delay: Optional[float] = None,
+          delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+          derivative_filter: Optional[float] = None,
+          anti_windup: Optional[str] = None) -> SweepSummary:
     """One-parameter continuation (``wip sweep``): ``param`` from ``from_`` to ``to`` in
-    ``steps`` values, ``quantity`` equilibria, area or threshold, with the exact folds."""
+    ``steps`` values, ``quantity`` equilibria, area, threshold or spectral_radius (the digital
+    loop's, with the controller keywords of ``digital``; sample_period, delay and
+    delay_fraction are parameters then), with the exact folds."""
     m, c, si = _resolve(locals(), "phase_plane")
+    keywords = _digital_keywords(locals())
     o = _wip.SweepOptions()
     o.parameter = _parameter("param", param)
     o.quantity = enum_of(SweepQuantity, quantity, "quantity")
     o.from_, o.to = real("from_", from_), real("to", to)
     o.steps, o.threads = whole("steps", steps), whole("threads", threads)
     _progress(progress)
-    return SweepSummary(renamed({"from": "from_"}, _wip.sweep, m, c, o, progress,
-                                si=si))
+    return SweepSummary(renamed({"from": "from_"}, _wip.sweep, m, c, o, progress, *keywords,
+                                None if params is None else os.fspath(params), si=si))
 
 
 # ---- PID: rh, stability_map, tune; soft ground: cycle ---------------------------------------
@@ -392,27 +399,36 @@ def stability_map(*, zeta: float = 10.0, rho: float = 0.2, model: Optional[Model
                   controller: Optional[Controller] = None,
                   x: Union[str, Tuple[Any, float, float, int]] = _axis_text(_MAP.x),
                   y: Union[str, Tuple[Any, float, float, int]] = _axis_text(_MAP.y),
-                  metric: Union[str, MapMetric] = _MAP.metric.cli_name,
+                  metric: Optional[Union[str, MapMetric]] = None,
                   threads: int = _MAP.threads, trace_boundary: bool = _MAP.trace_boundary,
                   basin_grid: Tuple[int, int] = (_MAP.basin.alpha_points,
                                                  _MAP.basin.alpha_dot_points),
                   basin_tau: float = _MAP.basin.fate.tau_end,
-                  progress: Progress = None) -> MapSummary:
+                  progress: Progress = None,
+                  sample_period: Optional[float] = None, delay: Optional[float] = None,
+                  delay_fraction: Optional[float] = None, derivative: Optional[str] = None,
+                  derivative_filter: Optional[float] = None,
+                  anti_windup: Optional[str] = None) -> MapSummary:
     """A stability map over two parameters (``wip map``): ``x`` and ``y`` 'NAME:LO:HI:N' or
-    (name, lo, hi, n), ``metric`` spectral_abscissa, hurwitz or basin_area (a basin of
+    (name, lo, hi, n), ``metric`` spectral_abscissa (the default), hurwitz, spectral_radius (the
+    default of a digital loop's map: an axis sample_period, delay or delay_fraction, or the
+    controller keywords of ``digital`` sampling) or basin_area (a basin of
     ``basin_grid`` states over ``basin_tau`` at every point, the CLI's 24 x 24 and 100), and the
     boundary where the spectral abscissa is 0. The CLI's default axes k2:0:1:100, k3:0:1:100."""
     m, c, si = _resolve(locals(), "pid")
+    keywords = _digital_keywords(locals())
     o = _wip.MapOptions()
     o.x, o.y = _axis("x", x), _axis("y", y)
-    o.metric = enum_of(MapMetric, metric, "metric")
+    if metric is not None:
+        o.metric = enum_of(MapMetric, metric, "metric")
     o.threads, o.trace_boundary = whole("threads", threads), flag("trace_boundary", trace_boundary)
     o.basin.alpha_points, o.basin.alpha_dot_points = _grid("basin_grid", basin_grid)
     o.basin.fate.tau_end = real("basin_tau", basin_tau)
     _progress(progress)
     # The basin at every point is a BasinOptions: its tau and grid are basin_tau and basin_grid.
     return MapSummary(renamed({"tau": "basin_tau", "grid": "basin_grid"}, _wip.stability_map, m, c,
-                              o, progress, si=si))
+                              o, progress, metric is not None, *keywords,
+                              None if params is None else os.fspath(params), si=si))
 
 
 def _bound(value: Any) -> Any:

@@ -168,7 +168,10 @@ class RhSummary(Record):
 class MapSummary(Record):
     """A stability map: ``xs`` (nx,), ``ys`` (ny,) float64; ``spectral_abscissa`` (ny, nx)
     float64, ``hurwitz`` (ny, nx) bool, ``basin_area`` (ny, nx) float64 or None; ``boundary``
-    (k, 2) float64, the points where the spectral abscissa is 0."""
+    (k, 2) float64, the points where the spectral abscissa is 0. A digital loop's map
+    (``digital`` true) has instead ``spectral_radius``, ``radius_excess``, ``growth_rate`` (ny, nx)
+    float64 and ``schur`` (ny, nx) bool (spectral_abscissa and hurwitz None), its boundary where
+    max |mu| = 1."""
     points: int
     stable_fraction: float
     rhs_evaluations: int
@@ -180,8 +183,8 @@ class MapSummary(Record):
     message: str
     xs: np.ndarray
     ys: np.ndarray
-    spectral_abscissa: np.ndarray
-    hurwitz: np.ndarray
+    spectral_abscissa: Optional[np.ndarray]
+    hurwitz: Optional[np.ndarray]
     basin_area: Optional[np.ndarray]
 
 
