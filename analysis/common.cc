@@ -34,7 +34,7 @@ void AddModelOptions(CLI::App* app, ModelOptions* o) {
   app->add_option("--k3", o->k3, "integral gain");
   app->add_option("--h0", o->h0, "constant torque added to h")->capture_default_str();
   app->add_option("--params", o->params_file, "physical robot (TOML, SI: [robot], optional [controller] kp, kd, ki "
-                  "and wip digital's sample_period_s, delay_s, ...); sets zeta, rho (not with --zeta, "
+                  "and the digital controller's sample_period_s, delay_s, ...); sets zeta, rho (not with --zeta, "
                   "--rho); adds the SI quantities to the output");
   app->add_option("--torque-limit", o->torque_limit, "saturation |h| <= LIMIT (dimensionless)");
   app->add_option("--wheel-speed-limit", o->wheel_speed_limit,

@@ -38,13 +38,13 @@ if not os.path.exists(os.path.join(numpy.get_include(), "numpy", "arrayobject.h"
     print("has NumPy without its C headers"); raise SystemExit
 if not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")):
     print("has no Python.h (its development headers)"); raise SystemExit
+if sys.prefix == sys.base_prefix and os.path.exists(  # a virtual environment is never managed
+        os.path.join(sysconfig.get_paths()["stdlib"], "EXTERNALLY-MANAGED")):
+    print("externally-managed"); raise SystemExit  # pip would refuse it, with or without pip
 try:
     import pip  # noqa: F401
 except ImportError:
     print("has no pip"); raise SystemExit
-if sys.prefix == sys.base_prefix and os.path.exists(  # a virtual environment is never managed
-        os.path.join(sysconfig.get_paths()["stdlib"], "EXTERNALLY-MANAGED")):
-    print("externally-managed")
 PY
 )
 if [[ "$problem" == externally-managed ]]; then

@@ -91,10 +91,13 @@ TEST(CliHybrid, RefusesBadDigitalValuesWithTheFieldAndRangeAndWritesNothing) {
   };
   const Bad cases[] = {
       {"--sample-period -0.01", "sample_period", "allowed 0 (continuous) or [1e-06, 100]"},
-      {"--sample-period nan", "sample-period", ""},
+      {"--sample-period nan", "sample-period", "is not a finite number"},
       {"--sample-period 0.1 --delay 30", "delay", "[0, 25.6]"},
       {"--k2 0 --sample-period 0.01 --derivative-filter 0.05", "derivative-filter", "k2 = 0"},
       {"--delay 0.1", "delay", "sample-period > 0"},
+      {"--delay-fraction 0.5", "delay-fraction", "sample-period > 0"},
+      {"--derivative difference", "derivative", "sample-period > 0"},
+      {"--anti-windup clamp --k3 0.05", "anti-windup", "sample-period > 0"},
       {"--surface soft --method moreau-jean --sample-period 0.05 --delay 20", "delay", "[0, 12.8]"},
   };
   for (const Bad& b : cases) {

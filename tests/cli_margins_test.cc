@@ -163,6 +163,7 @@ TEST(CliMargins, RefusesSoftGroundCurvesAndBadControllersWritingNothing) {
       {"--sample-period -0.1", "allowed 0 (continuous) or [1e-06, 100]"},
       {"--sample-period 0.1 --delay 0.1 --delay-fraction 1", "delay"},
       {"--k2 0 --sample-period 0.1 --derivative-filter 0.1", "derivative"},
+      {"--delay 0.1", "allowed only with --sample-period > 0"},  // the continuous L has no delay
   };
   for (const auto& [args, message] : cases) {
     const fs::path out = TempPath("refused.csv");

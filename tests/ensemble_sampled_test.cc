@@ -14,6 +14,7 @@
 #include "wip/basin.h"
 #include "wip/digital.h"
 #include "wip/ensemble.h"
+#include "wip/simulation.h"
 
 namespace wip {
 namespace {
@@ -125,6 +126,59 @@ TEST(SampledEnsemble, ASmallAngleIsCaughtBelowTheLongestPeriodAndNotAbove) {
     const auto outside = ClassifyEnsemble(m, c, Sampled(1.03 * t_max, R), {{0.01, 0.0}}, o);
     EXPECT_EQ(inside[0].fate, Fate::kCaught) << "R " << R;
     EXPECT_NE(outside[0].fate, Fate::kCaught) << "R " << R;
+  }
+}
+
+// The lanes against the scalar hybrid simulation (SimulateSampled, digital_controller.h's
+// SampledLaw): the same fate for every initial state on a line across the basin's edge (none
+// starts in the catch ball, which the simulation counts only when entered), the delay given
+// as a fraction or in time (0.036 = 3 T at T = 0.012, whose quotient is 2.9999999999999996).
+Fate SimulatedFate(const Model& m, const Controller& c, const DigitalController& d,
+                   const std::array<double, 2>& cell, const FateOptions& f) {
+  SimulateOptions o;
+  o.equations = Equations::kReduced;
+  o.tau_end = f.tau_end;
+  o.rtol = f.rtol;
+  o.atol = f.atol;
+  o.caught_radius = f.caught_radius;
+  o.target_alpha = 0.0;
+  o.stop_when_caught = true;
+  const SimulateSummary s = SimulateSampled(m, c, d, State{cell[0], cell[1], 0.0, 0.0, 0.0}, o, nullptr);
+  if (s.termination == Termination::kCaught) return Fate::kCaught;
+  if (s.termination == Termination::kFell) return Fate::kFell;
+  return Fate::kUndecided;
+}
+
+TEST(SampledEnsemble, TheLanesGiveTheHybridSimulationsFates) {
+  const Model m(kParams, Preset::kPaper);
+  const Controller c = Pd(2.5, 0.3);
+  DigitalController in_time = Sampled(0.012);
+  in_time.delay_fraction.reset();
+  in_time.delay = 0.036;
+  DigitalController difference = Sampled(0.05, 1.0);
+  difference.derivative = DerivativeSource::kDifference;
+  FateOptions o = W1Fate();
+  o.tau_end = 60.0;
+  for (const DigitalController& d : {Sampled(0.05), Sampled(0.012, 3.0), in_time, difference}) {
+    std::vector<std::array<double, 2>> cells;
+    for (int i = 0; i < 24; ++i) cells.push_back({-1.5 + 3.0 * (i + 0.5) / 24.0, 0.8});
+    const auto lanes = ClassifyEnsemble(m, c, d, cells, o);
+    int caught = 0, fell = 0;
+    for (size_t i = 0; i < cells.size(); ++i) {
+      EXPECT_EQ(lanes[i].fate, SimulatedFate(m, c, d, cells[i], o))
+          << "T " << d.sample_period << ", D " << d.Delay() << ", alpha0 " << cells[i][0];
+      caught += lanes[i].fate == Fate::kCaught;
+      fell += lanes[i].fate == Fate::kFell;
+    }
+    EXPECT_GT(caught, 0);
+    EXPECT_GT(fell, 0);
+  }
+  // The delay in time and as a fraction are one setting: the same steps and evaluations.
+  const auto a = ClassifyEnsemble(m, c, in_time, Cells(12), o);
+  const auto b = ClassifyEnsemble(m, c, Sampled(0.012, 3.0), Cells(12), o);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].fate, b[i].fate) << i;
+    EXPECT_EQ(a[i].rhs_evaluations, b[i].rhs_evaluations) << i;
   }
 }
 

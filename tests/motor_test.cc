@@ -20,6 +20,7 @@
 #include "wip/robot_file.h"
 #include "wip/si.h"
 #include "wip/simulate.h"
+#include "wip/simulation.h"
 
 namespace wip {
 namespace {
@@ -304,6 +305,15 @@ TEST(MotorRefusal, TheReducedEquationsAndTheAnalysesOnThemRefuseAMotor) {
   EXPECT_TRUE(refused([&] { Basin(model, c, BasinOptions{}); }));
   EXPECT_TRUE(refused([&] { RequireIdealTorque(c, "rh"); }));
   EXPECT_NO_THROW(Simulate(model, c, State{0.1}, TightOptions(1.0)));
+  // The firmware's compensation under a period would be sampled and held: not modelled, refused.
+  DigitalController sampled;
+  sampled.sample_period = 0.05;
+  EXPECT_NO_THROW(SimulateSampled(model, c, sampled, State{0.1}, TightOptions(1.0), nullptr));
+  Controller compensated = c;
+  compensated.motor->compensated = true;
+  EXPECT_TRUE(refused([&] {
+    SimulateSampled(model, compensated, sampled, State{0.1}, TightOptions(1.0), nullptr);
+  }));
 }
 
 TEST(MotorRobotFile, TheMotorTableIsReadAndItsBadValuesNamedWithTheirLine) {

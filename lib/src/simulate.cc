@@ -545,6 +545,16 @@ SimulateSummary SimulateSampled(const Model& model, const Controller& controller
                                 const SimulateOptions& options, const CommandSink& on_command) {
   digital.ValidateWith(controller.gains);
   if (digital.continuous()) return Simulate(model, controller, initial, options);
+  if (controller.motor && controller.motor->compensated) {
+    // The firmware would sample the wheel's speed and hold the compensated voltage; the flow
+    // compensates continuously (dynamics.h), which under a period would be a different loop.
+    throw invalid_argument(
+        "motor", fmt::format("motor: back_emf_compensation = true with {} > 0: the firmware's "
+                             "sampled, held compensation is not modelled (the run would "
+                             "compensate continuously): allowed with {} or "
+                             "back_emf_compensation = false", FieldMention("sample_period"),
+                             NumberMention("sample_period", "0")));
+  }
   initial.Validate();
   SampledLaw law(controller, digital, initial.alpha, initial.alpha_dot, initial.A);
   return Run(model, controller, initial, options, &law, &on_command);

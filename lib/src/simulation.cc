@@ -87,8 +87,9 @@ SoftOptions SoftGroundOptions(const SimulationRequest& r) {
   return o;
 }
 
-// The continuous run (T = 0) integrates the continuous law: a delay or a derivative filter, which
-// it would not apply, is refused rather than ignored.
+// The continuous run (T = 0) integrates the continuous law: a delay, a derivative filter, a
+// difference derivative or an anti-windup clamp, which it would not apply, is refused rather than
+// ignored.
 void RequireSampledWhereDelayed(const DigitalController& d) {
   if (!d.continuous()) return;
   const std::string sampled = FieldMention("sample_period") + " > 0";
@@ -101,6 +102,21 @@ void RequireSampledWhereDelayed(const DigitalController& d) {
     throw invalid_choice("derivative_filter", fmt::format(
         "derivative_filter = {:g} is given but {} runs the continuous law without a filter: "
         "allowed only with {}", d.derivative_filter, NumberMention("sample_period", "0"), sampled));
+  }
+  if (d.delay_fraction && *d.delay_fraction > 0.0) {
+    throw invalid_choice("delay_fraction", fmt::format(
+        "delay_fraction = {:g} is given but {} runs the continuous law without delay: allowed "
+        "only with {}", *d.delay_fraction, NumberMention("sample_period", "0"), sampled));
+  }
+  if (d.derivative == DerivativeSource::kDifference) {
+    throw invalid_choice("derivative", fmt::format(
+        "derivative = difference is given but {} runs the continuous law on the measured alpha': "
+        "allowed only with {}", NumberMention("sample_period", "0"), sampled));
+  }
+  if (d.anti_windup == AntiWindup::kClamp) {
+    throw invalid_choice("anti_windup", fmt::format(
+        "anti_windup = clamp is given but {} runs the continuous law, whose integral is not "
+        "clamped: allowed only with {}", NumberMention("sample_period", "0"), sampled));
   }
 }
 

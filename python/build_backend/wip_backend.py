@@ -95,7 +95,8 @@ def _check_interpreter():
         import numpy
     except ImportError:
         raise BuildError(f"{sys.executable} has no NumPy: install it into that interpreter "
-                         "(Debian's python3: apt-get install python3-numpy)") from None
+                         "(Debian's python3: apt-get install python3-numpy), or, if it has NumPy, "
+                         "run pip with --no-build-isolation (an isolated build does not see it)") from None
     header = os.path.join(numpy.get_include(), "numpy", "arrayobject.h")
     if not os.path.exists(header):
         raise BuildError(f"{sys.executable}'s NumPy has no C headers ({header})")

@@ -30,7 +30,7 @@ struct ModelChoice {
   double h0 = 0.0;
   std::string params_file;          // a robot file (robot_file.h): zeta, rho, limits and SI gains
   std::optional<double> torque_limit, wheel_speed_limit;  // over a robot file's
-  DigitalChoice digital;            // over a robot file's (Resolve says how); wip digital and simulate read it
+  DigitalChoice digital;            // over a robot file's (Resolve says how); see Resolve for its readers
 };
 
 // The rolling resistance of soft ground where none is given (the paper's nu, section 6).
@@ -53,9 +53,9 @@ Preset PresetOf(const ModelChoice& choice);
 // controller follows the gains' rule: each setting given in `choice.digital` wins over the file's,
 // and the file's (its times converted with its time unit, tau = t / sqrt(l/g)) fill the rest; the
 // delay is one setting, so a delay or delay_fraction given replaces both of the file's delay_s and
-// delay_fraction. `wip digital` and `wip simulate` (the hybrid loop, simulation.h) read it, and
-// wip.digital and wip.simulate (DigitalOverRobotFile): the other analyses run the continuous law
-// and ignore it. An option the chosen ground does not use is refused rather than ignored ("eps is
+// delay_fraction. `wip digital`, `wip simulate` (the hybrid loop, simulation.h), `wip basin` (the
+// ensemble under sampling), `wip map`, `wip sweep` and `wip margins` read it, and their Python
+// functions (DigitalOverRobotFile): the other analyses run the continuous law and ignore it. An option the chosen ground does not use is refused rather than ignored ("eps is
 // given but surface = 'flat' does not use it: allowed only with surface = 'incline'"); every value
 // is validated by the library (wip::invalid_argument naming it).
 ModelAndController Resolve(const ModelChoice& choice, GainCase gain_case);

@@ -15,6 +15,7 @@
 #include "digital/digital_internal.h"
 #include "digital/polynomial_internal.h"
 #include "roots.h"
+#include "wip/field_mention.h"
 #include "wip/linearize.h"
 #include "wip/margins.h"
 
@@ -335,6 +336,12 @@ LoopMargins AnalyseMargins(const Model& model, const Controller& controller,
                            const DigitalController& digital) {
   controller.Validate();
   digital.ValidateWith(controller.gains);
+  if (digital.continuous() && digital.Delay() > 0.0) {  // the continuous L has no e^{-s D}
+    throw invalid_choice("delay", fmt::format(
+        "delay = {:g} is given but the continuous loop's margins are those of the loop without "
+        "delay (its delay margin is the delay it can take): allowed only with {} > 0",
+        digital.Delay(), FieldMention("sample_period")));
+  }
   return MarginsOf(LinearisePlant(model, controller), controller.gains, digital);
 }
 

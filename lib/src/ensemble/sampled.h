@@ -1,7 +1,7 @@
-// Private to lib/: the ensemble engine under the digital controller (digital.h's semantics), on a
-// lane type L as engine.h's. Every lane integrates the reduced (alpha, alpha') flow under the
-// command it holds, its steps clipped so that it stops exactly at each of its sampling instants
-// t_k = k T and each landing instant t_k + D; there, under masks, the lanes that reached an
+// Private to lib/: the ensemble engine under the digital controller (digital_controller.h's
+// semantics), on a lane type L as engine.h's. Every lane integrates the reduced (alpha, alpha')
+// flow under the command it holds, its steps clipped so that it stops exactly at each of its
+// sampling instants t_k = k T and each landing instant t_k + D; there, under masks, the lanes that reached an
 // instant take their sample (the command u_k, the integral, the filter, the previous angle) or
 // let the command due land, and their derivative is evaluated anew under the new torque. The
 // lanes share the schedule in their own time (each trajectory starts at 0); they are refilled as
@@ -10,11 +10,12 @@
 // The commands in flight are a shift register per lane: position 0 the newest; a sample shifts it,
 // and a landing at t_j + D (D = m T + delta, 0 <= delta < T) takes position m, which then holds
 // u_{j-m} whatever the lane's phase. Before the first landing each lane holds u_0, the command of
-// its initial state (digital.h: the torque computed from the initial state). The scalar hybrid
-// simulation runs the same law one trajectory at a time (digital_controller.h's SampledLaw, with
-// its commands in flight in a queue); tests/ensemble_sampled_test.cc checks that they agree.
+// its initial state (the torque computed from the initial state). The scalar hybrid simulation
+// runs the same law one trajectory at a time (digital_controller.h's SampledLaw, its commands in
+// flight in a queue); tests/ensemble_sampled_test.cc checks the lanes against it on the fates.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -38,8 +39,13 @@ struct LaneDigitalLaw {
   static LaneDigitalLaw Of(const Controller& c, const DigitalController& d) {
     LaneDigitalLaw s;
     s.T = d.sample_period;
-    // D / T as the linear analysis splits it (lib/src/digital/loop.cc): a fraction R exactly.
-    const double r = d.delay_fraction ? *d.delay_fraction : d.Delay() / s.T;
+    // D / T as the linear analysis splits it (lib/src/digital/loop.cc): a fraction R exactly. A
+    // delay given in time whose quotient rounds to within 1e-9 of a whole number is that number
+    // (0.036 / 0.012 = 2.9999999999999996): the landing then coincides with a sample, as
+    // SampledLaw counts instants within 1e-12 as one, rather than falling an ulp before or after
+    // it, which would land the command of the wrong period.
+    double r = d.delay_fraction ? *d.delay_fraction : d.Delay() / s.T;
+    if (std::fabs(r - std::round(r)) <= 1e-9 * std::max(1.0, r)) r = std::round(r);
     s.m = static_cast<int>(std::floor(r));
     s.delta = (r - s.m) * s.T;
     s.gyro = d.derivative == DerivativeSource::kGyro;
