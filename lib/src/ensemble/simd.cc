@@ -279,6 +279,13 @@ std::vector<double> EnsembleAlphaDdot(const Model& model, const Controller& cont
 
 int LanesOfChosenTarget() { return HWY_DYNAMIC_DISPATCH(LaneCount)(); }
 
+// The sampled engine on the best target's lanes (dispatched from here, in detail, where the
+// static dispatch of a sanitizer build finds the target's namespace).
+void ClassifySampledLanes(const Flow& flow, const LaneDigitalLaw& law, const FateOptions& options,
+                          const std::array<double, 2>* cells, size_t n, FateResult* out) {
+  HWY_DYNAMIC_DISPATCH(ClassifySampledFull)(flow, law, options, cells, n, out);
+}
+
 void SetEnsembleTarget(const std::string& name) {
   static constexpr std::pair<const char*, int64_t> kTargets[] = {
       {"avx512", HWY_AVX3}, {"avx2", HWY_AVX2}, {"sse4", HWY_SSE4}, {"ssse3", HWY_SSSE3},
@@ -323,8 +330,7 @@ std::vector<FateResult> ClassifyEnsemble(const Model& model, const Controller& c
   const detail::LaneDigitalLaw law = detail::LaneDigitalLaw::Of(controller, digital);
   std::vector<FateResult> out(initial.size());
   if (engine == Engine::kSimd) {
-    HWY_DYNAMIC_DISPATCH(detail::ClassifySampledFull)(flow, law, options, initial.data(),
-                                                      initial.size(), out.data());
+    detail::ClassifySampledLanes(flow, law, options, initial.data(), initial.size(), out.data());
   } else {
     detail::ClassifySampledCells<double>(flow, law, options, initial.data(), initial.size(),
                                          out.data());
