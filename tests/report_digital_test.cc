@@ -1,7 +1,8 @@
 // The report's digital-loop section (issue 27 item 7): the paper's PD and PID gains' longest
 // sample periods and delay margin against the mpmath reference, the (T, D) map's boundary against
-// them, the study's [digital] key, a robot study's numbers in milliseconds, no claim of ours in
-// the claims table, and the same bytes from two runs.
+// them, the study's [digital] key, a robot study's numbers in milliseconds, its caught area against
+// T and its sampled run beside the continuous one, no claim of ours in the claims table, and the
+// same bytes from two runs.
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,9 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include "wip/basin.h"
 #include "wip/digital.h"
 #include "wip/error.h"
 #include "wip/io.h"
+#include "wip/model.h"
+#include "wip/si.h"
 #include "wip/report.h"
 #include "wip/study.h"
 #include "wip/study_results.h"
@@ -155,7 +159,8 @@ TEST(ReportDigital, RobotStudyGivesItsBoundsInMillisecondsAndTwoRunsWriteTheSame
   o.out_dir = b.string();
   o.threads = 2;
   WriteReport(study, o);
-  for (const char* f : {"digital.csv", "digital-map.csv", "digital-map-boundary.csv", "report.tex"}) {
+  for (const char* f : {"digital.csv", "digital-map.csv", "digital-map-boundary.csv",
+                        "digital-caught.csv", "digital-trajectory.csv", "report.tex"}) {
     const std::string text = Read(a / f);
     EXPECT_FALSE(text.empty()) << f;
     EXPECT_TRUE(text == Read(b / f)) << f << " differs between two runs";
@@ -173,7 +178,90 @@ TEST(ReportDigital, RobotStudyGivesItsBoundsInMillisecondsAndTwoRunsWriteTheSame
   EXPECT_NE(csv.find("robot,t_max_r0," + FormatNumber(t_ms) + ",ms,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("robot,d_max,"), std::string::npos);
   EXPECT_NE(Read(a / "report.tex").find("milliseconds"), std::string::npos);
+  // The manifest lists the two CSVs of the sampled figures, and the report reads them.
+  const std::string manifest = Read(a / "wip-manifest.txt");
+  const std::string tex = Read(a / "report.tex");
+  for (const char* f : {"digital-caught.csv", "digital-trajectory.csv"}) {
+    EXPECT_NE(manifest.find(std::string("\n") + f + "\n"), std::string::npos) << f;
+    EXPECT_NE(tex.find(std::string("{") + f + "}"), std::string::npos) << f;
+  }
   fs::remove_all(a.parent_path());
+}
+
+const StudyResults& RobotResults() {
+  static const StudyResults r = ComputeStudy(ParseStudy(kHandRobot, "robot.toml"), 2);
+  return r;
+}
+
+// The robot's controller as the section runs it: its gains and its limits.
+Controller RobotLaw(const RobotSection& robot) {
+  Controller c = ControllerWith(robot.gains);
+  c.torque_limit = robot.robot.DimensionlessTorqueLimit(TorqueScaleOf(robot.preset));
+  c.wheel_speed_limit = robot.robot.DimensionlessWheelSpeedLimit();
+  return c;
+}
+
+TEST(ReportDigital, RobotCaughtAreaAtZeroPeriodIsTheContinuousBasinsAndShrinksPastTmax) {
+  const StudyResults& r = RobotResults();
+  const DigitalSection& s = *r.digital;
+  ASSERT_EQ(s.caught_periods.size(), 9u);
+  ASSERT_EQ(s.caught_areas.size(), 9u);
+  EXPECT_EQ(s.caught_points, 40);
+  EXPECT_EQ(s.caught_periods.front(), 0.0);
+  EXPECT_TRUE(std::is_sorted(s.caught_periods.begin(), s.caught_periods.end()));
+  // T = 0: the continuous basin on the same grid of the robot section's window.
+  BasinOptions bo;
+  bo.alpha_points = bo.alpha_dot_points = 40;
+  bo.exact = false;
+  const Model m(Params(r.robot->zeta, r.robot->rho), r.robot->preset);
+  const BasinSummary continuous = Basin(m, RobotLaw(*r.robot), bo);
+  EXPECT_EQ(s.caught_areas.front(), continuous.caught_area);
+  EXPECT_GT(continuous.caught_area, 0.0);
+  // The largest period lies past T_max (R = 0), where the upright is unstable: less is caught.
+  const double t_max = *s.cases.front().t_max_r0.value;
+  EXPECT_GT(s.caught_periods.back(), t_max);
+  EXPECT_LT(s.caught_periods[1], 0.5 * t_max);
+  EXPECT_LT(s.caught_areas.back(), s.caught_areas.front());
+  // The CSV has them in ms and rad^2/s.
+  const SiUnits si(r.robot->robot, r.robot->preset);
+  const fs::path d = Dir("caught");
+  ReportOptions o;
+  o.pdf = false;
+  o.out_dir = d.string();
+  WriteReport(r.study, o);
+  const std::string csv = Read(d / "digital-caught.csv");
+  EXPECT_NE(csv.find("\n0," + FormatNumber(si.RatePerSecond(continuous.caught_area)) + "\n"),
+            std::string::npos) << csv;
+  fs::remove_all(d);
+}
+
+TEST(ReportDigital, RobotSampledRunHoldsItsCommandBetweenMultiplesOfThePeriod) {
+  const DigitalSection& s = *RobotResults().digital;
+  const double T = *s.sample_period;
+  ASSERT_GT(s.run_tau.size(), 100u);
+  ASSERT_EQ(s.run_command.size(), s.run_tau.size());
+  ASSERT_EQ(s.run_alpha.size(), s.run_tau.size());
+  EXPECT_EQ(s.run_alpha.front(), 0.1);
+  EXPECT_EQ(s.run_alpha_sampled.front(), 0.1);
+  // A jump of the held command between two samples has a sampling instant k T between them.
+  int jumps = 0;
+  for (size_t i = 0; i + 1 < s.run_tau.size(); ++i) {
+    if (s.run_command[i + 1] == s.run_command[i]) continue;
+    ++jumps;
+    const double k = std::ceil(s.run_tau[i] / T - 1e-9);
+    EXPECT_LE(k * T, s.run_tau[i + 1] * (1.0 + 1e-12)) << "a jump at tau " << s.run_tau[i];
+  }
+  // Five samples a period: a jump at most every fifth row, and one at nearly every period.
+  const double periods = s.run_tau.back() / T;
+  EXPECT_LE(jumps, periods + 1.0);
+  EXPECT_GT(jumps, 0.9 * periods);
+  // The sampled run lags the continuous one, a little at 10 ms (well inside T_max).
+  double gap = 0.0;
+  for (size_t i = 0; i < s.run_tau.size(); ++i) {
+    gap = std::max(gap, std::fabs(s.run_alpha[i] - s.run_alpha_sampled[i]));
+  }
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, 0.05);
 }
 
 }  // namespace

@@ -243,6 +243,13 @@ struct DigitalSection {
   double time_scale = 0.0;               // a robot's s per tau; 0: the paper's, dimensionless
   MapSummary map;                        // (T, D) of the first case
   double map_t_hi = 0.0, map_d_hi = 0.0;  // its axes' upper ends, tau
+  // A robot study's (empty for the paper's): the basin's caught area on a coarse grid of the robot
+  // section's window against the sample period (R = 0; T = 0 first, the continuous loop), where its
+  // gains stabilise the upright; and one run from a small tilt, continuous and sampled at
+  // sample_period, at the same instants.
+  std::vector<double> caught_periods, caught_areas;  // tau; the caught area in tau units
+  int caught_points = 0;                             // the grid's side
+  std::vector<double> run_tau, run_alpha, run_alpha_sampled, run_command;  // the held h
 };
 
 struct StudyResults {

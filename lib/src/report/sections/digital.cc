@@ -11,7 +11,11 @@
 #include <fmt/format.h>
 
 #include "report/sections.h"
+#include "wip/basin.h"
 #include "wip/digital.h"
+#include "wip/limits.h"
+#include "wip/si.h"
+#include "wip/simulation.h"
 
 namespace wip::report {
 
@@ -19,6 +23,16 @@ namespace {
 
 // The map's grid: coarse, for the report's build time; the boundary is traced exactly.
 constexpr int kDigitalMapPoints = 60;
+// A robot study's caught area against T: a coarse grid of the robot section's window, at
+// kCaughtPeriods periods i / kCaughtPeriods of kCaughtReach T_max (i = 1 ...), and T = 0.
+constexpr int kCaughtPoints = 40;
+constexpr int kCaughtPeriods = 8;
+constexpr double kCaughtReach = 1.2;
+// Its run: from alpha = kRunTilt rad at rest for kRunSeconds, kRunSamples trajectory samples a
+// sample period.
+constexpr double kRunTilt = 0.1;
+constexpr double kRunSeconds = 2.0;
+constexpr int kRunSamples = 5;
 
 DigitalCase ComputeCase(const std::string& name, const Model& m, const Gains& g,
                         const std::optional<double>& sample_period) {
@@ -39,6 +53,57 @@ DigitalCase ComputeCase(const std::string& name, const Model& m, const Gains& g,
     c.d_max = DelayMax(plant, g, at);
   }
   return c;
+}
+
+// The robot's controller as its section runs it: its gains with its torque and wheel-speed limits.
+Controller RobotLaw(const RobotSection& robot) {
+  Controller c = Pd(robot.gains.k1, robot.gains.k2, robot.gains.k3);
+  c.torque_limit = robot.robot.DimensionlessTorqueLimit(TorqueScaleOf(robot.preset));
+  c.wheel_speed_limit = robot.robot.DimensionlessWheelSpeedLimit();
+  return c;
+}
+
+// The caught area of the robot section's basin window (its default BasinOptions) on the coarse
+// grid, classified under the sampled loop (R = 0) at T = 0 and up to kCaughtReach T_max.
+void ComputeCaught(const RobotSection& robot, const Model& m, int threads, DigitalSection* s) {
+  if (!robot.stable) return;
+  const DigitalCase& c = s->cases.front();
+  const double t_ref = c.t_max_r0.value ? *c.t_max_r0.value : s->sample_period.value_or(0.0);
+  if (!(t_ref > 0.0)) return;
+  const double t_top = std::min(kCaughtReach * t_ref, limits::kMaxSamplePeriod);
+  BasinOptions bo;
+  bo.alpha_points = bo.alpha_dot_points = kCaughtPoints;
+  bo.threads = threads;
+  bo.exact = false;
+  s->caught_points = kCaughtPoints;
+  const Controller law = RobotLaw(robot);
+  for (int i = 0; i <= kCaughtPeriods; ++i) {
+    bo.digital.sample_period = t_top * i / kCaughtPeriods;
+    s->caught_periods.push_back(bo.digital.sample_period);
+    s->caught_areas.push_back(Basin(m, law, bo).caught_area);
+  }
+}
+
+// One run from kRunTilt at rest, continuous and sampled at the section's period, both recorded
+// every T / kRunSamples; the rows the two runs share (a run that falls stops).
+void ComputeRun(const RobotSection& robot, const Model& m, DigitalSection* s) {
+  if (!s->sample_period) return;
+  SimulationRequest q;
+  q.tau_end = kRunSeconds / s->time_scale;
+  q.rigid.dt_out = *s->sample_period / kRunSamples;
+  const Controller law = RobotLaw(robot);
+  const State start{kRunTilt, 0.0, 0.0, 0.0, 0.0};
+  const SimulationResult continuous = RunSimulation(m, law, start, q);
+  q.digital.sample_period = *s->sample_period;
+  const SimulationResult sampled = RunSimulation(m, law, start, q);
+  const auto& a = std::get<SimulateSummary>(continuous.summary).trajectory;
+  const auto& b = std::get<SimulateSummary>(sampled.summary).trajectory;
+  for (size_t i = 0; i < std::min({a.size(), b.size(), sampled.commands.size()}); ++i) {
+    s->run_tau.push_back(b[i].tau);
+    s->run_alpha.push_back(a[i].state.alpha);
+    s->run_alpha_sampled.push_back(b[i].state.alpha);
+    s->run_command.push_back(sampled.commands[i]);
+  }
 }
 
 DigitalSection ComputeDigital(const StudyResults& r, int threads) {
@@ -81,6 +146,10 @@ DigitalSection ComputeDigital(const StudyResults& r, int threads) {
                           : Model(st.params(), s.preset);
   s.map = StabilityMap(m, ControllerWith(first.gains), mo);
   std::sort(s.map.boundary.begin(), s.map.boundary.end());
+  if (r.robot) {
+    ComputeCaught(*r.robot, m, threads, &s);
+    ComputeRun(*r.robot, m, &s);
+  }
   return s;
 }
 
@@ -100,6 +169,36 @@ double InUnit(const DigitalSection& s, double tau) {
 std::string UnitName(const DigitalSection& s) { return s.time_scale > 0.0 ? "ms" : "tau"; }
 std::optional<double> Value(const DigitalSection& s, const std::optional<double>& tau) {
   return tau ? std::optional<double>(InUnit(s, *tau)) : std::nullopt;
+}
+
+// A robot study's digital-caught.csv (the caught area against T, ms) and digital-trajectory.csv
+// (the run continuous and sampled, with the held command in N m).
+void WriteRobotTables(const StudyResults& r, Tables* out) {
+  const Study& st = r.study;
+  const DigitalSection& s = *r.digital;
+  const SiUnits si(r.robot->robot, r.robot->preset);
+  if (!s.caught_periods.empty()) {
+    CsvTable t({"T_ms", "caught_area_rad2_per_s"},
+               {Provenance(st, fmt::format("caught area of the robot's basin, {0} x {0} grid of its "
+                                           "window, under the sampled loop (R = 0); T = 0: continuous",
+                                           s.caught_points))});
+    for (size_t i = 0; i < s.caught_periods.size(); ++i) {
+      t.AddRow({InUnit(s, s.caught_periods[i]), si.RatePerSecond(s.caught_areas[i])});
+    }
+    out->push_back({"digital-caught.csv", t});
+  }
+  if (!s.run_tau.empty()) {
+    CsvTable t({"t_s", "alpha_continuous_rad", "alpha_sampled_rad", "command_N_m"},
+               {Provenance(st, fmt::format("the robot's run from alpha = {} rad at rest, continuous "
+                                           "and sampled every {} ms (the held command)",
+                                           FormatNumber(kRunTilt),
+                                           FormatNumber(InUnit(s, *s.sample_period))))});
+    for (size_t i = 0; i < s.run_tau.size(); ++i) {
+      t.AddRow({si.Seconds(s.run_tau[i]), s.run_alpha[i], s.run_alpha_sampled[i],
+                si.Torque(s.run_command[i])});
+    }
+    out->push_back({"digital-trajectory.csv", t});
+  }
 }
 
 // digital.csv (a row a case and quantity), digital-map.csv and digital-map-boundary.csv.
@@ -146,6 +245,7 @@ void WriteTables(const StudyResults& r, Tables* out) {
                                          "at T = 0 the continuous delay margin)")});
   for (const auto& q : ms.boundary) b.AddRow({InUnit(s, q[0]), InUnit(s, q[1])});
   out->push_back({"digital-map-boundary.csv", b});
+  if (r.robot) WriteRobotTables(r, out);
 }
 
 std::string Bound(const DigitalSection& s, const StabilityBound& b) {
@@ -155,6 +255,40 @@ std::string Bound(const DigitalSection& s, const StabilityBound& b) {
     return ReportTemplate("digital", "complex", {{"value", v}, {"frequency", N(b.frequency, 6)}});
   }
   return ReportTemplate("digital", "real", {{"value", v}, {"crossing", std::string(ToString(b.crossing))}});
+}
+
+// A robot study's two figures: the caught area against T, and the run continuous and sampled.
+std::string RobotLatex(const StudyResults& r) {
+  const DigitalSection& s = *r.digital;
+  const SiUnits si(r.robot->robot, r.robot->preset);
+  std::string text;
+  if (!s.caught_periods.empty()) {
+    const DigitalCase& c = s.cases.front();
+    const double area_hi = 1.1 * si.RatePerSecond(*std::max_element(s.caught_areas.begin(),
+                                                                      s.caught_areas.end()));
+    const BasinOptions window;  // the robot section's
+    text += ReportTemplate(
+        "digital", "caught",
+        {{"points", fmt::format("{}", s.caught_points)},
+         {"periods", fmt::format("{}", s.caught_periods.size() - 1)},
+         {"t_hi", G(InUnit(s, s.caught_periods.back()))},
+         {"area_hi", G(area_hi > 0.0 ? area_hi : 1.0)},
+         {"alpha_hi", G(window.alpha_hi)},
+         {"rate_hi", G(si.RatePerSecond(window.alpha_dot_hi))},
+         {"t_max", c.t_max_r0.value ? ReportTemplate("digital", "caught_t_max",
+                                                     {{"value", G(InUnit(s, *c.t_max_r0.value))},
+                                                      {"area_hi", G(area_hi)}})
+                                    : ""},
+         {"area_0", N(si.RatePerSecond(s.caught_areas.front()), 6)},
+         {"area_top", N(si.RatePerSecond(s.caught_areas.back()), 6)}});
+  }
+  if (!s.run_tau.empty()) {
+    text += ReportTemplate("digital", "run",
+                           {{"period", M(InUnit(s, *s.sample_period), 6)},
+                            {"tilt", G(kRunTilt)},
+                            {"seconds", G(si.Seconds(s.run_tau.back()))}});
+  }
+  return text;
 }
 
 std::string Latex(const StudyResults& r) {
@@ -195,7 +329,8 @@ std::string Latex(const StudyResults& r) {
        {"d_hi", G(InUnit(s, s.map_d_hi))},
        {"points", fmt::format("{}", kDigitalMapPoints)},
        {"boundary_points", fmt::format("{}", s.map.boundary.size())},
-       {"stable_fraction", N(s.map.stable_fraction, 4)}});
+       {"stable_fraction", N(s.map.stable_fraction, 4)},
+       {"robot", r.robot ? RobotLatex(r) : ""}});
 }
 
 // T_max of each case with R = 0 and R = 1 and the continuous delay margin (tau), where bounded.
