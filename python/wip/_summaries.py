@@ -171,7 +171,7 @@ class MapSummary(Record):
     (k, 2) float64, the points where the spectral abscissa is 0. A digital loop's map
     (``digital`` true) has instead ``spectral_radius``, ``radius_excess``, ``growth_rate`` (ny, nx)
     float64 and ``schur`` (ny, nx) bool (spectral_abscissa and hurwitz None), its boundary where
-    max |mu| = 1."""
+    the largest multiplier's modulus is 1."""
     points: int
     stable_fraction: float
     rhs_evaluations: int
